@@ -1,0 +1,27 @@
+# The core library: model, trajectory, control, config, offline simulator. No I/O threads, no
+# hardware: everything the executables and the HAL backends share.
+add_library(jointd_core
+  model/pendulum.cpp
+  trajectory/sine_pulse.cpp
+  trajectory/smoothing_filter.cpp
+  trajectory/trajectory_table.cpp
+  control/controller.cpp
+  control/tracking_metrics.cpp
+  config/yaml_reader.cpp
+  config/joint_config.cpp
+  config/simulation_config.cpp
+  sim/lockstep_plant.cpp
+  sim/simulator.cpp
+  sim/run_output.cpp
+)
+target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+                      PRIVATE jointd_warnings)
+target_compile_definitions(jointd_core PRIVATE
+  JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
+
+add_executable(jointsim app/jointsim_main.cpp)
+target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
+
+install(TARGETS jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

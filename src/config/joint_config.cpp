@@ -1,0 +1,57 @@
+#include "config/joint_config.hpp"
+
+#include <numbers>
+
+namespace jointd {
+
+namespace {
+// Positions are angles of one joint: several turns either way is already far outside any arm.
+const Range kAngleRange{-100.0, 100.0};
+}  // namespace
+
+PendulumParams read_pendulum(YamlMap map) {
+  PendulumParams p;
+  p.inertia_kgm2 = map.number("inertia_kgm2", Range::positive());
+  p.damping_nms = map.number("damping_nms", Range::non_negative());
+  p.gravity_torque_nm = map.number("gravity_torque_nm", Range::non_negative());
+  map.finish();
+  return p;
+}
+
+PdGains read_gains(YamlMap map) {
+  PdGains g;
+  g.kp_nm_per_rad = map.number("kp_nm_per_rad", Range::non_negative());
+  g.kd_nms_per_rad = map.number("kd_nms_per_rad", Range::non_negative());
+  map.finish();
+  return g;
+}
+
+TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
+  TrajectorySpec t;
+  t.initial_position_rad = map.number_or("initial_position_rad", 0.0, kAngleRange);
+  // The filter must be resolvable at the control rate: its cutoff below the Nyquist frequency.
+  const double nyquist_hz = 0.5 / control_period_s;
+  t.filter_cutoff_hz = map.number_or("filter_cutoff_hz", 30.0, {0.0, nyquist_hz, true, true});
+  YamlList moves = map.list("moves");
+  if (moves.size() == 0) moves.fail("a trajectory needs at least one move");
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    YamlMap m = moves.map(i);
+    MoveSpec move;
+    move.target_rad = m.number("target_rad", kAngleRange);
+    move.duration_s = m.number("duration_s", {control_period_s, 1e6, false, false});
+    move.start_delay_s = m.number_or("start_delay_s", move.duration_s / 2.0, {0.0, 1e6});
+    move.dwell_s = m.number_or("dwell_s", 0.0, {0.0, 1e6});
+    m.finish();
+    t.moves.push_back(move);
+  }
+  map.finish();
+  return t;
+}
+
+std::vector<std::string> controller_mode_names() { return {"feedback", "feedforward", "combined"}; }
+
+ControllerMode read_controller_mode(YamlMap& map, std::string_view key) {
+  return *controller_mode_from_string(map.choice(key, controller_mode_names()));
+}
+
+}  // namespace jointd

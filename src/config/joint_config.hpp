@@ -1,0 +1,23 @@
+#pragma once
+// Reading the per-joint pieces shared by every config file: a pendulum parameter set, PD gains,
+// a trajectory of moves. Start-up only; throws ConfigError.
+
+#include "config/yaml_reader.hpp"
+#include "control/controller.hpp"
+#include "model/pendulum.hpp"
+#include "trajectory/trajectory_table.hpp"
+
+namespace jointd {
+
+/// {inertia_kgm2 > 0, damping_nms ≥ 0, gravity_torque_nm ≥ 0}
+PendulumParams read_pendulum(YamlMap map);
+/// {kp_nm_per_rad ≥ 0, kd_nms_per_rad ≥ 0}
+PdGains read_gains(YamlMap map);
+/// {initial_position_rad, filter_cutoff_hz, moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
+/// control_period_s is needed to reject a trajectory shorter than one tick.
+TrajectorySpec read_trajectory(YamlMap map, double control_period_s);
+/// One of feedback, feedforward, combined.
+ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
+std::vector<std::string> controller_mode_names();
+
+}  // namespace jointd

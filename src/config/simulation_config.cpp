@@ -1,0 +1,59 @@
+#include "config/simulation_config.hpp"
+
+#include "config/joint_config.hpp"
+#include "config/yaml_reader.hpp"
+#include "model/joint_array.hpp"
+#include "sim/lockstep_plant.hpp"
+
+namespace jointd {
+
+namespace {
+
+std::vector<SimRun> read_scenario(YamlMap s) {
+  SimRun base;
+  base.scenario = s.string("name");
+  base.title = s.string_or("title", base.scenario);
+  base.control_period_s = s.number_or("control_period_s", 0.001, {1e-5, 0.1});
+  base.delay_ticks = static_cast<int>(s.integer_or("delay_ticks", 0, 0, LockstepPlant::kMaxDelayTicks));
+  base.plant_substeps = static_cast<int>(s.integer_or("plant_substeps", 10, 1, 1000));
+
+  YamlList joints = s.list("joints");
+  if (joints.size() == 0 || joints.size() > kMaxJoints)
+    joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    YamlMap j = joints.map(i);
+    SimJoint joint;
+    joint.plant = read_pendulum(j.map("plant"));
+    joint.model = read_pendulum(j.map("model"));
+    joint.gains = read_gains(j.map("gains"));
+    joint.trajectory = read_trajectory(j.map("trajectory"), base.control_period_s);
+    j.finish();
+    base.joints.push_back(joint);
+  }
+
+  YamlList controllers = s.list("controllers");
+  if (controllers.size() == 0) controllers.fail("list at least one controller");
+  std::vector<SimRun> runs;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    SimRun run = base;
+    run.controller = *controller_mode_from_string(controllers.choice(i, controller_mode_names()));
+    runs.push_back(run);
+  }
+  s.finish();
+  return runs;
+}
+
+}  // namespace
+
+std::vector<SimRun> load_simulation_config(const std::string& path) {
+  YamlMap root = load_yaml_file(path);
+  YamlList scenarios = root.list("scenarios");
+  if (scenarios.size() == 0) scenarios.fail("list at least one scenario");
+  std::vector<SimRun> runs;
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    for (SimRun& r : read_scenario(scenarios.map(i))) runs.push_back(std::move(r));
+  root.finish();
+  return runs;
+}
+
+}  // namespace jointd

@@ -1,0 +1,16 @@
+#pragma once
+// jointsim's configuration: a list of scenarios, each run once per listed controller.
+// See config/paper.yaml for a commented example and docs/config.md for every key.
+
+#include <string>
+#include <vector>
+
+#include "sim/simulator.hpp"
+
+namespace jointd {
+
+/// Loads and validates the whole file, then expands it into one SimRun per scenario × controller,
+/// in file order. Throws ConfigError.
+std::vector<SimRun> load_simulation_config(const std::string& path);
+
+}  // namespace jointd

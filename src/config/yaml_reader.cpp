@@ -1,0 +1,195 @@
+#include "config/yaml_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace jointd {
+
+namespace {
+
+std::string describe_node(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "nothing (null)";
+    default: return "an undefined value";
+  }
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// The key node of `key` in mapping `map`, or an undefined node.
+YAML::Node find_key(const YAML::Node& map, std::string_view key) {
+  for (auto it = map.begin(); it != map.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) return it->first;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_exclusive ? v <= min : v < min) return false;
+  if (max_exclusive ? v >= max : v > max) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  std::ostringstream s;
+  s.precision(12);
+  s << "a finite number";
+  const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
+  if (has_min && has_max)
+    s << " in " << (min_exclusive ? "(" : "[") << min << ", " << max << (max_exclusive ? ")" : "]");
+  else if (has_min)
+    s << (min_exclusive ? " > " : " >= ") << min;
+  else if (has_max)
+    s << (max_exclusive ? " < " : " <= ") << max;
+  return s.str();
+}
+
+YamlLocation YamlLocation::child(std::string_view key) const {
+  return {file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key)};
+}
+
+YamlLocation YamlLocation::element(std::size_t index) const {
+  return {file_, path_ + "[" + std::to_string(index) + "]"};
+}
+
+void YamlLocation::fail(const YAML::Mark& mark, const std::string& message) const {
+  std::ostringstream s;
+  s << *file_;
+  if (!mark.is_null()) s << ':' << mark.line + 1 << ':' << mark.column + 1;
+  s << ": " << (path_.empty() ? "(top level)" : path_) << ": " << message;
+  throw ConfigError(s.str());
+}
+
+YamlMap::YamlMap(const YAML::Node& node, YamlLocation where)
+    : node_(node), where_(std::move(where)), mark_(node.Mark()) {
+  if (!node_.IsMap()) where_.fail(mark_, "expected a mapping of keys, got " + describe_node(node_));
+  std::set<std::string, std::less<>> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (!it->first.IsScalar()) where_.fail(it->first.Mark(), "keys must be plain names");
+    if (!seen.insert(it->first.Scalar()).second)
+      where_.child(it->first.Scalar()).fail(it->first.Mark(), "duplicate key");
+  }
+}
+
+bool YamlMap::has(std::string_view key) const { return find_key(node_, key).IsDefined(); }
+
+YAML::Node YamlMap::value(std::string_view key) {
+  if (!has(key)) where_.fail(mark_, "missing required key '" + std::string(key) + "'");
+  read_.emplace(key);
+  const YAML::Node& cnode = node_;
+  return cnode[std::string(key)];
+}
+
+void YamlMap::fail(std::string_view key, const std::string& message) const {
+  const YAML::Node k = find_key(node_, key);
+  where_.child(key).fail(k.IsDefined() ? k.Mark() : mark_, message);
+}
+
+double YamlMap::number(std::string_view key, const Range& allowed) {
+  const YAML::Node v = value(key);
+  double d = 0.0;
+  if (!v.IsScalar() || !YAML::convert<double>::decode(v, d))
+    where_.child(key).fail(v.Mark(), "expected a number, got " + describe_node(v) + "; allowed: " + allowed.describe());
+  if (!allowed.contains(d))
+    where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed.describe());
+  return d;
+}
+
+double YamlMap::number_or(std::string_view key, double fallback, const Range& allowed) {
+  return has(key) ? number(key, allowed) : fallback;
+}
+
+std::int64_t YamlMap::integer(std::string_view key, std::int64_t min, std::int64_t max) {
+  const YAML::Node v = value(key);
+  const std::string allowed = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  long long i = 0;
+  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, i))
+    where_.child(key).fail(v.Mark(), "expected an integer, got " + describe_node(v) + "; allowed: " + allowed);
+  if (i < min || i > max)
+    where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed);
+  return i;
+}
+
+std::int64_t YamlMap::integer_or(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
+  return has(key) ? integer(key, min, max) : fallback;
+}
+
+bool YamlMap::boolean_or(std::string_view key, bool fallback) {
+  if (!has(key)) return fallback;
+  const YAML::Node v = value(key);
+  bool b = false;
+  if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b))
+    where_.child(key).fail(v.Mark(), "expected true or false, got " + describe_node(v));
+  return b;
+}
+
+std::string YamlMap::string(std::string_view key) {
+  const YAML::Node v = value(key);
+  if (!v.IsScalar()) where_.child(key).fail(v.Mark(), "expected a string, got " + describe_node(v));
+  return v.Scalar();
+}
+
+std::string YamlMap::string_or(std::string_view key, std::string fallback) {
+  return has(key) ? string(key) : fallback;
+}
+
+std::string YamlMap::choice(std::string_view key, const std::vector<std::string>& choices) {
+  const YAML::Node v = value(key);
+  if (v.IsScalar())
+    for (const auto& c : choices)
+      if (v.Scalar() == c) return c;
+  where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+}
+
+std::string YamlMap::choice_or(std::string_view key, std::string fallback, const std::vector<std::string>& choices) {
+  return has(key) ? choice(key, choices) : fallback;
+}
+
+YamlMap YamlMap::map(std::string_view key) { return YamlMap(value(key), where_.child(key)); }
+
+YamlList YamlMap::list(std::string_view key) { return YamlList(value(key), where_.child(key)); }
+
+void YamlMap::finish() const {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string& k = it->first.Scalar();
+    if (!read_.contains(k)) where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'");
+  }
+}
+
+YamlList::YamlList(const YAML::Node& node, YamlLocation where) : node_(node), where_(std::move(where)) {
+  if (!node_.IsSequence()) where_.fail(node_.Mark(), "expected a list, got " + describe_node(node_));
+}
+
+YamlMap YamlList::map(std::size_t index) const { return YamlMap(node_[index], where_.element(index)); }
+
+std::string YamlList::choice(std::size_t index, const std::vector<std::string>& choices) const {
+  const YAML::Node v = node_[index];
+  if (v.IsScalar())
+    for (const auto& c : choices)
+      if (v.Scalar() == c) return c;
+  where_.element(index).fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+}
+
+YamlMap load_yaml_file(const std::string& path) {
+  auto file = std::make_shared<const std::string>(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the file");
+  } catch (const YAML::Exception& e) {
+    YamlLocation(file, "").fail(e.mark, "not valid YAML: " + e.msg);
+  }
+  return YamlMap(root, YamlLocation(file, ""));
+}
+
+}  // namespace jointd

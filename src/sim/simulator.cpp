@@ -1,0 +1,46 @@
+#include "sim/simulator.hpp"
+
+#include <algorithm>
+
+#include "sim/lockstep_plant.hpp"
+
+namespace jointd {
+
+SimResult simulate(const SimRun& run, bool record_ticks) {
+  const std::size_t n = run.joints.size();
+  std::vector<TrajectoryTable> tables;
+  std::vector<LockstepPlant> plants;
+  std::vector<Controller> controllers;
+  std::size_t ticks = 0;
+  for (const SimJoint& j : run.joints) {
+    tables.emplace_back(j.trajectory, j.model, run.control_period_s);
+    plants.emplace_back(j.plant, JointState{j.trajectory.initial_position_rad, 0.0}, run.control_period_s,
+                        run.delay_ticks, run.plant_substeps);
+    controllers.emplace_back(run.controller, j.gains);
+    ticks = std::max(ticks, tables.back().size());
+  }
+
+  SimResult result;
+  result.joints.resize(n);
+  for (std::size_t j = 0; j < n; ++j) result.joints[j].theta_max_rad = tables[j].max_excursion_rad();
+  if (record_ticks) result.ticks.reserve(ticks);
+
+  for (std::size_t k = 0; k < ticks; ++k) {
+    TickRecord rec{static_cast<double>(k) * run.control_period_s, JointArray<JointTick>(n)};
+    for (std::size_t j = 0; j < n; ++j) {
+      const TrajectorySample& desired = tables[j].at(k);
+      const JointState measured = plants[j].state();
+      const ControlOutput u = controllers[j].compute(desired, measured);
+      const double error = measured.position_rad - desired.position_rad;
+      result.joints[j].metrics.add(error);
+      rec.joints[j] = {desired.position_rad, measured.position_rad, measured.velocity_rad_s, error,
+                       u.feedforward_nm,     u.feedback_nm,         u.torque_nm};
+      plants[j].step(u.torque_nm);
+    }
+    if (record_ticks) result.ticks.push_back(rec);
+    result.duration_s = rec.time_s;
+  }
+  return result;
+}
+
+}  // namespace jointd

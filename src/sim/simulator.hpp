@@ -1,0 +1,67 @@
+#pragma once
+// The offline lock-step simulator: no wall clock. Every control tick k (t_k = k·period):
+// read the plant state, compute the controller's torque from the precomputed table, hand it to
+// the plant, which applies it with zero-order hold after delay_ticks and integrates one period
+// with RK4 sub-steps. The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
+
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "control/tracking_metrics.hpp"
+#include "model/joint_array.hpp"
+#include "model/pendulum.hpp"
+#include "trajectory/trajectory_table.hpp"
+
+namespace jointd {
+
+/// One joint of a simulated experiment: the true plant, the controller's model of it, gains and
+/// the desired trajectory. The plant starts at rest at the trajectory's initial position.
+struct SimJoint {
+  PendulumParams plant;
+  PendulumParams model;
+  PdGains gains;
+  TrajectorySpec trajectory;
+};
+
+struct SimRun {
+  std::string scenario;
+  std::string title;  ///< heading of the scenario's table
+  ControllerMode controller = ControllerMode::combined;
+  double control_period_s = 0.001;
+  int delay_ticks = 0;
+  int plant_substeps = 10;  ///< RK4 steps per control period
+  std::vector<SimJoint> joints;
+};
+
+/// One joint at one tick, as recorded for CSV output.
+struct JointTick {
+  double desired_rad = 0.0;
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+  double error_rad = 0.0;
+  double feedforward_nm = 0.0;
+  double feedback_nm = 0.0;
+  double torque_nm = 0.0;
+};
+
+struct TickRecord {
+  double time_s = 0.0;
+  JointArray<JointTick> joints;
+};
+
+struct JointResult {
+  TrackingMetrics metrics;
+  double theta_max_rad = 0.0;  ///< θ_max of the percent error
+};
+
+struct SimResult {
+  double duration_s = 0.0;  ///< last tick's time
+  std::vector<JointResult> joints;
+  std::vector<TickRecord> ticks;  ///< filled only when asked for
+};
+
+/// Runs until the longest joint trajectory ends. Preconditions: as validated by config loading.
+SimResult simulate(const SimRun& run, bool record_ticks);
+
+}  // namespace jointd
