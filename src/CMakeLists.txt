@@ -12,7 +12,6 @@ add_library(jointd_core
   config/simulation_config.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
-  sim/run_output.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
@@ -20,8 +19,3 @@ target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::n
 target_compile_definitions(jointd_core PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
 
-add_executable(jointsim app/jointsim_main.cpp)
-target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
-
-install(TARGETS jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)
