@@ -19,3 +19,4 @@ target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::n
 target_compile_definitions(jointd_core PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
 
+add_subdirectory(loop)
