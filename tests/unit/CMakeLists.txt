@@ -21,3 +21,12 @@ jointd_unit_test(no_allocation_tests
     support/alloc_counter_test.cpp
     loop/no_allocation_test.cpp
   LIBS jointd_loop jointd_alloc_counter)
+
+# The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
+add_test(NAME systemd_unit_verifies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${PROJECT_SOURCE_DIR}/systemd/jointd.service)
+add_test(NAME systemd_unit_check_rejects_typos
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${CMAKE_CURRENT_SOURCE_DIR}/systemd/typo.service)
+set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit)
+set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
+                     PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")

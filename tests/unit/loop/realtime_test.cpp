@@ -199,6 +199,9 @@ TEST(RealtimeThreadDeathTest, WithoutPrivilegeIgnoreFallsBackAndEnforceExplains)
 }
 
 TEST(LockMemoryDeathTest, WithoutPrivilegeIgnoreReportsAndEnforceExplains) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer replaces mlockall with a no-op that always succeeds";
+#endif
   EXPECT_EXIT(
       {
         become_unprivileged(RLIMIT_MEMLOCK);
