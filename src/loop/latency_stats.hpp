@@ -31,7 +31,7 @@ class LatencyStats {
   std::uint64_t count() const noexcept { return count_; }
   /// The largest duration added (zero if none).
   std::chrono::nanoseconds max() const noexcept { return max_; }
-  /// See the header comment; q is clamped to [0, 1], q = 0 gives the smallest bin's bound.
+  /// See the header comment; q is clamped to [0, 1] (0 gives the bound of the smallest duration).
   /// Zero if nothing was added. O(bin_count): for reporting, not for the loop.
   std::chrono::nanoseconds percentile(double q) const noexcept;
 

@@ -10,8 +10,9 @@
 // deadline is the following one, which may already have passed, so the loop catches up.
 //
 // next_deadline() is the pure arithmetic of that rule; PeriodicTimer adds the clock and the
-// sleep. Both are noexcept; start() and wait() are real-time safe (clock_gettime through the vDSO
-// and clock_nanosleep, nothing else) and are called from the loop's thread only.
+// sleep. Its constructor validates the period (start-up); start() and wait() are noexcept and
+// real-time safe (clock_gettime through the vDSO and clock_nanosleep, nothing else) and are
+// called from the loop's thread only.
 
 #include <chrono>
 #include <cstdint>
@@ -29,8 +30,9 @@ struct DeadlineStep {
 /// The deadline after `deadline` given that the tick woke at `wake`: deadline + k·period with k
 /// the smallest integer ≥ 1 for which it is not earlier than `wake`; missed_periods = k − 1.
 /// Precondition: period > 0.
-constexpr DeadlineStep next_deadline(MonotonicClock::time_point deadline, MonotonicClock::time_point wake,
-                                     std::chrono::nanoseconds period) noexcept {
+[[nodiscard]] constexpr DeadlineStep next_deadline(MonotonicClock::time_point deadline,
+                                                   MonotonicClock::time_point wake,
+                                                   std::chrono::nanoseconds period) noexcept {
   const std::chrono::nanoseconds lateness = wake - deadline;
   // k = ceil(lateness / period), written so that it cannot overflow.
   const std::int64_t k = lateness.count() <= period.count() ? 1 : (lateness.count() - 1) / period.count() + 1;
@@ -56,7 +58,7 @@ class PeriodicTimer {
 
   /// Sleeps until the current deadline (retrying the same deadline after a signal), then moves
   /// the deadline on by the overrun rule. Returns at once if the deadline has already passed.
-  TimerTick wait() noexcept;
+  [[nodiscard]] TimerTick wait() noexcept;
 
   std::chrono::nanoseconds period() const noexcept { return period_; }
 

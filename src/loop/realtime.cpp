@@ -91,8 +91,8 @@ std::string fifo_shortfall(const RealtimeThreadConfig& config, int error) {
   if (error == EINVAL)
     return what + "out of range " + std::to_string(sched_get_priority_min(SCHED_FIFO)) + ".." +
            std::to_string(sched_get_priority_max(SCHED_FIFO));
-  return what + error_text(error) + " (RLIMIT_RTPRIO is " + limit_text(RLIMIT_RTPRIO) + "). Allow it with LimitRTPRIO=" +
-         std::to_string(config.priority) + " or higher in the systemd unit (rtprio in "
+  return what + error_text(error) + " (RLIMIT_RTPRIO is " + limit_text(RLIMIT_RTPRIO) +
+         "). Allow it with LimitRTPRIO=" + std::to_string(config.priority) + " or higher in the systemd unit (rtprio in "
          "/etc/security/limits.conf for a login shell) or grant CAP_SYS_NICE; in a container also "
          "--ulimit rtprio=" + std::to_string(config.priority) + " or --cap-add=SYS_NICE";
 }
@@ -101,10 +101,10 @@ std::string fifo_shortfall(const RealtimeThreadConfig& config, int error) {
 
 std::optional<std::string> lock_memory(RealtimePolicy policy) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return std::nullopt;
-  const std::string why = "cannot lock the process's memory (mlockall: " + error_text(errno) + ", RLIMIT_MEMLOCK in bytes is " +
-                          limit_text(RLIMIT_MEMLOCK) + "), so page faults can stall the loop. Allow it "
-                          "with LimitMEMLOCK=infinity in the systemd unit (ulimit -l unlimited in a shell) or "
-                          "grant CAP_IPC_LOCK";
+  const std::string why = "cannot lock the process's memory (mlockall: " + error_text(errno) +
+                          ", RLIMIT_MEMLOCK in bytes is " + limit_text(RLIMIT_MEMLOCK) +
+                          "), so page faults can stall the loop. Allow it with LimitMEMLOCK=infinity in the "
+                          "systemd unit (ulimit -l unlimited in a shell) or grant CAP_IPC_LOCK";
   if (policy == RealtimePolicy::enforce) throw RealtimeError(why + std::string(kEnforceHint));
   return why;
 }
@@ -157,6 +157,7 @@ struct RealtimeThread::Launch {
 
 RealtimeThread::RealtimeThread(const RealtimeThreadConfig& config, Body body)
     : launch_(std::make_unique<Launch>(std::move(body), config.name, config.prefault_stack_bytes)) {
+  if (!launch_->body) throw std::invalid_argument("thread '" + config.name + "' has no body");
   // 15 characters and the terminating NUL: the kernel's TASK_COMM_LEN.
   if (config.name.empty() || config.name.size() > 15)
     throw std::invalid_argument("thread name '" + config.name + "' must have 1 to 15 characters");

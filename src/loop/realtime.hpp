@@ -38,7 +38,7 @@ class RealtimeError : public std::runtime_error {
 /// mlockall(MCL_CURRENT | MCL_FUTURE): no page of the process (including thread stacks and heap
 /// allocated later) is paged out or faulted in lazily. Call once, early, before the threads start.
 /// Returns nullopt when locked; otherwise (ignore only) what failed. Throws RealtimeError (enforce).
-std::optional<std::string> lock_memory(RealtimePolicy policy);
+[[nodiscard]] std::optional<std::string> lock_memory(RealtimePolicy policy);
 
 /// Holds /dev/cpu_dma_latency open with a maximum wake-up latency (0: keep the CPUs out of deep
 /// idle states) for the object's lifetime; the kernel drops the request when the file is closed.
@@ -92,7 +92,8 @@ class RealtimeThread {
   using Body = std::function<void(std::stop_token)>;
 
   /// Throws RealtimeError (enforce: no SCHED_FIFO, or a CPU not available), std::invalid_argument
-  /// for a bad name, stack size or CPU number, std::system_error if no thread can be created.
+  /// for an empty body or a bad name, stack size or CPU number, std::system_error if no thread can
+  /// be created.
   RealtimeThread(const RealtimeThreadConfig& config, Body body);
   /// Requests stop and joins.
   ~RealtimeThread();

@@ -57,7 +57,8 @@ SystemdNotifier::SystemdNotifier(std::string_view notify_socket,
   // An abstract name is exactly its bytes, so the length must not include any trailing NUL.
   address_bytes_ = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + notify_socket.size() + (abstract ? 0 : 1));
   fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw SystemdNotifyError("cannot create the notification socket: " + std::generic_category().message(errno));
+  if (fd_ < 0)
+    throw SystemdNotifyError("cannot create the notification socket: " + std::generic_category().message(errno));
 }
 
 SystemdNotifier::~SystemdNotifier() {

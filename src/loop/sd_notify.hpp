@@ -44,10 +44,10 @@ class SystemdNotifier {
   std::optional<std::chrono::microseconds> watchdog_interval() const noexcept { return watchdog_interval_; }
 
   // Each returns true if the datagram was sent; false when disabled or sendmsg failed.
-  bool ready() const noexcept;                    ///< READY=1: start-up finished
+  bool ready() const noexcept;                        ///< READY=1: start-up finished
   bool status(std::string_view line) const noexcept;  ///< STATUS=line, up to its first newline
-  bool watchdog() const noexcept;                 ///< WATCHDOG=1: the service is alive
-  bool stopping() const noexcept;                 ///< STOPPING=1: shutting down
+  bool watchdog() const noexcept;                     ///< WATCHDOG=1: the service is alive
+  bool stopping() const noexcept;                     ///< STOPPING=1: shutting down
 
  private:
   bool send(std::string_view assignment, std::string_view value = {}) const noexcept;

@@ -45,7 +45,7 @@ class SpscRing {
   std::size_t capacity() const noexcept { return slot_count_ - 1; }
 
   /// Producer only. Copies `record` in; false (and no effect) if the ring is full.
-  bool try_push(const Record& record) noexcept {
+  [[nodiscard]] bool try_push(const Record& record) noexcept {
     const std::size_t write = write_index_.load(std::memory_order_relaxed);
     const std::size_t next = advance(write);
     if (next == read_index_seen_) {
@@ -58,7 +58,7 @@ class SpscRing {
   }
 
   /// Consumer only. The oldest record, or nullopt if the ring is empty.
-  std::optional<Record> try_pop() noexcept {
+  [[nodiscard]] std::optional<Record> try_pop() noexcept {
     const std::size_t read = read_index_.load(std::memory_order_relaxed);
     if (read == write_index_seen_) {
       write_index_seen_ = write_index_.load(std::memory_order_acquire);
@@ -71,7 +71,7 @@ class SpscRing {
 
   /// Consumer only. Hands each record present at the call, oldest first, to sink(const Record&),
   /// freeing its slot once sink returns; returns how many were handed over. Records pushed while
-  /// draining may or may not be included. If sink throws, the record it was given stays in the
+  /// draining are left for the next call. If sink throws, the record it was given stays in the
   /// ring and the exception propagates.
   template <typename Sink>
   std::size_t drain(Sink&& sink) noexcept(noexcept(sink(std::declval<const Record&>()))) {

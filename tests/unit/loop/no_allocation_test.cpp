@@ -30,8 +30,8 @@ TEST(NoAllocation, SpscRingPushPopAndDrain) {
   std::uint64_t sum = 0;
   start_counting_allocations();
   for (std::uint64_t i = 0; i < 1000; ++i) {  // many times around, and full at times
-    ring.try_push(TelemetryRecord{i, {}});
-    ring.try_push(TelemetryRecord{i, {}});
+    (void)ring.try_push(TelemetryRecord{i, {}});
+    (void)ring.try_push(TelemetryRecord{i, {}});
     if (const auto record = ring.try_pop()) sum += record->tick;
   }
   ring.drain([&](const TelemetryRecord& record) { sum += record.tick; });

@@ -32,8 +32,9 @@ TEST(NextDeadline, MatchesTheRuleForEveryLatenessOfSmallPeriods) {
         const Time wake = deadline + nanoseconds{lateness_ns};
         const DeadlineStep step = next_deadline(deadline, wake, period);
         const DeadlineStep expected = reference_step(deadline, wake, period);
-        ASSERT_EQ(step.next_deadline, expected.next_deadline) << "period " << period_ns << " lateness " << lateness_ns;
-        ASSERT_EQ(step.missed_periods, expected.missed_periods) << "period " << period_ns << " lateness " << lateness_ns;
+        SCOPED_TRACE(::testing::Message() << "period " << period_ns << " ns, lateness " << lateness_ns << " ns");
+        ASSERT_EQ(step.next_deadline, expected.next_deadline);
+        ASSERT_EQ(step.missed_periods, expected.missed_periods);
         // An overrun is exactly a wake-up more than one period late, and only past deadlines are skipped.
         ASSERT_EQ(step.missed_periods > 0, lateness_ns > period_ns);
         ASSERT_GE(step.next_deadline, wake);

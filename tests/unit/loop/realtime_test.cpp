@@ -176,6 +176,7 @@ TEST(RealtimeThread, RejectsBadConfiguration) {
   config.stack_bytes = 1024;
   config.prefault_stack_bytes = 0;
   EXPECT_THROW(RealtimeThread(config, body), std::invalid_argument);
+  EXPECT_THROW(RealtimeThread(test_config(RealtimePolicy::ignore), RealtimeThread::Body{}), std::invalid_argument);
 }
 
 // The refusal a deployment meets: no right to real-time priority at all. In a child process that
@@ -208,7 +209,7 @@ TEST(LockMemoryDeathTest, WithoutPrivilegeIgnoreReportsAndEnforceExplains) {
         const auto shortfall = lock_memory(RealtimePolicy::ignore);
         std::cerr << (shortfall ? *shortfall : "locked") << "\n";
         try {
-          lock_memory(RealtimePolicy::enforce);
+          (void)lock_memory(RealtimePolicy::enforce);
         } catch (const RealtimeError& error) {
           std::cerr << "enforce: " << error.what() << "\n";
           std::exit(0);

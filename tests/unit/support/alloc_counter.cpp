@@ -8,9 +8,9 @@ namespace jointd::testing {
 
 namespace {
 
-// Constant-initialised thread_local: reading it cannot allocate (no lazy TLS initialiser).
-thread_local bool counting = false;
-thread_local AllocationCounts counts;
+// constinit: no lazy TLS initialiser runs on first use, so using them cannot allocate.
+constinit thread_local bool counting = false;
+constinit thread_local AllocationCounts counts;
 
 void* allocate(std::size_t bytes) {
   if (counting) ++counts.allocations;
