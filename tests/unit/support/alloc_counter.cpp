@@ -4,16 +4,17 @@
 #include <cstdlib>
 #include <new>
 
-namespace jointd::testing {
+namespace jointd::test {
 
 namespace {
 
 // constinit: no lazy TLS initialiser runs on first use, so using them cannot allocate.
 constinit thread_local bool counting = false;
-constinit thread_local AllocationCounts counts;
+constinit thread_local std::size_t allocation_count = 0;
+constinit thread_local std::size_t deallocation_count = 0;
 
 void* allocate(std::size_t bytes) {
-  if (counting) ++counts.allocations;
+  if (counting) ++allocation_count;
   // operator new(0) must return a unique pointer; malloc(0) may return null.
   for (;;) {
     if (void* p = std::malloc(bytes == 0 ? 1 : bytes)) return p;
@@ -24,7 +25,7 @@ void* allocate(std::size_t bytes) {
 }
 
 void* allocate_aligned(std::size_t bytes, std::align_val_t alignment) {
-  if (counting) ++counts.allocations;
+  if (counting) ++allocation_count;
   // posix_memalign wants at least pointer alignment; operator new may be asked for less.
   const std::size_t align = std::max(static_cast<std::size_t>(alignment), sizeof(void*));
   for (;;) {
@@ -47,28 +48,29 @@ void* allocate_nothrow(Allocate allocate_or_throw, Args... args) noexcept {
 
 void deallocate(void* p) noexcept {
   if (p == nullptr) return;
-  if (counting) ++counts.deallocations;
+  if (counting) ++deallocation_count;
   std::free(p);
 }
 
 }  // namespace
 
-void start_counting_allocations() noexcept {
-  counts = {};
+AllocationCounter::AllocationCounter() noexcept {
+  allocation_count = 0;
+  deallocation_count = 0;
   counting = true;
 }
 
-AllocationCounts stop_counting_allocations() noexcept {
-  counting = false;
-  return counts;
-}
+AllocationCounter::~AllocationCounter() { counting = false; }
 
-}  // namespace jointd::testing
+std::size_t AllocationCounter::allocations() const noexcept { return allocation_count; }
+std::size_t AllocationCounter::deallocations() const noexcept { return deallocation_count; }
 
-using jointd::testing::allocate;
-using jointd::testing::allocate_aligned;
-using jointd::testing::allocate_nothrow;
-using jointd::testing::deallocate;
+}  // namespace jointd::test
+
+using jointd::test::allocate;
+using jointd::test::allocate_aligned;
+using jointd::test::allocate_nothrow;
+using jointd::test::deallocate;
 
 void* operator new(std::size_t bytes) { return allocate(bytes); }
 void* operator new[](std::size_t bytes) { return allocate(bytes); }
