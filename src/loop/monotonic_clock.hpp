@@ -1,7 +1,7 @@
 #pragma once
-// The loop's clock: std::chrono::steady_clock, which libstdc++ and libc++ implement on Linux with
-// CLOCK_MONOTONIC (a unit test checks it). So its time points are CLOCK_MONOTONIC times, shared
-// with the HAL's deadlines, and convert to the timespec that clock_nanosleep takes.
+// CLOCK_MONOTONIC as a std::chrono clock, so the loop's deadlines and timestamps cannot be mixed
+// with wall-clock time by accident and convert to the timespec that clock_nanosleep takes without
+// relying on how the standard library implements steady_clock.
 //
 // Real-time safe: now() reads the clock through the vDSO (no system call, no allocation).
 
@@ -10,13 +10,26 @@
 
 namespace jointd {
 
-using MonotonicClock = std::chrono::steady_clock;
+struct MonotonicClock {
+  using duration = std::chrono::nanoseconds;
+  using rep = duration::rep;
+  using period = duration::period;
+  using time_point = std::chrono::time_point<MonotonicClock>;
+  static constexpr bool is_steady = true;
 
-/// A CLOCK_MONOTONIC time as clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, ...) takes it.
-inline timespec to_timespec(MonotonicClock::time_point t) noexcept {
-  const auto since_epoch = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch());
-  const auto whole_s = std::chrono::floor<std::chrono::seconds>(since_epoch);
-  return timespec{static_cast<std::time_t>(whole_s.count()), static_cast<long>((since_epoch - whole_s).count())};
-}
+  static time_point now() noexcept {
+    timespec ts{};
+    // Cannot fail: CLOCK_MONOTONIC always exists and ts is a valid address.
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return time_point{std::chrono::seconds{ts.tv_sec} + std::chrono::nanoseconds{ts.tv_nsec}};
+  }
+
+  static timespec to_timespec(time_point t) noexcept {
+    const auto since_epoch = t.time_since_epoch();
+    const auto whole_s = std::chrono::floor<std::chrono::seconds>(since_epoch);
+    return timespec{static_cast<std::time_t>(whole_s.count()),
+                    static_cast<long>((since_epoch - whole_s).count())};
+  }
+};
 
 }  // namespace jointd

@@ -15,7 +15,7 @@ PeriodicTimer::PeriodicTimer(std::chrono::nanoseconds period) : period_(period) 
 void PeriodicTimer::start() noexcept { deadline_ = MonotonicClock::now() + period_; }
 
 TimerTick PeriodicTimer::wait() noexcept {
-  const timespec until = to_timespec(deadline_);
+  const timespec until = MonotonicClock::to_timespec(deadline_);
   // clock_nanosleep returns the error instead of setting errno. Besides EINTR it can only report
   // arguments this class never passes (an invalid clock or timespec), so those need no handling.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {

@@ -16,7 +16,9 @@ namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
-using test::AllocationCounter;
+using testing::AllocationCounts;
+using testing::start_counting_allocations;
+using testing::stop_counting_allocations;
 
 struct TelemetryRecord {
   std::uint64_t tick;
@@ -26,34 +28,37 @@ struct TelemetryRecord {
 TEST(NoAllocation, SpscRingPushPopAndDrain) {
   SpscRing<TelemetryRecord> ring(64);
   std::uint64_t sum = 0;
-  const AllocationCounter counter;
+  start_counting_allocations();
   for (std::uint64_t i = 0; i < 1000; ++i) {  // many times around, and full at times
     (void)ring.try_push(TelemetryRecord{i, {}});
     (void)ring.try_push(TelemetryRecord{i, {}});
     if (const auto record = ring.try_pop()) sum += record->tick;
   }
   ring.drain([&](const TelemetryRecord& record) { sum += record.tick; });
-  EXPECT_EQ(counter.allocations(), 0u);
-  EXPECT_EQ(counter.deallocations(), 0u);
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
   EXPECT_GT(sum, 0u);
 }
 
 TEST(NoAllocation, LatencyStatsAdd) {
   LatencyStats stats(1us, 1000);
-  const AllocationCounter counter;
+  start_counting_allocations();
   for (int i = 0; i < 5000; ++i) stats.add(i * 1us);  // into the bins and the overflow bin
-  EXPECT_EQ(counter.allocations(), 0u);
-  EXPECT_EQ(counter.deallocations(), 0u);
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
   EXPECT_EQ(stats.count(), 5000u);
 }
 
 TEST(NoAllocation, OverrunPolicyRecord) {
   OverrunPolicy policy({.max_consecutive = 5, .max_in_window = 100, .window_ticks = 1024});
-  const AllocationCounter counter;
+  start_counting_allocations();
   for (int i = 0; i < 5000; ++i) policy.record(i % 7 == 0);
   policy.reset();
-  EXPECT_EQ(counter.allocations(), 0u);
-  EXPECT_EQ(counter.deallocations(), 0u);
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
 }
 
 }  // namespace

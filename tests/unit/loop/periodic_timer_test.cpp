@@ -76,24 +76,9 @@ TEST(NextDeadline, HandlesLongStallsFarFromTheEpoch) {
 static_assert(next_deadline(Time{0ns}, Time{25ns}, 10ns).missed_periods == 2, "usable at compile time");
 
 TEST(MonotonicClock, ConvertsToTimespec) {
-  const timespec ts = to_timespec(Time{3s + 141'592'653ns});
+  const timespec ts = MonotonicClock::to_timespec(Time{3s + 141'592'653ns});
   EXPECT_EQ(ts.tv_sec, 3);
   EXPECT_EQ(ts.tv_nsec, 141'592'653);
-}
-
-nanoseconds clock_monotonic_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::chrono::seconds{ts.tv_sec} + nanoseconds{ts.tv_nsec};
-}
-
-// The timer sleeps on CLOCK_MONOTONIC until a MonotonicClock time: they must be one clock.
-TEST(MonotonicClock, IsClockMonotonic) {
-  const nanoseconds before = clock_monotonic_now();
-  const nanoseconds now = MonotonicClock::now().time_since_epoch();
-  const nanoseconds after = clock_monotonic_now();
-  EXPECT_LE(before, now);
-  EXPECT_LE(now, after);
 }
 
 TEST(PeriodicTimer, RejectsNonPositivePeriods) {

@@ -4,17 +4,16 @@
 #include <cstdlib>
 #include <new>
 
-namespace jointd::test {
+namespace jointd::testing {
 
 namespace {
 
 // constinit: no lazy TLS initialiser runs on first use, so using them cannot allocate.
 constinit thread_local bool counting = false;
-constinit thread_local std::size_t allocation_count = 0;
-constinit thread_local std::size_t deallocation_count = 0;
+constinit thread_local AllocationCounts counts;
 
 void* allocate(std::size_t bytes) {
-  if (counting) ++allocation_count;
+  if (counting) ++counts.allocations;
   // operator new(0) must return a unique pointer; malloc(0) may return null.
   for (;;) {
     if (void* p = std::malloc(bytes == 0 ? 1 : bytes)) return p;
@@ -25,7 +24,7 @@ void* allocate(std::size_t bytes) {
 }
 
 void* allocate_aligned(std::size_t bytes, std::align_val_t alignment) {
-  if (counting) ++allocation_count;
+  if (counting) ++counts.allocations;
   // posix_memalign wants at least pointer alignment; operator new may be asked for less.
   const std::size_t align = std::max(static_cast<std::size_t>(alignment), sizeof(void*));
   for (;;) {
@@ -48,29 +47,28 @@ void* allocate_nothrow(Allocate allocate_or_throw, Args... args) noexcept {
 
 void deallocate(void* p) noexcept {
   if (p == nullptr) return;
-  if (counting) ++deallocation_count;
+  if (counting) ++counts.deallocations;
   std::free(p);
 }
 
 }  // namespace
 
-AllocationCounter::AllocationCounter() noexcept {
-  allocation_count = 0;
-  deallocation_count = 0;
+void start_counting_allocations() noexcept {
+  counts = {};
   counting = true;
 }
 
-AllocationCounter::~AllocationCounter() { counting = false; }
+AllocationCounts stop_counting_allocations() noexcept {
+  counting = false;
+  return counts;
+}
 
-std::size_t AllocationCounter::allocations() const noexcept { return allocation_count; }
-std::size_t AllocationCounter::deallocations() const noexcept { return deallocation_count; }
+}  // namespace jointd::testing
 
-}  // namespace jointd::test
-
-using jointd::test::allocate;
-using jointd::test::allocate_aligned;
-using jointd::test::allocate_nothrow;
-using jointd::test::deallocate;
+using jointd::testing::allocate;
+using jointd::testing::allocate_aligned;
+using jointd::testing::allocate_nothrow;
+using jointd::testing::deallocate;
 
 void* operator new(std::size_t bytes) { return allocate(bytes); }
 void* operator new[](std::size_t bytes) { return allocate(bytes); }

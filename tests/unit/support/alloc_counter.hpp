@@ -1,36 +1,30 @@
 #pragma once
 // Proof that a piece of code does not allocate: linking jointd_alloc_counter replaces the global
 // operator new and delete (every variant: plain, array, nothrow, aligned, sized) with versions
-// that count, per thread, the calls made while an AllocationCounter of that thread is alive.
-// Other threads' allocations, and those before or after its lifetime, are not counted. The
-// replacements forward to malloc / free, so behaviour is otherwise unchanged.
+// that count, per thread, the calls made between start_counting_allocations() and
+// stop_counting_allocations(). Allocations of other threads, and outside the window, are not
+// counted. The replacements forward to malloc / free, so behaviour is otherwise unchanged.
 //
-//   {
-//     test::AllocationCounter counter;
-//     ring.try_push(record);
-//     EXPECT_EQ(counter.allocations(), 0u);  // read before the assertion allocates its message
-//   }
+//   start_counting_allocations();
+//   ring.try_push(record);
+//   const AllocationCounts counts = stop_counting_allocations();
+//   EXPECT_EQ(counts.allocations, 0u);
 //
-// One counter per thread at a time; read it on the thread that created it. malloc called
-// directly is not seen, only operator new / delete.
+// Do not put test assertions inside the window: a failing assertion allocates its message.
+// malloc called directly is not seen; only operator new / delete are.
 
 #include <cstddef>
 
-namespace jointd::test {
+namespace jointd::testing {
 
-class AllocationCounter {
- public:
-  /// Starts counting on the calling thread, from zero.
-  AllocationCounter() noexcept;
-  /// Stops counting.
-  ~AllocationCounter();
-  AllocationCounter(const AllocationCounter&) = delete;
-  AllocationCounter& operator=(const AllocationCounter&) = delete;
-
-  /// operator new calls of any variant so far.
-  std::size_t allocations() const noexcept;
-  /// operator delete calls with a non-null pointer so far.
-  std::size_t deallocations() const noexcept;
+struct AllocationCounts {
+  std::size_t allocations = 0;    ///< operator new calls, of any variant
+  std::size_t deallocations = 0;  ///< operator delete calls with a non-null pointer
 };
 
-}  // namespace jointd::test
+/// Starts (or restarts from zero) counting on the calling thread.
+void start_counting_allocations() noexcept;
+/// Stops counting on the calling thread and returns the counts since the start.
+AllocationCounts stop_counting_allocations() noexcept;
+
+}  // namespace jointd::testing

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace jointd::test {
+namespace jointd::testing {
 namespace {
 
 // Keeps the optimiser from removing a new/delete pair (which C++14 allows it to elide).
@@ -22,55 +22,46 @@ TEST(AllocCounter, CountsEveryVariantOfNewAndDelete) {
   struct alignas(64) Aligned {
     char bytes[64];
   };
-  std::size_t allocations = 0;
-  std::size_t deallocations = 0;
-  {
-    const AllocationCounter counter;
-    delete escape(new int(1));
-    delete[] escape(new int[4]);
-    delete escape(new (std::nothrow) int(2));
-    delete[] escape(new (std::nothrow) int[4]);
-    delete escape(new Aligned);
-    delete[] escape(new Aligned[2]);
-    delete escape(new (std::nothrow) Aligned);
-    allocations = counter.allocations();
-    deallocations = counter.deallocations();
-  }
-  EXPECT_EQ(allocations, 7u);
-  EXPECT_EQ(deallocations, 7u);
+  start_counting_allocations();
+  delete escape(new int(1));
+  delete[] escape(new int[4]);
+  delete escape(new (std::nothrow) int(2));
+  delete[] escape(new (std::nothrow) int[4]);
+  delete escape(new Aligned);
+  delete[] escape(new Aligned[2]);
+  delete escape(new (std::nothrow) Aligned);
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 7u);
+  EXPECT_EQ(counts.deallocations, 7u);
 }
 
 TEST(AllocCounter, CountsLibraryAllocations) {
-  const AllocationCounter counter;
+  start_counting_allocations();
   std::vector<int> numbers;
   numbers.push_back(1);
   const std::string text(100, 'x');
-  EXPECT_EQ(counter.allocations(), 2u);
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 2u);
 }
 
-TEST(AllocCounter, CountsOnlyDuringItsLifetime) {
+TEST(AllocCounter, CountsOnlyInsideTheWindow) {
   int* before = escape(new int(1));
-  std::size_t allocations = 0;
-  std::size_t deallocations = 0;
-  {
-    const AllocationCounter counter;
-    delete before;  // freeing is counted, even of memory allocated earlier
-    allocations = counter.allocations();
-    deallocations = counter.deallocations();
-  }
+  start_counting_allocations();
+  delete before;  // freeing is counted, even of memory allocated earlier
+  const AllocationCounts counts = stop_counting_allocations();
   delete escape(new int(2));
-  EXPECT_EQ(allocations, 0u);
-  EXPECT_EQ(deallocations, 1u);
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 1u);
+  EXPECT_EQ(stop_counting_allocations().allocations, 0u);
 }
 
-TEST(AllocCounter, ANewCounterStartsFromZero) {
-  {
-    const AllocationCounter first;
-    delete escape(new int(1));
-  }
-  const AllocationCounter second;
-  EXPECT_EQ(second.allocations(), 0u);
-  EXPECT_EQ(second.deallocations(), 0u);
+TEST(AllocCounter, RestartingStartsFromZero) {
+  start_counting_allocations();
+  delete escape(new int(1));
+  start_counting_allocations();
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
 }
 
 TEST(AllocCounter, IgnoresOtherThreads) {
@@ -80,16 +71,14 @@ TEST(AllocCounter, IgnoresOtherThreads) {
     for (int i = 0; i < 10; ++i) delete escape(new int(i));
     phase = 2;
   });
-  std::size_t allocations = 0;
-  {
-    const AllocationCounter counter;
-    phase = 1;
-    while (phase.load() != 2) std::this_thread::yield();
-    allocations = counter.allocations() + counter.deallocations();
-  }
+  start_counting_allocations();
+  phase = 1;
+  while (phase.load() != 2) std::this_thread::yield();
+  const AllocationCounts counts = stop_counting_allocations();
   other.join();
-  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
 }
 
 }  // namespace
-}  // namespace jointd::test
+}  // namespace jointd::testing
