@@ -1,5 +1,7 @@
 #include "config/simulation_config.hpp"
 
+#include <set>
+
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "model/joint_array.hpp"
@@ -9,7 +11,7 @@ namespace jointd {
 
 namespace {
 
-std::vector<SimRun> read_scenario(YamlMap s) {
+std::vector<SimRun> read_scenario(YamlMap& s) {
   SimRun base;
   base.scenario = s.string("name");
   base.title = s.string_or("title", base.scenario);
@@ -47,11 +49,17 @@ std::vector<SimRun> read_scenario(YamlMap s) {
 
 std::vector<SimRun> load_simulation_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
+  root.ignore("anchors");  // holds the YAML anchors the scenarios refer to
   YamlList scenarios = root.list("scenarios");
   if (scenarios.size() == 0) scenarios.fail("list at least one scenario");
   std::vector<SimRun> runs;
-  for (std::size_t i = 0; i < scenarios.size(); ++i)
-    for (SimRun& r : read_scenario(scenarios.map(i))) runs.push_back(std::move(r));
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    YamlMap s = scenarios.map(i);
+    for (SimRun& r : read_scenario(s)) runs.push_back(std::move(r));
+    if (!names.insert(runs.back().scenario).second)
+      s.fail("name", "duplicate scenario name '" + runs.back().scenario + "'");
+  }
   root.finish();
   return runs;
 }

@@ -69,6 +69,8 @@ class YamlMap {
   std::string choice_or(std::string_view key, std::string fallback, const std::vector<std::string>& choices);
   YamlMap map(std::string_view key);
   YamlList list(std::string_view key);
+  /// Accepts the key, if present, without reading it (a block that only holds YAML anchors).
+  void ignore(std::string_view key) { read_.emplace(key); }
 
   /// Rejects the first key that was never read.
   void finish() const;

@@ -5,9 +5,8 @@
 namespace jointd {
 
 SmoothingFilter::SmoothingFilter(double cutoff_rad_s, double initial_position_rad)
-    : cutoff_rad_s_(cutoff_rad_s) {
+    : cutoff_rad_s_(cutoff_rad_s), initial_position_rad_(initial_position_rad) {
   x_.setZero();
-  x_[5] = initial_position_rad;
 }
 
 void SmoothingFilter::set_input_sinusoid(double amplitude_rad_s2, double omega_rad_s) {

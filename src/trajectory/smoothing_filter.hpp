@@ -30,7 +30,7 @@ class SmoothingFilter {
   /// Advances the filter and the integrators by h_s ≥ 0, exactly.
   void advance(double h_s);
 
-  double position_rad() const { return x_[5]; }
+  double position_rad() const { return initial_position_rad_ + x_[5]; }
   double velocity_rad_s() const { return x_[4]; }
   double acceleration_rad_s2() const { return x_[3]; }
 
@@ -40,8 +40,9 @@ class SmoothingFilter {
   const Matrix6& transition(double h_s);
 
   double cutoff_rad_s_;
+  double initial_position_rad_;  // kept apart so that at rest the position stays exactly there
   double omega_rad_s_ = 0.0;
-  Vector6 x_;  // [s, c, z1, z2 = filtered acceleration, velocity, position]
+  Vector6 x_;  // [s, c, z1, z2 = filtered acceleration, velocity, position − initial]
   std::map<std::pair<double, double>, Matrix6> cache_;  // (Ω, h) → e^{M·h}
 };
 

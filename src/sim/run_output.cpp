@@ -1,0 +1,153 @@
+#include "sim/run_output.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace jointd {
+
+namespace {
+
+std::string paper_label(ControllerMode mode) {
+  switch (mode) {
+    case ControllerMode::feedback: return "Feedback";
+    case ControllerMode::feedforward: return "Feedforward";
+    case ControllerMode::combined: return "Feedback and Feedforward";
+  }
+  return "?";
+}
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+struct Worst {
+  double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0;
+};
+
+Worst worst_of(const SimResult& r) {
+  Worst w;
+  for (const JointResult& j : r.joints) {
+    w.e_max_rad = std::max(w.e_max_rad, j.metrics.e_max_rad());
+    w.rmse_rad = std::max(w.rmse_rad, j.metrics.rmse_rad());
+    w.percent_error = std::max(w.percent_error, j.metrics.percent_error(j.theta_max_rad));
+  }
+  return w;
+}
+
+std::filesystem::path plot_script() {
+  if (const char* dir = std::getenv("JOINTD_DATA_DIR")) return std::filesystem::path(dir) / "plot-run.gp";
+  const std::filesystem::path installed = std::filesystem::path(JOINTD_INSTALL_DATA_DIR) / "plot-run.gp";
+  if (std::filesystem::exists(installed)) return installed;
+  return std::filesystem::path(JOINTD_SOURCE_DATA_DIR) / "plot-run.gp";
+}
+
+// gnuplot string literal in single quotes: a quote is doubled.
+std::string gp_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std::vector<SimResult>& results) {
+  std::string current;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const SimRun& run = runs[i];
+    if (run.scenario != current) {
+      current = run.scenario;
+      const SimJoint& j = run.joints.front();
+      out << "\n" << run.title << "\n"
+          << "  plant I = " << format("%.3g", j.plant.inertia_kgm2) << " kg·m², model I = "
+          << format("%.3g", j.model.inertia_kgm2) << " kg·m², T = " << format("%.3g", j.trajectory.moves.front().duration_s)
+          << " s, control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
+          << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
+      char head[160];
+      std::snprintf(head, sizeof head, "  %-26s %-13s %-13s %s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
+                    "Percent error");
+      out << head;
+    }
+    const Worst w = worst_of(results[i]);
+    char row[160];
+    std::snprintf(row, sizeof row, "  %-26s %-13.3e %-13.3e %.2f\n", paper_label(run.controller).c_str(), w.e_max_rad,
+                  w.rmse_rad, w.percent_error);
+    out << row;
+  }
+}
+
+nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<SimResult>& results) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const SimRun& run = runs[i];
+    const SimResult& res = results[i];
+    const Worst w = worst_of(res);
+    nlohmann::json joints = nlohmann::json::array();
+    for (std::size_t j = 0; j < res.joints.size(); ++j) {
+      const JointResult& jr = res.joints[j];
+      joints.push_back({{"plant_inertia_kgm2", run.joints[j].plant.inertia_kgm2},
+                        {"model_inertia_kgm2", run.joints[j].model.inertia_kgm2},
+                        {"e_max_rad", jr.metrics.e_max_rad()},
+                        {"rmse_rad", jr.metrics.rmse_rad()},
+                        {"percent_error", jr.metrics.percent_error(jr.theta_max_rad)},
+                        {"theta_max_rad", jr.theta_max_rad}});
+    }
+    const SimJoint& first = run.joints.front();
+    list.push_back({{"scenario", run.scenario},
+                    {"title", run.title},
+                    {"controller", std::string(to_string(run.controller))},
+                    {"plant_inertia_kgm2", first.plant.inertia_kgm2},
+                    {"model_inertia_kgm2", first.model.inertia_kgm2},
+                    {"trajectory_period_s", first.trajectory.moves.front().duration_s},
+                    {"duration_s", res.duration_s},
+                    {"control_period_s", run.control_period_s},
+                    {"delay_ticks", run.delay_ticks},
+                    {"samples", res.joints.front().metrics.count()},
+                    {"e_max_rad", w.e_max_rad},
+                    {"rmse_rad", w.rmse_rad},
+                    {"percent_error", w.percent_error},
+                    {"joints", joints}});
+  }
+  return {{"runs", list}};
+}
+
+std::string run_file_stem(const SimRun& run) { return run.scenario + "-" + std::string(to_string(run.controller)); }
+
+void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  std::fputs("time_s,joint,theta_d_rad,theta_rad,theta_dot_rad_s,error_rad,u_ff_nm,u_fb_nm,u_nm\n", f);
+  for (const TickRecord& t : result.ticks)
+    for (std::size_t j = 0; j < t.joints.size(); ++j) {
+      const JointTick& s = t.joints[j];
+      std::fprintf(f, "%.6f,%zu,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", t.time_s, j, s.desired_rad,
+                   s.position_rad, s.velocity_rad_s, s.error_rad, s.feedforward_nm, s.feedback_nm, s.torque_nm);
+    }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
+}
+
+void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
+  const std::string script = plot_script().string();
+  const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
+                           "; plot_title=" + gp_quote(title);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("cannot start gnuplot: fork failed");
+  if (pid == 0) {
+    execlp("gnuplot", "gnuplot", "-e", vars.c_str(), script.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + script + " for " + csv.string() +
+                             (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? " (is gnuplot installed?)" : ""));
+}
+
+}  // namespace jointd

@@ -1,0 +1,33 @@
+#pragma once
+// What jointsim prints and writes about its runs: the paper's tables (text), one JSON document,
+// a CSV per run and a PNG figure per run (drawn by gnuplot from scripts/plot-run.gp).
+// Not real-time; throws std::runtime_error on I/O failures.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "sim/simulator.hpp"
+
+namespace jointd {
+
+/// Tables in the paper's layout (Tables I–IV): one table per scenario, one row per controller.
+void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std::vector<SimResult>& results);
+
+/// {"runs": [...]}, one entry per run. Metrics at top level are the worst over the joints;
+/// "joints" holds each joint's.
+nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<SimResult>& results);
+
+/// "<scenario>-<controller>", the file name stem of a run's CSV and PNG.
+std::string run_file_stem(const SimRun& run);
+
+/// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm;
+/// one row per joint per tick. The result must have been simulated with record_ticks.
+void write_run_csv(const std::filesystem::path& path, const SimResult& result);
+
+/// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.
+void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title);
+
+}  // namespace jointd

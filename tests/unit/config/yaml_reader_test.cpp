@@ -1,0 +1,85 @@
+#include "config/yaml_reader.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "support/temp_file.hpp"
+
+namespace jointd {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& yaml, const std::function<void(YamlMap&)>& read) {
+  test::TempFile f("reader.yaml", yaml);
+  try {
+    YamlMap m = load_yaml_file(f.path());
+    read(m);
+    m.finish();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Range, DescribesItself) {
+  EXPECT_EQ(Range::positive().describe(), "a finite number > 0");
+  EXPECT_EQ(Range::non_negative().describe(), "a finite number >= 0");
+  EXPECT_EQ((Range{0.0, 1.0, false, true}).describe(), "a finite number in [0, 1)");
+  EXPECT_FALSE(Range::any().contains(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(Range::any().contains(std::numeric_limits<double>::infinity()));
+}
+
+TEST(YamlMap, ReadsTypedValues) {
+  test::TempFile f("ok.yaml", "a: 1.5\nb: 7\nc: hello\nd: {e: true}\n");
+  YamlMap m = load_yaml_file(f.path());
+  EXPECT_DOUBLE_EQ(m.number("a", Range::positive()), 1.5);
+  EXPECT_EQ(m.integer("b", 0, 10), 7);
+  EXPECT_EQ(m.string("c"), "hello");
+  YamlMap d = m.map("d");
+  EXPECT_TRUE(d.boolean_or("e", false));
+  EXPECT_DOUBLE_EQ(m.number_or("absent", 2.0, Range::any()), 2.0);
+  EXPECT_NO_THROW(m.finish());
+}
+
+TEST(YamlMap, ErrorsNameFileLineColumnKeyValueAndWhatIsAllowed) {
+  const std::string e = error_of("x: 1\nperiod_s: -3\n", [](YamlMap& m) {
+    m.number("x", Range::any());
+    m.number("period_s", Range::positive());
+  });
+  EXPECT_THAT(e, HasSubstr("reader.yaml:2:11: period_s: value '-3' is out of range; allowed: a finite number > 0"));
+}
+
+TEST(YamlMap, RejectsEachClassOfBadValue) {
+  auto number = [](YamlMap& m) { m.number("v", Range::positive()); };
+  EXPECT_THAT(error_of("v: .nan\n", number), HasSubstr(":1:4: v: value '.nan' is out of range"));
+  EXPECT_THAT(error_of("v: .inf\n", number), HasSubstr("v: value '.inf' is out of range"));
+  EXPECT_THAT(error_of("v: fast\n", number), HasSubstr(":1:4: v: expected a number, got 'fast'"));
+  EXPECT_THAT(error_of("v: [1, 2]\n", number), HasSubstr("v: expected a number, got a list"));
+  EXPECT_THAT(error_of("w: 1\n", number), HasSubstr(":1:1: (top level): missing required key 'v'"));
+  EXPECT_THAT(error_of("v: 1\nw: 2\n", number), HasSubstr(":2:1: w: unknown key 'w'"));
+  EXPECT_THAT(error_of("v: 1\nv: 2\n", number), HasSubstr(":2:1: v: duplicate key"));
+  EXPECT_THAT(error_of("v: 2.5\n", [](YamlMap& m) { m.integer("v", 0, 5); }),
+              HasSubstr("v: expected an integer, got '2.5'; allowed: an integer in [0, 5]"));
+  EXPECT_THAT(error_of("v: pid\n", [](YamlMap& m) { m.choice("v", {"feedback", "combined"}); }),
+              HasSubstr("v: value 'pid' is not allowed; allowed: one of feedback, combined"));
+}
+
+TEST(YamlMap, SyntaxErrorsAndMissingFilesAreConfigErrors) {
+  EXPECT_THAT(error_of("a: [1, 2\n", [](YamlMap&) {}), HasSubstr("not valid YAML"));
+  EXPECT_THAT(error_of("- 1\n- 2\n", [](YamlMap&) {}), HasSubstr("expected a mapping of keys, got a list"));
+  EXPECT_THROW(load_yaml_file("/nonexistent/jointd.yaml"), ConfigError);
+}
+
+TEST(YamlMap, NestedPathsAreSpelledOut) {
+  const std::string e = error_of("joints:\n  - model: {inertia_kgm2: 0}\n", [](YamlMap& m) {
+    YamlMap j = m.list("joints").map(0);
+    j.map("model").number("inertia_kgm2", Range::positive());
+  });
+  EXPECT_THAT(e, HasSubstr(":2:27: joints[0].model.inertia_kgm2: value '0' is out of range"));
+}
+
+}  // namespace
+}  // namespace jointd

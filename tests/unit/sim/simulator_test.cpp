@@ -1,0 +1,100 @@
+#include "sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "trajectory/smoothing_filter.hpp"
+
+namespace jointd {
+namespace {
+
+const PendulumParams kNominal{1.0, 1.0, 1.0};
+
+SimRun one_joint_run(ControllerMode mode, double period_s, int delay_ticks, int substeps) {
+  SimRun run;
+  run.scenario = "test";
+  run.controller = mode;
+  run.control_period_s = period_s;
+  run.delay_ticks = delay_ticks;
+  run.plant_substeps = substeps;
+  run.joints.push_back({kNominal, kNominal, {10.0, 10.0}, {0.0, 30.0, {MoveSpec{1.0, 0.5, 0.25, 1.0}}}});
+  return run;
+}
+
+TEST(Simulator, InverseDynamicsRoundTripTracksExactlyBeforeDiscretisation) {
+  // The model's inverse dynamics, applied continuously (evaluated at every RK4 stage, no hold,
+  // no delay), drives the same model along the desired trajectory: the error is integration
+  // error only.
+  const double T = 0.5, h = 1e-3, omega_f = 2.0 * std::numbers::pi * 30.0;
+  SmoothingFilter desired(omega_f, 0.0);
+  desired.set_input_sinusoid(2.0 * std::numbers::pi / (T * T), 2.0 * std::numbers::pi / T);
+  auto u_at = [&](const SmoothingFilter& f) {
+    return inverse_dynamics_nm(kNominal, f.position_rad(), f.velocity_rad_s(), f.acceleration_rad_s2());
+  };
+  JointState x{};
+  double e_max = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 500) desired.set_input_zero();  // the pulse ends at t = T
+    SmoothingFilter mid = desired, end = desired;
+    mid.advance(h / 2);
+    end.advance(h);
+    const double u1 = u_at(desired), u2 = u_at(mid), u4 = u_at(end);
+    auto f = [](const JointState& s, double u) { return JointState{s.velocity_rad_s, acceleration_rad_s2(kNominal, s, u)}; };
+    const JointState k1 = f(x, u1);
+    const JointState k2 = f({x.position_rad + h / 2 * k1.position_rad, x.velocity_rad_s + h / 2 * k1.velocity_rad_s}, u2);
+    const JointState k3 = f({x.position_rad + h / 2 * k2.position_rad, x.velocity_rad_s + h / 2 * k2.velocity_rad_s}, u2);
+    const JointState k4 = f({x.position_rad + h * k3.position_rad, x.velocity_rad_s + h * k3.velocity_rad_s}, u4);
+    x.position_rad += h / 6 * (k1.position_rad + 2 * k2.position_rad + 2 * k3.position_rad + k4.position_rad);
+    x.velocity_rad_s += h / 6 * (k1.velocity_rad_s + 2 * k2.velocity_rad_s + 2 * k3.velocity_rad_s + k4.velocity_rad_s);
+    desired = end;
+    e_max = std::max(e_max, std::abs(x.position_rad - desired.position_rad()));
+  }
+  EXPECT_LT(e_max, 1e-6);
+}
+
+TEST(Simulator, HalvingThePlantStepChangesThetaByLessThan1e9) {
+  for (ControllerMode mode : {ControllerMode::feedback, ControllerMode::combined}) {
+    const SimResult a = simulate(one_joint_run(mode, 0.001, 0, 10), true);
+    const SimResult b = simulate(one_joint_run(mode, 0.001, 0, 20), true);
+    ASSERT_EQ(a.ticks.size(), b.ticks.size());
+    double diff = 0.0;
+    for (std::size_t k = 0; k < a.ticks.size(); ++k)
+      diff = std::max(diff, std::abs(a.ticks[k].joints[0].position_rad - b.ticks[k].joints[0].position_rad));
+    EXPECT_LT(diff, 1e-9) << to_string(mode);
+  }
+}
+
+TEST(Simulator, MatchedFeedforwardErrorIsTheZeroOrderHoldAndHalvesWithThePeriod) {
+  const double e1 = simulate(one_joint_run(ControllerMode::feedforward, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
+  const double e2 = simulate(one_joint_run(ControllerMode::feedforward, 0.0005, 0, 5), false).joints[0].metrics.e_max_rad();
+  // A hold acts like half a period of delay: E_max ≈ max|θ̇_d|·dt/2 = 4 rad/s · 0.5 ms.
+  EXPECT_NEAR(e1, 4.0 * 0.0005, 0.1 * e1);
+  EXPECT_NEAR(e1 / e2, 2.0, 0.05);
+}
+
+TEST(Simulator, CommandDelayDegradesTracking) {
+  const double d0 = simulate(one_joint_run(ControllerMode::combined, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
+  const double d1 = simulate(one_joint_run(ControllerMode::combined, 0.001, 1, 10), false).joints[0].metrics.e_max_rad();
+  EXPECT_GT(d1, 1.5 * d0);
+}
+
+TEST(Simulator, JointsAreIndependentAndTheRunLastsForTheLongestTrajectory) {
+  SimRun two = one_joint_run(ControllerMode::combined, 0.001, 1, 10);
+  SimRun second = one_joint_run(ControllerMode::combined, 0.001, 1, 10);
+  second.joints[0] = {{1.2, 0.5, 2.0}, {1.0, 0.5, 2.0}, {20.0, 4.0}, {0.3, 30.0, {MoveSpec{-0.4, 1.0, 0.5, 2.0}}}};
+  two.joints.push_back(second.joints[0]);
+  const SimResult r2 = simulate(two, false);
+  const SimResult r0 = simulate(one_joint_run(ControllerMode::combined, 0.001, 1, 10), false);
+  const SimResult r1 = simulate(second, false);
+  ASSERT_EQ(r2.joints.size(), 2u);
+  EXPECT_DOUBLE_EQ(r2.joints[1].metrics.e_max_rad(), r1.joints[0].metrics.e_max_rad());
+  EXPECT_DOUBLE_EQ(r2.duration_s, r1.duration_s);
+  EXPECT_GT(r2.joints[0].metrics.count(), r0.joints[0].metrics.count());  // joint 0 held its end
+  EXPECT_DOUBLE_EQ(r2.joints[0].metrics.e_max_rad(), r0.joints[0].metrics.e_max_rad());
+}
+
+}  // namespace
+}  // namespace jointd

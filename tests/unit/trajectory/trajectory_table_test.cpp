@@ -1,0 +1,90 @@
+#include "trajectory/trajectory_table.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "trajectory/sine_pulse.hpp"
+
+namespace jointd {
+namespace {
+
+const PendulumParams kNominal{1.0, 1.0, 1.0};
+
+TrajectorySpec paper_move(double T) {
+  return {0.0, 30.0, {MoveSpec{1.0, T, T / 2, 3.0}}};
+}
+
+TEST(TrajectoryTable, CoversTheWholeTrajectoryAtTheControlPeriod) {
+  const TrajectoryTable t(paper_move(1.0), kNominal, 0.001);
+  EXPECT_EQ(t.size(), 4501u);  // 0.5 + 1 + 3 s, both ends included
+  EXPECT_DOUBLE_EQ(t.max_excursion_rad(), 1.0);
+  EXPECT_EQ(&t.at(10'000), &t.at(4500));  // past the end it holds the last sample
+}
+
+TEST(TrajectoryTable, ReachesTheTargetAndStays) {
+  const TrajectoryTable t(paper_move(0.5), kNominal, 0.001);
+  const TrajectorySample& end = t.at(t.size() - 1);
+  EXPECT_NEAR(end.position_rad, 1.0, 1e-12);
+  EXPECT_NEAR(end.velocity_rad_s, 0.0, 1e-12);
+  EXPECT_NEAR(end.feedforward_nm, std::sin(1.0), 1e-12);  // holding against gravity
+}
+
+TEST(TrajectoryTable, DerivativesAreConsistentWithEachOther) {
+  const double dt = 0.001;
+  const TrajectoryTable t(paper_move(0.5), kNominal, dt);
+  for (std::size_t k = 1; k + 1 < t.size(); ++k) {
+    // Central differences are O(dt²): |θ'''|·dt²/6 with |θ'''| ≲ 2e3 rad/s³ here.
+    EXPECT_NEAR((t.at(k + 1).position_rad - t.at(k - 1).position_rad) / (2 * dt), t.at(k).velocity_rad_s, 5e-4);
+    EXPECT_NEAR((t.at(k + 1).velocity_rad_s - t.at(k - 1).velocity_rad_s) / (2 * dt), t.at(k).acceleration_rad_s2,
+                0.1);
+  }
+}
+
+TEST(TrajectoryTable, FeedforwardIsTheModelsInverseDynamics) {
+  const PendulumParams model{1.3, 0.7, 2.0};
+  const TrajectoryTable t(paper_move(1.0), model, 0.001);
+  for (std::size_t k = 0; k < t.size(); k += 97) {
+    const TrajectorySample& s = t.at(k);
+    EXPECT_DOUBLE_EQ(s.feedforward_nm, inverse_dynamics_nm(model, s.position_rad, s.velocity_rad_s, s.acceleration_rad_s2));
+  }
+}
+
+TEST(TrajectoryTable, FastFilterFollowsTheRawClosedFormDelayedByTheFilterLag) {
+  // With ω_f far above the move's bandwidth the filtered trajectory is the raw closed form of
+  // section II.B delayed by the filter's group delay 2/ω_f, to O((1/ω_f)²·θ''').
+  const double cutoff_hz = 2000.0, dt = 1e-4;
+  const TrajectorySpec spec{0.0, cutoff_hz, {MoveSpec{1.0, 1.0, 0.5, 0.5}}};
+  const TrajectoryTable t(spec, kNominal, dt);
+  const SinePulse raw{0.5, 1.0, 0.0, 1.0};
+  const double lag_s = 2.0 / (2.0 * std::numbers::pi * cutoff_hz);
+  for (std::size_t k = 0; k < t.size(); k += 50) {
+    const double time = static_cast<double>(k) * dt;
+    EXPECT_NEAR(t.at(k).position_rad, raw.position_rad(time - lag_s), 1e-6) << "t = " << time;
+    EXPECT_NEAR(t.at(k).velocity_rad_s, raw.velocity_rad_s(time - lag_s), 1e-4) << "t = " << time;
+  }
+}
+
+TEST(TrajectoryTable, ExactEvenWhenAPulseStartsBetweenTicks) {
+  // t1 = 0.2505 s is not on the 1 ms grid: splitting the tick must keep the result exact,
+  // so the 1 ms table equals every other sample of the 0.5 ms table.
+  const TrajectorySpec spec{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.2505, 1.0}}};
+  const TrajectoryTable coarse(spec, kNominal, 0.001), fine(spec, kNominal, 0.0005);
+  for (std::size_t k = 0; k < coarse.size(); ++k) {
+    EXPECT_NEAR(coarse.at(k).position_rad, fine.at(2 * k).position_rad, 1e-12);
+    EXPECT_NEAR(coarse.at(k).acceleration_rad_s2, fine.at(2 * k).acceleration_rad_s2, 1e-9);
+  }
+}
+
+TEST(TrajectoryTable, SequenceOfMovesVisitsEachTarget) {
+  const TrajectorySpec spec{0.2, 30.0, {MoveSpec{1.0, 0.5, 0.1, 0.5}, MoveSpec{-0.5, 1.0, 0.0, 1.0}}};
+  const TrajectoryTable t(spec, kNominal, 0.001);
+  EXPECT_DOUBLE_EQ(t.at(0).position_rad, 0.2);
+  EXPECT_NEAR(t.at(1100).position_rad, 1.0, 1e-6);  // end of the first move's dwell
+  EXPECT_NEAR(t.at(t.size() - 1).position_rad, -0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(t.max_excursion_rad(), 0.8);
+}
+
+}  // namespace
+}  // namespace jointd
