@@ -10,6 +10,7 @@ add_library(jointd_core
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp
+  config/daemon_config.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
   sim/run_output.cpp

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "model/joint_array.hpp"
@@ -48,6 +49,7 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
 }  // namespace
 
 std::vector<SimRun> load_simulation_config(const std::string& path) {
+  if (is_daemon_config(path)) return {to_sim_run(load_daemon_config(path))};
   YamlMap root = load_yaml_file(path);
   root.ignore("anchors");  // holds the YAML anchors the scenarios refer to
   YamlList scenarios = root.list("scenarios");

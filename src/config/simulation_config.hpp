@@ -10,7 +10,8 @@
 namespace jointd {
 
 /// Loads and validates the whole file, then expands it into one SimRun per scenario × controller,
-/// in file order. Throws ConfigError.
+/// in file order. A jointd config (one that names a backend) is accepted too: its one
+/// experiment becomes one run, so jointsim and jointd can run the same file. Throws ConfigError.
 std::vector<SimRun> load_simulation_config(const std::string& path);
 
 }  // namespace jointd

@@ -30,6 +30,31 @@ YAML::Node find_key(const YAML::Node& map, std::string_view key) {
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
+double read_number(const YAML::Node& v, const YamlLocation& where, const Range& allowed) {
+  double d = 0.0;
+  if (!v.IsScalar() || !YAML::convert<double>::decode(v, d))
+    where.fail(v.Mark(), "expected a number, got " + describe_node(v) + "; allowed: " + allowed.describe());
+  if (!allowed.contains(d))
+    where.fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed.describe());
+  return d;
+}
+
+std::int64_t read_integer(const YAML::Node& v, const YamlLocation& where, std::int64_t min, std::int64_t max) {
+  const std::string allowed = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  long long i = 0;
+  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, i))
+    where.fail(v.Mark(), "expected an integer, got " + describe_node(v) + "; allowed: " + allowed);
+  if (i < min || i > max) where.fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed);
+  return i;
+}
+
+std::string read_choice(const YAML::Node& v, const YamlLocation& where, const std::vector<std::string>& choices) {
+  if (v.IsScalar())
+    for (const auto& c : choices)
+      if (v.Scalar() == c) return c;
+  where.fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+}
+
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -95,13 +120,7 @@ void YamlMap::fail(std::string_view key, const std::string& message) const {
 }
 
 double YamlMap::number(std::string_view key, const Range& allowed) {
-  const YAML::Node v = value(key);
-  double d = 0.0;
-  if (!v.IsScalar() || !YAML::convert<double>::decode(v, d))
-    where_.child(key).fail(v.Mark(), "expected a number, got " + describe_node(v) + "; allowed: " + allowed.describe());
-  if (!allowed.contains(d))
-    where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed.describe());
-  return d;
+  return read_number(value(key), where_.child(key), allowed);
 }
 
 double YamlMap::number_or(std::string_view key, double fallback, const Range& allowed) {
@@ -109,14 +128,7 @@ double YamlMap::number_or(std::string_view key, double fallback, const Range& al
 }
 
 std::int64_t YamlMap::integer(std::string_view key, std::int64_t min, std::int64_t max) {
-  const YAML::Node v = value(key);
-  const std::string allowed = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  long long i = 0;
-  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, i))
-    where_.child(key).fail(v.Mark(), "expected an integer, got " + describe_node(v) + "; allowed: " + allowed);
-  if (i < min || i > max)
-    where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is out of range; allowed: " + allowed);
-  return i;
+  return read_integer(value(key), where_.child(key), min, max);
 }
 
 std::int64_t YamlMap::integer_or(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
@@ -143,11 +155,7 @@ std::string YamlMap::string_or(std::string_view key, std::string fallback) {
 }
 
 std::string YamlMap::choice(std::string_view key, const std::vector<std::string>& choices) {
-  const YAML::Node v = value(key);
-  if (v.IsScalar())
-    for (const auto& c : choices)
-      if (v.Scalar() == c) return c;
-  where_.child(key).fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+  return read_choice(value(key), where_.child(key), choices);
 }
 
 std::string YamlMap::choice_or(std::string_view key, std::string fallback, const std::vector<std::string>& choices) {
@@ -172,11 +180,11 @@ YamlList::YamlList(const YAML::Node& node, YamlLocation where) : node_(node), wh
 YamlMap YamlList::map(std::size_t index) const { return YamlMap(node_[index], where_.element(index)); }
 
 std::string YamlList::choice(std::size_t index, const std::vector<std::string>& choices) const {
-  const YAML::Node v = node_[index];
-  if (v.IsScalar())
-    for (const auto& c : choices)
-      if (v.Scalar() == c) return c;
-  where_.element(index).fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+  return read_choice(node_[index], where_.element(index), choices);
+}
+
+std::int64_t YamlList::integer(std::size_t index, std::int64_t min, std::int64_t max) const {
+  return read_integer(node_[index], where_.element(index), min, max);
 }
 
 YamlMap load_yaml_file(const std::string& path) {

@@ -95,6 +95,7 @@ class YamlList {
   YamlMap map(std::size_t index) const;
   /// Element as a string that must be one of `choices`.
   std::string choice(std::size_t index, const std::vector<std::string>& choices) const;
+  std::int64_t integer(std::size_t index, std::int64_t min, std::int64_t max) const;
   [[noreturn]] void fail(const std::string& message) const { where_.fail(node_.Mark(), message); }
 
  private:

@@ -1,23 +1,29 @@
 #include "sim/simulator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim/lockstep_plant.hpp"
 
 namespace jointd {
+
+std::size_t run_ticks(const SimRun& run) noexcept {
+  std::size_t ticks = 0;
+  for (const SimJoint& j : run.joints) ticks = std::max(ticks, trajectory_ticks(j.trajectory, run.control_period_s));
+  return ticks + static_cast<std::size_t>(std::llround(run.hold_s / run.control_period_s));
+}
 
 SimResult simulate(const SimRun& run, bool record_ticks) {
   const std::size_t n = run.joints.size();
   std::vector<TrajectoryTable> tables;
   std::vector<LockstepPlant> plants;
   std::vector<Controller> controllers;
-  std::size_t ticks = 0;
+  const std::size_t ticks = run_ticks(run);
   for (const SimJoint& j : run.joints) {
     tables.emplace_back(j.trajectory, j.model, run.control_period_s);
     plants.emplace_back(j.plant, JointState{j.trajectory.initial_position_rad, 0.0}, run.control_period_s,
                         run.delay_ticks, run.plant_substeps);
     controllers.emplace_back(run.controller, j.gains);
-    ticks = std::max(ticks, tables.back().size());
   }
 
   SimResult result;

@@ -31,8 +31,12 @@ struct SimRun {
   double control_period_s = 0.001;
   int delay_ticks = 0;
   int plant_substeps = 10;  ///< RK4 steps per control period
+  double hold_s = 0.0;      ///< the run goes on this long after the longest trajectory ends
   std::vector<SimJoint> joints;
 };
+
+/// Ticks a run lasts: the longest trajectory's table plus the hold.
+std::size_t run_ticks(const SimRun& run) noexcept;
 
 /// One joint at one tick, as recorded for CSV output.
 struct JointTick {
@@ -61,7 +65,7 @@ struct SimResult {
   std::vector<TickRecord> ticks;  ///< filled only when asked for
 };
 
-/// Runs until the longest joint trajectory ends. Preconditions: as validated by config loading.
+/// Runs until the longest joint trajectory ends, plus hold_s. Preconditions: as validated by config loading.
 SimResult simulate(const SimRun& run, bool record_ticks);
 
 }  // namespace jointd

@@ -48,17 +48,21 @@ double TrajectorySpec::max_excursion_rad() const noexcept {
   return e;
 }
 
+std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept {
+  return static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s)) + 1;
+}
+
 TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s)
     : period_s_(period_s), max_excursion_rad_(spec.max_excursion_rad()) {
-  const auto ticks = static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s));
-  samples_.reserve(ticks + 1);
+  const std::size_t ticks = trajectory_ticks(spec, period_s);
+  samples_.reserve(ticks);
   const std::vector<InputEvent> events = input_events(spec);
   // Events closer to a tick than this are taken as on it (guards 0.25/0.001 ≠ 250 in floating point).
   const double snap_s = 1e-9 * period_s;
 
   SmoothingFilter filter(kTwoPi * spec.filter_cutoff_hz, spec.initial_position_rad);
   std::size_t next = 0;
-  for (std::size_t k = 0; k <= ticks; ++k) {
+  for (std::size_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * period_s;
     const double pos = filter.position_rad(), vel = filter.velocity_rad_s(), acc = filter.acceleration_rad_s2();
     samples_.push_back({pos, vel, acc, inverse_dynamics_nm(model, pos, vel, acc)});

@@ -33,6 +33,9 @@ struct TrajectorySpec {
   double max_excursion_rad() const noexcept;
 };
 
+/// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period).
+std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept;
+
 /// Desired state and feedforward at one control tick.
 struct TrajectorySample {
   double position_rad = 0.0;
@@ -43,7 +46,7 @@ struct TrajectorySample {
 
 class TrajectoryTable {
  public:
-  /// Samples at t_k = k·period_s for k = 0 … round(total_duration_s / period_s).
+  /// trajectory_ticks(spec, period_s) samples, at t_k = k·period_s.
   TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s);
 
   std::size_t size() const noexcept { return samples_.size(); }

@@ -1,0 +1,56 @@
+#pragma once
+// The joint-bus interface: everything the control loop knows about the hardware.
+//
+// Lifecycle (not real-time; may allocate, block and throw std::runtime_error with a message a
+// user can act on):  configure() → activate() → [read/write every tick] → deactivate().
+// Per tick (real-time: noexcept, no allocation, no locks, no logging; only the backend's own I/O):
+//   read(deadline, feedback)  starts the tick's cycle and waits for its feedback until deadline;
+//   write(torques)            sends the tick's torque commands.
+// Trouble in a tick is a status value, never an exception. deactivate() is safe in any state.
+
+#include <chrono>
+#include <cstdint>
+#include <string_view>
+
+#include "model/joint_array.hpp"
+#include "model/pendulum.hpp"
+
+namespace jointd::hal {
+
+using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux, the loop's clock
+
+/// The worst thing that happened in one read or write.
+enum class IoStatus : std::uint8_t {
+  ok = 0,
+  feedback_late,     ///< some joint's feedback did not arrive before the deadline
+  send_failed,       ///< a frame could not be queued (tx queue full)
+  bus_error,         ///< the bus reported an error (bus-off, error-passive, overflow)
+  drive_fault,       ///< a drive reports a fault or left its operational state
+};
+
+std::string_view to_string(IoStatus status) noexcept;
+
+/// One joint's measured state for the current tick.
+struct JointFeedback {
+  JointState state;
+  double torque_nm = 0.0;  ///< torque the drive reports applying (the commanded one in simulation)
+  bool fresh = false;      ///< false when this tick's feedback was late: state is the last known
+};
+
+class JointBus {
+ public:
+  virtual ~JointBus() = default;
+  JointBus() = default;
+  JointBus(const JointBus&) = delete;
+  JointBus& operator=(const JointBus&) = delete;
+
+  virtual std::size_t joint_count() const noexcept = 0;
+  virtual void configure() = 0;
+  virtual void activate() = 0;
+  virtual void deactivate() noexcept = 0;
+
+  virtual IoStatus read(Clock::time_point feedback_deadline, JointArray<JointFeedback>& feedback) noexcept = 0;
+  virtual IoStatus write(const JointArray<double>& torque_nm) noexcept = 0;
+};
+
+}  // namespace jointd::hal

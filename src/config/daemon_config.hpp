@@ -1,0 +1,72 @@
+#pragma once
+// jointd's configuration: one experiment on one backend, plus how the loop runs.
+// See config/sim.yaml for a commented example and docs/config.md for every key.
+
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "model/pendulum.hpp"
+#include "sim/simulator.hpp"
+#include "trajectory/trajectory_table.hpp"
+
+namespace jointd {
+
+struct RealtimeSettings {
+  bool enforce = true;          ///< enforce: no SCHED_FIFO or memory lock is a start-up error; ignore: warn
+  int priority = 80;            ///< SCHED_FIFO priority of the loop thread, 1..99
+  std::vector<int> cpu_affinity;  ///< CPUs the loop thread may run on; empty: any
+};
+
+struct OverrunSettings {
+  int max_consecutive = 3;   ///< this many overrunning ticks in a row is a fault
+  int window_ticks = 1000;   ///< ... or max_in_window overruns among the last window_ticks ticks
+  int max_in_window = 10;
+};
+
+struct TelemetrySettings {
+  std::string csv_path;           ///< empty: no telemetry file
+  int ring_capacity_samples = 8192;
+};
+
+struct SimBackendSettings {
+  int delay_ticks = 0;     ///< command delay of the simulated drive (1 is what CANopen has)
+  int plant_substeps = 10;
+};
+
+struct DaemonJoint {
+  std::string name;
+  PendulumParams model;
+  PdGains gains;
+  TrajectorySpec trajectory;
+  PendulumParams plant;  ///< backend sim only: the simulated arm
+};
+
+enum class Backend { sim };
+
+struct DaemonConfig {
+  std::string path;  ///< the file it was loaded from
+  ControllerMode controller = ControllerMode::combined;
+  double control_period_s = 0.001;
+  double hold_s = 0.0;  ///< the loop keeps holding the trajectory's end this long
+  RealtimeSettings realtime;
+  OverrunSettings overrun;
+  TelemetrySettings telemetry;
+  Backend backend = Backend::sim;
+  SimBackendSettings sim;
+  std::vector<DaemonJoint> joints;
+
+  /// Ticks the loop runs: the longest trajectory plus the hold.
+  std::size_t total_ticks() const;
+};
+
+/// Loads and validates the whole file before anything starts. Throws ConfigError.
+DaemonConfig load_daemon_config(const std::string& path);
+
+/// The same experiment on the offline simulator (backend sim only): jointsim and jointd on one file.
+SimRun to_sim_run(const DaemonConfig& config);
+
+/// True when the file is a daemon config (it names a backend) rather than a simulation config.
+bool is_daemon_config(const std::string& path);
+
+}  // namespace jointd
