@@ -1,0 +1,166 @@
+#include "daemon/daemon.hpp"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cerrno>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "hal/sim/sim_bus.hpp"
+#include "loop/control_loop.hpp"
+#include "loop/loop_summary.hpp"
+#include "loop/realtime.hpp"
+#include "loop/sd_notify.hpp"
+#include "loop/telemetry_writer.hpp"
+#include "loop/watchdog_supervisor.hpp"
+
+namespace jointd {
+
+namespace {
+
+constexpr std::size_t kEventRingCapacity = 1024;
+constexpr auto kSupervisePeriod = std::chrono::milliseconds(100);
+constexpr auto kStatusPeriod = std::chrono::seconds(1);
+
+std::unique_ptr<hal::JointBus> make_bus(const DaemonConfig& c) {
+  std::vector<hal::SimJointSetup> joints;
+  for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad});
+  return std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps);
+}
+
+void log_event(const LoopEvent& e) {
+  switch (e.kind) {
+    case LoopEventKind::started: spdlog::info("control loop running"); break;
+    case LoopEventKind::overrun: spdlog::warn("tick {} overran: {} period(s) skipped", e.tick, e.value); break;
+    case LoopEventKind::io_status_changed:
+      spdlog::warn("tick {}: bus I/O is now '{}'", e.tick, hal::to_string(static_cast<hal::IoStatus>(e.value)));
+      break;
+    case LoopEventKind::overrun_fault:
+      spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
+                    to_string(static_cast<OverrunFault>(e.value)));
+      break;
+  }
+}
+
+// Waits up to `timeout` for SIGTERM or SIGINT (blocked in every thread, see block_stop_signals).
+std::optional<int> wait_for_stop_signal(std::chrono::milliseconds timeout) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  const timespec ts{0, static_cast<long>(std::chrono::nanoseconds(timeout).count())};
+  const int sig = sigtimedwait(&set, nullptr, &ts);
+  if (sig > 0) return sig;
+  return std::nullopt;
+}
+
+}  // namespace
+
+void block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
+  const RealtimePolicy policy = config.realtime.enforce ? RealtimePolicy::enforce : RealtimePolicy::ignore;
+
+  // Everything that allocates or can fail happens here, before the loop starts.
+  std::vector<TrajectoryTable> tables;
+  std::vector<Controller> controllers;
+  std::vector<std::string> names;
+  for (const DaemonJoint& j : config.joints) {
+    tables.emplace_back(j.trajectory, j.model, config.control_period_s);
+    controllers.emplace_back(config.controller, j.gains);
+    names.push_back(j.name);
+  }
+  const auto period = std::chrono::nanoseconds(std::llround(config.control_period_s * 1e9));
+  LoopSetup setup;
+  setup.period = period;
+  setup.total_ticks = config.total_ticks();
+  setup.overrun = {static_cast<std::uint32_t>(config.overrun.max_consecutive),
+                   static_cast<std::uint32_t>(config.overrun.max_in_window),
+                   static_cast<std::uint32_t>(config.overrun.window_ticks)};
+  spdlog::info("{}: {} joint(s), {} controller, {:.0f} Hz, {} ticks ({:.3f} s)", config.path, config.joints.size(),
+               to_string(config.controller), 1.0 / config.control_period_s, setup.total_ticks,
+               static_cast<double>(setup.total_ticks) * config.control_period_s);
+
+  if (auto shortfall = lock_memory(policy)) spdlog::warn("real-time: {}", *shortfall);
+  const CpuDmaLatencyRequest dma_latency;
+  if (dma_latency.shortfall()) spdlog::warn("real-time: {}", *dma_latency.shortfall());
+  const SystemdNotifier notifier = SystemdNotifier::from_environment();
+
+  SpscRing<TelemetrySample> telemetry(static_cast<std::size_t>(config.telemetry.ring_capacity_samples));
+  SpscRing<LoopEvent> events(kEventRingCapacity);
+  std::unique_ptr<hal::JointBus> bus = make_bus(config);
+  bus->configure();
+  bus->activate();
+  struct Deactivate {
+    hal::JointBus& bus;
+    ~Deactivate() { bus.deactivate(); }
+  } deactivate_on_exit{*bus};
+
+  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, log_event);
+  Heartbeat heartbeat;
+  ControlLoop loop(*bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
+  std::atomic<bool> loop_done{false};
+  LoopEnd end = LoopEnd::completed;
+
+  RealtimeThreadConfig rt;
+  rt.priority = config.realtime.priority;
+  rt.cpus = config.realtime.cpu_affinity;
+  rt.policy = policy;
+  RealtimeThread thread(rt, [&](std::stop_token stop) {
+    end = loop.run(stop);
+    loop_done.store(true, std::memory_order_release);
+  });
+  for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
+  spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
+
+  std::optional<WatchdogSupervisor> watchdog;
+  if (const auto interval = notifier.watchdog_interval())
+    watchdog.emplace(notifier, heartbeat, *interval / 2,
+                     [] { spdlog::error("control loop stalled: withholding the systemd watchdog"); });
+
+  bool ready_sent = false;
+  auto next_status = std::chrono::steady_clock::now();
+  while (!loop_done.load(std::memory_order_acquire)) {
+    if (const auto sig = wait_for_stop_signal(kSupervisePeriod)) {
+      spdlog::info("{} received: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      thread.request_stop();
+    }
+    if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
+      notifier.ready();
+      ready_sent = true;
+    }
+    if (std::chrono::steady_clock::now() >= next_status) {
+      next_status += kStatusPeriod;
+      notifier.status("running: tick " + std::to_string(loop.cycles()) + "/" + std::to_string(setup.total_ticks) +
+                      ", overruns " + std::to_string(loop.overruns()));
+    }
+  }
+  thread.join();
+  watchdog.reset();
+  bus->deactivate();  // at once; the guard above covers the paths that throw
+  notifier.stopping();
+  writer.finish();
+  spdlog::info("control loop ended: {}; {} telemetry samples written", to_string(end), writer.samples_written());
+
+  const LoopSummary summary{end, config.controller, thread.report().sched_policy, names, &loop.stats()};
+  print_summary(std::cout, summary);
+  if (!options.summary_json_path.empty()) {
+    std::ofstream f(options.summary_json_path);
+    f << summary_to_json(summary).dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write the summary to " + options.summary_json_path);
+  }
+  return end == LoopEnd::overrun_fault ? kExitOverrunFault : kExitOk;
+}
+
+}  // namespace jointd

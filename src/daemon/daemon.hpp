@@ -1,0 +1,32 @@
+#pragma once
+// jointd's run, from a validated config to the exit code: prepare everything that allocates or
+// can fail, start the RT loop, supervise it (signals, systemd notify and watchdog, telemetry),
+// stop the joints safely, report. The main thread must have blocked SIGTERM and SIGINT before
+// any thread was started (block_stop_signals), so that only it receives them.
+
+#include <string>
+
+#include "config/daemon_config.hpp"
+
+namespace jointd {
+
+/// Exit codes of jointd.
+enum ExitCode : int {
+  kExitOk = 0,             ///< the trajectory completed, or a stop was asked for (SIGTERM/SIGINT)
+  kExitStartupFailure = 1, ///< something could not be set up; nothing moved
+  kExitConfigError = 2,    ///< the config file is invalid; nothing started
+  kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
+};
+
+struct DaemonOptions {
+  std::string summary_json_path;  ///< empty: no JSON summary file
+};
+
+/// Blocks SIGTERM and SIGINT in the calling thread (and every thread it starts later).
+void block_stop_signals();
+
+/// Runs the whole daemon; logs through spdlog, prints the summary on stdout. Throws
+/// std::exception on start-up failures (before anything moves).
+int run_daemon(const DaemonConfig& config, const DaemonOptions& options);
+
+}  // namespace jointd

@@ -1,0 +1,83 @@
+#include "loop/loop_summary.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace jointd {
+
+namespace {
+
+nlohmann::json distribution_us(const LatencyStats& s) {
+  auto us = [](std::chrono::nanoseconds d) { return 1e-3 * static_cast<double>(d.count()); };
+  return {{"p50", us(s.percentile(0.50))}, {"p99", us(s.percentile(0.99))}, {"max", us(s.max())},
+          {"count", s.count()}};
+}
+
+}  // namespace
+
+nlohmann::json summary_to_json(const LoopSummary& summary) {
+  const LoopStats& st = *summary.stats;
+  nlohmann::json joints = nlohmann::json::array();
+  double e_max = 0.0, rmse = 0.0, percent = 0.0;
+  for (std::size_t j = 0; j < st.tracking.size(); ++j) {
+    const TrackingMetrics& m = st.tracking[j];
+    const double p = m.percent_error(st.theta_max_rad[j]);
+    e_max = std::max(e_max, m.e_max_rad());
+    rmse = std::max(rmse, m.rmse_rad());
+    percent = std::max(percent, p);
+    joints.push_back({{"name", summary.joint_names.at(j)},
+                      {"e_max_rad", m.e_max_rad()},
+                      {"rmse_rad", m.rmse_rad()},
+                      {"percent_error", p},
+                      {"samples", m.count()}});
+  }
+  return {{"end", std::string(to_string(summary.end))},
+          {"controller", std::string(to_string(summary.controller))},
+          {"cycles", st.cycles},
+          {"overruns", st.overruns},
+          {"missed_periods", st.missed_periods},
+          {"telemetry_dropped", st.telemetry_dropped},
+          {"events_dropped", st.events_dropped},
+          {"io_problem_ticks", st.io_problem_ticks},
+          {"e_max_rad", e_max},
+          {"rmse_rad", rmse},
+          {"percent_error", percent},
+          {"wake_latency_us", distribution_us(st.wake_latency)},
+          {"compute_us", distribution_us(st.compute)},
+          {"minor_faults_in_loop", st.minor_faults_in_loop},
+          {"sched_policy", summary.sched_policy},
+          {"joints", joints}};
+}
+
+void print_summary(std::ostream& out, const LoopSummary& summary) {
+  const nlohmann::json j = summary_to_json(summary);
+  char line[200];
+  out << "\nTracking (" << to_string(summary.controller) << " controller), run " << to_string(summary.end) << "\n";
+  std::snprintf(line, sizeof line, "  %-16s %-13s %-13s %-13s %s\n", "Joint", "E_max (rad)", "RMSE (rad)",
+                "Percent error", "Samples");
+  out << line;
+  for (const auto& joint : j["joints"]) {
+    std::snprintf(line, sizeof line, "  %-16s %-13.3e %-13.3e %-13.2f %llu\n",
+                  joint["name"].get<std::string>().c_str(), joint["e_max_rad"].get<double>(),
+                  joint["rmse_rad"].get<double>(), joint["percent_error"].get<double>(),
+                  joint["samples"].get<unsigned long long>());
+    out << line;
+  }
+  const auto& w = j["wake_latency_us"];
+  const auto& c = j["compute_us"];
+  std::snprintf(line, sizeof line,
+                "Loop: %llu cycles, %llu overruns (%llu periods missed), %llu telemetry samples dropped, "
+                "%ld minor faults in the loop, %s\n",
+                j["cycles"].get<unsigned long long>(), j["overruns"].get<unsigned long long>(),
+                j["missed_periods"].get<unsigned long long>(), j["telemetry_dropped"].get<unsigned long long>(),
+                j["minor_faults_in_loop"].get<long>(), summary.sched_policy.c_str());
+  out << line;
+  std::snprintf(line, sizeof line, "  wake-up latency  p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",
+                w["p50"].get<double>(), w["p99"].get<double>(), w["max"].get<double>());
+  out << line;
+  std::snprintf(line, sizeof line, "  tick compute     p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",
+                c["p50"].get<double>(), c["p99"].get<double>(), c["max"].get<double>());
+  out << line;
+}
+
+}  // namespace jointd

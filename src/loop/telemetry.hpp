@@ -1,0 +1,54 @@
+#pragma once
+// What the RT loop reports, as fixed-size records pushed through SPSC rings (no allocation, no
+// locks, no logging on the RT thread): one TelemetrySample per tick, and a LoopEvent whenever
+// something changes that a person should read in the log.
+
+#include <array>
+#include <cstdint>
+
+#include "model/joint_array.hpp"
+
+namespace jointd {
+
+/// Status bits of a tick (TelemetrySample::status).
+enum TickStatus : std::uint32_t {
+  kTickOverrun = 1u << 0,        ///< the tick woke more than one period late
+  kTickFeedbackLate = 1u << 1,   ///< some joint's feedback missed the tick's budget
+  kTickSendFailed = 1u << 2,     ///< a command could not be queued
+  kTickBusError = 1u << 3,       ///< the bus reported an error
+  kTickDriveFault = 1u << 4,     ///< a drive reports a fault
+};
+
+struct TelemetryJoint {
+  double desired_rad;
+  double position_rad;
+  double velocity_rad_s;
+  double feedforward_nm;
+  double feedback_nm;
+  double torque_nm;
+};
+
+struct TelemetrySample {
+  std::uint64_t tick;
+  double time_s;                 ///< tick · period: the trajectory's time
+  std::int64_t wake_latency_ns;  ///< wake-up − deadline
+  std::int64_t compute_ns;       ///< read + control + write
+  std::uint32_t status;          ///< TickStatus bits
+  std::uint32_t joint_count;
+  std::array<TelemetryJoint, kMaxJoints> joints;
+};
+
+enum class LoopEventKind : std::uint8_t {
+  started,            ///< the first tick ran
+  overrun,            ///< value: periods skipped
+  io_status_changed,  ///< value: the new hal::IoStatus of read/write combined
+  overrun_fault,      ///< value: the OverrunFault that tripped
+};
+
+struct LoopEvent {
+  std::uint64_t tick;
+  LoopEventKind kind;
+  std::int64_t value;
+};
+
+}  // namespace jointd

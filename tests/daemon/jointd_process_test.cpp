@@ -1,0 +1,144 @@
+// jointd as a process: the run to completion, the summary, telemetry, signals, systemd notify,
+// bad configs. JOINTD_EXE and JOINTSIM_EXE are the built binaries.
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "run_process.hpp"
+#include "support/temp_file.hpp"
+
+namespace jointd {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+std::size_t count_lines(const std::string& path) {
+  std::ifstream f(path);
+  std::size_t n = 0;
+  for (std::string line; std::getline(f, line);) ++n;
+  return n;
+}
+
+TEST(JointdProcess, RunsTheTrajectoryAndMatchesJointsimOnTheSameFile) {
+  const std::string summary = "/tmp/jointd-summary-" + std::to_string(::getpid()) + ".json";
+  const std::string csv = "/tmp/jointd-telemetry-" + std::to_string(::getpid()) + ".csv";
+  test::TempFile config("daemon.yaml", [&] {
+    std::ifstream f("tests/data/daemon-short.yaml");
+    std::stringstream s;
+    s << f.rdbuf();
+    std::string text = s.str();
+    return text.replace(text.find("telemetry: {"), 12, "telemetry: {csv_path: " + csv + ", ");
+  }());
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
+  ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+  EXPECT_THAT(jointd.out(), HasSubstr("Tracking (combined controller), run completed"));
+
+  test::ChildProcess jointsim(JOINTSIM_EXE, {"--config", config.path(), "--format", "json"});
+  ASSERT_EQ(jointsim.wait(), 0) << jointsim.err();
+  const nlohmann::json offline = nlohmann::json::parse(jointsim.out())["runs"][0];
+  const nlohmann::json s = read_json(summary);
+
+  EXPECT_EQ(s["end"], "completed");
+  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>());
+  EXPECT_NEAR(s["e_max_rad"].get<double>(), offline["e_max_rad"].get<double>(), 1e-12);
+  EXPECT_NEAR(s["rmse_rad"].get<double>(), offline["rmse_rad"].get<double>(), 1e-12);
+  EXPECT_NEAR(s["percent_error"].get<double>(), offline["percent_error"].get<double>(), 1e-9);
+  for (const char* key : {"overruns", "telemetry_dropped", "minor_faults_in_loop"}) EXPECT_TRUE(s[key].is_number()) << key;
+  for (const char* key : {"wake_latency_us", "compute_us"})
+    for (const char* q : {"p50", "p99", "max"}) EXPECT_TRUE(s[key][q].is_number()) << key << "." << q;
+  EXPECT_EQ(s["telemetry_dropped"], 0);
+  EXPECT_EQ(s["minor_faults_in_loop"], 0);
+  if (::geteuid() == 0) EXPECT_EQ(s["sched_policy"], "SCHED_FIFO");
+  // Header, then one row per joint per tick.
+  EXPECT_EQ(count_lines(csv), 1 + 2 * s["cycles"].get<std::size_t>());
+  std::remove(summary.c_str());
+  std::remove(csv.c_str());
+}
+
+TEST(JointdProcess, SigtermStopsTheLoopAndExitsZero) {
+  test::TempFile config("long.yaml", R"(controller: combined
+control_period_s: 0.001
+realtime: {policy: ignore}
+backend: sim
+joints:
+  - plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}
+    trajectory: {moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 60}]}
+)");
+  const std::string summary = "/tmp/jointd-sigterm-" + std::to_string(::getpid()) + ".json";
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
+  std::this_thread::sleep_for(700ms);
+  jointd.signal(SIGTERM);
+  ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+  EXPECT_THAT(jointd.err(), HasSubstr("SIGTERM received"));
+  const nlohmann::json s = read_json(summary);
+  EXPECT_EQ(s["end"], "stop requested");
+  EXPECT_GT(s["cycles"].get<int>(), 0);
+  EXPECT_LT(s["cycles"].get<int>(), 61'000);
+  std::remove(summary.c_str());
+}
+
+TEST(JointdProcess, NotifiesSystemdReadyStatusAndWatchdogOverARealSocket) {
+  const std::string path = "/tmp/jointd-notify-proc-" + std::to_string(::getpid());
+  const int sock = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  path.copy(addr.sun_path, sizeof addr.sun_path - 1);
+  ::unlink(path.c_str());
+  ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  timeval tv{0, 200'000};
+  ::setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", "tests/data/daemon-short.yaml"},
+                            {"NOTIFY_SOCKET=" + path, "WATCHDOG_USEC=100000"});
+  std::vector<std::string> got;
+  char buf[512];
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < until) {
+    const ssize_t n = ::recv(sock, buf, sizeof buf, 0);
+    if (n > 0) got.emplace_back(buf, static_cast<std::size_t>(n));
+    if (!got.empty() && got.back().find("STOPPING=1") != std::string::npos) break;
+  }
+  ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+  ::close(sock);
+  ::unlink(path.c_str());
+  auto has = [&](const std::string& m) {
+    return std::any_of(got.begin(), got.end(), [&](const std::string& g) { return g.find(m) != std::string::npos; });
+  };
+  EXPECT_TRUE(has("READY=1"));
+  EXPECT_TRUE(has("STATUS=running: tick"));
+  EXPECT_TRUE(has("WATCHDOG=1"));
+  EXPECT_TRUE(has("STOPPING=1"));
+}
+
+TEST(JointdProcess, BadConfigIsRejectedWithFileLineAndKeyBeforeAnythingStarts) {
+  test::TempFile config("bad.yaml", "controller: combined\ncontrol_period_s: 0.001\nbackend: sim\njoints: []\n");
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path()});
+  EXPECT_EQ(jointd.wait(), 2);
+  EXPECT_THAT(jointd.err(), HasSubstr("bad.yaml:4:9: joints: expected 1 to 8 joints, got 0"));
+  EXPECT_THAT(jointd.err(), ::testing::Not(HasSubstr("control loop running")));
+}
+
+TEST(JointdProcess, CheckConfigOnlyValidates) {
+  test::ChildProcess ok(JOINTD_EXE, {"--check-config", "config/sim.yaml"});
+  EXPECT_EQ(ok.wait(), 0);
+  EXPECT_THAT(ok.out(), HasSubstr("config/sim.yaml: valid"));
+  test::ChildProcess missing(JOINTD_EXE, {"--check-config", "/nonexistent.yaml"});
+  EXPECT_EQ(missing.wait(), 2);
+  EXPECT_THAT(missing.err(), HasSubstr("/nonexistent.yaml: cannot open the file"));
+}
+
+}  // namespace
+}  // namespace jointd

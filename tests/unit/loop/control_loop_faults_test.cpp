@@ -1,0 +1,152 @@
+// The loop against a bus that misbehaves on purpose: slow ticks (overruns), bad I/O statuses,
+// a stall that must silence the systemd watchdog.
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
+
+#include "loop/control_loop.hpp"
+#include "loop/sd_notify.hpp"
+
+namespace jointd {
+namespace {
+
+using namespace std::chrono_literals;
+
+// One joint at rest. From tick `slow_from` on, read() sleeps `slow_for` (a tick that cannot keep
+// its period) and returns `status`.
+class SlowBus final : public hal::JointBus {
+ public:
+  std::size_t joint_count() const noexcept override { return 1; }
+  void configure() override {}
+  void activate() override {}
+  void deactivate() noexcept override {}
+  hal::IoStatus read(MonotonicClock::time_point, JointArray<hal::JointFeedback>& fb) noexcept override {
+    fb[0] = {};
+    if (tick_++ >= slow_from) {
+      std::this_thread::sleep_for(slow_for);
+      return status;
+    }
+    return hal::IoStatus::ok;
+  }
+  hal::IoStatus write(const JointArray<double>&) noexcept override { return hal::IoStatus::ok; }
+
+  std::uint64_t slow_from = 1'000'000;
+  std::chrono::nanoseconds slow_for{0};
+  hal::IoStatus status = hal::IoStatus::ok;
+
+ private:
+  std::uint64_t tick_ = 0;
+};
+
+struct Rig {
+  Rig(std::size_t ticks, OverrunLimits limits) {
+    std::vector<TrajectoryTable> tables;
+    tables.emplace_back(TrajectorySpec{0.0, 30.0, {MoveSpec{0.1, 0.1, 0.0, 0.0}}}, PendulumParams{}, 0.001);
+    LoopSetup setup;
+    setup.period = 1ms;
+    setup.total_ticks = ticks;
+    setup.overrun = limits;
+    loop.emplace(bus, std::move(tables), std::vector<Controller>{Controller(ControllerMode::combined, {})}, setup,
+                 telemetry, events, heartbeat);
+  }
+  SlowBus bus;
+  SpscRing<TelemetrySample> telemetry{4096};
+  SpscRing<LoopEvent> events{4096};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+};
+
+TEST(ControlLoopFaults, ConsecutiveOverrunsTripThePolicyAndEndTheLoop) {
+  Rig rig(1000, {3, 0, 1});
+  rig.bus.slow_from = 20;
+  rig.bus.slow_for = 3ms;  // every tick from 20 on takes three periods
+  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::overrun_fault);
+  const LoopStats& st = rig.loop->stats();
+  EXPECT_GE(st.overruns, 3u);
+  EXPECT_GE(st.missed_periods, st.overruns);  // skipped, not replayed
+  EXPECT_LT(st.cycles, 40u);
+  bool tripped = false;
+  rig.events.drain([&](const LoopEvent& e) { tripped |= e.kind == LoopEventKind::overrun_fault; });
+  EXPECT_TRUE(tripped);
+}
+
+TEST(ControlLoopFaults, SkippedPeriodsDelayTheTrajectoryInsteadOfJumpingIt) {
+  Rig rig(60, {1'000'000, 0, 1});
+  rig.bus.slow_from = 20;
+  rig.bus.slow_for = 2500us;
+  rig.loop->run(std::stop_token{});
+  std::uint64_t expected = 0;
+  rig.telemetry.drain([&](const TelemetrySample& s) { EXPECT_EQ(s.tick, expected++); });
+  EXPECT_EQ(expected, 60u);  // every table sample was used, one per executed tick
+  EXPECT_GT(rig.loop->stats().missed_periods, 0u);
+}
+
+TEST(ControlLoopFaults, BadIoStatusIsCountedFlaggedAndReportedOnce) {
+  Rig rig(50, {1'000'000, 0, 1});
+  rig.bus.slow_from = 10;
+  rig.bus.status = hal::IoStatus::feedback_late;
+  rig.loop->run(std::stop_token{});
+  EXPECT_EQ(rig.loop->stats().io_problem_ticks, 40u);
+  int changes = 0;
+  rig.events.drain([&](const LoopEvent& e) {
+    if (e.kind == LoopEventKind::io_status_changed) {
+      ++changes;
+      EXPECT_EQ(e.tick, 10u);
+      EXPECT_EQ(e.value, static_cast<std::int64_t>(hal::IoStatus::feedback_late));
+    }
+  });
+  EXPECT_EQ(changes, 1);
+  std::uint32_t flagged = 0;
+  rig.telemetry.drain([&](const TelemetrySample& s) { flagged += (s.status & kTickFeedbackLate) ? 1 : 0; });
+  EXPECT_EQ(flagged, 40u);
+}
+
+TEST(ControlLoopFaults, AStalledLoopSilencesTheSystemdWatchdog) {
+  // A real notify socket, as systemd has it.
+  const std::string path = "/tmp/jointd-notify-" + std::to_string(::getpid());
+  const int sock = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(sock, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  path.copy(addr.sun_path, sizeof addr.sun_path - 1);
+  ::unlink(path.c_str());
+  ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+  const SystemdNotifier notifier = SystemdNotifier::from_environment();
+  ::unsetenv("NOTIFY_SOCKET");
+
+  Rig rig(2000, {1'000'000, 0, 1});
+  rig.bus.slow_from = 300;  // tick 300 hangs for 1.5 s: a stalled loop
+  rig.bus.slow_for = 1500ms;
+  std::atomic<bool> stall_seen{false};
+  std::vector<std::string> messages;
+  {
+    WatchdogSupervisor watchdog(notifier, rig.heartbeat, 100ms, [&] { stall_seen = true; });
+    std::jthread rt([&](std::stop_token st) { rig.loop->run(st); });
+    // Collect for 1.1 s from the stall's start: the loop stalls at ~0.3 s.
+    std::this_thread::sleep_for(400ms);
+    timeval tv{0, 100'000};
+    ::setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    char buf[256];
+    while (::recv(sock, buf, sizeof buf, MSG_DONTWAIT) > 0) {}  // what came before the stall
+    const auto until = std::chrono::steady_clock::now() + 1000ms;
+    while (std::chrono::steady_clock::now() < until) {
+      const ssize_t n = ::recv(sock, buf, sizeof buf, 0);
+      if (n > 0) messages.emplace_back(buf, static_cast<std::size_t>(n));
+    }
+    rt.request_stop();
+  }
+  ::close(sock);
+  ::unlink(path.c_str());
+  EXPECT_TRUE(stall_seen.load());
+  // During the stall at most the one check that straddled its start may have passed.
+  EXPECT_LE(std::count(messages.begin(), messages.end(), std::string("WATCHDOG=1")), 1);
+}
+
+}  // namespace
+}  // namespace jointd

@@ -1,0 +1,113 @@
+#include "loop/control_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "config/daemon_config.hpp"
+#include "hal/sim/sim_bus.hpp"
+#include "sim/simulator.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace jointd {
+namespace {
+
+// The loop as jointd builds it, on the in-process plant, from a config file.
+struct LoopOnSimPlant {
+  explicit LoopOnSimPlant(const DaemonConfig& c) : config(c), bus(setups(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps) {
+    bus.configure();
+    std::vector<TrajectoryTable> tables;
+    std::vector<Controller> controllers;
+    for (const DaemonJoint& j : c.joints) {
+      tables.emplace_back(j.trajectory, j.model, c.control_period_s);
+      controllers.emplace_back(c.controller, j.gains);
+    }
+    LoopSetup setup;
+    setup.period = std::chrono::nanoseconds(std::llround(c.control_period_s * 1e9));
+    setup.total_ticks = c.total_ticks();
+    setup.overrun = {1'000'000, 0, 1};  // a loaded test machine must not trip the policy here
+    loop.emplace(bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
+  }
+  static std::vector<hal::SimJointSetup> setups(const DaemonConfig& c) {
+    std::vector<hal::SimJointSetup> s;
+    for (const DaemonJoint& j : c.joints) s.push_back({j.plant, j.trajectory.initial_position_rad});
+    return s;
+  }
+  DaemonConfig config;
+  hal::SimBus bus;
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+};
+
+TEST(ControlLoop, OnTheInProcessPlantReproducesTheOfflineSimulatorExactly) {
+  const DaemonConfig config = load_daemon_config("tests/data/daemon-short.yaml");
+  LoopOnSimPlant rig(config);
+  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::completed);
+  const SimResult offline = simulate(to_sim_run(config), false);
+  const LoopStats& st = rig.loop->stats();
+  EXPECT_EQ(st.cycles, config.total_ticks());
+  ASSERT_EQ(st.tracking.size(), 2u);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_EQ(st.tracking[j].count(), offline.joints[j].metrics.count());
+    EXPECT_NEAR(st.tracking[j].e_max_rad(), offline.joints[j].metrics.e_max_rad(), 1e-12);
+    EXPECT_NEAR(st.tracking[j].rmse_rad(), offline.joints[j].metrics.rmse_rad(), 1e-12);
+  }
+  EXPECT_GT(st.tracking[0].e_max_rad(), 1e-3);  // the modelled error and delay are visible
+}
+
+TEST(ControlLoop, PushesOneTelemetrySamplePerTickAndBeatsTheHeartbeat) {
+  LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
+  rig.loop->run(std::stop_token{});
+  std::uint64_t expected_tick = 0;
+  rig.telemetry.drain([&](const TelemetrySample& s) {
+    EXPECT_EQ(s.tick, expected_tick++);
+    EXPECT_EQ(s.joint_count, 2u);
+  });
+  EXPECT_EQ(expected_tick, rig.config.total_ticks());
+  EXPECT_EQ(rig.heartbeat.count(), rig.config.total_ticks());
+  EXPECT_EQ(rig.loop->stats().telemetry_dropped, 0u);
+}
+
+TEST(ControlLoop, AFullTelemetryRingDropsAndCountsInsteadOfBlocking) {
+  LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
+  SpscRing<TelemetrySample> tiny(16);
+  SpscRing<LoopEvent> events(1024);
+  Heartbeat hb;
+  std::vector<TrajectoryTable> tables;
+  std::vector<Controller> controllers;
+  for (const DaemonJoint& j : rig.config.joints) {
+    tables.emplace_back(j.trajectory, j.model, rig.config.control_period_s);
+    controllers.emplace_back(rig.config.controller, j.gains);
+  }
+  LoopSetup setup;
+  setup.period = std::chrono::milliseconds(1);
+  setup.total_ticks = 100;
+  setup.overrun = {1'000'000, 0, 1};
+  ControlLoop loop(rig.bus, std::move(tables), std::move(controllers), setup, tiny, events, hb);
+  EXPECT_EQ(loop.run(std::stop_token{}), LoopEnd::completed);
+  EXPECT_EQ(loop.stats().telemetry_dropped, 100u - tiny.capacity());
+}
+
+TEST(ControlLoop, StopsWhenAsked) {
+  LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
+  std::stop_source stop;
+  std::jthread stopper([&] {
+    while (rig.loop->cycles() < 50) std::this_thread::yield();
+    stop.request_stop();
+  });
+  EXPECT_EQ(rig.loop->run(stop.get_token()), LoopEnd::stop_requested);
+  EXPECT_LT(rig.loop->stats().cycles, rig.config.total_ticks());
+}
+
+TEST(ControlLoop, TheTickAllocatesNothing) {
+  LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
+  test::AllocationCounter counter;
+  rig.loop->run(std::stop_token{});
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_EQ(rig.loop->stats().cycles, rig.config.total_ticks());
+}
+
+}  // namespace
+}  // namespace jointd
