@@ -12,12 +12,13 @@
 #include <cstdint>
 #include <string_view>
 
+#include "loop/monotonic_clock.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 
 namespace jointd::hal {
 
-using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux, the loop's clock
+using Clock = MonotonicClock;  // the loop's clock
 
 /// The worst thing that happened in one read or write.
 enum class IoStatus : std::uint8_t {

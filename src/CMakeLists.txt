@@ -21,8 +21,18 @@ target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::n
 target_compile_definitions(jointd_core PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
 
+add_subdirectory(loop)
+
+# The daemon's orchestration: start-up, supervision, shutdown, logging.
+add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
+target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal spdlog::spdlog PkgConfig::SYSTEMD
+                      PRIVATE jointd_warnings)
+
 add_executable(jointsim app/jointsim_main.cpp)
 target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
 
-install(TARGETS jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(jointd app/jointd_main.cpp)
+target_link_libraries(jointd PRIVATE jointd_daemon CLI11::CLI11 jointd_warnings)
+
+install(TARGETS jointd jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <iostream>

@@ -59,7 +59,9 @@ TEST(JointdProcess, RunsTheTrajectoryAndMatchesJointsimOnTheSameFile) {
     for (const char* q : {"p50", "p99", "max"}) EXPECT_TRUE(s[key][q].is_number()) << key << "." << q;
   EXPECT_EQ(s["telemetry_dropped"], 0);
   EXPECT_EQ(s["minor_faults_in_loop"], 0);
-  if (::geteuid() == 0) EXPECT_EQ(s["sched_policy"], "SCHED_FIFO");
+  if (::geteuid() == 0) {
+    EXPECT_EQ(s["sched_policy"], "SCHED_FIFO");
+  }
   // Header, then one row per joint per tick.
   EXPECT_EQ(count_lines(csv), 1 + 2 * s["cycles"].get<std::size_t>());
   std::remove(summary.c_str());

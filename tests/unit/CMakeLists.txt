@@ -1,3 +1,9 @@
+# Replaces global operator new/delete with per-thread counting versions: link it only into test
+# programs that assert "no allocation". An object library, so the replacements always link.
+add_library(jointd_alloc_counter OBJECT support/alloc_counter.cpp)
+target_include_directories(jointd_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jointd_alloc_counter PRIVATE jointd_warnings)
+
 jointd_unit_test(core_tests
   SOURCES
     model/pendulum_test.cpp
@@ -12,3 +18,36 @@ jointd_unit_test(core_tests
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
   LIBS jointd_core)
+
+jointd_unit_test(loop_tests
+  SOURCES
+    loop/spsc_ring_test.cpp
+    loop/periodic_timer_test.cpp
+    loop/overrun_policy_test.cpp
+    loop/latency_stats_test.cpp
+    loop/realtime_test.cpp
+    loop/sd_notify_test.cpp
+    loop/watchdog_supervisor_test.cpp
+  LIBS jointd_loop)
+target_include_directories(loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/notify_socket.hpp
+
+jointd_unit_test(no_allocation_tests
+  SOURCES
+    support/alloc_counter_test.cpp
+    loop/no_allocation_test.cpp
+  LIBS jointd_loop jointd_alloc_counter)
+
+jointd_unit_test(control_loop_tests
+  SOURCES
+    loop/control_loop_test.cpp
+    loop/control_loop_faults_test.cpp
+  LIBS jointd_loop jointd_alloc_counter)
+
+# The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
+add_test(NAME systemd_unit_verifies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${PROJECT_SOURCE_DIR}/systemd/jointd.service)
+add_test(NAME systemd_unit_check_rejects_typos
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${CMAKE_CURRENT_SOURCE_DIR}/systemd/typo.service)
+set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit)
+set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
+                     PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "config/daemon_config.hpp"
@@ -103,9 +104,10 @@ TEST(ControlLoop, StopsWhenAsked) {
 
 TEST(ControlLoop, TheTickAllocatesNothing) {
   LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
-  test::AllocationCounter counter;
+  testing::start_counting_allocations();
   rig.loop->run(std::stop_token{});
-  EXPECT_EQ(counter.allocations(), 0u);
+  const testing::AllocationCounts counts = testing::stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(rig.loop->stats().cycles, rig.config.total_ticks());
 }
 
