@@ -10,8 +10,10 @@ add_library(jointd_core
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp
+  config/daemon_config.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
+  sim/run_output.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
@@ -20,3 +22,17 @@ target_compile_definitions(jointd_core PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
 
 add_subdirectory(loop)
+
+# The daemon's orchestration: start-up, supervision, shutdown, logging.
+add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
+target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal spdlog::spdlog PkgConfig::SYSTEMD
+                      PRIVATE jointd_warnings)
+
+add_executable(jointsim app/jointsim_main.cpp)
+target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
+
+add_executable(jointd app/jointd_main.cpp)
+target_link_libraries(jointd PRIVATE jointd_daemon CLI11::CLI11 jointd_warnings)
+
+install(TARGETS jointd jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

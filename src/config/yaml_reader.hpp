@@ -69,6 +69,8 @@ class YamlMap {
   std::string choice_or(std::string_view key, std::string fallback, const std::vector<std::string>& choices);
   YamlMap map(std::string_view key);
   YamlList list(std::string_view key);
+  /// Accepts the key, if present, without reading it (a block that only holds YAML anchors).
+  void ignore(std::string_view key) { read_.emplace(key); }
 
   /// Rejects the first key that was never read.
   void finish() const;
@@ -93,6 +95,7 @@ class YamlList {
   YamlMap map(std::size_t index) const;
   /// Element as a string that must be one of `choices`.
   std::string choice(std::size_t index, const std::vector<std::string>& choices) const;
+  std::int64_t integer(std::size_t index, std::int64_t min, std::int64_t max) const;
   [[noreturn]] void fail(const std::string& message) const { where_.fail(node_.Mark(), message); }
 
  private:

@@ -8,6 +8,9 @@ add_library(jointd_loop
   realtime.cpp
   sd_notify.cpp
   watchdog_supervisor.cpp
+  control_loop.cpp
+  telemetry_writer.cpp
+  loop_summary.cpp
 )
 target_include_directories(jointd_loop PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(jointd_loop PUBLIC Threads::Threads PRIVATE jointd_warnings)
+target_link_libraries(jointd_loop PUBLIC jointd_hal Threads::Threads PRIVATE jointd_warnings)

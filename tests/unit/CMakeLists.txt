@@ -4,6 +4,21 @@ add_library(jointd_alloc_counter OBJECT support/alloc_counter.cpp)
 target_include_directories(jointd_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_alloc_counter PRIVATE jointd_warnings)
 
+jointd_unit_test(core_tests
+  SOURCES
+    model/pendulum_test.cpp
+    trajectory/sine_pulse_test.cpp
+    trajectory/smoothing_filter_test.cpp
+    trajectory/trajectory_table_test.cpp
+    control/controller_test.cpp
+    control/tracking_metrics_test.cpp
+    config/yaml_reader_test.cpp
+    config/simulation_config_test.cpp
+    sim/lockstep_plant_test.cpp
+    sim/simulator_test.cpp
+    sim/paper_claims_test.cpp
+  LIBS jointd_core)
+
 jointd_unit_test(loop_tests
   SOURCES
     loop/spsc_ring_test.cpp
@@ -20,6 +35,12 @@ jointd_unit_test(no_allocation_tests
   SOURCES
     support/alloc_counter_test.cpp
     loop/no_allocation_test.cpp
+  LIBS jointd_loop jointd_alloc_counter)
+
+jointd_unit_test(control_loop_tests
+  SOURCES
+    loop/control_loop_test.cpp
+    loop/control_loop_faults_test.cpp
   LIBS jointd_loop jointd_alloc_counter)
 
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
