@@ -29,7 +29,6 @@ jointd_unit_test(loop_tests
     loop/sd_notify_test.cpp
     loop/watchdog_supervisor_test.cpp
   LIBS jointd_loop)
-target_include_directories(loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/notify_socket.hpp
 
 jointd_unit_test(no_allocation_tests
   SOURCES

@@ -104,9 +104,9 @@ TEST(ControlLoop, StopsWhenAsked) {
 
 TEST(ControlLoop, TheTickAllocatesNothing) {
   LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
-  testing::start_counting_allocations();
+  test::start_counting_allocations();
   rig.loop->run(std::stop_token{});
-  const testing::AllocationCounts counts = testing::stop_counting_allocations();
+  const test::AllocationCounts counts = test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(rig.loop->stats().cycles, rig.config.total_ticks());
 }

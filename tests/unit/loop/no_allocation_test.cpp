@@ -16,9 +16,9 @@ namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::AllocationCounts;
-using testing::start_counting_allocations;
-using testing::stop_counting_allocations;
+using test::AllocationCounts;
+using test::start_counting_allocations;
+using test::stop_counting_allocations;
 
 struct TelemetryRecord {
   std::uint64_t tick;

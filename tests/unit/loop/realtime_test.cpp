@@ -9,14 +9,14 @@
 
 #include <atomic>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <latch>
 #include <stdexcept>
 #include <string>
+
+#include "support/temp_file.hpp"
 
 namespace jointd {
 namespace {
@@ -227,22 +227,14 @@ TEST(LockMemoryDeathTest, LocksWhenPermitted) {
   EXPECT_EXIT(std::exit(lock_memory(RealtimePolicy::enforce) ? 1 : 0), ::testing::ExitedWithCode(0), "");
 }
 
+// A regular file stands in for the device: what is written to it, and how long it stays open.
 class CpuDmaLatencyRequestTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char path[] = "/tmp/jointd-dma-latency-XXXXXX";
-    const int fd = mkstemp(path);
-    ASSERT_GE(fd, 0);
-    close(fd);
-    path_ = path;
-  }
-  void TearDown() override { std::filesystem::remove(path_); }
-
   std::int32_t written_value() const {
-    std::ifstream file(path_, std::ios::binary);
+    std::ifstream in(file_.path(), std::ios::binary);
     std::int32_t value = -1;
-    file.read(reinterpret_cast<char*>(&value), sizeof value);
-    EXPECT_EQ(file.gcount(), static_cast<std::streamsize>(sizeof value));
+    in.read(reinterpret_cast<char*>(&value), sizeof value);
+    EXPECT_EQ(in.gcount(), static_cast<std::streamsize>(sizeof value));
     return value;
   }
 
@@ -251,17 +243,17 @@ class CpuDmaLatencyRequestTest : public ::testing::Test {
     int count = 0;
     for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd")) {
       std::error_code error;
-      if (std::filesystem::read_symlink(fd.path(), error) == path_) ++count;
+      if (std::filesystem::read_symlink(fd.path(), error) == file_.path()) ++count;
     }
     return count;
   }
 
-  std::filesystem::path path_;
+  const test::TempFile file_{"cpu_dma_latency", ""};
 };
 
 TEST_F(CpuDmaLatencyRequestTest, WritesTheBinaryValueAndHoldsTheFileOpen) {
   {
-    const CpuDmaLatencyRequest request(std::chrono::microseconds{0}, path_.string());
+    const CpuDmaLatencyRequest request(std::chrono::microseconds{0}, file_.path());
     EXPECT_TRUE(request.active());
     EXPECT_FALSE(request.shortfall());
     EXPECT_EQ(written_value(), 0);
@@ -271,7 +263,7 @@ TEST_F(CpuDmaLatencyRequestTest, WritesTheBinaryValueAndHoldsTheFileOpen) {
 }
 
 TEST_F(CpuDmaLatencyRequestTest, WritesOtherLatencies) {
-  const CpuDmaLatencyRequest request(std::chrono::microseconds{25}, path_.string());
+  const CpuDmaLatencyRequest request(std::chrono::microseconds{25}, file_.path());
   EXPECT_EQ(written_value(), 25);
 }
 

@@ -12,7 +12,7 @@ namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::NotifySocket;
+using test::NotifySocket;
 
 constexpr auto kWait = 5s;  // only reached if a message is missing
 

@@ -14,7 +14,7 @@ namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::NotifySocket;
+using test::NotifySocket;
 
 constexpr auto kCheckPeriod = 10ms;
 constexpr auto kWait = 5s;  // only reached if the expected event does not happen

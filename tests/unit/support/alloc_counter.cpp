@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <new>
 
-namespace jointd::testing {
+namespace jointd::test {
 
 namespace {
 
@@ -63,12 +63,12 @@ AllocationCounts stop_counting_allocations() noexcept {
   return counts;
 }
 
-}  // namespace jointd::testing
+}  // namespace jointd::test
 
-using jointd::testing::allocate;
-using jointd::testing::allocate_aligned;
-using jointd::testing::allocate_nothrow;
-using jointd::testing::deallocate;
+using jointd::test::allocate;
+using jointd::test::allocate_aligned;
+using jointd::test::allocate_nothrow;
+using jointd::test::deallocate;
 
 void* operator new(std::size_t bytes) { return allocate(bytes); }
 void* operator new[](std::size_t bytes) { return allocate(bytes); }

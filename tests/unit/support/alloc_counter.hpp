@@ -15,7 +15,7 @@
 
 #include <cstddef>
 
-namespace jointd::testing {
+namespace jointd::test {
 
 struct AllocationCounts {
   std::size_t allocations = 0;    ///< operator new calls, of any variant
@@ -27,4 +27,4 @@ void start_counting_allocations() noexcept;
 /// Stops counting on the calling thread and returns the counts since the start.
 AllocationCounts stop_counting_allocations() noexcept;
 
-}  // namespace jointd::testing
+}  // namespace jointd::test

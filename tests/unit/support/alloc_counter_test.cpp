@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace jointd::testing {
+namespace jointd::test {
 namespace {
 
 // Keeps the optimiser from removing a new/delete pair (which C++14 allows it to elide).
@@ -81,4 +81,4 @@ TEST(AllocCounter, IgnoresOtherThreads) {
 }
 
 }  // namespace
-}  // namespace jointd::testing
+}  // namespace jointd::test

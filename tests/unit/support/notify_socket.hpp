@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace jointd::testing {
+namespace jointd::test {
 
 class NotifySocket {
  public:
@@ -71,4 +71,4 @@ class NotifySocket {
   std::string name_;
 };
 
-}  // namespace jointd::testing
+}  // namespace jointd::test
