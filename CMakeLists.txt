@@ -49,3 +49,10 @@ add_subdirectory(tests)
 if(JOINTD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The service: unit, its user, the CPU-latency udev rule, and the example config (never
+# overwritten by packaging, see issue 7). With CMAKE_INSTALL_PREFIX=/usr, SYSCONFDIR is /etc.
+install(FILES systemd/jointd.service DESTINATION lib/systemd/system)
+install(FILES systemd/jointd.sysusers DESTINATION lib/sysusers.d RENAME jointd.conf)
+install(FILES systemd/60-jointd-cpu-dma-latency.rules DESTINATION lib/udev/rules.d)
+install(FILES config/jointd.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/jointd)

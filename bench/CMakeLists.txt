@@ -5,3 +5,6 @@ target_link_libraries(bench_core PRIVATE jointd_core benchmark::benchmark jointd
 
 add_executable(bench_loop loop_bench.cpp)
 target_link_libraries(bench_loop PRIVATE jointd_loop benchmark::benchmark benchmark::benchmark_main jointd_warnings)
+
+add_executable(bench_tick tick_bench.cpp)
+target_link_libraries(bench_tick PRIVATE jointd_hal benchmark::benchmark benchmark::benchmark_main jointd_warnings)

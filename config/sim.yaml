@@ -24,7 +24,7 @@ telemetry:
 backend: sim                   # the in-process plant (lock-step: one control period per tick)
 sim:
   delay_ticks: 0               # command delay of the simulated drive; 1 is what CANopen has
-  plant_substeps: 10           # RK4 steps per control period
+  plant_substeps: 2            # RK4 steps per control period (2 and 10 agree to 1e-15 rad here)
 
 joints:
   - name: shoulder
