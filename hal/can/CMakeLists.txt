@@ -1,0 +1,19 @@
+# The CAN backend's foundation: the CANopen / CiA 402 codec (pure, no I/O) and the SocketCAN
+# socket. The CiA 402 master and the simulated drive build on it.
+add_library(jointd_can
+  frame.cpp
+  decode_status.cpp
+  nmt.cpp
+  sync.cpp
+  emcy.cpp
+  sdo.cpp
+  sdo_abort.cpp
+  pdo.cpp
+  cia402_state.cpp
+  bus_load.cpp
+  error_frame.cpp
+  can_socket.cpp
+)
+# Users include "hal/can/<header>.hpp": the include root is the project root.
+target_include_directories(jointd_can PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jointd_can PRIVATE jointd_warnings)

@@ -1,0 +1,239 @@
+#include "hal/can/can_socket.hpp"
+
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cassert>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hal/can/can_error.hpp"
+
+namespace jointd::can {
+namespace {
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+std::string hex(std::uint32_t value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%X", value);
+  return text;
+}
+
+/// The interface's IFF_* flags, asked on a throw-away AF_UNIX socket so that a down interface
+/// is reported as such even by a kernel without CAN. Precondition: a valid interface name.
+short interface_flags(const std::string& interface) {
+  ifreq request{};
+  std::memcpy(request.ifr_name, interface.c_str(), interface.size() + 1);
+  const int s = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  const int result = s < 0 ? -1 : ::ioctl(s, SIOCGIFFLAGS, &request);
+  const int err = errno;
+  if (s >= 0) ::close(s);
+  if (result < 0) {
+    throw CanError("cannot read the state of CAN interface '" + interface + "': " + errno_text(err));
+  }
+  return request.ifr_flags;
+}
+
+/// The interface's index, once it is known to exist and to be up.
+int usable_interface_index(const std::string& interface) {
+  if (interface.empty() || interface.size() >= IFNAMSIZ) {
+    throw CanError("CAN interface name '" + interface + "' is not a valid interface name (1 to " +
+                   std::to_string(IFNAMSIZ - 1) + " characters)");
+  }
+  const unsigned index = ::if_nametoindex(interface.c_str());
+  if (index == 0) {
+    throw CanError("CAN interface '" + interface + "' does not exist (" + errno_text(errno) +
+                   "); a virtual one is made with: ip link add dev " + interface +
+                   " type vcan && ip link set up " + interface);
+  }
+  if ((interface_flags(interface) & IFF_UP) == 0) {
+    throw CanError("CAN interface '" + interface + "' is down; bring it up with: ip link set up " +
+                   interface + " (a real controller also needs its bitrate: ip link set " +
+                   interface + " up type can bitrate 1000000)");
+  }
+  return static_cast<int>(index);
+}
+
+std::vector<can_filter> exact_filters(const std::string& interface,
+                                      std::span<const std::uint16_t> cob_ids) {
+  if (cob_ids.size() > CAN_RAW_FILTER_MAX) {
+    throw CanError("too many COB-IDs for CAN interface '" + interface + "': " +
+                   std::to_string(cob_ids.size()) + " (at most " +
+                   std::to_string(CAN_RAW_FILTER_MAX) + ")");
+  }
+  std::vector<can_filter> filters;
+  filters.reserve(cob_ids.size());
+  for (const std::uint16_t id : cob_ids) {
+    if (id > kMaxCobId) {
+      throw CanError("COB-ID " + hex(id) + " for CAN interface '" + interface +
+                     "' is not an 11-bit identifier (at most " + hex(kMaxCobId) + ")");
+    }
+    // The EFF and RTR bits in the mask make the filter match only 11-bit data frames.
+    filters.push_back({.can_id = id, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  }
+  return filters;
+}
+
+can_frame to_can_frame(const Frame& frame) noexcept {
+  assert(frame.cob_id <= kMaxCobId && frame.dlc <= kMaxDataBytes);
+  can_frame cf{};
+  cf.can_id = frame.cob_id & CAN_SFF_MASK;
+  cf.len = frame.dlc;
+  std::memcpy(cf.data, frame.data.data(), frame.dlc);
+  return cf;
+}
+
+/// std::nullopt for anything but a classic 11-bit data frame.
+std::optional<Frame> from_can_frame(const can_frame& cf) noexcept {
+  if ((cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0 || cf.len > kMaxDataBytes) {
+    return std::nullopt;
+  }
+  Frame frame{.cob_id = static_cast<std::uint16_t>(cf.can_id & CAN_SFF_MASK), .dlc = cf.len};
+  std::memcpy(frame.data.data(), cf.data, cf.len);  // the rest stays zero, see Frame::data
+  return frame;
+}
+
+timespec to_timespec(CanSocket::Clock::duration d) noexcept {
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d - s);
+  return timespec{.tv_sec = static_cast<time_t>(s.count()), .tv_nsec = static_cast<long>(ns.count())};
+}
+
+}  // namespace
+
+CanSocket::CanSocket(int fd, std::string name) noexcept : fd_(fd), name_(std::move(name)) {}
+
+CanSocket CanSocket::open(const std::string& interface, std::span<const std::uint16_t> cob_ids) {
+  const int index = usable_interface_index(interface);
+  const std::vector<can_filter> filters = exact_filters(interface, cob_ids);
+
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    const int err = errno;
+    throw CanError("cannot open a CAN_RAW socket for '" + interface + "': " + errno_text(err) +
+                   (err == EAFNOSUPPORT
+                        ? " (this kernel has no CAN support: load the can and can-raw modules, "
+                          "or run the command through tests/hil/with-vcan)"
+                        : ""));
+  }
+  CanSocket owner(fd, interface);  // closes fd when a step below throws
+
+  const auto filter_bytes = static_cast<socklen_t>(filters.size() * sizeof(can_filter));
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(), filter_bytes) < 0) {
+    throw CanError("cannot set the receive filter on '" + interface + "': " + errno_text(errno));
+  }
+  const can_err_mask_t error_classes = kErrorClasses;
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_classes, sizeof error_classes) <
+      0) {
+    throw CanError("cannot set the error filter on '" + interface + "': " + errno_text(errno));
+  }
+  sockaddr_can address{};
+  address.can_family = AF_CAN;
+  address.can_ifindex = index;
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) < 0) {
+    throw CanError("cannot bind a CAN_RAW socket to '" + interface + "': " + errno_text(errno) +
+                   " (is it a CAN interface?)");
+  }
+  return owner;
+}
+
+CanSocket CanSocket::adopt(int fd, std::string name) {
+  if (fd < 0) throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
+  return CanSocket(fd, std::move(name));
+}
+
+CanSocket::CanSocket(CanSocket&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)),
+      name_(std::move(other.name_)),
+      stats_(other.stats_),
+      last_errno_(other.last_errno_) {}
+
+CanSocket& CanSocket::operator=(CanSocket&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = std::exchange(other.fd_, -1);
+    name_ = std::move(other.name_);
+    stats_ = other.stats_;
+    last_errno_ = other.last_errno_;
+  }
+  return *this;
+}
+
+CanSocket::~CanSocket() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+TxStatus CanSocket::send(const Frame& frame) noexcept {
+  const can_frame cf = to_can_frame(frame);
+  for (;;) {
+    // MSG_DONTWAIT instead of O_NONBLOCK: never blocks, whatever the fd's flags (adopted fds);
+    // MSG_NOSIGNAL: a closed socketpair peer is an EPIPE status, not a SIGPIPE.
+    const ssize_t n = ::send(fd_, &cf, sizeof cf, MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (n == static_cast<ssize_t>(sizeof cf)) {
+      ++stats_.tx_frames;
+      return TxStatus::sent;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
+      last_errno_ = errno;
+      ++stats_.tx_queue_full;
+      return TxStatus::queue_full;
+    }
+    last_errno_ = n < 0 ? errno : EMSGSIZE;  // a datagram socket sends all or nothing
+    ++stats_.tx_failed;
+    return TxStatus::failed;
+  }
+}
+
+Received CanSocket::receive(Clock::time_point deadline) noexcept {
+  for (;;) {
+    can_frame cf;
+    const ssize_t n = ::recv(fd_, &cf, sizeof cf, MSG_DONTWAIT);
+    if (n == static_cast<ssize_t>(sizeof cf)) {
+      if ((cf.can_id & CAN_ERR_FLAG) != 0) {
+        ++stats_.rx_error_frames;
+        return Received{.status = RxStatus::error_frame, .error = decode_error_frame(cf)};
+      }
+      if (const std::optional<Frame> frame = from_can_frame(cf)) {
+        ++stats_.rx_frames;
+        return Received{.status = RxStatus::frame, .frame = *frame};
+      }
+      ++stats_.rx_ignored;
+      continue;
+    }
+    if (n > 0) {  // a record of another size (CAN FD frames are not enabled on this socket)
+      ++stats_.rx_ignored;
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) {
+      last_errno_ = n == 0 ? 0 : errno;  // 0: end of stream, the peer of an adopted fd closed
+      ++stats_.rx_failed;
+      return Received{.status = RxStatus::failed};
+    }
+
+    // Nothing queued: wait for the rest of the budget. ppoll takes a relative timeout, so it is
+    // recomputed from the monotonic clock on every pass; an early wake-up just loops.
+    const Clock::time_point now = Clock::now();
+    if (now >= deadline) return Received{.status = RxStatus::timeout};
+    const timespec budget = to_timespec(deadline - now);
+    pollfd wait_for{.fd = fd_, .events = POLLIN, .revents = 0};
+    if (::ppoll(&wait_for, 1, &budget, nullptr) < 0 && errno != EINTR) {
+      last_errno_ = errno;
+      ++stats_.rx_failed;
+      return Received{.status = RxStatus::failed};
+    }
+  }
+}
+
+}  // namespace jointd::can

@@ -1,0 +1,105 @@
+#pragma once
+// A SocketCAN CAN_RAW socket bound to one interface, filtered to the COB-IDs its user reads.
+//
+// Lifecycle: open() (or adopt()) at start-up, not real-time, throws CanError with a message that
+// says what to do. After that, send(), receive() and stats() are noexcept, allocation-free and
+// real-time safe: trouble comes back as a status value, never as an exception or a log line.
+// One thread uses a socket at a time.
+//
+// I/O never blocks on the socket: a full transmit queue (ENOBUFS from the device queue, EAGAIN
+// from the socket buffer) is counted and reported, never waited on; receive() waits at most until
+// the caller's deadline.
+
+#include <linux/can/error.h>
+
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "hal/can/error_frame.hpp"
+#include "hal/can/frame.hpp"
+
+namespace jointd::can {
+
+enum class TxStatus : std::uint8_t {
+  sent,
+  queue_full,  ///< ENOBUFS or EAGAIN: dropped and counted; the bus is overloaded or off
+  failed,      ///< any other error (see last_errno()); the socket is unusable
+};
+
+enum class RxStatus : std::uint8_t {
+  frame,        ///< Received::frame holds a data frame that passed the filter
+  error_frame,  ///< Received::error holds what the controller reported
+  timeout,      ///< nothing arrived before the deadline
+  failed,       ///< the socket is broken (see last_errno(); 0: the peer of an adopted fd closed)
+};
+
+struct Received {
+  RxStatus status = RxStatus::timeout;
+  Frame frame{};       ///< status == frame only
+  ErrorFrame error{};  ///< status == error_frame only
+};
+
+/// Running totals since open; a tick reads them to report trouble without logging.
+struct SocketStats {
+  std::uint64_t tx_frames = 0;
+  std::uint64_t tx_queue_full = 0;
+  std::uint64_t tx_failed = 0;
+  std::uint64_t rx_frames = 0;
+  std::uint64_t rx_error_frames = 0;
+  /// Records that are no classic 11-bit data frame (29-bit, RTR, wrong size): skipped.
+  std::uint64_t rx_ignored = 0;
+  std::uint64_t rx_failed = 0;
+};
+
+class CanSocket {
+ public:
+  using Clock = std::chrono::steady_clock;  ///< CLOCK_MONOTONIC on Linux
+
+  /// Error classes delivered as error frames (CAN_RAW_ERR_FILTER): what the master acts on.
+  /// Arbitration, protocol, bus and ACK errors are left out: on a broken bus they come with
+  /// every frame and would flood the loop; their effect shows as tx_queue_full and bus-off.
+  static constexpr std::uint32_t kErrorClasses =
+      CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
+
+  /// Opens a CAN_RAW socket on `interface` that receives exactly the classic data frames whose
+  /// 11-bit identifier is listed in `cob_ids` (none if empty) and the error frames of
+  /// kErrorClasses; own frames are not received back. Throws CanError when the interface does
+  /// not exist or is down, the kernel has no CAN, a COB-ID is not 11-bit, or binding fails.
+  static CanSocket open(const std::string& interface, std::span<const std::uint16_t> cob_ids);
+
+  /// Takes ownership of a connected datagram socket whose records are `struct can_frame`, e.g.
+  /// one end of socketpair(AF_UNIX, SOCK_SEQPACKET): for tests and fakes without CAN. No kernel
+  /// filtering happens on it. `name` appears in messages. Throws CanError if fd < 0.
+  static CanSocket adopt(int fd, std::string name);
+
+  CanSocket(CanSocket&& other) noexcept;
+  CanSocket& operator=(CanSocket&& other) noexcept;
+  CanSocket(const CanSocket&) = delete;
+  CanSocket& operator=(const CanSocket&) = delete;
+  ~CanSocket();
+
+  /// Queues one frame without waiting. Precondition: frame.cob_id <= kMaxCobId,
+  /// frame.dlc <= kMaxDataBytes.
+  TxStatus send(const Frame& frame) noexcept;
+
+  /// The next frame or error frame, waiting (poll) until `deadline` at the latest. A deadline
+  /// in the past still returns what is already queued, so it also drains without waiting.
+  Received receive(Clock::time_point deadline) noexcept;
+
+  const SocketStats& stats() const noexcept { return stats_; }
+  /// errno of the most recent queue_full or failed status.
+  int last_errno() const noexcept { return last_errno_; }
+  const std::string& name() const noexcept { return name_; }
+
+ private:
+  CanSocket(int fd, std::string name) noexcept;
+
+  int fd_ = -1;
+  std::string name_;
+  SocketStats stats_;
+  int last_errno_ = 0;
+};
+
+}  // namespace jointd::can

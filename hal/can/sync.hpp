@@ -1,0 +1,15 @@
+#pragma once
+// SYNC (CiA 301): the empty frame on 0x080 that starts every cycle. The drive samples its state
+// and sends its TPDOs on it, and applies the RPDO received after SYNC k at SYNC k+1.
+// Real-time safe.
+
+#include "hal/can/decode_status.hpp"
+#include "hal/can/frame.hpp"
+
+namespace jointd::can {
+
+Frame encode_sync() noexcept;
+/// ok only for an empty frame on 0x080 (the optional SYNC counter byte is not used here).
+DecodeStatus decode_sync(const Frame& frame) noexcept;
+
+}  // namespace jointd::can
