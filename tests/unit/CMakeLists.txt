@@ -12,3 +12,4 @@ jointd_unit_test(core_tests
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
   LIBS jointd_core)
+add_subdirectory(can)
