@@ -10,3 +10,4 @@ function(jointd_unit_test name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(hil)
