@@ -39,7 +39,8 @@ short interface_flags(const std::string& interface) {
   const int err = errno;
   if (s >= 0) ::close(s);
   if (result < 0) {
-    throw CanError("cannot read the state of CAN interface '" + interface + "': " + errno_text(err));
+    throw CanError("cannot read the state of CAN interface '" + interface +
+                   "': " + errno_text(err));
   }
   return request.ifr_flags;
 }
@@ -67,8 +68,8 @@ int usable_interface_index(const std::string& interface) {
 std::vector<can_filter> exact_filters(const std::string& interface,
                                       std::span<const std::uint16_t> cob_ids) {
   if (cob_ids.size() > CAN_RAW_FILTER_MAX) {
-    throw CanError("too many COB-IDs for CAN interface '" + interface + "': " +
-                   std::to_string(cob_ids.size()) + " (at most " +
+    throw CanError("too many COB-IDs for CAN interface '" + interface +
+                   "': " + std::to_string(cob_ids.size()) + " (at most " +
                    std::to_string(CAN_RAW_FILTER_MAX) + ")");
   }
   std::vector<can_filter> filters;
@@ -106,7 +107,8 @@ std::optional<Frame> from_can_frame(const can_frame& cf) noexcept {
 timespec to_timespec(CanSocket::Clock::duration d) noexcept {
   const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d - s);
-  return timespec{.tv_sec = static_cast<time_t>(s.count()), .tv_nsec = static_cast<long>(ns.count())};
+  return timespec{.tv_sec = static_cast<time_t>(s.count()),
+                  .tv_nsec = static_cast<long>(ns.count())};
 }
 
 }  // namespace
@@ -133,8 +135,7 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
     throw CanError("cannot set the receive filter on '" + interface + "': " + errno_text(errno));
   }
   const can_err_mask_t error_classes = kErrorClasses;
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_classes, sizeof error_classes) <
-      0) {
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_classes, sizeof error_classes) < 0) {
     throw CanError("cannot set the error filter on '" + interface + "': " + errno_text(errno));
   }
   sockaddr_can address{};
@@ -148,7 +149,8 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
 }
 
 CanSocket CanSocket::adopt(int fd, std::string name) {
-  if (fd < 0) throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
+  if (fd < 0)
+    throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
   return CanSocket(fd, std::move(name));
 }
 

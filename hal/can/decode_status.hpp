@@ -45,8 +45,14 @@ class Decoded {
   constexpr DecodeStatus status() const noexcept { return status_; }
 
   /// Preconditions: has_value().
-  constexpr const T& operator*() const noexcept { assert(has_value()); return value_; }
-  constexpr const T* operator->() const noexcept { assert(has_value()); return &value_; }
+  constexpr const T& operator*() const noexcept {
+    assert(has_value());
+    return value_;
+  }
+  constexpr const T* operator->() const noexcept {
+    assert(has_value());
+    return &value_;
+  }
 
  private:
   T value_{};

@@ -11,7 +11,8 @@ Frame encode_rpdo1(NodeId node, const Rpdo1& pdo) noexcept {
 }
 
 Decoded<Rpdo1> decode_rpdo1(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, rpdo1_cob_id(node), kRpdo1Dlc); s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, rpdo1_cob_id(node), kRpdo1Dlc);
+      s != DecodeStatus::ok) {
     return s;
   }
   return Rpdo1{.controlword = load_le<std::uint16_t>(frame.data, 0),
@@ -27,7 +28,8 @@ Frame encode_tpdo1(NodeId node, const Tpdo1& pdo) noexcept {
 }
 
 Decoded<Tpdo1> decode_tpdo1(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, tpdo1_cob_id(node), kTpdo1Dlc); s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, tpdo1_cob_id(node), kTpdo1Dlc);
+      s != DecodeStatus::ok) {
     return s;
   }
   return Tpdo1{.statusword = load_le<std::uint16_t>(frame.data, 0),
@@ -43,7 +45,8 @@ Frame encode_tpdo2(NodeId node, const Tpdo2& pdo) noexcept {
 }
 
 Decoded<Tpdo2> decode_tpdo2(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, tpdo2_cob_id(node), kTpdo2Dlc); s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, tpdo2_cob_id(node), kTpdo2Dlc);
+      s != DecodeStatus::ok) {
     return s;
   }
   return Tpdo2{.velocity_actual_inc_s = load_le<std::int32_t>(frame.data, 0),

@@ -27,8 +27,8 @@ struct Rpdo1 {
 /// Drive → master, sampled at SYNC.
 struct Tpdo1 {
   std::uint16_t statusword = 0;
-  std::int32_t position_actual_inc = 0;      ///< encoder increments
-  std::int16_t torque_actual_permille = 0;   ///< ‰ of motor rated torque (0x6076)
+  std::int32_t position_actual_inc = 0;     ///< encoder increments
+  std::int16_t torque_actual_permille = 0;  ///< ‰ of motor rated torque (0x6076)
   friend bool operator==(const Tpdo1&, const Tpdo1&) = default;
 };
 

@@ -60,7 +60,8 @@ Frame encode_sdo_write_request(NodeId node, ObjectAddress object, SdoData data) 
 }
 
 Decoded<SdoResponse> decode_sdo_response(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, sdo_response_cob_id(node), 8); s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, sdo_response_cob_id(node), 8);
+      s != DecodeStatus::ok) {
     return s;
   }
   const std::uint8_t command = frame.data[0];
@@ -80,7 +81,8 @@ Decoded<SdoResponse> decode_sdo_response(NodeId node, const Frame& frame) noexce
 }
 
 Decoded<SdoRequest> decode_sdo_request(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, sdo_request_cob_id(node), 8); s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, sdo_request_cob_id(node), 8);
+      s != DecodeStatus::ok) {
     return s;
   }
   const std::uint8_t command = frame.data[0];

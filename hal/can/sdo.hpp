@@ -40,7 +40,8 @@ class SdoData {
   template <std::integral T>
     requires(sizeof(T) <= 4)
   static constexpr SdoData of(T value) noexcept {
-    return SdoData(static_cast<std::make_unsigned_t<T>>(value), static_cast<std::uint8_t>(sizeof(T)));
+    return SdoData(static_cast<std::make_unsigned_t<T>>(value),
+                   static_cast<std::uint8_t>(sizeof(T)));
   }
   /// Precondition: 1 <= size_bytes <= 4. Bits above size_bytes are dropped.
   static constexpr SdoData of_raw(std::uint32_t value, std::uint8_t size_bytes) noexcept {

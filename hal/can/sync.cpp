@@ -6,8 +6,6 @@ namespace jointd::can {
 
 Frame encode_sync() noexcept { return Frame{.cob_id = kSyncCobId, .dlc = 0}; }
 
-DecodeStatus decode_sync(const Frame& frame) noexcept {
-  return check_frame(frame, kSyncCobId, 0);
-}
+DecodeStatus decode_sync(const Frame& frame) noexcept { return check_frame(frame, kSyncCobId, 0); }
 
 }  // namespace jointd::can

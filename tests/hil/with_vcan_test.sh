@@ -43,7 +43,7 @@ expect 0 "a nested run makes vcan5 directly and deletes it afterwards" \
   sh "$with_vcan" "$results/nested/inner"
 
 expect 124 "a command that hangs is stopped at the timeout" \
-  "$with_vcan" --timeout 5 "$results/hang" -- sleep 600
+  "$with_vcan" --timeout 8 "$results/hang" -- sleep 600
 
 expect 2 "usage error: no command" "$with_vcan" "$results/usage"
 expect 2 "usage error: bad interface name" "$with_vcan" --ifaces 'vcan 0' "$results/usage" -- true

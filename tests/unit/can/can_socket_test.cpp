@@ -29,8 +29,8 @@ namespace jointd::can {
 namespace {
 
 using namespace std::chrono_literals;
-using ::testing::HasSubstr;
 using test::frame;
+using ::testing::HasSubstr;
 
 /// One end adopted as a CanSocket, the other kept raw to play the bus.
 class CanSocketOnSocketpair : public ::testing::Test {
@@ -121,7 +121,8 @@ TEST_F(CanSocketOnSocketpair, FrameArrivingDuringTheWaitEndsIt) {
 TEST_F(CanSocketOnSocketpair, ErrorFramesAreDecodedAndCounted) {
   can_frame bus_off = raw(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0});
   put_on_bus(bus_off);
-  can_frame passive = raw(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 0, 0});
+  can_frame passive =
+      raw(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 0, 0});
   put_on_bus(passive);
 
   const Received first = socket_->receive(in(1s));
@@ -137,7 +138,7 @@ TEST_F(CanSocketOnSocketpair, ErrorFramesAreDecodedAndCounted) {
 
 TEST_F(CanSocketOnSocketpair, SkipsWhatIsNoClassic11BitDataFrame) {
   put_on_bus(raw(CAN_EFF_FLAG | 0x12345, {1}));  // 29-bit identifier
-  put_on_bus(raw(CAN_RTR_FLAG | 0x181, {}));    // remote request
+  put_on_bus(raw(CAN_RTR_FLAG | 0x181, {}));     // remote request
   const std::array<std::uint8_t, 8> short_record{};
   ASSERT_EQ(::send(bus_, short_record.data(), short_record.size(), 0), 8);
   put_on_bus(raw(0x181, {9}));
@@ -200,7 +201,8 @@ TEST(CanSocketOpen, MissingInterfaceSaysHowToMakeOne) {
 
 TEST(CanSocketOpen, RejectsInvalidNames) {
   EXPECT_THAT(open_error(""), HasSubstr("is not a valid interface name"));
-  EXPECT_THAT(open_error("a-name-longer-than-ifnamsiz"), HasSubstr("is not a valid interface name"));
+  EXPECT_THAT(open_error("a-name-longer-than-ifnamsiz"),
+              HasSubstr("is not a valid interface name"));
 }
 
 TEST(CanSocketOpen, RejectsIdentifiersAbove11Bits) {

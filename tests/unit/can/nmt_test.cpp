@@ -58,8 +58,8 @@ TEST(Heartbeat, EncodesEveryState) {
 }
 
 TEST(Heartbeat, DecodesEveryState) {
-  for (const NmtState s : {NmtState::boot_up, NmtState::stopped, NmtState::operational,
-                           NmtState::pre_operational}) {
+  for (const NmtState s :
+       {NmtState::boot_up, NmtState::stopped, NmtState::operational, NmtState::pre_operational}) {
     const Decoded<NmtState> d = decode_heartbeat(kNode3, encode_heartbeat(kNode3, s));
     ASSERT_TRUE(d);
     EXPECT_EQ(*d, s);
@@ -69,8 +69,7 @@ TEST(Heartbeat, DecodesEveryState) {
 TEST(Heartbeat, RejectsMalformedFrames) {
   EXPECT_EQ(decode_heartbeat(kNode3, frame(0x701, {0x05})).status(), DecodeStatus::wrong_cob_id);
   EXPECT_EQ(decode_heartbeat(kNode3, frame(0x703, {})).status(), DecodeStatus::wrong_dlc);
-  EXPECT_EQ(decode_heartbeat(kNode3, frame(0x703, {0x05, 0x00})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_heartbeat(kNode3, frame(0x703, {0x05, 0x00})).status(), DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_heartbeat(kNode3, frame(0x703, {0x01})).status(), DecodeStatus::unknown_state);
   // Node guarding's toggle bit (bit 7) has no place in a heartbeat.
   EXPECT_EQ(decode_heartbeat(kNode3, frame(0x703, {0x85})).status(), DecodeStatus::unknown_state);

@@ -25,15 +25,16 @@ TEST(Tpdo1, StatuswordPositionTorqueLittleEndian) {
                                   .position_actual_inc = 0x12345678,
                                   .torque_actual_permille = 0x0102}),
             frame(0x181, {0x37, 0x06, 0x78, 0x56, 0x34, 0x12, 0x02, 0x01}));
-  EXPECT_EQ(encode_tpdo1(kNode1, {.statusword = 0x0237,
-                                  .position_actual_inc = -2,
-                                  .torque_actual_permille = -1}),
-            frame(0x181, {0x37, 0x02, 0xFE, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
+  EXPECT_EQ(
+      encode_tpdo1(kNode1,
+                   {.statusword = 0x0237, .position_actual_inc = -2, .torque_actual_permille = -1}),
+      frame(0x181, {0x37, 0x02, 0xFE, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}));
 }
 
 TEST(Tpdo2, VelocityThenModeDisplay) {
-  EXPECT_EQ(encode_tpdo2(kNode1, {.velocity_actual_inc_s = -1000, .modes_of_operation_display = 10}),
-            frame(0x281, {0x18, 0xFC, 0xFF, 0xFF, 0x0A}));
+  EXPECT_EQ(
+      encode_tpdo2(kNode1, {.velocity_actual_inc_s = -1000, .modes_of_operation_display = 10}),
+      frame(0x281, {0x18, 0xFC, 0xFF, 0xFF, 0x0A}));
 }
 
 TEST(Pdo, DecodesHandWrittenBytes) {
@@ -58,7 +59,8 @@ TEST(Pdo, DecodesHandWrittenBytes) {
 TEST(Pdo, RoundTrips) {
   const NodeId n = *NodeId::from(42);
   const Rpdo1 r{.controlword = 0x1234, .target_torque_permille = -32768};
-  const Tpdo1 t1{.statusword = 0xFFFF, .position_actual_inc = -123456789, .torque_actual_permille = 32767};
+  const Tpdo1 t1{
+      .statusword = 0xFFFF, .position_actual_inc = -123456789, .torque_actual_permille = 32767};
   const Tpdo2 t2{.velocity_actual_inc_s = 987654, .modes_of_operation_display = 10};
   EXPECT_EQ(*decode_rpdo1(n, encode_rpdo1(n, r)), r);
   EXPECT_EQ(*decode_tpdo1(n, encode_tpdo1(n, t1)), t1);
@@ -66,7 +68,8 @@ TEST(Pdo, RoundTrips) {
 }
 
 TEST(Pdo, RejectsWrongLengthAndWrongObject) {
-  EXPECT_EQ(decode_rpdo1(kNode1, frame(0x201, {0x0F, 0x00, 0x00})).status(), DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_rpdo1(kNode1, frame(0x201, {0x0F, 0x00, 0x00})).status(),
+            DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_rpdo1(kNode1, frame(0x201, {0, 0, 0, 0, 0, 0, 0, 0})).status(),
             DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_tpdo1(kNode1, frame(0x181, {0, 0, 0, 0, 0, 0, 0})).status(),

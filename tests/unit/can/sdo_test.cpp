@@ -20,8 +20,9 @@ TEST(SdoClient, WriteRequestCommandByteFollowsTheDataSize) {
                                      SdoData::of(cia402::kModeCyclicSynchronousTorque)),
             frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00}));
   // 2 bytes → 0x2B: the controlword 0x000F.
-  EXPECT_EQ(encode_sdo_write_request(kNode1, cia402::kControlword, SdoData::of<std::uint16_t>(0x000F)),
-            frame(0x601, {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00}));
+  EXPECT_EQ(
+      encode_sdo_write_request(kNode1, cia402::kControlword, SdoData::of<std::uint16_t>(0x000F)),
+      frame(0x601, {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00}));
   // 3 bytes → 0x27.
   EXPECT_EQ(encode_sdo_write_request(kNode1, {0x2000, 0x01}, SdoData::of_raw(0x123456, 3)),
             frame(0x601, {0x27, 0x00, 0x20, 0x01, 0x56, 0x34, 0x12, 0x00}));
@@ -43,13 +44,14 @@ TEST(SdoClient, ReadRequestIs0x40WithZeroData) {
 }
 
 TEST(SdoServer, ReadResponseCommandByteFollowsTheDataSize) {
-  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kMotorRatedTorque,
-                                     SdoData::of<std::uint32_t>(5000)),
-            frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x88, 0x13, 0x00, 0x00}));
+  EXPECT_EQ(
+      encode_sdo_read_response(kNode1, cia402::kMotorRatedTorque, SdoData::of<std::uint32_t>(5000)),
+      frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x88, 0x13, 0x00, 0x00}));
   EXPECT_EQ(encode_sdo_read_response(kNode1, {0x2000, 0x01}, SdoData::of_raw(0xABCDEF, 3)),
             frame(0x581, {0x47, 0x00, 0x20, 0x01, 0xEF, 0xCD, 0xAB, 0x00}));
-  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kStatusword, SdoData::of<std::uint16_t>(0x0237)),
-            frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02, 0x00, 0x00}));
+  EXPECT_EQ(
+      encode_sdo_read_response(kNode1, cia402::kStatusword, SdoData::of<std::uint16_t>(0x0237)),
+      frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02, 0x00, 0x00}));
   EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kModesOfOperationDisplay,
                                      SdoData::of<std::int8_t>(10)),
             frame(0x581, {0x4F, 0x61, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00}));
@@ -127,7 +129,8 @@ TEST(SdoClient, RejectsMalformedResponses) {
             DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {})).status(), DecodeStatus::wrong_dlc);
   // Expedited without size (0x42), segmented upload (0x41), a request byte (0x40), nonsense.
-  for (const std::uint8_t cs : std::initializer_list<std::uint8_t>{0x42, 0x41, 0x40, 0x23, 0x00, 0xFF}) {
+  for (const std::uint8_t cs :
+       std::initializer_list<std::uint8_t>{0x42, 0x41, 0x40, 0x23, 0x00, 0xFF}) {
     EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {cs, 0, 0, 0, 0, 0, 0, 0})).status(),
               DecodeStatus::unknown_command)
         << "command specifier " << int{cs};
