@@ -14,6 +14,7 @@ add_library(jointd_can
   error_frame.cpp
   can_socket.cpp
 )
-# Users include "hal/can/<header>.hpp": the include root is the project root.
+# Users include "hal/can/<header>.hpp": the include root is the project root. jointd_core brings
+# the loop's clock (loop/monotonic_clock.hpp), which CanSocket's deadlines use.
 target_include_directories(jointd_can PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jointd_can PRIVATE jointd_warnings)
+target_link_libraries(jointd_can PUBLIC jointd_core PRIVATE jointd_warnings)

@@ -104,13 +104,6 @@ std::optional<Frame> from_can_frame(const can_frame& cf) noexcept {
   return frame;
 }
 
-timespec to_timespec(CanSocket::Clock::duration d) noexcept {
-  const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d - s);
-  return timespec{.tv_sec = static_cast<time_t>(s.count()),
-                  .tv_nsec = static_cast<long>(ns.count())};
-}
-
 }  // namespace
 
 CanSocket::CanSocket(int fd, std::string name) noexcept : fd_(fd), name_(std::move(name)) {}
@@ -228,7 +221,8 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
     // recomputed from the monotonic clock on every pass; an early wake-up just loops.
     const Clock::time_point now = Clock::now();
     if (now >= deadline) return Received{.status = RxStatus::timeout};
-    const timespec budget = to_timespec(deadline - now);
+    // The remaining time converts to a timespec like a time point does.
+    const timespec budget = Clock::to_timespec(Clock::time_point{deadline - now});
     pollfd wait_for{.fd = fd_, .events = POLLIN, .revents = 0};
     if (::ppoll(&wait_for, 1, &budget, nullptr) < 0 && errno != EINTR) {
       last_errno_ = errno;

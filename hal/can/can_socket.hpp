@@ -12,13 +12,13 @@
 
 #include <linux/can/error.h>
 
-#include <chrono>
 #include <cstdint>
 #include <span>
 #include <string>
 
 #include "hal/can/error_frame.hpp"
 #include "hal/can/frame.hpp"
+#include "loop/monotonic_clock.hpp"
 
 namespace jointd::can {
 
@@ -55,7 +55,7 @@ struct SocketStats {
 
 class CanSocket {
  public:
-  using Clock = std::chrono::steady_clock;  ///< CLOCK_MONOTONIC on Linux
+  using Clock = MonotonicClock;  ///< the loop's clock, so its deadlines pass straight through
 
   /// Error classes delivered as error frames (CAN_RAW_ERR_FILTER): what the master acts on.
   /// Arbitration, protocol, bus and ACK errors are left out: on a broken bus they come with
