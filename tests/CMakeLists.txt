@@ -12,3 +12,4 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(daemon)
+add_subdirectory(hil)

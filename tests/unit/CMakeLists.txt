@@ -50,3 +50,5 @@ add_test(NAME systemd_unit_check_rejects_typos
 set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit)
 set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
                      PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")
+
+add_subdirectory(can)
