@@ -25,7 +25,7 @@ add_subdirectory(loop)
 
 # The daemon's orchestration: start-up, supervision, shutdown, logging.
 add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
-target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal spdlog::spdlog PkgConfig::SYSTEMD
+target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
                       PRIVATE jointd_warnings)
 
 add_executable(jointsim app/jointsim_main.cpp)

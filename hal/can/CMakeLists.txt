@@ -18,3 +18,7 @@ add_library(jointd_can
 # the loop's clock (loop/monotonic_clock.hpp), which CanSocket's deadlines use.
 target_include_directories(jointd_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jointd_can PUBLIC jointd_core PRIVATE jointd_warnings)
+
+# The CiA 402 master: jointd's JointBus on SocketCAN.
+add_library(jointd_cia402_master cia402_master.cpp sdo_client.cpp)
+target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE jointd_warnings)

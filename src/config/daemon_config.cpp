@@ -51,6 +51,31 @@ SimBackendSettings read_sim(YamlMap m) {
   return s;
 }
 
+CanBackendSettings read_can(YamlMap m) {
+  CanBackendSettings c;
+  c.interface = m.string("interface");
+  if (c.interface.empty() || c.interface.size() > 15) m.fail("interface", "expected an interface name of 1 to 15 characters");
+  c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
+  c.feedback_budget_s = m.number_or("feedback_budget_s", c.feedback_budget_s, {1e-5, 1.0});
+  c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
+  c.sdo_timeout_s = m.number_or("sdo_timeout_s", c.sdo_timeout_s, {0.001, 10.0});
+  c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
+  c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
+  c.stop = m.choice_or("stop", c.stop, {"quick_stop", "disable_voltage"});
+  c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
+  m.finish();
+  return c;
+}
+
+DriveSettings read_drive(YamlMap m) {
+  DriveSettings d;
+  d.node_id = static_cast<int>(m.integer("node_id", 1, 127));
+  d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
+  d.torque_limit_nm = m.number("torque_limit_nm", Range::positive());
+  m.finish();
+  return d;
+}
+
 }  // namespace
 
 std::size_t DaemonConfig::total_ticks() const { return run_ticks(to_sim_run(*this)); }
@@ -66,14 +91,17 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
-  root.choice("backend", {"sim"});
-  c.backend = Backend::sim;
-  if (root.has("sim")) c.sim = read_sim(root.map("sim"));
+  c.backend = root.choice("backend", {"sim", "can"}) == "can" ? Backend::can : Backend::sim;
+  if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
+  if (c.backend == Backend::can) c.can = read_can(root.map("can"));
+  const char* other = c.backend == Backend::can ? "sim" : "can";
+  if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
   YamlList joints = root.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   std::set<std::string> names;
+  std::set<int> node_ids;
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
@@ -82,7 +110,15 @@ DaemonConfig load_daemon_config(const std::string& path) {
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
-    joint.plant = read_pendulum(j.map("plant"));
+    if (c.backend == Backend::sim) {
+      joint.plant = read_pendulum(j.map("plant"));
+      if (j.has("drive")) j.fail("drive", "only for backend can");
+    } else {
+      joint.drive = read_drive(j.map("drive"));
+      if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
+      if (!node_ids.insert(joint.drive.node_id).second)
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint");
+    }
     j.finish();
     c.joints.push_back(joint);
   }
@@ -96,10 +132,11 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.title = "jointd " + config.path + " on the offline simulator";
   run.controller = config.controller;
   run.control_period_s = config.control_period_s;
-  run.delay_ticks = config.sim.delay_ticks;
+  const bool can = config.backend == Backend::can;
+  run.delay_ticks = can ? 1 : config.sim.delay_ticks;  // a CiA 402 drive applies an RPDO at the next SYNC
   run.plant_substeps = config.sim.plant_substeps;
   run.hold_s = config.hold_s;
-  for (const DaemonJoint& j : config.joints) run.joints.push_back({j.plant, j.model, j.gains, j.trajectory});
+  for (const DaemonJoint& j : config.joints) run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory});
   return run;
 }
 

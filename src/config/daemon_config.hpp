@@ -34,15 +34,36 @@ struct SimBackendSettings {
   int plant_substeps = 10;
 };
 
+/// backend can: the CiA 402 bus.
+struct CanBackendSettings {
+  std::string interface = "can0";
+  double bitrate_bit_s = 1e6;         ///< for the bus-load figure (the interface's own setting rules)
+  double feedback_budget_s = 0.0005;  ///< how long a tick waits for the drives' TPDOs after SYNC
+  double boot_timeout_s = 2.0;
+  double sdo_timeout_s = 0.2;
+  double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
+  int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
+  std::string stop = "quick_stop";    ///< quick_stop | disable_voltage
+  std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
+};
+
+/// backend can: one joint's drive.
+struct DriveSettings {
+  int node_id = 1;
+  double increments_per_revolution = 1048576.0;
+  double torque_limit_nm = 10.0;
+};
+
 struct DaemonJoint {
   std::string name;
   PendulumParams model;
   PdGains gains;
   TrajectorySpec trajectory;
   PendulumParams plant;  ///< backend sim only: the simulated arm
+  DriveSettings drive;   ///< backend can only
 };
 
-enum class Backend { sim };
+enum class Backend { sim, can };
 
 struct DaemonConfig {
   std::string path;  ///< the file it was loaded from
@@ -54,6 +75,7 @@ struct DaemonConfig {
   TelemetrySettings telemetry;
   Backend backend = Backend::sim;
   SimBackendSettings sim;
+  CanBackendSettings can;
   std::vector<DaemonJoint> joints;
 
   /// Ticks the loop runs: the longest trajectory plus the hold.
@@ -63,7 +85,8 @@ struct DaemonConfig {
 /// Loads and validates the whole file before anything starts. Throws ConfigError.
 DaemonConfig load_daemon_config(const std::string& path);
 
-/// The same experiment on the offline simulator (backend sim only): jointsim and jointd on one file.
+/// The same experiment on the offline simulator: jointsim and jointd on one file. For backend
+/// can, whose plant is the real arm, the plant is taken to be the model and the delay one tick.
 SimRun to_sim_run(const DaemonConfig& config);
 
 /// True when the file is a daemon config (it names a backend) rather than a simulation config.

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+#include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "loop/control_loop.hpp"
 #include "loop/loop_summary.hpp"
@@ -28,10 +29,47 @@ constexpr std::size_t kEventRingCapacity = 1024;
 constexpr auto kSupervisePeriod = std::chrono::milliseconds(100);
 constexpr auto kStatusPeriod = std::chrono::seconds(1);
 
-std::unique_ptr<hal::JointBus> make_bus(const DaemonConfig& c) {
+std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
+
+can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
+  can::Cia402BusSetup s;
+  s.interface = c.can.interface;
+  s.period = seconds_to_ns(c.control_period_s);
+  s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
+  s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
+  s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
+  s.heartbeat_producer_ms = static_cast<std::uint16_t>(c.can.heartbeat_producer_ms);
+  s.stop = c.can.stop == "quick_stop" ? can::StopReaction::quick_stop : can::StopReaction::disable_voltage;
+  s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
+                  : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
+                                                : can::NmtOnStop::pre_operational;
+  for (const DaemonJoint& j : c.joints)
+    s.drives.push_back({*can::NodeId::from(j.drive.node_id), j.drive.increments_per_revolution, j.drive.torque_limit_nm});
+  return s;
+}
+
+// The configured backend; `can` points into `bus` when it is the CiA 402 master.
+struct JointBackend {
+  std::unique_ptr<hal::JointBus> bus;
+  can::Cia402Bus* can = nullptr;
+};
+
+JointBackend make_backend(const DaemonConfig& c) {
+  if (c.backend == Backend::can) {
+    const double load = can::cyclic_bus_load(c.joints.size(), 1.0 / c.control_period_s, c.can.bitrate_bit_s);
+    if (load > 0.7)
+      spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): above 70 %, frames may be late",
+                   100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
+    else
+      spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, default mapping)",
+                   100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
+    auto bus = std::make_unique<can::Cia402Bus>(cia402_setup(c));
+    can::Cia402Bus* raw = bus.get();
+    return {std::move(bus), raw};
+  }
   std::vector<hal::SimJointSetup> joints;
   for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad});
-  return std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps);
+  return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps)};
 }
 
 void log_event(const LoopEvent& e) {
@@ -82,9 +120,9 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     controllers.emplace_back(config.controller, j.gains);
     names.push_back(j.name);
   }
-  const auto period = std::chrono::nanoseconds(std::llround(config.control_period_s * 1e9));
   LoopSetup setup;
-  setup.period = period;
+  setup.period = seconds_to_ns(config.control_period_s);
+  if (config.backend == Backend::can) setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_s);
   setup.total_ticks = config.total_ticks();
   setup.overrun = {static_cast<std::uint32_t>(config.overrun.max_consecutive),
                    static_cast<std::uint32_t>(config.overrun.max_in_window),
@@ -100,8 +138,13 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
 
   SpscRing<TelemetrySample> telemetry(static_cast<std::size_t>(config.telemetry.ring_capacity_samples));
   SpscRing<LoopEvent> events(kEventRingCapacity);
-  std::unique_ptr<hal::JointBus> bus = make_bus(config);
+  JointBackend backend = make_backend(config);
+  hal::JointBus* bus = backend.bus.get();
   bus->configure();
+  if (backend.can)
+    for (std::size_t j = 0; j < config.joints.size(); ++j)
+      spdlog::info("joint {}: drive node {} ready, rated torque {:.3f} N·m, torque limit {:.3f} N·m", names[j],
+                   config.joints[j].drive.node_id, backend.can->rated_torque_nm(j), config.joints[j].drive.torque_limit_nm);
   bus->activate();
   struct Deactivate {
     hal::JointBus& bus;
@@ -150,6 +193,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   thread.join();
   watchdog.reset();
   bus->deactivate();  // at once; the guard above covers the paths that throw
+  if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
   notifier.stopping();
   writer.finish();
   spdlog::info("control loop ended: {}; {} telemetry samples written", to_string(end), writer.samples_written());

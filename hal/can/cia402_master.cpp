@@ -1,0 +1,331 @@
+#include "hal/can/cia402_master.hpp"
+
+#include <array>
+#include <cstdio>
+#include <thread>
+
+#include "hal/can/bus_load.hpp"
+#include "hal/can/can_error.hpp"
+#include "hal/can/cia402_objects.hpp"
+#include "hal/can/emcy.hpp"
+#include "hal/can/sdo_client.hpp"
+#include "hal/can/sync.hpp"
+
+namespace jointd::can {
+
+namespace {
+
+using cia402::PowerState;
+using cia402::kModeCyclicSynchronousTorque;
+using cia402::kModesOfOperation;
+using cia402::kModesOfOperationDisplay;
+using cia402::kMotorRatedTorque;
+namespace cw = cia402::controlword;
+
+std::string hex(unsigned value, int digits) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%0*X", digits, value);
+  return buf;
+}
+
+constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
+
+// Error frames accumulate: what was ever reported stays visible.
+ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
+  a.tx_timeout |= b.tx_timeout;
+  a.controller |= b.controller;
+  a.rx_overflow |= b.rx_overflow;
+  a.tx_overflow |= b.tx_overflow;
+  a.rx_warning |= b.rx_warning;
+  a.tx_warning |= b.tx_warning;
+  a.rx_passive |= b.rx_passive;
+  a.tx_passive |= b.tx_passive;
+  a.bus_off |= b.bus_off;
+  a.restarted |= b.restarted;
+  return a;
+}
+
+std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
+
+// The controlword that moves a drive one step towards operation enabled.
+std::uint16_t enable_step(PowerState s, bool fault_reset_edge) {
+  switch (s) {
+    case PowerState::switch_on_disabled: return cw::kShutdown;
+    case PowerState::ready_to_switch_on: return cw::kSwitchOn;
+    case PowerState::switched_on:
+    case PowerState::operation_enabled: return cw::kEnableOperation;
+    case PowerState::fault: return fault_reset_edge ? cw::kFaultReset : cw::kDisableVoltage;
+    default: return cw::kDisableVoltage;  // quick stop active, not ready, unknown: towards switch on disabled
+  }
+}
+
+}  // namespace
+
+double cyclic_bus_load(std::size_t drives, double rate_hz, double bitrate_bit_s) noexcept {
+  std::array<std::uint8_t, 1 + 3 * kMaxJoints> sizes{};
+  std::size_t n = 0;
+  sizes[n++] = 0;  // SYNC
+  for (std::size_t i = 0; i < drives && n + 3 <= sizes.size(); ++i) {
+    sizes[n++] = kRpdo1Dlc;
+    sizes[n++] = kTpdo1Dlc;
+    sizes[n++] = kTpdo2Dlc;
+  }
+  return bus_load_fraction(std::span(sizes.data(), n), rate_hz, bitrate_bit_s);
+}
+
+Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
+  for (const DriveSetup& d : setup_.drives) drives_.push_back({d, {d.increments_per_revolution, 1.0}, {}, {}});
+}
+
+Cia402Bus::Cia402Bus(Cia402BusSetup setup, CanSocket socket) : Cia402Bus(std::move(setup)) {
+  socket_.emplace(std::move(socket));
+}
+
+Cia402Bus::~Cia402Bus() { deactivate(); }
+
+void Cia402Bus::open_socket() {
+  std::vector<std::uint16_t> ids;
+  for (const Drive& d : drives_)
+    for (std::uint16_t id : {emcy_cob_id(d.setup.node), tpdo1_cob_id(d.setup.node), tpdo2_cob_id(d.setup.node),
+                             sdo_response_cob_id(d.setup.node), heartbeat_cob_id(d.setup.node)})
+      ids.push_back(id);
+  socket_.emplace(CanSocket::open(setup_.interface, ids));
+}
+
+void Cia402Bus::dispatch(const Frame& f) noexcept {
+  for (Drive& d : drives_) {
+    const NodeId n = d.setup.node;
+    if (f.cob_id == tpdo1_cob_id(n)) {
+      if (const auto p = decode_tpdo1(n, f)) {
+        d.feedback.state.position_rad = d.units.position_rad(p->position_actual_inc);
+        d.feedback.torque_nm = d.units.torque_nm(p->torque_actual_permille);
+        d.status.statusword = p->statusword;
+        d.status.power_state = cia402::decode_power_state(p->statusword);
+        d.tpdo1_fresh = true;
+      } else {
+        ++d.status.malformed_frames;
+      }
+    } else if (f.cob_id == tpdo2_cob_id(n)) {
+      if (const auto p = decode_tpdo2(n, f)) {
+        d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(p->velocity_actual_inc_s);
+        d.tpdo2_fresh = true;
+      } else {
+        ++d.status.malformed_frames;
+      }
+    } else if (f.cob_id == emcy_cob_id(n)) {
+      if (const auto e = decode_emcy(n, f)) {
+        d.status.last_emcy_code = e->error_code;
+        if (!e->is_error_reset()) ++d.status.emcy_count;
+      } else {
+        ++d.status.malformed_frames;
+      }
+    } else if (f.cob_id == heartbeat_cob_id(n)) {
+      if (const auto h = decode_heartbeat(n, f)) {
+        d.status.heartbeat = *h;
+        if (*h == NmtState::boot_up) d.booted = true;
+      } else {
+        ++d.status.malformed_frames;
+      }
+    } else if (f.cob_id == sdo_response_cob_id(n)) {
+      ++d.status.malformed_frames;  // no SDO request is outstanding outside SdoClient
+    } else {
+      continue;
+    }
+    return;
+  }
+}
+
+void Cia402Bus::begin_cycle() noexcept {
+  // Whatever is queued now arrived after the last cycle's deadline: take it in (it is the latest
+  // news of each drive), but it does not answer the SYNC about to be sent.
+  while (true) {
+    const Received rx = socket_->receive(hal::Clock::time_point{});
+    if (rx.status == RxStatus::frame) dispatch(rx.frame);
+    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
+    else break;
+  }
+  for (Drive& d : drives_) d.tpdo1_fresh = d.tpdo2_fresh = false;
+  cycle_bus_error_ = false;
+  sync_status_ = socket_->send(encode_sync());
+}
+
+bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
+  while (true) {
+    bool all = true;
+    for (const Drive& d : drives_) all = all && d.tpdo1_fresh && d.tpdo2_fresh;
+    if (all) return true;
+    const Received rx = socket_->receive(deadline);
+    switch (rx.status) {
+      case RxStatus::frame: dispatch(rx.frame); break;
+      case RxStatus::error_frame:
+        bus_errors_ = merge(bus_errors_, rx.error);
+        cycle_bus_error_ = cycle_bus_error_ || rx.error.bus_off || rx.error.error_passive() || rx.error.rx_overflow ||
+                           rx.error.tx_overflow || rx.error.tx_timeout;
+        break;
+      case RxStatus::timeout: return false;
+      case RxStatus::failed: cycle_bus_error_ = true; return false;
+    }
+  }
+}
+
+hal::IoStatus Cia402Bus::send_rpdo1(const JointArray<std::uint16_t>& controlwords,
+                                    const JointArray<double>* torque_nm) noexcept {
+  hal::IoStatus worst = hal::IoStatus::ok;
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    const Drive& d = drives_[j];
+    const std::int16_t t = torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
+    if (socket_->send(encode_rpdo1(d.setup.node, {controlwords[j], t})) != TxStatus::sent)
+      worst = hal::IoStatus::send_failed;
+  }
+  return worst;
+}
+
+hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
+  begin_cycle();
+  collect(deadline);
+  hal::IoStatus worst = sync_status_ == TxStatus::sent ? hal::IoStatus::ok : hal::IoStatus::send_failed;
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    Drive& d = drives_[j];
+    d.feedback.fresh = d.tpdo1_fresh && d.tpdo2_fresh;
+    feedback[j] = d.feedback;
+    if (!d.feedback.fresh) {
+      ++d.status.feedback_late;
+      worst = std::max(worst, hal::IoStatus::feedback_late);
+    }
+    const bool drive_ok = d.status.power_state == PowerState::operation_enabled && d.status.last_emcy_code == 0 &&
+                          (!d.status.heartbeat || *d.status.heartbeat == NmtState::operational);
+    if (!drive_ok) worst = std::max(worst, hal::IoStatus::drive_fault);
+  }
+  if (cycle_bus_error_) worst = std::max(worst, hal::IoStatus::bus_error);
+  return worst;
+}
+
+hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
+  JointArray<std::uint16_t> enable(drives_.size());
+  for (std::uint16_t& c : enable) c = cw::kEnableOperation;
+  return send_rpdo1(enable, &torque_nm);
+}
+
+void Cia402Bus::send_nmt(NmtCommand command) {
+  for (const Drive& d : drives_)
+    if (socket_->send(encode_nmt(command, d.setup.node)) != TxStatus::sent)
+      throw CanError("cannot send NMT to " + node_name(d.setup.node) + " on " + socket_->name() +
+                     ": transmit queue full (is the bus connected and terminated?)");
+}
+
+void Cia402Bus::wait_for_boot_up() {
+  const auto deadline = hal::Clock::now() + setup_.boot_timeout;
+  while (true) {
+    std::string missing;
+    for (const Drive& d : drives_)
+      if (!d.booted) missing += (missing.empty() ? "" : ", ") + std::to_string(d.setup.node.value());
+    if (missing.empty()) return;
+    const Received rx = socket_->receive(deadline);
+    if (rx.status == RxStatus::frame) dispatch(rx.frame);
+    if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed)
+      throw CanError("no boot-up from node(s) " + missing + " on " + socket_->name() + " within " +
+                     std::to_string(std::chrono::duration<double>(setup_.boot_timeout).count()) +
+                     " s after NMT reset communication: is the drive powered, on this bus, at that node-ID, "
+                     "and at the same bitrate?");
+  }
+}
+
+void Cia402Bus::set_up_drive(Drive& d) {
+  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
+  const NodeId n = d.setup.node;
+  sdo.write(n, kModesOfOperation, SdoData::of<std::int8_t>(kModeCyclicSynchronousTorque));
+  const auto mode = sdo.read_as<std::int8_t>(n, kModesOfOperationDisplay);
+  if (mode != kModeCyclicSynchronousTorque)
+    throw CanError(node_name(n) + ": modes of operation display (0x6061) reads " + std::to_string(mode) +
+                   " after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode");
+  const auto rated_mnm = sdo.read_as<std::uint32_t>(n, kMotorRatedTorque);
+  if (rated_mnm == 0)
+    throw CanError(node_name(n) + ": motor rated torque (0x6076) is 0 mN·m: torques in per mille of it are undefined");
+  d.units.rated_torque_nm = rated_mnm / 1000.0;
+  if (setup_.heartbeat_producer_ms > 0)
+    sdo.write(n, kProducerHeartbeatTime, SdoData::of<std::uint16_t>(setup_.heartbeat_producer_ms));
+}
+
+void Cia402Bus::configure() {
+  if (!socket_) open_socket();
+  for (Drive& d : drives_) d.booted = false;
+  send_nmt(NmtCommand::reset_communication);
+  wait_for_boot_up();
+  for (Drive& d : drives_) set_up_drive(d);
+}
+
+template <typename Step, typename Done>
+void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
+  std::vector<PowerState> last(drives_.size(), PowerState::unknown);
+  std::vector<hal::Clock::time_point> since(drives_.size(), hal::Clock::now());
+  JointArray<std::uint16_t> controlwords(drives_.size());
+  auto next = hal::Clock::now();
+  while (true) {
+    begin_cycle();
+    collect(next + setup_.period);
+    const auto now = hal::Clock::now();
+    bool all_done = true;
+    for (std::size_t j = 0; j < drives_.size(); ++j) {
+      Drive& d = drives_[j];
+      if (d.status.power_state != last[j]) {
+        last[j] = d.status.power_state;
+        since[j] = now;
+      }
+      controlwords[j] = step(d, now - since[j]);
+      if (done(d)) continue;
+      all_done = false;
+      if (now - since[j] > setup_.state_timeout) {
+        const bool silent = !d.tpdo1_fresh;
+        throw CanError(node_name(d.setup.node) + " did not reach " + goal + ": " +
+                       (silent ? std::string("it sends no TPDO1 (statusword) in answer to SYNC")
+                               : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) +
+                                     "' (statusword " + hex(d.status.statusword, 4) + ") for " +
+                                     std::to_string(std::chrono::duration<double>(setup_.state_timeout).count()) +
+                                     " s, sending controlword " + hex(controlwords[j], 2)) +
+                       (d.status.last_emcy_code ? "; last EMCY " + hex(d.status.last_emcy_code, 4) : ""));
+      }
+    }
+    if (all_done) return;
+    send_rpdo1(controlwords, nullptr);
+    next += setup_.period;
+    std::this_thread::sleep_until(std::chrono::steady_clock::now() + (next - hal::Clock::now()));
+  }
+}
+
+void Cia402Bus::activate() {
+  send_nmt(NmtCommand::start);
+  started_ = true;
+  cycle_until(
+      [this](const Drive& d, std::chrono::nanoseconds in_state) {
+        // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
+        return enable_step(d.status.power_state, in_state > setup_.period * 2);
+      },
+      [](const Drive& d) { return d.tpdo1_fresh && d.status.power_state == PowerState::operation_enabled; },
+      "'operation enabled'");
+}
+
+void Cia402Bus::deactivate() noexcept {
+  if (!socket_ || !started_) return;
+  started_ = false;
+  const bool quick = setup_.stop == StopReaction::quick_stop;
+  std::string report;
+  try {
+    cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
+                [quick](const Drive& d) {
+                  const PowerState s = d.status.power_state;
+                  return s == PowerState::switch_on_disabled || s == PowerState::fault ||
+                         (quick && s == PowerState::quick_stop_active);
+                },
+                quick ? "'quick stop active'" : "'switch on disabled'");
+    for (const Drive& d : drives_)
+      report += node_name(d.setup.node) + ": " + std::string(cia402::to_string(d.status.power_state)) + "; ";
+    if (setup_.nmt_on_stop == NmtOnStop::pre_operational) send_nmt(NmtCommand::enter_pre_operational);
+    if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::stop);
+    report += "zero torque, " + std::string(quick ? "quick stop" : "disable voltage") + " confirmed";
+  } catch (const std::exception& e) {
+    report += std::string("stopping not confirmed: ") + e.what();
+  }
+  stop_report_ = report;
+}
+
+}  // namespace jointd::can

@@ -1,0 +1,125 @@
+#pragma once
+// The CiA 402 master: jointd's JointBus on SocketCAN, one drive per joint in cyclic synchronous
+// torque mode (CST, 0x6060 = 10) with the default PDO mapping of DESIGN.md.
+//
+// configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; by
+//   SDO set 0x6060 = 10 and check 0x6061, read 0x6076 (rated torque, the torque unit), set the
+//   heartbeat producer (0x1017) if asked. activate(): NMT start, SYNC running, then per drive
+//   shutdown → switch on → enable operation, each after the statusword confirms, zero torque.
+//   Every step has a timeout and throws can::CanError naming the node and the state it is in.
+// read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
+//   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
+//   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
+//   that are not "operational" and bus errors come back as IoStatus and in status().
+// deactivate() (noexcept): zero torque, then quick stop or disable voltage as configured, with
+//   SYNC running until the statusword confirms (bounded), then the configured NMT command.
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/can/can_socket.hpp"
+#include "hal/can/cia402_state.hpp"
+#include "hal/can/cob_id.hpp"
+#include "hal/can/drive_units.hpp"
+#include "hal/can/nmt.hpp"
+#include "hal/can/pdo.hpp"
+#include "hal/joint_bus.hpp"
+
+namespace jointd::can {
+
+struct DriveSetup {
+  NodeId node = *NodeId::from(1);
+  double increments_per_revolution = 1048576.0;
+  double torque_limit_nm = 10.0;  ///< every command is saturated to ±this
+};
+
+enum class StopReaction : std::uint8_t { quick_stop, disable_voltage };
+enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
+
+struct Cia402BusSetup {
+  std::string interface = "can0";
+  std::vector<DriveSetup> drives;
+  std::chrono::nanoseconds period{1'000'000};  ///< SYNC period while enabling and stopping
+  std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
+  std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
+  std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
+  std::uint16_t heartbeat_producer_ms = 0;  ///< written to 0x1017 when > 0
+  StopReaction stop = StopReaction::quick_stop;
+  NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
+};
+
+/// Worst-case bus load of one SYNC + RPDO1 + TPDO1 + TPDO2 per drive per cycle (1.0 = 100 %).
+double cyclic_bus_load(std::size_t drives, double rate_hz, double bitrate_bit_s) noexcept;
+
+/// What the master knows of one drive; updated by every read().
+struct DriveStatus {
+  cia402::PowerState power_state = cia402::PowerState::unknown;
+  std::uint16_t statusword = 0;
+  std::optional<NmtState> heartbeat;  ///< the last heartbeat's state, if any came
+  std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
+  std::uint64_t emcy_count = 0;
+  std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
+  std::uint64_t malformed_frames = 0; ///< frames from this node that did not decode
+};
+
+class Cia402Bus final : public hal::JointBus {
+ public:
+  /// Opens the interface in configure().
+  explicit Cia402Bus(Cia402BusSetup setup);
+  /// Runs over a socket that is already open (tests: an adopted socketpair).
+  Cia402Bus(Cia402BusSetup setup, CanSocket socket);
+  ~Cia402Bus() override;
+
+  std::size_t joint_count() const noexcept override { return drives_.size(); }
+  void configure() override;
+  void activate() override;
+  void deactivate() noexcept override;
+
+  hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
+  hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
+
+  const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
+  /// The rated torque each drive reported (0x6076), N·m; known after configure().
+  double rated_torque_nm(std::size_t joint) const noexcept { return drives_[joint].units.rated_torque_nm; }
+  /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational").
+  const std::string& stop_report() const noexcept { return stop_report_; }
+  /// Error frames seen since start: bus-off, error passive, controller overflows.
+  const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
+
+ private:
+  struct Drive {
+    DriveSetup setup;
+    DriveUnits units;
+    DriveStatus status;
+    hal::JointFeedback feedback;
+    bool tpdo1_fresh = false, tpdo2_fresh = false;
+    bool booted = false;
+  };
+
+  void open_socket();
+  void dispatch(const Frame& frame) noexcept;
+  void begin_cycle() noexcept;  ///< takes in what arrived late, then sends SYNC
+  bool collect(hal::Clock::time_point deadline) noexcept;  ///< true when every drive answered
+  /// RPDO1 to every drive; torque zero when torque_nm is null.
+  hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
+  void send_nmt(NmtCommand command);
+  void wait_for_boot_up();
+  void set_up_drive(Drive& d);
+  /// Runs SYNC cycles, sending each drive the controlword `step(drive)` chooses, until every
+  /// drive is `done`, or throws after state_timeout naming the drive's state.
+  template <typename Step, typename Done>
+  void cycle_until(Step step, Done done, const std::string& goal);
+
+  Cia402BusSetup setup_;
+  std::optional<CanSocket> socket_;
+  std::vector<Drive> drives_;
+  ErrorFrame bus_errors_{};
+  bool cycle_bus_error_ = false;
+  TxStatus sync_status_ = TxStatus::sent;
+  bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  std::string stop_report_;
+};
+
+}  // namespace jointd::can
