@@ -58,8 +58,10 @@ JointBackend make_backend(const DaemonConfig& c) {
   if (c.backend == Backend::can) {
     const double load = can::cyclic_bus_load(c.joints.size(), 1.0 / c.control_period_s, c.can.bitrate_bit_s);
     if (load > 0.7)
-      spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): above 70 %, frames may be late",
-                   100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
+      spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
+                   1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size(),
+                   load > 1.0 ? "more than the bus can carry, feedback will be late on a real bus"
+                              : "above 70 %, frames may be late");
     else
       spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, default mapping)",
                    100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
