@@ -42,6 +42,7 @@ set(JOINTD_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/jointd")
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(hal/can)
+add_subdirectory(hal/simdrive)
 
 add_subdirectory(tests)
 if(JOINTD_BENCHMARKS)

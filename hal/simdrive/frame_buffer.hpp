@@ -1,0 +1,33 @@
+#pragma once
+// The frames one call into the simulated drive produces: a fixed-capacity buffer, so that handling
+// a frame never allocates. Real-time safe.
+
+#include <array>
+#include <cassert>
+#include <cstddef>
+#include <span>
+
+#include "hal/can/frame.hpp"
+
+namespace jointd::simdrive {
+
+class FrameBuffer {
+ public:
+  /// The most one call can produce: at a SYNC, TPDO1 + TPDO2 + an injected stray SDO response +
+  /// EMCYs for a cleared communication error, an injected fault and a fault reset.
+  static constexpr std::size_t kCapacity = 8;
+
+  void clear() noexcept { size_ = 0; }
+  /// Precondition: fewer than kCapacity frames (the drive never produces more per call).
+  void push(const can::Frame& frame) noexcept {
+    assert(size_ < kCapacity);
+    frames_[size_++] = frame;
+  }
+  std::span<const can::Frame> frames() const noexcept { return {frames_.data(), size_}; }
+
+ private:
+  std::array<can::Frame, kCapacity> frames_{};
+  std::size_t size_ = 0;
+};
+
+}  // namespace jointd::simdrive

@@ -1,0 +1,183 @@
+#pragma once
+// One simulated CiA 402 drive in cyclic synchronous torque mode (CST) on one node-ID, with a
+// pendulum as its motor's load. Pure logic: frames in, frames out, time passed in; no socket, no
+// clock, no logging, so it runs in unit tests as it runs on vcan. Several instances share a bus
+// (one per joint): each ignores the frames that are not addressed to it.
+//
+// Thread/RT-safety: construction allocates (the fault plan); every other call is noexcept,
+// allocation-free and real-time safe. One thread uses an instance at a time. The frames a call
+// returns stay valid until the next call on the same instance.
+//
+// What it does (CiA 301 / CiA 402 as in DESIGN.md; the choices CiA leaves open are marked *):
+//
+// NMT   power_on() and reset node / reset communication run the initialisation: boot-up
+//       (0x700+n, [0x00]) then pre-operational. Reset communication resets the communication
+//       objects (0x1017); reset node also the application: power state machine, 0x6040, 0x6060
+//       (0: no mode), 0x6071 and the errors. The pendulum is physics and keeps its state; position
+//       actual is absolute (*). Start → operational, stop → stopped, enter pre-operational.
+//       Node-ID 0 addresses every node. PDOs only in operational; SDO and EMCY in
+//       pre-operational and operational; in stopped only NMT and heartbeat (SYNC is ignored).
+//       Leaving operational while operation is enabled is a quick stop (*): without RPDOs the
+//       master could no longer change the torque.
+// Heartbeat  every 0x1017 ms (0: off) with the NMT state, and at once on every NMT state
+//       change (*, as CANopenNode does), in pre-operational, operational and stopped.
+// SDO   expedited server for the objects of object_dictionary.hpp. Requests whose DLC is not 8
+//       are not answered and are counted (*: CiA 301 SDO frames are 8 bytes and a short one need
+//       not carry an object address to name in an abort; CANopenNode drops them too); the master
+//       sees its SDO time out. Segmented and block requests and unknown command specifiers are
+//       answered with abort 0x05040001; a client's abort (0x80) is not answered.
+// Power state machine  see power_state_machine.hpp (statusword values, quick stop option 2,
+//       enabling refused unless 0x6060 = 10). Torque acts only in operation enabled: the applied
+//       torque is 0x6071 as latched at the last SYNC while operation is enabled, and drops to zero
+//       at once whenever the drive leaves operation enabled. Entering operation enabled by SDO
+//       applies 0x6071 from the next SYNC on.
+// Transitional states (quick stop active, fault reaction active) are reported in the samples of
+//       exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or sync_timeout_s
+//       after they began when no SYNC comes.
+// SYNC k  (1) advance the plant to SYNC k with the torque applied so far, (2) fire the injected
+//       faults due, (3) sample and send TPDO1 (statusword, position, torque actual: the torque
+//       acting at that instant) and TPDO2 (velocity, modes of operation display) in
+//       operational, (4) complete a transitional state, (5) re-arm the SYNC watchdog, (6) latch
+//       the latest RPDO1 received since SYNC k−1: controlword → state machine, target torque →
+//       0x6071 → applied torque. A command computed from the state of SYNC k acts from
+//       SYNC k+1. An RPDO1 whose DLC is not 4 is counted and ignored.
+// Communication loss  operation enabled and no SYNC for sync_timeout_s (watchdog armed on
+//       entering operation enabled, re-armed by each SYNC) → quick stop, EMCY 0x8100 (*: CiA 301
+//       "communication", its generic code; there is no dedicated SYNC-loss code) with error
+//       register 0x11. The next SYNC clears the error: EMCY 0x0000.
+// Fault  an injected drive fault → fault reaction active → fault, torque zero, EMCY with the
+//       fault's code and the error register bits of its class; a rising edge of controlword
+//       bit 7 in fault → switch on disabled and EMCY 0x0000.
+// Position actual = round(θ/2π · increments/rev) (wrapping i32), velocity actual likewise in
+//       increments/s (saturating), torque in ‰ of 0x6076 (drive_units.hpp). Objects read by SDO
+//       show the state of the last SYNC.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "hal/can/cob_id.hpp"
+#include "hal/can/frame.hpp"
+#include "hal/can/nmt.hpp"
+#include "hal/can/pdo.hpp"
+#include "hal/can/sdo.hpp"
+#include "hal/simdrive/drive_plant.hpp"
+#include "hal/simdrive/fault_injector.hpp"
+#include "hal/simdrive/fault_plan.hpp"
+#include "hal/simdrive/frame_buffer.hpp"
+#include "hal/simdrive/power_state_machine.hpp"
+#include "model/pendulum.hpp"
+
+namespace jointd::simdrive {
+
+/// What one drive is: its node, its motor and its load.
+struct DriveSettings {
+  can::NodeId node_id;
+  std::uint32_t rated_torque_mnm = 10000;             ///< 0x6076; > 0
+  std::uint32_t increments_per_revolution = 1u << 20;  ///< > 0
+  PendulumParams plant{};                              ///< the load, SI units (default: the paper's nominal arm)
+  double initial_position_rad = 0.0;                   ///< at rest there at power-on
+};
+
+/// How the drives on one bus keep time (shared by all nodes of a process).
+struct DriveTiming {
+  PlantClock clock = PlantClock::lockstep;
+  double period_s = 0.001;        ///< the SYNC period; > 0
+  double sync_timeout_s = 0.1;    ///< > period_s
+  std::uint16_t heartbeat_ms = 100;  ///< default of 0x1017; 0 = off
+  int plant_substeps = 10;        ///< RK4 steps per period; ≥ 1
+};
+
+/// Frames the drive received and did not act on, by reason.
+struct DriveCounters {
+  std::uint64_t rpdo_wrong_dlc = 0;
+  std::uint64_t sdo_wrong_dlc = 0;
+  std::uint64_t nmt_malformed = 0;   ///< wrong DLC, unknown command or node-ID above 127
+  std::uint64_t sync_malformed = 0;  ///< a SYNC with data bytes (no SYNC counter is configured)
+  std::uint64_t foreign = 0;         ///< not an object of this node (another node's, unknown)
+};
+
+class SimDrive {
+ public:
+  using Time = std::chrono::steady_clock::time_point;
+
+  /// Preconditions (config validation): the ranges documented in DriveSettings / DriveTiming.
+  /// The drive is unpowered until power_on().
+  SimDrive(const DriveSettings& settings, const DriveTiming& timing, FaultPlan faults);
+
+  /// Initialisation: boot-up, then pre-operational. Call once, first.
+  std::span<const can::Frame> power_on(Time now) noexcept;
+  /// One frame from the bus, received at `now`.
+  std::span<const can::Frame> on_frame(const can::Frame& frame, Time now) noexcept;
+  /// Time passing: heartbeats, the SYNC watchdog, transitional states, realtime fault injection.
+  /// Call at next_deadline() at the latest (calling more often is harmless).
+  std::span<const can::Frame> on_time(Time now) noexcept;
+  /// When on_time() has work next; Time::max() when nothing is pending.
+  Time next_deadline() const noexcept;
+
+  // Observers, for tests and the executable's log (not part of the bus protocol).
+  can::NodeId node_id() const noexcept { return settings_.node_id; }
+  /// NmtState::boot_up until power_on().
+  can::NmtState nmt_state() const noexcept { return nmt_; }
+  PowerState power_state() const noexcept { return psm_.state(); }
+  std::uint16_t statusword() const noexcept { return psm_.statusword(); }
+  std::uint8_t error_register() const noexcept;
+  /// The torque acting on the plant now, ‰ of rated torque.
+  std::int16_t applied_torque_permille() const noexcept { return applied_permille_; }
+  const JointState& plant_state() const noexcept { return plant_.state(); }
+  bool silent() const noexcept { return silent_; }
+  const DriveCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void initialise(Time now, bool reset_application) noexcept;
+  void handle_nmt(can::NmtCommand command, Time now) noexcept;
+  void enter_nmt_state(can::NmtState state, Time now) noexcept;
+  void leave_operational(Time now) noexcept;
+  void handle_sync(Time now) noexcept;
+  void send_tpdos(const FaultInjector::SyncDue& malformed) noexcept;
+  void handle_rpdo1(const can::Frame& frame) noexcept;
+  void handle_sdo(const can::Frame& frame, Time now) noexcept;
+  can::SdoData read_object(can::ObjectAddress object) const noexcept;
+  std::optional<can::SdoAbortCode> write_object(can::ObjectAddress object, can::SdoData data,
+                                                Time now) noexcept;
+  void apply_controlword(std::uint16_t controlword, Time now) noexcept;
+  void raise_drive_fault(std::uint16_t error_code, Time now) noexcept;
+  void apply_injections(const FaultInjector::Due& due, Time now) noexcept;
+  /// Bookkeeping after anything that may have moved the state machine from `before`.
+  void settle(PowerState before, Time now) noexcept;
+  void set_applied_torque(std::int16_t permille, Time now) noexcept;
+  void send_emcy(std::uint16_t error_code) noexcept;
+  void restart_heartbeat(Time now) noexcept;
+  std::span<const can::Frame> output() noexcept;
+
+  DriveSettings settings_;
+  DriveTiming timing_;
+  Time::duration sync_timeout_;
+  FaultInjector injector_;
+  DrivePlant plant_;
+  PowerStateMachine psm_;
+  FrameBuffer out_;
+  DriveCounters counters_;
+
+  can::NmtState nmt_ = can::NmtState::boot_up;
+  bool silent_ = false;
+
+  // Objects (0x1017, 0x6040, 0x6060, 0x6071) and the applied torque.
+  std::uint16_t heartbeat_ms_ = 0;
+  std::uint16_t controlword_ = 0;
+  std::int8_t mode_of_operation_ = 0;
+  std::int16_t target_torque_permille_ = 0;
+  std::int16_t applied_permille_ = 0;
+  std::optional<can::Rpdo1> pending_rpdo1_;  // the latest since the last SYNC
+
+  // Errors behind 0x1001.
+  std::optional<std::uint16_t> drive_fault_;  // EMCY code of the fault present, until reset
+  bool sync_lost_ = false;
+
+  std::optional<Time> next_heartbeat_;
+  Time watchdog_since_{};    // operation enabled: last SYNC or the moment it was entered
+  Time transition_since_{};  // a transitional state: when it began
+};
+
+}  // namespace jointd::simdrive

@@ -1,0 +1,80 @@
+// jointd-simdrive: simulated CiA 402 drives (cyclic synchronous torque, a pendulum as the load)
+// answering on a CAN interface, for testing the master without hardware. See sim_drive.hpp for
+// the drive's behaviour and config/simdrive.yaml for the configuration.
+
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "config/config_error.hpp"
+#include "hal/can/can_error.hpp"
+#include "hal/can/can_socket.hpp"
+#include "hal/simdrive/drive_bus.hpp"
+#include "hal/simdrive/simdrive_config.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void request_stop(int) { g_stop.store(true, std::memory_order_relaxed); }
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+constexpr int kExitOk = 0;
+constexpr int kExitConfigError = 2;
+constexpr int kExitCanError = 3;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointd-simdrive: simulated CiA 402 torque drives with a pendulum load, on SocketCAN"};
+  std::string config_path;
+  std::string interface = "vcan0";
+  std::vector<std::string> injections;
+  app.add_option("--config", config_path, "configuration file (YAML), see config/simdrive.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--interface", interface, "CAN interface to answer on")->capture_default_str();
+  app.add_option("--inject", injections,
+                 "an extra fault, as a YAML mapping with the keys of a 'faults' entry, e.g. "
+                 "'{kind: drive_fault, at_s: 2.5}'; repeatable");
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_default_logger(spdlog::stderr_color_mt("simdrive"));
+  try {
+    jointd::simdrive::SimDriveConfig config = jointd::simdrive::load_simdrive_config(config_path);
+    for (const std::string& fault : injections) jointd::simdrive::add_injected_fault(config, fault);
+
+    std::vector<jointd::simdrive::SimDrive> drives;
+    for (std::size_t i = 0; i < config.nodes.size(); ++i) {
+      drives.emplace_back(config.nodes[i], config.timing, config.faults[i]);
+    }
+    jointd::can::CanSocket socket =
+        jointd::can::CanSocket::open(interface, jointd::simdrive::drive_cob_ids(drives));
+    install_stop_handlers();
+    spdlog::info("{} drive(s) on {} ({} mode, period {} s)", drives.size(), interface,
+                 config.timing.clock == jointd::simdrive::PlantClock::lockstep ? "lockstep" : "realtime",
+                 config.timing.period_s);
+    jointd::simdrive::run_drives(socket, drives, g_stop);
+    spdlog::info("stopped");
+    return kExitOk;
+  } catch (const jointd::ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return kExitConfigError;
+  } catch (const jointd::can::CanError& e) {
+    spdlog::error("{}", e.what());
+    return kExitCanError;
+  }
+}
