@@ -13,3 +13,4 @@ jointd_unit_test(core_tests
     sim/paper_claims_test.cpp
   LIBS jointd_core)
 add_subdirectory(can)
+add_subdirectory(simdrive)
