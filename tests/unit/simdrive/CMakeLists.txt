@@ -1,5 +1,9 @@
 jointd_unit_test(simdrive_tests
   SOURCES
+    power_state_machine_test.cpp
     sim_drive_nmt_test.cpp
+    sim_drive_cia402_test.cpp
+    sim_drive_timing_test.cpp
+    fault_injection_test.cpp
     sim_drive_sdo_test.cpp
   LIBS jointd_simdrive)
