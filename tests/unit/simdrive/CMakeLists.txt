@@ -5,5 +5,9 @@ jointd_unit_test(simdrive_tests
     sim_drive_cia402_test.cpp
     sim_drive_timing_test.cpp
     fault_injection_test.cpp
+    drive_units_test.cpp
+    malformed_input_test.cpp
+    simdrive_config_test.cpp
+    drive_bus_test.cpp
     sim_drive_sdo_test.cpp
   LIBS jointd_simdrive)
