@@ -13,9 +13,11 @@ add_library(jointd_simdrive
 )
 # Users include "hal/simdrive/<header>.hpp": the include root is the project root.
 target_include_directories(jointd_simdrive PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jointd_simdrive PUBLIC jointd_can jointd_core PRIVATE spdlog::spdlog jointd_warnings)
+target_link_libraries(jointd_simdrive PUBLIC jointd_can jointd_core
+                      PRIVATE spdlog::spdlog jointd_warnings)
 
 add_executable(jointd-simdrive simdrive_main.cpp)
-target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive CLI11::CLI11 spdlog::spdlog jointd_warnings)
+target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive CLI11::CLI11 spdlog::spdlog
+                      jointd_warnings)
 
 install(TARGETS jointd-simdrive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,7 @@
 #include "hal/simdrive/drive_bus.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cstring>
 #include <string>
@@ -8,8 +10,6 @@
 #include "hal/can/cob_id.hpp"
 #include "hal/simdrive/drive_log.hpp"
 
-#include <spdlog/spdlog.h>
-
 namespace jointd::simdrive {
 namespace {
 
@@ -17,8 +17,9 @@ using Clock = can::CanSocket::Clock;
 
 [[noreturn]] void socket_failed(const can::CanSocket& socket, std::string_view what) {
   const int err = socket.last_errno();
-  throw can::CanError("CAN interface '" + socket.name() + "': " + std::string(what) + " failed: " +
-                      (err == 0 ? std::string("the peer closed the connection") : std::strerror(err)));
+  throw can::CanError(
+      "CAN interface '" + socket.name() + "': " + std::string(what) + " failed: " +
+      (err == 0 ? std::string("the peer closed the connection") : std::strerror(err)));
 }
 
 void send_all(can::CanSocket& socket, std::span<const can::Frame> frames) {
@@ -28,8 +29,9 @@ void send_all(can::CanSocket& socket, std::span<const can::Frame> frames) {
 }
 
 void log_error_frame(const can::ErrorFrame& e) {
-  spdlog::warn("CAN error frame:{}{}{}{}{}", e.bus_off ? " bus-off" : "", e.error_passive() ? " error-passive" : "",
-               e.tx_timeout ? " tx-timeout" : "", e.rx_overflow || e.tx_overflow ? " controller-overflow" : "",
+  spdlog::warn("CAN error frame:{}{}{}{}{}", e.bus_off ? " bus-off" : "",
+               e.error_passive() ? " error-passive" : "", e.tx_timeout ? " tx-timeout" : "",
+               e.rx_overflow || e.tx_overflow ? " controller-overflow" : "",
                e.restarted ? " restarted" : "");
 }
 

@@ -18,7 +18,9 @@ std::string_view nmt_name(can::NmtState state) {
 }
 
 void first_time(int node, std::uint64_t before, std::uint64_t now, std::string_view what) {
-  if (before == 0 && now != 0) spdlog::warn("node {}: ignored {} (further ones only counted)", node, what);
+  if (before == 0 && now != 0) {
+    spdlog::warn("node {}: ignored {} (further ones only counted)", node, what);
+  }
 }
 
 }  // namespace
@@ -28,7 +30,8 @@ DriveLog::DriveLog(std::span<const SimDrive> drives) : drives_(drives) {
 }
 
 DriveLog::Seen DriveLog::look(const SimDrive& drive) {
-  return {drive.nmt_state(), drive.power_state(), drive.error_register(), drive.silent(), drive.counters()};
+  return {drive.nmt_state(), drive.power_state(), drive.error_register(), drive.silent(),
+          drive.counters()};
 }
 
 void DriveLog::update() {
@@ -37,19 +40,29 @@ void DriveLog::update() {
     const int node = drive.node_id().value();
     const Seen now = look(drive);
     Seen& was = seen_[i];
-    if (now.nmt != was.nmt) spdlog::info("node {}: NMT {} -> {}", node, nmt_name(was.nmt), nmt_name(now.nmt));
+    if (now.nmt != was.nmt) {
+      spdlog::info("node {}: NMT {} -> {}", node, nmt_name(was.nmt), nmt_name(now.nmt));
+    }
     if (now.power != was.power) {
-      spdlog::info("node {}: {} -> {} (statusword 0x{:04X})", node, can::cia402::to_string(was.power),
-                   can::cia402::to_string(now.power), drive.statusword());
+      spdlog::info("node {}: {} -> {} (statusword 0x{:04X})", node,
+                   can::cia402::to_string(was.power), can::cia402::to_string(now.power),
+                   drive.statusword());
     }
     if (now.error_register != was.error_register) {
-      spdlog::warn("node {}: error register 0x{:02X} -> 0x{:02X}", node, was.error_register, now.error_register);
+      spdlog::warn("node {}: error register 0x{:02X} -> 0x{:02X}", node, was.error_register,
+                   now.error_register);
     }
-    if (now.silent && !was.silent) spdlog::warn("node {}: injected fault: the drive is silent from now on", node);
-    first_time(node, was.counters.rpdo_wrong_dlc, now.counters.rpdo_wrong_dlc, "an RPDO1 with a wrong DLC");
-    first_time(node, was.counters.sdo_wrong_dlc, now.counters.sdo_wrong_dlc, "an SDO request with a DLC other than 8");
-    first_time(node, was.counters.nmt_malformed, now.counters.nmt_malformed, "a malformed NMT command");
-    first_time(node, was.counters.sync_malformed, now.counters.sync_malformed, "a SYNC with data bytes");
+    if (now.silent && !was.silent) {
+      spdlog::warn("node {}: injected fault: the drive is silent from now on", node);
+    }
+    first_time(node, was.counters.rpdo_wrong_dlc, now.counters.rpdo_wrong_dlc,
+               "an RPDO1 with a wrong DLC");
+    first_time(node, was.counters.sdo_wrong_dlc, now.counters.sdo_wrong_dlc,
+               "an SDO request with a DLC other than 8");
+    first_time(node, was.counters.nmt_malformed, now.counters.nmt_malformed,
+               "a malformed NMT command");
+    first_time(node, was.counters.sync_malformed, now.counters.sync_malformed,
+               "a SYNC with data bytes");
     was = now;
   }
 }
@@ -59,9 +72,11 @@ void DriveLog::summary(const can::SocketStats& socket) const {
                socket.tx_frames, socket.tx_queue_full, socket.rx_frames, socket.rx_error_frames);
   for (const SimDrive& drive : drives_) {
     const DriveCounters& c = drive.counters();
-    spdlog::info("node {}: ignored {} RPDO1 with wrong DLC, {} SDO with wrong DLC, {} malformed NMT, "
-                 "{} malformed SYNC",
-                 drive.node_id().value(), c.rpdo_wrong_dlc, c.sdo_wrong_dlc, c.nmt_malformed, c.sync_malformed);
+    spdlog::info(
+        "node {}: ignored {} RPDO1 with wrong DLC, {} SDO with wrong DLC, {} malformed NMT, "
+        "{} malformed SYNC",
+        drive.node_id().value(), c.rpdo_wrong_dlc, c.sdo_wrong_dlc, c.nmt_malformed,
+        c.sync_malformed);
   }
 }
 

@@ -81,7 +81,8 @@ bool FaultInjector::drop_boot_up() noexcept {
   return true;
 }
 
-std::optional<can::SdoAbortCode> FaultInjector::sdo_abort_for(can::ObjectAddress object) const noexcept {
+std::optional<can::SdoAbortCode> FaultInjector::sdo_abort_for(
+    can::ObjectAddress object) const noexcept {
   for (const auto& a : plan_.sdo_aborts) {
     if (a.object == object) return a.code;
   }

@@ -7,7 +7,8 @@
 //   0x1000      device type                 u32 ro  0x00020192 (CiA 402, servo drive)
 //   0x1001      error register              u8  ro
 //   0x1017      producer heartbeat time     u16 rw  ms, 0 = off
-//   0x1018      identity  sub 0 u8 ro = 4; 1 vendor-ID, 2 product code, 3 revision, 4 serial: u32 ro
+//   0x1018      identity                    sub 0 u8 ro = 4; subs 1 vendor-ID, 2 product code,
+//                                           3 revision, 4 serial number: u32 ro
 //   0x6040      controlword                 u16 rw
 //   0x6041      statusword                  u16 ro
 //   0x605A      quick stop option code      i16 rw  only 2 accepted

@@ -3,7 +3,13 @@
 namespace jointd::simdrive {
 namespace {
 
-enum class Command : std::uint8_t { disable_voltage, quick_stop, shutdown, switch_on, enable_operation };
+enum class Command : std::uint8_t {
+  disable_voltage,
+  quick_stop,
+  shutdown,
+  switch_on,
+  enable_operation
+};
 
 constexpr std::uint16_t kSwitchOnBit = 1u << 0;
 constexpr std::uint16_t kEnableVoltageBit = 1u << 1;
@@ -52,8 +58,7 @@ void PowerStateMachine::on_controlword(std::uint16_t controlword, bool cst_selec
   switch (state_) {
     case PowerState::not_ready_to_switch_on:
     case PowerState::fault_reaction_active:
-    case PowerState::unknown:
-      break;  // no command leaves these states
+    case PowerState::unknown: break;  // no command leaves these states
     case PowerState::fault:
       if (fault_reset_edge && fault_reset_allowed) state_ = PowerState::switch_on_disabled;
       break;
@@ -121,7 +126,9 @@ std::uint16_t PowerStateMachine::statusword() const noexcept {
     case PowerState::operation_enabled:
       bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled | kQuickStop;
       break;
-    case PowerState::quick_stop_active: bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled; break;
+    case PowerState::quick_stop_active:
+      bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled;
+      break;
     case PowerState::fault_reaction_active:
       bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled | kFault | kQuickStop;
       break;

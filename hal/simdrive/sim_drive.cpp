@@ -26,11 +26,14 @@ constexpr std::uint8_t kSdoClientAbort = 0x80;
 constexpr std::uint8_t kTpdo1WrongDlc = can::kTpdo1Dlc - 1;
 
 std::chrono::steady_clock::duration to_duration(double seconds) {
-  return std::chrono::ceil<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+  return std::chrono::ceil<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(seconds));
 }
 
 /// The node whose COB-IDs a "foreign node" TPDO1 uses: the next one, 127 wrapping to 1.
-can::NodeId other_node(can::NodeId n) noexcept { return *can::NodeId::from(n.value() % can::NodeId::kMax + 1); }
+can::NodeId other_node(can::NodeId n) noexcept {
+  return *can::NodeId::from(n.value() % can::NodeId::kMax + 1);
+}
 
 }  // namespace
 
@@ -133,7 +136,9 @@ void SimDrive::initialise(Time now, bool reset_application) noexcept {
     set_applied_torque(0, now);
   }
   // CiA 301: the boot-up message is the first thing a node sends after initialisation.
-  if (!injector_.drop_boot_up()) out_.push(can::encode_heartbeat(settings_.node_id, NmtState::boot_up));
+  if (!injector_.drop_boot_up()) {
+    out_.push(can::encode_heartbeat(settings_.node_id, NmtState::boot_up));
+  }
   nmt_ = NmtState::pre_operational;
   restart_heartbeat(now);
   if (reset_application) {
@@ -222,19 +227,22 @@ void SimDrive::send_tpdos(const FaultInjector::SyncDue& malformed) noexcept {
   const JointState& x = plant_.state();
   const std::uint32_t per_rev = settings_.increments_per_revolution;
 
-  Frame tpdo1 = can::encode_tpdo1(n, {.statusword = psm_.statusword(),
-                                      .position_actual_inc = position_increments(x.position_rad, per_rev),
-                                      .torque_actual_permille = applied_permille_});
+  Frame tpdo1 =
+      can::encode_tpdo1(n, {.statusword = psm_.statusword(),
+                            .position_actual_inc = position_increments(x.position_rad, per_rev),
+                            .torque_actual_permille = applied_permille_});
   if (malformed.foreign_node_tpdo1) tpdo1.cob_id = can::tpdo1_cob_id(other_node(n));
   if (malformed.tpdo1_wrong_dlc) {
     tpdo1.dlc = kTpdo1WrongDlc;
     tpdo1.data[kTpdo1WrongDlc] = 0;  // bytes past the DLC are zero in every frame
   }
   out_.push(tpdo1);
-  out_.push(can::encode_tpdo2(n, {.velocity_actual_inc_s = velocity_increments_s(x.velocity_rad_s, per_rev),
-                                  .modes_of_operation_display = mode_of_operation_}));
+  out_.push(can::encode_tpdo2(
+      n, {.velocity_actual_inc_s = velocity_increments_s(x.velocity_rad_s, per_rev),
+          .modes_of_operation_display = mode_of_operation_}));
   if (malformed.unsolicited_sdo_response) {
-    out_.push(can::encode_sdo_read_response(n, cia402::kStatusword, SdoData::of(psm_.statusword())));
+    out_.push(
+        can::encode_sdo_read_response(n, cia402::kStatusword, SdoData::of(psm_.statusword())));
   }
 }
 
@@ -257,7 +265,8 @@ void SimDrive::handle_sdo(const Frame& frame, Time now) noexcept {
     return;
   }
   // Past the DLC check the frame has 8 bytes, so the object address is there to echo.
-  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1), .sub_index = frame.data[3]};
+  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1),
+                             .sub_index = frame.data[3]};
   if (!request) {
     if (frame.data[0] != kSdoClientAbort) {  // a client's abort ends a transfer; it has no answer
       out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
@@ -278,7 +287,8 @@ void SimDrive::handle_sdo(const Frame& frame, Time now) noexcept {
   }
   auto abort = check_write(object, request->data);
   if (!abort) abort = write_object(object, request->data, now);
-  out_.push(abort ? can::encode_sdo_abort(n, object, *abort) : can::encode_sdo_write_response(n, object));
+  out_.push(abort ? can::encode_sdo_abort(n, object, *abort)
+                  : can::encode_sdo_write_response(n, object));
 }
 
 SdoData SimDrive::read_object(ObjectAddress object) const noexcept {
@@ -309,14 +319,16 @@ SdoData SimDrive::read_object(ObjectAddress object) const noexcept {
     return SdoData::of(position_increments(x.position_rad, settings_.increments_per_revolution));
   }
   if (object == cia402::kVelocityActual) {
-    return SdoData::of(velocity_increments_s(x.velocity_rad_s, settings_.increments_per_revolution));
+    return SdoData::of(
+        velocity_increments_s(x.velocity_rad_s, settings_.increments_per_revolution));
   }
   if (object == cia402::kTargetTorque) return SdoData::of(target_torque_permille_);
   if (object == cia402::kMotorRatedTorque) return SdoData::of(settings_.rated_torque_mnm);
   return SdoData::of(applied_permille_);  // kTorqueActual: check_read admitted nothing else
 }
 
-std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData data, Time now) noexcept {
+std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData data,
+                                                   Time now) noexcept {
   // check_write has matched the size, so as<T>() of the object's type has a value.
   switch (object.index) {
     case object::kHeartbeatTime:
@@ -324,7 +336,9 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
       restart_heartbeat(now);
       return std::nullopt;
     case object::kQuickStopOptionCode:
-      if (*data.as<std::int16_t>() != kQuickStopOptionRampToSwitchOnDisabled) return SdoAbortCode::invalid_value;
+      if (*data.as<std::int16_t>() != kQuickStopOptionRampToSwitchOnDisabled) {
+        return SdoAbortCode::invalid_value;
+      }
       return std::nullopt;
     case object::kFaultReactionOptionCode:
       if (*data.as<std::int16_t>() != kFaultReactionOptionCoast) return SdoAbortCode::invalid_value;
@@ -336,7 +350,9 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
     return std::nullopt;
   }
   if (object == cia402::kModesOfOperation) {
-    if (*data.as<std::int8_t>() != cia402::kModeCyclicSynchronousTorque) return SdoAbortCode::invalid_value;
+    if (*data.as<std::int8_t>() != cia402::kModeCyclicSynchronousTorque) {
+      return SdoAbortCode::invalid_value;
+    }
     mode_of_operation_ = cia402::kModeCyclicSynchronousTorque;
     return std::nullopt;
   }
@@ -386,7 +402,8 @@ void SimDrive::set_applied_torque(std::int16_t permille, Time now) noexcept {
 
 void SimDrive::send_emcy(std::uint16_t error_code) noexcept {
   if (nmt_ == NmtState::stopped) return;  // CiA 301: a stopped node sends only NMT error control
-  out_.push(can::encode_emcy(settings_.node_id, {.error_code = error_code, .error_register = error_register()}));
+  out_.push(can::encode_emcy(settings_.node_id,
+                             {.error_code = error_code, .error_register = error_register()}));
 }
 
 std::span<const Frame> SimDrive::output() noexcept {

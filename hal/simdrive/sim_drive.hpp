@@ -74,19 +74,19 @@ namespace jointd::simdrive {
 /// What one drive is: its node, its motor and its load.
 struct DriveSettings {
   can::NodeId node_id;
-  std::uint32_t rated_torque_mnm = 10000;             ///< 0x6076; > 0
+  std::uint32_t rated_torque_mnm = 10000;              ///< 0x6076; > 0
   std::uint32_t increments_per_revolution = 1u << 20;  ///< > 0
-  PendulumParams plant{};                              ///< the load, SI units (default: the paper's nominal arm)
-  double initial_position_rad = 0.0;                   ///< at rest there at power-on
+  PendulumParams plant{};             ///< the load, SI units (default: the paper's nominal arm)
+  double initial_position_rad = 0.0;  ///< at rest there at power-on
 };
 
 /// How the drives on one bus keep time (shared by all nodes of a process).
 struct DriveTiming {
   PlantClock clock = PlantClock::lockstep;
-  double period_s = 0.001;        ///< the SYNC period; > 0
-  double sync_timeout_s = 0.1;    ///< > period_s
+  double period_s = 0.001;           ///< the SYNC period; > 0
+  double sync_timeout_s = 0.1;       ///< > period_s
   std::uint16_t heartbeat_ms = 100;  ///< default of 0x1017; 0 = off
-  int plant_substeps = 10;        ///< RK4 steps per period; ≥ 1
+  int plant_substeps = 10;           ///< RK4 steps per period; ≥ 1
 };
 
 /// Frames the drive received and did not act on, by reason.

@@ -18,7 +18,8 @@ constexpr std::int64_t kMaxIncrementsPerRevolution = std::int64_t{1} << 30;
 constexpr double kMaxTime_s = 1e6;
 
 std::vector<std::string> fault_kinds() {
-  return {"drive_fault", "go_silent", "malformed_frame", "drop_boot_up", "sdo_abort", "refuse_fault_reset"};
+  return {"drive_fault",  "go_silent", "malformed_frame",
+          "drop_boot_up", "sdo_abort", "refuse_fault_reset"};
 }
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
@@ -32,7 +33,9 @@ MalformedFrame read_malformed_frame(YamlMap& m) {
 /// The plan of the node the fault names (node_id may be left out when there is one node).
 FaultPlan& plan_for(YamlMap& m, SimDriveConfig& config) {
   if (!m.has("node_id") && config.nodes.size() == 1) return config.faults.front();
-  if (!m.has("node_id")) m.fail("node_id", "missing required key 'node_id' (there is more than one node)");
+  if (!m.has("node_id")) {
+    m.fail("node_id", "missing required key 'node_id' (there is more than one node)");
+  }
   const auto id = m.integer("node_id", can::NodeId::kMin, can::NodeId::kMax);
   for (std::size_t i = 0; i < config.nodes.size(); ++i) {
     if (config.nodes[i].node_id.value() == id) return config.faults[i];
@@ -45,9 +48,9 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
   FaultPlan& plan = plan_for(m, config);
   const Range time_range{0.0, kMaxTime_s};
   if (kind == "drive_fault") {
-    plan.drive_faults.push_back(
-        {.at_s = m.number("at_s", time_range),
-         .error_code = static_cast<std::uint16_t>(m.integer_or("error_code", emcy_code::kDefaultDriveFault, 1, 0xFFFF))});
+    plan.drive_faults.push_back({.at_s = m.number("at_s", time_range),
+                                 .error_code = static_cast<std::uint16_t>(m.integer_or(
+                                     "error_code", emcy_code::kDefaultDriveFault, 1, 0xFFFF))});
   } else if (kind == "go_silent") {
     plan.go_silent_at_s.push_back(m.number("at_s", time_range));
   } else if (kind == "malformed_frame") {
@@ -75,10 +78,10 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
 DriveSettings read_node(YamlMap m) {
   DriveSettings node{.node_id = *can::NodeId::from(static_cast<int>(
                          m.integer_or("node_id", 1, can::NodeId::kMin, can::NodeId::kMax)))};
-  node.rated_torque_mnm = static_cast<std::uint32_t>(
-      m.integer_or("rated_torque_mnm", node.rated_torque_mnm, 1, std::numeric_limits<std::uint32_t>::max()));
-  node.increments_per_revolution = static_cast<std::uint32_t>(
-      m.integer_or("increments_per_revolution", node.increments_per_revolution, 1, kMaxIncrementsPerRevolution));
+  node.rated_torque_mnm = static_cast<std::uint32_t>(m.integer_or(
+      "rated_torque_mnm", node.rated_torque_mnm, 1, std::numeric_limits<std::uint32_t>::max()));
+  node.increments_per_revolution = static_cast<std::uint32_t>(m.integer_or(
+      "increments_per_revolution", node.increments_per_revolution, 1, kMaxIncrementsPerRevolution));
   node.initial_position_rad = m.number_or("initial_position_rad", 0.0, kAngleRange);
   if (m.has("plant")) node.plant = read_pendulum(m.map("plant"));
   m.finish();
@@ -87,12 +90,15 @@ DriveSettings read_node(YamlMap m) {
 
 DriveTiming read_timing(YamlMap& m) {
   DriveTiming t;
-  t.clock = m.choice_or("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? PlantClock::lockstep
-                                                                                 : PlantClock::realtime;
+  t.clock = m.choice_or("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep"
+                ? PlantClock::lockstep
+                : PlantClock::realtime;
   t.period_s = m.number_or("period_s", t.period_s, {0.0, 1.0, true, false});
   // At least one period: a timeout shorter than the SYNC period would fire every cycle.
-  t.sync_timeout_s = m.number_or("sync_timeout_s", t.sync_timeout_s, {t.period_s, 60.0, true, false});
-  t.heartbeat_ms = static_cast<std::uint16_t>(m.integer_or("heartbeat_ms", t.heartbeat_ms, 0, 0xFFFF));
+  t.sync_timeout_s =
+      m.number_or("sync_timeout_s", t.sync_timeout_s, {t.period_s, 60.0, true, false});
+  t.heartbeat_ms =
+      static_cast<std::uint16_t>(m.integer_or("heartbeat_ms", t.heartbeat_ms, 0, 0xFFFF));
   t.plant_substeps = static_cast<int>(m.integer_or("plant_substeps", t.plant_substeps, 1, 1000));
   return t;
 }
@@ -109,9 +115,13 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       YamlMap node = nodes.map(i);
       const DriveSettings settings = read_node(node);
-      const bool duplicate = std::any_of(config.nodes.begin(), config.nodes.end(),
-                                         [&](const DriveSettings& s) { return s.node_id == settings.node_id; });
-      if (duplicate) node.fail("node_id", "node " + std::to_string(settings.node_id.value()) + " is configured twice");
+      const bool duplicate =
+          std::any_of(config.nodes.begin(), config.nodes.end(),
+                      [&](const DriveSettings& s) { return s.node_id == settings.node_id; });
+      if (duplicate) {
+        node.fail("node_id",
+                  "node " + std::to_string(settings.node_id.value()) + " is configured twice");
+      }
       config.nodes.push_back(settings);
     }
   } else {

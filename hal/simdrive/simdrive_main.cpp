@@ -39,7 +39,8 @@ constexpr int kExitCanError = 3;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"jointd-simdrive: simulated CiA 402 torque drives with a pendulum load, on SocketCAN"};
+  CLI::App app{
+      "jointd-simdrive: simulated CiA 402 torque drives with a pendulum load, on SocketCAN"};
   std::string config_path;
   std::string interface = "vcan0";
   std::vector<std::string> injections;
@@ -64,9 +65,10 @@ int main(int argc, char** argv) {
     jointd::can::CanSocket socket =
         jointd::can::CanSocket::open(interface, jointd::simdrive::drive_cob_ids(drives));
     install_stop_handlers();
-    spdlog::info("{} drive(s) on {} ({} mode, period {} s)", drives.size(), interface,
-                 config.timing.clock == jointd::simdrive::PlantClock::lockstep ? "lockstep" : "realtime",
-                 config.timing.period_s);
+    spdlog::info(
+        "{} drive(s) on {} ({} mode, period {} s)", drives.size(), interface,
+        config.timing.clock == jointd::simdrive::PlantClock::lockstep ? "lockstep" : "realtime",
+        config.timing.period_s);
     jointd::simdrive::run_drives(socket, drives, g_stop);
     spdlog::info("stopped");
     return kExitOk;

@@ -32,9 +32,12 @@ class DriveBus : public ::testing::Test {
   void start(std::vector<int> node_ids) {
     DriveTiming timing;
     timing.heartbeat_ms = 0;
-    for (const int id : node_ids) drives_.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, timing, FaultPlan{});
+    for (const int id : node_ids) {
+      drives_.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, timing, FaultPlan{});
+    }
     std::array<int, 2> fds{};
-    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0) << std::strerror(errno);
+    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0)
+        << std::strerror(errno);
     bus_ = fds[1];
     loop_ = std::thread([this, fd = fds[0]] {
       try {
@@ -94,7 +97,8 @@ TEST_F(DriveBus, BootsAnswersSdoAndSendsPdosAfterStartAndSync) {
   EXPECT_EQ(next(), frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x10, 0x27, 0x00, 0x00}));
   send(can::encode_nmt(can::NmtCommand::start, kNode));
   send(can::encode_sync());
-  EXPECT_THAT(next(2), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(next(2), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
+                                   frame(0x281, {0, 0, 0, 0, 0})));
   stop_ = true;
   loop_.join();
   EXPECT_FALSE(failure_);
@@ -107,7 +111,8 @@ TEST_F(DriveBus, SeveralNodesShareTheBus) {
   send(can::encode_sync());
   const Frames answers = next(4);
   EXPECT_EQ(answers.size(), 4u);
-  send(can::encode_sdo_read_request(*can::NodeId::from(5), {0x1018, 4}));  // serial number = node-ID
+  send(
+      can::encode_sdo_read_request(*can::NodeId::from(5), {0x1018, 4}));  // serial number = node-ID
   EXPECT_EQ(next(), frame(0x585, {0x43, 0x18, 0x10, 0x04, 5, 0, 0, 0}));
 }
 
@@ -136,7 +141,10 @@ TEST_F(DriveBus, ASocketFailureEndsTheLoopWithACanError) {
 
 TEST(DriveCobIds, NmtSyncAndEachNodesRpdo1AndSdoRequest) {
   std::vector<SimDrive> drives;
-  for (const int id : {1, 7}) drives.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, DriveTiming{}, FaultPlan{});
+  for (const int id : {1, 7}) {
+    drives.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, DriveTiming{},
+                        FaultPlan{});
+  }
   EXPECT_THAT(drive_cob_ids(drives), ElementsAre(0x000, 0x080, 0x201, 0x601, 0x207, 0x607));
 }
 

@@ -20,7 +20,7 @@ TEST(DriveUnits, PositionIsRoundedIncrements) {
   EXPECT_EQ(position_increments(0.0, k20Bit), 0);
   EXPECT_EQ(position_increments(2 * kPi, k20Bit), 1 << 20);
   EXPECT_EQ(position_increments(-kPi / 2, k20Bit), -(1 << 18));
-  EXPECT_EQ(position_increments(1.0, k20Bit), 166886);  // 2^20 / 2π = 166886.05
+  EXPECT_EQ(position_increments(1.0, k20Bit), 166886);            // 2^20 / 2π = 166886.05
   EXPECT_EQ(position_increments(2 * kPi * 0.6 / 1000, 1000), 1);  // 0.6 increments round up
   EXPECT_EQ(position_increments(2 * kPi * 0.4 / 1000, 1000), 0);
 }
@@ -56,10 +56,12 @@ TEST_F(DriveUnitsOnTheBus, TpdosCarryThePlantStateInObjectUnits) {
   power_on();
   nmt(can::NmtCommand::start);
   // 166886 = 0x00028BE6 increments.
-  EXPECT_THAT(sync(), ::testing::ElementsAre(frame(0x181, {0x70, 0x02, 0xE6, 0x8B, 0x02, 0x00, 0, 0}),
-                                             frame(0x281, {0, 0, 0, 0, 0})));
-  EXPECT_THAT(sdo_read(can::cia402::kPositionActual),
-              ::testing::ElementsAre(frame(0x581, {0x43, 0x64, 0x60, 0x00, 0xE6, 0x8B, 0x02, 0x00})));
+  EXPECT_THAT(sync(),
+              ::testing::ElementsAre(frame(0x181, {0x70, 0x02, 0xE6, 0x8B, 0x02, 0x00, 0, 0}),
+                                     frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(
+      sdo_read(can::cia402::kPositionActual),
+      ::testing::ElementsAre(frame(0x581, {0x43, 0x64, 0x60, 0x00, 0xE6, 0x8B, 0x02, 0x00})));
 }
 
 TEST_F(DriveUnitsOnTheBus, TargetTorquePerMilleBecomesNewtonMetresOnThePlant) {

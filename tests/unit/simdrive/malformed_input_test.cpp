@@ -35,7 +35,8 @@ TEST_F(MalformedInput, RpdoWithWrongDlcIsIgnoredAndCounted) {
 
 TEST_F(MalformedInput, UnknownCobIdsAreIgnored) {
   enable();
-  for (const std::uint16_t id : std::initializer_list<std::uint16_t>{0x001, 0x07F, 0x081, 0x181, 0x202, 0x281, 0x301, 0x581, 0x602, 0x701, 0x7FF}) {
+  for (const std::uint16_t id : std::initializer_list<std::uint16_t>{
+           0x001, 0x07F, 0x081, 0x181, 0x202, 0x281, 0x301, 0x581, 0x602, 0x701, 0x7FF}) {
     EXPECT_THAT(receive(frame(id, {0x0F, 0x00, 0xE8, 0x03, 0, 0, 0, 0})), IsEmpty()) << id;
   }
   EXPECT_EQ(drive().counters().foreign, 11u);

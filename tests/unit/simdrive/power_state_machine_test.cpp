@@ -58,11 +58,14 @@ TEST_F(PowerStateMachineTest, EveryStatewordMatchesTheDesignTableAndHasTheDocume
 }
 
 TEST_F(PowerStateMachineTest, EachStatewordMatchesOnlyItsOwnState) {
-  const StatePattern all[] = {kNotReadyToSwitchOn, kSwitchOnDisabled, kReadyToSwitchOn, kSwitchedOn,
-                              kOperationEnabled,   kQuickStopActive,  kFaultReactionActive, kFault};
+  const StatePattern all[] = {
+      kNotReadyToSwitchOn, kSwitchOnDisabled, kReadyToSwitchOn,     kSwitchedOn,
+      kOperationEnabled,   kQuickStopActive,  kFaultReactionActive, kFault};
   const std::uint16_t values[] = {0x0000, 0x0270, 0x0231, 0x0233, 0x0237, 0x0217, 0x023F, 0x0238};
   for (std::size_t v = 0; v < std::size(values); ++v) {
-    for (std::size_t p = 0; p < std::size(all); ++p) EXPECT_EQ(is(values[v], all[p]), v == p) << v << " " << p;
+    for (std::size_t p = 0; p < std::size(all); ++p) {
+      EXPECT_EQ(is(values[v], all[p]), v == p) << v << " " << p;
+    }
   }
 }
 
@@ -149,7 +152,7 @@ TEST_F(PowerStateMachineTest, FaultResetActsOnlyOnARisingEdgeOfBit7) {
   EXPECT_EQ(psm.state(), PowerState::fault);
   command(0x0F);  // other commands are ignored in fault
   EXPECT_EQ(psm.state(), PowerState::fault);
-  command(0x8F);  // rising edge
+  command(0x8F);                                           // rising edge
   EXPECT_EQ(psm.state(), PowerState::switch_on_disabled);  // 15, and not further
 }
 

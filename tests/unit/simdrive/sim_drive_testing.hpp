@@ -40,7 +40,9 @@ inline constexpr StatePattern kQuickStopActive{0x6F, 0x07};
 inline constexpr StatePattern kFaultReactionActive{0x4F, 0x0F};
 inline constexpr StatePattern kFault{0x4F, 0x08};
 
-inline bool is(std::uint16_t statusword, StatePattern p) { return (statusword & p.mask) == p.value; }
+inline bool is(std::uint16_t statusword, StatePattern p) {
+  return (statusword & p.mask) == p.value;
+}
 
 /// A drive and the bus around it. Settings, timing and faults may be changed before power_on().
 class DriveHarness {
@@ -78,7 +80,9 @@ class DriveHarness {
   Frames rpdo(std::uint16_t controlword, std::int16_t torque_permille = 0) {
     return receive(can::encode_rpdo1(kNode, {controlword, torque_permille}));
   }
-  Frames sdo_read(can::ObjectAddress object) { return receive(can::encode_sdo_read_request(kNode, object)); }
+  Frames sdo_read(can::ObjectAddress object) {
+    return receive(can::encode_sdo_read_request(kNode, object));
+  }
   Frames sdo_write(can::ObjectAddress object, can::SdoData data) {
     return receive(can::encode_sdo_write_request(kNode, object, data));
   }
@@ -105,9 +109,12 @@ class DriveHarness {
   }
 
   std::chrono::steady_clock::duration period() const { return seconds(timing.period_s); }
-  std::chrono::steady_clock::duration sync_timeout() const { return seconds(timing.sync_timeout_s); }
+  std::chrono::steady_clock::duration sync_timeout() const {
+    return seconds(timing.sync_timeout_s);
+  }
   static std::chrono::steady_clock::duration seconds(double s) {
-    return std::chrono::round<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+    return std::chrono::round<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(s));
   }
 
   static Frames copy(std::span<const Frame> frames) { return {frames.begin(), frames.end()}; }

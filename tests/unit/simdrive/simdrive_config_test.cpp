@@ -22,7 +22,8 @@ class TempYaml {
  public:
   explicit TempYaml(const std::string& text)
       : path_(std::filesystem::temp_directory_path() /
-              ("simdrive_config_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) + ".yaml")) {
+              ("simdrive_config_test_" + std::to_string(::getpid()) + "_" +
+               std::to_string(counter_++) + ".yaml")) {
     std::ofstream(path_) << text;
   }
   ~TempYaml() { std::filesystem::remove(path_); }
@@ -118,31 +119,52 @@ faults:
 }
 
 TEST(SimDriveConfig, RejectsWithFileLineKeyAndWhatIsAllowed) {
-  EXPECT_THAT(error_of("mode: fast\n"), HasSubstr(":1:7: mode: value 'fast' is not allowed; allowed: one of lockstep, realtime"));
-  EXPECT_THAT(error_of("periode_s: 0.001\n"), HasSubstr(":1:1: periode_s: unknown key 'periode_s'"));
+  EXPECT_THAT(
+      error_of("mode: fast\n"),
+      HasSubstr(":1:7: mode: value 'fast' is not allowed; allowed: one of lockstep, realtime"));
+  EXPECT_THAT(error_of("periode_s: 0.001\n"),
+              HasSubstr(":1:1: periode_s: unknown key 'periode_s'"));
   EXPECT_THAT(error_of("period_s: 0\n"), HasSubstr("period_s: value '0' is out of range"));
-  EXPECT_THAT(error_of("period_s: 0.01\nsync_timeout_s: 0.01\n"), HasSubstr("sync_timeout_s: value '0.01' is out of range; allowed: a finite number in (0.01, 60]"));
-  EXPECT_THAT(error_of("heartbeat_ms: 70000\n"), HasSubstr("heartbeat_ms: value '70000' is out of range"));
+  EXPECT_THAT(
+      error_of("period_s: 0.01\nsync_timeout_s: 0.01\n"),
+      HasSubstr(
+          "sync_timeout_s: value '0.01' is out of range; allowed: a finite number in (0.01, 60]"));
+  EXPECT_THAT(error_of("heartbeat_ms: 70000\n"),
+              HasSubstr("heartbeat_ms: value '70000' is out of range"));
   EXPECT_THAT(error_of("nodes: []\n"), HasSubstr("nodes: at least one node is needed"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 0}]\n"), HasSubstr("nodes[0].node_id: value '0' is out of range; allowed: an integer in [1, 127]"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 2}, {node_id: 2}]\n"), HasSubstr(":1:24: nodes[1].node_id: node 2 is configured twice"));
-  EXPECT_THAT(error_of("nodes: [{rated_torque_mnm: 0}]\n"), HasSubstr("nodes[0].rated_torque_mnm: value '0' is out of range"));
-  EXPECT_THAT(error_of("nodes: [{plant: {inertia_kgm2: 1}}]\n"), HasSubstr("nodes[0].plant: missing required key 'damping_nms'"));
-  EXPECT_THAT(error_of("nodes: [{plant: {inertia_kgm2: 0, damping_nms: 1, gravity_torque_nm: 1}}]\n"),
-              HasSubstr("nodes[0].plant.inertia_kgm2: value '0' is out of range"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 1, colour: red}]\n"), HasSubstr("nodes[0].colour: unknown key 'colour'"));
-  EXPECT_THAT(error_of("faults: [{kind: explode}]\n"), HasSubstr("faults[0].kind: value 'explode' is not allowed"));
-  EXPECT_THAT(error_of("faults: [{kind: drive_fault}]\n"), HasSubstr("faults[0]: missing required key 'at_s'"));
-  EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: -1}]\n"), HasSubstr("faults[0].at_s: value '-1' is out of range"));
-  EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: 1, count: 2}]\n"), HasSubstr("faults[0].count: unknown key 'count'"));
-  EXPECT_THAT(error_of("faults: [{kind: malformed_frame, at_s: 1, frame: garbage}]\n"),
-              HasSubstr("faults[0].frame: value 'garbage' is not allowed; allowed: one of tpdo1_wrong_dlc, "
-                        "unsolicited_sdo_response, foreign_node_tpdo1"));
-  EXPECT_THAT(error_of("faults: [{kind: sdo_abort, index: 0x10000}]\n"), HasSubstr("faults[0].index: value '0x10000' is out of range"));
+  EXPECT_THAT(
+      error_of("nodes: [{node_id: 0}]\n"),
+      HasSubstr("nodes[0].node_id: value '0' is out of range; allowed: an integer in [1, 127]"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 2}, {node_id: 2}]\n"),
+              HasSubstr(":1:24: nodes[1].node_id: node 2 is configured twice"));
+  EXPECT_THAT(error_of("nodes: [{rated_torque_mnm: 0}]\n"),
+              HasSubstr("nodes[0].rated_torque_mnm: value '0' is out of range"));
+  EXPECT_THAT(error_of("nodes: [{plant: {inertia_kgm2: 1}}]\n"),
+              HasSubstr("nodes[0].plant: missing required key 'damping_nms'"));
+  EXPECT_THAT(
+      error_of("nodes: [{plant: {inertia_kgm2: 0, damping_nms: 1, gravity_torque_nm: 1}}]\n"),
+      HasSubstr("nodes[0].plant.inertia_kgm2: value '0' is out of range"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1, colour: red}]\n"),
+              HasSubstr("nodes[0].colour: unknown key 'colour'"));
+  EXPECT_THAT(error_of("faults: [{kind: explode}]\n"),
+              HasSubstr("faults[0].kind: value 'explode' is not allowed"));
+  EXPECT_THAT(error_of("faults: [{kind: drive_fault}]\n"),
+              HasSubstr("faults[0]: missing required key 'at_s'"));
+  EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: -1}]\n"),
+              HasSubstr("faults[0].at_s: value '-1' is out of range"));
+  EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: 1, count: 2}]\n"),
+              HasSubstr("faults[0].count: unknown key 'count'"));
+  EXPECT_THAT(
+      error_of("faults: [{kind: malformed_frame, at_s: 1, frame: garbage}]\n"),
+      HasSubstr("faults[0].frame: value 'garbage' is not allowed; allowed: one of tpdo1_wrong_dlc, "
+                "unsolicited_sdo_response, foreign_node_tpdo1"));
+  EXPECT_THAT(error_of("faults: [{kind: sdo_abort, index: 0x10000}]\n"),
+              HasSubstr("faults[0].index: value '0x10000' is out of range"));
   EXPECT_THAT(error_of("faults: [{kind: refuse_fault_reset, node_id: 2}]\n"),
               HasSubstr("faults[0].node_id: node 2 is not one of the configured nodes"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 1}, {node_id: 2}]\nfaults: [{kind: refuse_fault_reset}]\n"),
-              HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
+  EXPECT_THAT(
+      error_of("nodes: [{node_id: 1}, {node_id: 2}]\nfaults: [{kind: refuse_fault_reset}]\n"),
+      HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
 }
 
 TEST(SimDriveConfig, InjectTakesTheKeysOfAFaultsEntry) {
