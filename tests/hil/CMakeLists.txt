@@ -16,7 +16,12 @@ add_test(NAME hil.can_socket_smoke
 add_test(NAME hil.with_vcan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_vcan_test.sh ${with_vcan} ${hil_results}/with_vcan)
 
+add_test(NAME hil.simdrive_smoke
+  COMMAND ${with_vcan} --timeout 90 ${hil_results}/simdrive_smoke --
+          ${CMAKE_CURRENT_SOURCE_DIR}/simdrive_smoke.sh $<TARGET_FILE:jointd-simdrive>
+          ${PROJECT_SOURCE_DIR}/config/simdrive.yaml ${hil_results}/simdrive_smoke)
+
 # The runner's own --timeout ends a hung guest first and says so; ctest's is the backstop.
 # RESOURCE_LOCK: where vcan is direct, the tests share the host's interfaces.
-set_tests_properties(hil.can_socket_smoke hil.with_vcan PROPERTIES
+set_tests_properties(hil.can_socket_smoke hil.with_vcan hil.simdrive_smoke PROPERTIES
   LABELS hil TIMEOUT 180 RESOURCE_LOCK vcan)
