@@ -37,7 +37,6 @@ class DrivePlant {
   void set_torque(double torque_nm, Time now) noexcept;
 
   const JointState& state() const noexcept { return state_; }
-  double torque_nm() const noexcept { return torque_nm_; }
 
  private:
   void advance(double dt_s) noexcept;

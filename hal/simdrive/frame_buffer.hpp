@@ -21,6 +21,7 @@ class FrameBuffer {
   /// Precondition: fewer than kCapacity frames (the drive never produces more per call).
   void push(const can::Frame& frame) noexcept {
     assert(size_ < kCapacity);
+    if (size_ == kCapacity) return;  // a broken precondition loses a frame, never memory
     frames_[size_++] = frame;
   }
   std::span<const can::Frame> frames() const noexcept { return {frames_.data(), size_}; }

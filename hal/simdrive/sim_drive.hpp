@@ -37,20 +37,24 @@
 // SYNC k  (1) advance the plant to SYNC k with the torque applied so far, (2) fire the injected
 //       faults due, (3) sample and send TPDO1 (statusword, position, torque actual: the torque
 //       acting at that instant) and TPDO2 (velocity, modes of operation display) in
-//       operational, (4) complete a transitional state, (5) re-arm the SYNC watchdog, (6) latch
+//       operational, (4) complete a transitional state, (5) re-arm the SYNC watchdog (and clear
+//       a communication error), (6) latch
 //       the latest RPDO1 received since SYNC k−1: controlword → state machine, target torque →
 //       0x6071 → applied torque. A command computed from the state of SYNC k acts from
-//       SYNC k+1. An RPDO1 whose DLC is not 4 is counted and ignored.
+//       SYNC k+1. An RPDO1 whose DLC is not 4 is counted and ignored. How far the plant moves
+//       per SYNC (lockstep: one period; realtime: the measured time): drive_plant.hpp.
 // Communication loss  operation enabled and no SYNC for sync_timeout_s (watchdog armed on
 //       entering operation enabled, re-armed by each SYNC) → quick stop, EMCY 0x8100 (*: CiA 301
 //       "communication", its generic code; there is no dedicated SYNC-loss code) with error
 //       register 0x11. The next SYNC clears the error: EMCY 0x0000.
 // Fault  an injected drive fault → fault reaction active → fault, torque zero, EMCY with the
 //       fault's code and the error register bits of its class; a rising edge of controlword
-//       bit 7 in fault → switch on disabled and EMCY 0x0000.
+//       bit 7 in fault → switch on disabled and EMCY 0x0000. What can be injected, and when it
+//       fires: fault_plan.hpp. EMCYs due while NMT is stopped are not sent (CiA 301).
 // Position actual = round(θ/2π · increments/rev) (wrapping i32), velocity actual likewise in
-//       increments/s (saturating), torque in ‰ of 0x6076 (drive_units.hpp). Objects read by SDO
-//       show the state of the last SYNC.
+//       increments/s (saturating), torque in ‰ of 0x6076 (drive_units.hpp). Position and
+//       velocity read by SDO are those of the plant's last update (a SYNC; in realtime mode also
+//       a torque change).
 
 #include <chrono>
 #include <cstdint>

@@ -175,5 +175,25 @@ TEST_F(FaultInjection, RefuseFaultResetKeepsTheFaultThroughResetAndResetNode) {
   EXPECT_EQ(drive().power_state(), PowerState::fault);
 }
 
+TEST_F(FaultInjection, TheBusiestSyncFitsTheOutputBuffer) {
+  // Communication lost and back, a fault and a stray frame due, and a fault reset waiting: all
+  // six frames one SYNC can produce, in order.
+  faults.drive_faults.push_back({.at_s = 0.004, .error_code = 0x2310});
+  faults.malformed.push_back({.at_s = 0.004, .frame = MalformedFrame::unsolicited_sdo_response});
+  enable();  // SYNCs 0..3
+  wait(sync_timeout());
+  wait(sync_timeout());
+  ASSERT_EQ(drive().power_state(), PowerState::switch_on_disabled);
+  rpdo(0x80);
+  EXPECT_THAT(sync(),
+              ElementsAre(frame(0x081, {0x10, 0x23, 0x13, 0, 0, 0, 0, 0}),  // fault, comm. error
+                          frame(0x181, {0x3F, 0x02, 0, 0, 0, 0, 0, 0}),     // fault reaction
+                          frame(0x281, {0, 0, 0, 0, 10}),
+                          frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x3F, 0x02, 0, 0}),
+                          frame(0x081, {0, 0, 0x03, 0, 0, 0, 0, 0}),  // SYNC back; fault remains
+                          frame(0x081, {0, 0, 0, 0, 0, 0, 0, 0})));   // fault reset
+  EXPECT_EQ(drive().power_state(), PowerState::switch_on_disabled);
+}
+
 }  // namespace
 }  // namespace jointd::simdrive::test
