@@ -45,6 +45,7 @@ enable_testing()
 add_subdirectory(src)
 add_subdirectory(hal)
 add_subdirectory(hal/can)
+add_subdirectory(hal/simdrive)
 
 add_subdirectory(tests)
 if(JOINTD_BENCHMARKS)

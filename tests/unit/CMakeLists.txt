@@ -52,3 +52,4 @@ set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
                      PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")
 
 add_subdirectory(can)
+add_subdirectory(simdrive)
