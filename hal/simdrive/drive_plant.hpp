@@ -14,6 +14,8 @@
 // allocation-free (real-time safe).
 
 #include <chrono>
+
+#include "loop/monotonic_clock.hpp"
 #include <cstdint>
 
 #include "model/pendulum.hpp"
@@ -24,7 +26,7 @@ enum class PlantClock : std::uint8_t { lockstep, realtime };
 
 class DrivePlant {
  public:
-  using Time = std::chrono::steady_clock::time_point;
+  using Time = MonotonicClock::time_point;
 
   /// Preconditions (config validation): period_s > 0, substeps ≥ 1. In realtime mode a long gap
   /// is integrated in chunks of at most period_s with `substeps` RK4 steps each.

@@ -3,6 +3,8 @@
 // injected faults are due. After construction noexcept and allocation-free (real-time safe).
 
 #include <chrono>
+
+#include "loop/monotonic_clock.hpp"
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -14,7 +16,7 @@ namespace jointd::simdrive {
 
 class FaultInjector {
  public:
-  using Time = std::chrono::steady_clock::time_point;
+  using Time = MonotonicClock::time_point;
 
   /// What is due now. drive_fault: the EMCY code of a fault to raise (one per call; a second
   /// fault due at the same moment follows at the next call).

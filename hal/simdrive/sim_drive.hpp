@@ -57,6 +57,8 @@
 //       a torque change).
 
 #include <chrono>
+
+#include "loop/monotonic_clock.hpp"
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -104,7 +106,7 @@ struct DriveCounters {
 
 class SimDrive {
  public:
-  using Time = std::chrono::steady_clock::time_point;
+  using Time = MonotonicClock::time_point;
 
   /// Preconditions (config validation): the ranges documented in DriveSettings / DriveTiming.
   /// The drive is unpowered until power_on().
