@@ -10,9 +10,9 @@ hold_s: 0.2
 realtime:
   policy: ignore               # the UML guest has one CPU: no FIFO priority there (DESIGN.md)
 overrun:                       # the guest's timer jitter is milliseconds: overruns are expected and
-  max_consecutive: 1000000     #   harmless here, because the trajectory advances per answered SYNC
-  window_ticks: 1000           #   and the simulated drive runs in lock-step
-  max_in_window: 1000
+  max_consecutive: 0           #   harmless here (0 turns a limit off), because the trajectory advances
+  window_ticks: 1000           #   per answered SYNC and the simulated drive runs in lock-step
+  max_in_window: 0
 
 backend: can
 can:

@@ -121,8 +121,10 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
       }
     } else if (f.cob_id == heartbeat_cob_id(n)) {
       if (const auto h = decode_heartbeat(n, f)) {
-        d.status.heartbeat = *h;
-        if (*h == NmtState::boot_up) d.booted = true;
+        if (*h == NmtState::boot_up)
+          d.booted = true;  // a boot-up is no heartbeat: the drive is not yet started
+        else
+          d.status.heartbeat = *h;
       } else {
         ++d.status.malformed_frames;
       }

@@ -28,9 +28,10 @@ RealtimeSettings read_realtime(YamlMap m) {
 
 OverrunSettings read_overrun(YamlMap m) {
   OverrunSettings o;
-  o.max_consecutive = static_cast<int>(m.integer_or("max_consecutive", o.max_consecutive, 1, 1'000'000));
+  // 0 turns a limit off (lock-step simulations, where the wall clock does not matter).
+  o.max_consecutive = static_cast<int>(m.integer_or("max_consecutive", o.max_consecutive, 0, 1'000'000));
   o.window_ticks = static_cast<int>(m.integer_or("window_ticks", o.window_ticks, 1, 1024));
-  o.max_in_window = static_cast<int>(m.integer_or("max_in_window", o.max_in_window, 1, o.window_ticks));
+  o.max_in_window = static_cast<int>(m.integer_or("max_in_window", o.max_in_window, 0, o.window_ticks));
   m.finish();
   return o;
 }

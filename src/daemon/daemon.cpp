@@ -74,19 +74,43 @@ JointBackend make_backend(const DaemonConfig& c) {
   return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps)};
 }
 
-void log_event(const LoopEvent& e) {
-  switch (e.kind) {
-    case LoopEventKind::started: spdlog::info("control loop running"); break;
-    case LoopEventKind::overrun: spdlog::warn("tick {} overran: {} period(s) skipped", e.tick, e.value); break;
-    case LoopEventKind::io_status_changed:
-      spdlog::warn("tick {}: bus I/O is now '{}'", e.tick, hal::to_string(static_cast<hal::IoStatus>(e.value)));
-      break;
-    case LoopEventKind::overrun_fault:
-      spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
-                    to_string(static_cast<OverrunFault>(e.value)));
-      break;
+// Logs the loop's events. Overruns can come every tick (a loaded machine, a slow bus): the first
+// is logged at once, the rest as one line a second with their count. Runs on the writer thread.
+class EventLogger {
+ public:
+  void operator()(const LoopEvent& e) {
+    switch (e.kind) {
+      case LoopEventKind::started: spdlog::info("control loop running"); break;
+      case LoopEventKind::overrun: overrun(e); break;
+      case LoopEventKind::io_status_changed:
+        spdlog::warn("tick {}: bus I/O is now '{}'", e.tick, hal::to_string(static_cast<hal::IoStatus>(e.value)));
+        break;
+      case LoopEventKind::overrun_fault:
+        spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
+                      to_string(static_cast<OverrunFault>(e.value)));
+        break;
+    }
   }
-}
+
+ private:
+  void overrun(const LoopEvent& e) {
+    ++pending_;
+    missed_ += e.value;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(1)) return;
+    if (pending_ == 1)
+      spdlog::warn("tick {} overran: {} period(s) skipped", e.tick, e.value);
+    else
+      spdlog::warn("{} overruns up to tick {}, {} period(s) skipped", pending_, e.tick, missed_);
+    last_ = now;
+    pending_ = 0;
+    missed_ = 0;
+  }
+
+  std::chrono::steady_clock::time_point last_{};
+  std::uint64_t pending_ = 0;
+  std::int64_t missed_ = 0;
+};
 
 // Waits up to `timeout` for SIGTERM or SIGINT (blocked in every thread, see block_stop_signals).
 std::optional<int> wait_for_stop_signal(std::chrono::milliseconds timeout) {
@@ -153,7 +177,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
 
-  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, log_event);
+  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{});
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
   std::atomic<bool> loop_done{false};

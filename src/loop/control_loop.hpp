@@ -47,8 +47,10 @@ struct LoopStats {
   std::uint64_t events_dropped = 0;
   std::uint64_t io_problem_ticks = 0;  ///< ticks whose read or write was not ok
   long minor_faults_in_loop = 0;       ///< getrusage(RUSAGE_THREAD) delta over the loop
+  // Ranges: 20 ms of wake-up latency in 1 µs bins; 20 ms of tick time in 100 ns bins (on CAN the
+  // tick includes the wait for the drives' feedback). Beyond, only the exact maximum is kept.
   LatencyStats wake_latency{std::chrono::microseconds{1}, 20'000};
-  LatencyStats compute{std::chrono::nanoseconds{100}, 20'000};
+  LatencyStats compute{std::chrono::nanoseconds{100}, 200'000};
   std::vector<TrackingMetrics> tracking;  ///< per joint
   std::vector<double> theta_max_rad;      ///< per joint, for the percent error
 };

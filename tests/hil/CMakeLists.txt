@@ -25,3 +25,24 @@ add_test(NAME hil.simdrive_smoke
 # RESOURCE_LOCK: where vcan is direct, the tests share the host's interfaces.
 set_tests_properties(hil.can_socket_smoke hil.with_vcan hil.simdrive_smoke PROPERTIES
   LABELS hil TIMEOUT 180 RESOURCE_LOCK vcan)
+
+# jointd's CiA 402 master against jointd-simdrive in lock-step over vcan0: the tracking metrics
+# must equal the offline simulator's (delay 1) to within the CAN units' quantisation: a command
+# rounds to 1 ‰ of the 10 N·m rated torque (±0.005 N·m), which the PD holds against with at most
+# 0.005/k_p rad, plus one position increment (6e-6 rad): 2.6e-4 rad for the paper's k_p = 10,
+# 6.3e-4 rad for the 3-joint run's smallest k_p = 8. See docs/hil.md.
+foreach(run IN ITEMS paper 3-joints)
+  if(run STREQUAL paper)
+    set(jointd_config ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml)
+    set(bound 2.6e-4)
+  else()
+    set(jointd_config ${CMAKE_CURRENT_SOURCE_DIR}/data/hil-${run}.yaml)
+    set(bound 6.3e-4)
+  endif()
+  add_test(NAME hil.${run}_over_vcan
+    COMMAND ${with_vcan} --timeout 240 ${hil_results}/${run}_over_vcan --
+            ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${hil_results}/${run}_over_vcan/out ${jointd_config}
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-${run}.yaml ${bound})
+  set_tests_properties(hil.${run}_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
+endforeach()

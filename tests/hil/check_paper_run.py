@@ -1,0 +1,41 @@
+"""Checks a jointd run over vcan against the offline simulator and its bus log's sequence.
+
+check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD
+"""
+import json
+import sys
+
+summary = json.load(open(sys.argv[1]))
+offline = json.load(open(sys.argv[2]))["runs"][0]
+bus_log = sys.argv[3]
+bound = float(sys.argv[4])
+failures = 0
+
+
+def check(ok, what):
+    global failures
+    print(("ok     " if ok else "FAILED ") + what)
+    failures += 0 if ok else 1
+
+
+check(summary["end"] == "completed", f"jointd completed the trajectory (end: {summary['end']})")
+check(summary["cycles"] == offline["samples"], f"{summary['cycles']} ticks, as offline ({offline['samples']})")
+check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
+for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):
+    for key in ("e_max_rad", "rmse_rad"):
+        diff = abs(joint_hil[key] - joint_off[key])
+        check(diff <= bound, f"{joint_hil['name']} {key}: vcan {joint_hil[key]:.6e}, offline {joint_off[key]:.6e}, "
+                             f"|difference| {diff:.2e} <= {bound:.1e} rad")
+
+# The first appearance of each kind of frame, in bus order.
+first = {}
+kinds = {0x000: "NMT", 0x080: "SYNC"}
+for index, line in enumerate(open(bus_log)):
+    cob = int(line.split()[2].split("#")[0], 16)
+    kind = kinds.get(cob) or {0x180: "TPDO1", 0x200: "RPDO1", 0x280: "TPDO2", 0x600: "SDO", 0x580: "SDO"}.get(cob & 0x780)
+    if kind and kind not in first:
+        first[kind] = index
+order = sorted(first, key=first.get)
+check(order == ["NMT", "SDO", "SYNC", "TPDO1", "TPDO2", "RPDO1"] or order == ["NMT", "SDO", "SYNC", "RPDO1", "TPDO1", "TPDO2"],
+      "bus log order of first frames: " + ", ".join(order))
+sys.exit(1 if failures else 0)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# paper_over_vcan.sh BUILD_DIR SOURCE_DIR RESULT_DIR JOINTD_CONFIG SIMDRIVE_CONFIG BOUND_RAD
+# Run through with-vcan with vcan0 up: jointd-simdrive in lock-step on vcan0, then jointd with
+# JOINTD_CONFIG against it. Passes when jointd completes, its tracking metrics equal the offline
+# simulator's (jointsim on the same config: delay 1, plant = model) to within BOUND_RAD, and the
+# bus log (candump -L, kept as an artifact) shows NMT, SDO, SYNC, RPDO1, TPDO1, TPDO2 in order.
+set -uo pipefail
+build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
+mkdir -p "$results"
+bus_log=$results/candump.log
+
+candump -L vcan0 >"$bus_log" &
+candump_pid=$!
+for _ in $(seq 500); do  # candump must be listening before the first frame
+  grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
+  sleep 0.01
+done
+"$build/hal/simdrive/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
+drive_pid=$!
+trap 'kill -TERM $drive_pid $candump_pid 2>/dev/null' EXIT
+sleep 0.2  # the drive's socket is bound before the master resets it
+
+"$build/src/jointd" --config "$jointd_config" --summary-json "$results/summary.json" \
+  >"$results/jointd.out" 2>"$results/jointd.log"
+status=$?
+cat "$results/jointd.out"
+if [ "$status" -ne 0 ]; then
+  echo "FAILED jointd exited $status:"; cat "$results/jointd.log"; exit 1
+fi
+"$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
+kill -TERM "$drive_pid" "$candump_pid" 2>/dev/null
+wait "$drive_pid" "$candump_pid" 2>/dev/null
+
+/usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
+  "$bus_log" "$bound"
