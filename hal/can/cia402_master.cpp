@@ -45,6 +45,12 @@ ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
   return a;
 }
 
+std::string seconds_text(std::chrono::nanoseconds d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g s", std::chrono::duration<double>(d).count());
+  return buf;
+}
+
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
 
 // The controlword that moves a drive one step towards operation enabled.
@@ -226,8 +232,8 @@ void Cia402Bus::wait_for_boot_up() {
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed)
       throw CanError("no boot-up from node(s) " + missing + " on " + socket_->name() + " within " +
-                     std::to_string(std::chrono::duration<double>(setup_.boot_timeout).count()) +
-                     " s after NMT reset communication: is the drive powered, on this bus, at that node-ID, "
+                     seconds_text(setup_.boot_timeout) +
+                     " after NMT reset communication: is the drive powered, on this bus, at that node-ID, "
                      "and at the same bitrate?");
   }
 }
@@ -282,8 +288,8 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
                        (silent ? std::string("it sends no TPDO1 (statusword) in answer to SYNC")
                                : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) +
                                      "' (statusword " + hex(d.status.statusword, 4) + ") for " +
-                                     std::to_string(std::chrono::duration<double>(setup_.state_timeout).count()) +
-                                     " s, sending controlword " + hex(controlwords[j], 2)) +
+                                     seconds_text(setup_.state_timeout) + ", sending controlword " +
+                                     hex(controlwords[j], 2)) +
                        (d.status.last_emcy_code ? "; last EMCY " + hex(d.status.last_emcy_code, 4) : ""));
       }
     }

@@ -37,7 +37,7 @@ SdoResponse SdoClient::transfer(NodeId node, ObjectAddress object, const Frame& 
     const Received rx = socket_.receive(deadline);
     if (rx.status == RxStatus::timeout)
       throw CanError(describe(node, object) + ": no answer to the SDO " + what + " within " +
-                     std::to_string(std::chrono::duration<double>(timeout_).count()) + " s");
+                     std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout_).count()) + " ms");
     if (rx.status == RxStatus::failed) throw CanError(describe(node, object) + ": the CAN socket failed during the SDO " + what);
     if (rx.status != RxStatus::frame) continue;
     if (rx.frame.cob_id != response_id) {

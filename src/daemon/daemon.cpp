@@ -171,11 +171,11 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     for (std::size_t j = 0; j < config.joints.size(); ++j)
       spdlog::info("joint {}: drive node {} ready, rated torque {:.3f} N·m, torque limit {:.3f} N·m", names[j],
                    config.joints[j].drive.node_id, backend.can->rated_torque_nm(j), config.joints[j].drive.torque_limit_nm);
-  bus->activate();
-  struct Deactivate {
+  struct Deactivate {  // whatever fails from here on, the joints are stopped
     hal::JointBus& bus;
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
+  bus->activate();
 
   TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{});
   Heartbeat heartbeat;

@@ -46,3 +46,11 @@ foreach(run IN ITEMS paper 3-joints)
             ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-${run}.yaml ${bound})
   set_tests_properties(hil.${run}_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
 endforeach()
+
+# Start-up that cannot succeed (no drive, an SDO abort, a drive stuck in fault): exit code 1, a
+# message naming the cause, and never a non-zero torque on the bus.
+add_test(NAME hil.startup_failures
+  COMMAND ${with_vcan} --timeout 240 ${hil_results}/startup_failures --
+          ${CMAKE_CURRENT_SOURCE_DIR}/startup_failures.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/startup_failures/out)
+set_tests_properties(hil.startup_failures PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
