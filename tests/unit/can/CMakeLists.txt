@@ -13,3 +13,7 @@ jointd_unit_test(can_tests
     error_frame_test.cpp
     can_socket_test.cpp
   LIBS jointd_can)
+
+jointd_unit_test(cia402_master_tests
+  SOURCES cia402_master_test.cpp
+  LIBS jointd_cia402_master jointd_simdrive)
