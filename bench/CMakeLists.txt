@@ -8,3 +8,7 @@ target_link_libraries(bench_loop PRIVATE jointd_loop benchmark::benchmark benchm
 
 add_executable(bench_tick tick_bench.cpp)
 target_link_libraries(bench_tick PRIVATE jointd_hal benchmark::benchmark benchmark::benchmark_main jointd_warnings)
+
+add_executable(bench_can can_bench.cpp)
+target_link_libraries(bench_can PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark
+                      benchmark::benchmark_main jointd_warnings)
