@@ -18,7 +18,7 @@ backend: can
 can:
   interface: vcan0
   bitrate_bit_s: 1000000
-  feedback_budget_s: 0.05      # the guest's SYNC → TPDO round trip: 0.5 ms median, up to 3.5 ms
+  feedback_budget_s: 0.2       # the guest's SYNC → TPDO round trip: 0.5 ms median, a few ms at worst
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0

@@ -108,6 +108,7 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
         d.status.statusword = p->statusword;
         d.status.power_state = cia402::decode_power_state(p->statusword);
         d.tpdo1_fresh = true;
+        d.statusword_seen = true;
       } else {
         ++d.status.malformed_frames;
       }
@@ -283,7 +284,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       if (done(d)) continue;
       all_done = false;
       if (now - since[j] > setup_.state_timeout) {
-        const bool silent = !d.tpdo1_fresh;
+        const bool silent = !d.statusword_seen;
         throw CanError(node_name(d.setup.node) + " did not reach " + goal + ": " +
                        (silent ? std::string("it sends no TPDO1 (statusword) in answer to SYNC")
                                : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) +

@@ -95,6 +95,7 @@ class Cia402Bus final : public hal::JointBus {
     DriveStatus status;
     hal::JointFeedback feedback;
     bool tpdo1_fresh = false, tpdo2_fresh = false;
+    bool statusword_seen = false;  ///< any TPDO1 since start-up
     bool booted = false;
   };
 
