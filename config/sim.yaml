@@ -15,7 +15,7 @@ realtime:
 overrun:                       # a tick waking more than one period late is an overrun; a fault when
   max_consecutive: 3           #   this many happen in a row,
   window_ticks: 1000           #   or max_in_window of the last window_ticks ticks overran
-  max_in_window: 10
+  max_in_window: 50           # (10 on an arm, config/arm.yaml; our shared VMs wake 2–5 times a second > 1 ms late)
 
 telemetry:
   csv_path: out/sim-telemetry.csv   # one row per joint per tick; empty or absent: no file
