@@ -62,6 +62,7 @@ CanBackendSettings read_can(YamlMap m) {
   c.sdo_timeout_s = m.number_or("sdo_timeout_s", c.sdo_timeout_s, {0.001, 10.0});
   c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
   c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
+  c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
   c.stop = m.choice_or("stop", c.stop, {"quick_stop", "disable_voltage"});
   c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
   m.finish();

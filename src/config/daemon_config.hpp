@@ -43,6 +43,7 @@ struct CanBackendSettings {
   double sdo_timeout_s = 0.2;
   double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
   int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
+  int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
   std::string stop = "quick_stop";    ///< quick_stop | disable_voltage
   std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
 };

@@ -85,6 +85,10 @@ class EventLogger {
       case LoopEventKind::io_status_changed:
         spdlog::warn("tick {}: bus I/O is now '{}'", e.tick, hal::to_string(static_cast<hal::IoStatus>(e.value)));
         break;
+      case LoopEventKind::io_fault:
+        spdlog::error("tick {}: '{}' ends the loop: stopping the joints", e.tick,
+                      hal::to_string(static_cast<hal::IoStatus>(e.value)));
+        break;
       case LoopEventKind::overrun_fault:
         spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
                       to_string(static_cast<OverrunFault>(e.value)));
@@ -148,7 +152,10 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   }
   LoopSetup setup;
   setup.period = seconds_to_ns(config.control_period_s);
-  if (config.backend == Backend::can) setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_s);
+  if (config.backend == Backend::can) {
+    setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_s);
+    setup.max_bad_io_ticks = static_cast<std::uint32_t>(config.can.max_bad_io_ticks);
+  }
   setup.total_ticks = config.total_ticks();
   setup.overrun = {static_cast<std::uint32_t>(config.overrun.max_consecutive),
                    static_cast<std::uint32_t>(config.overrun.max_in_window),
@@ -231,7 +238,14 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     f << summary_to_json(summary).dump(2) << "\n";
     if (!f) throw std::runtime_error("cannot write the summary to " + options.summary_json_path);
   }
-  return end == LoopEnd::overrun_fault ? kExitOverrunFault : kExitOk;
+  switch (end) {
+    case LoopEnd::completed:
+    case LoopEnd::stop_requested: return kExitOk;
+    case LoopEnd::overrun_fault: return kExitOverrunFault;
+    case LoopEnd::drive_fault: return kExitDriveFault;
+    case LoopEnd::bus_fault: return kExitBusFault;
+  }
+  return kExitStartupFailure;
 }
 
 }  // namespace jointd

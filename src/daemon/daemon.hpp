@@ -16,6 +16,8 @@ enum ExitCode : int {
   kExitStartupFailure = 1, ///< something could not be set up; nothing moved
   kExitConfigError = 2,    ///< the config file is invalid; nothing started
   kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
+  kExitDriveFault = 4,     ///< a drive reported a fault or left operation enabled; the joints were stopped
+  kExitBusFault = 5,       ///< feedback late, sends failing or bus errors for too many ticks; stopped
 };
 
 struct DaemonOptions {

@@ -33,6 +33,8 @@ std::string_view to_string(LoopEnd end) noexcept {
     case LoopEnd::completed: return "completed";
     case LoopEnd::stop_requested: return "stop requested";
     case LoopEnd::overrun_fault: return "overrun fault";
+    case LoopEnd::drive_fault: return "drive fault";
+    case LoopEnd::bus_fault: return "bus fault";
   }
   return "unknown";
 }
@@ -69,13 +71,18 @@ LoopEnd ControlLoop::run(std::stop_token stop) noexcept {
       break;
     }
     const TimerTick wake = timer_.wait();
-    tick(k, wake.latency, wake.overran());
+    const hal::IoStatus io = tick(k, wake.latency, wake.overran());
     if (k == 0) report(k, LoopEventKind::started, 0);
     if (wake.overran()) {
       ++stats_.overruns;
       overruns_.store(stats_.overruns, std::memory_order_relaxed);
       stats_.missed_periods += static_cast<std::uint64_t>(wake.missed_periods);
       report(k, LoopEventKind::overrun, wake.missed_periods);
+    }
+    if (const std::optional<LoopEnd> fault = io_verdict(io)) {
+      report(k, LoopEventKind::io_fault, static_cast<std::int64_t>(io));
+      end = *fault;
+      break;
     }
     if (const OverrunFault f = overrun_policy_.record(wake.overran()); f != OverrunFault::none) {
       report(k, LoopEventKind::overrun_fault, static_cast<std::int64_t>(f));
@@ -87,7 +94,14 @@ LoopEnd ControlLoop::run(std::stop_token stop) noexcept {
   return end;
 }
 
-void ControlLoop::tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, bool overran) noexcept {
+std::optional<LoopEnd> ControlLoop::io_verdict(hal::IoStatus io) noexcept {
+  bad_io_ticks_ = io == hal::IoStatus::ok ? 0 : bad_io_ticks_ + 1;
+  if (io == hal::IoStatus::drive_fault) return LoopEnd::drive_fault;
+  if (setup_.max_bad_io_ticks > 0 && bad_io_ticks_ >= setup_.max_bad_io_ticks) return LoopEnd::bus_fault;
+  return std::nullopt;
+}
+
+hal::IoStatus ControlLoop::tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, bool overran) noexcept {
   const MonotonicClock::time_point start = MonotonicClock::now();
   const hal::IoStatus read_status = bus_.read(start + setup_.feedback_budget, feedback_);
 
@@ -122,6 +136,7 @@ void ControlLoop::tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, b
   stats_.cycles = k + 1;
   cycles_.store(k + 1, std::memory_order_relaxed);
   heartbeat_.beat();
+  return io;
 }
 
 }  // namespace jointd

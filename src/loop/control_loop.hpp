@@ -2,6 +2,8 @@
 // The real-time control loop. Each tick k:
 //   wait for the deadline → bus.read(feedback) → u_j = controller_j(table_j[k], feedback_j)
 //   → bus.write(u) → metrics, overrun policy, telemetry sample, heartbeat.
+// Bus trouble stops the loop: a drive fault at once, late feedback / failed sends / bus errors
+// after max_bad_io_ticks consecutive ticks (stale feedback must not drive the PD for long).
 // The trajectory advances one sample per executed tick: when an overrun skips periods, the move
 // is delayed by them rather than jumping θ_d (and the torque) forward; the overrun is counted,
 // reported, and faults the loop through the overrun policy.
@@ -10,6 +12,7 @@
 // locks, logs or makes a system call other than the clock, the sleep and the bus's own I/O.
 
 #include <atomic>
+#include <optional>
 #include <chrono>
 #include <stop_token>
 #include <vector>
@@ -32,9 +35,10 @@ struct LoopSetup {
   std::chrono::nanoseconds feedback_budget{0};  ///< how long read() may wait after the wake-up
   std::size_t total_ticks = 0;                  ///< then the loop ends (completed)
   OverrunLimits overrun;
+  std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that end the loop; 0: never
 };
 
-enum class LoopEnd : std::uint8_t { completed, stop_requested, overrun_fault };
+enum class LoopEnd : std::uint8_t { completed, stop_requested, overrun_fault, drive_fault, bus_fault };
 
 std::string_view to_string(LoopEnd end) noexcept;
 
@@ -72,7 +76,10 @@ class ControlLoop {
   const LoopStats& stats() const noexcept { return stats_; }
 
  private:
-  void tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, bool overran) noexcept;
+  /// One tick; returns its combined bus I/O status.
+  hal::IoStatus tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, bool overran) noexcept;
+  /// The end the tick's I/O status calls for, if any.
+  std::optional<LoopEnd> io_verdict(hal::IoStatus io) noexcept;
   void report(std::uint64_t k, LoopEventKind kind, std::int64_t value) noexcept;
 
   hal::JointBus& bus_;
@@ -88,6 +95,7 @@ class ControlLoop {
   JointArray<hal::JointFeedback> feedback_;
   JointArray<double> torque_nm_;
   hal::IoStatus last_io_ = hal::IoStatus::ok;
+  std::uint32_t bad_io_ticks_ = 0;  // consecutive
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};
 };

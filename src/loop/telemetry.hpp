@@ -43,6 +43,7 @@ enum class LoopEventKind : std::uint8_t {
   overrun,            ///< value: periods skipped
   io_status_changed,  ///< value: the new hal::IoStatus of read/write combined
   overrun_fault,      ///< value: the OverrunFault that tripped
+  io_fault,           ///< value: the hal::IoStatus that ended the loop
 };
 
 struct LoopEvent {

@@ -44,13 +44,14 @@ class SlowBus final : public hal::JointBus {
 };
 
 struct Rig {
-  Rig(std::size_t ticks, OverrunLimits limits) {
+  Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0) {
     std::vector<TrajectoryTable> tables;
     tables.emplace_back(TrajectorySpec{0.0, 30.0, {MoveSpec{0.1, 0.1, 0.0, 0.0}}}, PendulumParams{}, 0.001);
     LoopSetup setup;
     setup.period = 1ms;
     setup.total_ticks = ticks;
     setup.overrun = limits;
+    setup.max_bad_io_ticks = max_bad_io_ticks;
     loop.emplace(bus, std::move(tables), std::vector<Controller>{Controller(ControllerMode::combined, {})}, setup,
                  telemetry, events, heartbeat);
   }
@@ -104,6 +105,25 @@ TEST(ControlLoopFaults, BadIoStatusIsCountedFlaggedAndReportedOnce) {
   std::uint32_t flagged = 0;
   rig.telemetry.drain([&](const TelemetrySample& s) { flagged += (s.status & kTickFeedbackLate) ? 1 : 0; });
   EXPECT_EQ(flagged, 40u);
+}
+
+TEST(ControlLoopFaults, ADriveFaultEndsTheLoopAtOnce) {
+  Rig rig(200, {1'000'000, 0, 1}, 3);
+  rig.bus.slow_from = 10;
+  rig.bus.status = hal::IoStatus::drive_fault;
+  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::drive_fault);
+  EXPECT_EQ(rig.loop->stats().cycles, 11u);  // the tick that saw it is the last
+}
+
+TEST(ControlLoopFaults, LateFeedbackEndsTheLoopAfterTheConfiguredTicks) {
+  Rig rig(200, {1'000'000, 0, 1}, 3);
+  rig.bus.slow_from = 10;
+  rig.bus.status = hal::IoStatus::feedback_late;
+  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::bus_fault);
+  EXPECT_EQ(rig.loop->stats().cycles, 13u);  // ticks 10, 11, 12 late: the third ends it
+  bool reported = false;
+  rig.events.drain([&](const LoopEvent& e) { reported |= e.kind == LoopEventKind::io_fault && e.tick == 12; });
+  EXPECT_TRUE(reported);
 }
 
 TEST(ControlLoopFaults, AStalledLoopSilencesTheSystemdWatchdog) {
