@@ -145,8 +145,13 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
 }
 
 void Cia402Bus::begin_cycle() noexcept {
-  // Whatever is queued now arrived after the last cycle's deadline: take it in (it is the latest
-  // news of each drive), but it does not answer the SYNC about to be sent.
+  // SYNC carries no counter, so a TPDO cannot say which SYNC it answers. A drive that missed the
+  // last cycle's deadline may still be answering that SYNC: wait (bounded) for that answer, so
+  // that it cannot be taken for the answer to the SYNC about to be sent — once taken, the master
+  // would stay one cycle behind the drive without noticing.
+  collect(hal::Clock::now() + setup_.feedback_budget);
+  // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
+  // but it does not answer the coming SYNC.
   while (true) {
     const Received rx = socket_->receive(hal::Clock::time_point{});
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
@@ -271,7 +276,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   auto next = hal::Clock::now();
   while (true) {
     begin_cycle();
-    collect(next + setup_.period);
+    collect(std::max(next + setup_.period, hal::Clock::now() + setup_.feedback_budget));
     const auto now = hal::Clock::now();
     bool all_done = true;
     for (std::size_t j = 0; j < drives_.size(); ++j) {

@@ -42,6 +42,9 @@ struct Cia402BusSetup {
   std::string interface = "can0";
   std::vector<DriveSetup> drives;
   std::chrono::nanoseconds period{1'000'000};  ///< SYNC period while enabling and stopping
+  /// How long a drive may take to answer a SYNC while enabling and stopping, and how long a cycle
+  /// waits, before its SYNC, for a late answer to the previous one (see begin_cycle).
+  std::chrono::nanoseconds feedback_budget{500'000};
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
@@ -94,14 +97,16 @@ class Cia402Bus final : public hal::JointBus {
     DriveUnits units;
     DriveStatus status;
     hal::JointFeedback feedback;
-    bool tpdo1_fresh = false, tpdo2_fresh = false;
+    bool tpdo1_fresh = true, tpdo2_fresh = true;  // "answered the last SYNC"; no SYNC yet
     bool statusword_seen = false;  ///< any TPDO1 since start-up
     bool booted = false;
   };
 
   void open_socket();
   void dispatch(const Frame& frame) noexcept;
-  void begin_cycle() noexcept;  ///< takes in what arrived late, then sends SYNC
+  /// Takes in what arrived late — waiting, up to the feedback budget, for the answers the last
+  /// SYNC is still owed — then sends SYNC.
+  void begin_cycle() noexcept;
   bool collect(hal::Clock::time_point deadline) noexcept;  ///< true when every drive answered
   /// RPDO1 to every drive; torque zero when torque_nm is null.
   hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;

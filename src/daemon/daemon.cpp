@@ -9,6 +9,7 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <latch>
 #include <memory>
 #include <optional>
 
@@ -35,6 +36,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   can::Cia402BusSetup s;
   s.interface = c.can.interface;
   s.period = seconds_to_ns(c.control_period_s);
+  s.feedback_budget = seconds_to_ns(c.can.feedback_budget_s);
   s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
   s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
@@ -182,7 +184,6 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     hal::JointBus& bus;
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
-  bus->activate();
 
   TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{});
   Heartbeat heartbeat;
@@ -190,16 +191,29 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   std::atomic<bool> loop_done{false};
   LoopEnd end = LoopEnd::completed;
 
+  // The loop thread is set up before the drives are enabled and waits at this gate: once enabled
+  // (holding zero torque, and watching for SYNC), the first tick follows within microseconds.
+  std::latch enabled(1);
+  std::atomic<bool> enable_failed{false};
   RealtimeThreadConfig rt;
   rt.priority = config.realtime.priority;
   rt.cpus = config.realtime.cpu_affinity;
   rt.policy = policy;
   RealtimeThread thread(rt, [&](std::stop_token stop) {
-    end = loop.run(stop);
+    enabled.wait();
+    if (!enable_failed.load(std::memory_order_acquire)) end = loop.run(stop);
     loop_done.store(true, std::memory_order_release);
   });
   for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
   spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
+  try {
+    bus->activate();
+  } catch (...) {
+    enable_failed.store(true, std::memory_order_release);
+    enabled.count_down();
+    throw;
+  }
+  enabled.count_down();
 
   std::optional<WatchdogSupervisor> watchdog;
   if (const auto interval = notifier.watchdog_interval())
