@@ -309,6 +309,9 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
 void Cia402Bus::activate() {
   send_nmt(NmtCommand::start);
   started_ = true;
+  // A heartbeat from before the start says pre-operational; only one sent after it may count
+  // (CiA 301 does not make a drive send one at once on the change).
+  for (Drive& d : drives_) d.status.heartbeat.reset();
   cycle_until(
       [this](const Drive& d, std::chrono::nanoseconds in_state) {
         // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
