@@ -8,7 +8,7 @@ control_period_s: 0.001
 hold_s: 0.2
 
 realtime:
-  policy: ignore               # the UML guest has one CPU: no FIFO priority there (DESIGN.md)
+  policy: none                 # the UML guest has one CPU: a FIFO loop would starve the drive (DESIGN.md)
 overrun:                       # the guest's timer jitter is milliseconds: overruns are expected and
   max_consecutive: 0           #   harmless here (0 turns a limit off), because the trajectory advances
   window_ticks: 1000           #   per answered SYNC and the simulated drive runs in lock-step

@@ -16,7 +16,7 @@ namespace {
 
 RealtimeSettings read_realtime(YamlMap m) {
   RealtimeSettings r;
-  r.enforce = m.choice_or("policy", "enforce", {"enforce", "ignore"}) == "enforce";
+  r.policy = m.choice_or("policy", r.policy, {"enforce", "ignore", "none"});
   r.priority = static_cast<int>(m.integer_or("priority", r.priority, 1, 99));
   if (m.has("cpu_affinity")) {
     YamlList cpus = m.list("cpu_affinity");

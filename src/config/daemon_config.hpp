@@ -13,7 +13,9 @@
 namespace jointd {
 
 struct RealtimeSettings {
-  bool enforce = true;          ///< enforce: no SCHED_FIFO or memory lock is a start-up error; ignore: warn
+  /// enforce: no SCHED_FIFO or memory lock is a start-up error; ignore: warn and run without;
+  /// none: do not ask (an ordinary thread, memory not locked).
+  std::string policy = "enforce";
   int priority = 80;            ///< SCHED_FIFO priority of the loop thread, 1..99
   std::vector<int> cpu_affinity;  ///< CPUs the loop thread may run on; empty: any
 };

@@ -141,7 +141,9 @@ void block_stop_signals() {
 }
 
 int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
-  const RealtimePolicy policy = config.realtime.enforce ? RealtimePolicy::enforce : RealtimePolicy::ignore;
+  const RealtimePolicy policy = config.realtime.policy == "enforce" ? RealtimePolicy::enforce
+                                : config.realtime.policy == "ignore"  ? RealtimePolicy::ignore
+                                                                      : RealtimePolicy::none;
 
   // Everything that allocates or can fail happens here, before the loop starts.
   std::vector<TrajectoryTable> tables;
@@ -166,9 +168,12 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
                to_string(config.controller), 1.0 / config.control_period_s, setup.total_ticks,
                static_cast<double>(setup.total_ticks) * config.control_period_s);
 
-  if (auto shortfall = lock_memory(policy)) spdlog::warn("real-time: {}", *shortfall);
-  const CpuDmaLatencyRequest dma_latency;
-  if (dma_latency.shortfall()) spdlog::warn("real-time: {}", *dma_latency.shortfall());
+  std::optional<CpuDmaLatencyRequest> dma_latency;
+  if (policy != RealtimePolicy::none) {
+    if (auto shortfall = lock_memory(policy)) spdlog::warn("real-time: {}", *shortfall);
+    dma_latency.emplace();
+    if (dma_latency->shortfall()) spdlog::warn("real-time: {}", *dma_latency->shortfall());
+  }
   const SystemdNotifier notifier = SystemdNotifier::from_environment();
 
   SpscRing<TelemetrySample> telemetry(static_cast<std::size_t>(config.telemetry.ring_capacity_samples));

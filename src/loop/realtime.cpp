@@ -179,8 +179,10 @@ RealtimeThread::RealtimeThread(const RealtimeThreadConfig& config, Body body)
     }
   }
 
-  // First with SCHED_FIFO; under the ignore policy, again without if that is not permitted.
-  for (const bool fifo : {true, false}) {
+  // First with SCHED_FIFO (unless the policy is none); under the ignore policy, again without if
+  // that is not permitted.
+  const bool try_fifo = config.policy != RealtimePolicy::none;
+  for (const bool fifo : {try_fifo, false}) {
     ThreadAttributes attr;
     const int stack_error = pthread_attr_setstacksize(attr.get(), config.stack_bytes);
     if (stack_error != 0)

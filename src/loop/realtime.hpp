@@ -26,7 +26,10 @@
 
 namespace jointd {
 
-enum class RealtimePolicy { enforce, ignore };
+/// none: no real-time request at all — an ordinary thread, memory not locked — for a loop whose
+/// timing does not matter (lock-step simulations, the one-CPU vcan guest, where a SCHED_FIFO loop
+/// waiting in poll starves a SCHED_OTHER peer; DESIGN.md).
+enum class RealtimePolicy { enforce, ignore, none };
 
 /// A real-time guarantee could not be obtained under RealtimePolicy::enforce. The message names
 /// what failed, the current limit and how to grant it.

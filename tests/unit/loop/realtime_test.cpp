@@ -136,6 +136,16 @@ TEST(RealtimeThread, IgnorePolicyFallsBackWhenFifoIsRefused) {
   EXPECT_THAT(thread.report().shortfalls[0], HasSubstr("SCHED_FIFO priority 100: out of range 1..99"));
 }
 
+TEST(RealtimeThread, NonePolicyDoesNotAskForFifo) {
+  RealtimeThreadConfig config = test_config(RealtimePolicy::none);
+  std::atomic<bool> ran{false};
+  RealtimeThread thread(config, [&](std::stop_token) { ran = true; });
+  thread.join();
+  EXPECT_TRUE(ran.load());
+  EXPECT_EQ(thread.report().sched_policy, "SCHED_OTHER");  // even where FIFO would be granted
+  EXPECT_TRUE(thread.report().shortfalls.empty());
+}
+
 TEST(RealtimeThread, EnforcePolicyThrowsWhenFifoIsRefused) {
   RealtimeThreadConfig config = test_config(RealtimePolicy::enforce);
   config.priority = 0;
