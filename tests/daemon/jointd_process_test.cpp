@@ -72,6 +72,7 @@ TEST(JointdProcess, SigtermStopsTheLoopAndExitsZero) {
   test::TempFile config("long.yaml", R"(controller: combined
 control_period_s: 0.001
 realtime: {policy: ignore}
+overrun: {max_consecutive: 0, max_in_window: 0}
 backend: sim
 joints:
   - plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
