@@ -1,6 +1,9 @@
 // jointd-simdrive: simulated CiA 402 drives (cyclic synchronous torque, a pendulum as the load)
 // answering on a CAN interface, for testing the master without hardware. See sim_drive.hpp for
-// the drive's behaviour and config/simdrive.yaml for the configuration.
+// the drive's behaviour and config/simdrive.yaml for the configuration. Runs until SIGTERM or
+// SIGINT. Exit status: 0 after a signal, 1 unexpected error, 2 configuration error, 3 CAN error
+// (the interface cannot be opened, or the socket fails while running); CLI11's own codes (> 100)
+// for a bad command line.
 
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -33,6 +36,7 @@ void install_stop_handlers() {
 }
 
 constexpr int kExitOk = 0;
+constexpr int kExitUnexpected = 1;
 constexpr int kExitConfigError = 2;
 constexpr int kExitCanError = 3;
 
@@ -78,5 +82,8 @@ int main(int argc, char** argv) {
   } catch (const jointd::can::CanError& e) {
     spdlog::error("{}", e.what());
     return kExitCanError;
+  } catch (const std::exception& e) {
+    spdlog::error("failed: {}", e.what());
+    return kExitUnexpected;
   }
 }
