@@ -36,6 +36,13 @@ TEST_F(FaultInjection, DriveFaultFiresAtSyncCeilOfAtOverPeriod) {
   EXPECT_TRUE(is(*tpdo1_statusword(answers[6]), kFault));
 }
 
+TEST_F(FaultInjection, ATimeThatIsAWholeNumberOfPeriodsIsThatSync) {
+  faults.drive_faults.push_back({.at_s = 0.009});  // 0.009 / 0.001 = 9.000000000000002
+  const auto answers = run_syncs(10);
+  EXPECT_THAT(answers[8], SizeIs(2));
+  EXPECT_THAT(answers[9], SizeIs(3));  // TPDOs and the EMCY
+}
+
 TEST_F(FaultInjection, TheClockStartsAtTheFirstNmtStartAndCountsOnlyProcessedSyncs) {
   faults.drive_faults.push_back({.at_s = 0.002});
   power_on();
