@@ -13,7 +13,7 @@ FaultInjector::FaultInjector(FaultPlan plan, PlantClock clock, double period_s)
 }
 
 FaultInjector::Timed FaultInjector::timed(double at_s, int count) const noexcept {
-  // The tolerance keeps 0.009 s at 1 ms on SYNC 9 although 0.009 / 0.001 is 9.000000000000002.
+  // The tolerance keeps 4.001 s at 1 ms on SYNC 4001 although 4.001 / 0.001 is 4001.0000000000005.
   const double ticks = std::ceil(at_s / period_s_ - 1e-9);
   return {.at_s = at_s, .at_sync = static_cast<std::int64_t>(ticks), .remaining = count};
 }

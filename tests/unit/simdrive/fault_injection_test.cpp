@@ -37,10 +37,10 @@ TEST_F(FaultInjection, DriveFaultFiresAtSyncCeilOfAtOverPeriod) {
 }
 
 TEST_F(FaultInjection, ATimeThatIsAWholeNumberOfPeriodsIsThatSync) {
-  faults.drive_faults.push_back({.at_s = 0.009});  // 0.009 / 0.001 = 9.000000000000002
-  const auto answers = run_syncs(10);
-  EXPECT_THAT(answers[8], SizeIs(2));
-  EXPECT_THAT(answers[9], SizeIs(3));  // TPDOs and the EMCY
+  faults.drive_faults.push_back({.at_s = 4.001});  // 4.001 / 0.001 = 4001.0000000000005
+  const auto answers = run_syncs(4002);
+  EXPECT_THAT(answers[4000], SizeIs(2));
+  EXPECT_THAT(answers[4001], SizeIs(3));  // TPDOs and the EMCY
 }
 
 TEST_F(FaultInjection, TheClockStartsAtTheFirstNmtStartAndCountsOnlyProcessedSyncs) {
