@@ -36,6 +36,13 @@ TEST_F(FaultInjection, DriveFaultFiresAtSyncCeilOfAtOverPeriod) {
   EXPECT_TRUE(is(*tpdo1_statusword(answers[6]), kFault));
 }
 
+TEST_F(FaultInjection, ATimeThatIsAWholeNumberOfPeriodsIsThatSync) {
+  faults.drive_faults.push_back({.at_s = 4.001});  // 4.001 / 0.001 = 4001.0000000000005
+  const auto answers = run_syncs(4002);
+  EXPECT_THAT(answers[4000], SizeIs(2));
+  EXPECT_THAT(answers[4001], SizeIs(3));  // TPDOs and the EMCY
+}
+
 TEST_F(FaultInjection, TheClockStartsAtTheFirstNmtStartAndCountsOnlyProcessedSyncs) {
   faults.drive_faults.push_back({.at_s = 0.002});
   power_on();
