@@ -7,6 +7,7 @@ add_library(jointd_core
   trajectory/trajectory_table.cpp
   control/controller.cpp
   control/tracking_metrics.cpp
+  control/tracking_csv.cpp
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp

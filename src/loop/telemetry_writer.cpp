@@ -1,5 +1,7 @@
 #include "loop/telemetry_writer.hpp"
 
+#include "control/tracking_csv.hpp"
+
 #include <chrono>
 #include <stdexcept>
 
@@ -7,9 +9,7 @@ namespace jointd {
 
 namespace {
 constexpr auto kPollPeriod = std::chrono::milliseconds(5);
-constexpr const char* kHeader =
-    "time_s,joint,theta_d_rad,theta_rad,theta_dot_rad_s,error_rad,u_ff_nm,u_fb_nm,u_nm,"
-    "tick,wake_latency_us,compute_us,status\n";
+constexpr const char* kLoopColumns = "tick,wake_latency_us,compute_us,status";  // after the tracking ones
 }  // namespace
 
 TelemetryWriter::TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events,
@@ -18,7 +18,7 @@ TelemetryWriter::TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<
   if (!csv_path.empty()) {
     csv_ = std::fopen(csv_path.c_str(), "w");
     if (!csv_) throw std::runtime_error("cannot create the telemetry file " + csv_path);
-    std::fputs(kHeader, csv_);
+    std::fprintf(csv_, "%s,%s\n", kTrackingCsvColumns, kLoopColumns);
   }
   thread_ = std::jthread([this](std::stop_token stop) {
     while (!stop.stop_requested()) {
@@ -49,10 +49,10 @@ void TelemetryWriter::drain() {
     if (!csv_) return;
     for (std::uint32_t j = 0; j < s.joint_count; ++j) {
       const TelemetryJoint& q = s.joints[j];
-      std::fprintf(csv_, "%.6f,%u,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%llu,%.3f,%.3f,%u\n", s.time_s, j,
-                   q.desired_rad, q.position_rad, q.velocity_rad_s, q.position_rad - q.desired_rad, q.feedforward_nm,
-                   q.feedback_nm, q.torque_nm, static_cast<unsigned long long>(s.tick), 1e-3 * static_cast<double>(s.wake_latency_ns),
-                   1e-3 * static_cast<double>(s.compute_ns), s.status);
+      write_tracking_csv_columns(csv_, s.time_s, j, q.desired_rad, q.position_rad, q.velocity_rad_s,
+                                 q.feedforward_nm, q.feedback_nm, q.torque_nm);
+      std::fprintf(csv_, ",%llu,%.3f,%.3f,%u\n", static_cast<unsigned long long>(s.tick),
+                   1e-3 * static_cast<double>(s.wake_latency_ns), 1e-3 * static_cast<double>(s.compute_ns), s.status);
     }
   });
 }

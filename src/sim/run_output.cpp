@@ -1,5 +1,7 @@
 #include "sim/run_output.hpp"
 
+#include "control/tracking_csv.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -124,12 +126,13 @@ std::string run_file_stem(const SimRun& run) { return run.scenario + "-" + std::
 void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  std::fputs("time_s,joint,theta_d_rad,theta_rad,theta_dot_rad_s,error_rad,u_ff_nm,u_fb_nm,u_nm\n", f);
+  std::fprintf(f, "%s\n", kTrackingCsvColumns);
   for (const TickRecord& t : result.ticks)
     for (std::size_t j = 0; j < t.joints.size(); ++j) {
       const JointTick& s = t.joints[j];
-      std::fprintf(f, "%.6f,%zu,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", t.time_s, j, s.desired_rad,
-                   s.position_rad, s.velocity_rad_s, s.error_rad, s.feedforward_nm, s.feedback_nm, s.torque_nm);
+      write_tracking_csv_columns(f, t.time_s, j, s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm,
+                                 s.feedback_nm, s.torque_nm);
+      std::fputc('\n', f);
     }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
 }
