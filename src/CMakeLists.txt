@@ -6,8 +6,10 @@ add_library(jointd_core
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
   control/controller.cpp
+  control/joint_limits.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
+  safety/fault.cpp
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp

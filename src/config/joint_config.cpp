@@ -26,6 +26,20 @@ PdGains read_gains(YamlMap map) {
   return g;
 }
 
+JointLimits read_limits(YamlMap map) {
+  JointLimits l;
+  l.max_torque_nm = map.number_or("max_torque_nm", JointLimits::kOff, Range::positive());
+  l.max_torque_rate_nm_s = map.number_or("max_torque_rate_nm_s", JointLimits::kOff, Range::positive());
+  l.min_position_rad = map.number_or("min_position_rad", -JointLimits::kOff, kAngleRange);
+  l.max_position_rad = map.number_or("max_position_rad", JointLimits::kOff, kAngleRange);
+  if (map.has("min_position_rad") && map.has("max_position_rad") && l.min_position_rad >= l.max_position_rad)
+    map.fail("max_position_rad", "must be above min_position_rad (" + std::to_string(l.min_position_rad) + ")");
+  l.max_velocity_rad_s = map.number_or("max_velocity_rad_s", JointLimits::kOff, Range::positive());
+  l.max_following_error_rad = map.number_or("max_following_error_rad", JointLimits::kOff, Range::positive());
+  map.finish();
+  return l;
+}
+
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   TrajectorySpec t;
   t.initial_position_rad = map.number_or("initial_position_rad", 0.0, kAngleRange);

@@ -4,6 +4,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "control/controller.hpp"
+#include "control/joint_limits.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -13,6 +14,9 @@ namespace jointd {
 PendulumParams read_pendulum(YamlMap map);
 /// {kp_nm_per_rad ≥ 0, kd_nms_per_rad ≥ 0}
 PdGains read_gains(YamlMap map);
+/// {max_torque_nm, max_torque_rate_nm_s, min_position_rad, max_position_rad, max_velocity_rad_s,
+///  max_following_error_rad}, each optional (absent: off), all > 0 but the position limits.
+JointLimits read_limits(YamlMap map);
 /// {initial_position_rad, filter_cutoff_hz, moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
 /// control_period_s is needed to reject a trajectory shorter than one tick.
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s);

@@ -7,18 +7,9 @@
 #include <string>
 
 #include "config/daemon_config.hpp"
+#include "safety/fault.hpp"  // exit codes
 
 namespace jointd {
-
-/// Exit codes of jointd.
-enum ExitCode : int {
-  kExitOk = 0,             ///< the trajectory completed, or a stop was asked for (SIGTERM/SIGINT)
-  kExitStartupFailure = 1, ///< something could not be set up; nothing moved
-  kExitConfigError = 2,    ///< the config file is invalid; nothing started
-  kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
-  kExitDriveFault = 4,     ///< a drive reported a fault or left operation enabled; the joints were stopped
-  kExitBusFault = 5,       ///< feedback late, sends failing or bus errors for too many ticks; stopped
-};
 
 struct DaemonOptions {
   std::string summary_json_path;  ///< empty: no JSON summary file

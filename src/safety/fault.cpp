@@ -1,0 +1,68 @@
+#include "safety/fault.hpp"
+
+#include <array>
+
+namespace jointd {
+
+namespace {
+
+struct FaultRow {
+  FaultKind kind;
+  std::string_view name;
+  ExitCode exit;
+  bool controlled_stop_possible;
+};
+
+// Indexed by FaultKind.
+constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
+    {FaultKind::stop_requested, "stop_requested", kExitOk, true},
+    {FaultKind::feedback_lost, "feedback_lost", kExitBusFault, false},
+    {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false},
+    {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false},
+    {FaultKind::drive_left_operation, "drive_left_operation", kExitDriveFault, false},
+    {FaultKind::heartbeat_lost, "heartbeat_lost", kExitBusFault, false},
+    {FaultKind::bus_off, "bus_off", kExitBusFault, false},
+    {FaultKind::bus_error_passive, "bus_error_passive", kExitBusFault, false},
+    {FaultKind::tx_queue_full, "tx_queue_full", kExitBusFault, false},
+    {FaultKind::controller_overflow, "controller_overflow", kExitBusFault, false},
+    {FaultKind::overrun, "overrun", kExitOverrunFault, true},
+    {FaultKind::position_limit, "position_limit", kExitLimitFault, true},
+    {FaultKind::velocity_limit, "velocity_limit", kExitLimitFault, true},
+    {FaultKind::following_error, "following_error", kExitLimitFault, true},
+    {FaultKind::command_not_finite, "command_not_finite", kExitLimitFault, true},
+}};
+
+constexpr bool rows_in_order() {
+  for (std::size_t i = 0; i < kFaults.size(); ++i)
+    if (static_cast<std::size_t>(kFaults[i].kind) != i) return false;
+  return true;
+}
+static_assert(rows_in_order(), "kFaults must be indexed by FaultKind");
+
+constexpr std::array<std::string_view, 3> kReactionNames{"quick_stop", "disable", "controlled_stop"};
+
+const FaultRow& row(FaultKind kind) noexcept { return kFaults[static_cast<std::size_t>(kind)]; }
+
+}  // namespace
+
+std::string_view to_string(FaultKind kind) noexcept { return row(kind).name; }
+
+std::string_view to_string(FaultReaction reaction) noexcept { return kReactionNames[static_cast<std::size_t>(reaction)]; }
+
+std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept {
+  for (const FaultRow& r : kFaults)
+    if (r.name == name) return r.kind;
+  return std::nullopt;
+}
+
+std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < kReactionNames.size(); ++i)
+    if (kReactionNames[i] == name) return static_cast<FaultReaction>(i);
+  return std::nullopt;
+}
+
+ExitCode exit_code(FaultKind kind) noexcept { return row(kind).exit; }
+
+bool allows_controlled_stop(FaultKind kind) noexcept { return row(kind).controlled_stop_possible; }
+
+}  // namespace jointd

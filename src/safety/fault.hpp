@@ -1,0 +1,59 @@
+#pragma once
+// Every reason jointd stops a motion, the reactions it can take, and the exit code each ends
+// with. One table (fault_table.hpp) maps a fault to its reaction; docs/faults.md lists them all
+// with their detection bounds. Pure values: real-time safe.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace jointd {
+
+enum class FaultKind : std::uint8_t {
+  stop_requested,        ///< SIGTERM / SIGINT / a stop command: asked for, not a failure
+  feedback_lost,         ///< a drive's feedback missing or late for max_bad_io_ticks ticks
+  feedback_stale,        ///< feedback frozen while torque is applied (stale_feedback_ticks)
+  drive_fault,           ///< statusword fault bit, or an EMCY with a non-zero code
+  drive_left_operation,  ///< a drive left operation enabled without being asked
+  heartbeat_lost,        ///< no heartbeat within the consumer time, or one that is not operational
+  bus_off,               ///< the CAN controller went bus-off
+  bus_error_passive,     ///< the CAN controller is error-passive
+  tx_queue_full,         ///< commands could not be queued for max_bad_io_ticks ticks
+  controller_overflow,   ///< the CAN controller or socket lost received frames
+  overrun,               ///< the overrun policy tripped
+  position_limit,        ///< θ outside the soft limits
+  velocity_limit,        ///< |θ̇| above the limit
+  following_error,       ///< |θ − θ_d| above the limit
+  command_not_finite,    ///< the controller produced NaN or infinity
+};
+inline constexpr std::size_t kFaultKindCount = 15;
+
+enum class FaultReaction : std::uint8_t {
+  quick_stop,       ///< the drive brakes on its own quick-stop ramp (controlword 0x02)
+  disable,          ///< torque off at once (controlword 0x00, disable voltage)
+  controlled_stop,  ///< jointd ramps the torque to the model's gravity-holding torque, then disables
+};
+
+/// jointd's exit codes (README.md, docs/faults.md).
+enum ExitCode : int {
+  kExitOk = 0,             ///< the trajectory completed, or a stop was asked for (SIGTERM/SIGINT)
+  kExitStartupFailure = 1, ///< something could not be set up; nothing moved
+  kExitConfigError = 2,    ///< the config file is invalid; nothing started
+  kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
+  kExitDriveFault = 4,     ///< a drive reported a fault or left operation enabled; the joints were stopped
+  kExitBusFault = 5,       ///< feedback, bus or heartbeat trouble for too long; the joints were stopped
+  kExitLimitFault = 6,     ///< a position, velocity or following-error limit, or a non-finite command
+};
+
+std::string_view to_string(FaultKind kind) noexcept;
+std::string_view to_string(FaultReaction reaction) noexcept;
+std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept;
+std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) noexcept;
+
+/// The exit code a run that ended with this fault returns.
+ExitCode exit_code(FaultKind kind) noexcept;
+/// False for faults where jointd can no longer command torque (the bus or the drive is the
+/// problem): only the drive's own reactions (quick stop, disable) are possible there.
+bool allows_controlled_stop(FaultKind kind) noexcept;
+
+}  // namespace jointd
