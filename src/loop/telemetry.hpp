@@ -25,7 +25,9 @@ struct TelemetryJoint {
   double velocity_rad_s;
   double feedforward_nm;
   double feedback_nm;
-  double torque_nm;
+  double torque_nm;       ///< u as sent, after the limits
+  double command_nm;      ///< u as the controller asked, before the limits
+  std::uint8_t limit_flags;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
 };
 
 struct TelemetrySample {
@@ -35,6 +37,7 @@ struct TelemetrySample {
   std::int64_t compute_ns;       ///< read + control + write
   std::uint32_t status;          ///< TickStatus bits
   std::uint32_t joint_count;
+  std::uint8_t fault;            ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
   std::array<TelemetryJoint, kMaxJoints> joints;
 };
 
@@ -44,12 +47,14 @@ enum class LoopEventKind : std::uint8_t {
   io_status_changed,  ///< value: the new hal::IoStatus of read/write combined
   overrun_fault,      ///< value: the OverrunFault that tripped
   io_fault,           ///< value: the hal::IoStatus that ended the loop
+  fault,              ///< value: the FaultKind detected; joint: the joint it concerns
 };
 
 struct LoopEvent {
   std::uint64_t tick;
   LoopEventKind kind;
   std::int64_t value;
+  std::uint32_t joint = 0;
 };
 
 }  // namespace jointd
