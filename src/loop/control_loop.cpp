@@ -116,7 +116,7 @@ hal::IoStatus ControlLoop::tick(std::uint64_t k, std::chrono::nanoseconds wake_l
     torque_nm_[j] = u.torque_nm;
     stats_.tracking[j].add(measured.position_rad - desired.position_rad);
     sample.joints[j] = {desired.position_rad, measured.position_rad, measured.velocity_rad_s,
-                        u.feedforward_nm,     u.feedback_nm,         u.torque_nm};
+                        u.feedforward_nm,     u.feedback_nm,         u.torque_nm, u.torque_nm, 0};
   }
   const hal::IoStatus write_status = bus_.write(torque_nm_);
   const std::chrono::nanoseconds compute = MonotonicClock::now() - start;
