@@ -95,6 +95,9 @@ class EventLogger {
         spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
                       to_string(static_cast<OverrunFault>(e.value)));
         break;
+      case LoopEventKind::fault:
+        spdlog::error("tick {}: fault {} on joint {}", e.tick, to_string(static_cast<FaultKind>(e.value)), e.joint);
+        break;
     }
   }
 
