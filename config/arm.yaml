@@ -1,7 +1,8 @@
 # A deployment on a real arm: one CiA 402 drive in cyclic synchronous torque mode on can0.
 # Before the first run set, for each joint, drive.node_id and drive.increments_per_revolution
-# (the encoder's counts per joint revolution, after any gearbox), and a torque_limit_nm the joint
-# may safely see; measure or identify the model (docs/config.md). Bring the interface up first:
+# (the encoder's counts per joint revolution, after any gearbox), and the limits the
+# joint may safely see (limits.max_torque_nm is required); measure or identify the model
+# (docs/config.md). Bring the interface up first:
 #   ip link set can0 up type can bitrate 1000000
 # Then:  jointd --check-config config/arm.yaml && jointd --config config/arm.yaml
 
@@ -31,8 +32,14 @@ can:
   sdo_timeout_s: 0.2
   state_timeout_s: 0.5
   heartbeat_producer_ms: 100
-  stop: quick_stop
   nmt_on_stop: pre_operational
+
+faults:                        # docs/faults.md: every fault, its detection bound and reaction
+  controlled_stop_s: 0.5       # controlled stop: ramp to the gravity-holding torque over this, then disable
+  auto_retries: 0              # fault reset and resume from the measured position this many times
+  reactions:                   # quick_stop | disable | controlled_stop (the defaults shown)
+    stop_requested: controlled_stop
+    following_error: controlled_stop
 
 joints:
   - name: shoulder
@@ -40,4 +47,11 @@ joints:
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
     trajectory:
       moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 1.0}]
-    drive: {node_id: 1, increments_per_revolution: 1048576, torque_limit_nm: 10.0}
+    drive: {node_id: 1, increments_per_revolution: 1048576}
+    limits:                    # every key optional but max_torque_nm (docs/config.md, docs/faults.md)
+      max_torque_nm: 10.0      # saturation: every command, and the drive's RPDO
+      max_torque_rate_nm_s: 10000.0
+      min_position_rad: -0.5   # soft limits: outside is a fault
+      max_position_rad: 1.5
+      max_velocity_rad_s: 4.0
+      max_following_error_rad: 0.2

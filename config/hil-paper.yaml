@@ -22,8 +22,14 @@ can:
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
-  stop: quick_stop
   nmt_on_stop: pre_operational
+
+faults:                        # docs/faults.md: every fault, its detection bound and reaction
+  controlled_stop_s: 0.5       # controlled stop: ramp to the gravity-holding torque over this, then disable
+  auto_retries: 0              # fault reset and resume from the measured position this many times
+  reactions:                   # quick_stop | disable | controlled_stop (the defaults shown)
+    stop_requested: controlled_stop
+    following_error: controlled_stop
 
 joints:
   - name: shoulder
@@ -31,4 +37,11 @@ joints:
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
     trajectory:
       moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 2.5}]
-    drive: {node_id: 1, increments_per_revolution: 1048576, torque_limit_nm: 20.0}
+    drive: {node_id: 1, increments_per_revolution: 1048576}
+    limits:                    # every key optional but max_torque_nm (docs/config.md, docs/faults.md)
+      max_torque_nm: 20.0      # saturation: every command, and the drive's RPDO
+      max_torque_rate_nm_s: 10000.0
+      min_position_rad: -0.5   # soft limits: outside is a fault
+      max_position_rad: 1.5
+      max_velocity_rad_s: 4.0
+      max_following_error_rad: 0.2

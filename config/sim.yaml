@@ -26,11 +26,25 @@ sim:
   delay_ticks: 0               # command delay of the simulated drive; 1 is what CANopen has
   plant_substeps: 2            # RK4 steps per control period (2 and 10 agree to 1e-15 rad here)
 
+faults:                        # docs/faults.md: every fault, its detection bound and reaction
+  controlled_stop_s: 0.5       # controlled stop: ramp to the gravity-holding torque over this, then disable
+  auto_retries: 0              # fault reset and resume from the measured position this many times
+  reactions:                   # quick_stop | disable | controlled_stop (the defaults shown)
+    stop_requested: controlled_stop
+    following_error: controlled_stop
+
 joints:
   - name: shoulder
     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}   # the simulated arm
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}   # the controller's model
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    limits:                    # every key optional; absent: off (docs/config.md, docs/faults.md)
+      max_torque_nm: 20.0      # saturation (counted in the summary, flagged in telemetry)
+      max_torque_rate_nm_s: 10000.0
+      min_position_rad: -0.5   # soft limits: outside is a fault
+      max_position_rad: 1.5
+      max_velocity_rad_s: 4.0
+      max_following_error_rad: 0.2
     trajectory:
       initial_position_rad: 0.0
       filter_cutoff_hz: 30.0

@@ -5,8 +5,12 @@
 // user can act on):  configure() → activate() → [read/write every tick] → deactivate().
 // Per tick (real-time: noexcept, no allocation, no locks, no logging; only the backend's own I/O):
 //   read(deadline, feedback)  starts the tick's cycle and waits for its feedback until deadline;
-//   write(torques)            sends the tick's torque commands.
-// Trouble in a tick is a status value, never an exception. deactivate() is safe in any state.
+//   write(torques)            sends the tick's torque commands;
+//   halt(stop)                the drives' own stop, sent at once: the loop's reaction to a fault
+//                             (or the end of a controlled stop); write() sends no torque after it;
+//   io_fault()                after a read or write that was not ok, which fault it was.
+// Trouble in a tick is a status value, never an exception. deactivate() is safe in any state: it
+// confirms the halt (or, if none was sent, disables the drives) and leaves them safe.
 
 #include <chrono>
 #include <cstdint>
@@ -15,6 +19,7 @@
 #include "loop/monotonic_clock.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
+#include "safety/fault.hpp"
 
 namespace jointd::hal {
 
@@ -30,6 +35,18 @@ enum class IoStatus : std::uint8_t {
 };
 
 std::string_view to_string(IoStatus status) noexcept;
+
+/// How the drives stop when told to halt (CiA 402 controlword).
+enum class DriveStop : std::uint8_t {
+  quick_stop,  ///< 0x02: the drive brakes on its quick-stop ramp, then disables
+  disable,     ///< 0x00 (disable voltage): torque off at once
+};
+
+/// The precise fault behind a status that was not ok.
+struct IoFault {
+  FaultKind kind = FaultKind::feedback_lost;
+  std::uint32_t joint = 0;  ///< the joint (drive) it concerns; 0 for the bus as a whole
+};
 
 /// One joint's measured state for the current tick.
 struct JointFeedback {
@@ -52,6 +69,8 @@ class JointBus {
 
   virtual IoStatus read(Clock::time_point feedback_deadline, JointArray<JointFeedback>& feedback) noexcept = 0;
   virtual IoStatus write(const JointArray<double>& torque_nm) noexcept = 0;
+  virtual void halt(DriveStop stop) noexcept = 0;
+  virtual IoFault io_fault() const noexcept = 0;
 };
 
 }  // namespace jointd::hal

@@ -27,7 +27,7 @@ target_compile_definitions(jointd_core PRIVATE
 add_subdirectory(loop)
 
 # The daemon's orchestration: start-up, supervision, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
+add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/logging.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
                       PRIVATE jointd_warnings)
 

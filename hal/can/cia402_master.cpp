@@ -51,6 +51,22 @@ std::string seconds_text(std::chrono::nanoseconds d) {
   return buf;
 }
 
+// The fault an error frame stands for, worst first; none for warnings and recoveries.
+std::optional<FaultKind> bus_fault_of(const ErrorFrame& e) {
+  if (e.bus_off) return FaultKind::bus_off;
+  if (e.error_passive()) return FaultKind::bus_error_passive;
+  if (e.rx_overflow || e.tx_overflow) return FaultKind::controller_overflow;
+  if (e.tx_timeout) return FaultKind::tx_queue_full;
+  return std::nullopt;
+}
+
+// FaultKind lists the bus faults worst first.
+std::optional<FaultKind> worse(std::optional<FaultKind> a, std::optional<FaultKind> b) {
+  if (!a) return b;
+  if (!b) return a;
+  return std::min(*a, *b);
+}
+
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
 
 // The controlword that moves a drive one step towards operation enabled.
@@ -130,8 +146,10 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
       if (const auto h = decode_heartbeat(n, f)) {
         if (*h == NmtState::boot_up)
           d.booted = true;  // a boot-up is no heartbeat: the drive is not yet started
-        else
+        else {
           d.status.heartbeat = *h;
+          d.status.heartbeat_at = hal::Clock::now();
+        }
       } else {
         ++d.status.malformed_frames;
       }
@@ -159,7 +177,7 @@ void Cia402Bus::begin_cycle() noexcept {
     else break;
   }
   for (Drive& d : drives_) d.tpdo1_fresh = d.tpdo2_fresh = false;
-  cycle_bus_error_ = false;
+  cycle_bus_error_.reset();
   sync_status_ = socket_->send(encode_sync());
 }
 
@@ -173,11 +191,10 @@ bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
       case RxStatus::frame: dispatch(rx.frame); break;
       case RxStatus::error_frame:
         bus_errors_ = merge(bus_errors_, rx.error);
-        cycle_bus_error_ = cycle_bus_error_ || rx.error.bus_off || rx.error.error_passive() || rx.error.rx_overflow ||
-                           rx.error.tx_overflow || rx.error.tx_timeout;
+        cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
         break;
       case RxStatus::timeout: return false;
-      case RxStatus::failed: cycle_bus_error_ = true; return false;
+      case RxStatus::failed: cycle_bus_error_ = worse(cycle_bus_error_, FaultKind::controller_overflow); return false;
     }
   }
 }
@@ -197,27 +214,51 @@ hal::IoStatus Cia402Bus::send_rpdo1(const JointArray<std::uint16_t>& controlword
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
   begin_cycle();
   collect(deadline);
-  hal::IoStatus worst = sync_status_ == TxStatus::sent ? hal::IoStatus::ok : hal::IoStatus::send_failed;
+  const hal::Clock::time_point now = hal::Clock::now();
+  const auto heartbeat_timeout = 2 * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
+  hal::IoStatus worst = hal::IoStatus::ok;
+  auto note = [&](hal::IoStatus s, FaultKind kind, std::size_t joint) {
+    if (s <= worst) return;
+    worst = s;
+    io_fault_ = {kind, static_cast<std::uint32_t>(joint)};
+  };
+  if (sync_status_ != TxStatus::sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.feedback.fresh = d.tpdo1_fresh && d.tpdo2_fresh;
     feedback[j] = d.feedback;
     if (!d.feedback.fresh) {
       ++d.status.feedback_late;
-      worst = std::max(worst, hal::IoStatus::feedback_late);
+      note(hal::IoStatus::feedback_late, FaultKind::feedback_lost, j);
     }
-    const bool drive_ok = d.status.power_state == PowerState::operation_enabled && d.status.last_emcy_code == 0 &&
-                          (!d.status.heartbeat || *d.status.heartbeat == NmtState::operational);
-    if (!drive_ok) worst = std::max(worst, hal::IoStatus::drive_fault);
+    const PowerState s = d.status.power_state;
+    if (s == PowerState::fault || s == PowerState::fault_reaction_active || d.status.last_emcy_code != 0)
+      note(hal::IoStatus::drive_fault, FaultKind::drive_fault, j);
+    else if (s != PowerState::operation_enabled)
+      note(hal::IoStatus::drive_fault, FaultKind::drive_left_operation, j);
+    else if (d.status.heartbeat && *d.status.heartbeat != NmtState::operational)
+      note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
+    else if (setup_.heartbeat_producer_ms > 0 && now - d.status.heartbeat_at > heartbeat_timeout)
+      note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
   }
-  if (cycle_bus_error_) worst = std::max(worst, hal::IoStatus::bus_error);
+  if (cycle_bus_error_) note(hal::IoStatus::bus_error, *cycle_bus_error_, 0);
   return worst;
 }
 
 hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
-  JointArray<std::uint16_t> enable(drives_.size());
-  for (std::uint16_t& c : enable) c = cw::kEnableOperation;
-  return send_rpdo1(enable, &torque_nm);
+  JointArray<std::uint16_t> controlwords(drives_.size());
+  const std::uint16_t word = !halt_                             ? cw::kEnableOperation
+                             : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
+                                                                    : cw::kDisableVoltage;
+  for (std::uint16_t& c : controlwords) c = word;
+  const hal::IoStatus s = send_rpdo1(controlwords, halt_ ? nullptr : &torque_nm);
+  if (s != hal::IoStatus::ok) io_fault_ = {FaultKind::tx_queue_full, 0};
+  return s;
+}
+
+void Cia402Bus::halt(hal::DriveStop stop) noexcept {
+  halt_ = stop;
+  write(JointArray<double>(drives_.size()));
 }
 
 void Cia402Bus::send_nmt(NmtCommand command) {
@@ -309,9 +350,14 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
 void Cia402Bus::activate() {
   send_nmt(NmtCommand::start);
   started_ = true;
+  halt_.reset();
   // A heartbeat from before the start says pre-operational; only one sent after it may count
-  // (CiA 301 does not make a drive send one at once on the change).
-  for (Drive& d : drives_) d.status.heartbeat.reset();
+  // (CiA 301 does not make a drive send one at once on the change). The consumer time runs from
+  // the start.
+  for (Drive& d : drives_) {
+    d.status.heartbeat.reset();
+    d.status.heartbeat_at = hal::Clock::now();
+  }
   cycle_until(
       [this](const Drive& d, std::chrono::nanoseconds in_state) {
         // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
@@ -324,7 +370,7 @@ void Cia402Bus::activate() {
 void Cia402Bus::deactivate() noexcept {
   if (!socket_ || !started_) return;
   started_ = false;
-  const bool quick = setup_.stop == StopReaction::quick_stop;
+  const bool quick = halt_ == hal::DriveStop::quick_stop;
   std::string report;
   try {
     cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },

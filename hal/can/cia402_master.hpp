@@ -10,8 +10,11 @@
 // read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
 //   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
 //   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
-//   that are not "operational" and bus errors come back as IoStatus and in status().
-// deactivate() (noexcept): zero torque, then quick stop or disable voltage as configured, with
+//   that are not "operational" or stop coming, and bus errors come back as IoStatus, in detail
+//   as io_fault(), and in status().
+// halt() (real-time): RPDO1 with quick stop (0x02) or disable voltage (0x00) and zero torque to
+//   every drive at once; every later write() repeats it.
+// deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
 //   SYNC running until the statusword confirms (bounded), then the configured NMT command.
 
 #include <chrono>
@@ -35,7 +38,6 @@ struct DriveSetup {
   double torque_limit_nm = 10.0;  ///< every command is saturated to ±this
 };
 
-enum class StopReaction : std::uint8_t { quick_stop, disable_voltage };
 enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
 
 struct Cia402BusSetup {
@@ -48,8 +50,9 @@ struct Cia402BusSetup {
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
-  std::uint16_t heartbeat_producer_ms = 0;  ///< written to 0x1017 when > 0
-  StopReaction stop = StopReaction::quick_stop;
+  /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for twice this long
+  /// (the consumer time) has lost its heartbeat.
+  std::uint16_t heartbeat_producer_ms = 0;
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
 };
 
@@ -61,6 +64,7 @@ struct DriveStatus {
   cia402::PowerState power_state = cia402::PowerState::unknown;
   std::uint16_t statusword = 0;
   std::optional<NmtState> heartbeat;  ///< the last heartbeat's state, if any came
+  hal::Clock::time_point heartbeat_at{};  ///< when it came
   std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
   std::uint64_t emcy_count = 0;
   std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
@@ -82,6 +86,8 @@ class Cia402Bus final : public hal::JointBus {
 
   hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
+  void halt(hal::DriveStop stop) noexcept override;
+  hal::IoFault io_fault() const noexcept override { return io_fault_; }
 
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
@@ -122,9 +128,11 @@ class Cia402Bus final : public hal::JointBus {
   std::optional<CanSocket> socket_;
   std::vector<Drive> drives_;
   ErrorFrame bus_errors_{};
-  bool cycle_bus_error_ = false;
+  std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   TxStatus sync_status_ = TxStatus::sent;
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  std::optional<hal::DriveStop> halt_;
+  hal::IoFault io_fault_;
   std::string stop_report_;
 };
 

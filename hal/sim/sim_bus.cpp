@@ -19,7 +19,7 @@ IoStatus SimBus::read(Clock::time_point, JointArray<JointFeedback>& feedback) no
 }
 
 IoStatus SimBus::write(const JointArray<double>& torque_nm) noexcept {
-  for (std::size_t j = 0; j < plants_.size(); ++j) plants_[j].step(torque_nm[j]);
+  for (std::size_t j = 0; j < plants_.size(); ++j) plants_[j].step(halted_ ? 0.0 : torque_nm[j]);
   return IoStatus::ok;
 }
 

@@ -63,7 +63,6 @@ CanBackendSettings read_can(YamlMap m) {
   c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
   c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
-  c.stop = m.choice_or("stop", c.stop, {"quick_stop", "disable_voltage"});
   c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
   m.finish();
   return c;
@@ -73,9 +72,35 @@ DriveSettings read_drive(YamlMap m) {
   DriveSettings d;
   d.node_id = static_cast<int>(m.integer("node_id", 1, 127));
   d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
-  d.torque_limit_nm = m.number("torque_limit_nm", Range::positive());
   m.finish();
   return d;
+}
+
+std::vector<std::string> reaction_names() { return {"quick_stop", "disable", "controlled_stop"}; }
+
+FaultSettings read_faults(YamlMap m) {
+  FaultSettings f;
+  if (m.has("reactions")) {
+    YamlMap r = m.map("reactions");
+    for (std::size_t i = 0; i < kFaultKindCount; ++i) {
+      const auto kind = static_cast<FaultKind>(i);
+      const std::string name(to_string(kind));
+      if (!r.has(name)) continue;
+      const FaultReaction reaction = *fault_reaction_from_string(r.choice(name, reaction_names()));
+      if (reaction == FaultReaction::controlled_stop && !allows_controlled_stop(kind))
+        r.fail(name, "controlled_stop needs working feedback and commands, which " + name +
+                         " takes away: use quick_stop or disable");
+      f.reactions[i] = reaction;
+    }
+    r.finish();
+  }
+  f.controlled_stop_s = m.number_or("controlled_stop_s", f.controlled_stop_s, {0.0, 10.0, true, false});
+  f.stale_feedback_ticks = static_cast<std::uint32_t>(m.integer_or("stale_feedback_ticks", 0, 0, 100000));
+  f.stale_feedback_min_torque_nm =
+      m.number_or("stale_feedback_min_torque_nm", f.stale_feedback_min_torque_nm, Range::positive());
+  f.auto_retries = static_cast<std::uint32_t>(m.integer_or("auto_retries", 0, 0, 100));
+  m.finish();
+  return f;
 }
 
 }  // namespace
@@ -96,6 +121,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   c.backend = root.choice("backend", {"sim", "can"}) == "can" ? Backend::can : Backend::sim;
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));
+  if (root.has("faults")) c.faults = read_faults(root.map("faults"));
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
@@ -112,6 +138,9 @@ DaemonConfig load_daemon_config(const std::string& path) {
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
+    if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
+    if (c.backend == Backend::can && joint.limits.max_torque_nm == JointLimits::kOff)
+      j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
     if (c.backend == Backend::sim) {
       joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");

@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "control/controller.hpp"
+#include "control/joint_limits.hpp"
 #include "model/pendulum.hpp"
+#include "safety/fault.hpp"
 #include "sim/simulator.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -46,7 +48,6 @@ struct CanBackendSettings {
   double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
   int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
   int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
-  std::string stop = "quick_stop";    ///< quick_stop | disable_voltage
   std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
 };
 
@@ -54,7 +55,6 @@ struct CanBackendSettings {
 struct DriveSettings {
   int node_id = 1;
   double increments_per_revolution = 1048576.0;
-  double torque_limit_nm = 10.0;
 };
 
 struct DaemonJoint {
@@ -62,6 +62,7 @@ struct DaemonJoint {
   PendulumParams model;
   PdGains gains;
   TrajectorySpec trajectory;
+  JointLimits limits;    ///< backend can: max_torque_nm is required
   PendulumParams plant;  ///< backend sim only: the simulated arm
   DriveSettings drive;   ///< backend can only
 };
@@ -79,6 +80,7 @@ struct DaemonConfig {
   Backend backend = Backend::sim;
   SimBackendSettings sim;
   CanBackendSettings can;
+  FaultSettings faults;
   std::vector<DaemonJoint> joints;
 
   /// Ticks the loop runs: the longest trajectory plus the hold.

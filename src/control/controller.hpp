@@ -35,6 +35,7 @@ class Controller {
   ControlOutput compute(const TrajectorySample& desired, const JointState& measured) const noexcept;
 
   ControllerMode mode() const noexcept { return mode_; }
+  const PdGains& gains() const noexcept { return gains_; }
 
  private:
   ControllerMode mode_;

@@ -12,9 +12,11 @@
 #include <latch>
 #include <memory>
 #include <optional>
+#include <semaphore>
 
 #include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
+#include "daemon/loop_config.hpp"
 #include "loop/control_loop.hpp"
 #include "loop/loop_summary.hpp"
 #include "loop/realtime.hpp"
@@ -41,12 +43,11 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
   s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
   s.heartbeat_producer_ms = static_cast<std::uint16_t>(c.can.heartbeat_producer_ms);
-  s.stop = c.can.stop == "quick_stop" ? can::StopReaction::quick_stop : can::StopReaction::disable_voltage;
   s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
                   : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
                                                 : can::NmtOnStop::pre_operational;
   for (const DaemonJoint& j : c.joints)
-    s.drives.push_back({*can::NodeId::from(j.drive.node_id), j.drive.increments_per_revolution, j.drive.torque_limit_nm});
+    s.drives.push_back({*can::NodeId::from(j.drive.node_id), j.drive.increments_per_revolution, j.limits.max_torque_nm});
   return s;
 }
 
@@ -80,6 +81,9 @@ JointBackend make_backend(const DaemonConfig& c) {
 // is logged at once, the rest as one line a second with their count. Runs on the writer thread.
 class EventLogger {
  public:
+  EventLogger(const FaultSettings& faults, std::vector<std::string> joint_names)
+      : faults_(faults), names_(std::move(joint_names)) {}
+
   void operator()(const LoopEvent& e) {
     switch (e.kind) {
       case LoopEventKind::started: spdlog::info("control loop running"); break;
@@ -87,16 +91,22 @@ class EventLogger {
       case LoopEventKind::io_status_changed:
         spdlog::warn("tick {}: bus I/O is now '{}'", e.tick, hal::to_string(static_cast<hal::IoStatus>(e.value)));
         break;
-      case LoopEventKind::io_fault:
-        spdlog::error("tick {}: '{}' ends the loop: stopping the joints", e.tick,
-                      hal::to_string(static_cast<hal::IoStatus>(e.value)));
-        break;
       case LoopEventKind::overrun_fault:
-        spdlog::error("tick {}: overrun policy tripped ({}): stopping the joints", e.tick,
-                      to_string(static_cast<OverrunFault>(e.value)));
+        spdlog::error("tick {}: overrun policy tripped ({})", e.tick, to_string(static_cast<OverrunFault>(e.value)));
         break;
-      case LoopEventKind::fault:
-        spdlog::error("tick {}: fault {} on joint {}", e.tick, to_string(static_cast<FaultKind>(e.value)), e.joint);
+      case LoopEventKind::fault: {
+        const auto kind = static_cast<FaultKind>(e.value);
+        const std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
+        if (kind == FaultKind::stop_requested)
+          spdlog::info("tick {}: stop requested: {}", e.tick, to_string(faults_.reaction(kind)));
+        else
+          spdlog::error("tick {}: fault {} on joint {}: {}", e.tick, to_string(kind), joint,
+                        to_string(faults_.reaction(kind)));
+        break;
+      }
+      case LoopEventKind::halted:
+        spdlog::info("tick {}: drives halted ({})", e.tick,
+                     static_cast<hal::DriveStop>(e.value) == hal::DriveStop::quick_stop ? "quick stop" : "disable voltage");
         break;
     }
   }
@@ -116,6 +126,8 @@ class EventLogger {
     missed_ = 0;
   }
 
+  const FaultSettings& faults_;
+  std::vector<std::string> names_;
   std::chrono::steady_clock::time_point last_{};
   std::uint64_t pending_ = 0;
   std::int64_t missed_ = 0;
@@ -149,27 +161,14 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
                                                                       : RealtimePolicy::none;
 
   // Everything that allocates or can fail happens here, before the loop starts.
-  std::vector<TrajectoryTable> tables;
-  std::vector<Controller> controllers;
   std::vector<std::string> names;
-  for (const DaemonJoint& j : config.joints) {
-    tables.emplace_back(j.trajectory, j.model, config.control_period_s);
-    controllers.emplace_back(config.controller, j.gains);
-    names.push_back(j.name);
-  }
-  LoopSetup setup;
-  setup.period = seconds_to_ns(config.control_period_s);
-  if (config.backend == Backend::can) {
-    setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_s);
-    setup.max_bad_io_ticks = static_cast<std::uint32_t>(config.can.max_bad_io_ticks);
-  }
-  setup.total_ticks = config.total_ticks();
-  setup.overrun = {static_cast<std::uint32_t>(config.overrun.max_consecutive),
-                   static_cast<std::uint32_t>(config.overrun.max_in_window),
-                   static_cast<std::uint32_t>(config.overrun.window_ticks)};
+  for (const DaemonJoint& j : config.joints) names.push_back(j.name);
+  std::vector<LoopJoint> joints = make_loop_joints(config);
+  const LoopSetup setup = make_loop_setup(config);
+  const std::size_t total_ticks = config.total_ticks();
   spdlog::info("{}: {} joint(s), {} controller, {:.0f} Hz, {} ticks ({:.3f} s)", config.path, config.joints.size(),
-               to_string(config.controller), 1.0 / config.control_period_s, setup.total_ticks,
-               static_cast<double>(setup.total_ticks) * config.control_period_s);
+               to_string(config.controller), 1.0 / config.control_period_s, total_ticks,
+               static_cast<double>(total_ticks) * config.control_period_s);
 
   std::optional<CpuDmaLatencyRequest> dma_latency;
   if (policy != RealtimePolicy::none) {
@@ -187,17 +186,20 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   if (backend.can)
     for (std::size_t j = 0; j < config.joints.size(); ++j)
       spdlog::info("joint {}: drive node {} ready, rated torque {:.3f} N·m, torque limit {:.3f} N·m", names[j],
-                   config.joints[j].drive.node_id, backend.can->rated_torque_nm(j), config.joints[j].drive.torque_limit_nm);
+                   config.joints[j].drive.node_id, backend.can->rated_torque_nm(j), config.joints[j].limits.max_torque_nm);
   struct Deactivate {  // whatever fails from here on, the joints are stopped
     hal::JointBus& bus;
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
 
-  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{});
+  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{config.faults, names});
   Heartbeat heartbeat;
-  ControlLoop loop(*bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
+  ControlLoop loop(*bus, std::move(joints), setup, telemetry, events, heartbeat);
   std::atomic<bool> loop_done{false};
-  LoopEnd end = LoopEnd::completed;
+  LoopOutcome outcome;
+  // After each run the loop thread waits here: for a resume after an automatic retry, or to end.
+  std::binary_semaphore next_run(0);
+  std::atomic<bool> resume{false};
 
   // The loop thread is set up before the drives are enabled and waits at this gate: once enabled
   // (holding zero torque, and watching for SYNC), the first tick follows within microseconds.
@@ -209,8 +211,15 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   rt.policy = policy;
   RealtimeThread thread(rt, [&](std::stop_token stop) {
     enabled.wait();
-    if (!enable_failed.load(std::memory_order_acquire)) end = loop.run(stop);
-    loop_done.store(true, std::memory_order_release);
+    if (enable_failed.load(std::memory_order_acquire)) {
+      loop_done.store(true, std::memory_order_release);
+      return;
+    }
+    do {
+      outcome = loop.run(stop);
+      loop_done.store(true, std::memory_order_release);
+      next_run.acquire();
+    } while (resume.load(std::memory_order_acquire));
   });
   for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
   spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
@@ -229,45 +238,70 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
                      [] { spdlog::error("control loop stalled: withholding the systemd watchdog"); });
 
   bool ready_sent = false;
+  bool stop_signalled = false;
+  std::uint32_t retries_left = config.faults.auto_retries;
   auto next_status = std::chrono::steady_clock::now();
-  while (!loop_done.load(std::memory_order_acquire)) {
-    if (const auto sig = wait_for_stop_signal(kSupervisePeriod)) {
-      spdlog::info("{} received: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
-      thread.request_stop();
+  while (true) {
+    while (!loop_done.load(std::memory_order_acquire)) {
+      if (const auto sig = wait_for_stop_signal(kSupervisePeriod)) {
+        spdlog::info("{} received: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        stop_signalled = true;
+        thread.request_stop();
+      }
+      if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
+        notifier.ready();
+        ready_sent = true;
+      }
+      if (std::chrono::steady_clock::now() >= next_status) {
+        next_status += kStatusPeriod;
+        notifier.status("running: tick " + std::to_string(loop.cycles()) + ", overruns " +
+                        std::to_string(loop.overruns()));
+      }
     }
-    if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
-      notifier.ready();
-      ready_sent = true;
+    if (enable_failed.load(std::memory_order_acquire) || !outcome.fault ||
+        outcome.fault->kind == FaultKind::stop_requested || stop_signalled || retries_left == 0)
+      break;
+    --retries_left;
+    spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",
+                 describe(outcome, names), config.faults.auto_retries - retries_left, config.faults.auto_retries);
+    try {
+      bus->deactivate();  // confirms the halt
+      if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
+      bus->activate();
+      // Where the joints are now: they were not held while the drives were off.
+      JointArray<hal::JointFeedback> now(bus->joint_count());
+      if (bus->read(hal::Clock::now() + setup.feedback_budget, now) != hal::IoStatus::ok)
+        throw std::runtime_error("no fresh feedback from the re-enabled drives");
+      const double elapsed_s = static_cast<double>(loop.last_sample()) * config.control_period_s;
+      loop.resume(make_resume_tables(config, elapsed_s, now));
+    } catch (const std::exception& e) {
+      spdlog::error("automatic retry failed: {}", e.what());
+      break;
     }
-    if (std::chrono::steady_clock::now() >= next_status) {
-      next_status += kStatusPeriod;
-      notifier.status("running: tick " + std::to_string(loop.cycles()) + "/" + std::to_string(setup.total_ticks) +
-                      ", overruns " + std::to_string(loop.overruns()));
-    }
+    loop_done.store(false, std::memory_order_release);
+    resume.store(true, std::memory_order_release);
+    next_run.release();
   }
+  resume.store(false, std::memory_order_release);
+  next_run.release();
   thread.join();
   watchdog.reset();
   bus->deactivate();  // at once; the guard above covers the paths that throw
   if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
   notifier.stopping();
   writer.finish();
-  spdlog::info("control loop ended: {}; {} telemetry samples written", to_string(end), writer.samples_written());
+  spdlog::info("control loop ended: {}; {} telemetry samples written", describe(outcome, names),
+               writer.samples_written());
 
-  const LoopSummary summary{end, config.controller, thread.report().sched_policy, names, &loop.stats()};
+  const LoopSummary summary{outcome, config.controller, thread.report().sched_policy, names,
+                            &loop.stats()};
   print_summary(std::cout, summary);
   if (!options.summary_json_path.empty()) {
     std::ofstream f(options.summary_json_path);
     f << summary_to_json(summary).dump(2) << "\n";
     if (!f) throw std::runtime_error("cannot write the summary to " + options.summary_json_path);
   }
-  switch (end) {
-    case LoopEnd::completed:
-    case LoopEnd::stop_requested: return kExitOk;
-    case LoopEnd::overrun_fault: return kExitOverrunFault;
-    case LoopEnd::drive_fault: return kExitDriveFault;
-    case LoopEnd::bus_fault: return kExitBusFault;
-  }
-  return kExitStartupFailure;
+  return enable_failed.load() ? kExitStartupFailure : outcome.exit_code();
 }
 
 }  // namespace jointd

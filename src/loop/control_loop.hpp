@@ -1,23 +1,36 @@
 #pragma once
 // The real-time control loop. Each tick k:
 //   wait for the deadline → bus.read(feedback) → u_j = controller_j(table_j[k], feedback_j)
-//   → bus.write(u) → metrics, overrun policy, telemetry sample, heartbeat.
-// Bus trouble stops the loop: a drive fault at once, late feedback / failed sends / bus errors
-// after max_bad_io_ticks consecutive ticks (stale feedback must not drive the PD for long).
+//   → limits_j(u_j) → faults? → bus.write(u) or bus.halt() → metrics, telemetry, heartbeat.
+//
+// Faults (safety/fault.hpp, docs/faults.md) are detected in the tick and reacted to in the same
+// tick, through one place (react()): the configured reaction of the fault table is
+//   quick_stop / disable  bus.halt(...) instead of this tick's write; the loop ends;
+//   controlled_stop       from this tick on the torque ramps over faults.controlled_stop_s from
+//                         the last one sent to the model's gravity-holding torque (plus the PD's
+//                         damping, −k_d·θ̇, so that the joint comes to rest), then bus.halt(disable).
+// A fault detected during a controlled stop that cannot be ridden out that way (the bus or the
+// drive failing) halts at once with its own reaction. A stop request (SIGTERM) is the fault
+// stop_requested. The end of the trajectory halts with a quick stop.
+// Detection: a drive fault at once; late feedback, failed sends or bus errors after
+// max_bad_io_ticks consecutive ticks; limits at once (control/joint_limits.hpp); stale feedback
+// after faults.stale_feedback_ticks; overruns through the overrun policy.
+//
 // The trajectory advances one sample per executed tick: when an overrun skips periods, the move
-// is delayed by them rather than jumping θ_d (and the torque) forward; the overrun is counted,
-// reported, and faults the loop through the overrun policy.
+// is delayed by them rather than jumping θ_d (and the torque) forward.
 //
 // run() is the RT thread's body: noexcept, and after construction nothing in it allocates,
 // locks, logs or makes a system call other than the clock, the sleep and the bus's own I/O.
+// resume() (not real-time, while run() is not running) hands it new trajectories after a fault.
 
 #include <atomic>
-#include <optional>
 #include <chrono>
+#include <optional>
 #include <stop_token>
 #include <vector>
 
 #include "control/controller.hpp"
+#include "control/joint_limits.hpp"
 #include "control/tracking_metrics.hpp"
 #include "hal/joint_bus.hpp"
 #include "loop/latency_stats.hpp"
@@ -26,21 +39,45 @@
 #include "loop/spsc_ring.hpp"
 #include "loop/telemetry.hpp"
 #include "loop/watchdog_supervisor.hpp"
+#include "safety/fault.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {
 
+/// One joint as the loop runs it.
+struct LoopJoint {
+  TrajectoryTable table;
+  Controller controller;
+  JointLimits limits;
+  PendulumParams model;  ///< the controller's model: the controlled stop's gravity-holding torque
+};
+
 struct LoopSetup {
   std::chrono::nanoseconds period{1'000'000};
   std::chrono::nanoseconds feedback_budget{0};  ///< how long read() may wait after the wake-up
-  std::size_t total_ticks = 0;                  ///< then the loop ends (completed)
+  std::size_t hold_ticks = 0;                   ///< after the longest table, hold its end this long
   OverrunLimits overrun;
-  std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that end the loop; 0: never
+  std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
+  FaultSettings faults;
 };
 
-enum class LoopEnd : std::uint8_t { completed, stop_requested, overrun_fault, drive_fault, bus_fault };
+/// A fault as the loop detected it.
+struct DetectedFault {
+  FaultKind kind = FaultKind::stop_requested;
+  std::uint32_t joint = 0;
+  std::uint64_t tick = 0;  ///< the loop's tick count at detection (ticks since the first run)
+  FaultReaction reaction = FaultReaction::quick_stop;
+};
 
-std::string_view to_string(LoopEnd end) noexcept;
+/// How one run() ended: the trajectory completed, or a fault (a stop request included) stopped it.
+struct LoopOutcome {
+  std::optional<DetectedFault> fault;
+  bool completed() const noexcept { return !fault; }
+  ExitCode exit_code() const noexcept { return fault ? jointd::exit_code(fault->kind) : kExitOk; }
+};
+
+/// "completed", or the fault and its reaction ("following_error on joint 0 at tick 812: controlled_stop").
+std::string describe(const LoopOutcome& outcome, const std::vector<std::string>& joint_names);
 
 /// Counters and distributions of a run; complete once run() has returned.
 struct LoopStats {
@@ -50,25 +87,35 @@ struct LoopStats {
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t io_problem_ticks = 0;  ///< ticks whose read or write was not ok
+  std::uint64_t saturated_ticks = 0;   ///< joint-ticks whose torque was saturated or rate limited
   long minor_faults_in_loop = 0;       ///< getrusage(RUSAGE_THREAD) delta over the loop
   // Ranges: 20 ms of wake-up latency in 1 µs bins; 20 ms of tick time in 100 ns bins (on CAN the
   // tick includes the wait for the drives' feedback). Beyond, only the exact maximum is kept.
   LatencyStats wake_latency{std::chrono::microseconds{1}, 20'000};
   LatencyStats compute{std::chrono::nanoseconds{100}, 200'000};
-  std::vector<TrackingMetrics> tracking;  ///< per joint
+  std::vector<TrackingMetrics> tracking;  ///< per joint, over the ticks that tracked a trajectory
   std::vector<double> theta_max_rad;      ///< per joint, for the percent error
 };
 
 class ControlLoop {
  public:
-  /// Start-up: tables and controllers per joint, as many as bus.joint_count().
-  ControlLoop(hal::JointBus& bus, std::vector<TrajectoryTable> tables, std::vector<Controller> controllers,
-              const LoopSetup& setup, SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events,
-              Heartbeat& heartbeat);
+  /// Start-up: one LoopJoint per bus joint.
+  ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, const LoopSetup& setup,
+              SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events, Heartbeat& heartbeat);
 
-  /// The RT thread's body. Returns when the trajectory is done, stop is requested or the
-  /// overrun policy trips.
-  LoopEnd run(std::stop_token stop) noexcept;
+  /// The RT thread's body. Returns when the trajectory is done (the drives halted) or a fault's
+  /// reaction has been carried out.
+  LoopOutcome run(std::stop_token stop) noexcept;
+
+  /// After a fault, with the drives enabled again and run() not running: the next run() tracks
+  /// these tables (which start at the measured position) from their first sample, and the torque
+  /// starts from zero, what the re-enabled drives apply, through the ramp of a controlled stop.
+  void resume(std::vector<TrajectoryTable> tables);
+
+  /// The measured state of each joint at the last tick (not real-time: after run() returned).
+  std::vector<JointState> last_states() const;
+  /// The sample of each joint's table where the last run stopped following it.
+  std::size_t last_sample() const noexcept { return sample_; }
 
   /// Ticks run and ticks overrun so far; readable from any thread while the loop runs.
   std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_relaxed); }
@@ -76,25 +123,45 @@ class ControlLoop {
   const LoopStats& stats() const noexcept { return stats_; }
 
  private:
-  /// One tick; returns its combined bus I/O status.
-  hal::IoStatus tick(std::uint64_t k, std::chrono::nanoseconds wake_latency, bool overran) noexcept;
-  /// The end the tick's I/O status calls for, if any.
-  std::optional<LoopEnd> io_verdict(hal::IoStatus io) noexcept;
-  void report(std::uint64_t k, LoopEventKind kind, std::int64_t value) noexcept;
+  enum class Phase : std::uint8_t { tracking, stopping };
+
+  /// Detects the faults of this tick, after read and control.
+  std::optional<FaultKind> detect(hal::IoStatus read_status, std::uint32_t& joint) noexcept;
+  /// Turns a fault into its reaction; returns true when the loop must end now.
+  bool react(FaultKind kind, std::uint32_t joint) noexcept;
+  void report(LoopEventKind kind, std::int64_t value, std::uint32_t joint = 0) noexcept;
+  void publish(hal::IoStatus io, std::chrono::nanoseconds wake_latency, bool overran,
+               MonotonicClock::time_point start) noexcept;
 
   hal::JointBus& bus_;
-  std::vector<TrajectoryTable> tables_;
-  std::vector<Controller> controllers_;
+  std::vector<LoopJoint> joints_;
+  std::vector<TorqueLimiter> limiters_;
   LoopSetup setup_;
+  double period_s_;
+  std::uint32_t ramp_ticks_;
   SpscRing<TelemetrySample>& telemetry_;
   SpscRing<LoopEvent>& events_;
   Heartbeat& heartbeat_;
   OverrunPolicy overrun_policy_;
   PeriodicTimer timer_;
   LoopStats stats_;
+
+  // The running tick's state (RT thread only).
+  std::uint64_t tick_ = 0;        ///< ticks since the first run
+  std::size_t sample_ = 0;        ///< index into the tables
+  std::size_t run_samples_ = 0;   ///< table samples of this run, hold included
+  Phase phase_ = Phase::tracking;
+  std::uint32_t ramp_tick_ = 0;
+  bool ramp_in_ = false;          ///< after resume(): the torque ramps up from zero
+  std::optional<DetectedFault> fault_;
   JointArray<hal::JointFeedback> feedback_;
+  JointArray<hal::JointFeedback> previous_feedback_;
+  JointArray<std::uint32_t> stale_ticks_;
+  JointArray<double> ramp_from_nm_;
   JointArray<double> torque_nm_;
+  TelemetrySample sample_out_{};
   hal::IoStatus last_io_ = hal::IoStatus::ok;
+  hal::IoStatus last_write_status_ = hal::IoStatus::ok;
   std::uint32_t bad_io_ticks_ = 0;  // consecutive
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};

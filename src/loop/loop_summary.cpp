@@ -31,7 +31,14 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
                       {"percent_error", p},
                       {"samples", m.count()}});
   }
-  return {{"end", std::string(to_string(summary.end))},
+  nlohmann::json fault = nullptr;
+  if (const auto& f = summary.outcome.fault)
+    fault = {{"kind", std::string(to_string(f->kind))},
+             {"joint", summary.joint_names.at(f->joint)},
+             {"tick", f->tick},
+             {"reaction", std::string(to_string(f->reaction))}};
+  return {{"end", describe(summary.outcome, summary.joint_names)},
+          {"fault", fault},
           {"controller", std::string(to_string(summary.controller))},
           {"cycles", st.cycles},
           {"overruns", st.overruns},
@@ -39,6 +46,7 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
           {"telemetry_dropped", st.telemetry_dropped},
           {"events_dropped", st.events_dropped},
           {"io_problem_ticks", st.io_problem_ticks},
+          {"saturated_ticks", st.saturated_ticks},
           {"e_max_rad", e_max},
           {"rmse_rad", rmse},
           {"percent_error", percent},
@@ -52,7 +60,7 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
 void print_summary(std::ostream& out, const LoopSummary& summary) {
   const nlohmann::json j = summary_to_json(summary);
   char line[200];
-  out << "\nTracking (" << to_string(summary.controller) << " controller), run " << to_string(summary.end) << "\n";
+  out << "\nTracking (" << to_string(summary.controller) << " controller), run " << describe(summary.outcome, summary.joint_names) << "\n";
   std::snprintf(line, sizeof line, "  %-16s %-13s %-13s %-13s %s\n", "Joint", "E_max (rad)", "RMSE (rad)",
                 "Percent error", "Samples");
   out << line;

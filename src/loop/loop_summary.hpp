@@ -12,14 +12,14 @@
 namespace jointd {
 
 struct LoopSummary {
-  LoopEnd end = LoopEnd::completed;
+  LoopOutcome outcome;
   ControllerMode controller = ControllerMode::combined;
   std::string sched_policy;  ///< what the loop thread actually got
   std::vector<std::string> joint_names;
   const LoopStats* stats = nullptr;
 };
 
-/// cycles, overruns, missed_periods, telemetry_dropped, e_max_rad, rmse_rad, percent_error (worst
+/// end (describe(outcome)), fault {kind, joint, tick, reaction} or null, cycles, overruns, missed_periods, telemetry_dropped, e_max_rad, rmse_rad, percent_error (worst
 /// joint), wake_latency_us and compute_us {p50, p99, max}, minor_faults_in_loop, sched_policy,
 /// end, and per joint its tracking metrics.
 nlohmann::json summary_to_json(const LoopSummary& summary);

@@ -46,8 +46,8 @@ enum class LoopEventKind : std::uint8_t {
   overrun,            ///< value: periods skipped
   io_status_changed,  ///< value: the new hal::IoStatus of read/write combined
   overrun_fault,      ///< value: the OverrunFault that tripped
-  io_fault,           ///< value: the hal::IoStatus that ended the loop
   fault,              ///< value: the FaultKind detected; joint: the joint it concerns
+  halted,             ///< value: the hal::DriveStop sent to the drives
 };
 
 struct LoopEvent {

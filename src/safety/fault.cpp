@@ -11,25 +11,26 @@ struct FaultRow {
   std::string_view name;
   ExitCode exit;
   bool controlled_stop_possible;
+  FaultReaction default_reaction;
 };
 
 // Indexed by FaultKind.
 constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
-    {FaultKind::stop_requested, "stop_requested", kExitOk, true},
-    {FaultKind::feedback_lost, "feedback_lost", kExitBusFault, false},
-    {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false},
-    {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false},
-    {FaultKind::drive_left_operation, "drive_left_operation", kExitDriveFault, false},
-    {FaultKind::heartbeat_lost, "heartbeat_lost", kExitBusFault, false},
-    {FaultKind::bus_off, "bus_off", kExitBusFault, false},
-    {FaultKind::bus_error_passive, "bus_error_passive", kExitBusFault, false},
-    {FaultKind::tx_queue_full, "tx_queue_full", kExitBusFault, false},
-    {FaultKind::controller_overflow, "controller_overflow", kExitBusFault, false},
-    {FaultKind::overrun, "overrun", kExitOverrunFault, true},
-    {FaultKind::position_limit, "position_limit", kExitLimitFault, true},
-    {FaultKind::velocity_limit, "velocity_limit", kExitLimitFault, true},
-    {FaultKind::following_error, "following_error", kExitLimitFault, true},
-    {FaultKind::command_not_finite, "command_not_finite", kExitLimitFault, true},
+    {FaultKind::stop_requested, "stop_requested", kExitOk, true, FaultReaction::controlled_stop},
+    {FaultKind::feedback_lost, "feedback_lost", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false, FaultReaction::disable},
+    {FaultKind::drive_left_operation, "drive_left_operation", kExitDriveFault, false, FaultReaction::disable},
+    {FaultKind::heartbeat_lost, "heartbeat_lost", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::bus_off, "bus_off", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::bus_error_passive, "bus_error_passive", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::tx_queue_full, "tx_queue_full", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::controller_overflow, "controller_overflow", kExitBusFault, false, FaultReaction::quick_stop},
+    {FaultKind::overrun, "overrun", kExitOverrunFault, true, FaultReaction::quick_stop},
+    {FaultKind::position_limit, "position_limit", kExitLimitFault, true, FaultReaction::controlled_stop},
+    {FaultKind::velocity_limit, "velocity_limit", kExitLimitFault, true, FaultReaction::quick_stop},
+    {FaultKind::following_error, "following_error", kExitLimitFault, true, FaultReaction::controlled_stop},
+    {FaultKind::command_not_finite, "command_not_finite", kExitLimitFault, true, FaultReaction::controlled_stop},
 }};
 
 constexpr bool rows_in_order() {
@@ -64,5 +65,7 @@ std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) n
 ExitCode exit_code(FaultKind kind) noexcept { return row(kind).exit; }
 
 bool allows_controlled_stop(FaultKind kind) noexcept { return row(kind).controlled_stop_possible; }
+
+FaultReaction default_reaction(FaultKind kind) noexcept { return row(kind).default_reaction; }
 
 }  // namespace jointd

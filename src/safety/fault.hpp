@@ -3,6 +3,8 @@
 // with. One table (fault_table.hpp) maps a fault to its reaction; docs/faults.md lists them all
 // with their detection bounds. Pure values: real-time safe.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -55,5 +57,21 @@ ExitCode exit_code(FaultKind kind) noexcept;
 /// False for faults where jointd can no longer command torque (the bus or the drive is the
 /// problem): only the drive's own reactions (quick stop, disable) are possible there.
 bool allows_controlled_stop(FaultKind kind) noexcept;
+/// The reaction a fault gets unless the config says otherwise (docs/faults.md).
+FaultReaction default_reaction(FaultKind kind) noexcept;
+
+/// The fault table of one run: a reaction per fault, and how the reactions behave.
+struct FaultSettings {
+  std::array<FaultReaction, kFaultKindCount> reactions{};  ///< indexed by FaultKind
+  double controlled_stop_s = 0.5;            ///< the ramp to the gravity-holding torque, s
+  std::uint32_t stale_feedback_ticks = 0;    ///< identical feedback this many ticks is stale; 0: off
+  double stale_feedback_min_torque_nm = 0.5; ///< ... while |u| is at least this
+  std::uint32_t auto_retries = 0;            ///< fault reset and resume this many times, then exit
+
+  FaultSettings() noexcept {
+    for (std::size_t i = 0; i < kFaultKindCount; ++i) reactions[i] = default_reaction(static_cast<FaultKind>(i));
+  }
+  FaultReaction reaction(FaultKind kind) const noexcept { return reactions[static_cast<std::size_t>(kind)]; }
+};
 
 }  // namespace jointd

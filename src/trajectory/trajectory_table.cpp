@@ -36,6 +36,19 @@ std::vector<InputEvent> input_events(const TrajectorySpec& spec) {
 
 }  // namespace
 
+TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad) {
+  TrajectorySpec resumed = spec;
+  resumed.initial_position_rad = position_rad;
+  resumed.moves.clear();
+  double end_s = 0.0;
+  for (const MoveSpec& m : spec.moves) {
+    end_s += m.start_delay_s + m.duration_s + m.dwell_s;
+    if (end_s > elapsed_s) resumed.moves.push_back(m);
+  }
+  if (resumed.moves.empty()) resumed.moves.push_back(spec.moves.back());
+  return resumed;
+}
+
 double TrajectorySpec::total_duration_s() const noexcept {
   double t = 0.0;
   for (const MoveSpec& m : moves) t += m.start_delay_s + m.duration_s + m.dwell_s;

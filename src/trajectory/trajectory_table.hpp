@@ -33,6 +33,11 @@ struct TrajectorySpec {
   double max_excursion_rad() const noexcept;
 };
 
+/// The trajectory that resumes `spec`, elapsed_s into it, from a joint now at position_rad (after
+/// a fault): the moves not yet finished — the one in progress planned again in full from
+/// position_rad — or, when all were, the last one again, back to its target. Not real-time.
+TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad);
+
 /// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period).
 std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept;
 

@@ -87,7 +87,9 @@ joints:
   ASSERT_EQ(jointd.wait(), 0) << jointd.err();
   EXPECT_THAT(jointd.err(), HasSubstr("SIGTERM received"));
   const nlohmann::json s = read_json(summary);
-  EXPECT_EQ(s["end"], "stop requested");
+  EXPECT_THAT(s["end"].get<std::string>(), HasSubstr("stop requested at tick"));
+  EXPECT_EQ(s["fault"]["kind"], "stop_requested");
+  EXPECT_EQ(s["fault"]["reaction"], "controlled_stop");
   EXPECT_GT(s["cycles"].get<int>(), 0);
   EXPECT_LT(s["cycles"].get<int>(), 61'000);
   std::remove(summary.c_str());

@@ -40,7 +40,8 @@ jointd_unit_test(control_loop_tests
   SOURCES
     loop/control_loop_test.cpp
     loop/control_loop_faults_test.cpp
-  LIBS jointd_loop jointd_alloc_counter)
+    loop/control_loop_safety_test.cpp
+  LIBS jointd_daemon jointd_alloc_counter)
 
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
 add_test(NAME systemd_unit_verifies

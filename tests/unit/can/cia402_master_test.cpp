@@ -80,9 +80,35 @@ TEST_F(MasterAgainstSimDrive, EnablesRunsAndStopsTwoDrives) {
   EXPECT_NEAR(fb[0].torque_nm, 1.23, 1e-12);  // rounded to 1 ‰ of 10 N·m
   EXPECT_GT(fb[0].state.velocity_rad_s, 0.0);
 
-  bus.deactivate();
+  bus.halt(hal::DriveStop::quick_stop);  // the loop's reaction, sent at once
+  bus.deactivate();                       // confirms it
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
   EXPECT_NE(drives_[0].power_state(), simdrive::PowerState::operation_enabled);
+}
+
+TEST_F(MasterAgainstSimDrive, WithoutAHaltDeactivateDisablesTheDrives) {
+  start(1);
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.activate();
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("disable voltage confirmed"));
+  EXPECT_EQ(drives_[0].power_state(), simdrive::PowerState::switch_on_disabled);
+}
+
+TEST_F(MasterAgainstSimDrive, AHaltIsOnTheBusAtOnceAndEveryLaterWriteRepeatsIt) {
+  start(1);
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 3; ++k) tick(bus, fb, 2.0);
+  bus.halt(hal::DriveStop::disable);
+  tick(bus, fb, 5.0);  // a write after the halt sends the halt again, no torque
+  tick(bus, fb, 5.0);
+  EXPECT_EQ(drives_[0].power_state(), simdrive::PowerState::switch_on_disabled);
+  EXPECT_NEAR(fb[0].torque_nm, 0.0, 1e-12);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_left_operation);
 }
 
 TEST_F(MasterAgainstSimDrive, SaturatesTheCommandToTheTorqueLimit) {
@@ -110,6 +136,7 @@ TEST_F(MasterAgainstSimDrive, ADriveFaultDuringTheLoopIsReported) {
   EXPECT_EQ(worst, hal::IoStatus::drive_fault);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::fault);
   EXPECT_EQ(bus.status(0).last_emcy_code, 0x2310);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_fault);
 }
 
 TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
@@ -126,6 +153,7 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
   EXPECT_LT(hal::Clock::now() - before, 100ms);  // the budget bounds the wait
   EXPECT_FALSE(fb[0].fresh);
   EXPECT_GT(bus.status(0).feedback_late, 0u);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
 }
 
 TEST_F(MasterAgainstSimDrive, NoBootUpIsAClearStartUpError) {

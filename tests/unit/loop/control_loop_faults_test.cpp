@@ -34,6 +34,10 @@ class SlowBus final : public hal::JointBus {
     return hal::IoStatus::ok;
   }
   hal::IoStatus write(const JointArray<double>&) noexcept override { return hal::IoStatus::ok; }
+  void halt(hal::DriveStop) noexcept override {}
+  hal::IoFault io_fault() const noexcept override {
+    return {status == hal::IoStatus::drive_fault ? FaultKind::drive_fault : FaultKind::feedback_lost, 0};
+  }
 
   std::uint64_t slow_from = 1'000'000;
   std::chrono::nanoseconds slow_for{0};
@@ -45,15 +49,18 @@ class SlowBus final : public hal::JointBus {
 
 struct Rig {
   Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0) {
-    std::vector<TrajectoryTable> tables;
-    tables.emplace_back(TrajectorySpec{0.0, 30.0, {MoveSpec{0.1, 0.1, 0.0, 0.0}}}, PendulumParams{}, 0.001);
+    // A move of exactly `ticks` samples.
+    const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.1, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
+    std::vector<LoopJoint> joints;
+    joints.push_back({TrajectoryTable(move, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
+                      JointLimits{}, PendulumParams{}});
     LoopSetup setup;
     setup.period = 1ms;
-    setup.total_ticks = ticks;
     setup.overrun = limits;
     setup.max_bad_io_ticks = max_bad_io_ticks;
-    loop.emplace(bus, std::move(tables), std::vector<Controller>{Controller(ControllerMode::combined, {})}, setup,
-                 telemetry, events, heartbeat);
+    // A slow bus keeps slowing the ticks of a controlled stop: halt at once when asked.
+    setup.faults.reactions[static_cast<std::size_t>(FaultKind::stop_requested)] = FaultReaction::quick_stop;
+    loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
   }
   SlowBus bus;
   SpscRing<TelemetrySample> telemetry{4096};
@@ -66,7 +73,10 @@ TEST(ControlLoopFaults, ConsecutiveOverrunsTripThePolicyAndEndTheLoop) {
   Rig rig(1000, {3, 0, 1});
   rig.bus.slow_from = 20;
   rig.bus.slow_for = 3ms;  // every tick from 20 on takes three periods
-  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::overrun_fault);
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::overrun);
+  EXPECT_EQ(outcome.exit_code(), kExitOverrunFault);
   const LoopStats& st = rig.loop->stats();
   EXPECT_GE(st.overruns, 3u);
   EXPECT_GE(st.missed_periods, st.overruns);  // skipped, not replayed
@@ -111,7 +121,10 @@ TEST(ControlLoopFaults, ADriveFaultEndsTheLoopAtOnce) {
   Rig rig(200, {1'000'000, 0, 1}, 3);
   rig.bus.slow_from = 10;
   rig.bus.status = hal::IoStatus::drive_fault;
-  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::drive_fault);
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::drive_fault);
+  EXPECT_EQ(outcome.exit_code(), kExitDriveFault);
   EXPECT_EQ(rig.loop->stats().cycles, 11u);  // the tick that saw it is the last
 }
 
@@ -119,10 +132,13 @@ TEST(ControlLoopFaults, LateFeedbackEndsTheLoopAfterTheConfiguredTicks) {
   Rig rig(200, {1'000'000, 0, 1}, 3);
   rig.bus.slow_from = 10;
   rig.bus.status = hal::IoStatus::feedback_late;
-  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::bus_fault);
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::feedback_lost);
+  EXPECT_EQ(outcome.exit_code(), kExitBusFault);
   EXPECT_EQ(rig.loop->stats().cycles, 13u);  // ticks 10, 11, 12 late: the third ends it
   bool reported = false;
-  rig.events.drain([&](const LoopEvent& e) { reported |= e.kind == LoopEventKind::io_fault && e.tick == 12; });
+  rig.events.drain([&](const LoopEvent& e) { reported |= e.kind == LoopEventKind::fault && e.tick == 12; });
   EXPECT_TRUE(reported);
 }
 

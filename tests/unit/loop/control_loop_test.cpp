@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "config/daemon_config.hpp"
+#include "daemon/loop_config.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
@@ -17,17 +18,7 @@ namespace {
 struct LoopOnSimPlant {
   explicit LoopOnSimPlant(const DaemonConfig& c) : config(c), bus(setups(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps) {
     bus.configure();
-    std::vector<TrajectoryTable> tables;
-    std::vector<Controller> controllers;
-    for (const DaemonJoint& j : c.joints) {
-      tables.emplace_back(j.trajectory, j.model, c.control_period_s);
-      controllers.emplace_back(c.controller, j.gains);
-    }
-    LoopSetup setup;
-    setup.period = std::chrono::nanoseconds(std::llround(c.control_period_s * 1e9));
-    setup.total_ticks = c.total_ticks();
-    setup.overrun = {1'000'000, 0, 1};  // a loaded test machine must not trip the policy here
-    loop.emplace(bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
+    loop.emplace(bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
   }
   static std::vector<hal::SimJointSetup> setups(const DaemonConfig& c) {
     std::vector<hal::SimJointSetup> s;
@@ -45,7 +36,7 @@ struct LoopOnSimPlant {
 TEST(ControlLoop, OnTheInProcessPlantReproducesTheOfflineSimulatorExactly) {
   const DaemonConfig config = load_daemon_config("tests/data/daemon-short.yaml");
   LoopOnSimPlant rig(config);
-  EXPECT_EQ(rig.loop->run(std::stop_token{}), LoopEnd::completed);
+  EXPECT_TRUE(rig.loop->run(std::stop_token{}).completed());
   const SimResult offline = simulate(to_sim_run(config), false);
   const LoopStats& st = rig.loop->stats();
   EXPECT_EQ(st.cycles, config.total_ticks());
@@ -76,19 +67,9 @@ TEST(ControlLoop, AFullTelemetryRingDropsAndCountsInsteadOfBlocking) {
   SpscRing<TelemetrySample> tiny(16);
   SpscRing<LoopEvent> events(1024);
   Heartbeat hb;
-  std::vector<TrajectoryTable> tables;
-  std::vector<Controller> controllers;
-  for (const DaemonJoint& j : rig.config.joints) {
-    tables.emplace_back(j.trajectory, j.model, rig.config.control_period_s);
-    controllers.emplace_back(rig.config.controller, j.gains);
-  }
-  LoopSetup setup;
-  setup.period = std::chrono::milliseconds(1);
-  setup.total_ticks = 100;
-  setup.overrun = {1'000'000, 0, 1};
-  ControlLoop loop(rig.bus, std::move(tables), std::move(controllers), setup, tiny, events, hb);
-  EXPECT_EQ(loop.run(std::stop_token{}), LoopEnd::completed);
-  EXPECT_EQ(loop.stats().telemetry_dropped, 100u - tiny.capacity());
+  ControlLoop loop(rig.bus, make_loop_joints(rig.config), make_loop_setup(rig.config), tiny, events, hb);
+  EXPECT_TRUE(loop.run(std::stop_token{}).completed());
+  EXPECT_EQ(loop.stats().telemetry_dropped, rig.config.total_ticks() - tiny.capacity());
 }
 
 TEST(ControlLoop, StopsWhenAsked) {
@@ -98,8 +79,13 @@ TEST(ControlLoop, StopsWhenAsked) {
     while (rig.loop->cycles() < 50) std::this_thread::yield();
     stop.request_stop();
   });
-  EXPECT_EQ(rig.loop->run(stop.get_token()), LoopEnd::stop_requested);
-  EXPECT_LT(rig.loop->stats().cycles, rig.config.total_ticks());
+  const LoopOutcome outcome = rig.loop->run(stop.get_token());
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::stop_requested);
+  EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
+  EXPECT_EQ(outcome.exit_code(), kExitOk);
+  // The controlled stop's ramp (0.5 s by default) follows the tick that saw the request.
+  EXPECT_EQ(rig.loop->stats().cycles, outcome.fault->tick + 1 + 500);
 }
 
 TEST(ControlLoop, TheTickAllocatesNothing) {

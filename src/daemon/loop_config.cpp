@@ -1,0 +1,46 @@
+#include "daemon/loop_config.hpp"
+
+#include <cmath>
+
+namespace jointd {
+
+namespace {
+std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
+}  // namespace
+
+std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
+  std::vector<LoopJoint> joints;
+  for (const DaemonJoint& j : config.joints)
+    joints.push_back({TrajectoryTable(j.trajectory, j.model, config.control_period_s),
+                      Controller(config.controller, j.gains), j.limits, j.model});
+  return joints;
+}
+
+LoopSetup make_loop_setup(const DaemonConfig& config) {
+  LoopSetup setup;
+  setup.period = seconds_to_ns(config.control_period_s);
+  if (config.backend == Backend::can) {
+    setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_s);
+    setup.max_bad_io_ticks = static_cast<std::uint32_t>(config.can.max_bad_io_ticks);
+  }
+  std::size_t longest = 0;
+  for (const DaemonJoint& j : config.joints)
+    longest = std::max(longest, trajectory_ticks(j.trajectory, config.control_period_s));
+  setup.hold_ticks = config.total_ticks() - longest;
+  setup.overrun = {static_cast<std::uint32_t>(config.overrun.max_consecutive),
+                   static_cast<std::uint32_t>(config.overrun.max_in_window),
+                   static_cast<std::uint32_t>(config.overrun.window_ticks)};
+  setup.faults = config.faults;
+  return setup;
+}
+
+std::vector<TrajectoryTable> make_resume_tables(const DaemonConfig& config, double elapsed_s,
+                                                const JointArray<hal::JointFeedback>& now) {
+  std::vector<TrajectoryTable> tables;
+  for (std::size_t j = 0; j < config.joints.size(); ++j)
+    tables.emplace_back(resume_from(config.joints[j].trajectory, elapsed_s, now[j].state.position_rad),
+                        config.joints[j].model, config.control_period_s);
+  return tables;
+}
+
+}  // namespace jointd
