@@ -54,3 +54,12 @@ add_test(NAME hil.startup_failures
           ${CMAKE_CURRENT_SOURCE_DIR}/startup_failures.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/startup_failures/out)
 set_tests_properties(hil.startup_failures PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
+
+# Faults mid-motion (docs/faults.md): a drive fault, a silent drive, malformed TPDOs, SIGTERM and
+# SIGKILL of jointd: the detection latency counted in SYNCs on the bus within its bound, the
+# reaction on the bus, zero torque after it, and the drive torque-free at the end.
+add_test(NAME hil.faults_over_vcan
+  COMMAND ${with_vcan} --timeout 300 ${hil_results}/faults_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/faults_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/faults_over_vcan/out)
+set_tests_properties(hil.faults_over_vcan PROPERTIES LABELS hil TIMEOUT 360 RESOURCE_LOCK vcan)

@@ -10,10 +10,14 @@ jointd_unit_test(core_tests
     trajectory/sine_pulse_test.cpp
     trajectory/smoothing_filter_test.cpp
     trajectory/trajectory_table_test.cpp
+    trajectory/resume_test.cpp
     control/controller_test.cpp
+    control/joint_limits_test.cpp
+    safety/fault_test.cpp
     control/tracking_metrics_test.cpp
     config/yaml_reader_test.cpp
     config/simulation_config_test.cpp
+    config/daemon_faults_config_test.cpp
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
