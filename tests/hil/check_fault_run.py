@@ -73,6 +73,7 @@ def main():
         steps = [abs(b - a) for a, b in zip(torques, torques[1:])]
         check(word == DISABLE_VOLTAGE, f"the controlled stop ends with disable voltage (0x{word:02X})")
         check(max(steps) <= 30, f"no torque jump up to the disable: largest step {max(steps)} per mille (≤ 30)")
+        check(max(abs(t) for t in torques[-10:]) > 0, "the stop came mid-motion: torque was applied up to it")
 
     after = [i16(d, 2) for c, d in bus[reaction:] if c == RPDO1]
     check(all(t == 0 for t in after), f"zero torque in all {len(after)} RPDO1 frames from the reaction on")

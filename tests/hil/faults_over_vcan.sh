@@ -17,6 +17,15 @@ failures=0
 
 fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
+# mid_motion LOG: returns once jointd's loop has run 1 s (the move is under way from 0.5 s to 1.5 s).
+mid_motion() {
+  for _ in $(seq 1000); do
+    grep -q 'control loop running' "$1" && break
+    sleep 0.01
+  done
+  sleep 1.0
+}
+
 # start_bus DIR [--inject ARG ...]: candump and the drive, ready for jointd.
 start_bus() {
   local dir=$1; shift
@@ -50,7 +59,7 @@ expect_exit() {
 # The drive ends with its torque off: its last power state is one without torque.
 expect_drive_stopped() {
   local last
-  last=$(grep -E 'node 1: .* -> ' "$results/$1/simdrive.log" | grep -v NMT | tail -1)
+  last=$(grep -E 'node 1: [a-z ]+ -> [a-z ]+ \(statusword' "$results/$1/simdrive.log" | tail -1)
   if echo "$last" | grep -qE -- '-> (switch on disabled|quick stop active|fault) '; then
     echo "ok     $1: the drive ended torque-free ($last)"
   else
@@ -81,7 +90,7 @@ dir=$results/sigterm
 start_bus "$dir"
 "$build/src/jointd" --config "$config" --summary-json "$dir/summary.json" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
-sleep 1.5
+mid_motion "$dir/jointd.log"
 kill -TERM "$jointd_pid"
 wait "$jointd_pid"
 status=$?
@@ -95,7 +104,7 @@ dir=$results/sigkill
 start_bus "$dir"
 "$build/src/jointd" --config "$config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
-sleep 1.5
+mid_motion "$dir/jointd.log"
 kill -KILL "$jointd_pid"
 wait "$jointd_pid" 2>/dev/null
 sleep 1.5  # > sync_timeout_s (0.5 s) of the drive, and its transitional state

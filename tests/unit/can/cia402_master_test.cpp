@@ -156,6 +156,27 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
 }
 
+TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProducerTime) {
+  simdrive::FaultPlan faults;
+  faults.go_silent_at_s.push_back(0.1);
+  start(1, faults);
+  setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 40 ms
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  const auto start = hal::Clock::now();
+  hal::IoStatus s = hal::IoStatus::ok;
+  while (s != hal::IoStatus::drive_fault && hal::Clock::now() - start < 2s) {
+    s = bus.read(hal::Clock::now() + 2ms, fb);
+    bus.write(JointArray<double>(1));
+  }
+  EXPECT_EQ(s, hal::IoStatus::drive_fault);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::heartbeat_lost);
+  EXPECT_TRUE(bus.status(0).heartbeat);  // they did come, before the drive fell silent
+  EXPECT_GE(hal::Clock::now() - bus.status(0).heartbeat_at, 40ms);
+}
+
 TEST_F(MasterAgainstSimDrive, NoBootUpIsAClearStartUpError) {
   simdrive::FaultPlan faults;
   faults.boot_ups_to_drop = simdrive::FaultPlan::kEveryBootUp;
