@@ -97,8 +97,8 @@ class EventLogger {
       case LoopEventKind::fault: {
         const auto kind = static_cast<FaultKind>(e.value);
         const std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
-        if (kind == FaultKind::stop_requested)
-          spdlog::info("tick {}: stop requested: {}", e.tick, to_string(faults_.reaction(kind)));
+        if (exit_code(kind) == kExitOk)
+          spdlog::info("tick {}: {}: {}", e.tick, to_string(kind), to_string(faults_.reaction(kind)));
         else
           spdlog::error("tick {}: fault {} on joint {}: {}", e.tick, to_string(kind), joint,
                         to_string(faults_.reaction(kind)));
@@ -259,7 +259,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
       }
     }
     if (enable_failed.load(std::memory_order_acquire) || !outcome.fault ||
-        outcome.fault->kind == FaultKind::stop_requested || stop_signalled || retries_left == 0)
+        exit_code(outcome.fault->kind) == kExitOk || stop_signalled || retries_left == 0)
       break;
     --retries_left;
     spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",

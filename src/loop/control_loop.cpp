@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace jointd {
 
@@ -30,11 +31,19 @@ hal::DriveStop drive_stop(FaultReaction r) noexcept {
   return r == FaultReaction::quick_stop ? hal::DriveStop::quick_stop : hal::DriveStop::disable;
 }
 
+std::size_t longest(const std::vector<TrajectoryTable>& tables) noexcept {
+  std::size_t n = 0;
+  for (const TrajectoryTable& t : tables) n = std::max(n, t.size());
+  return n;
+}
+
 std::size_t longest(const std::vector<LoopJoint>& joints) noexcept {
   std::size_t n = 0;
   for (const LoopJoint& j : joints) n = std::max(n, j.table.size());
   return n;
 }
+
+constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
 
 }  // namespace
 
@@ -60,7 +69,7 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       heartbeat_(heartbeat),
       overrun_policy_(setup.overrun),
       timer_(setup.period),
-      run_samples_(longest(joints_) + setup.hold_ticks),
+      run_samples_(setup.service ? kForever : longest(joints_) + setup.hold_ticks),
       feedback_(bus.joint_count()),
       previous_feedback_(bus.joint_count()),
       stale_ticks_(bus.joint_count()),
@@ -75,11 +84,40 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
 
 void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
   for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j].table = std::move(tables.at(j));
+  delete active_;
+  delete offered_.exchange(nullptr);
+  delete retired_.exchange(nullptr);
+  active_ = nullptr;
   for (TorqueLimiter& l : limiters_) l.reset(0.0);
-  run_samples_ = longest(joints_) + setup_.hold_ticks;
+  run_samples_ = setup_.service ? kForever : longest(joints_) + setup_.hold_ticks;
   sample_ = 0;
   ramp_in_ = true;
   overrun_policy_.reset();
+}
+
+ControlLoop::~ControlLoop() {
+  delete active_;
+  delete offered_.load();
+  delete retired_.load();
+}
+
+bool ControlLoop::offer(std::unique_ptr<LoopPlan>& plan) {
+  delete retired_.exchange(nullptr, std::memory_order_acq_rel);
+  LoopPlan* expected = nullptr;
+  if (!offered_.compare_exchange_strong(expected, plan.get(), std::memory_order_acq_rel)) return false;
+  plan.release();
+  return true;
+}
+
+void ControlLoop::take_offer() noexcept {
+  LoopPlan* plan = offered_.exchange(nullptr, std::memory_order_acq_rel);
+  if (!plan) return;
+  // The previous plan is freed by the next offer(); offer() empties this slot before it can
+  // make a new plan available, so it is always empty here.
+  retired_.store(active_, std::memory_order_release);
+  active_ = plan;
+  sample_ = 0;
+  run_samples_ = setup_.service ? kForever : longest(plan->tables) + setup_.hold_ticks;
 }
 
 std::vector<JointState> ControlLoop::last_states() const {
@@ -155,12 +193,17 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
   while (true) {
     const TimerTick wake = timer_.wait();
     const MonotonicClock::time_point start = MonotonicClock::now();
+    if (phase_ == Phase::tracking) take_offer();
     const hal::IoStatus read_status = bus_.read(start + setup_.feedback_budget, feedback_);
 
     sample_out_.tick = tick_;
     sample_out_.time_s = static_cast<double>(tick_) * period_s_;
     sample_out_.joint_count = static_cast<std::uint32_t>(joints_.size());
     sample_out_.fault = fault_ ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(fault_->kind)) : 0;
+    sample_out_.stopping = phase_ == Phase::stopping;
+    sample_out_.plan_id = active_ ? active_->id : 0;
+    sample_out_.plan_sample = static_cast<std::uint32_t>(sample_);
+    sample_out_.plan_samples = static_cast<std::uint32_t>(active_ ? longest(active_->tables) : longest(joints_));
     const double ramp = static_cast<double>(ramp_tick_ + 1) / ramp_ticks_;
     const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(sample_ + 1) / ramp_ticks_) : 1.0;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
@@ -169,7 +212,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       TelemetryJoint& out = sample_out_.joints[j];
       double command_nm;
       if (phase_ == Phase::tracking) {
-        const TrajectorySample& desired = joint.table.at(sample_);
+        const TrajectorySample& desired = table(j).at(sample_);
         const ControlOutput u = joint.controller.compute(desired, measured);
         command_nm = ramp_in * u.torque_nm;
         stats_.tracking[j].add(measured.position_rad - desired.position_rad);
@@ -204,6 +247,8 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     } else if (phase_ == Phase::tracking && overrun != OverrunFault::none) {
       report(LoopEventKind::overrun_fault, static_cast<std::int64_t>(overrun));
       halted = react(FaultKind::overrun, 0);
+    } else if (estop_.exchange(false, std::memory_order_acq_rel)) {
+      halted = react(FaultKind::emergency_stop, 0);
     } else if (phase_ == Phase::tracking && stop.stop_requested()) {
       halted = react(FaultKind::stop_requested, 0);
     }

@@ -19,11 +19,16 @@
 // The trajectory advances one sample per executed tick: when an overrun skips periods, the move
 // is delayed by them rather than jumping θ_d (and the torque) forward.
 //
+// In service mode (LoopSetup::service) the end of a trajectory is not the end: the loop holds its
+// last sample until offer() hands it a new plan, which it takes at the next tick boundary.
+//
 // run() is the RT thread's body: noexcept, and after construction nothing in it allocates,
 // locks, logs or makes a system call other than the clock, the sleep and the bus's own I/O.
-// resume() (not real-time, while run() is not running) hands it new trajectories after a fault.
+// offer() and emergency_stop() may be called from any one other thread while it runs; resume()
+// (not real-time) only while run() is not running.
 
 #include <atomic>
+#include <memory>
 #include <chrono>
 #include <optional>
 #include <stop_token>
@@ -52,6 +57,13 @@ struct LoopJoint {
   PendulumParams model;  ///< the controller's model: the controlled stop's gravity-holding torque
 };
 
+/// Trajectories to follow from the next tick on, one table per joint, each starting at the
+/// joint's current θ_d (service mode: a move, or a hold). Built off the RT thread.
+struct LoopPlan {
+  std::uint64_t id = 0;  ///< > 0, the requester's; shown in telemetry
+  std::vector<TrajectoryTable> tables;
+};
+
 struct LoopSetup {
   std::chrono::nanoseconds period{1'000'000};
   std::chrono::nanoseconds feedback_budget{0};  ///< how long read() may wait after the wake-up
@@ -59,6 +71,7 @@ struct LoopSetup {
   OverrunLimits overrun;
   std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
   FaultSettings faults;
+  bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
 };
 
 /// A fault as the loop detected it.
@@ -102,6 +115,9 @@ class ControlLoop {
   /// Start-up: one LoopJoint per bus joint.
   ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, const LoopSetup& setup,
               SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events, Heartbeat& heartbeat);
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
 
   /// The RT thread's body. Returns when the trajectory is done (the drives halted) or a fault's
   /// reaction has been carried out.
@@ -111,6 +127,13 @@ class ControlLoop {
   /// these tables (which start at the measured position) from their first sample, and the torque
   /// starts from zero, what the re-enabled drives apply, through the ramp of a controlled stop.
   void resume(std::vector<TrajectoryTable> tables);
+
+  /// Hands the running loop a plan, taken at the next tick boundary (the old one is freed here,
+  /// on the caller's thread, at a later offer). False, and the plan untaken, when the previous
+  /// offer has not been taken yet. Not real-time; one calling thread.
+  bool offer(std::unique_ptr<LoopPlan>& plan);
+  /// The fault emergency_stop at the next tick: its reaction (quick stop by default). Any thread.
+  void emergency_stop() noexcept { estop_.store(true, std::memory_order_release); }
 
   /// The measured state of each joint at the last tick (not real-time: after run() returned).
   std::vector<JointState> last_states() const;
@@ -133,8 +156,18 @@ class ControlLoop {
   void publish(hal::IoStatus io, std::chrono::nanoseconds wake_latency, bool overran,
                MonotonicClock::time_point start) noexcept;
 
+  const TrajectoryTable& table(std::size_t joint) const noexcept {
+    return active_ ? active_->tables[joint] : joints_[joint].table;
+  }
+  /// Takes an offered plan, if there is one (RT).
+  void take_offer() noexcept;
+
   hal::JointBus& bus_;
   std::vector<LoopJoint> joints_;
+  LoopPlan* active_ = nullptr;                 // null: the joints' own tables
+  std::atomic<LoopPlan*> offered_{nullptr};    // offer() → RT thread
+  std::atomic<LoopPlan*> retired_{nullptr};    // RT thread → offer(), which frees it
+  std::atomic<bool> estop_{false};
   std::vector<TorqueLimiter> limiters_;
   LoopSetup setup_;
   double period_s_;

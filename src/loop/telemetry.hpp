@@ -38,6 +38,10 @@ struct TelemetrySample {
   std::uint32_t status;          ///< TickStatus bits
   std::uint32_t joint_count;
   std::uint8_t fault;            ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
+  bool stopping;                 ///< a controlled stop is under way
+  std::uint64_t plan_id;         ///< the trajectory being followed: 0 the configured one, else a LoopPlan's
+  std::uint32_t plan_sample;     ///< its sample this tick
+  std::uint32_t plan_samples;    ///< its length (the hold at its end is beyond)
   std::array<TelemetryJoint, kMaxJoints> joints;
 };
 

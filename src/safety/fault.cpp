@@ -17,6 +17,7 @@ struct FaultRow {
 // Indexed by FaultKind.
 constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
     {FaultKind::stop_requested, "stop_requested", kExitOk, true, FaultReaction::controlled_stop},
+    {FaultKind::emergency_stop, "emergency_stop", kExitOk, true, FaultReaction::quick_stop},
     {FaultKind::feedback_lost, "feedback_lost", kExitBusFault, false, FaultReaction::quick_stop},
     {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false, FaultReaction::quick_stop},
     {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false, FaultReaction::disable},

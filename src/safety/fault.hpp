@@ -12,7 +12,8 @@
 namespace jointd {
 
 enum class FaultKind : std::uint8_t {
-  stop_requested,        ///< SIGTERM / SIGINT / a stop command: asked for, not a failure
+  stop_requested,        ///< SIGTERM / SIGINT: asked for, not a failure
+  emergency_stop,        ///< an operator's estop command: asked for, at once
   feedback_lost,         ///< a drive's feedback missing or late for max_bad_io_ticks ticks
   feedback_stale,        ///< feedback frozen while torque is applied (stale_feedback_ticks)
   drive_fault,           ///< statusword fault bit, or an EMCY with a non-zero code
@@ -28,7 +29,7 @@ enum class FaultKind : std::uint8_t {
   following_error,       ///< |θ − θ_d| above the limit
   command_not_finite,    ///< the controller produced NaN or infinity
 };
-inline constexpr std::size_t kFaultKindCount = 15;
+inline constexpr std::size_t kFaultKindCount = 16;
 
 enum class FaultReaction : std::uint8_t {
   quick_stop,       ///< the drive brakes on its own quick-stop ramp (controlword 0x02)

@@ -17,20 +17,20 @@ failures=0
 
 fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
-# mid_motion LOG: returns once jointd's loop has run 1 s (the move is under way from 0.5 s to 1.5 s).
+# mid_motion CANDUMP_LOG: returns once 300 commands with torque have been sent (the move is under
+# way; it lasts 1000 ticks). Counted on the bus, not timed: a loaded guest runs slowly.
 mid_motion() {
-  for _ in $(seq 1000); do
-    grep -q 'control loop running' "$1" && break
+  for _ in $(seq 6000); do
+    [ "$(awk '$3 ~ /^201#0F00/ && $3 != "201#0F000000"' "$1" | wc -l)" -ge 300 ] && return
     sleep 0.01
   done
-  sleep 1.0
 }
 
 # start_bus DIR [--inject ARG ...]: candump and the drive, ready for jointd.
 start_bus() {
   local dir=$1; shift
   mkdir -p "$dir"
-  candump -L vcan0 >"$dir/candump.log" &
+  candump -L -r 8388608 vcan0 >"$dir/candump.log" &  # a large buffer: the guest's candump lags
   candump_pid=$!
   for _ in $(seq 500); do
     grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
@@ -41,9 +41,16 @@ start_bus() {
   sleep 0.2
 }
 
+# The guest's candump lags the bus: stop it only once its log has stopped growing.
 stop_bus() {
   kill -TERM "$drive_pid" 2>/dev/null; wait "$drive_pid" 2>/dev/null
-  sleep 0.1
+  local before=-1 now
+  for _ in $(seq 50); do
+    now=$(stat -c %s "$dir/candump.log")
+    [ "$now" -eq "$before" ] && break
+    before=$now
+    sleep 0.2
+  done
   kill -TERM "$candump_pid" 2>/dev/null; wait "$candump_pid" 2>/dev/null
 }
 
@@ -90,7 +97,7 @@ dir=$results/sigterm
 start_bus "$dir"
 "$build/src/jointd" --config "$config" --summary-json "$dir/summary.json" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
-mid_motion "$dir/jointd.log"
+mid_motion "$dir/candump.log"
 kill -TERM "$jointd_pid"
 wait "$jointd_pid"
 status=$?
@@ -104,7 +111,7 @@ dir=$results/sigkill
 start_bus "$dir"
 "$build/src/jointd" --config "$config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
-mid_motion "$dir/jointd.log"
+mid_motion "$dir/candump.log"
 kill -KILL "$jointd_pid"
 wait "$jointd_pid" 2>/dev/null
 sleep 1.5  # > sync_timeout_s (0.5 s) of the drive, and its transitional state

@@ -45,6 +45,7 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_test.cpp
     loop/control_loop_faults_test.cpp
     loop/control_loop_safety_test.cpp
+    loop/control_loop_service_test.cpp
   LIBS jointd_daemon jointd_alloc_counter)
 
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
