@@ -7,6 +7,7 @@ add_library(jointd_core
   trajectory/trajectory_table.cpp
   control/controller.cpp
   control/joint_limits.cpp
+  control/torque_feasibility.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
   safety/fault.cpp

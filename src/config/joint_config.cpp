@@ -1,5 +1,6 @@
 #include "config/joint_config.hpp"
 
+#include <cstdio>
 #include <numbers>
 
 namespace jointd {
@@ -46,6 +47,8 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   // The filter must be resolvable at the control rate: its cutoff below the Nyquist frequency.
   const double nyquist_hz = 0.5 / control_period_s;
   t.filter_cutoff_hz = map.number_or("filter_cutoff_hz", 30.0, {0.0, nyquist_hz, true, true});
+  t.time_scaling = map.boolean_or("time_scaling", false);
+  t.feedback_reserve_nm = map.number_or("feedback_reserve_nm", 0.0, Range::non_negative());
   YamlList moves = map.list("moves");
   if (moves.size() == 0) moves.fail("a trajectory needs at least one move");
   for (std::size_t i = 0; i < moves.size(); ++i) {
@@ -60,6 +63,23 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   }
   map.finish();
   return t;
+}
+
+TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec& trajectory,
+                                     const PendulumParams& model, const JointLimits& limits, double control_period_s,
+                                     HoldCompensation compensation) {
+  TorqueFeasibility f = check_torque_feasibility(trajectory, model, limits, control_period_s, compensation);
+  if (f.accepted()) return f;
+  char budget[200];
+  std::snprintf(budget, sizeof budget,
+                "the trajectory needs %.4g N·m (peak |u_ff| of the model's inverse dynamics) but %.4g N·m are "
+                "allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g)",
+                f.needed_nm, f.allowed_nm, limits.max_torque_nm, trajectory.feedback_reserve_nm);
+  const std::string remedy = f.verdict == TorqueVerdict::too_fast
+                                 ? "; make the moves slower or set trajectory.time_scaling: true"
+                                 : "; no duration fits: the limit is below the torque that holds the path against gravity";
+  YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
+  copy.map("limits").fail("max_torque_nm", budget + remedy);
 }
 
 std::vector<std::string> controller_mode_names() { return {"feedback", "feedforward", "combined"}; }

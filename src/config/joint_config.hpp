@@ -5,6 +5,7 @@
 #include "config/yaml_reader.hpp"
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
+#include "control/torque_feasibility.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -17,9 +18,17 @@ PdGains read_gains(YamlMap map);
 /// {max_torque_nm, max_torque_rate_nm_s, min_position_rad, max_position_rad, max_velocity_rad_s,
 ///  max_following_error_rad}, each optional (absent: off), all > 0 but the position limits.
 JointLimits read_limits(YamlMap map);
-/// {initial_position_rad, filter_cutoff_hz, moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
+/// {initial_position_rad, filter_cutoff_hz, time_scaling, feedback_reserve_nm,
+///  moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
 /// control_period_s is needed to reject a trajectory shorter than one tick.
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s);
+/// Checks a joint's trajectory against its torque limit (control/torque_feasibility.hpp) and
+/// returns the verdict, whose spec is the trajectory to run. `joint` is the joint's map, which
+/// holds `limits` and `trajectory`: a refusal is a ConfigError at limits.max_torque_nm naming the
+/// torque needed and allowed.
+TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec& trajectory,
+                                     const PendulumParams& model, const JointLimits& limits, double control_period_s,
+                                     HoldCompensation compensation);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
 std::vector<std::string> controller_mode_names();

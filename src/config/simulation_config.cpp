@@ -19,6 +19,13 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
   base.control_period_s = s.number_or("control_period_s", 0.001, {1e-5, 0.1});
   base.delay_ticks = static_cast<int>(s.integer_or("delay_ticks", 0, 0, LockstepPlant::kMaxDelayTicks));
   base.plant_substeps = static_cast<int>(s.integer_or("plant_substeps", 10, 1, 1000));
+  if (s.has("compensation")) {
+    YamlMap c = s.map("compensation");
+    base.compensation.enabled = true;
+    base.compensation.delay_ticks =
+        static_cast<int>(c.integer_or("delay_ticks", base.delay_ticks, 0, Controller::kMaxDelayTicks));
+    c.finish();
+  }
 
   YamlList joints = s.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
@@ -30,6 +37,10 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), base.control_period_s);
+    if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
+    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, base.control_period_s,
+                                           base.compensation);
+    joint.trajectory = joint.feasibility.spec;
     j.finish();
     base.joints.push_back(joint);
   }

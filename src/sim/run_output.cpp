@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -32,7 +33,7 @@ std::string format(const char* fmt, double v) {
 }
 
 struct Worst {
-  double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0;
+  double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0, saturated_fraction = 0.0;
 };
 
 Worst worst_of(const SimResult& r) {
@@ -41,9 +42,28 @@ Worst worst_of(const SimResult& r) {
     w.e_max_rad = std::max(w.e_max_rad, j.metrics.e_max_rad());
     w.rmse_rad = std::max(w.rmse_rad, j.metrics.rmse_rad());
     w.percent_error = std::max(w.percent_error, j.metrics.percent_error(j.theta_max_rad));
+    w.saturated_fraction = std::max(w.saturated_fraction, j.saturated_fraction());
   }
   return w;
 }
+
+bool torque_limited(const SimRun& run) {
+  return std::any_of(run.joints.begin(), run.joints.end(),
+                     [](const SimJoint& j) { return std::isfinite(j.limits.max_torque_nm); });
+}
+
+std::string verdict_name(TorqueVerdict v) {
+  switch (v) {
+    case TorqueVerdict::fits: return "fits";
+    case TorqueVerdict::scaled: return "time-scaled";
+    case TorqueVerdict::too_fast: return "too fast";
+    case TorqueVerdict::unreachable: return "unreachable";
+  }
+  return "?";
+}
+
+// JSON has no infinity: an absent limit is null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::filesystem::path plot_script() {
   if (const char* dir = std::getenv("JOINTD_DATA_DIR")) return std::filesystem::path(dir) / "plot-run.gp";
@@ -73,16 +93,30 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
           << format("%.3g", j.model.inertia_kgm2) << " kg·m², T = " << format("%.3g", j.trajectory.moves.front().duration_s)
           << " s, control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
           << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
+      if (run.compensation.enabled)
+        out << "  compensating the hold and a delay of " << run.compensation.delay_ticks << " tick(s)\n";
+      for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
+        const SimJoint& lj = run.joints[jj];
+        if (!std::isfinite(lj.limits.max_torque_nm)) continue;
+        out << "  joint " << jj << ": max torque " << format("%.4g", lj.limits.max_torque_nm) << " N·m, the move needs "
+            << format("%.4g", lj.feasibility.needed_nm) << " N·m (peak |u_ff|): " << verdict_name(lj.feasibility.verdict);
+        if (lj.feasibility.verdict == TorqueVerdict::scaled)
+          out << " to T = " << format("%.6g", lj.trajectory.moves.front().duration_s) << " s (needs "
+              << format("%.4g", lj.feasibility.scaled_needed_nm) << " N·m)";
+        out << "\n";
+      }
       char head[160];
-      std::snprintf(head, sizeof head, "  %-26s %-13s %-13s %s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
-                    "Percent error");
+      std::snprintf(head, sizeof head, "  %-26s %-13s %-13s %-14s%s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
+                    "Percent error", torque_limited(run) ? "Saturated ticks" : "");
       out << head;
     }
     const Worst w = worst_of(results[i]);
     char row[160];
-    std::snprintf(row, sizeof row, "  %-26s %-13.3e %-13.3e %.2f\n", paper_label(run.controller).c_str(), w.e_max_rad,
+    std::snprintf(row, sizeof row, "  %-26s %-13.3e %-13.3e %-14.2f", paper_label(run.controller).c_str(), w.e_max_rad,
                   w.rmse_rad, w.percent_error);
     out << row;
+    if (torque_limited(run)) out << format("%.1f %%", 100.0 * w.saturated_fraction);
+    out << "\n";
   }
 }
 
@@ -100,7 +134,13 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"e_max_rad", jr.metrics.e_max_rad()},
                         {"rmse_rad", jr.metrics.rmse_rad()},
                         {"percent_error", jr.metrics.percent_error(jr.theta_max_rad)},
-                        {"theta_max_rad", jr.theta_max_rad}});
+                        {"theta_max_rad", jr.theta_max_rad},
+                        {"max_torque_nm", finite_or_null(run.joints[j].limits.max_torque_nm)},
+                        {"peak_feedforward_nm", jr.peak_feedforward_nm},
+                        {"saturated_fraction", jr.saturated_fraction()},
+                        {"torque_verdict", verdict_name(run.joints[j].feasibility.verdict)},
+                        {"needed_torque_nm", run.joints[j].feasibility.needed_nm},
+                        {"trajectory_period_s", run.joints[j].trajectory.moves.front().duration_s}});
     }
     const SimJoint& first = run.joints.front();
     list.push_back({{"scenario", run.scenario},
@@ -112,10 +152,13 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                     {"duration_s", res.duration_s},
                     {"control_period_s", run.control_period_s},
                     {"delay_ticks", run.delay_ticks},
+                    {"compensation_delay_ticks",
+                     run.compensation.enabled ? nlohmann::json(run.compensation.delay_ticks) : nlohmann::json(nullptr)},
                     {"samples", res.joints.front().metrics.count()},
                     {"e_max_rad", w.e_max_rad},
                     {"rmse_rad", w.rmse_rad},
                     {"percent_error", w.percent_error},
+                    {"saturated_fraction", w.saturated_fraction},
                     {"joints", joints}});
   }
   return {{"runs", list}};
@@ -126,13 +169,13 @@ std::string run_file_stem(const SimRun& run) { return run.scenario + "-" + std::
 void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  std::fprintf(f, "%s\n", kTrackingCsvColumns);
+  std::fprintf(f, "%s,u_command_nm\n", kTrackingCsvColumns);
   for (const TickRecord& t : result.ticks)
     for (std::size_t j = 0; j < t.joints.size(); ++j) {
       const JointTick& s = t.joints[j];
       write_tracking_csv_columns(f, t.time_s, j, s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm,
                                  s.feedback_nm, s.torque_nm);
-      std::fputc('\n', f);
+      std::fprintf(f, ",%.12g\n", s.command_nm);
     }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
 }

@@ -23,8 +23,8 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
 /// "<scenario>-<controller>", the file name stem of a run's CSV and PNG.
 std::string run_file_stem(const SimRun& run);
 
-/// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm;
-/// one row per joint per tick. The result must have been simulated with record_ticks.
+/// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm
+/// (as sent, after the limits), u_command_nm (before them); one row per joint per tick. The result must have been simulated with record_ticks.
 void write_run_csv(const std::filesystem::path& path, const SimResult& result);
 
 /// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.

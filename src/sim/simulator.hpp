@@ -1,13 +1,16 @@
 #pragma once
 // The offline lock-step simulator: no wall clock. Every control tick k (t_k = k·period):
-// read the plant state, compute the controller's torque from the precomputed table, hand it to
-// the plant, which applies it with zero-order hold after delay_ticks and integrates one period
-// with RK4 sub-steps. The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
+// read the plant state, compute the controller's torque from the precomputed table, pass it
+// through the joint's torque limits (control/joint_limits.hpp: saturation, rate limit), hand it
+// to the plant, which applies it with zero-order hold after delay_ticks and integrates one
+// period with RK4 sub-steps. The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
 
 #include <string>
 #include <vector>
 
 #include "control/controller.hpp"
+#include "control/joint_limits.hpp"
+#include "control/torque_feasibility.hpp"
 #include "control/tracking_metrics.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
@@ -22,6 +25,11 @@ struct SimJoint {
   PendulumParams model;
   PdGains gains;
   TrajectorySpec trajectory;
+  /// Only the torque limits act here; the state limits are the daemon's faults, not simulated.
+  JointLimits limits{};
+  /// How the trajectory was checked against limits.max_torque_nm at loading (informative: the
+  /// simulator runs `trajectory`, which is feasibility.spec when it was checked).
+  TorqueFeasibility feasibility{};
 };
 
 struct SimRun {
@@ -32,6 +40,9 @@ struct SimRun {
   int delay_ticks = 0;
   int plant_substeps = 10;  ///< RK4 steps per control period
   double hold_s = 0.0;      ///< the run goes on this long after the longest trajectory ends
+  /// Off: the paper's controller. On: tables and controllers anticipate the hold and the delay
+  /// compensation.delay_ticks (which may differ from the plant's delay_ticks, to study a mismatch).
+  HoldCompensation compensation{};
   std::vector<SimJoint> joints;
 };
 
@@ -46,7 +57,8 @@ struct JointTick {
   double error_rad = 0.0;
   double feedforward_nm = 0.0;
   double feedback_nm = 0.0;
-  double torque_nm = 0.0;
+  double torque_nm = 0.0;   ///< u as sent, after the limits
+  double command_nm = 0.0;  ///< u as the controller asked, before the limits
 };
 
 struct TickRecord {
@@ -57,6 +69,11 @@ struct TickRecord {
 struct JointResult {
   TrackingMetrics metrics;
   double theta_max_rad = 0.0;  ///< θ_max of the percent error
+  std::size_t saturated_ticks = 0;  ///< ticks whose command was above max_torque_nm
+  double peak_feedforward_nm = 0.0;  ///< max |u_ff| of the joint's table (what the move asks for)
+  double saturated_fraction() const noexcept {
+    return metrics.count() ? static_cast<double>(saturated_ticks) / static_cast<double>(metrics.count()) : 0.0;
+  }
 };
 
 struct SimResult {

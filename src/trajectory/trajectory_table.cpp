@@ -52,34 +52,77 @@ std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexce
   return static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s)) + 1;
 }
 
-TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s)
+TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
+                                 HoldCompensation compensation)
     : period_s_(period_s), max_excursion_rad_(spec.max_excursion_rad()) {
   const std::size_t ticks = trajectory_ticks(spec, period_s);
-  samples_.reserve(ticks);
+  const std::size_t delay = compensation.enabled ? static_cast<std::size_t>(compensation.delay_ticks) : 0;
+  // With compensation the last samples look d ticks ahead, past the end (where the move holds).
+  const std::size_t intervals = ticks + delay;
+  std::vector<TrajectorySample> states;  // at the start of each interval, eq. 24 at that instant
+  std::vector<double> average_nm;        // eq. 24 averaged over each interval (compensation only)
+  states.reserve(intervals);
+  if (compensation.enabled) average_nm.reserve(intervals);
   const std::vector<InputEvent> events = input_events(spec);
   // Events closer to a tick than this are taken as on it (guards 0.25/0.001 ≠ 250 in floating point).
   const double snap_s = 1e-9 * period_s;
 
   SmoothingFilter filter(kTwoPi * spec.filter_cutoff_hz, spec.initial_position_rad);
+  auto feedforward_nm = [&] {
+    return inverse_dynamics_nm(model, filter.position_rad(), filter.velocity_rad_s(), filter.acceleration_rad_s2());
+  };
+  double integral_nm_s = 0.0;
+  // The input is one sinusoid over each piece, so eq. 24 is smooth there and Simpson's rule is
+  // accurate to ~h⁵·u⁗/2880 (≈ 1e-9 N·m at 1 ms on the paper's moves).
+  auto advance = [&](double h_s) {
+    if (!compensation.enabled) return filter.advance(h_s);
+    if (h_s <= 0.0) return;
+    const double u0 = feedforward_nm();
+    filter.advance(h_s / 2.0);
+    const double um = feedforward_nm();
+    filter.advance(h_s / 2.0);
+    integral_nm_s += h_s / 6.0 * (u0 + 4.0 * um + feedforward_nm());
+  };
   std::size_t next = 0;
-  for (std::size_t k = 0; k < ticks; ++k) {
+  for (std::size_t k = 0; k < intervals; ++k) {
     const double t = static_cast<double>(k) * period_s;
     const double pos = filter.position_rad(), vel = filter.velocity_rad_s(), acc = filter.acceleration_rad_s2();
-    samples_.push_back({pos, vel, acc, inverse_dynamics_nm(model, pos, vel, acc)});
+    states.push_back({pos, vel, acc, feedforward_nm(), pos, vel});
     // Advance to the next tick, stopping at every input change inside the interval.
     const double t_next = static_cast<double>(k + 1) * period_s;
     double now = t;
     bool split = false;
+    integral_nm_s = 0.0;
     while (next < events.size() && events[next].time_s < t_next - snap_s) {
-      filter.advance(std::max(0.0, events[next].time_s - now));
+      advance(std::max(0.0, events[next].time_s - now));
       now = std::max(now, events[next].time_s);
       filter.set_input_sinusoid(events[next].amplitude_rad_s2, events[next].omega_rad_s);
       ++next;
       split = true;
     }
     // The common case advances by exactly one period, so the filter reuses one transition matrix.
-    filter.advance(split ? t_next - now : period_s);
+    advance(split ? t_next - now : period_s);
+    if (compensation.enabled) average_nm.push_back(integral_nm_s / period_s);
   }
+
+  if (!compensation.enabled) {
+    samples_ = std::move(states);
+    return;
+  }
+  samples_.reserve(ticks);
+  for (std::size_t k = 0; k < ticks; ++k) {
+    TrajectorySample s = states[k];
+    s.feedforward_nm = average_nm[k + delay];
+    s.reference_position_rad = states[k + delay].position_rad;
+    s.reference_velocity_rad_s = states[k + delay].velocity_rad_s;
+    samples_.push_back(s);
+  }
+}
+
+double TrajectoryTable::peak_feedforward_nm() const noexcept {
+  double peak = 0.0;
+  for (const TrajectorySample& s : samples_) peak = std::max(peak, std::abs(s.feedforward_nm));
+  return peak;
 }
 
 }  // namespace jointd

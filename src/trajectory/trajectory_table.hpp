@@ -3,6 +3,16 @@
 // a sequence of smoothed sine-pulse moves (paper II.B) and the inverse-dynamics feedforward
 // u_ff = I·θ̈_d + b·θ̇_d + mgl_e·sin θ_d (eq. 24) of the controller's model.
 //
+// HoldCompensation makes the table anticipate the loop's zero-order hold and command delay: the
+// torque computed at tick k acts, held constant, over [t_{k+d}, t_{k+d+1}). Sample k's
+// feedforward is then the average of eq. 24 over that interval (Simpson's rule on the exact
+// filter state, split at the pulse's start and end), and its reference state, the one the
+// feedback compares with, is θ_d(t_{k+d}). Why the average: a constant torque equal to the mean
+// of the ideal one gives the model the ideal velocity change over the interval (to second order)
+// and misses the position by only u̇_ff·Δt³/(12·I); the torque that lands exactly on both the
+// desired position and velocity does not exist (one input, two conditions), and the one that
+// lands on the position alone excites the sampled system's zero at −1 (docs/beyond-the-paper.md).
+//
 // Building a table allocates (start-up only); reading it is real-time safe.
 
 #include <cstddef>
@@ -26,11 +36,23 @@ struct TrajectorySpec {
   double initial_position_rad = 0.0;
   double filter_cutoff_hz = 30.0;  ///< ω_f = 2π·filter_cutoff_hz
   std::vector<MoveSpec> moves;
+  /// When the feedforward needs more than the joint's torque limit allows: false refuses the
+  /// trajectory at start-up, true slows each offending move down to the shortest duration that
+  /// fits (control/torque_feasibility.hpp).
+  bool time_scaling = false;
+  /// Torque kept free for the feedback when checking the feedforward against the limit, N·m.
+  double feedback_reserve_nm = 0.0;
 
   /// Sum over moves of start delay, duration and dwell.
   double total_duration_s() const noexcept;
   /// θ_max of eq. 30: the largest |target − initial position| over the moves.
   double max_excursion_rad() const noexcept;
+};
+
+/// How the table anticipates the zero-order hold and the command delay (off: the paper's values at t_k).
+struct HoldCompensation {
+  bool enabled = false;
+  int delay_ticks = 0;  ///< d: the torque computed at tick k acts over [t_{k+d}, t_{k+d+1})
 };
 
 /// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period).
@@ -41,17 +63,24 @@ struct TrajectorySample {
   double position_rad = 0.0;
   double velocity_rad_s = 0.0;
   double acceleration_rad_s2 = 0.0;
-  double feedforward_nm = 0.0;
+  double feedforward_nm = 0.0;  ///< eq. 24 at t_k; with HoldCompensation its average over the hold interval
+  /// The desired state the feedback compares with: θ_d and θ̇_d at t_{k+d} with HoldCompensation
+  /// (read only by a compensating Controller), at t_k otherwise.
+  double reference_position_rad = 0.0;
+  double reference_velocity_rad_s = 0.0;
 };
 
 class TrajectoryTable {
  public:
   /// trajectory_ticks(spec, period_s) samples, at t_k = k·period_s.
-  TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s);
+  TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
+                  HoldCompensation compensation = {});
 
   std::size_t size() const noexcept { return samples_.size(); }
   double period_s() const noexcept { return period_s_; }
   double max_excursion_rad() const noexcept { return max_excursion_rad_; }
+  /// max_k |feedforward_nm|: the torque the feedforward alone asks of the joint.
+  double peak_feedforward_nm() const noexcept;
   /// Sample k; past the end, the last sample (the trajectory holds its final state).
   const TrajectorySample& at(std::size_t k) const noexcept {
     return samples_[k < samples_.size() ? k : samples_.size() - 1];
