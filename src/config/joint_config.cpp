@@ -47,7 +47,10 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   // The filter must be resolvable at the control rate: its cutoff below the Nyquist frequency.
   const double nyquist_hz = 0.5 / control_period_s;
   t.filter_cutoff_hz = map.number_or("filter_cutoff_hz", 30.0, {0.0, nyquist_hz, true, true});
-  t.time_scaling = map.boolean_or("time_scaling", false);
+  const std::string policy = map.choice_or("torque_limit_policy", "refuse", {"refuse", "time_scale", "saturate"});
+  t.torque_limit_policy = policy == "time_scale" ? TorqueLimitPolicy::time_scale
+                          : policy == "saturate" ? TorqueLimitPolicy::saturate
+                                                 : TorqueLimitPolicy::refuse;
   t.feedback_reserve_nm = map.number_or("feedback_reserve_nm", 0.0, Range::non_negative());
   YamlList moves = map.list("moves");
   if (moves.size() == 0) moves.fail("a trajectory needs at least one move");
@@ -76,7 +79,7 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                 "allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g)",
                 f.needed_nm, f.allowed_nm, limits.max_torque_nm, trajectory.feedback_reserve_nm);
   const std::string remedy = f.verdict == TorqueVerdict::too_fast
-                                 ? "; make the moves slower or set trajectory.time_scaling: true"
+                                 ? "; make the moves slower or set trajectory.torque_limit_policy: time_scale"
                                  : "; no duration fits: the limit is below the torque that holds the path against gravity";
   YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
   copy.map("limits").fail("max_torque_nm", budget + remedy);

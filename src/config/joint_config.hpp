@@ -18,7 +18,7 @@ PdGains read_gains(YamlMap map);
 /// {max_torque_nm, max_torque_rate_nm_s, min_position_rad, max_position_rad, max_velocity_rad_s,
 ///  max_following_error_rad}, each optional (absent: off), all > 0 but the position limits.
 JointLimits read_limits(YamlMap map);
-/// {initial_position_rad, filter_cutoff_hz, time_scaling, feedback_reserve_nm,
+/// {initial_position_rad, filter_cutoff_hz, torque_limit_policy, feedback_reserve_nm,
 ///  moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
 /// control_period_s is needed to reject a trajectory shorter than one tick.
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s);

@@ -23,8 +23,9 @@ TorqueFeasibility check_torque_feasibility(const TrajectorySpec& spec, const Pen
   r.spec = spec;
   r.scaled_needed_nm = r.needed_nm;
   if (r.needed_nm <= r.allowed_nm) return r;
-  if (!spec.time_scaling) {
-    r.verdict = TorqueVerdict::too_fast;
+  if (spec.torque_limit_policy != TorqueLimitPolicy::time_scale) {
+    r.verdict = spec.torque_limit_policy == TorqueLimitPolicy::saturate ? TorqueVerdict::saturates
+                                                                         : TorqueVerdict::too_fast;
     return r;
   }
 

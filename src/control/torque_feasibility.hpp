@@ -6,7 +6,8 @@
 // trajectory table (the same table, with the same HoldCompensation, that the loop will read).
 // allowed = max_torque_nm − feedback_reserve_nm: the feedback's share is not predicted (with an
 // exact model it is ~0; under modelling error it is whatever the PD needs), so it is a budget
-// the user sets. needed > allowed is refused, unless the trajectory asks for time-scaling.
+// the user sets. needed > allowed is refused, unless the trajectory's torque_limit_policy asks
+// for time-scaling (or for running it anyway, saturated).
 //
 // Time-scaling lengthens each move that does not fit, in order, to the shortest duration that
 // does (start delays and dwells are kept). A sine-pulse move of duration T needs
@@ -26,7 +27,8 @@ namespace jointd {
 enum class TorqueVerdict {
   fits,         ///< needed ≤ allowed: the trajectory runs as given
   scaled,       ///< it did not fit and was time-scaled (spec holds the slower trajectory)
-  too_fast,     ///< it does not fit and time_scaling is off: refuse it
+  saturates,    ///< it does not fit and runs as given (policy saturate): the limiter will clip
+  too_fast,     ///< it does not fit and the policy is refuse: refuse it
   unreachable,  ///< no duration fits (the limit is below the path's gravity torque): refuse it
 };
 
@@ -37,10 +39,12 @@ struct TorqueFeasibility {
   TrajectorySpec spec;      ///< the trajectory to run: as given, or time-scaled
   double scaled_needed_nm = 0.0;  ///< peak |u_ff| of spec (≤ allowed_nm unless refused)
 
-  bool accepted() const noexcept { return verdict == TorqueVerdict::fits || verdict == TorqueVerdict::scaled; }
+  bool accepted() const noexcept {
+    return verdict != TorqueVerdict::too_fast && verdict != TorqueVerdict::unreachable;
+  }
 };
 
-/// Checks `spec` (with its time_scaling and feedback_reserve_nm) against limits.max_torque_nm.
+/// Checks `spec` (with its torque_limit_policy and feedback_reserve_nm) against limits.max_torque_nm.
 TorqueFeasibility check_torque_feasibility(const TrajectorySpec& spec, const PendulumParams& model,
                                            const JointLimits& limits, double period_s,
                                            HoldCompensation compensation = {});

@@ -56,6 +56,7 @@ std::string verdict_name(TorqueVerdict v) {
   switch (v) {
     case TorqueVerdict::fits: return "fits";
     case TorqueVerdict::scaled: return "time-scaled";
+    case TorqueVerdict::saturates: return "runs saturated";
     case TorqueVerdict::too_fast: return "too fast";
     case TorqueVerdict::unreachable: return "unreachable";
   }

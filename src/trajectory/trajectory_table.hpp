@@ -32,14 +32,19 @@ struct MoveSpec {
   double dwell_s = 0.0;
 };
 
+enum class TorqueLimitPolicy {
+  refuse,      ///< a start-up error
+  time_scale,  ///< slow each offending move down to the shortest duration that fits
+  saturate,    ///< run it as given: the limiter clips the torque (to study saturation)
+};
+
 struct TrajectorySpec {
   double initial_position_rad = 0.0;
   double filter_cutoff_hz = 30.0;  ///< ω_f = 2π·filter_cutoff_hz
   std::vector<MoveSpec> moves;
-  /// When the feedforward needs more than the joint's torque limit allows: false refuses the
-  /// trajectory at start-up, true slows each offending move down to the shortest duration that
-  /// fits (control/torque_feasibility.hpp).
-  bool time_scaling = false;
+  /// What to do when the feedforward needs more than the joint's torque limit allows
+  /// (control/torque_feasibility.hpp).
+  TorqueLimitPolicy torque_limit_policy = TorqueLimitPolicy::refuse;
   /// Torque kept free for the feedback when checking the feedforward against the limit, N·m.
   double feedback_reserve_nm = 0.0;
 
