@@ -15,6 +15,12 @@ double inverse_dynamics_nm(const PendulumParams& p, double position_rad, double 
          p.gravity_torque_nm * std::sin(position_rad);
 }
 
+double mean_inverse_dynamics_nm(const PendulumParams& p, double position_change_rad, double velocity_change_rad_s,
+                                double mean_sin_position, double interval_s) noexcept {
+  return (p.inertia_kgm2 * velocity_change_rad_s + p.damping_nms * position_change_rad) / interval_s +
+         p.gravity_torque_nm * mean_sin_position;
+}
+
 JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s,
                          int substeps) noexcept {
   const double h = dt_s / substeps;

@@ -27,6 +27,12 @@ double acceleration_rad_s2(const PendulumParams& p, const JointState& x, double 
 double inverse_dynamics_nm(const PendulumParams& p, double position_rad, double velocity_rad_s,
                            double acceleration_rad_s2) noexcept;
 
+/// The mean of the inverse dynamics over an interval of length interval_s along a path that
+/// changes θ by position_change_rad and θ̇ by velocity_change_rad_s, with mean_sin_position the
+/// mean of sin θ over it: I·Δθ̇/Δt + b·Δθ/Δt + mgl_e·⟨sin θ⟩ (the integrals of θ̈ and θ̇ are exact).
+double mean_inverse_dynamics_nm(const PendulumParams& p, double position_change_rad, double velocity_change_rad_s,
+                                double mean_sin_position, double interval_s) noexcept;
+
 /// Advances the state by dt_s under a constant torque with `substeps` classical RK4 steps.
 JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s,
                          int substeps) noexcept;

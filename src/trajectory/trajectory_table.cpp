@@ -71,17 +71,18 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
   auto feedforward_nm = [&] {
     return inverse_dynamics_nm(model, filter.position_rad(), filter.velocity_rad_s(), filter.acceleration_rad_s2());
   };
-  double integral_nm_s = 0.0;
-  // The input is one sinusoid over each piece, so eq. 24 is smooth there and Simpson's rule is
-  // accurate to ~h⁵·u⁗/2880 (≈ 1e-9 N·m at 1 ms on the paper's moves).
+  // The filter integrates θ̈ and θ̇ exactly, so over an interval only ∫sin θ dt needs quadrature:
+  // Simpson's rule per piece (one sinusoid of input each), error ~h⁵·max|d⁴ sin θ/dt⁴|/2880,
+  // below 1e-13 N·m at 1 ms on the paper's moves.
+  double sin_integral_s = 0.0;
   auto advance = [&](double h_s) {
     if (!compensation.enabled) return filter.advance(h_s);
     if (h_s <= 0.0) return;
-    const double u0 = feedforward_nm();
+    const double s0 = std::sin(filter.position_rad());
     filter.advance(h_s / 2.0);
-    const double um = feedforward_nm();
+    const double sm = std::sin(filter.position_rad());
     filter.advance(h_s / 2.0);
-    integral_nm_s += h_s / 6.0 * (u0 + 4.0 * um + feedforward_nm());
+    sin_integral_s += h_s / 6.0 * (s0 + 4.0 * sm + std::sin(filter.position_rad()));
   };
   std::size_t next = 0;
   for (std::size_t k = 0; k < intervals; ++k) {
@@ -92,7 +93,7 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
     const double t_next = static_cast<double>(k + 1) * period_s;
     double now = t;
     bool split = false;
-    integral_nm_s = 0.0;
+    sin_integral_s = 0.0;
     while (next < events.size() && events[next].time_s < t_next - snap_s) {
       advance(std::max(0.0, events[next].time_s - now));
       now = std::max(now, events[next].time_s);
@@ -102,7 +103,9 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
     }
     // The common case advances by exactly one period, so the filter reuses one transition matrix.
     advance(split ? t_next - now : period_s);
-    if (compensation.enabled) average_nm.push_back(integral_nm_s / period_s);
+    if (compensation.enabled)
+      average_nm.push_back(mean_inverse_dynamics_nm(model, filter.position_rad() - pos, filter.velocity_rad_s() - vel,
+                                                    sin_integral_s / period_s, period_s));
   }
 
   if (!compensation.enabled) {

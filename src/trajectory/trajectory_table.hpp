@@ -5,8 +5,8 @@
 //
 // HoldCompensation makes the table anticipate the loop's zero-order hold and command delay: the
 // torque computed at tick k acts, held constant, over [t_{k+d}, t_{k+d+1}). Sample k's
-// feedforward is then the average of eq. 24 over that interval (Simpson's rule on the exact
-// filter state, split at the pulse's start and end), and its reference state, the one the
+// feedforward is then the average of eq. 24 over that interval (exact for the inertia and
+// damping terms, Simpson's rule for gravity), and its reference state, the one the
 // feedback compares with, is θ_d(t_{k+d}). Why the average: a constant torque equal to the mean
 // of the ideal one gives the model the ideal velocity change over the interval (to second order)
 // and misses the position by only u̇_ff·Δt³/(12·I); the torque that lands exactly on both the

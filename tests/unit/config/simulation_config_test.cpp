@@ -1,6 +1,7 @@
 #include "config/simulation_config.hpp"
 
 #include <gmock/gmock.h>
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "config/config_error.hpp"
@@ -83,6 +84,40 @@ TEST(SimulationConfig, EachClassOfErrorNamesTheKeyAndLine) {
 TEST(SimulationConfig, RejectsDuplicateScenarioNames) {
   const std::string twice = kGood + kGood.substr(kGood.find("  - name"));
   EXPECT_THAT(error_of(twice), HasSubstr("scenarios[1].name: duplicate scenario name 's'"));
+}
+
+TEST(SimulationConfig, ReadsLimitsAndCompensation) {
+  std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 40}\n        trajectory:\n");
+  yaml = replaced(yaml, "    delay_ticks: 1\n", "    delay_ticks: 1\n    compensation: {}\n");
+  test::TempFile f("sim.yaml", yaml);
+  const auto runs = load_simulation_config(f.path());
+  EXPECT_DOUBLE_EQ(runs[0].joints[0].limits.max_torque_nm, 40.0);
+  EXPECT_TRUE(runs[0].compensation.enabled);
+  EXPECT_EQ(runs[0].compensation.delay_ticks, 1);  // the scenario's delay by default
+  EXPECT_EQ(runs[0].joints[0].feasibility.verdict, TorqueVerdict::fits);
+  test::TempFile plain("plain.yaml", kGood);
+  EXPECT_FALSE(load_simulation_config(plain.path())[0].compensation.enabled);
+  EXPECT_FALSE(std::isfinite(load_simulation_config(plain.path())[0].joints[0].limits.max_torque_nm));
+}
+
+TEST(SimulationConfig, RefusesATrajectoryThatNeedsMoreTorqueThanTheLimit) {
+  const std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
+  const std::string e = error_of(yaml);
+  EXPECT_THAT(e, HasSubstr("sim.yaml:9:18: scenarios[0].joints[0].limits.max_torque_nm: the trajectory needs 27.2"));
+  EXPECT_THAT(e, HasSubstr("but 10 N·m are allowed"));
+  EXPECT_THAT(e, HasSubstr("torque_limit_policy: time_scale"));
+}
+
+TEST(SimulationConfig, TimeScalesWhenAsked) {
+  std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
+  yaml = replaced(yaml, "          moves:", "          torque_limit_policy: time_scale\n          moves:");
+  test::TempFile f("sim.yaml", yaml);
+  const auto runs = load_simulation_config(f.path());
+  EXPECT_EQ(runs[0].joints[0].feasibility.verdict, TorqueVerdict::scaled);
+  EXPECT_GT(runs[0].joints[0].trajectory.moves[0].duration_s, 0.8);
+  EXPECT_LT(runs[0].joints[0].trajectory.moves[0].duration_s, 0.9);
+  EXPECT_THAT(error_of(replaced(yaml, "time_scale", "slow_down")),
+              HasSubstr("torque_limit_policy: value 'slow_down' is not allowed; allowed: one of refuse, time_scale, saturate"));
 }
 
 }  // namespace

@@ -86,5 +86,49 @@ TEST(TrajectoryTable, SequenceOfMovesVisitsEachTarget) {
   EXPECT_DOUBLE_EQ(t.max_excursion_rad(), 0.8);
 }
 
+TEST(TrajectoryTable, CompensatedFeedforwardIsTheInverseDynamicsAveragedOverTheHoldInterval) {
+  // A pure inertia (b = mgl_e = 0): the mean of I·θ̈_d over [t_j, t_{j+1}) is I·Δθ̇_d/Δt exactly.
+  // The pulse starts between ticks (0.2505 s), so the split intervals are covered too.
+  const PendulumParams inertia{2.0, 0.0, 0.0};
+  const double dt = 0.001;
+  const TrajectorySpec spec{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.2505, 0.5}}};
+  const TrajectoryTable paper(spec, inertia, dt);
+  for (int d : {0, 1, 3}) {
+    const TrajectoryTable t(spec, inertia, dt, {true, d});
+    ASSERT_EQ(t.size(), paper.size());
+    for (std::size_t k = 0; k + d + 1 < t.size(); ++k) {
+      const std::size_t j = k + static_cast<std::size_t>(d);
+      EXPECT_NEAR(t.at(k).feedforward_nm, 2.0 * (paper.at(j + 1).velocity_rad_s - paper.at(j).velocity_rad_s) / dt,
+                  1e-9) << "d = " << d << ", k = " << k;
+      EXPECT_NEAR(t.at(k).position_rad, paper.at(k).position_rad, 1e-12);  // the metrics still see θ_d(t_k)
+      EXPECT_NEAR(t.at(k).reference_position_rad, paper.at(j).position_rad, 1e-12);
+      EXPECT_NEAR(t.at(k).reference_velocity_rad_s, paper.at(j).velocity_rad_s, 1e-12);
+    }
+  }
+}
+
+TEST(TrajectoryTable, CompensatedFeedforwardAveragesTheGravityTermToo) {
+  // Gravity only (I = b = 0): the mean of mgl_e·sin θ_d over each interval, against a 64-step
+  // midpoint sum on a 1/64 ms table of the same trajectory.
+  const PendulumParams gravity{1e-12, 0.0, 3.0};
+  const TrajectorySpec spec{0.3, 30.0, {MoveSpec{1.5, 0.5, 0.2505, 0.5}}};
+  const TrajectoryTable t(spec, gravity, 0.001, {true, 0});
+  const TrajectoryTable fine(spec, gravity, 0.001 / 64);
+  for (std::size_t k = 200; k < 800; k += 7) {
+    double mean = 0.0;
+    for (std::size_t i = 0; i < 64; ++i)
+      mean += 0.5 * (std::sin(fine.at(64 * k + i).position_rad) + std::sin(fine.at(64 * k + i + 1).position_rad)) / 64;
+    EXPECT_NEAR(t.at(k).feedforward_nm, 3.0 * mean, 1e-6) << "k = " << k;
+  }
+}
+
+TEST(TrajectoryTable, UncompensatedSamplesReferToTheirOwnTick) {
+  const TrajectoryTable t(paper_move(0.5), kNominal, 0.001);
+  for (std::size_t k = 0; k < t.size(); k += 100) {
+    EXPECT_EQ(t.at(k).reference_position_rad, t.at(k).position_rad);
+    EXPECT_EQ(t.at(k).reference_velocity_rad_s, t.at(k).velocity_rad_s);
+  }
+}
+
 }  // namespace
 }  // namespace jointd
