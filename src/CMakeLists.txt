@@ -14,10 +14,12 @@ add_library(jointd_core
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp
+  config/report_config.cpp
   config/daemon_config.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
   sim/run_output.cpp
+  sim/report.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json

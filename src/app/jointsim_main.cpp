@@ -1,5 +1,7 @@
 // jointsim: runs every scenario × controller of a simulation config offline (no wall clock)
 // and prints the paper's tables, or one JSON document; optionally a CSV and a PNG per run.
+// `jointsim report --out DIR` regenerates the tables and figures of the docs from the configs
+// listed in config/report.yaml.
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -7,36 +9,60 @@
 
 #include "config/config_error.hpp"
 #include "config/simulation_config.hpp"
+#include "sim/report.hpp"
 #include "sim/run_output.hpp"
 #include "sim/simulator.hpp"
+
+namespace {
+
+void run_config(const std::string& config_path, const std::string& format, const std::string& out_dir) {
+  const std::vector<jointd::SimRun> runs = jointd::load_simulation_config(config_path);
+  const bool record = !out_dir.empty();
+  if (record) std::filesystem::create_directories(out_dir);
+  std::vector<jointd::SimResult> results;
+  for (const jointd::SimRun& run : runs) {
+    results.push_back(jointd::simulate(run, record));
+    if (record) {
+      const std::filesystem::path stem = std::filesystem::path(out_dir) / jointd::run_file_stem(run);
+      jointd::write_run_csv(stem.string() + ".csv", results.back());
+      jointd::plot_run_csv(stem.string() + ".csv", stem.string() + ".png",
+                           run.title + " — " + std::string(jointd::to_string(run.controller)));
+      results.back().ticks.clear();
+    }
+  }
+  if (format == "json")
+    std::cout << jointd::runs_to_json(runs, results).dump(2) << "\n";
+  else
+    jointd::print_tables(std::cout, runs, results);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"jointsim: the paper's experiments on the offline lock-step simulator"};
   std::string config_path, format = "text", out_dir;
-  app.add_option("--config", config_path, "simulation config (YAML), e.g. config/paper.yaml")->required();
+  app.add_option("--config", config_path, "simulation config (YAML), e.g. config/paper.yaml");
   app.add_option("--format", format, "output on stdout")->check(CLI::IsMember({"text", "json"}));
   app.add_option("--out", out_dir, "folder for a CSV and a PNG figure per run");
+  app.require_subcommand(0, 1);
+
+  CLI::App* report = app.add_subcommand("report", "regenerate the docs' tables and figures into one folder");
+  std::string report_out, sections = "config/report.yaml";
+  report->add_option("--out", report_out, "folder for the markdown documents and figures")->required();
+  report->add_option("--sections", sections, "the list of report sections (YAML)");
   CLI11_PARSE(app, argc, argv);
+  if (!*report && config_path.empty()) {
+    std::cerr << "jointsim: --config FILE is required (or: jointsim report --out DIR)\n" << app.help();
+    return 2;
+  }
 
   try {
-    const std::vector<jointd::SimRun> runs = jointd::load_simulation_config(config_path);
-    const bool record = !out_dir.empty();
-    if (record) std::filesystem::create_directories(out_dir);
-    std::vector<jointd::SimResult> results;
-    for (const jointd::SimRun& run : runs) {
-      results.push_back(jointd::simulate(run, record));
-      if (record) {
-        const std::filesystem::path stem = std::filesystem::path(out_dir) / jointd::run_file_stem(run);
-        jointd::write_run_csv(stem.string() + ".csv", results.back());
-        jointd::plot_run_csv(stem.string() + ".csv", stem.string() + ".png",
-                             run.title + " — " + std::string(jointd::to_string(run.controller)));
-        results.back().ticks.clear();
-      }
+    if (*report) {
+      for (const std::filesystem::path& doc : jointd::write_report(sections, report_out, std::cerr))
+        std::cout << doc.string() << "\n";
+    } else {
+      run_config(config_path, format, out_dir);
     }
-    if (format == "json")
-      std::cout << jointd::runs_to_json(runs, results).dump(2) << "\n";
-    else
-      jointd::print_tables(std::cout, runs, results);
   } catch (const jointd::ConfigError& e) {
     std::cerr << "jointsim: config error: " << e.what() << "\n";
     return 2;

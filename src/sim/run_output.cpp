@@ -181,20 +181,64 @@ void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
 }
 
-void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
-  const std::string script = plot_script().string();
-  const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
-                           "; plot_title=" + gp_quote(title);
+namespace {
+
+// Runs `gnuplot [-e vars] script`; throws with `what` in the message when it fails.
+void run_gnuplot(const std::string& vars, const std::string& script, const std::string& what) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot start gnuplot: fork failed");
   if (pid == 0) {
-    execlp("gnuplot", "gnuplot", "-e", vars.c_str(), script.c_str(), static_cast<char*>(nullptr));
+    if (vars.empty())
+      execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    else
+      execlp("gnuplot", "gnuplot", "-e", vars.c_str(), script.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on " + script + " for " + csv.string() +
+    throw std::runtime_error("gnuplot failed on " + script + " for " + what +
                              (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? " (is gnuplot installed?)" : ""));
+}
+
+}  // namespace
+
+void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
+  const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
+                           "; plot_title=" + gp_quote(title);
+  run_gnuplot(vars, plot_script().string(), csv.string());
+}
+
+void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,
+                       const std::string& signal, const std::filesystem::path& png, const std::string& title) {
+  // Columns of write_run_csv: 6 error_rad, 9 u_nm (sent), 10 u_command_nm; joint 0 only.
+  std::string ylabel = "tracking error θ_a − θ_d (rad)", value = "column(6)", extra;
+  if (signal == "abs_error") {
+    ylabel = "|θ_a − θ_d| (rad)";
+    value = "(abs(column(6)) > 0 ? abs(column(6)) : 1/0)";
+    extra = "set logscale y\nset format y '10^{%L}'\n";
+  } else if (signal == "torque") {
+    ylabel = "torque sent u (N·m)";
+    value = "column(9)";
+  } else if (signal == "command") {
+    ylabel = "torque commanded, before the limits (N·m)";
+    value = "column(10)";
+  }
+  std::filesystem::path script = png;
+  script.replace_extension(".gp");
+  std::ofstream gp(script);
+  gp << "# Written by jointsim report; drawn with: gnuplot " << script.filename().string() << "\n"
+     << "set terminal pngcairo size 900,500 font 'DejaVu Sans,10'\n"
+     << "set output " << gp_quote(png.string()) << "\n"
+     << "set datafile separator ','\nset grid\nset key below\n"
+     << "set title " << gp_quote(title) << "\nset xlabel 'time (s)'\nset ylabel " << gp_quote(ylabel) << "\n"
+     << extra << "plot ";
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    gp << (i ? ", \\\n     " : "") << gp_quote(curves[i].first.string()) << " skip 1 using 1:(column(2) == 0 ? " << value
+       << " : 1/0) with lines lw 1.5 title " << gp_quote(curves[i].second);
+  gp << "\n";
+  gp.close();
+  if (!gp) throw std::runtime_error("cannot write " + script.string());
+  run_gnuplot("", script.string(), png.string());
 }
 
 }  // namespace jointd

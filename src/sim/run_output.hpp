@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/simulator.hpp"
@@ -29,5 +30,11 @@ void write_run_csv(const std::filesystem::path& path, const SimResult& result);
 
 /// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.
 void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title);
+
+/// One signal of several run CSVs (joint 0) on one axis, each curve {csv, legend}: signal is
+/// error, abs_error (log scale), torque (as sent) or command (before the limits). Writes the
+/// gnuplot script next to the PNG (same stem, .gp), so the figure can be redrawn by hand.
+void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,
+                       const std::string& signal, const std::filesystem::path& png, const std::string& title);
 
 }  // namespace jointd
