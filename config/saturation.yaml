@@ -64,3 +64,16 @@ scenarios:
     title: "T = 0.5 s requested, |u| ≤ 5 N·m, time-scaled"
     controllers: *all_controllers
     joints: [{plant: *nominal, model: *nominal, gains: *paper_gains, trajectory: *move_T05_scaled, limits: {max_torque_nm: 5.0}}]
+  # The same with 0.5 N·m of the limit kept for the feedback: the combined controller no longer saturates.
+  - name: scaled-T05-10-reserve
+    title: "T = 0.5 s requested, |u| ≤ 10 N·m, time-scaled with 0.5 N·m feedback reserve"
+    controllers: *all_controllers
+    joints:
+      - plant: *nominal
+        model: *nominal
+        gains: *paper_gains
+        limits: {max_torque_nm: 10.0}
+        trajectory:
+          torque_limit_policy: time_scale
+          feedback_reserve_nm: 0.5
+          moves: [{target_rad: 1.0, duration_s: 0.5, dwell_s: 3.25}]

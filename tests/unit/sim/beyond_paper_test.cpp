@@ -86,6 +86,12 @@ TEST(BeyondThePaper, TimeScaledMovesFitTheLimitAndTrackLikeUnsaturatedOnes) {
     }
     if (run.controller == ControllerMode::combined) {
       EXPECT_LT(r.metrics.e_max_rad(), 1e-3) << run.scenario;
+      // Without a reserve the feedback's few mN·m on top of a feedforward at the limit saturate.
+      if (j.trajectory.feedback_reserve_nm > 0.0) {
+        EXPECT_EQ(r.saturated_ticks, 0u) << run.scenario;
+      } else {
+        EXPECT_GT(r.saturated_ticks, 0u) << run.scenario;
+      }
     }
   }
 }
