@@ -64,6 +64,7 @@ class Controller {
   void torque_sent(double torque_nm) noexcept;
 
   ControllerMode mode() const noexcept { return mode_; }
+  const PdGains& gains() const noexcept { return gains_; }
 
  private:
   int predicted_ticks() const noexcept {

@@ -54,6 +54,11 @@ struct TrajectorySpec {
   double max_excursion_rad() const noexcept;
 };
 
+/// The trajectory that resumes `spec`, elapsed_s into it, from a joint now at position_rad (after
+/// a fault): the moves not yet finished — the one in progress planned again in full from
+/// position_rad — or, when all were, the last one again, back to its target. Not real-time.
+TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad);
+
 /// How the table anticipates the zero-order hold and the command delay (off: the paper's values at t_k).
 struct HoldCompensation {
   bool enabled = false;
