@@ -19,6 +19,7 @@ jointd_unit_test(core_tests
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
+    sim/report_test.cpp
   LIBS jointd_core)
 
 jointd_unit_test(loop_tests
