@@ -17,7 +17,7 @@ void BM_TickOnInProcessPlant(benchmark::State& state) {
   const PendulumParams p{1.0, 1.0, 1.0};
   const TrajectorySpec spec{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.5, 2.5}}};
   const TrajectoryTable table(spec, p, 0.001);
-  const Controller controller(ControllerMode::combined, {10.0, 10.0});
+  Controller controller(ControllerMode::combined, {10.0, 10.0});  // compute() keeps the torques sent
   hal::SimBus bus(std::vector<hal::SimJointSetup>(joints, {p, 0.0}), 0.001, 0, substeps);
   bus.configure();
   JointArray<hal::JointFeedback> feedback(joints);
