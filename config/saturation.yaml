@@ -77,3 +77,18 @@ scenarios:
           torque_limit_policy: time_scale
           feedback_reserve_nm: 0.5
           moves: [{target_rad: 1.0, duration_s: 0.5, dwell_s: 3.25}]
+  # Everything a real 1 kHz CAN loop has: one tick of delay, compensated, a 10 N·m limit, time-scaled.
+  - name: realloop-T05-10
+    title: "T = 0.5 s requested, |u| ≤ 10 N·m time-scaled (0.5 N·m reserve), delay 1, compensated"
+    controllers: *all_controllers
+    delay_ticks: 1
+    compensation: {delay_ticks: 1}
+    joints:
+      - plant: *nominal
+        model: *nominal
+        gains: *paper_gains
+        limits: {max_torque_nm: 10.0}
+        trajectory:
+          torque_limit_policy: time_scale
+          feedback_reserve_nm: 0.5
+          moves: [{target_rad: 1.0, duration_s: 0.5, dwell_s: 3.25}]

@@ -96,5 +96,13 @@ TEST(BeyondThePaper, TimeScaledMovesFitTheLimitAndTrackLikeUnsaturatedOnes) {
   }
 }
 
+TEST(BeyondThePaper, ARealLoopWithLimitDelayAndTimeScalingStillTracksTo1e5Rad) {
+  const auto r = run_all("config/saturation.yaml", ControllerMode::combined);
+  const JointResult& real = r.at("realloop-T05-10");
+  EXPECT_LE(real.metrics.e_max_rad(), 1e-5);
+  EXPECT_EQ(real.saturated_ticks, 0u);
+  EXPECT_LE(real.peak_feedforward_nm, 9.5);
+}
+
 }  // namespace
 }  // namespace jointd
