@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/simulator.hpp"
@@ -23,11 +24,17 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
 /// "<scenario>-<controller>", the file name stem of a run's CSV and PNG.
 std::string run_file_stem(const SimRun& run);
 
-/// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm;
-/// one row per joint per tick. The result must have been simulated with record_ticks.
+/// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm
+/// (as sent, after the limits), u_command_nm (before them); one row per joint per tick. The result must have been simulated with record_ticks.
 void write_run_csv(const std::filesystem::path& path, const SimResult& result);
 
 /// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.
 void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title);
+
+/// One signal of several run CSVs (joint 0) on one axis, each curve {csv, legend}: signal is
+/// error, abs_error (log scale), torque (as sent) or command (before the limits). Writes the
+/// gnuplot script next to the PNG (same stem, .gp), so the figure can be redrawn by hand.
+void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,
+                       const std::string& signal, const std::filesystem::path& png, const std::string& title);
 
 }  // namespace jointd

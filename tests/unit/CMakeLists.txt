@@ -12,6 +12,7 @@ jointd_unit_test(core_tests
     trajectory/trajectory_table_test.cpp
     trajectory/resume_test.cpp
     control/controller_test.cpp
+    control/torque_feasibility_test.cpp
     control/joint_limits_test.cpp
     safety/fault_test.cpp
     control/tracking_metrics_test.cpp
@@ -21,6 +22,8 @@ jointd_unit_test(core_tests
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
+    sim/beyond_paper_test.cpp
+    sim/report_test.cpp
   LIBS jointd_core)
 
 jointd_unit_test(loop_tests
