@@ -122,6 +122,14 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));
   if (root.has("faults")) c.faults = read_faults(root.map("faults"));
+  if (root.has("compensation")) {
+    YamlMap m = root.map("compensation");
+    c.compensation.enabled = true;
+    const int backend_delay = c.backend == Backend::can ? 1 : c.sim.delay_ticks;
+    c.compensation.delay_ticks =
+        static_cast<int>(m.integer_or("delay_ticks", backend_delay, 0, Controller::kMaxDelayTicks));
+    m.finish();
+  }
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
@@ -141,6 +149,9 @@ DaemonConfig load_daemon_config(const std::string& path) {
     if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
     if (c.backend == Backend::can && joint.limits.max_torque_nm == JointLimits::kOff)
       j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
+    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, c.control_period_s,
+                                           c.compensation);
+    joint.trajectory = joint.feasibility.spec;
     if (c.backend == Backend::sim) {
       joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");
@@ -167,7 +178,9 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.delay_ticks = can ? 1 : config.sim.delay_ticks;  // a CiA 402 drive applies an RPDO at the next SYNC
   run.plant_substeps = config.sim.plant_substeps;
   run.hold_s = config.hold_s;
-  for (const DaemonJoint& j : config.joints) run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory});
+  run.compensation = config.compensation;
+  for (const DaemonJoint& j : config.joints)
+    run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
   return run;
 }
 

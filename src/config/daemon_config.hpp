@@ -7,6 +7,7 @@
 
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
+#include "control/torque_feasibility.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
 #include "sim/simulator.hpp"
@@ -63,6 +64,7 @@ struct DaemonJoint {
   PdGains gains;
   TrajectorySpec trajectory;
   JointLimits limits;    ///< backend can: max_torque_nm is required
+  TorqueFeasibility feasibility;  ///< the trajectory checked against max_torque_nm (trajectory is its spec)
   PendulumParams plant;  ///< backend sim only: the simulated arm
   DriveSettings drive;   ///< backend can only
 };
@@ -81,6 +83,9 @@ struct DaemonConfig {
   SimBackendSettings sim;
   CanBackendSettings can;
   FaultSettings faults;
+  /// `compensation:` the zero-order-hold and delay compensation of the tables and controllers
+  /// (delay_ticks defaults to the backend's: sim.delay_ticks, or 1 on CAN).
+  HoldCompensation compensation;
   std::vector<DaemonJoint> joints;
 
   /// Ticks the loop runs: the longest trajectory plus the hold.

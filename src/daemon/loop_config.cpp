@@ -11,8 +11,10 @@ std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanosecon
 std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
   std::vector<LoopJoint> joints;
   for (const DaemonJoint& j : config.joints)
-    joints.push_back({TrajectoryTable(j.trajectory, j.model, config.control_period_s),
-                      Controller(config.controller, j.gains), j.limits, j.model});
+    joints.push_back({TrajectoryTable(j.trajectory, j.model, config.control_period_s, config.compensation),
+                      Controller(config.controller, j.gains,
+                                 ControllerCompensation{config.compensation, j.model, config.control_period_s}),
+                      j.limits, j.model});
   return joints;
 }
 
@@ -39,7 +41,7 @@ std::vector<TrajectoryTable> make_resume_tables(const DaemonConfig& config, doub
   std::vector<TrajectoryTable> tables;
   for (std::size_t j = 0; j < config.joints.size(); ++j)
     tables.emplace_back(resume_from(config.joints[j].trajectory, elapsed_s, now[j].state.position_rad),
-                        config.joints[j].model, config.control_period_s);
+                        config.joints[j].model, config.control_period_s, config.compensation);
   return tables;
 }
 

@@ -228,6 +228,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
         out.feedback_nm = command_nm;
       }
       const LimitedTorque limited = limiters_[j].apply(command_nm);
+      joint.controller.torque_sent(limited.torque_nm);
       if (limited.flags & (kTorqueSaturated | kTorqueRateLimited)) ++stats_.saturated_ticks;
       torque_nm_[j] = limited.torque_nm;
       out.position_rad = measured.position_rad;
