@@ -93,6 +93,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
+  if (root.has("flight_recorder")) c.flight_recorder = read_flight_recorder_settings(root.map("flight_recorder"));
   c.backend = root.choice("backend", {"sim", "can"}) == "can" ? Backend::can : Backend::sim;
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));

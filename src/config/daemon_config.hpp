@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "config/flight_recorder_config.hpp"
 #include "control/controller.hpp"
 #include "model/pendulum.hpp"
 #include "sim/simulator.hpp"
@@ -76,6 +77,7 @@ struct DaemonConfig {
   RealtimeSettings realtime;
   OverrunSettings overrun;
   TelemetrySettings telemetry;
+  FlightRecorderSettings flight_recorder;  // issue 5 (flight recorder)
   Backend backend = Backend::sim;
   SimBackendSettings sim;
   CanBackendSettings can;
