@@ -10,6 +10,8 @@ add_library(jointd_loop
   watchdog_supervisor.cpp
   control_loop.cpp
   telemetry_writer.cpp
+  telemetry_csv.cpp
+  flight_recorder.cpp
   loop_summary.cpp
 )
 target_include_directories(jointd_loop PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,24 +1,28 @@
 #include "loop/telemetry_writer.hpp"
 
-#include "control/tracking_csv.hpp"
-
 #include <chrono>
 #include <stdexcept>
+
+#include "loop/telemetry_csv.hpp"
 
 namespace jointd {
 
 namespace {
 constexpr auto kPollPeriod = std::chrono::milliseconds(5);
-constexpr const char* kLoopColumns = "tick,wake_latency_us,compute_us,status";  // after the tracking ones
 }  // namespace
 
 TelemetryWriter::TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events,
-                                 const std::string& csv_path, EventHandler on_event)
-    : telemetry_(telemetry), events_(events), on_event_(std::move(on_event)) {
+                                 const std::string& csv_path, EventHandler on_event, FlightRecorder* recorder,
+                                 RecordHandler on_record)
+    : telemetry_(telemetry),
+      events_(events),
+      on_event_(std::move(on_event)),
+      recorder_(recorder),
+      on_record_(std::move(on_record)) {
   if (!csv_path.empty()) {
     csv_ = std::fopen(csv_path.c_str(), "w");
     if (!csv_) throw std::runtime_error("cannot create the telemetry file " + csv_path);
-    std::fprintf(csv_, "%s,%s\n", kTrackingCsvColumns, kLoopColumns);
+    write_telemetry_csv_header(csv_);
   }
   thread_ = std::jthread([this](std::stop_token stop) {
     while (!stop.stop_requested()) {
@@ -40,21 +44,29 @@ void TelemetryWriter::finish() {
     std::fclose(csv_);
     csv_ = nullptr;
   }
+  if (recorder_) report(recorder_->finish());
 }
 
 void TelemetryWriter::drain() {
-  events_.drain([this](const LoopEvent& e) { on_event_(e); });
-  telemetry_.drain([this](const TelemetrySample& s) {
+  const auto handle_event = [this](const LoopEvent& e) { handle(e); };
+  events_.drain(handle_event);
+  telemetry_.drain([&](const TelemetrySample& s) {
+    // Seeing this sample makes visible every event the loop pushed before it: handled first, a
+    // fault reaches the flight recorder before any sample of a later tick.
+    events_.drain(handle_event);
     ++samples_written_;
-    if (!csv_) return;
-    for (std::uint32_t j = 0; j < s.joint_count; ++j) {
-      const TelemetryJoint& q = s.joints[j];
-      write_tracking_csv_columns(csv_, s.time_s, j, q.desired_rad, q.position_rad, q.velocity_rad_s,
-                                 q.feedforward_nm, q.feedback_nm, q.torque_nm);
-      std::fprintf(csv_, ",%llu,%.3f,%.3f,%u\n", static_cast<unsigned long long>(s.tick),
-                   1e-3 * static_cast<double>(s.wake_latency_ns), 1e-3 * static_cast<double>(s.compute_ns), s.status);
-    }
+    if (csv_) write_telemetry_csv_rows(csv_, s);
+    if (recorder_) report(recorder_->record(s));
   });
+}
+
+void TelemetryWriter::handle(const LoopEvent& event) {
+  on_event_(event);
+  if (recorder_) report(recorder_->on_event(event));
+}
+
+void TelemetryWriter::report(std::optional<FlightRecord> record) {
+  if (record && on_record_) on_record_(*record);
 }
 
 }  // namespace jointd
