@@ -14,6 +14,8 @@ add_library(jointd_core
   config/joint_config.cpp
   config/simulation_config.cpp
   config/daemon_config.cpp
+  config/flight_recorder_config.cpp
+  util/sha256.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
   sim/run_output.cpp
@@ -27,9 +29,10 @@ target_compile_definitions(jointd_core PRIVATE
 add_subdirectory(loop)
 
 # The daemon's orchestration: start-up, supervision, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
+add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
                       PRIVATE jointd_warnings)
+target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 add_executable(jointsim app/jointsim_main.cpp)
 target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)

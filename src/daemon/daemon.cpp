@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 
+#include "daemon/flight_recording.hpp"
 #include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "loop/control_loop.hpp"
@@ -193,7 +194,9 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
 
-  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{});
+  std::optional<FlightRecorder> recorder = make_flight_recorder(config, names);
+  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{}, recorder ? &*recorder : nullptr,
+                         log_flight_record);
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(tables), std::move(controllers), setup, telemetry, events, heartbeat);
   std::atomic<bool> loop_done{false};

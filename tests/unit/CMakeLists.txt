@@ -42,6 +42,17 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_faults_test.cpp
   LIBS jointd_loop jointd_alloc_counter)
 
+# Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
+jointd_unit_test(flight_recorder_tests
+  SOURCES
+    util/sha256_test.cpp
+    config/flight_recorder_config_test.cpp
+    loop/telemetry_csv_test.cpp
+    loop/flight_recorder_test.cpp
+    loop/telemetry_writer_test.cpp
+    daemon/flight_recording_test.cpp
+  LIBS jointd_daemon jointd_alloc_counter)
+
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
 add_test(NAME systemd_unit_verifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${PROJECT_SOURCE_DIR}/systemd/jointd.service)

@@ -1,0 +1,52 @@
+#include "daemon/flight_recording.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "util/sha256.hpp"
+
+namespace jointd {
+
+std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config, const std::vector<std::string>& joint_names) {
+  const FlightRecorderSettings& s = config.flight_recorder;
+  if (s.directory.empty()) {
+    spdlog::info("flight recorder: off (flight_recorder.directory is empty)");
+    return std::nullopt;
+  }
+  FlightRecorderSetup setup;
+  setup.directory = s.directory;
+  setup.period_s = config.control_period_s;
+  setup.pre_fault_s = s.pre_fault_s;
+  setup.post_fault_s = s.post_fault_s;
+  setup.config_path = config.path;
+  // Re-read right after loading: the digest names the bytes that were parsed unless the file
+  // was replaced in between.
+  try {
+    setup.config_sha256 = sha256_file_hex(config.path);
+  } catch (const std::runtime_error& e) {
+    spdlog::warn("flight recorder: {}", e.what());
+    setup.config_sha256 = "unavailable";
+  }
+  setup.version = JOINTD_VERSION;
+  setup.joint_names = joint_names;
+  std::optional<FlightRecorder> recorder(std::in_place, std::move(setup));
+
+  std::error_code ec;
+  std::filesystem::create_directories(s.directory, ec);
+  if (ec) spdlog::warn("flight recorder: cannot create {}: {}; records will fail until it exists", s.directory, ec.message());
+  const double mib = static_cast<double>(recorder->capacity_samples() * sizeof(TelemetrySample)) / (1 << 20);
+  spdlog::info("flight recorder: {}, {} s before a fault and {} s after ({} samples, {:.1f} MiB)", s.directory,
+               s.pre_fault_s, s.post_fault_s, recorder->capacity_samples(), mib);
+  return recorder;
+}
+
+void log_flight_record(const FlightRecord& record) {
+  if (record.error.empty())
+    spdlog::warn("{}", describe(record));
+  else
+    spdlog::error("{}", describe(record));
+}
+
+}  // namespace jointd
