@@ -22,6 +22,11 @@ overrun:
 telemetry:
   csv_path: /var/lib/jointd/telemetry.csv
 
+flight_recorder:
+  directory: /var/lib/jointd/flight
+  pre_fault_s: 5.0
+  post_fault_s: 0.5
+
 backend: can
 can:
   interface: can0

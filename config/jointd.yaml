@@ -21,6 +21,11 @@ telemetry:
   csv_path: /var/lib/jointd/telemetry.csv   # StateDirectory of the unit; absent: no file
   ring_capacity_samples: 8192       # RT thread → writer thread buffer (8 s at 1 kHz)
 
+flight_recorder:               # after a fault, the telemetry around it in a file of its own
+  directory: /var/lib/jointd/flight   # under the StateDirectory of the unit; "" turns it off
+  pre_fault_s: 5.0             # kept from before the fault
+  post_fault_s: 0.5            # recorded after it
+
 backend: sim                   # the in-process plant (lock-step: one control period per tick)
 sim:
   delay_ticks: 0               # command delay of the simulated drive; 1 is what CANopen has

@@ -12,8 +12,9 @@
 namespace jointd {
 
 /// The recorder of flight_recorder: in the config, or none when its directory is empty. Hashes
-/// the config file, creates the directory, logs what it keeps; a directory it cannot create is
-/// a warning (each fault will try again and log its failure), never a start-up error.
+/// the config file and logs what the recorder keeps. A directory records cannot be written to is
+/// a warning (each fault will try and log its failure), never a start-up error; it is created
+/// by the first record, not here.
 std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config, const std::vector<std::string>& joint_names);
 
 /// TelemetryWriter's RecordHandler: a written record is a warning (it follows a fault), a
