@@ -39,7 +39,9 @@ std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config, c
   setup.period_s = config.control_period_s;
   setup.pre_fault_s = s.pre_fault_s;
   setup.post_fault_s = s.post_fault_s;
-  setup.config_path = config.path;
+  std::error_code ec;  // absolute: the record is read later, from elsewhere
+  const std::filesystem::path config_path = std::filesystem::absolute(config.path, ec);
+  setup.config_path = ec ? config.path : config_path.string();
   // Re-read right after loading: the digest names the bytes that were parsed unless the file
   // was replaced in between.
   try {

@@ -80,7 +80,7 @@ TEST(FlightRecording, TheRecordNamesTheConfigWithItsSha256AndTheVersion) {
   for (std::string line; std::getline(in, line) && line.rfind("# ", 0) == 0;) header.push_back(line);
   ASSERT_GE(header.size(), 5u);
   EXPECT_THAT(header[1], StartsWith("# version: jointd "));
-  EXPECT_EQ(header[2], "# config: " + config.path());
+  EXPECT_EQ(header[2], "# config: " + config.path());  // absolute already; relative ones are made absolute
   const std::string digest = sha256sum_of(config.path());
   ASSERT_EQ(digest.size(), 64u);
   EXPECT_EQ(header[3], "# config_sha256: " + digest);

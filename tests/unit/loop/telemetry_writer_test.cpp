@@ -102,6 +102,31 @@ TEST(TelemetryWriter, TheFlightRecorderKeepsThePreFaultHistoryWithoutATelemetryF
   EXPECT_EQ(files, std::set<std::string>{records[0].path});
 }
 
+// An event that appears while the writer is amid a batch of samples must reach the recorder
+// before the samples after it, or its window's pre-fault part is gone by the time it arrives.
+// The event is pushed from the record callback of an earlier fault, i.e. at a known point of the
+// batch (the test thread pushes nothing once the writer runs: still one producer at a time).
+TEST(TelemetryWriter, AnEventPushedAmidABatchReachesTheRecorderBeforeTheLaterSamples) {
+  test::TempDir dir("writer-amid");
+  SpscRing<TelemetrySample> telemetry(256);
+  SpscRing<LoopEvent> events(16);
+  for (std::uint64_t k = 0; k < 200; ++k) ASSERT_TRUE(telemetry.try_push(sample(k)));
+  ASSERT_TRUE(events.try_push({10, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::velocity_limit), 0}));
+  FlightRecorder recorder(setup_in(dir.path()));
+  std::vector<FlightRecord> records;
+  TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {}, &recorder, [&](const FlightRecord& r) {
+    if (records.empty()) {  // the first window closed at sample 21: the loop reports a fault at tick 21
+      (void)events.try_push({21, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::following_error), 1});
+    }
+    records.push_back(r);
+  });
+  writer.finish();
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].samples, 21u);  // 0..20
+  EXPECT_EQ(records[1].faults.at(0).tick, 21u);
+  EXPECT_EQ(records[1].samples, 32u);  // 0..31: nothing of its pre-fault part was lost
+}
+
 TEST(TelemetryWriter, WritesTheOpenWindowWhenItFinishesBeforeThePostWindowEnds) {
   test::TempDir dir("writer-finish");
   SpscRing<TelemetrySample> telemetry(256);
