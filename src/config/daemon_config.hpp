@@ -77,7 +77,7 @@ struct DaemonConfig {
   RealtimeSettings realtime;
   OverrunSettings overrun;
   TelemetrySettings telemetry;
-  FlightRecorderSettings flight_recorder;  // issue 5 (flight recorder)
+  FlightRecorderSettings flight_recorder;  ///< the fault records (config/flight_recorder_config.hpp)
   Backend backend = Backend::sim;
   SimBackendSettings sim;
   CanBackendSettings can;

@@ -6,7 +6,8 @@
 // fault's tick to post_fault_s after it; once a sample past the window arrives, or the writer
 // finishes, the window's samples go to
 //   <directory>/jointd-flight-<UTC yyyymmddThhmmssZ>-tick<k>.csv
-// (UTC: when the writer saw the fault, within its poll period; k: the fault's tick), a block of
+// (UTC: when the writer thread saw the fault, a poll period after it unless the writer is behind;
+// k: the fault's tick; -2, -3, ... before .csv if that name is taken), a block of
 // "# " lines — the faults, their ticks, joints and times, the config's path and SHA-256, jointd's
 // version, the window — then the telemetry CSV's header and rows (loop/telemetry_csv.hpp). A
 // further fault inside an open window is listed in that window's file; the window stays the
