@@ -10,8 +10,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "hal/joint_bus.hpp"
-#include "loop/overrun_policy.hpp"
 #include "loop/telemetry_csv.hpp"
 #include "safety/fault.hpp"
 
@@ -37,27 +35,16 @@ std::string utc(std::chrono::system_clock::time_point t, const char* format) {
   return std::string(text, std::strftime(text, sizeof text, format, &tm));
 }
 
-// The fault an event reports, if it is one a flight record is for. A requested stop is not.
+// The fault an event reports, if it is one a flight record is for. Every fault comes as
+// LoopEventKind::fault (overrun_fault only details the overrun fault of the same tick); a
+// requested stop is not one.
 std::optional<RecordedFault> fault_of(const LoopEvent& e) {
-  switch (e.kind) {
-    case LoopEventKind::fault: {
-      if (e.value < 0 || static_cast<std::size_t>(e.value) >= kFaultKindCount)
-        return RecordedFault{e.tick, "unknown fault " + std::to_string(e.value), e.joint};
-      const auto kind = static_cast<FaultKind>(e.value);
-      if (kind == FaultKind::stop_requested) return std::nullopt;
-      return RecordedFault{e.tick, std::string(to_string(kind)), e.joint};
-    }
-    case LoopEventKind::io_fault:
-      return RecordedFault{e.tick, "io_fault (" + std::string(hal::to_string(static_cast<hal::IoStatus>(e.value))) + ")",
-                           std::nullopt};
-    case LoopEventKind::overrun_fault:
-      return RecordedFault{e.tick, "overrun_fault (" + std::string(to_string(static_cast<OverrunFault>(e.value))) + ")",
-                           std::nullopt};
-    case LoopEventKind::started:
-    case LoopEventKind::overrun:
-    case LoopEventKind::io_status_changed: return std::nullopt;
-  }
-  return std::nullopt;
+  if (e.kind != LoopEventKind::fault) return std::nullopt;
+  if (e.value < 0 || static_cast<std::size_t>(e.value) >= kFaultKindCount)
+    return RecordedFault{e.tick, "unknown fault " + std::to_string(e.value), e.joint};
+  const auto kind = static_cast<FaultKind>(e.value);
+  if (kind == FaultKind::stop_requested) return std::nullopt;
+  return RecordedFault{e.tick, std::string(to_string(kind)), e.joint};
 }
 
 }  // namespace
@@ -175,10 +162,8 @@ void FlightRecorder::write_header(std::FILE* f, const Window& w, std::size_t sam
   for (const RecordedFault& fault : w.faults) {
     std::fprintf(f, "# fault: %s, tick %llu, time_s %.6f", fault.name.c_str(), static_cast<unsigned long long>(fault.tick),
                  static_cast<double>(fault.tick) * setup_.period_s);
-    if (fault.joint) {
-      std::fprintf(f, ", joint %u", *fault.joint);
-      if (*fault.joint < setup_.joint_names.size()) std::fprintf(f, " (%s)", setup_.joint_names[*fault.joint].c_str());
-    }
+    std::fprintf(f, ", joint %u", fault.joint);
+    if (fault.joint < setup_.joint_names.size()) std::fprintf(f, " (%s)", setup_.joint_names[fault.joint].c_str());
     std::fprintf(f, "\n");
   }
   if (w.unlisted_faults > 0) std::fprintf(f, "# faults_not_listed: %zu\n", w.unlisted_faults);

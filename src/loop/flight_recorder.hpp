@@ -1,8 +1,8 @@
 #pragma once
 // The flight recorder: the telemetry around a fault, kept in a file of its own. It sees every
 // sample the telemetry writer drains (whether or not the telemetry CSV is on) and keeps the
-// newest ones in a circular buffer sized at start-up. A fault event (LoopEventKind::fault, other
-// than stop_requested, or io_fault / overrun_fault) opens a window from pre_fault_s before the
+// newest ones in a circular buffer sized at start-up. A fault event (LoopEventKind::fault, any
+// but stop_requested) opens a window from pre_fault_s before the
 // fault's tick to post_fault_s after it; once a sample past the window arrives, or the writer
 // finishes, the window's samples go to
 //   <directory>/jointd-flight-<UTC yyyymmddThhmmssZ>-tick<k>.csv
@@ -48,8 +48,8 @@ struct FlightRecorderSetup {
 /// A fault a flight record covers.
 struct RecordedFault {
   std::uint64_t tick = 0;
-  std::string name;                    ///< a FaultKind's name, or io_fault (...) / overrun_fault (...)
-  std::optional<std::uint32_t> joint;  ///< for LoopEventKind::fault only
+  std::string name;         ///< the FaultKind's name
+  std::uint32_t joint = 0;  ///< the joint the loop reported it for
 };
 
 /// What became of one window.

@@ -40,7 +40,8 @@ jointd_unit_test(control_loop_tests
   SOURCES
     loop/control_loop_test.cpp
     loop/control_loop_faults_test.cpp
-  LIBS jointd_loop jointd_alloc_counter)
+    loop/control_loop_safety_test.cpp
+  LIBS jointd_daemon jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
 jointd_unit_test(flight_recorder_tests

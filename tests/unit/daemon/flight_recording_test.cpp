@@ -111,7 +111,7 @@ TEST(FlightRecording, StartUpLogsWhatIsKeptAndRecordsAreLoggedWithTheirPath) {
   EXPECT_THAT(log.text(), HasSubstr("info flight recorder: " + dir.path().string() +
                                     ", 5 s before a fault and 0.5 s after (5501 samples, "));
   EXPECT_THAT(log.text(), ::testing::Not(HasSubstr("warning")));
-  FlightRecord written{"/x/jointd-flight-20261213T083005Z-tick7.csv", 8, {{7, "bus_off", std::nullopt}}, ""};
+  FlightRecord written{"/x/jointd-flight-20261213T083005Z-tick7.csv", 8, {{7, "bus_off", 0}}, ""};
   log_flight_record(written);
   EXPECT_THAT(log.text(), HasSubstr("warning flight recorder: wrote /x/jointd-flight-20261213T083005Z-tick7.csv "
                                     "(8 samples, fault bus_off at tick 7)"));

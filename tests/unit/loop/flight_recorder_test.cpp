@@ -183,14 +183,14 @@ TEST(FlightRecorder, ASecondFaultInTheWindowIsListedInTheSameFile) {
   feed(r, 0, 301);
   r.on_event(fault_event(300, FaultKind::following_error, 1));
   feed(r, 301, 311);
-  EXPECT_FALSE(r.on_event({310, LoopEventKind::io_fault, static_cast<std::int64_t>(hal::IoStatus::drive_fault)}));
+  EXPECT_FALSE(r.on_event(fault_event(310, FaultKind::drive_fault, 0)));
   const std::vector<FlightRecord> records = feed(r, 311, 600);
   ASSERT_EQ(records.size(), 1u);
   EXPECT_THAT(describe(records[0]),
-              HasSubstr("(121 samples, fault following_error at tick 300, then io_fault (drive fault) at tick 310)"));
+              HasSubstr("(121 samples, fault following_error at tick 300, then drive_fault at tick 310)"));
   const FlightFile f = read_flight_file(records[0].path);
   EXPECT_EQ(f.comments.at(4), "fault: following_error, tick 300, time_s 0.300000, joint 1 (elbow)");
-  EXPECT_EQ(f.comments.at(5), "fault: io_fault (drive fault), tick 310, time_s 0.310000");
+  EXPECT_EQ(f.comments.at(5), "fault: drive_fault, tick 310, time_s 0.310000, joint 0 (shoulder)");
   EXPECT_EQ(f.ticks().size(), 121u);  // the first fault's window
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator{}), 1);
 }
@@ -202,21 +202,22 @@ TEST(FlightRecorder, AFaultAfterTheWindowGetsAFileOfItsOwnWithItsOwnPreWindow) {
   r.on_event(fault_event(300, FaultKind::following_error, 1));
   std::vector<FlightRecord> records = feed(r, 301, 351);
   ASSERT_EQ(records.size(), 1u);
-  r.on_event({350, LoopEventKind::overrun_fault, static_cast<std::int64_t>(OverrunFault::consecutive)});
+  r.on_event({350, LoopEventKind::overrun_fault, static_cast<std::int64_t>(OverrunFault::consecutive)});  // detail only
+  r.on_event(fault_event(350, FaultKind::overrun, 0));
   const std::vector<FlightRecord> later = feed(r, 351, 400);
   ASSERT_EQ(later.size(), 1u);
   EXPECT_EQ(later[0].path, (dir.path() / "jointd-flight-20261213T083005Z-tick350.csv").string());
   const FlightFile f = read_flight_file(later[0].path);
   EXPECT_EQ(*f.ticks().begin(), 250u);  // overlaps the first file: each file stands on its own
   EXPECT_EQ(*f.ticks().rbegin(), 370u);
-  EXPECT_EQ(f.comment("fault"), "overrun_fault (consecutive overruns), tick 350, time_s 0.350000");
+  EXPECT_EQ(f.comment("fault"), "overrun, tick 350, time_s 0.350000, joint 0 (shoulder)");
 }
 
 TEST(FlightRecorder, FinishWritesTheWindowOfALoopThatEndedAtItsFault) {
   test::TempDir dir("flight-finish");
   FlightRecorder r(setup_in(dir.path()));
   feed(r, 0, 251);
-  r.on_event({250, LoopEventKind::io_fault, static_cast<std::int64_t>(hal::IoStatus::feedback_late)});
+  r.on_event(fault_event(250, FaultKind::feedback_lost, 0));
   const std::optional<FlightRecord> rec = r.finish();
   ASSERT_TRUE(rec);
   EXPECT_EQ(rec->samples, 101u);
@@ -231,6 +232,8 @@ TEST(FlightRecorder, ARequestedStopAndOtherEventsOpenNoWindow) {
   r.on_event(fault_event(99, FaultKind::stop_requested, 0));
   r.on_event({99, LoopEventKind::overrun, 2});
   r.on_event({99, LoopEventKind::io_status_changed, static_cast<std::int64_t>(hal::IoStatus::bus_error)});
+  r.on_event({99, LoopEventKind::overrun_fault, static_cast<std::int64_t>(OverrunFault::window)});
+  r.on_event({99, LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop)});
   EXPECT_TRUE(feed(r, 100, 300).empty());
   EXPECT_FALSE(r.finish());
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <set>
 
-#include "hal/joint_bus.hpp"
 #include "safety/fault.hpp"
 #include "support/temp_dir.hpp"
 
@@ -132,7 +131,7 @@ TEST(TelemetryWriter, WritesTheOpenWindowWhenItFinishesBeforeThePostWindowEnds) 
   SpscRing<TelemetrySample> telemetry(256);
   SpscRing<LoopEvent> events(16);
   for (std::uint64_t k = 0; k <= 195; ++k) ASSERT_TRUE(telemetry.try_push(sample(k)));
-  ASSERT_TRUE(events.try_push({195, LoopEventKind::io_fault, static_cast<std::int64_t>(hal::IoStatus::drive_fault)}));
+  ASSERT_TRUE(events.try_push({195, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::drive_fault), 0}));
   FlightRecorder recorder(setup_in(dir.path()));
   std::vector<FlightRecord> records;
   TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {}, &recorder,
