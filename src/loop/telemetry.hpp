@@ -37,7 +37,7 @@ struct TelemetrySample {
   std::int64_t compute_ns;       ///< read + control + write
   std::uint32_t status;          ///< TickStatus bits
   std::uint32_t joint_count;
-  std::uint8_t fault = 0;        ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
+  std::uint8_t fault;            ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
   std::array<TelemetryJoint, kMaxJoints> joints;
 };
 
