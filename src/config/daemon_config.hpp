@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "config/flight_recorder_config.hpp"
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
@@ -79,6 +80,7 @@ struct DaemonConfig {
   RealtimeSettings realtime;
   OverrunSettings overrun;
   TelemetrySettings telemetry;
+  FlightRecorderSettings flight_recorder;  ///< the fault records (config/flight_recorder_config.hpp)
   Backend backend = Backend::sim;
   SimBackendSettings sim;
   CanBackendSettings can;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <semaphore>
 
+#include "daemon/flight_recording.hpp"
 #include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "daemon/loop_config.hpp"
@@ -192,7 +193,9 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     ~Deactivate() { bus.deactivate(); }
   } deactivate_on_exit{*bus};
 
-  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{config.faults, names});
+  std::optional<FlightRecorder> recorder = make_flight_recorder(config, names);
+  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{config.faults, names},
+                         recorder ? &*recorder : nullptr, log_flight_record);
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(joints), setup, telemetry, events, heartbeat);
   std::atomic<bool> loop_done{false};
