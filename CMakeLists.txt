@@ -12,6 +12,7 @@ endif()
 option(JOINTD_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(JOINTD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JOINTD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(JOINTD_FUZZ "Build the libFuzzer targets (tests/fuzz) and their ctest runs (label fuzz); clang only" OFF)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -33,6 +34,15 @@ target_compile_options(jointd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        -Wno-sign-conversion $<$<BOOL:${JOINTD_WERROR}>:-Werror>)
 if(JOINTD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(JOINTD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "JOINTD_FUZZ needs clang with libFuzzer (libclang-rt-14-dev): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Everything is instrumented for coverage and checked by ASan+UBSan (any UB aborts, so the
+  # fuzzer reports it); only the fuzz targets link libFuzzer's main (jointd_fuzz_target).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,8 +1,10 @@
 #include "hal/can/cia402_master.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <thread>
+#include <utility>
 
 #include "hal/can/bus_load.hpp"
 #include "hal/can/can_error.hpp"
@@ -29,6 +31,9 @@ std::string hex(unsigned value, int digits) {
 }
 
 constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
+// Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat); a few
+// hundred microseconds of decoding at most.
+constexpr int kMaxLateFrames = 256;
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -101,8 +106,15 @@ void Cia402Bus::open_socket() {
 void Cia402Bus::dispatch(const Frame& f) noexcept {
   for (Drive& d : drives_) {
     const NodeId n = d.setup.node;
+    // A drive sends one TPDO1 and one TPDO2 per SYNC ("fresh" since; before the first SYNC none).
+    const auto extra = [&d] {
+      ++d.status.unexpected_frames;
+      d.extra_tpdo = true;
+    };
     if (f.cob_id == tpdo1_cob_id(n)) {
-      if (const auto p = decode_tpdo1(n, f)) {
+      if (const auto p = decode_tpdo1(n, f); p && d.tpdo1_fresh) {
+        extra();
+      } else if (p) {
         d.feedback.state.position_rad = d.units.position_rad(p->position_actual_inc);
         d.feedback.torque_nm = d.units.torque_nm(p->torque_actual_permille);
         d.status.statusword = p->statusword;
@@ -113,7 +125,9 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
         ++d.status.malformed_frames;
       }
     } else if (f.cob_id == tpdo2_cob_id(n)) {
-      if (const auto p = decode_tpdo2(n, f)) {
+      if (const auto p = decode_tpdo2(n, f); p && d.tpdo2_fresh) {
+        extra();
+      } else if (p) {
         d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(p->velocity_actual_inc_s);
         d.tpdo2_fresh = true;
       } else {
@@ -136,12 +150,26 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
         ++d.status.malformed_frames;
       }
     } else if (f.cob_id == sdo_response_cob_id(n)) {
-      ++d.status.malformed_frames;  // no SDO request is outstanding outside SdoClient
+      // SdoClient takes the response it waits for: what comes here was not asked for.
+      ++(decode_sdo_response(n, f) ? d.status.unexpected_frames : d.status.malformed_frames);
     } else {
       continue;
     }
     return;
   }
+  ++foreign_frames_;
+}
+
+std::string Cia402Bus::bad_input_report() const {
+  std::string report;
+  for (const Drive& d : drives_)
+    if (d.status.malformed_frames + d.status.unexpected_frames > 0)
+      report += node_name(d.setup.node) + ": " + std::to_string(d.status.malformed_frames) + " malformed, " +
+                std::to_string(d.status.unexpected_frames) + " unexpected frame(s); ";
+  if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
+  if (socket_ && socket_->stats().rx_ignored > 0)
+    report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
+  return report.empty() ? report : "bad input ignored: " + report.substr(0, report.size() - 2);
 }
 
 void Cia402Bus::begin_cycle() noexcept {
@@ -151,8 +179,9 @@ void Cia402Bus::begin_cycle() noexcept {
   // would stay one cycle behind the drive without noticing.
   collect(hal::Clock::now() + setup_.feedback_budget);
   // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
-  // but it does not answer the coming SYNC.
-  while (true) {
+  // but it does not answer the coming SYNC. Bounded, so that a flood cannot hold back the SYNC;
+  // what is left is taken in by collect(), which keeps the tick's deadline.
+  for (int late = 0; late < kMaxLateFrames; ++late) {
     const Received rx = socket_->receive(hal::Clock::time_point{});
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
@@ -163,14 +192,20 @@ void Cia402Bus::begin_cycle() noexcept {
   sync_status_ = socket_->send(encode_sync());
 }
 
+bool Cia402Bus::all_answered() const noexcept {
+  return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.tpdo1_fresh && d.tpdo2_fresh; });
+}
+
 bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
   while (true) {
-    bool all = true;
-    for (const Drive& d : drives_) all = all && d.tpdo1_fresh && d.tpdo2_fresh;
-    if (all) return true;
+    if (all_answered()) return true;
     const Received rx = socket_->receive(deadline);
     switch (rx.status) {
-      case RxStatus::frame: dispatch(rx.frame); break;
+      case RxStatus::frame:
+        dispatch(rx.frame);
+        // receive() hands out what is queued whatever the time: a flood would keep it going.
+        if (hal::Clock::now() >= deadline) return all_answered();
+        break;
       case RxStatus::error_frame:
         bus_errors_ = merge(bus_errors_, rx.error);
         cycle_bus_error_ = cycle_bus_error_ || rx.error.bus_off || rx.error.error_passive() || rx.error.rx_overflow ||
@@ -209,6 +244,7 @@ hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::J
     const bool drive_ok = d.status.power_state == PowerState::operation_enabled && d.status.last_emcy_code == 0 &&
                           (!d.status.heartbeat || *d.status.heartbeat == NmtState::operational);
     if (!drive_ok) worst = std::max(worst, hal::IoStatus::drive_fault);
+    if (std::exchange(d.extra_tpdo, false)) worst = std::max(worst, hal::IoStatus::bus_error);
   }
   if (cycle_bus_error_) worst = std::max(worst, hal::IoStatus::bus_error);
   return worst;
@@ -342,6 +378,7 @@ void Cia402Bus::deactivate() noexcept {
   } catch (const std::exception& e) {
     report += std::string("stopping not confirmed: ") + e.what();
   }
+  if (const std::string bad = bad_input_report(); !bad.empty()) report += "; " + bad;
   stop_report_ = report;
 }
 

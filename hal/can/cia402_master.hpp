@@ -10,7 +10,10 @@
 // read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
 //   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
 //   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
-//   that are not "operational" and bus errors come back as IoStatus and in status().
+//   that are not "operational" and bus errors come back as IoStatus and in status(). Bad input
+//   (frames that do not decode, were not asked for, or are for no drive of ours) is counted
+//   (DriveStatus, foreign_frames()) and ignored: it never changes a command. A flood of it can
+//   only make feedback late: the tick keeps its deadline.
 // deactivate() (noexcept): zero torque, then quick stop or disable voltage as configured, with
 //   SYNC running until the statusword confirms (bounded), then the configured NMT command.
 
@@ -64,7 +67,14 @@ struct DriveStatus {
   std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
   std::uint64_t emcy_count = 0;
   std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
-  std::uint64_t malformed_frames = 0; ///< frames from this node that did not decode
+  /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
+  /// heartbeat state): ignored.
+  std::uint64_t malformed_frames = 0;
+  /// Frames that decoded but were not asked for: ignored. An SDO response outside a transfer or
+  /// for another object than the one requested; a second TPDO1 or TPDO2 for one SYNC (a drive
+  /// sends one: a second sender on its COB-ID, or a replay), which also makes read() report
+  /// bus_error once, because the first of the two, already taken as feedback, may be the false one.
+  std::uint64_t unexpected_frames = 0;
 };
 
 class Cia402Bus final : public hal::JointBus {
@@ -90,6 +100,12 @@ class Cia402Bus final : public hal::JointBus {
   const std::string& stop_report() const noexcept { return stop_report_; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
+  /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
+  /// An opened socket's kernel filter keeps them out; an adopted one delivers them.
+  std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }
+  /// The bad input seen since start, per node and in total; empty when there was none. Also at
+  /// the end of stop_report(). Not real-time (allocates).
+  std::string bad_input_report() const;
 
  private:
   struct Drive {
@@ -100,6 +116,7 @@ class Cia402Bus final : public hal::JointBus {
     bool tpdo1_fresh = true, tpdo2_fresh = true;  // "answered the last SYNC"; no SYNC yet
     bool statusword_seen = false;  ///< any TPDO1 since start-up
     bool booted = false;
+    bool extra_tpdo = false;  ///< a second TPDO for one SYNC came since the last read()
   };
 
   void open_socket();
@@ -107,7 +124,9 @@ class Cia402Bus final : public hal::JointBus {
   /// Takes in what arrived late — waiting, up to the feedback budget, for the answers the last
   /// SYNC is still owed — then sends SYNC.
   void begin_cycle() noexcept;
-  bool collect(hal::Clock::time_point deadline) noexcept;  ///< true when every drive answered
+  /// true when every drive answered. Returns at the deadline even while frames keep coming.
+  bool collect(hal::Clock::time_point deadline) noexcept;
+  bool all_answered() const noexcept;
   /// RPDO1 to every drive; torque zero when torque_nm is null.
   hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
@@ -123,6 +142,7 @@ class Cia402Bus final : public hal::JointBus {
   std::vector<Drive> drives_;
   ErrorFrame bus_errors_{};
   bool cycle_bus_error_ = false;
+  std::uint64_t foreign_frames_ = 0;
   TxStatus sync_status_ = TxStatus::sent;
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
   std::string stop_report_;

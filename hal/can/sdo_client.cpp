@@ -45,8 +45,12 @@ SdoResponse SdoClient::transfer(NodeId node, ObjectAddress object, const Frame& 
       continue;
     }
     const Decoded<SdoResponse> r = decode_sdo_response(node, rx.frame);
-    // A response for another object (a stale or unsolicited one) is not ours: keep waiting.
-    if (!r || r->object != object) continue;
+    // A response for another object (a stale or unsolicited one) is not ours: the master counts
+    // it (as it counts one that does not decode), and the wait goes on.
+    if (!r || r->object != object) {
+      on_other_(rx.frame);
+      continue;
+    }
     if (r->kind == SdoResponseKind::abort) {
       char code[16];
       std::snprintf(code, sizeof code, "0x%08X", static_cast<unsigned>(r->abort_code));

@@ -1,7 +1,8 @@
 #pragma once
 // Blocking expedited SDO client for start-up (not real-time): one request, then wait for the
-// matching response of that node within a timeout. Frames of other kinds that arrive meanwhile
-// go to a callback (the master keeps boot-ups, heartbeats and EMCYs). Every failure throws
+// matching response of that node within a timeout. Every other frame that arrives meanwhile
+// goes to a callback (the master keeps boot-ups, heartbeats and EMCYs, and counts SDO responses
+// that do not decode or name another object). Every failure throws
 // CanError naming the node, the object, what was sent and what came back, e.g.
 //   "node 1: SDO write 0x6060:00 = 10 aborted by the drive: invalid value for parameter (0x06090030)".
 

@@ -1,6 +1,7 @@
 #include "config/daemon_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -55,7 +56,16 @@ SimBackendSettings read_sim(YamlMap m) {
 CanBackendSettings read_can(YamlMap m) {
   CanBackendSettings c;
   c.interface = m.string("interface");
-  if (c.interface.empty() || c.interface.size() > 15) m.fail("interface", "expected an interface name of 1 to 15 characters");
+  // The kernel's rule for network device names (dev_valid_name), so that a bad name is a config
+  // error here rather than "does not exist" at start-up.
+  const bool valid_interface = !c.interface.empty() && c.interface.size() <= 15 && c.interface != "." &&
+                               c.interface != ".." && std::none_of(c.interface.begin(), c.interface.end(), [](char ch) {
+                                 return ch == '/' || ch == ':' || std::isspace(static_cast<unsigned char>(ch));
+                               });
+  if (!valid_interface)
+    m.fail("interface", "value '" + c.interface +
+                            "' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or "
+                            "whitespace, not '.' or '..'");
   c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
   c.feedback_budget_s = m.number_or("feedback_budget_s", c.feedback_budget_s, {1e-5, 1.0});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
@@ -124,6 +134,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     j.finish();
     c.joints.push_back(joint);
   }
+  check_run_size(to_sim_run(c), root, "joints");
   root.finish();
   return c;
 }

@@ -1,5 +1,6 @@
 #include "config/joint_config.hpp"
 
+#include <cstdio>
 #include <numbers>
 
 namespace jointd {
@@ -60,6 +61,20 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   }
   map.finish();
   return t;
+}
+
+void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key) {
+  const std::size_t ticks = run_ticks(run);
+  if (ticks * run.joints.size() <= kMaxRunSamples) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "the run is %zu ticks (%.6g s at %g s) x %zu joint(s) = %.3g trajectory samples; allowed: at most "
+                "%zu (precomputed at start-up, %zu bytes each): shorten the moves or hold_s, or lengthen "
+                "control_period_s",
+                ticks, static_cast<double>(ticks) * run.control_period_s, run.control_period_s, run.joints.size(),
+                static_cast<double>(ticks) * static_cast<double>(run.joints.size()), kMaxRunSamples,
+                sizeof(TrajectorySample));
+  map.fail(key, text);
 }
 
 std::vector<std::string> controller_mode_names() { return {"feedback", "feedforward", "combined"}; }

@@ -6,6 +6,7 @@
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
 #include "model/pendulum.hpp"
+#include "sim/simulator.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {
@@ -20,6 +21,8 @@ JointLimits read_limits(YamlMap map);
 /// {initial_position_rad, filter_cutoff_hz, moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
 /// control_period_s is needed to reject a trajectory shorter than one tick.
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s);
+/// Rejects a run of more than kMaxRunSamples ticks × joints, at `key` of `map` (the joints list).
+void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
 std::vector<std::string> controller_mode_names();

@@ -33,6 +33,7 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     j.finish();
     base.joints.push_back(joint);
   }
+  check_run_size(base, s, "joints");
 
   YamlList controllers = s.list("controllers");
   if (controllers.size() == 0) controllers.fail("list at least one controller");

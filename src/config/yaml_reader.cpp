@@ -1,6 +1,8 @@
 #include "config/yaml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <ios>
 #include <sstream>
 
 namespace jointd {
@@ -105,7 +107,10 @@ YamlMap::YamlMap(const YAML::Node& node, YamlLocation where)
   }
 }
 
-bool YamlMap::has(std::string_view key) const { return find_key(node_, key).IsDefined(); }
+bool YamlMap::has(std::string_view key) const {
+  known_.emplace(key);
+  return find_key(node_, key).IsDefined();
+}
 
 YAML::Node YamlMap::value(std::string_view key) {
   if (!has(key)) where_.fail(mark_, "missing required key '" + std::string(key) + "'");
@@ -169,7 +174,9 @@ YamlList YamlMap::list(std::string_view key) { return YamlList(value(key), where
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string& k = it->first.Scalar();
-    if (!read_.contains(k)) where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'");
+    if (!read_.contains(k))
+      where_.child(k).fail(it->first.Mark(),
+                           "unknown key '" + k + "'; allowed: " + join({known_.begin(), known_.end()}));
   }
 }
 
@@ -189,6 +196,9 @@ std::int64_t YamlList::integer(std::size_t index, std::int64_t min, std::int64_t
 
 YamlMap load_yaml_file(const std::string& path) {
   auto file = std::make_shared<const std::string>(path);
+  // A directory opens as a stream and fails only when read, with an std::ios_base::failure.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -196,7 +206,12 @@ YamlMap load_yaml_file(const std::string& path) {
     throw ConfigError(path + ": cannot open the file");
   } catch (const YAML::Exception& e) {
     YamlLocation(file, "").fail(e.mark, "not valid YAML: " + e.msg);
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path + ": cannot read the file (" + e.code().message() + ")");
   }
+  // An empty document (no content, or only comments) has no position: it is the file's start.
+  if (root.IsNull() && root.Mark().is_null())
+    YamlLocation(file, "").fail(YAML::Mark(), "the file has no settings; expected a mapping of keys");
   return YamlMap(root, YamlLocation(file, ""));
 }
 

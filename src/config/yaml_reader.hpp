@@ -70,9 +70,12 @@ class YamlMap {
   YamlMap map(std::string_view key);
   YamlList list(std::string_view key);
   /// Accepts the key, if present, without reading it (a block that only holds YAML anchors).
-  void ignore(std::string_view key) { read_.emplace(key); }
+  void ignore(std::string_view key) {
+    known_.emplace(key);
+    read_.emplace(key);
+  }
 
-  /// Rejects the first key that was never read.
+  /// Rejects the first key that was never read, listing the keys this map was asked for.
   void finish() const;
   /// Fails at the key's position (or the map's when absent).
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
@@ -86,6 +89,7 @@ class YamlMap {
   YamlLocation where_;
   YAML::Mark mark_;
   std::set<std::string, std::less<>> read_;
+  mutable std::set<std::string, std::less<>> known_;  // every key asked for (has, read, ignore)
 };
 
 class YamlList {

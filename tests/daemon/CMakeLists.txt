@@ -7,3 +7,15 @@ target_compile_definitions(daemon_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd
 add_dependencies(daemon_tests jointd jointsim)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+
+# The bad-config corpus (tests/data/bad-configs) against jointd, jointsim and jointd-simdrive.
+add_executable(bad_config_tests bad_configs_test.cpp)
+target_link_libraries(bad_config_tests PRIVATE GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
+target_include_directories(bad_config_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+target_compile_definitions(bad_config_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>" JOINTSIM_EXE="$<TARGET_FILE:jointsim>"
+                           JOINTD_SIMDRIVE_EXE="$<TARGET_FILE:jointd-simdrive>"
+                           JOINTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           JOINTD_BAD_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad-configs")
+add_dependencies(bad_config_tests jointd jointsim jointd-simdrive)
+gtest_discover_tests(bad_config_tests PROPERTIES LABELS daemon
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)

@@ -15,5 +15,5 @@ jointd_unit_test(can_tests
   LIBS jointd_can)
 
 jointd_unit_test(cia402_master_tests
-  SOURCES cia402_master_test.cpp
+  SOURCES cia402_master_test.cpp sdo_client_test.cpp
   LIBS jointd_cia402_master jointd_simdrive)

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <thread>
 
@@ -30,6 +33,7 @@ class MasterAgainstSimDrive : public ::testing::Test {
     }
     int fds[2];
     ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
+    injector_fd_ = ::dup(fds[0]);  // frames sent here reach the master as if from the bus
     drive_socket_.emplace(CanSocket::adopt(fds[0], "drive-end"));
     master_socket_fd_ = fds[1];
     loop_ = std::jthread([this] {
@@ -46,6 +50,23 @@ class MasterAgainstSimDrive : public ::testing::Test {
   Cia402Bus make_bus() { return Cia402Bus(setup_, CanSocket::adopt(master_socket_fd_, "master-end")); }
   void TearDown() override {
     stop_ = true;
+    if (injector_fd_ >= 0) ::close(injector_fd_);
+  }
+  // A frame from "another device on the bus", queued for the master before what the drives send
+  // next. Unlike a Frame from the codec it may have any DLC and any bytes.
+  void inject(std::uint16_t cob_id, std::initializer_list<std::uint8_t> data) {
+    can_frame cf{};
+    cf.can_id = cob_id;
+    cf.len = static_cast<std::uint8_t>(data.size());
+    std::copy(data.begin(), data.end(), cf.data);
+    ASSERT_EQ(::send(injector_fd_, &cf, sizeof cf, 0), static_cast<ssize_t>(sizeof cf));
+  }
+  // One enabled drive (node 1) holding 1.0 N·m, the command seen in its torque actual.
+  void enable_holding_one_nm(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb) {
+    bus.configure();
+    bus.activate();
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+    EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   }
   // One control tick at zero or the given torque; returns the status of read().
   hal::IoStatus tick(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb, double torque_nm) {
@@ -60,6 +81,7 @@ class MasterAgainstSimDrive : public ::testing::Test {
   std::vector<simdrive::SimDrive> drives_;
   std::optional<CanSocket> drive_socket_;
   int master_socket_fd_ = -1;
+  int injector_fd_ = -1;
   std::atomic<bool> stop_{false};
   std::jthread loop_;
 };
@@ -153,6 +175,120 @@ TEST_F(MasterAgainstSimDrive, AnSdoAbortNamesTheObjectAndTheCode) {
     EXPECT_THAT(e.what(), HasSubstr("node 1: object 0x6060:00: SDO write of 10 aborted by the drive"));
     EXPECT_THAT(e.what(), HasSubstr("(0x06090030)"));
   }
+}
+
+// Bad input from the bus: each kind is counted and ignored, and the command stays what the loop
+// asked for (the drive's torque actual follows the RPDO1 one SYNC later).
+
+TEST_F(MasterAgainstSimDrive, FramesWithTheWrongDlcOnOurCobIdsAreCountedAndIgnored) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  const double position = fb[0].state.position_rad;
+  inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x7F, 0x10});  // TPDO1 of 7 bytes: "fault", far away
+  inject(0x281, {0xFF, 0xFF, 0xFF, 0x7F});                    // TPDO2 of 4 bytes
+  inject(0x081, {0x10, 0x23, 0x11});                          // EMCY of 3 bytes
+  inject(0x701, {0x04, 0x00});                                // heartbeat of 2 bytes: "stopped"
+  inject(0x581, {0x43, 0x41, 0x60, 0x00});                    // SDO response of 4 bytes
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).malformed_frames, 5u);
+  EXPECT_EQ(bus.status(0).emcy_count, 0u);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
+  tick(bus, fb, 1.0);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 5 malformed, 0 unexpected frame(s)"));
+}
+
+TEST_F(MasterAgainstSimDrive, FramesForNodesWeDoNotDriveAreCountedAndIgnored) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  inject(0x185, {0x08, 0x00, 0, 0, 0, 0, 0, 0});           // node 5's TPDO1: in fault
+  inject(0x085, {0x10, 0x23, 0x11, 0, 0, 0, 0, 0});        // node 5's EMCY
+  inject(0x585, {0x80, 0x60, 0x60, 0, 0, 0, 0x09, 0x06});  // node 5's SDO abort
+  inject(0x000, {0x02, 0x00});                             // another master: NMT stop all
+  inject(0x080, {});                                       // another master's SYNC
+  inject(0x123, {0xDE, 0xAD});                             // no CANopen object at all
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_EQ(bus.foreign_frames(), 6u);
+  EXPECT_EQ(bus.status(0).malformed_frames + bus.status(0).unexpected_frames, 0u);
+  EXPECT_EQ(bus.status(0).last_emcy_code, 0u);
+  tick(bus, fb, 1.0);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("6 frame(s) for no drive of ours"));
+}
+
+TEST_F(MasterAgainstSimDrive, SdoResponsesNobodyAskedForAreCountedAndIgnored) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  inject(0x581, {0x4B, 0x41, 0x60, 0x00, 0x08, 0x00, 0, 0});  // a read response of 0x6041: "fault"
+  inject(0x581, {0x80, 0x40, 0x60, 0x00, 0, 0, 0, 0x08});     // an abort of a request never made
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).unexpected_frames, 2u);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  tick(bus, fb, 1.0);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+}
+
+TEST_F(MasterAgainstSimDrive, ASecondTpdoForOneSyncIsIgnoredCountedAndReportedOnce) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  const double position = fb[0].state.position_rad;
+  // Well-formed, on node 1's COB-IDs, after node 1 already answered the last SYNC: an impostor.
+  inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x3F, 0x10, 0x27});  // fault, 2^30 increments, 10 N·m
+  inject(0x281, {0xFF, 0xFF, 0xFF, 0x3F, 0x0A});
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::bus_error);
+  EXPECT_EQ(bus.status(0).unexpected_frames, 2u);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);  // once: the next cycle is clean again
+}
+
+TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommandNorHoldsTheTick) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  // Wrong DLCs on our COB-IDs and frames for other nodes, as fast as the socket takes them, for
+  // as long as the ticks below take: a tick that did not keep its deadline would never end.
+  std::atomic<bool> flooding{true};
+  std::atomic<std::uint64_t> sent{0};
+  std::jthread flood([&] {
+    const std::uint16_t ids[] = {0x181, 0x281, 0x081, 0x701, 0x581, 0x185, 0x7FF, 0x000};
+    for (std::uint64_t i = 0; flooding; ++i) {
+      can_frame cf{};
+      cf.can_id = ids[i % std::size(ids)];
+      cf.len = static_cast<std::uint8_t>(i % 4 + 1);  // 1..4 bytes: no TPDO, EMCY or SDO has these
+      if (cf.can_id == 0x701) cf.len = 2;             // nor a heartbeat this
+      if (::send(injector_fd_, &cf, sizeof cf, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof cf)) ++sent;
+    }
+  });
+  int fresh = 0;
+  for (int k = 0; k < 50; ++k) {
+    const hal::IoStatus s = tick(bus, fb, 1.0);
+    EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s);
+    if (fb[0].fresh) {
+      ++fresh;
+      EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12) << "tick " << k;
+    }
+  }
+  flooding = false;
+  flood.join();
+  EXPECT_GT(fresh, 0);
+  EXPECT_GT(sent.load(), 0u);
+  EXPECT_GT(bus.status(0).malformed_frames, 0u);
+  EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
 }
 
 TEST(CyclicBusLoad, MatchesTheWorstCaseFrameBits) {

@@ -1,0 +1,5 @@
+# expect: TODO
+# at: TODO
+# tools: jointd jointsim
+# a file with nothing but comments
+# controller: combined

@@ -1,0 +1,4 @@
+# expect: TODO
+# at: TODO
+# tools: jointd jointsim
+# an empty file

@@ -1,0 +1,34 @@
+# The paper's trajectory over CAN: jointd's CiA 402 master, one drive at node-ID 1 on vcan0
+# (jointd-simdrive in the hardware-in-the-loop tests, or any drive that follows DESIGN.md's CiA 402
+# facts), combined controller at 1 kHz, T = 1 s, nominal model. Run by the hil tests
+# (tests/hil/, docs/hil.md):  jointd --config config/hil-paper.yaml
+
+controller: combined
+control_period_s: 0.001
+hold_s: 0.2
+
+realtime:
+  policy: none                 # the UML guest has one CPU: a FIFO loop would starve the drive (DESIGN.md)
+overrun:                       # the guest's timer jitter is milliseconds: overruns are expected and
+  max_consecutive: 0           #   harmless here (0 turns a limit off), because the trajectory advances
+  window_ticks: 1000           #   per answered SYNC and the simulated drive runs in lock-step
+  max_in_window: 0
+
+backend: can
+can:
+  interface: vcan0
+  bitrate_bit_s: 1000000
+  feedback_budget_s: 0.2       # the guest's SYNC → TPDO round trip: 0.5 ms median, a few ms at worst
+  boot_timeout_s: 5.0
+  sdo_timeout_s: 0.5
+  state_timeout_s: 1.0
+  stop: quick_stop
+  nmt_on_stop: pre_operational
+
+joints:
+  - name: shoulder
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 2.5}]
+    drive: {node_id: 1, increments_per_revolution: 1048576, torque_limit_nm: 20.0}

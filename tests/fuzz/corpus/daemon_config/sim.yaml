@@ -1,0 +1,38 @@
+# jointd on the in-process simulated plant: the paper's combined controller (eq. 26) tracking its
+# T = 1 s, 1 rad move at 1 kHz in real time. Run by:  jointd --config config/sim.yaml
+# The same file runs offline with:                   jointsim --config config/sim.yaml
+# Every key is documented in docs/config.md.
+
+controller: combined           # feedback | feedforward | combined
+control_period_s: 0.001        # 1 kHz
+hold_s: 0.5                    # keep holding the final position this long after the trajectory
+
+realtime:
+  policy: enforce              # enforce: no SCHED_FIFO / memory lock is a start-up error; ignore: warn
+  priority: 80                 # SCHED_FIFO priority of the loop thread (1..99)
+  cpu_affinity: [1]            # CPUs the loop may run on
+
+overrun:                       # a tick waking more than one period late is an overrun; a fault when
+  max_consecutive: 3           #   this many happen in a row,
+  window_ticks: 1000           #   or max_in_window of the last window_ticks ticks overran
+  max_in_window: 50           # (10 on an arm, config/arm.yaml; our shared VMs wake 2–5 times a second > 1 ms late)
+
+telemetry:
+  csv_path: out/sim-telemetry.csv   # one row per joint per tick; empty or absent: no file
+  ring_capacity_samples: 8192       # RT thread → writer thread buffer (8 s at 1 kHz)
+
+backend: sim                   # the in-process plant (lock-step: one control period per tick)
+sim:
+  delay_ticks: 0               # command delay of the simulated drive; 1 is what CANopen has
+  plant_substeps: 2            # RK4 steps per control period (2 and 10 agree to 1e-15 rad here)
+
+joints:
+  - name: shoulder
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}   # the simulated arm
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}   # the controller's model
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      initial_position_rad: 0.0
+      filter_cutoff_hz: 30.0
+      moves:
+        - {target_rad: 1.0, duration_s: 1.0, start_delay_s: 0.5, dwell_s: 2.5}
