@@ -193,7 +193,17 @@ TxStatus CanSocket::send(const Frame& frame) noexcept {
 Received CanSocket::receive(Clock::time_point deadline) noexcept {
   for (;;) {
     can_frame cf;
-    const ssize_t n = ::recv(fd_, &cf, sizeof cf, MSG_DONTWAIT);
+    // recvmsg, not recv: a longer record (a CAN FD frame, any datagram on an adopted fd) would be
+    // cut to sizeof cf and look like a classic frame; MSG_TRUNC tells.
+    iovec buffer{.iov_base = &cf, .iov_len = sizeof cf};
+    msghdr message{};
+    message.msg_iov = &buffer;
+    message.msg_iovlen = 1;
+    const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
+    if (n > 0 && (message.msg_flags & MSG_TRUNC) != 0) {
+      ++stats_.rx_ignored;
+      continue;
+    }
     if (n == static_cast<ssize_t>(sizeof cf)) {
       if ((cf.can_id & CAN_ERR_FLAG) != 0) {
         ++stats_.rx_error_frames;
@@ -206,7 +216,7 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
       ++stats_.rx_ignored;
       continue;
     }
-    if (n > 0) {  // a record of another size (CAN FD frames are not enabled on this socket)
+    if (n > 0) {  // a shorter record (CAN FD frames are not enabled on this socket)
       ++stats_.rx_ignored;
       continue;
     }

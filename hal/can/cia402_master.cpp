@@ -31,9 +31,9 @@ std::string hex(unsigned value, int digits) {
 }
 
 constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
-// Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat); a few
-// hundred microseconds of decoding at most.
-constexpr int kMaxLateFrames = 256;
+// Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat, SDO) for
+// the most drives; a few hundred microseconds of decoding at most.
+constexpr std::size_t kMaxLateFrames = 16 * kMaxJoints;
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -181,7 +181,7 @@ void Cia402Bus::begin_cycle() noexcept {
   // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
   // but it does not answer the coming SYNC. Bounded, so that a flood cannot hold back the SYNC;
   // what is left is taken in by collect(), which keeps the tick's deadline.
-  for (int late = 0; late < kMaxLateFrames; ++late) {
+  for (std::size_t late = 0; late < kMaxLateFrames; ++late) {
     const Received rx = socket_->receive(hal::Clock::time_point{});
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);

@@ -77,6 +77,10 @@ void DriveLog::summary(const can::SocketStats& socket) const {
         "{} malformed SYNC",
         drive.node_id().value(), c.rpdo_wrong_dlc, c.sdo_wrong_dlc, c.nmt_malformed,
         c.sync_malformed);
+    // How the drive was left: what a test of "the joint ends without torque" reads.
+    spdlog::info("node {}: at exit {}, NMT {}, applied torque {} permille", drive.node_id().value(),
+                 can::cia402::to_string(drive.power_state()), nmt_name(drive.nmt_state()),
+                 drive.applied_torque_permille());
   }
 }
 

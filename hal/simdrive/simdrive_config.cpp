@@ -120,7 +120,8 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
                       [&](const DriveSettings& s) { return s.node_id == settings.node_id; });
       if (duplicate) {
         node.fail("node_id",
-                  "node " + std::to_string(settings.node_id.value()) + " is configured twice");
+                  "node " + std::to_string(settings.node_id.value()) +
+                      " is configured twice; allowed: each node-ID once");
       }
       config.nodes.push_back(settings);
     }

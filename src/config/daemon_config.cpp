@@ -118,7 +118,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
     joint.name = j.string_or("name", "joint" + std::to_string(i));
-    if (!names.insert(joint.name).second) j.fail("name", "duplicate joint name '" + joint.name + "'");
+    if (!names.insert(joint.name).second)
+      j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
@@ -129,7 +130,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
       joint.drive = read_drive(j.map("drive"));
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
       if (!node_ids.insert(joint.drive.node_id).second)
-        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint");
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
+                            " is already used by another joint; allowed: one joint per drive");
     }
     j.finish();
     c.joints.push_back(joint);

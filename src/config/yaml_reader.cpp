@@ -103,7 +103,7 @@ YamlMap::YamlMap(const YAML::Node& node, YamlLocation where)
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     if (!it->first.IsScalar()) where_.fail(it->first.Mark(), "keys must be plain names");
     if (!seen.insert(it->first.Scalar()).second)
-      where_.child(it->first.Scalar()).fail(it->first.Mark(), "duplicate key");
+      where_.child(it->first.Scalar()).fail(it->first.Mark(), "duplicate key; allowed: each key once in a mapping");
   }
 }
 

@@ -8,6 +8,9 @@
 //
 // jointd is run with --check-config and with --config (the daemon's own start-up path), jointsim
 // with --config, jointd-simdrive with --config and an interface it never gets to open.
+//
+// Not here yet: `limits:` with min ≥ max (config/joint_config.cpp read_limits is not yet read by
+// any loader) and a torque limit below what the trajectory needs (another branch).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -45,6 +48,7 @@ std::string header_value(const std::string& text, const std::string& key) {
 std::vector<Entry> corpus() {
   std::vector<Entry> entries;
   for (const auto& file : std::filesystem::directory_iterator(JOINTD_BAD_CONFIGS_DIR)) {
+    if (file.path().extension() != ".yaml") continue;
     std::ifstream in(file.path());
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     Entry e{std::filesystem::relative(file.path(), JOINTD_SOURCE_DIR).string(), header_value(text, "expect"),
@@ -86,13 +90,12 @@ void expect_rejected(const std::string& exe, const std::vector<std::string>& arg
 void expect_rejected_by_all(const std::vector<std::string>& tools, const std::string& path, const std::string& message) {
   for (const std::string& tool : tools) {
     if (tool == "jointd") {
-      expect_rejected(JOINTD_EXE, {"--check-config", path}, "error config error: ", message);
-      expect_rejected(JOINTD_EXE, {"--config", path}, "error config error: ", message);
+      expect_rejected(JOINTD_EXE, {"--check-config", path}, "config error: ", message);
+      expect_rejected(JOINTD_EXE, {"--config", path}, "config error: ", message);
     } else if (tool == "jointsim") {
       expect_rejected(JOINTSIM_EXE, {"--config", path}, "jointsim: config error: ", message);
     } else if (tool == "jointd-simdrive") {
-      expect_rejected(JOINTD_SIMDRIVE_EXE, {"--config", path, "--interface", "nonexistent0"}, "error config error: ",
-                      message);
+      expect_rejected(JOINTD_SIMDRIVE_EXE, {"--config", path, "--interface", "nonexistent0"}, "config error: ", message);
     } else {
       ADD_FAILURE() << "unknown tool '" << tool << "' in " << path;
     }
@@ -109,22 +112,32 @@ TEST_P(BadConfig, IsRejectedWithOneMessageNamingFileLineKeyAndWhatIsAllowed) {
   expect_rejected_by_all(e.tools, e.path, e.path + ":" + e.at + ": " + e.expect);
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, BadConfig, ::testing::ValuesIn(corpus()), [](const auto& info) {
-  std::string name = std::filesystem::path(info.param.path).stem().string();
+std::string entry_name(const ::testing::TestParamInfo<Entry>& entry) {
+  std::string name = std::filesystem::path(entry.param.path).stem().string();
   std::replace(name.begin(), name.end(), '-', '_');
   return name;
-});
+}
 
-// What cannot be a committed file: a directory, a missing file, one that cannot be read.
+INSTANTIATE_TEST_SUITE_P(Corpus, BadConfig, ::testing::ValuesIn(corpus()), entry_name);
+
+// What cannot be a committed file with a header: an empty one, a directory, a missing file, one
+// that cannot be read. (jointd-simdrive's command line checks that --config names an existing
+// file itself, with CLI11's exit code 105: not a config error.)
+TEST(BadConfigFile, AnEmptyFileIsRejectedAtItsStart) {
+  test::TempFile file("empty.yaml", "");
+  expect_rejected_by_all({"jointd", "jointsim", "jointd-simdrive"}, file.path(),
+                         file.path() + ":1:1: (top level): the file has no settings; expected a mapping of keys");
+}
+
 TEST(BadConfigFile, ADirectoryIsNoConfig) {
   const std::string dir = std::filesystem::temp_directory_path() / ("jointd-dir-" + std::to_string(::getpid()) + ".yaml");
   std::filesystem::create_directory(dir);
-  expect_rejected_by_all({"jointd", "jointsim", "jointd-simdrive"}, dir, dir + ": is a directory, not a config file");
+  expect_rejected_by_all({"jointd", "jointsim"}, dir, dir + ": is a directory, not a config file");
   std::filesystem::remove(dir);
 }
 
 TEST(BadConfigFile, AMissingFileIsNamed) {
-  expect_rejected_by_all({"jointd", "jointsim", "jointd-simdrive"}, "/nonexistent/jointd.yaml",
+  expect_rejected_by_all({"jointd", "jointsim"}, "/nonexistent/jointd.yaml",
                          "/nonexistent/jointd.yaml: cannot open the file");
 }
 
@@ -132,7 +145,7 @@ TEST(BadConfigFile, AnUnreadableFileIsNamed) {
   if (::geteuid() == 0) GTEST_SKIP() << "root reads any file";
   test::TempFile file("unreadable.yaml", "controller: combined\n");
   ASSERT_EQ(::chmod(file.path().c_str(), 0), 0);
-  expect_rejected_by_all({"jointd", "jointsim", "jointd-simdrive"}, file.path(), file.path() + ": cannot open the file");
+  expect_rejected_by_all({"jointd", "jointsim"}, file.path(), file.path() + ": cannot open the file");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "frame_script.hpp"
 #include "hal/can/can_error.hpp"

@@ -54,3 +54,13 @@ add_test(NAME hil.startup_failures
           ${CMAKE_CURRENT_SOURCE_DIR}/startup_failures.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/startup_failures/out)
 set_tests_properties(hil.startup_failures PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
+
+# The paper's run while cangen floods vcan0 with bad frames (random COB-IDs with lengths no
+# object has, node 1's COB-IDs with wrong lengths): completes within the paper run's bound, or
+# stops with a clear fault; never a crash; the drive ends without torque. See docs/faults.md.
+add_test(NAME hil.flood_over_vcan
+  COMMAND ${with_vcan} --timeout 240 ${hil_results}/flood_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/flood_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/flood_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-paper.yaml 2.6e-4)
+set_tests_properties(hil.flood_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)

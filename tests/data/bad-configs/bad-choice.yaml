@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: controller: value 'pid' is not allowed; allowed: one of feedback, feedforward, combined
+# at: 5:13
 # tools: jointd jointsim
 # a controller that does not exist
 controller: pid

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[1].name: duplicate joint name 'shoulder'; allowed: a name no other joint has
+# at: 16:5
 # tools: jointd jointsim
 # two joints of one name
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: control_period_s: duplicate key; allowed: each key once in a mapping
+# at: 7:1
 # tools: jointd jointsim
 # a key given twice in one mapping
 controller: combined

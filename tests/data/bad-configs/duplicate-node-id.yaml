@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[1].drive: node_id 1 is already used by another joint; allowed: one joint per drive
+# at: 20:5
 # tools: jointd jointsim
 # two joints on one drive
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[1].drive.node_id: expected an integer, got '99999999999999999999'; allowed: an integer in [1, 127]
+# at: 20:22
 # tools: jointd jointsim
 # an integer beyond 64 bits
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[0].trajectory.moves[0].target_rad: expected a number, got '1e999'; allowed: a finite number in [-100, 100]
+# at: 14:39
 # tools: jointd jointsim
 # a number beyond double (1e999 reads as no number at all)
 controller: combined

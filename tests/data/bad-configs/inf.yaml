@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: hold_s: value '.inf' is out of range; allowed: a finite number in [0, 1000000]
+# at: 7:9
 # tools: jointd jointsim
 # an infinite hold
 controller: combined

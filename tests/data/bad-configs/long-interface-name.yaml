@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: can.interface: value 'vcan0-of-the-left-arm' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or whitespace, not '.' or '..'
+# at: 9:7
 # tools: jointd jointsim
 # an interface name over 15 characters
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[0]: missing required key 'gains'
+# at: 10:5
 # tools: jointd jointsim
 # a joint without its gains
 controller: combined

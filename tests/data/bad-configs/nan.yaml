@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[0].gains.kp_nm_per_rad: value '.nan' is out of range; allowed: a finite number >= 0
+# at: 13:28
 # tools: jointd jointsim
 # a NaN gain
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints: expected 1 to 8 joints, got 0
+# at: 9:9
 # tools: jointd jointsim
 # an empty joint list
 controller: combined

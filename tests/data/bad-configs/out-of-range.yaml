@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[0].plant.inertia_kgm2: value '-1.2' is out of range; allowed: a finite number > 0
+# at: 11:27
 # tools: jointd jointsim
 # a negative inertia
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[1].plant: only for backend sim (the plant is the real arm)
+# at: 20:5
 # tools: jointd jointsim
 # a simulated plant on backend can, where the plant is the real arm
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: nodes[1].node_id: node 1 is configured twice; allowed: each node-ID once
+# at: 8:6
 # tools: jointd-simdrive
 # two simulated drives on one node-ID
 mode: lockstep

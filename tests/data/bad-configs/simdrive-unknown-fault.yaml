@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: faults[0].kind: value 'explode' is not allowed; allowed: one of drive_fault, go_silent, malformed_frame, drop_boot_up, sdo_abort, refuse_fault_reset
+# at: 7:12
 # tools: jointd-simdrive
 # a fault kind that does not exist
 mode: lockstep

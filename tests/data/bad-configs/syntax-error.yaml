@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: (top level): not valid YAML: illegal flow end
+# at: 14:60
 # tools: jointd jointsim
 # a flow list that is never closed
 controller: combined

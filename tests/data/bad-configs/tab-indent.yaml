@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: (top level): not valid YAML: illegal tab when looking for indentation
+# at: 11:1
 # tools: jointd jointsim
 # a tab in the indentation
 controller: combined

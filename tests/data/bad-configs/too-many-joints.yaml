@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints: expected 1 to 8 joints, got 9
+# at: 11:3
 # tools: jointd jointsim
 # nine joints (at most 8)
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: overun: unknown key 'overun'; allowed: anchors, backend, can, control_period_s, controller, hold_s, joints, overrun, realtime, sim, telemetry
+# at: 8:1
 # tools: jointd jointsim
 # an unknown top-level key (a typo of overrun)
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: joints[0].gains: expected a mapping of keys, got a list
+# at: 13:12
 # tools: jointd jointsim
 # a list where a mapping belongs
 controller: combined

@@ -1,5 +1,5 @@
-# expect: TODO
-# at: TODO
+# expect: control_period_s: expected a number, got 'fast'; allowed: a finite number in [0.0001, 0.1]
+# at: 6:19
 # tools: jointd jointsim
 # a word where a number belongs
 controller: combined

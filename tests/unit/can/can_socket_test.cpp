@@ -149,6 +149,22 @@ TEST_F(CanSocketOnSocketpair, SkipsWhatIsNoClassic11BitDataFrame) {
   EXPECT_EQ(socket_->stats().rx_ignored, 3u);
 }
 
+// Found by fuzzing (tests/fuzz/can_codec): recv() into a can_frame cut a longer record to 16
+// bytes without a word, and the rest passed for a classic frame.
+TEST_F(CanSocketOnSocketpair, SkipsALongerRecordInsteadOfCuttingIt) {
+  std::array<std::uint8_t, CANFD_MTU> fd_frame{};  // a CAN FD frame: COB-ID 0x181, 8 data bytes
+  fd_frame[0] = 0x81;
+  fd_frame[1] = 0x01;
+  fd_frame[4] = 8;
+  ASSERT_EQ(::send(bus_, fd_frame.data(), fd_frame.size(), 0), static_cast<ssize_t>(fd_frame.size()));
+  put_on_bus(raw(0x181, {9}));
+
+  const Received r = socket_->receive(in(1s));
+  ASSERT_EQ(r.status, RxStatus::frame);
+  EXPECT_EQ(r.frame, frame(0x181, {9}));
+  EXPECT_EQ(socket_->stats().rx_ignored, 1u);
+}
+
 TEST_F(CanSocketOnSocketpair, FullQueueIsCountedNotWaitedOn) {
   const Frame f = frame(0x201, {0x0F, 0x00, 0x00, 0x00});
   std::uint64_t sent = 0;

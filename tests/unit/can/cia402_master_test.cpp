@@ -254,13 +254,36 @@ TEST_F(MasterAgainstSimDrive, ASecondTpdoForOneSyncIsIgnoredCountedAndReportedOn
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);  // once: the next cycle is clean again
 }
 
-TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommandNorHoldsTheTick) {
+TEST_F(MasterAgainstSimDrive, ABacklogOfBadFramesIsTakenInOverSeveralTicksNotInOne) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  // Nearly all the socketpair holds (278 records), all TPDO1s of 7 bytes, queued before a tick
+  // whose deadline has passed: it takes in a bounded part and reports late feedback, where
+  // reading until the queue is empty would have held the tick for all of them.
+  constexpr std::uint64_t kBacklog = 260;
+  for (std::uint64_t i = 0; i < kBacklog; ++i) inject(0x181, {0x27, 0x06, 0xFF, 0xFF, 0xFF, 0x7F, 0x10});
+  EXPECT_EQ(bus.read(hal::Clock::now(), fb), hal::IoStatus::feedback_late);
+  EXPECT_GT(bus.status(0).malformed_frames, 0u);
+  EXPECT_LT(bus.status(0).malformed_frames, kBacklog);
+  // The next ticks take in the rest; then the drive's answers are on time again, and the command
+  // never changed.
+  hal::IoStatus s = hal::IoStatus::feedback_late;
+  for (int k = 0; k < 10 && s != hal::IoStatus::ok; ++k) s = tick(bus, fb, 1.0);
+  EXPECT_EQ(s, hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).malformed_frames, kBacklog);
+  tick(bus, fb, 1.0);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+}
+
+TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   start(1);
   JointArray<hal::JointFeedback> fb(1);
   Cia402Bus bus = make_bus();
   enable_holding_one_nm(bus, fb);
   // Wrong DLCs on our COB-IDs and frames for other nodes, as fast as the socket takes them, for
-  // as long as the ticks below take: a tick that did not keep its deadline would never end.
+  // as long as the ticks below take (measured: the master keeps up, 50 ticks in 17-42 ms).
   std::atomic<bool> flooding{true};
   std::atomic<std::uint64_t> sent{0};
   std::jthread flood([&] {

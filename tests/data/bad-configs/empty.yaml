@@ -1,4 +1,0 @@
-# expect: TODO
-# at: TODO
-# tools: jointd jointsim
-# an empty file
