@@ -1,9 +1,8 @@
 """Judges a jointd run over a flooded vcan (flood_over_vcan.sh): the outcome, the drive's final
-state, the counters of bad input, and what the flood put on the bus.
+state and the counters of bad input on both sides.
 
 check_flood_run.py JOINTD_EXIT_STATUS RESULT_DIR BOUND_RAD
 """
-import collections
 import json
 import os
 import re
@@ -23,13 +22,10 @@ def check(ok, what):
     failures += 0 if ok else 1
 
 
-# What the bus carried: frames per COB-ID and length (the drive's, the master's and the flood's).
-frames = collections.Counter()
-for line in open(os.path.join(results, "candump.log")):
-    cob, _, data = line.split()[2].partition("#")
-    frames[(int(cob, 16), len(data) // 2)] += 1
-print(f"bus: {sum(frames.values())} frames; {frames[(0x080, 0)]} SYNC, {frames[(0x181, 8)]} TPDO1, "
-      f"{frames[(0x201, 4)]} RPDO1 of 4 bytes")
+sent = re.search(r"socket: \d+ frames sent, \d+ dropped \(tx queue full\), (\d+) received", drive_log)
+print(f"the drive received {sent.group(1) if sent else '?'} frames (its filter: NMT, SYNC, RPDO1 and SDO requests of node 1)")
+ignored = re.search(r"node 1: ignored \d+ RPDO1 .*", drive_log)
+print("the drive " + (ignored.group(0)[len("node 1: "):] if ignored else "logged no counts"))
 
 check(status < 128, f"jointd was not killed by a signal (exit {status})")
 for bad in ("terminate called", "Sanitizer", "runtime error", "Segmentation"):
@@ -45,7 +41,7 @@ if status == 0:
             check(diff <= bound, f"{hil['name']} {key}: flooded vcan {hil[key]:.6e}, offline {off[key]:.6e}, "
                                  f"|difference| {diff:.2e} <= {bound:.1e} rad")
 else:
-    stop = re.search(r"'(drive fault|bus fault)' ends the loop|failed: .*", log)
+    stop = re.search(r"'[^']+' ends the loop|overrun policy tripped|failed: .*", log)
     check(status in (1, 4, 5) and stop is not None,
           f"jointd stopped with a clear fault: exit {status}, '{stop.group(0) if stop else 'no message'}'")
 

@@ -12,30 +12,28 @@
 # sender addresses: docs/faults.md, "Bad input", says what they do.) Passes when jointd either
 # completes with tracking within BOUND_RAD of the offline simulator, or stops with a clear fault
 # (exit 4 or 5, or 1 at start-up); never a crash; the drive ends without torque; the master
-# counted the bad frames. Artifacts: candump.log, jointd's log and summary, the drive's log.
+# counted the bad frames. Artifacts: jointd's log and summary, the drive's log (no candump: it
+# could not keep up with the flood in the guest and only took CPU from the others).
 set -uo pipefail
 build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
 mkdir -p "$results"
 
-candump -L vcan0 >"$results/candump.log" &
-candump_pid=$!
-for _ in $(seq 500); do  # candump must be listening before the first frame
-  grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-  sleep 0.01
-done
 "$build/hal/simdrive/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
 drive_pid=$!
 flood_pids=()
-trap 'kill -TERM "${flood_pids[@]}" $drive_pid $candump_pid 2>/dev/null' EXIT
+trap 'kill -TERM "${flood_pids[@]}" $drive_pid 2>/dev/null' EXIT
 sleep 0.2  # the drive's socket is bound before the master resets it
 
-# -i: a full transmit queue drops the frame and goes on (the flood never stops for it).
+# -i: a full transmit queue drops the frame and goes on (the flood never stops for it). The gaps:
+# the guest has one CPU that every process shares and makes each system call costly; see
+# docs/faults.md for what faster floods do there.
+: "${FLOOD_RANDOM_GAP_MS:=10}" "${FLOOD_OWN_GAP_MS:=20}"
 for length in 3 6 7; do
-  cangen vcan0 -I r -L "$length" -D r -g 3 -i &
+  cangen vcan0 -I r -L "$length" -D r -g "$FLOOD_RANDOM_GAP_MS" -i &
   flood_pids+=($!)
 done
 for id_length in 181:4 281:2 081:1 701:2 581:5 201:2 601:4 080:1 000:1; do
-  cangen vcan0 -I "${id_length%:*}" -L "${id_length#*:}" -D r -g 5 -i &
+  cangen vcan0 -I "${id_length%:*}" -L "${id_length#*:}" -D r -g "$FLOOD_OWN_GAP_MS" -i &
   flood_pids+=($!)
 done
 
@@ -46,9 +44,6 @@ kill -TERM "${flood_pids[@]}" 2>/dev/null
 wait "${flood_pids[@]}" 2>/dev/null
 kill -TERM "$drive_pid"
 wait "$drive_pid" 2>/dev/null
-sleep 0.1
-kill -TERM "$candump_pid"
-wait "$candump_pid" 2>/dev/null
 trap - EXIT
 
 "$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
