@@ -28,7 +28,7 @@ sleep 0.2  # the drive's socket is bound before the master resets it
 # the guest has one CPU that every process shares and makes each system call costly; see
 # docs/faults.md for what faster floods do there.
 : "${FLOOD_RANDOM_GAP_MS:=10}" "${FLOOD_OWN_GAP_MS:=20}"
-for length in 3 6 7; do
+for length in ${FLOOD_RANDOM_LENGTHS:-3 6 7}; do  # "r": random lengths too (docs/faults.md)
   cangen vcan0 -I r -L "$length" -D r -g "$FLOOD_RANDOM_GAP_MS" -i &
   flood_pids+=($!)
 done
