@@ -1,5 +1,7 @@
 #include "config/yaml_reader.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cmath>
 #include <filesystem>
 #include <ios>
@@ -204,6 +206,9 @@ YamlMap load_yaml_file(const std::string& path) {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open the file");
+  } catch (const YAML::DeepRecursion& e) {  // its own message says "bad file"
+    YamlLocation(file, "").fail(e.mark, "not valid YAML: nested too deeply (the parser stops at depth " +
+                                            std::to_string(e.depth()) + "); allowed: fewer levels");
   } catch (const YAML::Exception& e) {
     YamlLocation(file, "").fail(e.mark, "not valid YAML: " + e.msg);
   } catch (const std::ios_base::failure& e) {

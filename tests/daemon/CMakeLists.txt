@@ -17,5 +17,9 @@ target_compile_definitions(bad_config_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jo
                            JOINTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            JOINTD_BAD_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/tests/data/bad-configs")
 add_dependencies(bad_config_tests jointd jointsim jointd-simdrive)
+# One test per corpus file, found when the program is listed after a build: a new or changed file
+# rebuilds it, so that the list is current.
+file(GLOB bad_configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/bad-configs/*.yaml)
+set_source_files_properties(bad_configs_test.cpp PROPERTIES OBJECT_DEPENDS "${bad_configs}")
 gtest_discover_tests(bad_config_tests PROPERTIES LABELS daemon
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,6 +38,9 @@ struct Entry {
   std::string expect, at;
   std::vector<std::string> tools;
 };
+
+// gtest shows an entry by its file.
+void PrintTo(const Entry& e, std::ostream* os) { *os << e.path; }
 
 std::string header_value(const std::string& text, const std::string& key) {
   std::istringstream lines(text);
