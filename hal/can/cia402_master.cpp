@@ -4,7 +4,6 @@
 #include <array>
 #include <cstdio>
 #include <thread>
-#include <utility>
 
 #include "hal/can/bus_load.hpp"
 #include "hal/can/can_error.hpp"
@@ -106,15 +105,12 @@ void Cia402Bus::open_socket() {
 void Cia402Bus::dispatch(const Frame& f) noexcept {
   for (Drive& d : drives_) {
     const NodeId n = d.setup.node;
-    // A drive sends one TPDO1 and one TPDO2 per SYNC ("fresh" since; before the first SYNC none).
-    const auto extra = [&d] {
-      ++d.status.unexpected_frames;
-      d.extra_tpdo = true;
-    };
     if (f.cob_id == tpdo1_cob_id(n)) {
-      if (const auto p = decode_tpdo1(n, f); p && d.tpdo1_fresh) {
-        extra();
-      } else if (p) {
+      if (const auto p = decode_tpdo1(n, f)) {
+        // A drive sends one per SYNC ("fresh" since; before the first SYNC none). A second is a late
+        // answer to an earlier SYNC or another sender: counted, and taken like the first, since
+        // a late answer is the newer news.
+        if (d.tpdo1_fresh) ++d.status.extra_tpdos;
         d.feedback.state.position_rad = d.units.position_rad(p->position_actual_inc);
         d.feedback.torque_nm = d.units.torque_nm(p->torque_actual_permille);
         d.status.statusword = p->statusword;
@@ -125,9 +121,8 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
         ++d.status.malformed_frames;
       }
     } else if (f.cob_id == tpdo2_cob_id(n)) {
-      if (const auto p = decode_tpdo2(n, f); p && d.tpdo2_fresh) {
-        extra();
-      } else if (p) {
+      if (const auto p = decode_tpdo2(n, f)) {
+        if (d.tpdo2_fresh) ++d.status.extra_tpdos;
         d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(p->velocity_actual_inc_s);
         d.tpdo2_fresh = true;
       } else {
@@ -163,9 +158,10 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
 std::string Cia402Bus::bad_input_report() const {
   std::string report;
   for (const Drive& d : drives_)
-    if (d.status.malformed_frames + d.status.unexpected_frames > 0)
+    if (d.status.malformed_frames + d.status.unexpected_frames + d.status.extra_tpdos > 0)
       report += node_name(d.setup.node) + ": " + std::to_string(d.status.malformed_frames) + " malformed, " +
-                std::to_string(d.status.unexpected_frames) + " unexpected frame(s); ";
+                std::to_string(d.status.unexpected_frames) + " unexpected frame(s), " +
+                std::to_string(d.status.extra_tpdos) + " extra TPDO(s); ";
   if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
   if (socket_ && socket_->stats().rx_ignored > 0)
     report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
@@ -244,7 +240,6 @@ hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::J
     const bool drive_ok = d.status.power_state == PowerState::operation_enabled && d.status.last_emcy_code == 0 &&
                           (!d.status.heartbeat || *d.status.heartbeat == NmtState::operational);
     if (!drive_ok) worst = std::max(worst, hal::IoStatus::drive_fault);
-    if (std::exchange(d.extra_tpdo, false)) worst = std::max(worst, hal::IoStatus::bus_error);
   }
   if (cycle_bus_error_) worst = std::max(worst, hal::IoStatus::bus_error);
   return worst;

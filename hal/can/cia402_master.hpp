@@ -13,7 +13,8 @@
 //   that are not "operational" and bus errors come back as IoStatus and in status(). Bad input
 //   (frames that do not decode, were not asked for, or are for no drive of ours) is counted
 //   (DriveStatus, foreign_frames()) and ignored: it never changes a command. A flood of it can
-//   only make feedback late: the tick keeps its deadline.
+//   only make feedback late: the tick keeps its deadline. A well-formed frame on a drive's
+//   COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
 // deactivate() (noexcept): zero torque, then quick stop or disable voltage as configured, with
 //   SYNC running until the statusword confirms (bounded), then the configured NMT command.
 
@@ -70,11 +71,14 @@ struct DriveStatus {
   /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
   /// heartbeat state): ignored.
   std::uint64_t malformed_frames = 0;
-  /// Frames that decoded but were not asked for: ignored. An SDO response outside a transfer or
-  /// for another object than the one requested; a second TPDO1 or TPDO2 for one SYNC (a drive
-  /// sends one: a second sender on its COB-ID, or a replay), which also makes read() report
-  /// bus_error once, because the first of the two, already taken as feedback, may be the false one.
+  /// SDO responses that decoded but were not asked for (outside a transfer, or for another
+  /// object than the one requested): ignored.
   std::uint64_t unexpected_frames = 0;
+  /// A second TPDO1 or TPDO2 for one SYNC. A drive sends one; SYNC carries no counter, so a
+  /// second is either a late answer to an earlier SYNC (a drive slower than the budgets) or
+  /// another sender on that COB-ID, which CAN cannot tell apart. Taken like the first (a late
+  /// answer is the newer news): this only counts them.
+  std::uint64_t extra_tpdos = 0;
 };
 
 class Cia402Bus final : public hal::JointBus {
@@ -116,7 +120,6 @@ class Cia402Bus final : public hal::JointBus {
     bool tpdo1_fresh = true, tpdo2_fresh = true;  // "answered the last SYNC"; no SYNC yet
     bool statusword_seen = false;  ///< any TPDO1 since start-up
     bool booted = false;
-    bool extra_tpdo = false;  ///< a second TPDO for one SYNC came since the last read()
   };
 
   void open_socket();

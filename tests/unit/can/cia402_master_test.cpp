@@ -200,6 +200,7 @@ TEST_F(MasterAgainstSimDrive, FramesWithTheWrongDlcOnOurCobIdsAreCountedAndIgnor
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 5 malformed, 0 unexpected frame(s)"));
+  EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
 }
 
 TEST_F(MasterAgainstSimDrive, FramesForNodesWeDoNotDriveAreCountedAndIgnored) {
@@ -215,7 +216,7 @@ TEST_F(MasterAgainstSimDrive, FramesForNodesWeDoNotDriveAreCountedAndIgnored) {
   inject(0x123, {0xDE, 0xAD});                             // no CANopen object at all
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
   EXPECT_EQ(bus.foreign_frames(), 6u);
-  EXPECT_EQ(bus.status(0).malformed_frames + bus.status(0).unexpected_frames, 0u);
+  EXPECT_EQ(bus.status(0).malformed_frames + bus.status(0).unexpected_frames, 0u);  // all for others
   EXPECT_EQ(bus.status(0).last_emcy_code, 0u);
   tick(bus, fb, 1.0);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
@@ -237,21 +238,21 @@ TEST_F(MasterAgainstSimDrive, SdoResponsesNobodyAskedForAreCountedAndIgnored) {
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
 }
 
-TEST_F(MasterAgainstSimDrive, ASecondTpdoForOneSyncIsIgnoredCountedAndReportedOnce) {
+TEST_F(MasterAgainstSimDrive, ASecondTpdoForOneSyncIsCountedAndTheDrivesAnswerWins) {
   start(1);
   JointArray<hal::JointFeedback> fb(1);
   Cia402Bus bus = make_bus();
   enable_holding_one_nm(bus, fb);
   const double position = fb[0].state.position_rad;
+  const std::uint64_t before = bus.status(0).extra_tpdos;  // late answers on a loaded machine count too
   // Well-formed, on node 1's COB-IDs, after node 1 already answered the last SYNC: an impostor.
   inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x3F, 0x10, 0x27});  // fault, 2^30 increments, 10 N·m
   inject(0x281, {0xFF, 0xFF, 0xFF, 0x3F, 0x0A});
-  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::bus_error);
-  EXPECT_EQ(bus.status(0).unexpected_frames, 2u);
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);  // the drive's answer to this SYNC came after it
+  EXPECT_GE(bus.status(0).extra_tpdos - before, 2u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
-  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);  // once: the next cycle is clean again
 }
 
 TEST_F(MasterAgainstSimDrive, ABacklogOfBadFramesIsTakenInOverSeveralTicksNotInOne) {
@@ -282,8 +283,9 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   JointArray<hal::JointFeedback> fb(1);
   Cia402Bus bus = make_bus();
   enable_holding_one_nm(bus, fb);
-  // Wrong DLCs on our COB-IDs and frames for other nodes, as fast as the socket takes them, for
-  // as long as the ticks below take (measured: the master keeps up, 50 ticks in 17-42 ms).
+  // Wrong DLCs on our COB-IDs and frames for other nodes, as fast as the socket takes them, from
+  // before the first of the ticks below until after the last (measured: the master keeps up, 50
+  // ticks in 17-93 ms). The drive's answers compete for the same queue: a tick may be late.
   std::atomic<bool> flooding{true};
   std::atomic<std::uint64_t> sent{0};
   std::jthread flood([&] {
@@ -296,19 +298,22 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
       if (::send(injector_fd_, &cf, sizeof cf, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof cf)) ++sent;
     }
   });
-  int fresh = 0;
+  while (sent < 100) std::this_thread::yield();
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
     EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s);
     if (fb[0].fresh) {
-      ++fresh;
       EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12) << "tick " << k;
     }
   }
   flooding = false;
   flood.join();
-  EXPECT_GT(fresh, 0);
-  EXPECT_GT(sent.load(), 0u);
+  // What is still queued is taken in; then the ticks are on time again, the command unchanged.
+  hal::IoStatus s = hal::IoStatus::feedback_late;
+  for (int k = 0; k < 10 && s != hal::IoStatus::ok; ++k) s = tick(bus, fb, 1.0);
+  EXPECT_EQ(s, hal::IoStatus::ok);
+  tick(bus, fb, 1.0);
+  EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   EXPECT_GT(bus.status(0).malformed_frames, 0u);
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
