@@ -11,7 +11,11 @@
 //   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
 //   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
 //   that are not "operational" or stop coming, and bus errors come back as IoStatus, in detail
-//   as io_fault(), and in status().
+//   as io_fault(), and in status(). Bad input (frames that do not decode, were not asked for,
+//   or are for no drive of ours) is counted (DriveStatus, foreign_frames()) and ignored: it never
+//   changes a command. A flood of it can only make feedback late: the tick keeps its deadline. A
+//   well-formed frame on a drive's COB-ID is that drive's: CAN has no sender address
+//   (docs/faults.md, "Bad input").
 // halt() (real-time): RPDO1 with quick stop (0x02) or disable voltage (0x00) and zero torque to
 //   every drive at once; every later write() repeats it.
 // deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
@@ -68,7 +72,17 @@ struct DriveStatus {
   std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
   std::uint64_t emcy_count = 0;
   std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
-  std::uint64_t malformed_frames = 0; ///< frames from this node that did not decode
+  /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
+  /// heartbeat state): ignored.
+  std::uint64_t malformed_frames = 0;
+  /// SDO responses that decoded but were not asked for (outside a transfer, or for another
+  /// object than the one requested): ignored.
+  std::uint64_t unexpected_frames = 0;
+  /// A second TPDO1 or TPDO2 for one SYNC. A drive sends one; SYNC carries no counter, so a
+  /// second is either a late answer to an earlier SYNC (a drive slower than the budgets) or
+  /// another sender on that COB-ID, which CAN cannot tell apart. Taken like the first (a late
+  /// answer is the newer news): this only counts them.
+  std::uint64_t extra_tpdos = 0;
 };
 
 class Cia402Bus final : public hal::JointBus {
@@ -96,6 +110,12 @@ class Cia402Bus final : public hal::JointBus {
   const std::string& stop_report() const noexcept { return stop_report_; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
+  /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
+  /// An opened socket's kernel filter keeps them out; an adopted one delivers them.
+  std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }
+  /// The bad input seen since start, per node and in total; empty when there was none. Also at
+  /// the end of stop_report(). Not real-time (allocates).
+  std::string bad_input_report() const;
 
  private:
   struct Drive {
@@ -113,7 +133,9 @@ class Cia402Bus final : public hal::JointBus {
   /// Takes in what arrived late — waiting, up to the feedback budget, for the answers the last
   /// SYNC is still owed — then sends SYNC.
   void begin_cycle() noexcept;
-  bool collect(hal::Clock::time_point deadline) noexcept;  ///< true when every drive answered
+  /// true when every drive answered. Returns at the deadline even while frames keep coming.
+  bool collect(hal::Clock::time_point deadline) noexcept;
+  bool all_answered() const noexcept;
   /// RPDO1 to every drive; torque zero when torque_nm is null.
   hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
@@ -129,6 +151,7 @@ class Cia402Bus final : public hal::JointBus {
   std::vector<Drive> drives_;
   ErrorFrame bus_errors_{};
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
+  std::uint64_t foreign_frames_ = 0;
   TxStatus sync_status_ = TxStatus::sent;
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
   std::optional<hal::DriveStop> halt_;

@@ -1,6 +1,7 @@
 #include "config/daemon_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -55,7 +56,16 @@ SimBackendSettings read_sim(YamlMap m) {
 CanBackendSettings read_can(YamlMap m) {
   CanBackendSettings c;
   c.interface = m.string("interface");
-  if (c.interface.empty() || c.interface.size() > 15) m.fail("interface", "expected an interface name of 1 to 15 characters");
+  // The kernel's rule for network device names (dev_valid_name), so that a bad name is a config
+  // error here rather than "does not exist" at start-up.
+  const bool valid_interface = !c.interface.empty() && c.interface.size() <= 15 && c.interface != "." &&
+                               c.interface != ".." && std::none_of(c.interface.begin(), c.interface.end(), [](char ch) {
+                                 return ch == '/' || ch == ':' || std::isspace(static_cast<unsigned char>(ch));
+                               });
+  if (!valid_interface)
+    m.fail("interface", "value '" + c.interface +
+                            "' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or "
+                            "whitespace, not '.' or '..'");
   c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
   c.feedback_budget_s = m.number_or("feedback_budget_s", c.feedback_budget_s, {1e-5, 1.0});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
@@ -143,7 +153,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
     joint.name = j.string_or("name", "joint" + std::to_string(i));
-    if (!names.insert(joint.name).second) j.fail("name", "duplicate joint name '" + joint.name + "'");
+    if (!names.insert(joint.name).second)
+      j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
@@ -160,11 +171,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
       joint.drive = read_drive(j.map("drive"));
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
       if (!node_ids.insert(joint.drive.node_id).second)
-        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint");
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
+                            " is already used by another joint; allowed: one joint per drive");
     }
     j.finish();
     c.joints.push_back(joint);
   }
+  check_run_size(to_sim_run(c), root, "joints");
   root.finish();
   return c;
 }

@@ -34,7 +34,8 @@ JointLimits read_limits(YamlMap map) {
   l.min_position_rad = map.number_or("min_position_rad", -JointLimits::kOff, kAngleRange);
   l.max_position_rad = map.number_or("max_position_rad", JointLimits::kOff, kAngleRange);
   if (map.has("min_position_rad") && map.has("max_position_rad") && l.min_position_rad >= l.max_position_rad)
-    map.fail("max_position_rad", "must be above min_position_rad (" + std::to_string(l.min_position_rad) + ")");
+    map.fail("max_position_rad",
+             "must be above min_position_rad; allowed: " + Range{l.min_position_rad, kAngleRange.max, true}.describe());
   l.max_velocity_rad_s = map.number_or("max_velocity_rad_s", JointLimits::kOff, Range::positive());
   l.max_following_error_rad = map.number_or("max_following_error_rad", JointLimits::kOff, Range::positive());
   map.finish();
@@ -71,6 +72,11 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
 TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec& trajectory,
                                      const PendulumParams& model, const JointLimits& limits, double control_period_s,
                                      HoldCompensation compensation) {
+  if (trajectory_ticks(trajectory, control_period_s) > kMaxRunSamples) {
+    TorqueFeasibility unchecked;  // too long to tabulate: check_run_size rejects the whole run
+    unchecked.spec = trajectory;
+    return unchecked;
+  }
   TorqueFeasibility f = check_torque_feasibility(trajectory, model, limits, control_period_s, compensation);
   if (f.accepted()) return f;
   char budget[200];
@@ -83,6 +89,20 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                                  : "; no duration fits: the limit is below the torque that holds the path against gravity";
   YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
   copy.map("limits").fail("max_torque_nm", budget + remedy);
+}
+
+void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key) {
+  const std::size_t ticks = run_ticks(run);
+  if (ticks * run.joints.size() <= kMaxRunSamples) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "the run is %zu ticks (%.6g s at %g s) x %zu joint(s) = %.3g trajectory samples; allowed: at most "
+                "%zu (precomputed at start-up, %zu bytes each): shorten the moves or hold_s, or lengthen "
+                "control_period_s",
+                ticks, static_cast<double>(ticks) * run.control_period_s, run.control_period_s, run.joints.size(),
+                static_cast<double>(ticks) * static_cast<double>(run.joints.size()), kMaxRunSamples,
+                sizeof(TrajectorySample));
+  map.fail(key, text);
 }
 
 std::vector<std::string> controller_mode_names() { return {"feedback", "feedforward", "combined"}; }

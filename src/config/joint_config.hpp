@@ -7,6 +7,7 @@
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "model/pendulum.hpp"
+#include "sim/simulator.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {
@@ -29,6 +30,9 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s);
 TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec& trajectory,
                                      const PendulumParams& model, const JointLimits& limits, double control_period_s,
                                      HoldCompensation compensation);
+
+/// Rejects a run of more than kMaxRunSamples ticks × joints, at `key` of `map` (the joints list).
+void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
 std::vector<std::string> controller_mode_names();
