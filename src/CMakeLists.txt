@@ -12,6 +12,7 @@ add_library(jointd_core
   safety/fault.cpp
   config/yaml_reader.cpp
   config/joint_config.cpp
+  config/service_config.cpp
   config/simulation_config.cpp
   config/daemon_config.cpp
   sim/lockstep_plant.cpp
@@ -31,11 +32,20 @@ add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
                       PRIVATE jointd_warnings)
 
+add_subdirectory(service)
+
+# jointctl's logic (command line, printing), apart from its main so that tests can run it.
+add_library(jointd_ctl ctl/jointctl.cpp)
+target_link_libraries(jointd_ctl PUBLIC jointd_service PRIVATE CLI11::CLI11 jointd_warnings)
+
+add_executable(jointctl app/jointctl_main.cpp)
+target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)
+
 add_executable(jointsim app/jointsim_main.cpp)
 target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
 
 add_executable(jointd app/jointd_main.cpp)
 target_link_libraries(jointd PRIVATE jointd_daemon CLI11::CLI11 jointd_warnings)
 
-install(TARGETS jointd jointsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS jointd jointsim jointctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

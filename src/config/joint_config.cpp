@@ -5,8 +5,7 @@
 namespace jointd {
 
 namespace {
-// Positions are angles of one joint: several turns either way is already far outside any arm.
-const Range kAngleRange{-100.0, 100.0};
+const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
 }  // namespace
 
 PendulumParams read_pendulum(YamlMap map) {
@@ -48,18 +47,19 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   t.filter_cutoff_hz = map.number_or("filter_cutoff_hz", 30.0, {0.0, nyquist_hz, true, true});
   YamlList moves = map.list("moves");
   if (moves.size() == 0) moves.fail("a trajectory needs at least one move");
-  for (std::size_t i = 0; i < moves.size(); ++i) {
-    YamlMap m = moves.map(i);
-    MoveSpec move;
-    move.target_rad = m.number("target_rad", kAngleRange);
-    move.duration_s = m.number("duration_s", {control_period_s, 1e6, false, false});
-    move.start_delay_s = m.number_or("start_delay_s", move.duration_s / 2.0, {0.0, 1e6});
-    move.dwell_s = m.number_or("dwell_s", 0.0, {0.0, 1e6});
-    m.finish();
-    t.moves.push_back(move);
-  }
+  for (std::size_t i = 0; i < moves.size(); ++i) t.moves.push_back(read_move(moves.map(i), control_period_s));
   map.finish();
   return t;
+}
+
+MoveSpec read_move(YamlMap m, double control_period_s) {
+  MoveSpec move;
+  move.target_rad = m.number("target_rad", kAngleRange);
+  move.duration_s = m.number("duration_s", {control_period_s, 1e6, false, false});
+  move.start_delay_s = m.number_or("start_delay_s", move.duration_s / 2.0, {0.0, 1e6});
+  move.dwell_s = m.number_or("dwell_s", 0.0, {0.0, 1e6});
+  m.finish();
+  return move;
 }
 
 std::vector<std::string> controller_mode_names() { return {"feedback", "feedforward", "combined"}; }

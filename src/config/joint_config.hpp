@@ -10,6 +10,10 @@
 
 namespace jointd {
 
+/// Positions are angles of one joint: several turns either way is already far outside any arm.
+/// Every target, initial position and soft limit is within ±this.
+inline constexpr double kMaxAngleRad = 100.0;
+
 /// {inertia_kgm2 > 0, damping_nms ≥ 0, gravity_torque_nm ≥ 0}
 PendulumParams read_pendulum(YamlMap map);
 /// {kp_nm_per_rad ≥ 0, kd_nms_per_rad ≥ 0}
@@ -20,6 +24,8 @@ JointLimits read_limits(YamlMap map);
 /// {initial_position_rad, filter_cutoff_hz, moves: [{target_rad, duration_s, start_delay_s, dwell_s}]}
 /// control_period_s is needed to reject a trajectory shorter than one tick.
 TrajectorySpec read_trajectory(YamlMap map, double control_period_s);
+/// {target_rad in [-100, 100], duration_s ≥ control_period_s, start_delay_s (default duration_s/2), dwell_s}
+MoveSpec read_move(YamlMap map, double control_period_s);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
 std::vector<std::string> controller_mode_names();
