@@ -232,8 +232,8 @@ void ControlServer::read_from(Client& c) {
   if (!c.closing && !c.dropped && c.in.size() > kMaxRequestBytes) {
     counters_.bad_requests.fetch_add(1, std::memory_order_relaxed);
     close_after(c, error_reply(std::nullopt, {ErrorCode::line_too_long,
-                                              "a line of more than " + std::to_string(kMaxRequestBytes) +
-                                                  " bytes; allowed: at most that many bytes per line"}));
+                                              "a line of more than " + std::to_string(kMaxRequestBytes) + " bytes; allowed: at most " +
+                                                  std::to_string(kMaxRequestBytes) + " bytes per line"}));
   }
 }
 

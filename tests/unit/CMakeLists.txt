@@ -53,3 +53,11 @@ set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
 
 add_subdirectory(can)
 add_subdirectory(simdrive)
+
+jointd_unit_test(service_tests
+  SOURCES
+    service/protocol_test.cpp
+    service/control_server_test.cpp
+    service/jointctl_test.cpp
+    config/service_config_test.cpp
+  LIBS jointd_service jointd_ctl)

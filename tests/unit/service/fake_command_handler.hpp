@@ -1,0 +1,86 @@
+#pragma once
+// A CommandHandler standing in for the daemon: one joint pair at rest, moves that never end
+// unless the test says so, the move_while_moving policy, and a record of every call.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "config/service_config.hpp"
+#include "service/command_handler.hpp"
+
+namespace jointd::test {
+
+class FakeCommandHandler : public service::CommandHandler {
+ public:
+  explicit FakeCommandHandler(MoveWhileMoving policy = MoveWhileMoving::refuse) : policy_(policy) {}
+
+  std::vector<std::string> calls;          ///< command names, in call order
+  std::vector<service::MoveCommand> moves;  ///< every move passed in, accepted or not
+  bool moving = false;
+  bool faulted = false;
+  bool throw_on_status = false;
+  int queued = 0;
+  int next_move_id = 1;
+
+  service::CommandResult status() override {
+    calls.push_back("status");
+    if (throw_on_status) throw std::runtime_error("snapshot unavailable");
+    nlohmann::json move = nullptr;
+    if (moving) move = {{"move_id", next_move_id - 1}, {"progress", 42.0}, {"elapsed_s", 0.42}, {"duration_s", 1.0},
+                        {"queued", queued}};
+    nlohmann::json fault = nullptr;
+    if (faulted) fault = {{"kind", "following_error"}, {"joint", "shoulder"}, {"message", "|θ − θ_d| 0.2 rad > 0.1 rad"}};
+    return nlohmann::json{{"state", faulted ? "faulted" : moving ? "moving" : "holding"},
+                          {"fault", fault},
+                          {"move", move},
+                          {"joints",
+                           {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}},
+                            {{"name", "elbow"}, {"position_rad", -0.25}, {"velocity_rad_s", 0.0}, {"torque_nm", -0.25}}}},
+                          {"loop", {{"cycles", 1234}, {"overruns", 0}, {"missed_periods", 0}}}};
+  }
+
+  service::CommandResult move(const service::MoveCommand& m) override {
+    calls.push_back("move");
+    moves.push_back(m);
+    if (faulted) return service::ProtocolError{service::ErrorCode::not_permitted, "faulted: send fault-reset first"};
+    for (const auto& j : m.joints)
+      if (j.joint >= 2) return service::ProtocolError{service::ErrorCode::rejected, "joints[0].joint: allowed: 0 to 1"};
+    if (!m.trajectory.empty() && m.trajectory != "wave")
+      return service::ProtocolError{service::ErrorCode::rejected, "no trajectory '" + m.trajectory + "'; allowed: wave"};
+    if (moving && policy_ == MoveWhileMoving::refuse)
+      return service::ProtocolError{service::ErrorCode::busy, "a move is running (move_while_moving: refuse)"};
+    const bool queue = moving;
+    if (queue) ++queued;
+    moving = true;
+    return nlohmann::json{{"move_id", next_move_id++}, {"queued", queue}, {"duration_s", 1.0}};
+  }
+
+  service::CommandResult stop() override {
+    calls.push_back("stop");
+    moving = false;
+    queued = 0;
+    return nlohmann::json{{"state", "stopping"}};
+  }
+  service::CommandResult estop() override {
+    calls.push_back("estop");
+    moving = false;
+    faulted = true;
+    return nlohmann::json{{"state", "faulted"}};
+  }
+  service::CommandResult fault_reset() override {
+    calls.push_back("fault-reset");
+    if (!faulted) return service::ProtocolError{service::ErrorCode::not_permitted, "no active fault"};
+    faulted = false;
+    return nlohmann::json{{"state", "holding"}};
+  }
+  service::CommandResult stats() override {
+    calls.push_back("stats");
+    return nlohmann::json{{"cycles", 1234}, {"overruns", 0}, {"e_max_rad", 1e-3}};
+  }
+
+ private:
+  MoveWhileMoving policy_;
+};
+
+}  // namespace jointd::test
