@@ -52,9 +52,36 @@ if(JOINTD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The service: unit, its user, the CPU-latency udev rule, and the example config (never
-# overwritten by packaging, see issue 7). With CMAKE_INSTALL_PREFIX=/usr, SYSCONFDIR is /etc.
+# The service: unit, its user, the CPU-latency udev rule, and the example config. The config
+# goes where the unit's ExecStart looks for it, /etc/jointd, whatever the prefix (a relative
+# SYSCONFDIR would put it in /usr/etc); the .deb marks it a conffile (packaging/conffiles).
+set(JOINTD_CONFIG_DIR /etc/jointd CACHE PATH "Where the example config is installed (jointd.service reads /etc/jointd/jointd.yaml)")
 install(FILES systemd/jointd.service DESTINATION lib/systemd/system)
 install(FILES systemd/jointd.sysusers DESTINATION lib/sysusers.d RENAME jointd.conf)
 install(FILES systemd/60-jointd-cpu-dma-latency.rules DESTINATION lib/udev/rules.d)
-install(FILES config/jointd.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/jointd)
+install(FILES config/jointd.yaml DESTINATION ${JOINTD_CONFIG_DIR})
+
+# The .deb: `cpack -G DEB` in the build tree (scripts/check-package builds and checks it).
+# Installed under /usr whatever CMAKE_INSTALL_PREFIX is: the unit names /usr/bin/jointd.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME jointd)
+set(CPACK_PACKAGE_VENDOR "jointd")
+set(CPACK_PACKAGE_CONTACT "jointd maintainers <jointd@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control loop for robot-arm joints (CiA 402 over SocketCAN)")
+set(CPACK_PACKAGE_DESCRIPTION "jointd makes robot-arm joints follow trajectories: inverse-dynamics feedforward plus PD
+ feedback on a fixed-rate SCHED_FIFO loop, torque to CANopen CiA 402 drives over SocketCAN, or to an
+ in-process simulated plant. Includes jointctl (the service's command line), jointsim (the offline
+ simulator) and jointd-simdrive (a simulated drive on a CAN interface).")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# RelWithDebInfo binaries carry their debug info; the package does not.
+set(CPACK_STRIP_FILES ON)
+# systemd-sysusers (postinst) and the unit; without systemd the binaries still run.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS systemd)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+    ${PROJECT_SOURCE_DIR}/packaging/conffiles ${PROJECT_SOURCE_DIR}/packaging/postinst
+    ${PROJECT_SOURCE_DIR}/packaging/prerm ${PROJECT_SOURCE_DIR}/packaging/postrm)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)

@@ -12,3 +12,7 @@ target_link_libraries(bench_tick PRIVATE jointd_hal benchmark::benchmark benchma
 add_executable(bench_can can_bench.cpp)
 target_link_libraries(bench_can PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark
                       benchmark::benchmark_main jointd_warnings)
+
+# Not Google Benchmark: a server thread under a flood, real sockets, a few seconds (docs/performance.md).
+add_executable(bench_service_flood service_flood.cpp)
+target_link_libraries(bench_service_flood PRIVATE jointd_service spdlog::spdlog jointd_warnings)
