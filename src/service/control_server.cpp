@@ -200,7 +200,7 @@ void ControlServer::accept_clients() {
       continue;
     }
     counters_.clients_accepted.fetch_add(1, std::memory_order_relaxed);
-    spdlog::info("control socket: client connected ({})", peer_text(fd.get()));
+    spdlog::debug("control socket: client connected ({})", peer_text(fd.get()));
     Client c;
     c.fd = std::move(fd);
     c.last_request = c.refilled = clock_();
