@@ -19,6 +19,10 @@
 // no one outside the owner may connect).
 //
 // Threads: construct, run/serve_once and destroy on one thread; wake() and counters() from any.
+//
+// Wiring (the daemon in service mode): construct the server before the drives are touched —
+// its bind is what refuses a second jointd on the same socket — then run() it on a jthread of
+// its own; request_stop() and join before the handler's state goes away.
 
 #include <atomic>
 #include <chrono>
