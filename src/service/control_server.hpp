@@ -18,7 +18,8 @@
 // Between bind and chmod the socket has the process umask's permissions (the unit's UMask=0027:
 // no one outside the owner may connect).
 //
-// Threads: construct, run/serve_once and destroy on one thread; wake() and counters() from any.
+// Threads: run() or serve_once() on one thread at a time (the server's); construct and destroy it
+// while nothing runs it; wake() and counters() from any thread.
 //
 // Wiring (the daemon in service mode): construct the server before the drives are touched —
 // its bind is what refuses a second jointd on the same socket — then run() it on a jthread of
