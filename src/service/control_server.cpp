@@ -151,6 +151,7 @@ std::chrono::milliseconds ControlServer::next_deadline_in(std::chrono::milliseco
   const auto idle = std::chrono::duration_cast<steady_clock::duration>(std::chrono::duration<double>(settings_.idle_timeout_s));
   auto wait = std::chrono::duration_cast<steady_clock::duration>(cap);
   for (const Client& c : clients_) wait = std::min(wait, (c.closing ? c.closing_since : c.last_request) + idle - now);
+  if (accept_paused_until_ > now) wait = std::min(wait, accept_paused_until_ - now);
   wait = std::max(wait, steady_clock::duration::zero());
   return std::chrono::ceil<std::chrono::milliseconds>(wait);
 }
@@ -159,7 +160,8 @@ void ControlServer::serve_once(std::chrono::milliseconds max_wait) {
   std::vector<pollfd> fds;
   fds.reserve(2 + clients_.size());
   fds.push_back({wake_fd_.get(), POLLIN, 0});
-  fds.push_back({listener_.get(), POLLIN, 0});
+  const bool accepting = clock_() >= accept_paused_until_;
+  fds.push_back({accepting ? listener_.get() : -1, POLLIN, 0});  // poll skips a negative fd
   for (const Client& c : clients_)
     fds.push_back({c.fd.get(), static_cast<short>((c.closing ? 0 : POLLIN) | (c.out.empty() ? 0 : POLLOUT)), 0});
   const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(next_deadline_in(max_wait).count()));
@@ -187,7 +189,12 @@ void ControlServer::accept_clients() {
     UniqueFd fd(::accept4(listener_.get(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
     if (!fd) {
       if (errno == EINTR || errno == ECONNABORTED) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) spdlog::warn("control socket: accept failed: {}", errno_text(errno));
+      if (errno != EAGAIN && errno != EWOULDBLOCK) {
+        // EMFILE and the like: the connection stays queued and the listener readable, so waiting
+        // on it again at once would spin. Retry in a second.
+        spdlog::warn("control socket: accept failed: {}; accepting again in 1 s", errno_text(errno));
+        accept_paused_until_ = clock_() + std::chrono::seconds(1);
+      }
       return;
     }
     if (clients_.size() >= settings_.max_clients) {

@@ -113,6 +113,7 @@ class ControlServer {
   Clock clock_;
   UniqueFd listener_;
   UniqueFd wake_fd_;  // eventfd
+  std::chrono::steady_clock::time_point accept_paused_until_{};  // after accept failed (EMFILE, ...)
   dev_t socket_dev_ = 0;
   ino_t socket_ino_ = 0;
   std::vector<Client> clients_;

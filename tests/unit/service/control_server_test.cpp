@@ -1,5 +1,7 @@
 #include "service/control_server.hpp"
 
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -324,6 +326,32 @@ TEST(ControlServer, StartUpFailuresSayWhatIsWrong) {
   s.socket_path = "/nonexistent-jointd-dir/control.sock";
   EXPECT_THAT([&] { ControlServer server(s, handler); },
               ::testing::ThrowsMessage<ServiceError>(HasSubstr("directory /nonexistent-jointd-dir does not exist")));
+}
+
+TEST(ControlServer, OutOfFileDescriptorsPausesAcceptingInsteadOfSpinning) {
+  ServerFixture f;
+  UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM, 0));  // made before the limit: connect needs no new fd
+  std::vector<UniqueFd> fillers;  // fill every free fd below the client's: accept finds none
+  for (UniqueFd d(::open("/dev/null", O_RDONLY)); d && d.get() < fd.get(); d.reset(::open("/dev/null", O_RDONLY)))
+    fillers.push_back(std::move(d));
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &saved), 0);
+  rlimit tight = saved;
+  tight.rlim_cur = static_cast<rlim_t>(fd.get() + 1);  // no fd above the client's: accept gets EMFILE
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &tight), 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strcpy(addr.sun_path, f.path().c_str());
+  const int connected = ::connect(fd.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  f.pump(1);
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &saved), 0);
+  ASSERT_EQ(connected, 0);
+  EXPECT_EQ(f.server().client_count(), 0u);
+  f.pump();  // paused: the queued connection waits
+  EXPECT_EQ(f.server().client_count(), 0u);
+  f.clock.advance(std::chrono::seconds(1));
+  f.pump();
+  EXPECT_EQ(f.server().client_count(), 1u);
 }
 
 TEST(ControlServer, RunServesOnItsOwnThreadUntilStopped) {
