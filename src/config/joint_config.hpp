@@ -12,6 +12,10 @@
 
 namespace jointd {
 
+/// Positions are angles of one joint: several turns either way is already far outside any arm.
+/// Every target, initial position and soft limit is within ±this.
+inline constexpr double kMaxAngleRad = 100.0;
+
 /// {inertia_kgm2 > 0, damping_nms ≥ 0, gravity_torque_nm ≥ 0}
 PendulumParams read_pendulum(YamlMap map);
 /// {kp_nm_per_rad ≥ 0, kd_nms_per_rad ≥ 0}
@@ -33,6 +37,9 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
 
 /// Rejects a run of more than kMaxRunSamples ticks × joints, at `key` of `map` (the joints list).
 void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key);
+
+/// {target_rad in [-100, 100], duration_s ≥ control_period_s, start_delay_s (default duration_s/2), dwell_s}
+MoveSpec read_move(YamlMap map, double control_period_s);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);
 std::vector<std::string> controller_mode_names();
