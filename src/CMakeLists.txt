@@ -33,12 +33,14 @@ target_compile_definitions(jointd_core PRIVATE
 add_subdirectory(loop)
 
 # The daemon's orchestration: start-up, supervision, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/logging.cpp daemon/flight_recording.cpp)
-target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
-                      PRIVATE jointd_warnings)
-target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
-
 add_subdirectory(service)
+
+# The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
+add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/service_handler.cpp daemon/logging.cpp
+            daemon/flight_recording.cpp)
+target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master jointd_service spdlog::spdlog
+                      PkgConfig::SYSTEMD PRIVATE jointd_warnings)
+target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)

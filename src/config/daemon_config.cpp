@@ -125,6 +125,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
   c.controller = read_controller_mode(root, "controller");
   c.control_period_s = root.number("control_period_s", {1e-4, 0.1});
   c.hold_s = root.number_or("hold_s", 0.0, {0.0, 1e6});
+  c.mode = root.choice_or("mode", "oneshot", {"oneshot", "service"}) == "service" ? DaemonMode::service
+                                                                                : DaemonMode::oneshot;
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
@@ -157,7 +159,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
       j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
     joint.model = read_pendulum(j.map("model"));
     joint.gains = read_gains(j.map("gains"));
-    joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
+    if (c.mode == DaemonMode::oneshot)
+      joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
+    else if (j.has("trajectory"))
+      j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
+                           "service.trajectories (named) or move commands");
+    else
+      joint.trajectory = hold_at(0.0);  // replaced by a hold at the measured position before the first tick
     if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
     if (c.backend == Backend::can && joint.limits.max_torque_nm == JointLimits::kOff)
       j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
@@ -178,6 +186,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
     c.joints.push_back(joint);
   }
   check_run_size(to_sim_run(c), root, "joints");
+  if (c.mode == DaemonMode::service) {
+    std::vector<std::string> joint_names;
+    for (const DaemonJoint& j : c.joints) joint_names.push_back(j.name);
+    if (root.has("service")) c.service = read_service_settings(root.map("service"), joint_names, c.control_period_s);
+  } else if (root.has("service")) {
+    root.fail("service", "only for mode: service");
+  }
   root.finish();
   return c;
 }

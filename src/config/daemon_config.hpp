@@ -7,6 +7,7 @@
 
 #include "config/flight_recorder_config.hpp"
 #include "control/controller.hpp"
+#include "config/service_config.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "model/pendulum.hpp"
@@ -72,6 +73,10 @@ struct DaemonJoint {
 
 enum class Backend { sim, can };
 
+/// oneshot: run the joints' trajectories once and exit. service: enable, hold the measured
+/// position and take commands on the control socket (docs/operating.md).
+enum class DaemonMode { oneshot, service };
+
 struct DaemonConfig {
   std::string path;  ///< the file it was loaded from
   ControllerMode controller = ControllerMode::combined;
@@ -88,6 +93,8 @@ struct DaemonConfig {
   /// `compensation:` the zero-order-hold and delay compensation of the tables and controllers
   /// (delay_ticks defaults to the backend's: sim.delay_ticks, or 1 on CAN).
   HoldCompensation compensation;
+  DaemonMode mode = DaemonMode::oneshot;
+  ServiceSettings service;  ///< mode service only
   std::vector<DaemonJoint> joints;
 
   /// Ticks the loop runs: the longest trajectory plus the hold.

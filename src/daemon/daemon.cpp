@@ -18,6 +18,8 @@
 #include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "daemon/loop_config.hpp"
+#include "daemon/service_handler.hpp"
+#include "service/control_server.hpp"
 #include "loop/control_loop.hpp"
 #include "loop/loop_summary.hpp"
 #include "loop/realtime.hpp"
@@ -146,6 +148,23 @@ std::optional<int> wait_for_stop_signal(std::chrono::milliseconds timeout) {
   return std::nullopt;
 }
 
+// Where the joints are now, after enabling: fresh feedback of every joint, or throws.
+JointArray<hal::JointFeedback> measure(hal::JointBus& bus, const LoopSetup& setup) {
+  JointArray<hal::JointFeedback> now(bus.joint_count());
+  if (bus.read(hal::Clock::now() + setup.feedback_budget, now) != hal::IoStatus::ok)
+    throw std::runtime_error("no fresh feedback from the enabled drives");
+  return now;
+}
+
+// Service mode: every joint held where it is.
+std::vector<TrajectoryTable> hold_tables(const DaemonConfig& config, const JointArray<hal::JointFeedback>& now) {
+  std::vector<TrajectoryTable> tables;
+  for (std::size_t j = 0; j < config.joints.size(); ++j)
+    tables.emplace_back(hold_at(now[j].state.position_rad), config.joints[j].model, config.control_period_s,
+                        config.compensation);
+  return tables;
+}
+
 }  // namespace
 
 void block_stop_signals() {
@@ -226,14 +245,25 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   });
   for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
   spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
+  const bool service_mode = config.mode == DaemonMode::service;
+  std::optional<ServiceHandler> handler;
+  std::optional<service::ControlServer> server;
+  if (service_mode) {  // bound before the drives are touched: a second jointd stops here
+    handler.emplace(config, loop, writer, thread.report().sched_policy);
+    server.emplace(config.service, *handler);
+    spdlog::info("service mode: commands on {}", server->socket_path());
+  }
   try {
     bus->activate();
+    if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
   } catch (...) {
     enable_failed.store(true, std::memory_order_release);
     enabled.count_down();
     throw;
   }
   enabled.count_down();
+  std::jthread server_thread;
+  if (server) server_thread = std::jthread([&](std::stop_token st) { server->run(st); });
 
   std::optional<WatchdogSupervisor> watchdog;
   if (const auto interval = notifier.watchdog_interval())
@@ -251,6 +281,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
         stop_signalled = true;
         thread.request_stop();
       }
+      if (handler) handler->pump();
       if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
         notifier.ready();
         ready_sent = true;
@@ -261,25 +292,48 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
                         std::to_string(loop.overruns()));
       }
     }
-    if (enable_failed.load(std::memory_order_acquire) || !outcome.fault ||
-        exit_code(outcome.fault->kind) == kExitOk || stop_signalled || retries_left == 0)
-      break;
-    --retries_left;
-    spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",
-                 describe(outcome, names), config.faults.auto_retries - retries_left, config.faults.auto_retries);
-    try {
-      bus->deactivate();  // confirms the halt
-      if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
-      bus->activate();
-      // Where the joints are now: they were not held while the drives were off.
-      JointArray<hal::JointFeedback> now(bus->joint_count());
-      if (bus->read(hal::Clock::now() + setup.feedback_budget, now) != hal::IoStatus::ok)
-        throw std::runtime_error("no fresh feedback from the re-enabled drives");
-      const double elapsed_s = static_cast<double>(loop.last_sample()) * config.control_period_s;
-      loop.resume(make_resume_tables(config, elapsed_s, now));
-    } catch (const std::exception& e) {
-      spdlog::error("automatic retry failed: {}", e.what());
-      break;
+    if (enable_failed.load(std::memory_order_acquire) || !outcome.fault || stop_signalled) break;
+    if (service_mode) {
+      // Halted: the drives are stopped; wait for an operator's fault-reset (or SIGTERM). The loop
+      // is not ticking, on purpose: keep the watchdog fed from here.
+      handler->set_faulted(outcome);
+      spdlog::warn("{}: drives halted; waiting for fault-reset", describe(outcome, names));
+      notifier.status("faulted: " + describe(outcome, names));
+      bool reset = false;
+      while (!reset && !stop_signalled) {
+        if (wait_for_stop_signal(kSupervisePeriod)) stop_signalled = true;
+        heartbeat.beat();
+        if (handler->take_fault_reset()) {
+          try {
+            bus->deactivate();
+            bus->activate();
+            loop.resume(hold_tables(config, measure(*bus, setup)));
+            reset = true;
+          } catch (const std::exception& e) {
+            spdlog::error("fault-reset failed: {}", e.what());
+          }
+        }
+      }
+      if (!reset) break;
+      spdlog::info("fault reset: drives enabled, holding the measured position");
+      handler->set_running();
+    } else {
+      if (exit_code(outcome.fault->kind) == kExitOk || retries_left == 0) break;
+      --retries_left;
+      spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",
+                   describe(outcome, names), config.faults.auto_retries - retries_left, config.faults.auto_retries);
+      try {
+        bus->deactivate();  // confirms the halt
+        if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
+        bus->activate();
+        // Where the joints are now: they were not held while the drives were off.
+        const JointArray<hal::JointFeedback> now = measure(*bus, setup);
+        const double elapsed_s = static_cast<double>(loop.last_sample()) * config.control_period_s;
+        loop.resume(make_resume_tables(config, elapsed_s, now));
+      } catch (const std::exception& e) {
+        spdlog::error("automatic retry failed: {}", e.what());
+        break;
+      }
     }
     loop_done.store(false, std::memory_order_release);
     resume.store(true, std::memory_order_release);
@@ -288,6 +342,11 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   resume.store(false, std::memory_order_release);
   next_run.release();
   thread.join();
+  if (server_thread.joinable()) {
+    server_thread.request_stop();
+    server->wake();
+    server_thread.join();
+  }
   watchdog.reset();
   bus->deactivate();  // at once; the guard above covers the paths that throw
   if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());

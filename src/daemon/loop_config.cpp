@@ -33,6 +33,7 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
                    static_cast<std::uint32_t>(config.overrun.max_in_window),
                    static_cast<std::uint32_t>(config.overrun.window_ticks)};
   setup.faults = config.faults;
+  setup.service = config.mode == DaemonMode::service;
   return setup;
 }
 

@@ -50,8 +50,11 @@ constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
 std::string describe(const LoopOutcome& outcome, const std::vector<std::string>& joint_names) {
   if (!outcome.fault) return "completed";
   const DetectedFault& f = *outcome.fault;
-  if (f.kind == FaultKind::stop_requested)
-    return "stop requested at tick " + std::to_string(f.tick) + ": " + std::string(to_string(f.reaction));
+  if (exit_code(f.kind) == kExitOk) {  // asked for: no joint is at fault
+    std::string what(to_string(f.kind));
+    std::replace(what.begin(), what.end(), '_', ' ');
+    return what + " at tick " + std::to_string(f.tick) + ": " + std::string(to_string(f.reaction));
+  }
   const std::string joint = f.joint < joint_names.size() ? joint_names[f.joint] : std::to_string(f.joint);
   return std::string(to_string(f.kind)) + " on joint " + joint + " at tick " + std::to_string(f.tick) + ": " +
          std::string(to_string(f.reaction));
@@ -92,6 +95,8 @@ void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
   run_samples_ = setup_.service ? kForever : longest(joints_) + setup_.hold_ticks;
   sample_ = 0;
   ramp_in_ = true;
+  ramp_in_tick_ = 0;
+  estop_.store(false, std::memory_order_release);  // asked for while halted: nothing to stop
   overrun_policy_.reset();
 }
 
@@ -193,7 +198,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
   while (true) {
     const TimerTick wake = timer_.wait();
     const MonotonicClock::time_point start = MonotonicClock::now();
-    if (phase_ == Phase::tracking) take_offer();
+    if (phase_ == Phase::tracking && !ramp_in_) take_offer();  // a move waits for the torque ramp-in
     const hal::IoStatus read_status = bus_.read(start + setup_.feedback_budget, feedback_);
 
     sample_out_.tick = tick_;
@@ -205,7 +210,8 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     sample_out_.plan_sample = static_cast<std::uint32_t>(sample_);
     sample_out_.plan_samples = static_cast<std::uint32_t>(active_ ? longest(active_->tables) : longest(joints_));
     const double ramp = static_cast<double>(ramp_tick_ + 1) / ramp_ticks_;
-    const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(sample_ + 1) / ramp_ticks_) : 1.0;
+    const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(++ramp_in_tick_) / ramp_ticks_) : 1.0;
+    if (ramp_in >= 1.0) ramp_in_ = false;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       LoopJoint& joint = joints_[j];
       const JointState& measured = feedback_[j].state;

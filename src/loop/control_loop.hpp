@@ -128,7 +128,8 @@ class ControlLoop {
   /// starts from zero, what the re-enabled drives apply, through the ramp of a controlled stop.
   void resume(std::vector<TrajectoryTable> tables);
 
-  /// Hands the running loop a plan, taken at the next tick boundary (the old one is freed here,
+  /// Hands the running loop a plan, taken at the next tick boundary once the torque ramp-in after
+  /// resume() is over (the old one is freed here,
   /// on the caller's thread, at a later offer). False, and the plan untaken, when the previous
   /// offer has not been taken yet. Not real-time; one calling thread.
   bool offer(std::unique_ptr<LoopPlan>& plan);
@@ -186,6 +187,7 @@ class ControlLoop {
   Phase phase_ = Phase::tracking;
   std::uint32_t ramp_tick_ = 0;
   bool ramp_in_ = false;          ///< after resume(): the torque ramps up from zero
+  std::uint32_t ramp_in_tick_ = 0;
   std::optional<DetectedFault> fault_;
   JointArray<hal::JointFeedback> feedback_;
   JointArray<hal::JointFeedback> previous_feedback_;

@@ -50,7 +50,9 @@ void TelemetryWriter::finish() {
 void TelemetryWriter::drain() {
   const auto handle_event = [this](const LoopEvent& e) { handle(e); };
   events_.drain(handle_event);
+  std::optional<TelemetrySample> last;
   telemetry_.drain([&](const TelemetrySample& s) {
+    last = s;
     // Seeing this sample makes visible every event the loop pushed before it: handled first, a
     // fault reaches the flight recorder before any sample of a later tick.
     events_.drain(handle_event);
@@ -58,6 +60,15 @@ void TelemetryWriter::drain() {
     if (csv_) write_telemetry_csv_rows(csv_, s);
     if (recorder_) report(recorder_->record(s));
   });
+  if (last) {
+    const std::lock_guard lock(latest_mutex_);
+    latest_ = last;
+  }
+}
+
+std::optional<TelemetrySample> TelemetryWriter::latest() const {
+  const std::lock_guard lock(latest_mutex_);
+  return latest_;
 }
 
 void TelemetryWriter::handle(const LoopEvent& event) {

@@ -8,6 +8,8 @@
 
 #include <cstdio>
 #include <functional>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -36,6 +38,8 @@ class TelemetryWriter {
   /// recorder's open window. Idempotent.
   void finish();
   std::uint64_t samples_written() const noexcept { return samples_written_; }
+  /// The last sample drained (at most one poll, ~5 ms, old), if any: for status requests. Any thread.
+  std::optional<TelemetrySample> latest() const;
 
  private:
   void drain();
@@ -49,6 +53,8 @@ class TelemetryWriter {
   FlightRecorder* recorder_;
   RecordHandler on_record_;
   std::uint64_t samples_written_ = 0;
+  mutable std::mutex latest_mutex_;
+  std::optional<TelemetrySample> latest_;
   std::jthread thread_;
 };
 

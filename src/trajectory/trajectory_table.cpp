@@ -36,6 +36,10 @@ std::vector<InputEvent> input_events(const TrajectorySpec& spec) {
 
 }  // namespace
 
+TrajectorySpec hold_at(double position_rad) {
+  return TrajectorySpec{position_rad, 30.0, {MoveSpec{position_rad, 0.1, 0.0, 0.0}}};
+}
+
 TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad) {
   TrajectorySpec resumed = spec;
   resumed.initial_position_rad = position_rad;

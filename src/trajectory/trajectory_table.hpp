@@ -65,6 +65,9 @@ struct HoldCompensation {
   int delay_ticks = 0;  ///< d: the torque computed at tick k acts over [t_{k+d}, t_{k+d+1})
 };
 
+/// A trajectory that stays at position_rad (a table of 0.1 s, held after its end).
+TrajectorySpec hold_at(double position_rad);
+
 /// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period).
 std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept;
 

@@ -8,6 +8,16 @@ add_dependencies(daemon_tests jointd jointsim)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 
+# jointd in service mode over its control socket.
+add_executable(service_process_tests jointd_service_test.cpp)
+target_link_libraries(service_process_tests PRIVATE jointd_service GTest::gtest GTest::gmock GTest::gtest_main
+                      jointd_warnings)
+target_include_directories(service_process_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(service_process_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>")
+add_dependencies(service_process_tests jointd)
+gtest_discover_tests(service_process_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+
 # The bad-config corpus (tests/data/bad-configs) against jointd, jointsim and jointd-simdrive.
 add_executable(bad_config_tests bad_configs_test.cpp)
 target_link_libraries(bad_config_tests PRIVATE GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)

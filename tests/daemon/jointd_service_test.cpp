@@ -1,0 +1,188 @@
+// jointd in service mode as a process, over its real control socket (docs/operating.md): status,
+// a move and its completion within tolerance, a queued move, stop, estop and fault-reset, an
+// injected fault (a following error) and its reset, two clients at once, a bad request.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <thread>
+
+#include "daemon/run_process.hpp"
+#include "service/control_client.hpp"
+#include "support/temp_file.hpp"
+
+namespace jointd {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+using service::ControlClient;
+
+// One socket per jointd started: a killed one may leave its file behind.
+int instance = 0;
+std::string socket_path() {
+  return "/tmp/jointd-svc-test-" + std::to_string(::getpid()) + "-" + std::to_string(instance) + ".sock";
+}
+
+std::string service_config(const std::string& limits, const std::string& plant) {
+  return R"(controller: combined
+control_period_s: 0.001
+mode: service
+realtime: {policy: ignore}
+overrun: {max_consecutive: 0, max_in_window: 0}
+backend: sim
+sim: {delay_ticks: 1, plant_substeps: 2}
+compensation: {delay_ticks: 1}
+flight_recorder: {directory: ""}
+faults: {controlled_stop_s: 0.2}
+service:
+  socket_path: )" + socket_path() + R"(
+  move_while_moving: queue
+  trajectories:
+    - name: up
+      joints: [{joint: shoulder, moves: [{target_rad: 0.8, duration_s: 0.8, start_delay_s: 0.0}]}]
+joints:
+  - name: shoulder
+    plant: )" + plant + R"(
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    limits: )" + limits + "\n";
+}
+
+struct Service {
+  explicit Service(const std::string& limits = "{max_torque_nm: 20.0, min_position_rad: -1.0, max_position_rad: 1.2}",
+                   const std::string& plant = "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}")
+      : config("service.yaml", (++instance, service_config(limits, plant))),
+        jointd(JOINTD_EXE, {"--config", config.path()}) {
+    for (int i = 0; i < 500 && ::access(socket_path().c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
+  }
+  nlohmann::json ask(ControlClient& c, service::Command cmd) { return c.request(cmd); }
+  // Polls status until `state`, up to `within`.
+  nlohmann::json wait_for(ControlClient& c, const std::string& state, std::chrono::milliseconds within = 5s) {
+    nlohmann::json s;
+    const auto until = std::chrono::steady_clock::now() + within;
+    do {
+      s = c.request(service::StatusCommand{});
+      if (s["state"] == state) return s;
+      std::this_thread::sleep_for(100ms);  // 10 Hz, as jointctl watch: within the rate limit
+    } while (std::chrono::steady_clock::now() < until);
+    return s;
+  }
+  test::TempFile config;
+  test::ChildProcess jointd;
+};
+
+service::MoveCommand inline_move(double to_rad, double in_s) {
+  service::MoveCommand m;
+  m.joints.push_back({0, to_rad, in_s});
+  return m;
+}
+
+TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
+  Service svc;
+  ControlClient c(socket_path());
+  nlohmann::json s = svc.wait_for(c, "holding");
+  ASSERT_EQ(s["state"], "holding") << svc.jointd.err();
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.0, 1e-6);
+  const nlohmann::json m = c.request(inline_move(0.5, 0.5));
+  ASSERT_TRUE(m["ok"]) << m.dump();
+  EXPECT_EQ(m["queued"], false);
+  EXPECT_EQ(svc.wait_for(c, "moving", 1s)["state"], "moving");
+  s = svc.wait_for(c, "holding");
+  // The compensated controller tracks to ~1e-6 rad: the target is reached to far better than 1e-3.
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.5, 1e-3);
+  svc.jointd.signal(SIGTERM);
+  EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
+}
+
+TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
+  Service svc;
+  ControlClient a(socket_path()), b(socket_path());
+  ASSERT_EQ(svc.wait_for(a, "holding")["state"], "holding");
+  ASSERT_TRUE(a.request(inline_move(-0.3, 0.4))["ok"]);
+  service::MoveCommand up;
+  up.trajectory = "up";
+  const nlohmann::json q = b.request(up);
+  ASSERT_TRUE(q["ok"]) << q.dump();
+  EXPECT_EQ(q["queued"], true);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(b.request(service::StatusCommand{})["move"]["queued"], 1);
+  std::this_thread::sleep_for(600ms);  // the first is done; the queued one starts
+  EXPECT_EQ(svc.wait_for(a, "moving")["move"]["trajectory"], "up");
+  const nlohmann::json s = svc.wait_for(a, "holding");
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.8, 1e-3);
+}
+
+TEST(JointdService, RefusesMovesBeyondTheLimitsOrTheTorque) {
+  Service svc;
+  ControlClient c(socket_path());
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  nlohmann::json r = c.request(inline_move(1.4, 1.0));  // above max_position_rad 1.2
+  EXPECT_EQ(r["ok"], false);
+  EXPECT_EQ(r["error"], "rejected");
+  EXPECT_THAT(r["message"].get<std::string>(), HasSubstr("soft limits"));
+  r = c.request(inline_move(1.0, 0.05));  // 1 rad in 50 ms needs far more than 20 N·m
+  EXPECT_EQ(r["error"], "rejected");
+  EXPECT_THAT(r["message"].get<std::string>(), HasSubstr("N·m"));
+  service::MoveCommand unknown;
+  unknown.trajectory = "nowhere";
+  EXPECT_EQ(c.request(unknown)["error"], "rejected");
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "holding");  // nothing moved
+}
+
+TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
+  Service svc;
+  ControlClient c(socket_path());
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(c.request(service::StopCommand{})["state"], "stopping");
+  nlohmann::json s = svc.wait_for(c, "holding");
+  const double held = s["joints"][0]["position_rad"].get<double>();
+  EXPECT_GT(held, 0.0);
+  EXPECT_LT(held, 1.0);  // stopped short of the target
+  const nlohmann::json e = c.request(service::EstopCommand{});
+  EXPECT_EQ(e["state"], "faulted");
+  EXPECT_EQ(e["reaction"], "quick_stop");
+  s = svc.wait_for(c, "faulted");
+  EXPECT_EQ(s["fault"]["kind"], "emergency_stop");
+  EXPECT_EQ(c.request(inline_move(0.0, 1.0))["error"], "not_permitted");
+  EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
+  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
+}
+
+TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
+  // The arm is not what the model says: three times its gravity torque. Holding at 0 rad is
+  // fine (no gravity there); moving up, the PD falls behind by more than the 0.01 rad allowed.
+  Service svc("{max_torque_nm: 20.0, max_following_error_rad: 0.01}",
+              "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 3.0}");
+  ControlClient c(socket_path());
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  ASSERT_TRUE(c.request(inline_move(0.5, 1.0))["ok"]) << svc.jointd.err();
+  const nlohmann::json s = svc.wait_for(c, "faulted", 6s);
+  ASSERT_EQ(s["state"], "faulted") << svc.jointd.err();
+  EXPECT_EQ(s["fault"]["kind"], "following_error");
+  EXPECT_EQ(s["fault"]["joint"], "shoulder");
+  EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
+  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  svc.jointd.signal(SIGTERM);
+  EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
+}
+
+TEST(JointdService, ABadRequestGetsAnErrorAndTheServiceGoesOn) {
+  Service svc;
+  ControlClient c(socket_path());
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  c.send_raw("{not json\n");
+  EXPECT_EQ(c.read_reply(2s)["error"], "bad_json");
+  c.send_raw("{\"id\": 7, \"cmd\": \"fly\"}\n");
+  const nlohmann::json r = c.read_reply(2s);
+  EXPECT_EQ(r["id"], 7);
+  EXPECT_EQ(r["error"], "unknown_command");
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "holding");
+}
+
+}  // namespace
+}  // namespace jointd
