@@ -6,6 +6,8 @@ add_library(jointd_core
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
   control/controller.cpp
+  control/adaptive_feedforward.cpp
+  control/iterative_learning.cpp
   control/joint_limits.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
@@ -13,10 +15,13 @@ add_library(jointd_core
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/simulation_config.cpp
+  config/adaptation_config.cpp
   config/daemon_config.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
   sim/run_output.cpp
+  sim/learning_run.cpp
+  identification/pendulum_identification.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json

@@ -1,30 +1,70 @@
 // jointsim: runs every scenario × controller of a simulation config offline (no wall clock)
 // and prints the paper's tables, or one JSON document; optionally a CSV and a PNG per run.
+// `jointsim identify CSV` fits the pendulum model to recorded tracking data instead.
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "config/config_error.hpp"
 #include "config/simulation_config.hpp"
+#include "identification/pendulum_identification.hpp"
+#include "sim/learning_run.hpp"
 #include "sim/run_output.hpp"
 #include "sim/simulator.hpp"
+
+namespace {
+
+int identify(const std::string& csv, const std::string& model_out, const jointd::IdentificationOptions& options) {
+  const std::vector<jointd::JointIdentification> joints =
+      jointd::identify_joints(jointd::read_tracking_csv(csv), options);
+  std::cout << jointd::identification_report(joints);
+  if (!model_out.empty()) {
+    std::ofstream out(model_out);
+    out << jointd::model_yaml(joints, csv);
+    if (!out.flush()) throw std::runtime_error("cannot write " + model_out);
+    std::cout << "model written to " << model_out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"jointsim: the paper's experiments on the offline lock-step simulator"};
   std::string config_path, format = "text", out_dir;
-  app.add_option("--config", config_path, "simulation config (YAML), e.g. config/paper.yaml")->required();
+  app.add_option("--config", config_path, "simulation config (YAML), e.g. config/paper.yaml");
   app.add_option("--format", format, "output on stdout")->check(CLI::IsMember({"text", "json"}));
   app.add_option("--out", out_dir, "folder for a CSV and a PNG figure per run");
+
+  CLI::App* ident = app.add_subcommand("identify", "estimate I, b, mgl_e from a tracking CSV (jointsim run or jointd telemetry)");
+  std::string csv_path, model_out;
+  jointd::IdentificationOptions options;
+  int delay = -1;
+  ident->add_option("csv", csv_path, "the CSV: time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, ... u_nm")->required();
+  ident->add_option("--out", model_out, "write the identified model (YAML) here");
+  ident->add_option("--window-ticks", options.window_ticks, "periods each regression row integrates over")
+      ->check(CLI::Range(1, 1000));
+  ident->add_option("--delay-ticks", delay, "command delay of the record (default: found from the data)")
+      ->check(CLI::Range(0, 15));
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*ident) {
+      if (delay >= 0) options.delay_ticks = delay;
+      return identify(csv_path, model_out, options);
+    }
+    if (config_path.empty()) {
+      std::cerr << "jointsim: --config FILE is required (or: jointsim identify CSV)\n" << app.help();
+      return 2;
+    }
     const std::vector<jointd::SimRun> runs = jointd::load_simulation_config(config_path);
     const bool record = !out_dir.empty();
     if (record) std::filesystem::create_directories(out_dir);
     std::vector<jointd::SimResult> results;
     for (const jointd::SimRun& run : runs) {
-      results.push_back(jointd::simulate(run, record));
+      results.push_back(jointd::simulate_run(run, record));
       if (record) {
         const std::filesystem::path stem = std::filesystem::path(out_dir) / jointd::run_file_stem(run);
         jointd::write_run_csv(stem.string() + ".csv", results.back());

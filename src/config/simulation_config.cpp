@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "config/adaptation_config.hpp"
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
@@ -34,12 +35,24 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     base.joints.push_back(joint);
   }
 
+  if (s.has("adaptation")) {
+    base.adaptation = read_adaptation(s.map("adaptation"));
+    for (std::size_t i = 0; i < base.joints.size(); ++i)
+      if (base.adaptation.enabled && !within_bounds(base.adaptation, base.joints[i].model))
+        s.fail("adaptation", "joints[" + std::to_string(i) + "].model must lie within the adaptation's bounds");
+  }
+  if (s.has("learning")) base.learning = read_learning(s.map("learning"), base.control_period_s);
+  if (base.adaptation.enabled && base.learning.enabled())
+    s.fail("learning", "adaptation and learning are exclusive: enable one of them");
+
   YamlList controllers = s.list("controllers");
   if (controllers.size() == 0) controllers.fail("list at least one controller");
   std::vector<SimRun> runs;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     SimRun run = base;
     run.controller = *controller_mode_from_string(controllers.choice(i, controller_mode_names()));
+    if (run.controller == ControllerMode::feedback && (run.adaptation.enabled || run.learning.enabled()))
+      controllers.fail("adaptation and learning act on the feedforward: feedback alone has none");
     runs.push_back(run);
   }
   s.finish();

@@ -6,6 +6,8 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 namespace jointd {
 
@@ -16,5 +18,23 @@ inline constexpr const char* kTrackingCsvColumns =
 void write_tracking_csv_columns(std::FILE* f, double time_s, std::size_t joint, double desired_rad,
                                 double position_rad, double velocity_rad_s, double feedforward_nm,
                                 double feedback_nm, double torque_nm);
+
+/// One row's tracking columns as read back.
+struct TrackingCsvRow {
+  double time_s = 0.0;
+  std::size_t joint = 0;
+  double desired_rad = 0.0;
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+  double error_rad = 0.0;
+  double feedforward_nm = 0.0;
+  double feedback_nm = 0.0;
+  double torque_nm = 0.0;
+};
+
+/// Reads a CSV that starts with the tracking columns, in order (more columns may follow and are
+/// ignored). Throws std::runtime_error naming the file and line: unreadable file, a missing or
+/// misplaced column, a field that is not a finite number.
+std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path);
 
 }  // namespace jointd

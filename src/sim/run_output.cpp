@@ -35,6 +35,18 @@ struct Worst {
   double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0;
 };
 
+// What a run adds to the paper's controller: adaptation, or learning and the repetition shown.
+std::string augmentation_label(const SimRun& run) {
+  if (run.adaptation.enabled) return ", adaptive";
+  if (run.learning.enabled())
+    return ", ILC rep. " + std::to_string(run.learning.repetitions) + "/" + std::to_string(run.learning.repetitions);
+  return "";
+}
+
+nlohmann::json params_json(const PendulumParams& p) {
+  return {{"inertia_kgm2", p.inertia_kgm2}, {"damping_nms", p.damping_nms}, {"gravity_torque_nm", p.gravity_torque_nm}};
+}
+
 Worst worst_of(const SimResult& r) {
   Worst w;
   for (const JointResult& j : r.joints) {
@@ -74,13 +86,14 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
           << " s, control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
           << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
       char head[160];
-      std::snprintf(head, sizeof head, "  %-26s %-13s %-13s %s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
+      std::snprintf(head, sizeof head, "  %-40s %-13s %-13s %s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
                     "Percent error");
       out << head;
     }
     const Worst w = worst_of(results[i]);
     char row[160];
-    std::snprintf(row, sizeof row, "  %-26s %-13.3e %-13.3e %.2f\n", paper_label(run.controller).c_str(), w.e_max_rad,
+    std::snprintf(row, sizeof row, "  %-40s %-13.3e %-13.3e %.2f\n",
+                  (paper_label(run.controller) + augmentation_label(run)).c_str(), w.e_max_rad,
                   w.rmse_rad, w.percent_error);
     out << row;
   }
@@ -101,6 +114,11 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"rmse_rad", jr.metrics.rmse_rad()},
                         {"percent_error", jr.metrics.percent_error(jr.theta_max_rad)},
                         {"theta_max_rad", jr.theta_max_rad}});
+      if (res.adaptive)
+        joints.back()["adaptation"] = {{"final_estimate", params_json(jr.final_estimate)},
+                                       {"fell_back", jr.fell_back},
+                                       {"fallback_time_s", jr.fell_back ? nlohmann::json(jr.fallback_time_s) : nlohmann::json()}};
+      if (run.learning.enabled()) joints.back()["e_max_rad_per_repetition"] = jr.repetition_e_max_rad;
     }
     const SimJoint& first = run.joints.front();
     list.push_back({{"scenario", run.scenario},
@@ -117,6 +135,11 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                     {"rmse_rad", w.rmse_rad},
                     {"percent_error", w.percent_error},
                     {"joints", joints}});
+    if (run.adaptation.enabled) list.back()["adaptation"] = "rls";
+    // A learning run's metrics are its last repetition's.
+    if (run.learning.enabled())
+      list.back()["learning"] = {{"repetitions", run.learning.repetitions},
+                                 {"reported_repetition", run.learning.repetitions}};
   }
   return {{"runs", list}};
 }
@@ -126,12 +149,15 @@ std::string run_file_stem(const SimRun& run) { return run.scenario + "-" + std::
 void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  std::fprintf(f, "%s\n", kTrackingCsvColumns);
+  std::fprintf(f, "%s%s\n", kTrackingCsvColumns,
+               result.adaptive ? ",inertia_hat_kgm2,damping_hat_nms,gravity_torque_hat_nm" : "");
   for (const TickRecord& t : result.ticks)
     for (std::size_t j = 0; j < t.joints.size(); ++j) {
       const JointTick& s = t.joints[j];
       write_tracking_csv_columns(f, t.time_s, j, s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm,
                                  s.feedback_nm, s.torque_nm);
+      if (result.adaptive)
+        std::fprintf(f, ",%.9g,%.9g,%.9g", s.estimate.inertia_kgm2, s.estimate.damping_nms, s.estimate.gravity_torque_nm);
       std::fputc('\n', f);
     }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "control/adaptive_feedforward.hpp"
 #include "control/controller.hpp"
+#include "control/iterative_learning.hpp"
 #include "control/tracking_metrics.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
@@ -33,6 +35,8 @@ struct SimRun {
   int plant_substeps = 10;  ///< RK4 steps per control period
   double hold_s = 0.0;      ///< the run goes on this long after the longest trajectory ends
   std::vector<SimJoint> joints;
+  AdaptationSettings adaptation;  ///< enabled: the feedforward is adaptive (control/adaptive_feedforward.hpp)
+  LearningSettings learning;      ///< enabled: run by simulate_learning (sim/learning_run.hpp)
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
@@ -47,6 +51,7 @@ struct JointTick {
   double feedforward_nm = 0.0;
   double feedback_nm = 0.0;
   double torque_nm = 0.0;
+  PendulumParams estimate{};  ///< adaptive runs: the parameters the feedforward used
 };
 
 struct TickRecord {
@@ -57,15 +62,21 @@ struct TickRecord {
 struct JointResult {
   TrackingMetrics metrics;
   double theta_max_rad = 0.0;  ///< θ_max of the percent error
+  PendulumParams final_estimate{};  ///< adaptive runs: the estimate at the end
+  bool fell_back = false;           ///< adaptive runs: divergence switched it to the nominal model
+  double fallback_time_s = 0.0;     ///< … at this time
+  std::vector<double> repetition_e_max_rad;  ///< learning runs: E_max of repetition 1 … K
 };
 
 struct SimResult {
   double duration_s = 0.0;  ///< last tick's time
   std::vector<JointResult> joints;
   std::vector<TickRecord> ticks;  ///< filled only when asked for
+  bool adaptive = false;          ///< the run's feedforward adapted (JointTick::estimate is set)
 };
 
 /// Runs until the longest joint trajectory ends, plus hold_s. Preconditions: as validated by config loading.
-SimResult simulate(const SimRun& run, bool record_ticks);
+/// `learning`, when given, holds one correction table per joint, added to u_ff.
+SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<IterativeLearning>* learning = nullptr);
 
 }  // namespace jointd

@@ -1,0 +1,98 @@
+#include "control/adaptive_feedforward.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jointd {
+
+AdaptiveFeedforward::AdaptiveFeedforward(const AdaptationSettings& settings, const PendulumParams& nominal,
+                                         double period_s, int delay_ticks) noexcept
+    : settings_(settings),
+      nominal_(to_vector(nominal)),
+      lower_(to_vector(settings.min_params)),
+      upper_(to_vector(settings.max_params)),
+      period_s_(period_s),
+      delay_ticks_(delay_ticks) {
+  reset();
+}
+
+void AdaptiveFeedforward::reset() noexcept {
+  estimate_ = nominal_;
+  covariance_ = settings_.initial_covariance * Eigen::Matrix3d::Identity();
+  mean_sq_error_nm2_ = 0.0;
+  state_ = AdaptationState::adapting;
+  fallback_tick_ = 0;
+  ticks_observed_ = 0;
+  commands_sent_ = 0;
+}
+
+void AdaptiveFeedforward::observe(const JointState& measured) noexcept {
+  const std::uint64_t k = ticks_observed_++;
+  states_[k % kRing] = measured;
+  if (state_ == AdaptationState::fallen_back) return;
+  if (!std::isfinite(measured.position_rad) || !std::isfinite(measured.velocity_rad_s)) {
+    fall_back();
+    return;
+  }
+  const auto w = static_cast<std::uint64_t>(settings_.window_ticks);
+  if (k < w) return;
+  const std::uint64_t first = k - w;
+  auto position = [&](int i) { return states_[(first + i) % kRing].position_rad; };
+  auto velocity = [&](int i) { return states_[(first + i) % kRing].velocity_rad_s; };
+  // Period m acted under the command of tick m − d; before the first command the drive applied 0.
+  auto applied = [&](int i) {
+    const std::int64_t m = static_cast<std::int64_t>(first) + i - delay_ticks_;
+    return m < 0 || static_cast<std::uint64_t>(m) >= commands_sent_ ? 0.0 : commands_nm_[static_cast<std::uint64_t>(m) % kRing];
+  };
+  update(window_row(position, velocity, applied, settings_.window_ticks, period_s_));
+}
+
+void AdaptiveFeedforward::update(const RegressionRow& row) noexcept {
+  const double error_nm = row.torque_nm - row.phi.dot(estimate_);
+  if (!std::isfinite(error_nm)) {
+    fall_back();
+    return;
+  }
+  const double alpha = 1.0 / settings_.prediction_error_window_ticks;
+  mean_sq_error_nm2_ += alpha * (error_nm * error_nm - mean_sq_error_nm2_);
+  if (std::sqrt(mean_sq_error_nm2_) > settings_.max_prediction_error_nm) {
+    fall_back();
+    return;
+  }
+  // Forgetting only while the covariance is small: at rest φ carries no information and P would
+  // otherwise grow as λ⁻ⁿ, so that the first move after a rest would throw the estimate about.
+  const double lambda = covariance_.trace() < settings_.max_covariance_trace ? settings_.forgetting_factor : 1.0;
+  const Eigen::Vector3d p_phi = covariance_ * row.phi;
+  const Eigen::Vector3d gain = p_phi / (lambda + row.phi.dot(p_phi));
+  estimate_ += gain * error_nm;
+  covariance_ = (covariance_ - gain * p_phi.transpose()) / lambda;
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  estimate_ = estimate_.cwiseMax(lower_).cwiseMin(upper_);
+  if (!estimate_.allFinite() || !covariance_.allFinite()) fall_back();
+}
+
+void AdaptiveFeedforward::fall_back() noexcept {
+  state_ = AdaptationState::fallen_back;
+  fallback_tick_ = ticks_observed_ - 1;
+  if (!estimate_.allFinite()) estimate_ = nominal_;
+}
+
+double AdaptiveFeedforward::feedforward_nm(const TrajectoryTable& table, std::size_t k) const noexcept {
+  const std::size_t acts = k + static_cast<std::size_t>(delay_ticks_);
+  const TrajectorySample& a = table.at(acts);
+  const TrajectorySample& b = table.at(acts + 1);
+  const PendulumVector phi =
+      0.5 * (pendulum_regressor(a.position_rad, a.velocity_rad_s, a.acceleration_rad_s2) +
+             pendulum_regressor(b.position_rad, b.velocity_rad_s, b.acceleration_rad_s2));
+  return phi.dot(state_ == AdaptationState::adapting ? estimate_ : nominal_);
+}
+
+void AdaptiveFeedforward::command_sent(double torque_nm) noexcept { commands_nm_[commands_sent_++ % kRing] = torque_nm; }
+
+PendulumParams AdaptiveFeedforward::active_params() const noexcept {
+  return to_params(state_ == AdaptationState::adapting ? estimate_ : nominal_);
+}
+
+double AdaptiveFeedforward::prediction_error_rms_nm() const noexcept { return std::sqrt(mean_sq_error_nm2_); }
+
+}  // namespace jointd
