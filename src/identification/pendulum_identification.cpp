@@ -14,6 +14,8 @@ namespace {
 
 constexpr int kMaxDelayTicks = 15;  // as the simulated drives (sim/lockstep_plant.hpp)
 constexpr double kZ95 = 1.959963984540054;
+// A column whose RMS is below this (rad/s², rad/s, or 1 for sin θ) holds rounding, not motion.
+constexpr double kNoExcitation = 1e-6;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -70,9 +72,9 @@ Fit fit(const Regression& r) {
   // Columns scaled to unit RMS, so that the condition number measures collinearity, not units.
   Eigen::Vector3d scale;
   for (int c = 0; c < 3; ++c) scale[c] = std::sqrt(r.x.col(c).squaredNorm() / static_cast<double>(n));
-  if ((scale.array() <= 0.0).any()) {
+  if ((scale.array() < kNoExcitation).any()) {
     f.degenerate = true;
-    for (int c = 0; c < 3; ++c) f.weakest[c] = scale[c] <= 0.0 ? 1.0 : 0.0;
+    for (int c = 0; c < 3; ++c) f.weakest[c] = scale[c] < kNoExcitation ? 1.0 : 0.0;
     f.condition_number = std::numeric_limits<double>::infinity();
     return f;
   }
@@ -158,9 +160,14 @@ JointIdentification identify_joint(std::span<const TrackingCsvRow> samples, cons
   }
   out.residual_rms_nm = best.residual_rms_nm;
   out.condition_number = best.condition_number;
-  if (!(out.params.inertia_kgm2 > 0.0))
-    throw IdentificationError(who + "the estimated inertia is " + fmt("%g", out.params.inertia_kgm2) +
-                              " kg·m², not positive: the record does not describe this model");
+  // Full rank is not enough when noise alone supplies it: a record that does not accelerate the
+  // joint leaves the inertia — the parameter the feedforward needs most — undetermined.
+  const ParameterEstimate& inertia = out.estimates[0];
+  if (!(inertia.value > 0.0) || inertia.half_width_95 > options.max_relative_inertia_interval * inertia.value)
+    throw IdentificationError(who + "the data do not excite the model: inertia_kgm2 = " + fmt("%.3g", inertia.value) +
+                              " ± " + fmt("%.3g", inertia.half_width_95) +
+                              " (95 %), not determined. The record must accelerate the joint, move it at speed and "
+                              "away from θ = 0 (sin θ), not only hold it");
   return out;
 }
 

@@ -34,6 +34,7 @@ struct IdentificationOptions {
   std::optional<int> delay_ticks;   ///< the command delay; empty: found from the data
   std::size_t min_windows = 30;     ///< fewer rows than this is "too few rows"
   double max_condition_number = 1e3;  ///< of the column-scaled regressor; above: "not exciting"
+  double max_relative_inertia_interval = 0.5;  ///< 95 % half-width / I above this: "not exciting"
 };
 
 struct ParameterEstimate {

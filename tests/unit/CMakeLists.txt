@@ -53,3 +53,11 @@ set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
 
 add_subdirectory(can)
 add_subdirectory(simdrive)
+
+jointd_unit_test(adaptation_tests
+  SOURCES
+    identification/pendulum_identification_test.cpp
+    control/adaptive_feedforward_test.cpp
+    control/iterative_learning_test.cpp
+    sim/adaptation_goal_test.cpp
+  LIBS jointd_core jointd_alloc_counter)

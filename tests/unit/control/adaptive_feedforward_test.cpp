@@ -1,0 +1,109 @@
+#include "control/adaptive_feedforward.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sim/simulator.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace jointd {
+namespace {
+
+const PendulumParams kNominal{1.0, 1.0, 1.0};
+const TrajectorySpec kMove{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.25, 1.0}}};
+
+AdaptationSettings bounded() {
+  AdaptationSettings a;
+  a.enabled = true;
+  a.min_params = {0.5, 0.0, 0.0};
+  a.max_params = {2.0, 3.0, 3.0};
+  return a;
+}
+
+SimRun run_on(const PendulumParams& plant, const AdaptationSettings& adaptation) {
+  SimRun run;
+  run.scenario = "adaptive";
+  run.controller = ControllerMode::combined;
+  run.delay_ticks = 1;
+  run.adaptation = adaptation;
+  run.joints.push_back({plant, kNominal, {10.0, 10.0}, kMove});
+  return run;
+}
+
+TEST(AdaptiveFeedforward, EstimatesStayWithinTheBoundsWhenThePlantIsOutsideThem) {
+  AdaptationSettings a = bounded();
+  a.max_prediction_error_nm = 1e9;  // never fall back: projection alone must bound
+  const SimResult r = simulate(run_on({3.0, 1.0, 1.0}, a), true);
+  ASSERT_FALSE(r.joints[0].fell_back);
+  for (const TickRecord& t : r.ticks) {
+    const PendulumParams& p = t.joints[0].estimate;
+    ASSERT_GE(p.inertia_kgm2, 0.5);
+    ASSERT_LE(p.inertia_kgm2, 2.0);
+    ASSERT_GE(p.damping_nms, 0.0);
+    ASSERT_LE(p.damping_nms, 3.0);
+    ASSERT_GE(p.gravity_torque_nm, 0.0);
+    ASSERT_LE(p.gravity_torque_nm, 3.0);
+  }
+  // Without the projection the inertia estimate heads for the plant's 3 kg·m².
+  double highest = 0.0;
+  for (const TickRecord& t : r.ticks) highest = std::max(highest, t.joints[0].estimate.inertia_kgm2);
+  EXPECT_DOUBLE_EQ(highest, 2.0);
+}
+
+TEST(AdaptiveFeedforward, APlantItCannotDescribeSwitchesItBackToTheNominalModel) {
+  // I = 3 is outside the bounds: the projected estimate cannot follow, the prediction error grows.
+  const SimRun run = run_on({3.0, 1.0, 1.0}, bounded());
+  const SimResult r = simulate(run, true);
+  ASSERT_TRUE(r.joints[0].fell_back);
+  const auto fallback_tick = static_cast<std::size_t>(std::llround(r.joints[0].fallback_time_s / run.control_period_s));
+  ASSERT_LT(fallback_tick + 1, r.ticks.size());
+  EXPECT_NE(r.ticks[fallback_tick - 1].joints[0].estimate.inertia_kgm2, kNominal.inertia_kgm2);
+  for (std::size_t k = fallback_tick; k < r.ticks.size(); ++k)
+    ASSERT_DOUBLE_EQ(r.ticks[k].joints[0].estimate.inertia_kgm2, kNominal.inertia_kgm2) << k;
+}
+
+TEST(AdaptiveFeedforward, ANonFiniteMeasurementFallsBackAndTheFeedforwardIsTheNominalModels) {
+  const TrajectoryTable table(kMove, kNominal, 0.001);
+  AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 1);
+  AdaptiveFeedforward reference(bounded(), kNominal, 0.001, 1);  // never adapts: no data
+  adaptive.observe({0.0, 0.0});
+  adaptive.command_sent(0.0);
+  ASSERT_EQ(adaptive.state(), AdaptationState::adapting);
+  adaptive.observe({std::numeric_limits<double>::quiet_NaN(), 0.0});
+  EXPECT_EQ(adaptive.state(), AdaptationState::fallen_back);
+  EXPECT_EQ(adaptive.fallback_tick(), 1u);
+  for (std::size_t k : {0u, 300u, 500u})
+    EXPECT_DOUBLE_EQ(adaptive.feedforward_nm(table, k), reference.feedforward_nm(table, k));
+  adaptive.reset();
+  EXPECT_EQ(adaptive.state(), AdaptationState::adapting);
+}
+
+TEST(AdaptiveFeedforward, TheFeedforwardLeadsByTheDelayAndHalfATick) {
+  // With the nominal model it is the mean of the table's inverse dynamics at ticks k+d and k+d+1.
+  const TrajectoryTable table(kMove, kNominal, 0.001);
+  const AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 2);
+  for (std::size_t k : {0u, 260u, 400u, 600u})
+    EXPECT_NEAR(adaptive.feedforward_nm(table, k),
+                0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm), 1e-12);
+}
+
+TEST(AdaptiveFeedforward, ATickAllocatesNothing) {
+  const TrajectoryTable table(kMove, kNominal, 0.001);
+  AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 1);
+  double u = 0.0;
+  test::start_counting_allocations();
+  for (std::size_t k = 0; k < 1000; ++k) {
+    adaptive.observe({1e-3 * static_cast<double>(k), 0.1});
+    u = adaptive.feedforward_nm(table, k);
+    adaptive.command_sent(u);
+  }
+  const test::AllocationCounts counts = test::stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_TRUE(std::isfinite(u));
+}
+
+}  // namespace
+}  // namespace jointd
