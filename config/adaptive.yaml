@@ -52,3 +52,17 @@ scenarios:
       q_filter_cutoff_hz: 50.0
       max_correction_nm: 10.0
     joints: [*joint]
+  # For comparison, what the adaptive path's lead (the feedforward of the torque's acting period,
+  # ticks k+1 and k+2) does alone: the same feedforward with the nominal model, frozen — the
+  # estimator's gain is nil with P₀ = 1e-12.
+  - name: lead-only
+    title: "Lead without adaptation (nominal model frozen), plant I = 1.2 (model 1.0), T = 0.5 s, delay 1 tick"
+    controllers: [combined]
+    delay_ticks: 1
+    adaptation:
+      enabled: true
+      initial_covariance: 1.0e-12
+      lower_bounds: {inertia_kgm2: 0.5, damping_nms: 0.0, gravity_torque_nm: 0.0}
+      upper_bounds: {inertia_kgm2: 2.0, damping_nms: 3.0, gravity_torque_nm: 3.0}
+      max_prediction_error_nm: 1.0e6
+    joints: [*joint]
