@@ -109,7 +109,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     DaemonJoint joint;
     joint.name = j.string_or("name", "joint" + std::to_string(i));
     if (!names.insert(joint.name).second) j.fail("name", "duplicate joint name '" + joint.name + "'");
-    joint.model = read_pendulum(j.map("model"));
+    joint.model = read_model(j, i);
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
     if (c.backend == Backend::sim) {

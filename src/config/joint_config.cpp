@@ -1,5 +1,6 @@
 #include "config/joint_config.hpp"
 
+#include <filesystem>
 #include <numbers>
 
 namespace jointd {
@@ -16,6 +17,22 @@ PendulumParams read_pendulum(YamlMap map) {
   p.gravity_torque_nm = map.number("gravity_torque_nm", Range::non_negative());
   map.finish();
   return p;
+}
+
+PendulumParams read_model(YamlMap& joint, std::size_t index) {
+  if (!joint.has("model_file")) return read_pendulum(joint.map("model"));
+  if (joint.has("model")) joint.fail("model_file", "give either model or model_file, not both");
+  std::filesystem::path path = joint.string("model_file");
+  if (path.is_relative()) path = std::filesystem::path(joint.where().file()).parent_path() / path;
+  YamlMap root = load_yaml_file(path.string());
+  YamlList joints = root.list("joints");
+  if (index >= joints.size())
+    joints.fail("has " + std::to_string(joints.size()) + " joint(s), no entry for joint " + std::to_string(index));
+  YamlMap entry = joints.map(index);
+  const PendulumParams model = read_pendulum(entry.map("model"));
+  entry.finish();
+  root.finish();
+  return model;
 }
 
 PdGains read_gains(YamlMap map) {

@@ -12,6 +12,10 @@ namespace jointd {
 
 /// {inertia_kgm2 > 0, damping_nms ≥ 0, gravity_torque_nm ≥ 0}
 PendulumParams read_pendulum(YamlMap map);
+/// A joint's controller model: its `model` map, or `model_file: PATH`, a file as `jointsim identify
+/// --out` writes (`joints: [{model: {...}}, ...]`), of which entry `index` is taken. A relative PATH
+/// is relative to the folder of the file that names it.
+PendulumParams read_model(YamlMap& joint, std::size_t index);
 /// {kp_nm_per_rad ≥ 0, kd_nms_per_rad ≥ 0}
 PdGains read_gains(YamlMap map);
 /// {max_torque_nm, max_torque_rate_nm_s, min_position_rad, max_position_rad, max_velocity_rad_s,

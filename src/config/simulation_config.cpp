@@ -28,7 +28,7 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     YamlMap j = joints.map(i);
     SimJoint joint;
     joint.plant = read_pendulum(j.map("plant"));
-    joint.model = read_pendulum(j.map("model"));
+    joint.model = read_model(j, i);
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), base.control_period_s);
     j.finish();

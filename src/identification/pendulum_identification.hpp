@@ -30,7 +30,7 @@ class IdentificationError : public std::runtime_error {
 };
 
 struct IdentificationOptions {
-  int window_ticks = 10;            ///< W: periods per window (noise on θ̇ is divided by W·Δt)
+  int window_ticks = 40;            ///< W: periods per window (noise on θ̇ is divided by W·Δt)
   std::optional<int> delay_ticks;   ///< the command delay; empty: found from the data
   std::size_t min_windows = 30;     ///< fewer rows than this is "too few rows"
   double max_condition_number = 1e3;  ///< of the column-scaled regressor; above: "not exciting"

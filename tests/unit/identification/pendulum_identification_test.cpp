@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "config/joint_config.hpp"
+#include "config/simulation_config.hpp"
 #include "sim/simulator.hpp"
 #include "support/temp_file.hpp"
 
@@ -147,6 +149,27 @@ TEST(Identification, ModelFileHoldsEachJointsModelMap) {
   EXPECT_NEAR(p.damping_nms, kTruth.damping_nms, 1e-6);
   EXPECT_NEAR(p.gravity_torque_nm, kTruth.gravity_torque_nm, 1e-6);
   EXPECT_EQ(root["joints"].size(), 1u);
+}
+
+TEST(Identification, AConfigLoadsTheModelFileByModelFile) {
+  const JointIdentification id = identify_joint(record(exciting_run(kBackAndForth), 0.0, 0.0), {});
+  const test::TempFile model("identified.yaml", model_yaml({id}, "run.csv"));
+  const std::string relative = std::filesystem::path(model.path()).filename().string();
+  const std::string joint = "{plant: {inertia_kgm2: 1.2, damping_nms: 0.8, gravity_torque_nm: 1.5}, model_file: " +
+                            relative + ", gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}, trajectory: {moves: [{target_rad: 1, duration_s: 0.5}]}}";
+  const test::TempFile config("uses-model.yaml", "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" + joint + "]\n");
+  const std::vector<SimRun> runs = load_simulation_config(config.path());
+  EXPECT_NEAR(runs.at(0).joints.at(0).model.inertia_kgm2, 1.2, 1e-6);
+  EXPECT_NEAR(runs.at(0).joints.at(0).model.gravity_torque_nm, 1.5, 1e-6);
+
+  const test::TempFile two("uses-model-twice.yaml", "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" +
+                                                        joint + ", " + joint + "]\n");
+  try {
+    load_simulation_config(two.path());
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no entry for joint 1")) << e.what();
+  }
 }
 
 }  // namespace
