@@ -26,7 +26,7 @@ void AdaptiveFeedforward::reset() noexcept {
   commands_sent_ = 0;
 }
 
-void AdaptiveFeedforward::observe(const JointState& measured) noexcept {
+void AdaptiveFeedforward::observe(const JointState& measured, const TrajectoryTable& table) noexcept {
   const std::uint64_t k = ticks_observed_++;
   states_[k % kRing] = measured;
   if (state_ == AdaptationState::fallen_back) return;
@@ -44,10 +44,16 @@ void AdaptiveFeedforward::observe(const JointState& measured) noexcept {
     const std::int64_t m = static_cast<std::int64_t>(first) + i - delay_ticks_;
     return m < 0 || static_cast<std::uint64_t>(m) >= commands_sent_ ? 0.0 : commands_nm_[static_cast<std::uint64_t>(m) % kRing];
   };
-  update(window_row(position, velocity, applied, settings_.window_ticks, period_s_));
+  // The instrument: the same window of the desired trajectory — known in advance, free of
+  // measurement noise, and close to the motion while the arm tracks.
+  auto desired_position = [&](int i) { return table.at(first + static_cast<std::uint64_t>(i)).position_rad; };
+  auto desired_velocity = [&](int i) { return table.at(first + static_cast<std::uint64_t>(i)).velocity_rad_s; };
+  auto none = [](int) { return 0.0; };
+  const RegressionRow instrument = window_row(desired_position, desired_velocity, none, settings_.window_ticks, period_s_);
+  update(window_row(position, velocity, applied, settings_.window_ticks, period_s_), instrument.phi);
 }
 
-void AdaptiveFeedforward::update(const RegressionRow& row) noexcept {
+void AdaptiveFeedforward::update(const RegressionRow& row, const PendulumVector& instrument) noexcept {
   const double error_nm = row.torque_nm - row.phi.dot(estimate_);
   if (!std::isfinite(error_nm)) {
     fall_back();
@@ -62,11 +68,15 @@ void AdaptiveFeedforward::update(const RegressionRow& row) noexcept {
   // Forgetting only while the covariance is small: at rest φ carries no information and P would
   // otherwise grow as λ⁻ⁿ, so that the first move after a rest would throw the estimate about.
   const double lambda = covariance_.trace() < settings_.max_covariance_trace ? settings_.forgetting_factor : 1.0;
-  const Eigen::Vector3d p_phi = covariance_ * row.phi;
-  const Eigen::Vector3d gain = p_phi / (lambda + row.phi.dot(p_phi));
+  // Recursive instrumental variables: the gain follows the instrument z, the error the measured φ.
+  // Noise on θ̇ in φ is uncorrelated with z, so it neither biases p̂ (errors in variables) nor,
+  // while the arm rests, drags the inertia estimate towards zero.
+  const Eigen::Vector3d p_z = covariance_ * instrument;
+  const double denominator = lambda + row.phi.dot(p_z);
+  if (!(denominator > 0.5 * lambda)) return;  // z and φ disagree: no trustworthy step
+  const Eigen::Vector3d gain = p_z / denominator;
   estimate_ += gain * error_nm;
-  covariance_ = (covariance_ - gain * p_phi.transpose()) / lambda;
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  covariance_ = (covariance_ - gain * (row.phi.transpose() * covariance_)) / lambda;
   estimate_ = estimate_.cwiseMax(lower_).cwiseMin(upper_);
   if (!estimate_.allFinite() || !covariance_.allFinite()) fall_back();
 }

@@ -57,7 +57,8 @@ class AdaptiveFeedforward {
   AdaptiveFeedforward(const AdaptationSettings& settings, const PendulumParams& nominal, double period_s,
                       int delay_ticks) noexcept;
 
-  void observe(const JointState& measured) noexcept;
+  /// `table`: the desired trajectory whose tick k this is (the instrument of the regression).
+  void observe(const JointState& measured, const TrajectoryTable& table) noexcept;
   double feedforward_nm(const TrajectoryTable& table, std::size_t k) const noexcept;
   void command_sent(double torque_nm) noexcept;
 
@@ -75,7 +76,7 @@ class AdaptiveFeedforward {
  private:
   static constexpr std::size_t kRing = 128;  // > kMaxWindowTicks + max delay + 1, a power of two
 
-  void update(const RegressionRow& row) noexcept;
+  void update(const RegressionRow& row, const PendulumVector& instrument) noexcept;
   void fall_back() noexcept;
 
   AdaptationSettings settings_;

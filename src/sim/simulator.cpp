@@ -42,7 +42,7 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
       // Adaptation replaces the table's feedforward, learning adds its correction to it.
       double feedforward_change_nm = 0.0;
       if (!adaptive.empty()) {
-        adaptive[j].observe(measured);
+        adaptive[j].observe(measured, tables[j]);
         feedforward_change_nm = adaptive[j].feedforward_nm(tables[j], k) - u.feedforward_nm;
       }
       if (learning) feedforward_change_nm += (*learning)[j].correction_nm(k);

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <random>
 
+#include "sim/lockstep_plant.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -69,10 +72,10 @@ TEST(AdaptiveFeedforward, ANonFiniteMeasurementFallsBackAndTheFeedforwardIsTheNo
   const TrajectoryTable table(kMove, kNominal, 0.001);
   AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 1);
   AdaptiveFeedforward reference(bounded(), kNominal, 0.001, 1);  // never adapts: no data
-  adaptive.observe({0.0, 0.0});
+  adaptive.observe({0.0, 0.0}, table);
   adaptive.command_sent(0.0);
   ASSERT_EQ(adaptive.state(), AdaptationState::adapting);
-  adaptive.observe({std::numeric_limits<double>::quiet_NaN(), 0.0});
+  adaptive.observe({std::numeric_limits<double>::quiet_NaN(), 0.0}, table);
   EXPECT_EQ(adaptive.state(), AdaptationState::fallen_back);
   EXPECT_EQ(adaptive.fallback_tick(), 1u);
   for (std::size_t k : {0u, 300u, 500u})
@@ -96,13 +99,75 @@ TEST(AdaptiveFeedforward, ATickAllocatesNothing) {
   double u = 0.0;
   test::start_counting_allocations();
   for (std::size_t k = 0; k < 1000; ++k) {
-    adaptive.observe({1e-3 * static_cast<double>(k), 0.1});
+    adaptive.observe({1e-3 * static_cast<double>(k), 0.1}, table);
     u = adaptive.feedforward_nm(table, k);
     adaptive.command_sent(u);
   }
   const test::AllocationCounts counts = test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_TRUE(std::isfinite(u));
+}
+
+}  // namespace
+}  // namespace jointd
+
+namespace jointd {
+namespace {
+
+struct NoisyRun {
+  double e_max_rad = 0.0;             ///< true θ − θ_d, over the whole run
+  double last_move_e_max_rad = 0.0;   ///< over the last move
+  PendulumParams final_estimate;
+  bool fell_back = false;
+};
+
+// The simulator has no measurement noise: this loop adds it to what the controller and the
+// estimator see (not to the error measured), σ = 1e-4 rad and 2e-3 rad/s as an encoder's.
+NoisyRun run_with_noise(const AdaptationSettings& a, double noise_scale) {
+  const PendulumParams plant{1.2, 1.0, 1.0};
+  const TrajectorySpec out_and_back{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.25, 1.5}, MoveSpec{0.0, 0.5, 0.25, 1.5},
+                                                MoveSpec{1.0, 0.5, 0.25, 1.5}}};
+  const double dt = 0.001;
+  const TrajectoryTable table(out_and_back, kNominal, dt);
+  LockstepPlant arm(plant, {0.0, 0.0}, dt, 1, 10);
+  const Controller pd(ControllerMode::combined, {10.0, 10.0});
+  AdaptiveFeedforward adaptive(a, kNominal, dt, 1);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  NoisyRun r;
+  const std::size_t last_move = static_cast<std::size_t>(std::llround(2 * (0.25 + 0.5 + 1.5) / dt));
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const JointState truth = arm.state();
+    const JointState seen{truth.position_rad + 1e-4 * noise_scale * n(rng), truth.velocity_rad_s + 2e-3 * noise_scale * n(rng)};
+    ControlOutput u = pd.compute(table.at(k), seen);
+    adaptive.observe(seen, table);
+    const double ff = adaptive.feedforward_nm(table, k);
+    const double torque = u.torque_nm - u.feedforward_nm + ff;
+    arm.step(torque);
+    adaptive.command_sent(torque);
+    const double e = std::abs(truth.position_rad - table.at(k).position_rad);
+    r.e_max_rad = std::max(r.e_max_rad, e);
+    if (k >= last_move) r.last_move_e_max_rad = std::max(r.last_move_e_max_rad, e);
+  }
+  r.final_estimate = adaptive.estimate();
+  r.fell_back = adaptive.state() == AdaptationState::fallen_back;
+  return r;
+}
+
+TEST(AdaptiveFeedforward, UnderMeasurementNoiseTheEstimateAndTheTrackingStayClose) {
+  // Three moves, out, back, out again; the figures are printed for docs/beyond-the-paper.md.
+  for (const double scale : {0.0, 1.0}) {
+    const NoisyRun r = run_with_noise(bounded(), scale);
+    std::cout << "noise x" << scale << ": E_max " << r.e_max_rad << " rad, last move " << r.last_move_e_max_rad
+              << " rad, final estimate " << r.final_estimate.inertia_kgm2 << " " << r.final_estimate.damping_nms << " "
+              << r.final_estimate.gravity_torque_nm << (r.fell_back ? ", fell back" : "") << "\n";
+    EXPECT_FALSE(r.fell_back) << scale;
+    EXPECT_LE(r.e_max_rad, 1e-3) << scale;
+    EXPECT_LE(r.last_move_e_max_rad, 1e-4) << scale;  // once converged
+    EXPECT_NEAR(r.final_estimate.inertia_kgm2, 1.2, 0.01 * 1.2) << scale;
+    EXPECT_NEAR(r.final_estimate.damping_nms, 1.0, 0.01) << scale;
+    EXPECT_NEAR(r.final_estimate.gravity_torque_nm, 1.0, 0.01) << scale;
+  }
 }
 
 }  // namespace
