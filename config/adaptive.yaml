@@ -5,8 +5,9 @@
 # of command delay (the torque of tick k acts over tick k + 1, as a CiA 402 drive applies an
 # RPDO at the next SYNC), 4 s runs as in config/paper.yaml.
 #   baseline   the paper's combined controller, nothing adapts
-#   adaptive   the feedforward's parameters estimated online by recursive least squares
-#              (control/adaptive_feedforward.hpp), within bounds, nominal on divergence
+#   adaptive   the feedforward's parameters estimated online by recursive least squares with
+#              instrumental variables (control/adaptive_feedforward.hpp), within bounds, nominal
+#              on divergence
 #   learning   iterative learning over repetitions of the move (control/iterative_learning.hpp);
 #              the figures printed are the last repetition's
 # See docs/beyond-the-paper.md for the results and docs/config.md for every key.
@@ -28,7 +29,7 @@ scenarios:
     delay_ticks: 1
     joints: [*joint]
   - name: adaptive
-    title: "Adaptive feedforward (RLS), plant I = 1.2 (model 1.0), T = 0.5 s, delay 1 tick"
+    title: "Adaptive feedforward (recursive IV least squares), plant I = 1.2 (model 1.0), T = 0.5 s, delay 1 tick"
     controllers: [combined]
     delay_ticks: 1
     adaptation:

@@ -2,6 +2,9 @@
 // Adaptive inverse-dynamics feedforward: the model's parameters p = [I, b, mgl_e] are estimated
 // online by recursive least squares with forgetting on the window-integrated equation of motion
 // (model/pendulum_regressor.hpp), and the feedforward is φ_dᵀ·p̂ on the desired trajectory.
+// The update uses instrumental variables: the same window row of the desired trajectory is the
+// instrument z (gain P·z/(λ + φᵀ·P·z)), so that measurement noise in the regressor φ neither
+// biases p̂ nor makes it drift while the arm rests, when φ holds little but noise.
 //
 // Per tick k, in this order:
 //   observe(x_k)            the measured state; updates p̂ from the window that ends at tick k,
