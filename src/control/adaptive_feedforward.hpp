@@ -6,7 +6,7 @@
 // instrument z (gain P·z/(λ + φᵀ·P·z)), so that measurement noise in the regressor φ neither
 // biases p̂ nor makes it drift while the arm rests, when φ holds little but noise.
 //
-// Per tick k, in this order:
+// Per tick k — every tick from k = 0 on (the k-th observe() is tick k of the table) — in this order:
 //   observe(x_k)            the measured state; updates p̂ from the window that ends at tick k,
 //                           pairing each period with the command that acted over it (delay_ticks)
 //   feedforward_nm(table,k) u_ff for the command of tick k
