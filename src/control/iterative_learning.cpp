@@ -6,6 +6,18 @@
 
 namespace jointd {
 
+namespace {
+
+// Q: a first-order low-pass (pole a) run forward, then backward: zero phase, so it shifts nothing in time.
+void zero_phase_low_pass(std::vector<double>& x, double a) noexcept {
+  double y = x.front();
+  for (double& v : x) v = y = a * y + (1.0 - a) * v;
+  y = x.back();
+  for (auto it = x.rbegin(); it != x.rend(); ++it) *it = y = a * y + (1.0 - a) * *it;
+}
+
+}  // namespace
+
 IterativeLearning::IterativeLearning(const LearningSettings& settings, const PendulumParams& model,
                                      const PdGains& gains, const TrajectoryTable& table, std::size_t ticks,
                                      double period_s, int delay_ticks)
@@ -16,7 +28,8 @@ IterativeLearning::IterativeLearning(const LearningSettings& settings, const Pen
       delay_ticks_(delay_ticks),
       stiffness_nm_per_rad_(ticks),
       correction_nm_(ticks, 0.0),
-      inverse_nm_(ticks, 0.0) {
+      inverse_nm_(ticks, 0.0),
+      error_rad_(ticks, 0.0) {
   for (std::size_t k = 0; k < ticks; ++k)
     stiffness_nm_per_rad_[k] = gains.kp_nm_per_rad + model.gravity_torque_nm * std::cos(table.at(k).position_rad);
 }
@@ -24,9 +37,14 @@ IterativeLearning::IterativeLearning(const LearningSettings& settings, const Pen
 void IterativeLearning::learn(std::span<const double> error_rad) noexcept {
   const std::size_t n = correction_nm_.size();
   if (n < 3) return;
-  // A sample that is missing or not finite teaches nothing: it counts as no error.
-  auto e = [&](std::size_t k) { return k < error_rad.size() && std::isfinite(error_rad[k]) ? error_rad[k] : 0.0; };
   const double h = period_s_;
+  const double a = std::exp(-2.0 * std::numbers::pi * settings_.q_filter_cutoff_hz * h);
+  // A sample that is missing or not finite teaches nothing: it counts as no error. The error is
+  // smoothed by Q before it is differentiated twice: P̂⁻¹ weighs noise by I·ω².
+  for (std::size_t k = 0; k < n; ++k)
+    error_rad_[k] = k < error_rad.size() && std::isfinite(error_rad[k]) ? error_rad[k] : 0.0;
+  zero_phase_low_pass(error_rad_, a);
+  auto e = [&](std::size_t k) { return error_rad_[k]; };
   for (std::size_t k = 0; k < n; ++k) {
     // Central differences inside, one-sided at the ends.
     const std::size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == n ? k : k + 1;
@@ -41,12 +59,7 @@ void IterativeLearning::learn(std::span<const double> error_rad) noexcept {
     const double acting = 0.5 * (inverse_nm_[std::min(k + d, n - 1)] + inverse_nm_[std::min(k + d + 1, n - 1)]);
     correction_nm_[k] -= settings_.learning_gain * acting;
   }
-  // Q: first-order low-pass forward, then backward: zero phase, so it shifts nothing in time.
-  const double a = std::exp(-2.0 * std::numbers::pi * settings_.q_filter_cutoff_hz * h);
-  double y = correction_nm_.front();
-  for (double& c : correction_nm_) c = y = a * y + (1.0 - a) * c;
-  y = correction_nm_.back();
-  for (auto it = correction_nm_.rbegin(); it != correction_nm_.rend(); ++it) *it = y = a * y + (1.0 - a) * *it;
+  zero_phase_low_pass(correction_nm_, a);
   for (double& c : correction_nm_) c = std::clamp(c, -settings_.max_correction_nm, settings_.max_correction_nm);
 }
 

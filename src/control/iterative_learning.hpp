@@ -9,7 +9,8 @@
 // linearised about θ_d, under the PD), so the update is a model-inverse ("plant inversion") ILC.
 // A command of tick k acts over [t_{k+d}, t_{k+d+1}] (d = delay_ticks, zero-order hold): hence
 // the mean over those two ticks — the whole repetition is recorded, so the shift is non-causal
-// and free. ė, ë are central differences of the recorded error. Q is a zero-phase low-pass
+// and free. ė, ë are central differences of the recorded error, smoothed first by Q (P̂⁻¹ weighs
+// noise by I·ω²). Q is a zero-phase low-pass
 // (a first-order filter run forward, then backward) that keeps the learning from amplifying what
 // the model cannot describe (noise, and the hold's Nyquist-rate ripple). With γ = 1 and a 20 %
 // inertia error the error shrinks about sixfold per repetition until Q's floor.
@@ -59,6 +60,7 @@ class IterativeLearning {
   std::vector<double> stiffness_nm_per_rad_;  // k_p + mgl_e·cos θ_d[k]
   std::vector<double> correction_nm_;
   std::vector<double> inverse_nm_;  // scratch: P̂⁻¹e
+  std::vector<double> error_rad_;   // scratch: Q e
 };
 
 }  // namespace jointd

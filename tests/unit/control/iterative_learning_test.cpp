@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -80,6 +81,62 @@ TEST(IterativeLearning, LearningAndReadingAllocateNothing) {
   const test::AllocationCounts counts = test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_TRUE(std::isfinite(sum));
+}
+
+}  // namespace
+}  // namespace jointd
+
+#include <iostream>
+#include <random>
+
+#include "config/simulation_config.hpp"
+#include "sim/simulator.hpp"
+
+namespace jointd {
+namespace {
+
+// The error that learn() sees carries encoder-like noise (σ = 1e-4 rad); the E_max reported is
+// the true one. The simulator itself has no noise, so the repetitions are driven here.
+std::vector<double> learning_with_noisy_error(double q_filter_cutoff_hz, double gain, double noise_rad, int repetitions) {
+  SimRun run;
+  for (const SimRun& r : load_simulation_config("config/adaptive.yaml"))
+    if (r.scenario == "learning") run = r;
+  run.learning.q_filter_cutoff_hz = q_filter_cutoff_hz;
+  run.learning.learning_gain = gain;
+  const SimJoint& j = run.joints.at(0);
+  const std::size_t ticks = run_ticks(run);
+  std::vector<IterativeLearning> learners;
+  learners.emplace_back(run.learning, j.model, j.gains, TrajectoryTable(j.trajectory, j.model, run.control_period_s),
+                        ticks, run.control_period_s, run.delay_ticks);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, noise_rad);
+  std::vector<double> e_max, error(ticks);
+  for (int rep = 0; rep < repetitions; ++rep) {
+    const SimResult r = simulate(run, true, &learners);
+    e_max.push_back(r.joints[0].metrics.e_max_rad());
+    for (std::size_t k = 0; k < ticks; ++k) error[k] = r.ticks[k].joints[0].error_rad + n(rng);
+    learners[0].learn(error);
+  }
+  return e_max;
+}
+
+TEST(IterativeLearning, WithANoisyErrorTheLearningHoversAroundTheGoal) {
+  // Printed for docs/beyond-the-paper.md. Asserted for Q = 20 Hz, γ = 1: from repetition 4 on
+  // E_max stays below 2.5e-3 rad and its mean over repetitions 11–20 below 1e-3 rad (without the
+  // error's smoothing before P̂⁻¹ it stalled at 1e-2).
+  for (const double fc : {20.0, 50.0})
+    for (const double gain : {1.0, 0.5}) {
+      const std::vector<double> e = learning_with_noisy_error(fc, gain, 1e-4, 20);
+      double mean_late = 0.0;
+      for (std::size_t r = 10; r < 20; ++r) mean_late += e[r] / 10.0;
+      std::cout << "noisy error, Q " << fc << " Hz, gain " << gain << ": E_max per repetition";
+      for (double v : e) std::cout << " " << v;
+      std::cout << "; mean of 11-20 " << mean_late << "\n";
+      if (fc == 20.0 && gain == 1.0) {
+        EXPECT_LE(*std::max_element(e.begin() + 3, e.end()), 2.5e-3);
+        EXPECT_LE(mean_late, 1e-3);
+      }
+    }
 }
 
 }  // namespace
