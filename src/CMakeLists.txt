@@ -9,6 +9,7 @@ add_library(jointd_core
   control/adaptive_feedforward.cpp
   control/iterative_learning.cpp
   control/joint_limits.cpp
+  control/torque_feasibility.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
   safety/fault.cpp
@@ -16,11 +17,15 @@ add_library(jointd_core
   config/joint_config.cpp
   config/simulation_config.cpp
   config/adaptation_config.cpp
+  config/report_config.cpp
   config/daemon_config.cpp
+  config/flight_recorder_config.cpp
+  util/sha256.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp
   sim/run_output.cpp
   sim/learning_run.cpp
+  sim/report.cpp
   identification/pendulum_identification.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -32,9 +37,10 @@ target_compile_definitions(jointd_core PRIVATE
 add_subdirectory(loop)
 
 # The daemon's orchestration: start-up, supervision, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/logging.cpp)
+add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/logging.cpp daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master spdlog::spdlog PkgConfig::SYSTEMD
                       PRIVATE jointd_warnings)
+target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 add_executable(jointsim app/jointsim_main.cpp)
 target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)

@@ -1,5 +1,6 @@
 #include "hal/can/cia402_master.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <thread>
@@ -29,6 +30,9 @@ std::string hex(unsigned value, int digits) {
 }
 
 constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
+// Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat, SDO) for
+// the most drives; a few hundred microseconds of decoding at most.
+constexpr std::size_t kMaxLateFrames = 16 * kMaxJoints;
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -49,6 +53,22 @@ std::string seconds_text(std::chrono::nanoseconds d) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g s", std::chrono::duration<double>(d).count());
   return buf;
+}
+
+// The fault an error frame stands for, worst first; none for warnings and recoveries.
+std::optional<FaultKind> bus_fault_of(const ErrorFrame& e) {
+  if (e.bus_off) return FaultKind::bus_off;
+  if (e.error_passive()) return FaultKind::bus_error_passive;
+  if (e.rx_overflow || e.tx_overflow) return FaultKind::controller_overflow;
+  if (e.tx_timeout) return FaultKind::tx_queue_full;
+  return std::nullopt;
+}
+
+// FaultKind lists the bus faults worst first.
+std::optional<FaultKind> worse(std::optional<FaultKind> a, std::optional<FaultKind> b) {
+  if (!a) return b;
+  if (!b) return a;
+  return std::min(*a, *b);
 }
 
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
@@ -103,6 +123,10 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
     const NodeId n = d.setup.node;
     if (f.cob_id == tpdo1_cob_id(n)) {
       if (const auto p = decode_tpdo1(n, f)) {
+        // A drive sends one per SYNC ("fresh" since; before the first SYNC none). A second is a late
+        // answer to an earlier SYNC or another sender: counted, and taken like the first, since
+        // a late answer is the newer news.
+        if (d.tpdo1_fresh) ++d.status.extra_tpdos;
         d.feedback.state.position_rad = d.units.position_rad(p->position_actual_inc);
         d.feedback.torque_nm = d.units.torque_nm(p->torque_actual_permille);
         d.status.statusword = p->statusword;
@@ -114,6 +138,7 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
       }
     } else if (f.cob_id == tpdo2_cob_id(n)) {
       if (const auto p = decode_tpdo2(n, f)) {
+        if (d.tpdo2_fresh) ++d.status.extra_tpdos;
         d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(p->velocity_actual_inc_s);
         d.tpdo2_fresh = true;
       } else {
@@ -130,18 +155,35 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
       if (const auto h = decode_heartbeat(n, f)) {
         if (*h == NmtState::boot_up)
           d.booted = true;  // a boot-up is no heartbeat: the drive is not yet started
-        else
+        else {
           d.status.heartbeat = *h;
+          d.status.heartbeat_at = hal::Clock::now();
+        }
       } else {
         ++d.status.malformed_frames;
       }
     } else if (f.cob_id == sdo_response_cob_id(n)) {
-      ++d.status.malformed_frames;  // no SDO request is outstanding outside SdoClient
+      // SdoClient takes the response it waits for: what comes here was not asked for.
+      ++(decode_sdo_response(n, f) ? d.status.unexpected_frames : d.status.malformed_frames);
     } else {
       continue;
     }
     return;
   }
+  ++foreign_frames_;
+}
+
+std::string Cia402Bus::bad_input_report() const {
+  std::string report;
+  for (const Drive& d : drives_)
+    if (d.status.malformed_frames + d.status.unexpected_frames + d.status.extra_tpdos > 0)
+      report += node_name(d.setup.node) + ": " + std::to_string(d.status.malformed_frames) + " malformed, " +
+                std::to_string(d.status.unexpected_frames) + " unexpected frame(s), " +
+                std::to_string(d.status.extra_tpdos) + " extra TPDO(s); ";
+  if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
+  if (socket_ && socket_->stats().rx_ignored > 0)
+    report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
+  return report.empty() ? report : "bad input ignored: " + report.substr(0, report.size() - 2);
 }
 
 void Cia402Bus::begin_cycle() noexcept {
@@ -151,33 +193,39 @@ void Cia402Bus::begin_cycle() noexcept {
   // would stay one cycle behind the drive without noticing.
   collect(hal::Clock::now() + setup_.feedback_budget);
   // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
-  // but it does not answer the coming SYNC.
-  while (true) {
+  // but it does not answer the coming SYNC. Bounded, so that a flood cannot hold back the SYNC;
+  // what is left is taken in by collect(), which keeps the tick's deadline.
+  for (std::size_t late = 0; late < kMaxLateFrames; ++late) {
     const Received rx = socket_->receive(hal::Clock::time_point{});
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
     else break;
   }
   for (Drive& d : drives_) d.tpdo1_fresh = d.tpdo2_fresh = false;
-  cycle_bus_error_ = false;
+  cycle_bus_error_.reset();
   sync_status_ = socket_->send(encode_sync());
+}
+
+bool Cia402Bus::all_answered() const noexcept {
+  return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.tpdo1_fresh && d.tpdo2_fresh; });
 }
 
 bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
   while (true) {
-    bool all = true;
-    for (const Drive& d : drives_) all = all && d.tpdo1_fresh && d.tpdo2_fresh;
-    if (all) return true;
+    if (all_answered()) return true;
     const Received rx = socket_->receive(deadline);
     switch (rx.status) {
-      case RxStatus::frame: dispatch(rx.frame); break;
+      case RxStatus::frame:
+        dispatch(rx.frame);
+        // receive() hands out what is queued whatever the time: a flood would keep it going.
+        if (hal::Clock::now() >= deadline) return all_answered();
+        break;
       case RxStatus::error_frame:
         bus_errors_ = merge(bus_errors_, rx.error);
-        cycle_bus_error_ = cycle_bus_error_ || rx.error.bus_off || rx.error.error_passive() || rx.error.rx_overflow ||
-                           rx.error.tx_overflow || rx.error.tx_timeout;
+        cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
         break;
       case RxStatus::timeout: return false;
-      case RxStatus::failed: cycle_bus_error_ = true; return false;
+      case RxStatus::failed: cycle_bus_error_ = worse(cycle_bus_error_, FaultKind::controller_overflow); return false;
     }
   }
 }
@@ -197,27 +245,51 @@ hal::IoStatus Cia402Bus::send_rpdo1(const JointArray<std::uint16_t>& controlword
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
   begin_cycle();
   collect(deadline);
-  hal::IoStatus worst = sync_status_ == TxStatus::sent ? hal::IoStatus::ok : hal::IoStatus::send_failed;
+  const hal::Clock::time_point now = hal::Clock::now();
+  const auto heartbeat_timeout = 2 * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
+  hal::IoStatus worst = hal::IoStatus::ok;
+  auto note = [&](hal::IoStatus s, FaultKind kind, std::size_t joint) {
+    if (s <= worst) return;
+    worst = s;
+    io_fault_ = {kind, static_cast<std::uint32_t>(joint)};
+  };
+  if (sync_status_ != TxStatus::sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.feedback.fresh = d.tpdo1_fresh && d.tpdo2_fresh;
     feedback[j] = d.feedback;
     if (!d.feedback.fresh) {
       ++d.status.feedback_late;
-      worst = std::max(worst, hal::IoStatus::feedback_late);
+      note(hal::IoStatus::feedback_late, FaultKind::feedback_lost, j);
     }
-    const bool drive_ok = d.status.power_state == PowerState::operation_enabled && d.status.last_emcy_code == 0 &&
-                          (!d.status.heartbeat || *d.status.heartbeat == NmtState::operational);
-    if (!drive_ok) worst = std::max(worst, hal::IoStatus::drive_fault);
+    const PowerState s = d.status.power_state;
+    if (s == PowerState::fault || s == PowerState::fault_reaction_active || d.status.last_emcy_code != 0)
+      note(hal::IoStatus::drive_fault, FaultKind::drive_fault, j);
+    else if (s != PowerState::operation_enabled)
+      note(hal::IoStatus::drive_fault, FaultKind::drive_left_operation, j);
+    else if (d.status.heartbeat && *d.status.heartbeat != NmtState::operational)
+      note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
+    else if (setup_.heartbeat_producer_ms > 0 && now - d.status.heartbeat_at > heartbeat_timeout)
+      note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
   }
-  if (cycle_bus_error_) worst = std::max(worst, hal::IoStatus::bus_error);
+  if (cycle_bus_error_) note(hal::IoStatus::bus_error, *cycle_bus_error_, 0);
   return worst;
 }
 
 hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
-  JointArray<std::uint16_t> enable(drives_.size());
-  for (std::uint16_t& c : enable) c = cw::kEnableOperation;
-  return send_rpdo1(enable, &torque_nm);
+  JointArray<std::uint16_t> controlwords(drives_.size());
+  const std::uint16_t word = !halt_                             ? cw::kEnableOperation
+                             : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
+                                                                    : cw::kDisableVoltage;
+  for (std::uint16_t& c : controlwords) c = word;
+  const hal::IoStatus s = send_rpdo1(controlwords, halt_ ? nullptr : &torque_nm);
+  if (s != hal::IoStatus::ok) io_fault_ = {FaultKind::tx_queue_full, 0};
+  return s;
+}
+
+void Cia402Bus::halt(hal::DriveStop stop) noexcept {
+  halt_ = stop;
+  write(JointArray<double>(drives_.size()));
 }
 
 void Cia402Bus::send_nmt(NmtCommand command) {
@@ -309,9 +381,14 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
 void Cia402Bus::activate() {
   send_nmt(NmtCommand::start);
   started_ = true;
+  halt_.reset();
   // A heartbeat from before the start says pre-operational; only one sent after it may count
-  // (CiA 301 does not make a drive send one at once on the change).
-  for (Drive& d : drives_) d.status.heartbeat.reset();
+  // (CiA 301 does not make a drive send one at once on the change). The consumer time runs from
+  // the start.
+  for (Drive& d : drives_) {
+    d.status.heartbeat.reset();
+    d.status.heartbeat_at = hal::Clock::now();
+  }
   cycle_until(
       [this](const Drive& d, std::chrono::nanoseconds in_state) {
         // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
@@ -324,7 +401,7 @@ void Cia402Bus::activate() {
 void Cia402Bus::deactivate() noexcept {
   if (!socket_ || !started_) return;
   started_ = false;
-  const bool quick = setup_.stop == StopReaction::quick_stop;
+  const bool quick = halt_ == hal::DriveStop::quick_stop;
   std::string report;
   try {
     cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
@@ -342,6 +419,7 @@ void Cia402Bus::deactivate() noexcept {
   } catch (const std::exception& e) {
     report += std::string("stopping not confirmed: ") + e.what();
   }
+  if (const std::string bad = bad_input_report(); !bad.empty()) report += "; " + bad;
   stop_report_ = report;
 }
 

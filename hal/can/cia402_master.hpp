@@ -10,8 +10,15 @@
 // read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
 //   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
 //   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
-//   that are not "operational" and bus errors come back as IoStatus and in status().
-// deactivate() (noexcept): zero torque, then quick stop or disable voltage as configured, with
+//   that are not "operational" or stop coming, and bus errors come back as IoStatus, in detail
+//   as io_fault(), and in status(). Bad input (frames that do not decode, were not asked for,
+//   or are for no drive of ours) is counted (DriveStatus, foreign_frames()) and ignored: it never
+//   changes a command. A flood of it can only make feedback late: the tick keeps its deadline. A
+//   well-formed frame on a drive's COB-ID is that drive's: CAN has no sender address
+//   (docs/faults.md, "Bad input").
+// halt() (real-time): RPDO1 with quick stop (0x02) or disable voltage (0x00) and zero torque to
+//   every drive at once; every later write() repeats it.
+// deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
 //   SYNC running until the statusword confirms (bounded), then the configured NMT command.
 
 #include <chrono>
@@ -35,7 +42,6 @@ struct DriveSetup {
   double torque_limit_nm = 10.0;  ///< every command is saturated to ±this
 };
 
-enum class StopReaction : std::uint8_t { quick_stop, disable_voltage };
 enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
 
 struct Cia402BusSetup {
@@ -48,8 +54,9 @@ struct Cia402BusSetup {
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
-  std::uint16_t heartbeat_producer_ms = 0;  ///< written to 0x1017 when > 0
-  StopReaction stop = StopReaction::quick_stop;
+  /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for twice this long
+  /// (the consumer time) has lost its heartbeat.
+  std::uint16_t heartbeat_producer_ms = 0;
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
 };
 
@@ -61,10 +68,21 @@ struct DriveStatus {
   cia402::PowerState power_state = cia402::PowerState::unknown;
   std::uint16_t statusword = 0;
   std::optional<NmtState> heartbeat;  ///< the last heartbeat's state, if any came
+  hal::Clock::time_point heartbeat_at{};  ///< when it came
   std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
   std::uint64_t emcy_count = 0;
   std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
-  std::uint64_t malformed_frames = 0; ///< frames from this node that did not decode
+  /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
+  /// heartbeat state): ignored.
+  std::uint64_t malformed_frames = 0;
+  /// SDO responses that decoded but were not asked for (outside a transfer, or for another
+  /// object than the one requested): ignored.
+  std::uint64_t unexpected_frames = 0;
+  /// A second TPDO1 or TPDO2 for one SYNC. A drive sends one; SYNC carries no counter, so a
+  /// second is either a late answer to an earlier SYNC (a drive slower than the budgets) or
+  /// another sender on that COB-ID, which CAN cannot tell apart. Taken like the first (a late
+  /// answer is the newer news): this only counts them.
+  std::uint64_t extra_tpdos = 0;
 };
 
 class Cia402Bus final : public hal::JointBus {
@@ -82,6 +100,8 @@ class Cia402Bus final : public hal::JointBus {
 
   hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
+  void halt(hal::DriveStop stop) noexcept override;
+  hal::IoFault io_fault() const noexcept override { return io_fault_; }
 
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
@@ -90,6 +110,12 @@ class Cia402Bus final : public hal::JointBus {
   const std::string& stop_report() const noexcept { return stop_report_; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
+  /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
+  /// An opened socket's kernel filter keeps them out; an adopted one delivers them.
+  std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }
+  /// The bad input seen since start, per node and in total; empty when there was none. Also at
+  /// the end of stop_report(). Not real-time (allocates).
+  std::string bad_input_report() const;
 
  private:
   struct Drive {
@@ -107,7 +133,9 @@ class Cia402Bus final : public hal::JointBus {
   /// Takes in what arrived late — waiting, up to the feedback budget, for the answers the last
   /// SYNC is still owed — then sends SYNC.
   void begin_cycle() noexcept;
-  bool collect(hal::Clock::time_point deadline) noexcept;  ///< true when every drive answered
+  /// true when every drive answered. Returns at the deadline even while frames keep coming.
+  bool collect(hal::Clock::time_point deadline) noexcept;
+  bool all_answered() const noexcept;
   /// RPDO1 to every drive; torque zero when torque_nm is null.
   hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
@@ -122,9 +150,12 @@ class Cia402Bus final : public hal::JointBus {
   std::optional<CanSocket> socket_;
   std::vector<Drive> drives_;
   ErrorFrame bus_errors_{};
-  bool cycle_bus_error_ = false;
+  std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
+  std::uint64_t foreign_frames_ = 0;
   TxStatus sync_status_ = TxStatus::sent;
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  std::optional<hal::DriveStop> halt_;
+  hal::IoFault io_fault_;
   std::string stop_report_;
 };
 

@@ -1,6 +1,7 @@
 #include "config/daemon_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -55,7 +56,16 @@ SimBackendSettings read_sim(YamlMap m) {
 CanBackendSettings read_can(YamlMap m) {
   CanBackendSettings c;
   c.interface = m.string("interface");
-  if (c.interface.empty() || c.interface.size() > 15) m.fail("interface", "expected an interface name of 1 to 15 characters");
+  // The kernel's rule for network device names (dev_valid_name), so that a bad name is a config
+  // error here rather than "does not exist" at start-up.
+  const bool valid_interface = !c.interface.empty() && c.interface.size() <= 15 && c.interface != "." &&
+                               c.interface != ".." && std::none_of(c.interface.begin(), c.interface.end(), [](char ch) {
+                                 return ch == '/' || ch == ':' || std::isspace(static_cast<unsigned char>(ch));
+                               });
+  if (!valid_interface)
+    m.fail("interface", "value '" + c.interface +
+                            "' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or "
+                            "whitespace, not '.' or '..'");
   c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
   c.feedback_budget_s = m.number_or("feedback_budget_s", c.feedback_budget_s, {1e-5, 1.0});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
@@ -63,7 +73,6 @@ CanBackendSettings read_can(YamlMap m) {
   c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
   c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
-  c.stop = m.choice_or("stop", c.stop, {"quick_stop", "disable_voltage"});
   c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
   m.finish();
   return c;
@@ -73,9 +82,35 @@ DriveSettings read_drive(YamlMap m) {
   DriveSettings d;
   d.node_id = static_cast<int>(m.integer("node_id", 1, 127));
   d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
-  d.torque_limit_nm = m.number("torque_limit_nm", Range::positive());
   m.finish();
   return d;
+}
+
+std::vector<std::string> reaction_names() { return {"quick_stop", "disable", "controlled_stop"}; }
+
+FaultSettings read_faults(YamlMap m) {
+  FaultSettings f;
+  if (m.has("reactions")) {
+    YamlMap r = m.map("reactions");
+    for (std::size_t i = 0; i < kFaultKindCount; ++i) {
+      const auto kind = static_cast<FaultKind>(i);
+      const std::string name(to_string(kind));
+      if (!r.has(name)) continue;
+      const FaultReaction reaction = *fault_reaction_from_string(r.choice(name, reaction_names()));
+      if (reaction == FaultReaction::controlled_stop && !allows_controlled_stop(kind))
+        r.fail(name, "controlled_stop needs working feedback and commands, which " + name +
+                         " takes away: use quick_stop or disable");
+      f.reactions[i] = reaction;
+    }
+    r.finish();
+  }
+  f.controlled_stop_s = m.number_or("controlled_stop_s", f.controlled_stop_s, {0.0, 10.0, true, false});
+  f.stale_feedback_ticks = static_cast<std::uint32_t>(m.integer_or("stale_feedback_ticks", 0, 0, 100000));
+  f.stale_feedback_min_torque_nm =
+      m.number_or("stale_feedback_min_torque_nm", f.stale_feedback_min_torque_nm, Range::positive());
+  f.auto_retries = static_cast<std::uint32_t>(m.integer_or("auto_retries", 0, 0, 100));
+  m.finish();
+  return f;
 }
 
 }  // namespace
@@ -93,9 +128,19 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
+  if (root.has("flight_recorder")) c.flight_recorder = read_flight_recorder_settings(root.map("flight_recorder"));
   c.backend = root.choice("backend", {"sim", "can"}) == "can" ? Backend::can : Backend::sim;
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));
+  if (root.has("faults")) c.faults = read_faults(root.map("faults"));
+  if (root.has("compensation")) {
+    YamlMap m = root.map("compensation");
+    c.compensation.enabled = true;
+    const int backend_delay = c.backend == Backend::can ? 1 : c.sim.delay_ticks;
+    c.compensation.delay_ticks =
+        static_cast<int>(m.integer_or("delay_ticks", backend_delay, 0, Controller::kMaxDelayTicks));
+    m.finish();
+  }
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
@@ -108,10 +153,17 @@ DaemonConfig load_daemon_config(const std::string& path) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
     joint.name = j.string_or("name", "joint" + std::to_string(i));
-    if (!names.insert(joint.name).second) j.fail("name", "duplicate joint name '" + joint.name + "'");
+    if (!names.insert(joint.name).second)
+      j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
     joint.model = read_model(j, i);
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
+    if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
+    if (c.backend == Backend::can && joint.limits.max_torque_nm == JointLimits::kOff)
+      j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
+    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, c.control_period_s,
+                                           c.compensation);
+    joint.trajectory = joint.feasibility.spec;
     if (c.backend == Backend::sim) {
       joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");
@@ -119,11 +171,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
       joint.drive = read_drive(j.map("drive"));
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
       if (!node_ids.insert(joint.drive.node_id).second)
-        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint");
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
+                            " is already used by another joint; allowed: one joint per drive");
     }
     j.finish();
     c.joints.push_back(joint);
   }
+  check_run_size(to_sim_run(c), root, "joints");
   root.finish();
   return c;
 }
@@ -138,7 +192,9 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.delay_ticks = can ? 1 : config.sim.delay_ticks;  // a CiA 402 drive applies an RPDO at the next SYNC
   run.plant_substeps = config.sim.plant_substeps;
   run.hold_s = config.hold_s;
-  for (const DaemonJoint& j : config.joints) run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory});
+  run.compensation = config.compensation;
+  for (const DaemonJoint& j : config.joints)
+    run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
   return run;
 }
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -32,7 +33,7 @@ std::string format(const char* fmt, double v) {
 }
 
 struct Worst {
-  double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0;
+  double e_max_rad = 0.0, rmse_rad = 0.0, percent_error = 0.0, saturated_fraction = 0.0;
 };
 
 // What a run adds to the paper's controller: adaptation, or learning and the repetition shown.
@@ -53,9 +54,29 @@ Worst worst_of(const SimResult& r) {
     w.e_max_rad = std::max(w.e_max_rad, j.metrics.e_max_rad());
     w.rmse_rad = std::max(w.rmse_rad, j.metrics.rmse_rad());
     w.percent_error = std::max(w.percent_error, j.metrics.percent_error(j.theta_max_rad));
+    w.saturated_fraction = std::max(w.saturated_fraction, j.saturated_fraction());
   }
   return w;
 }
+
+bool torque_limited(const SimRun& run) {
+  return std::any_of(run.joints.begin(), run.joints.end(),
+                     [](const SimJoint& j) { return std::isfinite(j.limits.max_torque_nm); });
+}
+
+std::string verdict_name(TorqueVerdict v) {
+  switch (v) {
+    case TorqueVerdict::fits: return "fits";
+    case TorqueVerdict::scaled: return "time-scaled";
+    case TorqueVerdict::saturates: return "runs saturated";
+    case TorqueVerdict::too_fast: return "too fast";
+    case TorqueVerdict::unreachable: return "unreachable";
+  }
+  return "?";
+}
+
+// JSON has no infinity: an absent limit is null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::filesystem::path plot_script() {
   if (const char* dir = std::getenv("JOINTD_DATA_DIR")) return std::filesystem::path(dir) / "plot-run.gp";
@@ -85,17 +106,31 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
           << format("%.3g", j.model.inertia_kgm2) << " kg·m², T = " << format("%.3g", j.trajectory.moves.front().duration_s)
           << " s, control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
           << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
+      if (run.compensation.enabled)
+        out << "  compensating the hold and a delay of " << run.compensation.delay_ticks << " tick(s)\n";
+      for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
+        const SimJoint& lj = run.joints[jj];
+        if (!std::isfinite(lj.limits.max_torque_nm)) continue;
+        out << "  joint " << jj << ": max torque " << format("%.4g", lj.limits.max_torque_nm) << " N·m, the move needs "
+            << format("%.4g", lj.feasibility.needed_nm) << " N·m (peak |u_ff|): " << verdict_name(lj.feasibility.verdict);
+        if (lj.feasibility.verdict == TorqueVerdict::scaled)
+          out << " to T = " << format("%.6g", lj.trajectory.moves.front().duration_s) << " s (needs "
+              << format("%.4g", lj.feasibility.scaled_needed_nm) << " N·m)";
+        out << "\n";
+      }
       char head[160];
-      std::snprintf(head, sizeof head, "  %-40s %-13s %-13s %s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
-                    "Percent error");
+      std::snprintf(head, sizeof head, "  %-40s %-13s %-13s %-14s%s\n", "Control approach", "E_max (rad)", "RMSE (rad)",
+                    "Percent error", torque_limited(run) ? "Saturated ticks" : "");
       out << head;
     }
     const Worst w = worst_of(results[i]);
     char row[160];
-    std::snprintf(row, sizeof row, "  %-40s %-13.3e %-13.3e %.2f\n",
+    std::snprintf(row, sizeof row, "  %-40s %-13.3e %-13.3e %-14.2f",
                   (paper_label(run.controller) + augmentation_label(run)).c_str(), w.e_max_rad,
                   w.rmse_rad, w.percent_error);
     out << row;
+    if (torque_limited(run)) out << format("%.1f %%", 100.0 * w.saturated_fraction);
+    out << "\n";
   }
 }
 
@@ -113,7 +148,13 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"e_max_rad", jr.metrics.e_max_rad()},
                         {"rmse_rad", jr.metrics.rmse_rad()},
                         {"percent_error", jr.metrics.percent_error(jr.theta_max_rad)},
-                        {"theta_max_rad", jr.theta_max_rad}});
+                        {"theta_max_rad", jr.theta_max_rad},
+                        {"max_torque_nm", finite_or_null(run.joints[j].limits.max_torque_nm)},
+                        {"peak_feedforward_nm", jr.peak_feedforward_nm},
+                        {"saturated_fraction", jr.saturated_fraction()},
+                        {"torque_verdict", verdict_name(run.joints[j].feasibility.verdict)},
+                        {"needed_torque_nm", run.joints[j].feasibility.needed_nm},
+                        {"trajectory_period_s", run.joints[j].trajectory.moves.front().duration_s}});
       if (res.adaptive)
         joints.back()["adaptation"] = {{"final_estimate", params_json(jr.final_estimate)},
                                        {"fell_back", jr.fell_back},
@@ -130,10 +171,13 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                     {"duration_s", res.duration_s},
                     {"control_period_s", run.control_period_s},
                     {"delay_ticks", run.delay_ticks},
+                    {"compensation_delay_ticks",
+                     run.compensation.enabled ? nlohmann::json(run.compensation.delay_ticks) : nlohmann::json(nullptr)},
                     {"samples", res.joints.front().metrics.count()},
                     {"e_max_rad", w.e_max_rad},
                     {"rmse_rad", w.rmse_rad},
                     {"percent_error", w.percent_error},
+                    {"saturated_fraction", w.saturated_fraction},
                     {"joints", joints}});
     if (run.adaptation.enabled) list.back()["adaptation"] = "rls";
     // A learning run's metrics are its last repetition's.
@@ -149,13 +193,14 @@ std::string run_file_stem(const SimRun& run) { return run.scenario + "-" + std::
 void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  std::fprintf(f, "%s%s\n", kTrackingCsvColumns,
+  std::fprintf(f, "%s,u_command_nm%s\n", kTrackingCsvColumns,
                result.adaptive ? ",inertia_hat_kgm2,damping_hat_nms,gravity_torque_hat_nm" : "");
   for (const TickRecord& t : result.ticks)
     for (std::size_t j = 0; j < t.joints.size(); ++j) {
       const JointTick& s = t.joints[j];
       write_tracking_csv_columns(f, t.time_s, j, s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm,
                                  s.feedback_nm, s.torque_nm);
+      std::fprintf(f, ",%.12g", s.command_nm);
       if (result.adaptive)
         std::fprintf(f, ",%.9g,%.9g,%.9g", s.estimate.inertia_kgm2, s.estimate.damping_nms, s.estimate.gravity_torque_nm);
       std::fputc('\n', f);
@@ -163,20 +208,64 @@ void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
 }
 
-void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
-  const std::string script = plot_script().string();
-  const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
-                           "; plot_title=" + gp_quote(title);
+namespace {
+
+// Runs `gnuplot [-e vars] script`; throws with `what` in the message when it fails.
+void run_gnuplot(const std::string& vars, const std::string& script, const std::string& what) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot start gnuplot: fork failed");
   if (pid == 0) {
-    execlp("gnuplot", "gnuplot", "-e", vars.c_str(), script.c_str(), static_cast<char*>(nullptr));
+    if (vars.empty())
+      execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    else
+      execlp("gnuplot", "gnuplot", "-e", vars.c_str(), script.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on " + script + " for " + csv.string() +
+    throw std::runtime_error("gnuplot failed on " + script + " for " + what +
                              (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? " (is gnuplot installed?)" : ""));
+}
+
+}  // namespace
+
+void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
+  const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
+                           "; plot_title=" + gp_quote(title);
+  run_gnuplot(vars, plot_script().string(), csv.string());
+}
+
+void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,
+                       const std::string& signal, const std::filesystem::path& png, const std::string& title) {
+  // Columns of write_run_csv: 6 error_rad, 9 u_nm (sent), 10 u_command_nm; joint 0 only.
+  std::string ylabel = "tracking error θ_a − θ_d (rad)", value = "column(6)", extra;
+  if (signal == "abs_error") {
+    ylabel = "|θ_a − θ_d| (rad)";
+    value = "(abs(column(6)) > 0 ? abs(column(6)) : 1/0)";
+    extra = "set logscale y\nset format y '10^{%L}'\n";
+  } else if (signal == "torque") {
+    ylabel = "torque sent u (N·m)";
+    value = "column(9)";
+  } else if (signal == "command") {
+    ylabel = "torque commanded, before the limits (N·m)";
+    value = "column(10)";
+  }
+  std::filesystem::path script = png;
+  script.replace_extension(".gp");
+  std::ofstream gp(script);
+  gp << "# Written by jointsim report; drawn with: gnuplot " << script.filename().string() << "\n"
+     << "set terminal pngcairo size 900,500 font 'DejaVu Sans,10'\n"
+     << "set output " << gp_quote(png.string()) << "\n"
+     << "set datafile separator ','\nset grid\nset key below\n"
+     << "set title " << gp_quote(title) << "\nset xlabel 'time (s)'\nset ylabel " << gp_quote(ylabel) << "\n"
+     << extra << "plot ";
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    gp << (i ? ", \\\n     " : "") << gp_quote(curves[i].first.string()) << " skip 1 using 1:(column(2) == 0 ? " << value
+       << " : 1/0) with lines lw 1.5 title " << gp_quote(curves[i].second);
+  gp << "\n";
+  gp.close();
+  if (!gp) throw std::runtime_error("cannot write " + script.string());
+  run_gnuplot("", script.string(), png.string());
 }
 
 }  // namespace jointd

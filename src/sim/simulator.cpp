@@ -18,19 +18,25 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
   std::vector<TrajectoryTable> tables;
   std::vector<LockstepPlant> plants;
   std::vector<Controller> controllers;
+  std::vector<TorqueLimiter> limiters;
   std::vector<AdaptiveFeedforward> adaptive;
   const std::size_t ticks = run_ticks(run);
   for (const SimJoint& j : run.joints) {
-    tables.emplace_back(j.trajectory, j.model, run.control_period_s);
+    tables.emplace_back(j.trajectory, j.model, run.control_period_s, run.compensation);
     plants.emplace_back(j.plant, JointState{j.trajectory.initial_position_rad, 0.0}, run.control_period_s,
                         run.delay_ticks, run.plant_substeps);
-    controllers.emplace_back(run.controller, j.gains);
+    controllers.emplace_back(run.controller, j.gains,
+                             ControllerCompensation{run.compensation, j.model, run.control_period_s});
+    limiters.emplace_back(j.limits, run.control_period_s);
     if (run.adaptation.enabled) adaptive.emplace_back(run.adaptation, j.model, run.control_period_s, run.delay_ticks);
   }
 
   SimResult result;
   result.joints.resize(n);
-  for (std::size_t j = 0; j < n; ++j) result.joints[j].theta_max_rad = tables[j].max_excursion_rad();
+  for (std::size_t j = 0; j < n; ++j) {
+    result.joints[j].theta_max_rad = tables[j].max_excursion_rad();
+    result.joints[j].peak_feedforward_nm = tables[j].peak_feedforward_nm();
+  }
   if (record_ticks) result.ticks.reserve(ticks);
 
   for (std::size_t k = 0; k < ticks; ++k) {
@@ -39,7 +45,8 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
       const TrajectorySample& desired = tables[j].at(k);
       const JointState measured = plants[j].state();
       ControlOutput u = controllers[j].compute(desired, measured);
-      // Adaptation replaces the table's feedforward, learning adds its correction to it.
+      // Adaptation replaces the table's feedforward, learning adds its correction to it; both act
+      // on the command, before the limits.
       double feedforward_change_nm = 0.0;
       if (!adaptive.empty()) {
         adaptive[j].observe(measured, tables[j]);
@@ -48,13 +55,16 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
       if (learning) feedforward_change_nm += (*learning)[j].correction_nm(k);
       u.feedforward_nm += feedforward_change_nm;
       u.torque_nm += feedforward_change_nm;
+      const LimitedTorque sent = limiters[j].apply(u.torque_nm);
+      controllers[j].torque_sent(sent.torque_nm);
+      if (sent.flags & kTorqueSaturated) ++result.joints[j].saturated_ticks;
       const double error = measured.position_rad - desired.position_rad;
       result.joints[j].metrics.add(error);
       rec.joints[j] = {desired.position_rad, measured.position_rad, measured.velocity_rad_s, error,
-                       u.feedforward_nm,     u.feedback_nm,         u.torque_nm};
-      plants[j].step(u.torque_nm);
+                       u.feedforward_nm,     u.feedback_nm,         sent.torque_nm,          u.torque_nm};
+      plants[j].step(sent.torque_nm);
       if (!adaptive.empty()) {
-        adaptive[j].command_sent(u.torque_nm);
+        adaptive[j].command_sent(sent.torque_nm);
         rec.joints[j].estimate = adaptive[j].active_params();
       }
     }

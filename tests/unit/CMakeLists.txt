@@ -10,13 +10,20 @@ jointd_unit_test(core_tests
     trajectory/sine_pulse_test.cpp
     trajectory/smoothing_filter_test.cpp
     trajectory/trajectory_table_test.cpp
+    trajectory/resume_test.cpp
     control/controller_test.cpp
+    control/torque_feasibility_test.cpp
+    control/joint_limits_test.cpp
+    safety/fault_test.cpp
     control/tracking_metrics_test.cpp
     config/yaml_reader_test.cpp
     config/simulation_config_test.cpp
+    config/daemon_faults_config_test.cpp
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
+    sim/beyond_paper_test.cpp
+    sim/report_test.cpp
   LIBS jointd_core)
 
 jointd_unit_test(loop_tests
@@ -40,7 +47,20 @@ jointd_unit_test(control_loop_tests
   SOURCES
     loop/control_loop_test.cpp
     loop/control_loop_faults_test.cpp
-  LIBS jointd_loop jointd_alloc_counter)
+    loop/control_loop_safety_test.cpp
+    loop/control_loop_service_test.cpp
+  LIBS jointd_daemon jointd_alloc_counter)
+
+# Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
+jointd_unit_test(flight_recorder_tests
+  SOURCES
+    util/sha256_test.cpp
+    config/flight_recorder_config_test.cpp
+    loop/telemetry_csv_test.cpp
+    loop/flight_recorder_test.cpp
+    loop/telemetry_writer_test.cpp
+    daemon/flight_recording_test.cpp
+  LIBS jointd_daemon jointd_alloc_counter)
 
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
 add_test(NAME systemd_unit_verifies

@@ -130,7 +130,7 @@ NoisyRun run_with_noise(const AdaptationSettings& a, double noise_scale) {
   const double dt = 0.001;
   const TrajectoryTable table(out_and_back, kNominal, dt);
   LockstepPlant arm(plant, {0.0, 0.0}, dt, 1, 10);
-  const Controller pd(ControllerMode::combined, {10.0, 10.0});
+  Controller pd(ControllerMode::combined, {10.0, 10.0});
   AdaptiveFeedforward adaptive(a, kNominal, dt, 1);
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
