@@ -25,7 +25,9 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
 std::string run_file_stem(const SimRun& run);
 
 /// time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, error_rad, u_ff_nm, u_fb_nm, u_nm
-/// (as sent, after the limits), u_command_nm (before them); one row per joint per tick. The result must have been simulated with record_ticks.
+/// (as sent, after the limits), u_command_nm (before them), and for an adaptive run the estimate
+/// the feedforward used: inertia_hat_kgm2, damping_hat_nms, gravity_torque_hat_nm; one row per
+/// joint per tick. The result must have been simulated with record_ticks.
 void write_run_csv(const std::filesystem::path& path, const SimResult& result);
 
 /// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.
