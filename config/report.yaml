@@ -1,6 +1,6 @@
 # The sections of `jointsim report --out DIR`: each entry runs one simulation config and puts its
 # table (one row per run) and figures into DIR/<document>.md. To add a study to the docs, add one
-# entry (e.g. config/adaptive.yaml into beyond-the-paper). Keys: docs/config.md, "jointsim report".
+# entry. Keys: docs/config.md, "jointsim report".
 #   document     the markdown file (without .md) the section goes into
 #   title        the section's heading
 #   config       the simulation config it runs
@@ -73,3 +73,17 @@ sections:
     title: "The compensated configuration"
     config: config/compensated.yaml
     run_figures: true
+
+  - document: beyond-the-paper
+    title: "Adaptation and learning"
+    config: config/adaptive.yaml
+    text: "Plant I = 1.2, model I = 1.0, T = 0.5 s, 1 kHz, one tick of command delay; goal E_max ≤ 1e-3 rad. A learning run's metrics are its last repetition's."
+    overlays:
+      - name: adaptation-error
+        title: "Plant I = 1.2 (model 1.0), T = 0.5 s, delay 1: |error| (log scale)"
+        signal: abs_error
+        curves:
+          - {run: baseline-combined, label: "paper's combined controller"}
+          - {run: lead-only-combined, label: "lead, nominal model frozen"}
+          - {run: adaptive-combined, label: "adaptive feedforward"}
+          - {run: learning-combined, label: "iterative learning, repetition 5"}

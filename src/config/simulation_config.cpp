@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "config/adaptation_config.hpp"
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
@@ -34,7 +35,7 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     YamlMap j = joints.map(i);
     SimJoint joint;
     joint.plant = read_pendulum(j.map("plant"));
-    joint.model = read_pendulum(j.map("model"));
+    joint.model = read_model(j, i);
     joint.gains = read_gains(j.map("gains"));
     joint.trajectory = read_trajectory(j.map("trajectory"), base.control_period_s);
     if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
@@ -46,12 +47,24 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
   }
   check_run_size(base, s, "joints");
 
+  if (s.has("adaptation")) {
+    base.adaptation = read_adaptation(s.map("adaptation"));
+    for (std::size_t i = 0; i < base.joints.size(); ++i)
+      if (base.adaptation.enabled && !within_bounds(base.adaptation, base.joints[i].model))
+        s.fail("adaptation", "joints[" + std::to_string(i) + "].model must lie within the adaptation's bounds");
+  }
+  if (s.has("learning")) base.learning = read_learning(s.map("learning"), base.control_period_s);
+  if (base.adaptation.enabled && base.learning.enabled())
+    s.fail("learning", "adaptation and learning are exclusive: enable one of them");
+
   YamlList controllers = s.list("controllers");
   if (controllers.size() == 0) controllers.fail("list at least one controller");
   std::vector<SimRun> runs;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     SimRun run = base;
     run.controller = *controller_mode_from_string(controllers.choice(i, controller_mode_names()));
+    if (run.controller == ControllerMode::feedback && (run.adaptation.enabled || run.learning.enabled()))
+      controllers.fail("adaptation and learning act on the feedforward: feedback alone has none");
     runs.push_back(run);
   }
   s.finish();

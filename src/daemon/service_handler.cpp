@@ -125,8 +125,10 @@ service::CommandResult ServiceHandler::status() {
              {"joint", names_.at(faulted_->fault->joint)},
              {"message", describe(*faulted_, names_)}};
   nlohmann::json move = nullptr;
-  if (!faulted_ && is_moving && now.plan_id == offered_id_) {
-    const double elapsed_s = static_cast<double>(now.plan_sample) * config_.control_period_s;
+  if (!faulted_ && is_moving) {
+    // Offered but not yet taken (the loop takes it at a tick boundary, after its ramp-in): 0 s in.
+    const double elapsed_s =
+        now.plan_id == offered_id_ ? static_cast<double>(now.plan_sample) * config_.control_period_s : 0.0;
     move = {{"move_id", offered_id_},
             {"elapsed_s", elapsed_s},
             {"duration_s", offered_duration_s_},

@@ -10,6 +10,7 @@
 
 #include "config/report_config.hpp"
 #include "config/simulation_config.hpp"
+#include "sim/learning_run.hpp"
 #include "sim/run_output.hpp"
 #include "sim/simulator.hpp"
 
@@ -41,16 +42,40 @@ std::string cell(const std::string& s) {
   return out;
 }
 
+// The adaptation/learning columns of a run: its feedforward, the adaptive estimate, E_max per repetition.
+std::string feedforward_cells(const SimRun& run, const SimResult& result, const JointResult& r) {
+  std::string kind = "table", estimate = "–", repetitions = "–";
+  if (result.adaptive) {
+    kind = r.fell_back ? "adaptive, fell back at " + num("%.3f", r.fallback_time_s) + " s" : "adaptive";
+    estimate = num("%.4g", r.final_estimate.inertia_kgm2) + ", " + num("%.4g", r.final_estimate.damping_nms) + ", " +
+               num("%.4g", r.final_estimate.gravity_torque_nm);
+  }
+  if (run.learning.enabled()) {
+    kind = "learning, repetition " + std::to_string(run.learning.repetitions) + " of " +
+           std::to_string(run.learning.repetitions);
+    repetitions.clear();
+    for (double e : r.repetition_e_max_rad) repetitions += (repetitions.empty() ? "" : ", ") + num("%.2e", e);
+  }
+  return kind + " | " + estimate + " | " + repetitions;
+}
+
 // One markdown table for a section: one row per run (joint 0; the worst joint is jointsim's job).
 std::string section_table(const std::vector<SimRun>& runs, const std::vector<SimResult>& results) {
   const bool limited = std::any_of(runs.begin(), runs.end(), [](const SimRun& r) {
     return std::isfinite(r.joints.front().limits.max_torque_nm);
+  });
+  const bool augmented = std::any_of(runs.begin(), runs.end(), [](const SimRun& r) {
+    return r.adaptation.enabled || r.learning.enabled();
   });
   std::string t = "| scenario | controller | T (s) | delay (ticks) | compensated |";
   std::string rule = "|---|---|---|---|---|";
   if (limited) {
     t += " max torque (N·m) | peak \\|u_ff\\| (N·m) | torque check | saturated ticks |";
     rule += "---|---|---|---|";
+  }
+  if (augmented) {
+    t += " feedforward | final estimate Î, b̂, mĝl_e | E_max per repetition (rad) |";
+    rule += "---|---|---|";
   }
   t += " E_max (rad) | RMSE (rad) | percent error |\n";
   rule += "---|---|---|\n";
@@ -66,6 +91,7 @@ std::string section_table(const std::vector<SimRun>& runs, const std::vector<Sim
       t += " " + (std::isfinite(j.limits.max_torque_nm) ? num("%.4g", j.limits.max_torque_nm) : std::string("none")) +
            " | " + num("%.4g", r.peak_feedforward_nm) + " | " + verdict_text(j) + " | " +
            num("%.1f %%", 100.0 * r.saturated_fraction()) + " |";
+    if (augmented) t += " " + feedforward_cells(run, results[i], r) + " |";
     t += " " + num("%.3e", r.metrics.e_max_rad()) + " | " + num("%.3e", r.metrics.rmse_rad()) + " | " +
          num("%.3g", r.metrics.percent_error(r.theta_max_rad)) + " |\n";
   }
@@ -100,7 +126,7 @@ std::vector<std::filesystem::path> write_report(const std::string& sections_path
     for (const SimRun& run : runs) {
       const std::string stem = run_file_stem(run);
       const bool record = section.run_figures || wanted.count(stem);
-      results.push_back(simulate(run, record));
+      results.push_back(simulate_run(run, record));
       if (!record) continue;
       const std::filesystem::path csv = out_dir / (stem + ".csv");
       write_run_csv(csv, results.back());

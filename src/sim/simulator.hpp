@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "control/adaptive_feedforward.hpp"
 #include "control/controller.hpp"
+#include "control/iterative_learning.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "control/tracking_metrics.hpp"
@@ -44,6 +46,8 @@ struct SimRun {
   /// compensation.delay_ticks (which may differ from the plant's delay_ticks, to study a mismatch).
   HoldCompensation compensation{};
   std::vector<SimJoint> joints;
+  AdaptationSettings adaptation;  ///< enabled: the feedforward is adaptive (control/adaptive_feedforward.hpp)
+  LearningSettings learning;      ///< enabled: run by simulate_learning (sim/learning_run.hpp)
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
@@ -63,8 +67,9 @@ struct JointTick {
   double error_rad = 0.0;
   double feedforward_nm = 0.0;
   double feedback_nm = 0.0;
-  double torque_nm = 0.0;   ///< u as sent, after the limits
-  double command_nm = 0.0;  ///< u as the controller asked, before the limits
+  double torque_nm = 0.0;     ///< u as sent, after the limits
+  double command_nm = 0.0;    ///< u as the controller asked, before the limits
+  PendulumParams estimate{};  ///< adaptive runs: the parameters the feedforward used
 };
 
 struct TickRecord {
@@ -77,6 +82,10 @@ struct JointResult {
   double theta_max_rad = 0.0;  ///< θ_max of the percent error
   std::size_t saturated_ticks = 0;  ///< ticks whose command was above max_torque_nm
   double peak_feedforward_nm = 0.0;  ///< max |u_ff| of the joint's table (what the move asks for)
+  PendulumParams final_estimate{};  ///< adaptive runs: the estimate at the end
+  bool fell_back = false;           ///< adaptive runs: divergence switched it to the nominal model
+  double fallback_time_s = 0.0;     ///< … at this time
+  std::vector<double> repetition_e_max_rad;  ///< learning runs: E_max of repetition 1 … K
   double saturated_fraction() const noexcept {
     return metrics.count() ? static_cast<double>(saturated_ticks) / static_cast<double>(metrics.count()) : 0.0;
   }
@@ -86,9 +95,11 @@ struct SimResult {
   double duration_s = 0.0;  ///< last tick's time
   std::vector<JointResult> joints;
   std::vector<TickRecord> ticks;  ///< filled only when asked for
+  bool adaptive = false;          ///< the run's feedforward adapted (JointTick::estimate is set)
 };
 
 /// Runs until the longest joint trajectory ends, plus hold_s. Preconditions: as validated by config loading.
-SimResult simulate(const SimRun& run, bool record_ticks);
+/// `learning`, when given, holds one correction table per joint, added to u_ff.
+SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<IterativeLearning>* learning = nullptr);
 
 }  // namespace jointd

@@ -57,7 +57,17 @@ struct Service {
         jointd(JOINTD_EXE, {"--config", config.path()}) {
     for (int i = 0; i < 500 && ::access(socket_path().c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
   }
-  nlohmann::json ask(ControlClient& c, service::Command cmd) { return c.request(cmd); }
+  // A client, once jointd listens (its socket file appears at bind, before listen).
+  ControlClient client() {
+    for (int i = 0;; ++i) {
+      try {
+        return ControlClient(socket_path());
+      } catch (const service::ClientError&) {
+        if (i == 500) throw;
+        std::this_thread::sleep_for(10ms);
+      }
+    }
+  }
   // Polls status until `state`, up to `within`.
   nlohmann::json wait_for(ControlClient& c, const std::string& state, std::chrono::milliseconds within = 5s) {
     nlohmann::json s;
@@ -81,7 +91,7 @@ service::MoveCommand inline_move(double to_rad, double in_s) {
 
 TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
   Service svc;
-  ControlClient c(socket_path());
+  ControlClient c = svc.client();
   nlohmann::json s = svc.wait_for(c, "holding");
   ASSERT_EQ(s["state"], "holding") << svc.jointd.err();
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.0, 1e-6);
@@ -98,7 +108,7 @@ TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
 
 TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
   Service svc;
-  ControlClient a(socket_path()), b(socket_path());
+  ControlClient a = svc.client(), b = svc.client();
   ASSERT_EQ(svc.wait_for(a, "holding")["state"], "holding");
   ASSERT_TRUE(a.request(inline_move(-0.3, 0.4))["ok"]);
   service::MoveCommand up;
@@ -106,17 +116,21 @@ TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
   const nlohmann::json q = b.request(up);
   ASSERT_TRUE(q["ok"]) << q.dump();
   EXPECT_EQ(q["queued"], true);
-  std::this_thread::sleep_for(200ms);
   EXPECT_EQ(b.request(service::StatusCommand{})["move"]["queued"], 1);
-  std::this_thread::sleep_for(600ms);  // the first is done; the queued one starts
-  EXPECT_EQ(svc.wait_for(a, "moving")["move"]["trajectory"], "up");
-  const nlohmann::json s = svc.wait_for(a, "holding");
+  // The queued move starts when the first is done.
+  nlohmann::json s;
+  for (int i = 0; i < 30; ++i, std::this_thread::sleep_for(100ms)) {
+    s = a.request(service::StatusCommand{});
+    if (s["move"].is_object() && s["move"]["move_id"] == q["move_id"]) break;
+  }
+  EXPECT_EQ(s["move"]["trajectory"], "up") << s.dump();
+  s = svc.wait_for(a, "holding");
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.8, 1e-3);
 }
 
 TEST(JointdService, RefusesMovesBeyondTheLimitsOrTheTorque) {
   Service svc;
-  ControlClient c(socket_path());
+  ControlClient c = svc.client();
   ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   nlohmann::json r = c.request(inline_move(1.4, 1.0));  // above max_position_rad 1.2
   EXPECT_EQ(r["ok"], false);
@@ -133,7 +147,7 @@ TEST(JointdService, RefusesMovesBeyondTheLimitsOrTheTorque) {
 
 TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   Service svc;
-  ControlClient c(socket_path());
+  ControlClient c = svc.client();
   ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
   std::this_thread::sleep_for(300ms);
@@ -158,7 +172,7 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   // fine (no gravity there); moving up, the PD falls behind by more than the 0.01 rad allowed.
   Service svc("{max_torque_nm: 20.0, max_following_error_rad: 0.01}",
               "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 3.0}");
-  ControlClient c(socket_path());
+  ControlClient c = svc.client();
   ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   ASSERT_TRUE(c.request(inline_move(0.5, 1.0))["ok"]) << svc.jointd.err();
   const nlohmann::json s = svc.wait_for(c, "faulted", 6s);
@@ -173,7 +187,7 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
 
 TEST(JointdService, ABadRequestGetsAnErrorAndTheServiceGoesOn) {
   Service svc;
-  ControlClient c(socket_path());
+  ControlClient c = svc.client();
   ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   c.send_raw("{not json\n");
   EXPECT_EQ(c.read_reply(2s)["error"], "bad_json");

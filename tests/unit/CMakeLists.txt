@@ -81,3 +81,12 @@ jointd_unit_test(service_tests
     service/jointctl_test.cpp
     config/service_config_test.cpp
   LIBS jointd_service jointd_ctl)
+
+jointd_unit_test(adaptation_tests
+  SOURCES
+    identification/pendulum_identification_test.cpp
+    config/adaptation_config_test.cpp
+    control/adaptive_feedforward_test.cpp
+    control/iterative_learning_test.cpp
+    sim/adaptation_goal_test.cpp
+  LIBS jointd_core jointd_alloc_counter)

@@ -83,6 +83,25 @@ TEST_F(Report, AFigureOfARunTheConfigDoesNotHaveIsAnError) {
   }
 }
 
+TEST_F(Report, AdaptiveAndLearningRunsGoThroughTheLearningPathAndShowTheirColumns) {
+  // config/adaptive.yaml as in config/report.yaml: the learning run is its last repetition, as
+  // `jointsim --config` reports it, not one plain run.
+  const test::TempFile sections("sections.yaml", R"(sections:
+  - document: doc
+    title: "Adaptation and learning"
+    config: config/adaptive.yaml
+)");
+  std::ostringstream progress;
+  const auto docs = write_report(sections.path(), out_, progress);
+  ASSERT_EQ(docs.size(), 1u);
+  const std::string md = read(docs[0]);
+  EXPECT_THAT(md, HasSubstr("| feedforward | final estimate Î, b̂, mĝl_e | E_max per repetition (rad) |"));
+  EXPECT_THAT(md, HasSubstr("| table | – | – |"));  // the baseline
+  EXPECT_THAT(md, HasSubstr("| adaptive | 1.2"));
+  EXPECT_THAT(md, HasSubstr("| learning, repetition 5 of 5 | – | 5.37e-02, "));
+  EXPECT_THAT(md, HasSubstr(" | 3.651e-05 |"));  // learning's last repetition
+}
+
 TEST(ReportSections, TheCommittedListNamesConfigsAndRunsThatExist) {
   // config/report.yaml as committed, without running it: every config loads and every figure's
   // run is one of its runs.
