@@ -73,3 +73,11 @@ add_test(NAME hil.flood_over_vcan
           ${hil_results}/flood_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml
           ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-paper.yaml 2.6e-4)
 set_tests_properties(hil.flood_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
+
+# Service mode over vcan: jointctl moves the joint through jointd's control socket, the CiA 402
+# master and jointd-simdrive; the joint reaches the target and SIGTERM stops it cleanly.
+add_test(NAME hil.service_over_vcan
+  COMMAND ${with_vcan} --timeout 240 ${hil_results}/service_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/service_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/service_over_vcan/out)
+set_tests_properties(hil.service_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
