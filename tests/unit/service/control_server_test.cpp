@@ -11,7 +11,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <spdlog/spdlog.h>
 
 #include "service/bad_request_corpus.hpp"
 #include "service/control_client.hpp"
@@ -330,10 +329,6 @@ TEST(ControlServer, StartUpFailuresSayWhatIsWrong) {
 }
 
 TEST(ControlServer, OutOfFileDescriptorsPausesAcceptingInsteadOfSpinning) {
-  // spdlog builds its default logger on first use; jointd has logged long before a server runs
-  // out of descriptors, and so must this test (run alone, it would build it without any, and
-  // UBSan finds the half-built logger).
-  spdlog::default_logger()->flush();
   ServerFixture f;
   UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM, 0));  // made before the limit: connect needs no new fd
   std::vector<UniqueFd> fillers;  // fill every free fd below the client's: accept finds none
