@@ -33,7 +33,12 @@ add_library(jointd_warnings INTERFACE)
 target_compile_options(jointd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${JOINTD_WERROR}>:-Werror>)
 if(JOINTD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Without UBSan's vptr check: it reports spdlog's own logger and formatter objects, made inside
+  # Debian's libspdlog.so, as of the wrong type when the first log call of a test process comes
+  # from some paths (ControlServer.OutOfFileDescriptorsPausesAcceptingInsteadOfSpinning run alone):
+  # a check across a library built without the sanitizer, not a fault of ours.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(JOINTD_FUZZ)
