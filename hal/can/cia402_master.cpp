@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -30,9 +31,15 @@ std::string hex(unsigned value, int digits) {
 }
 
 constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
-// Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat, SDO) for
-// the most drives; a few hundred microseconds of decoding at most.
-constexpr std::size_t kMaxLateFrames = 16 * kMaxJoints;
+constexpr ObjectAddress kErrorRegister{0x1001, 0};        // CiA 301, u8
+constexpr std::uint16_t kPredefinedErrorField = 0x1003;    // CiA 301: sub 0 count (u8), subs 1.. u32, newest first
+constexpr std::uint8_t kMaxErrorHistory = 16;              // read at most this many of 0x1003's entries
+constexpr std::uint16_t kStatuswordWarning = 1u << 7;
+constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive follows the command value"
+
+bool is_synchronous(const PdoLayout& t) noexcept {
+  return t.transmission_type >= kTransmissionEverySync && t.transmission_type <= kTransmissionMaxSyncDivider;
+}
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -87,20 +94,48 @@ std::uint16_t enable_step(PowerState s, bool fault_reset_edge) {
 
 }  // namespace
 
-double cyclic_bus_load(std::size_t drives, double rate_hz, double bitrate_bit_s) noexcept {
-  std::array<std::uint8_t, 1 + 3 * kMaxJoints> sizes{};
-  std::size_t n = 0;
-  sizes[n++] = 0;  // SYNC
-  for (std::size_t i = 0; i < drives && n + 3 <= sizes.size(); ++i) {
-    sizes[n++] = kRpdo1Dlc;
-    sizes[n++] = kTpdo1Dlc;
-    sizes[n++] = kTpdo2Dlc;
+double cyclic_bus_load(std::span<const DriveSetup> drives, double rate_hz, double bitrate_bit_s,
+                       std::uint8_t sync_counter_overflow) noexcept {
+  double bits = frame_bits_worst_case(sync_counter_overflow > 0 ? 1 : 0);
+  for (const DriveSetup& d : drives) {
+    for (const PdoLayout& r : d.mapping.rx()) bits += frame_bits_worst_case(r.dlc());
+    for (const PdoLayout& t : d.mapping.tx())
+      if (is_synchronous(t)) bits += frame_bits_worst_case(t.dlc()) / static_cast<double>(t.transmission_type);
   }
-  return bus_load_fraction(std::span(sizes.data(), n), rate_hz, bitrate_bit_s);
+  return bits * rate_hz / bitrate_bit_s;
+}
+
+std::chrono::nanoseconds cycle_feedback_bus_time(const Cia402BusSetup& setup) noexcept {
+  unsigned bits = frame_bits_worst_case(setup.sync_counter_overflow > 0 ? 1 : 0);
+  for (const DriveSetup& d : setup.drives)
+    for (const PdoLayout& t : d.mapping.tx())
+      if (is_synchronous(t)) bits += frame_bits_worst_case(t.dlc());
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(std::ceil(bits * 1e9 / setup.bitrate_bit_s)));
 }
 
 Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
-  for (const DriveSetup& d : setup_.drives) drives_.push_back({d, {d.increments_per_revolution, 1.0}, {}, {}});
+  derived_budget_ = cycle_feedback_bus_time(setup_) + setup_.drive_latency;
+  for (const DriveSetup& s : setup_.drives) {
+    Drive d;
+    d.setup = s;
+    d.units = {s.increments_per_revolution, 1.0};
+    const std::span<const PdoLayout> tx = s.mapping.tx();
+    bool any_synchronous = false;
+    for (std::size_t k = 0; k < tx.size(); ++k) {
+      if (is_synchronous(tx[k])) {
+        d.tpdos[k].divider = tx[k].transmission_type;
+        any_synchronous = true;
+      }
+      if (tx[k].maps(pdo_object::kPositionActual.index)) d.position_tpdo = static_cast<int>(k);
+    }
+    if (!any_synchronous)
+      throw CanError(node_name(s.node) +
+                     ": no TPDO has a synchronous transmission type (1..240): the master could not tell "
+                     "whether a cycle's feedback is fresh; make the TPDO with the statusword and position "
+                     "actual synchronous");
+    d.velocity_mapped = has(s.mapping.tx_fields(), ProcessField::velocity_actual);
+    drives_.push_back(d);
+  }
 }
 
 Cia402Bus::Cia402Bus(Cia402BusSetup setup, CanSocket socket) : Cia402Bus(std::move(setup)) {
@@ -109,44 +144,105 @@ Cia402Bus::Cia402Bus(Cia402BusSetup setup, CanSocket socket) : Cia402Bus(std::mo
 
 Cia402Bus::~Cia402Bus() { deactivate(); }
 
+std::chrono::nanoseconds Cia402Bus::feedback_budget() const noexcept {
+  return setup_.feedback_budget.value_or(derived_budget_);
+}
+
+std::optional<std::string> Cia402Bus::budget_warning() const {
+  if (!setup_.feedback_budget || *setup_.feedback_budget >= derived_budget_) return std::nullopt;
+  const auto us = [](std::chrono::nanoseconds d) { return std::to_string((d.count() + 999) / 1000) + " us"; };
+  std::size_t tpdos = 0;
+  for (const Drive& d : drives_)
+    for (const TpdoTrack& t : d.tpdos) tpdos += t.divider > 0 ? 1 : 0;
+  return "feedback budget " + us(*setup_.feedback_budget) + " is shorter than the bus can deliver a cycle's feedback: SYNC + " +
+         std::to_string(tpdos) + " synchronous TPDO(s) take up to " + us(cycle_feedback_bus_time(setup_)) + " at " +
+         std::to_string(static_cast<long long>(setup_.bitrate_bit_s / 1000)) + " kbit/s, plus the drive latency " +
+         us(setup_.drive_latency) + " = " + us(derived_budget_) +
+         ": feedback will be late on every tick; raise the budget or leave it out to derive it";
+}
+
 void Cia402Bus::open_socket() {
   std::vector<std::uint16_t> ids;
-  for (const Drive& d : drives_)
-    for (std::uint16_t id : {emcy_cob_id(d.setup.node), tpdo1_cob_id(d.setup.node), tpdo2_cob_id(d.setup.node),
-                             sdo_response_cob_id(d.setup.node), heartbeat_cob_id(d.setup.node)})
+  for (const Drive& d : drives_) {
+    for (std::uint16_t id : {emcy_cob_id(d.setup.node), sdo_response_cob_id(d.setup.node), heartbeat_cob_id(d.setup.node)})
       ids.push_back(id);
+    for (const PdoLayout& t : d.setup.mapping.tx()) ids.push_back(t.cob_id);
+  }
   socket_.emplace(CanSocket::open(setup_.interface, ids));
+}
+
+bool Cia402Bus::Drive::fresh() const noexcept {
+  return std::all_of(tpdos.begin(), tpdos.end(), [](const TpdoTrack& t) { return t.owed == 0; });
+}
+
+void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept {
+  const PdoLayout& layout = d.setup.mapping.tpdos[k];
+  ProcessData data = d.actual;
+  const Decoded<ProcessFields> got = unpack_pdo(layout, f, data);
+  if (!got) {
+    ++d.status.malformed_frames;
+    return;
+  }
+  d.actual = data;
+  TpdoTrack& t = d.tpdos[k];
+  bool on_time = false;  // the answer to the last SYNC it was due on
+  if (t.divider > 0) {
+    if (t.owed == 0 && realigning_ && t.divider > 1) {
+      // The drive counts its n SYNCs from another one than the master: take its phase.
+      t.phase = static_cast<std::uint8_t>(syncs_ % t.divider);
+      ++t.due;
+      on_time = true;
+    } else if (t.owed == 0) {
+      ++d.status.extra_tpdos;
+    } else {
+      if (t.owed > 1) ++d.status.late_answers;
+      --t.owed;
+      on_time = t.owed == 0;
+    }
+  }
+  const ProcessFields fields = *got;
+  if (has(fields, ProcessField::statusword)) {
+    const std::uint16_t before = d.status.statusword;
+    d.status.statusword = data.statusword;
+    d.status.power_state = cia402::decode_power_state(data.statusword);
+    if ((data.statusword & kStatuswordWarning) && !((before & kStatuswordWarning) && d.statusword_seen))
+      ++d.status.warnings;
+    if (d.status.power_state == PowerState::fault || d.status.power_state == PowerState::fault_reaction_active)
+      d.fault_seen = true;
+    d.statusword_seen = true;
+  }
+  if (has(fields, ProcessField::position_actual)) {
+    const double position_rad = d.units.position_rad(data.position_actual_inc);
+    d.feedback.state.position_rad = position_rad;
+    if (!d.velocity_mapped && static_cast<int>(k) == d.position_tpdo) {
+      // Consecutive on-time samples are one divider's SYNCs apart on the drive's clock.
+      if (on_time) {
+        if (d.last_position_sample && *d.last_position_sample + 1 == t.due)
+          d.feedback.state.velocity_rad_s =
+              (position_rad - d.last_position_rad) /
+              (std::chrono::duration<double>(setup_.period).count() * static_cast<double>(t.divider));
+        d.last_position_sample = t.due;
+        d.last_position_rad = position_rad;
+      } else if (t.divider > 0) {
+        d.last_position_sample.reset();  // a late sample: restart at the next on-time pair
+      }
+    }
+  }
+  if (has(fields, ProcessField::velocity_actual)) d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(data.velocity_actual);
+  if (has(fields, ProcessField::torque_actual)) d.feedback.torque_nm = d.units.torque_nm(data.torque_actual_permille);
 }
 
 void Cia402Bus::dispatch(const Frame& f) noexcept {
   for (Drive& d : drives_) {
     const NodeId n = d.setup.node;
-    if (f.cob_id == tpdo1_cob_id(n)) {
-      if (const auto p = decode_tpdo1(n, f)) {
-        // A drive sends one per SYNC ("fresh" since; before the first SYNC none). A second is a late
-        // answer to an earlier SYNC or another sender: counted, and taken like the first, since
-        // a late answer is the newer news.
-        if (d.tpdo1_fresh) ++d.status.extra_tpdos;
-        d.feedback.state.position_rad = d.units.position_rad(p->position_actual_inc);
-        d.feedback.torque_nm = d.units.torque_nm(p->torque_actual_permille);
-        d.status.statusword = p->statusword;
-        d.status.power_state = cia402::decode_power_state(p->statusword);
-        d.tpdo1_fresh = true;
-        d.statusword_seen = true;
-      } else {
-        ++d.status.malformed_frames;
-      }
-    } else if (f.cob_id == tpdo2_cob_id(n)) {
-      if (const auto p = decode_tpdo2(n, f)) {
-        if (d.tpdo2_fresh) ++d.status.extra_tpdos;
-        d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(p->velocity_actual_inc_s);
-        d.tpdo2_fresh = true;
-      } else {
-        ++d.status.malformed_frames;
-      }
+    const std::span<const PdoLayout> tx = d.setup.mapping.tx();
+    if (const auto t = std::find_if(tx.begin(), tx.end(), [&](const PdoLayout& l) { return l.cob_id == f.cob_id; });
+        t != tx.end()) {
+      take_tpdo(d, static_cast<std::size_t>(t - tx.begin()), f);
     } else if (f.cob_id == emcy_cob_id(n)) {
       if (const auto e = decode_emcy(n, f)) {
         d.status.last_emcy_code = e->error_code;
+        d.status.last_emcy_register = e->error_register;
         if (!e->is_error_reset()) ++d.status.emcy_count;
       } else {
         ++d.status.malformed_frames;
@@ -186,28 +282,25 @@ std::string Cia402Bus::bad_input_report() const {
   return report.empty() ? report : "bad input ignored: " + report.substr(0, report.size() - 2);
 }
 
-void Cia402Bus::begin_cycle() noexcept {
-  // SYNC carries no counter, so a TPDO cannot say which SYNC it answers. A drive that missed the
-  // last cycle's deadline may still be answering that SYNC: wait (bounded) for that answer, so
-  // that it cannot be taken for the answer to the SYNC about to be sent — once taken, the master
-  // would stay one cycle behind the drive without noticing.
-  collect(hal::Clock::now() + setup_.feedback_budget);
-  // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
-  // but it does not answer the coming SYNC. Bounded, so that a flood cannot hold back the SYNC;
-  // what is left is taken in by collect(), which keeps the tick's deadline.
-  for (std::size_t late = 0; late < kMaxLateFrames; ++late) {
-    const Received rx = socket_->receive(hal::Clock::time_point{});
-    if (rx.status == RxStatus::frame) dispatch(rx.frame);
-    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
-    else break;
+void Cia402Bus::send_sync() noexcept {
+  if (setup_.sync_counter_overflow > 0) {
+    sync_counter_ = sync_counter_ >= setup_.sync_counter_overflow ? 1 : static_cast<std::uint8_t>(sync_counter_ + 1);
+    sync_status_ = socket_->send(encode_sync(sync_counter_));
+  } else {
+    sync_status_ = socket_->send(encode_sync());
   }
-  for (Drive& d : drives_) d.tpdo1_fresh = d.tpdo2_fresh = false;
+  ++syncs_;
+  for (Drive& d : drives_)
+    for (TpdoTrack& t : d.tpdos)
+      if (t.divider > 0 && syncs_ % t.divider == t.phase) {
+        ++t.due;
+        if (t.owed < kMaxOwedSyncs) ++t.owed;
+      }
   cycle_bus_error_.reset();
-  sync_status_ = socket_->send(encode_sync());
 }
 
 bool Cia402Bus::all_answered() const noexcept {
-  return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.tpdo1_fresh && d.tpdo2_fresh; });
+  return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.fresh(); });
 }
 
 bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
@@ -230,20 +323,23 @@ bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
   }
 }
 
-hal::IoStatus Cia402Bus::send_rpdo1(const JointArray<std::uint16_t>& controlwords,
+hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlwords,
                                     const JointArray<double>* torque_nm) noexcept {
   hal::IoStatus worst = hal::IoStatus::ok;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
-    const Drive& d = drives_[j];
-    const std::int16_t t = torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
-    if (socket_->send(encode_rpdo1(d.setup.node, {controlwords[j], t})) != TxStatus::sent)
-      worst = hal::IoStatus::send_failed;
+    Drive& d = drives_[j];
+    d.command.controlword = controlwords[j];
+    d.command.target_torque_permille = torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
+    for (const PdoLayout& r : d.setup.mapping.rx())
+      if (socket_->send(pack_pdo(r, d.command)) != TxStatus::sent) worst = hal::IoStatus::send_failed;
   }
   return worst;
 }
 
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
-  begin_cycle();
+  // SYNC first, whatever the last one is still owed: its period on the bus is the loop's.
+  realigning_ = false;
+  send_sync();
   collect(deadline);
   const hal::Clock::time_point now = hal::Clock::now();
   const auto heartbeat_timeout = 2 * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
@@ -256,17 +352,19 @@ hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::J
   if (sync_status_ != TxStatus::sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
-    d.feedback.fresh = d.tpdo1_fresh && d.tpdo2_fresh;
+    d.feedback.fresh = d.fresh();
     feedback[j] = d.feedback;
     if (!d.feedback.fresh) {
       ++d.status.feedback_late;
       note(hal::IoStatus::feedback_late, FaultKind::feedback_lost, j);
     }
     const PowerState s = d.status.power_state;
-    if (s == PowerState::fault || s == PowerState::fault_reaction_active || d.status.last_emcy_code != 0)
+    if (s == PowerState::fault || s == PowerState::fault_reaction_active)
       note(hal::IoStatus::drive_fault, FaultKind::drive_fault, j);
     else if (s != PowerState::operation_enabled)
       note(hal::IoStatus::drive_fault, FaultKind::drive_left_operation, j);
+    else if (d.setup.follows_command_bit && !(d.status.statusword & kStatuswordFollowsCommand))
+      note(hal::IoStatus::drive_fault, FaultKind::drive_not_following, j);
     else if (d.status.heartbeat && *d.status.heartbeat != NmtState::operational)
       note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
     else if (setup_.heartbeat_producer_ms > 0 && now - d.status.heartbeat_at > heartbeat_timeout)
@@ -282,7 +380,7 @@ hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
                              : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
                                                                     : cw::kDisableVoltage;
   for (std::uint16_t& c : controlwords) c = word;
-  const hal::IoStatus s = send_rpdo1(controlwords, halt_ ? nullptr : &torque_nm);
+  const hal::IoStatus s = send_rpdos(controlwords, halt_ ? nullptr : &torque_nm);
   if (s != hal::IoStatus::ok) io_fault_ = {FaultKind::tx_queue_full, 0};
   return s;
 }
@@ -347,8 +445,13 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   JointArray<std::uint16_t> controlwords(drives_.size());
   auto next = hal::Clock::now();
   while (true) {
-    begin_cycle();
-    collect(std::max(next + setup_.period, hal::Clock::now() + setup_.feedback_budget));
+    // Not real-time: each cycle waits out its answers, so whatever is still owed now is given up
+    // and the counts start again from this SYNC (see "Matching answers to SYNCs").
+    for (Drive& d : drives_)
+      for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    realigning_ = true;
+    send_sync();
+    collect(std::max(next + setup_.period, hal::Clock::now() + feedback_budget()));
     const auto now = hal::Clock::now();
     bool all_done = true;
     for (std::size_t j = 0; j < drives_.size(); ++j) {
@@ -362,17 +465,28 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       all_done = false;
       if (now - since[j] > setup_.state_timeout) {
         const bool silent = !d.statusword_seen;
-        throw CanError(node_name(d.setup.node) + " did not reach " + goal + ": " +
-                       (silent ? std::string("it sends no TPDO1 (statusword) in answer to SYNC")
-                               : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) +
-                                     "' (statusword " + hex(d.status.statusword, 4) + ") for " +
-                                     seconds_text(setup_.state_timeout) + ", sending controlword " +
-                                     hex(controlwords[j], 2)) +
-                       (d.status.last_emcy_code ? "; last EMCY " + hex(d.status.last_emcy_code, 4) : ""));
+        const bool not_following = d.status.power_state == PowerState::operation_enabled &&
+                                   d.setup.follows_command_bit && !(d.status.statusword & kStatuswordFollowsCommand);
+        throw CanError(
+            node_name(d.setup.node) + " did not reach " + goal + ": " +
+            (silent ? std::string("it sends no statusword in answer to SYNC")
+                    : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) + "' (statusword " +
+                          hex(d.status.statusword, 4) + ") for " + seconds_text(setup_.state_timeout) +
+                          ", sending controlword " + hex(controlwords[j], 2)) +
+            (not_following ? "; statusword bit 12 (drive follows the command value) stays clear: the drive ignores "
+                             "the target torque (check its enable inputs and mode; a drive that never sets the bit "
+                             "needs follows_command_bit: false)"
+                           : "") +
+            (d.status.last_emcy_code ? "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" +
+                                           std::string(emcy_text(d.status.last_emcy_code)) + ")"
+                                     : ""));
       }
     }
-    if (all_done) return;
-    send_rpdo1(controlwords, nullptr);
+    if (all_done) {
+      realigning_ = false;
+      return;
+    }
+    send_rpdos(controlwords, nullptr);
     next += setup_.period;
     std::this_thread::sleep_until(std::chrono::steady_clock::now() + (next - hal::Clock::now()));
   }
@@ -382,20 +496,51 @@ void Cia402Bus::activate() {
   send_nmt(NmtCommand::start);
   started_ = true;
   halt_.reset();
+  // The drives count SYNCs (for transmission types n > 1) from NMT start; so does the master.
+  syncs_ = 0;
+  sync_counter_ = 0;
   // A heartbeat from before the start says pre-operational; only one sent after it may count
   // (CiA 301 does not make a drive send one at once on the change). The consumer time runs from
   // the start.
   for (Drive& d : drives_) {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
+    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.phase = 0;
+    d.last_position_sample.reset();
+    d.fault_seen = false;
   }
   cycle_until(
       [this](const Drive& d, std::chrono::nanoseconds in_state) {
         // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
         return enable_step(d.status.power_state, in_state > setup_.period * 2);
       },
-      [](const Drive& d) { return d.tpdo1_fresh && d.status.power_state == PowerState::operation_enabled; },
+      // In control means in control: operation enabled, and (where the drive says so) following.
+      [](const Drive& d) {
+        return d.fresh() && d.status.power_state == PowerState::operation_enabled &&
+               (!d.setup.follows_command_bit || (d.status.statusword & kStatuswordFollowsCommand));
+      },
       "'operation enabled'");
+  // The fault history starts now: a fault the enable sequence reset is not this run's.
+  for (Drive& d : drives_) d.fault_seen = false;
+}
+
+std::string Cia402Bus::error_report(const Drive& d) {
+  const NodeId n = d.setup.node;
+  std::string r = node_name(n) + ": ";
+  try {
+    SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
+    r += "error register (0x1001) " + hex(sdo.read_as<std::uint8_t>(n, kErrorRegister), 2);
+    const auto count = sdo.read_as<std::uint8_t>(n, {kPredefinedErrorField, 0});
+    r += ", error history (0x1003) " + std::to_string(count) + " entr" + (count == 1 ? "y" : "ies");
+    for (std::uint8_t i = 1; i <= std::min(count, kMaxErrorHistory); ++i) {
+      const auto entry = sdo.read_as<std::uint32_t>(n, {kPredefinedErrorField, i});
+      const auto code = static_cast<std::uint16_t>(entry & 0xFFFF);  // high 16 bits: manufacturer's
+      r += (i == 1 ? ": " : ", ") + hex(entry, 8) + " (" + std::string(emcy_text(code)) + ")";
+    }
+  } catch (const CanError& e) {
+    r += std::string("error register and history not read: ") + e.what();
+  }
+  return r;
 }
 
 void Cia402Bus::deactivate() noexcept {
@@ -404,18 +549,35 @@ void Cia402Bus::deactivate() noexcept {
   const bool quick = halt_ == hal::DriveStop::quick_stop;
   std::string report;
   try {
-    cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
-                [quick](const Drive& d) {
-                  const PowerState s = d.status.power_state;
-                  return s == PowerState::switch_on_disabled || s == PowerState::fault ||
-                         (quick && s == PowerState::quick_stop_active);
-                },
-                quick ? "'quick stop active'" : "'switch on disabled'");
+    bool confirmed = false;
+    try {
+      cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
+                  [quick](const Drive& d) {
+                    const PowerState s = d.status.power_state;
+                    return s == PowerState::switch_on_disabled || s == PowerState::fault ||
+                           (quick && s == PowerState::quick_stop_active);
+                  },
+                  quick ? "'quick stop active'" : "'switch on disabled'");
+      confirmed = true;
+    } catch (const CanError& e) {
+      report += std::string("stopping not confirmed: ") + e.what() + "; ";
+    }
+    for (const Drive& d : drives_) {
+      report += node_name(d.setup.node) + ": " + std::string(cia402::to_string(d.status.power_state));
+      if (d.status.emcy_count > 0)
+        report += ", " + std::to_string(d.status.emcy_count) + " EMCY(s), last " + hex(d.status.last_emcy_code, 4) +
+                  " (" + std::string(emcy_text(d.status.last_emcy_code)) + ", error register " +
+                  hex(d.status.last_emcy_register, 2) + ")";
+      if (d.status.warnings > 0) report += ", " + std::to_string(d.status.warnings) + " warning(s) (statusword bit 7)";
+      report += "; ";
+    }
+    // Before the NMT command: a stopped drive answers no SDO.
     for (const Drive& d : drives_)
-      report += node_name(d.setup.node) + ": " + std::string(cia402::to_string(d.status.power_state)) + "; ";
+      if (d.fault_seen || d.status.power_state == PowerState::fault) report += error_report(d) + "; ";
     if (setup_.nmt_on_stop == NmtOnStop::pre_operational) send_nmt(NmtCommand::enter_pre_operational);
     if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::stop);
-    report += "zero torque, " + std::string(quick ? "quick stop" : "disable voltage") + " confirmed";
+    if (confirmed) report += "zero torque, " + std::string(quick ? "quick stop" : "disable voltage") + " confirmed";
+    else report = report.substr(0, report.size() - 2);
   } catch (const std::exception& e) {
     report += std::string("stopping not confirmed: ") + e.what();
   }

@@ -1,56 +1,96 @@
 #pragma once
 // The CiA 402 master: jointd's JointBus on SocketCAN, one drive per joint in cyclic synchronous
-// torque mode (CST, 0x6060 = 10) with the default PDO mapping of DESIGN.md.
+// torque mode (CST, 0x6060 = 10), each drive with its configured PDO mapping (DriveSetup::mapping,
+// docs/drives.md; by default docs/design.md's RPDO1 / TPDO1 / TPDO2).
 //
-// configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; by
-//   SDO set 0x6060 = 10 and check 0x6061, read 0x6076 (rated torque, the torque unit), set the
-//   heartbeat producer (0x1017) if asked. activate(): NMT start, SYNC running, then per drive
-//   shutdown → switch on → enable operation, each after the statusword confirms, zero torque.
-//   Every step has a timeout and throws can::CanError naming the node and the state it is in.
-// read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
-//   drive until the deadline, decode into SI units; then RPDO1 (enable operation + target torque
-//   saturated to the joint's limit and to i16). Late feedback, drive faults, EMCYs, heartbeats
-//   that are not "operational" or stop coming, and bus errors come back as IoStatus, in detail
-//   as io_fault(), and in status(). Bad input (frames that do not decode, were not asked for,
-//   or are for no drive of ours) is counted (DriveStatus, foreign_frames()) and ignored: it never
-//   changes a command. A flood of it can only make feedback late: the tick keeps its deadline. A
-//   well-formed frame on a drive's COB-ID is that drive's: CAN has no sender address
-//   (docs/faults.md, "Bad input").
-// halt() (real-time): RPDO1 with quick stop (0x02) or disable voltage (0x00) and zero torque to
+// configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; set up
+//   each drive by SDO. activate(): NMT start, SYNC running, then per drive shutdown → switch on →
+//   enable operation, each after the statusword confirms, zero torque; with
+//   DriveSetup::follows_command_bit, then until statusword bit 12 ("drive follows the command
+//   value") is set too. Every step has a timeout (state_timeout) and throws can::CanError naming
+//   the node and the state it is in.
+// read()/write() (real-time, noexcept, allocation-free): read() sends SYNC first thing, then takes
+//   in the TPDOs (by each drive's layouts, any COB-IDs) until every synchronous TPDO of every drive
+//   answered this SYNC or the deadline passed, and converts to SI units; write() sends each drive's
+//   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
+//   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
+//   heartbeats that are not "operational" or stop coming, and bus errors come back as IoStatus, in
+//   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
+//   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
+//   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
+//   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
+//   drive's COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
+// halt() (real-time): the RPDOs with quick stop (0x02) or disable voltage (0x00) and zero torque to
 //   every drive at once; every later write() repeats it.
 // deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
-//   SYNC running until the statusword confirms (bounded), then the configured NMT command.
+//   SYNC running until the statusword confirms (bounded); for a drive that was in fault, reads its
+//   error register (0x1001) and error history (0x1003) by SDO into stop_report(); then the
+//   configured NMT command.
+//
+// Matching answers to SYNCs. SYNC goes out at the tick's deadline, every tick, whatever is still
+// missing from the last one, so that its period on the bus jitters only by the loop's wake-up
+// latency (docs/performance.md, "SYNC jitter"). A TPDO carries no SYNC counter, so the master
+// keeps, per drive and per synchronous TPDO (transmission type n = 1..240: the drive sends it on
+// every n-th SYNC, counted from the first SYNC after NMT start), the number of SYNCs still owed an
+// answer: +1 for each SYNC the TPDO is due on, −1 for each answer. A drive answers its SYNCs in
+// order, so an answer that leaves the count above 0 answers an older SYNC than the last: its
+// values are taken (they are the drive's latest news) but the cycle's feedback is not fresh; the
+// feedback of a cycle is fresh when no synchronous TPDO of the drive is owed an answer. An answer
+// while none is owed is an extra TPDO (a duplicate, or another sender on that COB-ID): counted,
+// and taken too. Event-driven TPDOs (254/255) update their values when they come and count for
+// nothing. Failure modes, both safe: a drive that skips a SYNC (never answers it) stays one answer
+// behind and is late on every later cycle, and the loop's feedback fault (max_bad_io_ticks) stops
+// it; an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
+// answer to that SYNC, and the drive's own answer then for the next: the feedback is one period
+// older than it says until the next activate(), which re-aligns the counts (the enabling and
+// stopping cycles do that every cycle; they are not real-time). The counts saturate at
+// kMaxOwedSyncs.
+//
+// Velocity without 0x606C. When no TPDO maps velocity actual, read() estimates it from the
+// position: the backward difference of two consecutive on-time samples of the TPDO that carries
+// position actual, over the time between their SYNCs (n × period; positions are sampled at SYNC,
+// so one SYNC period apart in the drive's clock, whatever the loop's wake-up jitter):
+//   θ̇_k = (θ_k − θ_{k−1}) / (n · period).
+// Its quantisation is one increment per n periods: 2π / (increments per joint revolution · n ·
+// period) rad/s (2^20 increments, 1 ms: 6.0e-3 rad/s). A sample that came late (or a cycle without
+// one) holds the last estimate, and the difference restarts at the next pair of consecutive on-time
+// samples.
 
+#include <array>
 #include <chrono>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "hal/can/can_socket.hpp"
 #include "hal/can/cia402_state.hpp"
 #include "hal/can/cob_id.hpp"
+#include "hal/can/drive_setup.hpp"
 #include "hal/can/drive_units.hpp"
 #include "hal/can/nmt.hpp"
-#include "hal/can/pdo.hpp"
+#include "hal/can/pdo_map.hpp"
 #include "hal/joint_bus.hpp"
 
 namespace jointd::can {
-
-struct DriveSetup {
-  NodeId node = *NodeId::from(1);
-  double increments_per_revolution = 1048576.0;
-  double torque_limit_nm = 10.0;  ///< every command is saturated to ±this
-};
 
 enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
 
 struct Cia402BusSetup {
   std::string interface = "can0";
   std::vector<DriveSetup> drives;
-  std::chrono::nanoseconds period{1'000'000};  ///< SYNC period while enabling and stopping
-  /// How long a drive may take to answer a SYNC while enabling and stopping, and how long a cycle
-  /// waits, before its SYNC, for a late answer to the previous one (see begin_cycle).
-  std::chrono::nanoseconds feedback_budget{500'000};
+  std::chrono::nanoseconds period{1'000'000};  ///< the SYNC period (the loop's); also while enabling and stopping
+  /// How long a drive may take to answer a SYNC while enabling and stopping (the loop's own wait is
+  /// its config's). nullopt: derived from the bus timing, see Cia402Bus::feedback_budget().
+  std::optional<std::chrono::nanoseconds> feedback_budget;
+  /// From the end of SYNC on the bus to a drive's first TPDO on it (its sampling and queuing); part
+  /// of the derived budget.
+  std::chrono::nanoseconds drive_latency{200'000};
+  double bitrate_bit_s = 1e6;  ///< the bus's, for the derived budget and the bus load
+  /// 0x1019 SYNC counter overflow value as the drives have it: 0 sends SYNC without data; 2..240
+  /// sends a 1-byte counter 1, 2, ..., overflow, 1, ... (CiA 301). One value for the bus: there is
+  /// one SYNC.
+  std::uint8_t sync_counter_overflow = 0;
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
@@ -60,8 +100,18 @@ struct Cia402BusSetup {
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
 };
 
-/// Worst-case bus load of one SYNC + RPDO1 + TPDO1 + TPDO2 per drive per cycle (1.0 = 100 %).
-double cyclic_bus_load(std::size_t drives, double rate_hz, double bitrate_bit_s) noexcept;
+/// Worst-case bus load of the cyclic frames of these drives' mappings (1.0 = 100 %): per cycle a
+/// SYNC (1 data byte with a SYNC counter), every RPDO, and every synchronous TPDO on 1/n of the
+/// cycles (transmission type n). Event-driven TPDOs are not counted: their rate is the drive's.
+double cyclic_bus_load(std::span<const DriveSetup> drives, double rate_hz, double bitrate_bit_s,
+                       std::uint8_t sync_counter_overflow = 0) noexcept;
+
+/// Worst-case time on the bus of one cycle's feedback: SYNC and every synchronous TPDO of every
+/// drive (all due at once), 55 + 10·n bits each (hal/can/bus_load.hpp), at bitrate_bit_s.
+std::chrono::nanoseconds cycle_feedback_bus_time(const Cia402BusSetup& setup) noexcept;
+
+/// Bound of Drive's owed-answer counts (see "Matching answers to SYNCs").
+inline constexpr std::uint8_t kMaxOwedSyncs = 16;
 
 /// What the master knows of one drive; updated by every read().
 struct DriveStatus {
@@ -69,19 +119,25 @@ struct DriveStatus {
   std::uint16_t statusword = 0;
   std::optional<NmtState> heartbeat;  ///< the last heartbeat's state, if any came
   hal::Clock::time_point heartbeat_at{};  ///< when it came
-  std::uint16_t last_emcy_code = 0;   ///< 0: none, or the drive reset its errors
+  std::uint16_t last_emcy_code = 0;      ///< 0: none, or the drive reset its errors; emcy_text() says what
+  std::uint8_t last_emcy_register = 0;   ///< its error register (0x1001 at the time)
+  /// EMCYs other than error resets (warnings included, e.g. 0x8110 CAN overrun at boot): counted
+  /// for the summary, never a fault by themselves (a fault is the statusword's).
   std::uint64_t emcy_count = 0;
-  std::uint64_t feedback_late = 0;    ///< cycles without this drive's TPDOs by the deadline
+  /// Times the statusword's warning bit (7) was set (rising edges): counted, never a fault.
+  std::uint64_t warnings = 0;
+  std::uint64_t feedback_late = 0;    ///< cycles without this drive's synchronous TPDOs by the deadline
+  /// Answers that came while more than one SYNC was owed one: late answers to an older SYNC,
+  /// taken as the latest news, but that cycle's feedback was not fresh.
+  std::uint64_t late_answers = 0;
   /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
   /// heartbeat state): ignored.
   std::uint64_t malformed_frames = 0;
   /// SDO responses that decoded but were not asked for (outside a transfer, or for another
   /// object than the one requested): ignored.
   std::uint64_t unexpected_frames = 0;
-  /// A second TPDO1 or TPDO2 for one SYNC. A drive sends one; SYNC carries no counter, so a
-  /// second is either a late answer to an earlier SYNC (a drive slower than the budgets) or
-  /// another sender on that COB-ID, which CAN cannot tell apart. Taken like the first (a late
-  /// answer is the newer news): this only counts them.
+  /// A synchronous TPDO while no SYNC was owed an answer: a duplicate, or another sender on that
+  /// COB-ID, which CAN cannot tell apart. Taken like an answer (the newer news): only counted.
   std::uint64_t extra_tpdos = 0;
 };
 
@@ -106,7 +162,16 @@ class Cia402Bus final : public hal::JointBus {
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
   double rated_torque_nm(std::size_t joint) const noexcept { return drives_[joint].units.rated_torque_nm; }
-  /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational").
+  /// How long after its SYNC a cycle's feedback may take: Cia402BusSetup::feedback_budget when
+  /// given, else cycle_feedback_bus_time() + drive_latency. For the loop's wait and the enabling
+  /// and stopping cycles.
+  std::chrono::nanoseconds feedback_budget() const noexcept;
+  /// For the daemon's start-up log: a warning when the configured budget is shorter than the bus
+  /// can deliver one cycle's feedback plus the drive latency (then every tick is late); nullopt
+  /// when it is not, or when the budget is derived. Not real-time.
+  std::optional<std::string> budget_warning() const;
+  /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational"), with
+  /// the error register and history of drives that were in fault.
   const std::string& stop_report() const noexcept { return stop_report_; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
@@ -118,26 +183,43 @@ class Cia402Bus final : public hal::JointBus {
   std::string bad_input_report() const;
 
  private:
+  /// One synchronous TPDO's bookkeeping (see "Matching answers to SYNCs").
+  struct TpdoTrack {
+    std::uint8_t divider = 0;  ///< its transmission type 1..240; 0: event-driven
+    std::uint8_t phase = 0;    ///< due on the SYNCs whose count since NMT start is ≡ phase mod divider
+    std::uint8_t owed = 0;     ///< SYNCs due an answer, not yet answered; ≤ kMaxOwedSyncs
+    std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
+  };
   struct Drive {
     DriveSetup setup;
     DriveUnits units;
     DriveStatus status;
     hal::JointFeedback feedback;
-    bool tpdo1_fresh = true, tpdo2_fresh = true;  // "answered the last SYNC"; no SYNC yet
-    bool statusword_seen = false;  ///< any TPDO1 since start-up
+    ProcessData actual;   ///< what the TPDOs carried last
+    ProcessData command;  ///< what the RPDOs carry
+    std::array<TpdoTrack, kMaxPdos> tpdos{};  ///< indexed like setup.mapping.tpdos
+    int position_tpdo = -1;  ///< the TPDO that maps position actual
+    bool velocity_mapped = true;  ///< some TPDO maps velocity actual; else estimated from position
+    std::optional<std::uint64_t> last_position_sample;  ///< `due` of the last on-time position sample
+    double last_position_rad = 0.0;  ///< its position
+    bool statusword_seen = false;  ///< any statusword since start-up
+    bool following_confirmed = false;  ///< bit 12 was seen set in operation enabled since activate()
+    bool fault_seen = false;  ///< in fault or fault reaction active since activate()
     bool booted = false;
+
+    bool fresh() const noexcept;
   };
 
   void open_socket();
   void dispatch(const Frame& frame) noexcept;
-  /// Takes in what arrived late — waiting, up to the feedback budget, for the answers the last
-  /// SYNC is still owed — then sends SYNC.
-  void begin_cycle() noexcept;
+  void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
+  /// Sends SYNC (with the counter when configured) and counts what each synchronous TPDO is owed.
+  void send_sync() noexcept;
   /// true when every drive answered. Returns at the deadline even while frames keep coming.
   bool collect(hal::Clock::time_point deadline) noexcept;
   bool all_answered() const noexcept;
-  /// RPDO1 to every drive; torque zero when torque_nm is null.
-  hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
+  /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null).
+  hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
   void wait_for_boot_up();
   void set_up_drive(Drive& d);
@@ -145,14 +227,20 @@ class Cia402Bus final : public hal::JointBus {
   /// drive is `done`, or throws after state_timeout naming the drive's state.
   template <typename Step, typename Done>
   void cycle_until(Step step, Done done, const std::string& goal);
+  /// The error register (0x1001) and error history (0x1003) of a drive, by SDO, for the report.
+  std::string error_report(const Drive& d);
 
   Cia402BusSetup setup_;
   std::optional<CanSocket> socket_;
   std::vector<Drive> drives_;
+  std::chrono::nanoseconds derived_budget_{0};
   ErrorFrame bus_errors_{};
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   std::uint64_t foreign_frames_ = 0;
+  std::uint64_t syncs_ = 0;  ///< SYNCs sent since NMT start
+  std::uint8_t sync_counter_ = 0;  ///< the last SYNC counter sent (with sync_counter_overflow)
   TxStatus sync_status_ = TxStatus::sent;
+  bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;

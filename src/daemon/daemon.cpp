@@ -50,7 +50,9 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
                   : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
                                                 : can::NmtOnStop::pre_operational;
   for (const DaemonJoint& j : c.joints)
-    s.drives.push_back({*can::NodeId::from(j.drive.node_id), j.drive.increments_per_revolution, j.limits.max_torque_nm});
+    s.drives.push_back({.node = *can::NodeId::from(j.drive.node_id),
+                        .increments_per_revolution = j.drive.increments_per_revolution,
+                        .torque_limit_nm = j.limits.max_torque_nm});
   return s;
 }
 
@@ -62,14 +64,14 @@ struct JointBackend {
 
 JointBackend make_backend(const DaemonConfig& c) {
   if (c.backend == Backend::can) {
-    const double load = can::cyclic_bus_load(c.joints.size(), 1.0 / c.control_period_s, c.can.bitrate_bit_s);
+    const double load = can::cyclic_bus_load(cia402_setup(c).drives, 1.0 / c.control_period_s, c.can.bitrate_bit_s);
     if (load > 0.7)
       spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
                    1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size(),
                    load > 1.0 ? "more than the bus can carry, feedback will be late on a real bus"
                               : "above 70 %, frames may be late");
     else
-      spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, default mapping)",
+      spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, configured mapping)",
                    100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
     auto bus = std::make_unique<can::Cia402Bus>(cia402_setup(c));
     can::Cia402Bus* raw = bus.get();

@@ -22,6 +22,7 @@ constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
     {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false, FaultReaction::quick_stop},
     {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false, FaultReaction::disable},
     {FaultKind::drive_left_operation, "drive_left_operation", kExitDriveFault, false, FaultReaction::disable},
+    {FaultKind::drive_not_following, "drive_not_following", kExitDriveFault, false, FaultReaction::quick_stop},
     {FaultKind::heartbeat_lost, "heartbeat_lost", kExitBusFault, false, FaultReaction::quick_stop},
     {FaultKind::bus_off, "bus_off", kExitBusFault, false, FaultReaction::quick_stop},
     {FaultKind::bus_error_passive, "bus_error_passive", kExitBusFault, false, FaultReaction::quick_stop},

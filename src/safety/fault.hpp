@@ -16,8 +16,9 @@ enum class FaultKind : std::uint8_t {
   emergency_stop,        ///< an operator's estop command: asked for, at once
   feedback_lost,         ///< a drive's feedback missing or late for max_bad_io_ticks ticks
   feedback_stale,        ///< feedback frozen while torque is applied (stale_feedback_ticks)
-  drive_fault,           ///< statusword fault bit, or an EMCY with a non-zero code
+  drive_fault,           ///< statusword fault bit (fault, or fault reaction active)
   drive_left_operation,  ///< a drive left operation enabled without being asked
+  drive_not_following,   ///< statusword bit 12 fell in operation enabled: the drive ignores the target torque
   heartbeat_lost,        ///< no heartbeat within the consumer time, or one that is not operational
   bus_off,               ///< the CAN controller went bus-off
   bus_error_passive,     ///< the CAN controller is error-passive
@@ -29,7 +30,7 @@ enum class FaultKind : std::uint8_t {
   following_error,       ///< |θ − θ_d| above the limit
   command_not_finite,    ///< the controller produced NaN or infinity
 };
-inline constexpr std::size_t kFaultKindCount = 16;
+inline constexpr std::size_t kFaultKindCount = 17;
 
 enum class FaultReaction : std::uint8_t {
   quick_stop,       ///< the drive brakes on its own quick-stop ramp (controlword 0x02)
@@ -43,7 +44,7 @@ enum ExitCode : int {
   kExitStartupFailure = 1, ///< something could not be set up; nothing moved
   kExitConfigError = 2,    ///< the config file is invalid; nothing started
   kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
-  kExitDriveFault = 4,     ///< a drive reported a fault or left operation enabled; the joints were stopped
+  kExitDriveFault = 4,     ///< a drive reported a fault, left operation enabled or stopped following; the joints were stopped
   kExitBusFault = 5,       ///< feedback, bus or heartbeat trouble for too long; the joints were stopped
   kExitLimitFault = 6,     ///< a position, velocity or following-error limit, or a non-finite command
 };

@@ -54,6 +54,8 @@ INSTANTIATE_TEST_SUITE_P(
         DriveFaultRow{FaultKind::drive_fault, hal::IoStatus::drive_fault, 1, hal::DriveStop::disable, kExitDriveFault},
         DriveFaultRow{FaultKind::drive_left_operation, hal::IoStatus::drive_fault, 1, hal::DriveStop::disable,
                       kExitDriveFault},
+        DriveFaultRow{FaultKind::drive_not_following, hal::IoStatus::drive_fault, 1, hal::DriveStop::quick_stop,
+                      kExitDriveFault},
         DriveFaultRow{FaultKind::heartbeat_lost, hal::IoStatus::drive_fault, 1, hal::DriveStop::quick_stop,
                       kExitBusFault},
         DriveFaultRow{FaultKind::feedback_lost, hal::IoStatus::feedback_late, 3, hal::DriveStop::quick_stop,

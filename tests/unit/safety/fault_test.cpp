@@ -23,7 +23,8 @@ TEST(Fault, EveryKindHasAUniqueNameThatParsesBack) {
 TEST(Fault, ExitCodesGroupTheFaults) {
   EXPECT_EQ(exit_code(FaultKind::stop_requested), kExitOk);
   EXPECT_EQ(exit_code(FaultKind::overrun), kExitOverrunFault);
-  for (FaultKind k : {FaultKind::drive_fault, FaultKind::drive_left_operation}) EXPECT_EQ(exit_code(k), kExitDriveFault);
+  for (FaultKind k : {FaultKind::drive_fault, FaultKind::drive_left_operation, FaultKind::drive_not_following})
+    EXPECT_EQ(exit_code(k), kExitDriveFault);
   for (FaultKind k : {FaultKind::feedback_lost, FaultKind::feedback_stale, FaultKind::heartbeat_lost, FaultKind::bus_off,
                       FaultKind::bus_error_passive, FaultKind::tx_queue_full, FaultKind::controller_overflow})
     EXPECT_EQ(exit_code(k), kExitBusFault);
@@ -48,6 +49,7 @@ TEST(FaultSettings, StartsFromTheDefaultTable) {
   const FaultSettings f;
   EXPECT_EQ(f.reaction(FaultKind::stop_requested), FaultReaction::controlled_stop);
   EXPECT_EQ(f.reaction(FaultKind::drive_fault), FaultReaction::disable);
+  EXPECT_EQ(f.reaction(FaultKind::drive_not_following), FaultReaction::quick_stop);
   EXPECT_EQ(f.reaction(FaultKind::feedback_lost), FaultReaction::quick_stop);
   EXPECT_EQ(f.reaction(FaultKind::following_error), FaultReaction::controlled_stop);
   EXPECT_EQ(f.auto_retries, 0u);
