@@ -37,6 +37,9 @@ constexpr std::uint8_t kMaxErrorHistory = 16;              // read at most this 
 constexpr std::uint16_t kStatuswordWarning = 1u << 7;
 constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive follows the command value"
 
+// How long activate() waits at most for the enabling cycles' last answers (see there).
+constexpr std::chrono::milliseconds kMaxSettle{50};
+
 bool is_synchronous(const PdoLayout& t) noexcept {
   return t.transmission_type >= kTransmissionEverySync && t.transmission_type <= kTransmissionMaxSyncDivider;
 }
@@ -187,7 +190,10 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept {
   TpdoTrack& t = d.tpdos[k];
   bool on_time = false;  // the answer to the last SYNC it was due on
   if (t.divider > 0) {
-    if (t.owed == 0 && realigning_ && t.divider > 1) {
+    ++t.answers;
+    if (t.owed == 0 && settling_) {
+      // A straggler of the enabling cycles: the latest news, owed nothing.
+    } else if (t.owed == 0 && realigning_ && t.divider > 1) {
       // The drive counts its n SYNCs from another one than the master: take its phase.
       t.phase = static_cast<std::uint8_t>(syncs_ % t.divider);
       ++t.due;
@@ -505,7 +511,7 @@ void Cia402Bus::activate() {
   for (Drive& d : drives_) {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
-    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.phase = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0;
     d.last_position_sample.reset();
     d.fault_seen = false;
   }
@@ -520,6 +526,27 @@ void Cia402Bus::activate() {
                (!d.setup.follows_command_bit || (d.status.statusword & kStatuswordFollowsCommand));
       },
       "'operation enabled'");
+  // The enabling cycles gave up on answers later than their window; take in what still comes of
+  // them before the first real-time SYNC, so that no straggler is taken for its answer: until each
+  // synchronous TPDO has had as many answers as SYNCs it was due on, or (a drive ignores the SYNCs
+  // that come before it is operational) for a bounded time.
+  settling_ = true;
+  for (Drive& d : drives_)
+    for (TpdoTrack& t : d.tpdos) t.owed = 0;
+  const auto answered_all = [this] {
+    return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) {
+      return std::all_of(d.tpdos.begin(), d.tpdos.end(), [](const TpdoTrack& t) { return t.answers >= t.due; });
+    });
+  };
+  const auto settled = hal::Clock::now() + std::max<std::chrono::nanoseconds>(
+                                               4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
+  while (!answered_all()) {
+    const Received rx = socket_->receive(settled);
+    if (rx.status == RxStatus::frame) dispatch(rx.frame);
+    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
+    else break;
+  }
+  settling_ = false;
   // The fault history starts now: a fault the enable sequence reset is not this run's.
   for (Drive& d : drives_) d.fault_seen = false;
 }

@@ -43,8 +43,10 @@
 // it; an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
 // answer to that SYNC, and the drive's own answer then for the next: the feedback is one period
 // older than it says until the next activate(), which re-aligns the counts (the enabling and
-// stopping cycles do that every cycle; they are not real-time). The counts saturate at
-// kMaxOwedSyncs.
+// stopping cycles do that every cycle; they are not real-time, and activate() ends by taking in
+// the stragglers of its last cycles, bounded, before the first real-time SYNC). The counts
+// saturate at kMaxOwedSyncs. An answer lost on the way (a drive's full transmit queue) is the
+// same as a skipped SYNC: late from then on, and stopped.
 //
 // Velocity without 0x606C. When no TPDO maps velocity actual, read() estimates it from the
 // position: the backward difference of two consecutive on-time samples of the TPDO that carries
@@ -189,6 +191,7 @@ class Cia402Bus final : public hal::JointBus {
     std::uint8_t phase = 0;    ///< due on the SYNCs whose count since NMT start is ≡ phase mod divider
     std::uint8_t owed = 0;     ///< SYNCs due an answer, not yet answered; ≤ kMaxOwedSyncs
     std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
+    std::uint64_t answers = 0; ///< answers since NMT start
   };
   struct Drive {
     DriveSetup setup;
@@ -241,6 +244,7 @@ class Cia402Bus final : public hal::JointBus {
   std::uint8_t sync_counter_ = 0;  ///< the last SYNC counter sent (with sync_counter_overflow)
   TxStatus sync_status_ = TxStatus::sent;
   bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
+  bool settling_ = false;    ///< after the enabling cycles: answers owed nothing are stragglers
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;

@@ -49,10 +49,14 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
                   : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
                                                 : can::NmtOnStop::pre_operational;
-  for (const DaemonJoint& j : c.joints)
-    s.drives.push_back({.node = *can::NodeId::from(j.drive.node_id),
-                        .increments_per_revolution = j.drive.increments_per_revolution,
-                        .torque_limit_nm = j.limits.max_torque_nm});
+  for (const DaemonJoint& j : c.joints) {
+    can::DriveSetup d;
+    d.node = *can::NodeId::from(j.drive.node_id);
+    d.mapping = can::default_mapping(d.node);
+    d.increments_per_revolution = j.drive.increments_per_revolution;
+    d.torque_limit_nm = j.limits.max_torque_nm;
+    s.drives.push_back(d);
+  }
   return s;
 }
 

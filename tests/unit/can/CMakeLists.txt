@@ -16,4 +16,4 @@ jointd_unit_test(can_tests
 
 jointd_unit_test(cia402_master_tests
   SOURCES cia402_master_test.cpp sdo_client_test.cpp
-  LIBS jointd_cia402_master jointd_simdrive)
+  LIBS jointd_cia402_master jointd_simdrive jointd_alloc_counter)

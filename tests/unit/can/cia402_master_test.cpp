@@ -12,13 +12,20 @@
 #include <atomic>
 #include <thread>
 
+#include <cmath>
+#include <numbers>
+
 #include "hal/can/can_error.hpp"
+#include "hal/can/emcy.hpp"
 #include "hal/simdrive/drive_bus.hpp"
+#include "scripted_drive.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace jointd::can {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using namespace std::chrono_literals;
 
 class MasterAgainstSimDrive : public ::testing::Test {
@@ -29,7 +36,13 @@ class MasterAgainstSimDrive : public ::testing::Test {
     timing.heartbeat_ms = 0;
     for (int id = 1; id <= count; ++id) {
       drives_.emplace_back(simdrive::DriveSettings{.node_id = *NodeId::from(id)}, timing, faults);
-      setup_.drives.push_back({*NodeId::from(id), 1048576.0, 10.0});
+      // The simulated drive does not set statusword bit 12.
+      DriveSetup d;
+      d.node = *NodeId::from(id);
+      d.mapping = default_mapping(d.node);
+      d.torque_limit_nm = 10.0;
+      d.follows_command_bit = false;
+      setup_.drives.push_back(d);
     }
     int fds[2];
     ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
@@ -287,18 +300,21 @@ TEST_F(MasterAgainstSimDrive, SdoResponsesNobodyAskedForAreCountedAndIgnored) {
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
 }
 
-TEST_F(MasterAgainstSimDrive, ASecondTpdoForOneSyncIsCountedAndTheDrivesAnswerWins) {
+// Was "the drive's answer wins" while each tick waited, before its SYNC, for late answers: now
+// SYNC goes out first, so an impostor queued between ticks is what answers it (CAN cannot tell).
+TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsTakenForTheNextAnswer) {
   start(1);
   JointArray<hal::JointFeedback> fb(1);
   Cia402Bus bus = make_bus();
   enable_holding_one_nm(bus, fb);
   const double position = fb[0].state.position_rad;
-  const std::uint64_t before = bus.status(0).extra_tpdos;  // late answers on a loaded machine count too
   // Well-formed, on node 1's COB-IDs, after node 1 already answered the last SYNC: an impostor.
   inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x3F, 0x10, 0x27});  // fault, 2^30 increments, 10 N·m
   inject(0x281, {0xFF, 0xFF, 0xFF, 0x3F, 0x0A});
-  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);  // the drive's answer to this SYNC came after it
-  EXPECT_GE(bus.status(0).extra_tpdos - before, 2u);
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::drive_fault);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::fault);
+  // From the next tick on the drive's own answers (each one period old) are the feedback again.
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
@@ -357,21 +373,398 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   }
   flooding = false;
   flood.join();
-  // What is still queued is taken in; then the ticks are on time again, the command unchanged.
+  // What is still queued is taken in; then the ticks are on time again, the command unchanged,
+  // unless the flood filled the queue so that the drive lost an answer: then the master stays
+  // one answer behind, late on every tick (hal/can/cia402_master.hpp: a lost answer is a skipped
+  // SYNC), and the loop would stop; the latest news still says the commanded torque.
   hal::IoStatus s = hal::IoStatus::feedback_late;
   for (int k = 0; k < 10 && s != hal::IoStatus::ok; ++k) s = tick(bus, fb, 1.0);
-  EXPECT_EQ(s, hal::IoStatus::ok);
   tick(bus, fb, 1.0);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   EXPECT_GT(bus.status(0).malformed_frames, 0u);
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  stop_ = true;
+  loop_.join();  // the drive's counters are its thread's
+  if (drive_socket_->stats().tx_queue_full == 0) {
+    EXPECT_EQ(s, hal::IoStatus::ok);
+  } else {
+    EXPECT_EQ(s, hal::IoStatus::feedback_late);
+  }
 }
 
-TEST(CyclicBusLoad, MatchesTheWorstCaseFrameBits) {
-  // SYNC 55 + RPDO1 95 + TPDO1 135 + TPDO2 105 = 390 bits per drive-cycle at 1 kHz, 1 Mbit/s.
-  EXPECT_NEAR(cyclic_bus_load(1, 1000.0, 1e6), 0.390, 1e-12);
-  EXPECT_NEAR(cyclic_bus_load(3, 1000.0, 1e6), (55 + 3 * 335) / 1000.0, 1e-12);
+// --- against a scripted drive: any mapping, late answers, warnings, bit 12, the error history ----
+
+constexpr double kRadPerIncrement = 2.0 * std::numbers::pi / 1048576.0;
+
+PdoLayout layout(std::uint16_t cob_id, std::uint8_t transmission_type, std::initializer_list<MappedObject> objects) {
+  PdoLayout l;
+  l.cob_id = cob_id;
+  l.transmission_type = transmission_type;
+  for (const MappedObject& o : objects) EXPECT_TRUE(l.add(o));
+  return l;
+}
+
+// Other COB-IDs than the default's, the controlword and the target torque in separate RPDOs, the
+// torque actual in an event-driven TPDO.
+PdoMapping custom_mapping() {
+  using namespace pdo_object;
+  PdoMapping m;
+  m.rpdos[0] = layout(0x221, 1, {kControlword});
+  m.rpdos[1] = layout(0x321, 1, {kTargetTorque});
+  m.rpdo_count = 2;
+  m.tpdos[0] = layout(0x1A1, 1, {kStatusword, kPositionActual});
+  m.tpdos[1] = layout(0x2A1, 1, {kVelocityActual});
+  m.tpdos[2] = layout(0x3A1, kTransmissionEventProfile, {kTorqueActual});
+  m.tpdo_count = 3;
+  return m;
+}
+
+// Statusword, position and torque actual in TPDO1; no velocity actual anywhere.
+PdoMapping mapping_without_velocity() {
+  using namespace pdo_object;
+  PdoMapping m = default_mapping(*NodeId::from(1));
+  m.tpdos[0] = layout(0x181, 1, {kStatusword, kPositionActual, kTorqueActual});
+  m.tpdo_count = 1;
+  return m;
+}
+
+class MasterAgainstScriptedDrive : public ::testing::Test {
+ protected:
+  void start(PdoMapping mapping, bool follows_command_bit = true) {
+    EXPECT_EQ(check_mapping(mapping), std::nullopt);
+    int fds[2];
+    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
+    drive_.emplace(kNode, mapping);
+    configure_drive(*drive_);
+    drive_->start(fds[0]);
+    master_fd_ = fds[1];
+    DriveSetup d;
+    d.node = kNode;
+    d.mapping = mapping;
+    d.follows_command_bit = follows_command_bit;
+    d.torque_limit_nm = 10.0;
+    setup_.drives = {d};
+    setup_.interface = "pair";
+    setup_.state_timeout = 300ms;
+    setup_.feedback_budget = 20ms;
+  }
+  virtual void configure_drive(test::ScriptedDrive&) {}
+  // No configure(): the start-up's SDO set-up is not what these tests are about (rated torque
+  // 1 N·m: 1 ‰ = 1 mN·m).
+  Cia402Bus make_bus() { return Cia402Bus(setup_, CanSocket::adopt(master_fd_, "master-end")); }
+  void TearDown() override { drive_.reset(); }
+  hal::IoStatus tick(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb, double torque_nm,
+                     std::chrono::nanoseconds wait = 20ms) {
+    const hal::IoStatus s = bus.read(hal::Clock::now() + wait, fb);
+    JointArray<double> u(bus.joint_count());
+    for (double& t : u) t = torque_nm;
+    bus.write(u);
+    return s;
+  }
+  // The SYNC an answer was for, from its position (the drive's default ramp: 1000 increments per SYNC).
+  static std::uint64_t sample_of(const hal::JointFeedback& f) {
+    return static_cast<std::uint64_t>(std::llround(f.state.position_rad / kRadPerIncrement / 1000.0));
+  }
+
+  const NodeId kNode = *NodeId::from(1);
+  Cia402BusSetup setup_;
+  std::optional<test::ScriptedDrive> drive_;
+  int master_fd_ = -1;
+};
+
+TEST_F(MasterAgainstScriptedDrive, RunsTheTickOnANonDefaultMappingWithoutAllocating) {
+  start(custom_mapping());
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(tick(bus, fb, 0.5), hal::IoStatus::ok);
+  EXPECT_EQ(drive_->controlword(), cia402::controlword::kEnableOperation);  // from RPDO1 0x221
+  EXPECT_EQ(drive_->target_torque_permille(), 500);                        // from RPDO2 0x321
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // TPDO 0x1A1 answered this SYNC
+  EXPECT_NEAR(fb[0].state.velocity_rad_s, 1000 * kRadPerIncrement, 1e-12);  // TPDO 0x2A1
+  EXPECT_NEAR(fb[0].torque_nm, 0.5, 1e-12);  // the event-driven TPDO 0x3A1, sent when it changed
+
+  // Event-driven TPDOs count for nothing: the torque no longer changes, and every tick is fresh.
+  bus.read(hal::Clock::now() + 20ms, fb);  // answered: the drive has taken the last tick's RPDOs
+  const std::uint64_t rpdos = drive_->rpdos_received();
+  JointArray<double> u(1);
+  u[0] = 0.5;
+  int fresh = 0;
+  jointd::test::start_counting_allocations();
+  for (int k = 0; k < 100; ++k) {
+    bus.read(hal::Clock::now() + 20ms, fb);
+    fresh += fb[0].fresh ? 1 : 0;
+    bus.write(u);
+  }
+  const jointd::test::AllocationCounts counts = jointd::test::stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(fresh, 100);
+  bus.read(hal::Clock::now() + 20ms, fb);  // the drive has taken the last RPDOs by its answer
+  EXPECT_EQ(drive_->rpdos_received() - rpdos, 200u);  // two RPDOs a tick
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).late_answers, 0u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNotMapped) {
+  start(mapping_without_velocity());
+  // θ = 10 n² increments at SYNC n: the backward difference is 10 (2n − 1) increments a period.
+  drive_->position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(10 * n * n); };
+  setup_.period = 2ms;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  const auto expected = [&](std::uint64_t n) { return 10.0 * (2.0 * static_cast<double>(n) - 1.0) * kRadPerIncrement / 2e-3; };
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    EXPECT_NEAR(fb[0].state.velocity_rad_s, expected(drive_->syncs()), 1e-9);
+  }
+  const double before = fb[0].state.velocity_rad_s;
+  // The next answer comes one SYNC late: that tick and the next (whose pair is two periods apart)
+  // hold the estimate; the one after has a consecutive on-time pair again.
+  drive_->hold_answers(1, 1);
+  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
+  EXPECT_EQ(fb[0].state.velocity_rad_s, before);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  EXPECT_EQ(fb[0].state.velocity_rad_s, before);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  EXPECT_NEAR(fb[0].state.velocity_rad_s, expected(drive_->syncs()), 1e-9);
+  // Quantisation: one increment a period.
+  drive_->position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(n); };
+  tick(bus, fb, 0.0);
+  tick(bus, fb, 0.0);
+  EXPECT_NEAR(fb[0].state.velocity_rad_s, kRadPerIncrement / 2e-3, 1e-9);
+}
+
+TEST_F(MasterAgainstScriptedDrive, SendsSyncBeforeALateAnswerToTheLastOneIsTaken) {
+  start(default_mapping(*NodeId::from(1)));
+  setup_.feedback_budget = 200ms;  // the old master waited up to this, before SYNC, for the late answer
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  drive_->delay_next_answer(40ms);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::feedback_late);
+  const std::uint64_t late_sync = drive_->syncs();
+  const auto called = test::ScriptedDrive::Clock::now();
+  EXPECT_EQ(tick(bus, fb, 0.0, 500ms), hal::IoStatus::ok);  // the late answer, then this SYNC's
+  EXPECT_EQ(sample_of(fb[0]), late_sync + 1);
+  EXPECT_EQ(bus.status(0).late_answers, 2u);  // TPDO1 and TPDO2 of the late SYNC
+  test::ScriptedDrive::Clock::time_point next_sync_at{}, late_answer_at{};
+  for (const auto& e : drive_->events()) {
+    if (e.kind == test::ScriptedDrive::Event::sync_received && e.sync == late_sync + 1) next_sync_at = e.at;
+    if (e.kind == test::ScriptedDrive::Event::answer_sent && e.sync == late_sync) late_answer_at = e.at;
+  }
+  ASSERT_NE(next_sync_at, test::ScriptedDrive::Clock::time_point{});
+  ASSERT_NE(late_answer_at, test::ScriptedDrive::Clock::time_point{});
+  EXPECT_LT(next_sync_at, late_answer_at);
+  EXPECT_LT(next_sync_at - called, 20ms);  // at once, not after the late answer (~37 ms later)
+}
+
+TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsMatchedToItsSyncAndTheCycleIsNotFresh) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  // Two answers in a row come one SYNC late: the second cycle receives only the first's answer.
+  drive_->hold_answers(2, 1);
+  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
+  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
+  EXPECT_FALSE(fb[0].fresh);
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs() - 1);  // the older SYNC's values: the latest news
+  EXPECT_EQ(bus.status(0).late_answers, 2u);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);  // this SYNC's answer after the late one
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());
+  EXPECT_EQ(bus.status(0).feedback_late, 2u);
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, ADriveThatSkipsASyncStaysLate) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  // Not a skip on the drive's side but the same to the master: an answer it never gets in time,
+  // followed by answers that come one SYNC late for good (held 1 SYNC each).
+  drive_->hold_answers(20, 1);
+  int late = 0;
+  for (int k = 0; k < 10; ++k) late += tick(bus, fb, 0.0, 3ms) == hal::IoStatus::feedback_late ? 1 : 0;
+  EXPECT_EQ(late, 10);  // never "fresh" with an older SYNC's values: the loop's feedback fault stops it
+}
+
+TEST_F(MasterAgainstScriptedDrive, WarningsAndEmcysAreCountedAndNeverStopTheRun) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  drive_->send_emcy(0x8110, 0x11);  // CAN overrun, no error reset ever sent
+  drive_->set_warning(true);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  drive_->set_warning(false);
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  drive_->set_warning(true);
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).emcy_count, 1u);
+  EXPECT_EQ(bus.status(0).last_emcy_code, 0x8110);
+  EXPECT_EQ(bus.status(0).last_emcy_register, 0x11);
+  EXPECT_EQ(bus.status(0).warnings, 2u);  // rising edges of bit 7
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(),
+              HasSubstr("1 EMCY(s), last 0x8110 (monitoring, communication: CAN overrun (objects lost), error register 0x11)"));
+  EXPECT_THAT(bus.stop_report(), HasSubstr("2 warning(s)"));
+  EXPECT_THAT(bus.stop_report(), Not(HasSubstr("error history")));  // no fault: nothing read
+}
+
+TEST_F(MasterAgainstScriptedDrive, ActivateWaitsForBit12AndItsFallIsAFault) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_follows(false);
+  Cia402Bus bus = make_bus();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::jthread later([&] {
+    std::this_thread::sleep_for(100ms);
+    drive_->set_follows(true);
+  });
+  bus.activate();
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 100ms);
+  EXPECT_TRUE(bus.status(0).statusword & 0x1000);
+  JointArray<hal::JointFeedback> fb(1);
+  EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  drive_->set_follows(false);  // operation enabled, but the target torque is ignored
+  EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::drive_fault);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_not_following);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+}
+
+TEST_F(MasterAgainstScriptedDrive, ADriveThatNeverSetsBit12DoesNotActivate) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_follows(false);
+  Cia402Bus bus = make_bus();
+  try {
+    bus.activate();
+    FAIL() << "activate() succeeded without bit 12";
+  } catch (const CanError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("stuck in 'operation enabled' (statusword 0x0027)"));
+    EXPECT_THAT(e.what(), HasSubstr("bit 12 (drive follows the command value) stays clear"));
+  }
+}
+
+TEST_F(MasterAgainstScriptedDrive, WithoutFollowsCommandBitBit12IsNotWatched) {
+  start(default_mapping(*NodeId::from(1)), /*follows_command_bit=*/false);
+  drive_->set_follows(false);
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+}
+
+TEST_F(MasterAgainstScriptedDrive, AFaultPutsTheErrorRegisterAndHistoryInTheStopReport) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  drive_->fault(0x2310, 0x03, {0x00002310, 0x12348110});
+  hal::IoStatus s = hal::IoStatus::ok;
+  for (int k = 0; k < 5 && s == hal::IoStatus::ok; ++k) s = tick(bus, fb, 0.2);
+  EXPECT_EQ(s, hal::IoStatus::drive_fault);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_fault);
+  bus.halt(hal::DriveStop::disable);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("last 0x2310 (current, error register 0x03)"));
+  EXPECT_THAT(bus.stop_report(),
+              HasSubstr("node 1: error register (0x1001) 0x03, error history (0x1003) 2 entries: 0x00002310 "
+                        "(current), 0x12348110 (monitoring, communication: CAN overrun (objects lost))"));
+}
+
+TEST_F(MasterAgainstScriptedDrive, SendsTheSyncCounterWhenConfigured) {
+  start(default_mapping(*NodeId::from(1)));
+  setup_.sync_counter_overflow = 3;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  std::vector<int> counters;
+  for (const auto& e : drive_->events())
+    if (e.kind == test::ScriptedDrive::Event::sync_received) {
+      EXPECT_EQ(e.sync_data_bytes, 1);
+      counters.push_back(e.sync_counter);
+    }
+  ASSERT_GE(counters.size(), 6u);
+  for (std::size_t i = 0; i < counters.size(); ++i) EXPECT_EQ(counters[i], static_cast<int>(i % 3 + 1)) << i;
+}
+
+TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
+  PdoMapping m = default_mapping(*NodeId::from(1));
+  m.tpdos[1].transmission_type = 2;  // velocity actual, every second SYNC
+  start(m);
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok) << k;
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).feedback_late, 0u);
+}
+
+TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
+  Cia402BusSetup setup;
+  setup.drives.push_back({});  // node 1, the default mapping
+  // SYNC 55 + TPDO1 (8 bytes) 135 + TPDO2 (5 bytes) 105 = 295 bits: 295 µs at 1 Mbit/s.
+  EXPECT_EQ(cycle_feedback_bus_time(setup), 295us);
+  EXPECT_EQ(Cia402Bus(setup).feedback_budget(), 295us + 200us);
+  EXPECT_EQ(Cia402Bus(setup).budget_warning(), std::nullopt);
+  setup.bitrate_bit_s = 500e3;
+  EXPECT_EQ(Cia402Bus(setup).feedback_budget(), 590us + 200us);
+  setup.feedback_budget = 300us;
+  EXPECT_EQ(Cia402Bus(setup).feedback_budget(), 300us);
+  const auto warning = Cia402Bus(setup).budget_warning();
+  ASSERT_TRUE(warning);
+  EXPECT_THAT(*warning, HasSubstr("feedback budget 300 us is shorter than the bus can deliver"));
+  EXPECT_THAT(*warning, HasSubstr("SYNC + 2 synchronous TPDO(s) take up to 590 us at 500 kbit/s"));
+  setup.feedback_budget = 1ms;
+  EXPECT_EQ(Cia402Bus(setup).budget_warning(), std::nullopt);
+  // An event-driven TPDO is not waited for.
+  setup.drives[0].mapping.tpdos[1].transmission_type = kTransmissionEventProfile;
+  EXPECT_EQ(cycle_feedback_bus_time(setup), 380us);
+}
+
+TEST(CyclicBusLoad, IsTheWorstCaseFrameBitsOfTheConfiguredMappings) {
+  std::vector<DriveSetup> drives(1);
+  // SYNC 55 + RPDO1 95 + TPDO1 135 + TPDO2 105 = 390 bits per cycle at 1 kHz, 1 Mbit/s.
+  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), 0.390, 1e-12);
+  drives.resize(3);
+  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 3 * 335) / 1000.0, 1e-12);
+  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6, 3), (65 + 3 * 335) / 1000.0, 1e-12);  // SYNC with a counter
+  drives.resize(1);
+  drives[0].mapping = custom_mapping();  // 75 + 75 + 115 + 95 and an event-driven TPDO
+  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 75 + 75 + 115 + 95) / 1000.0, 1e-12);
+  drives[0].mapping.tpdos[1].transmission_type = 2;  // TPDO2 on every second SYNC
+  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 75 + 75 + 115 + 95 / 2.0) / 1000.0, 1e-12);
+}
+
+TEST(EmcyText, DecodesTheCodeClassesAndTheCommonCodes) {
+  EXPECT_EQ(emcy_text(0x0000), "error reset or no error");
+  EXPECT_EQ(emcy_text(0x1000), "generic error");
+  EXPECT_EQ(emcy_text(0x2310), "current");
+  EXPECT_EQ(emcy_text(0x3210), "voltage");
+  EXPECT_EQ(emcy_text(0x4310), "temperature");
+  EXPECT_EQ(emcy_text(0x5530), "device hardware");
+  EXPECT_EQ(emcy_text(0x6100), "device software");
+  EXPECT_EQ(emcy_text(0x7500), "additional modules");
+  EXPECT_EQ(emcy_text(0x8110), "monitoring, communication: CAN overrun (objects lost)");
+  EXPECT_EQ(emcy_text(0x8120), "monitoring, communication: CAN in error passive mode");
+  EXPECT_EQ(emcy_text(0x8130), "monitoring, communication: life guard or heartbeat error");
+  EXPECT_EQ(emcy_text(0x8140), "monitoring, communication: recovered from bus off");
+  EXPECT_EQ(emcy_text(0x8100), "monitoring, communication");
+  EXPECT_EQ(emcy_text(0x8210), "monitoring, protocol: PDO not processed due to length error");
+  EXPECT_EQ(emcy_text(0x8611), "monitoring");
+  EXPECT_EQ(emcy_text(0x9000), "external error");
+  EXPECT_EQ(emcy_text(0xFF01), "device specific");
+  EXPECT_EQ(emcy_text(0xA000), "unknown error code class");
 }
 
 }  // namespace

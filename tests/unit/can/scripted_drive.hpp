@@ -1,0 +1,259 @@
+#pragma once
+// A scripted CiA 402 drive for the master's tests (and bench/sync_jitter.cpp): a thread on the
+// drive end of a socketpair that answers SYNC with the TPDOs of any mapping (pdo_map.hpp), takes
+// the RPDOs of any mapping, runs the power state machine on the controlword at once, and can be
+// told to answer late, set or clear statusword bits 7 (warning) and 12 (follows the command),
+// fall into fault, send EMCYs, and answer SDO reads of 0x1001 / 0x1003. It records when each
+// SYNC came and each answer went, in its own order. Not real-time; test code.
+//
+// Samples: the position answered for the drive's n-th SYNC since NMT start is position_of(n), so a
+// test can tell from the feedback which SYNC an answer was for.
+
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "hal/can/can_error.hpp"
+#include "hal/can/can_socket.hpp"
+#include "hal/can/cia402_state.hpp"
+#include "hal/can/emcy.hpp"
+#include "hal/can/nmt.hpp"
+#include "hal/can/pdo_map.hpp"
+#include "hal/can/sdo.hpp"
+#include "hal/can/sync.hpp"
+#include "hal/joint_bus.hpp"
+
+namespace jointd::can::test {
+
+class ScriptedDrive {
+ public:
+  using Clock = std::chrono::steady_clock;
+  struct Event {
+    enum Kind : std::uint8_t { sync_received, answer_sent } kind;
+    std::uint64_t sync = 0;  ///< the SYNC (count since NMT start) received, or answered
+    Clock::time_point at;
+    std::uint8_t sync_data_bytes = 0;  ///< SYNC only: its DLC
+    std::uint8_t sync_counter = 0;     ///< SYNC only: the counter byte, if any
+  };
+
+  ScriptedDrive(NodeId node, PdoMapping mapping) : node_(node), mapping_(mapping) {}
+  ~ScriptedDrive() { stop(); }
+
+  /// Runs the drive on `fd` (the drive end of an AF_UNIX SOCK_SEQPACKET pair).
+  void start(int fd) {
+    socket_.emplace(CanSocket::adopt(fd, "scripted-drive"));
+    thread_ = std::thread([this] { run(); });
+  }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // --- script (any thread) -------------------------------------------------------------------
+  std::function<std::int32_t(std::uint64_t)> position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
+  /// The next `count` SYNCs' answers each go out once `syncs` more SYNCs have come (then before
+  /// that SYNC's own answer: a drive answers in order).
+  void hold_answers(int count, int syncs) {
+    std::lock_guard lock(mutex_);
+    for (int i = 0; i < count; ++i) script_.push_back({syncs, {}});
+  }
+  /// The next SYNC's answer goes out this long after it came (later ones queue behind it).
+  void delay_next_answer(std::chrono::nanoseconds delay) {
+    std::lock_guard lock(mutex_);
+    script_.push_back({0, delay});
+  }
+  void set_follows(bool on) { follows_ = on; }
+  void set_warning(bool on) { warning_ = on; }
+  void send_emcy(std::uint16_t code, std::uint8_t error_register) {
+    std::lock_guard lock(mutex_);
+    emcys_.push_back({.error_code = code, .error_register = error_register});
+  }
+  /// Enters fault (from the next SYNC's sample on) with an EMCY and these 0x1001 / 0x1003.
+  void fault(std::uint16_t code, std::uint8_t error_register, std::vector<std::uint32_t> history) {
+    std::lock_guard lock(mutex_);
+    error_register_ = error_register;
+    history_ = std::move(history);
+    emcys_.push_back({.error_code = code, .error_register = error_register});
+    state_ = cia402::PowerState::fault;
+  }
+
+  // --- observations --------------------------------------------------------------------------
+  std::uint64_t syncs() const { return syncs_; }
+  std::vector<Event> events() const {
+    std::lock_guard lock(mutex_);
+    return events_;
+  }
+  std::int16_t target_torque_permille() const { return torque_; }
+  std::uint16_t controlword() const { return controlword_; }
+  std::uint64_t rpdos_received() const { return rpdos_; }
+
+ private:
+  struct Scripted {
+    int after_syncs = 0;
+    std::chrono::nanoseconds delay{0};
+  };
+  struct Pending {
+    std::uint64_t sync = 0;
+    std::vector<Frame> frames;
+    std::uint64_t after_sync = 0;  ///< send once this SYNC came (0: no condition)
+    Clock::time_point at{};        ///< and not before this
+  };
+
+  std::uint16_t statusword() const {
+    std::uint16_t sw = 0;
+    switch (state_) {
+      case cia402::PowerState::switch_on_disabled: sw = 0x0060; break;
+      case cia402::PowerState::ready_to_switch_on: sw = 0x0021; break;
+      case cia402::PowerState::switched_on: sw = 0x0023; break;
+      case cia402::PowerState::operation_enabled: sw = follows_ ? 0x1027 : 0x0027; break;
+      case cia402::PowerState::quick_stop_active: sw = 0x0007; break;
+      case cia402::PowerState::fault: sw = 0x0008; break;
+      default: sw = 0; break;
+    }
+    return warning_ ? static_cast<std::uint16_t>(sw | 0x0080) : sw;
+  }
+
+  void on_controlword(std::uint16_t cw) {
+    using cia402::PowerState;
+    const bool reset_edge = (cw & 0x80) && !(controlword_ & 0x80);
+    controlword_ = cw;
+    if (state_ == PowerState::fault) {
+      if (reset_edge) state_ = PowerState::switch_on_disabled;
+      return;
+    }
+    if ((cw & 0x02) == 0) state_ = PowerState::switch_on_disabled;  // disable voltage
+    else if ((cw & 0x04) == 0)
+      state_ = state_ == PowerState::operation_enabled ? PowerState::quick_stop_active : PowerState::switch_on_disabled;
+    else if (cw == 0x06 && state_ != PowerState::quick_stop_active) state_ = PowerState::ready_to_switch_on;
+    else if (cw == 0x07 && (state_ == PowerState::ready_to_switch_on || state_ == PowerState::operation_enabled))
+      state_ = PowerState::switched_on;
+    else if (cw == 0x0F && state_ == PowerState::switched_on) state_ = PowerState::operation_enabled;
+  }
+
+  void on_sync(const Frame& f) {
+    const std::uint64_t n = ++syncs_;
+    events_.push_back({Event::sync_received, n, Clock::now(), f.dlc, f.dlc ? f.data[0] : std::uint8_t{0}});
+    if (!operational_) return;
+    ProcessData data;
+    data.statusword = statusword();
+    data.position_actual_inc = position_of(n);
+    data.velocity_actual = 1000;
+    data.torque_actual_permille = torque_;
+    data.modes_of_operation_display = 10;
+    Pending p;
+    p.sync = n;
+    for (const PdoLayout& t : mapping_.tx()) {
+      const bool sync = t.transmission_type >= 1 && t.transmission_type <= 240;
+      if (sync && n % t.transmission_type == 0) p.frames.push_back(pack_pdo(t, data));
+      if (!sync) {  // event-driven: when what it carries changed
+        const Frame ev = pack_pdo(t, data);
+        const auto last = std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.first == t.cob_id; });
+        if (last == last_event_.end()) last_event_.push_back({t.cob_id, ev});
+        else if (last->second == ev) continue;
+        else last->second = ev;
+        p.frames.push_back(ev);
+      }
+    }
+    if (!script_.empty()) {
+      const Scripted s = script_.front();
+      script_.pop_front();
+      p.after_sync = s.after_syncs > 0 ? n + static_cast<std::uint64_t>(s.after_syncs) : 0;
+      p.at = Clock::now() + s.delay;
+    }
+    pending_.push_back(std::move(p));
+  }
+
+  void on_frame(const Frame& f) {
+    if (f.cob_id == kSyncCobId) return on_sync(f);
+    if (const auto nmt = decode_nmt(f); nmt && nmt->addresses(node_)) {
+      if (nmt->command == NmtCommand::start) {
+        operational_ = true;
+        syncs_ = 0;
+      } else if (nmt->command == NmtCommand::reset_communication) {
+        operational_ = false;
+        socket_->send(encode_heartbeat(node_, NmtState::boot_up));
+      } else {
+        operational_ = false;
+      }
+      return;
+    }
+    for (const PdoLayout& r : mapping_.rx()) {
+      ProcessData cmd;
+      if (const auto got = unpack_pdo(r, f, cmd)) {
+        ++rpdos_;
+        if (has(*got, ProcessField::controlword)) on_controlword(cmd.controlword);
+        if (has(*got, ProcessField::target_torque))
+          torque_ = state_ == cia402::PowerState::operation_enabled ? cmd.target_torque_permille : std::int16_t{0};
+        return;
+      }
+    }
+    if (const auto req = decode_sdo_request(node_, f)) {
+      const ObjectAddress o = req->object;
+      if (req->kind == SdoRequestKind::write) socket_->send(encode_sdo_write_response(node_, o));
+      else if (o.index == 0x1001 && o.sub_index == 0)
+        socket_->send(encode_sdo_read_response(node_, o, SdoData::of<std::uint8_t>(error_register_)));
+      else if (o.index == 0x1003 && o.sub_index == 0)
+        socket_->send(encode_sdo_read_response(node_, o, SdoData::of(static_cast<std::uint8_t>(history_.size()))));
+      else if (o.index == 0x1003 && o.sub_index <= history_.size())
+        socket_->send(encode_sdo_read_response(node_, o, SdoData::of(history_[o.sub_index - 1u])));
+      else
+        socket_->send(encode_sdo_abort(node_, o, SdoAbortCode::object_does_not_exist));
+    }
+  }
+
+  void send_due() {
+    for (const Emcy& e : emcys_) socket_->send(encode_emcy(node_, e));
+    emcys_.clear();
+    while (!pending_.empty()) {
+      const Pending& p = pending_.front();
+      if (p.after_sync > syncs_ || Clock::now() < p.at) return;  // in order: later ones wait
+      for (const Frame& f : p.frames) socket_->send(f);
+      events_.push_back({Event::answer_sent, p.sync, Clock::now()});
+      pending_.pop_front();
+    }
+  }
+
+  void run() {
+    while (!stop_) {
+      const Received rx = socket_->receive(hal::Clock::now() + std::chrono::microseconds(200));
+      if (rx.status == RxStatus::failed) return;
+      std::lock_guard lock(mutex_);
+      if (rx.status == RxStatus::frame) on_frame(rx.frame);
+      send_due();
+    }
+  }
+
+  const NodeId node_;
+  const PdoMapping mapping_;
+  std::optional<CanSocket> socket_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::deque<Scripted> script_;
+  std::deque<Pending> pending_;
+  std::vector<Event> events_;
+  std::vector<Emcy> emcys_;
+  std::vector<std::pair<std::uint16_t, Frame>> last_event_;
+  std::vector<std::uint32_t> history_;
+  std::uint8_t error_register_ = 0;
+  cia402::PowerState state_ = cia402::PowerState::switch_on_disabled;
+  bool operational_ = false;
+  std::atomic<bool> follows_{true};
+  std::atomic<bool> warning_{false};
+  std::atomic<std::uint64_t> syncs_{0};
+  std::atomic<std::int16_t> torque_{0};
+  std::atomic<std::uint16_t> controlword_{0};
+  std::atomic<std::uint64_t> rpdos_{0};
+};
+
+}  // namespace jointd::can::test
