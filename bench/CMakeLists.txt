@@ -13,6 +13,11 @@ add_executable(bench_can can_bench.cpp)
 target_link_libraries(bench_can PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark
                       benchmark::benchmark_main jointd_warnings)
 
+# Not Google Benchmark: the SYNC period the drive sees from the master's tick (docs/performance.md).
+add_executable(bench_sync_jitter sync_jitter.cpp)
+target_include_directories(bench_sync_jitter PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/can)
+target_link_libraries(bench_sync_jitter PRIVATE jointd_cia402_master jointd_warnings)
+
 # Not Google Benchmark: a server thread under a flood, real sockets, a few seconds (docs/performance.md).
 add_executable(bench_service_flood service_flood.cpp)
 target_link_libraries(bench_service_flood PRIVATE jointd_service spdlog::spdlog jointd_warnings)

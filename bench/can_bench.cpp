@@ -1,4 +1,5 @@
-// The CAN path per tick: the pure codec (encode RPDO1, decode TPDO1 + TPDO2), and a whole
+// The CAN path per tick: the pure codec (pack RPDO1, unpack TPDO1 + TPDO2 by the default
+// layouts, pdo_map.hpp), and a whole
 // master tick (SYNC, wait for the TPDOs, RPDO1: encode + decode + the socket system calls)
 // against jointd-simdrive's loop on a socketpair in another thread. vcan exists only in the
 // user-mode-linux guest here, whose timing is not representative (docs/performance.md).
@@ -19,14 +20,17 @@ using namespace std::chrono_literals;
 
 void BM_CodecPerDrivePerTick(benchmark::State& state) {
   const can::NodeId n = *can::NodeId::from(1);
-  const can::Frame t1 = can::encode_tpdo1(n, {0x0237, 123456, -42});
-  const can::Frame t2 = can::encode_tpdo2(n, {-98765, 10});
-  std::int16_t torque = 0;
+  const can::PdoMapping m = can::default_mapping(n);
+  const can::Frame t1 = can::pack_pdo(m.tpdos[0], {.statusword = 0x0237, .position_actual_inc = 123456, .torque_actual_permille = -42});
+  const can::Frame t2 = can::pack_pdo(m.tpdos[1], {.velocity_actual = -98765, .modes_of_operation_display = 10});
+  can::ProcessData command{.controlword = 0x0F};
   for (auto _ : state) {
-    const auto a = can::decode_tpdo1(n, t1);
-    const auto b = can::decode_tpdo2(n, t2);
-    benchmark::DoNotOptimize(can::encode_rpdo1(n, {0x0F, ++torque}));
-    benchmark::DoNotOptimize(a->position_actual_inc + b->velocity_actual_inc_s);
+    can::ProcessData actual;
+    const auto a = can::unpack_pdo(m.tpdos[0], t1, actual);
+    const auto b = can::unpack_pdo(m.tpdos[1], t2, actual);
+    ++command.target_torque_permille;
+    benchmark::DoNotOptimize(can::pack_pdo(m.rpdos[0], command));
+    benchmark::DoNotOptimize(actual.position_actual_inc + actual.velocity_actual + *a + *b);
   }
 }
 BENCHMARK(BM_CodecPerDrivePerTick);
@@ -40,7 +44,11 @@ void BM_MasterTickOverSocketpair(benchmark::State& state) {
   can::Cia402BusSetup setup;
   for (int id = 1; id <= drives; ++id) {
     sim.emplace_back(simdrive::DriveSettings{.node_id = *can::NodeId::from(id)}, timing, simdrive::FaultPlan{});
-    setup.drives.push_back({*can::NodeId::from(id), 1048576.0, 10.0});
+    can::DriveSetup d;
+    d.node = *can::NodeId::from(id);
+    d.mapping = can::default_mapping(d.node);
+    d.follows_command_bit = false;  // jointd-simdrive does not set statusword bit 12
+    setup.drives.push_back(d);
   }
   int fds[2];
   if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) {

@@ -2,7 +2,8 @@
 // acceptance: the input is one raw record (struct can_frame or any other size, with any flags:
 // error frames, 29-bit, RTR, length above 8) written to a socketpair that a CanSocket adopted.
 // What the socket accepts is decoded by every decoder, for the node the COB-ID names. Besides
-// "no crash, no UB", a decoded value must encode back to the same frame, and an SDO request or
+// "no crash, no UB", a decoded value must encode back to the same frame (the default mapping's
+// PDOs through pdo_map.hpp's pack/unpack), and an SDO request or
 // response must survive encode → decode.
 #include <sys/socket.h>
 
@@ -40,12 +41,14 @@ void decode_everything(const Frame& f) {
   (void)to_string(decode_sync(f));
   if (const auto hb = decode_heartbeat(node, f)) require(encode_heartbeat(node, *hb) == f, "heartbeat round trip");
   if (const auto e = decode_emcy(node, f)) require(encode_emcy(node, *e) == f, "EMCY round trip");
-  if (const auto p = decode_rpdo1(node, f)) require(encode_rpdo1(node, *p) == f, "RPDO1 round trip");
-  if (const auto p = decode_tpdo1(node, f)) {
-    require(encode_tpdo1(node, *p) == f, "TPDO1 round trip");
-    (void)to_string(cia402::decode_power_state(p->statusword));
+  // The default mapping's PDOs: what unpacks packs back to the same frame (every byte is mapped).
+  for (const PdoLayout& layout : {default_rpdo1(node), default_tpdo1(node), default_tpdo2(node)}) {
+    ProcessData p;
+    if (const auto fields = unpack_pdo(layout, f, p)) {
+      require(pack_pdo(layout, p) == f, "default PDO round trip");
+      if (has(*fields, ProcessField::statusword)) (void)to_string(cia402::decode_power_state(p.statusword));
+    }
   }
-  if (const auto p = decode_tpdo2(node, f)) require(encode_tpdo2(node, *p) == f, "TPDO2 round trip");
 
   if (const auto r = decode_sdo_request(node, f)) {
     const Frame again = r->kind == SdoRequestKind::read ? encode_sdo_read_request(node, r->object)

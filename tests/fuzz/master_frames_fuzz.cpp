@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "frame_script.hpp"
 #include "hal/can/can_error.hpp"
@@ -48,9 +49,10 @@ void check_sent(int fd, const JointArray<double>& torque_nm) {
       const std::int16_t expected = DriveUnits{1048576.0, 1.0}.torque_permille(torque_nm[j], 10.0);
       Frame f{.cob_id = static_cast<std::uint16_t>(cf.can_id), .dlc = cf.len};
       std::memcpy(f.data.data(), cf.data, cf.len);
-      const auto rpdo = decode_rpdo1(*NodeId::from(static_cast<int>(j) + 1), f);
-      require(rpdo && rpdo->controlword == cia402::controlword::kEnableOperation &&
-                  rpdo->target_torque_permille == expected,
+      ProcessData rpdo;
+      require(unpack_pdo(default_rpdo1(*NodeId::from(static_cast<int>(j) + 1)), f, rpdo) &&
+                  rpdo.controlword == cia402::controlword::kEnableOperation &&
+                  rpdo.target_torque_permille == expected,
               "the RPDO1 carries the commanded torque");
     }
   }
@@ -65,7 +67,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int drives_end = fds[1];
   Cia402BusSetup setup;
   setup.interface = "fuzz";
-  setup.drives = {{*NodeId::from(1), 1048576.0, 10.0}, {*NodeId::from(2), 4096.0, 10.0}};
+  for (const auto& [id, increments] : {std::pair{1, 1048576.0}, std::pair{2, 4096.0}}) {
+    DriveSetup d;
+    d.node = *NodeId::from(id);
+    d.mapping = default_mapping(d.node);
+    d.increments_per_revolution = increments;
+    d.torque_limit_nm = 10.0;
+    d.follows_command_bit = false;  // the fuzzed statuswords are judged by the state bits alone
+    setup.drives.push_back(d);
+  }
   setup.feedback_budget = std::chrono::nanoseconds(0);  // never wait: the input is all there is
   setup.boot_timeout = setup.sdo_timeout = std::chrono::milliseconds(1);
   {
