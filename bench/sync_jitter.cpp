@@ -1,8 +1,9 @@
 // SYNC period jitter of the CiA 402 master's tick (docs/performance.md, "SYNC jitter"): the
 // master's read()/write() at a fixed rate (SCHED_FIFO when allowed, memory locked) over a
 // socketpair, against a scripted drive in another thread (tests/unit/can/scripted_drive.hpp) that
-// timestamps every SYNC as it receives it. Prints the SYNC period the drive saw next to the loop's
-// wake-up latency. Not a test; run by hand on a quiet machine:
+// timestamps every SYNC as it receives it. Prints the SYNC period on the master's side (read()
+// sends SYNC first thing after the wake-up) and as the drive saw it (its own wake-up latency
+// included), next to the loop's wake-up latency. Not a test; run by hand on a quiet machine:
 //
 //   build-bench/bench/bench_sync_jitter [ticks=10000] [period_us=1000] [priority=80]
 #include <sched.h>
@@ -65,8 +66,9 @@ int main(int argc, char** argv) {
   can::DriveSetup d;
   d.node = node;
   setup.drives = {d};
-  std::vector<double> wake_us;
+  std::vector<double> wake_us, sent_period_us;
   wake_us.reserve(static_cast<std::size_t>(ticks));
+  sent_period_us.reserve(static_cast<std::size_t>(ticks));
   int late = 0;
   {
     can::Cia402Bus bus(setup, can::CanSocket::adopt(fds[1], "master-end"));
@@ -75,12 +77,16 @@ int main(int argc, char** argv) {
     JointArray<double> torque(1);
     const auto first_sync = drive.syncs() + 1;
     auto deadline = hal::Clock::now() + 10 * period;
+    hal::Clock::time_point last_woke{};
     for (int k = 0; k < ticks; ++k) {
       const timespec ts = hal::Clock::to_timespec(deadline);
       while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
       }
       const auto woke = hal::Clock::now();
       wake_us.push_back(std::chrono::duration<double, std::micro>(woke - deadline).count());
+      // read() sends SYNC first thing: the master's SYNC goes out right after this.
+      if (k > 0) sent_period_us.push_back(std::chrono::duration<double, std::micro>(woke - last_woke).count());
+      last_woke = woke;
       if (bus.read(woke + period / 2, fb) != hal::IoStatus::ok) ++late;
       bus.write(torque);
       deadline += period;
@@ -97,6 +103,7 @@ int main(int argc, char** argv) {
     std::printf("%d ticks at %lld us, SCHED_FIFO %s (priority %d), memory %s; %d tick(s) not ok\n", ticks,
                 static_cast<long long>(period.count()), fifo ? "yes" : "NO (not permitted)", priority,
                 locked ? "locked" : "not locked", late);
+    print("SYNC period, master side (wake-up)", summarise(sent_period_us));
     print("SYNC period seen by the drive", summarise(period_us));
     print("loop wake-up latency", summarise(wake_us));
   }
