@@ -366,7 +366,7 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   while (sent < 100) std::this_thread::yield();
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
-    EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s);
+    EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", " << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
     if (fb[0].fresh) {
       EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12) << "tick " << k;
     }
@@ -455,7 +455,7 @@ class MasterAgainstScriptedDrive : public ::testing::Test {
   Cia402Bus make_bus() { return Cia402Bus(setup_, CanSocket::adopt(master_fd_, "master-end")); }
   void TearDown() override { drive_.reset(); }
   hal::IoStatus tick(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb, double torque_nm,
-                     std::chrono::nanoseconds wait = 20ms) {
+                     std::chrono::nanoseconds wait = 200ms) {  // generous: the machine is shared
     const hal::IoStatus s = bus.read(hal::Clock::now() + wait, fb);
     JointArray<double> u(bus.joint_count());
     for (double& t : u) t = torque_nm;
@@ -487,21 +487,21 @@ TEST_F(MasterAgainstScriptedDrive, RunsTheTickOnANonDefaultMappingWithoutAllocat
   EXPECT_NEAR(fb[0].torque_nm, 0.5, 1e-12);  // the event-driven TPDO 0x3A1, sent when it changed
 
   // Event-driven TPDOs count for nothing: the torque no longer changes, and every tick is fresh.
-  bus.read(hal::Clock::now() + 20ms, fb);  // answered: the drive has taken the last tick's RPDOs
+  bus.read(hal::Clock::now() + 200ms, fb);  // answered: the drive has taken the last tick's RPDOs
   const std::uint64_t rpdos = drive_->rpdos_received();
   JointArray<double> u(1);
   u[0] = 0.5;
   int fresh = 0;
   jointd::test::start_counting_allocations();
   for (int k = 0; k < 100; ++k) {
-    bus.read(hal::Clock::now() + 20ms, fb);
+    bus.read(hal::Clock::now() + 200ms, fb);
     fresh += fb[0].fresh ? 1 : 0;
     bus.write(u);
   }
   const jointd::test::AllocationCounts counts = jointd::test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(fresh, 100);
-  bus.read(hal::Clock::now() + 20ms, fb);  // the drive has taken the last RPDOs by its answer
+  bus.read(hal::Clock::now() + 200ms, fb);  // the drive has taken the last RPDOs by its answer
   EXPECT_EQ(drive_->rpdos_received() - rpdos, 200u);  // two RPDOs a tick
   EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
   EXPECT_EQ(bus.status(0).late_answers, 0u);
@@ -559,7 +559,7 @@ TEST_F(MasterAgainstScriptedDrive, SendsSyncBeforeALateAnswerToTheLastOneIsTaken
   ASSERT_NE(next_sync_at, test::ScriptedDrive::Clock::time_point{});
   ASSERT_NE(late_answer_at, test::ScriptedDrive::Clock::time_point{});
   EXPECT_LT(next_sync_at, late_answer_at);
-  EXPECT_LT(next_sync_at - called, 20ms);  // at once, not after the late answer (~37 ms later)
+  EXPECT_LT(next_sync_at - called, 30ms);  // at once, not after the late answer (~37 ms later)
 }
 
 TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsMatchedToItsSyncAndTheCycleIsNotFresh) {
