@@ -103,6 +103,9 @@ using ProcessFields = std::uint8_t;
 constexpr ProcessFields operator|(ProcessField a, ProcessField b) noexcept {
   return static_cast<ProcessFields>(static_cast<std::uint8_t>(a) | static_cast<std::uint8_t>(b));
 }
+constexpr ProcessFields operator|(ProcessFields a, ProcessField b) noexcept {
+  return static_cast<ProcessFields>(a | static_cast<std::uint8_t>(b));
+}
 constexpr bool has(ProcessFields set, ProcessField f) noexcept { return (set & static_cast<std::uint8_t>(f)) != 0; }
 
 /// The fields a layout carries (objects jointd does not know add none).

@@ -8,6 +8,7 @@ jointd_unit_test(can_tests
     sdo_test.cpp
     sdo_abort_test.cpp
     pdo_test.cpp
+    pdo_map_test.cpp
     cia402_state_test.cpp
     bus_load_test.cpp
     error_frame_test.cpp
