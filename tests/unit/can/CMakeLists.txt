@@ -15,5 +15,14 @@ jointd_unit_test(can_tests
   LIBS jointd_can)
 
 jointd_unit_test(cia402_master_tests
-  SOURCES cia402_master_test.cpp sdo_client_test.cpp
+  SOURCES cia402_master_test.cpp
   LIBS jointd_cia402_master jointd_simdrive)
+
+# The SDO client against a scripted drive thread on a socketpair. Every wait is bounded (50 ms
+# client timeouts, 2 s for the server thread); the TIMEOUT is the backstop.
+add_executable(sdo_client_tests sdo_client_test.cpp)
+target_link_libraries(sdo_client_tests PRIVATE jointd_cia402_master GTest::gtest GTest::gmock GTest::gtest_main
+                      jointd_warnings)
+target_include_directories(sdo_client_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+gtest_discover_tests(sdo_client_tests PROPERTIES LABELS unit TIMEOUT 30
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
