@@ -11,8 +11,10 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -186,7 +188,7 @@ TEST_F(SdoClientOnAPair, ShortFramesThatHoldTheirDataAreAnswers) {
 }
 
 TEST_F(SdoClientOnAPair, AbortsForTheObjectAreTakenWhateverTheirPadding) {
-  // Reserved bits set and junk... 0x85; then an abort without its code (4 bytes).
+  // An abort with reserved bits set (0x85), then one without its code (4 bytes).
   queue({frame(0x581, {0x85, 0x76, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06}),
          frame(0x581, {0x80, 0x76, 0x60, 0x00})});
   SdoClient sdo = client();
