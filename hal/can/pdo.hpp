@@ -1,4 +1,8 @@
 #pragma once
+// Retired: the master packs and unpacks by the configured layouts of pdo_map.hpp; this fixed codec
+// stays only until jointd-simdrive does the same (pdo_test.cpp checks that both give the same
+// frames). New code uses pdo_map.hpp.
+//
 // The default process-data mapping (transmission type 1: every SYNC), little-endian, packed:
 //
 //   RPDO1 0x200 + n, 4 bytes   controlword 0x6040 u16, target torque 0x6071 i16
