@@ -109,7 +109,7 @@ double cyclic_bus_load(std::span<const DriveSetup> drives, double rate_hz, doubl
 }
 
 std::chrono::nanoseconds cycle_feedback_bus_time(const Cia402BusSetup& setup) noexcept {
-  unsigned bits = frame_bits_worst_case(setup.sync_counter_overflow > 0 ? 1 : 0);
+  unsigned bits = frame_bits_worst_case(setup.sync_counter_overflow.value_or(0) > 0 ? 1 : 0);
   for (const DriveSetup& d : setup.drives)
     for (const PdoLayout& t : d.mapping.tx())
       if (is_synchronous(t)) bits += frame_bits_worst_case(t.dlc());
@@ -289,8 +289,8 @@ std::string Cia402Bus::bad_input_report() const {
 }
 
 void Cia402Bus::send_sync() noexcept {
-  if (setup_.sync_counter_overflow > 0) {
-    sync_counter_ = sync_counter_ >= setup_.sync_counter_overflow ? 1 : static_cast<std::uint8_t>(sync_counter_ + 1);
+  if (const std::uint8_t overflow = setup_.sync_counter_overflow.value_or(0); overflow > 0) {
+    sync_counter_ = sync_counter_ >= overflow ? 1 : static_cast<std::uint8_t>(sync_counter_ + 1);
     sync_status_ = socket_->send(encode_sync(sync_counter_));
   } else {
     sync_status_ = socket_->send(encode_sync());

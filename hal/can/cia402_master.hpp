@@ -89,10 +89,10 @@ struct Cia402BusSetup {
   /// of the derived budget.
   std::chrono::nanoseconds drive_latency{200'000};
   double bitrate_bit_s = 1e6;  ///< the bus's, for the derived budget and the bus load
-  /// 0x1019 SYNC counter overflow value as the drives have it: 0 sends SYNC without data; 2..240
-  /// sends a 1-byte counter 1, 2, ..., overflow, 1, ... (CiA 301). One value for the bus: there is
-  /// one SYNC.
-  std::uint8_t sync_counter_overflow = 0;
+  /// 0x1019 SYNC counter overflow value as the drives have it: none or 0 sends SYNC without data;
+  /// 2..240 sends a 1-byte counter 1, 2, ..., overflow, 1, ... (CiA 301). One value for the bus:
+  /// there is one SYNC.
+  std::optional<std::uint8_t> sync_counter_overflow;
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step

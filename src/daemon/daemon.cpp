@@ -68,7 +68,9 @@ struct JointBackend {
 
 JointBackend make_backend(const DaemonConfig& c) {
   if (c.backend == Backend::can) {
-    const double load = can::cyclic_bus_load(cia402_setup(c).drives, 1.0 / c.control_period_s, c.can.bitrate_bit_s);
+    const can::Cia402BusSetup bus_setup = cia402_setup(c);
+    const double load = can::cyclic_bus_load(bus_setup.drives, 1.0 / c.control_period_s, c.can.bitrate_bit_s,
+                                             bus_setup.sync_counter_overflow.value_or(0));
     if (load > 0.7)
       spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
                    1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size(),
