@@ -38,11 +38,11 @@
 // feedback of a cycle is fresh when no synchronous TPDO of the drive is owed an answer. An answer
 // while none is owed is an extra TPDO (a duplicate, or another sender on that COB-ID): counted,
 // and taken too. Event-driven TPDOs (254/255) update their values when they come and count for
-// nothing. Failure modes, both safe: a drive that skips a SYNC (never answers it) stays one answer
-// behind and is late on every later cycle, and the loop's feedback fault (max_bad_io_ticks) stops
-// it; an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
+// nothing. Failure modes: a drive that skips a SYNC (never answers it) stays one answer behind and
+// is late on every later cycle, and the loop's feedback fault (max_bad_io_ticks) stops it (safe:
+// never "fresh" with an older SYNC's values); an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
 // answer to that SYNC, and the drive's own answer then for the next: the feedback is one period
-// older than it says until the next activate(), which re-aligns the counts (the enabling and
+// older than it says (one period more delay, not detected) until the next activate(), which re-aligns the counts (the enabling and
 // stopping cycles do that every cycle; they are not real-time, and activate() ends by taking in
 // the stragglers of its last cycles, bounded, before the first real-time SYNC). The counts
 // saturate at kMaxOwedSyncs. An answer lost on the way (a drive's full transmit queue) is the
@@ -56,7 +56,7 @@
 // Its quantisation is one increment per n periods: 2π / (increments per joint revolution · n ·
 // period) rad/s (2^20 increments, 1 ms: 6.0e-3 rad/s). A sample that came late (or a cycle without
 // one) holds the last estimate, and the difference restarts at the next pair of consecutive on-time
-// samples.
+// samples. The position actual's i32 wrapping around gives one wrong estimate.
 
 #include <array>
 #include <chrono>
