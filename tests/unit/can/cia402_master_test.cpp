@@ -510,7 +510,7 @@ TEST_F(MasterAgainstScriptedDrive, RunsTheTickOnANonDefaultMappingWithoutAllocat
 TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNotMapped) {
   start(mapping_without_velocity());
   // θ = 10 n² increments at SYNC n: the backward difference is 10 (2n − 1) increments a period.
-  drive_->position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(10 * n * n); };
+  drive_->set_position_of([](std::uint64_t n) { return static_cast<std::int32_t>(10 * n * n); });
   setup_.period = 2ms;
   Cia402Bus bus = make_bus();
   bus.activate();
@@ -531,7 +531,7 @@ TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNo
   EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
   EXPECT_NEAR(fb[0].state.velocity_rad_s, expected(drive_->syncs()), 1e-9);
   // Quantisation: one increment a period.
-  drive_->position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(n); };
+  drive_->set_position_of([](std::uint64_t n) { return static_cast<std::int32_t>(n); });
   tick(bus, fb, 0.0);
   tick(bus, fb, 0.0);
   EXPECT_NEAR(fb[0].state.velocity_rad_s, kRadPerIncrement / 2e-3, 1e-9);

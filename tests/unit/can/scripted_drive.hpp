@@ -6,7 +6,7 @@
 // fall into fault, send EMCYs, and answer SDO reads of 0x1001 / 0x1003. It records when each
 // SYNC came and each answer went, in its own order. Not real-time; test code.
 //
-// Samples: the position answered for the drive's n-th SYNC since NMT start is position_of(n), so a
+// Samples: the position answered for the drive's n-th SYNC since NMT start is set_position_of's f(n), so a
 // test can tell from the feedback which SYNC an answer was for.
 
 #include <sys/socket.h>
@@ -60,7 +60,11 @@ class ScriptedDrive {
   }
 
   // --- script (any thread) -------------------------------------------------------------------
-  std::function<std::int32_t(std::uint64_t)> position_of = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
+  /// The position sampled at the n-th SYNC (default 1000 n increments).
+  void set_position_of(std::function<std::int32_t(std::uint64_t)> f) {
+    std::lock_guard lock(mutex_);
+    position_of_ = std::move(f);
+  }
   /// The next `count` SYNCs' answers each go out once `syncs` more SYNCs have come (then before
   /// that SYNC's own answer: a drive answers in order).
   void hold_answers(int count, int syncs) {
@@ -146,7 +150,7 @@ class ScriptedDrive {
     if (!operational_) return;
     ProcessData data;
     data.statusword = statusword();
-    data.position_actual_inc = position_of(n);
+    data.position_actual_inc = position_of_(n);
     data.velocity_actual = 1000;
     data.torque_actual_permille = torque_;
     data.modes_of_operation_display = 10;
@@ -245,6 +249,7 @@ class ScriptedDrive {
   std::vector<Emcy> emcys_;
   std::vector<std::pair<std::uint16_t, Frame>> last_event_;
   std::vector<std::uint32_t> history_;
+  std::function<std::int32_t(std::uint64_t)> position_of_ = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
   std::uint8_t error_register_ = 0;
   cia402::PowerState state_ = cia402::PowerState::switch_on_disabled;
   bool operational_ = false;
