@@ -3,7 +3,7 @@
 # entry. Keys: docs/config.md, "jointsim report".
 #   document     the markdown file (without .md) the section goes into
 #   title        the section's heading
-#   config       the simulation config it runs
+#   config       the simulation config it runs, relative to this file
 #   text         optional paragraph above the table
 #   run_figures  true: a paper-style figure per run (position, error, inputs; like Figs 7–18)
 #   overlays     figures with one signal of several runs: {name, title, signal, curves: [{run, label}]},
@@ -13,18 +13,18 @@
 sections:
   - document: paper-reproduction
     title: "Tables I–IV at 1 kHz (Figs 7–18)"
-    config: config/paper.yaml
+    config: paper.yaml
     run_figures: true
   - document: paper-reproduction
     title: "The continuous-time limit (10 kHz)"
-    config: config/paper-continuous.yaml
+    config: paper-continuous.yaml
   - document: paper-reproduction
     title: "Duration: feedback RMSE over 3, 4 and 5 s"
-    config: config/paper-duration.yaml
+    config: paper-duration.yaml
 
   - document: beyond-the-paper
     title: "Input saturation and time-scaling"
-    config: config/saturation.yaml
+    config: saturation.yaml
     overlays:
       - name: saturation-T05-combined-error
         title: "Combined controller, T = 0.5 s: tracking error under torque limits"
@@ -52,7 +52,7 @@ sections:
 
   - document: beyond-the-paper
     title: "Discretisation and delay"
-    config: config/delay.yaml
+    config: delay.yaml
     overlays:
       - name: delay-T05-combined
         title: "Combined controller, I = 1.0, T = 0.5 s: |error| (log scale)"
@@ -71,12 +71,12 @@ sections:
 
   - document: beyond-the-paper
     title: "The compensated configuration"
-    config: config/compensated.yaml
+    config: compensated.yaml
     run_figures: true
 
   - document: beyond-the-paper
     title: "Adaptation and learning"
-    config: config/adaptive.yaml
+    config: adaptive.yaml
     text: "Plant I = 1.2, model I = 1.0, T = 0.5 s, 1 kHz, one tick of command delay; goal E_max ≤ 1e-3 rad. A learning run's metrics are its last repetition's."
     overlays:
       - name: adaptation-error

@@ -10,7 +10,7 @@ mode: service
 realtime: {policy: ignore, priority: 80}
 overrun: {max_consecutive: 3, window_ticks: 1000, max_in_window: 50}
 telemetry: {ring_capacity_samples: 8192}
-flight_recorder: {directory: out/flight}
+flight_recorder: {directory: ../out/flight}   # relative to this file: out/flight of the repository
 backend: sim
 sim: {delay_ticks: 1, plant_substeps: 2}
 compensation: {delay_ticks: 1}   # the hold- and delay-compensated controller (docs/beyond-the-paper.md)

@@ -18,11 +18,11 @@ overrun:                       # a tick waking more than one period late is an o
   max_in_window: 50           # (10 on an arm, config/arm.yaml; our shared VMs wake 2–5 times a second > 1 ms late)
 
 telemetry:
-  csv_path: out/sim-telemetry.csv   # one row per joint per tick; empty or absent: no file
+  csv_path: ../out/sim-telemetry.csv   # relative to this file: out/ of the repository; one row per joint per tick
   ring_capacity_samples: 8192       # RT thread → writer thread buffer (8 s at 1 kHz)
 
 flight_recorder:               # after a fault, the telemetry around it in a file of its own
-  directory: out/flight        # jointd-flight-<UTC>-tick<k>.csv; "" turns it off
+  directory: ../out/flight     # relative to this file; jointd-flight-<UTC>-tick<k>.csv; "" turns it off
   pre_fault_s: 5.0             # kept from before the fault
   post_fault_s: 0.5            # recorded after it
 

@@ -21,6 +21,7 @@ add_library(jointd_core
   config/report_config.cpp
   config/daemon_config.cpp
   config/flight_recorder_config.cpp
+  config/config_paths.cpp
   util/sha256.cpp
   sim/lockstep_plant.cpp
   sim/simulator.cpp

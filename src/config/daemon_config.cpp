@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <set>
 
+#include <unistd.h>
+
+#include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "model/joint_array.hpp"
@@ -21,7 +24,14 @@ RealtimeSettings read_realtime(YamlMap m) {
   r.priority = static_cast<int>(m.integer_or("priority", r.priority, 1, 99));
   if (m.has("cpu_affinity")) {
     YamlList cpus = m.list("cpu_affinity");
+    // A CPU this machine does not have would only fail when the loop thread is pinned: found
+    // here, so that --check-config reports it with its position.
+    const long machine_cpus = std::max(1L, ::sysconf(_SC_NPROCESSORS_CONF));
     for (std::size_t i = 0; i < cpus.size(); ++i) r.cpu_affinity.push_back(static_cast<int>(cpus.integer(i, 0, 1023)));
+    for (std::size_t i = 0; i < cpus.size(); ++i)
+      if (r.cpu_affinity[i] >= machine_cpus)
+        cpus.fail_at(i, "CPU " + std::to_string(r.cpu_affinity[i]) + " is not on this machine; allowed: 0 to " +
+                            std::to_string(machine_cpus - 1) + " (it has " + std::to_string(machine_cpus) + " CPUs)");
   }
   m.finish();
   return r;
@@ -39,7 +49,8 @@ OverrunSettings read_overrun(YamlMap m) {
 
 TelemetrySettings read_telemetry(YamlMap m) {
   TelemetrySettings t;
-  t.csv_path = m.string_or("csv_path", "");
+  // Relative to the config file, not the working directory (config/config_paths.hpp).
+  t.csv_path = resolve_config_path(m.where().file(), m.string_or("csv_path", ""));
   t.ring_capacity_samples = static_cast<int>(m.integer_or("ring_capacity_samples", t.ring_capacity_samples, 64, 1 << 20));
   m.finish();
   return t;
@@ -119,6 +130,12 @@ std::size_t DaemonConfig::total_ticks() const { return run_ticks(to_sim_run(*thi
 
 DaemonConfig load_daemon_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
+  // A jointsim simulation config (scenarios, no backend) given to jointd: say so, rather than
+  // "missing required key 'controller'".
+  if (root.has("scenarios") && !root.has("backend"))
+    root.fail("scenarios", "this is a jointsim simulation config (scenarios, no backend), not a jointd config; "
+                           "allowed: run it with jointsim --config, or give jointd a config with a backend "
+                           "(config/sim.yaml, docs/config.md)");
   DaemonConfig c;
   c.path = path;
   root.ignore("anchors");

@@ -1,5 +1,6 @@
 #include "config/report_config.hpp"
 
+#include "config/config_paths.hpp"
 #include "config/yaml_reader.hpp"
 
 namespace jointd {
@@ -37,7 +38,8 @@ std::vector<ReportSection> load_report_config(const std::string& path) {
     ReportSection r;
     r.document = s.string("document");
     r.title = s.string("title");
-    r.config = s.string("config");
+    // Relative to the list's own file, not the working directory (config/config_paths.hpp).
+    r.config = resolve_config_path(path, s.string("config"));
     r.text = s.string_or("text", "");
     r.run_figures = s.boolean_or("run_figures", false);
     if (s.has("overlays")) {

@@ -25,7 +25,7 @@ struct OverlayFigure {
 struct ReportSection {
   std::string document;  ///< the markdown file (without .md) the section goes into
   std::string title;
-  std::string config;    ///< the simulation config it runs, relative to the working directory
+  std::string config;    ///< the simulation config it runs (a relative path in the list is relative to the list's file)
   std::string text;      ///< a paragraph put above the table (optional)
   bool run_figures = false;  ///< a paper-style figure per run (position, error, inputs)
   std::vector<OverlayFigure> overlays;

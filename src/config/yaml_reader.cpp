@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <ios>
@@ -173,12 +174,47 @@ YamlMap YamlMap::map(std::string_view key) { return YamlMap(value(key), where_.c
 
 YamlList YamlMap::list(std::string_view key) { return YamlList(value(key), where_.child(key)); }
 
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+namespace {
+
+// The known key closest to `key`, when it is close enough to be a typo of it: at most 2 edits,
+// and fewer than half the key's length (so that "a" is no typo of "b"). Ties: the first in order.
+std::string closest_key(const std::string& key, const std::set<std::string, std::less<>>& known) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const std::string& k : known) {
+    const std::size_t d = edit_distance(key, k);
+    if (d > 0 && d < best_distance && 2 * d < std::max(key.size(), k.size())) {
+      best = k;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string& k = it->first.Scalar();
-    if (!read_.contains(k))
-      where_.child(k).fail(it->first.Mark(),
-                           "unknown key '" + k + "'; allowed: " + join({known_.begin(), known_.end()}));
+    if (read_.contains(k)) continue;
+    const std::string guess = closest_key(k, known_);
+    where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'; allowed: " + join({known_.begin(), known_.end()}) +
+                                               (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
   }
 }
 

@@ -75,7 +75,9 @@ class YamlMap {
     read_.emplace(key);
   }
 
-  /// Rejects the first key that was never read, listing the keys this map was asked for.
+  /// Rejects the first key that was never read, listing the keys this map was asked for; a key
+  /// close to one of them (edit distance 1 or 2, less than half its length) also gets
+  /// "did you mean 'x'?".
   void finish() const;
   /// Fails at the key's position (or the map's when absent).
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
@@ -101,11 +103,18 @@ class YamlList {
   std::string choice(std::size_t index, const std::vector<std::string>& choices) const;
   std::int64_t integer(std::size_t index, std::int64_t min, std::int64_t max) const;
   [[noreturn]] void fail(const std::string& message) const { where_.fail(node_.Mark(), message); }
+  /// Fails at element `index`'s position, its path list[index].
+  [[noreturn]] void fail_at(std::size_t index, const std::string& message) const {
+    where_.element(index).fail(node_[index].Mark(), message);
+  }
 
  private:
   YAML::Node node_;
   YamlLocation where_;
 };
+
+/// Levenshtein distance (insertions, deletions, substitutions; each 1) between two keys.
+std::size_t edit_distance(std::string_view a, std::string_view b);
 
 /// Parses the file; YAML syntax errors and unreadable files become ConfigError.
 YamlMap load_yaml_file(const std::string& path);

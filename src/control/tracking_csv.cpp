@@ -46,20 +46,26 @@ std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path) {
   };
 
   std::string text;
-  if (!std::getline(in, text)) fail(1, "empty file: expected the header " + std::string(kTrackingCsvColumns));
+  // A flight record (loop/flight_recorder.hpp) starts with '#' comment lines before the header.
+  std::size_t header_line = 1;
+  bool have_header = false;
+  while ((have_header = static_cast<bool>(std::getline(in, text))) && !text.empty() && text.front() == '#') ++header_line;
+  if (!have_header)
+    fail(header_line, "empty file: expected the header " + std::string(kTrackingCsvColumns));
   if (!text.empty() && text.back() == '\r') text.pop_back();
   std::size_t found = 0;
   const auto header = split_columns(text, found);
   for (std::size_t c = 0; c < kColumns; ++c) {
-    if (c >= found) fail(1, "missing column '" + std::string(expected[c]) + "' (the header must start with " +
-                                std::string(kTrackingCsvColumns) + ")");
+    if (c >= found) fail(header_line, "missing column '" + std::string(expected[c]) + "' (the header must start with " +
+                                          std::string(kTrackingCsvColumns) + ")");
     if (header[c] != expected[c])
-      fail(1, "column " + std::to_string(c + 1) + " is '" + std::string(header[c]) + "', expected '" +
-                  std::string(expected[c]) + "' (the header must start with " + std::string(kTrackingCsvColumns) + ")");
+      fail(header_line, "column " + std::to_string(c + 1) + " is '" + std::string(header[c]) + "', expected '" +
+                            std::string(expected[c]) + "' (the header must start with " +
+                            std::string(kTrackingCsvColumns) + ")");
   }
 
   std::vector<TrackingCsvRow> rows;
-  for (std::size_t line = 2; std::getline(in, text); ++line) {
+  for (std::size_t line = header_line + 1; std::getline(in, text); ++line) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.empty()) continue;
     const auto fields = split_columns(text, found);

@@ -33,7 +33,7 @@ struct TrackingCsvRow {
 };
 
 /// Reads a CSV that starts with the tracking columns, in order (more columns may follow and are
-/// ignored). Throws std::runtime_error naming the file and line: unreadable file, a missing or
+/// ignored); '#' lines before the header (a flight record's) are skipped. Throws std::runtime_error naming the file and line: unreadable file, a missing or
 /// misplaced column, a field that is not a finite number.
 std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path);
 

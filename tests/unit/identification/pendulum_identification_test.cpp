@@ -139,6 +139,32 @@ TEST(TrackingCsv, ABadFieldIsNamedWithItsLineAndExtraColumnsAreAccepted) {
   }
 }
 
+TEST(TrackingCsv, AFlightRecordsCommentLinesAreSkippedAndLinesStillCount) {
+  // The head of a flight record as loop/flight_recorder.cpp writes it (docs/config.md), then
+  // telemetry's header with its extra columns.
+  const std::string head =
+      "# jointd flight record\n# version: jointd 0.1.0\n# config: /etc/jointd/jointd.yaml\n"
+      "# config_sha256: 00\n# fault: following_error, tick 4211, time_s 4.211000, joint 0 (shoulder)\n"
+      "# samples: 2, 1 before the fault's tick\n" +
+      std::string(kTrackingCsvColumns) + ",tick,wake_latency_us\n";
+  const test::TempFile record("flight.csv", head + "4.210000,0,0.5,0.4,2,-0.1,1,2,3,4210,12\n"
+                                                   "4.211000,0,0.5,0.41,2,-0.09,1,2,3,4211,12\n");
+  const std::vector<TrackingCsvRow> rows = read_tracking_csv(record.path());
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[1].time_s, 4.211);
+  EXPECT_DOUBLE_EQ(rows[1].position_rad, 0.41);
+
+  const test::TempFile bad("flight-bad.csv", head + "4.210000,0,0.5,x,2,-0.1,1,2,3,4210,12\n");
+  try {
+    read_tracking_csv(bad.path());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {  // 6 comment lines, the header, then line 8
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(bad.path() + ":8: theta_rad: 'x'")) << e.what();
+  }
+  const test::TempFile only_comments("flight-empty.csv", "# jointd flight record\n");
+  EXPECT_THROW(read_tracking_csv(only_comments.path()), std::runtime_error);
+}
+
 TEST(Identification, ModelFileHoldsEachJointsModelMap) {
   const JointIdentification id = identify_joint(record(exciting_run(kBackAndForth), 0.0, 0.0), {});
   const YAML::Node root = YAML::Load(model_yaml({id}, "run.csv"));

@@ -12,12 +12,19 @@
 #include "config/report_config.hpp"
 #include "config/simulation_config.hpp"
 #include "sim/run_output.hpp"
+#include "support/temp_dir.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
 namespace {
 
 using ::testing::HasSubstr;
+
+// A config of the repository as an absolute path: a section list in a temporary directory names
+// its configs relative to itself, so these must not be relative.
+std::string repo_config(const std::string& stem) {
+  return std::filesystem::absolute("config/" + stem + ".yaml").string();
+}
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -40,7 +47,7 @@ TEST_F(Report, EachSectionIsOneEntryThatBecomesATableAndItsFiguresInItsDocument)
   const test::TempFile sections("sections.yaml", R"(sections:
   - document: doc-a
     title: "The compensated goal"
-    config: config/compensated.yaml
+    config: )" + repo_config("compensated") + R"(
     text: "Why this section exists."
     overlays:
       - name: both-moves
@@ -50,7 +57,7 @@ TEST_F(Report, EachSectionIsOneEntryThatBecomesATableAndItsFiguresInItsDocument)
           - {run: compensated-T05-combined}
   - document: doc-b
     title: "Paper, 1 kHz"
-    config: config/paper.yaml
+    config: )" + repo_config("paper") + R"(
 )");
   std::ostringstream progress;
   const auto docs = write_report(sections.path(), out_, progress);
@@ -71,7 +78,7 @@ TEST_F(Report, EachSectionIsOneEntryThatBecomesATableAndItsFiguresInItsDocument)
 
 TEST_F(Report, AFigureOfARunTheConfigDoesNotHaveIsAnError) {
   const test::TempFile sections("sections.yaml", R"(sections:
-  - {document: d, title: t, config: config/compensated.yaml,
+  - {document: d, title: t, config: )" + repo_config("compensated") + R"(,
      overlays: [{name: f, curves: [{run: compensated-T2-combined}]}]}
 )");
   std::ostringstream progress;
@@ -79,7 +86,7 @@ TEST_F(Report, AFigureOfARunTheConfigDoesNotHaveIsAnError) {
     write_report(sections.path(), out_, progress);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no run 'compensated-T2-combined' in config/compensated.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("no run 'compensated-T2-combined' in " + repo_config("compensated")));
   }
 }
 
@@ -89,7 +96,7 @@ TEST_F(Report, AdaptiveAndLearningRunsGoThroughTheLearningPathAndShowTheirColumn
   const test::TempFile sections("sections.yaml", R"(sections:
   - document: doc
     title: "Adaptation and learning"
-    config: config/adaptive.yaml
+    config: )" + repo_config("adaptive") + R"(
 )");
   std::ostringstream progress;
   const auto docs = write_report(sections.path(), out_, progress);
@@ -111,6 +118,16 @@ TEST(ReportSections, TheCommittedListNamesConfigsAndRunsThatExist) {
     for (const OverlayFigure& f : s.overlays)
       for (const OverlayCurve& c : f.curves) EXPECT_TRUE(stems.count(c.run)) << s.config << ": " << c.run;
   }
+}
+
+TEST(ReportSections, ARelativeConfigIsRelativeToTheListsFileNotTheWorkingDirectory) {
+  const test::TempDir dir("report-relative");
+  std::ofstream(dir.path() / "sections.yaml") << "sections:\n  - {document: d, title: t, config: paper.yaml}\n"
+                                                 "  - {document: d, title: u, config: /abs/x.yaml}\n";
+  const std::vector<ReportSection> s = load_report_config((dir.path() / "sections.yaml").string());
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].config, (dir.path() / "paper.yaml").string());
+  EXPECT_EQ(s[1].config, "/abs/x.yaml");
 }
 
 TEST_F(Report, AnUnknownKeyInTheSectionListIsAConfigError) {
