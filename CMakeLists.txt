@@ -51,8 +51,25 @@ if(JOINTD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where jointsim finds its plotting script: the source tree when run from the build tree,
-# the data directory once installed (JOINTD_DATA_DIR in the environment overrides both).
+# The commit every program's --version names (src/app/version.hpp), as of configuring: a build
+# tree configured from a clean clone says which commit it is; "unknown" without git or outside a
+# checkout (a source tarball).
+set(JOINTD_GIT_COMMIT unknown)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_result
+                  OUTPUT_VARIABLE git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_result EQUAL 0 AND NOT git_describe STREQUAL "")
+    set(JOINTD_GIT_COMMIT ${git_describe})
+  endif()
+endif()
+message(STATUS "jointd ${PROJECT_VERSION}, git ${JOINTD_GIT_COMMIT}")
+
+# Where jointsim finds its plotting script (sim/run_output.hpp): JOINTD_DATA_DIR in the
+# environment; else share/jointd beside the running executable's bin/ (wherever the tree was
+# installed or unpacked, e.g. the .deb's /usr); else these two, the install prefix's data
+# directory and the source tree (a jointsim run from the build tree).
 set(JOINTD_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/scripts")
 set(JOINTD_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/jointd")
 

@@ -48,18 +48,26 @@ target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_
                       PkgConfig::SYSTEMD PRIVATE jointd_warnings)
 target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
+# --version of every program (app/version.hpp): only this file sees the commit, so a new commit
+# recompiles one file.
+add_library(jointd_version STATIC app/version.cpp)
+target_include_directories(jointd_version PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jointd_version PUBLIC CLI11::CLI11 PRIVATE jointd_warnings)
+target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERSION}"
+                           JOINTD_GIT_COMMIT="${JOINTD_GIT_COMMIT}")
+
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)
-target_link_libraries(jointd_ctl PUBLIC jointd_service PRIVATE CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd_ctl PUBLIC jointd_service PRIVATE jointd_version CLI11::CLI11 jointd_warnings)
 
 add_executable(jointctl app/jointctl_main.cpp)
 target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)
 
 add_executable(jointsim app/jointsim_main.cpp)
-target_link_libraries(jointsim PRIVATE jointd_core CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointsim PRIVATE jointd_core jointd_version CLI11::CLI11 jointd_warnings)
 
 add_executable(jointd app/jointd_main.cpp)
-target_link_libraries(jointd PRIVATE jointd_daemon CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 jointd_warnings)
 
 install(TARGETS jointd jointsim jointctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

@@ -17,7 +17,7 @@ target_link_libraries(jointd_simdrive PUBLIC jointd_can jointd_core
                       PRIVATE spdlog::spdlog jointd_warnings)
 
 add_executable(jointd-simdrive simdrive_main.cpp)
-target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive CLI11::CLI11 spdlog::spdlog
+target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive jointd_version CLI11::CLI11 spdlog::spdlog
                       jointd_warnings)
 
 install(TARGETS jointd-simdrive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

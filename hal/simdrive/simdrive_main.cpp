@@ -12,9 +12,11 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <exception>
+#include <iostream>
 #include <string>
 #include <vector>
 
+#include "app/command_line.hpp"
 #include "config/config_error.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
@@ -55,7 +57,12 @@ int main(int argc, char** argv) {
   app.add_option("--inject", injections,
                  "an extra fault, as a YAML mapping with the keys of a 'faults' entry, e.g. "
                  "'{kind: drive_fault, at_s: 2.5}'; repeatable");
-  CLI11_PARSE(app, argc, argv);
+  jointd::add_version_flag(app, "jointd-simdrive");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return jointd::command_line_exit(app, e, "jointd-simdrive", std::cout, std::cerr);  // usage: exit 2
+  }
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("simdrive"));
   try {

@@ -3,36 +3,78 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 
+#include "app/command_line.hpp"
 #include "config/config_error.hpp"
+#include "config/config_paths.hpp"
 #include "config/daemon_config.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/logging.hpp"
 
+namespace {
+
+// The output directories a config names (relative ones already resolved against the config
+// file), with the setting that names each.
+std::vector<std::pair<std::filesystem::path, std::string>> output_directories(const jointd::DaemonConfig& c) {
+  std::vector<std::pair<std::filesystem::path, std::string>> dirs;
+  if (!c.telemetry.csv_path.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(c.telemetry.csv_path).parent_path();
+    dirs.emplace_back(parent.empty() ? std::filesystem::path(".") : parent, "telemetry.csv_path");
+  }
+  if (!c.flight_recorder.directory.empty()) dirs.emplace_back(c.flight_recorder.directory, "flight_recorder.directory");
+  return dirs;
+}
+
+// --check-config: what loading cannot see, because it touches no files — an output directory
+// that could not be created. Returns the exit code.
+int check_config(const std::string& path) {
+  const jointd::DaemonConfig config = jointd::load_daemon_config(path);
+  int code = jointd::kExitOk;
+  for (const auto& [dir, setting] : output_directories(config))
+    if (const std::optional<std::string> why = jointd::output_directory_problem(dir)) {
+      spdlog::error("config error: {}: {}: the directory {} cannot be created or written ({})", path, setting,
+                    dir.string(), *why);
+      code = jointd::kExitConfigError;
+    }
+  if (code == jointd::kExitOk) std::cout << path << ": valid\n";
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"jointd: makes robot-arm joints follow a planned trajectory (SCHED_FIFO loop)"};
+  CLI::App app{"jointd: makes robot-arm joints follow a planned trajectory (SCHED_FIFO loop)", "jointd"};
   std::string config_path, check_path;
   jointd::DaemonOptions options;
   auto* run = app.add_option("--config", config_path, "config file (YAML) to run");
   auto* check = app.add_option("--check-config", check_path, "only validate this config file");
   run->excludes(check);
   app.add_option("--summary-json", options.summary_json_path, "write the end-of-run summary here as JSON");
-  CLI11_PARSE(app, argc, argv);
+  jointd::add_version_flag(app, "jointd");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return jointd::command_line_exit(app, e, "jointd", std::cout, std::cerr);
+  }
   if (config_path.empty() && check_path.empty()) {
-    std::cerr << app.help() << "\njointd: --config FILE or --check-config FILE is required\n";
-    return jointd::kExitConfigError;
+    std::cerr << "jointd: --config FILE or --check-config FILE is required (see jointd --help)\n";
+    return jointd::kExitUsage;
   }
 
   jointd::setup_logging();
   jointd::block_stop_signals();  // before any thread starts: only the main thread takes them
   try {
-    if (!check_path.empty()) {
-      jointd::load_daemon_config(check_path);
-      std::cout << check_path << ": valid\n";
-      return jointd::kExitOk;
-    }
-    return jointd::run_daemon(jointd::load_daemon_config(config_path), options);
+    if (!check_path.empty()) return check_config(check_path);
+    const jointd::DaemonConfig config = jointd::load_daemon_config(config_path);
+    // The telemetry file's directory, created now so that a missing out/ is no start-up failure
+    // (the flight recorder creates its own at the first record).
+    if (!config.telemetry.csv_path.empty())
+      jointd::make_output_directory(std::filesystem::path(config.telemetry.csv_path).parent_path(),
+                                    "telemetry.csv_path");
+    return jointd::run_daemon(config, options);
   } catch (const jointd::ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return jointd::kExitConfigError;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "app/command_line.hpp"
 #include "config/config_error.hpp"
 #include "config/simulation_config.hpp"
 #include "identification/pendulum_identification.hpp"
@@ -56,7 +57,7 @@ void run_config(const std::string& config_path, const std::string& format, const
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"jointsim: the paper's experiments on the offline lock-step simulator"};
+  CLI::App app{"jointsim: the paper's experiments on the offline lock-step simulator", "jointsim"};
   std::string config_path, format = "text", out_dir;
   app.add_option("--config", config_path, "simulation config (YAML), e.g. config/paper.yaml");
   app.add_option("--format", format, "output on stdout")->check(CLI::IsMember({"text", "json"}));
@@ -78,11 +79,16 @@ int main(int argc, char** argv) {
   std::string report_out, sections = "config/report.yaml";
   report->add_option("--out", report_out, "folder for the markdown documents and figures")->required();
   report->add_option("--sections", sections, "the list of report sections (YAML)");
-  CLI11_PARSE(app, argc, argv);
+  jointd::add_version_flag(app, "jointsim");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return jointd::command_line_exit(app, e, "jointsim", std::cout, std::cerr);
+  }
   if (!*report && !*ident && config_path.empty()) {
-    std::cerr << "jointsim: --config FILE is required (or: jointsim report --out DIR, jointsim identify CSV)\n"
-              << app.help();
-    return 2;
+    std::cerr << "jointsim: --config FILE is required (or: jointsim report --out DIR, jointsim identify CSV; "
+                 "see jointsim --help)\n";
+    return jointd::kExitUsage;
   }
 
   try {

@@ -59,10 +59,11 @@ std::string feedforward_cells(const SimRun& run, const SimResult& result, const 
   return kind + " | " + estimate + " | " + repetitions;
 }
 
-// One markdown table for a section: one row per run (joint 0; the worst joint is jointsim's job).
+// One markdown table for a section: one row per run and joint.
 std::string section_table(const std::vector<SimRun>& runs, const std::vector<SimResult>& results) {
   const bool limited = std::any_of(runs.begin(), runs.end(), [](const SimRun& r) {
-    return std::isfinite(r.joints.front().limits.max_torque_nm);
+    return std::any_of(r.joints.begin(), r.joints.end(),
+                       [](const SimJoint& j) { return std::isfinite(j.limits.max_torque_nm); });
   });
   const bool augmented = std::any_of(runs.begin(), runs.end(), [](const SimRun& r) {
     return r.adaptation.enabled || r.learning.enabled();
@@ -80,12 +81,16 @@ std::string section_table(const std::vector<SimRun>& runs, const std::vector<Sim
   t += " E_max (rad) | RMSE (rad) | percent error |\n";
   rule += "---|---|---|\n";
   t += rule;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t jj = 0; jj < runs[i].joints.size(); ++jj) {
     const SimRun& run = runs[i];
-    const SimJoint& j = run.joints.front();
-    const JointResult& r = results[i].joints.front();
-    t += "| " + cell(run.title) + " | " + std::string(to_string(run.controller)) + " | " +
-         num("%.4g", j.trajectory.moves.front().duration_s) + " | " + std::to_string(run.delay_ticks) + " | " +
+    const SimJoint& j = run.joints[jj];
+    const JointResult& r = results[i].joints[jj];
+    std::string durations;  // every move's T, not only the first's
+    for (const MoveSpec& m : j.trajectory.moves) durations += (durations.empty() ? "" : ", ") + num("%.4g", m.duration_s);
+    const std::string title = run.joints.size() > 1 ? run.title + ", joint " + std::to_string(jj) : run.title;
+    t += "| " + cell(title) + " | " + std::string(to_string(run.controller)) + " | " + durations + " | " +
+         std::to_string(run.delay_ticks) + " | " +
          (run.compensation.enabled ? "yes (" + std::to_string(run.compensation.delay_ticks) + ")" : "no") + " |";
     if (limited)
       t += " " + (std::isfinite(j.limits.max_torque_nm) ? num("%.4g", j.limits.max_torque_nm) : std::string("none")) +

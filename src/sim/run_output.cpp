@@ -75,14 +75,30 @@ std::string verdict_name(TorqueVerdict v) {
   return "?";
 }
 
+// "1" for one move, "0.8, 1.2" for several: every move's duration, not the first one's.
+std::string move_durations_text(const TrajectorySpec& t) {
+  std::string text;
+  for (const MoveSpec& m : t.moves) text += (text.empty() ? "" : ", ") + format("%.3g", m.duration_s);
+  return text.empty() ? "-" : text;
+}
+
+nlohmann::json move_durations_json(const TrajectorySpec& t) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const MoveSpec& m : t.moves) list.push_back(m.duration_s);
+  return list;
+}
+
 // JSON has no infinity: an absent limit is null.
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::filesystem::path plot_script() {
-  if (const char* dir = std::getenv("JOINTD_DATA_DIR")) return std::filesystem::path(dir) / "plot-run.gp";
-  const std::filesystem::path installed = std::filesystem::path(JOINTD_INSTALL_DATA_DIR) / "plot-run.gp";
-  if (std::filesystem::exists(installed)) return installed;
-  return std::filesystem::path(JOINTD_SOURCE_DATA_DIR) / "plot-run.gp";
+  std::error_code ec;
+  return find_plot_script(std::filesystem::read_symlink("/proc/self/exe", ec));
+}
+
+std::string beside_text(const std::filesystem::path& executable) {
+  return executable.empty() ? std::string("share/jointd beside the executable")
+                            : (executable.parent_path().parent_path() / "share" / "jointd").string();
 }
 
 // gnuplot string literal in single quotes: a quote is doubled.
@@ -94,18 +110,42 @@ std::string gp_quote(const std::string& s) {
 
 }  // namespace
 
+std::filesystem::path find_plot_script(const std::filesystem::path& executable) {
+  constexpr const char* kScript = "plot-run.gp";
+  if (const char* dir = std::getenv("JOINTD_DATA_DIR"); dir && *dir) return std::filesystem::path(dir) / kScript;
+  std::error_code ec;
+  // <prefix>/bin/jointsim → <prefix>/share/jointd/plot-run.gp: the installed tree, wherever it is.
+  if (!executable.empty()) {
+    const std::filesystem::path beside = executable.parent_path().parent_path() / "share" / "jointd" / kScript;
+    if (std::filesystem::is_regular_file(beside, ec)) return beside;
+  }
+  const std::filesystem::path installed = std::filesystem::path(JOINTD_INSTALL_DATA_DIR) / kScript;
+  if (std::filesystem::is_regular_file(installed, ec)) return installed;
+  const std::filesystem::path source = std::filesystem::path(JOINTD_SOURCE_DATA_DIR) / kScript;
+  if (std::filesystem::is_regular_file(source, ec)) return source;
+  throw std::runtime_error(std::string("cannot find ") + kScript + " (looked in " + beside_text(executable) + ", " +
+                           installed.parent_path().string() + " and " + source.parent_path().string() +
+                           "); set JOINTD_DATA_DIR to the folder that holds it");
+}
+
 void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std::vector<SimResult>& results) {
   std::string current;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const SimRun& run = runs[i];
+    const bool several = run.joints.size() > 1;
     if (run.scenario != current) {
       current = run.scenario;
-      const SimJoint& j = run.joints.front();
-      out << "\n" << run.title << "\n"
-          << "  plant I = " << format("%.3g", j.plant.inertia_kgm2) << " kg·m², model I = "
-          << format("%.3g", j.model.inertia_kgm2) << " kg·m², T = " << format("%.3g", j.trajectory.moves.front().duration_s)
-          << " s, control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
-          << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
+      out << "\n" << run.title << "\n";
+      // Each joint's plant, model and moves (a multi-joint run's joints differ).
+      for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
+        const SimJoint& j = run.joints[jj];
+        out << "  " << (several ? "joint " + std::to_string(jj) + ": " : "") << "plant I = "
+            << format("%.3g", j.plant.inertia_kgm2) << " kg·m², model I = " << format("%.3g", j.model.inertia_kgm2)
+            << " kg·m², T = " << move_durations_text(j.trajectory) << " s" << (several ? "\n" : "");
+      }
+      out << (several ? "  " : ", ") << "control period " << format("%.3g", run.control_period_s * 1e3)
+          << " ms, delay " << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s)
+          << " s simulated\n";
       if (run.compensation.enabled)
         out << "  compensating the hold and a delay of " << run.compensation.delay_ticks << " tick(s)\n";
       for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
@@ -114,7 +154,7 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
         out << "  joint " << jj << ": max torque " << format("%.4g", lj.limits.max_torque_nm) << " N·m, the move needs "
             << format("%.4g", lj.feasibility.needed_nm) << " N·m (peak |u_ff|): " << verdict_name(lj.feasibility.verdict);
         if (lj.feasibility.verdict == TorqueVerdict::scaled)
-          out << " to T = " << format("%.6g", lj.trajectory.moves.front().duration_s) << " s (needs "
+          out << " to T = " << move_durations_text(lj.trajectory) << " s (needs "
               << format("%.4g", lj.feasibility.scaled_needed_nm) << " N·m)";
         out << "\n";
       }
@@ -123,14 +163,18 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
                     "Percent error", torque_limited(run) ? "Saturated ticks" : "");
       out << head;
     }
-    const Worst w = worst_of(results[i]);
-    char row[160];
-    std::snprintf(row, sizeof row, "  %-40s %-13.3e %-13.3e %-14.2f",
-                  (paper_label(run.controller) + augmentation_label(run)).c_str(), w.e_max_rad,
-                  w.rmse_rad, w.percent_error);
-    out << row;
-    if (torque_limited(run)) out << format("%.1f %%", 100.0 * w.saturated_fraction);
-    out << "\n";
+    // One row per joint: a worst-of-all row would mix one joint's E_max with another's RMSE.
+    for (std::size_t jj = 0; jj < results[i].joints.size(); ++jj) {
+      const JointResult& r = results[i].joints[jj];
+      const std::string label =
+          paper_label(run.controller) + augmentation_label(run) + (several ? ", joint " + std::to_string(jj) : "");
+      char row[160];
+      std::snprintf(row, sizeof row, "  %-40s %-13.3e %-13.3e %-14.2f", label.c_str(), r.metrics.e_max_rad(),
+                    r.metrics.rmse_rad(), r.metrics.percent_error(r.theta_max_rad));
+      out << row;
+      if (torque_limited(run)) out << format("%.1f %%", 100.0 * r.saturated_fraction());
+      out << "\n";
+    }
   }
 }
 
@@ -154,7 +198,8 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"saturated_fraction", jr.saturated_fraction()},
                         {"torque_verdict", verdict_name(run.joints[j].feasibility.verdict)},
                         {"needed_torque_nm", run.joints[j].feasibility.needed_nm},
-                        {"trajectory_period_s", run.joints[j].trajectory.moves.front().duration_s}});
+                        {"trajectory_period_s", run.joints[j].trajectory.moves.front().duration_s},
+                        {"move_durations_s", move_durations_json(run.joints[j].trajectory)}});
       if (res.adaptive)
         joints.back()["adaptation"] = {{"final_estimate", params_json(jr.final_estimate)},
                                        {"fell_back", jr.fell_back},
@@ -229,26 +274,42 @@ void run_gnuplot(const std::string& vars, const std::string& script, const std::
 
 }  // namespace
 
+std::size_t csv_joint_count(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!in || !std::getline(in, line)) throw std::runtime_error("cannot read " + csv.string());
+  // The first tick's rows: joints 0, 1, ... with one time; the next time ends them.
+  std::string first_time;
+  std::size_t joints = 0;
+  while (std::getline(in, line)) {
+    const std::string time = line.substr(0, line.find(','));
+    if (joints == 0) first_time = time;
+    else if (time != first_time) break;
+    ++joints;
+  }
+  return std::max<std::size_t>(joints, 1);
+}
+
 void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
   const std::string vars = "csv=" + gp_quote(csv.string()) + "; png=" + gp_quote(png.string()) +
-                           "; plot_title=" + gp_quote(title);
+                           "; plot_title=" + gp_quote(title) + "; joints=" + std::to_string(csv_joint_count(csv));
   run_gnuplot(vars, plot_script().string(), csv.string());
 }
 
 void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,
                        const std::string& signal, const std::filesystem::path& png, const std::string& title) {
-  // Columns of write_run_csv: 6 error_rad, 9 u_nm (sent), 10 u_command_nm; joint 0 only.
-  std::string ylabel = "tracking error θ_a − θ_d (rad)", value = "column(6)", extra;
+  // Columns of write_run_csv: 6 error_rad, 9 u_nm (sent), 10 u_command_nm.
+  std::string ylabel = "tracking error θ_a − θ_d (rad)", value = "6", extra;
   if (signal == "abs_error") {
     ylabel = "|θ_a − θ_d| (rad)";
-    value = "(abs(column(6)) > 0 ? abs(column(6)) : 1/0)";
+    value = "(abs(column(6)) > 0 ? abs(column(6)) : 1/0)";  // log scale: an exact 0 is no point
     extra = "set logscale y\nset format y '10^{%L}'\n";
   } else if (signal == "torque") {
     ylabel = "torque sent u (N·m)";
-    value = "column(9)";
+    value = "9";
   } else if (signal == "command") {
     ylabel = "torque commanded, before the limits (N·m)";
-    value = "column(10)";
+    value = "10";
   }
   std::filesystem::path script = png;
   script.replace_extension(".gp");
@@ -259,9 +320,18 @@ void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::s
      << "set datafile separator ','\nset grid\nset key below\n"
      << "set title " << gp_quote(title) << "\nset xlabel 'time (s)'\nset ylabel " << gp_quote(ylabel) << "\n"
      << extra << "plot ";
-  for (std::size_t i = 0; i < curves.size(); ++i)
-    gp << (i ? ", \\\n     " : "") << gp_quote(curves[i].first.string()) << " skip 1 using 1:(column(2) == 0 ? " << value
-       << " : 1/0) with lines lw 1.5 title " << gp_quote(curves[i].second);
+  // Joint j of a CSV is every joints-th row from row j (a 1/0 for the other joints' rows would
+  // break every line into points: a blank figure).
+  bool first = true;
+  for (const auto& [csv, legend] : curves) {
+    const std::size_t joints = csv_joint_count(csv);
+    for (std::size_t j = 0; j < joints; ++j) {
+      gp << (first ? "" : ", \\\n     ") << gp_quote(csv.string()) << " skip 1 every " << joints << "::" << j
+         << " using 1:" << value << " with lines lw 1.5 title "
+         << gp_quote(joints > 1 ? legend + ", joint " + std::to_string(j) : legend);
+      first = false;
+    }
+  }
   gp << "\n";
   gp.close();
   if (!gp) throw std::runtime_error("cannot write " + script.string());

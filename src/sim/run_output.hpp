@@ -30,10 +30,20 @@ std::string run_file_stem(const SimRun& run);
 /// joint per tick. The result must have been simulated with record_ticks.
 void write_run_csv(const std::filesystem::path& path, const SimResult& result);
 
-/// Draws the paper-style figure (position desired vs actual, error, inputs) of joint 0 of a CSV.
+/// The gnuplot script plot_run_csv draws with: $JOINTD_DATA_DIR/plot-run.gp when set; else
+/// <prefix>/share/jointd/plot-run.gp for an `executable` <prefix>/bin/jointsim (an installed or
+/// unpacked tree, wherever it is); else the configured install prefix's, else the source tree's.
+/// Throws std::runtime_error naming the places it looked when none has it.
+std::filesystem::path find_plot_script(const std::filesystem::path& executable);
+
+/// Joints in a run CSV: the rows of its first tick.
+std::size_t csv_joint_count(const std::filesystem::path& csv);
+
+/// Draws the paper-style figure (position desired vs actual, error, inputs) of a CSV, one curve
+/// per joint.
 void plot_run_csv(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title);
 
-/// One signal of several run CSVs (joint 0) on one axis, each curve {csv, legend}: signal is
+/// One signal of several run CSVs on one axis (one curve per joint of each), each curve {csv, legend}: signal is
 /// error, abs_error (log scale), torque (as sent) or command (before the limits). Writes the
 /// gnuplot script next to the PNG (same stem, .gp), so the figure can be redrawn by hand.
 void plot_overlay_csvs(const std::vector<std::pair<std::filesystem::path, std::string>>& curves,

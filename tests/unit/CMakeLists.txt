@@ -19,6 +19,7 @@ jointd_unit_test(core_tests
     config/yaml_reader_test.cpp
     config/simulation_config_test.cpp
     config/daemon_faults_config_test.cpp
+    config/config_paths_test.cpp
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp

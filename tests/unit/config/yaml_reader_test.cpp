@@ -11,6 +11,7 @@ namespace jointd {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::string error_of(const std::string& yaml, const std::function<void(YamlMap&)>& read) {
   test::TempFile f("reader.yaml", yaml);
@@ -30,6 +31,30 @@ TEST(Range, DescribesItself) {
   EXPECT_EQ((Range{0.0, 1.0, false, true}).describe(), "a finite number in [0, 1)");
   EXPECT_FALSE(Range::any().contains(std::numeric_limits<double>::quiet_NaN()));
   EXPECT_FALSE(Range::any().contains(std::numeric_limits<double>::infinity()));
+}
+
+TEST(YamlMap, AnUnknownKeyCloseToAKnownOneGetsDidYouMean) {
+  auto read = [](YamlMap& m) {
+    m.number_or("max_consecutive", 1, Range::any());
+    m.number_or("window_ticks", 1, Range::any());
+  };
+  EXPECT_THAT(error_of("max_consecutiv: 3\n", read),
+              HasSubstr("max_consecutiv: unknown key 'max_consecutiv'; allowed: max_consecutive, window_ticks; "
+                        "did you mean 'max_consecutive'?"));
+  EXPECT_THAT(error_of("windwo_ticks: 3\n", read), HasSubstr("did you mean 'window_ticks'?"));  // 2 edits
+  // Far from every key, or a short key that any other short key is "close" to: no guess.
+  EXPECT_THAT(error_of("colour: red\n", read), Not(HasSubstr("did you mean")));
+  EXPECT_THAT(error_of("w: 2\n", [](YamlMap& m) { m.number_or("v", 1, Range::any()); }),
+              Not(HasSubstr("did you mean")));
+}
+
+TEST(EditDistance, CountsInsertionsDeletionsAndSubstitutions) {
+  EXPECT_EQ(edit_distance("overrun", "overrun"), 0u);
+  EXPECT_EQ(edit_distance("overun", "overrun"), 1u);
+  EXPECT_EQ(edit_distance("controler", "controller"), 1u);
+  EXPECT_EQ(edit_distance("hold_z", "hold_s"), 1u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
 }
 
 TEST(YamlMap, ReadsTypedValues) {
