@@ -1,5 +1,5 @@
 # The paper's trajectory over CAN: jointd's CiA 402 master, one drive at node-ID 1 on vcan0
-# (jointd-simdrive in the hardware-in-the-loop tests, or any drive that follows DESIGN.md's CiA 402
+# (jointd-simdrive in the hardware-in-the-loop tests, or any drive that follows docs/design.md's CiA 402
 # facts), combined controller at 1 kHz, T = 1 s, nominal model. Run by the hil tests
 # (tests/hil/, docs/hil.md):  jointd --config config/hil-paper.yaml
 
@@ -8,7 +8,7 @@ control_period_s: 0.001
 hold_s: 0.2
 
 realtime:
-  policy: none                 # the UML guest has one CPU: a FIFO loop would starve the drive (DESIGN.md)
+  policy: none                 # the UML guest has one CPU: a FIFO loop would starve the drive (docs/design.md)
 overrun:                       # the guest's timer jitter is milliseconds: overruns are expected and
   max_consecutive: 0           #   harmless here (0 turns a limit off), because the trajectory advances
   window_ticks: 1000           #   per answered SYNC and the simulated drive runs in lock-step

@@ -1,6 +1,6 @@
 #pragma once
 // The CiA 402 master: jointd's JointBus on SocketCAN, one drive per joint in cyclic synchronous
-// torque mode (CST, 0x6060 = 10) with the default PDO mapping of DESIGN.md.
+// torque mode (CST, 0x6060 = 10) with the default PDO mapping of docs/design.md.
 //
 // configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; by
 //   SDO set 0x6060 = 10 and check 0x6061, read 0x6076 (rated torque, the torque unit), set the

@@ -28,7 +28,7 @@
 // 0x605A = 2 (slow down on the quick stop ramp, then switch on disabled): for a torque drive the
 // ramp is instantaneous, torque is zero throughout, and it never returns to operation enabled.
 //
-// Statusword: bits 0..3, 5, 6 per CiA 402's state table (DESIGN.md's mask/value pairs); bit 5
+// Statusword: bits 0..3, 5, 6 per CiA 402's state table (docs/design.md's mask/value pairs); bit 5
 // (quick stop, active low) is 1 in every initialised state but quick stop active; bit 4 (voltage
 // enabled) and bit 9 (remote) are 1 in every initialised state (the simulated DC link is always
 // charged, the drive is always controlled over CAN); bit 7 warning as above. Not ready to switch

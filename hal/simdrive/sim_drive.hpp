@@ -8,7 +8,7 @@
 // allocation-free and real-time safe. One thread uses an instance at a time. The frames a call
 // returns stay valid until the next call on the same instance.
 //
-// What it does (CiA 301 / CiA 402 as in DESIGN.md; the choices CiA leaves open are marked *):
+// What it does (CiA 301 / CiA 402 as in docs/design.md; the choices CiA leaves open are marked *):
 //
 // NMT   power_on() and reset node / reset communication run the initialisation: boot-up
 //       (0x700+n, [0x00]) then pre-operational. Reset communication resets the communication

@@ -7,13 +7,22 @@
 // no reply, connection lost). One thread; not real-time.
 
 #include <atomic>
+#include <cstddef>
 #include <iosfwd>
+#include <string>
 
 namespace jointd::ctl {
 
 enum ExitCode : int { kExitOk = 0, kExitRefused = 1, kExitUsage = 2, kExitUnreachable = 3 };
 
-/// Runs one jointctl invocation. On a terminal, `watch` rewrites one line; elsewhere it prints
+/// `line` cut to fit `columns` terminal columns (counted in UTF-8 characters, one kept free),
+/// ending in '~' when cut: watch's line never wraps.
+std::string fit_to_width(const std::string& line, std::size_t columns);
+
+/// Runs one jointctl invocation. `--socket` may come before or after the command; without it,
+/// $JOINTD_SOCKET, else /run/jointd/control.sock. `--joint` takes an index or a joint name (the
+/// names the daemon's status lists); --to and --in are checked here (finite, in range) before
+/// anything is sent. On a terminal, `watch` rewrites one line; elsewhere it prints
 /// a line per refresh. `interrupted` ends `watch` (main sets it on SIGINT/SIGTERM).
 int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostream& err, bool out_is_terminal,
                  const std::atomic<bool>& interrupted);

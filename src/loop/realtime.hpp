@@ -28,7 +28,7 @@ namespace jointd {
 
 /// none: no real-time request at all — an ordinary thread, memory not locked — for a loop whose
 /// timing does not matter (lock-step simulations, the one-CPU vcan guest, where a SCHED_FIFO loop
-/// waiting in poll starves a SCHED_OTHER peer; DESIGN.md).
+/// waiting in poll starves a SCHED_OTHER peer; docs/design.md).
 enum class RealtimePolicy { enforce, ignore, none };
 
 /// A real-time guarantee could not be obtained under RealtimePolicy::enforce. The message names

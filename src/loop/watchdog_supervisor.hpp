@@ -3,7 +3,9 @@
 // (real-time safe: one relaxed atomic increment). A WatchdogSupervisor thread (ordinary
 // scheduling, not real-time) wakes every check_period and sends WATCHDOG=1 only if the heartbeat
 // advanced since its previous check. A stalled loop therefore stops the pings, and systemd
-// (WatchdogSec=) kills and restarts the service; the supervisor reports the stall meanwhile.
+// (WatchdogSec=) kills the service — and does not restart it (Restart=no in
+// systemd/jointd.service: a restart would enable the arm unasked); the drives' own
+// communication-loss reaction stops the joints. The supervisor reports the stall meanwhile.
 // Pings resume as soon as the heartbeat advances again.
 //
 // Choose check_period as half the notifier's watchdog_interval(), and start the supervisor

@@ -1,6 +1,6 @@
 #pragma once
 // Every reason jointd stops a motion, the reactions it can take, and the exit code each ends
-// with. One table (fault_table.hpp) maps a fault to its reaction; docs/faults.md lists them all
+// with. One table (the rows in safety/fault.cpp) maps a fault to its default reaction; docs/faults.md lists them all
 // with their detection bounds. Pure values: real-time safe.
 
 #include <array>

@@ -91,3 +91,12 @@ jointd_unit_test(adaptation_tests
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp
   LIBS jointd_core jointd_alloc_counter)
+
+# Issue 12, item 16: every repository path that README.md, docs/*.md and config/*.yaml's comments
+# name exists; and the check finds a missing one (and nothing else) in a small made-up repository.
+add_test(NAME doc_paths_exist COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${PROJECT_SOURCE_DIR})
+add_test(NAME doc_paths_check_finds_a_missing_path
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${CMAKE_CURRENT_SOURCE_DIR}/docs/missing-path)
+set_tests_properties(doc_paths_exist doc_paths_check_finds_a_missing_path PROPERTIES LABELS unit TIMEOUT 30)
+set_tests_properties(doc_paths_check_finds_a_missing_path PROPERTIES
+                     PASS_REGULAR_EXPRESSION "^README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing\n$")

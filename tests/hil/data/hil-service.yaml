@@ -3,7 +3,7 @@
 controller: combined
 control_period_s: 0.001
 mode: service
-realtime: {policy: none}       # the guest's one CPU (DESIGN.md)
+realtime: {policy: none}       # the guest's one CPU (docs/design.md)
 overrun: {max_consecutive: 0, max_in_window: 0}
 flight_recorder: {directory: ""}
 backend: can

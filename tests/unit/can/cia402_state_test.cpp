@@ -17,7 +17,7 @@ struct Row {
   PowerState state;
 };
 
-// DESIGN.md's table, written out again here so that the test checks the code against it.
+// docs/design.md's table, written out again here so that the test checks the code against it.
 constexpr Row kTable[] = {
     {0x4F, 0x00, PowerState::not_ready_to_switch_on},
     {0x4F, 0x40, PowerState::switch_on_disabled},

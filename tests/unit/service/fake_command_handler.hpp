@@ -30,7 +30,7 @@ class FakeCommandHandler : public service::CommandHandler {
     if (moving) move = {{"move_id", next_move_id - 1}, {"progress", 42.0}, {"elapsed_s", 0.42}, {"duration_s", 1.0},
                         {"queued", queued}};
     nlohmann::json fault = nullptr;
-    if (faulted) fault = {{"kind", "following_error"}, {"joint", "shoulder"}, {"message", "|θ − θ_d| 0.2 rad > 0.1 rad"}};
+    if (faulted) fault = {{"kind", "following_error"}, {"joint", "shoulder"}, {"message", "following_error on joint shoulder at tick 4211: quick_stop"}};
     return nlohmann::json{{"state", faulted ? "faulted" : moving ? "moving" : "holding"},
                           {"fault", fault},
                           {"move", move},
@@ -53,7 +53,9 @@ class FakeCommandHandler : public service::CommandHandler {
     const bool queue = moving;
     if (queue) ++queued;
     moving = true;
-    return nlohmann::json{{"move_id", next_move_id++}, {"queued", queue}, {"duration_s", 1.0}};
+    // As the daemon: a queued move's duration is known when it starts.
+    return nlohmann::json{{"move_id", next_move_id++}, {"queued", queue},
+                          {"duration_s", queue ? nlohmann::json(nullptr) : nlohmann::json(1.0)}};
   }
 
   service::CommandResult stop() override {

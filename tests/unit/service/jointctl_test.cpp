@@ -14,6 +14,7 @@ namespace jointd {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using nlohmann::json;
 
 struct Outcome {
@@ -103,6 +104,108 @@ TEST_F(Jointctl, WatchPrintsOneLinePerRefreshUntilDone) {
   EXPECT_THAT(r.out, HasSubstr("holding | move none | shoulder +0.500 rad"));
   interrupted_ = true;  // Ctrl-C before the first refresh: a clean exit
   EXPECT_EQ(run({"watch"}).code, 0);
+}
+
+// Issue 12, item 14.
+TEST_F(Jointctl, TheSocketMayFollowTheCommandOrComeFromTheEnvironment) {
+  std::vector<const char*> argv = {"jointctl", "status", "--socket", settings_.socket_path.c_str()};
+  std::ostringstream out, err;
+  EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0) << err.str();
+  EXPECT_THAT(out.str(), HasSubstr("state   holding"));
+
+  ::setenv("JOINTD_SOCKET", settings_.socket_path.c_str(), 1);
+  std::vector<const char*> bare = {"jointctl", "status"};
+  std::ostringstream out2, err2;
+  const int code = ctl::run_jointctl(static_cast<int>(bare.size()), bare.data(), out2, err2, false, interrupted_);
+  ::unsetenv("JOINTD_SOCKET");
+  EXPECT_EQ(code, 0) << err2.str();
+  EXPECT_THAT(out2.str(), HasSubstr("shoulder"));
+}
+
+TEST_F(Jointctl, BadJointsAnglesAndDurationsAreRefusedBeforeAnythingIsSent) {
+  const Outcome negative = run({"move", "--joint", "-1", "--to", "0.5", "--in", "1"});
+  EXPECT_EQ(negative.code, ctl::kExitUsage);
+  EXPECT_THAT(negative.err, HasSubstr("--joint -1: no such joint"));
+  EXPECT_THAT(negative.err, Not(HasSubstr("18446744073709551615")));
+  const Outcome huge = run({"move", "--joint", "18446744073709551615", "--to", "0.5", "--in", "1"});
+  EXPECT_EQ(huge.code, ctl::kExitUsage);
+  EXPECT_THAT(huge.err, HasSubstr("allowed: a joint index 0 to 7"));
+  const Outcome nan = run({"move", "--joint", "0", "--to", "nan", "--in", "1"});
+  EXPECT_EQ(nan.code, ctl::kExitUsage);
+  EXPECT_THAT(nan.err, HasSubstr("--to nan: allowed: a finite angle"));
+  EXPECT_EQ(run({"move", "--joint", "0", "--to", "0.5", "--in", "inf"}).code, ctl::kExitUsage);
+  EXPECT_EQ(run({"move", "--joint", "0", "--to", "0.5", "--in", "0"}).code, ctl::kExitUsage);
+  EXPECT_EQ(run({"move", "--joint", "0", "--to", "500", "--in", "1"}).code, ctl::kExitUsage);
+  EXPECT_EQ(run({"move", "--joint", "0", "--to", "1", "--in", "1", "--joint", "0", "--to", "2", "--in", "1"}).code,
+            ctl::kExitUsage);
+  const auto& h = stopped_handler();
+  EXPECT_TRUE(h.moves.empty());
+  // A name needs the daemon's list of joints (status); nothing else reached it.
+  EXPECT_EQ(std::count(h.calls.begin(), h.calls.end(), "status"), 1);
+}
+
+TEST_F(Jointctl, AJointMayBeNamed) {
+  const Outcome r = run({"move", "--joint", "elbow", "--to", "0.1", "--in", "1", "--joint", "shoulder", "--to", "0.2",
+                         "--in", "2"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const Outcome unknown = run({"move", "--joint", "wrist", "--to", "0.1", "--in", "1"});
+  EXPECT_EQ(unknown.code, ctl::kExitUsage);
+  EXPECT_THAT(unknown.err, HasSubstr("--joint wrist: no such joint; allowed: an index or one of shoulder, elbow"));
+  const auto& h = stopped_handler();
+  ASSERT_EQ(h.moves.size(), 1u);
+  ASSERT_EQ(h.moves[0].joints.size(), 2u);
+  EXPECT_EQ(h.moves[0].joints[0].joint, 1u);
+  EXPECT_EQ(h.moves[0].joints[1].joint, 0u);
+}
+
+TEST_F(Jointctl, StatsAndEstopPrintTextNotJson) {
+  const Outcome stats = run({"stats"});
+  EXPECT_EQ(stats.code, 0) << stats.err;
+  EXPECT_THAT(stats.out, HasSubstr("1234 cycles, 0 overruns"));
+  EXPECT_THAT(stats.out, Not(HasSubstr("{")));
+  EXPECT_THAT(stats.out, Not(HasSubstr("\"")));
+  const Outcome estop = run({"estop"});
+  EXPECT_EQ(estop.code, 0) << estop.err;
+  EXPECT_THAT(estop.out, HasSubstr("emergency stop: faulted"));
+  EXPECT_THAT(estop.out, Not(HasSubstr("{")));
+}
+
+TEST_F(Jointctl, AQueuedMoveSaysWhenItStartsNotADashForItsDuration) {
+  test::FakeCommandHandler queueing(MoveWhileMoving::queue);
+  ServiceSettings settings = test::test_settings();
+  service::ControlServer server(settings, queueing);
+  std::jthread thread([&](std::stop_token stop) { server.run(stop); });
+  auto move = [&] {
+    std::vector<const char*> argv = {"jointctl", "--socket", settings.socket_path.c_str(), "move", "--trajectory", "wave"};
+    std::ostringstream out, err;
+    EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0) << err.str();
+    return out.str();
+  };
+  EXPECT_EQ(move(), "move started as #1, 1.000 s\n");
+  const std::string queued = move();
+  EXPECT_THAT(queued, HasSubstr("move queued as #2"));
+  EXPECT_THAT(queued, Not(HasSubstr("- s")));
+}
+
+TEST_F(Jointctl, AFaultIsNamedOnceInStatusAndShortlyInWatch) {
+  ASSERT_EQ(run({"estop"}).code, 0);  // the fake is faulted from now on
+  const Outcome status = run({"status"});
+  EXPECT_THAT(status.out, HasSubstr("fault   following_error on joint shoulder at tick 4211: quick_stop\n"));
+  const Outcome watch = run({"watch", "--count", "1"});
+  EXPECT_THAT(watch.out, HasSubstr("faulted | fault following_error shoulder | move none"));
+  EXPECT_THAT(watch.out, Not(HasSubstr("tick 4211")));
+}
+
+TEST(JointctlText, WatchsLineIsCutToTheTerminalsWidth) {
+  EXPECT_EQ(ctl::fit_to_width("short", 80), "short");
+  const std::string cut = ctl::fit_to_width(std::string(200, 'x'), 80);
+  EXPECT_EQ(cut.size(), 79u);
+  EXPECT_EQ(cut.back(), '~');
+  // θ is two bytes but one column.
+  std::string thetas;
+  for (int i = 0; i < 100; ++i) thetas += "θ";
+  const std::string cut_utf8 = ctl::fit_to_width(thetas, 11);
+  EXPECT_EQ(cut_utf8, "θθθθθθθθθ~");
 }
 
 TEST(JointctlErrors, ADaemonThatIsNotRunningOrNotPermittedIsNamed) {

@@ -1,5 +1,5 @@
 // The CiA 402 state machine on its own: every transition, the exact statusword of every state
-// (checked against DESIGN.md's mask/value table), and what no command can do.
+// (checked against docs/design.md's mask/value table), and what no command can do.
 
 #include "hal/simdrive/power_state_machine.hpp"
 

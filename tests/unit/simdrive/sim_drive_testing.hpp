@@ -26,7 +26,7 @@ using Frames = std::vector<Frame>;
 
 inline const can::NodeId kNode = *can::NodeId::from(1);
 
-// DESIGN.md's statusword table: `statusword & mask == value`.
+// docs/design.md's statusword table: `statusword & mask == value`.
 struct StatePattern {
   std::uint16_t mask;
   std::uint16_t value;
@@ -96,7 +96,7 @@ class DriveHarness {
   }
 
   /// Powered on, CST selected, operational, SYNC running, then shutdown → switch on → enable
-  /// operation with zero torque, each confirmed by the statusword: DESIGN.md's enable sequence.
+  /// operation with zero torque, each confirmed by the statusword: docs/design.md's enable sequence.
   void enable() {
     power_on();
     sdo_write(can::cia402::kModesOfOperation, can::SdoData::of(std::int8_t{10}));
