@@ -3,8 +3,9 @@ add_executable(daemon_tests jointd_process_test.cpp)
 target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gmock GTest::gtest_main
                       jointd_warnings)
 target_include_directories(daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
-target_compile_definitions(daemon_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>" JOINTSIM_EXE="$<TARGET_FILE:jointsim>")
-add_dependencies(daemon_tests jointd jointsim)
+target_compile_definitions(daemon_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>" JOINTSIM_EXE="$<TARGET_FILE:jointsim>"
+                           JOINTCTL_EXE="$<TARGET_FILE:jointctl>" JOINTD_SIMDRIVE_EXE="$<TARGET_FILE:jointd-simdrive>")
+add_dependencies(daemon_tests jointd jointsim jointctl jointd-simdrive)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 

@@ -6,10 +6,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "run_process.hpp"
+#include "support/temp_dir.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -143,6 +146,81 @@ TEST(JointdProcess, CheckConfigOnlyValidates) {
   test::ChildProcess missing(JOINTD_EXE, {"--check-config", "/nonexistent.yaml"});
   EXPECT_EQ(missing.wait(), 2);
   EXPECT_THAT(missing.err(), HasSubstr("/nonexistent.yaml: cannot open the file"));
+}
+
+// Issue 12, items 11 and 15.
+std::string daemon_short_with(const std::string& from, const std::string& to) {
+  std::ifstream in("tests/data/daemon-short.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  s.replace(s.find(from), from.size(), to);
+  return s;
+}
+
+TEST(JointdProcess, TelemetryGoesBesideTheConfigFileAndItsFolderIsCreated) {
+  const test::TempDir dir("relative-telemetry");
+  const std::filesystem::path config = dir.path() / "run.yaml";
+  std::ofstream(config) << daemon_short_with("telemetry: {ring_capacity_samples: 4096}",
+                                             "telemetry: {csv_path: out/t.csv, ring_capacity_samples: 4096}\n"
+                                             "flight_recorder: {directory: \"\"}");
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.string()});
+  EXPECT_EQ(jointd.wait(), 0) << jointd.err();
+  EXPECT_GT(count_lines((dir.path() / "out/t.csv").string()), 100u);  // not ./out/t.csv of the working directory
+}
+
+TEST(JointdProcess, CheckConfigFindsAnOutputDirectoryThatCannotBeCreated) {
+  const test::TempDir dir("unwritable-telemetry");
+  std::ofstream(dir.path() / "file") << "x";
+  const std::filesystem::path config = dir.path() / "run.yaml";
+  std::ofstream(config) << daemon_short_with("telemetry: {ring_capacity_samples: 4096}",
+                                             "telemetry: {csv_path: file/t.csv, ring_capacity_samples: 4096}\n"
+                                             "flight_recorder: {directory: \"\"}");
+  test::ChildProcess check(JOINTD_EXE, {"--check-config", config.string()});
+  EXPECT_EQ(check.wait(), 2);
+  EXPECT_EQ(check.out(), "");
+  EXPECT_THAT(check.err(), HasSubstr("telemetry.csv_path: the directory " + (dir.path() / "file").string() +
+                                     " cannot be created or written (" + (dir.path() / "file").string() +
+                                     " is not a directory)"));
+  test::ChildProcess run(JOINTD_EXE, {"--config", config.string()});
+  EXPECT_EQ(run.wait(), 1);  // a start-up failure, named with the reason
+  EXPECT_THAT(run.err(), HasSubstr("cannot create the directory " + (dir.path() / "file").string() +
+                                   " (telemetry.csv_path): "));
+}
+
+TEST(Programs, VersionNamesTheReleaseAndTheCommit) {
+  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
+           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
+           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+    test::ChildProcess p(exe, {"--version"});
+    EXPECT_EQ(p.wait(), 0) << name;
+    EXPECT_THAT(p.out(), ::testing::MatchesRegex(name + " [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-zA-Z.-]+\\)\n")) << name;
+  }
+}
+
+TEST(Programs, AUsageErrorExitsTwoWithOneLineNotCli11sCodes) {
+  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
+           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
+           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+    test::ChildProcess p(exe, {"--no-such-option"});
+    EXPECT_EQ(p.wait(), 2) << name;  // CLI11 would exit 109
+    EXPECT_EQ(p.out(), "") << name;
+    EXPECT_EQ(p.err(), name + ": The following argument was not expected: --no-such-option (see " + name + " --help)\n");
+  }
+  test::ChildProcess bad_value(JOINTSIM_EXE, {"--config", "config/paper.yaml", "--format", "xml"});
+  EXPECT_EQ(bad_value.wait(), 2);  // CLI11: 105
+  EXPECT_THAT(bad_value.err(), HasSubstr("(see jointsim --help)"));
+  test::ChildProcess both(JOINTD_EXE, {"--config", "a", "--check-config", "b"});
+  EXPECT_EQ(both.wait(), 2);  // CLI11: 107
+  EXPECT_THAT(both.err(), HasSubstr("jointd: --config excludes --check-config"));
+}
+
+TEST(JointdProcess, CheckConfigOnAJointsimFileSaysSo) {
+  test::ChildProcess check(JOINTD_EXE, {"--check-config", "config/paper.yaml"});
+  EXPECT_EQ(check.wait(), 2);
+  EXPECT_THAT(check.err(), HasSubstr("config/paper.yaml:"));
+  EXPECT_THAT(check.err(), HasSubstr("this is a jointsim simulation config"));
+  EXPECT_THAT(check.err(), ::testing::Not(HasSubstr("missing required key 'controller'")));
 }
 
 }  // namespace

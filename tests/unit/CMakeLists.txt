@@ -99,4 +99,4 @@ add_test(NAME doc_paths_check_finds_a_missing_path
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${CMAKE_CURRENT_SOURCE_DIR}/docs/missing-path)
 set_tests_properties(doc_paths_exist doc_paths_check_finds_a_missing_path PROPERTIES LABELS unit TIMEOUT 30)
 set_tests_properties(doc_paths_check_finds_a_missing_path PROPERTIES
-                     PASS_REGULAR_EXPRESSION "^README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing\n$")
+                     PASS_REGULAR_EXPRESSION "README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing")

@@ -1,4 +1,4 @@
-# expect: joints[0].trajectory.moves[0].dwel_s: unknown key 'dwel_s'; allowed: duration_s, dwell_s, start_delay_s, target_rad
+# expect: joints[0].trajectory.moves[0].dwel_s: unknown key 'dwel_s'; allowed: duration_s, dwell_s, start_delay_s, target_rad; did you mean 'dwell_s'?
 # at: 14:61
 # tools: jointd jointsim
 # an unknown key deep inside a joint (a typo of the optional dwell_s)

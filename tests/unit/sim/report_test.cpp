@@ -14,6 +14,7 @@
 #include "config/daemon_config.hpp"
 #include "config/report_config.hpp"
 #include "config/simulation_config.hpp"
+#include "sim/learning_run.hpp"
 #include "sim/run_output.hpp"
 #include "support/temp_dir.hpp"
 #include "support/temp_file.hpp"
@@ -69,7 +70,7 @@ TEST_F(Report, EachSectionIsOneEntryThatBecomesATableAndItsFiguresInItsDocument)
   EXPECT_EQ(docs[0], out_ / "doc-a.md");
   const std::string a = read(docs[0]);
   EXPECT_THAT(a, HasSubstr("## The compensated goal\n\nWhy this section exists."));
-  EXPECT_THAT(a, HasSubstr("From `config/compensated.yaml`."));
+  EXPECT_THAT(a, HasSubstr("From `" + repo_config("compensated") + "`."));
   // One row per run, with its measured E_max (the 1e-5 goal: 5.26e-07 rad at T = 1 s).
   EXPECT_THAT(a, HasSubstr("| combined | 1 | 1 | yes (1) | 5.261e-07 |"));
   EXPECT_THAT(a, HasSubstr("![both-moves](both-moves.png)"));
@@ -229,7 +230,7 @@ TEST(PlotScript, IsFoundInTheShareDirectoryBesideTheExecutablesBin) {
   std::filesystem::create_directories(prefix.path() / "share/jointd");
   std::ofstream(prefix.path() / "share/jointd/plot-run.gp") << "# test\n";
   ::unsetenv("JOINTD_DATA_DIR");
-  EXPECT_EQ(find_plot_script(prefix.path() / "bin/jointsim"), prefix.path() / "bin/../share/jointd/plot-run.gp");
+  EXPECT_EQ(find_plot_script(prefix.path() / "bin/jointsim"), prefix.path() / "share/jointd/plot-run.gp");
   ::setenv("JOINTD_DATA_DIR", "/elsewhere", 1);  // the override still wins
   EXPECT_EQ(find_plot_script(prefix.path() / "bin/jointsim"), std::filesystem::path("/elsewhere/plot-run.gp"));
   ::unsetenv("JOINTD_DATA_DIR");
