@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -40,7 +41,8 @@ TEST(FlightRecorderConfig, DefaultsAreOnUnderTheServicesStateDirectory) {
 
 TEST(FlightRecorderConfig, ReadsEveryKeyAndAnEmptyDirectoryTurnsItOff) {
   const FlightRecorderSettings s = read("flight_recorder: {directory: out/flight, pre_fault_s: 2.5, post_fault_s: 0}\n");
-  EXPECT_EQ(s.directory, "out/flight");
+  // Relative to the config file's folder (the temporary directory here), not the working one.
+  EXPECT_EQ(s.directory, (std::filesystem::temp_directory_path() / "out/flight").string());
   EXPECT_DOUBLE_EQ(s.pre_fault_s, 2.5);
   EXPECT_DOUBLE_EQ(s.post_fault_s, 0.0);
   EXPECT_EQ(read("flight_recorder: {directory: \"\"}\n").directory, "");
