@@ -318,6 +318,15 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
         return usage("--in " + CLI::detail::to_string(durations_s[i]) + ": allowed: a finite duration in (0, " +
                      number(service::kMaxMoveDurationS, "%g") + "] s");
       if (std::count(joints.begin(), joints.end(), joints[i]) > 1) return usage("--joint " + joints[i] + " given twice");
+      // A number that is no index (-1, +2, 1e3, 99): refused here, without asking the daemon
+      // (a joint name never looks like a number).
+      const std::string& j = joints[i];
+      char* end = nullptr;
+      (void)std::strtod(j.c_str(), &end);
+      const bool numeric = !j.empty() && end == j.c_str() + j.size();
+      if ((numeric && !is_index(j)) || (is_index(j) && (j.size() > 3 || std::stoul(j) >= kMaxJoints)))
+        return usage("--joint " + j + ": allowed: a joint index 0 to " + std::to_string(kMaxJoints - 1) +
+                     " or a joint name");
     }
   }
 

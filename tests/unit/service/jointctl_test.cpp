@@ -125,7 +125,7 @@ TEST_F(Jointctl, TheSocketMayFollowTheCommandOrComeFromTheEnvironment) {
 TEST_F(Jointctl, BadJointsAnglesAndDurationsAreRefusedBeforeAnythingIsSent) {
   const Outcome negative = run({"move", "--joint", "-1", "--to", "0.5", "--in", "1"});
   EXPECT_EQ(negative.code, ctl::kExitUsage);
-  EXPECT_THAT(negative.err, HasSubstr("--joint -1: no such joint"));
+  EXPECT_THAT(negative.err, HasSubstr("--joint -1: allowed: a joint index 0 to 7 or a joint name"));
   EXPECT_THAT(negative.err, Not(HasSubstr("18446744073709551615")));
   const Outcome huge = run({"move", "--joint", "18446744073709551615", "--to", "0.5", "--in", "1"});
   EXPECT_EQ(huge.code, ctl::kExitUsage);
@@ -138,10 +138,7 @@ TEST_F(Jointctl, BadJointsAnglesAndDurationsAreRefusedBeforeAnythingIsSent) {
   EXPECT_EQ(run({"move", "--joint", "0", "--to", "500", "--in", "1"}).code, ctl::kExitUsage);
   EXPECT_EQ(run({"move", "--joint", "0", "--to", "1", "--in", "1", "--joint", "0", "--to", "2", "--in", "1"}).code,
             ctl::kExitUsage);
-  const auto& h = stopped_handler();
-  EXPECT_TRUE(h.moves.empty());
-  // A name needs the daemon's list of joints (status); nothing else reached it.
-  EXPECT_EQ(std::count(h.calls.begin(), h.calls.end(), "status"), 1);
+  EXPECT_TRUE(stopped_handler().calls.empty());  // nothing reached the daemon
 }
 
 TEST_F(Jointctl, AJointMayBeNamed) {
