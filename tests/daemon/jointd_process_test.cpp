@@ -205,8 +205,13 @@ TEST(Programs, AUsageErrorExitsTwoWithOneLineNotCli11sCodes) {
     test::ChildProcess p(exe, {"--no-such-option"});
     EXPECT_EQ(p.wait(), 2) << name;  // CLI11 would exit 109
     EXPECT_EQ(p.out(), "") << name;
-    EXPECT_EQ(p.err(), name + ": The following argument was not expected: --no-such-option (see " + name + " --help)\n");
+    // One line: what is wrong (which CLI11 check comes first differs: jointctl wants its command,
+    // jointd-simdrive its --config), then the hint.
+    EXPECT_THAT(p.err(), ::testing::MatchesRegex(name + ": [^\n]+ \\(see " + name + " --help\\)\n")) << name;
   }
+  test::ChildProcess unknown(JOINTD_EXE, {"--no-such-option"});
+  EXPECT_EQ(unknown.wait(), 2);
+  EXPECT_EQ(unknown.err(), "jointd: The following argument was not expected: --no-such-option (see jointd --help)\n");
   test::ChildProcess bad_value(JOINTSIM_EXE, {"--config", "config/paper.yaml", "--format", "xml"});
   EXPECT_EQ(bad_value.wait(), 2);  // CLI11: 105
   EXPECT_THAT(bad_value.err(), HasSubstr("(see jointsim --help)"));

@@ -85,9 +85,11 @@ TEST_F(Jointctl, ARefusalExitsNonZeroWithTheDaemonsMessage) {
   const Outcome busy = run({"move", "--trajectory", "wave"});
   EXPECT_EQ(busy.code, ctl::kExitRefused);
   EXPECT_THAT(busy.err, HasSubstr("jointctl move: busy: a move is running"));
-  const Outcome bad = run({"move", "--joint", "0", "--to", "500", "--in", "1"});
+  // What only the daemon knows (how many joints it has) is its to refuse; --to 500 no longer
+  // reaches it (BadJointsAnglesAndDurationsAreRefusedBeforeAnythingIsSent).
+  const Outcome bad = run({"move", "--joint", "5", "--to", "0.5", "--in", "1"});
   EXPECT_EQ(bad.code, ctl::kExitRefused);
-  EXPECT_THAT(bad.err, HasSubstr("bad_field: 'joints[0].target_rad' is 500"));
+  EXPECT_THAT(bad.err, HasSubstr("jointctl move: rejected: joints[0].joint: allowed: 0 to 1"));
 }
 
 TEST_F(Jointctl, UsageErrorsAreCaughtBeforeConnecting) {
