@@ -47,18 +47,24 @@ std::string move_text(const json& move) {
   return text;
 }
 
+}  // namespace
+
 // The daemon's message already names the kind and the joint ("following_error on joint shoulder
 // at tick 4211: quick_stop"): print it alone, else build it from the fields.
 std::string fault_text(const json& fault) {
   if (!fault.is_object()) return "none";
   const std::string kind = fault.value("kind", "fault");
   const std::string message = fault.contains("message") && fault["message"].is_string() ? fault["message"].get<std::string>() : "";
-  if (!message.empty() && message.rfind(kind, 0) == 0) return message;
+  std::string spoken = kind;  // "emergency stop at tick 3884: quick_stop" for emergency_stop
+  std::replace(spoken.begin(), spoken.end(), '_', ' ');
+  if (!message.empty() && (message.rfind(kind, 0) == 0 || message.rfind(spoken, 0) == 0)) return message;
   std::string text = kind;
   if (fault.contains("joint") && fault["joint"].is_string()) text += " on " + fault["joint"].get<std::string>();
   if (!message.empty()) text += ": " + message;
   return text;
 }
+
+namespace {
 
 // watch's fault field: kind and joint only, the rest is `jointctl status`'s.
 std::string short_fault_text(const json& fault) {

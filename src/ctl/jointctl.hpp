@@ -11,9 +11,16 @@
 #include <iosfwd>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace jointd::ctl {
 
 enum ExitCode : int { kExitOk = 0, kExitRefused = 1, kExitUsage = 2, kExitUnreachable = 3 };
+
+/// A status reply's fault for a person, its kind and joint once: the daemon's message alone when
+/// it already starts with the kind (as "following_error" or "emergency stop"), else
+/// "KIND on JOINT: MESSAGE". "none" for no fault.
+std::string fault_text(const nlohmann::json& fault);
 
 /// `line` cut to fit `columns` terminal columns (counted in UTF-8 characters, one kept free),
 /// ending in '~' when cut: watch's line never wraps.

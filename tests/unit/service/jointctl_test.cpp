@@ -195,6 +195,15 @@ TEST_F(Jointctl, AFaultIsNamedOnceInStatusAndShortlyInWatch) {
   EXPECT_THAT(watch.out, Not(HasSubstr("tick 4211")));
 }
 
+TEST(JointctlText, AFaultWhoseMessageSpellsItsKindIsPrintedOnce) {
+  // What jointd says after `estop` (loop/control_loop.cpp describe()): the kind in words.
+  EXPECT_EQ(ctl::fault_text({{"kind", "emergency_stop"}, {"joint", "shoulder"},
+                             {"message", "emergency stop at tick 3884: quick_stop"}}),
+            "emergency stop at tick 3884: quick_stop");
+  EXPECT_EQ(ctl::fault_text({{"kind", "drive_fault"}, {"joint", "elbow"}, {"message", "0x2310 over-current"}}),
+            "drive_fault on elbow: 0x2310 over-current");
+}
+
 TEST(JointctlText, WatchsLineIsCutToTheTerminalsWidth) {
   EXPECT_EQ(ctl::fit_to_width("short", 80), "short");
   const std::string cut = ctl::fit_to_width(std::string(200, 'x'), 80);
