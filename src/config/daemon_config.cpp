@@ -131,9 +131,10 @@ std::size_t DaemonConfig::total_ticks() const { return run_ticks(to_sim_run(*thi
 DaemonConfig load_daemon_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
   // A jointsim simulation config (scenarios, no backend) given to jointd: say so, rather than
-  // "missing required key 'controller'".
-  if (root.has("scenarios") && !root.has("backend"))
-    root.fail("scenarios", "this is a jointsim simulation config (scenarios, no backend), not a jointd config; "
+  // "missing required key 'controller'". Asked of a second reading of the file, so that
+  // "scenarios" does not become one of root's allowed keys.
+  if (YamlMap peek = load_yaml_file(path); peek.has("scenarios") && !peek.has("backend"))
+    peek.fail("scenarios", "this is a jointsim simulation config (scenarios, no backend), not a jointd config; "
                            "allowed: run it with jointsim --config, or give jointd a config with a backend "
                            "(config/sim.yaml, docs/config.md)");
   DaemonConfig c;

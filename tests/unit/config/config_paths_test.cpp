@@ -111,5 +111,14 @@ TEST(DaemonConfigChecks, AJointsimScenariosFileGivenToJointdSaysSo) {
   EXPECT_THAT(e, ::testing::Not(HasSubstr("missing required key 'controller'")));
 }
 
+TEST(DaemonConfigChecks, LookingForScenariosDoesNotMakeItAnAllowedKey) {
+  const test::TempDir dir("config-allowed");
+  const std::filesystem::path file = dir.path() / "typo.yaml";
+  std::ofstream(file) << short_config() << "overun: {}\n";
+  const std::string e = error_of(file.string());
+  EXPECT_THAT(e, HasSubstr("unknown key 'overun'"));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr("scenarios")));
+}
+
 }  // namespace
 }  // namespace jointd
