@@ -243,25 +243,44 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
       next_run.acquire();
     } while (resume.load(std::memory_order_acquire));
   });
+  // From here on the loop thread exists: any failure below must release it before `thread` is
+  // joined on the way out — open the start-up gate (as a failed enable), or, once it runs, let it
+  // end after its run — or jointd would wait for that thread for ever, its error unprinted
+  // (issue 12 item 5).
+  struct ReleaseLoopThreadOnFailure {
+    std::latch& gate;
+    std::atomic<bool>& failed;
+    std::binary_semaphore& next;
+    std::atomic<bool>& again;
+    bool opened = false;
+    bool released = false;
+    void open() {
+      opened = true;
+      gate.count_down();
+    }
+    ~ReleaseLoopThreadOnFailure() {
+      if (!opened) {
+        failed.store(true, std::memory_order_release);
+        gate.count_down();
+      } else if (!released) {
+        again.store(false, std::memory_order_release);
+        next.release();
+      }
+    }
+  } gate{enabled, enable_failed, next_run, resume};
   for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
   spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
   const bool service_mode = config.mode == DaemonMode::service;
   std::optional<ServiceHandler> handler;
   std::optional<service::ControlServer> server;
   if (service_mode) {  // bound before the drives are touched: a second jointd stops here
-    handler.emplace(config, loop, writer, thread.report().sched_policy);
+    handler.emplace(config, loop, thread.report().sched_policy);
     server.emplace(config.service, *handler);
     spdlog::info("service mode: commands on {}", server->socket_path());
   }
-  try {
-    bus->activate();
-    if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
-  } catch (...) {
-    enable_failed.store(true, std::memory_order_release);
-    enabled.count_down();
-    throw;
-  }
-  enabled.count_down();
+  bus->activate();
+  if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
+  gate.open();
   std::jthread server_thread;
   if (server) server_thread = std::jthread([&](std::stop_token st) { server->run(st); });
 
@@ -303,6 +322,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
       while (!reset && !stop_signalled) {
         if (wait_for_stop_signal(kSupervisePeriod)) stop_signalled = true;
         heartbeat.beat();
+        loop.monitor();  // status shows where the joints are, not where they were at the halt
         if (handler->take_fault_reset()) {
           try {
             bus->deactivate();
@@ -340,6 +360,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     next_run.release();
   }
   resume.store(false, std::memory_order_release);
+  gate.released = true;
   next_run.release();
   thread.join();
   if (server_thread.joinable()) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <spdlog/spdlog.h>
+
 #include "control/torque_feasibility.hpp"
 #include "loop/loop_summary.hpp"
 
@@ -25,29 +27,33 @@ std::string number(double v) {
 
 }  // namespace
 
-ServiceHandler::ServiceHandler(const DaemonConfig& config, ControlLoop& loop, const TelemetryWriter& telemetry,
-                               std::string sched_policy)
-    : config_(config), loop_(loop), telemetry_(telemetry), sched_policy_(std::move(sched_policy)) {
+ServiceHandler::ServiceHandler(const DaemonConfig& config, ControlLoop& loop, std::string sched_policy)
+    : config_(config), loop_(loop), sched_policy_(std::move(sched_policy)) {
   for (const DaemonJoint& j : config.joints) names_.push_back(j.name);
 }
 
-TelemetrySample ServiceHandler::latest() const {
-  if (const std::optional<TelemetrySample> s = telemetry_.latest()) return *s;
-  TelemetrySample none{};  // before the first tick: the joints where the config starts them
-  none.joint_count = static_cast<std::uint32_t>(config_.joints.size());
-  return none;
+std::vector<double> ServiceHandler::desired_rad(const LoopSnapshot& now) const {
+  std::vector<double> d;
+  for (std::size_t j = 0; j < config_.joints.size(); ++j) d.push_back(now.joints[j].desired_rad);
+  return d;
 }
 
-bool ServiceHandler::moving(const TelemetrySample& now) const {
-  return offered_id_ > now.plan_id || (now.plan_id > 0 && now.plan_sample < now.plan_samples);
+bool ServiceHandler::moving(const LoopSnapshot& now) const {
+  if (offered_id_ > now.plan_id) return !offered_stop_;
+  return now.motion == LoopMotion::following && now.plan_id > 0 && now.plan_sample < now.plan_samples;
+}
+
+bool ServiceHandler::stopping(const LoopSnapshot& now) const {
+  if (offered_id_ > now.plan_id) return offered_stop_;
+  return now.motion == LoopMotion::decelerating;
 }
 
 std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(const Move& move,
-                                                                            const TelemetrySample& now) const {
+                                                                            const std::vector<double>& from_rad) const {
   const double period_s = config_.control_period_s;
   // Each joint starts where its θ_d is: no step. Joints the move does not name hold there.
   std::vector<TrajectorySpec> specs;
-  for (std::size_t j = 0; j < config_.joints.size(); ++j) specs.push_back(hold_at(now.joints[j].desired_rad));
+  for (std::size_t j = 0; j < config_.joints.size(); ++j) specs.push_back(hold_at(from_rad.at(j)));
   auto add = [&](std::size_t joint, MoveSpec m) { specs[joint].moves.push_back(m); };
   if (!move.trajectory.empty()) {
     const NamedTrajectory* named = config_.service.find_trajectory(move.trajectory);
@@ -87,45 +93,56 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
   return result;
 }
 
-std::unique_ptr<LoopPlan> ServiceHandler::hold_plan(const TelemetrySample& now) {
-  auto p = std::make_unique<LoopPlan>();
-  p->id = next_id_++;
-  for (std::size_t j = 0; j < config_.joints.size(); ++j)
-    p->tables.emplace_back(hold_at(now.joints[j].desired_rad), config_.joints[j].model, config_.control_period_s,
-                           config_.compensation);
-  return p;
-}
-
-std::optional<ProtocolError> ServiceHandler::start(Move& move, const TelemetrySample& now) {
-  auto planned = plan(move, now);
-  if (auto* e = std::get_if<ProtocolError>(&planned)) return *e;
-  std::unique_ptr<LoopPlan>& p = std::get<std::unique_ptr<LoopPlan>>(planned);
-  std::size_t samples = 0;
-  for (const TrajectoryTable& t : p->tables) samples = std::max(samples, t.size());
+std::optional<ProtocolError> ServiceHandler::start(Move& move, std::unique_ptr<LoopPlan> p) {
   if (!loop_.offer(p)) return ProtocolError{ErrorCode::busy, "the loop has not taken the previous command yet; retry"};
   offered_id_ = move.id;
-  offered_duration_s_ = static_cast<double>(samples) * config_.control_period_s;
+  offered_stop_ = false;
+  offered_duration_s_ = move.duration_s;
   offered_trajectory_ = move.trajectory;
+  offered_end_rad_ = move.end_rad;
   return std::nullopt;
 }
 
+namespace {
+
+// Where each table ends, and how long the longest lasts.
+void record_plan(const LoopPlan& p, double period_s, std::vector<double>& end_rad, double& duration_s) {
+  std::size_t samples = 0;
+  end_rad.clear();
+  for (const TrajectoryTable& t : p.tables) {
+    samples = std::max(samples, t.size());
+    end_rad.push_back(t.at(t.size() - 1).position_rad);
+  }
+  duration_s = static_cast<double>(samples) * period_s;
+}
+
+}  // namespace
+
 service::CommandResult ServiceHandler::status() {
   const std::lock_guard lock(mutex_);
-  const TelemetrySample now = latest();
-  const bool is_moving = moving(now);
+  const LoopSnapshot now = loop_.snapshot();
   nlohmann::json joints = nlohmann::json::array();
   for (std::size_t j = 0; j < config_.joints.size(); ++j)
     joints.push_back({{"name", names_[j]},
                       {"position_rad", now.joints[j].position_rad},
                       {"velocity_rad_s", now.joints[j].velocity_rad_s},
-                      {"torque_nm", now.joints[j].torque_nm}});
-  nlohmann::json fault = nullptr;
-  if (faulted_ && faulted_->fault)
-    fault = {{"kind", std::string(to_string(faulted_->fault->kind))},
-             {"joint", names_.at(faulted_->fault->joint)},
-             {"message", describe(*faulted_, names_)}};
+                      {"torque_nm", now.joints[j].torque_nm},
+                      {"desired_rad", now.joints[j].desired_rad}});
+  // The fault: the one the daemon has handled, or one the loop has just detected (a controlled
+  // stop under way, or halted before the main thread has seen it).
+  std::optional<LoopOutcome> fault = faulted_;
+  if (!fault && now.fault > 0) {
+    const auto kind = static_cast<FaultKind>(now.fault - 1);
+    fault = LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
+  }
+  nlohmann::json fault_json = nullptr;
+  if (fault && fault->fault)
+    fault_json = {{"kind", std::string(to_string(fault->fault->kind))},
+                  {"joint", names_.at(fault->fault->joint)},
+                  {"message", describe(*fault, names_)}};
+  const bool is_moving = !fault && moving(now);
   nlohmann::json move = nullptr;
-  if (!faulted_ && is_moving) {
+  if (is_moving) {
     // Offered but not yet taken (the loop takes it at a tick boundary, after its ramp-in): 0 s in.
     const double elapsed_s =
         now.plan_id == offered_id_ ? static_cast<double>(now.plan_sample) * config_.control_period_s : 0.0;
@@ -136,23 +153,29 @@ service::CommandResult ServiceHandler::status() {
             {"queued", queue_.size()}};
     if (!offered_trajectory_.empty()) move["trajectory"] = offered_trajectory_;
   }
-  const std::string state = faulted_ ? "faulted" : now.stopping ? "stopping" : is_moving ? "moving" : "holding";
+  std::string state;
+  if (faulted_ || (fault && now.motion == LoopMotion::halted)) state = "faulted";
+  else if (now.motion == LoopMotion::controlled_stop || stopping(now)) state = "stopping";
+  else if (is_moving) state = "moving";
+  else state = "holding";
+  nlohmann::json refused = nullptr;
+  if (refused_) refused = {{"move_id", refused_->first}, {"message", refused_->second}};
   return nlohmann::json{{"state", state},
-                        {"fault", fault},
+                        {"fault", fault_json},
                         {"joints", joints},
                         {"move", move},
-                        {"loop", {{"cycles", loop_.cycles()}, {"overruns", loop_.overruns()},
-                                  {"missed_periods", loop_.stats().missed_periods}}}};
+                        {"refused", refused},
+                        {"loop", {{"cycles", now.cycles}, {"overruns", now.overruns},
+                                  {"missed_periods", now.missed_periods},
+                                  {"running", now.motion != LoopMotion::halted}}}};
 }
 
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
   const std::lock_guard lock(mutex_);
   if (faulted_) return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*faulted_, names_) + "; send fault-reset first"};
-  const TelemetrySample now = latest();
-  Move m{next_id_, command.trajectory, command};
-  // Validate now, whether it starts now or later: a queued move must not fail when its turn comes.
-  if (auto planned = plan(m, now); std::holds_alternative<ProtocolError>(planned))
-    return std::get<ProtocolError>(planned);
+  const LoopSnapshot now = loop_.snapshot();
+  if (stopping(now) || now.motion == LoopMotion::controlled_stop)
+    return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
   const bool busy = moving(now) || !queue_.empty();
   if (busy && config_.service.move_while_moving == MoveWhileMoving::refuse)
     return ProtocolError{ErrorCode::busy, "a move is under way (move_id " + std::to_string(offered_id_) +
@@ -160,23 +183,36 @@ service::CommandResult ServiceHandler::move(const service::MoveCommand& command)
   if (busy && queue_.size() >= config_.service.max_queued_moves)
     return ProtocolError{ErrorCode::busy, "the queue is full (" + std::to_string(queue_.size()) +
                                               " moves; service.max_queued_moves)"};
+  Move m{next_id_, command.trajectory, command, {}, 0.0};
+  // Checked from where it will start: now, or where the move before it in line ends.
+  const std::vector<double> from = !busy ? desired_rad(now) : queue_.empty() ? offered_end_rad_ : queue_.back().end_rad;
+  auto planned = plan(m, from);
+  if (auto* e = std::get_if<ProtocolError>(&planned)) {
+    if (busy) e->message += " (from " + number(from.at(0)) + (from.size() > 1 ? " rad, ..." : " rad") +
+                            ", where the move before it ends)";
+    return *e;
+  }
+  std::unique_ptr<LoopPlan>& p = std::get<std::unique_ptr<LoopPlan>>(planned);
+  record_plan(*p, config_.control_period_s, m.end_rad, m.duration_s);
   ++next_id_;
   if (busy) {
     queue_.push_back(m);
-    return nlohmann::json{{"move_id", m.id}, {"queued", true}, {"duration_s", nullptr}};
+    return nlohmann::json{{"move_id", m.id}, {"queued", true}, {"duration_s", m.duration_s}};
   }
-  if (auto e = start(m, now)) return *e;
-  return nlohmann::json{{"move_id", m.id}, {"queued", false}, {"duration_s", offered_duration_s_}};
+  if (auto e = start(m, std::move(p))) return *e;
+  return nlohmann::json{{"move_id", m.id}, {"queued", false}, {"duration_s", m.duration_s}};
 }
 
 service::CommandResult ServiceHandler::stop() {
   const std::lock_guard lock(mutex_);
   if (faulted_) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
   queue_.clear();
-  std::unique_ptr<LoopPlan> hold = hold_plan(latest());
-  const std::uint64_t id = hold->id;
-  if (!loop_.offer(hold)) return ProtocolError{ErrorCode::busy, "the loop has not taken the previous command yet; retry"};
+  // The loop decelerates from where its desired trajectory is at its next tick (after taking a
+  // move offered just before, if any): no step, and from the state it really has.
+  const std::uint64_t id = next_id_++;
+  loop_.stop_motion(id);
   offered_id_ = id;
+  offered_stop_ = true;
   offered_duration_s_ = 0.0;
   offered_trajectory_.clear();
   return nlohmann::json{{"state", "stopping"}};
@@ -205,19 +241,41 @@ service::CommandResult ServiceHandler::fault_reset() {
 
 service::CommandResult ServiceHandler::stats() {
   const std::lock_guard lock(mutex_);
-  // Read while the loop runs: each counter is whole, the set is not one tick's.
-  const LoopSummary summary{faulted_.value_or(LoopOutcome{}), config_.controller, sched_policy_, names_, &loop_.stats()};
-  return summary_to_json(summary);
+  const LoopSnapshot now = loop_.snapshot();
+  std::optional<LoopOutcome> fault = faulted_;
+  if (!fault && now.fault > 0) {
+    const auto kind = static_cast<FaultKind>(now.fault - 1);
+    fault = LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
+  }
+  // Every tick so far, whole: the counters and distributions agree with each other.
+  nlohmann::json j = loop_.read_stats([&](const LoopStats& st) {
+    return summary_to_json(LoopSummary{fault.value_or(LoopOutcome{}), config_.controller, sched_policy_, names_, &st});
+  });
+  // The run is not over: "completed" would be wrong.
+  j["end"] = fault ? "faulted: " + describe(*fault, names_) : std::string("running");
+  return j;
 }
 
 void ServiceHandler::pump() {
   const std::lock_guard lock(mutex_);
   if (faulted_ || queue_.empty()) return;
-  const TelemetrySample now = latest();
-  if (moving(now)) return;
+  const LoopSnapshot now = loop_.snapshot();
+  if (now.fault > 0 || moving(now) || stopping(now)) return;
   Move next = queue_.front();
   queue_.pop_front();
-  start(next, now);  // validated when queued; a refusal here (the loop busy) cannot happen: it is idle
+  // Checked when queued from where the move before it ends, which is where θ_d is now; planned
+  // again from θ_d itself, so that it starts without a step.
+  auto planned = plan(next, desired_rad(now));
+  std::optional<ProtocolError> refusal;
+  if (auto* e = std::get_if<ProtocolError>(&planned)) refusal = *e;
+  else refusal = start(next, std::move(std::get<std::unique_ptr<LoopPlan>>(planned)));
+  if (!refusal) return;
+  // The client was told `queued: true`: say why it did not run, and drop the moves behind it,
+  // which were checked from its end.
+  spdlog::error("queued move {} refused when its turn came: {}; {} move(s) behind it dropped", next.id,
+                refusal->message, queue_.size());
+  refused_ = std::make_pair(next.id, refusal->message);
+  queue_.clear();
 }
 
 void ServiceHandler::set_faulted(const LoopOutcome& outcome) {
@@ -230,6 +288,7 @@ void ServiceHandler::set_running() {
   const std::lock_guard lock(mutex_);
   faulted_.reset();
   offered_id_ = 0;
+  offered_stop_ = false;
 }
 
 bool ServiceHandler::take_fault_reset() {

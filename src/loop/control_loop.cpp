@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace jointd {
 
@@ -47,6 +48,17 @@ constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
 
 }  // namespace
 
+std::string_view to_string(LoopMotion motion) noexcept {
+  switch (motion) {
+    case LoopMotion::following: return "following";
+    case LoopMotion::decelerating: return "decelerating";
+    case LoopMotion::stopped: return "stopped";
+    case LoopMotion::controlled_stop: return "controlled_stop";
+    case LoopMotion::halted: return "halted";
+  }
+  return "?";
+}
+
 std::string describe(const LoopOutcome& outcome, const std::vector<std::string>& joint_names) {
   if (!outcome.fault) return "completed";
   const DetectedFault& f = *outcome.fault;
@@ -77,7 +89,8 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       previous_feedback_(bus.joint_count()),
       stale_ticks_(bus.joint_count()),
       ramp_from_nm_(bus.joint_count()),
-      torque_nm_(bus.joint_count()) {
+      torque_nm_(bus.joint_count()),
+      stop_(bus.joint_count()) {
   for (const LoopJoint& j : joints_) {
     limiters_.emplace_back(j.limits, period_s_);
     stats_.tracking.emplace_back();
@@ -87,10 +100,9 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
 
 void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
   for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j].table = std::move(tables.at(j));
-  delete active_;
-  delete offered_.exchange(nullptr);
-  delete retired_.exchange(nullptr);
-  active_ = nullptr;
+  plans_.reset();
+  decelerating_ = false;
+  stop_seen_ = stop_request_.load(std::memory_order_acquire);  // asked for while halted: nothing to stop
   for (TorqueLimiter& l : limiters_) l.reset(0.0);
   run_samples_ = setup_.service ? kForever : longest(joints_) + setup_.hold_ticks;
   sample_ = 0;
@@ -100,29 +112,111 @@ void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
   overrun_policy_.reset();
 }
 
-ControlLoop::~ControlLoop() {
-  delete active_;
-  delete offered_.load();
-  delete retired_.load();
-}
-
-bool ControlLoop::offer(std::unique_ptr<LoopPlan>& plan) {
-  delete retired_.exchange(nullptr, std::memory_order_acq_rel);
-  LoopPlan* expected = nullptr;
-  if (!offered_.compare_exchange_strong(expected, plan.get(), std::memory_order_acq_rel)) return false;
-  plan.release();
-  return true;
-}
+ControlLoop::~ControlLoop() = default;
 
 void ControlLoop::take_offer() noexcept {
-  LoopPlan* plan = offered_.exchange(nullptr, std::memory_order_acq_rel);
-  if (!plan) return;
-  // The previous plan is freed by the next offer(); offer() empties this slot before it can
-  // make a new plan available, so it is always empty here.
-  retired_.store(active_, std::memory_order_release);
-  active_ = plan;
+  if (!plans_.take()) return;
+  decelerating_ = false;
   sample_ = 0;
-  run_samples_ = setup_.service ? kForever : longest(plan->tables) + setup_.hold_ticks;
+  run_samples_ = setup_.service ? kForever : longest(plans_.active()->tables) + setup_.hold_ticks;
+}
+
+TrajectorySample ControlLoop::desired(std::size_t j) const noexcept {
+  if (decelerating_) return stop_[j].sample(stop_tick_, period_s_, joints_[j].model, setup_.compensation);
+  return table(j).at(sample_);
+}
+
+void ControlLoop::take_stop_request() noexcept {
+  const std::uint64_t id = stop_request_.load(std::memory_order_acquire);
+  if (id == stop_seen_) return;
+  stop_seen_ = id;
+  stop_ticks_ = 0;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const TrajectorySample from = desired(j);
+    // The deceleration may use half the torque the limit leaves beyond the worst gravity load;
+    // the rest stays free for the feedback and the damping.
+    const PendulumParams& m = joints_[j].model;
+    const double spare_nm = joints_[j].limits.max_torque_nm - std::abs(m.gravity_torque_nm);
+    const double max_deceleration = std::isfinite(spare_nm) && spare_nm > 0.0 ? 0.5 * spare_nm / m.inertia_kgm2 : 0.0;
+    const double duration_s =
+        StopProfile::duration_for(from, std::max(setup_.faults.controlled_stop_s, period_s_), max_deceleration);
+    stop_[j] = StopProfile(from, duration_s);
+    stop_ticks_ = std::max(stop_ticks_, static_cast<std::size_t>(std::ceil(duration_s / period_s_)));
+  }
+  decelerating_ = true;
+  stop_tick_ = 0;
+  stop_id_ = id;
+}
+
+LoopMotion ControlLoop::motion() const noexcept {
+  if (phase_ == Phase::stopping) return LoopMotion::controlled_stop;
+  if (!decelerating_) return LoopMotion::following;
+  return stop_tick_ < stop_ticks_ ? LoopMotion::decelerating : LoopMotion::stopped;
+}
+
+LoopSnapshot ControlLoop::snapshot() const noexcept {
+  // A reader never loses against the loop for long (a publish takes ~100 ns); if it ever did,
+  // the last whole value is still better than none.
+  while (true)
+    if (std::optional<LoopSnapshot> s = snapshot_.read()) return *s;
+}
+
+void ControlLoop::publish_snapshot(bool running) noexcept {
+  LoopSnapshot s;
+  s.cycles = tick_;
+  s.overruns = overruns_.load(std::memory_order_relaxed);
+  s.missed_periods = missed_periods_;
+  s.plan_id = decelerating_ ? stop_id_ : (plans_.active() ? plans_.active()->id : 0);
+  s.plan_sample = decelerating_ ? stop_tick_ : sample_;
+  s.plan_samples = decelerating_ ? stop_ticks_ : (plans_.active() ? longest(plans_.active()->tables) : longest(joints_));
+  s.motion = running ? motion() : LoopMotion::halted;
+  s.fault = fault_ ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(fault_->kind)) : 0;
+  s.fault_joint = fault_ ? fault_->joint : 0;
+  s.joint_count = static_cast<std::uint32_t>(joints_.size());
+  for (std::size_t j = 0; j < joints_.size(); ++j)
+    s.joints[j] = {sample_out_.joints[j].desired_rad, feedback_[j].state.position_rad,
+                   feedback_[j].state.velocity_rad_s, running ? torque_nm_[j] : 0.0};
+  snapshot_.publish(s);
+}
+
+void ControlLoop::monitor() noexcept {
+  bus_.read(MonotonicClock::now() + setup_.feedback_budget, feedback_);
+  publish_snapshot(false);
+}
+
+ControlLoop::StatsHold::StatsHold(const ControlLoop& loop) : loop_(loop) {
+  while (loop_.stats_busy_.exchange(true, std::memory_order_acquire)) std::this_thread::yield();
+  loop_.stats_ring_.drain([this](const TickRecord& r) noexcept { loop_.apply(r); });
+}
+
+ControlLoop::StatsHold::~StatsHold() { loop_.stats_busy_.store(false, std::memory_order_release); }
+
+void ControlLoop::apply(const TickRecord& r) const noexcept {
+  LoopStats& st = stats_;
+  st.ticks_unrecorded += r.unrecorded;
+  st.telemetry_dropped += r.telemetry_dropped;
+  st.events_dropped += r.events_dropped;
+  st.minor_faults_in_loop += r.minor_faults;
+  if (!r.tick) return;
+  ++st.cycles;
+  if (r.overran) ++st.overruns;
+  st.missed_periods += static_cast<std::uint64_t>(r.missed_periods);
+  if (r.io_problem) ++st.io_problem_ticks;
+  st.saturated_ticks += r.saturated;
+  st.wake_latency.add(std::chrono::nanoseconds(r.wake_latency_ns));
+  st.compute.add(std::chrono::nanoseconds(r.compute_ns));
+  for (std::size_t j = 0; j < st.tracking.size(); ++j)
+    if (r.tracked & (1u << j)) st.tracking[j].add(r.error_rad[j]);
+}
+
+void ControlLoop::account() noexcept {
+  record_.unrecorded = unrecorded_;
+  if (stats_ring_.try_push(record_)) unrecorded_ = 0;
+  else if (record_.tick) ++unrecorded_;
+  record_ = TickRecord{};
+  if (stats_busy_.exchange(true, std::memory_order_acquire)) return;  // a reader has them: it drains
+  stats_ring_.drain([this](const TickRecord& r) noexcept { apply(r); });
+  stats_busy_.store(false, std::memory_order_release);
 }
 
 std::vector<JointState> ControlLoop::last_states() const {
@@ -132,7 +226,7 @@ std::vector<JointState> ControlLoop::last_states() const {
 }
 
 void ControlLoop::report(LoopEventKind kind, std::int64_t value, std::uint32_t joint) noexcept {
-  if (!events_.try_push({tick_, kind, value, joint})) ++stats_.events_dropped;
+  if (!events_.try_push({tick_, kind, value, joint})) ++record_.events_dropped;
 }
 
 std::optional<FaultKind> ControlLoop::detect(hal::IoStatus read_status, std::uint32_t& joint) noexcept {
@@ -199,6 +293,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     const TimerTick wake = timer_.wait();
     const MonotonicClock::time_point start = MonotonicClock::now();
     if (phase_ == Phase::tracking && !ramp_in_) take_offer();  // a move waits for the torque ramp-in
+    if (phase_ == Phase::tracking) take_stop_request();          // from the plan just taken, if any
     const hal::IoStatus read_status = bus_.read(start + setup_.feedback_budget, feedback_);
 
     sample_out_.tick = tick_;
@@ -206,9 +301,11 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     sample_out_.joint_count = static_cast<std::uint32_t>(joints_.size());
     sample_out_.fault = fault_ ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(fault_->kind)) : 0;
     sample_out_.stopping = phase_ == Phase::stopping;
-    sample_out_.plan_id = active_ ? active_->id : 0;
-    sample_out_.plan_sample = static_cast<std::uint32_t>(sample_);
-    sample_out_.plan_samples = static_cast<std::uint32_t>(active_ ? longest(active_->tables) : longest(joints_));
+    const LoopPlan* active = plans_.active();
+    sample_out_.plan_id = decelerating_ ? stop_id_ : active ? active->id : 0;
+    sample_out_.plan_sample = static_cast<std::uint32_t>(decelerating_ ? stop_tick_ : sample_);
+    sample_out_.plan_samples =
+        static_cast<std::uint32_t>(decelerating_ ? stop_ticks_ : active ? longest(active->tables) : longest(joints_));
     const double ramp = static_cast<double>(ramp_tick_ + 1) / ramp_ticks_;
     const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(++ramp_in_tick_) / ramp_ticks_) : 1.0;
     if (ramp_in >= 1.0) ramp_in_ = false;
@@ -218,11 +315,12 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       TelemetryJoint& out = sample_out_.joints[j];
       double command_nm;
       if (phase_ == Phase::tracking) {
-        const TrajectorySample& desired = table(j).at(sample_);
-        const ControlOutput u = joint.controller.compute(desired, measured);
+        const TrajectorySample want = desired(j);
+        const ControlOutput u = joint.controller.compute(want, measured);
         command_nm = ramp_in * u.torque_nm;
-        stats_.tracking[j].add(measured.position_rad - desired.position_rad);
-        out.desired_rad = desired.position_rad;
+        record_.error_rad[j] = measured.position_rad - want.position_rad;
+        record_.tracked |= 1u << j;
+        out.desired_rad = want.position_rad;
         out.feedforward_nm = ramp_in * u.feedforward_nm;
         out.feedback_nm = ramp_in * u.feedback_nm;
       } else {
@@ -235,7 +333,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       }
       const LimitedTorque limited = limiters_[j].apply(command_nm);
       joint.controller.torque_sent(limited.torque_nm);
-      if (limited.flags & (kTorqueSaturated | kTorqueRateLimited)) ++stats_.saturated_ticks;
+      if (limited.flags & (kTorqueSaturated | kTorqueRateLimited)) ++record_.saturated;
       torque_nm_[j] = limited.torque_nm;
       out.position_rad = measured.position_rad;
       out.velocity_rad_s = measured.velocity_rad_s;
@@ -269,6 +367,8 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       bus_.halt(hal::DriveStop::disable);
       report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::disable));
       end = true;
+    } else if (!halted && phase_ == Phase::tracking && decelerating_) {
+      if (stop_tick_ < stop_ticks_) ++stop_tick_;  // then held at rest
     } else if (!halted && phase_ == Phase::tracking && ++sample_ >= run_samples_) {
       bus_.halt(hal::DriveStop::quick_stop);
       report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop));
@@ -277,36 +377,40 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     }
     if (first_run && tick_ == 0) report(LoopEventKind::started, 0);
     if (wake.overran()) {
-      ++stats_.overruns;
-      overruns_.store(stats_.overruns, std::memory_order_relaxed);
-      stats_.missed_periods += static_cast<std::uint64_t>(wake.missed_periods);
+      overruns_.store(overruns_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      missed_periods_ += static_cast<std::uint64_t>(wake.missed_periods);
+      record_.overran = true;
+      record_.missed_periods = wake.missed_periods;
       report(LoopEventKind::overrun, wake.missed_periods);
     }
-    publish(std::max(read_status, write_status), wake.latency, wake.overran(), start);
+    publish(std::max(read_status, write_status), wake.latency, wake.overran(), start, end);
     if (end) break;
   }
-  stats_.minor_faults_in_loop += minor_faults_of_this_thread() - faults_before;
+  record_.minor_faults = minor_faults_of_this_thread() - faults_before;
+  account();
   return LoopOutcome{fault_};
 }
 
 void ControlLoop::publish(hal::IoStatus io, std::chrono::nanoseconds wake_latency, bool overran,
-                          MonotonicClock::time_point start) noexcept {
+                          MonotonicClock::time_point start, bool last) noexcept {
   const std::chrono::nanoseconds compute = MonotonicClock::now() - start;
-  if (io != hal::IoStatus::ok) ++stats_.io_problem_ticks;
+  record_.io_problem = io != hal::IoStatus::ok;
   if (io != last_io_) {
     report(LoopEventKind::io_status_changed, static_cast<std::int64_t>(io));
     last_io_ = io;
   }
   previous_feedback_ = feedback_;
-  stats_.wake_latency.add(wake_latency);
-  stats_.compute.add(compute);
+  record_.tick = true;
+  record_.wake_latency_ns = wake_latency.count();
+  record_.compute_ns = compute.count();
   sample_out_.wake_latency_ns = wake_latency.count();
   sample_out_.compute_ns = compute.count();
   sample_out_.status = status_bits(io) | (overran ? kTickOverrun : 0u);
-  if (!telemetry_.try_push(sample_out_)) ++stats_.telemetry_dropped;
+  if (!telemetry_.try_push(sample_out_)) ++record_.telemetry_dropped;
   ++tick_;
-  stats_.cycles = tick_;
   cycles_.store(tick_, std::memory_order_relaxed);
+  account();
+  publish_snapshot(!last);
   heartbeat_.beat();
 }
 

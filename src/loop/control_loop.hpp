@@ -20,18 +20,31 @@
 // is delayed by them rather than jumping θ_d (and the torque) forward.
 //
 // In service mode (LoopSetup::service) the end of a trajectory is not the end: the loop holds its
-// last sample until offer() hands it a new plan, which it takes at the next tick boundary.
+// last sample until offer() hands it a new plan, which it takes at the next tick boundary
+// (loop/plan_handoff.hpp: the old plan is freed by a later offer, never on the RT thread).
+// stop_motion() asks the loop to bring the desired trajectory to rest from where it is at the
+// tick that takes the request — θ_d, θ̇_d and θ̈_d continue without a step (loop/stop_profile.hpp)
+// — and to hold there with the model's static torque.
+//
+// What the loop is doing is published every tick as one consistent LoopSnapshot (a seqlock,
+// loop/seqlock.hpp), and its statistics as one record per tick through a ring that whoever
+// holds the statistics drains (stats_ring_): readers on other threads never see a half-written
+// tick and never make the RT thread wait (it skips draining while a reader holds them).
 //
 // run() is the RT thread's body: noexcept, and after construction nothing in it allocates,
 // locks, logs or makes a system call other than the clock, the sleep and the bus's own I/O.
-// offer() and emergency_stop() may be called from any one other thread while it runs; resume()
-// (not real-time) only while run() is not running.
+// offer(), stop_motion(), emergency_stop(), snapshot() and read_stats() may be called from other
+// threads while it runs (offer() from one thread only); resume() and monitor() (not real-time)
+// only while run() is not running.
 
+#include <array>
 #include <atomic>
-#include <memory>
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <stop_token>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "control/controller.hpp"
@@ -41,7 +54,10 @@
 #include "loop/latency_stats.hpp"
 #include "loop/overrun_policy.hpp"
 #include "loop/periodic_timer.hpp"
+#include "loop/plan_handoff.hpp"
+#include "loop/seqlock.hpp"
 #include "loop/spsc_ring.hpp"
+#include "loop/stop_profile.hpp"
 #include "loop/telemetry.hpp"
 #include "loop/watchdog_supervisor.hpp"
 #include "safety/fault.hpp"
@@ -72,6 +88,7 @@ struct LoopSetup {
   std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
   FaultSettings faults;
   bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
+  HoldCompensation compensation;  ///< as the tables were built: stop_motion()'s samples follow it
 };
 
 /// A fault as the loop detected it.
@@ -108,6 +125,59 @@ struct LoopStats {
   LatencyStats compute{std::chrono::nanoseconds{100}, 200'000};
   std::vector<TrackingMetrics> tracking;  ///< per joint, over the ticks that tracked a trajectory
   std::vector<double> theta_max_rad;      ///< per joint, for the percent error
+  /// Ticks missing from all of the above because a reader held the statistics for longer than
+  /// the ring of pending ticks lasts (4096 ticks); 0 unless a reader stalled.
+  std::uint64_t ticks_unrecorded = 0;
+};
+
+/// What the loop is doing (LoopSnapshot::motion).
+enum class LoopMotion : std::uint8_t {
+  following,        ///< a table: the configured trajectory or a plan, the hold at its end included
+  decelerating,     ///< stop_motion(): the desired trajectory is coming to rest
+  stopped,          ///< stop_motion(): the desired trajectory is at rest, held there
+  controlled_stop,  ///< a fault's controlled stop: the torque ramps to the holding torque
+  halted,           ///< the loop does not tick: the drives were halted (or it has not started)
+};
+
+std::string_view to_string(LoopMotion motion) noexcept;
+
+struct SnapshotJoint {
+  double desired_rad = 0.0;     ///< θ_d at this tick
+  double position_rad = 0.0;    ///< measured
+  double velocity_rad_s = 0.0;  ///< measured
+  double torque_nm = 0.0;       ///< the last torque sent (0 once halted)
+};
+
+/// The loop's state after one tick, published whole (ControlLoop::snapshot()).
+struct LoopSnapshot {
+  std::uint64_t cycles = 0;          ///< ticks run so far (all runs)
+  std::uint64_t overruns = 0;
+  std::uint64_t missed_periods = 0;
+  std::uint64_t plan_id = 0;         ///< the plan or stop being followed (0: the configured trajectory)
+  std::uint64_t plan_sample = 0;     ///< its sample (a stop: ticks since it began)
+  std::uint64_t plan_samples = 0;    ///< its length (a stop: its deceleration's ticks)
+  LoopMotion motion = LoopMotion::halted;
+  std::uint8_t fault = 0;            ///< 0: none; else 1 + FaultKind of the run's fault
+  std::uint32_t fault_joint = 0;
+  std::uint32_t joint_count = 0;
+  std::array<SnapshotJoint, kMaxJoints> joints{};
+};
+
+/// One tick's contribution to LoopStats, as the RT thread hands it over.
+struct LoopTickRecord {
+  std::int64_t wake_latency_ns = 0;
+  std::int64_t compute_ns = 0;
+  std::int64_t missed_periods = 0;
+  long minor_faults = 0;
+  std::uint32_t saturated = 0;  ///< joint-ticks
+  std::uint32_t telemetry_dropped = 0;
+  std::uint32_t events_dropped = 0;
+  std::uint32_t unrecorded = 0;  ///< earlier ticks lost on a full ring
+  std::uint32_t tracked = 0;     ///< bit j: error_rad[j] counts
+  bool tick = false;             ///< false: only the counts above, not a tick
+  bool overran = false;
+  bool io_problem = false;
+  std::array<double, kMaxJoints> error_rad{};
 };
 
 class ControlLoop {
@@ -132,9 +202,29 @@ class ControlLoop {
   /// resume() is over (the old one is freed here,
   /// on the caller's thread, at a later offer). False, and the plan untaken, when the previous
   /// offer has not been taken yet. Not real-time; one calling thread.
-  bool offer(std::unique_ptr<LoopPlan>& plan);
+  bool offer(std::unique_ptr<LoopPlan>& plan) { return plans_.offer(plan); }
+  /// At the next tick (after taking an offered plan, if there is one): the desired trajectory of
+  /// every joint decelerates from its current θ_d, θ̇_d, θ̈_d to rest (LoopSetup::faults'
+  /// controlled_stop_s, longer if the joint's torque limit needs it) and holds there; the snapshot
+  /// shows plan_id `id` (> 0, the requester's) and motion decelerating, then stopped. A later
+  /// offered plan ends it. Any thread; a request with the id of the last one is ignored.
+  void stop_motion(std::uint64_t id) noexcept { stop_request_.store(id, std::memory_order_release); }
   /// The fault emergency_stop at the next tick: its reaction (quick stop by default). Any thread.
   void emergency_stop() noexcept { estop_.store(true, std::memory_order_release); }
+
+  /// The state after the last tick, whole. Any thread, wait-free for the loop.
+  LoopSnapshot snapshot() const noexcept;
+  /// Calls f(const LoopStats&) with the statistics of every tick so far, consistent (all of a
+  /// tick or none of it). Any thread, not real-time: it may wait for the loop to finish
+  /// accounting one tick (a few hundred ns); the loop never waits for it.
+  template <typename F>
+  decltype(auto) read_stats(F&& f) const {
+    const StatsHold hold(*this);
+    return std::forward<F>(f)(std::as_const(stats_));
+  }
+  /// While run() is not running (halted after a fault): reads the joints' feedback and publishes
+  /// it in the snapshot, so that status is not frozen while the drives are off. Not real-time.
+  void monitor() noexcept;
 
   /// The measured state of each joint at the last tick (not real-time: after run() returned).
   std::vector<JointState> last_states() const;
@@ -144,10 +234,38 @@ class ControlLoop {
   /// Ticks run and ticks overrun so far; readable from any thread while the loop runs.
   std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_relaxed); }
   std::uint64_t overruns() const noexcept { return overruns_.load(std::memory_order_relaxed); }
-  const LoopStats& stats() const noexcept { return stats_; }
+  /// The statistics, for the end-of-run summary: only once run() has returned for good (no
+  /// reader may hold them either). Any other time: read_stats().
+  const LoopStats& stats() const {
+    read_stats([](const LoopStats&) {});  // applies the ticks still pending
+    return stats_;
+  }
 
  private:
   enum class Phase : std::uint8_t { tracking, stopping };
+
+  using TickRecord = LoopTickRecord;
+  /// Exclusive use of stats_ and the consumer side of stats_ring_ by a reader, draining first.
+  class StatsHold {
+   public:
+    explicit StatsHold(const ControlLoop& loop);
+    ~StatsHold();
+    StatsHold(const StatsHold&) = delete;
+    StatsHold& operator=(const StatsHold&) = delete;
+
+   private:
+    const ControlLoop& loop_;
+  };
+  void apply(const TickRecord& r) const noexcept;
+  /// RT: hands over this tick's record and, unless a reader holds the statistics, applies
+  /// every pending one.
+  void account() noexcept;
+  void publish_snapshot(bool running) noexcept;
+  LoopMotion motion() const noexcept;
+  /// The desired sample of joint j at this tick (a table's, or the stop's).
+  TrajectorySample desired(std::size_t j) const noexcept;
+  /// Takes a stop request, if there is a new one (RT).
+  void take_stop_request() noexcept;
 
   /// Detects the faults of this tick, after read and control.
   std::optional<FaultKind> detect(hal::IoStatus read_status, std::uint32_t& joint) noexcept;
@@ -155,19 +273,18 @@ class ControlLoop {
   bool react(FaultKind kind, std::uint32_t joint) noexcept;
   void report(LoopEventKind kind, std::int64_t value, std::uint32_t joint = 0) noexcept;
   void publish(hal::IoStatus io, std::chrono::nanoseconds wake_latency, bool overran,
-               MonotonicClock::time_point start) noexcept;
+               MonotonicClock::time_point start, bool last) noexcept;
 
   const TrajectoryTable& table(std::size_t joint) const noexcept {
-    return active_ ? active_->tables[joint] : joints_[joint].table;
+    return plans_.active() ? plans_.active()->tables[joint] : joints_[joint].table;
   }
   /// Takes an offered plan, if there is one (RT).
   void take_offer() noexcept;
 
   hal::JointBus& bus_;
   std::vector<LoopJoint> joints_;
-  LoopPlan* active_ = nullptr;                 // null: the joints' own tables
-  std::atomic<LoopPlan*> offered_{nullptr};    // offer() → RT thread
-  std::atomic<LoopPlan*> retired_{nullptr};    // RT thread → offer(), which frees it
+  PlanHandoff<LoopPlan> plans_;                // active() null: the joints' own tables
+  std::atomic<std::uint64_t> stop_request_{0};  // stop_motion() → RT thread
   std::atomic<bool> estop_{false};
   std::vector<TorqueLimiter> limiters_;
   LoopSetup setup_;
@@ -178,7 +295,14 @@ class ControlLoop {
   Heartbeat& heartbeat_;
   OverrunPolicy overrun_policy_;
   PeriodicTimer timer_;
-  LoopStats stats_;
+  // The statistics: whoever holds stats_busy_ owns stats_ and drains stats_ring_ (the RT thread
+  // only ever tries; a reader waits).
+  mutable LoopStats stats_;
+  mutable SpscRing<TickRecord> stats_ring_{4096};
+  mutable std::atomic<bool> stats_busy_{false};
+  TickRecord record_;               // this tick's, RT thread only
+  std::uint32_t unrecorded_ = 0;    // ticks lost on a full stats_ring_, RT thread only
+  Seqlock<LoopSnapshot> snapshot_;
 
   // The running tick's state (RT thread only).
   std::uint64_t tick_ = 0;        ///< ticks since the first run
@@ -200,6 +324,14 @@ class ControlLoop {
   std::uint32_t bad_io_ticks_ = 0;  // consecutive
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};
+  std::uint64_t missed_periods_ = 0;  // all runs, RT thread
+  // stop_motion() (RT thread only).
+  std::uint64_t stop_seen_ = 0;       // the last request taken
+  std::uint64_t stop_id_ = 0;         // the stop being followed
+  bool decelerating_ = false;         // following stop_ rather than a table
+  std::size_t stop_tick_ = 0;
+  std::size_t stop_ticks_ = 0;        // the longest joint's deceleration
+  JointArray<StopProfile> stop_;
 };
 
 }  // namespace jointd

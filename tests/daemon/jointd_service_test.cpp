@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "daemon/run_process.hpp"
@@ -25,7 +26,8 @@ std::string socket_path() {
   return "/tmp/jointd-svc-test-" + std::to_string(::getpid()) + "-" + std::to_string(instance) + ".sock";
 }
 
-std::string service_config(const std::string& limits, const std::string& plant) {
+std::string service_config(const std::string& limits, const std::string& plant,
+                           const std::string& socket = socket_path()) {
   return R"(controller: combined
 control_period_s: 0.001
 mode: service
@@ -37,7 +39,7 @@ compensation: {delay_ticks: 1}
 flight_recorder: {directory: ""}
 faults: {controlled_stop_s: 0.2}
 service:
-  socket_path: )" + socket_path() + R"(
+  socket_path: )" + socket + R"(
   move_while_moving: queue
   trajectories:
     - name: up
@@ -183,6 +185,36 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   svc.jointd.signal(SIGTERM);
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
+}
+
+// Issue 12 item 5: a control socket that cannot be served is a start-up failure after the loop
+// thread exists; jointd must release that thread, say why, and exit 1 (it used to hang for ever).
+void expect_startup_failure_within_bounds(const std::string& socket, const std::string& why) {
+  const test::TempFile config("unservable.yaml",
+                              service_config("{max_torque_nm: 20.0}",
+                                             "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}", socket));
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path()});
+  const std::optional<int> code = jointd.wait_for(10s);
+  if (!code) {
+    jointd.signal(SIGTERM);  // the old hang ignored this too: the destructor's SIGKILL ends it
+    EXPECT_EQ(jointd.wait_for(2s), std::nullopt) << "jointd ignored the failure but obeyed SIGTERM";
+    FAIL() << "jointd did not exit within 10 s; stderr:\n" << jointd.err();
+  }
+  EXPECT_EQ(*code, 1) << jointd.err();
+  EXPECT_THAT(jointd.err(), HasSubstr(why));
+}
+
+TEST(JointdService, ExitsWithTheErrorWhenTheSocketDirectoryDoesNotExist) {
+  expect_startup_failure_within_bounds("/tmp/jointd-no-such-dir-" + std::to_string(::getpid()) + "/control.sock",
+                                       "does not exist");
+}
+
+TEST(JointdService, ExitsWithTheErrorWhenAnotherJointdServesTheSocket) {
+  Service first;
+  ControlClient c = first.client();
+  ASSERT_EQ(first.wait_for(c, "holding")["state"], "holding") << first.jointd.err();
+  expect_startup_failure_within_bounds(socket_path(), "another process answers on");
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "holding");  // the first one serves on
 }
 
 TEST(JointdService, ABadRequestGetsAnErrorAndTheServiceGoesOn) {

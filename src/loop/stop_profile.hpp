@@ -1,0 +1,99 @@
+#pragma once
+// The desired trajectory of a stop in service mode (`jointctl stop`): from the desired state the
+// loop is following when the stop is taken — θ_d = θ0, θ̇_d = v0, θ̈_d = a0 — to rest, with no
+// step in any of them. The velocity is the cubic Hermite curve from (v0, a0) at t = 0 to (0, 0)
+// at t = T (s = t/T):
+//   θ̇_d(t) = v0·(2s³ − 3s² + 1) + T·a0·(s³ − 2s² + s)
+//   θ_d(t)  = θ0 + T·[v0·(s⁴/2 − s³ + s) + T·a0·(s⁴/4 − 2s³/3 + s²/2)]
+//   θ̈_d(t) = v0·(6s² − 6s)/T + a0·(3s² − 4s + 1)
+// so |θ̈_d| ≤ 1.5·|v0|/T + |a0|, and it comes to rest at θ0 + T·(v0/2 + T·a0/12). From t = T on it
+// holds there, with θ̇_d = θ̈_d = 0 and the model's static torque at the held position as its
+// feedforward (mgl_e·sin θ_rest): a hold never carries an inertia or damping term.
+//
+// The feedforward is the model's inverse dynamics (eq. 24) along the curve, or, with
+// HoldCompensation, as trajectory_table.hpp builds its samples: the reference d ticks ahead and
+// the feedforward averaged over [t_{k+d}, t_{k+d+1}] (Simpson's rule for ⟨sin θ⟩).
+//
+// Everything here is fixed-size arithmetic: noexcept, no allocation, real-time safe.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "model/pendulum.hpp"
+#include "trajectory/trajectory_table.hpp"
+
+namespace jointd {
+
+class StopProfile {
+ public:
+  StopProfile() noexcept = default;
+  /// A stop from `from` (a table's sample: its position, velocity and acceleration) taking
+  /// duration_s (> 0) to come to rest.
+  StopProfile(const TrajectorySample& from, double duration_s) noexcept
+      : theta0_rad_(from.position_rad),
+        v0_rad_s_(from.velocity_rad_s),
+        a0_rad_s2_(from.acceleration_rad_s2),
+        duration_s_(duration_s) {}
+
+  /// The duration for a stop from `from` that needs at most max_deceleration_rad_s2 beyond the
+  /// acceleration it starts with: at least min_duration_s.
+  static double duration_for(const TrajectorySample& from, double min_duration_s,
+                             double max_deceleration_rad_s2) noexcept {
+    const double needed_s = max_deceleration_rad_s2 > 0.0 ? 1.5 * std::abs(from.velocity_rad_s) / max_deceleration_rad_s2 : 0.0;
+    return std::max(min_duration_s, needed_s);
+  }
+
+  double duration_s() const noexcept { return duration_s_; }
+  double rest_position_rad() const noexcept { return position_rad(duration_s_); }
+
+  double position_rad(double t_s) const noexcept {
+    const double s = phase(t_s), T = duration_s_;
+    const double s2 = s * s, s3 = s2 * s, s4 = s3 * s;
+    return theta0_rad_ + T * (v0_rad_s_ * (s4 / 2.0 - s3 + s) + T * a0_rad_s2_ * (s4 / 4.0 - 2.0 * s3 / 3.0 + s2 / 2.0));
+  }
+  double velocity_rad_s(double t_s) const noexcept {
+    const double s = phase(t_s);
+    const double s2 = s * s, s3 = s2 * s;
+    return v0_rad_s_ * (2.0 * s3 - 3.0 * s2 + 1.0) + duration_s_ * a0_rad_s2_ * (s3 - 2.0 * s2 + s);
+  }
+  double acceleration_rad_s2(double t_s) const noexcept {
+    if (t_s >= duration_s_) return 0.0;
+    const double s = phase(t_s);
+    return v0_rad_s_ * (6.0 * s * s - 6.0 * s) / duration_s_ + a0_rad_s2_ * (3.0 * s * s - 4.0 * s + 1.0);
+  }
+
+  /// The loop's sample at tick k of the stop (t = k·period_s), as a table would hold it.
+  TrajectorySample sample(std::size_t k, double period_s, const PendulumParams& model,
+                          HoldCompensation compensation) const noexcept {
+    const double t = static_cast<double>(k) * period_s;
+    TrajectorySample out;
+    out.position_rad = position_rad(t);
+    out.velocity_rad_s = velocity_rad_s(t);
+    out.acceleration_rad_s2 = acceleration_rad_s2(t);
+    if (!compensation.enabled) {
+      out.feedforward_nm = inverse_dynamics_nm(model, out.position_rad, out.velocity_rad_s, out.acceleration_rad_s2);
+      out.reference_position_rad = out.position_rad;
+      out.reference_velocity_rad_s = out.velocity_rad_s;
+      return out;
+    }
+    const double a = t + compensation.delay_ticks * period_s, b = a + period_s;
+    out.reference_position_rad = position_rad(a);
+    out.reference_velocity_rad_s = velocity_rad_s(a);
+    const double mean_sin = (std::sin(position_rad(a)) + 4.0 * std::sin(position_rad((a + b) / 2.0)) +
+                             std::sin(position_rad(b))) / 6.0;
+    out.feedforward_nm = mean_inverse_dynamics_nm(model, position_rad(b) - position_rad(a),
+                                                  velocity_rad_s(b) - velocity_rad_s(a), mean_sin, period_s);
+    return out;
+  }
+
+ private:
+  double phase(double t_s) const noexcept { return std::clamp(t_s / duration_s_, 0.0, 1.0); }
+
+  double theta0_rad_ = 0.0;
+  double v0_rad_s_ = 0.0;
+  double a0_rad_s2_ = 0.0;
+  double duration_s_ = 1.0;
+};
+
+}  // namespace jointd
