@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "daemon/run_process.hpp"
@@ -101,6 +103,9 @@ TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
   ASSERT_TRUE(m["ok"]) << m.dump();
   EXPECT_EQ(m["queued"], false);
   EXPECT_EQ(svc.wait_for(c, "moving", 1s)["state"], "moving");
+  const nlohmann::json st = c.request(service::StatsCommand{});
+  EXPECT_EQ(st["end"], "running") << st.dump();  // not "completed": the run goes on
+  EXPECT_EQ(st["fault"], nullptr);
   s = svc.wait_for(c, "holding");
   // The compensated controller tracks to ~1e-6 rad: the target is reached to far better than 1e-3.
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.5, 1e-3);
@@ -169,6 +174,55 @@ TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
 }
 
+// Issue 12 item 4: after `stop`, status says stopping until the desired trajectory is at rest
+// (no phantom `moving`), then holding — with the joint at rest, not still swinging back to an
+// older θ_d.
+TEST(JointdService, StopReportsStoppingUntilAtRestThenHoldingAndNeverAPhantomMove) {
+  Service svc;
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding") << svc.jointd.err();
+  ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
+  std::this_thread::sleep_for(450ms);  // near the peak velocity, 2 rad/s
+  EXPECT_EQ(c.request(service::StopCommand{})["state"], "stopping");
+  nlohmann::json s = c.request(service::StatusCommand{});
+  EXPECT_EQ(s["state"], "stopping") << s.dump();
+  std::vector<std::string> states{s["state"].get<std::string>()};
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  while (s["state"] != "holding" && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(60ms);
+    s = c.request(service::StatusCommand{});
+    states.push_back(s["state"].get<std::string>());
+    EXPECT_NE(s["state"], "moving") << s.dump();
+  }
+  ASSERT_EQ(s["state"], "holding") << ::testing::PrintToString(states);
+  EXPECT_LT(std::abs(s["joints"][0]["velocity_rad_s"].get<double>()), 0.02) << s.dump();
+  const double held = s["joints"][0]["position_rad"].get<double>();
+  EXPECT_GT(held, 0.3);
+  EXPECT_LT(held, 1.0);
+  std::this_thread::sleep_for(500ms);
+  s = c.request(service::StatusCommand{});
+  EXPECT_EQ(s["state"], "holding");
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), held, 1e-3);  // it was at rest
+}
+
+// Issue 12 item 6: a queued move is checked from where it will start (the end of the move before
+// it), not from where the joint is when it is queued: one that fits from here but not from there
+// is refused at once, instead of being accepted and then silently dropped.
+TEST(JointdService, AQueuedMoveIsCheckedFromWhereItWillStart) {
+  Service svc("{max_torque_nm: 30.0, min_position_rad: -1.0, max_position_rad: 1.2}");
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding") << svc.jointd.err();
+  ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
+  // 0.3 rad in 0.3 s needs ~23 N·m from 0 rad, but 0.7 rad in 0.3 s (~50 N·m) from 1.0 rad.
+  const nlohmann::json q = c.request(inline_move(0.3, 0.3));
+  EXPECT_EQ(q["ok"], false) << q.dump();
+  EXPECT_EQ(q["error"], "rejected") << q.dump();
+  EXPECT_THAT(q.value("message", ""), HasSubstr("where the move before it ends"));
+  const nlohmann::json s = svc.wait_for(c, "holding");
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 1.0, 1e-3);
+  EXPECT_TRUE(s["refused"].is_null());
+}
+
 TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   // The arm is not what the model says: three times its gravity torque. Holding at 0 rad is
   // fine (no gravity there); moving up, the PD falls behind by more than the 0.01 rad allowed.
@@ -181,6 +235,12 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   ASSERT_EQ(s["state"], "faulted") << svc.jointd.err();
   EXPECT_EQ(s["fault"]["kind"], "following_error");
   EXPECT_EQ(s["fault"]["joint"], "shoulder");
+  // Issue 12 item 8: stats says the run is faulted, and its counters are live, not frozen.
+  const nlohmann::json st = c.request(service::StatsCommand{});
+  EXPECT_THAT(st.value("end", ""), HasSubstr("faulted: following_error on joint shoulder")) << st.dump();
+  EXPECT_EQ(st["fault"]["kind"], "following_error");
+  EXPECT_EQ(st["wake_latency_us"]["count"], st["cycles"]);
+  EXPECT_EQ(s["loop"]["running"], false);
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
   EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
   svc.jointd.signal(SIGTERM);

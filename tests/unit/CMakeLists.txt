@@ -36,6 +36,7 @@ jointd_unit_test(loop_tests
     loop/sd_notify_test.cpp
     loop/watchdog_supervisor_test.cpp
     loop/plan_handoff_test.cpp
+    loop/seqlock_test.cpp
   LIBS jointd_loop)
 
 jointd_unit_test(no_allocation_tests

@@ -1,8 +1,10 @@
 // Service mode: the loop holds the end of its trajectory instead of completing, takes offered
-// plans at a tick boundary without a step in θ_d, frees them off the RT thread, and stops at once
-// on an emergency stop.
+// plans at a tick boundary without a step in θ_d, frees them off the RT thread, stops a move by
+// decelerating its desired trajectory from where it is, publishes consistent snapshots and
+// statistics while it runs, and stops at once on an emergency stop.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "loop/loop_rig.hpp"
@@ -122,6 +124,115 @@ TEST(ServiceMode, TakingAPlanAllocatesNothingOnTheLoopThread) {
   const test::AllocationCounts counts = test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(counts.deallocations, 0u);  // the replaced plan is freed by the next offer, not here
+}
+
+// Issue 12 item 4: a stop decelerates θ_d from the state the loop is following at the tick that
+// takes it — no step back to an older θ_d, no jump in θ̇_d or θ̈_d — and holds at rest with the
+// model's static torque.
+TEST(ServiceMode, AStopDeceleratesTheDesiredTrajectoryFromWhereItIsWithoutAStep) {
+  Rig rig({}, {}, {}, true);
+  {
+    Running run(rig);
+    run.wait_ticks(450);  // mid-move: θ̇_d near its peak of 2 rad/s
+    rig.loop->stop_motion(9);
+    run.wait_ticks(600);
+    run.thread.request_stop();
+    run.thread.join();
+  }
+  std::vector<TelemetrySample> s;
+  rig.telemetry.drain([&](const TelemetrySample& x) {
+    if (!x.stopping) s.push_back(x);
+  });
+  std::size_t k0 = 0;
+  while (k0 < s.size() && s[k0].plan_id != 9) ++k0;
+  ASSERT_GT(k0, 400u);
+  ASSERT_LT(k0 + 200, s.size());
+  auto d = [&](std::size_t k) { return s[k].joints[0].desired_rad; };
+  // The velocity at the stop, from θ_d itself: the deceleration starts from it.
+  const double v0_rad_tick = d(k0 - 1) - d(k0 - 2);
+  EXPECT_GT(v0_rad_tick, 1.5e-3);
+  for (std::size_t k = 2; k < s.size(); ++k) {
+    // One tick moves θ_d by θ̇_d·Δt ≤ 2e-3 rad; its second difference is θ̈_d·Δt², and the stop
+    // needs at most 1.5·v0/T = 30 rad/s² (T = 0.1 s, the rig's controlled_stop_s).
+    EXPECT_LE(std::abs(d(k) - d(k - 1)), 2.1e-3) << "θ_d steps at tick " << k;
+    EXPECT_LE(std::abs(d(k) - 2 * d(k - 1) + d(k - 2)), 3.5e-5) << "θ̇_d steps at tick " << k;
+    if (k > k0) {
+      EXPECT_GE(d(k), d(k - 1)) << "θ_d goes backwards at tick " << k;
+    }
+  }
+  // At rest: θ_d constant, the feedforward the static torque mgl_e·sin θ_d, the joint there.
+  const TelemetrySample& last = s.back();
+  EXPECT_EQ(last.plan_sample, last.plan_samples);
+  EXPECT_DOUBLE_EQ(d(s.size() - 1), d(s.size() - 100));
+  EXPECT_NEAR(last.joints[0].feedforward_nm, std::sin(last.joints[0].desired_rad), 1e-12);
+  EXPECT_NEAR(last.joints[0].position_rad, last.joints[0].desired_rad, 1e-3);
+  EXPECT_NEAR(d(s.size() - 1), d(k0) + v0_rad_tick / 0.001 * 0.1 / 2, 2e-3);  // θ0 + v0·T/2
+}
+
+TEST(ServiceMode, TheSnapshotShowsAStopDeceleratingThenStoppedThenANewPlan) {
+  Rig rig({}, {}, {}, true);
+  Running run(rig);
+  run.wait_ticks(450);
+  rig.loop->stop_motion(9);
+  LoopSnapshot snap;
+  for (int i = 0; i < 1000 && (snap = rig.loop->snapshot()).plan_id != 9; ++i) run.wait_ticks(1);
+  ASSERT_EQ(snap.plan_id, 9u);
+  EXPECT_EQ(snap.motion, LoopMotion::decelerating);
+  EXPECT_EQ(snap.plan_samples, 100u);  // T = 0.1 s
+  run.wait_ticks(150);
+  snap = rig.loop->snapshot();
+  EXPECT_EQ(snap.motion, LoopMotion::stopped);
+  EXPECT_EQ(snap.plan_sample, snap.plan_samples);
+  const double rest_rad = snap.joints[0].desired_rad;
+  std::unique_ptr<LoopPlan> next = move_plan(10, rest_rad, 0.0);
+  ASSERT_TRUE(rig.loop->offer(next));
+  run.wait_ticks(5);
+  snap = rig.loop->snapshot();
+  EXPECT_EQ(snap.plan_id, 10u);
+  EXPECT_EQ(snap.motion, LoopMotion::following);
+  EXPECT_NEAR(snap.joints[0].desired_rad, rest_rad, 1e-6);  // the plan starts where the stop rests
+}
+
+// Issue 12 item 8: the statistics a reader gets while the loop runs are whole ticks: every
+// counter and distribution agrees on how many ticks there were.
+TEST(ServiceMode, StatisticsReadWhileTheLoopRunsAreConsistent) {
+  Rig rig({}, {}, {}, true);
+  Running run(rig);
+  run.wait_ticks(10);
+  std::uint64_t last_cycles = 0;
+  for (int i = 0; i < 200; ++i) {
+    rig.loop->read_stats([&](const LoopStats& st) {
+      EXPECT_EQ(st.wake_latency.count(), st.cycles);
+      EXPECT_EQ(st.compute.count(), st.cycles);
+      EXPECT_EQ(st.tracking[0].count(), st.cycles);
+      EXPECT_GE(st.cycles, last_cycles);
+      last_cycles = st.cycles;
+    });
+    const LoopSnapshot snap = rig.loop->snapshot();
+    EXPECT_EQ(snap.motion, LoopMotion::following);
+    EXPECT_EQ(snap.joint_count, 1u);
+    run.wait_ticks(1);
+  }
+  EXPECT_GE(last_cycles, 200u);
+}
+
+TEST(ServiceMode, AfterAHaltTheSnapshotSaysSoAndMonitorKeepsThePositionLive) {
+  Rig rig({}, {}, {}, true);
+  {
+    Running run(rig);
+    run.wait_ticks(450);  // moving at ~2 rad/s
+    rig.loop->emergency_stop();
+    run.thread.join();
+  }
+  const LoopSnapshot at_halt = rig.loop->snapshot();
+  EXPECT_EQ(at_halt.motion, LoopMotion::halted);
+  EXPECT_EQ(at_halt.fault, 1 + static_cast<unsigned>(FaultKind::emergency_stop));
+  for (int i = 0; i < 100; ++i) rig.loop->monitor();  // the quick-stopped plant keeps moving
+  const LoopSnapshot later = rig.loop->snapshot();
+  EXPECT_EQ(later.motion, LoopMotion::halted);
+  EXPECT_EQ(later.cycles, at_halt.cycles);  // the loop does not tick
+  EXPECT_NE(later.joints[0].position_rad, at_halt.joints[0].position_rad);
+  EXPECT_EQ(rig.loop->stats().cycles, at_halt.cycles);
 }
 
 }  // namespace
