@@ -292,8 +292,10 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
   while (true) {
     const TimerTick wake = timer_.wait();
     const MonotonicClock::time_point start = MonotonicClock::now();
-    if (phase_ == Phase::tracking && !ramp_in_) take_offer();  // a move waits for the torque ramp-in
-    if (phase_ == Phase::tracking) take_stop_request();          // from the plan just taken, if any
+    if (phase_ == Phase::tracking && !ramp_in_) {  // a move, or a stop, waits for the torque ramp-in
+      take_offer();
+      take_stop_request();  // after it: a stop offered behind a move starts from the move's first sample
+    }
     const hal::IoStatus read_status = bus_.read(start + setup_.feedback_budget, feedback_);
 
     sample_out_.tick = tick_;

@@ -116,6 +116,8 @@ TEST(ServiceMode, TakingAPlanAllocatesNothingOnTheLoopThread) {
     while (rig.loop->cycles() < 100) std::this_thread::yield();
     std::unique_ptr<LoopPlan> next = move_plan(2, 0.5, 0.0);
     while (!rig.loop->offer(next)) std::this_thread::yield();
+    while (rig.loop->cycles() < 200) std::this_thread::yield();
+    rig.loop->stop_motion(3);  // the deceleration is computed on the loop thread: no allocation either
     while (rig.loop->cycles() < 300) std::this_thread::yield();
     stop.request_stop();
   });
@@ -166,7 +168,10 @@ TEST(ServiceMode, AStopDeceleratesTheDesiredTrajectoryFromWhereItIsWithoutAStep)
   EXPECT_DOUBLE_EQ(d(s.size() - 1), d(s.size() - 100));
   EXPECT_NEAR(last.joints[0].feedforward_nm, std::sin(last.joints[0].desired_rad), 1e-12);
   EXPECT_NEAR(last.joints[0].position_rad, last.joints[0].desired_rad, 1e-3);
-  EXPECT_NEAR(d(s.size() - 1), d(k0) + v0_rad_tick / 0.001 * 0.1 / 2, 2e-3);  // θ0 + v0·T/2
+  // θ0 + T·(v0/2 + T·a0/12), with θ̇_d and θ̈_d at the stop from θ_d's differences.
+  const double a0_rad_s2 = (d(k0) - 2 * d(k0 - 1) + d(k0 - 2)) / 1e-6;
+  const double v0_rad_s = (d(k0) - d(k0 - 1)) / 1e-3 + a0_rad_s2 * 0.5e-3;
+  EXPECT_NEAR(d(s.size() - 1), d(k0) + 0.1 * (v0_rad_s / 2 + 0.1 * a0_rad_s2 / 12), 2e-4);
 }
 
 TEST(ServiceMode, TheSnapshotShowsAStopDeceleratingThenStoppedThenANewPlan) {
@@ -227,11 +232,15 @@ TEST(ServiceMode, AfterAHaltTheSnapshotSaysSoAndMonitorKeepsThePositionLive) {
   const LoopSnapshot at_halt = rig.loop->snapshot();
   EXPECT_EQ(at_halt.motion, LoopMotion::halted);
   EXPECT_EQ(at_halt.fault, 1 + static_cast<unsigned>(FaultKind::emergency_stop));
-  for (int i = 0; i < 100; ++i) rig.loop->monitor();  // the quick-stopped plant keeps moving
+  // The joint moves on while the drives are off (here: the bus reports it 0.25 rad further).
+  rig.bus.from = 0;
+  rig.bus.position_offset_rad = 0.25;
+  rig.loop->monitor();
   const LoopSnapshot later = rig.loop->snapshot();
   EXPECT_EQ(later.motion, LoopMotion::halted);
   EXPECT_EQ(later.cycles, at_halt.cycles);  // the loop does not tick
-  EXPECT_NE(later.joints[0].position_rad, at_halt.joints[0].position_rad);
+  EXPECT_NEAR(later.joints[0].position_rad, at_halt.joints[0].position_rad + 0.25, 1e-2);
+  EXPECT_EQ(later.joints[0].torque_nm, 0.0);
   EXPECT_EQ(rig.loop->stats().cycles, at_halt.cycles);
 }
 
