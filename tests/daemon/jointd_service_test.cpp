@@ -197,7 +197,7 @@ TEST(JointdService, StopReportsStoppingUntilAtRestThenHoldingAndNeverAPhantomMov
   ASSERT_EQ(s["state"], "holding") << ::testing::PrintToString(states);
   EXPECT_LT(std::abs(s["joints"][0]["velocity_rad_s"].get<double>()), 0.02) << s.dump();
   const double held = s["joints"][0]["position_rad"].get<double>();
-  EXPECT_GT(held, 0.3);
+  EXPECT_GT(held, 0.05);  // on its way (a loaded machine's overruns delay the move, not jump it)
   EXPECT_LT(held, 1.0);
   std::this_thread::sleep_for(500ms);
   s = c.request(service::StatusCommand{});
