@@ -38,6 +38,16 @@ std::vector<double> ServiceHandler::desired_rad(const LoopSnapshot& now) const {
   return d;
 }
 
+std::optional<LoopOutcome> ServiceHandler::fault(const LoopSnapshot& now) const {
+  if (faulted_) return faulted_;
+  // Detected by the loop and not yet handed to the daemon's main thread (a controlled stop under
+  // way, or halted within the last supervision period). SIGTERM's stop is not a fault to reset.
+  if (now.fault == 0) return std::nullopt;
+  const auto kind = static_cast<FaultKind>(now.fault - 1);
+  if (kind == FaultKind::stop_requested) return std::nullopt;
+  return LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
+}
+
 bool ServiceHandler::moving(const LoopSnapshot& now) const {
   if (offered_id_ > now.plan_id) return !offered_stop_;
   return now.motion == LoopMotion::following && now.plan_id > 0 && now.plan_sample < now.plan_samples;
@@ -128,19 +138,13 @@ service::CommandResult ServiceHandler::status() {
                       {"velocity_rad_s", now.joints[j].velocity_rad_s},
                       {"torque_nm", now.joints[j].torque_nm},
                       {"desired_rad", now.joints[j].desired_rad}});
-  // The fault: the one the daemon has handled, or one the loop has just detected (a controlled
-  // stop under way, or halted before the main thread has seen it).
-  std::optional<LoopOutcome> fault = faulted_;
-  if (!fault && now.fault > 0) {
-    const auto kind = static_cast<FaultKind>(now.fault - 1);
-    fault = LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
-  }
+  const std::optional<LoopOutcome> f = fault(now);
   nlohmann::json fault_json = nullptr;
-  if (fault && fault->fault)
-    fault_json = {{"kind", std::string(to_string(fault->fault->kind))},
-                  {"joint", names_.at(fault->fault->joint)},
-                  {"message", describe(*fault, names_)}};
-  const bool is_moving = !fault && moving(now);
+  if (f && f->fault)
+    fault_json = {{"kind", std::string(to_string(f->fault->kind))},
+                  {"joint", names_.at(f->fault->joint)},
+                  {"message", describe(*f, names_)}};
+  const bool is_moving = !f && moving(now);
   nlohmann::json move = nullptr;
   if (is_moving) {
     // Offered but not yet taken (the loop takes it at a tick boundary, after its ramp-in): 0 s in.
@@ -154,7 +158,7 @@ service::CommandResult ServiceHandler::status() {
     if (!offered_trajectory_.empty()) move["trajectory"] = offered_trajectory_;
   }
   std::string state;
-  if (faulted_ || (fault && now.motion == LoopMotion::halted)) state = "faulted";
+  if (f && now.motion != LoopMotion::controlled_stop) state = "faulted";
   else if (now.motion == LoopMotion::controlled_stop || stopping(now)) state = "stopping";
   else if (is_moving) state = "moving";
   else state = "holding";
@@ -172,8 +176,9 @@ service::CommandResult ServiceHandler::status() {
 
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
   const std::lock_guard lock(mutex_);
-  if (faulted_) return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*faulted_, names_) + "; send fault-reset first"};
   const LoopSnapshot now = loop_.snapshot();
+  if (const auto f = fault(now))
+    return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*f, names_) + "; send fault-reset first"};
   if (stopping(now) || now.motion == LoopMotion::controlled_stop)
     return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
   const bool busy = moving(now) || !queue_.empty();
@@ -205,7 +210,7 @@ service::CommandResult ServiceHandler::move(const service::MoveCommand& command)
 
 service::CommandResult ServiceHandler::stop() {
   const std::lock_guard lock(mutex_);
-  if (faulted_) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
+  if (fault(loop_.snapshot())) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
   queue_.clear();
   // The loop decelerates from where its desired trajectory is at its next tick (after taking a
   // move offered just before, if any): no step, and from the state it really has.
@@ -234,25 +239,22 @@ service::CommandResult ServiceHandler::estop() {
 
 service::CommandResult ServiceHandler::fault_reset() {
   const std::lock_guard lock(mutex_);
-  if (!faulted_) return ProtocolError{ErrorCode::not_permitted, "there is no fault to reset"};
+  // A fault the loop has detected counts even before the main thread has taken it over: it
+  // resets once the drives are halted (take_fault_reset() is read only then).
+  if (!fault(loop_.snapshot())) return ProtocolError{ErrorCode::not_permitted, "there is no fault to reset"};
   reset_requested_ = true;
   return nlohmann::json{{"state", "holding"}};
 }
 
 service::CommandResult ServiceHandler::stats() {
   const std::lock_guard lock(mutex_);
-  const LoopSnapshot now = loop_.snapshot();
-  std::optional<LoopOutcome> fault = faulted_;
-  if (!fault && now.fault > 0) {
-    const auto kind = static_cast<FaultKind>(now.fault - 1);
-    fault = LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
-  }
+  const std::optional<LoopOutcome> f = fault(loop_.snapshot());
   // Every tick so far, whole: the counters and distributions agree with each other.
   nlohmann::json j = loop_.read_stats([&](const LoopStats& st) {
-    return summary_to_json(LoopSummary{fault.value_or(LoopOutcome{}), config_.controller, sched_policy_, names_, &st});
+    return summary_to_json(LoopSummary{f.value_or(LoopOutcome{}), config_.controller, sched_policy_, names_, &st});
   });
   // The run is not over: "completed" would be wrong.
-  j["end"] = fault ? "faulted: " + describe(*fault, names_) : std::string("running");
+  j["end"] = f ? "faulted: " + describe(*f, names_) : std::string("running");
   return j;
 }
 
@@ -260,7 +262,7 @@ void ServiceHandler::pump() {
   const std::lock_guard lock(mutex_);
   if (faulted_ || queue_.empty()) return;
   const LoopSnapshot now = loop_.snapshot();
-  if (now.fault > 0 || moving(now) || stopping(now)) return;
+  if (fault(now) || moving(now) || stopping(now)) return;
   Move next = queue_.front();
   queue_.pop_front();
   // Checked when queued from where the move before it ends, which is where θ_d is now; planned

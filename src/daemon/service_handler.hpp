@@ -57,6 +57,8 @@ class ServiceHandler final : public service::CommandHandler {
   /// The plan of a move from θ_d = from_rad (one per joint), or why it is refused.
   std::variant<std::unique_ptr<LoopPlan>, service::ProtocolError> plan(const Move& move,
                                                                           const std::vector<double>& from_rad) const;
+  /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot.
+  std::optional<LoopOutcome> fault(const LoopSnapshot& now) const;
   /// A move is offered and not yet taken, or the loop is following a move's table.
   bool moving(const LoopSnapshot& now) const;
   /// A stop is requested and not yet taken, or the loop's desired trajectory is decelerating.
