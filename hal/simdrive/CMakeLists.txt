@@ -4,6 +4,9 @@ add_library(jointd_simdrive
   drive_units.cpp
   power_state_machine.cpp
   object_dictionary.cpp
+  pdo_parameters.cpp
+  sdo_server.cpp
+  drive_profile.cpp
   drive_plant.cpp
   fault_injector.cpp
   sim_drive.cpp

@@ -12,6 +12,8 @@ inline constexpr std::uint16_t kErrorReset = 0x0000;
 /// CiA 301 "Communication" (generic): no SYNC for sync_timeout_s while operation was enabled.
 /// CiA 301 defines no dedicated SYNC-loss code; 0x8100 is what e.g. CANopenNode sends for it.
 inline constexpr std::uint16_t kSyncLost = 0x8100;
+/// CiA 301 "Life guard error or heartbeat error": a 0x1016 producer's heartbeat timed out.
+inline constexpr std::uint16_t kHeartbeatLost = 0x8130;
 /// CiA 402 "Continuous over current (device internal)": the default of an injected drive fault.
 inline constexpr std::uint16_t kDefaultDriveFault = 0x2310;
 }  // namespace emcy_code

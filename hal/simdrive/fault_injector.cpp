@@ -89,4 +89,14 @@ std::optional<can::SdoAbortCode> FaultInjector::sdo_abort_for(
   return std::nullopt;
 }
 
+std::optional<can::SdoAbortCode> FaultInjector::mapping_abort_for(
+    std::uint32_t entry) const noexcept {
+  const can::ObjectAddress object{static_cast<std::uint16_t>(entry >> 16),
+                                  static_cast<std::uint8_t>(entry >> 8)};
+  for (const FaultPlan::RefusedMapping& r : plan_.refused_mappings) {
+    if (r.object == object) return r.code;
+  }
+  return std::nullopt;
+}
+
 }  // namespace jointd::simdrive

@@ -48,6 +48,9 @@ class FaultInjector {
   /// The abort to answer any SDO request for `object` with, if one was injected.
   std::optional<can::SdoAbortCode> sdo_abort_for(can::ObjectAddress object) const noexcept;
   bool refuses_fault_reset() const noexcept { return plan_.refuse_fault_reset; }
+  /// The abort to answer a write of mapping entry `entry` (index << 16 | sub << 8 | bits) with.
+  std::optional<can::SdoAbortCode> mapping_abort_for(std::uint32_t entry) const noexcept;
+  bool mode_never_reached() const noexcept { return plan_.mode_never_reached; }
 
  private:
   struct Timed {

@@ -43,6 +43,12 @@ struct FaultPlan {
     can::ObjectAddress object;
     can::SdoAbortCode code = can::SdoAbortCode::general_error;
   };
+  /// A mapping entry the drive refuses (sub 1..8 of 0x1600+k / 0x1A00+k): any write of an
+  /// entry with this index and sub-index is answered with `code`, whatever its bit length.
+  struct RefusedMapping {
+    can::ObjectAddress object;
+    can::SdoAbortCode code = can::SdoAbortCode::object_not_mappable;
+  };
   static constexpr int kEveryBootUp = std::numeric_limits<int>::max();
 
   std::vector<DriveFault> drive_faults;
@@ -55,6 +61,9 @@ struct FaultPlan {
   std::vector<SdoAbort> sdo_aborts;
   /// Fault reset is ignored and the fault survives reset node: the drive never leaves fault.
   bool refuse_fault_reset = false;
+  std::vector<RefusedMapping> refused_mappings;
+  /// 0x6061 never follows 0x6060: the drive never reaches the mode, so never operation enabled.
+  bool mode_never_reached = false;
 };
 
 }  // namespace jointd::simdrive

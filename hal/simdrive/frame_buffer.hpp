@@ -13,9 +13,10 @@ namespace jointd::simdrive {
 
 class FrameBuffer {
  public:
-  /// The most one call can produce: at a SYNC, TPDO1 + TPDO2 + an injected stray SDO response +
-  /// EMCYs for a cleared communication error, an injected fault and a fault reset.
-  static constexpr std::size_t kCapacity = 8;
+  /// The most one call can produce: at a SYNC, 4 synchronous and 4 event-driven TPDOs + an
+  /// injected stray SDO response + EMCYs (a cleared communication error, an injected fault, a
+  /// heartbeat timeout, boot warnings after a boot-up), with room to spare.
+  static constexpr std::size_t kCapacity = 24;
 
   void clear() noexcept { size_ = 0; }
   /// Precondition: fewer than kCapacity frames (the drive never produces more per call).

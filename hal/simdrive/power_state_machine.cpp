@@ -93,8 +93,11 @@ void PowerStateMachine::on_controlword(std::uint16_t controlword, bool cst_selec
       }
       break;
     case PowerState::quick_stop_active:
-      // Option code 2: only disable voltage cuts the stop short; it never re-enables.
+      // Options 0..4: only disable voltage cuts the stop short. 5..8: transition 16 re-enables.
       if (command == Command::disable_voltage) state_ = PowerState::switch_on_disabled;
+      if (command == Command::enable_operation && stays_in_quick_stop_) {
+        state_ = PowerState::operation_enabled;
+      }
       break;
   }
 }
@@ -109,8 +112,20 @@ void PowerStateMachine::quick_stop() noexcept {
   if (state_ == PowerState::operation_enabled) state_ = PowerState::quick_stop_active;
 }
 
+void PowerStateMachine::disable_voltage() noexcept {
+  switch (state_) {
+    case PowerState::ready_to_switch_on:
+    case PowerState::switched_on:
+    case PowerState::operation_enabled:
+    case PowerState::quick_stop_active: state_ = PowerState::switch_on_disabled; break;
+    default: break;
+  }
+}
+
 void PowerStateMachine::complete_transition() noexcept {
-  if (state_ == PowerState::quick_stop_active) state_ = PowerState::switch_on_disabled;
+  if (state_ == PowerState::quick_stop_active && !stays_in_quick_stop_) {
+    state_ = PowerState::switch_on_disabled;
+  }
   if (state_ == PowerState::fault_reaction_active) state_ = PowerState::fault;
 }
 

@@ -24,9 +24,11 @@
 //
 // Enable operation from ready to switch on runs 3 then 4. Enabling while modes of operation is
 // not CST is refused: the drive stays in (or goes only as far as) switched on and sets the
-// warning bit until another command arrives. Quick stop active behaves as quick stop option code
-// 0x605A = 2 (slow down on the quick stop ramp, then switch on disabled): for a torque drive the
-// ramp is instantaneous, torque is zero throughout, and it never returns to operation enabled.
+// warning bit until another command arrives. Quick stop active ends as the quick stop option
+// code 0x605A says (set_quick_stop_option): options 0..4 complete_transition() to switch on
+// disabled (when is the drive's decision: at once, after its ramp), and only disable voltage cuts
+// the stop short; options 5..8 stay in quick stop active, where enable operation returns to
+// operation enabled (transition 16) and disable voltage leaves to switch on disabled.
 //
 // Statusword: bits 0..3, 5, 6 per CiA 402's state table (DESIGN.md's mask/value pairs); bit 5
 // (quick stop, active low) is 1 in every initialised state but quick stop active; bit 4 (voltage
@@ -61,13 +63,24 @@ class PowerStateMachine {
   /// Transition 11 (for the drive's own reactions: communication loss, NMT leaving operational).
   /// No effect outside operation enabled.
   void quick_stop() noexcept;
-  /// Ends a transitional state: quick stop active → switch on disabled (12), fault reaction
-  /// active → fault (14). No effect in other states.
+  /// Ends a transitional state: quick stop active → switch on disabled (12) unless the quick stop
+  /// option stays in quick stop active, fault reaction active → fault (14). No effect otherwise.
   void complete_transition() noexcept;
+  /// Disable voltage as the drive's own reaction (0x6007 = 2): ready to switch on, switched on,
+  /// operation enabled and quick stop active → switch on disabled. No effect in other states.
+  void disable_voltage() noexcept;
+  /// 0x605A: options 5..8 stay in quick stop active after the stop.
+  void set_quick_stop_option(std::int16_t option) noexcept { stays_in_quick_stop_ = option >= 5; }
+  bool stays_in_quick_stop() const noexcept { return stays_in_quick_stop_; }
 
   PowerState state() const noexcept { return state_; }
   bool in_transition() const noexcept {
     return state_ == PowerState::quick_stop_active || state_ == PowerState::fault_reaction_active;
+  }
+  /// A transitional state that complete_transition() ends (not a quick stop that stays).
+  bool transition_pending() const noexcept {
+    return state_ == PowerState::fault_reaction_active ||
+           (state_ == PowerState::quick_stop_active && !stays_in_quick_stop_);
   }
   /// The only state in which the drive applies torque.
   bool operation_enabled() const noexcept { return state_ == PowerState::operation_enabled; }
@@ -77,6 +90,7 @@ class PowerStateMachine {
   PowerState state_ = PowerState::not_ready_to_switch_on;
   std::uint16_t last_controlword_ = 0;  // for the rising edge of fault reset
   bool enable_refused_ = false;
+  bool stays_in_quick_stop_ = false;
 };
 
 namespace statusword {
@@ -89,6 +103,8 @@ inline constexpr std::uint16_t kQuickStop = 1u << 5;  ///< active low
 inline constexpr std::uint16_t kSwitchOnDisabled = 1u << 6;
 inline constexpr std::uint16_t kWarning = 1u << 7;
 inline constexpr std::uint16_t kRemote = 1u << 9;
+inline constexpr std::uint16_t kInternalLimitActive = 1u << 11;
+inline constexpr std::uint16_t kFollowsCommand = 1u << 12;  ///< CST: drive follows the command
 }  // namespace statusword
 
 }  // namespace jointd::simdrive

@@ -1,6 +1,8 @@
 #include "hal/simdrive/sim_drive.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "hal/can/cia402_objects.hpp"
@@ -10,6 +12,7 @@
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/emergency_codes.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
+#include "hal/simdrive/sdo_server.hpp"
 
 namespace jointd::simdrive {
 namespace {
@@ -22,8 +25,10 @@ using can::SdoAbortCode;
 using can::SdoData;
 namespace cia402 = can::cia402;
 
-constexpr std::uint8_t kSdoClientAbort = 0x80;
-constexpr std::uint8_t kTpdo1WrongDlc = can::kTpdo1Dlc - 1;
+constexpr std::uint16_t kHeartbeatFunction = 0x700;
+constexpr std::uint8_t kBootUpState = 0x00;
+
+std::uint8_t bytes_of(const can::MappedObject& o) noexcept { return static_cast<std::uint8_t>(o.bits / 8); }
 
 std::chrono::steady_clock::duration to_duration(double seconds) {
   return std::chrono::ceil<std::chrono::steady_clock::duration>(
@@ -43,7 +48,8 @@ SimDrive::SimDrive(const DriveSettings& settings, const DriveTiming& timing, Fau
       sync_timeout_(to_duration(timing.sync_timeout_s)),
       injector_(std::move(faults), timing.clock, timing.period_s),
       plant_(settings.plant, JointState{settings.initial_position_rad, 0.0}, timing.clock,
-             timing.period_s, timing.plant_substeps) {}
+             timing.period_s, timing.plant_substeps),
+      pdos_(settings.node_id, settings.profile.rpdos, settings.profile.tpdos) {}
 
 std::span<const Frame> SimDrive::power_on(Time now) noexcept {
   out_.clear();
@@ -56,6 +62,14 @@ std::span<const Frame> SimDrive::on_frame(const Frame& frame, Time now) noexcept
   if (nmt_ == NmtState::boot_up || silent_) return output();
   const can::NodeId n = settings_.node_id;
 
+  const auto rpdo_index = [&]() -> std::optional<std::size_t> {
+    for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+      const PdoParameter& p = pdos_.rpdos()[k];
+      if (p.valid() && p.cob_id() == frame.cob_id) return k;
+    }
+    return std::nullopt;
+  };
+
   if (frame.cob_id == can::kNmtCobId) {
     const auto request = can::decode_nmt(frame);
     if (!request) {
@@ -64,18 +78,24 @@ std::span<const Frame> SimDrive::on_frame(const Frame& frame, Time now) noexcept
       handle_nmt(request->command, now);
     }
   } else if (frame.cob_id == can::kSyncCobId) {
-    if (can::decode_sync(frame) != can::DecodeStatus::ok) {
+    // 0x1019 > 1: the SYNC carries a 1-byte counter; else it is empty.
+    const std::uint8_t expected_dlc = sync_counter_overflow_ > 1 ? 1 : 0;
+    if (frame.dlc != expected_dlc) {
       ++counters_.sync_malformed;
     } else if (nmt_ != NmtState::stopped) {
       handle_sync(now);
     }
-  } else if (frame.cob_id == can::rpdo1_cob_id(n)) {
-    if (nmt_ == NmtState::operational) handle_rpdo1(frame);
   } else if (frame.cob_id == can::sdo_request_cob_id(n)) {
     if (nmt_ != NmtState::stopped) handle_sdo(frame, now);
+  } else if (const auto k = rpdo_index()) {
+    if (nmt_ == NmtState::operational) handle_rpdo(*k, frame, now);
+  } else if (frame.cob_id > kHeartbeatFunction && frame.cob_id <= kHeartbeatFunction + 127 &&
+             frame.cob_id != can::heartbeat_cob_id(n)) {
+    handle_heartbeat(static_cast<std::uint8_t>(frame.cob_id - kHeartbeatFunction), frame, now);
   } else {
     ++counters_.foreign;
   }
+  send_event_tpdos(now);
   return output();
 }
 
@@ -84,24 +104,31 @@ std::span<const Frame> SimDrive::on_time(Time now) noexcept {
   if (nmt_ == NmtState::boot_up) return output();
 
   apply_injections(injector_.at_time(now), now);
-  if (psm_.operation_enabled() && now - watchdog_since_ >= sync_timeout_) {
+  if (settings_.profile.sync_watchdog && psm_.operation_enabled() &&
+      now - watchdog_since_ >= sync_timeout_) {
     sync_lost_ = true;
     const PowerState before = psm_.state();
     psm_.quick_stop();
     settle(before, now);
     send_emcy(emcy_code::kSyncLost);
   }
-  if (psm_.in_transition() && now - transition_since_ >= sync_timeout_) {
+  if (psm_.transition_pending() && now - transition_since_ >= sync_timeout_) {
     const PowerState before = psm_.state();
     psm_.complete_transition();
     settle(before, now);
   }
+  if (mode_active_at_ && now >= *mode_active_at_) {
+    mode_active_at_.reset();
+    mode_display_ = mode_of_operation_;
+  }
+  check_consumers(now);
   if (next_heartbeat_ && now >= *next_heartbeat_) {
     out_.push(can::encode_heartbeat(settings_.node_id, nmt_));
     *next_heartbeat_ += std::chrono::milliseconds(heartbeat_ms_);
     // After a late call, one heartbeat and a fresh period, not a burst to catch up.
     if (*next_heartbeat_ <= now) restart_heartbeat(now);
   }
+  send_event_tpdos(now);
   return output();
 }
 
@@ -109,29 +136,97 @@ SimDrive::Time SimDrive::next_deadline() const noexcept {
   Time next = Time::max();
   if (nmt_ == NmtState::boot_up) return next;
   if (next_heartbeat_ && !silent_) next = std::min(next, *next_heartbeat_);
-  if (psm_.operation_enabled()) next = std::min(next, watchdog_since_ + sync_timeout_);
-  if (psm_.in_transition()) next = std::min(next, transition_since_ + sync_timeout_);
+  if (settings_.profile.sync_watchdog && psm_.operation_enabled()) {
+    next = std::min(next, watchdog_since_ + sync_timeout_);
+  }
+  if (psm_.transition_pending()) next = std::min(next, transition_since_ + sync_timeout_);
+  if (mode_active_at_) next = std::min(next, *mode_active_at_);
   if (const auto injection = injector_.next_deadline()) next = std::min(next, *injection);
+  if (silent_) return next;
+  for (std::size_t i = 0; i < kHeartbeatConsumers; ++i) {
+    const auto time_ms = static_cast<std::uint16_t>(consumer_entries_[i]);
+    if (consumers_[i].active && time_ms != 0) {
+      next = std::min(next, consumers_[i].last_seen + std::chrono::milliseconds(time_ms));
+    }
+  }
+  if (nmt_ == NmtState::operational) {
+    for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+      const PdoParameter& p = pdos_.tpdos()[k];
+      const TpdoState& t = tpdo_states_[k];
+      if (!p.valid() || p.synchronous() || !t.last_sent) continue;
+      if (p.event_timer_ms != 0) {
+        next = std::min(next, t.last_sent_at + std::chrono::milliseconds(p.event_timer_ms));
+      }
+      // A change held back by the inhibit time goes out when it ends.
+      if (p.inhibit_100us != 0 && pack_tpdo(p) != *t.last_sent) {
+        next = std::min(next, t.last_sent_at + std::chrono::microseconds(100 * p.inhibit_100us));
+      }
+    }
+  }
   return next;
 }
 
 std::uint8_t SimDrive::error_register() const noexcept {
   std::uint8_t bits = drive_fault_ ? error_register::bits_for(*drive_fault_) : 0;
   if (sync_lost_) bits |= error_register::bits_for(emcy_code::kSyncLost);
+  if (heartbeat_lost_) bits |= error_register::bits_for(emcy_code::kHeartbeatLost);
+  for (const std::uint16_t w : settings_.profile.boot_warnings) bits |= error_register::bits_for(w);
   return bits;
+}
+
+std::uint16_t SimDrive::statusword() const noexcept {
+  std::uint16_t sw = psm_.statusword();
+  if (!settings_.profile.boot_warnings.empty()) sw |= statusword::kWarning;
+  if (psm_.operation_enabled() && torque_limited_) sw |= statusword::kInternalLimitActive;
+  if (psm_.operation_enabled() && settings_.profile.follow_bit != FollowBit::never &&
+      follows_command()) {
+    sw |= statusword::kFollowsCommand;
+  }
+  return sw;
 }
 
 // --- NMT ----------------------------------------------------------------------------------
 
-void SimDrive::initialise(Time now, bool reset_application) noexcept {
+void SimDrive::reset_communication_objects() noexcept {
   heartbeat_ms_ = timing_.heartbeat_ms;
-  pending_rpdo1_.reset();
+  cycle_period_us_ = 0;
+  cycle_period_written_ = false;
+  sync_counter_overflow_ = 0;
+  consumer_entries_ = settings_.profile.heartbeat_consumers;
+  consumers_ = {};
+  pdos_.restore();
+  tpdo_states_ = {};
+  pending_rpdos_ = {};
+  upload_ = {};
+}
+
+void SimDrive::reset_application_objects() noexcept {
+  const DriveProfile& p = settings_.profile;
+  psm_.reset();
+  controlword_ = 0;
+  mode_of_operation_ = 0;
+  mode_display_ = 0;
+  mode_active_at_.reset();
+  target_torque_permille_ = 0;
+  max_torque_permille_ = p.max_torque_permille;
+  rated_torque_mnm_ = p.rated_torque_written_by_master ? 0 : settings_.rated_torque_mnm;
+  quick_stop_option_ = p.quick_stop_option;
+  psm_.set_quick_stop_option(quick_stop_option_);
+  abort_connection_option_ = p.abort_connection_option;
+  velocity_unit_ = p.velocity_unit;
+  interpolation_value_ = 1;
+  interpolation_exponent_ = -3;
+  interpolation_written_ = false;
+  ramp_active_ = false;
+  torque_limited_ = false;
+  sync_lost_ = false;
+  heartbeat_lost_ = false;
+}
+
+void SimDrive::initialise(Time now, bool reset_application) noexcept {
+  reset_communication_objects();
   if (reset_application) {
-    psm_.reset();
-    controlword_ = 0;
-    mode_of_operation_ = 0;
-    target_torque_permille_ = 0;
-    sync_lost_ = false;
+    reset_application_objects();
     if (!injector_.refuses_fault_reset()) drive_fault_.reset();
     set_applied_torque(0, now);
   }
@@ -146,6 +241,7 @@ void SimDrive::initialise(Time now, bool reset_application) noexcept {
     psm_.finish_initialisation(drive_fault_.has_value());
     settle(before, now);
     if (drive_fault_) send_emcy(*drive_fault_);  // a fault that outlived the reset
+    for (const std::uint16_t w : settings_.profile.boot_warnings) send_emcy(w);
   }
 }
 
@@ -176,11 +272,19 @@ void SimDrive::enter_nmt_state(NmtState state, Time now) noexcept {
     out_.push(can::encode_heartbeat(settings_.node_id, nmt_));
     restart_heartbeat(now);
   }
+  if (state == NmtState::operational) {
+    // Synchronous TPDOs go out at the first SYNC; event-driven ones at once (as CANopenNode).
+    for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+      const std::uint8_t type = pdos_.tpdos()[k].transmission_type;
+      tpdo_states_[k] = TpdoState{};
+      tpdo_states_[k].syncs = type == 0 ? 0u : type - 1u;
+    }
+  }
 }
 
 void SimDrive::leave_operational(Time now) noexcept {
   if (nmt_ != NmtState::operational) return;
-  pending_rpdo1_.reset();
+  pending_rpdos_ = {};
   const PowerState before = psm_.state();
   psm_.quick_stop();
   settle(before, now);
@@ -189,6 +293,47 @@ void SimDrive::leave_operational(Time now) noexcept {
 void SimDrive::restart_heartbeat(Time now) noexcept {
   next_heartbeat_.reset();
   if (heartbeat_ms_ != 0) next_heartbeat_ = now + std::chrono::milliseconds(heartbeat_ms_);
+}
+
+// --- heartbeat consumer (0x1016) ------------------------------------------------------------
+
+void SimDrive::handle_heartbeat(std::uint8_t producer, const Frame& frame, Time now) noexcept {
+  bool watched = false;
+  for (std::size_t i = 0; i < kHeartbeatConsumers; ++i) {
+    const std::uint32_t e = consumer_entries_[i];
+    if (static_cast<std::uint16_t>(e) == 0 || ((e >> 16) & 0xFF) != producer) continue;
+    watched = true;
+    if (frame.dlc != 1) continue;
+    // A boot-up is the producer starting over: watching starts again with its next heartbeat.
+    consumers_[i].active = frame.data[0] != kBootUpState;
+    consumers_[i].last_seen = now;
+    if (heartbeat_lost_ && !drive_fault_) {
+      heartbeat_lost_ = false;
+      send_emcy(emcy_code::kErrorReset);
+    }
+  }
+  if (!watched) ++counters_.foreign;
+}
+
+void SimDrive::check_consumers(Time now) noexcept {
+  for (std::size_t i = 0; i < kHeartbeatConsumers; ++i) {
+    const auto time_ms = static_cast<std::uint16_t>(consumer_entries_[i]);
+    Consumer& c = consumers_[i];
+    if (!c.active || time_ms == 0 || now - c.last_seen < std::chrono::milliseconds(time_ms)) {
+      continue;
+    }
+    c.active = false;  // one timeout per loss; the next heartbeat re-arms it
+    const PowerState before = psm_.state();
+    switch (abort_connection_option_) {
+      case 1: raise_drive_fault(emcy_code::kHeartbeatLost, now); continue;
+      case 2: psm_.disable_voltage(); break;
+      case 3: psm_.quick_stop(); break;
+      default: break;
+    }
+    heartbeat_lost_ = true;
+    settle(before, now);
+    send_emcy(emcy_code::kHeartbeatLost);
+  }
 }
 
 // --- process data -------------------------------------------------------------------------
@@ -200,9 +345,11 @@ void SimDrive::handle_sync(Time now) noexcept {
   apply_injections(due, now);
   if (silent_) return;
 
-  if (nmt_ == NmtState::operational) send_tpdos(due);
+  if (nmt_ == NmtState::operational) send_sync_tpdos(due, now);
 
-  if (psm_.in_transition()) {
+  if (psm_.state() == PowerState::fault_reaction_active ||
+      (psm_.state() == PowerState::quick_stop_active && !ramp_active_ &&
+       !psm_.stays_in_quick_stop())) {
     const PowerState before = psm_.state();
     psm_.complete_transition();
     settle(before, now);
@@ -214,134 +361,427 @@ void SimDrive::handle_sync(Time now) noexcept {
     send_emcy(emcy_code::kErrorReset);
   }
 
-  if (pending_rpdo1_) {
-    const can::Rpdo1 rpdo = *std::exchange(pending_rpdo1_, std::nullopt);
-    target_torque_permille_ = rpdo.target_torque_permille;
-    apply_controlword(rpdo.controlword, now);
+  for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+    if (pending_rpdos_[k]) apply_rpdo(k, *std::exchange(pending_rpdos_[k], std::nullopt), now);
   }
-  set_applied_torque(psm_.operation_enabled() ? target_torque_permille_ : 0, now);
+  if (psm_.state() == PowerState::quick_stop_active) {
+    brake(now);
+  } else {
+    set_applied_torque(commanded_permille(), now);
+  }
 }
 
-void SimDrive::send_tpdos(const FaultInjector::SyncDue& malformed) noexcept {
+bool SimDrive::follows_command() const noexcept {
+  if (settings_.profile.follow_bit != FollowBit::needs_timing) return true;
+  // 0x1006 and 0x60C2 both written, both equal to the SYNC period.
+  const double period_us = timing_.period_s * 1e6;
+  const double interpolation_s =
+      interpolation_value_ * std::pow(10.0, static_cast<double>(interpolation_exponent_));
+  return cycle_period_written_ && interpolation_written_ &&
+         std::abs(cycle_period_us_ - period_us) < 0.5 &&
+         std::abs(interpolation_s - timing_.period_s) < 1e-9 + 1e-6 * timing_.period_s;
+}
+
+std::int16_t SimDrive::commanded_permille() noexcept {
+  torque_limited_ = false;
+  if (!psm_.operation_enabled() || !follows_command()) return 0;
+  const int limit = std::min<int>(max_torque_permille_, 32767);
+  const int target = target_torque_permille_;
+  torque_limited_ = target > limit || target < -limit;
+  return static_cast<std::int16_t>(std::clamp(target, -limit, limit));
+}
+
+void SimDrive::brake(Time now) noexcept {
+  transition_since_ = now;  // SYNCs keep a ramp alive; the timeout only ends one without them
+  const double v = plant_.state().velocity_rad_s;
+  const double dt = timing_.period_s;
+  if (ramp_active_) {
+    const double step = ramp_deceleration_rad_s2_ * dt;
+    ramp_velocity_rad_s_ = std::abs(ramp_velocity_rad_s_) <= step
+                               ? 0.0
+                               : ramp_velocity_rad_s_ - std::copysign(step, ramp_velocity_rad_s_);
+    if (ramp_velocity_rad_s_ == 0.0 && std::abs(v) <= std::max(0.01, step)) {
+      ramp_active_ = false;
+      if (!psm_.stays_in_quick_stop()) {
+        const PowerState before = psm_.state();
+        psm_.complete_transition();  // ramp done: switch on disabled, torque off
+        settle(before, now);
+        return;
+      }
+    }
+  } else if (!psm_.stays_in_quick_stop() || ramp_deceleration_rad_s2_ == 0.0) {
+    set_applied_torque(0, now);
+    return;
+  }
+  // The velocity loop along the ramp (or holding zero in quick stop active, options 5/6).
+  const double rated_nm = rated_torque_mnm_ / 1e3;
+  const double limit_nm = rated_nm * std::min<int>(max_torque_permille_, 32767) / 1e3;
+  const double torque = std::clamp(settings_.profile.brake_gain_nm_s_rad *
+                                       (ramp_velocity_rad_s_ - v), -limit_nm, limit_nm);
+  const double permille = rated_nm > 0.0 ? torque / rated_nm * 1e3 : 0.0;
+  set_applied_torque(static_cast<std::int16_t>(std::clamp(std::round(permille), -32767.0, 32767.0)),
+                     now);
+}
+
+Frame SimDrive::pack_tpdo(const PdoParameter& pdo) const noexcept {
+  Frame f{};
+  f.cob_id = pdo.cob_id();
+  std::size_t offset = 0;
+  for (std::uint8_t i = 0; i < pdo.count; ++i) {
+    const can::MappedObject& o = pdo.objects[i];
+    const std::uint32_t raw = read_object({o.index, o.sub_index}).raw();
+    for (std::uint8_t b = 0; b < bytes_of(o) && offset < f.data.size(); ++b) {
+      f.data[offset++] = static_cast<std::uint8_t>(raw >> (8 * b));
+    }
+  }
+  f.dlc = static_cast<std::uint8_t>(offset);
+  return f;
+}
+
+void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now) noexcept {
   const can::NodeId n = settings_.node_id;
-  const JointState& x = plant_.state();
-  const std::uint32_t per_rev = settings_.increments_per_revolution;
-
-  Frame tpdo1 =
-      can::encode_tpdo1(n, {.statusword = psm_.statusword(),
-                            .position_actual_inc = position_increments(x.position_rad, per_rev),
-                            .torque_actual_permille = applied_permille_});
-  if (malformed.foreign_node_tpdo1) tpdo1.cob_id = can::tpdo1_cob_id(other_node(n));
-  if (malformed.tpdo1_wrong_dlc) {
-    tpdo1.dlc = kTpdo1WrongDlc;
-    tpdo1.data[kTpdo1WrongDlc] = 0;  // bytes past the DLC are zero in every frame
+  for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+    const PdoParameter& p = pdos_.tpdos()[k];
+    TpdoState& t = tpdo_states_[k];
+    if (!p.valid() || !p.synchronous()) continue;
+    Frame f = pack_tpdo(p);
+    if (p.transmission_type == 0) {
+      if (t.last_sent && *t.last_sent == f) continue;  // acyclic: only a change, at a SYNC
+    } else if (++t.syncs < p.transmission_type) {
+      continue;
+    }
+    t.syncs = 0;
+    t.last_sent = f;
+    t.last_sent_at = now;
+    if (k == 0 && malformed.foreign_node_tpdo1) f.cob_id = can::tpdo1_cob_id(other_node(n));
+    if (k == 0 && malformed.tpdo1_wrong_dlc && f.dlc > 0) {
+      f.dlc = static_cast<std::uint8_t>(f.dlc - 1);
+      f.data[f.dlc] = 0;  // bytes past the DLC are zero in every frame
+    }
+    out_.push(f);
   }
-  out_.push(tpdo1);
-  out_.push(can::encode_tpdo2(
-      n, {.velocity_actual_inc_s = velocity_increments_s(x.velocity_rad_s, per_rev),
-          .modes_of_operation_display = mode_of_operation_}));
   if (malformed.unsolicited_sdo_response) {
-    out_.push(
-        can::encode_sdo_read_response(n, cia402::kStatusword, SdoData::of(psm_.statusword())));
+    out_.push(can::encode_sdo_read_response(n, cia402::kStatusword, SdoData::of(statusword())));
   }
 }
 
-void SimDrive::handle_rpdo1(const Frame& frame) noexcept {
-  const auto rpdo = can::decode_rpdo1(settings_.node_id, frame);
-  if (!rpdo) {
+void SimDrive::send_event_tpdos(Time now) noexcept {
+  if (nmt_ != NmtState::operational || silent_) return;
+  for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+    const PdoParameter& p = pdos_.tpdos()[k];
+    TpdoState& t = tpdo_states_[k];
+    if (!p.valid() || p.synchronous()) continue;
+    const Frame f = pack_tpdo(p);
+    if (t.last_sent) {
+      const bool changed = f != *t.last_sent;
+      const bool timer_due = p.event_timer_ms != 0 &&
+                             now - t.last_sent_at >= std::chrono::milliseconds(p.event_timer_ms);
+      const bool inhibited = now - t.last_sent_at < std::chrono::microseconds(100 * p.inhibit_100us);
+      if (!(changed || timer_due) || inhibited) continue;
+    }
+    t.last_sent = f;
+    t.last_sent_at = now;
+    out_.push(f);
+  }
+}
+
+void SimDrive::handle_rpdo(std::size_t k, const Frame& frame, Time now) noexcept {
+  const PdoParameter& p = pdos_.rpdos()[k];
+  if (frame.dlc != p.length_bytes()) {
     ++counters_.rpdo_wrong_dlc;  // the COB-ID matched, so the length is what is wrong
     return;
   }
-  pending_rpdo1_ = *rpdo;
+  if (p.synchronous()) {
+    pending_rpdos_[k] = frame;  // the latest since the last SYNC, applied at the next
+    return;
+  }
+  apply_rpdo(k, frame, now);
+  if (psm_.state() != PowerState::quick_stop_active) set_applied_torque(commanded_permille(), now);
+}
+
+void SimDrive::apply_rpdo(std::size_t k, const Frame& frame, Time now) noexcept {
+  const PdoParameter& p = pdos_.rpdos()[k];
+  std::size_t offset = 0;
+  std::optional<std::uint16_t> controlword;
+  for (std::uint8_t i = 0; i < p.count; ++i) {
+    const can::MappedObject& o = p.objects[i];
+    const std::uint8_t size = bytes_of(o);
+    std::uint32_t raw = 0;
+    for (std::uint8_t b = 0; b < size; ++b) {
+      raw |= static_cast<std::uint32_t>(frame.data[offset + b]) << (8 * b);
+    }
+    offset += size;
+    const ObjectAddress object{o.index, o.sub_index};
+    if (object == cia402::kControlword) {
+      controlword = static_cast<std::uint16_t>(raw);  // last: the values it acts with first
+    } else if (o.index > 0x0007) {                     // not a dummy entry
+      // A value the object refuses is dropped, as a real drive does (there is no one to tell).
+      (void)write_object(object, SdoData::of_raw(raw, size), now);
+    }
+  }
+  if (controlword) apply_controlword(*controlword, now);
 }
 
 // --- SDO ----------------------------------------------------------------------------------
 
 void SimDrive::handle_sdo(const Frame& frame, Time now) noexcept {
-  const can::NodeId n = settings_.node_id;
-  const auto request = can::decode_sdo_request(n, frame);
-  if (request.status() == can::DecodeStatus::wrong_dlc) {
+  if (frame.dlc != 8) {
     ++counters_.sdo_wrong_dlc;
     return;
   }
-  // Past the DLC check the frame has 8 bytes, so the object address is there to echo.
-  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1),
-                             .sub_index = frame.data[3]};
-  if (!request) {
-    if (frame.data[0] != kSdoClientAbort) {  // a client's abort ends a transfer; it has no answer
-      out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
-    }
-    return;
+  const SdoServerRequest request = decode_sdo_server_request(frame);
+  const can::NodeId n = settings_.node_id;
+  switch (request.command) {
+    case SdoServerCommand::abort: upload_ = {}; return;  // a client's abort has no answer
+    case SdoServerCommand::upload_segment: upload_segment(request.toggle, request.object); return;
+    case SdoServerCommand::initiate_upload: upload_ = {}; upload(request.object); return;
+    case SdoServerCommand::initiate_download: upload_ = {}; download(frame, now); return;
+    case SdoServerCommand::download_segment:
+    case SdoServerCommand::unsupported:
+      upload_ = {};
+      out_.push(can::encode_sdo_abort(n, request.object, SdoAbortCode::command_specifier_unknown));
+      return;
   }
+}
+
+void SimDrive::upload(ObjectAddress object) noexcept {
+  const can::NodeId n = settings_.node_id;
   if (const auto injected = injector_.sdo_abort_for(object)) {
     out_.push(can::encode_sdo_abort(n, object, *injected));
     return;
   }
-  if (request->kind == can::SdoRequestKind::read) {
-    if (const auto abort = check_read(object)) {
-      out_.push(can::encode_sdo_abort(n, object, *abort));
-    } else {
-      out_.push(can::encode_sdo_read_response(n, object, read_object(object)));
-    }
+  const Lookup found = find_object(object, has_velocity_unit());
+  if (!found.info) {
+    out_.push(can::encode_sdo_abort(n, object, found.missing));
     return;
   }
-  auto abort = check_write(object, request->data);
-  if (!abort) abort = write_object(object, request->data, now);
+  if (found.info->size_bytes == 0) {  // the device name: segmented unless it fits in 4 bytes
+    const std::string& name = settings_.profile.device_name;
+    if (name.size() <= 4 && !name.empty()) {
+      std::uint32_t raw = 0;
+      for (std::size_t i = 0; i < name.size(); ++i) {
+        raw |= static_cast<std::uint32_t>(static_cast<unsigned char>(name[i])) << (8 * i);
+      }
+      out_.push(encode_sdo_upload_expedited(
+          n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size())), true));
+      return;
+    }
+    upload_ = Upload{};
+    upload_.active = true;
+    upload_.object = object;
+    out_.push(encode_sdo_upload_initiate_segmented(n, object,
+                                                   static_cast<std::uint32_t>(name.size())));
+    return;
+  }
+  out_.push(encode_sdo_upload_expedited(n, object, read_object(object),
+                                        settings_.profile.sdo_size_indicated));
+}
+
+void SimDrive::upload_segment(bool toggle, ObjectAddress object) noexcept {
+  const can::NodeId n = settings_.node_id;
+  if (!upload_.active) {
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
+    return;
+  }
+  if (toggle != upload_.toggle) {
+    out_.push(can::encode_sdo_abort(n, upload_.object, SdoAbortCode::toggle_bit_not_alternated));
+    upload_ = {};
+    return;
+  }
+  const std::string& name = settings_.profile.device_name;
+  const std::size_t n_bytes = std::min<std::size_t>(7, name.size() - upload_.offset);
+  std::array<std::uint8_t, 7> bytes{};
+  std::memcpy(bytes.data(), name.data() + upload_.offset, n_bytes);
+  upload_.offset += n_bytes;
+  const bool last = upload_.offset >= name.size();
+  out_.push(encode_sdo_upload_segment(n, toggle, {bytes.data(), n_bytes}, last));
+  upload_.toggle = !upload_.toggle;
+  if (last) upload_ = {};
+}
+
+void SimDrive::download(const Frame& frame, Time now) noexcept {
+  const can::NodeId n = settings_.node_id;
+  const SdoServerRequest request = decode_sdo_server_request(frame);
+  const ObjectAddress object = request.object;
+  if (const auto injected = injector_.sdo_abort_for(object)) {
+    out_.push(can::encode_sdo_abort(n, object, *injected));
+    return;
+  }
+  const Lookup found = find_object(object, has_velocity_unit());
+  if (!found.info) {
+    out_.push(can::encode_sdo_abort(n, object, found.missing));
+    return;
+  }
+  if (found.info->access == Access::read_only) {
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::write_of_read_only));
+    return;
+  }
+  if (!request.expedited) {  // segmented download: every writable object fits in 4 bytes
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
+    return;
+  }
+  // e = 1, s = 0: the size is not given; the object's type says it (CiA 301).
+  const SdoData data = SdoData::of_raw(
+      request.data, request.size_indicated ? request.size_bytes : found.info->size_bytes);
+  auto abort = check_write(*found.info, data);
+  if (!abort) abort = write_object(object, data, now);
   out_.push(abort ? can::encode_sdo_abort(n, object, *abort)
                   : can::encode_sdo_write_response(n, object));
 }
 
+std::int32_t SimDrive::velocity_actual() const noexcept {
+  const double v = plant_.state().velocity_rad_s;
+  if (velocity_unit_ == 0) return velocity_increments_s(v, settings_.increments_per_revolution);
+  return velocity_in_unit(v, velocity_unit_);
+}
+
 SdoData SimDrive::read_object(ObjectAddress object) const noexcept {
   const JointState& x = plant_.state();
+  const DriveProfile& p = settings_.profile;
+  if (PdoParameters::handles(object.index)) {
+    const std::uint32_t raw = pdos_.read(object);
+    const Lookup found = find_object(object, has_velocity_unit());
+    return SdoData::of_raw(raw, found.info ? found.info->size_bytes : 4);
+  }
   switch (object.index) {
-    case object::kDeviceType: return SdoData::of(kDeviceTypeServoDrive);
+    case object::kDeviceType: return SdoData::of(p.device_type);
     case object::kErrorRegister: return SdoData::of(error_register());
+    case object::kErrorHistory:
+      if (object.sub_index == 0) return SdoData::of(error_history_count_);
+      return SdoData::of(object.sub_index <= error_history_count_
+                             ? error_history_[object.sub_index - 1u]
+                             : std::uint32_t{0});
+    case object::kCommunicationCyclePeriod: return SdoData::of(cycle_period_us_);
+    case object::kConsumerHeartbeat:
+      if (object.sub_index == 0) return SdoData::of(static_cast<std::uint8_t>(kHeartbeatConsumers));
+      return SdoData::of(consumer_entries_[object.sub_index - 1u]);
     case object::kHeartbeatTime: return SdoData::of(heartbeat_ms_);
     case object::kIdentity:
       switch (object.sub_index) {
-        case 0: return SdoData::of(identity::kEntries);
-        case 1: return SdoData::of(identity::kVendorId);
-        case 2: return SdoData::of(identity::kProductCode);
-        case 3: return SdoData::of(identity::kRevision);
+        case 0: return SdoData::of(kIdentityEntries);
+        case 1: return SdoData::of(p.vendor_id);
+        case 2: return SdoData::of(p.product_code);
+        case 3: return SdoData::of(p.revision);
         default: return SdoData::of(std::uint32_t{settings_.node_id.value()});  // serial number
       }
-    case object::kQuickStopOptionCode: return SdoData::of(kQuickStopOptionRampToSwitchOnDisabled);
+    case object::kSyncCounterOverflow: return SdoData::of(sync_counter_overflow_);
+    case object::kAbortConnectionOptionCode: return SdoData::of(abort_connection_option_);
+    case object::kQuickStopOptionCode: return SdoData::of(quick_stop_option_);
     case object::kFaultReactionOptionCode: return SdoData::of(kFaultReactionOptionCoast);
-    case object::kSupportedDriveModes: return SdoData::of(kSupportedDriveModesCst);
+    case object::kMaxTorque: return SdoData::of(max_torque_permille_);
+    case object::kSiUnitVelocity: return SdoData::of(velocity_unit_);
+    case object::kInterpolationTimePeriod:
+      switch (object.sub_index) {
+        case 0: return SdoData::of(std::uint8_t{2});
+        case 1: return SdoData::of(interpolation_value_);
+        default: return SdoData::of(interpolation_exponent_);
+      }
+    case object::kSupportedDriveModes: return SdoData::of(p.supported_drive_modes);
     default: break;
   }
   if (object == cia402::kControlword) return SdoData::of(controlword_);
-  if (object == cia402::kStatusword) return SdoData::of(psm_.statusword());
-  if (object == cia402::kModesOfOperation || object == cia402::kModesOfOperationDisplay) {
-    return SdoData::of(mode_of_operation_);  // only CST is accepted, so the display follows at once
-  }
+  if (object == cia402::kStatusword) return SdoData::of(statusword());
+  if (object == cia402::kModesOfOperation) return SdoData::of(mode_of_operation_);
+  if (object == cia402::kModesOfOperationDisplay) return SdoData::of(mode_display_);
   if (object == cia402::kPositionActual) {
     return SdoData::of(position_increments(x.position_rad, settings_.increments_per_revolution));
   }
-  if (object == cia402::kVelocityActual) {
-    return SdoData::of(
-        velocity_increments_s(x.velocity_rad_s, settings_.increments_per_revolution));
-  }
+  if (object == cia402::kVelocityActual) return SdoData::of(velocity_actual());
   if (object == cia402::kTargetTorque) return SdoData::of(target_torque_permille_);
-  if (object == cia402::kMotorRatedTorque) return SdoData::of(settings_.rated_torque_mnm);
-  return SdoData::of(applied_permille_);  // kTorqueActual: check_read admitted nothing else
+  if (object == cia402::kMotorRatedTorque) return SdoData::of(rated_torque_mnm_);
+  return SdoData::of(applied_permille_);  // kTorqueActual: find_object admitted nothing else
+}
+
+std::optional<SdoAbortCode> SimDrive::write_communication_object(ObjectAddress object,
+                                                                 SdoData data,
+                                                                 Time now) noexcept {
+  const std::uint32_t raw = data.raw();
+  if (PdoParameters::handles(object.index)) {
+    if (nmt_ != NmtState::pre_operational) return SdoAbortCode::cannot_store_device_state;
+    const bool mapping_entry = (object.index & 0x200) != 0 && object.sub_index > 0;
+    if (mapping_entry) {
+      if (const auto refused = injector_.mapping_abort_for(raw)) return refused;
+    }
+    return pdos_.write(object, data, has_velocity_unit());
+  }
+  switch (object.index) {
+    case object::kErrorHistory:
+      if (raw != 0) return SdoAbortCode::invalid_value;  // CiA 301: only 0 (clear) is written
+      error_history_count_ = 0;
+      error_history_ = {};
+      return std::nullopt;
+    case object::kCommunicationCyclePeriod:
+      cycle_period_us_ = raw;
+      cycle_period_written_ = true;
+      return std::nullopt;
+    case object::kConsumerHeartbeat: {
+      const std::size_t i = object.sub_index - 1u;
+      const auto producer = (raw >> 16) & 0xFF;
+      if ((raw & 0xFF000000) != 0 || (static_cast<std::uint16_t>(raw) != 0 && producer == 0)) {
+        return SdoAbortCode::invalid_value;
+      }
+      // CiA 301: two active entries for one producer are refused.
+      for (std::size_t j = 0; j < kHeartbeatConsumers; ++j) {
+        const std::uint32_t other = consumer_entries_[j];
+        if (j != i && static_cast<std::uint16_t>(raw) != 0 &&
+            static_cast<std::uint16_t>(other) != 0 && ((other >> 16) & 0xFF) == producer) {
+          return SdoAbortCode::parameter_incompatibility;
+        }
+      }
+      consumer_entries_[i] = raw;
+      consumers_[i] = {};
+      return std::nullopt;
+    }
+    case object::kHeartbeatTime:
+      heartbeat_ms_ = static_cast<std::uint16_t>(raw);
+      restart_heartbeat(now);
+      return std::nullopt;
+    case object::kSyncCounterOverflow:
+      // CiA 301 (and CANopenNode): changed only while 0x1006 is 0.
+      if (cycle_period_us_ != 0) return SdoAbortCode::cannot_store_device_state;
+      if (raw == 1 || raw > 240) return SdoAbortCode::invalid_value;
+      sync_counter_overflow_ = static_cast<std::uint8_t>(raw);
+      return std::nullopt;
+    default: return SdoAbortCode::unsupported_access;  // unreachable: find_object has no other
+  }
 }
 
 std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData data,
                                                    Time now) noexcept {
   // check_write has matched the size, so as<T>() of the object's type has a value.
+  if (object.index < 0x2000) return write_communication_object(object, data, now);
   switch (object.index) {
-    case object::kHeartbeatTime:
-      heartbeat_ms_ = *data.as<std::uint16_t>();
-      restart_heartbeat(now);
+    case object::kAbortConnectionOptionCode: {
+      const std::int16_t option = *data.as<std::int16_t>();
+      if (option < 0 || option > 3) return SdoAbortCode::invalid_value;
+      abort_connection_option_ = option;
       return std::nullopt;
-    case object::kQuickStopOptionCode:
-      if (*data.as<std::int16_t>() != kQuickStopOptionRampToSwitchOnDisabled) {
+    }
+    case object::kQuickStopOptionCode: {
+      const std::int16_t option = *data.as<std::int16_t>();
+      // 3, 4, 7, 8 are the current / voltage limit ramps, which this drive does not have.
+      if (option != 0 && option != 1 && option != 2 && option != 5 && option != 6) {
         return SdoAbortCode::invalid_value;
       }
+      quick_stop_option_ = option;
+      psm_.set_quick_stop_option(option);
       return std::nullopt;
+    }
     case object::kFaultReactionOptionCode:
       if (*data.as<std::int16_t>() != kFaultReactionOptionCoast) return SdoAbortCode::invalid_value;
+      return std::nullopt;
+    case object::kMaxTorque: max_torque_permille_ = *data.as<std::uint16_t>(); return std::nullopt;
+    case object::kSiUnitVelocity:
+      if (!valid_velocity_unit(data.raw())) return SdoAbortCode::invalid_value;
+      velocity_unit_ = data.raw();
+      return std::nullopt;
+    case object::kInterpolationTimePeriod:
+      if (object.sub_index == 1) {
+        interpolation_value_ = *data.as<std::uint8_t>();
+      } else {
+        interpolation_exponent_ = *data.as<std::int8_t>();
+      }
+      interpolation_written_ = true;
       return std::nullopt;
     default: break;
   }
@@ -350,14 +790,40 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
     return std::nullopt;
   }
   if (object == cia402::kModesOfOperation) {
-    if (*data.as<std::int8_t>() != cia402::kModeCyclicSynchronousTorque) {
+    const std::int8_t mode = *data.as<std::int8_t>();
+    // Modes 1..10 are bits 0..9 of 0x6502; only the supported ones are accepted.
+    if (mode < 1 || mode > 10 ||
+        (settings_.profile.supported_drive_modes & (1u << (mode - 1))) == 0) {
       return SdoAbortCode::invalid_value;
     }
-    mode_of_operation_ = cia402::kModeCyclicSynchronousTorque;
+    write_mode(mode, now);
+    return std::nullopt;
+  }
+  if (object == cia402::kMotorRatedTorque) {  // writable only when the master must write it
+    if (!settings_.profile.rated_torque_written_by_master) return SdoAbortCode::write_of_read_only;
+    if (*data.as<std::uint32_t>() == 0) return SdoAbortCode::invalid_value;
+    rated_torque_mnm_ = *data.as<std::uint32_t>();
     return std::nullopt;
   }
   target_torque_permille_ = *data.as<std::int16_t>();  // kTargetTorque: the last writable object
   return std::nullopt;
+}
+
+void SimDrive::write_mode(std::int8_t mode, Time now) noexcept {
+  const DriveProfile& p = settings_.profile;
+  const bool changed = mode != mode_of_operation_;
+  mode_of_operation_ = mode;
+  if (injector_.mode_never_reached()) {
+    if (p.pending_mode_display == PendingModeDisplay::minus_one) mode_display_ = -1;
+    return;
+  }
+  if (p.mode_switch_delay_s <= 0.0) {
+    mode_display_ = mode;
+    return;
+  }
+  if (!changed && !mode_active_at_) return;  // the mode is already active
+  if (p.pending_mode_display == PendingModeDisplay::minus_one) mode_display_ = -1;
+  mode_active_at_ = now + to_duration(p.mode_switch_delay_s);
 }
 
 // --- power state machine, faults, errors ---------------------------------------------------
@@ -365,7 +831,7 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
 void SimDrive::apply_controlword(std::uint16_t controlword, Time now) noexcept {
   controlword_ = controlword;
   const PowerState before = psm_.state();
-  psm_.on_controlword(controlword, mode_of_operation_ == cia402::kModeCyclicSynchronousTorque,
+  psm_.on_controlword(controlword, mode_display_ == cia402::kModeCyclicSynchronousTorque,
                       !injector_.refuses_fault_reset());
   settle(before, now);
 }
@@ -388,6 +854,26 @@ void SimDrive::settle(PowerState before, Time now) noexcept {
   if (after == before) return;
   if (psm_.in_transition()) transition_since_ = now;
   if (after == PowerState::operation_enabled) watchdog_since_ = now;
+  ramp_active_ = false;
+  if (after == PowerState::quick_stop_active && before == PowerState::operation_enabled) {
+    const std::int16_t option = quick_stop_option_;
+    ramp_deceleration_rad_s2_ = option == 1 || option == 5
+                                    ? settings_.profile.slow_down_deceleration_rad_s2
+                                : option == 2 || option == 6
+                                    ? settings_.profile.quick_stop_deceleration_rad_s2
+                                    : 0.0;
+    if (option == 0) {
+      // Option 0: disable the drive function at once; the motor coasts.
+      psm_.disable_voltage();
+      set_applied_torque(0, now);
+      return;
+    }
+    if (ramp_deceleration_rad_s2_ > 0.0) {
+      ramp_active_ = true;
+      ramp_velocity_rad_s_ = plant_.state().velocity_rad_s;
+      return;  // the torque holds until the ramp's first step at the next SYNC
+    }
+  }
   if (!psm_.operation_enabled()) set_applied_torque(0, now);
   if (before == PowerState::fault && after == PowerState::switch_on_disabled) {
     drive_fault_.reset();
@@ -397,10 +883,19 @@ void SimDrive::settle(PowerState before, Time now) noexcept {
 
 void SimDrive::set_applied_torque(std::int16_t permille, Time now) noexcept {
   applied_permille_ = permille;
-  plant_.set_torque(torque_nm(permille, settings_.rated_torque_mnm), now);
+  plant_.set_torque(torque_nm(permille, rated_torque_mnm_), now);
+}
+
+void SimDrive::record_error(std::uint16_t error_code) noexcept {
+  // 0x1003: newest first, the oldest falls off the end.
+  for (std::size_t i = kErrorHistoryLength - 1; i > 0; --i) error_history_[i] = error_history_[i - 1];
+  error_history_[0] = error_code;
+  error_history_count_ = static_cast<std::uint8_t>(
+      std::min<std::size_t>(error_history_count_ + 1u, kErrorHistoryLength));
 }
 
 void SimDrive::send_emcy(std::uint16_t error_code) noexcept {
+  if (error_code != emcy_code::kErrorReset) record_error(error_code);
   if (nmt_ == NmtState::stopped) return;  // CiA 301: a stopped node sends only NMT error control
   out_.push(can::encode_emcy(settings_.node_id,
                              {.error_code = error_code, .error_register = error_register()}));

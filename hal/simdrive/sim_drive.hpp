@@ -69,9 +69,12 @@
 #include "hal/can/pdo.hpp"
 #include "hal/can/sdo.hpp"
 #include "hal/simdrive/drive_plant.hpp"
+#include "hal/simdrive/drive_profile.hpp"
 #include "hal/simdrive/fault_injector.hpp"
 #include "hal/simdrive/fault_plan.hpp"
 #include "hal/simdrive/frame_buffer.hpp"
+#include "hal/simdrive/object_dictionary.hpp"
+#include "hal/simdrive/pdo_parameters.hpp"
 #include "hal/simdrive/power_state_machine.hpp"
 #include "model/pendulum.hpp"
 
@@ -84,6 +87,7 @@ struct DriveSettings {
   std::uint32_t increments_per_revolution = 1u << 20;  ///< > 0
   PendulumParams plant{};             ///< the load, SI units (default: the paper's nominal arm)
   double initial_position_rad = 0.0;  ///< at rest there at power-on
+  DriveProfile profile{};             ///< friendly by default (drive_profile.hpp)
 };
 
 /// How the drives on one bus keep time (shared by all nodes of a process).
@@ -100,7 +104,7 @@ struct DriveCounters {
   std::uint64_t rpdo_wrong_dlc = 0;
   std::uint64_t sdo_wrong_dlc = 0;
   std::uint64_t nmt_malformed = 0;   ///< wrong DLC, unknown command or node-ID above 127
-  std::uint64_t sync_malformed = 0;  ///< a SYNC with data bytes (no SYNC counter is configured)
+  std::uint64_t sync_malformed = 0;  ///< a SYNC whose length does not match 0x1019
   std::uint64_t foreign = 0;         ///< not an object of this node (another node's, unknown)
 };
 
@@ -127,7 +131,7 @@ class SimDrive {
   /// NmtState::boot_up until power_on().
   can::NmtState nmt_state() const noexcept { return nmt_; }
   PowerState power_state() const noexcept { return psm_.state(); }
-  std::uint16_t statusword() const noexcept { return psm_.statusword(); }
+  std::uint16_t statusword() const noexcept;
   std::uint8_t error_register() const noexcept;
   /// The torque acting on the plant now, ‰ of rated torque.
   std::int16_t applied_torque_permille() const noexcept { return applied_permille_; }
@@ -136,24 +140,66 @@ class SimDrive {
   const DriveCounters& counters() const noexcept { return counters_; }
 
  private:
+  /// The runtime state of one TPDO (its parameters are in pdos_).
+  struct TpdoState {
+    std::optional<can::Frame> last_sent;  // the last frame sent (event-driven: for "changed")
+    Time last_sent_at{};
+    std::uint32_t syncs = 0;  // SYNCs counted towards the transmission type's n
+  };
+  /// One 0x1016 entry's monitoring.
+  struct Consumer {
+    bool active = false;  // a heartbeat has been seen since the entry was set / last timed out
+    Time last_seen{};
+  };
+  /// A segmented upload in progress (0x1008).
+  struct Upload {
+    bool active = false;
+    can::ObjectAddress object{};
+    std::size_t offset = 0;
+    bool toggle = false;
+  };
+
   void initialise(Time now, bool reset_application) noexcept;
+  void reset_communication_objects() noexcept;
+  void reset_application_objects() noexcept;
   void handle_nmt(can::NmtCommand command, Time now) noexcept;
   void enter_nmt_state(can::NmtState state, Time now) noexcept;
   void leave_operational(Time now) noexcept;
   void handle_sync(Time now) noexcept;
-  void send_tpdos(const FaultInjector::SyncDue& malformed) noexcept;
-  void handle_rpdo1(const can::Frame& frame) noexcept;
+  void send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now) noexcept;
+  void send_event_tpdos(Time now) noexcept;
+  can::Frame pack_tpdo(const PdoParameter& pdo) const noexcept;
+  void handle_rpdo(std::size_t k, const can::Frame& frame, Time now) noexcept;
+  void apply_rpdo(std::size_t k, const can::Frame& frame, Time now) noexcept;
+  void handle_heartbeat(std::uint8_t producer, const can::Frame& frame, Time now) noexcept;
+  void check_consumers(Time now) noexcept;
   void handle_sdo(const can::Frame& frame, Time now) noexcept;
+  void upload(can::ObjectAddress object) noexcept;
+  void upload_segment(bool toggle, can::ObjectAddress object) noexcept;
+  void download(const can::Frame& frame, Time now) noexcept;
   can::SdoData read_object(can::ObjectAddress object) const noexcept;
   std::optional<can::SdoAbortCode> write_object(can::ObjectAddress object, can::SdoData data,
                                                 Time now) noexcept;
+  std::optional<can::SdoAbortCode> write_communication_object(can::ObjectAddress object,
+                                                              can::SdoData data,
+                                                              Time now) noexcept;
+  void write_mode(std::int8_t mode, Time now) noexcept;
   void apply_controlword(std::uint16_t controlword, Time now) noexcept;
   void raise_drive_fault(std::uint16_t error_code, Time now) noexcept;
   void apply_injections(const FaultInjector::Due& due, Time now) noexcept;
   /// Bookkeeping after anything that may have moved the state machine from `before`.
   void settle(PowerState before, Time now) noexcept;
+  /// The quick stop's ramp (and the hold of options 5/6) at a SYNC.
+  void brake(Time now) noexcept;
+  /// The torque a SYNC (or an event-driven RPDO) applies: 0x6071 within 0x6072 when operation
+  /// is enabled and the drive follows the command value, else 0.
+  std::int16_t commanded_permille() noexcept;
+  bool follows_command() const noexcept;
+  bool has_velocity_unit() const noexcept { return settings_.profile.velocity_unit != 0; }
+  std::int32_t velocity_actual() const noexcept;
   void set_applied_torque(std::int16_t permille, Time now) noexcept;
   void send_emcy(std::uint16_t error_code) noexcept;
+  void record_error(std::uint16_t error_code) noexcept;
   void restart_heartbeat(Time now) noexcept;
   std::span<const can::Frame> output() noexcept;
 
@@ -163,27 +209,57 @@ class SimDrive {
   FaultInjector injector_;
   DrivePlant plant_;
   PowerStateMachine psm_;
+  PdoParameters pdos_;
   FrameBuffer out_;
   DriveCounters counters_;
 
   can::NmtState nmt_ = can::NmtState::boot_up;
   bool silent_ = false;
 
-  // Objects (0x1017, 0x6040, 0x6060, 0x6071) and the applied torque.
+  // Communication objects (0x1000-0x1FFF but the PDOs'), restored by reset communication.
   std::uint16_t heartbeat_ms_ = 0;
-  std::uint16_t controlword_ = 0;
-  std::int8_t mode_of_operation_ = 0;
-  std::int16_t target_torque_permille_ = 0;
-  std::int16_t applied_permille_ = 0;
-  std::optional<can::Rpdo1> pending_rpdo1_;  // the latest since the last SYNC
+  std::uint32_t cycle_period_us_ = 0;     // 0x1006
+  bool cycle_period_written_ = false;
+  std::uint8_t sync_counter_overflow_ = 0;  // 0x1019
+  std::array<std::uint32_t, kHeartbeatConsumers> consumer_entries_{};  // 0x1016
+  std::array<Consumer, kHeartbeatConsumers> consumers_{};
 
-  // Errors behind 0x1001.
+  // Application objects, restored by reset node.
+  std::uint16_t controlword_ = 0;
+  std::int8_t mode_of_operation_ = 0;  // 0x6060
+  std::int8_t mode_display_ = 0;       // 0x6061
+  std::optional<Time> mode_active_at_;  // when 0x6061 follows a written 0x6060
+  std::int16_t target_torque_permille_ = 0;
+  std::uint16_t max_torque_permille_ = 0;  // 0x6072
+  std::uint32_t rated_torque_mnm_ = 0;     // 0x6076
+  std::int16_t quick_stop_option_ = 0;     // 0x605A
+  std::int16_t abort_connection_option_ = 0;  // 0x6007
+  std::uint32_t velocity_unit_ = 0;        // 0x60A9
+  std::uint8_t interpolation_value_ = 1;   // 0x60C2:01
+  std::int8_t interpolation_exponent_ = -3;  // 0x60C2:02
+  bool interpolation_written_ = false;
+
+  std::int16_t applied_permille_ = 0;
+  bool torque_limited_ = false;  // the last commanded torque was cut to 0x6072
+  std::array<std::optional<can::Frame>, can::kMaxPdos> pending_rpdos_{};  // synchronous RPDOs
+  std::array<TpdoState, can::kMaxPdos> tpdo_states_{};
+
+  // The quick stop's ramp: the velocity the drive brakes along, rad/s.
+  bool ramp_active_ = false;
+  double ramp_velocity_rad_s_ = 0.0;
+  double ramp_deceleration_rad_s2_ = 0.0;
+
+  // Errors behind 0x1001 and 0x1003.
   std::optional<std::uint16_t> drive_fault_;  // EMCY code of the fault present, until reset
   bool sync_lost_ = false;
+  bool heartbeat_lost_ = false;
+  std::array<std::uint32_t, kErrorHistoryLength> error_history_{};  // newest first
+  std::uint8_t error_history_count_ = 0;
 
+  Upload upload_;
   std::optional<Time> next_heartbeat_;
   Time watchdog_since_{};    // operation enabled: last SYNC or the moment it was entered
-  Time transition_since_{};  // a transitional state: when it began
+  Time transition_since_{};  // a transitional state: when it began, or the last SYNC in it
 };
 
 }  // namespace jointd::simdrive
