@@ -84,7 +84,7 @@ struct DriveProfile {
   double slow_down_deceleration_rad_s2 = 0.0;
   double quick_stop_deceleration_rad_s2 = 0.0;
   /// The velocity loop that follows a ramp: torque = gain · (v_ramp − v), within ±0x6072.
-  double brake_gain_nm_s_rad = 20.0;
+  double brake_gain_nm_s_rad = 200.0;
   /// Defaults of 0x1016 subs 1..4 (producer node-ID << 16 | time ms; 0 = off).
   std::array<std::uint32_t, kHeartbeatConsumers> heartbeat_consumers{};
 

@@ -607,10 +607,13 @@ void SimDrive::download(const Frame& frame, Time now) noexcept {
     out_.push(can::encode_sdo_abort(n, object, *injected));
     return;
   }
-  const Lookup found = find_object(object, has_velocity_unit());
+  Lookup found = find_object(object, has_velocity_unit());
   if (!found.info) {
     out_.push(can::encode_sdo_abort(n, object, found.missing));
     return;
+  }
+  if (object == cia402::kMotorRatedTorque && settings_.profile.rated_torque_written_by_master) {
+    found.info->access = Access::read_write;
   }
   if (found.info->access == Access::read_only) {
     out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::write_of_read_only));
@@ -800,7 +803,6 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
     return std::nullopt;
   }
   if (object == cia402::kMotorRatedTorque) {  // writable only when the master must write it
-    if (!settings_.profile.rated_torque_written_by_master) return SdoAbortCode::write_of_read_only;
     if (*data.as<std::uint32_t>() == 0) return SdoAbortCode::invalid_value;
     rated_torque_mnm_ = *data.as<std::uint32_t>();
     return std::nullopt;

@@ -10,4 +10,7 @@ jointd_unit_test(simdrive_tests
     simdrive_config_test.cpp
     drive_bus_test.cpp
     sim_drive_sdo_test.cpp
+    pdo_parameters_test.cpp
+    sim_drive_pdo_test.cpp
+    sim_drive_real_drive_test.cpp
   LIBS jointd_simdrive)

@@ -94,8 +94,12 @@ TEST_F(SimDriveSdo, WritesAreConfirmedAndReadBack) {
 TEST_F(SimDriveSdo, UnknownObjectAborts06020000) {
   EXPECT_THAT(ask({0x40, 0x00, 0x20, 0x00, 0, 0, 0, 0}),
               ElementsAre(frame(0x581, {0x80, 0x00, 0x20, 0x00, 0x00, 0x00, 0x02, 0x06})));
-  EXPECT_THAT(ask({0x2B, 0x72, 0x60, 0x00, 1, 0, 0, 0}),
-              ElementsAre(frame(0x581, {0x80, 0x72, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06})));
+  // 0x607A target position: a CSP object this torque drive does not have.
+  EXPECT_THAT(ask({0x23, 0x7A, 0x60, 0x00, 1, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0x7A, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06})));
+  // 0x60A9 exists only when a velocity unit is configured.
+  EXPECT_THAT(ask({0x40, 0xA9, 0x60, 0x00, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0xA9, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06})));
 }
 
 TEST_F(SimDriveSdo, UnknownSubIndexAborts06090011) {
@@ -146,7 +150,8 @@ TEST_F(SimDriveSdo, InvalidValueAborts06090030) {
   }
   EXPECT_THAT(ask({0x40, 0x60, 0x60, 0x00, 0, 0, 0, 0}),
               ElementsAre(frame(0x581, {0x4F, 0x60, 0x60, 0x00, 0, 0, 0, 0})));
-  EXPECT_THAT(ask({0x2B, 0x5A, 0x60, 0x00, 6, 0, 0, 0}),
+  // 0x605A = 3 (ramp on the current limit): a ramp this drive does not have.
+  EXPECT_THAT(ask({0x2B, 0x5A, 0x60, 0x00, 3, 0, 0, 0}),
               ElementsAre(frame(0x581, {0x80, 0x5A, 0x60, 0x00, 0x30, 0x00, 0x09, 0x06})));
   EXPECT_THAT(ask({0x2B, 0x5E, 0x60, 0x00, 1, 0, 0, 0}),
               ElementsAre(frame(0x581, {0x80, 0x5E, 0x60, 0x00, 0x30, 0x00, 0x09, 0x06})));
@@ -155,23 +160,28 @@ TEST_F(SimDriveSdo, InvalidValueAborts06090030) {
 TEST_F(SimDriveSdo, UnknownCommandSpecifierAborts05040001) {
   EXPECT_THAT(ask({0xE0, 0x41, 0x60, 0x00, 0, 0, 0, 0}),
               ElementsAre(frame(0x581, {0x80, 0x41, 0x60, 0x00, 0x01, 0x00, 0x04, 0x05})));
-  // Expedited without size indication (e = 1, s = 0) is not supported either.
-  EXPECT_THAT(ask({0x22, 0x40, 0x60, 0x00, 6, 0, 0, 0}),
-              ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x01, 0x00, 0x04, 0x05})));
 }
 
-TEST_F(SimDriveSdo, SegmentedAndBlockRequestsAreAborted) {
+TEST_F(SimDriveSdo, AnExpeditedWriteWithoutSizeTakesTheObjectsSize) {
+  // e = 1, s = 0 (0x22): CiA 301 leaves the size to the object's type, here u16.
+  EXPECT_THAT(ask({0x22, 0x40, 0x60, 0x00, 6, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x60, 0x40, 0x60, 0x00, 0, 0, 0, 0})));
+  EXPECT_EQ(drive().statusword(), 0x0231);  // shutdown took effect: ready to switch on
+}
+
+TEST_F(SimDriveSdo, SegmentedDownloadsAndBlockRequestsAreAborted) {
+  // Every writable object fits in 4 bytes, so a segmented download is answered as unknown.
   const std::uint8_t requests[] = {
       0x21,  // segmented download initiate, size indicated
       0x20,  // segmented download initiate, no size
       0x00,  // download segment
-      0x60,  // upload segment
+      0x60,  // upload segment, no upload in progress
       0xC6,  // block download initiate
       0xA4,  // block upload initiate
   };
   for (const std::uint8_t command : requests) {
-    EXPECT_THAT(ask({command, 0x08, 0x10, 0x00, 0x10, 0, 0, 0}),
-                ElementsAre(frame(0x581, {0x80, 0x08, 0x10, 0x00, 0x01, 0x00, 0x04, 0x05})));
+    EXPECT_THAT(ask({command, 0x40, 0x60, 0x00, 0x10, 0, 0, 0}),
+                ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x01, 0x00, 0x04, 0x05})));
   }
 }
 
