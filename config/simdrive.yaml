@@ -4,19 +4,84 @@
 #   jointd-simdrive --config config/simdrive.yaml --interface vcan0
 #
 # Every key is optional; the values below are the defaults, except `faults` (default: none).
-# Unknown keys are rejected. Behaviour in detail: hal/simdrive/sim_drive.hpp.
+# Unknown keys are rejected. Behaviour in detail: hal/simdrive/sim_drive.hpp. A drive as real
+# drives come out of their box: config/simdrive-as-shipped.yaml.
 
 # lockstep: every SYNC advances the plant by exactly period_s, whatever the wall clock, so a run
 #           is deterministic (use this in the vcan guest, whose timers jitter by milliseconds);
 # realtime: every SYNC advances the plant by the time measured since the previous SYNC.
 mode: lockstep
 period_s: 0.001        # the master's SYNC period (s), in (0, 1]
-# No SYNC for this long while operation is enabled: quick stop (torque off) and EMCY 0x8100.
-# Also the longest a transitional state (quick stop active, fault reaction active) lasts without
-# SYNC. In (period_s, 60].
+# No SYNC for this long while operation is enabled: quick stop and EMCY 0x8100 (only with
+# behaviour.sync_watchdog). Also the longest a transitional state (quick stop active, fault
+# reaction active) lasts without SYNC. In (period_s, 60].
 sync_timeout_s: 0.1
 heartbeat_ms: 100      # default of 0x1017 (ms, 0 = no heartbeat), 0..65535
 plant_substeps: 10     # RK4 steps per period, 1..1000
+
+# friendly:   the drive jointd's first tests were written against (docs/design.md's default
+#             mapping on every SYNC, velocity in increments/s, the mode active at once, ...);
+# as_shipped: a drive out of its box (see config/simdrive-as-shipped.yaml for its values).
+# `behaviour` below starts from the profile's values; each key given overrides one.
+profile: friendly
+
+# How the drive behaves where real drives differ (hal/simdrive/drive_profile.hpp). The values
+# below are the friendly profile's; they apply to every node.
+behaviour:
+  # Identity. 0x1000 device type (low 16 bits: the profile, 402; anything else presents a device
+  # that is no drive), 0x1018:01..03, 0x1008 (1..64 characters; > 4 is a segmented upload).
+  device_type: 0x00020192
+  vendor_id: 0x00000000
+  product_code: 0x00000402
+  revision: 0x00010000
+  device_name: jointd-simdrive
+  # true: expedited upload answers 0x43/0x47/0x4B/0x4F; false: 0x42 (size not indicated).
+  sdo_size_indicated: true
+  # 0x60A9 SI unit velocity of 0x606C: 0 = increments/s and no object 0x60A9; else a code
+  # 0xEEB4TT00 (EE power of ten -9..9, B4 revolution, TT 0x47 minute or 0x03 second), e.g.
+  # 0x00B44700 = 1 rpm, 0xFDB44700 = 0.001 rpm.
+  velocity_unit: 0
+  max_torque_permille: 32767            # default of 0x6072 (‰ of 0x6076), 0..65535
+  # true: 0x6076 reads 0 after reset node until the master writes it (it is then read-write).
+  rated_torque_written_by_master: false
+  supported_drive_modes: 0x00000200     # 0x6502; bit 9 (CST) needed; modes 1..10 = bits 0..9
+  # 0x6061 follows a write of 0x6060 this long after it (s, 0..60); meanwhile it reads the
+  # previous mode or -1 (pending_mode_display: previous | minus_one), and enabling operation
+  # is refused (switched on, warning bit 7).
+  mode_switch_delay_s: 0.0
+  pending_mode_display: previous
+  # Statusword bit 12 in CST: never (target torque applied in operation enabled), always (set in
+  # operation enabled), needs_timing (set once 0x1006 and 0x60C2 were written to the SYNC
+  # period; until then target torque is ignored, torque 0).
+  follow_bit: never
+  sync_watchdog: true                   # see sync_timeout_s
+  quick_stop_option: 2                  # default of 0x605A: 0, 1, 2, 5, 6
+  abort_connection_option: 1            # default of 0x6007: 0 none, 1 fault, 2 disable voltage,
+                                        # 3 quick stop (on a 0x1016 heartbeat timeout)
+  # The ramps of quick stop options 1/5 (slow-down) and 2/6 (quick stop), rad/s² of the motor,
+  # ≥ 0; 0 = no ramp (torque off at once, switch on disabled at the next SYNC). A ramp brakes
+  # along v(t) with a velocity loop, torque = brake_gain_nm_s_rad · (v_ramp − v) within 0x6072.
+  slow_down_deceleration_rad_s2: 0.0
+  quick_stop_deceleration_rad_s2: 0.0
+  brake_gain_nm_s_rad: 200.0            # > 0
+  # Defaults of 0x1016:01..04, at most 4: [{node_id: 127, time_ms: 300}, ...]. none: [].
+  heartbeat_consumers: []
+  # EMCY codes sent after every boot-up (reset node, power on), e.g. [0x8110] (CAN overrun):
+  # warnings, never reset; they stay in 0x1001, 0x1003 and statusword bit 7. At most 4.
+  boot_warnings: []
+  # The stored PDOs (what reset communication restores), RPDO1..4 / TPDO1..4 in order; those
+  # not listed are not valid and empty. cob_id 0 = predefined (RPDO k: 0x100·k + 0x100 + n,
+  # TPDO k: 0x100·k + 0x80 + n); transmission_type 0..240 (SYNC) or 254/255 (event);
+  # inhibit_100us and event_timer_ms 0..65535; objects: index << 16 | sub << 8 | bits, the
+  # mappable objects of hal/simdrive/object_dictionary.hpp, at most 64 bits.
+  rpdos:
+    - {cob_id: 0, valid: true, transmission_type: 1, inhibit_100us: 0, event_timer_ms: 0,
+       objects: [0x60400010, 0x60710010]}
+  tpdos:
+    - {cob_id: 0, valid: true, transmission_type: 1, inhibit_100us: 0, event_timer_ms: 0,
+       objects: [0x60410010, 0x60640020, 0x60770010]}
+    - {cob_id: 0, valid: true, transmission_type: 1, inhibit_100us: 0, event_timer_ms: 0,
+       objects: [0x606C0020, 0x60610008]}
 
 nodes:
   - node_id: 1                          # 1..127, distinct
@@ -51,4 +116,9 @@ nodes:
 #                                                     every request for that object is aborted
 #   {kind: refuse_fault_reset}                        fault reset (and reset node) never clear a
 #                                                     fault
+#   {kind: refuse_mapping, index: 0x6077, sub_index: 0, abort_code: 0x06040041}
+#                                                     writing that object as a mapping entry is
+#                                                     aborted (default code 0x06040041)
+#   {kind: mode_never_reached}                        0x6061 never follows 0x6060 (so operation
+#                                                     is never enabled)
 faults: []

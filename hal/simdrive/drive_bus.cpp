@@ -39,9 +39,23 @@ void log_error_frame(const can::ErrorFrame& e) {
 
 std::vector<std::uint16_t> drive_cob_ids(std::span<const SimDrive> drives) {
   std::vector<std::uint16_t> ids{can::kNmtCobId, can::kSyncCobId};
+  const auto add = [&](std::uint16_t id) {
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  };
   for (const SimDrive& d : drives) {
-    ids.push_back(can::rpdo1_cob_id(d.node_id()));
-    ids.push_back(can::sdo_request_cob_id(d.node_id()));
+    add(can::sdo_request_cob_id(d.node_id()));
+    for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
+      const auto function = static_cast<std::uint16_t>(0x200 + 0x100 * k);
+      add(can::node_cob_id(function, d.node_id()));          // predefined connection set
+      add(d.pdo_parameters().rpdos()[k].cob_id());           // the stored one, if another
+    }
+  }
+  // Any node's heartbeat: the master's is the one 0x1016 is written to watch, at run time.
+  for (int id = can::NodeId::kMin; id <= can::NodeId::kMax; ++id) {
+    const auto node = *can::NodeId::from(id);
+    const bool own = std::any_of(drives.begin(), drives.end(),
+                                 [&](const SimDrive& d) { return d.node_id() == node; });
+    if (!own) add(can::heartbeat_cob_id(node));
   }
   return ids;
 }

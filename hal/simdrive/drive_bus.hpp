@@ -19,7 +19,10 @@ namespace jointd::simdrive {
 /// How often the loop looks at `stop` at the latest while nothing else is due.
 inline constexpr std::chrono::milliseconds kStopPollPeriod{50};
 
-/// The COB-IDs the drives listen to: NMT, SYNC, and each node's RPDO1 and SDO requests.
+/// The COB-IDs the drives listen to: NMT, SYNC, each node's SDO requests and its RPDO1..4 on the
+/// predefined COB-IDs and on the stored ones, and the heartbeats of every other node (0x1016).
+/// A master that moves an RPDO to yet another COB-ID at run time is not heard on a real socket
+/// (the kernel's filter is fixed when it opens): at most 512 exact IDs fit in CAN_RAW_FILTER.
 std::vector<std::uint16_t> drive_cob_ids(std::span<const SimDrive> drives);
 
 /// Runs until `stop` becomes true. Throws can::CanError when the socket fails (receive or send

@@ -29,6 +29,7 @@ struct StoredPdo {
   std::uint16_t event_timer_ms = 0;                                 ///< sub 5
   std::uint8_t count = 0;                                           ///< mapping sub 0
   std::array<can::MappedObject, can::kMaxMappedObjects> objects{};  ///< mapping subs 1..8
+  friend bool operator==(const StoredPdo&, const StoredPdo&) = default;
 };
 
 using StoredPdos = std::array<StoredPdo, can::kMaxPdos>;
@@ -92,6 +93,8 @@ struct DriveProfile {
   /// Warnings the drive reports at every boot (after the boot-up message): an EMCY each, in
   /// 0x1001 and 0x1003 and statusword bit 7 from then on; never reset (no EMCY 0x0000).
   std::vector<std::uint16_t> boot_warnings;
+
+  friend bool operator==(const DriveProfile&, const DriveProfile&) = default;
 
   static StoredPdos friendly_rpdos() noexcept;
   static StoredPdos friendly_tpdos() noexcept;

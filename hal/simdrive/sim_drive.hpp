@@ -138,6 +138,8 @@ class SimDrive {
   const JointState& plant_state() const noexcept { return plant_.state(); }
   bool silent() const noexcept { return silent_; }
   const DriveCounters& counters() const noexcept { return counters_; }
+  /// The PDO parameters in force (after construction: the stored ones).
+  const PdoParameters& pdo_parameters() const noexcept { return pdos_; }
 
  private:
   /// The runtime state of one TPDO (its parameters are in pdos_).

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "hal/simdrive/drive_units.hpp"
+#include "hal/simdrive/object_dictionary.hpp"
 
 namespace jointd::simdrive {
 namespace {
@@ -18,8 +21,8 @@ constexpr std::int64_t kMaxIncrementsPerRevolution = std::int64_t{1} << 30;
 constexpr double kMaxTime_s = 1e6;
 
 std::vector<std::string> fault_kinds() {
-  return {"drive_fault",  "go_silent", "malformed_frame",
-          "drop_boot_up", "sdo_abort", "refuse_fault_reset"};
+  return {"drive_fault", "go_silent",          "malformed_frame",  "drop_boot_up",
+          "sdo_abort",   "refuse_fault_reset", "refuse_mapping",   "mode_never_reached"};
 }
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
@@ -69,13 +72,164 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
     abort.code = static_cast<can::SdoAbortCode>(m.integer_or(
         "abort_code", static_cast<std::int64_t>(can::SdoAbortCode::general_error), 1, 0xFFFFFFFF));
     plan.sdo_aborts.push_back(abort);
+  } else if (kind == "refuse_mapping") {
+    FaultPlan::RefusedMapping refused;
+    refused.object.index = static_cast<std::uint16_t>(m.integer("index", 0, 0xFFFF));
+    refused.object.sub_index = static_cast<std::uint8_t>(m.integer_or("sub_index", 0, 0, 0xFF));
+    refused.code = static_cast<can::SdoAbortCode>(m.integer_or(
+        "abort_code", static_cast<std::int64_t>(can::SdoAbortCode::object_not_mappable), 1,
+        0xFFFFFFFF));
+    plan.refused_mappings.push_back(refused);
+  } else if (kind == "mode_never_reached") {
+    plan.mode_never_reached = true;
   } else {
     plan.refuse_fault_reset = true;
   }
   m.finish();
 }
 
-DriveSettings read_node(YamlMap m) {
+std::string hex(std::uint32_t value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08X", value);
+  return text;
+}
+
+/// One PDO of `behaviour.rpdos` / `tpdos`; its entries must be mappable in `direction`.
+StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
+  StoredPdo p;
+  p.cob_id = static_cast<std::uint16_t>(m.integer_or("cob_id", 0, 0, 0x7FF));
+  p.valid = m.boolean_or("valid", true);
+  const auto type = m.integer_or("transmission_type", p.transmission_type, 0, 255);
+  if (type > can::kTransmissionMaxSyncDivider && type < can::kTransmissionEventManufacturer) {
+    m.fail("transmission_type", "transmission type " + std::to_string(type) +
+                                    " is not supported; allowed: 0..240 (SYNC), 254, 255 (event)");
+  }
+  p.transmission_type = static_cast<std::uint8_t>(type);
+  p.inhibit_100us = static_cast<std::uint16_t>(m.integer_or("inhibit_100us", 0, 0, 0xFFFF));
+  p.event_timer_ms = static_cast<std::uint16_t>(m.integer_or("event_timer_ms", 0, 0, 0xFFFF));
+  if (m.has("objects")) {
+    const YamlList objects = m.list("objects");
+    if (objects.size() > can::kMaxMappedObjects) objects.fail("at most 8 mapped objects");
+    std::size_t bits = 0;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const auto entry = can::MappedObject::from_entry(
+          static_cast<std::uint32_t>(objects.integer(i, 0, 0xFFFFFFFF)));
+      if (check_mappable(entry, direction, has_velocity_unit)) {
+        objects.fail("entry " + hex(entry.entry()) + " (index << 16 | sub << 8 | bits) cannot be " +
+                     "mapped into this PDO; allowed: the objects of hal/simdrive/object_dictionary.hpp "
+                     "marked R (RPDO) or T (TPDO), with their width in bits");
+      }
+      bits += entry.bits;
+      p.objects[p.count++] = entry;
+    }
+    if (bits > 64) objects.fail("the mapped objects are " + std::to_string(bits) + " bits; allowed: 64");
+  }
+  if (p.valid && p.count == 0) m.fail("valid", "a valid PDO needs at least one mapped object");
+  m.finish();
+  return p;
+}
+
+StoredPdos read_pdos(YamlMap& m, std::string_view key, PdoDirection direction,
+                     bool has_velocity_unit) {
+  const YamlList list = m.list(key);
+  if (list.size() > can::kMaxPdos) list.fail("at most 4 PDOs");
+  StoredPdos pdos{};
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    pdos[k] = read_pdo(list.map(k), direction, has_velocity_unit);
+  }
+  return pdos;
+}
+
+/// `behaviour`: the profile's values, each key overriding one.
+void read_behaviour(YamlMap m, DriveProfile& p) {
+  const auto u32 = [&](std::string_view key, std::uint32_t fallback) {
+    return static_cast<std::uint32_t>(m.integer_or(key, fallback, 0, 0xFFFFFFFF));
+  };
+  p.device_type = u32("device_type", p.device_type);
+  p.vendor_id = u32("vendor_id", p.vendor_id);
+  p.product_code = u32("product_code", p.product_code);
+  p.revision = u32("revision", p.revision);
+  p.device_name = m.string_or("device_name", p.device_name);
+  if (p.device_name.empty() || p.device_name.size() > 64) {
+    m.fail("device_name", "device_name must be 1..64 characters");
+  }
+  p.sdo_size_indicated = m.boolean_or("sdo_size_indicated", p.sdo_size_indicated);
+  p.velocity_unit = u32("velocity_unit", p.velocity_unit);
+  if (p.velocity_unit != 0 && !valid_velocity_unit(p.velocity_unit)) {
+    m.fail("velocity_unit", "velocity_unit " + hex(p.velocity_unit) +
+                                " is not one this drive reports in; allowed: 0 (increments/s, "
+                                "no 0x60A9) or 0xEEB4TT00 with EE a power of ten -9..9, TT 0x47 "
+                                "(minute) or 0x03 (second), e.g. 0x00B44700 = 1 rpm");
+  }
+  p.max_torque_permille =
+      static_cast<std::uint16_t>(m.integer_or("max_torque_permille", p.max_torque_permille, 0, 0xFFFF));
+  p.rated_torque_written_by_master =
+      m.boolean_or("rated_torque_written_by_master", p.rated_torque_written_by_master);
+  p.supported_drive_modes = u32("supported_drive_modes", p.supported_drive_modes);
+  if ((p.supported_drive_modes & (1u << 9)) == 0) {
+    m.fail("supported_drive_modes", "supported_drive_modes must have bit 9 (CST): this is a "
+                                    "torque drive");
+  }
+  p.mode_switch_delay_s = m.number_or("mode_switch_delay_s", p.mode_switch_delay_s, {0.0, 60.0});
+  p.pending_mode_display =
+      m.choice_or("pending_mode_display", p.pending_mode_display == PendingModeDisplay::previous
+                                              ? "previous" : "minus_one",
+                  {"previous", "minus_one"}) == "previous"
+          ? PendingModeDisplay::previous
+          : PendingModeDisplay::minus_one;
+  const std::vector<std::string> follow{"never", "always", "needs_timing"};
+  const std::string follow_bit =
+      m.choice_or("follow_bit", follow[static_cast<std::size_t>(p.follow_bit)], follow);
+  p.follow_bit = follow_bit == "never"    ? FollowBit::never
+                 : follow_bit == "always" ? FollowBit::always
+                                          : FollowBit::needs_timing;
+  p.sync_watchdog = m.boolean_or("sync_watchdog", p.sync_watchdog);
+  p.quick_stop_option =
+      static_cast<std::int16_t>(m.integer_or("quick_stop_option", p.quick_stop_option, 0, 6));
+  if (p.quick_stop_option == 3 || p.quick_stop_option == 4) {
+    m.fail("quick_stop_option", "quick_stop_option 3 and 4 (current / voltage limit ramps) are not "
+                                "supported; allowed: 0, 1, 2, 5, 6");
+  }
+  p.abort_connection_option = static_cast<std::int16_t>(
+      m.integer_or("abort_connection_option", p.abort_connection_option, 0, 3));
+  p.slow_down_deceleration_rad_s2 = m.number_or(
+      "slow_down_deceleration_rad_s2", p.slow_down_deceleration_rad_s2, {0.0, 1e6});
+  p.quick_stop_deceleration_rad_s2 = m.number_or(
+      "quick_stop_deceleration_rad_s2", p.quick_stop_deceleration_rad_s2, {0.0, 1e6});
+  p.brake_gain_nm_s_rad =
+      m.number_or("brake_gain_nm_s_rad", p.brake_gain_nm_s_rad, {0.0, 1e6, true, false});
+  if (m.has("heartbeat_consumers")) {
+    const YamlList list = m.list("heartbeat_consumers");
+    if (list.size() > kHeartbeatConsumers) list.fail("at most 4 heartbeat consumers");
+    p.heartbeat_consumers = {};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      YamlMap c = list.map(i);
+      const auto node = c.integer("node_id", can::NodeId::kMin, can::NodeId::kMax);
+      const auto time_ms = c.integer("time_ms", 1, 0xFFFF);
+      for (std::size_t j = 0; j < i; ++j) {
+        if (((p.heartbeat_consumers[j] >> 16) & 0xFF) == static_cast<std::uint32_t>(node)) {
+          c.fail("node_id", "node " + std::to_string(node) + " is watched twice; allowed: once");
+        }
+      }
+      c.finish();
+      p.heartbeat_consumers[i] = static_cast<std::uint32_t>(node << 16 | time_ms);
+    }
+  }
+  if (m.has("boot_warnings")) {
+    const YamlList list = m.list("boot_warnings");
+    if (list.size() > 4) list.fail("at most 4 boot warnings");
+    p.boot_warnings.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      p.boot_warnings.push_back(static_cast<std::uint16_t>(list.integer(i, 1, 0xFFFF)));
+    }
+  }
+  const bool has_unit = p.velocity_unit != 0;
+  if (m.has("rpdos")) p.rpdos = read_pdos(m, "rpdos", PdoDirection::receive, has_unit);
+  if (m.has("tpdos")) p.tpdos = read_pdos(m, "tpdos", PdoDirection::transmit, has_unit);
+  m.finish();
+}
+
+DriveSettings read_node(YamlMap m, const DriveProfile& profile) {
   DriveSettings node{.node_id = *can::NodeId::from(static_cast<int>(
                          m.integer_or("node_id", 1, can::NodeId::kMin, can::NodeId::kMax)))};
   node.rated_torque_mnm = static_cast<std::uint32_t>(m.integer_or(
@@ -84,6 +238,7 @@ DriveSettings read_node(YamlMap m) {
       "increments_per_revolution", node.increments_per_revolution, 1, kMaxIncrementsPerRevolution));
   node.initial_position_rad = m.number_or("initial_position_rad", 0.0, kAngleRange);
   if (m.has("plant")) node.plant = read_pendulum(m.map("plant"));
+  node.profile = profile;
   m.finish();
   return node;
 }
@@ -109,12 +264,17 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
   SimDriveConfig config;
   config.timing = read_timing(root);
+  DriveProfile profile = root.choice_or("profile", "friendly", {"friendly", "as_shipped"}) ==
+                                 "friendly"
+                             ? DriveProfile{}
+                             : DriveProfile::as_shipped();
+  if (root.has("behaviour")) read_behaviour(root.map("behaviour"), profile);
   if (root.has("nodes")) {
     YamlList nodes = root.list("nodes");
     if (nodes.size() == 0) nodes.fail("at least one node is needed");
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       YamlMap node = nodes.map(i);
-      const DriveSettings settings = read_node(node);
+      const DriveSettings settings = read_node(node, profile);
       const bool duplicate =
           std::any_of(config.nodes.begin(), config.nodes.end(),
                       [&](const DriveSettings& s) { return s.node_id == settings.node_id; });
@@ -126,7 +286,7 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
       config.nodes.push_back(settings);
     }
   } else {
-    config.nodes.push_back(DriveSettings{.node_id = *can::NodeId::from(1)});
+    config.nodes.push_back(DriveSettings{.node_id = *can::NodeId::from(1), .profile = profile});
   }
   config.faults.resize(config.nodes.size());
   if (root.has("faults")) {

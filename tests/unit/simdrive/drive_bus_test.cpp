@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -139,13 +140,21 @@ TEST_F(DriveBus, ASocketFailureEndsTheLoopWithACanError) {
   }
 }
 
-TEST(DriveCobIds, NmtSyncAndEachNodesRpdo1AndSdoRequest) {
+TEST(DriveCobIds, NmtSyncEachNodesSdoRequestAndRpdosAndTheOtherNodesHeartbeats) {
   std::vector<SimDrive> drives;
   for (const int id : {1, 7}) {
-    drives.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, DriveTiming{},
-                        FaultPlan{});
+    DriveSettings settings{.node_id = *can::NodeId::from(id)};
+    if (id == 7) settings.profile.rpdos[1].cob_id = 0x1F0;  // RPDO2 stored on another COB-ID
+    drives.emplace_back(settings, DriveTiming{}, FaultPlan{});
   }
-  EXPECT_THAT(drive_cob_ids(drives), ElementsAre(0x000, 0x080, 0x201, 0x601, 0x207, 0x607));
+  const std::vector<std::uint16_t> ids = drive_cob_ids(drives);
+  ASSERT_EQ(ids.size(), 2u + 5u + 6u + 125u);
+  EXPECT_THAT(std::vector<std::uint16_t>(ids.begin(), ids.begin() + 14),
+              ElementsAre(0x000, 0x080, 0x601, 0x201, 0x301, 0x401, 0x501, 0x607, 0x207, 0x307,
+                          0x1F0, 0x407, 0x507, 0x702));
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x701), 0);
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x707), 0);
+  EXPECT_EQ(ids.back(), 0x77F);
 }
 
 }  // namespace

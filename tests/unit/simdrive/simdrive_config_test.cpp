@@ -167,6 +167,75 @@ TEST(SimDriveConfig, RejectsWithFileLineKeyAndWhatIsAllowed) {
       HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
 }
 
+TEST(SimDriveConfig, TheShippedFileSpellsTheFriendlyProfile) {
+  const SimDriveConfig c = load_simdrive_config("config/simdrive.yaml");
+  EXPECT_TRUE(c.nodes[0].profile == DriveProfile{});
+}
+
+TEST(SimDriveConfig, TheAsShippedFileSpellsTheAsShippedProfile) {
+  const SimDriveConfig c = load_simdrive_config("config/simdrive-as-shipped.yaml");
+  ASSERT_EQ(c.nodes.size(), 1u);
+  EXPECT_TRUE(c.nodes[0].profile == DriveProfile::as_shipped());
+  // And the profile alone gives the same.
+  const TempYaml bare("profile: as_shipped\n");
+  EXPECT_TRUE(load_simdrive_config(bare.path()).nodes[0].profile == DriveProfile::as_shipped());
+}
+
+TEST(SimDriveConfig, BehaviourKeysOverrideTheProfileForEveryNode) {
+  const TempYaml file(
+      "profile: as_shipped\n"
+      "behaviour:\n"
+      "  sync_watchdog: true\n"
+      "  velocity_unit: 0x00B44700\n"
+      "  heartbeat_consumers: [{node_id: 127, time_ms: 300}]\n"
+      "  tpdos: [{transmission_type: 2, objects: [0x60410010]}]\n"
+      "nodes: [{node_id: 3}, {node_id: 4}]\n"
+      "faults: [{kind: refuse_mapping, node_id: 3, index: 0x6077}, "
+      "{kind: mode_never_reached, node_id: 4}]\n");
+  const SimDriveConfig c = load_simdrive_config(file.path());
+  for (const DriveSettings& node : c.nodes) {
+    EXPECT_TRUE(node.profile.sync_watchdog);
+    EXPECT_EQ(node.profile.velocity_unit, 0x00B44700u);
+    EXPECT_EQ(node.profile.heartbeat_consumers[0], 0x007F012Cu);
+    EXPECT_EQ(node.profile.tpdos[0].transmission_type, 2);
+    EXPECT_EQ(node.profile.tpdos[0].count, 1);
+    EXPECT_FALSE(node.profile.tpdos[1].valid);
+    EXPECT_EQ(node.profile.boot_warnings, std::vector<std::uint16_t>{0x8110});  // from the profile
+  }
+  ASSERT_EQ(c.faults[0].refused_mappings.size(), 1u);
+  EXPECT_EQ(c.faults[0].refused_mappings[0].object, (can::ObjectAddress{0x6077, 0}));
+  EXPECT_EQ(c.faults[0].refused_mappings[0].code, can::SdoAbortCode::object_not_mappable);
+  EXPECT_TRUE(c.faults[1].mode_never_reached);
+  EXPECT_FALSE(c.faults[0].mode_never_reached);
+}
+
+TEST(SimDriveConfig, RejectsBehaviourItCannotBe) {
+  EXPECT_THAT(error_of("profile: real\n"), HasSubstr("profile: value 'real' is not allowed"));
+  EXPECT_THAT(error_of("behaviour: {velocity_unit: 0x00B54700}\n"),
+              HasSubstr("behaviour.velocity_unit: velocity_unit 0x00B54700 is not one this drive"));
+  EXPECT_THAT(error_of("behaviour: {quick_stop_option: 3}\n"),
+              HasSubstr("behaviour.quick_stop_option: quick_stop_option 3 and 4"));
+  EXPECT_THAT(error_of("behaviour: {supported_drive_modes: 0x80}\n"),
+              HasSubstr("must have bit 9 (CST)"));
+  EXPECT_THAT(error_of("behaviour: {follow_bit: sometimes}\n"),
+              HasSubstr("behaviour.follow_bit: value 'sometimes' is not allowed"));
+  EXPECT_THAT(error_of("behaviour: {tpdos: [{objects: [0x60400010]}]}\n"),
+              HasSubstr("entry 0x60400010 (index << 16 | sub << 8 | bits) cannot be mapped"));
+  EXPECT_THAT(error_of("behaviour: {rpdos: [{objects: [0x60410010]}]}\n"),
+              HasSubstr("cannot be mapped"));
+  EXPECT_THAT(error_of("behaviour: {tpdos: [{objects: [0x60640020, 0x60640020, 0x60410010]}]}\n"),
+              HasSubstr("the mapped objects are 80 bits; allowed: 64"));
+  EXPECT_THAT(error_of("behaviour: {tpdos: [{transmission_type: 250, objects: [0x60410010]}]}\n"),
+              HasSubstr("transmission type 250 is not supported"));
+  EXPECT_THAT(error_of("behaviour: {tpdos: [{objects: []}]}\n"),
+              HasSubstr("a valid PDO needs at least one mapped object"));
+  EXPECT_THAT(error_of("behaviour: {heartbeat_consumers: [{node_id: 5, time_ms: 10}, "
+                       "{node_id: 5, time_ms: 20}]}\n"),
+              HasSubstr("node 5 is watched twice"));
+  EXPECT_THAT(error_of("behaviour: {boot_warning: [0x8110]}\n"),
+              HasSubstr("behaviour.boot_warning: unknown key 'boot_warning'"));
+}
+
 TEST(SimDriveConfig, InjectTakesTheKeysOfAFaultsEntry) {
   SimDriveConfig c = load_simdrive_config("config/simdrive.yaml");
   add_injected_fault(c, "{kind: drive_fault, at_s: 2.5, error_code: 0x4310}");
