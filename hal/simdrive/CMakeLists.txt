@@ -5,7 +5,6 @@ add_library(jointd_simdrive
   power_state_machine.cpp
   object_dictionary.cpp
   pdo_parameters.cpp
-  sdo_server.cpp
   drive_profile.cpp
   drive_plant.cpp
   fault_injector.cpp

@@ -12,7 +12,6 @@
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/emergency_codes.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
-#include "hal/simdrive/sdo_server.hpp"
 
 namespace jointd::simdrive {
 namespace {
@@ -26,6 +25,9 @@ using can::SdoData;
 namespace cia402 = can::cia402;
 
 constexpr std::uint16_t kHeartbeatFunction = 0x700;
+// Initiate download: ccs 1, n (bits 3..2) free, e = 1, s = 0.
+constexpr std::uint8_t kInitiateDownloadMask = 0xE3;
+constexpr std::uint8_t kExpeditedNoSize = 0x22;
 constexpr std::uint8_t kBootUpState = 0x00;
 
 std::uint8_t bytes_of(const can::MappedObject& o) noexcept { return static_cast<std::uint8_t>(o.bits / 8); }
@@ -198,6 +200,7 @@ void SimDrive::reset_communication_objects() noexcept {
   tpdo_states_ = {};
   pending_rpdos_ = {};
   upload_ = {};
+  download_ = {};
 }
 
 void SimDrive::reset_application_objects() noexcept {
@@ -529,52 +532,82 @@ void SimDrive::handle_sdo(const Frame& frame, Time now) noexcept {
     ++counters_.sdo_wrong_dlc;
     return;
   }
-  const SdoServerRequest request = decode_sdo_server_request(frame);
   const can::NodeId n = settings_.node_id;
-  switch (request.command) {
-    case SdoServerCommand::abort: upload_ = {}; return;  // a client's abort has no answer
-    case SdoServerCommand::upload_segment: upload_segment(request.toggle, request.object); return;
-    case SdoServerCommand::initiate_upload: upload_ = {}; upload(request.object); return;
-    case SdoServerCommand::initiate_download: upload_ = {}; download(frame, now); return;
-    case SdoServerCommand::download_segment:
-    case SdoServerCommand::unsupported:
-      upload_ = {};
-      out_.push(can::encode_sdo_abort(n, request.object, SdoAbortCode::command_specifier_unknown));
-      return;
+  // Past the DLC check the frame has 8 bytes, so the object address is there to echo.
+  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1),
+                             .sub_index = frame.data[3]};
+  // Only a transfer's own next segment continues it; anything else ends it.
+  const Upload upload = std::exchange(upload_, Upload{});
+  const Download download = std::exchange(download_, Download{});
+
+  if (const auto request = can::decode_sdo_request(n, frame)) {
+    if (request->kind == can::SdoRequestKind::read) {
+      start_upload(object);
+    } else {
+      write_by_sdo(object, request->data, now);
+    }
+  } else if ((frame.data[0] & kInitiateDownloadMask) == kExpeditedNoSize) {
+    // e = 1, s = 0: the size is not given; the object's type says it (CiA 301).
+    const Lookup found = find_object(object, has_velocity_unit());
+    const std::uint8_t size = found.info && found.info->size_bytes > 0 ? found.info->size_bytes : 4;
+    write_by_sdo(object, SdoData::of_raw(can::load_le<std::uint32_t>(frame.data, 4), size), now);
+  } else if (const auto segment_request = can::decode_sdo_upload_segment_request(n, frame)) {
+    upload_ = upload;
+    upload_segment(segment_request->toggle, object);
+  } else if (can::decode_sdo_client_abort(n, frame)) {
+    // A client's abort ends the transfer; it has no answer.
+  } else if (const auto initiate = can::decode_sdo_download_initiate_segmented(n, frame)) {
+    start_download(initiate->object, initiate->size_bytes);
+  } else if (const auto segment = can::decode_sdo_download_segment(n, frame)) {
+    download_ = download;
+    download_segment(*segment, object, now);
+  } else {
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
   }
 }
 
-void SimDrive::upload(ObjectAddress object) noexcept {
+std::optional<ObjectInfo> SimDrive::sdo_object(ObjectAddress object) noexcept {
   const can::NodeId n = settings_.node_id;
   if (const auto injected = injector_.sdo_abort_for(object)) {
     out_.push(can::encode_sdo_abort(n, object, *injected));
-    return;
+    return std::nullopt;
   }
-  const Lookup found = find_object(object, has_velocity_unit());
+  Lookup found = find_object(object, has_velocity_unit());
   if (!found.info) {
     out_.push(can::encode_sdo_abort(n, object, found.missing));
-    return;
+    return std::nullopt;
   }
-  if (found.info->size_bytes == 0) {  // the device name: segmented unless it fits in 4 bytes
+  if (object == cia402::kMotorRatedTorque && settings_.profile.rated_torque_written_by_master) {
+    found.info->access = Access::read_write;
+  }
+  return found.info;
+}
+
+void SimDrive::start_upload(ObjectAddress object) noexcept {
+  const can::NodeId n = settings_.node_id;
+  const auto info = sdo_object(object);
+  if (!info) return;
+  if (info->size_bytes == 0) {  // the device name: segmented unless it fits in 4 bytes
     const std::string& name = settings_.profile.device_name;
-    if (name.size() <= 4 && !name.empty()) {
+    if (name.size() <= 4) {
       std::uint32_t raw = 0;
       for (std::size_t i = 0; i < name.size(); ++i) {
         raw |= static_cast<std::uint32_t>(static_cast<unsigned char>(name[i])) << (8 * i);
       }
-      out_.push(encode_sdo_upload_expedited(
-          n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size())), true));
+      out_.push(can::encode_sdo_read_response(
+          n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size()))));
       return;
     }
-    upload_ = Upload{};
     upload_.active = true;
     upload_.object = object;
-    out_.push(encode_sdo_upload_initiate_segmented(n, object,
-                                                   static_cast<std::uint32_t>(name.size())));
+    out_.push(can::encode_sdo_upload_initiate_segmented(n, object,
+                                                        static_cast<std::uint32_t>(name.size())));
     return;
   }
-  out_.push(encode_sdo_upload_expedited(n, object, read_object(object),
-                                        settings_.profile.sdo_size_indicated));
+  const SdoData value = read_object(object);
+  out_.push(settings_.profile.sdo_size_indicated
+                ? can::encode_sdo_read_response(n, object, value)
+                : can::encode_sdo_read_response_unsized(n, object, value));
 }
 
 void SimDrive::upload_segment(bool toggle, ObjectAddress object) noexcept {
@@ -589,44 +622,81 @@ void SimDrive::upload_segment(bool toggle, ObjectAddress object) noexcept {
     return;
   }
   const std::string& name = settings_.profile.device_name;
-  const std::size_t n_bytes = std::min<std::size_t>(7, name.size() - upload_.offset);
-  std::array<std::uint8_t, 7> bytes{};
-  std::memcpy(bytes.data(), name.data() + upload_.offset, n_bytes);
-  upload_.offset += n_bytes;
+  const std::size_t count = std::min(can::kSdoSegmentMaxBytes, name.size() - upload_.offset);
+  std::array<std::uint8_t, can::kSdoSegmentMaxBytes> bytes{};
+  std::memcpy(bytes.data(), name.data() + upload_.offset, count);
+  upload_.offset += count;
   const bool last = upload_.offset >= name.size();
-  out_.push(encode_sdo_upload_segment(n, toggle, {bytes.data(), n_bytes}, last));
+  out_.push(can::encode_sdo_upload_segment(n, toggle, {bytes.data(), count}, last));
   upload_.toggle = !upload_.toggle;
   if (last) upload_ = {};
 }
 
-void SimDrive::download(const Frame& frame, Time now) noexcept {
+void SimDrive::start_download(ObjectAddress object, std::optional<std::uint32_t> size_bytes) noexcept {
   const can::NodeId n = settings_.node_id;
-  const SdoServerRequest request = decode_sdo_server_request(frame);
-  const ObjectAddress object = request.object;
-  if (const auto injected = injector_.sdo_abort_for(object)) {
-    out_.push(can::encode_sdo_abort(n, object, *injected));
-    return;
-  }
-  Lookup found = find_object(object, has_velocity_unit());
-  if (!found.info) {
-    out_.push(can::encode_sdo_abort(n, object, found.missing));
-    return;
-  }
-  if (object == cia402::kMotorRatedTorque && settings_.profile.rated_torque_written_by_master) {
-    found.info->access = Access::read_write;
-  }
-  if (found.info->access == Access::read_only) {
+  const auto info = sdo_object(object);
+  if (!info) return;
+  if (info->access == Access::read_only) {
     out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::write_of_read_only));
     return;
   }
-  if (!request.expedited) {  // segmented download: every writable object fits in 4 bytes
-    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::command_specifier_unknown));
+  // Every writable object fits in 4 bytes: a longer announced size cannot be right.
+  if (size_bytes && *size_bytes != info->size_bytes) {
+    out_.push(can::encode_sdo_abort(n, object,
+                                    *size_bytes > info->size_bytes ? SdoAbortCode::length_too_high
+                                                                   : SdoAbortCode::length_too_low));
     return;
   }
-  // e = 1, s = 0: the size is not given; the object's type says it (CiA 301).
-  const SdoData data = SdoData::of_raw(
-      request.data, request.size_indicated ? request.size_bytes : found.info->size_bytes);
-  auto abort = check_write(*found.info, data);
+  download_.active = true;
+  download_.object = object;
+  out_.push(can::encode_sdo_write_response(n, object));
+}
+
+void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress unexpected,
+                                Time now) noexcept {
+  const can::NodeId n = settings_.node_id;
+  if (!download_.active) {
+    out_.push(can::encode_sdo_abort(n, unexpected, SdoAbortCode::command_specifier_unknown));
+    return;
+  }
+  const ObjectAddress object = download_.object;
+  if (segment.toggle != download_.toggle) {
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::toggle_bit_not_alternated));
+    download_ = {};
+    return;
+  }
+  if (download_.size_bytes + segment.size_bytes > download_.bytes.size()) {
+    out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::length_too_high));
+    download_ = {};
+    return;
+  }
+  std::memcpy(download_.bytes.data() + download_.size_bytes, segment.bytes.data(),
+              segment.size_bytes);
+  download_.size_bytes = static_cast<std::uint8_t>(download_.size_bytes + segment.size_bytes);
+  download_.toggle = !download_.toggle;
+  if (!segment.last) {
+    out_.push(can::encode_sdo_download_segment_response(n, segment.toggle));
+    return;
+  }
+  const Download done = std::exchange(download_, Download{});
+  std::uint32_t raw = 0;
+  for (std::uint8_t i = 0; i < done.size_bytes; ++i) raw |= std::uint32_t{done.bytes[i]} << (8 * i);
+  // The last segment is answered with the write's outcome: its response, or the abort.
+  std::optional<SdoAbortCode> abort = SdoAbortCode::length_too_low;
+  if (done.size_bytes > 0) {
+    const SdoData data = SdoData::of_raw(raw, done.size_bytes);
+    abort = check_write(*find_object(object, has_velocity_unit()).info, data);
+    if (!abort) abort = write_object(object, data, now);
+  }
+  out_.push(abort ? can::encode_sdo_abort(n, object, *abort)
+                  : can::encode_sdo_download_segment_response(n, segment.toggle));
+}
+
+void SimDrive::write_by_sdo(ObjectAddress object, SdoData data, Time now) noexcept {
+  const can::NodeId n = settings_.node_id;
+  const auto info = sdo_object(object);
+  if (!info) return;
+  auto abort = check_write(*info, data);
   if (!abort) abort = write_object(object, data, now);
   out_.push(abort ? can::encode_sdo_abort(n, object, *abort)
                   : can::encode_sdo_write_response(n, object));

@@ -160,6 +160,14 @@ class SimDrive {
     std::size_t offset = 0;
     bool toggle = false;
   };
+  /// A segmented download in progress (of an object of at most 4 bytes).
+  struct Download {
+    bool active = false;
+    can::ObjectAddress object{};
+    std::array<std::uint8_t, 4> bytes{};
+    std::uint8_t size_bytes = 0;
+    bool toggle = false;
+  };
 
   void initialise(Time now, bool reset_application) noexcept;
   void reset_communication_objects() noexcept;
@@ -176,9 +184,15 @@ class SimDrive {
   void handle_heartbeat(std::uint8_t producer, const can::Frame& frame, Time now) noexcept;
   void check_consumers(Time now) noexcept;
   void handle_sdo(const can::Frame& frame, Time now) noexcept;
-  void upload(can::ObjectAddress object) noexcept;
+  /// The object an SDO request may access, or nullopt with the abort sent (injected, unknown).
+  std::optional<ObjectInfo> sdo_object(can::ObjectAddress object) noexcept;
+  void start_upload(can::ObjectAddress object) noexcept;
   void upload_segment(bool toggle, can::ObjectAddress object) noexcept;
-  void download(const can::Frame& frame, Time now) noexcept;
+  void start_download(can::ObjectAddress object, std::optional<std::uint32_t> size_bytes) noexcept;
+  /// `unexpected`: the bytes 1..3 to echo in the abort when no download is in progress.
+  void download_segment(const can::SdoSegment& segment, can::ObjectAddress unexpected,
+                        Time now) noexcept;
+  void write_by_sdo(can::ObjectAddress object, can::SdoData data, Time now) noexcept;
   can::SdoData read_object(can::ObjectAddress object) const noexcept;
   std::optional<can::SdoAbortCode> write_object(can::ObjectAddress object, can::SdoData data,
                                                 Time now) noexcept;
@@ -259,6 +273,7 @@ class SimDrive {
   std::uint8_t error_history_count_ = 0;
 
   Upload upload_;
+  Download download_;
   std::optional<Time> next_heartbeat_;
   Time watchdog_since_{};    // operation enabled: last SYNC or the moment it was entered
   Time transition_since_{};  // a transitional state: when it began, or the last SYNC in it

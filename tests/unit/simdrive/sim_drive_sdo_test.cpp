@@ -169,12 +169,9 @@ TEST_F(SimDriveSdo, AnExpeditedWriteWithoutSizeTakesTheObjectsSize) {
   EXPECT_EQ(drive().statusword(), 0x0231);  // shutdown took effect: ready to switch on
 }
 
-TEST_F(SimDriveSdo, SegmentedDownloadsAndBlockRequestsAreAborted) {
-  // Every writable object fits in 4 bytes, so a segmented download is answered as unknown.
+TEST_F(SimDriveSdo, SegmentsOutsideATransferAndBlockRequestsAreAborted) {
   const std::uint8_t requests[] = {
-      0x21,  // segmented download initiate, size indicated
-      0x20,  // segmented download initiate, no size
-      0x00,  // download segment
+      0x00,  // download segment, no download in progress
       0x60,  // upload segment, no upload in progress
       0xC6,  // block download initiate
       0xA4,  // block upload initiate
@@ -183,6 +180,35 @@ TEST_F(SimDriveSdo, SegmentedDownloadsAndBlockRequestsAreAborted) {
     EXPECT_THAT(ask({command, 0x40, 0x60, 0x00, 0x10, 0, 0, 0}),
                 ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x01, 0x00, 0x04, 0x05})));
   }
+}
+
+TEST_F(SimDriveSdo, ASegmentedDownloadWritesTheObject) {
+  // 0x6040 = 0x0006 in one segment (t = 0, n = 5, c = 1), size indicated.
+  EXPECT_THAT(ask({0x21, 0x40, 0x60, 0x00, 2, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x60, 0x40, 0x60, 0x00, 0, 0, 0, 0})));
+  EXPECT_THAT(ask({0x0B, 0x06, 0x00, 0, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x20, 0, 0, 0, 0, 0, 0, 0})));
+  EXPECT_EQ(drive().statusword(), 0x0231);
+  // Without a size, in two segments of one byte (t = 0 then 1): 0x0007.
+  ask({0x20, 0x40, 0x60, 0x00, 0, 0, 0, 0});
+  EXPECT_THAT(ask({0x0C, 0x07, 0, 0, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x20, 0, 0, 0, 0, 0, 0, 0})));
+  EXPECT_THAT(ask({0x1D, 0x00, 0, 0, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0})));
+  EXPECT_EQ(drive().statusword(), 0x0233);
+  // A size that is not the object's, a toggle out of step, too many bytes in the end.
+  EXPECT_THAT(ask({0x21, 0x40, 0x60, 0x00, 16, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x12, 0x00, 0x07, 0x06})));
+  ask({0x20, 0x40, 0x60, 0x00, 0, 0, 0, 0});
+  EXPECT_THAT(ask({0x1B, 0x06, 0x00, 0, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x00, 0x00, 0x03, 0x05})));
+  ask({0x20, 0x40, 0x60, 0x00, 0, 0, 0, 0});
+  EXPECT_THAT(ask({0x09, 0x06, 0x00, 0x00, 0, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0x40, 0x60, 0x00, 0x12, 0x00, 0x07, 0x06})));
+  // A read-only object is refused at the start.
+  EXPECT_THAT(ask({0x21, 0x41, 0x60, 0x00, 2, 0, 0, 0}),
+              ElementsAre(frame(0x581, {0x80, 0x41, 0x60, 0x00, 0x02, 0x00, 0x01, 0x06})));
+  EXPECT_EQ(drive().statusword(), 0x0233);
 }
 
 TEST_F(SimDriveSdo, AClientAbortIsNotAnswered) {
