@@ -8,53 +8,93 @@
 // allocation-free and real-time safe. One thread uses an instance at a time. The frames a call
 // returns stay valid until the next call on the same instance.
 //
-// What it does (CiA 301 / CiA 402 as in DESIGN.md; the choices CiA leaves open are marked *):
+// What it does (CiA 301 / CiA 402 as in docs/design.md; the choices CiA leaves open are marked
+// *). Where real drives differ, DriveSettings::profile says which way this one goes
+// (drive_profile.hpp; "friendly" by default, "as shipped" in config/simdrive-as-shipped.yaml).
 //
 // NMT   power_on() and reset node / reset communication run the initialisation: boot-up
-//       (0x700+n, [0x00]) then pre-operational. Reset communication resets the communication
-//       objects (0x1017); reset node also the application: power state machine, 0x6040, 0x6060
-//       (0: no mode), 0x6071 and the errors. The pendulum is physics and keeps its state; position
-//       actual is absolute (*). Start → operational, stop → stopped, enter pre-operational.
-//       Node-ID 0 addresses every node. PDOs only in operational; SDO and EMCY in
-//       pre-operational and operational; in stopped only NMT and heartbeat (SYNC is ignored).
-//       Leaving operational while operation is enabled is a quick stop (*): without RPDOs the
-//       master could no longer change the torque.
+//       (0x700+n, [0x00]) then pre-operational. Reset communication restores the communication
+//       objects 0x1000-0x1FFF to their stored (configured) values: 0x1006, 0x1016, 0x1017, 0x1019
+//       and the PDO parameters 0x1400-0x1BFF (0x1003, the error history, is kept). Reset node
+//       also restores the application: power state machine, 0x6040, 0x6060/0x6061 (0: no mode),
+//       0x6071, 0x6072, 0x6076, 0x605A, 0x6007, 0x60A9, 0x60C2 and the errors, and sends the
+//       profile's boot warnings (an EMCY each after the boot-up message). The pendulum is
+//       physics and keeps its state; position actual is absolute (*). Start → operational,
+//       stop → stopped, enter pre-operational. Node-ID 0 addresses every node. PDOs only in
+//       operational; SDO and EMCY in pre-operational and operational; in stopped only NMT,
+//       heartbeat and its consumer (SYNC is ignored). Leaving operational while operation is
+//       enabled is a quick stop (*): without RPDOs the master could no longer change the torque.
 // Heartbeat  every 0x1017 ms (0: off) with the NMT state, and at once on every NMT state
 //       change (*, as CANopenNode does), in pre-operational, operational and stopped.
-// SDO   expedited server for the objects of object_dictionary.hpp. Requests whose DLC is not 8
-//       are not answered and are counted (*: CiA 301 SDO frames are 8 bytes and a short one need
-//       not carry an object address to name in an abort; CANopenNode drops them too); the master
-//       sees its SDO time out. Segmented and block requests and unknown command specifiers are
-//       answered with abort 0x05040001; a client's abort (0x80) is not answered.
-// Power state machine  see power_state_machine.hpp (statusword values, quick stop option 2,
-//       enabling refused unless 0x6060 = 10). Torque acts only in operation enabled: the applied
-//       torque is 0x6071 as latched at the last SYNC while operation is enabled, and drops to zero
-//       at once whenever the drive leaves operation enabled. Entering operation enabled by SDO
-//       applies 0x6071 from the next SYNC on.
-// Transitional states (quick stop active, fault reaction active) are reported in the samples of
-//       exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or sync_timeout_s
-//       after they began when no SYNC comes.
+// Heartbeat consumer  0x1016:01..04 (producer node-ID << 16 | ms). An entry watches from the
+//       producer's first heartbeat (a boot-up restarts that); no heartbeat for its time → EMCY
+//       0x8130 (error register 0x11) and 0x6007's reaction: 0 none, 1 fault (EMCY 0x8130 is the
+//       fault's), 2 disable voltage, 3 quick stop. The next heartbeat clears the error (EMCY
+//       0x0000, unless it became a fault). Two entries for one producer: abort 0x06040043.
+// SDO   server for the objects of object_dictionary.hpp, with hal/can/sdo.hpp's codec:
+//       expedited up- and downloads (a download without size, 0x22, takes the object's size;
+//       upload answers indicate the size unless profile.sdo_size_indicated is false: 0x42),
+//       the segmented upload of 0x1008 (toggle checked: 0x05030000), segmented downloads of the
+//       (≤ 4-byte) writable objects. Requests whose DLC is not 8 are not answered and are
+//       counted (*: CANopenNode drops them too); the master sees its SDO time out. Block
+//       transfers, unknown command specifiers and segments outside a transfer are answered with
+//       abort 0x05040001; a client's abort (0x80) ends a transfer and is not answered.
+// PDOs  as their parameters say (pdo_parameters.hpp: CiA 301's procedure and its abort codes;
+//       changes only in pre-operational, else 0x08000022). TPDOs pack the mapped objects' values
+//       little-endian in order. Synchronous TPDOs (type 1..240) go out at every n-th SYNC from
+//       the first SYNC after NMT start on, type 0 at a SYNC when their data changed; event-driven
+//       ones (254/255) at once on entering operational, then whenever their data differ from the
+//       last sent (looked at after every call), no sooner than the inhibit time after the last,
+//       and when the event timer (if not 0) runs out. RPDOs of the mapped length (others are
+//       counted and ignored): synchronous ones (0..240) are latched and applied at the next
+//       SYNC, event-driven ones at once; the controlword is applied after the other objects.
+// Power state machine  see power_state_machine.hpp (statusword values, enabling refused unless
+//       0x6061 shows 10, CST). Torque acts only in operation enabled: the applied torque is
+//       0x6071 (within ±0x6072: statusword bit 11 while it cuts) as latched at the last SYNC
+//       (or the last event-driven RPDO), and drops to zero at once whenever the drive leaves
+//       operation enabled. Entering operation enabled by SDO applies 0x6071 from the next SYNC.
+//       Torque in N·m is ‰ of 0x6076 (0 until written when profile.rated_torque_written_by_
+//       master: no torque). Statusword bit 7 while a boot warning stands.
+// Modes  0x6060 accepts the modes of 0x6502 (bits 0..9 = modes 1..10); 0x6061 follows after
+//       profile.mode_switch_delay_s (reading the previous mode or −1 meanwhile), never with the
+//       injected mode_never_reached.
+// Bit 12  profile.follow_bit: never (the friendly drive), always in operation enabled, or
+//       needs_timing: set in operation enabled only once 0x1006 (µs) and 0x60C2 (value ·
+//       10^exponent s) were written and equal the SYNC period; until then torque is 0.
+// Quick stop  by 0x605A: 0 switch on disabled at once; 1/2 (5/6) brake along a velocity ramp
+//       from the velocity at the stop to 0 at the slow-down / quick-stop deceleration, with
+//       torque = brake_gain · (v_ramp − v) within ±0x6072, evaluated at each SYNC (*: a drive
+//       brakes the motor with its velocity loop; without SYNC the lockstep plant does not move,
+//       so the stop ends sync_timeout_s after the last SYNC); at standstill (v_ramp = 0 and
+//       |v| ≤ max(0.01 rad/s, one tick's deceleration)) 1/2 go to switch on disabled, 5/6 stay
+//       in quick stop active holding v = 0 until enable operation (transition 16) or disable
+//       voltage. With deceleration 0 (the friendly drive) the torque drops at once and 1/2 end at
+//       the next SYNC.
+// Transitional states (fault reaction active, quick stop active without a ramp) are reported in
+//       the samples of exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or
+//       sync_timeout_s after they began (or the last SYNC of a ramp) when no SYNC comes.
 // SYNC k  (1) advance the plant to SYNC k with the torque applied so far, (2) fire the injected
-//       faults due, (3) sample and send TPDO1 (statusword, position, torque actual: the torque
-//       acting at that instant) and TPDO2 (velocity, modes of operation display) in
-//       operational, (4) complete a transitional state, (5) re-arm the SYNC watchdog (and clear
-//       a communication error), (6) latch
-//       the latest RPDO1 received since SYNC k−1: controlword → state machine, target torque →
-//       0x6071 → applied torque. A command computed from the state of SYNC k acts from
-//       SYNC k+1. An RPDO1 whose DLC is not 4 is counted and ignored. How far the plant moves
+//       faults due, (3) sample and send the synchronous TPDOs due in operational (torque actual
+//       is the torque acting at that instant), (4) complete a transitional state, (5) re-arm the
+//       SYNC watchdog (and clear a communication error), (6) apply the synchronous RPDOs
+//       received since SYNC k−1 → applied torque (or the quick stop's brake). A command computed
+//       from the state of SYNC k acts from SYNC k+1. With 0x1019 > 1 the SYNC must carry its
+//       1-byte counter, else it must be empty; the other length is counted and ignored. 0x1019
+//       is written only while 0x1006 is 0 (0x08000022), to 0 or 2..240. How far the plant moves
 //       per SYNC (lockstep: one period; realtime: the measured time): drive_plant.hpp.
-// Communication loss  operation enabled and no SYNC for sync_timeout_s (watchdog armed on
-//       entering operation enabled, re-armed by each SYNC) → quick stop, EMCY 0x8100 (*: CiA 301
-//       "communication", its generic code; there is no dedicated SYNC-loss code) with error
+// Communication loss  with profile.sync_watchdog (not as shipped): operation enabled and no
+//       SYNC for sync_timeout_s (armed on entering operation enabled, re-armed by each SYNC) →
+//       quick stop, EMCY 0x8100 (*: CiA 301 "communication", its generic code) with error
 //       register 0x11. The next SYNC clears the error: EMCY 0x0000.
 // Fault  an injected drive fault → fault reaction active → fault, torque zero, EMCY with the
 //       fault's code and the error register bits of its class; a rising edge of controlword
 //       bit 7 in fault → switch on disabled and EMCY 0x0000. What can be injected, and when it
-//       fires: fault_plan.hpp. EMCYs due while NMT is stopped are not sent (CiA 301).
-// Position actual = round(θ/2π · increments/rev) (wrapping i32), velocity actual likewise in
-//       increments/s (saturating), torque in ‰ of 0x6076 (drive_units.hpp). Position and
-//       velocity read by SDO are those of the plant's last update (a SYNC; in realtime mode also
-//       a torque change).
+//       fires: fault_plan.hpp. EMCYs due while NMT is stopped are not sent (CiA 301). Every EMCY
+//       but 0x0000 enters 0x1003 (newest first, 8 kept; writing 0 to sub 0 clears it).
+// Position actual = round(θ/2π · increments/rev) (wrapping i32), velocity actual in
+//       increments/s or, with 0x60A9, in its unit (saturating), torque in ‰ of 0x6076
+//       (drive_units.hpp). Position and velocity read by SDO or a TPDO are those of the plant's
+//       last update (a SYNC; in realtime mode also a torque change).
 
 #include <chrono>
 
