@@ -81,5 +81,24 @@ TEST_F(DriveUnitsOnTheBus, TargetTorquePerMilleBecomesNewtonMetresOnThePlant) {
   EXPECT_EQ(can::decode_tpdo1(kNode, last.at(0))->torque_actual_permille, 400);
 }
 
+TEST(VelocityUnit, OnlyRevolutionsPerMinuteOrSecondWithAPowerOfTen) {
+  EXPECT_TRUE(valid_velocity_unit(0x00B44700));   // 1 rpm
+  EXPECT_TRUE(valid_velocity_unit(0xFDB44700));   // 0.001 rpm
+  EXPECT_TRUE(valid_velocity_unit(0x00B40300));   // 1 rev/s
+  EXPECT_FALSE(valid_velocity_unit(0x00B54700));  // not revolutions
+  EXPECT_FALSE(valid_velocity_unit(0x00B44800));  // not minute or second
+  EXPECT_FALSE(valid_velocity_unit(0x00B44701));  // low byte set
+  EXPECT_FALSE(valid_velocity_unit(0xF6B44700));  // 10^-10
+}
+
+TEST(VelocityUnit, ConvertsRoundsAndSaturates) {
+  const double one_rev_s = 2 * std::numbers::pi;
+  EXPECT_EQ(velocity_in_unit(one_rev_s, 0x00B44700), 60);
+  EXPECT_EQ(velocity_in_unit(one_rev_s, 0xFDB44700), 60000);
+  EXPECT_EQ(velocity_in_unit(-one_rev_s, 0x00B40300), -1);
+  EXPECT_EQ(velocity_in_unit(one_rev_s, 0x01B44700), 6);  // 10 rpm
+  EXPECT_EQ(velocity_in_unit(1e9, 0xF7B44700), std::numeric_limits<std::int32_t>::max());
+}
+
 }  // namespace
 }  // namespace jointd::simdrive::test
