@@ -8,13 +8,14 @@
 #include <optional>
 
 #include "hal/can/cob_id.hpp"
+#include "hal/can/drive_units.hpp"
 #include "hal/can/pdo_map.hpp"
 
 namespace jointd::can {
 
 /// The velocity unit of 0x606C, as 0x60A9 (SI unit velocity) codes it.
 enum class VelocitySource : std::uint8_t {
-  read_60a9,   ///< read 0x60A9 and convert; a drive without 0x60A9 uses `velocity_unit`
+  read_60a9,   ///< read 0x60A9 and convert; a drive without 0x60A9 (abort 0x06020000) uses `velocity_unit`
   configured,  ///< `velocity_unit` as given, 0x60A9 not read
 };
 
@@ -32,12 +33,12 @@ struct DriveSetup {
   double gear_ratio = 1.0;
   int direction = 1;  ///< +1, or −1 when the drive's positive sense is the joint's negative
   /// The encoder reading (increments) at θ = 0; with zero_at_start, the reading at start-up is.
-  std::int64_t position_offset_inc = 0;
+  std::int32_t position_offset_inc = 0;
   bool zero_at_start = false;
   VelocitySource velocity_source = VelocitySource::read_60a9;
   /// The 0x60A9 code of 0x606C's unit when it is not read (or the drive has no 0x60A9); the
   /// special value kVelocityIncrementsPerSecond is increments per second (no 0x60A9 code).
-  std::uint32_t velocity_unit = 0;
+  std::uint32_t velocity_unit = kVelocityIncrementsPerSecond;
   /// 0x6076 motor rated torque (mN·m) to write when > 0 (drives that ship with 0); else read.
   std::uint32_t rated_torque_mnm = 0;
   double torque_limit_nm = 10.0;  ///< joint torque; every command is saturated to ±this
@@ -58,9 +59,5 @@ struct DriveSetup {
   /// CST) is set, and treat it falling as the fault `drive_not_following`. Not all drives set it.
   bool follows_command_bit = true;
 };
-
-/// velocity_unit's value for "increments per second" (not a 0x60A9 code: its position-unit byte
-/// 0xFF is no CiA 402 unit).
-inline constexpr std::uint32_t kVelocityIncrementsPerSecond = 0xFFFFFFFFu;
 
 }  // namespace jointd::can
