@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cassert>
@@ -144,6 +145,12 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
 CanSocket CanSocket::adopt(int fd, std::string name) {
   if (fd < 0)
     throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
+  return CanSocket(fd, std::move(name));
+}
+
+CanSocket CanSocket::duplicate(std::string name) const {
+  const int fd = ::fcntl(fd_, F_DUPFD_CLOEXEC, 0);
+  if (fd < 0) throw CanError("cannot duplicate CAN socket '" + name_ + "' for '" + name + "': " + errno_text(errno));
   return CanSocket(fd, std::move(name));
 }
 

@@ -74,6 +74,10 @@ class CanSocket {
   /// filtering happens on it. `name` appears in messages. Throws CanError if fd < 0.
   static CanSocket adopt(int fd, std::string name);
 
+  /// A second socket on the same file (dup): for a sender on another thread, e.g. the master's
+  /// heartbeat beside an adopted socket. Its stats are its own. Throws CanError if dup fails.
+  CanSocket duplicate(std::string name) const;
+
   CanSocket(CanSocket&& other) noexcept;
   CanSocket& operator=(CanSocket&& other) noexcept;
   CanSocket(const CanSocket&) = delete;

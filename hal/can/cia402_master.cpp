@@ -8,6 +8,7 @@
 #include "hal/can/bus_load.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/cia402_objects.hpp"
+#include "hal/can/drive_commissioning.hpp"
 #include "hal/can/emcy.hpp"
 #include "hal/can/sdo_client.hpp"
 #include "hal/can/sync.hpp"
@@ -17,10 +18,6 @@ namespace jointd::can {
 namespace {
 
 using cia402::PowerState;
-using cia402::kModeCyclicSynchronousTorque;
-using cia402::kModesOfOperation;
-using cia402::kModesOfOperationDisplay;
-using cia402::kMotorRatedTorque;
 namespace cw = cia402::controlword;
 
 std::string hex(unsigned value, int digits) {
@@ -29,7 +26,6 @@ std::string hex(unsigned value, int digits) {
   return buf;
 }
 
-constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};  // CiA 301, u16 ms
 // Far more than the few frames per drive a late cycle leaves (TPDOs, EMCY, heartbeat, SDO) for
 // the most drives; a few hundred microseconds of decoding at most.
 constexpr std::size_t kMaxLateFrames = 16 * kMaxJoints;
@@ -100,7 +96,9 @@ double cyclic_bus_load(std::size_t drives, double rate_hz, double bitrate_bit_s)
 }
 
 Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
-  for (const DriveSetup& d : setup_.drives) drives_.push_back({d, {d.increments_per_revolution, 1.0}, {}, {}});
+  // Until the budget is derived from the mapping's bus time: half of a 1 ms period.
+  if (!setup_.feedback_budget) setup_.feedback_budget = std::chrono::microseconds(500);
+  for (const DriveSetup& d : setup_.drives) drives_.push_back({d, configured_units(d), {}, {}});
 }
 
 Cia402Bus::Cia402Bus(Cia402BusSetup setup, CanSocket socket) : Cia402Bus(std::move(setup)) {
@@ -191,7 +189,7 @@ void Cia402Bus::begin_cycle() noexcept {
   // last cycle's deadline may still be answering that SYNC: wait (bounded) for that answer, so
   // that it cannot be taken for the answer to the SYNC about to be sent — once taken, the master
   // would stay one cycle behind the drive without noticing.
-  collect(hal::Clock::now() + setup_.feedback_budget);
+  collect(hal::Clock::now() + *setup_.feedback_budget);
   // Whatever else is queued arrived late too: take it in (it is the latest news of each drive),
   // but it does not answer the coming SYNC. Bounded, so that a flood cannot hold back the SYNC;
   // what is left is taken in by collect(), which keeps the tick's deadline.
@@ -292,51 +290,76 @@ void Cia402Bus::halt(hal::DriveStop stop) noexcept {
   write(JointArray<double>(drives_.size()));
 }
 
-void Cia402Bus::send_nmt(NmtCommand command) {
-  for (const Drive& d : drives_)
-    if (socket_->send(encode_nmt(command, d.setup.node)) != TxStatus::sent)
-      throw CanError("cannot send NMT to " + node_name(d.setup.node) + " on " + socket_->name() +
-                     ": transmit queue full (is the bus connected and terminated?)");
+void Cia402Bus::send_nmt(NmtCommand command, NodeId node) {
+  if (socket_->send(encode_nmt(command, node)) != TxStatus::sent)
+    throw CanError("cannot send NMT to " + node_name(node) + " on " + socket_->name() +
+                   ": transmit queue full (is the bus connected and terminated?)");
 }
 
-void Cia402Bus::wait_for_boot_up() {
+void Cia402Bus::send_nmt(NmtCommand command) {
+  for (const Drive& d : drives_) send_nmt(command, d.setup.node);
+}
+
+std::string Cia402Bus::missing_boot_ups() const {
+  std::string missing;
+  for (const Drive& d : drives_)
+    if (!d.booted) missing += (missing.empty() ? "" : ", ") + std::to_string(d.setup.node.value());
+  return missing;
+}
+
+bool Cia402Bus::await_boot_up() {
   const auto deadline = hal::Clock::now() + setup_.boot_timeout;
-  while (true) {
-    std::string missing;
-    for (const Drive& d : drives_)
-      if (!d.booted) missing += (missing.empty() ? "" : ", ") + std::to_string(d.setup.node.value());
-    if (missing.empty()) return;
+  while (!missing_boot_ups().empty()) {
     const Received rx = socket_->receive(deadline);
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
-    if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed)
-      throw CanError("no boot-up from node(s) " + missing + " on " + socket_->name() + " within " +
-                     seconds_text(setup_.boot_timeout) +
-                     " after NMT reset communication: is the drive powered, on this bus, at that node-ID, "
-                     "and at the same bitrate?");
+    if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed) return false;
   }
+  return true;
 }
 
 void Cia402Bus::set_up_drive(Drive& d) {
   SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
-  const NodeId n = d.setup.node;
-  sdo.write(n, kModesOfOperation, SdoData::of<std::int8_t>(kModeCyclicSynchronousTorque));
-  const auto mode = sdo.read_as<std::int8_t>(n, kModesOfOperationDisplay);
-  if (mode != kModeCyclicSynchronousTorque)
-    throw CanError(node_name(n) + ": modes of operation display (0x6061) reads " + std::to_string(mode) +
-                   " after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode");
-  const auto rated_mnm = sdo.read_as<std::uint32_t>(n, kMotorRatedTorque);
-  if (rated_mnm == 0)
-    throw CanError(node_name(n) + ": motor rated torque (0x6076) is 0 mN·m: torques in per mille of it are undefined");
-  d.units.rated_torque_nm = rated_mnm / 1000.0;
-  if (setup_.heartbeat_producer_ms > 0)
-    sdo.write(n, kProducerHeartbeatTime, SdoData::of<std::uint16_t>(setup_.heartbeat_producer_ms));
+  CommissioningSettings settings;
+  settings.period = setup_.period;
+  settings.mode_switch_timeout = setup_.mode_switch_timeout;
+  settings.master_node = setup_.master_node;
+  settings.consumer_time_ms = setup_.master_heartbeat.count() > 0 ? setup_.drive_consumer_time_ms : std::uint16_t{0};
+  settings.heartbeat_producer_ms = setup_.heartbeat_producer_ms;
+  settings.sync_counter_overflow = setup_.sync_counter_overflow;
+  const CommissionedDrive c = commission_drive(sdo, d.setup, settings);
+  d.units = c.units;
+  setup_report_ += (setup_report_.empty() ? "" : "; ") + c.report;
 }
 
 void Cia402Bus::configure() {
-  if (!socket_) open_socket();
+  const bool adopted = socket_.has_value();
+  if (!adopted) open_socket();
+  // jointd's heartbeat runs before any drive is told to watch it (0x1016), and as long as the bus.
+  if (setup_.master_heartbeat.count() > 0 && !heartbeat_) {
+    CanSocket hb = adopted ? socket_->duplicate(socket_->name() + " (heartbeat)")
+                           : CanSocket::open(setup_.interface, std::span<const std::uint16_t>{});
+    heartbeat_.emplace(std::move(hb), setup_.master_node, setup_.master_heartbeat);
+  }
+  // A drive still enabled by a crashed run must not keep its torque: disable it before anything
+  // else. One that refuses may hold its power state over a reset communication: reset the node.
+  bool reset_node = false;
+  {
+    SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
+    for (const Drive& d : drives_) reset_node |= safe_start(sdo, d.setup.node) == SafeStart::refused;
+  }
   for (Drive& d : drives_) d.booted = false;
-  send_nmt(NmtCommand::reset_communication);
-  wait_for_boot_up();
+  send_nmt(reset_node ? NmtCommand::reset_node : NmtCommand::reset_communication);
+  if (!await_boot_up()) {
+    // A drive in a state that ignores reset communication: reset the node, once.
+    for (const Drive& d : drives_)
+      if (!d.booted) send_nmt(NmtCommand::reset_node, d.setup.node);
+    if (!await_boot_up())
+      throw CanError("no boot-up from node(s) " + missing_boot_ups() + " on " + socket_->name() + " within " +
+                     seconds_text(setup_.boot_timeout) +
+                     " after NMT reset communication and reset node: is the drive powered, on this bus, at that "
+                     "node-ID, and at the same bitrate?");
+  }
+  setup_report_.clear();
   for (Drive& d : drives_) set_up_drive(d);
 }
 
@@ -348,7 +371,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   auto next = hal::Clock::now();
   while (true) {
     begin_cycle();
-    collect(std::max(next + setup_.period, hal::Clock::now() + setup_.feedback_budget));
+    collect(std::max(next + setup_.period, hal::Clock::now() + *setup_.feedback_budget));
     const auto now = hal::Clock::now();
     bool all_done = true;
     for (std::size_t j = 0; j < drives_.size(); ++j) {

@@ -2,9 +2,11 @@
 // The CiA 402 master: jointd's JointBus on SocketCAN, one drive per joint in cyclic synchronous
 // torque mode (CST, 0x6060 = 10) with the default PDO mapping of DESIGN.md.
 //
-// configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; by
-//   SDO set 0x6060 = 10 and check 0x6061, read 0x6076 (rated torque, the torque unit), set the
-//   heartbeat producer (0x1017) if asked. activate(): NMT start, SYNC running, then per drive
+// configure() (start-up): open the socket; start jointd's own heartbeat; the safe start (0x6040 =
+//   0, 0x6071 = 0 to each drive); NMT reset communication (reset node when a drive refused the
+//   safe start, and once more for the drives without a boot-up); then commission each drive by
+//   SDO (hal/can/drive_commissioning.hpp: identity, PDO mapping, timing, CST, units, limits,
+//   heartbeat consumer and reaction). activate(): NMT start, SYNC running, then per drive
 //   shutdown → switch on → enable operation, each after the statusword confirms, zero torque.
 //   Every step has a timeout and throws can::CanError naming the node and the state it is in.
 // read()/write() (real-time, noexcept): SYNC, wait for this cycle's TPDO1 and TPDO2 of every
@@ -29,18 +31,14 @@
 #include "hal/can/can_socket.hpp"
 #include "hal/can/cia402_state.hpp"
 #include "hal/can/cob_id.hpp"
+#include "hal/can/drive_setup.hpp"
 #include "hal/can/drive_units.hpp"
+#include "hal/can/heartbeat_producer.hpp"
 #include "hal/can/nmt.hpp"
 #include "hal/can/pdo.hpp"
 #include "hal/joint_bus.hpp"
 
 namespace jointd::can {
-
-struct DriveSetup {
-  NodeId node = *NodeId::from(1);
-  double increments_per_revolution = 1048576.0;
-  double torque_limit_nm = 10.0;  ///< every command is saturated to ±this
-};
 
 enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
 
@@ -49,8 +47,11 @@ struct Cia402BusSetup {
   std::vector<DriveSetup> drives;
   std::chrono::nanoseconds period{1'000'000};  ///< SYNC period while enabling and stopping
   /// How long a drive may take to answer a SYNC while enabling and stopping, and how long a cycle
-  /// waits, before its SYNC, for a late answer to the previous one (see begin_cycle).
-  std::chrono::nanoseconds feedback_budget{500'000};
+  /// waits, before its SYNC, for a late answer to the previous one (see begin_cycle). Not given:
+  /// derived from the mapping's bus time and drive_latency.
+  std::optional<std::chrono::nanoseconds> feedback_budget;
+  std::chrono::nanoseconds drive_latency{200'000};  ///< a drive's SYNC → TPDO reaction time
+  double bitrate_bit_s = 1e6;                       ///< for the bus time of the mapping
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
@@ -58,6 +59,15 @@ struct Cia402BusSetup {
   /// (the consumer time) has lost its heartbeat.
   std::uint16_t heartbeat_producer_ms = 0;
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
+
+  // --- commissioning (hal/can/drive_commissioning.hpp, docs/drives.md) ------------------------
+  NodeId master_node = *NodeId::from(127);  ///< jointd's own node-ID: its heartbeat's COB-ID
+  /// jointd's heartbeat period (0x700 + master_node, from its own thread); 0: none produced.
+  std::chrono::milliseconds master_heartbeat{100};
+  /// Written to each drive's 0x1016:01 with master_node; 0: not written (nor 0x6007).
+  std::uint16_t drive_consumer_time_ms = 300;
+  std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
+  std::optional<std::uint8_t> sync_counter_overflow;  ///< 0x1019 when given
 };
 
 /// Worst-case bus load of one SYNC + RPDO1 + TPDO1 + TPDO2 per drive per cycle (1.0 = 100 %).
@@ -106,6 +116,10 @@ class Cia402Bus final : public hal::JointBus {
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
   double rated_torque_nm(std::size_t joint) const noexcept { return drives_[joint].units.rated_torque_nm; }
+  /// What configure() found and set on each drive, for the log ("node 1 'X' (device type ...): ...").
+  const std::string& setup_report() const noexcept { return setup_report_; }
+  /// jointd's heartbeats sent so far (0 when none is produced).
+  std::uint64_t heartbeats_sent() const noexcept { return heartbeat_ ? heartbeat_->sent() : 0; }
   /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational").
   const std::string& stop_report() const noexcept { return stop_report_; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
@@ -139,7 +153,10 @@ class Cia402Bus final : public hal::JointBus {
   /// RPDO1 to every drive; torque zero when torque_nm is null.
   hal::IoStatus send_rpdo1(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
-  void wait_for_boot_up();
+  void send_nmt(NmtCommand command, NodeId node);
+  /// Waits up to boot_timeout for the boot-up of every drive not booted; false when one is missing.
+  bool await_boot_up();
+  std::string missing_boot_ups() const;
   void set_up_drive(Drive& d);
   /// Runs SYNC cycles, sending each drive the controlword `step(drive)` chooses, until every
   /// drive is `done`, or throws after state_timeout naming the drive's state.
@@ -157,6 +174,8 @@ class Cia402Bus final : public hal::JointBus {
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;
   std::string stop_report_;
+  std::string setup_report_;
+  std::optional<HeartbeatProducer> heartbeat_;  // after socket_: stops before it closes
 };
 
 }  // namespace jointd::can

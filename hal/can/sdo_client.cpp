@@ -54,8 +54,9 @@ SdoResponse SdoClient::transfer(NodeId node, ObjectAddress object, const Frame& 
     if (r->kind == SdoResponseKind::abort) {
       char code[16];
       std::snprintf(code, sizeof code, "0x%08X", static_cast<unsigned>(r->abort_code));
-      throw CanError(describe(node, object) + ": SDO " + what + " aborted by the drive: " +
-                     std::string(sdo_abort_message(r->abort_code)) + " (" + code + ")");
+      throw SdoAbortError(describe(node, object) + ": SDO " + what + " aborted by the drive: " +
+                              std::string(sdo_abort_message(r->abort_code)) + " (" + code + ")",
+                          r->abort_code);
     }
     return *r;
   }

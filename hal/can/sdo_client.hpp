@@ -17,6 +17,17 @@
 
 namespace jointd::can {
 
+/// An SDO the drive aborted: the message as for every CanError, and the code to act on (a missing
+/// optional object, 0x06020000, is skipped by the commissioning).
+class SdoAbortError : public CanError {
+ public:
+  SdoAbortError(const std::string& what, SdoAbortCode code) : CanError(what), code_(code) {}
+  SdoAbortCode code() const noexcept { return code_; }
+
+ private:
+  SdoAbortCode code_;
+};
+
 class SdoClient {
  public:
   using OtherFrame = std::function<void(const Frame&)>;

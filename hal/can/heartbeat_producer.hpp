@@ -1,0 +1,44 @@
+#pragma once
+// jointd's own heartbeat as an NMT master (CiA 301): [0x05] (operational) on 0x700 + the master's
+// node-ID, every period, from a thread of its own, so that each drive's consumer entry (0x1016)
+// notices when jointd dies — SIGKILL included: the thread dies with the process, the heartbeat
+// stops, and after the consumer time the drive does what 0x6007 says (docs/drives.md).
+//
+// Not real-time: an ordinary std::jthread at the default priority; a late heartbeat by a few ms
+// is well inside the consumer time (by default 3 periods). It sends on a socket of its own (the
+// master's is used by the loop thread only). Construction starts it, destruction stops it.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+
+#include "hal/can/can_socket.hpp"
+#include "hal/can/cob_id.hpp"
+
+namespace jointd::can {
+
+class HeartbeatProducer {
+ public:
+  /// Starts sending at once, then every `period` (> 0).
+  HeartbeatProducer(CanSocket socket, NodeId master, std::chrono::milliseconds period);
+  HeartbeatProducer(const HeartbeatProducer&) = delete;
+  HeartbeatProducer& operator=(const HeartbeatProducer&) = delete;
+  ~HeartbeatProducer();
+
+  /// Heartbeats sent, and sends that failed (a full queue: the bus is off or overloaded).
+  std::uint64_t sent() const noexcept { return sent_.load(std::memory_order_relaxed); }
+  std::uint64_t failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
+
+ private:
+  void run(std::stop_token stop);
+
+  CanSocket socket_;
+  NodeId master_;
+  std::chrono::milliseconds period_;
+  std::atomic<std::uint64_t> sent_{0};
+  std::atomic<std::uint64_t> failed_{0};
+  std::jthread thread_;  // last: starts after the members it uses, stops before they go
+};
+
+}  // namespace jointd::can
