@@ -9,6 +9,7 @@ add_library(jointd_can
   sdo.cpp
   sdo_abort.cpp
   pdo.cpp
+  pdo_map.cpp
   cia402_state.cpp
   bus_load.cpp
   error_frame.cpp

@@ -18,6 +18,12 @@ std::string hex(std::uint32_t value, int digits) {
 
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
 
+std::string seconds_text(std::chrono::nanoseconds d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g s", std::chrono::duration<double>(d).count());
+  return buf;
+}
+
 std::string address(ObjectAddress a) { return hex(a.index, 4) + ":" + hex(a.sub_index, 2).substr(2); }
 
 bool is_missing(const SdoAbortError& e) {
@@ -157,8 +163,7 @@ void enter_cst(SdoClient& sdo, NodeId n, const CommissioningSettings& s) {
     if (mode == kModeCyclicSynchronousTorque) return;
     if (std::chrono::steady_clock::now() >= deadline)
       throw CanError(node_name(n) + ": modes of operation display (0x6061) still reads " + std::to_string(mode) +
-                     " " + std::to_string(std::chrono::duration<double>(s.mode_switch_timeout).count()) +
-                     " s after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode "
+                     " " + seconds_text(s.mode_switch_timeout) + " after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode "
                      "(a slow drive: raise can.mode_switch_timeout_s)");
     std::this_thread::sleep_for(s.mode_poll_interval);
   }

@@ -18,3 +18,7 @@ jointd_unit_test(can_tests
 jointd_unit_test(cia402_master_tests
   SOURCES cia402_master_test.cpp sdo_client_test.cpp
   LIBS jointd_cia402_master jointd_simdrive)
+
+jointd_unit_test(drive_commissioning_tests
+  SOURCES drive_commissioning_test.cpp
+  LIBS jointd_cia402_master)
