@@ -14,6 +14,7 @@
 
 #include "hal/can/can_error.hpp"
 #include "hal/simdrive/drive_bus.hpp"
+#include "scripted_drive.hpp"
 
 namespace jointd::can {
 namespace {
@@ -29,13 +30,30 @@ class MasterAgainstSimDrive : public ::testing::Test {
     timing.heartbeat_ms = 0;
     for (int id = 1; id <= count; ++id) {
       drives_.emplace_back(simdrive::DriveSettings{.node_id = *NodeId::from(id)}, timing, faults);
-      setup_.drives.push_back({*NodeId::from(id), 1048576.0, 10.0});
+      DriveSetup d;
+      d.node = *NodeId::from(id);
+      d.mapping = default_mapping(d.node);
+      setup_.drives.push_back(d);
+      commissioning_objects.push_back(objects_the_simulated_drive_lacks(d.node));
     }
     int fds[2];
     ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
     injector_fd_ = ::dup(fds[0]);  // frames sent here reach the master as if from the bus
     drive_socket_.emplace(CanSocket::adopt(fds[0], "drive-end"));
-    master_socket_fd_ = fds[1];
+    // Between master and simulated drives, the commissioning objects the simulated drive does
+    // not have (PDO parameters, 0x1006, 0x60C2, 0x6072, 0x1016, 0x6007) are answered by a
+    // scripted dictionary; everything else passes through both ways.
+    sim_side_.emplace(CanSocket::adopt(fds[1], "sim-side"));
+    sim_side_tx_.emplace(sim_side_->duplicate("sim-side tx"));
+    proxy_.emplace(commissioning_objects, [this](const Frame& f) { sim_side_tx_->send(f); });
+    master_socket_fd_ = proxy_->master_fd();
+    relay_ = std::jthread([this](std::stop_token stop) {
+      while (!stop.stop_requested()) {
+        const Received rx = sim_side_->receive(CanSocket::Clock::now() + 5ms);
+        if (rx.status == RxStatus::failed) return;
+        if (rx.status == RxStatus::frame) proxy_->to_master(rx.frame);
+      }
+    });
     loop_ = std::jthread([this] {
       try {
         simdrive::run_drives(*drive_socket_, drives_, stop_);
@@ -52,14 +70,25 @@ class MasterAgainstSimDrive : public ::testing::Test {
     stop_ = true;
     if (injector_fd_ >= 0) ::close(injector_fd_);
   }
+  static test::ScriptedDrive objects_the_simulated_drive_lacks(NodeId n) {
+    test::ScriptedDrive all = test::ScriptedDrive::as_shipped(n), some;
+    some.node = n;
+    for (const auto& [key, object] : all.objects) {
+      const auto index = static_cast<std::uint16_t>(key >> 8);
+      if (index == 0x1006 || index == 0x1016 || (index >= 0x1400 && index < 0x1C00) || index == 0x6007 ||
+          index == 0x6072 || index == 0x60C2)
+        some.objects[key] = object;
+    }
+    return some;
+  }
   // A frame from "another device on the bus", queued for the master before what the drives send
   // next. Unlike a Frame from the codec it may have any DLC and any bytes.
   void inject(std::uint16_t cob_id, std::initializer_list<std::uint8_t> data) {
-    can_frame cf{};
-    cf.can_id = cob_id;
-    cf.len = static_cast<std::uint8_t>(data.size());
-    std::copy(data.begin(), data.end(), cf.data);
-    ASSERT_EQ(::send(injector_fd_, &cf, sizeof cf, 0), static_cast<ssize_t>(sizeof cf));
+    // Straight into the master's queue, past the relay from the simulated drives.
+    ASSERT_LE(data.size(), kMaxDataBytes);
+    Frame f{.cob_id = cob_id, .dlc = static_cast<std::uint8_t>(data.size())};
+    std::copy(data.begin(), data.end(), f.data.begin());
+    proxy_->to_master(f);
   }
   // One enabled drive (node 1) holding 1.0 N·m, the command seen in its torque actual.
   void enable_holding_one_nm(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb) {
@@ -83,6 +112,10 @@ class MasterAgainstSimDrive : public ::testing::Test {
   int master_socket_fd_ = -1;
   int injector_fd_ = -1;
   std::atomic<bool> stop_{false};
+  std::vector<test::ScriptedDrive> commissioning_objects;
+  std::optional<CanSocket> sim_side_, sim_side_tx_;
+  std::optional<test::ScriptedBus> proxy_;
+  std::jthread relay_;
   std::jthread loop_;
 };
 
