@@ -40,7 +40,7 @@ void BM_MasterTickOverSocketpair(benchmark::State& state) {
   can::Cia402BusSetup setup;
   for (int id = 1; id <= drives; ++id) {
     sim.emplace_back(simdrive::DriveSettings{.node_id = *can::NodeId::from(id)}, timing, simdrive::FaultPlan{});
-    setup.drives.push_back({*can::NodeId::from(id), 1048576.0, 10.0});
+    setup.drives.push_back({.node = *can::NodeId::from(id), .increments_per_revolution = 1048576.0, .torque_limit_nm = 10.0});
   }
   int fds[2];
   if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) {

@@ -65,7 +65,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int drives_end = fds[1];
   Cia402BusSetup setup;
   setup.interface = "fuzz";
-  setup.drives = {{*NodeId::from(1), 1048576.0, 10.0}, {*NodeId::from(2), 4096.0, 10.0}};
+  setup.drives = {{.node = *NodeId::from(1), .increments_per_revolution = 1048576.0, .torque_limit_nm = 10.0},
+                  {.node = *NodeId::from(2), .increments_per_revolution = 4096.0, .torque_limit_nm = 10.0}};
+  setup.master_heartbeat = std::chrono::milliseconds(0);  // no thread per input
   setup.feedback_budget = std::chrono::nanoseconds(0);  // never wait: the input is all there is
   setup.boot_timeout = setup.sdo_timeout = std::chrono::milliseconds(1);
   {
