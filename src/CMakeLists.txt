@@ -30,7 +30,10 @@ add_library(jointd_core
   identification/pendulum_identification.cpp
 )
 target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+# jointd_can: the config reads a drive's set-up into hal/can/drive_setup.hpp and checks its PDO
+# mapping there (jointd_can's own clock comes from jointd_core: a cycle CMake allows for static
+# libraries).
+target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json jointd_can
                       PRIVATE jointd_warnings)
 target_compile_definitions(jointd_core PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")

@@ -1,8 +1,11 @@
 #include "config/daemon_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -67,23 +70,147 @@ CanBackendSettings read_can(YamlMap m) {
                             "' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or "
                             "whitespace, not '.' or '..'");
   c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
-  c.feedback_budget_s = m.number_or("feedback_budget_s", c.feedback_budget_s, {1e-5, 1.0});
+  if (m.has("feedback_budget_s")) c.feedback_budget_s = m.number("feedback_budget_s", {1e-5, 1.0});
+  c.drive_latency_s = m.number_or("drive_latency_s", c.drive_latency_s, {0.0, 0.1});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
   c.sdo_timeout_s = m.number_or("sdo_timeout_s", c.sdo_timeout_s, {0.001, 10.0});
+  c.sdo_retries = static_cast<int>(m.integer_or("sdo_retries", c.sdo_retries, 0, 10));
   c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
+  c.mode_switch_timeout_s = m.number_or("mode_switch_timeout_s", c.mode_switch_timeout_s, {0.01, 60.0});
   c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
+  c.master_node_id = static_cast<int>(m.integer_or("master_node_id", c.master_node_id, 1, 127));
+  c.master_heartbeat_ms = static_cast<int>(m.integer_or("master_heartbeat_ms", c.master_heartbeat_ms, 0, 10000));
+  // Three periods: two heartbeats may be lost or late (a non-real-time thread on a loaded
+  // machine) before the drive stops; CiA 301 wants the consumer time above the producer's.
+  const int consumer_default = c.master_heartbeat_ms > 0 ? 3 * c.master_heartbeat_ms : 0;
+  c.drive_consumer_time_ms = static_cast<int>(m.integer_or("drive_consumer_time_ms", consumer_default, 0, 65535));
+  if (c.master_heartbeat_ms == 0 && c.drive_consumer_time_ms > 0)
+    m.fail("drive_consumer_time_ms", "a drive cannot watch a heartbeat jointd does not send (master_heartbeat_ms: 0); "
+                                     "allowed: 0, or set master_heartbeat_ms");
+  if (c.master_heartbeat_ms > 0 && c.drive_consumer_time_ms > 0 && c.drive_consumer_time_ms <= c.master_heartbeat_ms)
+    m.fail("drive_consumer_time_ms", "value " + std::to_string(c.drive_consumer_time_ms) +
+                                         " is not above master_heartbeat_ms (" + std::to_string(c.master_heartbeat_ms) +
+                                         "): every drive would stop between two heartbeats; allowed: 0 (off) or > " +
+                                         std::to_string(c.master_heartbeat_ms) + " (3 × is the default)");
+  if (m.has("sync_counter_overflow")) {
+    c.sync_counter_overflow = static_cast<int>(m.integer("sync_counter_overflow", 0, 240));
+    if (*c.sync_counter_overflow == 1)
+      m.fail("sync_counter_overflow", "value 1 is reserved; allowed: 0 (SYNC without a counter) or 2 … 240");
+  }
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
   c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
   m.finish();
   return c;
 }
 
-DriveSettings read_drive(YamlMap m) {
-  DriveSettings d;
-  d.node_id = static_cast<int>(m.integer("node_id", 1, 127));
-  d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
+// A u32 that is usually given in hex (0x00B44700); YAML integers (decimal, 0x…) are taken.
+std::uint32_t read_u32(YamlMap& m, std::string_view key) {
+  return static_cast<std::uint32_t>(m.integer(key, 0, 0xFFFFFFFFLL));
+}
+
+// velocity_unit: auto | increments_per_s | rpm | a 0x60A9 code.
+void read_velocity_unit(YamlMap& m, can::DriveSetup& d) {
+  if (!m.has("velocity_unit")) return;  // auto: 0x60A9, or increments per second without it
+  std::string text;
+  {
+    YamlMap copy = m;  // a code is an integer, a name a string: look before reading
+    text = copy.string("velocity_unit");
+  }
+  if (text == "auto") {
+    m.string("velocity_unit");
+    return;
+  }
+  d.velocity_source = can::VelocitySource::configured;
+  if (text == "increments_per_s" || text == "rpm") {
+    m.string("velocity_unit");
+    d.velocity_unit = text == "rpm" ? can::kVelocityRpm : can::kVelocityIncrementsPerSecond;
+    return;
+  }
+  if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0])))
+    m.fail("velocity_unit", "value '" + text + "' is not allowed; allowed: auto, increments_per_s, rpm or a 0x60A9 code "
+                            "such as 0x00B44700");
+  d.velocity_unit = read_u32(m, "velocity_unit");
+  if (!can::velocity_unit_rad_s(d.velocity_unit, d.increments_per_revolution)) {
+    char code[16];
+    std::snprintf(code, sizeof code, "0x%08X", static_cast<unsigned>(d.velocity_unit));
+    m.fail("velocity_unit", std::string("0x60A9 code ") + code +
+                                " is not one jointd converts; allowed: revolutions (0xB4) per second (0x03) or minute "
+                                "(0x47) times 10^-9 … 10^9 (0xFDB44700 = 0.001 rpm), increments_per_s, rpm");
+  }
+}
+
+can::MappedObject read_mapped_object(YamlList& objects, std::size_t i) {
+  if (objects.is_map(i)) {
+    YamlMap o = objects.map(i);
+    can::MappedObject e;
+    e.index = static_cast<std::uint16_t>(o.integer("index", 0, 0xFFFF));
+    e.sub_index = static_cast<std::uint8_t>(o.integer("sub_index", 0, 0xFF));
+    e.bits = static_cast<std::uint8_t>(o.integer("bits", 8, 32));
+    o.finish();
+    return e;
+  }
+  return can::MappedObject::from_entry(static_cast<std::uint32_t>(objects.integer(i, 0, 0xFFFFFFFFLL)));
+}
+
+// One list of PDOs; the COB-ID defaults to the predefined connection set's (base + 0x100 k + n).
+std::uint8_t read_pdos(YamlMap& m, std::string_view key, std::uint16_t base, can::NodeId node,
+                       std::array<can::PdoLayout, can::kMaxPdos>& out) {
+  YamlList pdos = m.list(key);
+  if (pdos.size() == 0 || pdos.size() > can::kMaxPdos) pdos.fail("expected 1 to 4 PDOs, got " + std::to_string(pdos.size()));
+  for (std::size_t k = 0; k < pdos.size(); ++k) {
+    YamlMap p = pdos.map(k);
+    can::PdoLayout& l = out[k];
+    l = {};
+    l.cob_id = static_cast<std::uint16_t>(p.integer_or("cob_id", base + 0x100 * k + node.value(), 0x181, 0x57F));
+    l.transmission_type = static_cast<std::uint8_t>(p.integer_or("transmission_type", can::kTransmissionEverySync, 0, 255));
+    YamlList objects = p.list("objects");
+    if (objects.size() == 0 || objects.size() > can::kMaxMappedObjects)
+      objects.fail("expected 1 to 8 objects, got " + std::to_string(objects.size()));
+    for (std::size_t i = 0; i < objects.size(); ++i) l.add(read_mapped_object(objects, i));
+    p.finish();
+  }
+  return static_cast<std::uint8_t>(pdos.size());
+}
+
+can::PdoMapping read_mapping(YamlMap m, can::NodeId node) {
+  can::PdoMapping mapping;
+  mapping.rpdo_count = read_pdos(m, "rpdos", 0x200, node, mapping.rpdos);
+  mapping.tpdo_count = read_pdos(m, "tpdos", 0x180, node, mapping.tpdos);
   m.finish();
-  return d;
+  return mapping;
+}
+
+DriveSettings read_drive(YamlMap m) {
+  DriveSettings out;
+  can::DriveSetup& d = out.setup;
+  out.node_id = static_cast<int>(m.integer("node_id", 1, 127));
+  d.node = *can::NodeId::from(out.node_id);
+  d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
+  d.gear_ratio = m.number_or("gear_ratio", 1.0, {0.0, 1e6, true, false});
+  d.direction = static_cast<int>(m.integer_or("direction", 1, -1, 1));
+  if (d.direction == 0) m.fail("direction", "value '0' is not allowed; allowed: 1 or -1");
+  d.zero_at_start = m.boolean_or("zero_at_start", false);
+  if (m.has("position_offset_inc")) {
+    if (d.zero_at_start) m.fail("position_offset_inc", "give either position_offset_inc or zero_at_start: true, not both");
+    d.position_offset_inc = static_cast<std::int32_t>(m.integer("position_offset_inc", INT32_MIN, INT32_MAX));
+  }
+  read_velocity_unit(m, d);
+  d.rated_torque_mnm = static_cast<std::uint32_t>(m.integer_or("rated_torque_mnm", 0, 0, 0xFFFFFFFFLL));
+  if (m.has("expected_vendor_id")) d.expected_vendor_id = read_u32(m, "expected_vendor_id");
+  if (m.has("expected_product_code")) d.expected_product_code = read_u32(m, "expected_product_code");
+  d.follows_command_bit = m.boolean_or("follows_command_bit", d.follows_command_bit);
+  if (m.has("quick_stop_option_code"))
+    d.quick_stop_option_code = static_cast<std::int16_t>(m.integer("quick_stop_option_code", INT16_MIN, INT16_MAX));
+  const std::string abort = m.choice_or("abort_connection_option", "quick_stop", {"none", "fault", "disable_voltage", "quick_stop"});
+  d.abort_connection = abort == "none"              ? can::AbortConnectionOption::none
+                       : abort == "fault"           ? can::AbortConnectionOption::fault
+                       : abort == "disable_voltage" ? can::AbortConnectionOption::disable_voltage
+                                                    : can::AbortConnectionOption::quick_stop;
+  d.write_max_torque = m.boolean_or("write_max_torque", d.write_max_torque);
+  d.mapping = m.has("mapping") ? read_mapping(m.map("mapping"), d.node) : can::default_mapping(d.node);
+  if (const auto e = can::check_mapping(d.mapping)) m.fail("mapping", *e + " (docs/drives.md, \"PDO mapping\")");
+  m.finish();
+  return out;
 }
 
 std::vector<std::string> reaction_names() { return {"quick_stop", "disable", "controlled_stop"}; }
@@ -177,6 +304,11 @@ DaemonConfig load_daemon_config(const std::string& path) {
       if (j.has("drive")) j.fail("drive", "only for backend can");
     } else {
       joint.drive = read_drive(j.map("drive"));
+      joint.drive.setup.torque_limit_nm = joint.limits.max_torque_nm;
+      if (joint.drive.node_id == c.can.master_node_id)
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
+                            " is jointd's own (can.master_node_id, its heartbeat's); allowed: any other node-ID, or "
+                            "set can.master_node_id");
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
       if (!node_ids.insert(joint.drive.node_id).second)
         j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +

@@ -2,6 +2,7 @@
 // jointd's configuration: one experiment on one backend, plus how the loop runs.
 // See config/sim.yaml for a commented example and docs/config.md for every key.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "config/service_config.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
+#include "hal/can/drive_setup.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
 #include "sim/simulator.hpp"
@@ -43,21 +45,36 @@ struct SimBackendSettings {
 
 /// backend can: the CiA 402 bus.
 struct CanBackendSettings {
+  /// The tick's wait for feedback when feedback_budget_s is not given (until it is derived from
+  /// the mapping's bus time).
+  static constexpr double kDefaultFeedbackBudgetS = 0.0005;
+
   std::string interface = "can0";
-  double bitrate_bit_s = 1e6;         ///< for the bus-load figure (the interface's own setting rules)
-  double feedback_budget_s = 0.0005;  ///< how long a tick waits for the drives' TPDOs after SYNC
+  double bitrate_bit_s = 1e6;         ///< for the bus-load figure and the mapping's bus time
+  /// How long a tick waits for the drives' TPDOs after SYNC; not given: derived.
+  std::optional<double> feedback_budget_s;
+  double drive_latency_s = 0.0002;    ///< a drive's SYNC → TPDO reaction time
   double boot_timeout_s = 2.0;
   double sdo_timeout_s = 0.2;
+  int sdo_retries = 2;                ///< an SDO without an answer is sent again this often
   double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
+  double mode_switch_timeout_s = 5.0;  ///< for 0x6061 to show CST after 0x6060 = 10
   int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
+  int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive may use it
+  int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
+  int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
+  std::optional<int> sync_counter_overflow;  ///< 0x1019 when given
   int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
   std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
+
+  double feedback_budget_or_default_s() const { return feedback_budget_s.value_or(kDefaultFeedbackBudgetS); }
 };
 
-/// backend can: one joint's drive.
+/// backend can: one joint's drive: the `drive:` block (docs/config.md, docs/drives.md).
 struct DriveSettings {
   int node_id = 1;
-  double increments_per_revolution = 1048576.0;
+  /// Everything the master configures on it; torque_limit_nm is the joint's limits.max_torque_nm.
+  can::DriveSetup setup;
 };
 
 struct DaemonJoint {

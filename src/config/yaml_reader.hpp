@@ -97,6 +97,8 @@ class YamlList {
   YamlList(const YAML::Node& node, YamlLocation where);
   std::size_t size() const { return node_.size(); }
   YamlMap map(std::size_t index) const;
+  /// Whether the element is a mapping (a list whose elements may be a value or a mapping).
+  bool is_map(std::size_t index) const { return node_[index].IsMap(); }
   /// Element as a string that must be one of `choices`.
   std::string choice(std::size_t index, const std::vector<std::string>& choices) const;
   std::int64_t integer(std::size_t index, std::int64_t min, std::int64_t max) const;

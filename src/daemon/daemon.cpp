@@ -41,7 +41,9 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   can::Cia402BusSetup s;
   s.interface = c.can.interface;
   s.period = seconds_to_ns(c.control_period_s);
-  s.feedback_budget = seconds_to_ns(c.can.feedback_budget_s);
+  if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
+  s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
+  s.bitrate_bit_s = c.can.bitrate_bit_s;
   s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
   s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
@@ -49,8 +51,12 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
                   : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
                                                 : can::NmtOnStop::pre_operational;
-  for (const DaemonJoint& j : c.joints)
-    s.drives.push_back({*can::NodeId::from(j.drive.node_id), j.drive.increments_per_revolution, j.limits.max_torque_nm});
+  s.master_node = *can::NodeId::from(c.can.master_node_id);
+  s.master_heartbeat = std::chrono::milliseconds(c.can.master_heartbeat_ms);
+  s.drive_consumer_time_ms = static_cast<std::uint16_t>(c.can.drive_consumer_time_ms);
+  s.mode_switch_timeout = seconds_to_ns(c.can.mode_switch_timeout_s);
+  if (c.can.sync_counter_overflow) s.sync_counter_overflow = static_cast<std::uint8_t>(*c.can.sync_counter_overflow);
+  for (const DaemonJoint& j : c.joints) s.drives.push_back(j.drive.setup);
   return s;
 }
 
