@@ -26,6 +26,10 @@ jointd_unit_test(core_tests
     sim/report_test.cpp
   LIBS jointd_core)
 
+jointd_unit_test(can_config_tests
+  SOURCES config/daemon_can_config_test.cpp
+  LIBS jointd_core)
+
 jointd_unit_test(loop_tests
   SOURCES
     loop/spsc_ring_test.cpp

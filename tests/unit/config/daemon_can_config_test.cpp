@@ -1,0 +1,163 @@
+// The can: and drive: blocks of jointd's config: defaults, every key, hex literals, the mapping,
+// and each refusal with its place in the file.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/config_error.hpp"
+#include "config/daemon_config.hpp"
+#include "support/temp_file.hpp"
+
+namespace jointd {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string config_with(const std::string& drive, const std::string& can = "") {
+  return "controller: combined\ncontrol_period_s: 0.001\nbackend: can\n"
+         "can:\n  interface: vcan0\n" + can +
+         "joints:\n"
+         "  - model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
+         "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
+         "    trajectory: {moves: [{target_rad: 1.0, duration_s: 1.0}]}\n"
+         "    limits: {max_torque_nm: 10.0}\n"
+         "    drive:\n      node_id: 3\n      increments_per_revolution: 4096\n" + drive;
+}
+
+DaemonConfig load(const std::string& text) {
+  test::TempFile f("can.yaml", text);
+  return load_daemon_config(f.path());
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    load(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CanConfig, DefaultsAreDocumented) {
+  const DaemonConfig c = load(config_with(""));
+  EXPECT_FALSE(c.can.feedback_budget_s);  // not given: derived
+  EXPECT_DOUBLE_EQ(c.can.feedback_budget_or_default_s(), 0.0005);
+  EXPECT_DOUBLE_EQ(c.can.drive_latency_s, 0.0002);
+  EXPECT_EQ(c.can.master_node_id, 127);
+  EXPECT_EQ(c.can.master_heartbeat_ms, 100);
+  EXPECT_EQ(c.can.drive_consumer_time_ms, 300);
+  EXPECT_DOUBLE_EQ(c.can.mode_switch_timeout_s, 5.0);
+  EXPECT_EQ(c.can.sdo_retries, 2);
+  EXPECT_FALSE(c.can.sync_counter_overflow);
+  const can::DriveSetup& d = c.joints[0].drive.setup;
+  EXPECT_EQ(d.node.value(), 3);
+  EXPECT_EQ(d.increments_per_revolution, 4096.0);
+  EXPECT_EQ(d.gear_ratio, 1.0);
+  EXPECT_EQ(d.direction, 1);
+  EXPECT_EQ(d.velocity_source, can::VelocitySource::read_60a9);
+  EXPECT_EQ(d.velocity_unit, can::kVelocityIncrementsPerSecond);
+  EXPECT_EQ(d.mapping, can::default_mapping(d.node));
+  EXPECT_EQ(d.torque_limit_nm, 10.0);  // from limits.max_torque_nm
+  EXPECT_EQ(d.abort_connection, can::AbortConnectionOption::quick_stop);
+  EXPECT_TRUE(d.write_max_torque);
+  EXPECT_TRUE(d.follows_command_bit);
+}
+
+TEST(CanConfig, ReadsEveryCanKey) {
+  const DaemonConfig c = load(config_with("", "  feedback_budget_s: 0.0004\n  drive_latency_s: 0.0001\n"
+                                              "  master_node_id: 100\n  master_heartbeat_ms: 50\n"
+                                              "  mode_switch_timeout_s: 8\n  sdo_retries: 0\n"
+                                              "  sync_counter_overflow: 0\n"));
+  EXPECT_EQ(c.can.feedback_budget_s, 0.0004);
+  EXPECT_EQ(c.can.drive_latency_s, 0.0001);
+  EXPECT_EQ(c.can.master_node_id, 100);
+  EXPECT_EQ(c.can.drive_consumer_time_ms, 150);  // 3 × the heartbeat when not given
+  EXPECT_EQ(c.can.mode_switch_timeout_s, 8.0);
+  EXPECT_EQ(c.can.sdo_retries, 0);
+  EXPECT_EQ(c.can.sync_counter_overflow, 0);
+}
+
+TEST(CanConfig, ReadsEveryDriveKeyWithHexLiterals) {
+  const DaemonConfig c = load(config_with(
+      "      gear_ratio: 50\n      direction: -1\n      position_offset_inc: -1000\n"
+      "      velocity_unit: 0xFDB44700\n      rated_torque_mnm: 1500\n"
+      "      expected_vendor_id: 0x0000029C\n      expected_product_code: 0x1234\n"
+      "      follows_command_bit: false\n      quick_stop_option_code: 6\n"
+      "      abort_connection_option: disable_voltage\n      write_max_torque: false\n"));
+  const can::DriveSetup& d = c.joints[0].drive.setup;
+  EXPECT_EQ(d.gear_ratio, 50.0);
+  EXPECT_EQ(d.direction, -1);
+  EXPECT_EQ(d.position_offset_inc, -1000);
+  EXPECT_EQ(d.velocity_source, can::VelocitySource::configured);
+  EXPECT_EQ(d.velocity_unit, 0xFDB44700u);
+  EXPECT_EQ(d.rated_torque_mnm, 1500u);
+  EXPECT_EQ(d.expected_vendor_id, 0x29Cu);
+  EXPECT_EQ(d.expected_product_code, 0x1234u);
+  EXPECT_FALSE(d.follows_command_bit);
+  EXPECT_EQ(d.quick_stop_option_code, 6);
+  EXPECT_EQ(d.abort_connection, can::AbortConnectionOption::disable_voltage);
+  EXPECT_FALSE(d.write_max_torque);
+}
+
+TEST(CanConfig, VelocityUnitNames) {
+  EXPECT_EQ(load(config_with("      velocity_unit: rpm\n")).joints[0].drive.setup.velocity_unit, can::kVelocityRpm);
+  const can::DriveSetup inc = load(config_with("      velocity_unit: increments_per_s\n")).joints[0].drive.setup;
+  EXPECT_EQ(inc.velocity_source, can::VelocitySource::configured);
+  EXPECT_EQ(inc.velocity_unit, can::kVelocityIncrementsPerSecond);
+  EXPECT_EQ(load(config_with("      velocity_unit: auto\n")).joints[0].drive.setup.velocity_source,
+            can::VelocitySource::read_60a9);
+  EXPECT_TRUE(load(config_with("      zero_at_start: true\n")).joints[0].drive.setup.zero_at_start);
+}
+
+TEST(CanConfig, AMappingWithEntriesAsNumbersOrMaps) {
+  const DaemonConfig c = load(config_with(
+      "      mapping:\n"
+      "        rpdos:\n"
+      "          - {objects: [0x60400010, 0x60710010]}\n"
+      "        tpdos:\n"
+      "          - cob_id: 0x190\n"
+      "            objects: [0x60410010, {index: 0x6064, sub_index: 0, bits: 32}]\n"));
+  const can::PdoMapping& m = c.joints[0].drive.setup.mapping;
+  ASSERT_EQ(m.rpdo_count, 1);
+  ASSERT_EQ(m.tpdo_count, 1);
+  EXPECT_EQ(m.rpdos[0].cob_id, 0x203);  // RPDO1 of node 3 by default
+  EXPECT_EQ(m.rpdos[0].transmission_type, 1);
+  EXPECT_EQ(m.tpdos[0].cob_id, 0x190);
+  ASSERT_EQ(m.tpdos[0].count, 2);
+  EXPECT_EQ(m.tpdos[0].objects[1], can::pdo_object::kPositionActual);  // no velocity: estimated
+}
+
+TEST(CanConfig, AMappingWithoutStatuswordIsRefusedAtTheMappingKey) {
+  const std::string e = error_of(config_with(
+      "      mapping:\n        rpdos: [{objects: [0x60400010, 0x60710010]}]\n"
+      "        tpdos: [{objects: [0x60640020]}]\n"));
+  EXPECT_THAT(e, HasSubstr(":14:7: joints[0].drive.mapping: the TPDOs must carry statusword 0x6041 and position actual"));
+}
+
+TEST(CanConfig, Refusals) {
+  EXPECT_THAT(error_of(config_with("      direction: 0\n")), HasSubstr("drive.direction: value '0' is not allowed; allowed: 1 or -1"));
+  EXPECT_THAT(error_of(config_with("      velocity_unit: 0x00B44800\n")),
+              HasSubstr("drive.velocity_unit: 0x60A9 code 0x00B44800 is not one jointd converts"));
+  EXPECT_THAT(error_of(config_with("      velocity_unit: furlongs\n")), HasSubstr("value 'furlongs' is not allowed"));
+  EXPECT_THAT(error_of(config_with("      zero_at_start: true\n      position_offset_inc: 5\n")),
+              HasSubstr("give either position_offset_inc or zero_at_start: true, not both"));
+  EXPECT_THAT(error_of(config_with("      gear_ratio: 0\n")), HasSubstr("drive.gear_ratio: value '0' is out of range"));
+  EXPECT_THAT(error_of(config_with("", "  master_node_id: 3\n")),
+              HasSubstr("joints[0].drive: node_id 3 is jointd's own (can.master_node_id"));
+  EXPECT_THAT(error_of(config_with("", "  master_heartbeat_ms: 100\n  drive_consumer_time_ms: 100\n")),
+              HasSubstr("can.drive_consumer_time_ms: value 100 is not above master_heartbeat_ms (100)"));
+  EXPECT_THAT(error_of(config_with("", "  master_heartbeat_ms: 0\n  drive_consumer_time_ms: 300\n")),
+              HasSubstr("a drive cannot watch a heartbeat jointd does not send"));
+  EXPECT_THAT(error_of(config_with("", "  sync_counter_overflow: 1\n")), HasSubstr("value 1 is reserved"));
+  EXPECT_THAT(error_of(config_with("      abort_connection_option: explode\n")),
+              HasSubstr("allowed: one of none, fault, disable_voltage, quick_stop"));
+  EXPECT_THAT(error_of(config_with("      mapping: {rpdos: [{objects: [0x60400010, 0x60710010]}], "
+                                   "tpdos: [{objects: [0x60410010, 0x60640020], cob_id: 0x080}]}\n")),
+              HasSubstr("cob_id: value '0x080' is out of range"));
+}
+
+TEST(CanConfig, NoHeartbeatMeansNoConsumerEntryByDefault) {
+  EXPECT_EQ(load(config_with("", "  master_heartbeat_ms: 0\n")).can.drive_consumer_time_ms, 0);
+}
+
+}  // namespace
+}  // namespace jointd
