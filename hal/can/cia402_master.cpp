@@ -318,7 +318,7 @@ bool Cia402Bus::await_boot_up() {
 }
 
 void Cia402Bus::set_up_drive(Drive& d) {
-  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
+  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
   CommissioningSettings settings;
   settings.period = setup_.period;
   settings.mode_switch_timeout = setup_.mode_switch_timeout;
@@ -344,6 +344,7 @@ void Cia402Bus::configure() {
   // else. One that refuses may hold its power state over a reset communication: reset the node.
   bool reset_node = false;
   {
+    // No retries: a drive that does not answer here is expected (not booted, NMT stopped).
     SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
     for (const Drive& d : drives_) reset_node |= safe_start(sdo, d.setup.node) == SafeStart::refused;
   }

@@ -54,6 +54,7 @@ struct Cia402BusSetup {
   double bitrate_bit_s = 1e6;                       ///< for the bus time of the mapping
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
+  unsigned sdo_retries = 2;  ///< an SDO without an answer is sent again this often (not the safe start's)
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
   /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for twice this long
   /// (the consumer time) has lost its heartbeat.

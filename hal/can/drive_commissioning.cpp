@@ -78,15 +78,11 @@ void check_identity(SdoClient& sdo, const DriveSetup& setup, CommissionedDrive& 
   };
   check(setup.expected_vendor_id, cia301::kVendorId, "vendor-ID");
   check(setup.expected_product_code, cia301::kProductCode, "product code");
-  // 0x1008 is a visible string, mostly longer than 4 bytes (a segmented upload); the expedited
-  // client reads the short ones. Absent or not expedited: the log goes without the name.
+  // 0x1008 is a visible string, mostly a segmented upload. Optional: without it the log goes
+  // without the name.
   try {
-    const SdoData d = sdo.read(n, cia301::kDeviceName);
-    for (std::uint8_t i = 0; i < d.size_bytes(); ++i) {
-      const auto c = static_cast<char>(d.raw() >> (8 * i));
-      if (c != '\0') out.device_name += c;
-    }
-  } catch (const CanError&) {  // an abort, or an answer the expedited client does not take
+    out.device_name = sdo.read_string(n, cia301::kDeviceName, 64);
+  } catch (const SdoAbortError&) {
   }
 }
 

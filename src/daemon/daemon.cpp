@@ -46,6 +46,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.bitrate_bit_s = c.can.bitrate_bit_s;
   s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
+  s.sdo_retries = static_cast<unsigned>(c.can.sdo_retries);
   s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
   s.heartbeat_producer_ms = static_cast<std::uint16_t>(c.can.heartbeat_producer_ms);
   s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop

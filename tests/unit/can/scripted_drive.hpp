@@ -96,7 +96,7 @@ struct ScriptedDrive {
   /// The answer to an SDO request (none when silent), following the rules above.
   std::optional<Frame> answer_sdo(const Frame& f) {
     sdo_requests.push_back(f);
-    if (!answers_sdo) return std::nullopt;
+    if (!answers_sdo || f.data[0] == 0x80) return std::nullopt;  // a client's abort has no answer
     const auto req = decode_sdo_request(node, f);
     const ObjectAddress a{static_cast<std::uint16_t>(f.data[1] | f.data[2] << 8), f.data[3]};
     if (!req) return encode_sdo_abort(node, a, SdoAbortCode::command_specifier_unknown);
