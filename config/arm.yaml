@@ -1,8 +1,10 @@
 # A deployment on a real arm: one CiA 402 drive in cyclic synchronous torque mode on can0.
-# Before the first run set, for each joint, drive.node_id and drive.increments_per_revolution
-# (the encoder's counts per joint revolution, after any gearbox), and the limits the
-# joint may safely see (limits.max_torque_nm is required); measure or identify the model
-# (docs/config.md). Bring the interface up first:
+# Before the first run set, for each joint, drive.node_id, drive.increments_per_revolution (the
+# encoder's counts per motor revolution) and gear_ratio, and the limits the joint may safely see
+# (limits.max_torque_nm is required); measure or identify the model (docs/config.md). jointd
+# configures the drive at every start from the drive: block; docs/drives.md says what it writes
+# and how to set each key from the drive's manual. Every can: and drive: key is shown with its
+# default. Bring the interface up first:
 #   ip link set can0 up type can bitrate 1000000
 # Then:  jointd --check-config config/arm.yaml && jointd --config config/arm.yaml
 
@@ -32,11 +34,18 @@ backend: can
 can:
   interface: can0
   bitrate_bit_s: 1000000
-  feedback_budget_s: 0.0005    # half the period: the TPDOs of a drive at 1 Mbit/s take ~0.25 ms
-  boot_timeout_s: 2.0
+  feedback_budget_s: 0.0005    # half the period: the TPDOs of a drive at 1 Mbit/s take ~0.25 ms (leave out: derived)
+  drive_latency_s: 0.0002      # a drive's SYNC → first TPDO reaction, for the derived budget
+  boot_timeout_s: 2.0          # for the boot-up after NMT reset communication (then once more after reset node)
   sdo_timeout_s: 0.2
+  sdo_retries: 2               # an SDO without an answer is sent again this often
   state_timeout_s: 0.5
-  heartbeat_producer_ms: 100
+  mode_switch_timeout_s: 5.0   # 0x6061 polled until it shows CST (10)
+  heartbeat_producer_ms: 100   # each drive's 0x1017 (default 0: not written)
+  master_node_id: 127          # jointd's own heartbeat on 0x77F; no drive may use this node-ID
+  master_heartbeat_ms: 100     # jointd's heartbeat period (0: none)
+  drive_consumer_time_ms: 300  # each drive's 0x1016:01: stop (abort_connection_option) 300 ms after jointd's last heartbeat
+  # sync_counter_overflow: 0   # 0x1019, written only when given
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
@@ -52,7 +61,27 @@ joints:
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
     trajectory:
       moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 1.0}]
-    drive: {node_id: 1, increments_per_revolution: 1048576}
+    drive:
+      node_id: 1
+      increments_per_revolution: 1048576  # per motor revolution
+      gear_ratio: 1.0              # motor revolutions per joint revolution
+      direction: 1                 # -1: the drive's positive sense is the joint's negative
+      position_offset_inc: 0       # the encoder reading at θ = 0 (or zero_at_start: true)
+      zero_at_start: false
+      velocity_unit: auto          # 0x60A9 if the drive has it, else increments/s; or increments_per_s | rpm | 0x00B44700
+      rated_torque_mnm: 0          # 0: read 0x6076; > 0: write it (drives that ship with 0)
+      # expected_vendor_id: 0x0000029C     # 0x1018:01, refused when different (not checked when left out)
+      # expected_product_code: 0x00001234  # 0x1018:02
+      follows_command_bit: true    # wait for statusword bit 12 in CST; false for drives without it
+      # quick_stop_option_code: 2  # 0x605A, written only when given
+      abort_connection_option: quick_stop  # 0x6007: none | fault | disable_voltage | quick_stop
+      write_max_torque: true       # 0x6072 from limits.max_torque_nm
+      mapping:                     # docs/design.md's mapping, the default; entries index<<16 | sub<<8 | bits
+        rpdos:
+          - {cob_id: 0x201, transmission_type: 1, objects: [0x60400010, 0x60710010]}
+        tpdos:
+          - {cob_id: 0x181, transmission_type: 1, objects: [0x60410010, 0x60640020, 0x60770010]}
+          - {cob_id: 0x281, transmission_type: 1, objects: [0x606C0020, {index: 0x6061, sub_index: 0, bits: 8}]}
     limits:                    # every key optional but max_torque_nm (docs/config.md, docs/faults.md)
       max_torque_nm: 10.0      # saturation: every command, and the drive's RPDO
       max_torque_rate_nm_s: 10000.0
