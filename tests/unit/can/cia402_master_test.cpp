@@ -14,7 +14,7 @@
 
 #include "hal/can/can_error.hpp"
 #include "hal/simdrive/drive_bus.hpp"
-#include "scripted_drive.hpp"
+#include "scripted_dictionary.hpp"
 
 namespace jointd::can {
 namespace {
@@ -70,8 +70,8 @@ class MasterAgainstSimDrive : public ::testing::Test {
     stop_ = true;
     if (injector_fd_ >= 0) ::close(injector_fd_);
   }
-  static test::ScriptedDrive objects_the_simulated_drive_lacks(NodeId n) {
-    test::ScriptedDrive all = test::ScriptedDrive::as_shipped(n), some;
+  static test::ScriptedDictionary objects_the_simulated_drive_lacks(NodeId n) {
+    test::ScriptedDictionary all = test::ScriptedDictionary::as_shipped(n), some;
     some.node = n;
     for (const auto& [key, object] : all.objects) {
       const auto index = static_cast<std::uint16_t>(key >> 8);
@@ -112,9 +112,9 @@ class MasterAgainstSimDrive : public ::testing::Test {
   int master_socket_fd_ = -1;
   int injector_fd_ = -1;
   std::atomic<bool> stop_{false};
-  std::vector<test::ScriptedDrive> commissioning_objects;
+  std::vector<test::ScriptedDictionary> commissioning_objects;
   std::optional<CanSocket> sim_side_, sim_side_tx_;
-  std::optional<test::ScriptedBus> proxy_;
+  std::optional<test::DictionaryBus> proxy_;
   std::jthread relay_;
   std::jthread loop_;
 };

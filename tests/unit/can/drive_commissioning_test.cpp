@@ -9,7 +9,7 @@
 
 #include "frame_testing.hpp"
 #include "hal/can/cia402_master.hpp"
-#include "scripted_drive.hpp"
+#include "scripted_dictionary.hpp"
 
 namespace jointd::can {
 namespace {
@@ -17,8 +17,8 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
-using test::ScriptedBus;
-using test::ScriptedDrive;
+using test::DictionaryBus;
+using test::ScriptedDictionary;
 
 const NodeId kNode = *NodeId::from(1);
 
@@ -32,7 +32,7 @@ std::uint8_t u8(int v) { return static_cast<std::uint8_t>(v); }
 
 class Commissioning : public ::testing::Test {
  protected:
-  void start(ScriptedDrive drive) { bus_.emplace(std::vector{std::move(drive)}); }
+  void start(ScriptedDictionary drive) { bus_.emplace(std::vector{std::move(drive)}); }
   Cia402Bus make_master() {
     return Cia402Bus(setup_, CanSocket::adopt(bus_->master_fd(), "master-end"));
   }
@@ -51,7 +51,7 @@ class Commissioning : public ::testing::Test {
     ADD_FAILURE() << "commissioning succeeded";
     return {};
   }
-  ScriptedDrive& scripted() { return bus_->drive(0); }
+  ScriptedDictionary& scripted() { return bus_->drive(0); }
 
   Cia402BusSetup setup_ = [] {
     Cia402BusSetup s;
@@ -62,13 +62,13 @@ class Commissioning : public ::testing::Test {
   }();
   DriveSetup drive_;
   CommissioningSettings settings_;
-  std::optional<ScriptedBus> bus_;
+  std::optional<DictionaryBus> bus_;
   std::optional<CanSocket> socket_;
 };
 
 // The whole start-up on a drive as it ships, frame by frame: what docs/drives.md describes.
 TEST_F(Commissioning, TheStartUpSequenceOnADriveAsShippedFrameByFrame) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   Cia402Bus master = make_master();
   master.configure();
   const auto lock = bus_->lock();
@@ -113,7 +113,7 @@ TEST_F(Commissioning, TheStartUpSequenceOnADriveAsShippedFrameByFrame) {
 }
 
 TEST_F(Commissioning, ADriveThatIgnoresResetCommunicationIsResetOnce) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.reset_communications_ignored = 1;
   start(d);
   Cia402Bus master = make_master();
@@ -123,7 +123,7 @@ TEST_F(Commissioning, ADriveThatIgnoresResetCommunicationIsResetOnce) {
 }
 
 TEST_F(Commissioning, NoBootUpAfterTheResetNodeEither) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(*NodeId::from(9));  // nobody at node 1
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(*NodeId::from(9));  // nobody at node 1
   start(d);
   Cia402Bus master = make_master();
   try {
@@ -136,8 +136,8 @@ TEST_F(Commissioning, NoBootUpAfterTheResetNodeEither) {
 }
 
 TEST_F(Commissioning, ADriveThatRefusesTheSafeStartIsResetAsANode) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
-  d.write_aborts[ScriptedDrive::key({0x6040, 0})] = SdoAbortCode::cannot_store_device_state;
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.write_aborts[ScriptedDictionary::key({0x6040, 0})] = SdoAbortCode::cannot_store_device_state;
   start(d);
   Cia402Bus master = make_master();
   try {
@@ -150,7 +150,7 @@ TEST_F(Commissioning, ADriveThatRefusesTheSafeStartIsResetAsANode) {
 }
 
 TEST_F(Commissioning, ASilentDriveIsStillResetThenCommissioned) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.answers_sdo = false;  // NMT stopped: no SDO until the reset
   start(d);
   setup_.sdo_timeout = 50ms;
@@ -162,28 +162,28 @@ TEST_F(Commissioning, ASilentDriveIsStillResetThenCommissioned) {
 }
 
 TEST_F(Commissioning, AProfileOtherThan402IsRefused) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x1000, 0}, SdoData::of(std::uint32_t{0x00030191}), false);
   start(d);
   EXPECT_THAT(refusal(), HasSubstr("node 1: device type (0x1000) is 0x00030191: device profile 401, not 402"));
 }
 
 TEST_F(Commissioning, AnotherVendorThanExpectedIsRefusedWithBothValues) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   drive_.expected_vendor_id = 0x00000195;
   EXPECT_THAT(refusal(), HasSubstr("vendor-ID (0x1018:01) is 0x0000029C, the config expects 0x00000195"));
 }
 
 TEST_F(Commissioning, ExpectedIdentityMatches) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   drive_.expected_vendor_id = 0x0000029C;
   drive_.expected_product_code = 0x00001234;
   EXPECT_EQ(commission().device_name, "AB12");
 }
 
 TEST_F(Commissioning, AMappingAbortNamesTheEntryAndTheDrivesText) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
-  d.write_aborts[ScriptedDrive::key({0x1A00, 3})] = SdoAbortCode::object_not_mappable;
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.write_aborts[ScriptedDictionary::key({0x1A00, 3})] = SdoAbortCode::object_not_mappable;
   start(d);
   const std::string e = refusal();
   EXPECT_THAT(e, HasSubstr("node 1: object 0x1A00:03: SDO write of 1618411536 aborted by the drive"));
@@ -191,14 +191,14 @@ TEST_F(Commissioning, AMappingAbortNamesTheEntryAndTheDrivesText) {
 }
 
 TEST_F(Commissioning, AnUnknownVelocityUnitIsRefusedWithItsCode) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x60A9, 0}, SdoData::of(std::uint32_t{0x00B44800}));
   start(d);
   EXPECT_THAT(refusal(), HasSubstr("node 1: velocity unit 0x00B44800 (0x60A9, SI unit velocity) is not one jointd converts"));
 }
 
 TEST_F(Commissioning, TheVelocityUnitComesFrom60A9OrTheConfig) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x60A9, 0}, SdoData::of(std::uint32_t{0xFDB44700}));  // 0.001 rpm
   start(d);
   drive_.gear_ratio = 10.0;
@@ -207,9 +207,9 @@ TEST_F(Commissioning, TheVelocityUnitComesFrom60A9OrTheConfig) {
 }
 
 TEST_F(Commissioning, ADriveWithout60A9UsesTheConfiguredUnitAndSaysSo) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
-  d.objects.erase(ScriptedDrive::key({0x60A9, 0}));
-  d.objects.erase(ScriptedDrive::key({0x1006, 0}));
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.objects.erase(ScriptedDictionary::key({0x60A9, 0}));
+  d.objects.erase(ScriptedDictionary::key({0x1006, 0}));
   start(d);
   drive_.velocity_unit = kVelocityRpm;
   const CommissionedDrive c = commission();
@@ -218,14 +218,14 @@ TEST_F(Commissioning, ADriveWithout60A9UsesTheConfiguredUnitAndSaysSo) {
 }
 
 TEST_F(Commissioning, SupportedModesWithoutCstAreRefused) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x6502, 0}, SdoData::of(std::uint32_t{0x00000085}), false);
   start(d);
   EXPECT_THAT(refusal(), HasSubstr("supported drive modes (0x6502) is 0x00000085: bit 9 (cyclic synchronous torque) is clear"));
 }
 
 TEST_F(Commissioning, ASlowModeSwitchIsWaitedFor) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.mode_lag_reads = 3;
   start(d);
   settings_.mode_poll_interval = 10ms;
@@ -235,7 +235,7 @@ TEST_F(Commissioning, ASlowModeSwitchIsWaitedFor) {
 }
 
 TEST_F(Commissioning, AModeNeverReachedNamesTheLastValue) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.mode_never_follows = true;
   start(d);
   settings_.mode_switch_timeout = 100ms;
@@ -246,7 +246,7 @@ TEST_F(Commissioning, AModeNeverReachedNamesTheLastValue) {
 }
 
 TEST_F(Commissioning, RatedTorqueZeroIsWrittenFromTheConfigOrRefused) {
-  ScriptedDrive d = ScriptedDrive::as_shipped(kNode);
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x6076, 0}, SdoData::of(std::uint32_t{0}));
   start(d);
   EXPECT_THAT(refusal(), HasSubstr("motor rated torque (0x6076) is 0 mN·m"));
@@ -258,7 +258,7 @@ TEST_F(Commissioning, RatedTorqueZeroIsWrittenFromTheConfigOrRefused) {
 }
 
 TEST_F(Commissioning, ZeroAtStartTakesThePositionAtStartUpAsTheOffset) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   drive_.zero_at_start = true;
   drive_.direction = -1;
   const DriveUnits u = commission().units;
@@ -268,7 +268,7 @@ TEST_F(Commissioning, ZeroAtStartTakesThePositionAtStartUpAsTheOffset) {
 }
 
 TEST_F(Commissioning, OptionalObjectsAreWrittenWhenConfigured) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   drive_.quick_stop_option_code = 6;
   drive_.abort_connection = AbortConnectionOption::disable_voltage;
   drive_.write_max_torque = false;
@@ -284,7 +284,7 @@ TEST_F(Commissioning, OptionalObjectsAreWrittenWhenConfigured) {
 }
 
 TEST_F(Commissioning, ThePdoMappingFromTheConfigIsWrittenAsGiven) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   // Position and status in TPDO1, no velocity (the master estimates it), on its own COB-ID.
   PdoMapping m;
   m.rpdo_count = 1;
@@ -336,7 +336,7 @@ TEST(HeartbeatProducer, SendsOperationalAtItsPeriodOnItsOwnCobId) {
 }
 
 TEST_F(Commissioning, TheMasterProducesItsHeartbeatWhileItConfiguresAndAfter) {
-  start(ScriptedDrive::as_shipped(kNode));
+  start(ScriptedDictionary::as_shipped(kNode));
   setup_.master_heartbeat = 20ms;
   Cia402Bus master = make_master();
   master.configure();

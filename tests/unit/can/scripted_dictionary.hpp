@@ -1,9 +1,10 @@
 #pragma once
-// Test helper: a drive made of an object dictionary and a few scripted behaviours, answering
+// Test helper: a drive made of an object dictionary and a few scripted behaviours (for the
+// commissioning; the cyclic path's scripted drive is scripted_drive.hpp), answering
 // expedited SDO and NMT like a drive as it ships, over a socketpair-adopted CanSocket. It logs
 // every SDO request (the golden frames of a commissioning) and every heartbeat of the master.
 //
-// ScriptedDrive is the dictionary and its rules (no I/O, no thread); ScriptedBus runs drives on
+// ScriptedDictionary is the dictionary and its rules (no I/O, no thread); DictionaryBus runs drives on
 // the drive end of a socketpair in a thread, forwarding what no drive takes to an optional
 // `pass_on` (the master test's simulated drive behind it).
 
@@ -26,7 +27,7 @@
 
 namespace jointd::can::test {
 
-struct ScriptedDrive {
+struct ScriptedDictionary {
   struct Object {
     SdoData value;
     bool writable = true;
@@ -41,7 +42,7 @@ struct ScriptedDrive {
   bool mode_never_follows = false;       ///< 0x6061 shows −1 forever
   bool answers_sdo = true;               ///< false: a node in NMT stopped, or not there
 
-  // What happened (read under ScriptedBus::lock()).
+  // What happened (read under DictionaryBus::lock()).
   std::vector<Frame> sdo_requests;
   std::vector<NmtCommand> nmt_commands;
 
@@ -53,8 +54,8 @@ struct ScriptedDrive {
 
   /// A drive as it ships: profile 402, CST supported, 1 rpm velocity unit, rated torque 2 N·m,
   /// four RPDOs and three TPDOs of its own mapping (event-driven, 255), TPDO3 with "no RTR".
-  static ScriptedDrive as_shipped(NodeId n) {
-    ScriptedDrive d;
+  static ScriptedDictionary as_shipped(NodeId n) {
+    ScriptedDictionary d;
     d.node = n;
     const std::uint32_t id = n.value();
     d.set({0x1000, 0}, SdoData::of(std::uint32_t{0x00020192}), false);
@@ -142,12 +143,12 @@ struct ScriptedDrive {
 };
 
 /// The drives on the drive end of a socketpair, in a thread; the master's end is master_fd().
-class ScriptedBus {
+class DictionaryBus {
  public:
   using Clock = std::chrono::steady_clock;
 
   /// `pass_on`, when given, gets every frame no drive answered (the master test's SimDrive).
-  explicit ScriptedBus(std::vector<ScriptedDrive> drives, std::function<void(const Frame&)> pass_on = {})
+  explicit DictionaryBus(std::vector<ScriptedDictionary> drives, std::function<void(const Frame&)> pass_on = {})
       : drives_(std::move(drives)), pass_on_(std::move(pass_on)) {
     int fds[2];
     if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) throw std::runtime_error("socketpair");
@@ -156,7 +157,7 @@ class ScriptedBus {
     master_fd_ = fds[1];
     thread_ = std::jthread([this](std::stop_token stop) { run(stop); });
   }
-  ~ScriptedBus() {
+  ~DictionaryBus() {
     thread_.request_stop();
     thread_.join();
   }
@@ -169,7 +170,7 @@ class ScriptedBus {
     tx_->send(f);
   }
   std::unique_lock<std::mutex> lock() { return std::unique_lock(mutex_); }
-  ScriptedDrive& drive(std::size_t i) { return drives_[i]; }
+  ScriptedDictionary& drive(std::size_t i) { return drives_[i]; }
   /// When each heartbeat of node `master` came (read under lock()).
   const std::vector<Clock::time_point>& heartbeats() const { return heartbeats_; }
   NodeId master = *NodeId::from(127);
@@ -192,7 +193,7 @@ class ScriptedBus {
         heartbeats_.push_back(Clock::now());
         taken = !pass_on_;
       }
-      for (ScriptedDrive& d : drives_) {
+      for (ScriptedDictionary& d : drives_) {
         if (f.cob_id == sdo_request_cob_id(d.node)) {
           // With a drive behind, only the objects this one has are its; the rest go on.
           const ObjectAddress a{static_cast<std::uint16_t>(f.data[1] | f.data[2] << 8), f.data[3]};
@@ -209,7 +210,7 @@ class ScriptedBus {
     if (!taken && pass_on_) pass_on_(f);
   }
 
-  std::vector<ScriptedDrive> drives_;
+  std::vector<ScriptedDictionary> drives_;
   std::function<void(const Frame&)> pass_on_;
   std::optional<CanSocket> socket_, tx_;
   int master_fd_ = -1;
