@@ -348,5 +348,28 @@ TEST_F(Commissioning, TheMasterProducesItsHeartbeatWhileItConfiguresAndAfter) {
   EXPECT_EQ(scripted().get({0x1016, 1})->raw(), 0x007F012Cu);
 }
 
+TEST_F(Commissioning, TheMastersSettingsReachTheDrive) {
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.mode_never_follows = true;
+  start(d);
+  setup_.mode_switch_timeout = 100ms;
+  Cia402Bus master = make_master();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(master.configure(), CanError);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);  // not the default 5 s
+}
+
+TEST_F(Commissioning, WithoutAMasterHeartbeatNoDriveIsToldToWatchOne) {
+  start(ScriptedDictionary::as_shipped(kNode));
+  setup_.master_heartbeat = 0ms;
+  Cia402Bus master = make_master();
+  master.configure();
+  EXPECT_EQ(master.heartbeats_sent(), 0u);
+  const auto lock = bus_->lock();
+  EXPECT_TRUE(bus_->heartbeats().empty());
+  EXPECT_EQ(scripted().get({0x1016, 1})->raw(), 0u);  // as shipped
+  EXPECT_EQ(scripted().get({0x6007, 0})->raw(), 1u);
+}
+
 }  // namespace
 }  // namespace jointd::can
