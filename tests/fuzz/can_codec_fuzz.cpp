@@ -2,8 +2,9 @@
 // acceptance: the input is one raw record (struct can_frame or any other size, with any flags:
 // error frames, 29-bit, RTR, length above 8) written to a socketpair that a CanSocket adopted.
 // What the socket accepts is decoded by every decoder, for the node the COB-ID names. Besides
-// "no crash, no UB", a decoded value must encode back to the same frame, and every SDO frame of
-// either side must survive encode → decode.
+// "no crash, no UB", a decoded value must encode back to the same frame (the default mapping's
+// PDOs through pdo_map.hpp's pack/unpack), and every SDO frame of either side must survive
+// encode → decode.
 #include <sys/socket.h>
 
 #include <cstdlib>
@@ -126,12 +127,14 @@ void decode_everything(const Frame& f) {
   (void)to_string(decode_sync(f));
   if (const auto hb = decode_heartbeat(node, f)) require(encode_heartbeat(node, *hb) == f, "heartbeat round trip");
   if (const auto e = decode_emcy(node, f)) require(encode_emcy(node, *e) == f, "EMCY round trip");
-  if (const auto p = decode_rpdo1(node, f)) require(encode_rpdo1(node, *p) == f, "RPDO1 round trip");
-  if (const auto p = decode_tpdo1(node, f)) {
-    require(encode_tpdo1(node, *p) == f, "TPDO1 round trip");
-    (void)to_string(cia402::decode_power_state(p->statusword));
+  // The default mapping's PDOs: what unpacks packs back to the same frame (every byte is mapped).
+  for (const PdoLayout& layout : {default_rpdo1(node), default_tpdo1(node), default_tpdo2(node)}) {
+    ProcessData p;
+    if (const auto fields = unpack_pdo(layout, f, p)) {
+      require(pack_pdo(layout, p) == f, "default PDO round trip");
+      if (has(*fields, ProcessField::statusword)) (void)to_string(cia402::decode_power_state(p.statusword));
+    }
   }
-  if (const auto p = decode_tpdo2(node, f)) require(encode_tpdo2(node, *p) == f, "TPDO2 round trip");
 
   decode_sdo(node, f);
   // The statusword of any two bytes, as a TPDO1 would carry it.
