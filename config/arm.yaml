@@ -45,7 +45,7 @@ can:
   master_node_id: 127          # jointd's own heartbeat on 0x77F; no drive may use this node-ID
   master_heartbeat_ms: 100     # jointd's heartbeat period (0: none)
   drive_consumer_time_ms: 300  # each drive's 0x1016:01: stop (abort_connection_option) 300 ms after jointd's last heartbeat
-  # sync_counter_overflow: 0   # 0x1019, written only when given
+  # sync_counter_overflow: 0   # 0x1019, written only when given (2..240: SYNC carries a counter)
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
