@@ -3,8 +3,11 @@
 // torque mode (CST, 0x6060 = 10), each drive with its configured PDO mapping (DriveSetup::mapping,
 // docs/drives.md; by default docs/design.md's RPDO1 / TPDO1 / TPDO2).
 //
-// configure() (start-up): open the socket; NMT reset communication; wait for each boot-up; set up
-//   each drive by SDO. activate(): NMT start, SYNC running, then per drive shutdown → switch on →
+// configure() (start-up): open the socket; start jointd's own heartbeat; the safe start (0x6040 =
+//   0, 0x6071 = 0 to each drive); NMT reset communication (reset node when a drive refused the
+//   safe start, and once more for the drives without a boot-up); then commission each drive by
+//   SDO (hal/can/drive_commissioning.hpp: identity, PDO mapping, timing, CST, units, limits,
+//   heartbeat consumer and reaction). activate(): NMT start, SYNC running, then per drive shutdown → switch on →
 //   enable operation, each after the statusword confirms, zero torque; with
 //   DriveSetup::follows_command_bit, then until statusword bit 12 ("drive follows the command
 //   value") is set too. Every step has a timeout (state_timeout) and throws can::CanError naming
@@ -70,6 +73,7 @@
 #include "hal/can/cob_id.hpp"
 #include "hal/can/drive_setup.hpp"
 #include "hal/can/drive_units.hpp"
+#include "hal/can/heartbeat_producer.hpp"
 #include "hal/can/nmt.hpp"
 #include "hal/can/pdo_map.hpp"
 #include "hal/joint_bus.hpp"
@@ -95,11 +99,20 @@ struct Cia402BusSetup {
   std::optional<std::uint8_t> sync_counter_overflow;
   std::chrono::nanoseconds boot_timeout{std::chrono::seconds(2)};
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
+  unsigned sdo_retries = 2;  ///< an SDO without an answer is sent again this often (not the safe start's)
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
   /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for twice this long
   /// (the consumer time) has lost its heartbeat.
   std::uint16_t heartbeat_producer_ms = 0;
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
+
+  // --- commissioning (hal/can/drive_commissioning.hpp, docs/drives.md) ------------------------
+  NodeId master_node = *NodeId::from(127);  ///< jointd's own node-ID: its heartbeat's COB-ID
+  /// jointd's heartbeat period (0x700 + master_node, from its own thread); 0: none produced.
+  std::chrono::milliseconds master_heartbeat{100};
+  /// Written to each drive's 0x1016:01 with master_node; 0: not written (nor 0x6007).
+  std::uint16_t drive_consumer_time_ms = 300;
+  std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
 };
 
 /// Worst-case bus load of the cyclic frames of these drives' mappings (1.0 = 100 %): per cycle a
@@ -175,6 +188,10 @@ class Cia402Bus final : public hal::JointBus {
   /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational"), with
   /// the error register and history of drives that were in fault.
   const std::string& stop_report() const noexcept { return stop_report_; }
+  /// What configure() found and set on each drive, for the log ("node 1 'X' (device type ...): ...").
+  const std::string& setup_report() const noexcept { return setup_report_; }
+  /// jointd's heartbeats sent so far (0 when none is produced).
+  std::uint64_t heartbeats_sent() const noexcept { return heartbeat_ ? heartbeat_->sent() : 0; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
   /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
@@ -224,7 +241,10 @@ class Cia402Bus final : public hal::JointBus {
   /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null).
   hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
-  void wait_for_boot_up();
+  void send_nmt(NmtCommand command, NodeId node);
+  /// Waits up to boot_timeout for the boot-up of every drive not booted; false when one is missing.
+  bool await_boot_up();
+  std::string missing_boot_ups() const;
   void set_up_drive(Drive& d);
   /// Runs SYNC cycles, sending each drive the controlword `step(drive)` chooses, until every
   /// drive is `done`, or throws after state_timeout naming the drive's state.
@@ -249,6 +269,8 @@ class Cia402Bus final : public hal::JointBus {
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;
   std::string stop_report_;
+  std::string setup_report_;
+  std::optional<HeartbeatProducer> heartbeat_;  // after socket_: stops before it closes
 };
 
 }  // namespace jointd::can
