@@ -30,9 +30,11 @@ set_tests_properties(hil.can_socket_smoke hil.with_vcan hil.simdrive_smoke PROPE
 # must equal the offline simulator's (delay 1) to within the CAN units' quantisation: a command
 # rounds to 1 ‰ of the 10 N·m rated torque (±0.005 N·m), which the PD holds against with at most
 # 0.005/k_p rad, plus one position increment (6e-6 rad): 2.6e-4 rad for the paper's k_p = 10,
-# 6.3e-4 rad for the 3-joint run's smallest k_p = 8. See docs/hil.md.
-foreach(run IN ITEMS paper 3-joints)
-  if(run STREQUAL paper)
+# 6.3e-4 rad for the 3-joint run's smallest k_p = 8. See docs/hil.md. as-shipped: the same
+# config/hil-paper.yaml against the drive as it comes out of its box (tests/hil/data/
+# simdrive-as-shipped.yaml): jointd's commissioning must make it track as the friendly one does.
+foreach(run IN ITEMS paper as-shipped 3-joints)
+  if(run STREQUAL paper OR run STREQUAL as-shipped)
     set(jointd_config ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml)
     set(bound 2.6e-4)
   else()

@@ -36,6 +36,10 @@ for index, line in enumerate(open(bus_log)):
     if kind and kind not in first:
         first[kind] = index
 order = sorted(first, key=first.get)
-check(order == ["NMT", "SDO", "SYNC", "TPDO1", "TPDO2", "RPDO1"] or order == ["NMT", "SDO", "SYNC", "RPDO1", "TPDO1", "TPDO2"],
+# The master's safe start (controlword and target torque 0 by SDO) may come before its NMT reset;
+# the cyclic frames only after NMT and the SDO set-up.
+cyclic = [k for k in order if k not in ("NMT", "SDO")]
+check(order[:2] in (["NMT", "SDO"], ["SDO", "NMT"])
+      and cyclic in (["SYNC", "TPDO1", "TPDO2", "RPDO1"], ["SYNC", "RPDO1", "TPDO1", "TPDO2"]),
       "bus log order of first frames: " + ", ".join(order))
 sys.exit(1 if failures else 0)
