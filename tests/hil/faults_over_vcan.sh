@@ -7,6 +7,9 @@
 #   malformed     five TPDO1 with a wrong DLC        → exit 5 within 3 ticks
 #   sigterm       SIGTERM mid-motion                 → exit 0, controlled stop without a jump
 #   sigkill       SIGKILL mid-motion                 → the drive's own SYNC timeout stops it
+#   sigkill_as_shipped   likewise, a drive without SYNC watchdog → jointd's heartbeat stops, the
+#                 drive's consumer (0x1016, 300 ms) quick-stops it (0x6007), EMCY 0x8130
+#   sigkill_no_heartbeat the contrast: master_heartbeat_ms: 0 → the drive keeps its torque
 # The bus (candump -L) is judged by check_fault_run.py; every run's logs are kept as artifacts.
 set -uo pipefail
 build=$1 source=$2 results=$3
@@ -106,10 +109,17 @@ expect_exit sigterm "$status" 0 "stop requested at tick"
 /usr/bin/python3 "$source/tests/hil/check_fault_run.py" controlled_stop "$dir/candump.log" 0 || fail "sigterm: bus check"
 expect_drive_stopped sigterm
 
-# sigkill: jointd dies mid-motion; nothing of it stops the drive, whose SYNC watchdog must.
+# jointd's config with its heartbeat off (can.master_heartbeat_ms: 0, so no 0x1016 either): for
+# the drive's own SYNC watchdog alone (sigkill), and for the contrast (sigkill_no_heartbeat).
+no_heartbeat_config=$results/hil-paper-no-heartbeat.yaml
+sed 's/^can:$/can:\n  master_heartbeat_ms: 0/' "$config" >"$no_heartbeat_config"
+
+# sigkill: jointd dies mid-motion; nothing of it stops the drive, whose SYNC watchdog must (jointd's
+# heartbeat off: with it, the drive's 300 ms consumer time would stop it before its 0.5 s SYNC
+# timeout, see sigkill_as_shipped).
 dir=$results/sigkill
 start_bus "$dir"
-"$build/src/jointd" --config "$config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
+"$build/src/jointd" --config "$no_heartbeat_config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
 mid_motion "$dir/candump.log"
 kill -KILL "$jointd_pid"
@@ -128,4 +138,43 @@ else
   fail "sigkill: no EMCY 0x8100 from node 1 on the bus"
 fi
 expect_drive_stopped sigkill
+
+# sigkill_as_shipped: the same against a drive as shipped (tests/hil/data/simdrive-as-shipped.yaml):
+# no SYNC watchdog of its own; only jointd's heartbeat (0x77F every 100 ms, can.master_heartbeat_ms)
+# watched through the 0x1016:01 entry jointd wrote (consumer time 300 ms) with 0x6007 = quick stop
+# may stop it. Measured from the bus: last heartbeat → EMCY 0x8130 (docs/faults.md).
+dir=$results/sigkill_as_shipped
+drive_config=$source/tests/hil/data/simdrive-as-shipped.yaml start_bus "$dir"
+"$build/src/jointd" --config "$config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
+jointd_pid=$!
+mid_motion "$dir/candump.log"
+kill -KILL "$jointd_pid"
+wait "$jointd_pid" 2>/dev/null
+sleep 1.5  # > the consumer time (0.3 s), and the quick stop's end without SYNC (sync_timeout_s 0.5 s)
+stop_bus
+/usr/bin/python3 "$source/tests/hil/check_heartbeat_stop.py" "$dir/candump.log" "$dir/simdrive.log" 300 200 ||
+  fail "sigkill_as_shipped: heartbeat-loss stop"
+expect_drive_stopped sigkill_as_shipped
+
+# sigkill_no_heartbeat: the contrast, the drive as shipped with jointd's heartbeat off
+# (can.master_heartbeat_ms: 0, so no 0x1016 either): after SIGKILL nothing stops it, and it keeps
+# the last torque. This is why the heartbeat is on by default.
+dir=$results/sigkill_no_heartbeat
+drive_config=$source/tests/hil/data/simdrive-as-shipped.yaml start_bus "$dir"
+"$build/src/jointd" --config "$no_heartbeat_config" >"$dir/jointd.out" 2>"$dir/jointd.log" &
+jointd_pid=$!
+mid_motion "$dir/candump.log"
+kill -KILL "$jointd_pid"
+wait "$jointd_pid" 2>/dev/null
+sleep 1.5
+stop_bus
+last=$(grep -E 'node 1: [a-z ]+ -> [a-z ]+ \(statusword' "$dir/simdrive.log" | tail -1)
+at_exit=$(grep -E 'node 1: at exit' "$dir/simdrive.log")
+if grep -q ' 77F#' "$dir/candump.log"; then
+  fail "sigkill_no_heartbeat: a master heartbeat on the bus with master_heartbeat_ms: 0"
+elif echo "$last" | grep -qE -- '-> operation enabled ' && echo "$at_exit" | grep -qE 'operation enabled.*applied torque -?[1-9]'; then
+  echo "ok     sigkill_no_heartbeat: without jointd's heartbeat the drive still applies torque 1.5 s after SIGKILL ($at_exit)"
+else
+  fail "sigkill_no_heartbeat: expected the drive still enabled with torque: '$last' / '$at_exit'"
+fi
 exit $((failures > 0))
