@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <optional>
 #include <thread>
 
 #include "loop/control_loop.hpp"
@@ -18,7 +19,7 @@ namespace {
 using namespace std::chrono_literals;
 
 // One joint at rest. From tick `slow_from` on, read() sleeps `slow_for` (a tick that cannot keep
-// its period) and returns `status`.
+// its period) and returns `status`. Records the stop halt() was given, and when.
 class SlowBus final : public hal::JointBus {
  public:
   std::size_t joint_count() const noexcept override { return 1; }
@@ -34,7 +35,11 @@ class SlowBus final : public hal::JointBus {
     return hal::IoStatus::ok;
   }
   hal::IoStatus write(const JointArray<double>&) noexcept override { return hal::IoStatus::ok; }
-  void halt(hal::DriveStop) noexcept override {}
+  void halt(hal::DriveStop stop) noexcept override {
+    halted = stop;
+    halt_tick = tick_ - 1;  // the tick whose read() came last
+    ++halts;
+  }
   hal::IoFault io_fault() const noexcept override {
     return {status == hal::IoStatus::drive_fault ? FaultKind::drive_fault : FaultKind::feedback_lost, 0};
   }
@@ -42,13 +47,18 @@ class SlowBus final : public hal::JointBus {
   std::uint64_t slow_from = 1'000'000;
   std::chrono::nanoseconds slow_for{0};
   hal::IoStatus status = hal::IoStatus::ok;
+  std::optional<hal::DriveStop> halted;  // the last stop halt() was given
+  std::uint64_t halt_tick = 0;
+  int halts = 0;
 
  private:
   std::uint64_t tick_ = 0;
 };
 
 struct Rig {
-  Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0) {
+  // `overrun_reaction`: the overrun fault's reaction if not the default.
+  Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0,
+      std::optional<FaultReaction> overrun_reaction = std::nullopt) {
     // A move of exactly `ticks` samples.
     const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.1, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
     std::vector<LoopJoint> joints;
@@ -60,6 +70,8 @@ struct Rig {
     setup.max_bad_io_ticks = max_bad_io_ticks;
     // A slow bus keeps slowing the ticks of a controlled stop: halt at once when asked.
     setup.faults.reactions[static_cast<std::size_t>(FaultKind::stop_requested)] = FaultReaction::quick_stop;
+    if (overrun_reaction) setup.faults.reactions[static_cast<std::size_t>(FaultKind::overrun)] = *overrun_reaction;
+    setup.faults.controlled_stop_s = 0.01;  // 10 ticks of ramp, at 3 ms each on a slow bus
     loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
   }
   SlowBus bus;
@@ -84,7 +96,48 @@ TEST(ControlLoopFaults, ConsecutiveOverrunsTripThePolicyAndEndTheLoop) {
   bool tripped = false;
   rig.events.drain([&](const LoopEvent& e) { tripped |= e.kind == LoopEventKind::overrun_fault; });
   EXPECT_TRUE(tripped);
+  // The default reaction (docs/faults.md): a quick stop, in the tick that tripped the policy.
+  ASSERT_TRUE(rig.bus.halted);
+  EXPECT_EQ(*rig.bus.halted, hal::DriveStop::quick_stop);
+  EXPECT_EQ(rig.bus.halts, 1);
+  EXPECT_EQ(rig.bus.halt_tick, outcome.fault->tick);
 }
+
+// Each configured reaction to an overrun reaches the drives: quick stop and disable at once, a
+// controlled stop as a ramp and then disable.
+struct OverrunReactionRow {
+  FaultReaction reaction;
+  hal::DriveStop stop;
+  bool at_once;  // halted in the tick that tripped the policy, else after the ramp
+};
+
+class OverrunReactions : public ::testing::TestWithParam<OverrunReactionRow> {};
+
+TEST_P(OverrunReactions, HaltTheDrivesWithTheConfiguredStop) {
+  const OverrunReactionRow row = GetParam();
+  Rig rig(1000, {3, 0, 1}, 0, row.reaction);
+  rig.bus.slow_from = 20;
+  rig.bus.slow_for = 3ms;
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::overrun);
+  EXPECT_EQ(outcome.exit_code(), kExitOverrunFault);
+  ASSERT_TRUE(rig.bus.halted);
+  EXPECT_EQ(*rig.bus.halted, row.stop);
+  EXPECT_EQ(rig.bus.halts, 1);
+  if (row.at_once) {
+    EXPECT_EQ(rig.bus.halt_tick, outcome.fault->tick);
+  } else {
+    EXPECT_GE(rig.bus.halt_tick, outcome.fault->tick + 10);  // the 10-tick ramp came first
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ControlLoopFaults, OverrunReactions,
+    ::testing::Values(OverrunReactionRow{FaultReaction::quick_stop, hal::DriveStop::quick_stop, true},
+                      OverrunReactionRow{FaultReaction::disable, hal::DriveStop::disable, true},
+                      OverrunReactionRow{FaultReaction::controlled_stop, hal::DriveStop::disable, false}),
+    [](const ::testing::TestParamInfo<OverrunReactionRow>& row) { return std::string(to_string(row.param.reaction)); });
 
 TEST(ControlLoopFaults, SkippedPeriodsDelayTheTrajectoryInsteadOfJumpingIt) {
   Rig rig(60, {1'000'000, 0, 1});
