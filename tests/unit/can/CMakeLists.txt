@@ -12,6 +12,7 @@ jointd_unit_test(can_tests
     bus_load_test.cpp
     error_frame_test.cpp
     can_socket_test.cpp
+    torque_permille_test.cpp
   LIBS jointd_can)
 
 jointd_unit_test(cia402_master_tests
