@@ -10,10 +10,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "hal/can/can_error.hpp"
 #include "hal/simdrive/drive_bus.hpp"
+#include "support/wait.hpp"
 
 namespace jointd::can {
 namespace {
@@ -42,6 +45,16 @@ class MasterAgainstSimDrive : public ::testing::Test {
       } catch (const CanError&) {
         // The master's end closed when its bus was destroyed: the drives' bus is gone.
       }
+    });
+    // The whole test's bound: a master that waits for ever (for a state it never recognises, say)
+    // meets silent drives after test::kWaitLimit and ends in its own timeout error.
+    guard_ = std::jthread([this](std::stop_token done) {
+      std::mutex m;
+      std::unique_lock lock(m);
+      std::condition_variable_any().wait_for(lock, done, test::kWaitLimit, [] { return false; });
+      if (done.stop_requested()) return;
+      ADD_FAILURE() << "the test ran longer than " << test::kWaitLimit.count() << " s: the drives were silenced";
+      stop_ = true;
     });
     setup_.interface = "pair";
     setup_.boot_timeout = 500ms;
@@ -84,6 +97,7 @@ class MasterAgainstSimDrive : public ::testing::Test {
   int injector_fd_ = -1;
   std::atomic<bool> stop_{false};
   std::jthread loop_;
+  std::jthread guard_;  // last: stopped first
 };
 
 TEST_F(MasterAgainstSimDrive, EnablesRunsAndStopsTwoDrives) {
@@ -347,7 +361,7 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
       if (::send(injector_fd_, &cf, sizeof cf, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof cf)) ++sent;
     }
   });
-  while (sent < 100) std::this_thread::yield();
+  ASSERT_TRUE(test::eventually([&] { return sent >= 100; }));
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
     EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s);

@@ -12,6 +12,7 @@
 
 #include "loop/control_loop.hpp"
 #include "loop/sd_notify.hpp"
+#include "support/wait.hpp"
 
 namespace jointd {
 namespace {
@@ -217,8 +218,9 @@ TEST(ControlLoopFaults, AStalledLoopSilencesTheSystemdWatchdog) {
   {
     WatchdogSupervisor watchdog(notifier, rig.heartbeat, 100ms, [&] { stall_seen = true; });
     std::jthread rt([&](std::stop_token st) { rig.loop->run(st); });
-    // Collect for 1.1 s from the stall's start: the loop stalls at ~0.3 s.
-    std::this_thread::sleep_for(400ms);
+    // Collect for 1 s from the stall's start: tick 300, once 300 ticks are done (not a fixed
+    // sleep: on a loaded machine the loop may reach it late).
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 300; }));
     timeval tv{0, 100'000};
     ::setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     char buf[256];

@@ -7,6 +7,7 @@
 
 #include "loop/loop_rig.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/wait.hpp"
 
 namespace jointd {
 namespace {
@@ -27,7 +28,8 @@ struct Running {
   explicit Running(Rig& r) : rig(r), thread([this](std::stop_token st) { outcome = rig.loop->run(st); }) {}
   void wait_ticks(std::uint64_t n) {
     const std::uint64_t until = rig.loop->cycles() + n;
-    while (rig.loop->cycles() < until) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= until; }))
+        << "the loop stopped at cycle " << rig.loop->cycles() << ", before " << until;
   }
   Rig& rig;
   LoopOutcome outcome;
@@ -111,10 +113,10 @@ TEST(ServiceMode, TakingAPlanAllocatesNothingOnTheLoopThread) {
   ASSERT_TRUE(rig.loop->offer(plan));
   std::stop_source stop;
   std::jthread other([&] {  // a second plan replaces the first: the loop must not free it
-    while (rig.loop->cycles() < 100) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 100; }));
     std::unique_ptr<LoopPlan> next = move_plan(2, 0.5, 0.0);
-    while (!rig.loop->offer(next)) std::this_thread::yield();
-    while (rig.loop->cycles() < 300) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->offer(next); }));
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 300; }));
     stop.request_stop();
   });
   test::start_counting_allocations();

@@ -10,6 +10,7 @@
 #include "hal/sim/sim_bus.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/wait.hpp"
 
 namespace jointd {
 namespace {
@@ -76,7 +77,7 @@ TEST(ControlLoop, StopsWhenAsked) {
   LoopOnSimPlant rig(load_daemon_config("tests/data/daemon-short.yaml"));
   std::stop_source stop;
   std::jthread stopper([&] {
-    while (rig.loop->cycles() < 50) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 50; }));
     stop.request_stop();
   });
   const LoopOutcome outcome = rig.loop->run(stop.get_token());

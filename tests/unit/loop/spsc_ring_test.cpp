@@ -4,9 +4,12 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "support/wait.hpp"
 
 namespace jointd {
 namespace {
@@ -121,17 +124,14 @@ TEST(SpscRing, TwoThreadsDeliverEveryRecordOnceInOrder) {
 
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kRecords; ++i)
-      while (!ring.try_push(Record{i, ~i})) std::this_thread::yield();
+      if (!test::eventually([&] { return ring.try_push(Record{i, ~i}); })) return;  // the consumer gave up
   });
 
   std::uint64_t expected = 0;
   std::uint64_t mismatches = 0;
   while (expected < kRecords) {
-    const auto record = ring.try_pop();
-    if (!record) {
-      std::this_thread::yield();
-      continue;
-    }
+    std::optional<Record> record;
+    if (!test::eventually([&] { return (record = ring.try_pop()).has_value(); })) break;  // a record was lost
     if (record->sequence != expected || record->complement != ~expected) ++mismatches;
     expected = record->sequence + 1;
   }

@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/wait.hpp"
+
 namespace jointd::test {
 namespace {
 
@@ -67,13 +69,13 @@ TEST(AllocCounter, RestartingStartsFromZero) {
 TEST(AllocCounter, IgnoresOtherThreads) {
   std::atomic<int> phase{0};  // 1: allocate now, 2: done
   std::thread other([&] {
-    while (phase.load() != 1) std::this_thread::yield();
+    EXPECT_TRUE(eventually([&] { return phase.load() == 1; }));
     for (int i = 0; i < 10; ++i) delete escape(new int(i));
     phase = 2;
   });
   start_counting_allocations();
   phase = 1;
-  while (phase.load() != 2) std::this_thread::yield();
+  EXPECT_TRUE(eventually([&] { return phase.load() == 2; }));
   const AllocationCounts counts = stop_counting_allocations();
   other.join();
   EXPECT_EQ(counts.allocations, 0u);
