@@ -1,3 +1,8 @@
+jointd_test_timeout(jointd_daemon_timeout 60)
+# All the daemon test programs (`cmake --build B --target jointd_daemon_tests`), with what they run.
+add_custom_target(jointd_daemon_tests)
+add_dependencies(jointd_daemon_tests daemon_tests service_process_tests bad_config_tests)
+
 # jointd and jointsim as processes (label "daemon"): real binaries, real signals, a real notify socket.
 add_executable(daemon_tests jointd_process_test.cpp)
 target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gmock GTest::gtest_main
@@ -5,7 +10,7 @@ target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::g
 target_include_directories(daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(daemon_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>" JOINTSIM_EXE="$<TARGET_FILE:jointsim>")
 add_dependencies(daemon_tests jointd jointsim)
-gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
+gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT ${jointd_daemon_timeout}
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 
 # jointd in service mode over its control socket.
@@ -15,7 +20,7 @@ target_link_libraries(service_process_tests PRIVATE jointd_service GTest::gtest 
 target_include_directories(service_process_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(service_process_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>")
 add_dependencies(service_process_tests jointd)
-gtest_discover_tests(service_process_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT 60
+gtest_discover_tests(service_process_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEOUT ${jointd_daemon_timeout}
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 
 # The bad-config corpus (tests/data/bad-configs) against jointd, jointsim and jointd-simdrive.
@@ -31,5 +36,5 @@ add_dependencies(bad_config_tests jointd jointsim jointd-simdrive)
 # rebuilds it, so that the list is current.
 file(GLOB bad_configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/bad-configs/*.yaml)
 set_source_files_properties(bad_configs_test.cpp PROPERTIES OBJECT_DEPENDS "${bad_configs}")
-gtest_discover_tests(bad_config_tests PROPERTIES LABELS daemon
+gtest_discover_tests(bad_config_tests PROPERTIES LABELS daemon TIMEOUT ${jointd_daemon_timeout}
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)

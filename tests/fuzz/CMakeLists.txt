@@ -8,3 +8,5 @@ jointd_fuzz_target(can_codec SOURCES can_codec_fuzz.cpp LIBS jointd_can)
 jointd_fuzz_target(simdrive_frames SOURCES simdrive_frames_fuzz.cpp LIBS jointd_simdrive)
 jointd_fuzz_target(master_frames SOURCES master_frames_fuzz.cpp LIBS jointd_cia402_master)
 jointd_fuzz_target(service_request SOURCES service_request_fuzz.cpp LIBS jointd_service)
+# Their ctest runs, sharing JOINTD_FUZZ_TOTAL_SECONDS (tests/CMakeLists.txt).
+jointd_fuzz_tests()

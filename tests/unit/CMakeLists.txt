@@ -67,7 +67,7 @@ add_test(NAME systemd_unit_verifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${PROJECT_SOURCE_DIR}/systemd/jointd.service)
 add_test(NAME systemd_unit_check_rejects_typos
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${CMAKE_CURRENT_SOURCE_DIR}/systemd/typo.service)
-set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit)
+set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit TIMEOUT 60)
 set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
                      PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")
 
