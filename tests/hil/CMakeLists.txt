@@ -1,5 +1,6 @@
 # Hardware-in-the-loop tests over virtual CAN, labelled "hil". Each runs through with-vcan:
-# directly where the kernel has vcan, else inside a user-mode-linux guest (a few seconds' boot).
+# directly where the kernel has vcan, else inside a user-mode-linux guest (a few seconds' boot;
+# scripts/test runs them all under one with-vcan, so that they share one boot).
 # Results and artifacts (output, guest console, candump logs) land in results/<test>/.
 
 set(hil_results ${CMAKE_CURRENT_BINARY_DIR}/results)
