@@ -210,8 +210,8 @@ TEST(RealtimeThreadDeathTest, WithoutPrivilegeIgnoreFallsBackAndEnforceExplains)
 }
 
 TEST(LockMemoryDeathTest, WithoutPrivilegeIgnoreReportsAndEnforceExplains) {
-#ifdef __SANITIZE_ADDRESS__
-  GTEST_SKIP() << "AddressSanitizer replaces mlockall with a no-op that always succeeds";
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "AddressSanitizer and ThreadSanitizer replace mlockall with a no-op that always succeeds";
 #endif
   EXPECT_EXIT(
       {
