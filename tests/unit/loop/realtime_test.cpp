@@ -195,8 +195,10 @@ TEST(RealtimeThreadDeathTest, WithoutPrivilegeIgnoreFallsBackAndEnforceExplains)
   EXPECT_EXIT(
       {
         become_unprivileged(RLIMIT_RTPRIO);
-        const RealtimeThread fallback(test_config(RealtimePolicy::ignore), [](std::stop_token) {});
-        std::cerr << fallback.report().sched_policy << "\n" << fallback.report().shortfalls.at(0) << "\n";
+        {  // joined before std::exit below (ThreadSanitizer reports a thread left running at exit)
+          const RealtimeThread fallback(test_config(RealtimePolicy::ignore), [](std::stop_token) {});
+          std::cerr << fallback.report().sched_policy << "\n" << fallback.report().shortfalls.at(0) << "\n";
+        }
         try {
           const RealtimeThread enforced(test_config(RealtimePolicy::enforce), [](std::stop_token) {});
         } catch (const RealtimeError& error) {
