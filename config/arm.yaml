@@ -9,6 +9,7 @@
 controller: combined
 control_period_s: 0.001
 hold_s: 1.0
+on_complete: hold              # keep the arm up at the target until SIGTERM: without brakes it falls when disabled
 
 realtime:
   policy: enforce

@@ -6,6 +6,7 @@
 controller: combined
 control_period_s: 0.001
 hold_s: 0.2
+on_complete: quick_stop        # the tests judge the run that ends by itself, as they see it on the bus
 
 realtime:
   policy: none                 # the UML guest has one CPU: a FIFO loop would starve the drive (DESIGN.md)

@@ -6,6 +6,7 @@
 controller: combined           # feedback | feedforward | combined
 control_period_s: 0.001        # 1 kHz
 hold_s: 0.5                    # keep holding the final position this long after the trajectory
+on_complete: hold              # then hold it until systemctl stop (SIGTERM); controlled_stop | quick_stop end the run
 
 realtime:
   policy: enforce              # enforce: no SCHED_FIFO / memory lock is a start-up error; ignore: warn

@@ -6,6 +6,7 @@
 controller: combined           # feedback | feedforward | combined
 control_period_s: 0.001        # 1 kHz
 hold_s: 0.5                    # keep holding the final position this long after the trajectory
+on_complete: controlled_stop   # then: hold (the default: until SIGTERM) | controlled_stop | quick_stop (docs/faults.md)
 
 realtime:
   policy: enforce              # enforce: no SCHED_FIFO / memory lock is a start-up error; ignore: warn

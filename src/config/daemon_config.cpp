@@ -127,6 +127,12 @@ DaemonConfig load_daemon_config(const std::string& path) {
   c.hold_s = root.number_or("hold_s", 0.0, {0.0, 1e6});
   c.mode = root.choice_or("mode", "oneshot", {"oneshot", "service"}) == "service" ? DaemonMode::service
                                                                                 : DaemonMode::oneshot;
+  if (c.mode == DaemonMode::service && root.has("on_complete"))
+    root.fail("on_complete", "only for mode: oneshot (service mode holds after every move until the next command)");
+  const std::string on_complete = root.choice_or("on_complete", "hold", {"hold", "controlled_stop", "quick_stop"});
+  c.on_complete = on_complete == "quick_stop"        ? OnComplete::quick_stop
+                  : on_complete == "controlled_stop" ? OnComplete::controlled_stop
+                                                     : OnComplete::hold;
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
@@ -172,6 +178,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
     joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, c.control_period_s,
                                            c.compensation);
     joint.trajectory = joint.feasibility.spec;
+    if (c.mode == DaemonMode::oneshot)  // service mode's moves are checked when they are asked for
+      check_joint_state_limits(j, joint.trajectory, joint.model, joint.limits, c.control_period_s);
     if (c.backend == Backend::sim) {
       joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");

@@ -82,6 +82,9 @@ struct DaemonConfig {
   ControllerMode controller = ControllerMode::combined;
   double control_period_s = 0.001;
   double hold_s = 0.0;  ///< the loop keeps holding the trajectory's end this long
+  /// mode oneshot: what follows the end of the trajectory and hold_s. hold by default: it is the
+  /// one that keeps an arm without brakes up (docs/faults.md); the run then ends on SIGTERM.
+  OnComplete on_complete = OnComplete::hold;
   RealtimeSettings realtime;
   OverrunSettings overrun;
   TelemetrySettings telemetry;

@@ -1,5 +1,6 @@
 #include "config/joint_config.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -96,6 +97,50 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                                  : "; no duration fits: the limit is below the torque that holds the path against gravity";
   YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
   copy.map("limits").fail("max_torque_nm", budget + remedy);
+}
+
+void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajectory, const PendulumParams& model,
+                              const JointLimits& limits, double control_period_s) {
+  const bool position_on = limits.min_position_rad != -JointLimits::kOff || limits.max_position_rad != JointLimits::kOff;
+  if (!position_on && limits.max_velocity_rad_s == JointLimits::kOff) return;
+  if (trajectory_ticks(trajectory, control_period_s) > kMaxRunSamples) return;  // check_run_size rejects it
+  const TrajectoryTable table(trajectory, model, control_period_s);
+  // The move in progress at t: its start delay, pulse and dwell (the tail after the last: the last).
+  auto move_at = [&](double t_s) {
+    double end_s = 0.0;
+    for (std::size_t i = 0; i < trajectory.moves.size(); ++i) {
+      const MoveSpec& m = trajectory.moves[i];
+      end_s += m.start_delay_s + m.duration_s + m.dwell_s;
+      if (t_s < end_s) return i;
+    }
+    return trajectory.moves.size() - 1;
+  };
+  char text[400];
+  YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
+  YamlMap spec = copy.map("trajectory");
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const TrajectorySample& s = table.at(k);
+    const double t_s = static_cast<double>(k) * control_period_s;
+    const bool below = s.position_rad < limits.min_position_rad, above = s.position_rad > limits.max_position_rad;
+    if (below || above) {
+      std::snprintf(text, sizeof text,
+                    "the trajectory's θ_d reaches %.6g rad at t = %.4g s, %s limits.%s %.6g: the run would stop "
+                    "there with a position_limit fault; allowed: positions within [%.6g, %.6g]",
+                    s.position_rad, t_s, below ? "below" : "above", below ? "min_position_rad" : "max_position_rad",
+                    below ? limits.min_position_rad : limits.max_position_rad, limits.min_position_rad,
+                    limits.max_position_rad);
+      if (t_s <= trajectory.moves.front().start_delay_s) spec.fail(spec.has("initial_position_rad") ? "initial_position_rad" : "moves", text);
+      spec.list("moves").map(move_at(t_s)).fail("target_rad", text);
+    }
+    if (std::abs(s.velocity_rad_s) > limits.max_velocity_rad_s) {
+      std::snprintf(text, sizeof text,
+                    "the trajectory's θ̇_d reaches %.4g rad/s at t = %.4g s, above limits.max_velocity_rad_s %.4g: "
+                    "the run would stop there with a velocity_limit fault; allowed: a longer duration_s (the peak "
+                    "velocity scales with 1/duration_s)",
+                    std::abs(s.velocity_rad_s), t_s, limits.max_velocity_rad_s);
+      spec.list("moves").map(move_at(t_s)).fail("duration_s", text);
+    }
+  }
 }
 
 void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key) {

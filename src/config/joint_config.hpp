@@ -39,6 +39,14 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                                      const PendulumParams& model, const JointLimits& limits, double control_period_s,
                                      HoldCompensation compensation);
 
+/// Checks a joint's whole table (as the loop will run it: `trajectory`, after any time-scaling)
+/// against its soft limits: every θ_d within [min_position_rad, max_position_rad] and every |θ̇_d|
+/// within max_velocity_rad_s, so that a config that passes cannot fault on its own plan mid-move.
+/// `joint` is the joint's map: a violation is a ConfigError at the offending move's target_rad
+/// (position) or duration_s (velocity), or at trajectory.initial_position_rad, naming the limit.
+void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajectory, const PendulumParams& model,
+                              const JointLimits& limits, double control_period_s);
+
 /// Rejects a run of more than kMaxRunSamples ticks × joints, at `key` of `map` (the joints list).
 void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key);
 

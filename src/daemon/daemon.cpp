@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -142,7 +143,7 @@ std::optional<int> wait_for_stop_signal(std::chrono::milliseconds timeout) {
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
-  const timespec ts{0, static_cast<long>(std::chrono::nanoseconds(timeout).count())};
+  const timespec ts = to_timespec(timeout);
   const int sig = sigtimedwait(&set, nullptr, &ts);
   if (sig > 0) return sig;
   return std::nullopt;
@@ -167,6 +168,11 @@ std::vector<TrajectoryTable> hold_tables(const DaemonConfig& config, const Joint
 
 }  // namespace
 
+timespec to_timespec(std::chrono::nanoseconds duration) noexcept {
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(duration);
+  return timespec{static_cast<time_t>(s.count()), static_cast<long>((duration - s).count())};
+}
+
 void block_stop_signals() {
   sigset_t set;
   sigemptyset(&set);
@@ -186,9 +192,13 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   std::vector<LoopJoint> joints = make_loop_joints(config);
   const LoopSetup setup = make_loop_setup(config);
   const std::size_t total_ticks = config.total_ticks();
-  spdlog::info("{}: {} joint(s), {} controller, {:.0f} Hz, {} ticks ({:.3f} s)", config.path, config.joints.size(),
+  const char* then = config.mode == DaemonMode::service                 ? ""
+                     : config.on_complete == OnComplete::hold            ? ", then holding the target until SIGTERM"
+                     : config.on_complete == OnComplete::controlled_stop ? ", then a controlled stop"
+                                                                         : ", then a quick stop";
+  spdlog::info("{}: {} joint(s), {} controller, {:.0f} Hz, {} ticks ({:.3f} s){}", config.path, config.joints.size(),
                to_string(config.controller), 1.0 / config.control_period_s, total_ticks,
-               static_cast<double>(total_ticks) * config.control_period_s);
+               static_cast<double>(total_ticks) * config.control_period_s, then);
 
   std::optional<CpuDmaLatencyRequest> dma_latency;
   if (policy != RealtimePolicy::none) {
@@ -213,8 +223,10 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   } deactivate_on_exit{*bus};
 
   std::optional<FlightRecorder> recorder = make_flight_recorder(config, names);
-  TelemetryWriter writer(telemetry, events, config.telemetry.csv_path, EventLogger{config.faults, names},
-                         recorder ? &*recorder : nullptr, log_flight_record);
+  // The telemetry file is opened below, once the drives are enabled: a start that fails leaves the
+  // previous run's file as it was.
+  TelemetryWriter writer(telemetry, events, "", EventLogger{config.faults, names}, recorder ? &*recorder : nullptr,
+                         log_flight_record);
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(joints), setup, telemetry, events, heartbeat);
   std::atomic<bool> loop_done{false};
@@ -256,6 +268,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   try {
     bus->activate();
     if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
+    if (!config.telemetry.csv_path.empty()) writer.open_csv(config.telemetry.csv_path);  // before the first tick
   } catch (...) {
     enable_failed.store(true, std::memory_order_release);
     enabled.count_down();
@@ -355,15 +368,21 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   spdlog::info("control loop ended: {}; {} telemetry samples written", describe(outcome, names),
                writer.samples_written());
 
-  const LoopSummary summary{outcome, config.controller, thread.report().sched_policy, names,
-                            &loop.stats()};
-  print_summary(std::cout, summary);
-  if (!options.summary_json_path.empty()) {
-    std::ofstream f(options.summary_json_path);
-    f << summary_to_json(summary).dump(2) << "\n";
-    if (!f) throw std::runtime_error("cannot write the summary to " + options.summary_json_path);
+  const int code = enable_failed.load() ? kExitStartupFailure : outcome.exit_code();
+  // The joints are stopped and the code is the run's: reporting must not change it.
+  try {
+    const LoopSummary summary{outcome, config.controller, thread.report().sched_policy, names, &loop.stats()};
+    print_summary(std::cout, summary);
+    if (!options.summary_json_path.empty()) {
+      std::ofstream f(options.summary_json_path);
+      f << summary_to_json(summary).dump(2) << "\n";
+      f.close();
+      if (!f) spdlog::error("cannot write the summary to {}: {}", options.summary_json_path, std::strerror(errno));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("cannot report the run's summary: {}", e.what());
   }
-  return enable_failed.load() ? kExitStartupFailure : outcome.exit_code();
+  return code;
 }
 
 }  // namespace jointd

@@ -34,6 +34,7 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
                    static_cast<std::uint32_t>(config.overrun.window_ticks)};
   setup.faults = config.faults;
   setup.service = config.mode == DaemonMode::service;
+  setup.on_complete = config.on_complete;
   return setup;
 }
 

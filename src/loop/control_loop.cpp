@@ -207,8 +207,8 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     sample_out_.fault = fault_ ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(fault_->kind)) : 0;
     sample_out_.stopping = phase_ == Phase::stopping;
     sample_out_.plan_id = active_ ? active_->id : 0;
-    sample_out_.plan_sample = static_cast<std::uint32_t>(sample_);
-    sample_out_.plan_samples = static_cast<std::uint32_t>(active_ ? longest(active_->tables) : longest(joints_));
+    sample_out_.plan_sample = sample_;
+    sample_out_.plan_samples = active_ ? longest(active_->tables) : longest(joints_);
     const double ramp = static_cast<double>(ramp_tick_ + 1) / ramp_ticks_;
     const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(++ramp_in_tick_) / ramp_ticks_) : 1.0;
     if (ramp_in >= 1.0) ramp_in_ = false;
@@ -269,11 +269,18 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       bus_.halt(hal::DriveStop::disable);
       report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::disable));
       end = true;
-    } else if (!halted && phase_ == Phase::tracking && ++sample_ >= run_samples_) {
-      bus_.halt(hal::DriveStop::quick_stop);
-      report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop));
+    } else if (!halted && phase_ == Phase::tracking && ++sample_ >= run_samples_ &&
+               setup_.on_complete != OnComplete::hold) {  // hold: at() keeps the last sample
       ramp_in_ = false;
-      end = true;
+      if (setup_.on_complete == OnComplete::controlled_stop) {  // not a fault: the ramp of one, from the next tick
+        phase_ = Phase::stopping;
+        ramp_tick_ = 0;
+        for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = limiters_[j].last_nm();
+      } else {
+        bus_.halt(hal::DriveStop::quick_stop);
+        report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop));
+        end = true;
+      }
     }
     if (first_run && tick_ == 0) report(LoopEventKind::started, 0);
     if (wake.overran()) {

@@ -11,7 +11,9 @@
 //                         damping, −k_d·θ̇, so that the joint comes to rest), then bus.halt(disable).
 // A fault detected during a controlled stop that cannot be ridden out that way (the bus or the
 // drive failing) halts at once with its own reaction. A stop request (SIGTERM) is the fault
-// stop_requested. The end of the trajectory halts with a quick stop.
+// stop_requested. The end of the trajectory (and of its hold_ticks) is LoopSetup::on_complete:
+// hold (the loop goes on at the last sample until a stop request or a fault), a controlled stop
+// as above that is not a fault (the run completed), or a quick stop.
 // Detection: a drive fault at once; late feedback, failed sends or bus errors after
 // max_bad_io_ticks consecutive ticks; limits at once (control/joint_limits.hpp); stale feedback
 // after faults.stale_feedback_ticks; overruns through the overrun policy.
@@ -72,6 +74,9 @@ struct LoopSetup {
   std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
   FaultSettings faults;
   bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
+  /// Not service: what the end of the trajectory does. jointd's config defaults to hold
+  /// (config/daemon_config.hpp); quick_stop here is what the loop did before it was a choice.
+  OnComplete on_complete = OnComplete::quick_stop;
 };
 
 /// A fault as the loop detected it.

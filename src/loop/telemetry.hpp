@@ -40,8 +40,9 @@ struct TelemetrySample {
   std::uint8_t fault;            ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
   bool stopping;                 ///< a controlled stop is under way
   std::uint64_t plan_id;         ///< the trajectory being followed: 0 the configured one, else a LoopPlan's
-  std::uint32_t plan_sample;     ///< its sample this tick
-  std::uint32_t plan_samples;    ///< its length (the hold at its end is beyond)
+  // 64 bits: a hold goes on ticking the sample index (2³² ticks are 49.7 days at 1 kHz).
+  std::uint64_t plan_sample;     ///< its sample this tick
+  std::uint64_t plan_samples;    ///< its length (the hold at its end is beyond)
   std::array<TelemetryJoint, kMaxJoints> joints;
 };
 

@@ -1,6 +1,9 @@
 #include "loop/telemetry_writer.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "loop/telemetry_csv.hpp"
@@ -19,11 +22,7 @@ TelemetryWriter::TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<
       on_event_(std::move(on_event)),
       recorder_(recorder),
       on_record_(std::move(on_record)) {
-  if (!csv_path.empty()) {
-    csv_ = std::fopen(csv_path.c_str(), "w");
-    if (!csv_) throw std::runtime_error("cannot create the telemetry file " + csv_path);
-    write_telemetry_csv_header(csv_);
-  }
+  if (!csv_path.empty()) open_csv(csv_path);
   thread_ = std::jthread([this](std::stop_token stop) {
     while (!stop.stop_requested()) {
       drain();
@@ -34,16 +33,32 @@ TelemetryWriter::TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<
 
 TelemetryWriter::~TelemetryWriter() { finish(); }
 
+void TelemetryWriter::open_csv(const std::string& csv_path) {
+  if (csv_.load(std::memory_order_acquire)) throw std::logic_error("the telemetry file is already open");
+  const auto generation = [&](int n) { return csv_path + "." + std::to_string(n); };
+  std::error_code ec;
+  if (std::filesystem::exists(csv_path, ec)) {
+    std::filesystem::remove(generation(kCsvGenerationsKept), ec);
+    for (int n = kCsvGenerationsKept - 1; n >= 1; --n)
+      if (std::filesystem::exists(generation(n), ec)) std::filesystem::rename(generation(n), generation(n + 1), ec);
+    std::filesystem::rename(csv_path, generation(1), ec);
+    if (ec)
+      throw std::runtime_error("cannot keep the previous telemetry file " + csv_path + " as " + generation(1) + ": " +
+                               ec.message());
+  }
+  std::FILE* f = std::fopen(csv_path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot create the telemetry file " + csv_path + ": " + std::strerror(errno));
+  write_telemetry_csv_header(f);
+  csv_.store(f, std::memory_order_release);  // the thread writes rows from its next drain on
+}
+
 void TelemetryWriter::finish() {
   if (thread_.joinable()) {
     thread_.request_stop();
     thread_.join();
   }
   drain();
-  if (csv_) {
-    std::fclose(csv_);
-    csv_ = nullptr;
-  }
+  if (std::FILE* f = csv_.exchange(nullptr, std::memory_order_acq_rel)) std::fclose(f);
   if (recorder_) report(recorder_->finish());
 }
 
@@ -51,13 +66,14 @@ void TelemetryWriter::drain() {
   const auto handle_event = [this](const LoopEvent& e) { handle(e); };
   events_.drain(handle_event);
   std::optional<TelemetrySample> last;
+  std::FILE* const csv = csv_.load(std::memory_order_acquire);
   telemetry_.drain([&](const TelemetrySample& s) {
     last = s;
     // Seeing this sample makes visible every event the loop pushed before it: handled first, a
     // fault reaches the flight recorder before any sample of a later tick.
     events_.drain(handle_event);
     ++samples_written_;
-    if (csv_) write_telemetry_csv_rows(csv_, s);
+    if (csv) write_telemetry_csv_rows(csv, s);
     if (recorder_) report(recorder_->record(s));
   });
   if (last) {

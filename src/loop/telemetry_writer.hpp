@@ -6,6 +6,7 @@
 // Events reach the callbacks in the order the loop pushed them relative to the samples: every
 // event pushed before a sample is handled before that sample.
 
+#include <atomic>
 #include <cstdio>
 #include <functional>
 #include <mutex>
@@ -24,9 +25,10 @@ class TelemetryWriter {
   using EventHandler = std::function<void(const LoopEvent&)>;
   using RecordHandler = std::function<void(const FlightRecord&)>;
 
-  /// Opens csv_path (empty: no telemetry file) and starts the thread. recorder (optional) must
-  /// outlive the writer; on_record gets each record it writes or fails to write.
-  /// Throws std::runtime_error when the file cannot be created.
+  /// Starts the thread, and opens csv_path unless it is empty (as open_csv; jointd passes "" and
+  /// opens it once start-up has succeeded). recorder (optional) must outlive the writer; on_record
+  /// gets each record it writes or fails to write. Throws std::runtime_error when the file cannot
+  /// be created.
   TelemetryWriter(SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events, const std::string& csv_path,
                   EventHandler on_event, FlightRecorder* recorder = nullptr, RecordHandler on_record = {});
   /// Drains what is left, closes the file, joins.
@@ -34,6 +36,14 @@ class TelemetryWriter {
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
 
+  /// How many earlier telemetry files open_csv keeps: PATH.1 (the newest) … PATH.3.
+  static constexpr int kCsvGenerationsKept = 3;
+  /// Opens csv_path for the samples from now on, after moving an existing file to csv_path.1 (and
+  /// .1 to .2 and so on, the oldest beyond kCsvGenerationsKept dropped): a run never overwrites
+  /// an earlier one's telemetry. Call once start-up has succeeded, before the loop's first tick —
+  /// a start that fails then leaves every file as it was. At most once; not concurrently with
+  /// finish(). Throws std::runtime_error naming the file and the system's reason.
+  void open_csv(const std::string& csv_path);
   /// Stops the thread after a last full drain, flushes the file and writes the flight
   /// recorder's open window. Idempotent.
   void finish();
@@ -48,7 +58,7 @@ class TelemetryWriter {
 
   SpscRing<TelemetrySample>& telemetry_;
   SpscRing<LoopEvent>& events_;
-  std::FILE* csv_ = nullptr;
+  std::atomic<std::FILE*> csv_{nullptr};  // set by open_csv while the thread runs
   EventHandler on_event_;
   FlightRecorder* recorder_;
   RecordHandler on_record_;

@@ -7,7 +7,7 @@
 
 namespace jointd {
 
-std::size_t run_ticks(const SimRun& run) noexcept {
+std::size_t run_ticks(const SimRun& run) {
   std::size_t ticks = 0;
   for (const SimJoint& j : run.joints) ticks = std::max(ticks, trajectory_ticks(j.trajectory, run.control_period_s));
   return ticks + static_cast<std::size_t>(std::llround(run.hold_s / run.control_period_s));

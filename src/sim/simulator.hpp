@@ -51,7 +51,7 @@ struct SimRun {
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
-std::size_t run_ticks(const SimRun& run) noexcept;
+std::size_t run_ticks(const SimRun& run);
 
 /// The most ticks × joints a run may have. Every joint's trajectory table is precomputed at
 /// start-up (sizeof(TrajectorySample), 32 bytes, per tick): 2²⁵ samples are 1 GiB, 9.3 hours of

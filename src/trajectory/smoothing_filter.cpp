@@ -1,5 +1,6 @@
 #include "trajectory/smoothing_filter.hpp"
 
+#include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace jointd {
@@ -26,6 +27,16 @@ void SmoothingFilter::set_input_zero() { set_input_constant(0.0); }
 void SmoothingFilter::advance(double h_s) {
   if (h_s <= 0.0) return;
   x_ = transition(h_s) * x_;
+}
+
+bool SmoothingFilter::settled_at(double target_rad, double tolerance_rad) const {
+  // Input zero: z1 = z1₀·e^{−ωt}, θ̈ = (θ̈₀ + ω·z1₀·t)·e^{−ωt}; integrated twice, what the position
+  // still moves is bounded by (2|θ̈₀| + 5|z1₀|)/ω² (the t·e^{−ωt} term peaks at 1/(e·ω)). |θ̇₀|/ω
+  // covers the rounding that keeps the final velocity from being exactly zero.
+  const double w = cutoff_rad_s_;
+  const double bound = std::abs(position_rad() - target_rad) + std::abs(velocity_rad_s()) / w +
+                       (2.0 * std::abs(x_[3]) + 5.0 * std::abs(x_[2])) / (w * w);
+  return bound <= tolerance_rad;
 }
 
 const SmoothingFilter::Matrix6& SmoothingFilter::transition(double h_s) {

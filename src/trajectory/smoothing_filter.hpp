@@ -30,6 +30,10 @@ class SmoothingFilter {
   /// Advances the filter and the integrators by h_s ≥ 0, exactly.
   void advance(double h_s);
 
+  /// After set_input_zero(): the position stays within tolerance_rad of target_rad for ever (a
+  /// conservative bound from the filter's state: the rest of its decay cannot move it further).
+  bool settled_at(double target_rad, double tolerance_rad) const;
+
   double position_rad() const { return initial_position_rad_ + x_[5]; }
   double velocity_rad_s() const { return x_[4]; }
   double acceleration_rad_s2() const { return x_[3]; }

@@ -12,6 +12,7 @@ namespace jointd {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kSettledRad = 1e-9;  // a table ends where the filter stays this close to the target
 
 // A change of the raw acceleration: a pulse begins (omega > 0) or ends (omega == 0).
 struct InputEvent {
@@ -32,6 +33,11 @@ std::vector<InputEvent> input_events(const TrajectorySpec& spec) {
     from = m.target_rad;
   }
   return events;
+}
+
+// Where the trajectory comes to rest: the raw position after its last move.
+double final_position_rad(const TrajectorySpec& spec) noexcept {
+  return spec.moves.empty() ? spec.initial_position_rad : spec.moves.back().target_rad;
 }
 
 }  // namespace
@@ -65,8 +71,43 @@ double TrajectorySpec::max_excursion_rad() const noexcept {
   return e;
 }
 
-std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept {
-  return static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s)) + 1;
+std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) {
+  std::size_t last = static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s));
+  // The moves end when their raw accelerations do; the filter then still lags (by 2/ω_f, some
+  // 1e-5 rad after a 1 rad move at 30 Hz). Run it on, input zero, to the first tick from which
+  // it stays within kSettledRad of the target: what the loop holds after the table is at rest.
+  // Exact transitions over whole input intervals: a few matrix exponentials, then one per tick
+  // of the tail (none when the last dwell has already settled it).
+  SmoothingFilter filter(kTwoPi * spec.filter_cutoff_hz, spec.initial_position_rad);
+  double now = 0.0;
+  for (const InputEvent& e : input_events(spec)) {
+    filter.advance(e.time_s - now);
+    now = std::max(now, e.time_s);
+    filter.set_input_sinusoid(e.amplitude_rad_s2, e.omega_rad_s);
+  }
+  const double snap_s = 1e-9 * period_s;
+  while (static_cast<double>(last) * period_s < now - snap_s) ++last;  // a last pulse ending after a tick
+  filter.advance(static_cast<double>(last) * period_s - now);
+  const double target = final_position_rad(spec);
+  if (filter.settled_at(target, kSettledRad)) return last + 1;
+  // The first tick that has settled, found in O(log n) transitions: the exact transition takes
+  // any step, and once settled the filter stays so. Sixty time constants bound the search (t·e^{−t}
+  // is 5e-25 there): a position that rounding keeps further off than kSettledRad ends there.
+  const double cap_ticks = std::ceil(60.0 / (kTwoPi * spec.filter_cutoff_hz * period_s));
+  auto settled_after = [&](std::size_t ticks) {
+    SmoothingFilter f = filter;
+    f.advance(static_cast<double>(ticks) * period_s);
+    return f.settled_at(target, kSettledRad);
+  };
+  std::size_t hi = 1;
+  while (static_cast<double>(hi) < cap_ticks && !settled_after(hi)) hi *= 2;
+  if (static_cast<double>(hi) >= cap_ticks) hi = static_cast<std::size_t>(cap_ticks);
+  std::size_t lo = hi / 2;  // not settled after lo ticks (or lo = 0, checked above)
+  while (hi - lo > 1) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    (settled_after(mid) ? hi : lo) = mid;
+  }
+  return last + hi + 1;
 }
 
 TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
@@ -127,16 +168,20 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
 
   if (!compensation.enabled) {
     samples_ = std::move(states);
-    return;
+  } else {
+    samples_.reserve(ticks);
+    for (std::size_t k = 0; k < ticks; ++k) {
+      TrajectorySample s = states[k];
+      s.feedforward_nm = average_nm[k + delay];
+      s.reference_position_rad = states[k + delay].position_rad;
+      s.reference_velocity_rad_s = states[k + delay].velocity_rad_s;
+      samples_.push_back(s);
+    }
   }
-  samples_.reserve(ticks);
-  for (std::size_t k = 0; k < ticks; ++k) {
-    TrajectorySample s = states[k];
-    s.feedforward_nm = average_nm[k + delay];
-    s.reference_position_rad = states[k + delay].position_rad;
-    s.reference_velocity_rad_s = states[k + delay].velocity_rad_s;
-    samples_.push_back(s);
-  }
+  // The sample held after the end (at()): the target at rest, within kSettledRad of the filter's
+  // last one, and the model's static torque there — a hold has no inertia or damping term.
+  const double target = final_position_rad(spec);
+  samples_.back() = {target, 0.0, 0.0, inverse_dynamics_nm(model, target, 0.0, 0.0), target, 0.0};
 }
 
 double TrajectoryTable::peak_feedforward_nm() const noexcept {

@@ -16,6 +16,7 @@
 // Building a table allocates (start-up only); reading it is real-time safe.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "model/pendulum.hpp"
@@ -24,7 +25,8 @@ namespace jointd {
 
 /// One move as a user configures it: wait start_delay_s (the paper's t1), then one sine period
 /// of acceleration lasting duration_s (the paper's T) that brings the raw position to target_rad,
-/// then hold for dwell_s.
+/// then hold for dwell_s. The smoothing filter lags the raw move by 2/ω_f: without a dwell, the
+/// table runs its tail out after the move (trajectory_ticks).
 struct MoveSpec {
   double target_rad = 1.0;
   double duration_s = 1.0;
@@ -54,6 +56,13 @@ struct TrajectorySpec {
   double max_excursion_rad() const noexcept;
 };
 
+/// What follows the end of a trajectory (and its hold_s) when nothing else is planned:
+enum class OnComplete : std::uint8_t {
+  hold,             ///< keep the loop running at the final sample (static feedforward, PD) until stopped
+  controlled_stop,  ///< ramp to the model's gravity-holding torque, damped, then disable (docs/faults.md)
+  quick_stop,       ///< the drives' quick stop at once: an arm without brakes falls
+};
+
 /// The trajectory that resumes `spec`, elapsed_s into it, from a joint now at position_rad (after
 /// a fault): the moves not yet finished — the one in progress planned again in full from
 /// position_rad — or, when all were, the last one again, back to its target. Not real-time.
@@ -68,8 +77,10 @@ struct HoldCompensation {
 /// A trajectory that stays at position_rad (a table of 0.1 s, held after its end).
 TrajectorySpec hold_at(double position_rad);
 
-/// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period).
-std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) noexcept;
+/// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period),
+/// and beyond, when the last move's dwell is too short for it, on until the smoothing filter has
+/// settled to within 1e-9 rad of the final target (some 0.1 s at 30 Hz). Start-up only (allocates).
+std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s);
 
 /// Desired state and feedforward at one control tick.
 struct TrajectorySample {
@@ -94,7 +105,8 @@ class TrajectoryTable {
   double max_excursion_rad() const noexcept { return max_excursion_rad_; }
   /// max_k |feedforward_nm|: the torque the feedforward alone asks of the joint.
   double peak_feedforward_nm() const noexcept;
-  /// Sample k; past the end, the last sample (the trajectory holds its final state).
+  /// Sample k; past the end, the last sample (the trajectory holds its final state): the final
+  /// target at rest, θ̇_d = θ̈_d = 0, with the model's static torque mgl_e·sin θ_d as feedforward.
   const TrajectorySample& at(std::size_t k) const noexcept {
     return samples_[k < samples_.size() ? k : samples_.size() - 1];
   }

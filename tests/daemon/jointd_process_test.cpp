@@ -145,5 +145,101 @@ TEST(JointdProcess, CheckConfigOnlyValidates) {
   EXPECT_THAT(missing.err(), HasSubstr("/nonexistent.yaml: cannot open the file"));
 }
 
+// A short oneshot run on the in-process plant; `extra` goes at the top level.
+std::string short_run(const std::string& extra, const std::string& limits = "",
+                      const std::string& realtime = "{policy: ignore}") {
+  return R"(controller: combined
+control_period_s: 0.001
+overrun: {max_consecutive: 0, max_in_window: 0}
+backend: sim
+realtime: )" + realtime + "\n" + extra + R"(
+joints:
+  - plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}
+)" + limits + R"(
+    trajectory: {moves: [{target_rad: 0.5, duration_s: 0.2, start_delay_s: 0.0}]}
+)";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(JointdProcess, OnCompleteHoldKeepsTheJointAtTheTargetUntilSigterm) {
+  // Issue 12.2: the end of the trajectory quick-stopped the drives; an arm without brakes falls.
+  // hold is the default: the 0.2 s move (0.3 s with its filter tail) is over long before SIGTERM.
+  test::TempFile config("hold.yaml", short_run(""));
+  const std::string summary = "/tmp/jointd-hold-" + std::to_string(::getpid()) + ".json";
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
+  std::this_thread::sleep_for(1500ms);
+  jointd.signal(SIGTERM);
+  ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+  EXPECT_THAT(jointd.err(), HasSubstr("then holding the target until SIGTERM"));
+  const nlohmann::json s = read_json(summary);
+  EXPECT_EQ(s["fault"]["kind"], "stop_requested");
+  EXPECT_EQ(s["fault"]["reaction"], "controlled_stop");
+  EXPECT_GT(s["fault"]["tick"].get<int>(), 600);  // held well past the table's end
+  EXPECT_LT(s["e_max_rad"].get<double>(), 1e-3);   // and the hold tracked as the move did
+  std::remove(summary.c_str());
+}
+
+TEST(JointdProcess, OnCompleteQuickStopAndControlledStopEndTheRunByThemselves) {
+  for (const std::string choice : {"quick_stop", "controlled_stop"}) {
+    test::TempFile config("end.yaml", short_run("on_complete: " + choice));
+    const std::string summary = "/tmp/jointd-end-" + std::to_string(::getpid()) + ".json";
+    test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
+    ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+    EXPECT_THAT(jointd.out(), HasSubstr("run completed")) << choice;
+    EXPECT_THAT(jointd.err(), HasSubstr(choice == "quick_stop" ? "drives halted (quick stop)"
+                                                               : "drives halted (disable voltage)"));
+    EXPECT_EQ(read_json(summary)["end"], "completed");
+    std::remove(summary.c_str());
+  }
+}
+
+TEST(JointdProcess, AFailedStartLeavesThePreviousTelemetryAsItWas) {
+  // Issue 12.9: the CSV was opened (truncated) before start-up had succeeded.
+  const std::string csv = "/tmp/jointd-failed-start-" + std::to_string(::getpid()) + ".csv";
+  std::ofstream(csv) << "the previous run\n";
+  // A CPU the machine lacks, enforced: the loop thread cannot be started.
+  test::TempFile config("affinity.yaml", short_run("on_complete: quick_stop\ntelemetry: {csv_path: " + csv + "}", "",
+                                                  "{policy: enforce, cpu_affinity: [1000]}"));
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path()});
+  EXPECT_NE(jointd.wait(), 0) << jointd.err();
+  EXPECT_EQ(slurp(csv), "the previous run\n");
+  EXPECT_FALSE(std::ifstream(csv + ".1").good());
+  std::remove(csv.c_str());
+}
+
+TEST(JointdProcess, ARunKeepsThePreviousRunsTelemetryAsDot1) {
+  const std::string csv = "/tmp/jointd-rotation-" + std::to_string(::getpid()) + ".csv";
+  for (const char* suffix : {"", ".1", ".2", ".3"}) std::remove((csv + suffix).c_str());
+  test::TempFile config("rotate.yaml", short_run("on_complete: quick_stop\ntelemetry: {csv_path: " + csv + "}"));
+  std::ofstream(csv) << "the run before\n";
+  test::ChildProcess first(JOINTD_EXE, {"--config", config.path()});
+  ASSERT_EQ(first.wait(), 0) << first.err();
+  const std::string first_run = slurp(csv);
+  EXPECT_EQ(slurp(csv + ".1"), "the run before\n");
+  test::ChildProcess second(JOINTD_EXE, {"--config", config.path()});
+  ASSERT_EQ(second.wait(), 0) << second.err();
+  EXPECT_EQ(slurp(csv + ".1"), first_run);
+  EXPECT_EQ(slurp(csv + ".2"), "the run before\n");
+  EXPECT_GT(count_lines(csv), 100u);
+  for (const char* suffix : {"", ".1", ".2", ".3"}) std::remove((csv + suffix).c_str());
+}
+
+TEST(JointdProcess, ASummaryThatCannotBeWrittenKeepsTheFaultsExitCode) {
+  // Issue 12.10: the summary's write threw after the run, and a fault's exit 6 became 1.
+  test::TempFile config("fault.yaml", short_run("on_complete: quick_stop", "    limits: {max_following_error_rad: 1e-6}"));
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", "/nonexistent-dir/summary.json"});
+  EXPECT_EQ(jointd.wait(), 6) << jointd.err();
+  EXPECT_THAT(jointd.err(), HasSubstr("cannot write the summary to /nonexistent-dir/summary.json"));
+  EXPECT_THAT(jointd.out(), HasSubstr("following_error"));
+}
+
 }  // namespace
 }  // namespace jointd

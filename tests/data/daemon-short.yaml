@@ -3,6 +3,7 @@
 controller: combined
 control_period_s: 0.001
 hold_s: 0.1
+on_complete: quick_stop   # the run ends by itself (the default, hold, waits for SIGTERM)
 realtime: {policy: ignore, priority: 80}
 overrun: {max_consecutive: 0, max_in_window: 0}   # the tests judge behaviour, not this machine's timing
 telemetry: {ring_capacity_samples: 4096}

@@ -19,6 +19,7 @@ jointd_unit_test(core_tests
     config/yaml_reader_test.cpp
     config/simulation_config_test.cpp
     config/daemon_faults_config_test.cpp
+    config/daemon_trajectory_end_config_test.cpp
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
@@ -49,6 +50,8 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_faults_test.cpp
     loop/control_loop_safety_test.cpp
     loop/control_loop_service_test.cpp
+    loop/control_loop_on_complete_test.cpp
+    daemon/timespec_test.cpp
   LIBS jointd_daemon jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.

@@ -3,6 +3,7 @@
 controller: combined
 control_period_s: 0.001
 hold_s: 0.1
+on_complete: quick_stop
 realtime: {policy: none}
 overrun: {max_consecutive: 0, max_in_window: 0}
 backend: can

@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "safety/fault.hpp"
 #include "support/temp_dir.hpp"
@@ -141,6 +144,76 @@ TEST(TelemetryWriter, WritesTheOpenWindowWhenItFinishesBeforeThePostWindowEnds) 
   EXPECT_EQ(records[0].samples, 51u);  // 145..195: the loop ended at its fault
   writer.finish();  // idempotent: no second record
   EXPECT_EQ(records.size(), 1u);
+}
+
+// Issue 12.9: a run's telemetry file replaced the previous one (and a start that then failed left
+// only a header).
+// Row `row`'s value in the column named `name` of the header (lines[0]).
+std::string column(const std::vector<std::string>& lines, std::size_t row, const std::string& name) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> header = split(lines.at(0)), cells = split(lines.at(row));
+  for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i)
+    if (header[i] == name) return cells[i];
+  return "(no column " + name + ")";
+}
+
+TEST(TelemetryWriter, ConstructedWithoutAPathItTouchesNoFileUntilOpened) {
+  test::TempDir dir("writer-deferred");
+  const std::string csv = (dir.path() / "t.csv").string();
+  std::ofstream(csv) << "the previous run\n";
+  Rings rings;
+  {
+    TelemetryWriter writer(rings.telemetry, rings.events, "", [](const LoopEvent&) {});
+  }  // a start-up that fails here: the writer goes without having opened anything
+  EXPECT_EQ(lines_of(csv), std::vector<std::string>{"the previous run"});
+  EXPECT_FALSE(std::filesystem::exists(csv + ".1"));
+}
+
+TEST(TelemetryWriter, OpeningKeepsEarlierFilesAsNumberedGenerations) {
+  test::TempDir dir("writer-rotation");
+  const std::string csv = (dir.path() / "t.csv").string();
+  const int kept = TelemetryWriter::kCsvGenerationsKept;
+  for (int run = 0; run < kept + 2; ++run) {
+    SpscRing<TelemetrySample> telemetry{16};
+    SpscRing<LoopEvent> events{4};
+    TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {});
+    writer.open_csv(csv);
+    ASSERT_TRUE(telemetry.try_push(sample(static_cast<std::uint64_t>(run))));
+    writer.finish();
+  }
+  // t.csv is the last run (tick kept + 1), t.csv.1 the one before, … t.csv.3; older ones are gone.
+  for (int n = 0; n <= kept; ++n) {
+    const std::string path = n == 0 ? csv : csv + "." + std::to_string(n);
+    const std::vector<std::string> lines = lines_of(path);
+    ASSERT_EQ(lines.size(), 3u) << path;  // header, two joints
+    EXPECT_EQ(column(lines, 1, "tick"), std::to_string(kept + 1 - n)) << path;
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv + "." + std::to_string(kept + 1)));
+}
+
+TEST(TelemetryWriter, AFileThatCannotBeCreatedNamesTheReason) {
+  SpscRing<TelemetrySample> telemetry{16};
+  SpscRing<LoopEvent> events{4};
+  TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {});
+  try {
+    writer.open_csv("/nonexistent-dir/t.csv");
+    FAIL() << "opened";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot create the telemetry file /nonexistent-dir/t.csv: No such file or directory"));
+  }
+}
+
+TEST(TelemetrySample, ThePlanSampleIndexDoesNotWrapDuringALongHold) {
+  // Issue 12.10: a uint32 index wrapped after 2³² ticks (49.7 days at 1 kHz), and service mode
+  // then read a hold as a move again (plan_sample < plan_samples). A century at 10 kHz fits now.
+  const double century_at_10khz = 100.0 * 365.25 * 86400.0 * 1e4;
+  EXPECT_GE(static_cast<double>(std::numeric_limits<decltype(TelemetrySample::plan_sample)>::max()), century_at_10khz);
+  EXPECT_GE(static_cast<double>(std::numeric_limits<decltype(TelemetrySample::plan_samples)>::max()), century_at_10khz);
 }
 
 }  // namespace

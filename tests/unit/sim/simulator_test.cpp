@@ -96,5 +96,19 @@ TEST(Simulator, JointsAreIndependentAndTheRunLastsForTheLongestTrajectory) {
   EXPECT_DOUBLE_EQ(r2.joints[0].metrics.e_max_rad(), r0.joints[0].metrics.e_max_rad());
 }
 
+TEST(Simulator, AHoldAfterAMoveWithoutDwellKeepsTheMovesTracking) {
+  // Issue 12.1: the hold froze the move's last sample (θ_d −0.39998, u_ff −0.066 N·m with its
+  // inertia term) instead of the target at rest: the joint sagged 17 mrad during hold_s.
+  SimRun run = one_joint_run(ControllerMode::combined, 0.001, 0, 10);
+  run.joints[0].trajectory = {0.0, 30.0, {MoveSpec{-0.4, 0.8, 0.4, 0.0}}};
+  run.hold_s = 1.0;
+  const SimResult r = simulate(run, true);
+  EXPECT_LT(r.joints[0].metrics.e_max_rad(), 1e-3);
+  const JointTick& last = r.ticks.back().joints[0];
+  EXPECT_NEAR(last.desired_rad, -0.4, 1e-9);
+  EXPECT_NEAR(last.position_rad, -0.4, 1e-6);
+  EXPECT_NEAR(last.feedforward_nm, -std::sin(0.4), 1e-9);
+}
+
 }  // namespace
 }  // namespace jointd

@@ -130,5 +130,67 @@ TEST(TrajectoryTable, UncompensatedSamplesReferToTheirOwnTick) {
   }
 }
 
+// Issue 12.1: a move without dwell ends while the smoothing filter still lags (θ_d −0.39998 for a
+// target of −0.4); what the loop then holds must be the target at rest, with the static torque.
+const TrajectorySpec kNoDwell{0.0, 30.0, {MoveSpec{-0.4, 0.8, 0.4, 0.0}}};
+
+TEST(TrajectoryTable, AMoveWithoutDwellRunsTheFilterTailOutToTheTarget) {
+  const TrajectoryTable t(kNoDwell, kNominal, 0.001);
+  EXPECT_EQ(t.size(), trajectory_ticks(kNoDwell, 0.001));
+  EXPECT_GT(t.size(), 1201u);  // the 1.2 s of the move, plus the tail
+  const TrajectorySample& end = t.at(t.size() - 1);
+  EXPECT_NEAR(end.position_rad, -0.4, 1e-9);
+  EXPECT_EQ(end.velocity_rad_s, 0.0);
+  EXPECT_EQ(end.acceleration_rad_s2, 0.0);
+  EXPECT_DOUBLE_EQ(end.feedforward_nm, inverse_dynamics_nm(kNominal, end.position_rad, 0.0, 0.0));
+  EXPECT_NEAR(end.feedforward_nm, -std::sin(0.4), 1e-9);
+  EXPECT_EQ(end.reference_position_rad, end.position_rad);
+  EXPECT_EQ(end.reference_velocity_rad_s, 0.0);
+}
+
+TEST(TrajectoryTable, TheTailIsTheFilterItselfAndStopsWhereItHasSettled) {
+  // The same move with a long dwell: the tail's samples are the filter's, and from the table's
+  // end on the filter stays within 1e-9 rad of the target.
+  TrajectorySpec dwell = kNoDwell;
+  dwell.moves[0].dwell_s = 1.0;
+  const TrajectoryTable t(kNoDwell, kNominal, 0.001), longer(dwell, kNominal, 0.001);
+  ASSERT_LT(t.size(), longer.size());
+  for (std::size_t k = 0; k + 1 < t.size(); ++k)
+    ASSERT_NEAR(t.at(k).position_rad, longer.at(k).position_rad, 1e-12) << "k = " << k;
+  for (std::size_t k = t.size() - 1; k < longer.size(); ++k)
+    ASSERT_NEAR(longer.at(k).position_rad, -0.4, 1e-9) << "k = " << k;
+  EXPECT_GT(std::abs(longer.at(t.size() - 20).position_rad + 0.4), 1e-9);  // not settled much earlier
+  // A trajectory that has settled within its dwell is not lengthened.
+  EXPECT_EQ(longer.size(), 2201u);
+}
+
+TEST(TrajectoryTable, ACompensatedTableHoldsTheStaticTorqueAtTheTargetToo) {
+  for (int d : {0, 1, 3}) {
+    const TrajectoryTable t(kNoDwell, kNominal, 0.001, {true, d});
+    EXPECT_EQ(t.size(), trajectory_ticks(kNoDwell, 0.001));
+    const TrajectorySample& end = t.at(t.size() - 1);
+    EXPECT_NEAR(end.position_rad, -0.4, 1e-9) << "d = " << d;
+    EXPECT_EQ(end.velocity_rad_s, 0.0);
+    EXPECT_EQ(end.reference_position_rad, end.position_rad);
+    EXPECT_EQ(end.reference_velocity_rad_s, 0.0);
+    EXPECT_DOUBLE_EQ(end.feedforward_nm, inverse_dynamics_nm(kNominal, end.position_rad, 0.0, 0.0)) << "d = " << d;
+  }
+}
+
+TEST(TrajectoryTable, AHoldIsTheStaticTorqueAtTheHeldPosition) {
+  // hold_at is what every hold is built from (service mode's start, stop and fault reset).
+  const PendulumParams model{1.3, 0.7, 2.0};
+  for (bool compensated : {false, true}) {
+    const TrajectoryTable t(hold_at(0.7), model, 0.001, {compensated, 1});
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      ASSERT_EQ(t.at(k).position_rad, 0.7);
+      ASSERT_EQ(t.at(k).velocity_rad_s, 0.0);
+      ASSERT_EQ(t.at(k).acceleration_rad_s2, 0.0);
+      ASSERT_NEAR(t.at(k).feedforward_nm, 2.0 * std::sin(0.7), 1e-12);  // Simpson's sum when compensated
+    }
+    EXPECT_DOUBLE_EQ(t.at(t.size()).feedforward_nm, 2.0 * std::sin(0.7));
+  }
+}
+
 }  // namespace
 }  // namespace jointd

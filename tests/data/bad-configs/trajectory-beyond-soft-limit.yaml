@@ -1,0 +1,14 @@
+# expect: joints[0].trajectory.moves[0].target_rad: the trajectory's θ_d reaches 1.50001 rad at t = 1.292 s, above limits.max_position_rad 1.5
+# at: 14:20
+# tools: jointd jointsim
+# a target beyond the soft limit: it used to pass --check-config, then fault (position_limit, exit 6) mid-move
+controller: combined
+control_period_s: 0.001
+backend: sim
+joints:
+  - plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    limits: {min_position_rad: -0.5, max_position_rad: 1.5}
+    trajectory:
+      moves: [{target_rad: 1.6, duration_s: 1.0}]
