@@ -9,6 +9,7 @@ namespace jointd {
 
 namespace {
 const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
+constexpr double kSlackRad = 1e-9;
 }  // namespace
 
 PendulumParams read_pendulum(YamlMap map) {
@@ -121,7 +122,9 @@ void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajec
   for (std::size_t k = 0; k < table.size(); ++k) {
     const TrajectorySample& s = table.at(k);
     const double t_s = static_cast<double>(k) * control_period_s;
-    const bool below = s.position_rad < limits.min_position_rad, above = s.position_rad > limits.max_position_rad;
+    // kSlackRad: a target exactly at a limit is not refused for the rounding of the filter's tail.
+    const bool below = s.position_rad < limits.min_position_rad - kSlackRad;
+    const bool above = s.position_rad > limits.max_position_rad + kSlackRad;
     if (below || above) {
       std::snprintf(text, sizeof text,
                     "the trajectory's θ_d reaches %.6g rad at t = %.4g s, %s limits.%s %.6g: the run would stop "

@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <csignal>
-#include <tuple>
 
 #include "daemon/daemon.hpp"
 
@@ -17,11 +16,16 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(ToTimespec, SplitsIntoSecondsAndNanosecondsBelowOneSecond) {
-  for (const auto [d, s, ns] : {std::tuple{0ns, 0L, 0L}, {100ms, 0L, 100'000'000L}, {999'999'999ns, 0L, 999'999'999L},
-                                {1s, 1L, 0L}, {1500ms, 1L, 500'000'000L}, {3600s + 7ns, 3600L, 7L}}) {
-    const timespec ts = to_timespec(d);
-    EXPECT_EQ(ts.tv_sec, s) << d.count();
-    EXPECT_EQ(ts.tv_nsec, ns) << d.count();
+  struct Case {
+    std::chrono::nanoseconds duration;
+    long sec, nsec;
+  };
+  const Case cases[] = {{0ns, 0, 0},      {100ms, 0, 100'000'000},       {999'999'999ns, 0, 999'999'999},
+                        {1s, 1, 0},       {1500ms, 1, 500'000'000},      {3600s + 7ns, 3600, 7}};
+  for (const Case& c : cases) {
+    const timespec ts = to_timespec(c.duration);
+    EXPECT_EQ(ts.tv_sec, c.sec) << c.duration.count();
+    EXPECT_EQ(ts.tv_nsec, c.nsec) << c.duration.count();
   }
 }
 
