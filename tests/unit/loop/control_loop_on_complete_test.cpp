@@ -55,8 +55,9 @@ TEST(OnComplete, ControlledStopRampsToTheGravityTorqueThenDisablesAndIsNoFault) 
   ASSERT_TRUE(rig.bus.halted);
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);
   EXPECT_EQ(rig.loop->stats().cycles, rig.table_size + 100);  // the 0.1 s ramp after the last sample
-  // At rest at the target, the torque ends at the gravity-holding torque, without a jump.
-  EXPECT_NEAR(rig.bus.torques.back(), std::sin(EndRig::kTarget), 1e-3);
+  // Near the target (the fast move leaves the PD some mrad to correct), the torque ends at the
+  // gravity-holding torque there, without a jump.
+  EXPECT_NEAR(rig.bus.torques.back(), std::sin(EndRig::kTarget), 0.05);
   double step = 0.0;
   for (std::size_t i = rig.table_size - 5; i < rig.bus.torques.size(); ++i)
     step = std::max(step, std::abs(rig.bus.torques[i] - rig.bus.torques[i - 1]));
@@ -80,17 +81,23 @@ TEST(OnComplete, HoldKeepsTheJointAtTheTargetUntilAStopRequest) {
   ASSERT_TRUE(rig.bus.halted);
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);  // stop_requested's controlled stop
   // During the hold: the model's static torque at the target (the plant is the model) plus what
-  // the PD still corrects of the move's small error, the joint there.
+  // the PD still corrects of the fast move's few mrad of error, which decays: the joint does not sag.
   for (std::size_t k = rig.table_size; k < hold_until; ++k)
-    ASSERT_NEAR(rig.bus.torques[k], std::sin(EndRig::kTarget), 5e-3) << "tick " << k;
-  std::optional<TelemetrySample> at_hold;
+    ASSERT_NEAR(rig.bus.torques[k], std::sin(EndRig::kTarget), 0.1) << "tick " << k;
+  std::optional<TelemetrySample> hold_begins, hold_ends;
   rig.telemetry.drain([&](const TelemetrySample& s) {
-    if (s.tick == hold_until - 1) at_hold = s;
+    if (s.tick == rig.table_size) hold_begins = s;
+    if (s.tick == hold_until - 1) hold_ends = s;
   });
-  ASSERT_TRUE(at_hold);
-  EXPECT_EQ(at_hold->joints[0].desired_rad, EndRig::kTarget);
-  EXPECT_NEAR(at_hold->joints[0].position_rad, EndRig::kTarget, 1e-3);
-  EXPECT_NEAR(at_hold->joints[0].feedforward_nm, std::sin(EndRig::kTarget), 1e-12);
+  ASSERT_TRUE(hold_begins && hold_ends);
+  for (const TelemetrySample* s : {&*hold_begins, &*hold_ends}) {
+    EXPECT_EQ(s->joints[0].desired_rad, EndRig::kTarget);
+    EXPECT_NEAR(s->joints[0].feedforward_nm, std::sin(EndRig::kTarget), 1e-12);  // static: no inertia term
+  }
+  const double error_begins = std::abs(hold_begins->joints[0].position_rad - EndRig::kTarget);
+  const double error_ends = std::abs(hold_ends->joints[0].position_rad - EndRig::kTarget);
+  EXPECT_LT(error_ends, 0.5 * error_begins + 1e-6);
+  EXPECT_LT(error_ends, 5e-3);
 }
 
 }  // namespace
