@@ -1,5 +1,5 @@
-# expect: joints[0].trajectory.moves[0].target_rad: the trajectory's θ_d reaches 1.50001 rad at t = 1.292 s, above limits.max_position_rad 1.5
-# at: 14:20
+# expect: joints[0].trajectory.moves[0].target_rad: the trajectory's θ_d reaches 1.50094 rad at t = 1.293 s, above limits.max_position_rad 1.5
+# at: 14:16
 # tools: jointd jointsim
 # a target beyond the soft limit: it used to pass --check-config, then fault (position_limit, exit 6) mid-move
 controller: combined
