@@ -171,18 +171,22 @@ std::string slurp(const std::string& path) {
 
 TEST(JointdProcess, OnCompleteHoldKeepsTheJointAtTheTargetUntilSigterm) {
   // Issue 12.2: the end of the trajectory quick-stopped the drives; an arm without brakes falls.
-  // hold is the default: the 0.2 s move (0.3 s with its filter tail) is over long before SIGTERM.
-  test::TempFile config("hold.yaml", short_run(""));
+  // hold is the default. The issue's move without dwell (0.9 s with its filter tail) is over a
+  // second before SIGTERM; the hold used to sag 17 mrad (E_max 1.7e-2 instead of ~1e-4).
+  std::string text = short_run("");
+  const std::string move = "{target_rad: 0.5, duration_s: 0.2, start_delay_s: 0.0}";
+  text.replace(text.find(move), move.size(), "{target_rad: -0.4, duration_s: 0.8, start_delay_s: 0.0}");
+  test::TempFile config("hold.yaml", text);
   const std::string summary = "/tmp/jointd-hold-" + std::to_string(::getpid()) + ".json";
   test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(2000ms);
   jointd.signal(SIGTERM);
   ASSERT_EQ(jointd.wait(), 0) << jointd.err();
   EXPECT_THAT(jointd.err(), HasSubstr("then holding the target until SIGTERM"));
   const nlohmann::json s = read_json(summary);
   EXPECT_EQ(s["fault"]["kind"], "stop_requested");
   EXPECT_EQ(s["fault"]["reaction"], "controlled_stop");
-  EXPECT_GT(s["fault"]["tick"].get<int>(), 600);  // held well past the table's end
+  EXPECT_GT(s["fault"]["tick"].get<int>(), 1400);  // held well past the table's end
   EXPECT_LT(s["e_max_rad"].get<double>(), 1e-3);   // and the hold tracked as the move did
   std::remove(summary.c_str());
 }
