@@ -49,8 +49,9 @@ class SlowBus final : public hal::JointBus {
 
 struct Rig {
   Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0) {
-    // A move of exactly `ticks` samples.
-    const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.1, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
+    // A trajectory of exactly `ticks` samples: it stays at 0 (a move would add its smoothing
+    // filter's tail, trajectory/trajectory_table.hpp).
+    const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.0, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
     std::vector<LoopJoint> joints;
     joints.push_back({TrajectoryTable(move, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
                       JointLimits{}, PendulumParams{}});
