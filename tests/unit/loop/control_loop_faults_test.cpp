@@ -60,8 +60,9 @@ struct Rig {
   // `overrun_reaction`: the overrun fault's reaction if not the default.
   Rig(std::size_t ticks, OverrunLimits limits, std::uint32_t max_bad_io_ticks = 0,
       std::optional<FaultReaction> overrun_reaction = std::nullopt) {
-    // A move of exactly `ticks` samples.
-    const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.1, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
+    // A trajectory of exactly `ticks` samples: it stays at 0 (a move would add its smoothing
+    // filter's tail, trajectory/trajectory_table.hpp).
+    const TrajectorySpec move{0.0, 30.0, {MoveSpec{0.0, 0.001 * static_cast<double>(ticks - 1), 0.0, 0.0}}};
     std::vector<LoopJoint> joints;
     joints.push_back({TrajectoryTable(move, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
                       JointLimits{}, PendulumParams{}});
