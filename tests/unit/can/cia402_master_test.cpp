@@ -60,13 +60,13 @@ class MasterAgainstSimDrive : public ::testing::Test {
       }
     });
     // The whole test's bound: a master that waits for ever (for a state it never recognises, say)
-    // meets silent drives after test::kWaitLimit and ends in its own timeout error.
+    // meets silent drives after jointd::test::kWaitLimit and ends in its own timeout error.
     guard_ = std::jthread([this](std::stop_token done) {
       std::mutex m;
       std::unique_lock lock(m);
-      std::condition_variable_any().wait_for(lock, done, test::kWaitLimit, [] { return false; });
+      std::condition_variable_any().wait_for(lock, done, jointd::test::kWaitLimit, [] { return false; });
       if (done.stop_requested()) return;
-      ADD_FAILURE() << "the test ran longer than " << test::kWaitLimit.count() << " s: the drives were silenced";
+      ADD_FAILURE() << "the test ran longer than " << jointd::test::kWaitLimit.count() << " s: the drives were silenced";
       stop_ = true;
     });
     setup_.interface = "pair";
@@ -377,7 +377,7 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
       if (::send(injector_fd_, &cf, sizeof cf, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof cf)) ++sent;
     }
   });
-  ASSERT_TRUE(test::eventually([&] { return sent >= 100; }));
+  ASSERT_TRUE(jointd::test::eventually([&] { return sent >= 100; }));
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
     EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", " << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
