@@ -260,7 +260,7 @@ void SdoClient::fail(const Transfer& t, SdoAbortCode code, const std::string& me
 }
 
 void SdoClient::throw_drive_abort(const Transfer& t, SdoAbortCode code) {
-  throw CanError(describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " + code_text(code));
+  throw SdoAbortError(describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " + code_text(code), code);
 }
 
 }  // namespace jointd::can

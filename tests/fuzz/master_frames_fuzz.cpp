@@ -76,6 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     d.follows_command_bit = false;  // the fuzzed statuswords are judged by the state bits alone
     setup.drives.push_back(d);
   }
+  setup.master_heartbeat = std::chrono::milliseconds(0);  // no thread per input
   setup.feedback_budget = std::chrono::nanoseconds(0);  // never wait: the input is all there is
   setup.boot_timeout = setup.sdo_timeout = std::chrono::milliseconds(1);
   {
