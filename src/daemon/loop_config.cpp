@@ -35,6 +35,7 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   setup.faults = config.faults;
   setup.service = config.mode == DaemonMode::service;
   setup.compensation = config.compensation;
+  setup.on_complete = config.on_complete;
   return setup;
 }
 

@@ -20,6 +20,7 @@ jointd_unit_test(core_tests
     config/simulation_config_test.cpp
     config/daemon_faults_config_test.cpp
     config/config_paths_test.cpp
+    config/daemon_trajectory_end_config_test.cpp
     sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
@@ -58,6 +59,8 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_faults_test.cpp
     loop/control_loop_safety_test.cpp
     loop/control_loop_service_test.cpp
+    loop/control_loop_on_complete_test.cpp
+    daemon/timespec_test.cpp
   LIBS jointd_daemon jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
@@ -76,7 +79,7 @@ add_test(NAME systemd_unit_verifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${PROJECT_SOURCE_DIR}/systemd/jointd.service)
 add_test(NAME systemd_unit_check_rejects_typos
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify-unit ${CMAKE_CURRENT_SOURCE_DIR}/systemd/typo.service)
-set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit)
+set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typos PROPERTIES LABELS unit TIMEOUT 60)
 set_tests_properties(systemd_unit_check_rejects_typos PROPERTIES
                      PASS_REGULAR_EXPRESSION "Unknown key 'WatchdogSecs'.*rejected typo.service")
 

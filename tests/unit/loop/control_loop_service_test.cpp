@@ -9,6 +9,7 @@
 
 #include "loop/loop_rig.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/wait.hpp"
 
 namespace jointd {
 namespace {
@@ -29,7 +30,8 @@ struct Running {
   explicit Running(Rig& r) : rig(r), thread([this](std::stop_token st) { outcome = rig.loop->run(st); }) {}
   void wait_ticks(std::uint64_t n) {
     const std::uint64_t until = rig.loop->cycles() + n;
-    while (rig.loop->cycles() < until) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= until; }))
+        << "the loop stopped at cycle " << rig.loop->cycles() << ", before " << until;
   }
   Rig& rig;
   LoopOutcome outcome;
@@ -113,12 +115,12 @@ TEST(ServiceMode, TakingAPlanAllocatesNothingOnTheLoopThread) {
   ASSERT_TRUE(rig.loop->offer(plan));
   std::stop_source stop;
   std::jthread other([&] {  // a second plan replaces the first: the loop must not free it
-    while (rig.loop->cycles() < 100) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 100; }));
     std::unique_ptr<LoopPlan> next = move_plan(2, 0.5, 0.0);
-    while (!rig.loop->offer(next)) std::this_thread::yield();
-    while (rig.loop->cycles() < 200) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->offer(next); }));
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 200; }));
     rig.loop->stop_motion(3);  // the deceleration is computed on the loop thread: no allocation either
-    while (rig.loop->cycles() < 300) std::this_thread::yield();
+    EXPECT_TRUE(test::eventually([&] { return rig.loop->cycles() >= 300; }));
     stop.request_stop();
   });
   test::start_counting_allocations();

@@ -195,8 +195,10 @@ TEST(RealtimeThreadDeathTest, WithoutPrivilegeIgnoreFallsBackAndEnforceExplains)
   EXPECT_EXIT(
       {
         become_unprivileged(RLIMIT_RTPRIO);
-        const RealtimeThread fallback(test_config(RealtimePolicy::ignore), [](std::stop_token) {});
-        std::cerr << fallback.report().sched_policy << "\n" << fallback.report().shortfalls.at(0) << "\n";
+        {  // joined before std::exit below (ThreadSanitizer reports a thread left running at exit)
+          const RealtimeThread fallback(test_config(RealtimePolicy::ignore), [](std::stop_token) {});
+          std::cerr << fallback.report().sched_policy << "\n" << fallback.report().shortfalls.at(0) << "\n";
+        }
         try {
           const RealtimeThread enforced(test_config(RealtimePolicy::enforce), [](std::stop_token) {});
         } catch (const RealtimeError& error) {
@@ -210,8 +212,8 @@ TEST(RealtimeThreadDeathTest, WithoutPrivilegeIgnoreFallsBackAndEnforceExplains)
 }
 
 TEST(LockMemoryDeathTest, WithoutPrivilegeIgnoreReportsAndEnforceExplains) {
-#ifdef __SANITIZE_ADDRESS__
-  GTEST_SKIP() << "AddressSanitizer replaces mlockall with a no-op that always succeeds";
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "AddressSanitizer and ThreadSanitizer replace mlockall with a no-op that always succeeds";
 #endif
   EXPECT_EXIT(
       {
