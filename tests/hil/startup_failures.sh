@@ -88,5 +88,5 @@ jointd_config=$results/hil-paper-unknown-unit.yaml expect_status=2 \
   scenario unknown_unit "joints[0].drive.velocity_unit: 0x60A9 code 0x00100300 is not one jointd converts"
 variant=$(drive_variant rated_torque_zero 'rated_torque_written_by_master: true') \
   scenario rated_torque_zero "node 1: motor rated torque (0x6076) is 0 mN·m"
-scenario mode_never_reached "node 1: modes of operation display (0x6061) still reads" '{kind: mode_never_reached}'
+scenario mode_never_reached "node 1: modes of operation display (0x6061) still reads 0 5 s after setting 0x6060 = 10" '{kind: mode_never_reached}'
 exit $((failures > 0))
