@@ -50,8 +50,10 @@ foreach(run IN ITEMS paper as-shipped 3-joints)
   set_tests_properties(hil.${run}_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
 endforeach()
 
-# Start-up that cannot succeed (no drive, an SDO abort, a drive stuck in fault): exit code 1, a
-# message naming the cause, and never a non-zero torque on the bus.
+# Start-up that cannot succeed (no drive, an SDO abort, a drive stuck in fault, and each refusal of
+# the drive's configuration: not CiA 402, a mapping entry aborted, 0x6076 = 0, the mode never
+# reached; an unknown velocity unit as a config error): exit code 1 (2), a message naming the
+# cause, and never a non-zero torque on the bus.
 add_test(NAME hil.startup_failures
   COMMAND ${with_vcan} --timeout 240 ${hil_results}/startup_failures --
           ${CMAKE_CURRENT_SOURCE_DIR}/startup_failures.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
@@ -60,12 +62,14 @@ set_tests_properties(hil.startup_failures PROPERTIES LABELS hil TIMEOUT 300 RESO
 
 # Faults mid-motion (docs/faults.md): a drive fault, a silent drive, malformed TPDOs, SIGTERM and
 # SIGKILL of jointd: the detection latency counted in SYNCs on the bus within its bound, the
-# reaction on the bus, zero torque after it, and the drive torque-free at the end.
+# reaction on the bus, zero torque after it, and the drive torque-free at the end. SIGKILL also
+# against the drive as shipped (no SYNC watchdog): stopped by its consumer of jointd's heartbeat
+# within the consumer time (last 0x77F → EMCY 0x8130), and, without the heartbeat, not at all.
 add_test(NAME hil.faults_over_vcan
-  COMMAND ${with_vcan} --timeout 300 ${hil_results}/faults_over_vcan --
+  COMMAND ${with_vcan} --timeout 420 ${hil_results}/faults_over_vcan --
           ${CMAKE_CURRENT_SOURCE_DIR}/faults_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/faults_over_vcan/out)
-set_tests_properties(hil.faults_over_vcan PROPERTIES LABELS hil TIMEOUT 360 RESOURCE_LOCK vcan)
+set_tests_properties(hil.faults_over_vcan PROPERTIES LABELS hil TIMEOUT 480 RESOURCE_LOCK vcan)
 
 # The paper's run while cangen floods vcan0 with bad frames (random COB-IDs with lengths no
 # object has, node 1's COB-IDs with wrong lengths): completes within the paper run's bound, or
