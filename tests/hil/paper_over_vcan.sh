@@ -4,6 +4,8 @@
 # JOINTD_CONFIG against it. Passes when jointd completes, its tracking metrics equal the offline
 # simulator's (jointsim on the same config: delay 1, plant = model) to within BOUND_RAD, and the
 # bus log (candump -L, kept as an artifact) shows NMT, SDO, SYNC, RPDO1, TPDO1, TPDO2 in order.
+# With a drive as shipped (SIMDRIVE_CONFIG has `profile: as_shipped`) the bus must also show its
+# as-shipped behaviours, so that the run is known to have met them.
 set -uo pipefail
 build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
 mkdir -p "$results"
@@ -32,4 +34,22 @@ kill -TERM "$drive_pid" "$candump_pid" 2>/dev/null
 wait "$drive_pid" "$candump_pid" 2>/dev/null
 
 /usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
-  "$bus_log" "$bound"
+  "$bus_log" "$bound" || exit 1
+
+# A drive as shipped must have shown its ways on the bus, else this run proves nothing about them:
+# expedited answers 0x42, a segmented upload (0x1008), its boot warning EMCY 0x8110, 0x6061 read
+# as -1 while the mode switches, and jointd's heartbeat that its consumer watches.
+if grep -qE '^profile: *as_shipped' "$simdrive_config"; then
+  failures=0
+  expect_frames() {
+    local n; n=$(grep -ciE " $1" "$bus_log")
+    if [ "$n" -ge "$2" ]; then echo "ok     as shipped: $3 ($n frames)"; else
+      echo "FAILED as shipped: $3: $n frames of ' $1', expected >= $2"; failures=$((failures + 1)); fi
+  }
+  expect_frames '581#42' 1 "expedited SDO answers without size (0x42)"
+  expect_frames '581#41' 1 "a segmented upload started (0x1008)"
+  expect_frames '081#1081' 1 "the boot warning EMCY 0x8110"
+  expect_frames '581#4.616000FF' 1 "0x6061 read as -1 while the mode switches"
+  expect_frames '77F#05' 10 "jointd's heartbeat (node 127, operational)"
+  exit $((failures > 0))
+fi
