@@ -45,13 +45,10 @@ struct SimBackendSettings {
 
 /// backend can: the CiA 402 bus.
 struct CanBackendSettings {
-  /// The tick's wait for feedback when feedback_budget_s is not given (until it is derived from
-  /// the mapping's bus time).
-  static constexpr double kDefaultFeedbackBudgetS = 0.0005;
-
   std::string interface = "can0";
   double bitrate_bit_s = 1e6;         ///< for the bus-load figure and the mapping's bus time
-  /// How long a tick waits for the drives' TPDOs after SYNC; not given: derived.
+  /// How long a tick waits for the drives' TPDOs after SYNC; not given: derived from the
+  /// mapping's bus time and drive_latency_s (can::Cia402Bus::feedback_budget()).
   std::optional<double> feedback_budget_s;
   double drive_latency_s = 0.0002;    ///< a drive's SYNC → TPDO reaction time
   double boot_timeout_s = 2.0;
@@ -66,8 +63,6 @@ struct CanBackendSettings {
   std::optional<int> sync_counter_overflow;  ///< 0x1019 when given
   int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
   std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
-
-  double feedback_budget_or_default_s() const { return feedback_budget_s.value_or(kDefaultFeedbackBudgetS); }
 };
 
 /// backend can: one joint's drive: the `drive:` block (docs/config.md, docs/drives.md).

@@ -199,7 +199,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   std::vector<std::string> names;
   for (const DaemonJoint& j : config.joints) names.push_back(j.name);
   std::vector<LoopJoint> joints = make_loop_joints(config);
-  const LoopSetup setup = make_loop_setup(config);
+  LoopSetup setup = make_loop_setup(config);
   const std::size_t total_ticks = config.total_ticks();
   const char* then = config.mode == DaemonMode::service                 ? ""
                      : config.on_complete == OnComplete::hold            ? ", then holding the target until SIGTERM"
@@ -221,11 +221,19 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   SpscRing<LoopEvent> events(kEventRingCapacity);
   JointBackend backend = make_backend(config);
   hal::JointBus* bus = backend.bus.get();
+  if (backend.can) {  // the configured budget, or the one derived from the mapping's bus time
+    setup.feedback_budget = backend.can->feedback_budget();
+    if (const auto warning = backend.can->budget_warning()) spdlog::warn("CAN: {}", *warning);
+    spdlog::info("CAN feedback budget {:.0f} us after SYNC{}", 1e-3 * static_cast<double>(setup.feedback_budget.count()),
+                 config.can.feedback_budget_s ? "" : " (derived from the mapping's bus time and can.drive_latency_s)");
+  }
   bus->configure();
-  if (backend.can)
+  if (backend.can) {
+    spdlog::info("drives configured: {}", backend.can->setup_report());
     for (std::size_t j = 0; j < config.joints.size(); ++j)
       spdlog::info("joint {}: drive node {} ready, rated torque {:.3f} N·m, torque limit {:.3f} N·m", names[j],
                    config.joints[j].drive.node_id, backend.can->rated_torque_nm(j), config.joints[j].limits.max_torque_nm);
+  }
   struct Deactivate {  // whatever fails from here on, the joints are stopped
     hal::JointBus& bus;
     ~Deactivate() { bus.deactivate(); }

@@ -22,7 +22,6 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   LoopSetup setup;
   setup.period = seconds_to_ns(config.control_period_s);
   if (config.backend == Backend::can) {
-    setup.feedback_budget = seconds_to_ns(config.can.feedback_budget_or_default_s());
     setup.max_bad_io_ticks = static_cast<std::uint32_t>(config.can.max_bad_io_ticks);
   }
   std::size_t longest = 0;

@@ -40,7 +40,6 @@ std::string error_of(const std::string& text) {
 TEST(CanConfig, DefaultsAreDocumented) {
   const DaemonConfig c = load(config_with(""));
   EXPECT_FALSE(c.can.feedback_budget_s);  // not given: derived
-  EXPECT_DOUBLE_EQ(c.can.feedback_budget_or_default_s(), 0.0005);
   EXPECT_DOUBLE_EQ(c.can.drive_latency_s, 0.0002);
   EXPECT_EQ(c.can.master_node_id, 127);
   EXPECT_EQ(c.can.master_heartbeat_ms, 100);
