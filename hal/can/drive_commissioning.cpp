@@ -131,6 +131,11 @@ void write_mapping(SdoClient& sdo, const DriveSetup& setup) {
 
 void write_timing(SdoClient& sdo, NodeId n, const CommissioningSettings& s, std::string& notes) {
   const auto period_us = std::chrono::duration_cast<std::chrono::microseconds>(s.period).count();
+  // CiA 301: 0x1019 may change only while 0x1006 is 0 (CANopenNode refuses it otherwise).
+  if (s.sync_counter_overflow) {
+    (void)write_if_present(sdo, n, cia301::kCommunicationCyclePeriod, std::uint32_t{0});
+    write(sdo, n, cia301::kSyncCounterOverflow, *s.sync_counter_overflow);
+  }
   if (!write_if_present(sdo, n, cia301::kCommunicationCyclePeriod, static_cast<std::uint32_t>(period_us)))
     notes += ", no 0x1006";
   const auto ip = interpolation_period(s.period);
@@ -142,7 +147,6 @@ void write_timing(SdoClient& sdo, NodeId n, const CommissioningSettings& s, std:
     write(sdo, n, cia402::kInterpolationPeriodExponent, ip->exponent);
   else
     notes += ", no 0x60C2";
-  if (s.sync_counter_overflow) write(sdo, n, cia301::kSyncCounterOverflow, *s.sync_counter_overflow);
 }
 
 void enter_cst(SdoClient& sdo, NodeId n, const CommissioningSettings& s) {

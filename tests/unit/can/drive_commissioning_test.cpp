@@ -283,6 +283,23 @@ TEST_F(Commissioning, OptionalObjectsAreWrittenWhenConfigured) {
   EXPECT_EQ(scripted().get({0x1017, 0})->raw(), 50u);
 }
 
+// CiA 301: 0x1019 may change only while 0x1006 is 0 (CANopenNode refuses it otherwise), so the
+// counter goes in between a 0x1006 of 0 and the period.
+TEST_F(Commissioning, TheSyncCounterIsSetWhileTheCyclePeriodIsZero) {
+  ScriptedDictionary drive = ScriptedDictionary::as_shipped(kNode);
+  drive.set({0x1019, 0}, SdoData::of<std::uint8_t>(0));
+  start(std::move(drive));
+  settings_.sync_counter_overflow = 10;
+  commission();
+  const auto lock = bus_->lock();
+  const std::vector<Frame>& sent = scripted().sdo_requests;
+  const auto at = [&](const Frame& f) { return std::find(sent.begin(), sent.end(), f) - sent.begin(); };
+  const auto zero = at(w(0x1006, 0, u32(0))), counter = at(w(0x1019, 0, u8(10))), period = at(w(0x1006, 0, u32(1000)));
+  ASSERT_LT(period, static_cast<std::ptrdiff_t>(sent.size()));
+  EXPECT_LT(zero, counter);
+  EXPECT_LT(counter, period);
+}
+
 TEST_F(Commissioning, ThePdoMappingFromTheConfigIsWrittenAsGiven) {
   start(ScriptedDictionary::as_shipped(kNode));
   // Position and status in TPDO1, no velocity (the master estimates it), on its own COB-ID.
