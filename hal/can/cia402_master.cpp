@@ -77,6 +77,10 @@ std::optional<FaultKind> worse(std::optional<FaultKind> a, std::optional<FaultKi
   return std::min(*a, *b);
 }
 
+// The most power-state steps a transition takes (fault → switch on disabled → ready to switch on →
+// switched on → operation enabled, then bit 12), for cycle_until's overall bound.
+constexpr int kMaxTransitionSteps = 6;
+
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
 
 // The controlword that moves a drive one step towards operation enabled.
@@ -472,6 +476,10 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   std::vector<hal::Clock::time_point> since(drives_.size(), hal::Clock::now());
   JointArray<std::uint16_t> controlwords(drives_.size());
   auto next = hal::Clock::now();
+  // Each state has state_timeout, restarted when it changes; a drive whose state keeps changing
+  // (an enable input that bounces) would restart it for ever: the whole transition, at most the
+  // five steps from fault to operation enabled and the wait for bit 12, has a bound too.
+  const auto give_up = next + kMaxTransitionSteps * setup_.state_timeout;
   while (true) {
     // Not real-time: each cycle waits out its answers, so whatever is still owed now is given up
     // and the counts start again from this SYNC (see "Matching answers to SYNCs").
@@ -491,6 +499,13 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       controlwords[j] = step(d, now - since[j]);
       if (done(d)) continue;
       all_done = false;
+      if (now > give_up) {
+        throw CanError(node_name(d.setup.node) + " did not reach " + goal + " within " +
+                       seconds_text(kMaxTransitionSteps * setup_.state_timeout) +
+                       ": its power state keeps changing (last '" + std::string(cia402::to_string(d.status.power_state)) +
+                       "', statusword " + hex(d.status.statusword, 4) + ", sending controlword " +
+                       hex(controlwords[j], 2) + "): check its enable inputs and its fault log");
+      }
       if (now - since[j] > setup_.state_timeout) {
         const bool silent = !d.statusword_seen;
         const bool not_following = d.status.power_state == PowerState::operation_enabled &&

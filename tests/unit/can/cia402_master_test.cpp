@@ -697,6 +697,23 @@ TEST_F(MasterAgainstScriptedDrive, ADriveThatNeverSetsBit12DoesNotActivate) {
   }
 }
 
+// A drive whose state keeps changing restarts the per-state timeout at every change: the whole
+// transition has a bound of its own, or activate() would wait for ever (issue 12, item 17).
+TEST_F(MasterAgainstScriptedDrive, ADriveWhoseStateKeepsChangingDoesNotActivateForEver) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_flapping(true);
+  Cia402Bus bus = make_bus();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    bus.activate();
+    FAIL() << "activate() succeeded on a drive that never reaches operation enabled";
+  } catch (const CanError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did not reach 'operation enabled'"));
+    EXPECT_THAT(e.what(), HasSubstr("its power state keeps changing"));
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s);
+}
+
 TEST_F(MasterAgainstScriptedDrive, WithoutFollowsCommandBitBit12IsNotWatched) {
   start(default_mapping(*NodeId::from(1)), /*follows_command_bit=*/false);
   drive_->set_follows(false);

@@ -77,6 +77,9 @@ class ScriptedDrive {
     script_.push_back({0, delay});
   }
   void set_follows(bool on) { follows_ = on; }
+  /// Enable operation (0x0F) in switched on falls back to ready to switch on (an enable input
+  /// that bounces): the power state keeps changing and never reaches operation enabled.
+  void set_flapping(bool on) { flapping_ = on; }
   void set_warning(bool on) { warning_ = on; }
   void send_emcy(std::uint16_t code, std::uint8_t error_register) {
     std::lock_guard lock(mutex_);
@@ -141,7 +144,8 @@ class ScriptedDrive {
     else if (cw == 0x06 && state_ != PowerState::quick_stop_active) state_ = PowerState::ready_to_switch_on;
     else if (cw == 0x07 && (state_ == PowerState::ready_to_switch_on || state_ == PowerState::operation_enabled))
       state_ = PowerState::switched_on;
-    else if (cw == 0x0F && state_ == PowerState::switched_on) state_ = PowerState::operation_enabled;
+    else if (cw == 0x0F && state_ == PowerState::switched_on)
+      state_ = flapping_ ? PowerState::ready_to_switch_on : PowerState::operation_enabled;
   }
 
   void on_sync(const Frame& f) {
@@ -254,6 +258,7 @@ class ScriptedDrive {
   cia402::PowerState state_ = cia402::PowerState::switch_on_disabled;
   bool operational_ = false;
   std::atomic<bool> follows_{true};
+  std::atomic<bool> flapping_{false};
   std::atomic<bool> warning_{false};
   std::atomic<std::uint64_t> syncs_{0};
   std::atomic<std::int16_t> torque_{0};
