@@ -53,7 +53,7 @@ behaviour:
   # Statusword bit 12 in CST: never (target torque applied in operation enabled), always (set in
   # operation enabled), needs_timing (set once 0x1006 and 0x60C2 were written to the SYNC
   # period; until then target torque is ignored, torque 0).
-  follow_bit: never
+  follow_bit: always
   sync_watchdog: true                   # see sync_timeout_s
   quick_stop_option: 2                  # default of 0x605A: 0, 1, 2, 5, 6
   abort_connection_option: 1            # default of 0x6007: 0 none, 1 fault, 2 disable voltage,

@@ -36,8 +36,8 @@ using StoredPdos = std::array<StoredPdo, can::kMaxPdos>;
 
 /// Statusword bit 12 in CST ("drive follows the command value").
 enum class FollowBit : std::uint8_t {
-  never,         ///< never set; target torque applied in operation enabled (the friendly drive)
-  always,        ///< set in operation enabled
+  never,         ///< never set; target torque applied in operation enabled (drives that lack the bit)
+  always,        ///< set in operation enabled (the friendly drive)
   needs_timing,  ///< set in operation enabled once 0x60C2 and 0x1006 were written to the SYNC
                  ///< period; until then target torque is ignored (torque 0)
 };
@@ -76,7 +76,7 @@ struct DriveProfile {
   PendingModeDisplay pending_mode_display = PendingModeDisplay::previous;
 
   // --- state machine and reactions ------------------------------------------------------
-  FollowBit follow_bit = FollowBit::never;
+  FollowBit follow_bit = FollowBit::always;
   bool sync_watchdog = true;  ///< quick stop + EMCY 0x8100 after sync_timeout_s without SYNC
   std::int16_t quick_stop_option = 2;      ///< default of 0x605A: 0, 1, 2, 5 or 6
   std::int16_t abort_connection_option = 1;  ///< default of 0x6007: 0..3

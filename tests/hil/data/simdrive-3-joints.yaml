@@ -7,7 +7,6 @@ heartbeat_ms: 0
 plant_substeps: 10
 # The friendly drive, but with statusword bit 12 in CST as real drives set it: jointd waits for it
 # after enabling (joints[].drive.follows_command_bit, default true).
-behaviour: {follow_bit: always}
 nodes:
   - node_id: 1
     rated_torque_mnm: 10000

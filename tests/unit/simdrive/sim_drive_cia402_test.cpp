@@ -36,7 +36,7 @@ TEST_F(SimDriveCia402, EnableSequenceWithTheStatuswordsOfDesignMd) {
   };
   for (const Step& s : {Step{0x06, kReadyToSwitchOn, 0x0231},
                         {0x07, kSwitchedOn, 0x0233},
-                        {0x0F, kOperationEnabled, 0x0237}}) {
+                        {0x0F, kOperationEnabled, 0x1237}}) {  // bit 12: follows the command
     rpdo(s.controlword);
     sync();  // applies the RPDO after sampling: the next SYNC reports it
     const auto statusword = tpdo1_statusword(sync());

@@ -145,7 +145,7 @@ TEST_F(SimDriveRealDrive, BootWarningsAreSentOnceAndStay) {
     for (const Frame& f : sync()) all.push_back(f);
   }
   EXPECT_EQ(drive().power_state(), PowerState::operation_enabled);
-  EXPECT_EQ(drive().statusword(), 0x02B7);
+  EXPECT_EQ(drive().statusword(), 0x12B7);  // warning bit 7, and bit 12: follows the command
   EXPECT_THAT(emcys(all), IsEmpty());
   // 0x1003 is cleared by writing 0, and only 0.
   EXPECT_THAT(sdo_write({0x1003, 0}, SdoData::of(std::uint8_t{1})),
