@@ -22,16 +22,6 @@ constexpr std::uint32_t kTorqueActual = 0x60770010;
 constexpr std::uint32_t kControlword = 0x60400010;
 constexpr std::uint32_t kTargetTorque = 0x60710010;
 
-Frame write_ok(std::uint16_t index, std::uint8_t sub) {
-  return frame(0x581, {0x60, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                       sub, 0, 0, 0, 0});
-}
-Frame abort_frame(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
-  return frame(0x581, {0x80, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                       sub, static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(code >> 8),
-                       static_cast<std::uint8_t>(code >> 16), static_cast<std::uint8_t>(code >> 24)});
-}
-
 class SimDrivePdo : public ::testing::Test, protected DriveHarness {
  protected:
   Frames write(std::uint16_t index, std::uint8_t sub, SdoData data) {

@@ -40,6 +40,17 @@ inline constexpr StatePattern kQuickStopActive{0x6F, 0x07};
 inline constexpr StatePattern kFaultReactionActive{0x4F, 0x0F};
 inline constexpr StatePattern kFault{0x4F, 0x08};
 
+/// Node 1's SDO answers, byte by byte: a write confirmed (0x60), an abort (0x80) with its code.
+inline Frame write_ok(std::uint16_t index, std::uint8_t sub) {
+  return frame(0x581, {0x60, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
+                       sub, 0, 0, 0, 0});
+}
+inline Frame abort_frame(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+  return frame(0x581, {0x80, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
+                       sub, static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(code >> 8),
+                       static_cast<std::uint8_t>(code >> 16), static_cast<std::uint8_t>(code >> 24)});
+}
+
 inline bool is(std::uint16_t statusword, StatePattern p) {
   return (statusword & p.mask) == p.value;
 }
