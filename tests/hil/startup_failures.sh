@@ -61,12 +61,13 @@ scenario() {
   fi
 }
 
-# drive_variant NAME BEHAVIOUR: tests/hil/data/simdrive-paper.yaml with more behaviour keys
+# drive_variant NAME BEHAVIOUR: tests/hil/data/simdrive-paper.yaml with these behaviour keys
 # (config/simdrive.yaml), written to the results.
 drive_variant() {
   local file=$results/simdrive-$1.yaml
-  sed "s/^behaviour: {follow_bit: always}$/behaviour: {follow_bit: always, $2}/" "$source/tests/hil/data/simdrive-paper.yaml" >"$file"
-  grep -qF "$2" "$file" || { echo "FAILED drive_variant $1: no behaviour line to extend" >&2; return 1; }
+  grep -q '^behaviour:' "$source/tests/hil/data/simdrive-paper.yaml" &&
+    { echo "FAILED drive_variant $1: simdrive-paper.yaml has a behaviour map of its own" >&2; return 1; }
+  { cat "$source/tests/hil/data/simdrive-paper.yaml"; echo "behaviour: {$2}"; } >"$file"
   echo "$file"
 }
 
