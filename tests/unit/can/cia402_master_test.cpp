@@ -40,12 +40,10 @@ class MasterAgainstSimDrive : public ::testing::Test {
     timing.heartbeat_ms = 0;
     for (int id = 1; id <= count; ++id) {
       drives_.emplace_back(simdrive::DriveSettings{.node_id = *NodeId::from(id)}, timing, faults);
-      // The simulated drive does not set statusword bit 12.
       DriveSetup d;
       d.node = *NodeId::from(id);
       d.mapping = default_mapping(d.node);
       d.torque_limit_nm = 10.0;
-      d.follows_command_bit = false;
       setup_.drives.push_back(d);
       commissioning_objects.push_back(objects_the_simulated_drive_lacks(d.node));
     }
@@ -89,6 +87,12 @@ class MasterAgainstSimDrive : public ::testing::Test {
     setup_.state_timeout = 300ms;
   }
   Cia402Bus make_bus() { return Cia402Bus(setup_, CanSocket::adopt(master_socket_fd_, "master-end")); }
+  // A drive, once the drives' thread has ended: its state is read without a race (ThreadSanitizer).
+  const simdrive::SimDrive& stopped_drive(std::size_t i) {
+    stop_ = true;
+    if (loop_.joinable()) loop_.join();
+    return drives_[i];
+  }
   void TearDown() override {
     stop_ = true;
     if (injector_fd_ >= 0) ::close(injector_fd_);
@@ -162,7 +166,7 @@ TEST_F(MasterAgainstSimDrive, EnablesRunsAndStopsTwoDrives) {
   bus.halt(hal::DriveStop::quick_stop);  // the loop's reaction, sent at once
   bus.deactivate();                       // confirms it
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
-  EXPECT_NE(drives_[0].power_state(), simdrive::PowerState::operation_enabled);
+  EXPECT_NE(stopped_drive(0).power_state(), simdrive::PowerState::operation_enabled);
 }
 
 TEST_F(MasterAgainstSimDrive, WithoutAHaltDeactivateDisablesTheDrives) {
@@ -172,7 +176,7 @@ TEST_F(MasterAgainstSimDrive, WithoutAHaltDeactivateDisablesTheDrives) {
   bus.activate();
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("disable voltage confirmed"));
-  EXPECT_EQ(drives_[0].power_state(), simdrive::PowerState::switch_on_disabled);
+  EXPECT_EQ(stopped_drive(0).power_state(), simdrive::PowerState::switch_on_disabled);
 }
 
 TEST_F(MasterAgainstSimDrive, AHaltIsOnTheBusAtOnceAndEveryLaterWriteRepeatsIt) {
@@ -185,7 +189,7 @@ TEST_F(MasterAgainstSimDrive, AHaltIsOnTheBusAtOnceAndEveryLaterWriteRepeatsIt) 
   bus.halt(hal::DriveStop::disable);
   tick(bus, fb, 5.0);  // a write after the halt sends the halt again, no torque
   tick(bus, fb, 5.0);
-  EXPECT_EQ(drives_[0].power_state(), simdrive::PowerState::switch_on_disabled);
+  EXPECT_EQ(stopped_drive(0).power_state(), simdrive::PowerState::switch_on_disabled);
   EXPECT_NEAR(fb[0].torque_nm, 0.0, 1e-12);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_left_operation);
 }
