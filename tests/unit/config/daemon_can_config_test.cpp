@@ -5,7 +5,7 @@
 
 #include "config/config_error.hpp"
 #include "config/daemon_config.hpp"
-#include "support/temp_file.hpp"
+#include "support/daemon_config_text.hpp"
 
 namespace jointd {
 namespace {
@@ -23,19 +23,8 @@ std::string config_with(const std::string& drive, const std::string& can = "") {
          "    drive:\n      node_id: 3\n      increments_per_revolution: 4096\n" + drive;
 }
 
-DaemonConfig load(const std::string& text) {
-  test::TempFile f("can.yaml", text);
-  return load_daemon_config(f.path());
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    load(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+DaemonConfig load(const std::string& text) { return test::load_daemon_text(text, "can.yaml"); }
+std::string error_of(const std::string& text) { return test::daemon_config_error_of(text, "can.yaml"); }
 
 TEST(CanConfig, DefaultsAreDocumented) {
   const DaemonConfig c = load(config_with(""));

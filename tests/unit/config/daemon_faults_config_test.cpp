@@ -4,7 +4,7 @@
 
 #include "config/config_error.hpp"
 #include "config/daemon_config.hpp"
-#include "support/temp_file.hpp"
+#include "support/daemon_config_text.hpp"
 
 namespace jointd {
 namespace {
@@ -25,19 +25,8 @@ std::string config_with(const std::string& joint_extra, const std::string& top_e
   return s;
 }
 
-DaemonConfig load(const std::string& text) {
-  test::TempFile f("faults.yaml", text);
-  return load_daemon_config(f.path());
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    load(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+DaemonConfig load(const std::string& text) { return test::load_daemon_text(text, "faults.yaml"); }
+std::string error_of(const std::string& text) { return test::daemon_config_error_of(text, "faults.yaml"); }
 
 TEST(LimitsConfig, AbsentLimitsAreOff) {
   const DaemonConfig c = load(config_with(""));

@@ -5,7 +5,7 @@
 
 #include "config/config_error.hpp"
 #include "config/daemon_config.hpp"
-#include "support/temp_file.hpp"
+#include "support/daemon_config_text.hpp"
 
 namespace jointd {
 namespace {
@@ -23,19 +23,8 @@ std::string config_with(const std::string& top, const std::string& limits, const
 
 const std::string kOneMove = "      moves:\n        - {target_rad: 1.0, duration_s: 1.0}\n";
 
-DaemonConfig load(const std::string& text) {
-  test::TempFile f("end.yaml", text);
-  return load_daemon_config(f.path());
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    load(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+DaemonConfig load(const std::string& text) { return test::load_daemon_text(text, "end.yaml"); }
+std::string error_of(const std::string& text) { return test::daemon_config_error_of(text, "end.yaml"); }
 
 TEST(OnCompleteConfig, DefaultsToHoldingTheTarget) {
   EXPECT_EQ(load(config_with("", "", kOneMove)).on_complete, OnComplete::hold);
