@@ -67,20 +67,72 @@ SimBackendSettings read_sim(YamlMap m) {
   return s;
 }
 
-CanBackendSettings read_can(YamlMap m) {
-  CanBackendSettings c;
-  c.interface = m.string("interface");
+// The keys of one bus: an entry of can.buses, or the can: block itself when there is one bus.
+constexpr std::array<std::string_view, 4> kBusKeys = {"interface", "bitrate_bit_s", "sync_counter_overflow", "virtual"};
+
+void read_bus_keys(YamlMap& m, CanBusSettings& b) {
+  b.interface = m.string("interface");
   // The kernel's rule for network device names (dev_valid_name), so that a bad name is a config
   // error here rather than "does not exist" at start-up.
-  const bool valid_interface = !c.interface.empty() && c.interface.size() <= 15 && c.interface != "." &&
-                               c.interface != ".." && std::none_of(c.interface.begin(), c.interface.end(), [](char ch) {
+  const bool valid_interface = !b.interface.empty() && b.interface.size() <= 15 && b.interface != "." &&
+                               b.interface != ".." && std::none_of(b.interface.begin(), b.interface.end(), [](char ch) {
                                  return ch == '/' || ch == ':' || std::isspace(static_cast<unsigned char>(ch));
                                });
   if (!valid_interface)
-    m.fail("interface", "value '" + c.interface +
+    m.fail("interface", "value '" + b.interface +
                             "' is not an interface name; allowed: 1 to 15 characters, none of them '/', ':' or "
                             "whitespace, not '.' or '..'");
-  c.bitrate_bit_s = m.number_or("bitrate_bit_s", c.bitrate_bit_s, {10e3, 1e6});
+  b.bitrate_bit_s = m.number_or("bitrate_bit_s", b.bitrate_bit_s, {10e3, 1e6});
+  if (m.has("sync_counter_overflow")) {
+    b.sync_counter_overflow = static_cast<int>(m.integer("sync_counter_overflow", 0, 240));
+    if (*b.sync_counter_overflow == 1)
+      m.fail("sync_counter_overflow", "value 1 is reserved; allowed: 0 (SYNC without a counter) or 2 … 240");
+  }
+  b.is_virtual = m.boolean_or("virtual", b.is_virtual);
+}
+
+std::vector<CanBusSettings> read_buses(YamlMap& can) {
+  if (!can.has("buses")) {
+    CanBusSettings only;
+    read_bus_keys(can, only);
+    only.name = only.interface;
+    return {only};
+  }
+  for (std::string_view key : kBusKeys)
+    if (can.has(key))
+      can.fail(key, "with can.buses each bus has its own " + std::string(key) +
+                        "; allowed: put it in the buses' entries (can.buses[].interface, bitrate_bit_s, "
+                        "sync_counter_overflow, virtual)");
+  YamlList list = can.list("buses");
+  if (list.size() == 0 || list.size() > kMaxJoints)
+    list.fail("expected 1 to " + std::to_string(kMaxJoints) + " buses, got " + std::to_string(list.size()));
+  std::vector<CanBusSettings> buses;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    YamlMap e = list.map(i);
+    CanBusSettings b;
+    b.name = e.string("name");
+    const bool valid_name = !b.name.empty() && b.name.size() <= 15 && std::all_of(b.name.begin(), b.name.end(), [](char ch) {
+                              return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
+                            });
+    if (!valid_name)
+      e.fail("name", "value '" + b.name + "' is not a bus name; allowed: 1 to 15 letters, digits, '_' or '-'");
+    read_bus_keys(e, b);
+    for (const CanBusSettings& other : buses) {
+      if (other.name == b.name)
+        e.fail("name", "duplicate bus name '" + b.name + "'; allowed: a name no other bus has");
+      if (other.interface == b.interface)
+        e.fail("interface", "interface '" + b.interface + "' is already bus '" + other.name +
+                                "'s; allowed: one bus per interface");
+    }
+    e.finish();
+    buses.push_back(b);
+  }
+  return buses;
+}
+
+CanBackendSettings read_can(YamlMap m) {
+  CanBackendSettings c;
+  c.buses = read_buses(m);
   if (m.has("feedback_budget_s")) c.feedback_budget_s = m.number("feedback_budget_s", {1e-5, 1.0});
   c.drive_latency_s = m.number_or("drive_latency_s", c.drive_latency_s, {0.0, 0.1});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
@@ -103,11 +155,6 @@ CanBackendSettings read_can(YamlMap m) {
                                          " is not above master_heartbeat_ms (" + std::to_string(c.master_heartbeat_ms) +
                                          "): every drive would stop between two heartbeats; allowed: 0 (off) or > " +
                                          std::to_string(c.master_heartbeat_ms) + " (3 × is the default)");
-  if (m.has("sync_counter_overflow")) {
-    c.sync_counter_overflow = static_cast<int>(m.integer("sync_counter_overflow", 0, 240));
-    if (*c.sync_counter_overflow == 1)
-      m.fail("sync_counter_overflow", "value 1 is reserved; allowed: 0 (SYNC without a counter) or 2 … 240");
-  }
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
   c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
   m.finish();
@@ -191,9 +238,24 @@ can::PdoMapping read_mapping(YamlMap m, can::NodeId node) {
   return mapping;
 }
 
-DriveSettings read_drive(YamlMap m) {
+// drive.bus: required with several buses, optional (and then checked) with one.
+std::size_t read_drive_bus(YamlMap& m, const std::vector<CanBusSettings>& buses) {
+  std::vector<std::string> names;
+  for (const CanBusSettings& b : buses) names.push_back(b.name);
+  if (!m.has("bus")) {
+    if (buses.size() == 1) return 0;
+    std::string allowed;
+    for (const std::string& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+    m.fail("bus", "missing; allowed: " + allowed + " (with several can.buses each drive names its own)");
+  }
+  const std::string name = m.choice("bus", names);
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   DriveSettings out;
   can::DriveSetup& d = out.setup;
+  out.bus = read_drive_bus(m, buses);
   out.node_id = static_cast<int>(m.integer("node_id", 1, 127));
   d.node = *can::NodeId::from(out.node_id);
   d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
@@ -301,7 +363,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   std::set<std::string> names;
-  std::set<int> node_ids;
+  std::set<std::pair<std::size_t, int>> node_ids;  // (bus, node-ID): unique per bus, not across buses
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
@@ -329,20 +391,28 @@ DaemonConfig load_daemon_config(const std::string& path) {
       joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");
     } else {
-      joint.drive = read_drive(j.map("drive"));
+      joint.drive = read_drive(j.map("drive"), c.can.buses);
       joint.drive.setup.torque_limit_nm = joint.limits.max_torque_nm;
       if (joint.drive.node_id == c.can.master_node_id)
         j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
                             " is jointd's own (can.master_node_id, its heartbeat's); allowed: any other node-ID, or "
                             "set can.master_node_id");
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
-      if (!node_ids.insert(joint.drive.node_id).second)
-        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
-                            " is already used by another joint; allowed: one joint per drive");
+      if (!node_ids.insert({joint.drive.bus, joint.drive.node_id}).second)
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint" +
+                            (c.can.buses.size() > 1 ? " on bus " + c.can.buses[joint.drive.bus].name : "") +
+                            "; allowed: one joint per drive");
     }
     j.finish();
     c.joints.push_back(joint);
   }
+  if (c.backend == Backend::can)
+    for (std::size_t b = 0; b < c.can.buses.size(); ++b)
+      if (std::none_of(c.joints.begin(), c.joints.end(), [&](const DaemonJoint& j) { return j.drive.bus == b; })) {
+        YamlMap copy = root;  // map() marks keys as read; root stays as it is
+        copy.map("can").list("buses").fail_at(b, "no joint's drive.bus is '" + c.can.buses[b].name +
+                                                     "'; allowed: a bus with at least one drive (or remove it)");
+      }
   check_run_size(to_sim_run(c), root, "joints");
   if (c.mode == DaemonMode::service) {
     std::vector<std::string> joint_names;

@@ -43,10 +43,20 @@ struct SimBackendSettings {
   int plant_substeps = 10;
 };
 
-/// backend can: the CiA 402 bus.
+/// backend can: one CAN bus, an entry of `can.buses` (or, without that list, the `can:` block's
+/// interface, bitrate_bit_s and sync_counter_overflow, named after the interface).
+struct CanBusSettings {
+  std::string name;                   ///< what the joints' drive.bus names; unique
+  std::string interface = "can0";     ///< the SocketCAN interface; unique
+  double bitrate_bit_s = 1e6;         ///< for the bus-load figure, the timing budget and the mapping's bus time
+  std::optional<int> sync_counter_overflow;  ///< 0x1019 of this bus's drives when given
+  /// vcan: no bitrate, so the timing budget is computed at bitrate_bit_s and printed, not enforced.
+  bool is_virtual = false;
+};
+
+/// backend can: the CiA 402 buses and what is the same on all of them.
 struct CanBackendSettings {
-  std::string interface = "can0";
-  double bitrate_bit_s = 1e6;         ///< for the bus-load figure and the mapping's bus time
+  std::vector<CanBusSettings> buses;  ///< at least one; DriveSettings::bus indexes it
   /// How long a tick waits for the drives' TPDOs after SYNC; not given: derived from the
   /// mapping's bus time and drive_latency_s (can::Cia402Bus::feedback_budget()).
   std::optional<double> feedback_budget_s;
@@ -57,17 +67,17 @@ struct CanBackendSettings {
   double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
   double mode_switch_timeout_s = 5.0;  ///< for 0x6061 to show CST after 0x6060 = 10
   int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
-  int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive may use it
+  int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive on any bus may use it
   int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
   int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
-  std::optional<int> sync_counter_overflow;  ///< 0x1019 when given
   int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
   std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
 };
 
 /// backend can: one joint's drive: the `drive:` block (docs/config.md, docs/drives.md).
 struct DriveSettings {
-  int node_id = 1;
+  std::size_t bus = 0;  ///< index into CanBackendSettings::buses (`drive.bus` names it)
+  int node_id = 1;      ///< unique on its bus
   /// Everything the master configures on it; torque_limit_nm is the joint's limits.max_torque_nm.
   can::DriveSetup setup;
 };

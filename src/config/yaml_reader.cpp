@@ -53,11 +53,32 @@ std::int64_t read_integer(const YAML::Node& v, const YamlLocation& where, std::i
   return i;
 }
 
+// The known name closest to `name`, when it is close enough to be a typo of it: at most 2 edits,
+// and fewer than half the name's length (so that "a" is no typo of "b"). Ties: the first in order.
+std::string closest_name(const std::string& name, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const std::string& k : known) {
+    const std::size_t d = edit_distance(name, k);
+    if (d > 0 && d < best_distance && 2 * d < std::max(name.size(), k.size())) {
+      best = k;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& known) {
+  const std::string guess = closest_name(name, known);
+  return guess.empty() ? "" : "; did you mean '" + guess + "'?";
+}
+
 std::string read_choice(const YAML::Node& v, const YamlLocation& where, const std::vector<std::string>& choices) {
   if (v.IsScalar())
     for (const auto& c : choices)
       if (v.Scalar() == c) return c;
-  where.fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices));
+  where.fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices) +
+                           (v.IsScalar() ? did_you_mean(v.Scalar(), choices) : ""));
 }
 
 }  // namespace
@@ -189,32 +210,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-namespace {
-
-// The known key closest to `key`, when it is close enough to be a typo of it: at most 2 edits,
-// and fewer than half the key's length (so that "a" is no typo of "b"). Ties: the first in order.
-std::string closest_key(const std::string& key, const std::set<std::string, std::less<>>& known) {
-  std::string best;
-  std::size_t best_distance = 3;
-  for (const std::string& k : known) {
-    const std::size_t d = edit_distance(key, k);
-    if (d > 0 && d < best_distance && 2 * d < std::max(key.size(), k.size())) {
-      best = k;
-      best_distance = d;
-    }
-  }
-  return best;
-}
-
-}  // namespace
 
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string& k = it->first.Scalar();
     if (read_.contains(k)) continue;
-    const std::string guess = closest_key(k, known_);
-    where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'; allowed: " + join({known_.begin(), known_.end()}) +
-                                               (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+    const std::vector<std::string> known(known_.begin(), known_.end());
+    where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'; allowed: " + join(known) + did_you_mean(k, known));
   }
 }
 

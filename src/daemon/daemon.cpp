@@ -40,11 +40,12 @@ std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanosecon
 
 can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   can::Cia402BusSetup s;
-  s.interface = c.can.interface;
+  const CanBusSettings& bus = c.can.buses.front();  // one bus until the master runs several (issue 13)
+  s.interface = bus.interface;
   s.period = seconds_to_ns(c.control_period_s);
   if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
   s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
-  s.bitrate_bit_s = c.can.bitrate_bit_s;
+  s.bitrate_bit_s = bus.bitrate_bit_s;
   s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
   s.sdo_retries = static_cast<unsigned>(c.can.sdo_retries);
@@ -57,7 +58,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.master_heartbeat = std::chrono::milliseconds(c.can.master_heartbeat_ms);
   s.drive_consumer_time_ms = static_cast<std::uint16_t>(c.can.drive_consumer_time_ms);
   s.mode_switch_timeout = seconds_to_ns(c.can.mode_switch_timeout_s);
-  if (c.can.sync_counter_overflow) s.sync_counter_overflow = static_cast<std::uint8_t>(*c.can.sync_counter_overflow);
+  if (bus.sync_counter_overflow) s.sync_counter_overflow = static_cast<std::uint8_t>(*bus.sync_counter_overflow);
   for (const DaemonJoint& j : c.joints) s.drives.push_back(j.drive.setup);
   return s;
 }
@@ -71,16 +72,16 @@ struct JointBackend {
 JointBackend make_backend(const DaemonConfig& c) {
   if (c.backend == Backend::can) {
     const can::Cia402BusSetup bus_setup = cia402_setup(c);
-    const double load = can::cyclic_bus_load(bus_setup.drives, 1.0 / c.control_period_s, c.can.bitrate_bit_s,
+    const double load = can::cyclic_bus_load(bus_setup.drives, 1.0 / c.control_period_s, bus_setup.bitrate_bit_s,
                                              bus_setup.sync_counter_overflow.value_or(0));
     if (load > 0.7)
       spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
-                   1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size(),
+                   1.0 / c.control_period_s, bus_setup.bitrate_bit_s / 1e3, c.joints.size(),
                    load > 1.0 ? "more than the bus can carry, feedback will be late on a real bus"
                               : "above 70 %, frames may be late");
     else
       spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, configured mapping)",
-                   100 * load, 1.0 / c.control_period_s, c.can.bitrate_bit_s / 1e3, c.joints.size());
+                   100 * load, 1.0 / c.control_period_s, bus_setup.bitrate_bit_s / 1e3, c.joints.size());
     auto bus = std::make_unique<can::Cia402Bus>(cia402_setup(c));
     can::Cia402Bus* raw = bus.get();
     return {std::move(bus), raw};

@@ -28,7 +28,7 @@ jointd_unit_test(core_tests
     sim/report_test.cpp
   LIBS jointd_core)
 
-add_executable(can_config_tests config/daemon_can_config_test.cpp)
+add_executable(can_config_tests config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp)
 target_link_libraries(can_config_tests PRIVATE jointd_core GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
 target_include_directories(can_config_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 gtest_discover_tests(can_config_tests PROPERTIES LABELS unit TIMEOUT 30

@@ -35,7 +35,7 @@ TEST(CanConfig, DefaultsAreDocumented) {
   EXPECT_EQ(c.can.drive_consumer_time_ms, 300);
   EXPECT_DOUBLE_EQ(c.can.mode_switch_timeout_s, 5.0);
   EXPECT_EQ(c.can.sdo_retries, 2);
-  EXPECT_FALSE(c.can.sync_counter_overflow);
+  EXPECT_FALSE(c.can.buses.at(0).sync_counter_overflow);
   const can::DriveSetup& d = c.joints[0].drive.setup;
   EXPECT_EQ(d.node.value(), 3);
   EXPECT_EQ(d.increments_per_revolution, 4096.0);
@@ -61,7 +61,7 @@ TEST(CanConfig, ReadsEveryCanKey) {
   EXPECT_EQ(c.can.drive_consumer_time_ms, 150);  // 3 × the heartbeat when not given
   EXPECT_EQ(c.can.mode_switch_timeout_s, 8.0);
   EXPECT_EQ(c.can.sdo_retries, 0);
-  EXPECT_EQ(c.can.sync_counter_overflow, 0);
+  EXPECT_EQ(c.can.buses.at(0).sync_counter_overflow, 0);
 }
 
 TEST(CanConfig, ReadsEveryDriveKeyWithHexLiterals) {
