@@ -80,8 +80,6 @@
 
 namespace jointd::can {
 
-enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
-
 struct Cia402BusSetup {
   std::string interface = "can0";
   std::vector<DriveSetup> drives;

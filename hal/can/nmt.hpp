@@ -20,6 +20,10 @@ enum class NmtCommand : std::uint8_t {
   reset_communication = 0x82,
 };
 
+/// The NMT command a master sends its nodes after stopping them: none, enter pre-operational
+/// (the default: SDO still answered), or stop.
+enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
+
 /// A decoded NMT command: node_id 0 addresses all nodes.
 struct NmtRequest {
   NmtCommand command = NmtCommand::start;

@@ -10,15 +10,16 @@
 #include "config/yaml_reader.hpp"
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
+#include "trajectory/trajectory_bounds.hpp"
 
 namespace jointd::simdrive {
 namespace {
 
 // Positions are angles of one joint, as in the other configs.
-const Range kAngleRange{-100.0, 100.0};
+const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
 constexpr std::int64_t kMaxIncrementsPerRevolution = std::int64_t{1} << 30;
 // Long enough for any experiment, short enough that a typo in seconds is caught.
-constexpr double kMaxTime_s = 1e6;
+constexpr double kMaxTime_s = kMaxDurationS;
 
 std::vector<std::string> fault_kinds() {
   return {"drive_fault", "go_silent",          "malformed_frame",  "drop_boot_up",

@@ -40,4 +40,17 @@ bool within_bounds(const AdaptationSettings& s, const PendulumParams& m) {
          in(m.gravity_torque_nm, s.min_params.gravity_torque_nm, s.max_params.gravity_torque_nm);
 }
 
+void read_adaptation_and_learning(YamlMap& map, const std::vector<PendulumParams>& models, double control_period_s,
+                                  AdaptationSettings& adaptation, LearningSettings& learning) {
+  if (map.has("adaptation")) {
+    adaptation = read_adaptation(map.map("adaptation"));
+    for (std::size_t i = 0; i < models.size(); ++i)
+      if (adaptation.enabled && !within_bounds(adaptation, models[i]))
+        map.fail("adaptation", "joints[" + std::to_string(i) + "].model must lie within the adaptation's bounds");
+  }
+  if (map.has("learning")) learning = read_learning(map.map("learning"), control_period_s);
+  if (adaptation.enabled && learning.enabled())
+    map.fail("learning", "adaptation and learning are exclusive: enable one of them");
+}
+
 }  // namespace jointd

@@ -11,19 +11,37 @@
 
 #include <unistd.h>
 
+#include "config/adaptation_config.hpp"
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "model/command_delay.hpp"
 #include "model/joint_array.hpp"
-#include "sim/lockstep_plant.hpp"
+#include "util/identifier.hpp"
 
 namespace jointd {
 
 namespace {
 
+constexpr std::array<NamedValue<RealtimePolicy>, 3> kRealtimePolicies{
+    {{"enforce", RealtimePolicy::enforce}, {"ignore", RealtimePolicy::ignore}, {"none", RealtimePolicy::none}}};
+constexpr std::array<NamedValue<can::NmtOnStop>, 3> kNmtOnStop{{{"pre_operational", can::NmtOnStop::pre_operational},
+                                                                {"stop", can::NmtOnStop::stop},
+                                                                {"none", can::NmtOnStop::none}}};
+constexpr std::array<NamedValue<can::AbortConnectionOption>, 4> kAbortConnectionOptions{
+    {{"none", can::AbortConnectionOption::none},
+     {"fault", can::AbortConnectionOption::fault},
+     {"disable_voltage", can::AbortConnectionOption::disable_voltage},
+     {"quick_stop", can::AbortConnectionOption::quick_stop}}};
+constexpr std::array<NamedValue<DaemonMode>, 2> kModes{{{"oneshot", DaemonMode::oneshot}, {"service", DaemonMode::service}}};
+constexpr std::array<NamedValue<OnComplete>, 3> kOnComplete{{{"hold", OnComplete::hold},
+                                                              {"controlled_stop", OnComplete::controlled_stop},
+                                                              {"quick_stop", OnComplete::quick_stop}}};
+constexpr std::array<NamedValue<Backend>, 2> kBackends{{{"sim", Backend::sim}, {"can", Backend::can}}};
+
 RealtimeSettings read_realtime(YamlMap m) {
   RealtimeSettings r;
-  r.policy = m.choice_or("policy", r.policy, {"enforce", "ignore", "none"});
+  r.policy = enum_choice_or(m, "policy", r.policy, kRealtimePolicies);
   r.priority = static_cast<int>(m.integer_or("priority", r.priority, 1, 99));
   if (m.has("cpu_affinity")) {
     YamlList cpus = m.list("cpu_affinity");
@@ -61,11 +79,13 @@ TelemetrySettings read_telemetry(YamlMap m) {
 
 SimBackendSettings read_sim(YamlMap m) {
   SimBackendSettings s;
-  s.delay_ticks = static_cast<int>(m.integer_or("delay_ticks", s.delay_ticks, 0, LockstepPlant::kMaxDelayTicks));
+  s.delay_ticks = static_cast<int>(m.integer_or("delay_ticks", s.delay_ticks, 0, kMaxDelayTicks));
   s.plant_substeps = static_cast<int>(m.integer_or("plant_substeps", s.plant_substeps, 1, 1000));
   m.finish();
   return s;
 }
+
+constexpr std::size_t kMaxBusNameBytes = 15;  // short: it names the bus in every fault and log line
 
 // The keys of one bus: an entry of can.buses, or the can: block itself when there is one bus.
 constexpr std::array<std::string_view, 4> kBusKeys = {"interface", "bitrate_bit_s", "sync_counter_overflow", "virtual"};
@@ -111,10 +131,7 @@ std::vector<CanBusSettings> read_buses(YamlMap& can) {
     YamlMap e = list.map(i);
     CanBusSettings b;
     b.name = e.string("name");
-    const bool valid_name = !b.name.empty() && b.name.size() <= 15 && std::all_of(b.name.begin(), b.name.end(), [](char ch) {
-                              return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
-                            });
-    if (!valid_name)
+    if (!is_identifier(b.name, kMaxBusNameBytes))
       e.fail("name", "value '" + b.name + "' is not a bus name; allowed: 1 to 15 letters, digits, '_' or '-'");
     read_bus_keys(e, b);
     for (const CanBusSettings& other : buses) {
@@ -156,7 +173,7 @@ CanBackendSettings read_can(YamlMap m) {
                                          "): every drive would stop between two heartbeats; allowed: 0 (off) or > " +
                                          std::to_string(c.master_heartbeat_ms) + " (3 × is the default)");
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
-  c.nmt_on_stop = m.choice_or("nmt_on_stop", c.nmt_on_stop, {"pre_operational", "stop", "none"});
+  c.nmt_on_stop = enum_choice_or(m, "nmt_on_stop", c.nmt_on_stop, kNmtOnStop);
   m.finish();
   return c;
 }
@@ -274,11 +291,8 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   d.follows_command_bit = m.boolean_or("follows_command_bit", d.follows_command_bit);
   if (m.has("quick_stop_option_code"))
     d.quick_stop_option_code = static_cast<std::int16_t>(m.integer("quick_stop_option_code", INT16_MIN, INT16_MAX));
-  const std::string abort = m.choice_or("abort_connection_option", "quick_stop", {"none", "fault", "disable_voltage", "quick_stop"});
-  d.abort_connection = abort == "none"              ? can::AbortConnectionOption::none
-                       : abort == "fault"           ? can::AbortConnectionOption::fault
-                       : abort == "disable_voltage" ? can::AbortConnectionOption::disable_voltage
-                                                    : can::AbortConnectionOption::quick_stop;
+  d.abort_connection = enum_choice_or(m, "abort_connection_option", can::AbortConnectionOption::quick_stop,
+                                      kAbortConnectionOptions);
   d.write_max_torque = m.boolean_or("write_max_torque", d.write_max_torque);
   d.mapping = m.has("mapping") ? read_mapping(m.map("mapping"), d.node) : can::default_mapping(d.node);
   if (const auto e = can::check_mapping(d.mapping)) m.fail("mapping", *e + " (docs/drives.md, \"PDO mapping\")");
@@ -286,17 +300,16 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   return out;
 }
 
-std::vector<std::string> reaction_names() { return {"quick_stop", "disable", "controlled_stop"}; }
-
 FaultSettings read_faults(YamlMap m) {
   FaultSettings f;
   if (m.has("reactions")) {
     YamlMap r = m.map("reactions");
+    const std::vector<std::string> reaction_names(kFaultReactionNames.begin(), kFaultReactionNames.end());
     for (std::size_t i = 0; i < kFaultKindCount; ++i) {
       const auto kind = static_cast<FaultKind>(i);
       const std::string name(to_string(kind));
       if (!r.has(name)) continue;
-      const FaultReaction reaction = *fault_reaction_from_string(r.choice(name, reaction_names()));
+      const FaultReaction reaction = *fault_reaction_from_string(r.choice(name, reaction_names));
       if (reaction == FaultReaction::controlled_stop && !allows_controlled_stop(kind))
         r.fail(name, "controlled_stop needs working feedback and commands, which " + name +
                          " takes away: use quick_stop or disable");
@@ -331,31 +344,20 @@ DaemonConfig load_daemon_config(const std::string& path) {
   root.ignore("anchors");
   c.controller = read_controller_mode(root, "controller");
   c.control_period_s = root.number("control_period_s", {1e-4, 0.1});
-  c.hold_s = root.number_or("hold_s", 0.0, {0.0, 1e6});
-  c.mode = root.choice_or("mode", "oneshot", {"oneshot", "service"}) == "service" ? DaemonMode::service
-                                                                                : DaemonMode::oneshot;
+  c.hold_s = root.number_or("hold_s", 0.0, {0.0, kMaxDurationS});
+  c.mode = enum_choice_or(root, "mode", DaemonMode::oneshot, kModes);
   if (c.mode == DaemonMode::service && root.has("on_complete"))
     root.fail("on_complete", "only for mode: oneshot (service mode holds after every move until the next command)");
-  const std::string on_complete = root.choice_or("on_complete", "hold", {"hold", "controlled_stop", "quick_stop"});
-  c.on_complete = on_complete == "quick_stop"        ? OnComplete::quick_stop
-                  : on_complete == "controlled_stop" ? OnComplete::controlled_stop
-                                                     : OnComplete::hold;
+  c.on_complete = enum_choice_or(root, "on_complete", OnComplete::hold, kOnComplete);
   if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
   if (root.has("flight_recorder")) c.flight_recorder = read_flight_recorder_settings(root.map("flight_recorder"));
-  c.backend = root.choice("backend", {"sim", "can"}) == "can" ? Backend::can : Backend::sim;
+  c.backend = enum_choice(root, "backend", kBackends);
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));
   if (root.has("faults")) c.faults = read_faults(root.map("faults"));
-  if (root.has("compensation")) {
-    YamlMap m = root.map("compensation");
-    c.compensation.enabled = true;
-    const int backend_delay = c.backend == Backend::can ? 1 : c.sim.delay_ticks;
-    c.compensation.delay_ticks =
-        static_cast<int>(m.integer_or("delay_ticks", backend_delay, 0, Controller::kMaxDelayTicks));
-    m.finish();
-  }
+  c.compensation = read_compensation(root, c.backend == Backend::can ? 1 : c.sim.delay_ticks);
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
@@ -370,25 +372,24 @@ DaemonConfig load_daemon_config(const std::string& path) {
     joint.name = j.string_or("name", "joint" + std::to_string(i));
     if (!names.insert(joint.name).second)
       j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
-    joint.model = read_model(j, i);
-    joint.gains = read_gains(j.map("gains"));
-    if (c.mode == DaemonMode::oneshot)
-      joint.trajectory = read_trajectory(j.map("trajectory"), c.control_period_s);
-    else if (j.has("trajectory"))
+    const bool oneshot = c.mode == DaemonMode::oneshot;
+    if (!oneshot && j.has("trajectory"))
       j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
                            "service.trajectories (named) or move commands");
-    else
-      joint.trajectory = hold_at(0.0);  // replaced by a hold at the measured position before the first tick
-    if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
-    if (c.backend == Backend::can && joint.limits.max_torque_nm == JointLimits::kOff)
-      j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
-    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, c.control_period_s,
-                                           c.compensation);
-    joint.trajectory = joint.feasibility.spec;
-    if (c.mode == DaemonMode::oneshot)  // service mode's moves are checked when they are asked for
-      check_joint_state_limits(j, joint.trajectory, joint.model, joint.limits, c.control_period_s);
+    const CommonJoint common = read_common_joint(j, i, {.control_period_s = c.control_period_s,
+                                                         .compensation = c.compensation,
+                                                         .has_trajectory = oneshot,
+                                                         // service mode's moves are checked when asked for
+                                                         .check_state_limits = oneshot,
+                                                         .needs_max_torque = c.backend == Backend::can,
+                                                         .has_plant = c.backend == Backend::sim});
+    joint.model = common.model;
+    joint.gains = common.gains;
+    joint.trajectory = common.trajectory;
+    joint.limits = common.limits;
+    joint.feasibility = common.feasibility;
+    joint.plant = common.plant;
     if (c.backend == Backend::sim) {
-      joint.plant = read_pendulum(j.map("plant"));
       if (j.has("drive")) j.fail("drive", "only for backend can");
     } else {
       joint.drive = read_drive(j.map("drive"), c.can.buses);
@@ -413,7 +414,14 @@ DaemonConfig load_daemon_config(const std::string& path) {
         copy.map("can").list("buses").fail_at(b, "no joint's drive.bus is '" + c.can.buses[b].name +
                                                      "'; allowed: a bus with at least one drive (or remove it)");
       }
-  check_run_size(to_sim_run(c), root, "joints");
+  std::vector<PendulumParams> models;
+  for (const DaemonJoint& j : c.joints) models.push_back(j.model);
+  read_adaptation_and_learning(root, models, c.control_period_s, c.adaptation, c.learning);
+  if (c.controller == ControllerMode::feedback && (c.adaptation.enabled || c.learning.enabled()))
+    root.fail(c.adaptation.enabled ? "adaptation" : "learning", std::string("with controller feedback: ") +
+                                                                    kAdaptationNeedsFeedforward);
+  const SimRun run = to_sim_run(c);
+  check_run_size(run_ticks(run), run.joints.size(), run.control_period_s, root, "joints");
   if (c.mode == DaemonMode::service) {
     std::vector<std::string> joint_names;
     for (const DaemonJoint& j : c.joints) joint_names.push_back(j.name);
@@ -436,6 +444,8 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.plant_substeps = config.sim.plant_substeps;
   run.hold_s = config.hold_s;
   run.compensation = config.compensation;
+  run.adaptation = config.adaptation;
+  run.learning = config.learning;
   for (const DaemonJoint& j : config.joints)
     run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
   return run;

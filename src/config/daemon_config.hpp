@@ -7,11 +7,15 @@
 #include <vector>
 
 #include "config/flight_recorder_config.hpp"
+#include "control/adaptive_feedforward.hpp"
+#include "control/iterative_learning.hpp"
 #include "control/controller.hpp"
 #include "config/service_config.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "hal/can/drive_setup.hpp"
+#include "hal/can/nmt.hpp"
+#include "loop/realtime.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
 #include "sim/simulator.hpp"
@@ -22,7 +26,7 @@ namespace jointd {
 struct RealtimeSettings {
   /// enforce: no SCHED_FIFO or memory lock is a start-up error; ignore: warn and run without;
   /// none: do not ask (an ordinary thread, memory not locked).
-  std::string policy = "enforce";
+  RealtimePolicy policy = RealtimePolicy::enforce;
   int priority = 80;            ///< SCHED_FIFO priority of the loop thread, 1..99
   std::vector<int> cpu_affinity;  ///< CPUs the loop thread may run on; empty: any
 };
@@ -71,7 +75,7 @@ struct CanBackendSettings {
   int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
   int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
   int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
-  std::string nmt_on_stop = "pre_operational";  ///< pre_operational | stop | none
+  can::NmtOnStop nmt_on_stop = can::NmtOnStop::pre_operational;  ///< the NMT command after the stop
 };
 
 /// backend can: one joint's drive: the `drive:` block (docs/config.md, docs/drives.md).
@@ -118,6 +122,10 @@ struct DaemonConfig {
   /// `compensation:` the zero-order-hold and delay compensation of the tables and controllers
   /// (delay_ticks defaults to the backend's: sim.delay_ticks, or 1 on CAN).
   HoldCompensation compensation;
+  /// `adaptation:` and `learning:` as jointsim reads them (config/adaptation_config.hpp): the
+  /// feedforward's parameters estimated online, or iterative learning over repetitions; at most one.
+  AdaptationSettings adaptation;
+  LearningSettings learning;
   DaemonMode mode = DaemonMode::oneshot;
   ServiceSettings service;  ///< mode service only
   std::vector<DaemonJoint> joints;

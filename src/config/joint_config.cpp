@@ -1,5 +1,6 @@
 #include "config/joint_config.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,9 @@ namespace jointd {
 
 namespace {
 const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
+constexpr std::array<NamedValue<TorqueLimitPolicy>, 3> kTorqueLimitPolicies{{{"refuse", TorqueLimitPolicy::refuse},
+                                                                              {"time_scale", TorqueLimitPolicy::time_scale},
+                                                                              {"saturate", TorqueLimitPolicy::saturate}}};
 constexpr double kSlackRad = 1e-9;
 }  // namespace
 
@@ -66,10 +70,7 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   // The filter must be resolvable at the control rate: its cutoff below the Nyquist frequency.
   const double nyquist_hz = 0.5 / control_period_s;
   t.filter_cutoff_hz = map.number_or("filter_cutoff_hz", 30.0, {0.0, nyquist_hz, true, true});
-  const std::string policy = map.choice_or("torque_limit_policy", "refuse", {"refuse", "time_scale", "saturate"});
-  t.torque_limit_policy = policy == "time_scale" ? TorqueLimitPolicy::time_scale
-                          : policy == "saturate" ? TorqueLimitPolicy::saturate
-                                                 : TorqueLimitPolicy::refuse;
+  t.torque_limit_policy = enum_choice_or(map, "torque_limit_policy", TorqueLimitPolicy::refuse, kTorqueLimitPolicies);
   t.feedback_reserve_nm = map.number_or("feedback_reserve_nm", 0.0, Range::non_negative());
   YamlList moves = map.list("moves");
   if (moves.size() == 0) moves.fail("a trajectory needs at least one move");
@@ -146,26 +147,54 @@ void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajec
   }
 }
 
-void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key) {
-  const std::size_t ticks = run_ticks(run);
-  if (ticks * run.joints.size() <= kMaxRunSamples) return;
+void check_run_size(std::size_t ticks, std::size_t joints, double control_period_s, const YamlMap& map,
+                    std::string_view key) {
+  if (ticks * joints <= kMaxRunSamples) return;
   char text[256];
   std::snprintf(text, sizeof text,
                 "the run is %zu ticks (%.6g s at %g s) x %zu joint(s) = %.3g trajectory samples; allowed: at most "
                 "%zu (precomputed at start-up, %zu bytes each): shorten the moves or hold_s, or lengthen "
                 "control_period_s",
-                ticks, static_cast<double>(ticks) * run.control_period_s, run.control_period_s, run.joints.size(),
-                static_cast<double>(ticks) * static_cast<double>(run.joints.size()), kMaxRunSamples,
+                ticks, static_cast<double>(ticks) * control_period_s, control_period_s, joints,
+                static_cast<double>(ticks) * static_cast<double>(joints), kMaxRunSamples,
                 sizeof(TrajectorySample));
   map.fail(key, text);
+}
+
+CommonJoint read_common_joint(YamlMap& j, std::size_t index, const CommonJointOptions& options) {
+  CommonJoint joint;
+  joint.model = read_model(j, index);
+  joint.gains = read_gains(j.map("gains"));
+  joint.trajectory = options.has_trajectory ? read_trajectory(j.map("trajectory"), options.control_period_s)
+                                            : hold_at(0.0);  // replaced by a hold at the measured position
+  if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
+  if (options.needs_max_torque && joint.limits.max_torque_nm == JointLimits::kOff)
+    j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
+  joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, options.control_period_s,
+                                         options.compensation);
+  joint.trajectory = joint.feasibility.spec;
+  if (options.check_state_limits)
+    check_joint_state_limits(j, joint.trajectory, joint.model, joint.limits, options.control_period_s);
+  if (options.has_plant) joint.plant = read_pendulum(j.map("plant"));
+  return joint;
+}
+
+HoldCompensation read_compensation(YamlMap& map, int default_delay_ticks) {
+  HoldCompensation c;
+  if (!map.has("compensation")) return c;
+  YamlMap m = map.map("compensation");
+  c.enabled = true;
+  c.delay_ticks = static_cast<int>(m.integer_or("delay_ticks", default_delay_ticks, 0, kMaxDelayTicks));
+  m.finish();
+  return c;
 }
 
 MoveSpec read_move(YamlMap m, double control_period_s) {
   MoveSpec move;
   move.target_rad = m.number("target_rad", kAngleRange);
-  move.duration_s = m.number("duration_s", {control_period_s, 1e6, false, false});
-  move.start_delay_s = m.number_or("start_delay_s", move.duration_s / 2.0, {0.0, 1e6});
-  move.dwell_s = m.number_or("dwell_s", 0.0, {0.0, 1e6});
+  move.duration_s = m.number("duration_s", {control_period_s, kMaxDurationS, false, false});
+  move.start_delay_s = m.number_or("start_delay_s", move.duration_s / 2.0, {0.0, kMaxDurationS});
+  move.dwell_s = m.number_or("dwell_s", 0.0, {0.0, kMaxDurationS});
   m.finish();
   return move;
 }

@@ -6,15 +6,12 @@
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
+#include "model/command_delay.hpp"
 #include "model/pendulum.hpp"
-#include "sim/simulator.hpp"
+#include "trajectory/trajectory_bounds.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {
-
-/// Positions are angles of one joint: several turns either way is already far outside any arm.
-/// Every target, initial position and soft limit is within ±this.
-inline constexpr double kMaxAngleRad = 100.0;
 
 /// {inertia_kgm2 > 0, damping_nms ≥ 0, gravity_torque_nm ≥ 0}
 PendulumParams read_pendulum(YamlMap map);
@@ -48,9 +45,39 @@ void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajec
                               const JointLimits& limits, double control_period_s);
 
 /// Rejects a run of more than kMaxRunSamples ticks × joints, at `key` of `map` (the joints list).
-void check_run_size(const SimRun& run, const YamlMap& map, std::string_view key);
+void check_run_size(std::size_t ticks, std::size_t joints, double control_period_s, const YamlMap& map,
+                    std::string_view key);
 
-/// {target_rad in [-100, 100], duration_s ≥ control_period_s, start_delay_s (default duration_s/2), dwell_s}
+/// The keys a joint has in every config file, read and checked.
+struct CommonJoint {
+  PendulumParams plant;           ///< CommonJointOptions::has_plant only: the simulated arm
+  PendulumParams model;           ///< `model`, or `model_file`
+  PdGains gains;
+  TrajectorySpec trajectory;      ///< the one to run: feasibility.spec (time-scaled when it says so)
+  JointLimits limits;             ///< `limits`, optional (absent: off)
+  TorqueFeasibility feasibility;  ///< the trajectory against limits.max_torque_nm
+};
+
+/// What a config's joints have besides the common keys.
+struct CommonJointOptions {
+  double control_period_s = 0.001;
+  HoldCompensation compensation;    ///< the tables' (for the torque check)
+  bool has_trajectory = true;       ///< false: no `trajectory` key is read; it holds at 0 (jointd's mode service)
+  bool check_state_limits = false;  ///< the whole table against the soft limits (check_joint_state_limits)
+  bool needs_max_torque = false;    ///< limits.max_torque_nm is required (a real drive)
+  bool has_plant = false;           ///< a `plant` map is read (the arm is simulated)
+};
+
+/// Joint `index`'s common keys from its map `joint` (the caller reads the rest and finishes it):
+/// model, gains, trajectory, limits, the torque and (optionally) state-limit checks, the plant.
+CommonJoint read_common_joint(YamlMap& joint, std::size_t index, const CommonJointOptions& options);
+
+/// `compensation:` of `map` (a scenario, or jointd's top level): absent: off; present: on, with
+/// delay_ticks in [0, kMaxDelayTicks], `default_delay_ticks` (the plant's delay) when not given.
+HoldCompensation read_compensation(YamlMap& map, int default_delay_ticks);
+
+/// {target_rad within ±kMaxAngleRad, duration_s in [control_period_s, kMaxDurationS],
+///  start_delay_s (default duration_s/2), dwell_s in [0, kMaxDurationS]}
 MoveSpec read_move(YamlMap map, double control_period_s);
 /// One of feedback, feedforward, combined.
 ControllerMode read_controller_mode(YamlMap& map, std::string_view key);

@@ -49,13 +49,6 @@ NamedTrajectory read_named_trajectory(YamlMap m, const std::vector<std::string>&
 
 }  // namespace
 
-bool is_valid_trajectory_name(std::string_view name) noexcept {
-  auto allowed = [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-  };
-  return !name.empty() && name.size() <= kMaxTrajectoryNameBytes && std::all_of(name.begin(), name.end(), allowed);
-}
-
 const NamedTrajectory* ServiceSettings::find_trajectory(std::string_view name) const noexcept {
   for (const NamedTrajectory& t : trajectories)
     if (t.name == name) return &t;

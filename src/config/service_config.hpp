@@ -11,12 +11,10 @@
 
 #include "config/yaml_reader.hpp"
 #include "trajectory/trajectory_table.hpp"
+#include "util/identifier.hpp"  // is_valid_trajectory_name: the rule the protocol shares
 
 namespace jointd {
 
-/// A named trajectory's name: 1 to 64 of a-z A-Z 0-9 _ - (also what a `move` request may name).
-inline constexpr std::size_t kMaxTrajectoryNameBytes = 64;
-bool is_valid_trajectory_name(std::string_view name) noexcept;
 
 enum class MoveWhileMoving { refuse, queue };
 

@@ -6,8 +6,8 @@
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "model/command_delay.hpp"
 #include "model/joint_array.hpp"
-#include "sim/lockstep_plant.hpp"
 
 namespace jointd {
 
@@ -18,44 +18,26 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
   base.scenario = s.string("name");
   base.title = s.string_or("title", base.scenario);
   base.control_period_s = s.number_or("control_period_s", 0.001, {1e-5, 0.1});
-  base.delay_ticks = static_cast<int>(s.integer_or("delay_ticks", 0, 0, LockstepPlant::kMaxDelayTicks));
+  base.delay_ticks = static_cast<int>(s.integer_or("delay_ticks", 0, 0, kMaxDelayTicks));
   base.plant_substeps = static_cast<int>(s.integer_or("plant_substeps", 10, 1, 1000));
-  if (s.has("compensation")) {
-    YamlMap c = s.map("compensation");
-    base.compensation.enabled = true;
-    base.compensation.delay_ticks =
-        static_cast<int>(c.integer_or("delay_ticks", base.delay_ticks, 0, Controller::kMaxDelayTicks));
-    c.finish();
-  }
+  base.compensation = read_compensation(s, base.delay_ticks);
 
   YamlList joints = s.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
-    SimJoint joint;
-    joint.plant = read_pendulum(j.map("plant"));
-    joint.model = read_model(j, i);
-    joint.gains = read_gains(j.map("gains"));
-    joint.trajectory = read_trajectory(j.map("trajectory"), base.control_period_s);
-    if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
-    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, base.control_period_s,
-                                           base.compensation);
-    joint.trajectory = joint.feasibility.spec;
+    const CommonJoint joint = read_common_joint(j, i, {.control_period_s = base.control_period_s,
+                                                      .compensation = base.compensation,
+                                                      .has_plant = true});
     j.finish();
-    base.joints.push_back(joint);
+    base.joints.push_back({joint.plant, joint.model, joint.gains, joint.trajectory, joint.limits, joint.feasibility});
   }
-  check_run_size(base, s, "joints");
+  check_run_size(run_ticks(base), base.joints.size(), base.control_period_s, s, "joints");
 
-  if (s.has("adaptation")) {
-    base.adaptation = read_adaptation(s.map("adaptation"));
-    for (std::size_t i = 0; i < base.joints.size(); ++i)
-      if (base.adaptation.enabled && !within_bounds(base.adaptation, base.joints[i].model))
-        s.fail("adaptation", "joints[" + std::to_string(i) + "].model must lie within the adaptation's bounds");
-  }
-  if (s.has("learning")) base.learning = read_learning(s.map("learning"), base.control_period_s);
-  if (base.adaptation.enabled && base.learning.enabled())
-    s.fail("learning", "adaptation and learning are exclusive: enable one of them");
+  std::vector<PendulumParams> models;
+  for (const SimJoint& j : base.joints) models.push_back(j.model);
+  read_adaptation_and_learning(s, models, base.control_period_s, base.adaptation, base.learning);
 
   YamlList controllers = s.list("controllers");
   if (controllers.size() == 0) controllers.fail("list at least one controller");
@@ -64,7 +46,7 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     SimRun run = base;
     run.controller = *controller_mode_from_string(controllers.choice(i, controller_mode_names()));
     if (run.controller == ControllerMode::feedback && (run.adaptation.enabled || run.learning.enabled()))
-      controllers.fail("adaptation and learning act on the feedforward: feedback alone has none");
+      controllers.fail(kAdaptationNeedsFeedforward);
     runs.push_back(run);
   }
   s.finish();

@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -114,6 +116,27 @@ class YamlList {
   YAML::Node node_;
   YamlLocation where_;
 };
+
+/// A row of a choice's table: the name in the file and the value it reads as.
+template <typename Enum>
+struct NamedValue {
+  std::string_view name;
+  Enum value;
+};
+
+/// A string at `key` that must be one of `table`'s names (the message lists them), as its value.
+template <typename Enum, std::size_t N>
+Enum enum_choice(YamlMap& map, std::string_view key, const std::array<NamedValue<Enum>, N>& table) {
+  std::vector<std::string> names;
+  for (const NamedValue<Enum>& row : table) names.emplace_back(row.name);
+  const std::string name = map.choice(key, names);  // one of the names: the row is found
+  return std::find_if(table.begin(), table.end(), [&](const NamedValue<Enum>& row) { return row.name == name; })->value;
+}
+
+template <typename Enum, std::size_t N>
+Enum enum_choice_or(YamlMap& map, std::string_view key, Enum fallback, const std::array<NamedValue<Enum>, N>& table) {
+  return map.has(key) ? enum_choice(map, key, table) : fallback;
+}
 
 /// Levenshtein distance (insertions, deletions, substitutions; each 1) between two keys.
 std::size_t edit_distance(std::string_view a, std::string_view b);

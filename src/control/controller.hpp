@@ -16,6 +16,7 @@
 #include <optional>
 #include <string_view>
 
+#include "model/command_delay.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -40,14 +41,13 @@ struct ControlOutput {
 /// What a compensating controller needs beyond the gains: the delay it predicts over and the
 /// model it predicts with. The table must be built with the same HoldCompensation.
 struct ControllerCompensation {
-  HoldCompensation hold;  ///< enabled, delay_ticks ≤ Controller::kMaxDelayTicks
+  HoldCompensation hold;  ///< enabled, delay_ticks ≤ kMaxDelayTicks
   PendulumParams model;   ///< the controller's model (as for the feedforward)
   double period_s = 0.001;
 };
 
 class Controller {
  public:
-  static constexpr int kMaxDelayTicks = 15;
   /// RK4 steps per period of the prediction: its error is ~1e-15 rad at 1 ms on the paper's arm.
   static constexpr int kPredictorSubsteps = 4;
 

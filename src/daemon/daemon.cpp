@@ -51,9 +51,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   s.sdo_retries = static_cast<unsigned>(c.can.sdo_retries);
   s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
   s.heartbeat_producer_ms = static_cast<std::uint16_t>(c.can.heartbeat_producer_ms);
-  s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
-                  : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
-                                                : can::NmtOnStop::pre_operational;
+  s.nmt_on_stop = c.can.nmt_on_stop;
   s.master_node = *can::NodeId::from(c.can.master_node_id);
   s.master_heartbeat = std::chrono::milliseconds(c.can.master_heartbeat_ms);
   s.drive_consumer_time_ms = static_cast<std::uint16_t>(c.can.drive_consumer_time_ms);
@@ -192,9 +190,7 @@ void block_stop_signals() {
 }
 
 int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
-  const RealtimePolicy policy = config.realtime.policy == "enforce" ? RealtimePolicy::enforce
-                                : config.realtime.policy == "ignore"  ? RealtimePolicy::ignore
-                                                                      : RealtimePolicy::none;
+  const RealtimePolicy policy = config.realtime.policy;
 
   // Everything that allocates or can fail happens here, before the loop starts.
   std::vector<std::string> names;

@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <limits>
 
+#include "model/command_delay.hpp"
 #include "model/pendulum_regressor.hpp"
 
 namespace jointd {
 
 namespace {
 
-constexpr int kMaxDelayTicks = 15;  // as the simulated drives (sim/lockstep_plant.hpp)
 constexpr double kZ95 = 1.959963984540054;
 // A column whose RMS is below this (rad/s², rad/s, or 1 for sin θ) holds rounding, not motion.
 constexpr double kNoExcitation = 1e-6;

@@ -42,15 +42,13 @@ constexpr bool rows_in_order() {
 }
 static_assert(rows_in_order(), "kFaults must be indexed by FaultKind");
 
-constexpr std::array<std::string_view, 3> kReactionNames{"quick_stop", "disable", "controlled_stop"};
-
 const FaultRow& row(FaultKind kind) noexcept { return kFaults[static_cast<std::size_t>(kind)]; }
 
 }  // namespace
 
 std::string_view to_string(FaultKind kind) noexcept { return row(kind).name; }
 
-std::string_view to_string(FaultReaction reaction) noexcept { return kReactionNames[static_cast<std::size_t>(reaction)]; }
+std::string_view to_string(FaultReaction reaction) noexcept { return kFaultReactionNames[static_cast<std::size_t>(reaction)]; }
 
 std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept {
   for (const FaultRow& r : kFaults)
@@ -59,8 +57,8 @@ std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept 
 }
 
 std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) noexcept {
-  for (std::size_t i = 0; i < kReactionNames.size(); ++i)
-    if (kReactionNames[i] == name) return static_cast<FaultReaction>(i);
+  for (std::size_t i = 0; i < kFaultReactionNames.size(); ++i)
+    if (kFaultReactionNames[i] == name) return static_cast<FaultReaction>(i);
   return std::nullopt;
 }
 

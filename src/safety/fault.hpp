@@ -37,6 +37,8 @@ enum class FaultReaction : std::uint8_t {
   disable,          ///< torque off at once (controlword 0x00, disable voltage)
   controlled_stop,  ///< jointd ramps the torque to the model's gravity-holding torque, then disables
 };
+/// The reactions' names, indexed by FaultReaction: the config's faults.reactions and the logs.
+inline constexpr std::array<std::string_view, 3> kFaultReactionNames{"quick_stop", "disable", "controlled_stop"};
 
 /// jointd's exit codes (README.md, docs/faults.md).
 enum ExitCode : int {

@@ -17,9 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/joint_config.hpp"    // kMaxAngleRad
-#include "config/service_config.hpp"  // is_valid_trajectory_name
-#include "model/joint_array.hpp"      // kMaxJoints
+#include "model/joint_array.hpp"               // kMaxJoints
+#include "trajectory/trajectory_bounds.hpp"  // kMaxAngleRad, kMaxDurationS
+#include "util/identifier.hpp"               // is_valid_trajectory_name
 
 namespace jointd::service {
 
@@ -29,8 +29,8 @@ inline constexpr std::size_t kMaxRequestBytes = 4096;
 /// Request ids are non-negative integers a double represents exactly (2^53 − 1), so that
 /// clients in languages whose numbers are doubles can match replies.
 inline constexpr std::uint64_t kMaxRequestId = (std::uint64_t{1} << 53) - 1;
-/// The longest inline move, as for a configured move (config/joint_config.cpp).
-inline constexpr double kMaxMoveDurationS = 1e6;
+/// The longest inline move, as for a configured move.
+inline constexpr double kMaxMoveDurationS = kMaxDurationS;
 
 enum class ErrorCode {
   bad_json,          ///< the line is not a JSON object

@@ -10,14 +10,13 @@
 
 #include <array>
 
+#include "model/command_delay.hpp"
 #include "model/pendulum.hpp"
 
 namespace jointd {
 
 class LockstepPlant {
  public:
-  static constexpr int kMaxDelayTicks = 15;
-
   /// Preconditions (checked by config validation): period_s > 0, substeps ≥ 1,
   /// 0 ≤ delay_ticks ≤ kMaxDelayTicks.
   LockstepPlant(const PendulumParams& params, JointState initial, double period_s, int delay_ticks,

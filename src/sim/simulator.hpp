@@ -53,12 +53,6 @@ struct SimRun {
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
 std::size_t run_ticks(const SimRun& run);
 
-/// The most ticks × joints a run may have. Every joint's trajectory table is precomputed at
-/// start-up (sizeof(TrajectorySample), 32 bytes, per tick): 2²⁵ samples are 1 GiB, 9.3 hours of
-/// one joint at 1 kHz. The config loaders reject longer runs, so that a mistyped duration is a
-/// config error rather than std::bad_alloc (or the OOM killer, with the memory locked) at start-up.
-inline constexpr std::size_t kMaxRunSamples = std::size_t{1} << 25;
-
 /// One joint at one tick, as recorded for CSV output.
 struct JointTick {
   double desired_rad = 0.0;

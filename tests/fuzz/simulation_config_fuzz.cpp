@@ -7,6 +7,7 @@
 #include "fuzz_input_file.hpp"
 #include "model/joint_array.hpp"
 #include "sim/simulator.hpp"
+#include "trajectory/trajectory_bounds.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const jointd::fuzz::InputFile file;

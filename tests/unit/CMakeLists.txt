@@ -98,6 +98,7 @@ jointd_unit_test(adaptation_tests
   SOURCES
     identification/pendulum_identification_test.cpp
     config/adaptation_config_test.cpp
+    config/daemon_adaptation_config_test.cpp
     control/adaptive_feedforward_test.cpp
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "config/simulation_config.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -18,12 +19,7 @@ std::string scenario(const std::string& controllers, const std::string& extra) {
 
 std::string load_error(const std::string& yaml) {
   const test::TempFile file("adaptation.yaml", yaml);
-  try {
-    load_simulation_config(file.path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::config_error_of([&] { load_simulation_config(file.path()); });
 }
 
 TEST(AdaptationConfig, OffByDefaultAndReadWhenGiven) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "config/daemon_config.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_dir.hpp"
 
 namespace jointd {
@@ -26,12 +27,7 @@ std::string short_config() {
 }
 
 std::string error_of(const std::string& path) {
-  try {
-    load_daemon_config(path);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::config_error_of([&] { load_daemon_config(path); });
 }
 
 TEST(ConfigPaths, ARelativePathIsRelativeToTheConfigFilesDirectory) {

@@ -36,6 +36,8 @@ TEST(CanConfig, DefaultsAreDocumented) {
   EXPECT_DOUBLE_EQ(c.can.mode_switch_timeout_s, 5.0);
   EXPECT_EQ(c.can.sdo_retries, 2);
   EXPECT_FALSE(c.can.buses.at(0).sync_counter_overflow);
+  EXPECT_EQ(c.can.nmt_on_stop, can::NmtOnStop::pre_operational);
+  EXPECT_EQ(c.realtime.policy, RealtimePolicy::enforce);
   const can::DriveSetup& d = c.joints[0].drive.setup;
   EXPECT_EQ(d.node.value(), 3);
   EXPECT_EQ(d.increments_per_revolution, 4096.0);
@@ -54,7 +56,7 @@ TEST(CanConfig, ReadsEveryCanKey) {
   const DaemonConfig c = load(config_with("", "  feedback_budget_s: 0.0004\n  drive_latency_s: 0.0001\n"
                                               "  master_node_id: 100\n  master_heartbeat_ms: 50\n"
                                               "  mode_switch_timeout_s: 8\n  sdo_retries: 0\n"
-                                              "  sync_counter_overflow: 0\n"));
+                                              "  sync_counter_overflow: 0\n  nmt_on_stop: stop\n"));
   EXPECT_EQ(c.can.feedback_budget_s, 0.0004);
   EXPECT_EQ(c.can.drive_latency_s, 0.0001);
   EXPECT_EQ(c.can.master_node_id, 100);
@@ -62,6 +64,16 @@ TEST(CanConfig, ReadsEveryCanKey) {
   EXPECT_EQ(c.can.mode_switch_timeout_s, 8.0);
   EXPECT_EQ(c.can.sdo_retries, 0);
   EXPECT_EQ(c.can.buses.at(0).sync_counter_overflow, 0);
+  EXPECT_EQ(c.can.nmt_on_stop, can::NmtOnStop::stop);
+  EXPECT_EQ(load(config_with("", "  nmt_on_stop: none\n")).can.nmt_on_stop, can::NmtOnStop::none);
+}
+
+TEST(CanConfig, RealtimePolicyIsReadAsItsEnum) {
+  EXPECT_EQ(load("realtime: {policy: none}\n" + config_with("")).realtime.policy, RealtimePolicy::none);
+  EXPECT_EQ(load("realtime: {policy: ignore}\n" + config_with("")).realtime.policy, RealtimePolicy::ignore);
+  EXPECT_THAT(error_of("realtime: {policy: ignor}\n" + config_with("")),
+              HasSubstr("realtime.policy: value 'ignor' is not allowed; allowed: one of enforce, ignore, none; did you "
+                        "mean 'ignore'?"));
 }
 
 TEST(CanConfig, ReadsEveryDriveKeyWithHexLiterals) {

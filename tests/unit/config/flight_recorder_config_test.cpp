@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "config/daemon_config.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -24,12 +25,7 @@ FlightRecorderSettings read(const std::string& yaml) {
 }
 
 std::string error_of(const std::string& yaml) {
-  try {
-    read(yaml);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::config_error_of([&] { read(yaml); });
 }
 
 TEST(FlightRecorderConfig, DefaultsAreOnUnderTheServicesStateDirectory) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_error.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -19,12 +20,7 @@ ServiceSettings read(const std::string& yaml) {
 }
 
 std::string error_of(const std::string& yaml) {
-  try {
-    read(yaml);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::config_error_of([&] { read(yaml); });
 }
 
 TEST(ServiceConfig, AnEmptyBlockGivesTheDocumentedDefaults) {

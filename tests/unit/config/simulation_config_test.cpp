@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_error.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -26,12 +27,7 @@ const std::string kGood = R"(scenarios:
 
 std::string error_of(const std::string& yaml) {
   test::TempFile f("sim.yaml", yaml);
-  try {
-    load_simulation_config(f.path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::config_error_of([&] { load_simulation_config(f.path()); });
 }
 
 std::string replaced(std::string s, const std::string& from, const std::string& to) {

@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -15,14 +16,11 @@ using ::testing::Not;
 
 std::string error_of(const std::string& yaml, const std::function<void(YamlMap&)>& read) {
   test::TempFile f("reader.yaml", yaml);
-  try {
+  return test::config_error_of([&] {
     YamlMap m = load_yaml_file(f.path());
     read(m);
     m.finish();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  });
 }
 
 TEST(Range, DescribesItself) {
@@ -90,6 +88,32 @@ TEST(YamlMap, RejectsEachClassOfBadValue) {
               HasSubstr("v: expected an integer, got '2.5'; allowed: an integer in [0, 5]"));
   EXPECT_THAT(error_of("v: pid\n", [](YamlMap& m) { m.choice("v", {"feedback", "combined"}); }),
               HasSubstr("v: value 'pid' is not allowed; allowed: one of feedback, combined"));
+}
+
+TEST(YamlMap, AChoiceCloseToAnAllowedOneGetsDidYouMean) {
+  auto read = [](YamlMap& m) { m.choice("v", {"left", "right"}); };
+  EXPECT_THAT(error_of("v: lef\n", read), HasSubstr("v: value 'lef' is not allowed; allowed: one of left, right; did "
+                                                    "you mean 'left'?"));
+  EXPECT_THAT(error_of("v: up\n", read), Not(HasSubstr("did you mean")));
+}
+
+enum class Colour { red, green };
+constexpr std::array<NamedValue<Colour>, 2> kColours{{{"red", Colour::red}, {"green", Colour::green}}};
+
+TEST(EnumChoice, ReadsTheTablesValueOrTheFallback) {
+  Colour got = Colour::red;
+  EXPECT_EQ(error_of("v: green\n", [&](YamlMap& m) { got = enum_choice(m, "v", kColours); }), "(no error)");
+  EXPECT_EQ(got, Colour::green);
+  EXPECT_EQ(error_of("w: 1\n", [&](YamlMap& m) {
+              got = enum_choice_or(m, "v", Colour::red, kColours);
+              m.integer("w", 0, 1);
+            }),
+            "(no error)");
+  EXPECT_EQ(got, Colour::red);
+  EXPECT_THAT(error_of("v: blue\n", [&](YamlMap& m) { enum_choice(m, "v", kColours); }),
+              HasSubstr(":1:4: v: value 'blue' is not allowed; allowed: one of red, green"));
+  EXPECT_THAT(error_of("w: 1\n", [&](YamlMap& m) { enum_choice(m, "v", kColours); }),
+              HasSubstr("missing required key 'v'"));
 }
 
 TEST(YamlMap, SyntaxErrorsAndMissingFilesAreConfigErrors) {

@@ -27,7 +27,7 @@ TEST(LockstepPlant, DelayOneAppliesTheCommandOverTheNextTick) {
 }
 
 TEST(LockstepPlant, LongDelayWrapsTheRing) {
-  const int d = LockstepPlant::kMaxDelayTicks;
+  const int d = kMaxDelayTicks;
   LockstepPlant p(kFreeRotor, {}, 0.001, d, 1);
   for (int k = 0; k < 100; ++k) {
     p.step(static_cast<double>(k));

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
+#include "support/config_error_of.hpp"
 
 namespace jointd::simdrive {
 namespace {
@@ -36,12 +37,7 @@ class TempYaml {
 
 std::string error_of(const std::string& text) {
   const TempYaml file(text);
-  try {
-    load_simdrive_config(file.path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::config_error_of([&] { load_simdrive_config(file.path()); });
 }
 
 TEST(SimDriveConfig, TheShippedFileIsValidAndHoldsTheDefaults) {

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "config/config_error.hpp"
 #include "config/daemon_config.hpp"
+#include "support/config_error_of.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd::test {
@@ -18,12 +18,7 @@ inline DaemonConfig load_daemon_text(const std::string& text, const std::string&
 
 /// The message of the ConfigError that loading `text` throws, or "(no error)".
 inline std::string daemon_config_error_of(const std::string& text, const std::string& file_name) {
-  try {
-    load_daemon_text(text, file_name);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return config_error_of([&] { load_daemon_text(text, file_name); });
 }
 
 }  // namespace jointd::test
