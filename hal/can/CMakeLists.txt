@@ -12,6 +12,7 @@ add_library(jointd_can
   pdo_map.cpp
   cia402_state.cpp
   bus_load.cpp
+  bus_timing.cpp
   error_frame.cpp
   can_socket.cpp
 )

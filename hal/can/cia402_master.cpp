@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstdio>
 #include <thread>
 
-#include "hal/can/bus_load.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/cia402_objects.hpp"
 #include "hal/can/drive_commissioning.hpp"
@@ -35,10 +33,6 @@ constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive fo
 
 // How long activate() waits at most for the enabling cycles' last answers (see there).
 constexpr std::chrono::milliseconds kMaxSettle{50};
-
-bool is_synchronous(const PdoLayout& t) noexcept {
-  return t.transmission_type >= kTransmissionEverySync && t.transmission_type <= kTransmissionMaxSyncDivider;
-}
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -97,27 +91,9 @@ std::uint16_t enable_step(PowerState s, bool fault_reset_edge) {
 
 }  // namespace
 
-double cyclic_bus_load(std::span<const DriveSetup> drives, double rate_hz, double bitrate_bit_s,
-                       std::uint8_t sync_counter_overflow) noexcept {
-  double bits = frame_bits_worst_case(sync_counter_overflow > 0 ? 1 : 0);
-  for (const DriveSetup& d : drives) {
-    for (const PdoLayout& r : d.mapping.rx()) bits += frame_bits_worst_case(r.dlc());
-    for (const PdoLayout& t : d.mapping.tx())
-      if (is_synchronous(t)) bits += frame_bits_worst_case(t.dlc()) / static_cast<double>(t.transmission_type);
-  }
-  return bits * rate_hz / bitrate_bit_s;
-}
-
-std::chrono::nanoseconds cycle_feedback_bus_time(const Cia402BusSetup& setup) noexcept {
-  unsigned bits = frame_bits_worst_case(setup.sync_counter_overflow.value_or(0) > 0 ? 1 : 0);
-  for (const DriveSetup& d : setup.drives)
-    for (const PdoLayout& t : d.mapping.tx())
-      if (is_synchronous(t)) bits += frame_bits_worst_case(t.dlc());
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(std::ceil(bits * 1e9 / setup.bitrate_bit_s)));
-}
-
 Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
-  derived_budget_ = cycle_feedback_bus_time(setup_) + setup_.drive_latency;
+  derived_budget_ = cycle_feedback_bus_time(setup_.drives, setup_.bitrate_bit_s, setup_.sync_counter_overflow.value_or(0)) +
+                    setup_.drive_latency;
   for (const DriveSetup& s : setup_.drives) {
     Drive d;
     d.setup = s;
@@ -158,7 +134,7 @@ std::optional<std::string> Cia402Bus::budget_warning() const {
   for (const Drive& d : drives_)
     for (const TpdoTrack& t : d.tpdos) tpdos += t.divider > 0 ? 1 : 0;
   return "feedback budget " + us(*setup_.feedback_budget) + " is shorter than the bus can deliver a cycle's feedback: SYNC + " +
-         std::to_string(tpdos) + " synchronous TPDO(s) take up to " + us(cycle_feedback_bus_time(setup_)) + " at " +
+         std::to_string(tpdos) + " synchronous TPDO(s) take up to " + us(derived_budget_ - setup_.drive_latency) + " at " +
          std::to_string(static_cast<long long>(setup_.bitrate_bit_s / 1000)) + " kbit/s, plus the drive latency " +
          us(setup_.drive_latency) + " = " + us(derived_budget_) +
          ": feedback will be late on every tick; raise the budget or leave it out to derive it";

@@ -68,6 +68,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/can/bus_timing.hpp"
 #include "hal/can/can_socket.hpp"
 #include "hal/can/cia402_state.hpp"
 #include "hal/can/cob_id.hpp"
@@ -114,16 +115,6 @@ struct Cia402BusSetup {
   std::uint16_t drive_consumer_time_ms = 300;
   std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
 };
-
-/// Worst-case bus load of the cyclic frames of these drives' mappings (1.0 = 100 %): per cycle a
-/// SYNC (1 data byte with a SYNC counter), every RPDO, and every synchronous TPDO on 1/n of the
-/// cycles (transmission type n). Event-driven TPDOs are not counted: their rate is the drive's.
-double cyclic_bus_load(std::span<const DriveSetup> drives, double rate_hz, double bitrate_bit_s,
-                       std::uint8_t sync_counter_overflow = 0) noexcept;
-
-/// Worst-case time on the bus of one cycle's feedback: SYNC and every synchronous TPDO of every
-/// drive (all due at once), 55 + 10·n bits each (hal/can/bus_load.hpp), at bitrate_bit_s.
-std::chrono::nanoseconds cycle_feedback_bus_time(const Cia402BusSetup& setup) noexcept;
 
 /// Bound of Drive's owed-answer counts (see "Matching answers to SYNCs").
 inline constexpr std::uint8_t kMaxOwedSyncs = 16;

@@ -190,6 +190,19 @@ PdoMapping default_mapping(NodeId node) noexcept {
   return m;
 }
 
+PdoMapping compact_mapping(NodeId node) noexcept {
+  PdoMapping m;
+  m.rpdos[0] = make_layout(rpdo1_cob_id(node), {po::kTargetTorque});
+  m.rpdos[1] = make_layout(node_cob_id(0x300, node), {po::kControlword});
+  m.rpdos[1].transmission_type = kTransmissionEventProfile;
+  m.rpdo_count = 2;
+  m.tpdos[0] = make_layout(tpdo1_cob_id(node), {po::kPositionActual, po::kVelocityActual});
+  m.tpdos[1] = make_layout(tpdo2_cob_id(node), {po::kStatusword});
+  m.tpdos[1].transmission_type = kTransmissionEventProfile;
+  m.tpdo_count = 2;
+  return m;
+}
+
 std::optional<std::string> check_mapping(const PdoMapping& mapping) {
   if (mapping.rpdo_count == 0 || mapping.rpdo_count > kMaxPdos) return std::string("the mapping needs 1..4 RPDOs");
   if (mapping.tpdo_count == 0 || mapping.tpdo_count > kMaxPdos) return std::string("the mapping needs 1..4 TPDOs");

@@ -66,6 +66,11 @@ struct PdoLayout {
   friend bool operator==(const PdoLayout&, const PdoLayout&) = default;
 };
 
+/// Transmission type 1..240: sent (TPDO) or applied (RPDO) on every n-th SYNC; else event-driven.
+constexpr bool is_synchronous(const PdoLayout& layout) noexcept {
+  return layout.transmission_type >= kTransmissionEverySync && layout.transmission_type <= kTransmissionMaxSyncDivider;
+}
+
 /// The CiA 402 objects jointd exchanges every cycle, in the drive's units.
 namespace pdo_object {
 inline constexpr MappedObject kControlword{0x6040, 0, 16};            ///< u16
@@ -151,6 +156,15 @@ struct PdoMapping {
 
 /// RPDO1, TPDO1 and TPDO2 as above.
 PdoMapping default_mapping(NodeId node) noexcept;
+
+/// The compact mapping (docs/drives.md, "The compact mapping"): 210 synchronous bits per drive and
+/// cycle instead of the default's 335, so three drives fit a 1 Mbit/s bus at 1 kHz under 70 %:
+///   RPDO1 0x200 + n  type 1    target torque
+///   RPDO2 0x300 + n  type 255  controlword, sent by the master when it changes
+///   TPDO1 0x180 + n  type 1    position actual, velocity actual
+///   TPDO2 0x280 + n  type 255  statusword, sent by the drive when it changes
+/// Torque actual and the mode display are not mapped.
+PdoMapping compact_mapping(NodeId node) noexcept;
 
 /// Why a mapping cannot drive a joint, for a config error; nullopt when it can: every layout
 /// passes its check, the RPDOs carry controlword and target torque, the TPDOs statusword and

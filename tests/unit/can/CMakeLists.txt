@@ -11,6 +11,7 @@ jointd_unit_test(can_tests
     pdo_map_test.cpp
     cia402_state_test.cpp
     bus_load_test.cpp
+    bus_timing_test.cpp
     error_frame_test.cpp
     can_socket_test.cpp
     torque_permille_test.cpp

@@ -779,7 +779,7 @@ TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
   Cia402BusSetup setup;
   setup.drives.push_back({});  // node 1, the default mapping
   // SYNC 55 + TPDO1 (8 bytes) 135 + TPDO2 (5 bytes) 105 = 295 bits: 295 µs at 1 Mbit/s.
-  EXPECT_EQ(cycle_feedback_bus_time(setup), 295us);
+  EXPECT_EQ(cycle_feedback_bus_time(setup.drives, setup.bitrate_bit_s), 295us);
   EXPECT_EQ(Cia402Bus(setup).feedback_budget(), 295us + 200us);
   EXPECT_EQ(Cia402Bus(setup).budget_warning(), std::nullopt);
   setup.bitrate_bit_s = 500e3;
@@ -794,21 +794,7 @@ TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
   EXPECT_EQ(Cia402Bus(setup).budget_warning(), std::nullopt);
   // An event-driven TPDO is not waited for.
   setup.drives[0].mapping.tpdos[1].transmission_type = kTransmissionEventProfile;
-  EXPECT_EQ(cycle_feedback_bus_time(setup), 380us);
-}
-
-TEST(CyclicBusLoad, IsTheWorstCaseFrameBitsOfTheConfiguredMappings) {
-  std::vector<DriveSetup> drives(1);
-  // SYNC 55 + RPDO1 95 + TPDO1 135 + TPDO2 105 = 390 bits per cycle at 1 kHz, 1 Mbit/s.
-  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), 0.390, 1e-12);
-  drives.resize(3);
-  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 3 * 335) / 1000.0, 1e-12);
-  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6, 3), (65 + 3 * 335) / 1000.0, 1e-12);  // SYNC with a counter
-  drives.resize(1);
-  drives[0].mapping = custom_mapping();  // 75 + 75 + 115 + 95 and an event-driven TPDO
-  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 75 + 75 + 115 + 95) / 1000.0, 1e-12);
-  drives[0].mapping.tpdos[1].transmission_type = 2;  // TPDO2 on every second SYNC
-  EXPECT_NEAR(cyclic_bus_load(drives, 1000.0, 1e6), (55 + 75 + 75 + 115 + 95 / 2.0) / 1000.0, 1e-12);
+  EXPECT_EQ(cycle_feedback_bus_time(setup.drives, setup.bitrate_bit_s), 380us);
 }
 
 TEST(EmcyText, DecodesTheCodeClassesAndTheCommonCodes) {
