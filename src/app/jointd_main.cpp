@@ -39,6 +39,8 @@ int check_config(const std::string& path) {
                     dir.string(), *why);
       code = jointd::kExitConfigError;
     }
+  for (const std::string& note : config.notes) std::cout << path << ": " << note << "\n";
+  for (const std::string& warning : config.warnings) std::cout << path << ": warning: " << warning << "\n";
   if (code == jointd::kExitOk) std::cout << path << ": valid\n";
   return code;
 }
@@ -69,6 +71,8 @@ int main(int argc, char** argv) {
   try {
     if (!check_path.empty()) return check_config(check_path);
     const jointd::DaemonConfig config = jointd::load_daemon_config(config_path);
+    for (const std::string& note : config.notes) spdlog::info("{}", note);
+    for (const std::string& warning : config.warnings) spdlog::warn("{}", warning);
     // The telemetry file's directory, created now so that a missing out/ is no start-up failure
     // (the flight recorder creates its own at the first record).
     if (!config.telemetry.csv_path.empty())

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "hal/can/bus_timing.hpp"
 #include "model/command_delay.hpp"
 #include "model/joint_array.hpp"
 #include "util/identifier.hpp"
@@ -37,6 +39,9 @@ constexpr std::array<NamedValue<DaemonMode>, 2> kModes{{{"oneshot", DaemonMode::
 constexpr std::array<NamedValue<OnComplete>, 3> kOnComplete{{{"hold", OnComplete::hold},
                                                               {"controlled_stop", OnComplete::controlled_stop},
                                                               {"quick_stop", OnComplete::quick_stop}}};
+enum class MappingName { standard, compact };
+constexpr std::array<NamedValue<MappingName>, 2> kMappings{{{"default", MappingName::standard},
+                                                            {"compact", MappingName::compact}}};
 constexpr std::array<NamedValue<Backend>, 2> kBackends{{{"sim", Backend::sim}, {"can", Backend::can}}};
 
 RealtimeSettings read_realtime(YamlMap m) {
@@ -294,10 +299,46 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   d.abort_connection = enum_choice_or(m, "abort_connection_option", can::AbortConnectionOption::quick_stop,
                                       kAbortConnectionOptions);
   d.write_max_torque = m.boolean_or("write_max_torque", d.write_max_torque);
-  d.mapping = m.has("mapping") ? read_mapping(m.map("mapping"), d.node) : can::default_mapping(d.node);
+  if (!m.has("mapping"))
+    d.mapping = can::default_mapping(d.node);
+  else if (m.is_map("mapping"))
+    d.mapping = read_mapping(m.map("mapping"), d.node);
+  else  // a name: one of the documented mappings (docs/drives.md)
+    d.mapping = enum_choice(m, "mapping", kMappings) == MappingName::compact ? can::compact_mapping(d.node)
+                                                                            : can::default_mapping(d.node);
   if (const auto e = can::check_mapping(d.mapping)) m.fail("mapping", *e + " (docs/drives.md, \"PDO mapping\")");
   m.finish();
   return out;
+}
+
+std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
+
+// Each bus's timing budget at load (hal/can/bus_timing.hpp), so that --check-config finds an
+// over-full bus without one: refused on a real bus is an error at the bus's entry (or at can:
+// with one bus); a virtual bus has no bitrate, so there it is a note of what a real one would do.
+void check_buses_timing(DaemonConfig& c, const YamlMap& root) {
+  for (std::size_t b = 0; b < c.can.buses.size(); ++b) {
+    const CanBusSettings& bus = c.can.buses[b];
+    std::vector<can::DriveSetup> drives;
+    for (const DaemonJoint& j : c.joints)
+      if (j.drive.bus == b) drives.push_back(j.drive.setup);
+    const can::BusTimingReport report = can::check_bus_timing(
+        bus.name, drives, seconds_to_ns(c.control_period_s), bus.bitrate_bit_s,
+        static_cast<std::uint8_t>(bus.sync_counter_overflow.value_or(0)), seconds_to_ns(c.can.drive_latency_s));
+    if (bus.is_virtual) {
+      c.notes.push_back("virtual bus, not enforced: " +
+                        (report.refusal ? "a real bus at this bitrate would refuse it: " + *report.refusal
+                                        : report.warning.value_or(report.summary)));
+    } else if (report.refusal) {
+      YamlMap copy = root;  // map() marks keys as read; root stays as it is
+      if (c.can.buses.size() == 1 && !copy.map("can").has("buses")) root.fail("can", *report.refusal);
+      copy.map("can").list("buses").fail_at(b, *report.refusal);
+    } else if (report.warning) {
+      c.warnings.push_back(*report.warning);
+    } else {
+      c.notes.push_back(report.summary);
+    }
+  }
 }
 
 FaultSettings read_faults(YamlMap m) {
@@ -414,6 +455,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
         copy.map("can").list("buses").fail_at(b, "no joint's drive.bus is '" + c.can.buses[b].name +
                                                      "'; allowed: a bus with at least one drive (or remove it)");
       }
+  if (c.backend == Backend::can) check_buses_timing(c, root);
   std::vector<PendulumParams> models;
   for (const DaemonJoint& j : c.joints) models.push_back(j.model);
   read_adaptation_and_learning(root, models, c.control_period_s, c.adaptation, c.learning);

@@ -129,6 +129,12 @@ struct DaemonConfig {
   DaemonMode mode = DaemonMode::oneshot;
   ServiceSettings service;  ///< mode service only
   std::vector<DaemonJoint> joints;
+  /// backend can: each bus's timing budget (hal/can/bus_timing.hpp) as loading found it, for
+  /// jointd's start-up log and --check-config: `notes` the figures (and, on a virtual bus, what a
+  /// real one would refuse), `warnings` a real bus above 70 % of the period. A budget over 100 %
+  /// on a real bus is a ConfigError instead.
+  std::vector<std::string> notes;
+  std::vector<std::string> warnings;
 
   /// Ticks the loop runs: the longest trajectory plus the hold.
   std::size_t total_ticks() const;

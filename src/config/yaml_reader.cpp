@@ -136,6 +136,12 @@ bool YamlMap::has(std::string_view key) const {
   return find_key(node_, key).IsDefined();
 }
 
+bool YamlMap::is_map(std::string_view key) const {
+  if (!has(key)) return false;
+  const YAML::Node& cnode = node_;
+  return cnode[std::string(key)].IsMap();
+}
+
 YAML::Node YamlMap::value(std::string_view key) {
   if (!has(key)) where_.fail(mark_, "missing required key '" + std::string(key) + "'");
   read_.emplace(key);

@@ -59,6 +59,8 @@ class YamlMap {
   YamlMap(const YAML::Node& node, YamlLocation where);
 
   bool has(std::string_view key) const;
+  /// Whether the key is present and a mapping (a key whose value may be a name or a mapping).
+  bool is_map(std::string_view key) const;
   double number(std::string_view key, const Range& allowed);
   double number_or(std::string_view key, double fallback, const Range& allowed);
   std::int64_t integer(std::string_view key, std::int64_t min, std::int64_t max);

@@ -10,6 +10,7 @@ backend: can
 can:
   interface: vcan0
   bitrate_bit_s: 1000000   # 3 drives at 1 kHz need 106 % of 1 Mbit/s: vcan has no bitrate, a real bus would not do
+  virtual: true            # so the timing budget is printed, not enforced (docs/config.md)
   feedback_budget_s: 0.2
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5

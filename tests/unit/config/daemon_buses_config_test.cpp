@@ -33,16 +33,16 @@ DaemonConfig load(const std::string& text) { return test::load_daemon_text(text,
 std::string error_of(const std::string& text) { return test::daemon_config_error_of(text, "buses.yaml"); }
 
 TEST(BusesConfig, WithoutTheListTheCanBlockIsTheOnlyBusNamedAfterItsInterface) {
-  const DaemonConfig c = load(config("  interface: vcan0\n  bitrate_bit_s: 500000\n  sync_counter_overflow: 5\n",
-                                     joint(1, "") + joint(2, "")));
+  const DaemonConfig c = load(config("  interface: vcan0\n  bitrate_bit_s: 800000\n  sync_counter_overflow: 5\n",
+                                     joint(1, "")));
   ASSERT_EQ(c.can.buses.size(), 1u);
   EXPECT_EQ(c.can.buses[0].name, "vcan0");
   EXPECT_EQ(c.can.buses[0].interface, "vcan0");
-  EXPECT_EQ(c.can.buses[0].bitrate_bit_s, 500e3);
+  EXPECT_EQ(c.can.buses[0].bitrate_bit_s, 800e3);
   EXPECT_EQ(c.can.buses[0].sync_counter_overflow, 5);
   EXPECT_FALSE(c.can.buses[0].is_virtual);  // a real bus unless said otherwise
   EXPECT_EQ(c.joints[0].drive.bus, 0u);
-  EXPECT_EQ(c.joints[1].drive.bus, 0u);
+  EXPECT_EQ(load(config("  interface: vcan0\n", joint(1, "") + joint(2, ""))).joints[1].drive.bus, 0u);
 }
 
 TEST(BusesConfig, OneBusTakesVirtualAndAMatchingDriveBus) {
@@ -137,6 +137,64 @@ TEST(BusesConfig, ABusWithoutJointsIsRefused) {
   EXPECT_THAT(error_of(config(kTwoBuses, joint(1, "left"))),
               HasSubstr("buses.yaml:7:7: can.buses[1]: no joint's drive.bus is 'right'; allowed: a bus with at least "
                         "one drive (or remove it)"));
+}
+
+std::string joints_on(const std::string& bus, int count, const std::string& mapping = "") {
+  std::string out;
+  for (int n = 1; n <= count; ++n)
+    out += joint(n, bus) + (mapping.empty() ? "" : "      mapping: " + mapping + "\n");
+  return out;
+}
+
+TEST(BusTimingAtLoad, OneDriveOnARealBusIsANoteWithTheFigures) {
+  const DaemonConfig c = load(config("  interface: can0\n", joints_on("", 1)));
+  ASSERT_EQ(c.notes.size(), 1u);
+  EXPECT_THAT(c.notes[0], HasSubstr("bus can0: 1 drive at 1000 Hz"));
+  EXPECT_TRUE(c.warnings.empty());
+}
+
+TEST(BusTimingAtLoad, TwoDefaultMappedDrivesAreAWarning) {
+  const DaemonConfig c = load(config("  interface: can0\n", joints_on("", 2)));
+  EXPECT_TRUE(c.notes.empty());
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_THAT(c.warnings[0], HasSubstr("bus can0: 2 drives at 1000 Hz"));
+}
+
+TEST(BusTimingAtLoad, ThreeDefaultMappedDrivesOnARealBusAreRefusedAtTheCanKey) {
+  EXPECT_THAT(error_of(config("  interface: can0\n", joints_on("", 3))),
+              HasSubstr("buses.yaml:4:1: can: bus can0: 3 drives at 1000 Hz"));
+  EXPECT_THAT(error_of(config("  interface: can0\n", joints_on("", 3))), HasSubstr("refused"));
+}
+
+TEST(BusTimingAtLoad, OnAVirtualBusARefusalIsANote) {
+  const DaemonConfig c = load(config("  interface: vcan0\n  virtual: true\n", joints_on("", 3)));
+  ASSERT_EQ(c.notes.size(), 1u);
+  EXPECT_THAT(c.notes[0], HasSubstr("virtual bus, not enforced: a real bus at this bitrate would refuse it: bus vcan0: "
+                                    "3 drives at 1000 Hz"));
+  EXPECT_TRUE(c.warnings.empty());
+  const DaemonConfig one = load(config("  interface: vcan0\n  virtual: true\n", joints_on("", 1)));
+  ASSERT_EQ(one.notes.size(), 1u);
+  EXPECT_THAT(one.notes[0], HasSubstr("virtual bus, not enforced: bus vcan0: 1 drive"));
+}
+
+TEST(BusTimingAtLoad, EachBusIsCheckedOnItsOwnAndARefusalNamesItsEntry) {
+  const DaemonConfig c = load(config(kTwoBuses, joints_on("left", 1) + joints_on("right", 3)));
+  ASSERT_EQ(c.notes.size(), 2u);  // right is virtual
+  EXPECT_THAT(c.notes[0], HasSubstr("bus left: 1 drive"));
+  EXPECT_THAT(c.notes[1], HasSubstr("virtual bus, not enforced: a real bus at this bitrate would refuse it: bus right"));
+  EXPECT_THAT(error_of(config(kTwoBuses, joints_on("left", 3) + joints_on("right", 1))),
+              HasSubstr("buses.yaml:6:7: can.buses[0]: bus left: 3 drives at 1000 Hz"));
+}
+
+TEST(MappingByName, CompactAndDefaultSelectTheDocumentedMappings) {
+  const DaemonConfig c = load(config("  interface: can0\n", joints_on("", 3, "compact")));
+  for (const DaemonJoint& j : c.joints) EXPECT_EQ(j.drive.setup.mapping, can::compact_mapping(j.drive.setup.node));
+  EXPECT_TRUE(c.warnings.empty());  // three compact drives fit a 1 Mbit/s bus at 1 kHz under 70 %
+  const DaemonConfig d = load(config("  interface: can0\n", joints_on("", 1, "default")));
+  EXPECT_EQ(d.joints[0].drive.setup.mapping, can::default_mapping(d.joints[0].drive.setup.node));
+  EXPECT_THAT(error_of(config("  interface: can0\n", joints_on("", 1, "compakt"))),
+              HasSubstr("joints[0].drive.mapping: value 'compakt' is not allowed; allowed: one of default, compact; "
+                        "did you mean 'compact'?"));
 }
 
 }  // namespace
