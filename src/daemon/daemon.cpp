@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <semaphore>
+#include <stdexcept>
 
 #include "daemon/flight_recording.hpp"
 #include "hal/can/cia402_master.hpp"
@@ -40,7 +41,10 @@ std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanosecon
 
 can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
   can::Cia402BusSetup s;
-  const CanBusSettings& bus = c.can.buses.front();  // one bus until the master runs several (issue 13)
+  // One bus until the master runs several (issue 13): never all drives on the first bus's interface.
+  if (c.can.buses.size() > 1)
+    throw std::runtime_error("can.buses: this jointd's master runs one bus; several need the multi-bus master");
+  const CanBusSettings& bus = c.can.buses.front();
   s.interface = bus.interface;
   s.period = seconds_to_ns(c.control_period_s);
   if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
