@@ -14,12 +14,14 @@
 #include <memory>
 #include <optional>
 #include <semaphore>
+#include <utility>
 
 #include "daemon/flight_recording.hpp"
 #include "hal/can/cia402_master.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "daemon/loop_config.hpp"
 #include "daemon/service_handler.hpp"
+#include "daemon/supervisor.hpp"
 #include "service/control_server.hpp"
 #include "loop/control_loop.hpp"
 #include "loop/loop_summary.hpp"
@@ -168,12 +170,60 @@ JointArray<hal::JointFeedback> measure(hal::JointBus& bus, const LoopSetup& setu
 
 // Service mode: every joint held where it is.
 std::vector<TrajectoryTable> hold_tables(const DaemonConfig& config, const JointArray<hal::JointFeedback>& now) {
-  std::vector<TrajectoryTable> tables;
-  for (std::size_t j = 0; j < config.joints.size(); ++j)
-    tables.emplace_back(hold_at(now[j].state.position_rad), config.joints[j].model, config.control_period_s,
-                        config.compensation);
-  return tables;
+  return make_joint_tables(config, [&](std::size_t j) { return hold_at(now[j].state.position_rad); });
 }
+
+// The loop thread's waits, and the main thread's answers to them: the thread waits to start (the
+// drives being enabled), then after each run for a resume (a fault reset or an automatic retry)
+// or its end. The main thread reads a run's outcome once run_done() is true.
+class LoopThreadHandshake {
+ public:
+  // Loop thread.
+  /// Until start() or end(); false: ended before it started, the loop must not run.
+  bool wait_start() {
+    gate_.wait();
+    return !abandoned_.load(std::memory_order_acquire);
+  }
+  void run_ended() { done_.store(true, std::memory_order_release); }
+  /// Until resume() or end(); true: run again.
+  bool wait_next() {
+    next_.acquire();
+    return again_.load(std::memory_order_acquire);
+  }
+
+  // Main thread.
+  void start() {
+    started_ = true;
+    gate_.count_down();
+  }
+  bool run_done() const { return done_.load(std::memory_order_acquire); }
+  void resume() {
+    done_.store(false, std::memory_order_release);
+    again_.store(true, std::memory_order_release);
+    next_.release();
+  }
+  /// Before start(): the loop thread ends without running; after: it ends after its run. Once.
+  void end() {
+    if (std::exchange(ended_, true)) return;
+    if (!started_) {
+      abandoned_.store(true, std::memory_order_release);
+      gate_.count_down();
+      return;
+    }
+    again_.store(false, std::memory_order_release);
+    next_.release();
+  }
+
+ private:
+  std::latch gate_{1};
+  std::atomic<bool> abandoned_{false};
+  std::atomic<bool> done_{false};
+  // Counting: end() may follow a resume() that the thread has not taken yet.
+  std::counting_semaphore<2> next_{0};
+  std::atomic<bool> again_{false};
+  bool started_ = false;  // main thread only, like ended_
+  bool ended_ = false;
+};
 
 }  // namespace
 
@@ -246,71 +296,104 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
                          log_flight_record);
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(joints), setup, telemetry, events, heartbeat);
-  std::atomic<bool> loop_done{false};
   LoopOutcome outcome;
-  // After each run the loop thread waits here: for a resume after an automatic retry, or to end.
-  std::binary_semaphore next_run(0);
-  std::atomic<bool> resume{false};
-
-  // The loop thread is set up before the drives are enabled and waits at this gate: once enabled
+  // The loop thread is set up before the drives are enabled and waits at the start: once enabled
   // (holding zero torque, and watching for SYNC), the first tick follows within microseconds.
-  std::latch enabled(1);
-  std::atomic<bool> enable_failed{false};
+  LoopThreadHandshake handshake;
   RealtimeThreadConfig rt;
   rt.priority = config.realtime.priority;
   rt.cpus = config.realtime.cpu_affinity;
   rt.policy = policy;
   RealtimeThread thread(rt, [&](std::stop_token stop) {
-    enabled.wait();
-    if (enable_failed.load(std::memory_order_acquire)) {
-      loop_done.store(true, std::memory_order_release);
-      return;
-    }
+    if (!handshake.wait_start()) return;
     do {
       outcome = loop.run(stop);
-      loop_done.store(true, std::memory_order_release);
-      next_run.acquire();
-    } while (resume.load(std::memory_order_acquire));
+      handshake.run_ended();
+    } while (handshake.wait_next());
   });
-  // From here on the loop thread exists: any failure below must release it before `thread` is
-  // joined on the way out — open the start-up gate (as a failed enable), or, once it runs, let it
-  // end after its run — or jointd would wait for that thread for ever, its error unprinted
+  // From here on the loop thread exists: whatever throws below must end it before `thread` is
+  // joined on the way out, or jointd would wait for that thread for ever, its error unprinted
   // (issue 12 item 5).
-  struct ReleaseLoopThreadOnFailure {
-    std::latch& gate;
-    std::atomic<bool>& failed;
-    std::binary_semaphore& next;
-    std::atomic<bool>& again;
-    bool opened = false;
-    bool released = false;
-    void open() {
-      opened = true;
-      gate.count_down();
-    }
-    ~ReleaseLoopThreadOnFailure() {
-      if (!opened) {
-        failed.store(true, std::memory_order_release);
-        gate.count_down();
-      } else if (!released) {
-        again.store(false, std::memory_order_release);
-        next.release();
-      }
-    }
-  } gate{enabled, enable_failed, next_run, resume};
-  for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
-  spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
+  struct EndLoopThread {
+    LoopThreadHandshake& handshake;
+    ~EndLoopThread() { handshake.end(); }
+  } end_loop_thread{handshake};
+
   const bool service_mode = config.mode == DaemonMode::service;
   std::optional<ServiceHandler> handler;
   std::optional<service::ControlServer> server;
-  if (service_mode) {  // bound before the drives are touched: a second jointd stops here
-    handler.emplace(config, loop, thread.report().sched_policy);
-    server.emplace(config.service, *handler);
-    spdlog::info("service mode: commands on {}", server->socket_path());
+  Supervisor supervisor(config.mode, config.faults.auto_retries);
+  // The supervisor's actions (daemon/supervisor.hpp); a reset or a retry answers how it went.
+  auto perform = [&](SupervisorAction action) -> std::optional<SupervisorEvent> {
+    switch (action) {
+      case SupervisorAction::none: break;
+      case SupervisorAction::enable:
+        bus->activate();
+        if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
+        if (!config.telemetry.csv_path.empty()) writer.open_csv(config.telemetry.csv_path);  // before the first tick
+        return SupervisorEvent::enabled;
+      case SupervisorAction::start_loop: handshake.start(); break;
+      case SupervisorAction::abandon_start: handshake.end(); break;
+      case SupervisorAction::stop_loop: thread.request_stop(); break;
+      case SupervisorAction::hold_faulted:
+        handler->set_faulted(outcome);
+        spdlog::warn("{}: drives halted; waiting for fault-reset", describe(outcome, names));
+        notifier.status("faulted: " + describe(outcome, names));
+        break;
+      case SupervisorAction::reset:
+        try {
+          bus->deactivate();
+          bus->activate();
+          loop.resume(hold_tables(config, measure(*bus, setup)));
+        } catch (const std::exception& e) {
+          spdlog::error("fault-reset failed: {}", e.what());
+          return SupervisorEvent::reset_failed;
+        }
+        spdlog::info("fault reset: drives enabled, holding the measured position");
+        handler->set_running();
+        return SupervisorEvent::reset_done;
+      case SupervisorAction::retry:
+        spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",
+                     describe(outcome, names), config.faults.auto_retries - supervisor.retries_left(),
+                     config.faults.auto_retries);
+        try {
+          bus->deactivate();  // confirms the halt
+          if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
+          bus->activate();
+          // Where the joints are now: they were not held while the drives were off.
+          const JointArray<hal::JointFeedback> now = measure(*bus, setup);
+          const double elapsed_s = static_cast<double>(loop.last_sample()) * config.control_period_s;
+          loop.resume(make_joint_tables(config, [&](std::size_t j) {
+            return resume_from(config.joints[j].trajectory, elapsed_s, now[j].state.position_rad);
+          }));
+        } catch (const std::exception& e) {
+          spdlog::error("automatic retry failed: {}", e.what());
+          return SupervisorEvent::retry_failed;
+        }
+        return SupervisorEvent::retry_done;
+      case SupervisorAction::resume_loop: handshake.resume(); break;
+    }
+    return std::nullopt;
+  };
+  // Feeds an event to the supervisor (exit_code: loop_faulted's), then the events its actions end with.
+  auto feed = [&](SupervisorEvent event, ExitCode exit_code) {
+    for (std::optional<SupervisorEvent> next = perform(supervisor.on(event, exit_code)); next;)
+      next = perform(supervisor.on(*next));
+  };
+
+  try {
+    for (const std::string& s : thread.report().shortfalls) spdlog::warn("real-time: {}", s);
+    spdlog::info("loop thread jointd-rt: {} priority {}", thread.report().sched_policy, thread.report().priority);
+    if (service_mode) {  // bound before the drives are touched: a second jointd stops here
+      handler.emplace(config, loop, thread.report().sched_policy);
+      server.emplace(config.service, *handler);
+      spdlog::info("service mode: commands on {}", server->socket_path());
+    }
+    feed(SupervisorEvent::configured, kExitOk);  // enable, then the first tick
+  } catch (...) {
+    feed(SupervisorEvent::start_failed, kExitOk);  // the loop thread ends without running
+    throw;
   }
-  bus->activate();
-  if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
-  if (!config.telemetry.csv_path.empty()) writer.open_csv(config.telemetry.csv_path);  // before the first tick
-  gate.open();
   std::jthread server_thread;
   if (server) server_thread = std::jthread([&](std::stop_token st) { server->run(st); });
 
@@ -319,79 +402,42 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     watchdog.emplace(notifier, heartbeat, *interval / 2,
                      [] { spdlog::error("control loop stalled: withholding the systemd watchdog"); });
 
+  // One supervision period, or less if SIGTERM or SIGINT comes.
+  auto wait_period = [&] {
+    if (const auto sig = wait_for_stop_signal(kSupervisePeriod)) {
+      spdlog::info("{} received: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      feed(SupervisorEvent::stop_signal, kExitOk);
+    }
+  };
   bool ready_sent = false;
-  bool stop_signalled = false;
-  std::uint32_t retries_left = config.faults.auto_retries;
   auto next_status = std::chrono::steady_clock::now();
-  while (true) {
-    while (!loop_done.load(std::memory_order_acquire)) {
-      if (const auto sig = wait_for_stop_signal(kSupervisePeriod)) {
-        spdlog::info("{} received: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
-        stop_signalled = true;
-        thread.request_stop();
-      }
-      if (handler) handler->pump();
-      if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
-        notifier.ready();
-        ready_sent = true;
-      }
-      if (std::chrono::steady_clock::now() >= next_status) {
-        next_status += kStatusPeriod;
-        notifier.status("running: tick " + std::to_string(loop.cycles()) + ", overruns " +
-                        std::to_string(loop.overruns()));
-      }
+  // Running, faulted or shutting down (the others pass within the actions): until the loop has
+  // ended for good.
+  while (supervisor.state() != SupervisorState::shutting_down || !handshake.run_done()) {
+    if (supervisor.state() == SupervisorState::faulted) {
+      // Halted: the drives are stopped, the loop is not ticking, on purpose: keep the watchdog fed
+      // from here. A reset asked for in the same period as a stop signal is not done: a stop wins.
+      wait_period();
+      heartbeat.beat();
+      loop.monitor();  // status shows where the joints are, not where they were at the halt
+      if (handler->take_fault_reset()) feed(SupervisorEvent::fault_reset_asked, kExitOk);
+      continue;
     }
-    if (enable_failed.load(std::memory_order_acquire) || !outcome.fault || stop_signalled) break;
-    if (service_mode) {
-      // Halted: the drives are stopped; wait for an operator's fault-reset (or SIGTERM). The loop
-      // is not ticking, on purpose: keep the watchdog fed from here.
-      handler->set_faulted(outcome);
-      spdlog::warn("{}: drives halted; waiting for fault-reset", describe(outcome, names));
-      notifier.status("faulted: " + describe(outcome, names));
-      bool reset = false;
-      while (!reset && !stop_signalled) {
-        if (wait_for_stop_signal(kSupervisePeriod)) stop_signalled = true;
-        heartbeat.beat();
-        loop.monitor();  // status shows where the joints are, not where they were at the halt
-        if (handler->take_fault_reset()) {
-          try {
-            bus->deactivate();
-            bus->activate();
-            loop.resume(hold_tables(config, measure(*bus, setup)));
-            reset = true;
-          } catch (const std::exception& e) {
-            spdlog::error("fault-reset failed: {}", e.what());
-          }
-        }
-      }
-      if (!reset) break;
-      spdlog::info("fault reset: drives enabled, holding the measured position");
-      handler->set_running();
-    } else {
-      if (exit_code(outcome.fault->kind) == kExitOk || retries_left == 0) break;
-      --retries_left;
-      spdlog::warn("{}: automatic retry {} of {}: fault reset, enable, resume from the measured position",
-                   describe(outcome, names), config.faults.auto_retries - retries_left, config.faults.auto_retries);
-      try {
-        bus->deactivate();  // confirms the halt
-        if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
-        bus->activate();
-        // Where the joints are now: they were not held while the drives were off.
-        const JointArray<hal::JointFeedback> now = measure(*bus, setup);
-        const double elapsed_s = static_cast<double>(loop.last_sample()) * config.control_period_s;
-        loop.resume(make_resume_tables(config, elapsed_s, now));
-      } catch (const std::exception& e) {
-        spdlog::error("automatic retry failed: {}", e.what());
-        break;
-      }
+    wait_period();
+    if (handler) handler->pump();
+    if (!ready_sent && loop.cycles() > 0) {  // READY=1 only once the loop really runs
+      notifier.ready();
+      ready_sent = true;
     }
-    loop_done.store(false, std::memory_order_release);
-    resume.store(true, std::memory_order_release);
-    next_run.release();
+    if (std::chrono::steady_clock::now() >= next_status) {
+      next_status += kStatusPeriod;
+      notifier.status("running: tick " + std::to_string(loop.cycles()) + ", overruns " +
+                      std::to_string(loop.overruns()));
+    }
+    if (handshake.run_done())
+      feed(outcome.fault ? SupervisorEvent::loop_faulted : SupervisorEvent::loop_completed, outcome.exit_code());
   }
-  resume.store(false, std::memory_order_release);
-  gate.released = true;
-  next_run.release();
+  handshake.end();
   thread.join();
   if (server_thread.joinable()) {
     server_thread.request_stop();
@@ -406,7 +452,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   spdlog::info("control loop ended: {}; {} telemetry samples written", describe(outcome, names),
                writer.samples_written());
 
-  const int code = enable_failed.load() ? kExitStartupFailure : outcome.exit_code();
+  const int code = outcome.exit_code();
   // The joints are stopped and the code is the run's: reporting must not change it.
   try {
     const LoopSummary summary{outcome, config.controller, thread.report().sched_policy, names, &loop.stats()};

@@ -38,12 +38,11 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   return setup;
 }
 
-std::vector<TrajectoryTable> make_resume_tables(const DaemonConfig& config, double elapsed_s,
-                                                const JointArray<hal::JointFeedback>& now) {
+std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
+                                               const std::function<TrajectorySpec(std::size_t joint)>& spec_of) {
   std::vector<TrajectoryTable> tables;
   for (std::size_t j = 0; j < config.joints.size(); ++j)
-    tables.emplace_back(resume_from(config.joints[j].trajectory, elapsed_s, now[j].state.position_rad),
-                        config.joints[j].model, config.control_period_s, config.compensation);
+    tables.emplace_back(spec_of(j), config.joints[j].model, config.control_period_s, config.compensation);
   return tables;
 }
 

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "control/torque_feasibility.hpp"
+#include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
 
 namespace jointd {
@@ -98,8 +99,8 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
       return ProtocolError{ErrorCode::rejected, "joint " + joint.name + ": the move needs " + number(f.needed_nm) +
                                                     " N·m but limits.max_torque_nm allows " + number(f.allowed_nm) +
                                                     "; allowed: a longer duration_s"};
-    result->tables.emplace_back(specs[j], joint.model, period_s, config_.compensation);
   }
+  result->tables = make_joint_tables(config_, [&](std::size_t j) { return specs[j]; });
   return result;
 }
 
