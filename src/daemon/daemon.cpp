@@ -313,7 +313,8 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   });
   // From here on the loop thread exists: whatever throws below must end it before `thread` is
   // joined on the way out, or jointd would wait for that thread for ever, its error unprinted
-  // (issue 12 item 5).
+  // (issue 12 item 5). A start that throws is the supervisor's start_failed (below); this is for
+  // what throws once the loop runs.
   struct EndLoopThread {
     LoopThreadHandshake& handshake;
     ~EndLoopThread() { handshake.end(); }
@@ -411,8 +412,8 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   };
   bool ready_sent = false;
   auto next_status = std::chrono::steady_clock::now();
-  // Running, faulted or shutting down (the others pass within the actions): until the loop has
-  // ended for good.
+  // The states that wait: running, faulted, shutting down (setting up, enabling and retrying are
+  // passed within feed()). Until the loop has ended for good.
   while (supervisor.state() != SupervisorState::shutting_down || !handshake.run_done()) {
     if (supervisor.state() == SupervisorState::faulted) {
       // Halted: the drives are stopped, the loop is not ticking, on purpose: keep the watchdog fed
