@@ -1,12 +1,25 @@
-# A deployment on a real arm: one CiA 402 drive in cyclic synchronous torque mode on can0.
-# Before the first run set, for each joint, drive.node_id, drive.increments_per_revolution (the
-# encoder's counts per motor revolution) and gear_ratio, and the limits the joint may safely see
+# A deployment on a real arm: six CiA 402 drives in cyclic synchronous torque mode, three on each
+# of two CAN buses (can0: shoulder and elbow, can1: the wrist), node-IDs 1..3 on each. Before the
+# first run set, for each joint, drive.node_id, drive.increments_per_revolution (the encoder's
+# counts per motor revolution) and gear_ratio, and the limits the joint may safely see
 # (limits.max_torque_nm is required); measure or identify the model (docs/config.md). jointd
-# configures the drive at every start from the drive: block; docs/drives.md says what it writes
-# and how to set each key from the drive's manual. Every can: and drive: key is shown with its
-# default. Bring the interface up first:
-#   ip link set can0 up type can bitrate 1000000
+# configures each drive at every start from its drive: block; docs/drives.md says what it writes
+# and how to set each key from the drive's manual. Every can: key, and every drive: key on the
+# first joint, is shown with its default. Bring the interfaces up first:
+#   ip link set can0 up type can bitrate 1000000 && ip link set can1 up type can bitrate 1000000
 # Then:  jointd --check-config config/arm.yaml && jointd --config config/arm.yaml
+#
+# Why two buses and the compact mapping (docs/drives.md, "The bus timing budget"): with
+# docs/design.md's default mapping a joint costs 335 bits per cycle, and three joints at 1 kHz
+# are 106 % of a 1 Mbit/s bus (refused). The compact mapping costs 210, so each bus carries, as
+# `jointd --check-config config/arm.yaml` prints it:
+#   bus can0: 3 drives at 1000 Hz, 1 Mbit/s: cycle 685 bits = 68.5 % of the period (SYNC 55,
+#     TPDOs 405, RPDOs 225), average load 68.5 %; latency chain 0.935 ms of the 1 ms period
+#     (drive latency 0.2 ms, compute 0.05 ms); 6 event-driven PDO(s) sent on change, not counted
+#   bus can1: the same
+# under the 70 % warning. A fourth joint on a bus, a slower drive (drive_latency_s above 0.265 ms)
+# or a sync_counter_overflow (SYNC 65 bits: 69.5 %) leaves little or no room: the latency chain
+# must end before the next SYNC.
 
 controller: combined
 control_period_s: 0.001
@@ -33,20 +46,20 @@ flight_recorder:
 
 backend: can
 can:
-  interface: can0
-  bitrate_bit_s: 1000000
-  feedback_budget_s: 0.0005    # half the period: the TPDOs of a drive at 1 Mbit/s take ~0.25 ms (leave out: derived)
-  drive_latency_s: 0.0002      # a drive's SYNC → first TPDO reaction, for the derived budget
+  buses:                       # one entry per CAN interface; each joint's drive.bus names one
+    - {name: can0, interface: can0, bitrate_bit_s: 1000000}   # sync_counter_overflow: 0x1019 when given (2..240)
+    - {name: can1, interface: can1, bitrate_bit_s: 1000000}   # virtual: false (true for vcan: the budget is a note)
+  # feedback_budget_s: 0.00066 # leave out: derived, SYNC + the bus's TPDOs (0.46 ms) + drive_latency_s
+  drive_latency_s: 0.0002      # a drive's SYNC → first TPDO reaction, for the derived budget and the latency chain
   boot_timeout_s: 2.0          # for the boot-up after NMT reset communication (then once more after reset node)
   sdo_timeout_s: 0.2
   sdo_retries: 2               # an SDO without an answer is sent again this often
   state_timeout_s: 0.5
   mode_switch_timeout_s: 5.0   # 0x6061 polled until it shows CST (10)
   heartbeat_producer_ms: 100   # each drive's 0x1017 (default 0: not written)
-  master_node_id: 127          # jointd's own heartbeat on 0x77F; no drive may use this node-ID
+  master_node_id: 127          # jointd's own heartbeat on 0x77F on every bus; no drive may use this node-ID
   master_heartbeat_ms: 100     # jointd's heartbeat period (0: none)
   drive_consumer_time_ms: 300  # each drive's 0x1016:01: stop (abort_connection_option) 300 ms after jointd's last heartbeat
-  # sync_counter_overflow: 0   # 0x1019, written only when given (2..240: SYNC carries a counter)
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
@@ -57,12 +70,13 @@ faults:                        # docs/faults.md: every fault, its detection boun
     following_error: controlled_stop
 
 joints:
-  - name: shoulder
+  - name: shoulder_pan
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
     trajectory:
       moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 1.0}]
     drive:
+      bus: can0
       node_id: 1
       increments_per_revolution: 1048576  # per motor revolution
       gear_ratio: 1.0              # motor revolutions per joint revolution
@@ -77,12 +91,8 @@ joints:
       # quick_stop_option_code: 2  # 0x605A, written only when given
       abort_connection_option: quick_stop  # 0x6007: none | fault | disable_voltage | quick_stop
       write_max_torque: true       # 0x6072 from limits.max_torque_nm
-      mapping:                     # docs/design.md's mapping, the default; entries index<<16 | sub<<8 | bits
-        rpdos:
-          - {cob_id: 0x201, transmission_type: 1, objects: [0x60400010, 0x60710010]}
-        tpdos:
-          - {cob_id: 0x181, transmission_type: 1, objects: [0x60410010, 0x60640020, 0x60770010]}
-          - {cob_id: 0x281, transmission_type: 1, objects: [0x606C0020, {index: 0x6061, sub_index: 0, bits: 8}]}
+      mapping: compact             # docs/drives.md: target torque every SYNC, controlword on change;
+                                   # position and velocity every SYNC, statusword on change
     limits:                    # every key optional but max_torque_nm (docs/config.md, docs/faults.md)
       max_torque_nm: 10.0      # saturation: every command, and the drive's RPDO
       max_torque_rate_nm_s: 10000.0
@@ -90,3 +100,43 @@ joints:
       max_position_rad: 1.5
       max_velocity_rad_s: 4.0
       max_following_error_rad: 0.2
+  - name: shoulder_lift
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 0.5, duration_s: 1.0, dwell_s: 1.0}]
+    drive: {bus: can0, node_id: 2, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
+    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+  - name: elbow
+    model: {inertia_kgm2: 0.5, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 0.5, duration_s: 1.0, dwell_s: 1.0}]
+    drive: {bus: can0, node_id: 3, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
+    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+  - name: wrist_1
+    model: {inertia_kgm2: 0.1, damping_nms: 0.5, gravity_torque_nm: 0.2}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
+    drive: {bus: can1, node_id: 1, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
+    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+  - name: wrist_2
+    model: {inertia_kgm2: 0.1, damping_nms: 0.5, gravity_torque_nm: 0.2}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
+    drive: {bus: can1, node_id: 2, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
+    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+  - name: wrist_3
+    model: {inertia_kgm2: 0.05, damping_nms: 0.5, gravity_torque_nm: 0.2}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    trajectory:
+      moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
+    drive: {bus: can1, node_id: 3, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
+    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}

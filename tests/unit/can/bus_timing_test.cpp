@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 namespace jointd::can {
@@ -161,6 +162,41 @@ TEST(CheckBusTiming, ALongerPeriodMakesThreeDefaultDrivesFitAndASlowerBusMakesOn
   EXPECT_EQ(low_rate.timing.verdict, BusTimingVerdict::refused);
   EXPECT_THAT(low_rate.summary, HasSubstr("1 drive at 1000 Hz, 500 kbit/s: cycle 390 bits = 78 % of the period"));
   EXPECT_THAT(low_rate.summary, HasSubstr("latency chain 1.03 ms > the 1 ms period"));
+}
+
+// docs/drives.md's table of both mappings at 1 kHz on 1 Mbit/s (drive latency 200 µs), printed
+// here so that the docs' figures are the code's: `can_tests --gtest_filter=BusTimingTable.*`.
+TEST(BusTimingTable, IsDocsDrivesTable) {
+  struct Row {
+    const char* mapping;
+    PdoMapping (*make)(NodeId);
+    std::size_t joints;
+    unsigned bits;
+    std::chrono::microseconds chain;
+    BusTimingVerdict verdict;
+  };
+  const Row rows[] = {
+      {"default", default_mapping, 1, 390, 640us, BusTimingVerdict::ok},
+      {"default", default_mapping, 2, 725, 975us, BusTimingVerdict::warning},
+      {"default", default_mapping, 3, 1060, 1310us, BusTimingVerdict::refused},
+      {"default", default_mapping, 6, 2065, 2315us, BusTimingVerdict::refused},
+      {"compact", compact_mapping, 1, 265, 515us, BusTimingVerdict::ok},
+      {"compact", compact_mapping, 2, 475, 725us, BusTimingVerdict::ok},
+      {"compact", compact_mapping, 3, 685, 935us, BusTimingVerdict::ok},
+      {"compact", compact_mapping, 6, 1315, 1565us, BusTimingVerdict::refused},
+  };
+  constexpr const char* kVerdict[] = {"ok", "warning", "refused"};
+  std::printf("| mapping | joints | bits per cycle | bus time | latency chain | verdict |\n|---|---|---|---|---|---|\n");
+  for (const Row& row : rows) {
+    const auto drives = drives_with(row.joints, row.make);
+    const BusTiming t = check(drives).timing;
+    std::printf("| %s | %zu | %u | %.1f %% | %.3f ms | %s |\n", row.mapping, row.joints, t.bits.total(),
+                100.0 * t.cycle_fraction, 1e-6 * static_cast<double>(t.latency_chain.count()),
+                kVerdict[static_cast<int>(t.verdict)]);
+    EXPECT_EQ(t.bits.total(), row.bits) << row.mapping << " " << row.joints;
+    EXPECT_EQ(t.latency_chain, row.chain) << row.mapping << " " << row.joints;
+    EXPECT_EQ(t.verdict, row.verdict) << row.mapping << " " << row.joints;
+  }
 }
 
 }  // namespace

@@ -108,6 +108,44 @@ TEST(PdoMap, DefaultMappingIsValidAndCarriesEverything) {
   EXPECT_FALSE(m.tpdos[0].maps(0x606C));
 }
 
+// The compact mapping (docs/drives.md): its four frames, byte for byte, on node 5's COB-IDs.
+TEST(PdoMap, CompactRpdo1IsTargetTorqueAloneEverySync) {
+  const PdoMapping m = compact_mapping(kNode5);
+  EXPECT_EQ(m.rpdos[0].transmission_type, kTransmissionEverySync);
+  EXPECT_EQ(pack_pdo(m.rpdos[0], {.controlword = 0x000F, .target_torque_permille = -100}),
+            frame(0x205, {0x9C, 0xFF}));
+}
+
+TEST(PdoMap, CompactRpdo2IsTheControlwordOnChange) {
+  const PdoMapping m = compact_mapping(kNode5);
+  EXPECT_EQ(m.rpdos[1].transmission_type, kTransmissionEventProfile);
+  EXPECT_EQ(pack_pdo(m.rpdos[1], {.controlword = 0x000F, .target_torque_permille = -100}),
+            frame(0x305, {0x0F, 0x00}));
+}
+
+TEST(PdoMap, CompactTpdo1IsPositionThenVelocityEverySync) {
+  const PdoMapping m = compact_mapping(kNode5);
+  EXPECT_EQ(m.tpdos[0].transmission_type, kTransmissionEverySync);
+  EXPECT_EQ(pack_pdo(m.tpdos[0], {.statusword = 0x0637, .position_actual_inc = -2, .velocity_actual = 0x01020304}),
+            frame(0x185, {0xFE, 0xFF, 0xFF, 0xFF, 0x04, 0x03, 0x02, 0x01}));
+}
+
+TEST(PdoMap, CompactTpdo2IsTheStatuswordOnChange) {
+  const PdoMapping m = compact_mapping(kNode5);
+  EXPECT_EQ(m.tpdos[1].transmission_type, kTransmissionEventProfile);
+  EXPECT_EQ(pack_pdo(m.tpdos[1], {.statusword = 0x1637, .position_actual_inc = -2}), frame(0x285, {0x37, 0x16}));
+}
+
+TEST(PdoMap, CompactMappingIsValidAndLeavesOutTorqueActualAndTheModeDisplay) {
+  const PdoMapping m = compact_mapping(kNode1);
+  EXPECT_EQ(check_mapping(m), std::nullopt);
+  EXPECT_EQ(m.rx().size(), 2u);
+  EXPECT_EQ(m.tx().size(), 2u);
+  EXPECT_EQ(m.tx_fields(), ProcessField::statusword | ProcessField::position_actual | ProcessField::velocity_actual);
+  EXPECT_TRUE(is_synchronous(m.tpdos[0]));
+  EXPECT_FALSE(is_synchronous(m.tpdos[1]));
+}
+
 TEST(PdoMapChecks, RefuseWhatADriveCannotCarry) {
   EXPECT_NE(check_layout(layout_of(0x181, {{0x6041, 0, 24}})), std::nullopt);         // not whole bytes
   EXPECT_NE(check_layout(layout_of(0x181, {{0x6064, 0, 16}})), std::nullopt);         // wrong width
