@@ -21,5 +21,5 @@ target_include_directories(jointd_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jointd_can PUBLIC jointd_core PRIVATE jointd_warnings)
 
 # The CiA 402 master: jointd's JointBus on SocketCAN.
-add_library(jointd_cia402_master cia402_master.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp)
+add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp)
 target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE jointd_warnings)

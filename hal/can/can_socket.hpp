@@ -96,6 +96,8 @@ class CanSocket {
   /// errno of the most recent queue_full or failed status.
   int last_errno() const noexcept { return last_errno_; }
   const std::string& name() const noexcept { return name_; }
+  /// The file descriptor, for a caller that waits on several sockets in one poll (then receive()s).
+  int fd() const noexcept { return fd_; }
 
  private:
   CanSocket(int fd, std::string name) noexcept;

@@ -1,7 +1,11 @@
 #include "hal/can/cia402_master.hpp"
 
+#include <poll.h>
+
 #include <algorithm>
 #include <array>
+#include <cassert>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -305,27 +309,48 @@ void Cia402Bus::send_sync() noexcept {
   cycle_bus_error_.reset();
 }
 
-bool Cia402Bus::all_answered() const noexcept {
+bool Cia402Bus::complete() const noexcept {
   return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.fresh(); });
 }
 
-bool Cia402Bus::collect(hal::Clock::time_point deadline) noexcept {
-  while (true) {
-    if (all_answered()) return true;
-    const Received rx = socket_->receive(deadline);
+bool Cia402Bus::take_pending(hal::Clock::time_point deadline) noexcept {
+  // A time point in the past: receive() hands out what is queued and never waits.
+  constexpr hal::Clock::time_point kNoWait{};
+  while (!complete()) {
+    const Received rx = socket_->receive(kNoWait);
     switch (rx.status) {
-      case RxStatus::frame:
-        dispatch(rx.frame);
-        // receive() hands out what is queued whatever the time: a flood would keep it going.
-        if (hal::Clock::now() >= deadline) return all_answered();
-        break;
+      case RxStatus::frame: dispatch(rx.frame); break;
       case RxStatus::error_frame:
         bus_errors_ = merge(bus_errors_, rx.error);
         cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
         break;
-      case RxStatus::timeout: return false;
+      case RxStatus::timeout: return true;
       case RxStatus::failed: cycle_bus_error_ = worse(cycle_bus_error_, FaultKind::controller_overflow); return false;
     }
+    // What is queued comes whatever the time: a flood would keep it going.
+    if (hal::Clock::now() >= deadline) return true;
+  }
+  return true;
+}
+
+bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point deadline) noexcept {
+  assert(buses.size() <= kMaxJoints);
+  std::array<bool, kMaxJoints> usable{};
+  for (std::size_t b = 0; b < buses.size(); ++b) usable[b] = true;
+  std::array<pollfd, kMaxJoints> wait_for{};
+  while (true) {
+    nfds_t waiting = 0;
+    for (std::size_t b = 0; b < buses.size(); ++b) {
+      Cia402Bus& bus = *buses[b];
+      if (usable[b] && !bus.complete()) usable[b] = bus.take_pending(deadline);
+      if (usable[b] && !bus.complete()) wait_for[waiting++] = pollfd{.fd = bus.fd(), .events = POLLIN, .revents = 0};
+    }
+    if (waiting == 0) return std::all_of(buses.begin(), buses.end(), [](const Cia402Bus* b) { return b->complete(); });
+    // ppoll takes a relative timeout: recomputed from the monotonic clock on every pass.
+    const hal::Clock::time_point now = hal::Clock::now();
+    if (now >= deadline) return false;
+    const timespec budget = hal::Clock::to_timespec(hal::Clock::time_point{deadline - now});
+    if (::ppoll(wait_for.data(), waiting, &budget, nullptr) < 0 && errno != EINTR) return false;
   }
 }
 
@@ -342,11 +367,20 @@ hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlword
   return worst;
 }
 
-hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
-  // SYNC first, whatever the last one is still owed: its period on the bus is the loop's.
+void Cia402Bus::begin_cycle() noexcept {
   realigning_ = false;
   send_sync();
-  collect(deadline);
+}
+
+hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
+  // SYNC first, whatever the last one is still owed: its period on the bus is the loop's.
+  begin_cycle();
+  Cia402Bus* const self = this;
+  await_feedback({&self, 1}, deadline);
+  return finish_cycle(feedback);
+}
+
+hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) noexcept {
   const hal::Clock::time_point now = hal::Clock::now();
   const auto heartbeat_timeout = 2 * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
   hal::IoStatus worst = hal::IoStatus::ok;
@@ -487,7 +521,8 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       for (TpdoTrack& t : d.tpdos) t.owed = 0;
     realigning_ = true;
     send_sync();
-    collect(std::max(next + setup_.period, hal::Clock::now() + feedback_budget()));
+    Cia402Bus* const self = this;
+    await_feedback({&self, 1}, std::max(next + setup_.period, hal::Clock::now() + feedback_budget()));
     const auto now = hal::Clock::now();
     bool all_done = true;
     for (std::size_t j = 0; j < drives_.size(); ++j) {

@@ -18,7 +18,10 @@
 //   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
 //   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
 //   heartbeats that are not "operational" or stop coming, and bus errors come back as IoStatus, in
-//   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
+//   detail as io_fault(), and in status(). read() is the composition of three public pieces,
+//   begin_cycle() (SYNC), await_feedback() (the wait, here over this bus alone) and
+//   finish_cycle() (conversion and faults): Cia402Arm (hal/can/cia402_arm.hpp) runs the same
+//   pieces over several buses, SYNC on all of them first, then one wait for all. EMCYs and warnings are counted, never a fault by
 //   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
 //   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
 //   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
@@ -84,6 +87,8 @@ enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
 
 struct Cia402BusSetup {
   std::string interface = "can0";
+  /// The bus's name in messages (the config's can.buses[].name); empty: the interface's.
+  std::string name;
   std::vector<DriveSetup> drives;
   std::chrono::nanoseconds period{1'000'000};  ///< the SYNC period (the loop's); also while enabling and stopping
   /// How long a drive may take to answer a SYNC while enabling and stopping (the loop's own wait is
@@ -156,6 +161,14 @@ struct DriveStatus {
   std::uint64_t extra_tpdos = 0;
 };
 
+class Cia402Bus;
+
+/// Waits for the feedback of the cycle that begin_cycle() started on each of `buses`: one ppoll
+/// over all their sockets with one deadline, taking in every bus's frames as they come, until
+/// every bus is complete() or the deadline passes (a flood of frames cannot hold it longer).
+/// true when all are complete. Real-time: noexcept, allocation-free; at most kMaxJoints buses.
+bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point deadline) noexcept;
+
 class Cia402Bus final : public hal::JointBus {
  public:
   /// Opens the interface in configure().
@@ -173,6 +186,26 @@ class Cia402Bus final : public hal::JointBus {
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
+
+  // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
+  // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()
+  // is readable, until complete() or the deadline), finish_cycle().
+  /// Sends SYNC (with the counter when configured), whatever the last one is still owed, and
+  /// counts what each synchronous TPDO is owed (see "Matching answers to SYNCs").
+  void begin_cycle() noexcept;
+  /// The socket's file descriptor, to wait on for take_pending(); valid from configure() on
+  /// (or from construction, on an adopted socket).
+  int fd() const noexcept { return socket_->fd(); }
+  /// Takes in what is queued on the socket without waiting, until complete(), the queue is empty,
+  /// or `deadline` has passed (checked after each record: a flood cannot hold the tick). false
+  /// when the socket failed (a bus error this cycle): nothing more will come on it.
+  bool take_pending(hal::Clock::time_point deadline) noexcept;
+  /// Every synchronous TPDO of every drive has answered the last SYNC: the cycle's feedback is in.
+  bool complete() const noexcept;
+  /// The cycle's feedback of this bus's drives (feedback[i] is drive i, in the order of
+  /// Cia402BusSetup::drives), converted to SI units, and its worst fault (in io_fault()).
+  hal::IoStatus finish_cycle(JointArray<hal::JointFeedback>& feedback) noexcept;
+  const Cia402BusSetup& setup() const noexcept { return setup_; }
 
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
@@ -233,11 +266,7 @@ class Cia402Bus final : public hal::JointBus {
   void open_socket();
   void dispatch(const Frame& frame) noexcept;
   void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
-  /// Sends SYNC (with the counter when configured) and counts what each synchronous TPDO is owed.
   void send_sync() noexcept;
-  /// true when every drive answered. Returns at the deadline even while frames keep coming.
-  bool collect(hal::Clock::time_point deadline) noexcept;
-  bool all_answered() const noexcept;
   /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null).
   hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
   void send_nmt(NmtCommand command);
