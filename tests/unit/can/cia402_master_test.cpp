@@ -22,6 +22,7 @@
 #include "hal/simdrive/drive_bus.hpp"
 #include "scripted_dictionary.hpp"
 #include "scripted_drive.hpp"
+#include "simulated_bus.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/wait.hpp"
 
@@ -34,44 +35,11 @@ using namespace std::chrono_literals;
 
 class MasterAgainstSimDrive : public ::testing::Test {
  protected:
-  // Drives with node-IDs 1..count in lock-step at 1 ms, no heartbeat, the given faults.
+  // Drives with node-IDs 1..count (test::SimulatedBus), the given faults.
   void start(int count, simdrive::FaultPlan faults = {}) {
-    simdrive::DriveTiming timing;
-    timing.heartbeat_ms = 0;
-    for (int id = 1; id <= count; ++id) {
-      drives_.emplace_back(simdrive::DriveSettings{.node_id = *NodeId::from(id)}, timing, faults);
-      DriveSetup d;
-      d.node = *NodeId::from(id);
-      d.mapping = default_mapping(d.node);
-      d.torque_limit_nm = 10.0;
-      setup_.drives.push_back(d);
-      commissioning_objects.push_back(objects_the_simulated_drive_lacks(d.node));
-    }
-    int fds[2];
-    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
-    injector_fd_ = ::dup(fds[0]);  // frames sent here reach the master as if from the bus
-    drive_socket_.emplace(CanSocket::adopt(fds[0], "drive-end"));
-    // Between master and simulated drives, the commissioning objects the simulated drive does
-    // not have (PDO parameters, 0x1006, 0x60C2, 0x6072, 0x1016, 0x6007) are answered by a
-    // scripted dictionary; everything else passes through both ways.
-    sim_side_.emplace(CanSocket::adopt(fds[1], "sim-side"));
-    sim_side_tx_.emplace(sim_side_->duplicate("sim-side tx"));
-    proxy_.emplace(commissioning_objects, [this](const Frame& f) { sim_side_tx_->send(f); });
-    master_socket_fd_ = proxy_->master_fd();
-    relay_ = std::jthread([this](std::stop_token stop) {
-      while (!stop.stop_requested()) {
-        const Received rx = sim_side_->receive(CanSocket::Clock::now() + 5ms);
-        if (rx.status == RxStatus::failed) return;
-        if (rx.status == RxStatus::frame) proxy_->to_master(rx.frame);
-      }
-    });
-    loop_ = std::jthread([this] {
-      try {
-        simdrive::run_drives(*drive_socket_, drives_, stop_);
-      } catch (const CanError&) {
-        // The master's end closed when its bus was destroyed: the drives' bus is gone.
-      }
-    });
+    sim_.emplace(count, faults);
+    setup_ = sim_->setup;
+    injector_fd_ = sim_->injector_fd;
     // The whole test's bound: a master that waits for ever (for a state it never recognises, say)
     // meets silent drives after jointd::test::kWaitLimit and ends in its own timeout error.
     guard_ = std::jthread([this](std::stop_token done) {
@@ -80,42 +48,15 @@ class MasterAgainstSimDrive : public ::testing::Test {
       std::condition_variable_any().wait_for(lock, done, jointd::test::kWaitLimit, [] { return false; });
       if (done.stop_requested()) return;
       ADD_FAILURE() << "the test ran longer than " << jointd::test::kWaitLimit.count() << " s: the drives were silenced";
-      stop_ = true;
+      sim_->stop = true;
     });
-    setup_.interface = "pair";
-    setup_.boot_timeout = 500ms;
-    setup_.state_timeout = 300ms;
   }
-  Cia402Bus make_bus() { return Cia402Bus(setup_, CanSocket::adopt(master_socket_fd_, "master-end")); }
+  Cia402Bus make_bus() { return Cia402Bus(setup_, sim_->master_socket("master-end")); }
   // A drive, once the drives' thread has ended: its state is read without a race (ThreadSanitizer).
-  const simdrive::SimDrive& stopped_drive(std::size_t i) {
-    stop_ = true;
-    if (loop_.joinable()) loop_.join();
-    return drives_[i];
-  }
-  void TearDown() override {
-    stop_ = true;
-    if (injector_fd_ >= 0) ::close(injector_fd_);
-  }
-  static test::ScriptedDictionary objects_the_simulated_drive_lacks(NodeId n) {
-    test::ScriptedDictionary all = test::ScriptedDictionary::as_shipped(n), some;
-    some.node = n;
-    for (const auto& [key, object] : all.objects) {
-      const auto index = static_cast<std::uint16_t>(key >> 8);
-      if (index == 0x1006 || index == 0x1016 || (index >= 0x1400 && index < 0x1C00) || index == 0x6007 ||
-          index == 0x6072 || index == 0x60C2)
-        some.objects[key] = object;
-    }
-    return some;
-  }
-  // A frame from "another device on the bus", queued for the master before what the drives send
-  // next. Unlike a Frame from the codec it may have any DLC and any bytes.
+  const simdrive::SimDrive& stopped_drive(std::size_t i) { return sim_->stopped_drive(i); }
   void inject(std::uint16_t cob_id, std::initializer_list<std::uint8_t> data) {
-    // Straight into the master's queue, past the relay from the simulated drives.
     ASSERT_LE(data.size(), kMaxDataBytes);
-    Frame f{.cob_id = cob_id, .dlc = static_cast<std::uint8_t>(data.size())};
-    std::copy(data.begin(), data.end(), f.data.begin());
-    proxy_->to_master(f);
+    sim_->inject(cob_id, data);
   }
   // One enabled drive (node 1) holding 1.0 N·m, the command seen in its torque actual.
   void enable_holding_one_nm(Cia402Bus& bus, JointArray<hal::JointFeedback>& fb) {
@@ -134,16 +75,8 @@ class MasterAgainstSimDrive : public ::testing::Test {
   }
 
   Cia402BusSetup setup_;
-  std::vector<simdrive::SimDrive> drives_;
-  std::optional<CanSocket> drive_socket_;
-  int master_socket_fd_ = -1;
   int injector_fd_ = -1;
-  std::atomic<bool> stop_{false};
-  std::vector<test::ScriptedDictionary> commissioning_objects;
-  std::optional<CanSocket> sim_side_, sim_side_tx_;
-  std::optional<test::DictionaryBus> proxy_;
-  std::jthread relay_;
-  std::jthread loop_;
+  std::optional<test::SimulatedBus> sim_;
   std::jthread guard_;  // last: stopped first
 };
 
@@ -432,9 +365,8 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   EXPECT_GT(bus.status(0).malformed_frames, 0u);
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
-  stop_ = true;
-  loop_.join();  // the drive's counters are its thread's
-  if (drive_socket_->stats().tx_queue_full == 0) {
+  sim_->stopped_drive(0);  // the drive's counters are its thread's
+  if (sim_->drive_socket().stats().tx_queue_full == 0) {
     EXPECT_EQ(s, hal::IoStatus::ok);
   } else {
     EXPECT_EQ(s, hal::IoStatus::feedback_late);
