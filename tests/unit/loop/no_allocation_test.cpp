@@ -1,12 +1,16 @@
 // The real-time paths of the loop's building blocks, measured with the allocation counter: after
-// construction, they neither allocate nor free.
+// construction, they neither allocate nor free. The CAN backend's tick too, over several buses.
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <vector>
 
+#include "can/simulated_bus.hpp"
+#include "hal/can/cia402_arm.hpp"
 #include "loop/latency_stats.hpp"
 #include "loop/overrun_policy.hpp"
 #include "loop/spsc_ring.hpp"
@@ -59,6 +63,36 @@ TEST(NoAllocation, OverrunPolicyRecord) {
   const AllocationCounts counts = stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(counts.deallocations, 0u);
+}
+
+// Issue 13: nothing allocated per tick whatever the number of buses. Two buses of three
+// simulated drives each (in their own threads, which the counter does not see), joints
+// interleaved across them.
+TEST(NoAllocation, ArmOfTwoBusesReadWriteAndHalt) {
+  using namespace std::chrono_literals;
+  can::test::SimulatedBus left(3), right(3);
+  std::vector<std::unique_ptr<can::Cia402Bus>> buses;
+  buses.push_back(std::make_unique<can::Cia402Bus>(left.setup, left.master_socket("left")));
+  buses.push_back(std::make_unique<can::Cia402Bus>(right.setup, right.master_socket("right")));
+  can::Cia402Arm arm(std::move(buses), {0, 1, 0, 1, 0, 1});
+  arm.configure();
+  arm.activate();
+  JointArray<hal::JointFeedback> feedback(6);
+  JointArray<double> torque_nm(6);
+  for (double& t : torque_nm) t = 0.5;
+  int ok = 0;
+  start_counting_allocations();
+  for (int k = 0; k < 200; ++k) {
+    ok += arm.read(hal::Clock::now() + 20ms, feedback) == hal::IoStatus::ok ? 1 : 0;
+    arm.write(torque_nm);
+  }
+  arm.halt(hal::DriveStop::quick_stop);
+  (void)arm.io_fault();
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  EXPECT_GE(ok, 150);  // the ticks ran against answering drives (a shared machine may make a few late)
+  EXPECT_EQ(arm.sync_skew().samples(), 200u);
 }
 
 }  // namespace
