@@ -16,8 +16,7 @@
 #include <semaphore>
 
 #include "daemon/flight_recording.hpp"
-#include "hal/can/cia402_master.hpp"
-#include "hal/sim/sim_bus.hpp"
+#include "daemon/joint_backend.hpp"
 #include "daemon/loop_config.hpp"
 #include "daemon/service_handler.hpp"
 #include "service/control_server.hpp"
@@ -36,67 +35,12 @@ constexpr std::size_t kEventRingCapacity = 1024;
 constexpr auto kSupervisePeriod = std::chrono::milliseconds(100);
 constexpr auto kStatusPeriod = std::chrono::seconds(1);
 
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
-
-can::Cia402BusSetup cia402_setup(const DaemonConfig& c) {
-  can::Cia402BusSetup s;
-  const CanBusSettings& bus = c.can.buses.front();  // one bus until the master runs several (issue 13)
-  s.interface = bus.interface;
-  s.period = seconds_to_ns(c.control_period_s);
-  if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
-  s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
-  s.bitrate_bit_s = bus.bitrate_bit_s;
-  s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
-  s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);
-  s.sdo_retries = static_cast<unsigned>(c.can.sdo_retries);
-  s.state_timeout = seconds_to_ns(c.can.state_timeout_s);
-  s.heartbeat_producer_ms = static_cast<std::uint16_t>(c.can.heartbeat_producer_ms);
-  s.nmt_on_stop = c.can.nmt_on_stop == "stop"  ? can::NmtOnStop::stop
-                  : c.can.nmt_on_stop == "none" ? can::NmtOnStop::none
-                                                : can::NmtOnStop::pre_operational;
-  s.master_node = *can::NodeId::from(c.can.master_node_id);
-  s.master_heartbeat = std::chrono::milliseconds(c.can.master_heartbeat_ms);
-  s.drive_consumer_time_ms = static_cast<std::uint16_t>(c.can.drive_consumer_time_ms);
-  s.mode_switch_timeout = seconds_to_ns(c.can.mode_switch_timeout_s);
-  if (bus.sync_counter_overflow) s.sync_counter_overflow = static_cast<std::uint8_t>(*bus.sync_counter_overflow);
-  for (const DaemonJoint& j : c.joints) s.drives.push_back(j.drive.setup);
-  return s;
-}
-
-// The configured backend; `can` points into `bus` when it is the CiA 402 master.
-struct JointBackend {
-  std::unique_ptr<hal::JointBus> bus;
-  can::Cia402Bus* can = nullptr;
-};
-
-JointBackend make_backend(const DaemonConfig& c) {
-  if (c.backend == Backend::can) {
-    const can::Cia402BusSetup bus_setup = cia402_setup(c);
-    const double load = can::cyclic_bus_load(bus_setup.drives, 1.0 / c.control_period_s, bus_setup.bitrate_bit_s,
-                                             bus_setup.sync_counter_overflow.value_or(0));
-    if (load > 0.7)
-      spdlog::warn("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
-                   1.0 / c.control_period_s, bus_setup.bitrate_bit_s / 1e3, c.joints.size(),
-                   load > 1.0 ? "more than the bus can carry, feedback will be late on a real bus"
-                              : "above 70 %, frames may be late");
-    else
-      spdlog::info("CAN bus load {:.1f} % at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, configured mapping)",
-                   100 * load, 1.0 / c.control_period_s, bus_setup.bitrate_bit_s / 1e3, c.joints.size());
-    auto bus = std::make_unique<can::Cia402Bus>(cia402_setup(c));
-    can::Cia402Bus* raw = bus.get();
-    return {std::move(bus), raw};
-  }
-  std::vector<hal::SimJointSetup> joints;
-  for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad});
-  return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps)};
-}
-
 // Logs the loop's events. Overruns can come every tick (a loaded machine, a slow bus): the first
 // is logged at once, the rest as one line a second with their count. Runs on the writer thread.
 class EventLogger {
  public:
-  EventLogger(const FaultSettings& faults, std::vector<std::string> joint_names)
-      : faults_(faults), names_(std::move(joint_names)) {}
+  EventLogger(const FaultSettings& faults, std::vector<std::string> joint_names, std::vector<std::string> locations)
+      : faults_(faults), names_(std::move(joint_names)), locations_(std::move(locations)) {}
 
   void operator()(const LoopEvent& e) {
     switch (e.kind) {
@@ -110,7 +54,8 @@ class EventLogger {
         break;
       case LoopEventKind::fault: {
         const auto kind = static_cast<FaultKind>(e.value);
-        const std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
+        std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
+        if (e.joint < locations_.size() && !locations_[e.joint].empty()) joint += " (" + locations_[e.joint] + ")";
         if (exit_code(kind) == kExitOk)
           spdlog::info("tick {}: {}: {}", e.tick, to_string(kind), to_string(faults_.reaction(kind)));
         else
@@ -142,6 +87,7 @@ class EventLogger {
 
   const FaultSettings& faults_;
   std::vector<std::string> names_;
+  std::vector<std::string> locations_;  // "bus can1, node 2" per joint; empty: the sim backend
   std::chrono::steady_clock::time_point last_{};
   std::uint64_t pending_ = 0;
   std::int64_t missed_ = 0;
@@ -243,7 +189,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   std::optional<FlightRecorder> recorder = make_flight_recorder(config, names);
   // The telemetry file is opened below, once the drives are enabled: a start that fails leaves the
   // previous run's file as it was.
-  TelemetryWriter writer(telemetry, events, "", EventLogger{config.faults, names}, recorder ? &*recorder : nullptr,
+  TelemetryWriter writer(telemetry, events, "", EventLogger{config.faults, names, drive_locations(backend)}, recorder ? &*recorder : nullptr,
                          log_flight_record);
   Heartbeat heartbeat;
   ControlLoop loop(*bus, std::move(joints), setup, telemetry, events, heartbeat);
@@ -402,6 +348,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   watchdog.reset();
   bus->deactivate();  // at once; the guard above covers the paths that throw
   if (backend.can) spdlog::info("drives stopped: {}", backend.can->stop_report());
+  log_sync_skew(backend);
   notifier.stopping();
   writer.finish();
   spdlog::info("control loop ended: {}; {} telemetry samples written", describe(outcome, names),
