@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <thread>
+#include <utility>
 
 #include "hal/can/bus_load.hpp"
 #include "hal/can/can_error.hpp"
@@ -355,14 +356,20 @@ bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point de
 }
 
 hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlwords,
-                                    const JointArray<double>* torque_nm) noexcept {
+                                    const JointArray<double>* torque_nm, bool all) noexcept {
   hal::IoStatus worst = hal::IoStatus::ok;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.command.controlword = controlwords[j];
     d.command.target_torque_permille = torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
-    for (const PdoLayout& r : d.setup.mapping.rx())
-      if (socket_->send(pack_pdo(r, d.command)) != TxStatus::sent) worst = hal::IoStatus::send_failed;
+    const std::span<const PdoLayout> rx = d.setup.mapping.rx();
+    for (std::size_t k = 0; k < rx.size(); ++k) {
+      const Frame f = pack_pdo(rx[k], d.command);
+      const bool event_driven = rx[k].transmission_type >= kTransmissionEventManufacturer;
+      if (event_driven && !all && d.event_rpdo_sent[k] == f) continue;
+      if (socket_->send(f) != TxStatus::sent) worst = hal::IoStatus::send_failed;
+      else if (event_driven) d.event_rpdo_sent[k] = f;  // one that did not go out is sent again
+    }
   }
   return worst;
 }
@@ -420,13 +427,14 @@ hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
                              : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
                                                                     : cw::kDisableVoltage;
   for (std::uint16_t& c : controlwords) c = word;
-  const hal::IoStatus s = send_rpdos(controlwords, halt_ ? nullptr : &torque_nm);
+  const hal::IoStatus s = send_rpdos(controlwords, halt_ ? nullptr : &torque_nm, std::exchange(events_owed_, false));
   if (s != hal::IoStatus::ok) io_fault_ = {FaultKind::tx_queue_full, 0};
   return s;
 }
 
 void Cia402Bus::halt(hal::DriveStop stop) noexcept {
   halt_ = stop;
+  events_owed_ = true;  // the stop goes out on every RPDO, changed or not
   write(JointArray<double>(drives_.size()));
 }
 
@@ -564,7 +572,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       realigning_ = false;
       return;
     }
-    send_rpdos(controlwords, nullptr);
+    send_rpdos(controlwords, nullptr, /*all=*/true);  // not real-time: a lost frame is sent again
     next += setup_.period;
     std::this_thread::sleep_until(std::chrono::steady_clock::now() + (next - hal::Clock::now()));
   }
@@ -621,6 +629,7 @@ void Cia402Bus::activate() {
   settling_ = false;
   // The fault history starts now: a fault the enable sequence reset is not this run's.
   for (Drive& d : drives_) d.fault_seen = false;
+  events_owed_ = true;
 }
 
 std::string Cia402Bus::error_report(const Drive& d) {

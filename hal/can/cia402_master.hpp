@@ -26,8 +26,12 @@
 //   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
 //   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
 //   drive's COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
+//   An RPDO with an event-driven transmission type (254/255, e.g. the controlword alone in a
+//   compact mapping) is sent only when its data changed since it was last sent, and always by the
+//   first write() after activate() and by halt(); the drive applies it at once. Synchronous
+//   RPDOs go out with every write(). The enabling and stopping cycles send every RPDO each cycle.
 // halt() (real-time): the RPDOs with quick stop (0x02) or disable voltage (0x00) and zero torque to
-//   every drive at once; every later write() repeats it.
+//   every drive at once; every later write() repeats it (its event-driven RPDOs only if unsent).
 // deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
 //   SYNC running until the statusword confirms (bounded); for a drive that was in fault, reads its
 //   error register (0x1001) and error history (0x1003) by SDO into stop_report(); then the
@@ -259,6 +263,8 @@ class Cia402Bus final : public hal::JointBus {
     bool following_confirmed = false;  ///< bit 12 was seen set in operation enabled since activate()
     bool fault_seen = false;  ///< in fault or fault reaction active since activate()
     bool booted = false;
+    /// What each event-driven RPDO (indexed like setup.mapping.rpdos) carried when last sent.
+    std::array<std::optional<Frame>, kMaxPdos> event_rpdo_sent{};
 
     bool fresh() const noexcept;
   };
@@ -267,8 +273,10 @@ class Cia402Bus final : public hal::JointBus {
   void dispatch(const Frame& frame) noexcept;
   void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
   void send_sync() noexcept;
-  /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null).
-  hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
+  /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null); an
+  /// event-driven RPDO only when its data changed since it was last sent, or when `all`.
+  hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm,
+                           bool all) noexcept;
   void send_nmt(NmtCommand command);
   void send_nmt(NmtCommand command, NodeId node);
   /// Waits up to boot_timeout for the boot-up of every drive not booted; false when one is missing.
@@ -295,6 +303,7 @@ class Cia402Bus final : public hal::JointBus {
   bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
   bool settling_ = false;    ///< after the enabling cycles: answers owed nothing are stragglers
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  bool events_owed_ = false;  ///< the first write() after activate() sends every event-driven RPDO
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;
   std::string stop_report_;

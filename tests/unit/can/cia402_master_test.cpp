@@ -707,6 +707,57 @@ TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
   EXPECT_EQ(bus.status(0).feedback_late, 0u);
 }
 
+// Issue 13's compact mapping: target torque alone in the synchronous RPDO1, the controlword in
+// the event-driven RPDO2; position and velocity in the synchronous TPDO1, the statusword in the
+// event-driven TPDO2 (the drive sends it when it changes: a state change is seen at once).
+PdoMapping compact_test_mapping(NodeId n) {
+  using namespace pdo_object;
+  PdoMapping m;
+  const auto id = static_cast<std::uint16_t>(n.value());
+  m.rpdos[0] = layout(static_cast<std::uint16_t>(0x200 + id), 1, {kTargetTorque});
+  m.rpdos[1] = layout(static_cast<std::uint16_t>(0x300 + id), kTransmissionEventProfile, {kControlword});
+  m.rpdo_count = 2;
+  m.tpdos[0] = layout(static_cast<std::uint16_t>(0x180 + id), 1, {kPositionActual, kVelocityActual});
+  m.tpdos[1] = layout(static_cast<std::uint16_t>(0x280 + id), kTransmissionEventProfile, {kStatusword});
+  m.tpdo_count = 2;
+  return m;
+}
+
+TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSendingTheControlwordOnChange) {
+  start(compact_test_mapping(kNode));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  JointArray<hal::JointFeedback> fb(1);
+  const std::uint64_t controlwords_at_start = drive_->rpdos_received(1);
+  ASSERT_EQ(tick(bus, fb, 0.5), hal::IoStatus::ok);
+  ASSERT_EQ(bus.read(hal::Clock::now() + 200ms, fb), hal::IoStatus::ok);  // answered: the write was taken
+  EXPECT_EQ(drive_->rpdos_received(1), controlwords_at_start + 1);  // the first write after activate()
+  EXPECT_EQ(drive_->target_torque_permille(), 500);                  // 0.5 N·m of the rated 1 N·m
+  const std::uint64_t torques = drive_->rpdos_received(0);
+  JointArray<double> u(1);
+  u[0] = 0.25;
+  for (int k = 0; k < 100; ++k) {
+    bus.write(u);
+    EXPECT_EQ(bus.read(hal::Clock::now() + 200ms, fb), hal::IoStatus::ok) << k;  // and taken
+  }
+  EXPECT_EQ(drive_->rpdos_received(0), torques + 100);              // synchronous: every write
+  EXPECT_EQ(drive_->rpdos_received(1), controlwords_at_start + 1);  // unchanged: not sent again
+  EXPECT_EQ(drive_->target_torque_permille(), 250);
+  EXPECT_NEAR(fb[0].state.velocity_rad_s, 1000 * kRadPerIncrement, 1e-12);
+  EXPECT_TRUE(fb[0].fresh);
+
+  bus.halt(hal::DriveStop::quick_stop);  // a changed controlword: sent at once
+  tick(bus, fb, 1.0);                    // repeats the halt's torque, not its unchanged controlword
+  bus.read(hal::Clock::now() + 200ms, fb);
+  EXPECT_EQ(drive_->rpdos_received(1), controlwords_at_start + 2);
+  EXPECT_EQ(drive_->controlword(), cia402::controlword::kQuickStop);
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::quick_stop_active);  // TPDO2, on change
+  EXPECT_EQ(drive_->target_torque_permille(), 0);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
+}
+
 TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
   Cia402BusSetup setup;
   setup.drives.push_back({});  // node 1, the default mapping

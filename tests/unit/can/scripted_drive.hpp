@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -103,6 +104,8 @@ class ScriptedDrive {
   std::int16_t target_torque_permille() const { return torque_; }
   std::uint16_t controlword() const { return controlword_; }
   std::uint64_t rpdos_received() const { return rpdos_; }
+  /// Frames of RPDO k+1 (mapping.rpdos[k]) received.
+  std::uint64_t rpdos_received(std::size_t k) const { return rpdo_frames_[k]; }
 
  private:
   struct Scripted {
@@ -195,10 +198,11 @@ class ScriptedDrive {
       }
       return;
     }
-    for (const PdoLayout& r : mapping_.rx()) {
+    for (std::size_t k = 0; k < mapping_.rx().size(); ++k) {
       ProcessData cmd;
-      if (const auto got = unpack_pdo(r, f, cmd)) {
+      if (const auto got = unpack_pdo(mapping_.rpdos[k], f, cmd)) {
         ++rpdos_;
+        ++rpdo_frames_[k];
         if (has(*got, ProcessField::controlword)) on_controlword(cmd.controlword);
         if (has(*got, ProcessField::target_torque))
           torque_ = state_ == cia402::PowerState::operation_enabled ? cmd.target_torque_permille : std::int16_t{0};
@@ -264,6 +268,7 @@ class ScriptedDrive {
   std::atomic<std::int16_t> torque_{0};
   std::atomic<std::uint16_t> controlword_{0};
   std::atomic<std::uint64_t> rpdos_{0};
+  std::array<std::atomic<std::uint64_t>, kMaxPdos> rpdo_frames_{};
 };
 
 }  // namespace jointd::can::test
