@@ -13,6 +13,12 @@ add_executable(bench_can can_bench.cpp)
 target_link_libraries(bench_can PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark
                       benchmark::benchmark_main jointd_warnings)
 
+# A whole arm's tick over 1 and 2 socketpair buses of simulated drives (docs/performance.md).
+add_executable(bench_multi_bus_tick multi_bus_tick.cpp)
+target_include_directories(bench_multi_bus_tick PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/can)
+target_link_libraries(bench_multi_bus_tick PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark
+                      jointd_warnings)
+
 # Not Google Benchmark: the SYNC period the drive sees from the master's tick (docs/performance.md).
 add_executable(bench_sync_jitter sync_jitter.cpp)
 target_include_directories(bench_sync_jitter PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/can)

@@ -27,11 +27,14 @@ namespace jointd::can::test {
 
 class SimulatedBus {
  public:
-  /// `faults` for the drive with node-ID `faulty_node`, or for every drive when it is nullopt.
-  SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt) {
+  /// `faults` for the drive with node-ID `faulty_node`, or for every drive when it is nullopt;
+  /// `sync_timeout_s` the drives' SYNC watchdog (longer for benchmarks on a loaded machine).
+  SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt,
+               double sync_timeout_s = simdrive::DriveTiming{}.sync_timeout_s) {
     using namespace std::chrono_literals;
     simdrive::DriveTiming timing;
     timing.heartbeat_ms = 0;
+    timing.sync_timeout_s = sync_timeout_s;
     std::vector<ScriptedDictionary> commissioning_objects;
     for (int id = 1; id <= count; ++id) {
       const bool faulty = !faulty_node || *faulty_node == id;
