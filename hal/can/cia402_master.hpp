@@ -88,8 +88,6 @@
 
 namespace jointd::can {
 
-enum class NmtOnStop : std::uint8_t { none, pre_operational, stop };
-
 struct Cia402BusSetup {
   std::string interface = "can0";
   /// The bus's name in messages (the config's can.buses[].name); empty: the interface's.

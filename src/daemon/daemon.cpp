@@ -138,9 +138,7 @@ void block_stop_signals() {
 }
 
 int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
-  const RealtimePolicy policy = config.realtime.policy == "enforce" ? RealtimePolicy::enforce
-                                : config.realtime.policy == "ignore"  ? RealtimePolicy::ignore
-                                                                      : RealtimePolicy::none;
+  const RealtimePolicy policy = config.realtime.policy;
 
   // Everything that allocates or can fail happens here, before the loop starts.
   std::vector<std::string> names;
