@@ -758,6 +758,39 @@ TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSending
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
 }
 
+// The same against the simulated drive (hal/simdrive), which takes the mapping by SDO itself,
+// applies an event-driven RPDO at once and watches SYNC, not RPDOs, for a lost master.
+TEST(MasterAgainstSimDriveCompact, EnablesTracksAndHaltsWithTheCompactMapping) {
+  test::SimulatedBus sim(2, {}, std::nullopt, compact_test_mapping);
+  Cia402Bus bus(sim.setup, sim.master_socket("master-end"));
+  bus.configure();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(2);
+  JointArray<double> u(2);
+  u[0] = 1.0;
+  u[1] = -1.0;
+  hal::IoStatus worst = hal::IoStatus::ok;
+  double moved_rad = 0.0;
+  const double start_rad = [&] {
+    bus.read(hal::Clock::now() + 20ms, fb);
+    bus.write(u);
+    return fb[0].state.position_rad;
+  }();
+  for (int k = 0; k < 300; ++k) {  // 0.3 s of 1 N·m on the pendulum
+    worst = std::max(worst, bus.read(hal::Clock::now() + 20ms, fb));
+    bus.write(u);
+  }
+  moved_rad = fb[0].state.position_rad - start_rad;
+  EXPECT_EQ(worst, hal::IoStatus::ok);
+  EXPECT_GT(moved_rad, 0.01);            // the torque acts: RPDO1 alone carries it
+  EXPECT_GT(fb[0].state.velocity_rad_s, 0.0);
+  EXPECT_LT(fb[1].state.velocity_rad_s, 0.0);
+  bus.halt(hal::DriveStop::quick_stop);  // the event-driven controlword, sent at once
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
+  EXPECT_NE(sim.stopped_drive(0).power_state(), simdrive::PowerState::operation_enabled);
+}
+
 TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
   Cia402BusSetup setup;
   setup.drives.push_back({});  // node 1, the default mapping

@@ -28,7 +28,10 @@ namespace jointd::can::test {
 class SimulatedBus {
  public:
   /// `faults` for the drive with node-ID `faulty_node`, or for every drive when it is nullopt.
-  SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt) {
+  /// With `mapping`, the master's set-up maps each drive so, and the simulated drives take every
+  /// commissioning object themselves (nothing is answered in between).
+  SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt,
+               PdoMapping (*mapping)(NodeId) = nullptr) {
     using namespace std::chrono_literals;
     simdrive::DriveTiming timing;
     timing.heartbeat_ms = 0;
@@ -39,10 +42,12 @@ class SimulatedBus {
                            faulty ? faults : simdrive::FaultPlan{});
       DriveSetup d;
       d.node = *NodeId::from(id);
-      d.mapping = default_mapping(d.node);
+      d.mapping = mapping ? mapping(d.node) : default_mapping(d.node);
       d.torque_limit_nm = 10.0;
       setup.drives.push_back(d);
-      commissioning_objects.push_back(objects_the_simulated_drive_lacks(d.node));
+      ScriptedDictionary none;
+      none.node = d.node;
+      commissioning_objects.push_back(mapping ? none : objects_the_simulated_drive_lacks(d.node));
     }
     setup.interface = "pair";
     setup.boot_timeout = 500ms;
