@@ -1,7 +1,7 @@
 #pragma once
 // Several CAN buses, one loop: jointd's JointBus over one Cia402Bus per interface (an arm's
-// joints split over buses because one classic CAN bus at 1 kHz carries two or three joints,
-// docs/design.md, "Bus load").
+// joints split over buses because one classic CAN bus at 1 kHz carries two or three joints:
+// docs/design.md, the bus load under "CANopen CiA 402 on SocketCAN").
 //
 // Joints: joint j is on bus bus_of_joint[j]; the drives of bus b (Cia402BusSetup::drives) are its
 // joints in joint order, so joints of one bus need not be contiguous. Node-IDs are per bus.

@@ -2,7 +2,7 @@
 // jointd's joint backend, built from its config at start-up (not real-time; logs): the in-process
 // plant (backend sim), or the CiA 402 master over every configured CAN bus (backend can): one
 // can::Cia402Arm with a Cia402Bus per `can.buses` entry, whose drives are the joints that name
-// that bus, in joint order (docs/design.md, "Several buses, one loop").
+// that bus, in joint order (hal/can/cia402_arm.hpp).
 
 #include <cstddef>
 #include <memory>

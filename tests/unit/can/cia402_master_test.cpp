@@ -707,24 +707,10 @@ TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
   EXPECT_EQ(bus.status(0).feedback_late, 0u);
 }
 
-// Issue 13's compact mapping: target torque alone in the synchronous RPDO1, the controlword in
-// the event-driven RPDO2; position and velocity in the synchronous TPDO1, the statusword in the
-// event-driven TPDO2 (the drive sends it when it changes: a state change is seen at once).
-PdoMapping compact_test_mapping(NodeId n) {
-  using namespace pdo_object;
-  PdoMapping m;
-  const auto id = static_cast<std::uint16_t>(n.value());
-  m.rpdos[0] = layout(static_cast<std::uint16_t>(0x200 + id), 1, {kTargetTorque});
-  m.rpdos[1] = layout(static_cast<std::uint16_t>(0x300 + id), kTransmissionEventProfile, {kControlword});
-  m.rpdo_count = 2;
-  m.tpdos[0] = layout(static_cast<std::uint16_t>(0x180 + id), 1, {kPositionActual, kVelocityActual});
-  m.tpdos[1] = layout(static_cast<std::uint16_t>(0x280 + id), kTransmissionEventProfile, {kStatusword});
-  m.tpdo_count = 2;
-  return m;
-}
-
+// Issue 13's compact mapping (pdo_map.hpp): target torque alone in the synchronous RPDO1, the
+// controlword in the event-driven RPDO2 (sent on change); the statusword in the event-driven TPDO2.
 TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSendingTheControlwordOnChange) {
-  start(compact_test_mapping(kNode));
+  start(compact_mapping(kNode));
   Cia402Bus bus = make_bus();
   bus.activate();
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
@@ -761,7 +747,7 @@ TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSending
 // The same against the simulated drive (hal/simdrive), which takes the mapping by SDO itself,
 // applies an event-driven RPDO at once and watches SYNC, not RPDOs, for a lost master.
 TEST(MasterAgainstSimDriveCompact, EnablesTracksAndHaltsWithTheCompactMapping) {
-  test::SimulatedBus sim(2, {}, std::nullopt, compact_test_mapping);
+  test::SimulatedBus sim(2, {}, std::nullopt, compact_mapping);
   Cia402Bus bus(sim.setup, sim.master_socket("master-end"));
   bus.configure();
   bus.activate();
