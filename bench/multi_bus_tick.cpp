@@ -34,7 +34,7 @@ void BM_ArmTick(benchmark::State& state) {
     // A SYNC watchdog of 10 s: this shared VM stalls for up to 0.1 s, which would quick-stop the
     // drives (their default) and measure a stopped arm's ticks from then on.
     sims.push_back(std::make_unique<can::test::SimulatedBus>(static_cast<int>(on_bus), simdrive::FaultPlan{},
-                                                             std::nullopt, 10.0));
+                                                             std::nullopt, nullptr, 10.0));
     sims.back()->setup.name = "bus" + std::to_string(b);
     buses.push_back(std::make_unique<can::Cia402Bus>(sims.back()->setup, sims.back()->master_socket("master-end")));
     bus_of_joint.insert(bus_of_joint.end(), on_bus, b);

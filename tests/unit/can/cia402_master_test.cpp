@@ -707,24 +707,10 @@ TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
   EXPECT_EQ(bus.status(0).feedback_late, 0u);
 }
 
-// Issue 13's compact mapping: target torque alone in the synchronous RPDO1, the controlword in
-// the event-driven RPDO2; position and velocity in the synchronous TPDO1, the statusword in the
-// event-driven TPDO2 (the drive sends it when it changes: a state change is seen at once).
-PdoMapping compact_test_mapping(NodeId n) {
-  using namespace pdo_object;
-  PdoMapping m;
-  const auto id = static_cast<std::uint16_t>(n.value());
-  m.rpdos[0] = layout(static_cast<std::uint16_t>(0x200 + id), 1, {kTargetTorque});
-  m.rpdos[1] = layout(static_cast<std::uint16_t>(0x300 + id), kTransmissionEventProfile, {kControlword});
-  m.rpdo_count = 2;
-  m.tpdos[0] = layout(static_cast<std::uint16_t>(0x180 + id), 1, {kPositionActual, kVelocityActual});
-  m.tpdos[1] = layout(static_cast<std::uint16_t>(0x280 + id), kTransmissionEventProfile, {kStatusword});
-  m.tpdo_count = 2;
-  return m;
-}
-
+// Issue 13's compact mapping (pdo_map.hpp): target torque alone in the synchronous RPDO1, the
+// controlword in the event-driven RPDO2 (sent on change); the statusword in the event-driven TPDO2.
 TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSendingTheControlwordOnChange) {
-  start(compact_test_mapping(kNode));
+  start(compact_mapping(kNode));
   Cia402Bus bus = make_bus();
   bus.activate();
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
@@ -756,6 +742,39 @@ TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSending
   EXPECT_EQ(drive_->target_torque_permille(), 0);
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
+}
+
+// The same against the simulated drive (hal/simdrive), which takes the mapping by SDO itself,
+// applies an event-driven RPDO at once and watches SYNC, not RPDOs, for a lost master.
+TEST(MasterAgainstSimDriveCompact, EnablesTracksAndHaltsWithTheCompactMapping) {
+  test::SimulatedBus sim(2, {}, std::nullopt, compact_mapping);
+  Cia402Bus bus(sim.setup, sim.master_socket("master-end"));
+  bus.configure();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(2);
+  JointArray<double> u(2);
+  u[0] = 1.0;
+  u[1] = -1.0;
+  hal::IoStatus worst = hal::IoStatus::ok;
+  double moved_rad = 0.0;
+  const double start_rad = [&] {
+    bus.read(hal::Clock::now() + 20ms, fb);
+    bus.write(u);
+    return fb[0].state.position_rad;
+  }();
+  for (int k = 0; k < 300; ++k) {  // 0.3 s of 1 N·m on the pendulum
+    worst = std::max(worst, bus.read(hal::Clock::now() + 20ms, fb));
+    bus.write(u);
+  }
+  moved_rad = fb[0].state.position_rad - start_rad;
+  EXPECT_EQ(worst, hal::IoStatus::ok);
+  EXPECT_GT(moved_rad, 0.01);            // the torque acts: RPDO1 alone carries it
+  EXPECT_GT(fb[0].state.velocity_rad_s, 0.0);
+  EXPECT_LT(fb[1].state.velocity_rad_s, 0.0);
+  bus.halt(hal::DriveStop::quick_stop);  // the event-driven controlword, sent at once
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
+  EXPECT_NE(sim.stopped_drive(0).power_state(), simdrive::PowerState::operation_enabled);
 }
 
 TEST(MasterTiming, DerivesTheFeedbackBudgetFromTheBusAndWarnsAboutAShorterOne) {
