@@ -3,20 +3,15 @@
 # Runs the smoke program with vcan1 brought down and, beside it, candump -L vcan0, whose log
 # (kept as an artifact) must show the three frames the program sent, in order.
 set -euo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 smoke=$1
 log=$2
 
 ip link set down dev vcan1
 
-# candump stops by itself after the three frames; the timeout only bounds a failure.
-timeout 30 candump -L -n 3 vcan0 >"$log" &
-candump_pid=$!
-# Frames sent before candump has bound its socket would be missed: wait until the kernel lists
-# a receiver on vcan0 (no other program listens there).
-for _ in $(seq 500); do
-  grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-  sleep 0.01
-done
+# candump stops by itself after the three frames; -T (30 s without a frame) only bounds a failure.
+start_candump "$log" vcan0 -n 3 -T 30000
 
 status=0
 "$smoke" vcan0 vcan1 || status=$?

@@ -12,6 +12,8 @@
 #   sigkill_no_heartbeat the contrast: master_heartbeat_ms: 0 → the drive keeps its torque
 # The bus (candump -L) is judged by check_fault_run.py; every run's logs are kept as artifacts.
 set -uo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 build=$1 source=$2 results=$3
 mkdir -p "$results"
 config=$source/config/hil-paper.yaml
@@ -33,28 +35,16 @@ mid_motion() {
 start_bus() {
   local dir=$1; shift
   mkdir -p "$dir"
-  candump -L -r 8388608 vcan0 >"$dir/candump.log" &  # a large buffer: the guest's candump lags
-  candump_pid=$!
-  for _ in $(seq 500); do
-    grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-    sleep 0.01
-  done
+  # A large receive buffer: the guest's candump lags the bus.
+  start_candump "$dir/candump.log" vcan0 -r 8388608 || fail "$dir: no bus log"
   "$build/hal/simdrive/jointd-simdrive" --config "$drive_config" --interface vcan0 "$@" 2>"$dir/simdrive.log" &
   drive_pid=$!
   sleep 0.2
 }
 
-# The guest's candump lags the bus: stop it only once its log has stopped growing.
 stop_bus() {
   kill -TERM "$drive_pid" 2>/dev/null; wait "$drive_pid" 2>/dev/null
-  local before=-1 now
-  for _ in $(seq 50); do
-    now=$(stat -c %s "$dir/candump.log")
-    [ "$now" -eq "$before" ] && break
-    before=$now
-    sleep 0.2
-  done
-  kill -TERM "$candump_pid" 2>/dev/null; wait "$candump_pid" 2>/dev/null
+  stop_candump
 }
 
 # expect_exit NAME STATUS EXPECTED LOG_FRAGMENT

@@ -7,16 +7,13 @@
 # With a drive as shipped (SIMDRIVE_CONFIG has `profile: as_shipped`) the bus must also show its
 # as-shipped behaviours, so that the run is known to have met them.
 set -uo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
 mkdir -p "$results"
 bus_log=$results/candump.log
 
-candump -L vcan0 >"$bus_log" &
-candump_pid=$!
-for _ in $(seq 500); do  # candump must be listening before the first frame
-  grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-  sleep 0.01
-done
+start_candump "$bus_log" vcan0 || exit 1
 "$build/hal/simdrive/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
 drive_pid=$!
 trap 'kill -TERM $drive_pid $candump_pid 2>/dev/null' EXIT
@@ -30,8 +27,9 @@ if [ "$status" -ne 0 ]; then
   echo "FAILED jointd exited $status:"; cat "$results/jointd.log"; exit 1
 fi
 "$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
-kill -TERM "$drive_pid" "$candump_pid" 2>/dev/null
-wait "$drive_pid" "$candump_pid" 2>/dev/null
+kill -TERM "$drive_pid" 2>/dev/null
+wait "$drive_pid" 2>/dev/null
+stop_candump
 
 /usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
   "$bus_log" "$bound" || exit 1

@@ -6,6 +6,8 @@
 # the drive with exit status 0. The whole bus (candump -L) and the drive's log are kept in
 # RESULT_DIR as artifacts.
 set -uo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 simdrive=$1
 config=$2
 results=$3
@@ -14,14 +16,7 @@ bus_log=$results/candump.log
 drive_log=$results/simdrive.log
 failures=0
 
-candump -L vcan0 >"$bus_log" &
-candump_pid=$!
-# Frames sent before candump has bound its socket would be missed: wait until the kernel lists
-# a receiver on vcan0 (nothing else listens there yet).
-for _ in $(seq 500); do
-  grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-  sleep 0.01
-done
+start_candump "$bus_log" vcan0 || exit 1
 
 "$simdrive" --config "$config" --interface vcan0 2>"$drive_log" &
 drive_pid=$!
@@ -83,8 +78,7 @@ else
   echo "FAILED SIGTERM: exit status $status"
   failures=$((failures + 1))
 fi
-kill -TERM "$candump_pid"
-wait "$candump_pid" 2>/dev/null
+stop_candump
 
 echo "--- $drive_log"
 cat "$drive_log"

@@ -9,6 +9,8 @@
 # Each must end with exit code 1 (start-up failure; the unknown unit: 2, a config error) and a message that says so, and no RPDO1
 # with a non-zero torque may ever appear on the bus (candump -L logs kept as artifacts).
 set -uo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 build=$1 source=$2 results=$3
 mkdir -p "$results"
 config=$source/config/hil-paper.yaml
@@ -21,12 +23,8 @@ scenario() {
   local name=$1 expected=$2; shift 2
   local dir=$results/$name
   mkdir -p "$dir"
-  candump -L vcan0 >"$dir/candump.log" &
-  local candump_pid=$! drive_pid=
-  for _ in $(seq 500); do
-    grep -qE '^ +vcan0 ' /proc/net/can/rcvlist_all && break
-    sleep 0.01
-  done
+  local drive_pid=
+  start_candump "$dir/candump.log" vcan0 || { failures=$((failures + 1)); return; }
   if [ "${1:-}" != none ]; then
     local injections=()
     for i in "$@"; do injections+=(--inject "$i"); done
@@ -38,8 +36,7 @@ scenario() {
   "$build/src/jointd" --config "${jointd_config:-$config}" >"$dir/jointd.out" 2>"$dir/jointd.log"
   local status=$? want=${expect_status:-1}
   [ -n "$drive_pid" ] && kill -TERM "$drive_pid" && wait "$drive_pid" 2>/dev/null
-  sleep 0.1
-  kill -TERM "$candump_pid"; wait "$candump_pid" 2>/dev/null
+  stop_candump
   if [ "$status" -eq "$want" ] && grep -qF -- "$expected" "$dir/jointd.log"; then
     echo "ok     $name: exit $want, '$expected'"
   else

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # with_vcan_test.sh WITH_VCAN RESULT_DIR: the runner's own contract. COMMAND's exit code,
 # environment and working directory come through; a nested run uses the interfaces directly
-# (the guest's kernel has vcan) and deletes the ones it made; a hung COMMAND ends in 124 at the
-# timeout; usage errors are 2.
+# (the guest's kernel has vcan) and deletes the ones it made; --ifaces brings up every interface
+# it lists, in the guest and directly; a hung COMMAND ends in 124 at the timeout; usage errors
+# are 2.
 set -uo pipefail
 with_vcan=$1
 results=$2
@@ -42,11 +43,25 @@ expect 0 "a nested run makes vcan5 directly and deletes it afterwards" \
    grep -q "^mode direct" "$2/timing" && ! ip link show dev vcan5 2>/dev/null' \
   sh "$with_vcan" "$results/nested/inner"
 
+# Every listed interface is a vcan interface and up, in the guest (or here, where the kernel has
+# vcan) and in a nested run, which makes them directly and deletes them all afterwards.
+# shellcheck disable=SC2016
+vcan_up='for i in "$@"; do ip -details link show dev "$i" | grep -qw vcan &&
+  ip link show dev "$i" | grep -qE "<([A-Z_]+,)*UP[,>]" || exit 1; done'
+expect 0 "--ifaces vcan0,vcan1: both up" \
+  "$with_vcan" --ifaces vcan0,vcan1 "$results/two" -- sh -c "$vcan_up" sh vcan0 vcan1
+# shellcheck disable=SC2016
+expect 0 "a nested run with --ifaces vcan6,vcan7 makes both directly and deletes them afterwards" \
+  "$with_vcan" "$results/nested-two" -- sh -c \
+  '"$1" --ifaces vcan6,vcan7 "$2" -- sh -c "$3" sh vcan6 vcan7 && grep -q "^mode direct" "$2/timing" &&
+   ! ip link show dev vcan6 2>/dev/null && ! ip link show dev vcan7 2>/dev/null' \
+  sh "$with_vcan" "$results/nested-two/inner" "$vcan_up"
+
 expect 124 "a command that hangs is stopped at the timeout" \
   "$with_vcan" --timeout 8 "$results/hang" -- sleep 600
 
 expect 2 "usage error: no command" "$with_vcan" "$results/usage"
 expect 2 "usage error: bad interface name" "$with_vcan" --ifaces 'vcan 0' "$results/usage" -- true
 
-echo "$((5 - failures)) passed, $failures failed"
+echo "$((7 - failures)) passed, $failures failed"
 ((failures == 0))

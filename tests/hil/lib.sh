@@ -1,0 +1,51 @@
+# lib.sh: sourced by the HIL scripts (tests/hil/*.sh), which run through with-vcan. The bus log's
+# start and stop, in one place.
+# shellcheck shell=bash
+
+# start_candump LOG "IFACE..." [CANDUMP_OPTION...]: candump -L of the listed interfaces (one log,
+# each line names its interface) in the background, its pid in $candump_pid, LOG in $candump_log.
+# Returns once the kernel lists candump's receiver on every interface: a frame sent before would
+# be missed. A
+# receiver is counted as a new line for the interface in /proc/net/can/rcvlist_all (candump
+# without filters listens to all; drives and masters filter, so they are not listed there), so
+# other listeners already present do not fool the wait. Gives up after 5 s with status 1.
+start_candump() {
+  local log=$1 iface
+  local -a ifaces
+  read -ra ifaces <<<"$2"
+  shift 2
+  local -A receivers_before
+  for iface in "${ifaces[@]}"; do receivers_before[$iface]=$(rx_all_receivers "$iface"); done
+  candump -L "$@" "${ifaces[@]}" >"$log" &
+  candump_pid=$! candump_log=$log
+  for _ in $(seq 500); do
+    local waiting=0
+    for iface in "${ifaces[@]}"; do
+      (($(rx_all_receivers "$iface") > ${receivers_before[$iface]})) || waiting=1
+    done
+    ((waiting)) || return 0
+    sleep 0.01
+  done
+  echo "FAILED candump did not start listening on ${ifaces[*]} within 5 s" >&2
+  return 1
+}
+
+# rx_all_receivers IFACE: how many unfiltered CAN receivers the kernel lists on IFACE.
+rx_all_receivers() {
+  grep -cE "^ +$1 " /proc/net/can/rcvlist_all || true
+}
+
+# stop_candump: ends the candump of start_candump once its log has stopped growing (up to 10 s):
+# the guest's candump lags the bus, and the frames of the run's last moments are often the ones
+# a test judges.
+stop_candump() {
+  local before=-1 now
+  for _ in $(seq 50); do
+    now=$(stat -c %s "$candump_log")
+    [ "$now" -eq "$before" ] && break
+    before=$now
+    sleep 0.2
+  done
+  kill -TERM "$candump_pid" 2>/dev/null
+  wait "$candump_pid" 2>/dev/null
+}
