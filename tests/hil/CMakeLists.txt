@@ -50,6 +50,23 @@ foreach(run IN ITEMS paper as-shipped 3-joints)
   set_tests_properties(hil.${run}_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
 endforeach()
 
+# Six joints on two buses (config/hil-two-buses.yaml: nodes 1-3 on vcan0 and on vcan1), one
+# jointd-simdrive process per interface: every joint within the paper run's bound of jointsim.
+add_test(NAME hil.two_buses_over_vcan
+  COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 360 ${hil_results}/two_buses_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/two_buses_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-two-buses.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-two-buses.yaml 2.6e-4 vcan0 vcan1)
+set_tests_properties(hil.two_buses_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
+
+# One of two buses loses its drive mid-move (a node falls silent; the bus's drive process is
+# killed): all six joints stop on both buses, and jointd's message names the bus and the node.
+add_test(NAME hil.bus_lost_over_vcan
+  COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 420 ${hil_results}/bus_lost_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/bus_lost_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/bus_lost_over_vcan/out)
+set_tests_properties(hil.bus_lost_over_vcan PROPERTIES LABELS hil TIMEOUT 480 RESOURCE_LOCK vcan)
+
 # Start-up that cannot succeed (no drive, an SDO abort, a drive stuck in fault, and each refusal of
 # the drive's configuration: not CiA 402, a mapping entry aborted, 0x6076 = 0, the mode never
 # reached; an unknown velocity unit as a config error): exit code 1 (2), a message naming the

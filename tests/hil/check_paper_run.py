@@ -1,4 +1,5 @@
-"""Checks a jointd run over vcan against the offline simulator and its bus log's sequence.
+"""Checks a jointd run over vcan against the offline simulator (every joint) and the sequence of
+each bus in its bus log.
 
 check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD
 """
@@ -21,25 +22,31 @@ def check(ok, what):
 check(summary["end"] == "completed", f"jointd completed the trajectory (end: {summary['end']})")
 check(summary["cycles"] == offline["samples"], f"{summary['cycles']} ticks, as offline ({offline['samples']})")
 check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
+check(len(summary["joints"]) == len(offline["joints"]),
+      f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):
     for key in ("e_max_rad", "rmse_rad"):
         diff = abs(joint_hil[key] - joint_off[key])
         check(diff <= bound, f"{joint_hil['name']} {key}: vcan {joint_hil[key]:.6e}, offline {joint_off[key]:.6e}, "
                              f"|difference| {diff:.2e} <= {bound:.1e} rad")
 
-# The first appearance of each kind of frame, in bus order.
+# The first appearance of each kind of frame, in bus order, on each bus of the log (candump -L
+# names each frame's interface).
 first = {}
 kinds = {0x000: "NMT", 0x080: "SYNC"}
 for index, line in enumerate(open(bus_log)):
-    cob = int(line.split()[2].split("#")[0], 16)
+    _, iface, frame = line.split()
+    cob = int(frame.split("#")[0], 16)
     kind = kinds.get(cob) or {0x180: "TPDO1", 0x200: "RPDO1", 0x280: "TPDO2", 0x600: "SDO", 0x580: "SDO"}.get(cob & 0x780)
-    if kind and kind not in first:
-        first[kind] = index
-order = sorted(first, key=first.get)
-# The master's safe start (controlword and target torque 0 by SDO) may come before its NMT reset;
-# the cyclic frames only after NMT and the SDO set-up.
-cyclic = [k for k in order if k not in ("NMT", "SDO")]
-check(order[:2] in (["NMT", "SDO"], ["SDO", "NMT"])
-      and cyclic in (["SYNC", "TPDO1", "TPDO2", "RPDO1"], ["SYNC", "RPDO1", "TPDO1", "TPDO2"]),
-      "bus log order of first frames: " + ", ".join(order))
+    if kind and kind not in first.setdefault(iface, {}):
+        first[iface][kind] = index
+check(len(first) > 0, f"the bus log has frames ({', '.join(sorted(first)) or 'none'})")
+for iface, on_bus in sorted(first.items()):
+    order = sorted(on_bus, key=on_bus.get)
+    # The master's safe start (controlword and target torque 0 by SDO) may come before its NMT reset;
+    # the cyclic frames only after NMT and the SDO set-up.
+    cyclic = [k for k in order if k not in ("NMT", "SDO")]
+    check(order[:2] in (["NMT", "SDO"], ["SDO", "NMT"])
+          and cyclic in (["SYNC", "TPDO1", "TPDO2", "RPDO1"], ["SYNC", "RPDO1", "TPDO1", "TPDO2"]),
+          f"{iface}: bus log order of first frames: " + ", ".join(order))
 sys.exit(1 if failures else 0)

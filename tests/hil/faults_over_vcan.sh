@@ -22,15 +22,6 @@ failures=0
 
 fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
-# mid_motion CANDUMP_LOG: returns once 300 commands with torque have been sent (the move is under
-# way; it lasts 1000 ticks). Counted on the bus, not timed: a loaded guest runs slowly.
-mid_motion() {
-  for _ in $(seq 6000); do
-    [ "$(awk '$3 ~ /^201#0F00/ && $3 != "201#0F000000"' "$1" | wc -l)" -ge 300 ] && return
-    sleep 0.01
-  done
-}
-
 # start_bus DIR [--inject ARG ...]: candump and the drive, ready for jointd.
 start_bus() {
   local dir=$1; shift

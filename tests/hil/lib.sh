@@ -49,3 +49,15 @@ stop_candump() {
   kill -TERM "$candump_pid" 2>/dev/null
   wait "$candump_pid" 2>/dev/null
 }
+
+# mid_motion CANDUMP_LOG [IFACE]: returns once 300 RPDO1 of node 1 (the default mapping's
+# 201#0F00TTTT) with torque have gone out on IFACE (default vcan0): the paper's move, 1000 ticks
+# long, is under way. Counted on the bus, not timed: a loaded guest runs slowly. Gives up after
+# 60 s or more.
+mid_motion() {
+  for _ in $(seq 6000); do
+    [ "$(awk -v iface="${2:-vcan0}" '$2 == iface && $3 ~ /^201#0F00/ && $3 != "201#0F000000"' "$1" |
+      wc -l)" -ge 300 ] && return
+    sleep 0.01
+  done
+}

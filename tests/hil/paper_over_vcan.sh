@@ -1,23 +1,40 @@
 #!/usr/bin/env bash
-# paper_over_vcan.sh BUILD_DIR SOURCE_DIR RESULT_DIR JOINTD_CONFIG SIMDRIVE_CONFIG BOUND_RAD
-# Run through with-vcan with vcan0 up: jointd-simdrive in lock-step on vcan0, then jointd with
-# JOINTD_CONFIG against it. Passes when jointd completes, its tracking metrics equal the offline
-# simulator's (jointsim on the same config: delay 1, plant = model) to within BOUND_RAD, and the
-# bus log (candump -L, kept as an artifact) shows NMT, SDO, SYNC, RPDO1, TPDO1, TPDO2 in order.
-# With a drive as shipped (SIMDRIVE_CONFIG has `profile: as_shipped`) the bus must also show its
-# as-shipped behaviours, so that the run is known to have met them.
+# paper_over_vcan.sh BUILD_DIR SOURCE_DIR RESULT_DIR JOINTD_CONFIG SIMDRIVE_CONFIG BOUND_RAD [IFACE[=SIMDRIVE_CONFIG]...]
+# Run through with-vcan with the interfaces up (default: vcan0 alone): one jointd-simdrive process
+# in lock-step on each IFACE (with SIMDRIVE_CONFIG, or the one given after its `=`), then jointd
+# with JOINTD_CONFIG against them. Passes when jointd completes, its tracking metrics equal the
+# offline simulator's (jointsim on the same config: delay 1, plant = model) for every joint to
+# within BOUND_RAD, and each bus's log (candump -L of all of them, kept as an artifact) shows NMT,
+# SDO, SYNC, RPDO1, TPDO1, TPDO2 in order. With a drive as shipped (its config has
+# `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
+# to have met them.
 set -uo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
 build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
+shift 6
+(($#)) || set -- vcan0
 mkdir -p "$results"
 bus_log=$results/candump.log
 
-start_candump "$bus_log" vcan0 || exit 1
-"$build/hal/simdrive/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
-drive_pid=$!
-trap 'kill -TERM $drive_pid $candump_pid 2>/dev/null' EXIT
-sleep 0.2  # the drive's socket is bound before the master resets it
+declare -A drive_config_of
+ifaces=()
+for spec in "$@"; do
+  iface=${spec%%=*}
+  ifaces+=("$iface")
+  drive_config_of[$iface]=$simdrive_config
+  [[ $spec == *=* ]] && drive_config_of[$iface]=${spec#*=}
+done
+
+start_candump "$bus_log" "${ifaces[*]}" || exit 1
+drive_pids=()
+trap 'kill -TERM "${drive_pids[@]}" $candump_pid 2>/dev/null' EXIT
+for iface in "${ifaces[@]}"; do
+  "$build/hal/simdrive/jointd-simdrive" --config "${drive_config_of[$iface]}" --interface "$iface" \
+    2>"$results/simdrive-$iface.log" &
+  drive_pids+=($!)
+done
+sleep 0.2  # the drives' sockets are bound before the master resets them
 
 "$build/src/jointd" --config "$jointd_config" --summary-json "$results/summary.json" \
   >"$results/jointd.out" 2>"$results/jointd.log"
@@ -27,27 +44,28 @@ if [ "$status" -ne 0 ]; then
   echo "FAILED jointd exited $status:"; cat "$results/jointd.log"; exit 1
 fi
 "$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
-kill -TERM "$drive_pid" 2>/dev/null
-wait "$drive_pid" 2>/dev/null
+kill -TERM "${drive_pids[@]}" 2>/dev/null
+wait "${drive_pids[@]}" 2>/dev/null
 stop_candump
 
 /usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
   "$bus_log" "$bound" || exit 1
 
-# A drive as shipped must have shown its ways on the bus, else this run proves nothing about them:
+# A drive as shipped must have shown its ways on its bus, else this run proves nothing about them:
 # expedited answers 0x42, a segmented upload (0x1008), its boot warning EMCY 0x8110, 0x6061 read
-# as -1 while the mode switches, and jointd's heartbeat that its consumer watches.
-if grep -qE '^profile: *as_shipped' "$simdrive_config"; then
-  failures=0
-  expect_frames() {
-    local n; n=$(grep -ciE " $1" "$bus_log")
-    if [ "$n" -ge "$2" ]; then echo "ok     as shipped: $3 ($n frames)"; else
-      echo "FAILED as shipped: $3: $n frames of ' $1', expected >= $2"; failures=$((failures + 1)); fi
-  }
-  expect_frames '581#42' 1 "expedited SDO answers without size (0x42)"
-  expect_frames '581#41' 1 "a segmented upload started (0x1008)"
-  expect_frames '081#1081' 1 "the boot warning EMCY 0x8110"
-  expect_frames '581#4.616000FF' 1 "0x6061 read as -1 while the mode switches"
-  expect_frames '77F#05' 10 "jointd's heartbeat (node 127, operational)"
-  exit $((failures > 0))
-fi
+# as -1 while the mode switches, and jointd's heartbeat that its consumer watches (node 1's frames).
+failures=0
+expect_frames() {  # expect_frames IFACE FRAME_REGEX COUNT WHAT
+  local n; n=$(grep -ciE " $1 $2" "$bus_log")
+  if [ "$n" -ge "$3" ]; then echo "ok     as shipped on $1: $4 ($n frames)"; else
+    echo "FAILED as shipped on $1: $4: $n frames of '$1 $2', expected >= $3"; failures=$((failures + 1)); fi
+}
+for iface in "${ifaces[@]}"; do
+  grep -qE '^profile: *as_shipped' "${drive_config_of[$iface]}" || continue
+  expect_frames "$iface" '581#42' 1 "expedited SDO answers without size (0x42)"
+  expect_frames "$iface" '581#41' 1 "a segmented upload started (0x1008)"
+  expect_frames "$iface" '081#1081' 1 "the boot warning EMCY 0x8110"
+  expect_frames "$iface" '581#4.616000FF' 1 "0x6061 read as -1 while the mode switches"
+  expect_frames "$iface" '77F#05' 10 "jointd's heartbeat (node 127, operational)"
+done
+exit $((failures > 0))

@@ -1,0 +1,22 @@
+# The simulated drives of config/hil-two-buses.yaml: one jointd-simdrive process per interface
+# (vcan0 and vcan1) runs this file, three nodes each (node-IDs 1, 2, 3), lock-step, every node the
+# nominal pendulum of the paper's move. Units as tests/hil/data/simdrive-paper.yaml: 2^20
+# increments per revolution, 10 N·m rated torque; the friendly drive with statusword bit 12.
+mode: lockstep
+period_s: 0.001
+sync_timeout_s: 0.5
+heartbeat_ms: 0
+plant_substeps: 10
+nodes:
+  - node_id: 1
+    rated_torque_mnm: 10000
+    increments_per_revolution: 1048576
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+  - node_id: 2
+    rated_torque_mnm: 10000
+    increments_per_revolution: 1048576
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+  - node_id: 3
+    rated_torque_mnm: 10000
+    increments_per_revolution: 1048576
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
