@@ -1,5 +1,5 @@
-# lib.sh: sourced by the HIL scripts (tests/hil/*.sh), which run through with-vcan. The bus log's
-# start and stop, in one place.
+# lib.sh: sourced by the HIL scripts (tests/hil/*.sh), which run through with-vcan: the bus log
+# (start, stop) and the wait for the move to be under way, in one place.
 # shellcheck shell=bash
 
 # start_candump LOG "IFACE..." [CANDUMP_OPTION...]: candump -L of the listed interfaces (one log,
