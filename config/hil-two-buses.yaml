@@ -33,7 +33,9 @@ can:
   buses:
     - {name: vcan0, interface: vcan0, bitrate_bit_s: 1000000, virtual: true}
     - {name: vcan1, interface: vcan1, bitrate_bit_s: 1000000, virtual: true}
-  feedback_budget_s: 0.2       # the guest's SYNC → TPDO round trip: 0.5 ms median, a few ms at worst
+  feedback_budget_s: 1.0       # the guest's SYNC → TPDO round trip is 0.5 ms median, a few ms at worst, but
+                               #   a loaded host stalls the whole guest: at load average 10-17 on 2 cores
+                               #   a 0.5 s gap was seen (docs/hil.md); the lock-step run does not mind waiting
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0

@@ -35,7 +35,7 @@ start_buses() {
 }
 
 stop_buses() {
-  sleep 1.5  # > the drives' sync_timeout_s (0.5 s): a silent drive's own SYNC watchdog has acted
+  sleep 3  # > the drives' sync_timeout_s (2 s): a silent drive's own SYNC watchdog has acted
   kill -TERM "$vcan0_drive_pid" "$vcan1_drive_pid" 2>/dev/null
   wait "$vcan0_drive_pid" "$vcan1_drive_pid" 2>/dev/null
   stop_candump

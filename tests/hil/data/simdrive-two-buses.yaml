@@ -4,7 +4,8 @@
 # increments per revolution, 10 N·m rated torque; the friendly drive with statusword bit 12.
 mode: lockstep
 period_s: 0.001
-sync_timeout_s: 0.5
+sync_timeout_s: 2.0   # above config/hil-two-buses.yaml's 1 s feedback budget: a stalled guest (loaded
+                      # host) must not trip the drive's own watchdog before jointd notices anything
 heartbeat_ms: 0
 plant_substeps: 10
 nodes:
