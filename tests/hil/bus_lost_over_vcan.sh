@@ -80,7 +80,7 @@ fi
 start_buses "$results/drive_killed"
 "$build/src/jointd" --config "$config" --summary-json "$dir/summary.json" >"$dir/jointd.out" 2>"$dir/jointd.log" &
 jointd_pid=$!
-mid_motion "$dir/candump.log" vcan1
+mid_motion "$dir/candump.log" vcan1 || fail "drive_killed: the move on vcan1 never got under way"
 kill -KILL "$vcan1_drive_pid"
 wait "$jointd_pid"
 status=$?

@@ -52,12 +52,14 @@ stop_candump() {
 
 # mid_motion CANDUMP_LOG [IFACE]: returns once 300 RPDO1 of node 1 (the default mapping's
 # 201#0F00TTTT) with torque have gone out on IFACE (default vcan0): the paper's move, 1000 ticks
-# long, is under way. Counted on the bus, not timed: a loaded guest runs slowly. Gives up after
-# 60 s or more.
+# long, is under way. Counted on the bus, not timed: a loaded guest runs slowly. Gives up with
+# status 1 after 60 s (the run ended before, or never started).
 mid_motion() {
-  for _ in $(seq 6000); do
+  local deadline=$((SECONDS + 60))
+  while ((SECONDS < deadline)); do
     [ "$(awk -v iface="${2:-vcan0}" '$2 == iface && $3 ~ /^201#0F00/ && $3 != "201#0F000000"' "$1" |
-      wc -l)" -ge 300 ] && return
+      wc -l)" -ge 300 ] && return 0
     sleep 0.01
   done
+  return 1
 }
