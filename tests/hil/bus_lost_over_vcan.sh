@@ -8,8 +8,10 @@
 # Either way all six joints must stop: every drive on both buses is sent the reaction (quick stop
 # or disable) within max_bad_io_ticks (3) ticks of the first unanswered SYNC, and zero torque from
 # then on (check_bus_lost.py, from candump -L of both buses); jointd exits 5 (feedback_lost) with
-# a message that names the bus and the node; the drives on vcan0 end torque-free. Every run's logs
-# are kept as artifacts.
+# a message that names the bus and the node; the drives that still listen end torque-free. (The
+# silent or killed drive hears nothing more: stopping it is its own SYNC watchdog's job, tested
+# by hil.faults_over_vcan.)
+# Every run's logs are kept as artifacts.
 set -uo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -35,16 +37,17 @@ start_buses() {
 }
 
 stop_buses() {
-  sleep 3  # > the drives' sync_timeout_s (2 s): a silent drive's own SYNC watchdog has acted
+  sleep 1  # the drives that still listen finish their stop (quick stop active → switch on disabled)
   kill -TERM "$vcan0_drive_pid" "$vcan1_drive_pid" 2>/dev/null
   wait "$vcan0_drive_pid" "$vcan1_drive_pid" 2>/dev/null
   stop_candump
 }
 
-# judge NAME STATUS BUS NODE_REGEX: exit 5 and jointd's fault message names BUS and the node; the
-# bus shows every drive stopped; the drives of vcan0 (which kept answering) ended torque-free.
+# judge NAME STATUS BUS NODE_REGEX "IFACE:NODE...": exit 5 and jointd's fault message names BUS
+# and the node; the bus shows every drive stopped; the listed drives (those still listening) ended
+# torque-free.
 judge() {
-  local name=$1 status=$2 bus=$3 node=$4
+  local name=$1 status=$2 bus=$3 node=$4 listening=$5
   local fault_line
   fault_line=$(grep -m1 -F 'feedback_lost' "$dir/jointd.log")
   if [ "$status" -eq 5 ] && [[ $fault_line == *"$bus"* && $fault_line =~ node\ $node ]]; then
@@ -54,13 +57,13 @@ judge() {
     cat "$dir/jointd.log"
   fi
   /usr/bin/python3 "$source/tests/hil/check_bus_lost.py" "$dir/candump.log" vcan1 3 || fail "$name: bus check"
-  local n last
-  for n in 1 2 3; do
-    last=$(grep -E "node $n: [a-z ]+ -> [a-z ]+ \(statusword" "$dir/simdrive-vcan0.log" | tail -1)
+  local drive last
+  for drive in $listening; do
+    last=$(grep -E "node ${drive#*:}: [a-z ]+ -> [a-z ]+ \(statusword" "$dir/simdrive-${drive%:*}.log" | tail -1)
     if echo "$last" | grep -qE -- '-> (switch on disabled|quick stop active|fault) '; then
-      echo "ok     $name: vcan0 node $n ended torque-free ($last)"
+      echo "ok     $name: ${drive%:*} node ${drive#*:} ended torque-free ($last)"
     else
-      fail "$name: vcan0 node $n's last state is not torque-free: '$last'"
+      fail "$name: ${drive%:*} node ${drive#*:}'s last state is not torque-free: '$last'"
     fi
   done
 }
@@ -69,13 +72,7 @@ start_buses "$results/node_silent" --inject '{kind: go_silent, at_s: 1.0, node_i
 "$build/src/jointd" --config "$config" --summary-json "$dir/summary.json" >"$dir/jointd.out" 2>"$dir/jointd.log"
 status=$?
 stop_buses
-judge node_silent "$status" vcan1 2
-last=$(grep -E 'node 2: [a-z ]+ -> [a-z ]+ \(statusword' "$dir/simdrive-vcan1.log" | tail -1)
-if echo "$last" | grep -qE -- '-> (switch on disabled|quick stop active|fault) '; then
-  echo "ok     node_silent: the silent vcan1 node 2 ended torque-free by its own SYNC watchdog ($last)"
-else
-  fail "node_silent: the silent vcan1 node 2's last state is not torque-free: '$last'"
-fi
+judge node_silent "$status" vcan1 2 "vcan0:1 vcan0:2 vcan0:3 vcan1:1 vcan1:3"
 
 start_buses "$results/drive_killed"
 "$build/src/jointd" --config "$config" --summary-json "$dir/summary.json" >"$dir/jointd.out" 2>"$dir/jointd.log" &
@@ -86,5 +83,5 @@ wait "$jointd_pid"
 status=$?
 stop_buses
 # Which of vcan1's three nodes jointd names first is its choice: any of them.
-judge drive_killed "$status" vcan1 '[123]'
+judge drive_killed "$status" vcan1 '[123]' "vcan0:1 vcan0:2 vcan0:3"
 exit $((failures > 0))

@@ -4,8 +4,11 @@
 # increments per revolution, 10 N·m rated torque; the friendly drive with statusword bit 12.
 mode: lockstep
 period_s: 0.001
-sync_timeout_s: 2.0   # above config/hil-two-buses.yaml's 1 s feedback budget: a stalled guest (loaded
-                      # host) must not trip the drive's own watchdog before jointd notices anything
+# The drive's own SYNC watchdog, far above config/hil-two-buses.yaml's 1 s feedback budget: a loaded
+# host stalls the whole guest between two ticks (seen: 2 s and more at load average 13 on 2 cores),
+# and a drive that stops itself then ends a run jointd had no reason to stop. These tests judge
+# jointd's reactions, not the drive's watchdog (hil.faults_over_vcan does that).
+sync_timeout_s: 10.0
 heartbeat_ms: 0
 plant_substeps: 10
 nodes:
