@@ -36,6 +36,8 @@ can:
   feedback_budget_s: 1.0       # the guest's SYNC → TPDO round trip is 0.5 ms median, a few ms at worst, but
                                #   a loaded host stalls the whole guest: at load average 10-17 on 2 cores
                                #   a 0.5 s gap was seen (docs/hil.md); the lock-step run does not mind waiting
+  drive_consumer_time_ms: 3000 # each drive's 0x1016 on jointd's 100 ms heartbeat: the default 300 ms stopped
+                               #   every drive mid-run when a loaded host stalled the guest (EMCY 0x8130)
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
