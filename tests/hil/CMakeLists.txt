@@ -58,6 +58,15 @@ add_test(NAME hil.two_buses_over_vcan
           ${hil_results}/two_buses_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-two-buses.yaml
           ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-two-buses.yaml 2.6e-4 vcan0 vcan1)
 set_tests_properties(hil.two_buses_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
+# The same with vcan1's drives as shipped (tests/hil/data/simdrive-two-buses-as-shipped.yaml):
+# one config commissions both kinds of drive in one run, and both track alike.
+add_test(NAME hil.two_buses_as-shipped_over_vcan
+  COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 360 ${hil_results}/two_buses_as-shipped_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/two_buses_as-shipped_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-two-buses.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-two-buses.yaml 2.6e-4
+          vcan0 vcan1=${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-two-buses-as-shipped.yaml)
+set_tests_properties(hil.two_buses_as-shipped_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
 
 # One of two buses loses its drive mid-move (a node falls silent; the bus's drive process is
 # killed): all six joints stop on both buses, and jointd's message names the bus and the node.
