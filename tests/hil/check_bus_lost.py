@@ -2,8 +2,8 @@
 """check_bus_lost.py CANDUMP_LOG LOST_IFACE BOUND_TICKS: judges a run of bus_lost_over_vcan.sh
 from the bus alone (candump -L of every bus; the default PDO mapping on every node).
 
-One bus (LOST_IFACE) loses a drive mid-move: the fault tick is that bus's first SYNC, after all
-its drives were enabled, that one of them leaves without a TPDO1 before the next SYNC. Every
+One bus (LOST_IFACE) loses a drive mid-move: the fault tick is that bus's first SYNC, once the
+move is under way there, that one of its drives leaves without a TPDO1 before the next SYNC. Every
 drive on every bus must then be stopped: its first RPDO1 whose controlword is no longer "enable
 operation" (the reaction) must go out within BOUND_TICKS ticks, counted as in check_fault_run.py
 in SYNCs of LOST_IFACE from the fault tick's on (1: in the very tick that saw it). The buses are
@@ -54,10 +54,15 @@ def main():
     if failures:
         return 1
 
-    # The fault tick: the first SYNC of LOST_IFACE, once all its drives are enabled, that one of
-    # them does not answer with a TPDO1 before the next SYNC.
+    # The fault tick: the first SYNC of LOST_IFACE, once the move is under way there (its first
+    # RPDO1 with torque: from then on each tick waits for every TPDO; while enabling, the master
+    # does not), that one of its drives does not answer with a TPDO1 before the next SYNC.
     lost_nodes = sorted(node for iface, node in rpdo1 if iface == lost_iface)
-    all_enabled = max(enabled_at[(lost_iface, node)] for node in lost_nodes)
+    moving = [t for node in lost_nodes for t, _, torque in rpdo1[(lost_iface, node)] if torque != 0]
+    check(len(moving) > 0, f"the move got under way on {lost_iface} (an RPDO1 with torque)")
+    if not moving:
+        return 1
+    all_enabled = min(moving)
     syncs = [t for t, iface, cob, _ in bus if iface == lost_iface and cob == 0x080]
     answered = {}
     for t, iface, cob, data in bus:
