@@ -5,10 +5,10 @@
 # start_candump LOG "IFACE..." [CANDUMP_OPTION...]: candump -L of the listed interfaces (one log,
 # each line names its interface) in the background, its pid in $candump_pid, LOG in $candump_log.
 # Returns once the kernel lists candump's receiver on every interface: a frame sent before would
-# be missed. A
-# receiver is counted as a new line for the interface in /proc/net/can/rcvlist_all (candump
-# without filters listens to all; drives and masters filter, so they are not listed there), so
-# other listeners already present do not fool the wait. Gives up after 5 s with status 1.
+# be missed. A receiver is counted as a new line for the interface in /proc/net/can/rcvlist_all
+# (candump without filters listens to all; drives and masters filter, so they are not listed
+# there), so other listeners already present do not fool the wait. Gives up after 5 s with
+# status 1.
 start_candump() {
   local log=$1 iface
   local -a ifaces
