@@ -39,3 +39,9 @@ file(GLOB bad_configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/bad-con
 set_source_files_properties(bad_configs_test.cpp PROPERTIES OBJECT_DEPENDS "${bad_configs}")
 gtest_discover_tests(bad_config_tests PROPERTIES LABELS daemon TIMEOUT ${jointd_daemon_timeout}
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+
+# config/arm.yaml (six joints over can0 and can1, the compact mapping) passes --check-config with
+# each bus's timing budget under 70 % (docs/drives.md, "The bus timing budget").
+add_test(NAME arm_yaml_fits_its_buses COMMAND jointd --check-config config/arm.yaml WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(arm_yaml_fits_its_buses PROPERTIES LABELS daemon TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "bus can0: 3 drives at 1000 Hz, 1 Mbit/s: cycle 685 bits = 68.5 % of the period[^\n]*\n[^\n]*bus can1: 3 drives at 1000 Hz, 1 Mbit/s: cycle 685 bits = 68.5 %[^\n]*\nconfig/arm.yaml: valid")
