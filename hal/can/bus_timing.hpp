@@ -1,5 +1,5 @@
 #pragma once
-// The timing budget of one CAN bus (docs/design.md, "Bus timing budget"; docs/drives.md): from the
+// The timing budget of one CAN bus (docs/drives.md, "The bus timing budget"): from the
 // drives' PDO mappings, the control period, the bitrate and the SYNC counter, how much of each
 // period the cyclic frames take on the wire and whether a cycle's chain of events fits in it.
 //
