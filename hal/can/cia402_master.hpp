@@ -18,13 +18,20 @@
 //   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
 //   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
 //   heartbeats that are not "operational" or stop coming, and bus errors come back as IoStatus, in
-//   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
+//   detail as io_fault(), and in status(). read() is the composition of three public pieces,
+//   begin_cycle() (SYNC), await_feedback() (the wait, here over this bus alone) and
+//   finish_cycle() (conversion and faults): Cia402Arm (hal/can/cia402_arm.hpp) runs the same
+//   pieces over several buses, SYNC on all of them first, then one wait for all. EMCYs and warnings are counted, never a fault by
 //   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
 //   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
 //   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
 //   drive's COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
+//   An RPDO with an event-driven transmission type (254/255, e.g. the controlword alone in a
+//   compact mapping) is sent only when its data changed since it was last sent, and always by the
+//   first write() after activate() and by halt(); the drive applies it at once. Synchronous
+//   RPDOs go out with every write(). The enabling and stopping cycles send every RPDO each cycle.
 // halt() (real-time): the RPDOs with quick stop (0x02) or disable voltage (0x00) and zero torque to
-//   every drive at once; every later write() repeats it.
+//   every drive at once; every later write() repeats it (its event-driven RPDOs only if unsent).
 // deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
 //   SYNC running until the statusword confirms (bounded); for a drive that was in fault, reads its
 //   error register (0x1001) and error history (0x1003) by SDO into stop_report(); then the
@@ -83,6 +90,8 @@ namespace jointd::can {
 
 struct Cia402BusSetup {
   std::string interface = "can0";
+  /// The bus's name in messages (the config's can.buses[].name); empty: the interface's.
+  std::string name;
   std::vector<DriveSetup> drives;
   std::chrono::nanoseconds period{1'000'000};  ///< the SYNC period (the loop's); also while enabling and stopping
   /// How long a drive may take to answer a SYNC while enabling and stopping (the loop's own wait is
@@ -145,6 +154,14 @@ struct DriveStatus {
   std::uint64_t extra_tpdos = 0;
 };
 
+class Cia402Bus;
+
+/// Waits for the feedback of the cycle that begin_cycle() started on each of `buses`: one ppoll
+/// over all their sockets with one deadline, taking in every bus's frames as they come, until
+/// every bus is complete() or the deadline passes (a flood of frames cannot hold it longer).
+/// true when all are complete. Real-time: noexcept, allocation-free; at most kMaxJoints buses.
+bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point deadline) noexcept;
+
 class Cia402Bus final : public hal::JointBus {
  public:
   /// Opens the interface in configure().
@@ -162,6 +179,26 @@ class Cia402Bus final : public hal::JointBus {
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
+
+  // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
+  // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()
+  // is readable, until complete() or the deadline), finish_cycle().
+  /// Sends SYNC (with the counter when configured), whatever the last one is still owed, and
+  /// counts what each synchronous TPDO is owed (see "Matching answers to SYNCs").
+  void begin_cycle() noexcept;
+  /// The socket's file descriptor, to wait on for take_pending(); valid from configure() on
+  /// (or from construction, on an adopted socket).
+  int fd() const noexcept { return socket_->fd(); }
+  /// Takes in what is queued on the socket without waiting, until complete(), the queue is empty,
+  /// or `deadline` has passed (checked after each record: a flood cannot hold the tick). false
+  /// when the socket failed (a bus error this cycle): nothing more will come on it.
+  bool take_pending(hal::Clock::time_point deadline) noexcept;
+  /// Every synchronous TPDO of every drive has answered the last SYNC: the cycle's feedback is in.
+  bool complete() const noexcept;
+  /// The cycle's feedback of this bus's drives (feedback[i] is drive i, in the order of
+  /// Cia402BusSetup::drives), converted to SI units, and its worst fault (in io_fault()).
+  hal::IoStatus finish_cycle(JointArray<hal::JointFeedback>& feedback) noexcept;
+  const Cia402BusSetup& setup() const noexcept { return setup_; }
 
   const DriveStatus& status(std::size_t joint) const noexcept { return drives_[joint].status; }
   /// The rated torque each drive reported (0x6076), N·m; known after configure().
@@ -215,6 +252,8 @@ class Cia402Bus final : public hal::JointBus {
     bool following_confirmed = false;  ///< bit 12 was seen set in operation enabled since activate()
     bool fault_seen = false;  ///< in fault or fault reaction active since activate()
     bool booted = false;
+    /// What each event-driven RPDO (indexed like setup.mapping.rpdos) carried when last sent.
+    std::array<std::optional<Frame>, kMaxPdos> event_rpdo_sent{};
 
     bool fresh() const noexcept;
   };
@@ -222,13 +261,11 @@ class Cia402Bus final : public hal::JointBus {
   void open_socket();
   void dispatch(const Frame& frame) noexcept;
   void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
-  /// Sends SYNC (with the counter when configured) and counts what each synchronous TPDO is owed.
   void send_sync() noexcept;
-  /// true when every drive answered. Returns at the deadline even while frames keep coming.
-  bool collect(hal::Clock::time_point deadline) noexcept;
-  bool all_answered() const noexcept;
-  /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null).
-  hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm) noexcept;
+  /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null); an
+  /// event-driven RPDO only when its data changed since it was last sent, or when `all`.
+  hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm,
+                           bool all) noexcept;
   void send_nmt(NmtCommand command);
   void send_nmt(NmtCommand command, NodeId node);
   /// Waits up to boot_timeout for the boot-up of every drive not booted; false when one is missing.
@@ -255,6 +292,7 @@ class Cia402Bus final : public hal::JointBus {
   bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
   bool settling_ = false;    ///< after the enabling cycles: answers owed nothing are stragglers
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  bool events_owed_ = false;  ///< the first write() after activate() sends every event-driven RPDO
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;
   std::string stop_report_;

@@ -51,7 +51,7 @@ jointd_unit_test(no_allocation_tests
   SOURCES
     support/alloc_counter_test.cpp
     loop/no_allocation_test.cpp
-  LIBS jointd_loop jointd_alloc_counter)
+  LIBS jointd_loop jointd_cia402_master jointd_simdrive jointd_alloc_counter)
 
 jointd_unit_test(control_loop_tests
   SOURCES
@@ -61,6 +61,8 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_service_test.cpp
     loop/control_loop_on_complete_test.cpp
     daemon/timespec_test.cpp
+    daemon/supervisor_test.cpp
+    daemon/loop_config_test.cpp
   LIBS jointd_daemon jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
