@@ -1,6 +1,6 @@
 #pragma once
 // One "bus" of simulated drives (hal/simdrive, node-IDs 1..count, lock-step at 1 ms, no
-// heartbeat) on a socketpair that carries struct can_frame records, for the master's and the
+// heartbeat, a SYNC watchdog of 2 s) on a socketpair that carries struct can_frame records, for the master's and the
 // arm's tests: the drives' own loop in a thread; between master and drives, the commissioning
 // objects the simulated drive does not have (PDO parameters, 0x1006, 0x60C2, 0x6072, 0x1016,
 // 0x6007) answered by a scripted dictionary, everything else passed through both ways; frames
@@ -35,6 +35,9 @@ class SimulatedBus {
     using namespace std::chrono_literals;
     simdrive::DriveTiming timing;
     timing.heartbeat_ms = 0;
+    // The drives' SYNC watchdog stops them after this long without SYNC: long, for a shared
+    // machine that can hold the master's thread for a tenth of a second (not the subject here).
+    timing.sync_timeout_s = 2.0;
     std::vector<ScriptedDictionary> commissioning_objects;
     for (int id = 1; id <= count; ++id) {
       const bool faulty = !faulty_node || *faulty_node == id;
