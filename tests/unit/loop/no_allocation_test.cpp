@@ -93,6 +93,9 @@ TEST(NoAllocation, ArmOfTwoBusesReadWriteAndHalt) {
   EXPECT_EQ(counts.deallocations, 0u);
   EXPECT_GE(ok, 150);  // the ticks ran against answering drives (a shared machine may make a few late)
   EXPECT_EQ(arm.sync_skew().samples(), 200u);
+  // For docs/performance.md: --gtest_output=xml shows them.
+  RecordProperty("sync_skew_max_ns", static_cast<int>(arm.sync_skew().max().count()));
+  RecordProperty("sync_skew_mean_ns", static_cast<int>(arm.sync_skew().mean().count()));
 }
 
 }  // namespace
