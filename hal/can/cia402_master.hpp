@@ -18,14 +18,15 @@
 //   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
 //   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
 //   heartbeats that are not "operational" or stop coming, and bus errors come back as IoStatus, in
-//   detail as io_fault(), and in status(). read() is the composition of three public pieces,
-//   begin_cycle() (SYNC), await_feedback() (the wait, here over this bus alone) and
-//   finish_cycle() (conversion and faults): Cia402Arm (hal/can/cia402_arm.hpp) runs the same
-//   pieces over several buses, SYNC on all of them first, then one wait for all. EMCYs and warnings are counted, never a fault by
+//   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
 //   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
 //   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
 //   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
 //   drive's COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
+//   read() is the composition of three public pieces: begin_cycle() (SYNC), await_feedback()
+//   (the wait, here over this bus alone) and finish_cycle() (conversion and faults); Cia402Arm
+//   (hal/can/cia402_arm.hpp) runs the same pieces over several buses, SYNC on all of them
+//   first, then one wait for all.
 //   An RPDO with an event-driven transmission type (254/255, e.g. the controlword alone in a
 //   compact mapping) is sent only when its data changed since it was last sent, and always by the
 //   first write() after activate() and by halt(); the drive applies it at once. Synchronous
