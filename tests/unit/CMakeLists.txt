@@ -62,6 +62,8 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_on_complete_test.cpp
     loop/control_loop_arm_test.cpp
     daemon/timespec_test.cpp
+    daemon/supervisor_test.cpp
+    daemon/loop_config_test.cpp
   LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
@@ -99,6 +101,7 @@ jointd_unit_test(adaptation_tests
   SOURCES
     identification/pendulum_identification_test.cpp
     config/adaptation_config_test.cpp
+    config/daemon_adaptation_config_test.cpp
     control/adaptive_feedforward_test.cpp
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp
