@@ -30,10 +30,11 @@ class SimulatedBus {
   /// `faults` for the drive with node-ID `faulty_node`, or for every drive when it is nullopt.
   /// With `mapping`, the master's set-up maps each drive so, and the simulated drives take every
   /// commissioning object themselves (nothing is answered in between). `sync_timeout_s`: the
-  /// drives' SYNC watchdog (longer for benchmarks on a loaded machine).
+  /// drives' SYNC watchdog, by default long for a shared machine that can hold the master's
+  /// thread for a tenth of a second (the watchdog is not what these tests are about).
   SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt,
                PdoMapping (*mapping)(NodeId) = nullptr,
-               double sync_timeout_s = simdrive::DriveTiming{}.sync_timeout_s) {
+               double sync_timeout_s = 2.0) {
     using namespace std::chrono_literals;
     simdrive::DriveTiming timing;
     timing.heartbeat_ms = 0;
