@@ -184,7 +184,7 @@ class ArmAgainstScriptedDrives : public ::testing::Test {
       d.node = kNode;
       setup.drives = {d};
       setup.interface = b == 0 ? "can0" : "can1";
-      setup.state_timeout = 300ms;
+      setup.state_timeout = 1s;
       setup.feedback_budget = 20ms;
       buses_.push_back(std::make_unique<Cia402Bus>(setup, CanSocket::adopt(fds[1], setup.interface)));
     }
@@ -221,6 +221,52 @@ TEST_F(ArmAgainstScriptedDrives, SendsSyncOnEveryBusBeforeWaitingForAny) {
   EXPECT_LT(right_sync_at, left_answer_at);
   EXPECT_LT(right_sync_at - called, 30ms);  // at once, not after the late answer
   EXPECT_EQ(arm.sync_skew().samples(), 2u);
+}
+
+// A bus that has finished enabling keeps its SYNC running while a slower bus is still enabling:
+// its drives' SYNC watchdog (0.1 s, jointd-simdrive's default) must not remove their torque before
+// the loop's first tick.
+TEST_F(ArmAgainstScriptedDrives, AFastBusKeepsItsSyncWhileASlowBusIsStillEnabling) {
+  test::SimulatedBus fast(2, {}, std::nullopt, nullptr, /*sync_timeout_s=*/0.1);
+  fast.setup.name = "fast";
+  auto fast_bus = std::make_unique<Cia402Bus>(fast.setup, fast.master_socket("fast-end"));
+  fast_bus->configure();
+  std::vector<std::unique_ptr<Cia402Bus>> buses;
+  buses.push_back(std::move(buses_[0]));  // the scripted drive, node 1: joint 0
+  buses.push_back(std::move(fast_bus));   // nodes 1, 2: joints 1, 2
+  Cia402Arm arm(std::move(buses), {0, 1, 1});
+  // The slow drive's first answer comes 0.4 s late (within its state timeout, 1 s): the fast bus
+  // is done long before it.
+  drives_[0]->delay_next_answer(400ms);
+  arm.activate();
+  for (std::size_t j = 1; j < 3; ++j)
+    EXPECT_EQ(arm.status(j).power_state, cia402::PowerState::operation_enabled) << j;
+  JointArray<hal::JointFeedback> fb(3);
+  EXPECT_EQ(arm.read(hal::Clock::now() + 50ms, fb), hal::IoStatus::ok) << arm.where(arm.io_fault().joint).bus_name;
+  arm.write(JointArray<double>(3));
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(fast.stopped_drive(i).power_state(), simdrive::PowerState::operation_enabled) << i;
+  }
+}
+
+// The slow bus fails: the fast bus stops holding, and the failure comes back as without holding.
+TEST_F(ArmAgainstScriptedDrives, AFastBusStopsHoldingWhenASlowBusFails) {
+  test::SimulatedBus fast(2, {}, std::nullopt, nullptr, /*sync_timeout_s=*/0.1);
+  auto fast_bus = std::make_unique<Cia402Bus>(fast.setup, fast.master_socket("fast-end"));
+  fast_bus->configure();
+  std::vector<std::unique_ptr<Cia402Bus>> buses;
+  buses.push_back(std::move(buses_[0]));
+  buses.push_back(std::move(fast_bus));
+  Cia402Arm arm(std::move(buses), {0, 1, 1});
+  drives_[0]->delay_next_answer(10s);  // silent for longer than its state timeout
+  const auto called = hal::Clock::now();
+  try {
+    arm.activate();
+    FAIL() << "activate() succeeded without the slow drive's statusword";
+  } catch (const CanError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bus can0: node 1 did not reach 'operation enabled'"));
+  }
+  EXPECT_LT(hal::Clock::now() - called, 3s);  // its state timeout (1 s) and a margin
 }
 
 }  // namespace
