@@ -19,10 +19,14 @@
 //           status of read() like any other: the loop stops all joints by its reaction.
 // Lifecycle (not real-time): configure() and activate() run on every bus at once, a thread per
 // bus, joined; the first bus's exception (in bus order) is rethrown as CanError prefixed with
-// "bus NAME: ". deactivate() (noexcept) likewise on every bus at once. With one bus no thread is
+// "bus NAME: ". In activate(), a bus that is enabled before the others keeps the loop's cycle
+// running (SYNC every period, its answers taken in, enable operation, zero torque) until every bus
+// is enabled or one failed, so that no drive's SYNC watchdog fires while the slowest bus enables;
+// a fault in that time stays in the bus's status for the loop's first read(). deactivate() (noexcept) likewise on every bus at once. With one bus no thread is
 // started and no prefix added: a one-bus arm behaves exactly as its Cia402Bus.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -106,9 +110,11 @@ class Cia402Arm final : public hal::JointBus {
     std::size_t drive = 0;  ///< index on that bus
   };
   std::string_view name_of(std::size_t b) const noexcept;
-  /// Runs step on every bus at once (see the header comment); rethrows the first failure.
+  /// Runs step on every bus at once (see the header comment); rethrows the first failure. When a
+  /// thread cannot be started, sets *not_all_started (if given) before joining the started ones:
+  /// a step that waits for the others must then end.
   template <typename Step>
-  void on_every_bus(Step step);
+  void on_every_bus(Step step, std::atomic<bool>* not_all_started = nullptr);
   /// Each bus's report (setup or stop), named when there are several buses.
   template <typename Report>
   std::string joined(Report report) const;
