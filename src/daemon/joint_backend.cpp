@@ -13,20 +13,6 @@ namespace {
 
 std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
-void log_bus_load(const DaemonConfig& c, const can::Cia402BusSetup& bus) {
-  const double load = can::cyclic_bus_load(bus.drives, 1.0 / c.control_period_s, bus.bitrate_bit_s,
-                                           bus.sync_counter_overflow.value_or(0));
-  if (load > 0.7)
-    spdlog::warn("CAN bus load {:.1f} % on bus {} at {:.0f} Hz and {:.0f} kbit/s for {} drive(s): {}", 100 * load,
-                 bus.name, 1.0 / c.control_period_s, bus.bitrate_bit_s / 1e3, bus.drives.size(),
-                 load > 1.0 ? "more than the bus can carry, feedback will be late on a real bus"
-                            : "above 70 %, frames may be late");
-  else
-    spdlog::info("CAN bus load {:.1f} % on bus {} at {:.0f} Hz and {:.0f} kbit/s for {} drive(s) (worst case, "
-                 "configured mapping)",
-                 100 * load, bus.name, 1.0 / c.control_period_s, bus.bitrate_bit_s / 1e3, bus.drives.size());
-}
-
 }  // namespace
 
 can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
@@ -57,10 +43,9 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
 JointBackend make_backend(const DaemonConfig& c) {
   if (c.backend == Backend::can) {
     std::vector<can::Cia402BusSetup> buses;
-    for (std::size_t b = 0; b < c.can.buses.size(); ++b) {
-      buses.push_back(cia402_setup(c, b));
-      log_bus_load(c, buses.back());
-    }
+    // Each bus's load and timing is in the config's notes and warnings (check_bus_timing),
+    // which jointd logs at start-up.
+    for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
     std::vector<std::size_t> bus_of_joint;
     for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
     auto arm = std::make_unique<can::Cia402Arm>(std::move(buses), std::move(bus_of_joint));
