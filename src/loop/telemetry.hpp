@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "model/joint_array.hpp"
+#include "model/pendulum.hpp"
 
 namespace jointd {
 
@@ -28,6 +29,12 @@ struct TelemetryJoint {
   double torque_nm;       ///< u as sent, after the limits
   double command_nm;      ///< u as the controller asked, before the limits
   std::uint8_t limit_flags;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
+  /// 0: the joint's feedforward is the table's (estimate means nothing); else 1 + the
+  /// AdaptationState of its adaptive feedforward (control/adaptive_feedforward.hpp).
+  std::uint8_t adaptation = 0;
+  bool learning = false;    ///< a learned correction table is added to the joint's u_ff
+  PendulumParams estimate{};  ///< adaptation ≠ 0: the parameters the feedforward used (I, b, mgl_e)
+  double learning_nm = 0.0;  ///< learning: the correction added to u_ff this tick (in feedforward_nm)
 };
 
 struct TelemetrySample {

@@ -1,12 +1,16 @@
 #include "loop/telemetry_csv.hpp"
 
+#include "control/adaptive_feedforward.hpp"
 #include "control/tracking_csv.hpp"
 #include "safety/fault.hpp"
 
 namespace jointd {
 
 void write_telemetry_csv_header(std::FILE* f) {
-  std::fprintf(f, "%s,tick,wake_latency_us,compute_us,status,u_cmd_nm,limit_flags,fault\n", kTrackingCsvColumns);
+  std::fprintf(f,
+               "%s,tick,wake_latency_us,compute_us,status,u_cmd_nm,limit_flags,fault,"
+               "inertia_hat_kgm2,damping_hat_nms,gravity_torque_hat_nm,adaptation,u_learn_nm\n",
+               kTrackingCsvColumns);
 }
 
 void write_telemetry_csv_rows(std::FILE* f, const TelemetrySample& s) {
@@ -15,9 +19,19 @@ void write_telemetry_csv_rows(std::FILE* f, const TelemetrySample& s) {
     const TelemetryJoint& q = s.joints[j];
     write_tracking_csv_columns(f, s.time_s, j, q.desired_rad, q.position_rad, q.velocity_rad_s, q.feedforward_nm,
                                q.feedback_nm, q.torque_nm);
-    std::fprintf(f, ",%llu,%.3f,%.3f,%u,%.12g,%u,%.*s\n", static_cast<unsigned long long>(s.tick),
+    std::fprintf(f, ",%llu,%.3f,%.3f,%u,%.12g,%u,%.*s", static_cast<unsigned long long>(s.tick),
                  1e-3 * static_cast<double>(s.wake_latency_ns), 1e-3 * static_cast<double>(s.compute_ns), s.status,
                  q.command_nm, static_cast<unsigned>(q.limit_flags), static_cast<int>(fault.size()), fault.data());
+    // Columns of what a joint does not do stay empty (not 0: an estimate of 0 is a value).
+    if (q.adaptation != 0) {
+      const std::string_view state = telemetry_adaptation_name(q.adaptation);
+      std::fprintf(f, ",%.9g,%.9g,%.9g,%.*s", q.estimate.inertia_kgm2, q.estimate.damping_nms,
+                   q.estimate.gravity_torque_nm, static_cast<int>(state.size()), state.data());
+    } else {
+      std::fputs(",,,,", f);
+    }
+    if (q.learning) std::fprintf(f, ",%.12g\n", q.learning_nm);
+    else std::fputs(",\n", f);
   }
 }
 
@@ -25,6 +39,15 @@ std::string_view telemetry_fault_name(std::uint8_t fault) noexcept {
   if (fault == 0) return "none";
   if (fault > kFaultKindCount) return "unknown";
   return to_string(static_cast<FaultKind>(fault - 1));
+}
+
+std::string_view telemetry_adaptation_name(std::uint8_t adaptation) noexcept {
+  if (adaptation == 0) return "";
+  switch (static_cast<AdaptationState>(adaptation - 1)) {
+    case AdaptationState::adapting: return "adapting";
+    case AdaptationState::fallen_back: return "fallen_back";
+  }
+  return "unknown";
 }
 
 }  // namespace jointd

@@ -11,6 +11,13 @@
 //   limit_flags      TorqueLimitFlag bits (control/joint_limits.hpp): 1 saturated,
 //                    2 rate limited, 4 not finite (the last good torque was kept)
 //   fault            the active fault's name (safety/fault.hpp), or none
+//   inertia_hat_kgm2, damping_hat_nms, gravity_torque_hat_nm
+//                    adaptive feedforward: the I, b, mgl_e it used this tick (jointsim's run
+//                    files name them so too); empty when the joint's feedforward does not adapt
+//   adaptation       adapting, or fallen_back (diverged: the nominal model is used, and shown
+//                    above); empty when it does not adapt
+//   u_learn_nm       iterative learning: the correction added to u_ff this tick (u_ff_nm
+//                    includes it), N·m; empty when the joint does not learn
 // Not real-time (stdio): for the telemetry writer thread.
 
 #include <cstdint>
@@ -30,5 +37,9 @@ void write_telemetry_csv_rows(std::FILE* f, const TelemetrySample& sample);
 /// TelemetrySample::fault as the fault column shows it: "none", a FaultKind's name, or "unknown"
 /// for a value outside the table.
 std::string_view telemetry_fault_name(std::uint8_t fault) noexcept;
+
+/// TelemetryJoint::adaptation as the adaptation column shows it: empty (not adaptive),
+/// "adapting", "fallen_back", or "unknown" for a value outside AdaptationState.
+std::string_view telemetry_adaptation_name(std::uint8_t adaptation) noexcept;
 
 }  // namespace jointd

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "control/adaptive_feedforward.hpp"
 #include "control/joint_limits.hpp"
 #include "safety/fault.hpp"
 
@@ -26,7 +27,8 @@ std::string written(Write&& write) {
 TEST(TelemetryCsv, HeaderKeepsTheTrackingColumnsFirstAndAddsTheLoopOnes) {
   EXPECT_EQ(written([](std::FILE* f) { write_telemetry_csv_header(f); }),
             "time_s,joint,theta_d_rad,theta_rad,theta_dot_rad_s,error_rad,u_ff_nm,u_fb_nm,u_nm,"
-            "tick,wake_latency_us,compute_us,status,u_cmd_nm,limit_flags,fault\n");
+            "tick,wake_latency_us,compute_us,status,u_cmd_nm,limit_flags,fault,"
+            "inertia_hat_kgm2,damping_hat_nms,gravity_torque_hat_nm,adaptation,u_learn_nm\n");
 }
 
 TEST(TelemetryCsv, OneRowPerJointWithTheCommandBeforeLimitsItsFlagsAndTheFaultByName) {
@@ -38,11 +40,35 @@ TEST(TelemetryCsv, OneRowPerJointWithTheCommandBeforeLimitsItsFlagsAndTheFaultBy
   s.status = kTickOverrun | kTickFeedbackLate;
   s.joint_count = 2;
   s.fault = 1 + static_cast<std::uint8_t>(FaultKind::following_error);
-  s.joints[0] = {0.5, 0.25, 1.0, 2.0, -0.5, 1.5, 1.5, 0};
-  s.joints[1] = {0.0, 0.0, 0.0, 0.0, 9.0, 5.0, 9.0, kTorqueSaturated | kTorqueRateLimited};
+  s.joints[0] = {0.5, 0.25, 1.0, 2.0, -0.5, 1.5, 1.5, 0, 0, false, {}, 0.0};
+  s.joints[1] = {0.0, 0.0, 0.0, 0.0, 9.0, 5.0, 9.0, kTorqueSaturated | kTorqueRateLimited, 0, false, {}, 0.0};
+  // Neither joint adapts nor learns: those five columns are empty.
   EXPECT_EQ(written([&](std::FILE* f) { write_telemetry_csv_rows(f, s); }),
-            "0.042000,0,0.5,0.25,1,-0.25,2,-0.5,1.5,42,12.345,6.789,3,1.5,0,following_error\n"
-            "0.042000,1,0,0,0,0,0,9,5,42,12.345,6.789,3,9,3,following_error\n");
+            "0.042000,0,0.5,0.25,1,-0.25,2,-0.5,1.5,42,12.345,6.789,3,1.5,0,following_error,,,,,\n"
+            "0.042000,1,0,0,0,0,0,9,5,42,12.345,6.789,3,9,3,following_error,,,,,\n");
+}
+
+TEST(TelemetryCsv, AdaptiveAndLearningJointsShowTheirEstimateStateAndCorrection) {
+  TelemetrySample s{};
+  s.tick = 7;
+  s.time_s = 0.007;
+  s.joint_count = 3;
+  const auto adapting = static_cast<std::uint8_t>(1 + static_cast<unsigned>(AdaptationState::adapting));
+  const auto fallen_back = static_cast<std::uint8_t>(1 + static_cast<unsigned>(AdaptationState::fallen_back));
+  s.joints[0] = {1.0, 1.0, 0.0, 3.0, 0.0, 3.0, 3.0, 0, adapting, false, {1.1875, 0.96875, 1.015625}, 0.0};
+  s.joints[1] = {1.0, 1.0, 0.0, 2.0, 0.0, 2.0, 2.0, 0, fallen_back, false, {1.0, 1.0, 1.0}, 0.0};
+  s.joints[2] = {1.0, 1.0, 0.0, 2.25, 0.0, 2.25, 2.25, 0, 0, true, {}, -0.125};
+  EXPECT_EQ(written([&](std::FILE* f) { write_telemetry_csv_rows(f, s); }),
+            "0.007000,0,1,1,0,0,3,0,3,7,0.000,0.000,0,3,0,none,1.1875,0.96875,1.015625,adapting,\n"
+            "0.007000,1,1,1,0,0,2,0,2,7,0.000,0.000,0,2,0,none,1,1,1,fallen_back,\n"
+            "0.007000,2,1,1,0,0,2.25,0,2.25,7,0.000,0.000,0,2.25,0,none,,,,,-0.125\n");
+}
+
+TEST(TelemetryCsv, AdaptationColumnNamesEveryValue) {
+  EXPECT_EQ(telemetry_adaptation_name(0), "");
+  EXPECT_EQ(telemetry_adaptation_name(1), "adapting");
+  EXPECT_EQ(telemetry_adaptation_name(2), "fallen_back");
+  EXPECT_EQ(telemetry_adaptation_name(3), "unknown");
 }
 
 TEST(TelemetryCsv, FaultColumnNamesEveryValue) {
