@@ -6,6 +6,7 @@ add_library(jointd_core
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
   control/controller.cpp
+  control/control_step.cpp
   control/adaptive_feedforward.cpp
   control/iterative_learning.cpp
   control/joint_limits.cpp
