@@ -92,18 +92,24 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       torque_nm_(bus.joint_count()),
       stop_(bus.joint_count()) {
   for (const LoopJoint& j : joints_) {
-    limiters_.emplace_back(j.limits, period_s_);
+    steps_.emplace_back(j.controller, j.limits, j.model, period_s_, setup.adaptation);
     stats_.tracking.emplace_back();
     stats_.theta_max_rad.push_back(j.table.max_excursion_rad());
   }
 }
 
 void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
-  for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j].table = std::move(tables.at(j));
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    joints_[j].table = std::move(tables.at(j));
+    joints_[j].learning.reset();
+  }
   plans_.reset();
   decelerating_ = false;
   stop_seen_ = stop_request_.load(std::memory_order_acquire);  // asked for while halted: nothing to stop
-  for (TorqueLimiter& l : limiters_) l.reset(0.0);
+  for (ControlStep& s : steps_) {
+    s.reset_limiter(0.0);
+    s.reset_adaptation();  // a new run after a fault, on tables that start where the joint is
+  }
   run_samples_ = setup_.service ? kForever : longest(joints_) + setup_.hold_ticks;
   sample_ = 0;
   ramp_in_ = true;
@@ -246,7 +252,7 @@ std::optional<FaultKind> ControlLoop::detect(hal::IoStatus read_status, std::uin
     if (setup_.faults.stale_feedback_ticks > 0) {
       const bool frozen = fb.fresh && fb.state.position_rad == previous_feedback_[j].state.position_rad &&
                           fb.state.velocity_rad_s == previous_feedback_[j].state.velocity_rad_s &&
-                          std::abs(limiters_[j].last_nm()) >= setup_.faults.stale_feedback_min_torque_nm;
+                          std::abs(steps_[j].last_torque_nm()) >= setup_.faults.stale_feedback_min_torque_nm;
       stale_ticks_[j] = frozen ? stale_ticks_[j] + 1 : 0;
       if (stale_ticks_[j] >= setup_.faults.stale_feedback_ticks) return FaultKind::feedback_stale;
     }
@@ -272,7 +278,7 @@ bool ControlLoop::react(FaultKind kind, std::uint32_t joint) noexcept {
     if (phase_ == Phase::stopping) return false;
     phase_ = Phase::stopping;
     ramp_tick_ = 0;
-    for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = limiters_[j].last_nm();
+    for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = steps_[j].last_torque_nm();
     return false;
   }
   bus_.halt(drive_stop(reaction));
@@ -311,36 +317,25 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(++ramp_in_tick_) / ramp_ticks_) : 1.0;
     if (ramp_in >= 1.0) ramp_in_ = false;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
-      LoopJoint& joint = joints_[j];
       const JointState& measured = feedback_[j].state;
+      ControlStep& step = steps_[j];
       TelemetryJoint& out = sample_out_.joints[j];
-      double command_nm;
       if (phase_ == Phase::tracking) {
-        const TrajectorySample want = desired(j);
-        const ControlOutput u = joint.controller.compute(want, measured);
-        command_nm = ramp_in * u.torque_nm;
-        record_.error_rad[j] = measured.position_rad - want.position_rad;
+        const StepOutput& s = decelerating_ ? step.track_sample(desired(j), measured, ramp_in)
+                                            : step.track(table(j), sample_, measured, learning(j), ramp_in);
+        record_.error_rad[j] = s.error_rad;
         record_.tracked |= 1u << j;
-        out.desired_rad = want.position_rad;
-        out.feedforward_nm = ramp_in * u.feedforward_nm;
-        out.feedback_nm = ramp_in * u.feedback_nm;
       } else {
         // Gravity held by the model, the motion damped by the PD's k_d; reached at the ramp's end.
-        const double hold_nm = inverse_dynamics_nm(joint.model, measured.position_rad, 0.0, 0.0) -
-                               joint.controller.gains().kd_nms_per_rad * measured.velocity_rad_s;
-        command_nm = (1.0 - ramp) * ramp_from_nm_[j] + ramp * hold_nm;
-        out.feedforward_nm = 0.0;
-        out.feedback_nm = command_nm;
+        const double hold_nm = inverse_dynamics_nm(joints_[j].model, measured.position_rad, 0.0, 0.0) -
+                               step.controller().gains().kd_nms_per_rad * measured.velocity_rad_s;
+        step.send((1.0 - ramp) * ramp_from_nm_[j] + ramp * hold_nm, measured);
       }
-      const LimitedTorque limited = limiters_[j].apply(command_nm);
-      joint.controller.torque_sent(limited.torque_nm);
-      if (limited.flags & (kTorqueSaturated | kTorqueRateLimited)) ++record_.saturated;
-      torque_nm_[j] = limited.torque_nm;
-      out.position_rad = measured.position_rad;
-      out.velocity_rad_s = measured.velocity_rad_s;
-      out.torque_nm = limited.torque_nm;
-      out.command_nm = command_nm;
-      out.limit_flags = limited.flags;
+      const StepOutput& s = step.output();
+      if (s.saturated()) ++record_.saturated;
+      torque_nm_[j] = s.torque_nm;
+      out = {s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm, s.feedback_nm,
+             s.torque_nm,   s.command_nm,   s.limit_flags,    s.estimate};
     }
 
     // Faults, worst first: the bus and the drives, the state, then timing and requests.
@@ -376,7 +371,7 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       if (setup_.on_complete == OnComplete::controlled_stop) {  // not a fault: the ramp of one, from the next tick
         phase_ = Phase::stopping;
         ramp_tick_ = 0;
-        for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = limiters_[j].last_nm();
+        for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = steps_[j].last_torque_nm();
       } else {
         bus_.halt(hal::DriveStop::quick_stop);
         report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop));

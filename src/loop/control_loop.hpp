@@ -1,7 +1,10 @@
 #pragma once
 // The real-time control loop. Each tick k:
-//   wait for the deadline → bus.read(feedback) → u_j = controller_j(table_j[k], feedback_j)
-//   → limits_j(u_j) → faults? → bus.write(u) or bus.halt() → metrics, telemetry, heartbeat.
+//   wait for the deadline → bus.read(feedback) → u_j = step_j(table_j[k], feedback_j)
+//   → faults? → bus.write(u) or bus.halt() → metrics, telemetry, heartbeat.
+// step_j is the joint's control step (control/control_step.hpp: controller → adaptation or
+// learning hook → limits), the same the offline simulator runs; the torque ramp-in after resume()
+// and the controlled stop's torque stay the loop's, around it.
 //
 // Faults (safety/fault.hpp, docs/faults.md) are detected in the tick and reacted to in the same
 // tick, through one place (react()): the configured reaction of the fault table is
@@ -49,6 +52,7 @@
 #include <utility>
 #include <vector>
 
+#include "control/control_step.hpp"
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
 #include "control/tracking_metrics.hpp"
@@ -73,6 +77,8 @@ struct LoopJoint {
   Controller controller;
   JointLimits limits;
   PendulumParams model;  ///< the controller's model: the controlled stop's gravity-holding torque
+  /// Learning's correction table for `table` (null: none); dropped by resume(), whose tables differ.
+  std::shared_ptr<const IterativeLearning> learning{};
 };
 
 /// Trajectories to follow from the next tick on, one table per joint, each starting at the
@@ -80,6 +86,8 @@ struct LoopJoint {
 struct LoopPlan {
   std::uint64_t id = 0;  ///< > 0, the requester's; shown in telemetry
   std::vector<TrajectoryTable> tables;
+  /// One correction table per joint for `tables` (empty, or a null entry: none).
+  std::vector<std::shared_ptr<const IterativeLearning>> learning{};
 };
 
 struct LoopSetup {
@@ -94,6 +102,8 @@ struct LoopSetup {
   /// Not service: what the end of the trajectory does. jointd's config defaults to hold
   /// (config/daemon_config.hpp); quick_stop here is what the loop did before it was a choice.
   OnComplete on_complete = OnComplete::quick_stop;
+  /// Every joint's feedforward adapts (settings.enabled), from the joint's model; reset by resume().
+  StepAdaptation adaptation{};
 };
 
 /// A fault as the loop detected it.
@@ -122,7 +132,7 @@ struct LoopStats {
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t io_problem_ticks = 0;  ///< ticks whose read or write was not ok
-  std::uint64_t saturated_ticks = 0;   ///< joint-ticks whose torque was saturated or rate limited
+  std::uint64_t saturated_ticks = 0;   ///< joint-ticks whose torque was saturated or rate limited (StepOutput::saturated)
   long minor_faults_in_loop = 0;       ///< getrusage(RUSAGE_THREAD) delta over the loop
   // Ranges: 20 ms of wake-up latency in 1 µs bins; 20 ms of tick time in 100 ns bins (on CAN the
   // tick includes the wait for the drives' feedback). Beyond, only the exact maximum is kept.
@@ -233,6 +243,8 @@ class ControlLoop {
 
   /// The measured state of each joint at the last tick (not real-time: after run() returned).
   std::vector<JointState> last_states() const;
+  /// Joint j's adaptive estimator (null: it does not adapt). Not real-time: while run() is not running.
+  const AdaptiveFeedforward* adaptive(std::size_t j) const noexcept { return steps_[j].adaptive(); }
   /// The sample of each joint's table where the last run stopped following it.
   std::size_t last_sample() const noexcept { return sample_; }
 
@@ -283,6 +295,11 @@ class ControlLoop {
   const TrajectoryTable& table(std::size_t joint) const noexcept {
     return plans_.active() ? plans_.active()->tables[joint] : joints_[joint].table;
   }
+  const IterativeLearning* learning(std::size_t joint) const noexcept {
+    const LoopPlan* plan = plans_.active();
+    if (!plan) return joints_[joint].learning.get();
+    return joint < plan->learning.size() ? plan->learning[joint].get() : nullptr;
+  }
   /// Takes an offered plan, if there is one (RT).
   void take_offer() noexcept;
 
@@ -291,7 +308,7 @@ class ControlLoop {
   PlanHandoff<LoopPlan> plans_;                // active() null: the joints' own tables
   std::atomic<std::uint64_t> stop_request_{0};  // stop_motion() → RT thread
   std::atomic<bool> estop_{false};
-  std::vector<TorqueLimiter> limiters_;
+  std::vector<ControlStep> steps_;
   LoopSetup setup_;
   double period_s_;
   std::uint32_t ramp_ticks_;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "model/joint_array.hpp"
+#include "model/pendulum.hpp"
 
 namespace jointd {
 
@@ -28,6 +29,8 @@ struct TelemetryJoint {
   double torque_nm;       ///< u as sent, after the limits
   double command_nm;      ///< u as the controller asked, before the limits
   std::uint8_t limit_flags;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
+  /// The parameters the feedforward used: an adaptive joint's estimate, else the model.
+  PendulumParams estimate;
 };
 
 struct TelemetrySample {

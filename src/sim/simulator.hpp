@@ -1,14 +1,20 @@
 #pragma once
 // The offline lock-step simulator: no wall clock. Every control tick k (t_k = k·period):
-// read the plant state, compute the controller's torque from the precomputed table, pass it
-// through the joint's torque limits (control/joint_limits.hpp: saturation, rate limit), hand it
-// to the plant, which applies it with zero-order hold after delay_ticks and integrates one
-// period with RK4 sub-steps. The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
+// read the plant state, run each joint's control step (control/control_step.hpp: the controller
+// on the precomputed table, the adaptation or learning hook, the joint's torque limits —
+// saturation, rate limit — the same step jointd's loop runs), hand the torque to the plant, which
+// applies it with zero-order hold after delay_ticks and integrates one period with RK4 sub-steps.
+// The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
+//
+// Since the step is shared, a tick counts as saturated when its command was saturated *or* rate
+// limited, as in jointd's loop (before, the simulator counted saturation only); a run without a
+// rate limit counts as before.
 
 #include <string>
 #include <vector>
 
 #include "control/adaptive_feedforward.hpp"
+#include "control/control_step.hpp"
 #include "control/controller.hpp"
 #include "control/iterative_learning.hpp"
 #include "control/joint_limits.hpp"
@@ -69,7 +75,8 @@ struct JointTick {
   double feedback_nm = 0.0;
   double torque_nm = 0.0;     ///< u as sent, after the limits
   double command_nm = 0.0;    ///< u as the controller asked, before the limits
-  PendulumParams estimate{};  ///< adaptive runs: the parameters the feedforward used
+  std::uint8_t limit_flags = 0;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
+  PendulumParams estimate{};  ///< adaptive runs: the parameters the feedforward used; else the model
 };
 
 struct TickRecord {
@@ -80,7 +87,7 @@ struct TickRecord {
 struct JointResult {
   TrackingMetrics metrics;
   double theta_max_rad = 0.0;  ///< θ_max of the percent error
-  std::size_t saturated_ticks = 0;  ///< ticks whose command was above max_torque_nm
+  std::size_t saturated_ticks = 0;  ///< ticks whose command was saturated or rate limited
   double peak_feedforward_nm = 0.0;  ///< max |u_ff| of the joint's table (what the move asks for)
   PendulumParams final_estimate{};  ///< adaptive runs: the estimate at the end
   bool fell_back = false;           ///< adaptive runs: divergence switched it to the nominal model

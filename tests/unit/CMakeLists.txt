@@ -56,6 +56,7 @@ jointd_unit_test(no_allocation_tests
 jointd_unit_test(control_loop_tests
   SOURCES
     loop/control_loop_test.cpp
+    loop/control_step_equivalence_test.cpp
     loop/control_loop_faults_test.cpp
     loop/control_loop_safety_test.cpp
     loop/control_loop_service_test.cpp
