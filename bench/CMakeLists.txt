@@ -21,3 +21,7 @@ target_link_libraries(bench_sync_jitter PRIVATE jointd_cia402_master jointd_warn
 # Not Google Benchmark: a server thread under a flood, real sockets, a few seconds (docs/performance.md).
 add_executable(bench_service_flood service_flood.cpp)
 target_link_libraries(bench_service_flood PRIVATE jointd_service spdlog::spdlog jointd_warnings)
+
+# One joint's control step without a hook, adaptive and learning, with the ratios (docs/performance.md).
+add_executable(bench_step_adaptation step_adaptation.cpp)
+target_link_libraries(bench_step_adaptation PRIVATE jointd_core benchmark::benchmark jointd_warnings)

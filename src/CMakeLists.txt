@@ -46,7 +46,7 @@ add_subdirectory(loop)
 add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/service_handler.cpp daemon/logging.cpp
+add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
             daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master jointd_service spdlog::spdlog
                       PkgConfig::SYSTEMD PRIVATE jointd_warnings)

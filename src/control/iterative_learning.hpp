@@ -44,6 +44,8 @@ class IterativeLearning {
   IterativeLearning(const LearningSettings& settings, const PendulumParams& model, const PdGains& gains,
                     const TrajectoryTable& table, std::size_t ticks, double period_s, int delay_ticks);
 
+  /// The ticks of the correction table.
+  std::size_t ticks() const noexcept { return correction_nm_.size(); }
   /// c[k]; 0 past the table's end.
   double correction_nm(std::size_t k) const noexcept { return k < correction_nm_.size() ? correction_nm_[k] : 0.0; }
 

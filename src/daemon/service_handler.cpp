@@ -28,7 +28,7 @@ std::string number(double v) {
 }  // namespace
 
 ServiceHandler::ServiceHandler(const DaemonConfig& config, ControlLoop& loop, std::string sched_policy)
-    : config_(config), loop_(loop), sched_policy_(std::move(sched_policy)) {
+    : config_(config), loop_(loop), sched_policy_(std::move(sched_policy)), learning_(config) {
   for (const DaemonJoint& j : config.joints) names_.push_back(j.name);
 }
 
@@ -104,7 +104,9 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
 }
 
 std::optional<ProtocolError> ServiceHandler::start(Move& move, std::unique_ptr<LoopPlan> p) {
+  if (!move.trajectory.empty()) learning_.prepare(move.trajectory, *p);
   if (!loop_.offer(p)) return ProtocolError{ErrorCode::busy, "the loop has not taken the previous command yet; retry"};
+  learning_.offered(move.id);
   offered_id_ = move.id;
   offered_stop_ = false;
   offered_duration_s_ = move.duration_s;
@@ -131,6 +133,7 @@ void record_plan(const LoopPlan& p, double period_s, std::vector<double>& end_ra
 service::CommandResult ServiceHandler::status() {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
+  learning_.update(now);
   nlohmann::json joints = nlohmann::json::array();
   for (std::size_t j = 0; j < config_.joints.size(); ++j)
     joints.push_back({{"name", names_[j]},
@@ -169,6 +172,7 @@ service::CommandResult ServiceHandler::status() {
                         {"joints", joints},
                         {"move", move},
                         {"refused", refused},
+                        {"learning", learning_.status()},
                         {"loop", {{"cycles", now.cycles}, {"overruns", now.overruns},
                                   {"missed_periods", now.missed_periods},
                                   {"running", now.motion != LoopMotion::halted}}}};
@@ -177,6 +181,7 @@ service::CommandResult ServiceHandler::status() {
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
+  learning_.update(now);  // before an offer: the loop retires the plan it ran on taking the next
   if (const auto f = fault(now))
     return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*f, names_) + "; send fault-reset first"};
   if (stopping(now) || now.motion == LoopMotion::controlled_stop)
@@ -260,8 +265,10 @@ service::CommandResult ServiceHandler::stats() {
 
 void ServiceHandler::pump() {
   const std::lock_guard lock(mutex_);
-  if (faulted_ || queue_.empty()) return;
+  if (faulted_) return;
   const LoopSnapshot now = loop_.snapshot();
+  learning_.update(now);  // every supervision period, so that a repetition learns as soon as it ends
+  if (queue_.empty()) return;
   if (fault(now) || moving(now) || stopping(now)) return;
   Move next = queue_.front();
   queue_.pop_front();
@@ -284,6 +291,7 @@ void ServiceHandler::set_faulted(const LoopOutcome& outcome) {
   const std::lock_guard lock(mutex_);
   faulted_ = outcome;
   queue_.clear();
+  learning_.abandon();
 }
 
 void ServiceHandler::set_running() {

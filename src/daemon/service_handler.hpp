@@ -6,7 +6,9 @@
 // θ_d (so θ_d never jumps) and handed to the loop as a LoopPlan it takes at a tick boundary; a
 // queue of moves when move_while_moving is queue, each checked when queued from where it will
 // start (the end of the move before it); stop and estop as requests the loop carries out at its
-// next tick; fault-reset handed to the daemon's main thread, which owns the bus.
+// next tick; fault-reset handed to the daemon's main thread, which owns the bus. With `learning`,
+// each run of a named trajectory is a repetition that learns its correction for the next one
+// (daemon/service_learning.hpp).
 //
 // Thread use: the command methods run on the control server's thread; pump(), set_faulted(),
 // set_running() and take_fault_reset() on the daemon's main thread. One mutex orders them; none
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "config/daemon_config.hpp"
+#include "daemon/service_learning.hpp"
 #include "loop/control_loop.hpp"
 #include "service/command_handler.hpp"
 
@@ -83,6 +86,7 @@ class ServiceHandler final : public service::CommandHandler {
   std::optional<std::pair<std::uint64_t, std::string>> refused_;  // the last queued move refused when its turn came
   std::optional<LoopOutcome> faulted_;
   bool reset_requested_ = false;
+  ServiceLearning learning_;  // learning across repetitions of named trajectories
 };
 
 }  // namespace jointd

@@ -28,9 +28,10 @@ std::string socket_path() {
   return "/tmp/jointd-svc-test-" + std::to_string(::getpid()) + "-" + std::to_string(instance) + ".sock";
 }
 
+// `extra`: more top-level keys, each line ending in a newline.
 std::string service_config(const std::string& limits, const std::string& plant,
-                           const std::string& socket = socket_path()) {
-  return R"(controller: combined
+                           const std::string& socket = socket_path(), const std::string& extra = "") {
+  return extra + R"(controller: combined
 control_period_s: 0.001
 mode: service
 realtime: {policy: ignore}
@@ -46,6 +47,10 @@ service:
   trajectories:
     - name: up
       joints: [{joint: shoulder, moves: [{target_rad: 0.8, duration_s: 0.8, start_delay_s: 0.0}]}]
+    - name: out
+      joints: [{joint: shoulder, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0}]}]
+    - name: back
+      joints: [{joint: shoulder, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0}]}]
 joints:
   - name: shoulder
     plant: )" + plant + R"(
@@ -56,8 +61,9 @@ joints:
 
 struct Service {
   explicit Service(const std::string& limits = "{max_torque_nm: 20.0, min_position_rad: -1.0, max_position_rad: 1.2}",
-                   const std::string& plant = "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}")
-      : config("service.yaml", (++instance, service_config(limits, plant))),
+                   const std::string& plant = "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}",
+                   const std::string& extra = "")
+      : config("service.yaml", (++instance, service_config(limits, plant, socket_path(), extra))),
         jointd(JOINTD_EXE, {"--config", config.path()}) {
     for (int i = 0; i < 500 && ::access(socket_path().c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
   }
@@ -133,6 +139,50 @@ TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
   EXPECT_EQ(s["move"]["trajectory"], "up") << s.dump();
   s = svc.wait_for(a, "holding");
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.8, 1e-3);
+}
+
+// Learning across repetitions (docs/operating.md): the plant's inertia is 1.2 and the model's 1.0,
+// as in config/adaptive.yaml's learning scenario (where jointsim's E_max per repetition is 5.4e-2,
+// 3.7e-3, 4.8e-4, 4.8e-5 rad). Each completed run of `out` (and of `back`) teaches the correction
+// of its next run; status lists E_max per repetition, and it falls.
+TEST(JointdService, LearningAcrossRepetitionsOfANamedTrajectoryLowersItsEMax) {
+  Service svc("{max_torque_nm: 20.0, min_position_rad: -1.0, max_position_rad: 1.2}",
+              "{inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}",
+              "learning: {repetitions: 4, learning_gain: 1.0, q_filter_cutoff_hz: 50.0, max_correction_nm: 10.0}\n");
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding") << svc.jointd.err();
+  EXPECT_EQ(c.request(service::StatusCommand{})["learning"], nlohmann::json::array());  // on, nothing run yet
+  service::MoveCommand out, back;
+  out.trajectory = "out";
+  back.trajectory = "back";
+  auto learned = [](const nlohmann::json& status, const std::string& name) {
+    for (const nlohmann::json& t : status["learning"])
+      if (t["trajectory"] == name) return t;
+    return nlohmann::json{{"repetitions", 0}};
+  };
+  nlohmann::json s;
+  for (int rep = 1; rep <= 4; ++rep) {
+    const nlohmann::json a = c.request(out), b = c.request(back);  // `back` queued behind `out`
+    ASSERT_TRUE(a["ok"] && b["ok"]) << a.dump() << b.dump();
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    do {
+      std::this_thread::sleep_for(100ms);
+      s = c.request(service::StatusCommand{});
+    } while (learned(s, "back")["repetitions"] < rep && std::chrono::steady_clock::now() < until);
+    ASSERT_EQ(learned(s, "back")["repetitions"], rep) << s.dump() << svc.jointd.err();
+  }
+  const nlohmann::json t = learned(s, "out");
+  EXPECT_EQ(t["repetitions"], 4);
+  EXPECT_EQ(t["learning"], false);  // repetition 4 of 4: the correction stays as learned
+  const std::vector<double> e_max = t["joints"][0]["e_max_rad"].get<std::vector<double>>();
+  ASSERT_EQ(e_max.size(), 4u) << t.dump();
+  EXPECT_GT(e_max[0], 1e-2);  // the model error, uncorrected
+  for (std::size_t i = 1; i < e_max.size(); ++i) EXPECT_LT(e_max[i], 0.5 * e_max[i - 1]) << "repetition " << i + 1;
+  EXPECT_LT(e_max[3], 1e-2 * e_max[0]);
+  EXPECT_EQ(t["joints"][0]["last_e_max_rad"], e_max[3]);
+  EXPECT_THAT(svc.jointd.err(), HasSubstr("learning: trajectory 'out' repetition 4: E_max shoulder"));
+  svc.jointd.signal(SIGTERM);
+  EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
 }
 
 TEST(JointdService, RefusesMovesBeyondTheLimitsOrTheTorque) {

@@ -61,7 +61,9 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_safety_test.cpp
     loop/control_loop_service_test.cpp
     loop/control_loop_on_complete_test.cpp
+    loop/control_loop_learning_test.cpp
     daemon/timespec_test.cpp
+    daemon/service_learning_test.cpp
   LIBS jointd_daemon jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.

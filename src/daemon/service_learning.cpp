@@ -1,0 +1,121 @@
+#include "daemon/service_learning.hpp"
+
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "control/tracking_metrics.hpp"
+
+namespace jointd {
+
+namespace {
+
+// The delay the learning looks through is the drive's (the simulated one's), from the command to
+// its torque acting, not the controller's assumption of it (compensation.delay_ticks): as
+// jointsim's learning run, and to_sim_run() for CAN, take it.
+int command_delay_ticks(const DaemonConfig& c) { return c.backend == Backend::sim ? c.sim.delay_ticks : 1; }
+
+}  // namespace
+
+ServiceLearning::ServiceLearning(const DaemonConfig& config)
+    : config_(config), settings_(config.learning), delay_ticks_(command_delay_ticks(config)) {}
+
+void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
+  running_.reset();
+  if (!enabled()) return;
+  const NamedTrajectory* named = config_.service.find_trajectory(name);
+  if (!named) return;
+  const auto [it, first] = learned_.try_emplace(name);
+  Learned& l = it->second;
+  if (first) {
+    for (const NamedTrajectoryJoint& nj : named->joints) {
+      const DaemonJoint& joint = config_.joints.at(nj.joint);
+      const TrajectoryTable& table = plan.tables.at(nj.joint);
+      l.joints.push_back(nj.joint);
+      l.start_rad.push_back(table.at(0).position_rad);
+      l.learners.emplace_back(settings_, joint.model, joint.gains, table, table.size(), config_.control_period_s,
+                              delay_ticks_);
+      l.e_max_rad.emplace_back();
+      l.last_e_max_rad.push_back(0.0);
+    }
+  }
+  for (std::size_t i = 0; i < l.joints.size(); ++i) {
+    const TrajectoryTable& table = plan.tables.at(l.joints[i]);
+    const double start_rad = table.at(0).position_rad;
+    if (std::abs(start_rad - l.start_rad[i]) > kStartToleranceRad || table.size() != l.learners[i].ticks()) {
+      spdlog::info("learning: trajectory '{}' starts joint {} at {:.6g} rad, not at {:.6g} rad as its first "
+                   "repetition did: this run is not a repetition (no correction, nothing learned)",
+                   name, config_.joints[l.joints[i]].name, start_rad, l.start_rad[i]);
+      return;
+    }
+  }
+  plan.learning.assign(plan.tables.size(), nullptr);
+  std::vector<std::size_t> samples(plan.tables.size(), 0);
+  for (std::size_t i = 0; i < l.joints.size(); ++i) {
+    const std::size_t j = l.joints[i];
+    // The loop gets a copy: this one learns again while the loop may still hold the plan.
+    plan.learning[j] = std::make_shared<const IterativeLearning>(l.learners[i]);
+    samples[j] = plan.tables[j].size();
+  }
+  plan.errors = std::make_shared<PlanErrors>(samples);
+  running_ = Run{name, plan.errors, 0};
+}
+
+void ServiceLearning::offered(std::uint64_t plan_id) {
+  if (running_ && running_->plan_id == 0) running_->plan_id = plan_id;
+}
+
+void ServiceLearning::update(const LoopSnapshot& now) {
+  if (!running_ || running_->plan_id == 0) return;
+  if (now.plan_id < running_->plan_id) return;  // offered, not taken yet
+  if (now.plan_id > running_->plan_id || now.motion != LoopMotion::following || now.fault != 0) {
+    running_.reset();  // stopped, faulted or replaced before its end
+    return;
+  }
+  if (now.plan_sample < now.plan_samples) return;  // under way
+  // Followed to its end: the snapshot that says so was published after the last sample's error
+  // was recorded, and the loop records no more for this plan.
+  const Run run = std::move(*running_);
+  running_.reset();
+  learn(learned_.at(run.trajectory), run);
+}
+
+void ServiceLearning::learn(Learned& l, const Run& run) {
+  ++l.repetitions;
+  const auto k = static_cast<std::size_t>(settings_.repetitions);
+  const bool learns = l.repetitions < k;
+  std::string e_max;
+  for (std::size_t i = 0; i < l.joints.size(); ++i) {
+    const std::span<const double> error_rad = run.errors->joint(l.joints[i]);
+    TrackingMetrics m;
+    for (double e : error_rad)
+      if (std::isfinite(e)) m.add(e);
+    if (l.repetitions <= k) l.e_max_rad[i].push_back(m.e_max_rad());
+    l.last_e_max_rad[i] = m.e_max_rad();
+    if (learns) l.learners[i].learn(error_rad);
+    e_max += fmt::format("{}{} {:.3e} rad", i ? ", " : "", config_.joints[l.joints[i]].name, m.e_max_rad());
+  }
+  spdlog::info("learning: trajectory '{}' repetition {}: E_max {}{}", run.trajectory, l.repetitions, e_max,
+               learns ? "; its correction learned from it"
+                      : l.repetitions == k ? "; learning.repetitions reached: the correction stays as learned" : "");
+}
+
+nlohmann::json ServiceLearning::status() const {
+  if (!enabled()) return nullptr;
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& [name, l] : learned_) {
+    if (l.repetitions == 0) continue;
+    nlohmann::json joints = nlohmann::json::array();
+    for (std::size_t i = 0; i < l.joints.size(); ++i)
+      joints.push_back({{"name", config_.joints[l.joints[i]].name},
+                        {"e_max_rad", l.e_max_rad[i]},
+                        {"last_e_max_rad", l.last_e_max_rad[i]}});
+    list.push_back({{"trajectory", name},
+                    {"repetitions", l.repetitions},
+                    {"learning", l.repetitions + 1 < static_cast<std::size_t>(settings_.repetitions)},
+                    {"joints", joints}});
+  }
+  return list;
+}
+
+}  // namespace jointd

@@ -1,0 +1,192 @@
+// Learning across repetitions of a named service trajectory, without a loop: the plans it prepares
+// and what it learns from the snapshots it is shown (daemon/service_learning.hpp).
+#include "daemon/service_learning.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/daemon_config_text.hpp"
+
+namespace jointd {
+namespace {
+
+DaemonConfig config(int repetitions) {
+  return test::load_daemon_text(R"(controller: combined
+control_period_s: 0.001
+mode: service
+realtime: {policy: none}
+backend: sim
+sim: {delay_ticks: 1, plant_substeps: 2}
+flight_recorder: {directory: ""}
+learning: {repetitions: )" + std::to_string(repetitions) + R"(}
+service:
+  socket_path: /tmp/unused.sock
+  trajectories:
+    - name: out
+      joints: [{joint: elbow, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0}]}]
+joints:
+  - name: shoulder
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+  - name: elbow
+    plant: {inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+)",
+                                "service-learning.yaml");
+}
+
+// A run of `out` from θ_d = elbow_from_rad, the shoulder holding: the plan the handler builds.
+LoopPlan out_plan(const DaemonConfig& c, std::uint64_t id, double elbow_from_rad) {
+  LoopPlan p;
+  p.id = id;
+  p.tables.emplace_back(hold_at(0.0), c.joints[0].model, c.control_period_s);
+  TrajectorySpec spec = hold_at(elbow_from_rad);
+  spec.moves = {MoveSpec{1.0, 0.5, 0.0, 0.1}};
+  p.tables.emplace_back(spec, c.joints[1].model, c.control_period_s);
+  return p;
+}
+
+LoopSnapshot at(const LoopPlan& p, std::size_t sample, LoopMotion motion = LoopMotion::following) {
+  LoopSnapshot s;
+  s.plan_id = p.id;
+  s.plan_sample = sample;
+  s.plan_samples = std::max(p.tables[0].size(), p.tables[1].size());
+  s.motion = motion;
+  return s;
+}
+
+// What the loop does: records an error for every sample of the elbow's table (a bump, as a model
+// error gives), then the snapshot shows the end.
+void run_to_end(ServiceLearning& learning, const LoopPlan& p, double error_scale_rad) {
+  learning.update(at(p, 0));
+  const std::size_t n = p.tables[1].size();
+  for (std::size_t k = 0; k < n; ++k)
+    p.errors->record(1, k, error_scale_rad * std::sin(3.14159 * static_cast<double>(k) / static_cast<double>(n)));
+  learning.update(at(p, n / 2));
+  learning.update(at(p, at(p, 0).plan_samples));
+}
+
+TEST(ServiceLearning, APlanOfANamedTrajectoryGetsTheNamedJointsCorrectionAndAnErrorRecord) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan p = out_plan(c, 1, 0.0);
+  learning.prepare("out", p);
+  ASSERT_EQ(p.learning.size(), 2u);
+  EXPECT_EQ(p.learning[0], nullptr);  // the shoulder is not named: it holds, and learns nothing
+  ASSERT_NE(p.learning[1], nullptr);
+  EXPECT_EQ(p.learning[1]->ticks(), p.tables[1].size());
+  EXPECT_EQ(p.learning[1]->correction_nm(100), 0.0);  // the first repetition has no correction
+  ASSERT_NE(p.errors, nullptr);
+  EXPECT_TRUE(p.errors->joint(0).empty());
+  EXPECT_EQ(p.errors->joint(1).size(), p.tables[1].size());
+  EXPECT_TRUE(std::isnan(p.errors->joint(1)[0]));  // not recorded yet
+}
+
+TEST(ServiceLearning, OffWithoutLearningAndForMovesThatAreNotNamed) {
+  const DaemonConfig c = config(0);
+  ServiceLearning off(c);
+  LoopPlan p = out_plan(c, 1, 0.0);
+  off.prepare("out", p);
+  EXPECT_TRUE(p.learning.empty());
+  EXPECT_EQ(p.errors, nullptr);
+  EXPECT_EQ(off.status(), nullptr);
+}
+
+TEST(ServiceLearning, ACompletedRepetitionTeachesTheNextAndStatusListsItsEMax) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan first = out_plan(c, 1, 0.0);
+  learning.prepare("out", first);
+  learning.offered(1);
+  run_to_end(learning, first, 0.01);
+  const nlohmann::json s = learning.status();
+  ASSERT_EQ(s.size(), 1u) << s.dump();
+  EXPECT_EQ(s[0]["trajectory"], "out");
+  EXPECT_EQ(s[0]["repetitions"], 1);
+  EXPECT_EQ(s[0]["learning"], true);
+  EXPECT_EQ(s[0]["joints"][0]["name"], "elbow");
+  EXPECT_NEAR(s[0]["joints"][0]["e_max_rad"][0].get<double>(), 0.01, 1e-6);
+
+  LoopPlan second = out_plan(c, 2, 0.0);
+  learning.prepare("out", second);
+  ASSERT_NE(second.learning[1], nullptr);
+  const std::size_t mid = second.tables[1].size() / 2;
+  // A positive error (θ ahead of θ_d) asks for less torque there.
+  EXPECT_LT(second.learning[1]->correction_nm(mid), -1e-3);
+  EXPECT_NE(second.errors, first.errors);  // a record of its own
+}
+
+TEST(ServiceLearning, FromRepetitionKOnTheCorrectionStaysAsLearned) {
+  const DaemonConfig c = config(2);
+  ServiceLearning learning(c);
+  double learned_nm = 0.0;
+  for (std::uint64_t id = 1; id <= 3; ++id) {
+    LoopPlan p = out_plan(c, id, 0.0);
+    learning.prepare("out", p);
+    learning.offered(id);
+    const double correction_nm = p.learning[1]->correction_nm(p.tables[1].size() / 2);
+    if (id == 2) learned_nm = correction_nm;
+    if (id == 3) EXPECT_EQ(correction_nm, learned_nm);  // repetition 2 (= K) taught nothing
+    run_to_end(learning, p, 0.01 / static_cast<double>(id));
+  }
+  const nlohmann::json s = learning.status();
+  EXPECT_EQ(s[0]["repetitions"], 3);
+  EXPECT_EQ(s[0]["learning"], false);
+  EXPECT_EQ(s[0]["joints"][0]["e_max_rad"].size(), 2u);  // repetitions 1 … K
+  EXPECT_NEAR(s[0]["joints"][0]["last_e_max_rad"].get<double>(), 0.01 / 3, 1e-6);
+}
+
+TEST(ServiceLearning, ARunFromElsewhereIsNotARepetition) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan first = out_plan(c, 1, 0.0);
+  learning.prepare("out", first);
+  learning.offered(1);
+  run_to_end(learning, first, 0.01);
+  LoopPlan elsewhere = out_plan(c, 2, 0.5);
+  learning.prepare("out", elsewhere);
+  EXPECT_TRUE(elsewhere.learning.empty());
+  EXPECT_EQ(elsewhere.errors, nullptr);
+}
+
+TEST(ServiceLearning, ARunStoppedFaultedOrReplacedBeforeItsEndTeachesNothing) {
+  const DaemonConfig c = config(3);
+  for (const LoopMotion how : {LoopMotion::decelerating, LoopMotion::halted}) {
+    ServiceLearning learning(c);
+    LoopPlan p = out_plan(c, 1, 0.0);
+    learning.prepare("out", p);
+    learning.offered(1);
+    learning.update(at(p, 10));
+    learning.update(at(p, 20, how));
+    learning.update(at(p, at(p, 0).plan_samples));  // no longer the offered run: ignored
+    EXPECT_EQ(learning.status(), nlohmann::json::array()) << to_string(how);
+  }
+  ServiceLearning learning(c);
+  LoopPlan p = out_plan(c, 1, 0.0);
+  learning.prepare("out", p);
+  learning.offered(1);
+  LoopSnapshot replaced = at(p, 10);
+  replaced.plan_id = 2;
+  learning.update(replaced);
+  learning.update(at(p, at(p, 0).plan_samples));
+  EXPECT_EQ(learning.status(), nlohmann::json::array());
+}
+
+TEST(ServiceLearning, APlanNotYetTakenIsWaitedFor) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan p = out_plan(c, 5, 0.0);
+  learning.prepare("out", p);
+  learning.offered(5);
+  LoopSnapshot before = at(p, 900);  // the previous plan, near its end
+  before.plan_id = 4;
+  learning.update(before);
+  run_to_end(learning, p, 0.01);
+  EXPECT_EQ(learning.status()[0]["repetitions"], 1);
+}
+
+}  // namespace
+}  // namespace jointd
