@@ -48,9 +48,9 @@ service:
     - name: up
       joints: [{joint: shoulder, moves: [{target_rad: 0.8, duration_s: 0.8, start_delay_s: 0.0}]}]
     - name: out
-      joints: [{joint: shoulder, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0}]}]
+      joints: [{joint: shoulder, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0, dwell_s: 1.0}]}]
     - name: back
-      joints: [{joint: shoulder, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0}]}]
+      joints: [{joint: shoulder, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0, dwell_s: 1.0}]}]
 joints:
   - name: shoulder
     plant: )" + plant + R"(
@@ -144,9 +144,11 @@ TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
 // Learning across repetitions (docs/operating.md): the plant's inertia is 1.2 and the model's 1.0,
 // as in config/adaptive.yaml's learning scenario (where jointsim's E_max per repetition is 5.4e-2,
 // 3.7e-3, 4.8e-4, 4.8e-5 rad). Each completed run of `out` (and of `back`) teaches the correction
-// of its next run; status lists E_max per repetition, and it falls.
+// of its next run; status lists E_max per repetition, and it falls (seen here: 5.3e-2, 7.8e-3,
+// 8.8e-4, 2.4e-4 rad: the PD's slow pole, 1.1 rad/s, leaves each run starting a little off rest
+// after a dwell of 1 s, where jointsim's repetitions start at rest).
 TEST(JointdService, LearningAcrossRepetitionsOfANamedTrajectoryLowersItsEMax) {
-  Service svc("{max_torque_nm: 20.0, min_position_rad: -1.0, max_position_rad: 1.2}",
+  Service svc("{max_torque_nm: 40.0, min_position_rad: -1.0, max_position_rad: 1.2}",
               "{inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}",
               "learning: {repetitions: 4, learning_gain: 1.0, q_filter_cutoff_hz: 50.0, max_correction_nm: 10.0}\n");
   ControlClient c = svc.client();
@@ -164,7 +166,7 @@ TEST(JointdService, LearningAcrossRepetitionsOfANamedTrajectoryLowersItsEMax) {
   for (int rep = 1; rep <= 4; ++rep) {
     const nlohmann::json a = c.request(out), b = c.request(back);  // `back` queued behind `out`
     ASSERT_TRUE(a["ok"] && b["ok"]) << a.dump() << b.dump();
-    const auto until = std::chrono::steady_clock::now() + 10s;
+    const auto until = std::chrono::steady_clock::now() + 15s;
     do {
       std::this_thread::sleep_for(100ms);
       s = c.request(service::StatusCommand{});
