@@ -113,9 +113,15 @@ TEST(ServiceLearning, ACompletedRepetitionTeachesTheNextAndStatusListsItsEMax) {
   LoopPlan second = out_plan(c, 2, 0.0);
   learning.prepare("out", second);
   ASSERT_NE(second.learning[1], nullptr);
-  const std::size_t mid = second.tables[1].size() / 2;
-  // A positive error (θ ahead of θ_d) asks for less torque there.
-  EXPECT_LT(second.learning[1]->correction_nm(mid), -1e-3);
+  // The correction is one learning step from the first run's record, with the elbow's model and
+  // gains and the simulated drive's delay (sim.delay_ticks).
+  const DaemonJoint& elbow = c.joints[1];
+  IterativeLearning expected(c.learning, elbow.model, elbow.gains, first.tables[1], first.tables[1].size(),
+                             c.control_period_s, 1);
+  expected.learn(first.errors->joint(1));
+  for (std::size_t k = 0; k < first.tables[1].size(); ++k)
+    ASSERT_EQ(second.learning[1]->correction_nm(k), expected.correction_nm(k)) << "tick " << k;
+  EXPECT_GT(std::abs(expected.correction_nm(first.tables[1].size() / 2)), 1e-2);
   EXPECT_NE(second.errors, first.errors);  // a record of its own
 }
 
@@ -129,7 +135,9 @@ TEST(ServiceLearning, FromRepetitionKOnTheCorrectionStaysAsLearned) {
     learning.offered(id);
     const double correction_nm = p.learning[1]->correction_nm(p.tables[1].size() / 2);
     if (id == 2) learned_nm = correction_nm;
-    if (id == 3) EXPECT_EQ(correction_nm, learned_nm);  // repetition 2 (= K) taught nothing
+    if (id == 3) {
+      EXPECT_EQ(correction_nm, learned_nm);  // repetition 2 (= K) taught nothing
+    }
     run_to_end(learning, p, 0.01 / static_cast<double>(id));
   }
   const nlohmann::json s = learning.status();

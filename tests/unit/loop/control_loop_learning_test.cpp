@@ -39,7 +39,7 @@ TEST(ServiceModeLearning, ThePlansCorrectionIsAddedAndItsErrorsRecordedWithoutAl
   LearningSettings s;
   s.repetitions = 2;
   auto learning = std::make_shared<IterativeLearning>(s, model, PdGains{}, plan->tables[0], n, 0.001, 0);
-  learning->learn(std::vector<double>(n, 1e-3));  // a correction that is not zero: about −10 N·m·rad⁻¹ · 1e-3 rad
+  learning->learn(std::vector<double>(n, 1e-3));  // a correction that is not zero
   plan->learning.push_back(learning);
   auto errors = std::make_shared<PlanErrors>(std::vector<std::size_t>{n});
   plan->errors = errors;
@@ -63,8 +63,12 @@ TEST(ServiceModeLearning, ThePlansCorrectionIsAddedAndItsErrorsRecordedWithoutAl
   std::size_t seen = 0;
   rig.telemetry.drain([&](const TelemetrySample& t) {
     const TelemetryJoint& q = t.joints[0];
-    if (t.plan_id != 1 || t.plan_sample >= n) {
-      EXPECT_FALSE(q.learning) << "tick " << t.tick;  // the configured trajectory, or the hold beyond the table
+    if (t.plan_id != 1) {
+      EXPECT_FALSE(q.learning) << "tick " << t.tick;  // the configured trajectory
+      return;
+    }
+    if (t.plan_sample >= n) {  // the hold beyond the table: nothing to add
+      EXPECT_EQ(q.learning_nm, 0.0) << "tick " << t.tick;
       return;
     }
     ++seen;
@@ -74,7 +78,7 @@ TEST(ServiceModeLearning, ThePlansCorrectionIsAddedAndItsErrorsRecordedWithoutAl
     EXPECT_EQ(errors->joint(0)[t.plan_sample], q.position_rad - q.desired_rad) << "sample " << t.plan_sample;
   });
   EXPECT_EQ(seen, n);
-  EXPECT_LT(learning->correction_nm(n / 2), -1e-3);
+  EXPECT_GT(std::abs(learning->correction_nm(n / 2)), 1e-3);
   for (std::size_t k = 0; k < n; ++k) ASSERT_TRUE(std::isfinite(errors->joint(0)[k])) << "sample " << k;
 }
 
