@@ -9,8 +9,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/control_step.hpp"
@@ -99,23 +99,26 @@ BENCHMARK(BM_StepLearning);
 // Prints the usual console lines, and at the end the table of ns per tick with the ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  RatioReporter() : ConsoleReporter(OO_Tabular) {}  // no colour: the output goes into docs
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
+    // CPU time (ns, the default unit): on a shared machine the wall time counts the others' work.
+    // With --benchmark_repetitions, the median of the repetitions.
     for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration && !r.error_occurred)
-        ns_per_tick_[r.benchmark_name()] = r.GetAdjustedRealTime();  // the unit is ns (the default)
+      if (!r.error_occurred && (r.run_type == Run::RT_Iteration || r.aggregate_name == "median"))
+        ns_per_tick_.emplace_back(r.run_name.str(), r.GetAdjustedCPUTime());
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto plain = ns_per_tick_.find("BM_StepPlain");
-    if (plain == ns_per_tick_.end()) return;
-    std::printf("\n%-34s %12s %8s\n", "one joint's control step", "ns per tick", "ratio");
+    if (ns_per_tick_.empty() || ns_per_tick_.front().first != "BM_StepPlain") return;  // filtered out
+    const double plain_ns = ns_per_tick_.front().second;
+    std::printf("\n%-34s %12s %8s\n", "one joint's control step", "CPU ns/tick", "ratio");
     for (const auto& [name, ns] : ns_per_tick_)
-      std::printf("%-34s %12.1f %8.2f\n", name.c_str(), ns, ns / plain->second);
+      std::printf("%-34s %12.1f %8.2f\n", name.c_str(), ns, ns / plain_ns);
   }
 
  private:
-  std::map<std::string, double> ns_per_tick_;
+  std::vector<std::pair<std::string, double>> ns_per_tick_;  // in the order run: BM_StepPlain first
 };
 
 }  // namespace
