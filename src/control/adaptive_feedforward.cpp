@@ -88,12 +88,8 @@ void AdaptiveFeedforward::fall_back() noexcept {
 }
 
 double AdaptiveFeedforward::feedforward_nm(const TrajectoryTable& table, std::size_t k) const noexcept {
-  const std::size_t acts = k + static_cast<std::size_t>(delay_ticks_);
-  const TrajectorySample& a = table.at(acts);
-  const TrajectorySample& b = table.at(acts + 1);
-  const PendulumVector phi =
-      0.5 * (pendulum_regressor(a.position_rad, a.velocity_rad_s, a.acceleration_rad_s2) +
-             pendulum_regressor(b.position_rad, b.velocity_rad_s, b.acceleration_rad_s2));
+  const IntervalMean& acts = table.at(k + static_cast<std::size_t>(delay_ticks_)).interval;
+  const PendulumVector phi{acts.acceleration_rad_s2, acts.velocity_rad_s, acts.sin_position};
   return phi.dot(state_ == AdaptationState::adapting ? estimate_ : nominal_);
 }
 

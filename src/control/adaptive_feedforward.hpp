@@ -13,8 +13,10 @@
 //   command_sent(u_k)       the torque actually sent (after any limits)
 //
 // The command of tick k acts over [t_{k+d}, t_{k+d+1}] (d = delay_ticks, zero-order hold), so the
-// feedforward is the mean of φ_d at ticks k+d and k+d+1 (the table holds its end), times p̂: the
-// delay and the hold are compensated from the precomputed table at no cost.
+// feedforward is the mean of φ_d over that period, the table's IntervalMean of sample k+d
+// (trajectory/trajectory_table.hpp, the same mean HoldCompensation's feedforward is made of; the
+// table holds its end), times p̂: the delay and the hold are compensated from the precomputed
+// table at no cost.
 //
 // Safeguards: every update is projected onto the configured bounds; forgetting pauses while
 // trace(P) is above its cap (no covariance wind-up while the arm rests); and on divergence — a

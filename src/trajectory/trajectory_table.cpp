@@ -118,9 +118,7 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
   // With compensation the last samples look d ticks ahead, past the end (where the move holds).
   const std::size_t intervals = ticks + delay;
   std::vector<TrajectorySample> states;  // at the start of each interval, eq. 24 at that instant
-  std::vector<double> average_nm;        // eq. 24 averaged over each interval (compensation only)
   states.reserve(intervals);
-  if (compensation.enabled) average_nm.reserve(intervals);
   const std::vector<InputEvent> events = input_events(spec);
   // Events closer to a tick than this are taken as on it (guards 0.25/0.001 ≠ 250 in floating point).
   const double snap_s = 1e-9 * period_s;
@@ -134,7 +132,6 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
   // below 1e-13 N·m at 1 ms on the paper's moves.
   double sin_integral_s = 0.0;
   auto advance = [&](double h_s) {
-    if (!compensation.enabled) return filter.advance(h_s);
     if (h_s <= 0.0) return;
     const double s0 = std::sin(filter.position_rad());
     filter.advance(h_s / 2.0);
@@ -161,9 +158,8 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
     }
     // The common case advances by exactly one period, so the filter reuses one transition matrix.
     advance(split ? t_next - now : period_s);
-    if (compensation.enabled)
-      average_nm.push_back(mean_inverse_dynamics_nm(model, filter.position_rad() - pos, filter.velocity_rad_s() - vel,
-                                                    sin_integral_s / period_s, period_s));
+    states.back().interval = {(filter.velocity_rad_s() - vel) / period_s, (filter.position_rad() - pos) / period_s,
+                              sin_integral_s / period_s};
   }
 
   if (!compensation.enabled) {
@@ -172,7 +168,7 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
     samples_.reserve(ticks);
     for (std::size_t k = 0; k < ticks; ++k) {
       TrajectorySample s = states[k];
-      s.feedforward_nm = average_nm[k + delay];
+      s.feedforward_nm = mean_feedforward_nm(model, states[k + delay].interval);
       s.reference_position_rad = states[k + delay].position_rad;
       s.reference_velocity_rad_s = states[k + delay].velocity_rad_s;
       samples_.push_back(s);
@@ -181,7 +177,8 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
   // The sample held after the end (at()): the target at rest, within kSettledRad of the filter's
   // last one, and the model's static torque there — a hold has no inertia or damping term.
   const double target = final_position_rad(spec);
-  samples_.back() = {target, 0.0, 0.0, inverse_dynamics_nm(model, target, 0.0, 0.0), target, 0.0};
+  samples_.back() = {target, 0.0, 0.0, inverse_dynamics_nm(model, target, 0.0, 0.0), target, 0.0,
+                     IntervalMean{0.0, 0.0, std::sin(target)}};
 }
 
 double TrajectoryTable::peak_feedforward_nm() const noexcept {

@@ -82,6 +82,22 @@ TrajectorySpec hold_at(double position_rad);
 /// settled to within 1e-9 rad of the final target (some 0.1 s at 30 Hz). Start-up only (allocates).
 std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s);
 
+/// The means of the regressor of eq. 1 (model/pendulum_regressor.hpp) over one period of the
+/// desired motion: u = I·θ̈ + b·θ̇ + mgl_e·sin θ averaged over the period is I·acceleration +
+/// b·velocity + mgl_e·sin_position. θ̈ and θ̇ are exact (the filter integrates them), ⟨sin θ⟩ is
+/// Simpson's rule. The one place a held torque's average feedforward comes from: the table's
+/// HoldCompensation and the adaptive feedforward (control/adaptive_feedforward.hpp) both use it.
+struct IntervalMean {
+  double acceleration_rad_s2 = 0.0;  ///< (θ̇(t_{k+1}) − θ̇(t_k)) / Δt
+  double velocity_rad_s = 0.0;       ///< (θ(t_{k+1}) − θ(t_k)) / Δt
+  double sin_position = 0.0;         ///< ⟨sin θ⟩ over [t_k, t_{k+1}]
+};
+
+/// Eq. 24 averaged over the period: the torque a model's feedforward holds over it.
+inline double mean_feedforward_nm(const PendulumParams& p, const IntervalMean& m) noexcept {
+  return p.inertia_kgm2 * m.acceleration_rad_s2 + p.damping_nms * m.velocity_rad_s + p.gravity_torque_nm * m.sin_position;
+}
+
 /// Desired state and feedforward at one control tick.
 struct TrajectorySample {
   double position_rad = 0.0;
@@ -92,6 +108,9 @@ struct TrajectorySample {
   /// (read only by a compensating Controller), at t_k otherwise.
   double reference_position_rad = 0.0;
   double reference_velocity_rad_s = 0.0;
+  /// The desired motion's means over [t_k, t_{k+1}] (not shifted by HoldCompensation); the held
+  /// sample past the end: at rest at the target.
+  IntervalMean interval{};
 };
 
 class TrajectoryTable {

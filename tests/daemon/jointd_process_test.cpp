@@ -71,6 +71,46 @@ TEST(JointdProcess, RunsTheTrajectoryAndMatchesJointsimOnTheSameFile) {
   std::remove(csv.c_str());
 }
 
+// config/sim-adaptive.yaml: jointd adapts its feedforward in the loop, through the control step
+// jointsim runs, and gives config/adaptive.yaml's adaptive figures; jointsim on the same file too.
+TEST(JointdProcess, SimAdaptiveGivesTheAdaptiveScenariosFiguresAndJointsimAgrees) {
+  const std::string summary = "/tmp/jointd-sim-adaptive-" + std::to_string(::getpid()) + ".json";
+  const std::string csv = "/tmp/jointd-sim-adaptive-" + std::to_string(::getpid()) + ".csv";
+  test::TempFile config("sim-adaptive.yaml", [&] {
+    std::ifstream f("config/sim-adaptive.yaml");
+    std::stringstream s;
+    s << f.rdbuf();
+    std::string text = s.str();
+    const std::string key = "csv_path: ../out/sim-adaptive-telemetry.csv";
+    return text.replace(text.find(key), key.size(), "csv_path: " + csv);
+  }());
+  test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
+  ASSERT_EQ(jointd.wait(), 0) << jointd.err();
+  const nlohmann::json s = read_json(summary);
+  EXPECT_EQ(s["end"], "completed");
+
+  test::ChildProcess same_file(JOINTSIM_EXE, {"--config", config.path(), "--format", "json"});
+  ASSERT_EQ(same_file.wait(), 0) << same_file.err();
+  const nlohmann::json offline = nlohmann::json::parse(same_file.out())["runs"][0];
+  test::ChildProcess scenarios(JOINTSIM_EXE, {"--config", "config/adaptive.yaml", "--format", "json"});
+  ASSERT_EQ(scenarios.wait(), 0) << scenarios.err();
+  nlohmann::json adaptive;
+  for (const nlohmann::json& run : nlohmann::json::parse(scenarios.out())["runs"])
+    if (run["scenario"] == "adaptive") adaptive = run;
+  ASSERT_FALSE(adaptive.is_null()) << scenarios.out();
+
+  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>());
+  EXPECT_EQ(offline["samples"], adaptive["samples"]);
+  EXPECT_NEAR(s["e_max_rad"].get<double>(), adaptive["e_max_rad"].get<double>(), 1e-9);
+  EXPECT_NEAR(s["rmse_rad"].get<double>(), adaptive["rmse_rad"].get<double>(), 1e-9);
+  EXPECT_NEAR(offline["e_max_rad"].get<double>(), s["e_max_rad"].get<double>(), 1e-12);
+  EXPECT_NEAR(offline["rmse_rad"].get<double>(), s["rmse_rad"].get<double>(), 1e-12);
+  // Adaptation matters here: the paper's controller under the same error and delay is worse.
+  EXPECT_LT(s["e_max_rad"].get<double>(), 2e-4);
+  std::remove(summary.c_str());
+  std::remove(csv.c_str());
+}
+
 TEST(JointdProcess, SigtermStopsTheLoopAndExitsZero) {
   test::TempFile config("long.yaml", R"(controller: combined
 control_period_s: 0.001

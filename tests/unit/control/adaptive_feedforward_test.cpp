@@ -84,13 +84,19 @@ TEST(AdaptiveFeedforward, ANonFiniteMeasurementFallsBackAndTheFeedforwardIsTheNo
   EXPECT_EQ(adaptive.state(), AdaptationState::adapting);
 }
 
-TEST(AdaptiveFeedforward, TheFeedforwardLeadsByTheDelayAndHalfATick) {
-  // With the nominal model it is the mean of the table's inverse dynamics at ticks k+d and k+d+1.
+TEST(AdaptiveFeedforward, WithTheNominalModelTheLeadIsTheHoldCompensatedTablesFeedforward) {
+  // The torque of tick k acts over [t_{k+d}, t_{k+d+1}]: the mean of eq. 24 over that period, as
+  // a table built with HoldCompensation for the same delay holds it (one implementation).
   const TrajectoryTable table(kMove, kNominal, 0.001);
+  const TrajectoryTable compensated(kMove, kNominal, 0.001, HoldCompensation{true, 2});
   const AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 2);
-  for (std::size_t k : {0u, 260u, 400u, 600u})
-    EXPECT_NEAR(adaptive.feedforward_nm(table, k),
-                0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm), 1e-12);
+  for (std::size_t k : {0u, 260u, 400u, 600u, 5000u}) {
+    EXPECT_NEAR(adaptive.feedforward_nm(table, k), compensated.at(k).feedforward_nm, 1e-12) << k;
+    // and not the two samples' average it used to be (which is off by ~θ⃛·Δt²/12 in I·θ̈)
+    if (k == 260u)
+      EXPECT_GT(std::abs(adaptive.feedforward_nm(table, k) -
+                         0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm)), 1e-9);
+  }
 }
 
 TEST(AdaptiveFeedforward, ATickAllocatesNothing) {

@@ -6,7 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
 
+#include "hal/sim/sim_bus.hpp"
+#include "loop/control_loop.hpp"
 #include "loop/latency_stats.hpp"
 #include "loop/overrun_policy.hpp"
 #include "loop/spsc_ring.hpp"
@@ -59,6 +64,71 @@ TEST(NoAllocation, OverrunPolicyRecord) {
   const AllocationCounts counts = stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(counts.deallocations, 0u);
+}
+
+// The loop's run on the in-process plant with the paper's 20 % inertia error and one tick of delay,
+// through the control step's hook: adaptation (LoopSetup::adaptation) or learning (LoopJoint::learning).
+struct HookedLoop {
+  explicit HookedLoop(const LoopSetup& loop_setup, std::shared_ptr<const IterativeLearning> learning = nullptr)
+      : bus({{PendulumParams{1.2, 1.0, 1.0}, 0.0}}, 0.001, 1, 2) {
+    bus.configure();
+    std::vector<LoopJoint> joints;
+    joints.push_back({TrajectoryTable(kMove, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
+                      JointLimits{}, PendulumParams{}, std::move(learning)});
+    LoopSetup s = loop_setup;
+    s.overrun = {0, 0, 1};  // judged: allocations, not this machine's timing
+    s.on_complete = OnComplete::quick_stop;
+    loop.emplace(bus, std::move(joints), s, telemetry, events, heartbeat);
+  }
+  inline static const TrajectorySpec kMove{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.1, 0.2}}};
+  hal::SimBus bus;
+  SpscRing<TelemetrySample> telemetry{4096};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+};
+
+TEST(NoAllocation, TheLoopsTickWithAdaptiveFeedforward) {
+  LoopSetup setup;
+  setup.adaptation.settings.enabled = true;
+  setup.adaptation.settings.min_params = {0.5, 0.0, 0.0};
+  setup.adaptation.settings.max_params = {2.0, 3.0, 3.0};
+  setup.adaptation.delay_ticks = 1;
+  HookedLoop rig(setup);
+  start_counting_allocations();
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  EXPECT_TRUE(outcome.completed());
+  ASSERT_NE(rig.loop->adaptive(0), nullptr);
+  EXPECT_GT(rig.loop->adaptive(0)->estimate().inertia_kgm2, 1.05);  // it did adapt, towards 1.2
+}
+
+TEST(NoAllocation, TheLoopsTickWithALearningCorrection) {
+  const TrajectoryTable table(HookedLoop::kMove, PendulumParams{}, 0.001);
+  auto learning = std::make_shared<IterativeLearning>(LearningSettings{.repetitions = 2}, PendulumParams{}, PdGains{},
+                                                      table, table.size(), 0.001, 1);
+  std::vector<double> error_rad(table.size(), 0.0);
+  for (std::size_t k = 100; k < 600; ++k) error_rad[k] = -1e-3;  // a lag to learn from: c ≠ 0
+  learning->learn(error_rad);
+  ASSERT_NE(learning->correction_nm(300), 0.0);
+  HookedLoop rig(LoopSetup{}, learning);
+  start_counting_allocations();
+  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  EXPECT_TRUE(outcome.completed());
+  // The correction reached the command: tick 300's feedforward is the table's plus c[300].
+  bool seen = false;
+  rig.telemetry.drain([&](const TelemetrySample& s) {
+    if (s.tick != 300) return;
+    seen = true;
+    EXPECT_NE(s.joints[0].feedforward_nm, table.at(300).feedforward_nm);
+    EXPECT_NEAR(s.joints[0].feedforward_nm, table.at(300).feedforward_nm + learning->correction_nm(300), 1e-12);
+  });
+  EXPECT_TRUE(seen);
 }
 
 }  // namespace
