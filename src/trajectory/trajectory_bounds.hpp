@@ -15,7 +15,7 @@ inline constexpr double kMaxAngleRad = 100.0;
 inline constexpr double kMaxDurationS = 1e6;
 
 /// The most ticks × joints a run may have. Every joint's trajectory table is precomputed at
-/// start-up (sizeof(TrajectorySample), 32 bytes, per tick): 2²⁵ samples are 1 GiB, 9.3 hours of
+/// start-up (sizeof(TrajectorySample), 72 bytes, per tick): 2²⁵ samples are 2.25 GiB, 9.3 hours of
 /// one joint at 1 kHz. The config loaders reject longer runs, so that a mistyped duration is a
 /// config error rather than std::bad_alloc (or the OOM killer, with the memory locked) at start-up.
 inline constexpr std::size_t kMaxRunSamples = std::size_t{1} << 25;

@@ -18,10 +18,10 @@ namespace {
 
 constexpr double kTolerance = 1e-12;
 
-// One joint, the paper's arm and gains; `extra` adds keys, `joint` the joint's.
+// One joint, the paper's arm and gains; `joint_extra` adds keys to the joint, `extra` at the top.
 std::string config_text(const std::string& plant_inertia, int delay_ticks, const std::string& joint_extra,
-                        double duration_s) {
-  return "controller: combined\ncontrol_period_s: 0.001\nhold_s: 0.2\non_complete: quick_stop\n"
+                        double duration_s, const std::string& extra = "") {
+  return extra + "controller: combined\ncontrol_period_s: 0.001\nhold_s: 0.2\non_complete: quick_stop\n"
          "realtime: {policy: ignore, priority: 80}\noverrun: {max_consecutive: 0, max_in_window: 0}\n"
          "telemetry: {ring_capacity_samples: 8192}\nbackend: sim\n"
          "sim: {delay_ticks: " + std::to_string(delay_ticks) + ", plant_substeps: 10}\n"
@@ -35,13 +35,12 @@ std::string config_text(const std::string& plant_inertia, int delay_ticks, const
 
 // The loop as jointd builds it (make_loop_joints, make_loop_setup) on the in-process plant,
 // run to its end: every tick's telemetry.
-std::vector<TelemetrySample> run_loop(const DaemonConfig& c, const AdaptationSettings& adaptation) {
+std::vector<TelemetrySample> run_loop(const DaemonConfig& c) {
   std::vector<hal::SimJointSetup> plants;
   for (const DaemonJoint& j : c.joints) plants.push_back({j.plant, j.trajectory.initial_position_rad});
   hal::SimBus bus(plants, c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps);
   bus.configure();
-  LoopSetup setup = make_loop_setup(c);
-  setup.adaptation = {adaptation, c.sim.delay_ticks};
+  const LoopSetup setup = make_loop_setup(c);
   SpscRing<TelemetrySample> telemetry{8192};
   SpscRing<LoopEvent> events{1024};
   Heartbeat heartbeat;
@@ -52,12 +51,10 @@ std::vector<TelemetrySample> run_loop(const DaemonConfig& c, const AdaptationSet
   return ticks;
 }
 
-void expect_same_ticks(const std::string& text, const AdaptationSettings& adaptation = {}) {
+void expect_same_ticks(const std::string& text) {
   const DaemonConfig c = test::load_daemon_text(text, "equivalence.yaml");
-  const std::vector<TelemetrySample> loop = run_loop(c, adaptation);
-  SimRun run = to_sim_run(c);
-  run.adaptation = adaptation;
-  const SimResult offline = simulate(run, true);
+  const std::vector<TelemetrySample> loop = run_loop(c);
+  const SimResult offline = simulate(to_sim_run(c), true);
   ASSERT_EQ(loop.size(), offline.ticks.size());
   for (std::size_t k = 0; k < loop.size(); ++k) {
     const TelemetryJoint& a = loop[k].joints[0];
@@ -98,16 +95,28 @@ TEST(ControlStepEquivalence, ASaturatingAndRateLimitedRun) {
 TEST(ControlStepEquivalence, ADelayedRun) { expect_same_ticks(config_text("1.2", 1, "", 0.5)); }
 
 TEST(ControlStepEquivalence, AnAdaptiveRun) {
-  AdaptationSettings adaptation;
-  adaptation.enabled = true;
-  adaptation.min_params = {0.5, 0.0, 0.0};
-  adaptation.max_params = {2.0, 3.0, 3.0};
-  const std::string text = config_text("1.2", 1, "", 0.5);
-  SimRun run = to_sim_run(test::load_daemon_text(text, "equivalence.yaml"));
-  run.adaptation = adaptation;
-  const SimResult offline = simulate(run, true);
+  // jointd's `adaptation:` through make_loop_setup, with the plant's delay (sim.delay_ticks).
+  const std::string text = config_text("1.2", 1, "", 0.5,
+                                       "adaptation: {enabled: true, lower_bounds: {inertia_kgm2: 0.5, damping_nms: 0, "
+                                       "gravity_torque_nm: 0}, upper_bounds: {inertia_kgm2: 2, damping_nms: 3, "
+                                       "gravity_torque_nm: 3}}\n");
+  const DaemonConfig c = test::load_daemon_text(text, "equivalence.yaml");
+  EXPECT_EQ(make_loop_setup(c).adaptation.delay_ticks, 1);
+  const SimResult offline = simulate(to_sim_run(c), true);
   EXPECT_GT(offline.ticks.back().joints[0].estimate.inertia_kgm2, 1.1);  // it adapts towards 1.2
-  expect_same_ticks(text, adaptation);
+  expect_same_ticks(text);
+}
+
+TEST(JointdLearning, IsRefusedInAOneshotRunWhichCannotBringTheArmBackBetweenRepetitions) {
+  const DaemonConfig c =
+      test::load_daemon_text(config_text("1.2", 1, "", 0.5, "learning: {repetitions: 3}\n"), "learning.yaml");
+  try {
+    make_loop_setup(c);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("learning: jointd learns only in mode: service"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
