@@ -8,17 +8,10 @@
 
 namespace jointd {
 
-namespace {
-
-// The delay the learning looks through is the drive's (the simulated one's), from the command to
-// its torque acting, not the controller's assumption of it (compensation.delay_ticks): as
-// jointsim's learning run, and to_sim_run() for CAN, take it.
-int command_delay_ticks(const DaemonConfig& c) { return c.backend == Backend::sim ? c.sim.delay_ticks : 1; }
-
-}  // namespace
-
 ServiceLearning::ServiceLearning(const DaemonConfig& config)
-    : config_(config), settings_(config.learning), delay_ticks_(command_delay_ticks(config)) {}
+    // The delay the learning looks through is the drive's (the simulated one's), from a command to
+    // its torque acting, not the controller's assumption of it: as jointsim runs the file.
+    : config_(config), settings_(config.learning), delay_ticks_(to_sim_run(config).delay_ticks) {}
 
 void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
   running_.reset();
