@@ -6,6 +6,7 @@ add_library(jointd_core
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
   control/controller.cpp
+  control/control_step.cpp
   control/adaptive_feedforward.cpp
   control/iterative_learning.cpp
   control/joint_limits.cpp
@@ -46,7 +47,7 @@ add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
 add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/loop_config.cpp
-            daemon/service_handler.cpp daemon/logging.cpp
+            daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
             daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master jointd_service spdlog::spdlog
                       PkgConfig::SYSTEMD PRIVATE jointd_warnings)

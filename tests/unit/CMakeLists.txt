@@ -56,14 +56,17 @@ jointd_unit_test(no_allocation_tests
 jointd_unit_test(control_loop_tests
   SOURCES
     loop/control_loop_test.cpp
+    loop/control_step_equivalence_test.cpp
     loop/control_loop_faults_test.cpp
     loop/control_loop_safety_test.cpp
     loop/control_loop_service_test.cpp
     loop/control_loop_on_complete_test.cpp
     loop/control_loop_arm_test.cpp
+    loop/control_loop_learning_test.cpp
     daemon/timespec_test.cpp
     daemon/supervisor_test.cpp
     daemon/loop_config_test.cpp
+    daemon/service_learning_test.cpp
   LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
