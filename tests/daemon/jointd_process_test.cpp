@@ -94,12 +94,14 @@ TEST(JointdProcess, SimAdaptiveGivesTheAdaptiveScenariosFiguresAndJointsimAgrees
   const nlohmann::json offline = nlohmann::json::parse(same_file.out())["runs"][0];
   test::ChildProcess scenarios(JOINTSIM_EXE, {"--config", "config/adaptive.yaml", "--format", "json"});
   ASSERT_EQ(scenarios.wait(), 0) << scenarios.err();
+  const nlohmann::json all = nlohmann::json::parse(scenarios.out());
   nlohmann::json adaptive;
-  for (const nlohmann::json& run : nlohmann::json::parse(scenarios.out())["runs"])
+  for (const nlohmann::json& run : all["runs"])
     if (run["scenario"] == "adaptive") adaptive = run;
   ASSERT_FALSE(adaptive.is_null()) << scenarios.out();
 
-  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>());
+  // The tracked ticks, then the controlled stop's ramp (faults.controlled_stop_s: 0.5 s).
+  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>() + 500);
   EXPECT_EQ(offline["samples"], adaptive["samples"]);
   EXPECT_NEAR(s["e_max_rad"].get<double>(), adaptive["e_max_rad"].get<double>(), 1e-9);
   EXPECT_NEAR(s["rmse_rad"].get<double>(), adaptive["rmse_rad"].get<double>(), 1e-9);
