@@ -30,7 +30,7 @@ struct TelemetryJoint {
   double command_nm;      ///< u as the controller asked, before the limits
   std::uint8_t limit_flags;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
   /// The parameters the feedforward used: an adaptive joint's estimate, else the model.
-  PendulumParams estimate;
+  PendulumParams estimate{};
 };
 
 struct TelemetrySample {
