@@ -15,6 +15,8 @@ option(JOINTD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(JOINTD_FUZZ "Build the libFuzzer targets (tests/fuzz) and their ctest runs (label fuzz); clang only" OFF)
 
 include(GNUInstallDirs)
+# The programs, the unit and the example config; the exported package is component "dev".
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
@@ -73,11 +75,46 @@ message(STATUS "jointd ${PROJECT_VERSION}, git ${JOINTD_GIT_COMMIT}")
 set(JOINTD_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/scripts")
 set(JOINTD_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/jointd")
 
+# jointd_public_headers(TARGET BASE GLOB...): the headers the globs find (new ones too) as TARGET's
+# public file set, included as paths relative to BASE here and installed under include/jointd/
+# with the same paths (the exported package, cmake/jointdConfig.cmake.in).
+function(jointd_public_headers target base)
+  file(GLOB headers CONFIGURE_DEPENDS ${ARGN})
+  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${base} FILES ${headers})
+endfunction()
+
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(hal)
 add_subdirectory(hal/can)
 add_subdirectory(hal/simdrive)
+
+# The exported package (`find_package(jointd)`, component "dev"): jointd::control (model,
+# trajectory, control) and jointd::can (the CANopen codec, the SocketCAN socket and the CiA 402
+# master, with the joint-bus interface it implements), static libraries whose headers install under
+# include/jointd/ (`#include "control/controller.hpp"`, `#include "hal/can/pdo.hpp"`).
+# Position-independent, so that they can go into a shared library (a ros2_control plugin).
+# tests/package/consumer builds against it. The .deb carries the runtime only (CPACK_INSTALL_CMAKE_PROJECTS).
+set(jointd_exported jointd_util jointd_safety jointd_model jointd_trajectory jointd_control jointd_hal jointd_can
+    jointd_cia402_master)
+foreach(target IN LISTS jointd_exported)
+  string(REGEX REPLACE "^jointd_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON)
+endforeach()
+set_target_properties(jointd_can PROPERTIES EXPORT_NAME can_codec)
+set_target_properties(jointd_cia402_master PROPERTIES EXPORT_NAME can)
+add_library(jointd::control ALIAS jointd_control)
+add_library(jointd::can ALIAS jointd_cia402_master)
+install(TARGETS ${jointd_exported} EXPORT jointdTargets COMPONENT dev
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jointd)
+set(jointd_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/jointd)
+install(EXPORT jointdTargets NAMESPACE jointd:: DESTINATION ${jointd_cmake_dir} COMPONENT dev)
+include(CMakePackageConfigHelpers)
+# 0.x: a new minor version may change the API.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/jointdConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES packaging/jointdConfig.cmake ${PROJECT_BINARY_DIR}/jointdConfigVersion.cmake
+        DESTINATION ${jointd_cmake_dir} COMPONENT dev)
 
 add_subdirectory(tests)
 if(JOINTD_BENCHMARKS)
@@ -105,6 +142,9 @@ set(CPACK_PACKAGE_DESCRIPTION "jointd makes robot-arm joints follow trajectories
  in-process simulated plant. Includes jointctl (the service's command line), jointsim (the offline
  simulator) and jointd-simdrive (a simulated drive on a CAN interface).")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# The runtime component only: the headers, static libraries and CMake files of the exported package
+# would belong in a -dev package, which we do not build.
+set(CPACK_INSTALL_CMAKE_PROJECTS "${PROJECT_BINARY_DIR};${PROJECT_NAME};runtime;/")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

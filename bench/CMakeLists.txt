@@ -1,13 +1,13 @@
 # Google Benchmark programs (JOINTD_BENCHMARKS). Run them by hand on a quiet machine; they are
 # not tests. Figures and how to reproduce them: docs/performance.md.
 add_executable(bench_core core_bench.cpp)
-target_link_libraries(bench_core PRIVATE jointd_core benchmark::benchmark jointd_warnings)
+target_link_libraries(bench_core PRIVATE jointd_config benchmark::benchmark jointd_warnings)
 
 add_executable(bench_loop loop_bench.cpp)
 target_link_libraries(bench_loop PRIVATE jointd_loop benchmark::benchmark benchmark::benchmark_main jointd_warnings)
 
 add_executable(bench_tick tick_bench.cpp)
-target_link_libraries(bench_tick PRIVATE jointd_hal benchmark::benchmark benchmark::benchmark_main jointd_warnings)
+target_link_libraries(bench_tick PRIVATE jointd_hal_sim jointd_control benchmark::benchmark benchmark::benchmark_main jointd_warnings)
 
 add_executable(bench_can can_bench.cpp)
 target_link_libraries(bench_can PRIVATE jointd_cia402_master jointd_simdrive benchmark::benchmark

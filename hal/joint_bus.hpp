@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "loop/monotonic_clock.hpp"
+#include "util/monotonic_clock.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"

@@ -1,10 +1,30 @@
-# The core library: model, trajectory, control, config, offline simulator. No I/O threads, no
-# hardware: everything the executables and the HAL backends share.
-add_library(jointd_core
-  model/pendulum.cpp
+# One library per layer (docs/design.md, "Layers"; scripts/check-layers checks the includes), each
+# linking only the layers below it. The pure layers (util, model, trajectory, control) link
+# neither yaml-cpp nor spdlog. Exported (find_package(jointd), see the end of this file): util,
+# safety, model, trajectory, control (jointd::control), and hal/'s interface and CAN libraries
+# (jointd::can); their headers are installed under include/jointd/ with the paths used here.
+add_library(jointd_util util/sha256.cpp)
+jointd_public_headers(jointd_util ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/util/*.hpp)
+target_link_libraries(jointd_util PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+# The fault kinds, reactions and exit codes: shared by the HAL, the loop, the config and the daemon.
+add_library(jointd_safety safety/fault.cpp)
+jointd_public_headers(jointd_safety ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/safety/*.hpp)
+target_link_libraries(jointd_safety PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+add_library(jointd_model model/pendulum.cpp model/lockstep_plant.cpp)
+jointd_public_headers(jointd_model ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/model/*.hpp)
+target_link_libraries(jointd_model PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+add_library(jointd_trajectory
   trajectory/sine_pulse.cpp
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
+)
+jointd_public_headers(jointd_trajectory ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.hpp)
+target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+add_library(jointd_control
   control/controller.cpp
   control/adaptive_feedforward.cpp
   control/iterative_learning.cpp
@@ -12,7 +32,22 @@ add_library(jointd_core
   control/torque_feasibility.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
-  safety/fault.cpp
+)
+jointd_public_headers(jointd_control ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/control/*.hpp)
+target_link_libraries(jointd_control PUBLIC jointd_trajectory PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+add_library(jointd_identification identification/pendulum_identification.cpp)
+target_link_libraries(jointd_identification PUBLIC jointd_control PRIVATE jointd_warnings)
+
+# The offline lock-step simulator and jointsim's outputs (tables, JSON, CSV, gnuplot figures).
+add_library(jointd_sim sim/simulator.cpp sim/learning_run.cpp sim/run_output.cpp)
+target_link_libraries(jointd_sim PUBLIC jointd_control nlohmann_json::nlohmann_json PRIVATE jointd_warnings)
+target_compile_definitions(jointd_sim PRIVATE
+  JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
+
+# YAML → the typed, validated structs of the layers below (jointd_can: a drive's set-up is
+# hal/can/drive_setup.hpp, its PDO mapping is checked there).
+add_library(jointd_config
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/service_config.cpp
@@ -22,33 +57,23 @@ add_library(jointd_core
   config/daemon_config.cpp
   config/flight_recorder_config.cpp
   config/config_paths.cpp
-  util/sha256.cpp
-  sim/lockstep_plant.cpp
-  sim/simulator.cpp
-  sim/run_output.cpp
-  sim/learning_run.cpp
-  sim/report.cpp
-  identification/pendulum_identification.cpp
 )
-target_include_directories(jointd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# jointd_can: the config reads a drive's set-up into hal/can/drive_setup.hpp and checks its PDO
-# mapping there (jointd_can's own clock comes from jointd_core: a cycle CMake allows for static
-# libraries).
-target_link_libraries(jointd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json jointd_can
-                      PRIVATE jointd_warnings)
-target_compile_definitions(jointd_core PRIVATE
-  JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
+target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
+
+# jointsim report: the docs' tables and figures from config/report.yaml's sections.
+add_library(jointd_report report/report.cpp)
+target_link_libraries(jointd_report PUBLIC jointd_config jointd_sim PRIVATE jointd_warnings)
 
 add_subdirectory(loop)
 
-# The daemon's orchestration: start-up, supervision, shutdown, logging.
+# The control socket: its protocol and client (jointctl's), its server (the daemon's).
 add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
 add_library(jointd_daemon daemon/daemon.cpp daemon/loop_config.cpp daemon/service_handler.cpp daemon/logging.cpp
             daemon/flight_recording.cpp)
-target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal jointd_cia402_master jointd_service spdlog::spdlog
-                      PkgConfig::SYSTEMD PRIVATE jointd_warnings)
+target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config
+                      jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_warnings)
 target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 # --version of every program (app/version.hpp): only this file sees the commit, so a new commit
@@ -61,16 +86,24 @@ target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERS
 
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)
-target_link_libraries(jointd_ctl PUBLIC jointd_service PRIVATE jointd_version CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd_ctl PUBLIC jointd_protocol PRIVATE jointd_version CLI11::CLI11 jointd_warnings)
 
 add_executable(jointctl app/jointctl_main.cpp)
 target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)
 
 add_executable(jointsim app/jointsim_main.cpp)
-target_link_libraries(jointsim PRIVATE jointd_core jointd_version CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointsim PRIVATE jointd_report jointd_identification jointd_version CLI11::CLI11 jointd_warnings)
 
 add_executable(jointd app/jointd_main.cpp)
 target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 jointd_warnings)
 
-install(TARGETS jointd jointsim jointctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# jointd-simdrive: simulated CiA 402 drives (hal/simdrive) on a SocketCAN interface, and its config reader.
+add_library(jointd_simdrive_config config/simdrive_config.cpp)
+target_link_libraries(jointd_simdrive_config PUBLIC jointd_simdrive jointd_config PRIVATE jointd_warnings)
+
+add_executable(jointd-simdrive app/simdrive_main.cpp)
+target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive_config jointd_version CLI11::CLI11 spdlog::spdlog
+                      jointd_warnings)
+
+install(TARGETS jointd jointsim jointctl jointd-simdrive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot-run.gp DESTINATION ${CMAKE_INSTALL_DATADIR}/jointd)

@@ -18,7 +18,7 @@
 
 #include "hal/can/error_frame.hpp"
 #include "hal/can/frame.hpp"
-#include "loop/monotonic_clock.hpp"
+#include "util/monotonic_clock.hpp"
 
 namespace jointd::can {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hal/joint_bus.hpp"
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 
 namespace jointd::hal {
 

@@ -1,5 +1,6 @@
-# The simulated CiA 402 drive: the drive logic as a library (pure, unit-tested without CAN) and
-# jointd-simdrive, which runs it on a SocketCAN interface.
+# The simulated CiA 402 drive: the drive logic as a library (pure, unit-tested without CAN) and its
+# transport on SocketCAN. The program jointd-simdrive and its config reader are above hal
+# (src/app/simdrive_main.cpp, src/config/simdrive_config.hpp).
 add_library(jointd_simdrive
   drive_units.cpp
   power_state_machine.cpp
@@ -9,17 +10,9 @@ add_library(jointd_simdrive
   drive_plant.cpp
   fault_injector.cpp
   sim_drive.cpp
-  simdrive_config.cpp
   drive_log.cpp
   drive_bus.cpp
 )
 # Users include "hal/simdrive/<header>.hpp": the include root is the project root.
 target_include_directories(jointd_simdrive PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jointd_simdrive PUBLIC jointd_can jointd_core
-                      PRIVATE spdlog::spdlog jointd_warnings)
-
-add_executable(jointd-simdrive simdrive_main.cpp)
-target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive jointd_version CLI11::CLI11 spdlog::spdlog
-                      jointd_warnings)
-
-install(TARGETS jointd-simdrive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(jointd_simdrive PUBLIC jointd_can jointd_model PRIVATE spdlog::spdlog jointd_warnings)

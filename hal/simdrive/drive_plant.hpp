@@ -15,7 +15,7 @@
 
 #include <chrono>
 
-#include "loop/monotonic_clock.hpp"
+#include "util/monotonic_clock.hpp"
 #include <cstdint>
 
 #include "model/pendulum.hpp"

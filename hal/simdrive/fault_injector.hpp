@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-#include "loop/monotonic_clock.hpp"
+#include "util/monotonic_clock.hpp"
 #include <cstdint>
 #include <optional>
 #include <vector>

@@ -14,7 +14,7 @@
 #include "config/simulation_config.hpp"
 #include "identification/pendulum_identification.hpp"
 #include "sim/learning_run.hpp"
-#include "sim/report.hpp"
+#include "report/report.hpp"
 #include "sim/run_output.hpp"
 #include "sim/simulator.hpp"
 

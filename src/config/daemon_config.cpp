@@ -15,7 +15,7 @@
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "model/joint_array.hpp"
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 
 namespace jointd {
 

@@ -12,7 +12,7 @@ namespace jointd {
 
 namespace {
 
-constexpr int kMaxDelayTicks = 15;  // as the simulated drives (sim/lockstep_plant.hpp)
+constexpr int kMaxDelayTicks = 15;  // as the simulated drives (model/lockstep_plant.hpp)
 constexpr double kZ95 = 1.959963984540054;
 // A column whose RMS is below this (rad/s², rad/s, or 1 for sin θ) holds rounding, not motion.
 constexpr double kNoExcitation = 1e-6;

@@ -15,4 +15,5 @@ add_library(jointd_loop
   loop_summary.cpp
 )
 target_include_directories(jointd_loop PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(jointd_loop PUBLIC jointd_hal Threads::Threads PRIVATE jointd_warnings)
+target_link_libraries(jointd_loop PUBLIC jointd_hal jointd_control nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE jointd_warnings)

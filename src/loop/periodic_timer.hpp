@@ -17,7 +17,7 @@
 #include <chrono>
 #include <cstdint>
 
-#include "loop/monotonic_clock.hpp"
+#include "util/monotonic_clock.hpp"
 
 namespace jointd {
 

@@ -1,10 +1,18 @@
-# The control socket of service mode: the protocol (pure), the server (its own non-RT thread),
-# the seam the daemon implements (CommandHandler), and the client jointctl uses.
-add_library(jointd_service
+# The control socket of service mode. jointd_protocol: the protocol (pure) and the client, all
+# jointctl links. jointd_service: the server (its own non-RT thread, configured by the config's
+# service: block) and the seam the daemon implements (CommandHandler).
+add_library(jointd_protocol
   protocol.cpp
-  command_handler.cpp
-  control_server.cpp
   control_client.cpp
 )
-target_include_directories(jointd_service PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(jointd_service PUBLIC jointd_core nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog jointd_warnings)
+# jointd_config only until is_valid_trajectory_name (config/service_config.hpp) moves below the
+# config (issue 14): then the protocol needs no config and jointctl no yaml-cpp.
+target_include_directories(jointd_protocol PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(jointd_protocol PUBLIC jointd_trajectory nlohmann_json::nlohmann_json
+                      PRIVATE jointd_config jointd_warnings)
+
+add_library(jointd_service
+  command_handler.cpp
+  control_server.cpp
+)
+target_link_libraries(jointd_service PUBLIC jointd_protocol jointd_config PRIVATE spdlog::spdlog jointd_warnings)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 
 namespace jointd {
 

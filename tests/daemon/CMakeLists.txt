@@ -16,7 +16,7 @@ gtest_discover_tests(daemon_tests PROPERTIES LABELS daemon RUN_SERIAL TRUE TIMEO
 
 # jointd in service mode over its control socket.
 add_executable(service_process_tests jointd_service_test.cpp)
-target_link_libraries(service_process_tests PRIVATE jointd_service GTest::gtest GTest::gmock GTest::gtest_main
+target_link_libraries(service_process_tests PRIVATE jointd_protocol GTest::gtest GTest::gmock GTest::gtest_main
                       jointd_warnings)
 target_include_directories(service_process_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(service_process_tests PRIVATE JOINTD_EXE="$<TARGET_FILE:jointd>")

@@ -5,7 +5,7 @@
 
 #include "config/config_error.hpp"
 #include "fuzz_input_file.hpp"
-#include "hal/simdrive/simdrive_config.hpp"
+#include "config/simdrive_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const jointd::fuzz::InputFile file;

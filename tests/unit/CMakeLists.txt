@@ -7,6 +7,7 @@ target_link_libraries(jointd_alloc_counter PRIVATE jointd_warnings)
 jointd_unit_test(core_tests
   SOURCES
     model/pendulum_test.cpp
+    model/lockstep_plant_test.cpp
     trajectory/sine_pulse_test.cpp
     trajectory/smoothing_filter_test.cpp
     trajectory/trajectory_table_test.cpp
@@ -21,15 +22,14 @@ jointd_unit_test(core_tests
     config/daemon_faults_config_test.cpp
     config/config_paths_test.cpp
     config/daemon_trajectory_end_config_test.cpp
-    sim/lockstep_plant_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
-    sim/report_test.cpp
-  LIBS jointd_core)
+    report/report_test.cpp
+  LIBS jointd_report)
 
 add_executable(can_config_tests config/daemon_can_config_test.cpp)
-target_link_libraries(can_config_tests PRIVATE jointd_core GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
+target_link_libraries(can_config_tests PRIVATE jointd_config GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
 target_include_directories(can_config_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 gtest_discover_tests(can_config_tests PROPERTIES LABELS unit TIMEOUT 30
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
@@ -101,7 +101,7 @@ jointd_unit_test(adaptation_tests
     control/adaptive_feedforward_test.cpp
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp
-  LIBS jointd_core jointd_alloc_counter)
+  LIBS jointd_identification jointd_config jointd_alloc_counter)
 
 # Issue 12, item 16: every repository path that README.md, docs/*.md and config/*.yaml's comments
 # name exists; and the check finds a missing one (and nothing else) in a small made-up repository.
@@ -111,3 +111,12 @@ add_test(NAME doc_paths_check_finds_a_missing_path
 set_tests_properties(doc_paths_exist doc_paths_check_finds_a_missing_path PROPERTIES LABELS unit TIMEOUT 30)
 set_tests_properties(doc_paths_check_finds_a_missing_path PROPERTIES
                      PASS_REGULAR_EXPRESSION "README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing")
+
+# Issue 14: every #include "..." of src/ and hal/ points down the layers (docs/design.md, "Layers");
+# and the check finds an upward include (and nothing else) in a small made-up tree.
+add_test(NAME layers_point_down COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_check_finds_an_upward_include
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${CMAKE_CURRENT_SOURCE_DIR}/layers/upward-include)
+set_tests_properties(layers_point_down layers_check_finds_an_upward_include PROPERTIES LABELS unit TIMEOUT 30)
+set_tests_properties(layers_check_finds_an_upward_include PROPERTIES
+                     PASS_REGULAR_EXPRESSION "^src/model/pendulum.hpp:3: loop/control_loop.hpp: model includes loop, which is not below it\ncheck-layers: 4 includes in 4 files, 1 not pointing down\n$")

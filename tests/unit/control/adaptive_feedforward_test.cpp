@@ -8,7 +8,7 @@
 #include <limits>
 #include <random>
 
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 #include "sim/simulator.hpp"
 #include "support/alloc_counter.hpp"
 

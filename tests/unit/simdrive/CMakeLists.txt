@@ -7,10 +7,10 @@ jointd_unit_test(simdrive_tests
     fault_injection_test.cpp
     drive_units_test.cpp
     malformed_input_test.cpp
-    simdrive_config_test.cpp
+    ../config/simdrive_config_test.cpp
     drive_bus_test.cpp
     sim_drive_sdo_test.cpp
     pdo_parameters_test.cpp
     sim_drive_pdo_test.cpp
     sim_drive_real_drive_test.cpp
-  LIBS jointd_simdrive)
+  LIBS jointd_simdrive_config)

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "hal/simdrive/drive_units.hpp"
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 #include "sim_drive_testing.hpp"
 
 namespace jointd::simdrive::test {

@@ -1,4 +1,4 @@
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 
 namespace jointd {
 

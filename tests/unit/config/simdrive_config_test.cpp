@@ -1,6 +1,6 @@
 // config/simdrive.yaml and its validation, and --inject.
 
-#include "hal/simdrive/simdrive_config.hpp"
+#include "config/simdrive_config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

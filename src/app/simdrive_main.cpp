@@ -21,7 +21,7 @@
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
 #include "hal/simdrive/drive_bus.hpp"
-#include "hal/simdrive/simdrive_config.hpp"
+#include "config/simdrive_config.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "hal/simdrive/simdrive_config.hpp"
+#include "config/simdrive_config.hpp"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,0 +1,2 @@
+#pragma once
+#include "util/monotonic_clock.hpp"

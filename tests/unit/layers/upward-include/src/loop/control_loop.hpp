@@ -1,0 +1,3 @@
+#pragma once
+#include "hal/joint_bus.hpp"
+#include "model/pendulum.hpp"
