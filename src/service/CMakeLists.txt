@@ -5,11 +5,10 @@ add_library(jointd_protocol
   protocol.cpp
   control_client.cpp
 )
-# jointd_config only until is_valid_trajectory_name (config/service_config.hpp) moves below the
-# config (issue 14): then the protocol needs no config and jointctl no yaml-cpp.
+# No config: jointctl links no yaml-cpp.
 target_include_directories(jointd_protocol PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(jointd_protocol PUBLIC jointd_trajectory nlohmann_json::nlohmann_json
-                      PRIVATE jointd_config jointd_warnings)
+target_link_libraries(jointd_protocol PUBLIC jointd_trajectory jointd_util nlohmann_json::nlohmann_json
+                      PRIVATE jointd_warnings)
 
 add_library(jointd_service
   command_handler.cpp

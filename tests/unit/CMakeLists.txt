@@ -28,7 +28,7 @@ jointd_unit_test(core_tests
     report/report_test.cpp
   LIBS jointd_report)
 
-add_executable(can_config_tests config/daemon_can_config_test.cpp)
+add_executable(can_config_tests config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp)
 target_link_libraries(can_config_tests PRIVATE jointd_config GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
 target_include_directories(can_config_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 gtest_discover_tests(can_config_tests PROPERTIES LABELS unit TIMEOUT 30
@@ -98,6 +98,7 @@ jointd_unit_test(adaptation_tests
   SOURCES
     identification/pendulum_identification_test.cpp
     config/adaptation_config_test.cpp
+    config/daemon_adaptation_config_test.cpp
     control/adaptive_feedforward_test.cpp
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp
