@@ -5,10 +5,11 @@ add_library(jointd_protocol
   protocol.cpp
   control_client.cpp
 )
-# No config: jointctl links no yaml-cpp.
+# What it includes from below (model/joint_array.hpp, trajectory/trajectory_bounds.hpp,
+# util/identifier.hpp) is constants and inline functions: it links no other layer, so jointctl is
+# the client alone (no simulator, no yaml-cpp).
 target_include_directories(jointd_protocol PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(jointd_protocol PUBLIC jointd_trajectory jointd_util nlohmann_json::nlohmann_json
-                      PRIVATE jointd_warnings)
+target_link_libraries(jointd_protocol PUBLIC nlohmann_json::nlohmann_json PRIVATE jointd_warnings)
 
 add_library(jointd_service
   command_handler.cpp

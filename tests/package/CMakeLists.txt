@@ -13,3 +13,8 @@ if(NOT JOINTD_SANITIZE AND NOT JOINTD_FUZZ)
                    "${CMAKE_CXX_COMPILER_LAUNCHER}")
   set_tests_properties(package.consumer PROPERTIES LABELS package TIMEOUT 300)
 endif()
+
+# jointctl, as shipped, is the control socket's client only (docs/design.md, "Layers"): no yaml-cpp, no spdlog.
+add_test(NAME package.jointctl_links_no_config_libraries COMMAND ldd $<TARGET_FILE:jointctl>)
+set_tests_properties(package.jointctl_links_no_config_libraries PROPERTIES LABELS package TIMEOUT 30
+                     FAIL_REGULAR_EXPRESSION "yaml|spdlog")
