@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "control/control_step.hpp"
-#include "sim/lockstep_plant.hpp"
+#include "model/lockstep_plant.hpp"
 
 namespace {
 
