@@ -30,4 +30,4 @@ target_link_libraries(bench_service_flood PRIVATE jointd_service spdlog::spdlog 
 
 # One joint's control step without a hook, adaptive and learning, with the ratios (docs/performance.md).
 add_executable(bench_step_adaptation step_adaptation.cpp)
-target_link_libraries(bench_step_adaptation PRIVATE jointd_core benchmark::benchmark jointd_warnings)
+target_link_libraries(bench_step_adaptation PRIVATE jointd_control benchmark::benchmark jointd_warnings)
