@@ -51,7 +51,7 @@ jointd_unit_test(no_allocation_tests
   SOURCES
     support/alloc_counter_test.cpp
     loop/no_allocation_test.cpp
-  LIBS jointd_loop jointd_cia402_master jointd_simdrive jointd_alloc_counter)
+  LIBS jointd_loop jointd_hal_sim jointd_cia402_master jointd_simdrive jointd_alloc_counter)
 
 jointd_unit_test(control_loop_tests
   SOURCES
