@@ -1,4 +1,4 @@
-# expect: joints: the run is 15000003185 ticks (1.5e+06 s at 0.0001 s) x 1 joint(s) = 1.5e+10 trajectory samples; allowed: at most 33554432 (precomputed at start-up, 48 bytes each): shorten the moves or hold_s, or lengthen control_period_s
+# expect: joints: the run is 15000003185 ticks (1.5e+06 s at 0.0001 s) x 1 joint(s) = 1.5e+10 trajectory samples; allowed: at most 33554432 (precomputed at start-up, 72 bytes each): shorten the moves or hold_s, or lengthen control_period_s
 # at: 9:1
 # tools: jointd jointsim
 # durations that are each in range but make a run far too long to precompute
