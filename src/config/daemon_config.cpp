@@ -462,6 +462,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (c.controller == ControllerMode::feedback && (c.adaptation.enabled || c.learning.enabled()))
     root.fail(c.adaptation.enabled ? "adaptation" : "learning", std::string("with controller feedback: ") +
                                                                     kAdaptationNeedsFeedforward);
+  // jointsim's learning run starts every repetition at rest at the move's start; a running arm
+  // cannot be put back there between the repetitions of a oneshot run.
+  if (c.mode == DaemonMode::oneshot && c.learning.enabled())
+    root.fail("learning", "only for mode: service, where every run of a named trajectory of service.trajectories "
+                          "is a repetition (docs/operating.md); a oneshot run moves once and cannot bring the arm "
+                          "back to rest at the move's start for the next repetition; allowed: mode: service, or "
+                          "learning in a jointsim scenario config (config/adaptive.yaml)");
   const SimRun run = to_sim_run(c);
   check_run_size(run_ticks(run), run.joints.size(), run.control_period_s, root, "joints");
   if (c.mode == DaemonMode::service) {

@@ -1,7 +1,6 @@
 #include "daemon/loop_config.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace jointd {
 
@@ -36,12 +35,6 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   setup.service = config.mode == DaemonMode::service;
   setup.compensation = config.compensation;
   setup.on_complete = config.on_complete;
-  if (config.learning.enabled() && !setup.service)
-    throw std::runtime_error(config.path +
-                             ": learning: jointd learns only in mode: service (across repetitions of a named "
-                             "trajectory); jointsim's learning run starts every repetition at rest at the move's "
-                             "start, which a oneshot run cannot bring the arm back to. Run the file with jointsim, "
-                             "or use mode: service");
   // The estimator pairs each measurement with the command that acted: the delay the plant or the
   // drives really have, as jointsim simulates this file.
   setup.adaptation = {config.adaptation, to_sim_run(config).delay_ticks};

@@ -5,9 +5,9 @@
 // Adaptation (`adaptation:`) runs in every mode, in the loop's control step, as jointsim runs it on
 // the same file. Learning (`learning:`) does not run in a oneshot jointd: jointsim's learning run
 // (sim/learning_run.hpp) repeats the move K times, each repetition from rest at the move's start —
-// the arm is put back between them, which a running arm cannot be — so make_loop_setup refuses it
-// (std::runtime_error, a start-up error), and learning in jointd is service mode's, across
-// repetitions of a named trajectory, each plan bringing its correction tables (LoopPlan::learning).
+// the arm is put back between them, which a running arm cannot be — so config loading refuses it
+// (config/daemon_config.cpp), and learning in jointd is service mode's, across repetitions of a
+// named trajectory, each plan bringing its correction tables (LoopPlan::learning).
 
 #include <cstddef>
 #include <functional>

@@ -11,13 +11,14 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string daemon(const std::string& controller, const std::string& extra) {
-  return "controller: " + controller + "\ncontrol_period_s: 0.001\nbackend: sim\nsim: {delay_ticks: 1}\n" + extra +
+std::string daemon(const std::string& controller, const std::string& extra, bool service = false) {
+  return "controller: " + controller + "\ncontrol_period_s: 0.001\nbackend: sim\nsim: {delay_ticks: 1}\n" +
+         (service ? "mode: service\n" : "") + extra +
          "joints:\n"
          "  - plant: {inertia_kgm2: 1.2, damping_nms: 1, gravity_torque_nm: 1}\n"
          "    model: {inertia_kgm2: 1.0, damping_nms: 1, gravity_torque_nm: 1}\n"
-         "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
-         "    trajectory: {moves: [{target_rad: 1, duration_s: 0.5}]}\n";
+         "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n" +
+         (service ? "" : "    trajectory: {moves: [{target_rad: 1, duration_s: 0.5}]}\n");
 }
 
 DaemonConfig load(const std::string& text) { return test::load_daemon_text(text, "adaptive.yaml"); }
@@ -40,10 +41,18 @@ TEST(DaemonAdaptationConfig, ReadAndPassedToTheOfflineRun) {
   EXPECT_TRUE(run.adaptation.enabled);
   EXPECT_EQ(run.adaptation.window_ticks, 5);
 
-  const DaemonConfig l = load(daemon("feedforward", "learning: {repetitions: 3, learning_gain: 0.5}\n"));
+  // Learning: service mode's (docs/operating.md).
+  const DaemonConfig l = load(daemon("feedforward", "learning: {repetitions: 3, learning_gain: 0.5}\n", true));
   EXPECT_EQ(l.learning.repetitions, 3);
   EXPECT_DOUBLE_EQ(l.learning.learning_gain, 0.5);
-  EXPECT_EQ(to_sim_run(l).learning.repetitions, 3);
+}
+
+TEST(DaemonAdaptationConfig, LearningInAOneshotRunIsAConfigErrorAtItsKey) {
+  // A oneshot run moves once: it cannot bring the arm back to rest at the move's start for the
+  // next repetition, so --check-config refuses it, not jointd after start-up.
+  EXPECT_THAT(error_of(daemon("feedforward", "learning: {repetitions: 3}\n")),
+              HasSubstr("adaptive.yaml:5:1: learning: only for mode: service, where every run of a named "
+                        "trajectory of service.trajectories is a repetition (docs/operating.md); a oneshot run"));
 }
 
 TEST(DaemonAdaptationConfig, TheChecksAreJointsimsWithTheirKeys) {

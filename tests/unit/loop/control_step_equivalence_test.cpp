@@ -107,17 +107,5 @@ TEST(ControlStepEquivalence, AnAdaptiveRun) {
   expect_same_ticks(text);
 }
 
-TEST(JointdLearning, IsRefusedInAOneshotRunWhichCannotBringTheArmBackBetweenRepetitions) {
-  const DaemonConfig c =
-      test::load_daemon_text(config_text("1.2", 1, "", 0.5, "learning: {repetitions: 3}\n"), "learning.yaml");
-  try {
-    make_loop_setup(c);
-    FAIL() << "accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("learning: jointd learns only in mode: service"), std::string::npos)
-        << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace jointd
