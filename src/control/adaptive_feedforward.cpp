@@ -22,23 +22,42 @@ void AdaptiveFeedforward::reset() noexcept {
   mean_sq_error_nm2_ = 0.0;
   state_ = AdaptationState::adapting;
   fallback_tick_ = 0;
-  ticks_observed_ = 0;
-  commands_sent_ = 0;
+  ticks_since_reset_ = 0;
+  rows_formed_ = 0;
+  restart();
 }
 
-void AdaptiveFeedforward::observe(const JointState& measured, const TrajectoryTable& table) noexcept {
-  const std::uint64_t k = ticks_observed_++;
-  states_[k % kRing] = measured;
+void AdaptiveFeedforward::restart() noexcept {
+  ticks_ = 0;
+  commands_sent_ = 0;
+  table_ = nullptr;
+}
+
+void AdaptiveFeedforward::observe_off_table(const JointState& measured) noexcept {
+  ++ticks_since_reset_;
+  states_[ticks_++ % kRing] = measured;
+  table_ = nullptr;
+}
+
+void AdaptiveFeedforward::observe(const JointState& measured, const TrajectoryTable& table, std::size_t k) noexcept {
+  ++ticks_since_reset_;
+  const std::uint64_t g = ticks_++;
+  states_[g % kRing] = measured;
+  // A row pairs the measured window with the same window of one table: a new table (or a jump
+  // in it) starts a new window; p̂ and P carry on.
+  if (table_ != &table || k != last_k_ + 1) segment_start_ = g;
+  table_ = &table;
+  last_k_ = k;
   if (state_ == AdaptationState::fallen_back) return;
   if (!std::isfinite(measured.position_rad) || !std::isfinite(measured.velocity_rad_s)) {
     fall_back();
     return;
   }
   const auto w = static_cast<std::uint64_t>(settings_.window_ticks);
-  if (k < w) return;
-  const std::uint64_t first = k - w;
-  auto position = [&](int i) { return states_[(first + i) % kRing].position_rad; };
-  auto velocity = [&](int i) { return states_[(first + i) % kRing].velocity_rad_s; };
+  if (g - segment_start_ < w) return;
+  const std::uint64_t first = g - w;
+  auto position = [&](int i) { return states_[(first + static_cast<std::uint64_t>(i)) % kRing].position_rad; };
+  auto velocity = [&](int i) { return states_[(first + static_cast<std::uint64_t>(i)) % kRing].velocity_rad_s; };
   // Period m acted under the command of tick m − d; before the first command the drive applied 0.
   auto applied = [&](int i) {
     const std::int64_t m = static_cast<std::int64_t>(first) + i - delay_ticks_;
@@ -46,11 +65,14 @@ void AdaptiveFeedforward::observe(const JointState& measured, const TrajectoryTa
   };
   // The instrument: the same window of the desired trajectory — known in advance, free of
   // measurement noise, and close to the motion while the arm tracks.
-  auto desired_position = [&](int i) { return table.at(first + static_cast<std::uint64_t>(i)).position_rad; };
-  auto desired_velocity = [&](int i) { return table.at(first + static_cast<std::uint64_t>(i)).velocity_rad_s; };
+  const std::size_t table_first = k - static_cast<std::size_t>(w);  // k ≥ W: W ticks into the table
+  auto desired_position = [&](int i) { return table.at(table_first + static_cast<std::size_t>(i)).position_rad; };
+  auto desired_velocity = [&](int i) { return table.at(table_first + static_cast<std::size_t>(i)).velocity_rad_s; };
   auto none = [](int) { return 0.0; };
-  const RegressionRow instrument = window_row(desired_position, desired_velocity, none, settings_.window_ticks, period_s_);
-  update(window_row(position, velocity, applied, settings_.window_ticks, period_s_), instrument.phi);
+  last_instrument_ = window_row(desired_position, desired_velocity, none, settings_.window_ticks, period_s_).phi;
+  last_row_ = window_row(position, velocity, applied, settings_.window_ticks, period_s_);
+  ++rows_formed_;
+  update(last_row_, last_instrument_);
 }
 
 void AdaptiveFeedforward::update(const RegressionRow& row, const PendulumVector& instrument) noexcept {
@@ -83,7 +105,7 @@ void AdaptiveFeedforward::update(const RegressionRow& row, const PendulumVector&
 
 void AdaptiveFeedforward::fall_back() noexcept {
   state_ = AdaptationState::fallen_back;
-  fallback_tick_ = ticks_observed_ - 1;
+  fallback_tick_ = ticks_since_reset_ - 1;
   if (!estimate_.allFinite()) estimate_ = nominal_;
 }
 
@@ -93,7 +115,11 @@ double AdaptiveFeedforward::feedforward_nm(const TrajectoryTable& table, std::si
   return phi.dot(state_ == AdaptationState::adapting ? estimate_ : nominal_);
 }
 
-void AdaptiveFeedforward::command_sent(double torque_nm) noexcept { commands_nm_[commands_sent_++ % kRing] = torque_nm; }
+void AdaptiveFeedforward::command_sent(double torque_nm) noexcept {
+  // The command of the tick just observed (one per tick, after observe*()).
+  commands_sent_ = ticks_;
+  commands_nm_[(ticks_ - 1) % kRing] = torque_nm;
+}
 
 PendulumParams AdaptiveFeedforward::active_params() const noexcept {
   return to_params(state_ == AdaptationState::adapting ? estimate_ : nominal_);

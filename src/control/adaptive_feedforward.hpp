@@ -6,11 +6,22 @@
 // instrument z (gain P·z/(λ + φᵀ·P·z)), so that measurement noise in the regressor φ neither
 // biases p̂ nor makes it drift while the arm rests, when φ holds little but noise.
 //
-// Per tick k — every tick from k = 0 on (the k-th observe() is tick k of the table) — in this order:
-//   observe(x_k)            the measured state; updates p̂ from the window that ends at tick k,
-//                           pairing each period with the command that acted over it (delay_ticks)
-//   feedforward_nm(table,k) u_ff for the command of tick k
-//   command_sent(u_k)       the torque actually sent (after any limits)
+// Per tick, every tick the joint's command is computed, in this order:
+//   observe(x, table, k)    tracking tick k of `table`: the measured state; updates p̂ from the
+//     or observe_off_table(x)  window that ends now, pairing each period with the command that
+//                           acted over it (delay_ticks); off a table (a stop profile's sample, a
+//                           controlled stop) the state and command are recorded, p̂ is not updated
+//   feedforward_nm(table,k) u_ff for the command of tick k (tracking ticks)
+//   command_sent(u)         the torque actually sent (after any limits), every tick
+//
+// Tables: a regression row pairs the measured window with the same window of the desired
+// trajectory (the instrument), so a row must lie within one table's consecutive ticks. observe()
+// restarts the window whenever the table is not the previous tick's, or k is not its k + 1 (a
+// new plan from k = 0, tracking again after a stop profile): p̂, P and the error RMS are kept, the
+// rows start again W ticks into the new table, and the commands acting over them are the ones
+// really sent before (recorded every tick). restart() does the same after the drive was halted
+// (a resume): the history is cleared, the commands before it are 0, as at construction — the rows
+// are then those of a new estimator started from p̂.
 //
 // The command of tick k acts over [t_{k+d}, t_{k+d+1}] (d = delay_ticks, zero-order hold), so the
 // feedforward is the mean of φ_d over that period, the table's IntervalMean of sample k+d
@@ -62,8 +73,12 @@ class AdaptiveFeedforward {
   AdaptiveFeedforward(const AdaptationSettings& settings, const PendulumParams& nominal, double period_s,
                       int delay_ticks) noexcept;
 
-  /// `table`: the desired trajectory whose tick k this is (the instrument of the regression).
-  void observe(const JointState& measured, const TrajectoryTable& table) noexcept;
+  /// `table`, `k`: the desired trajectory and the tick of it tracked now (the instrument of the
+  /// regression). `table` must stay alive and unchanged while it is the one tracked.
+  void observe(const JointState& measured, const TrajectoryTable& table, std::size_t k) noexcept;
+  /// A tick without a table (its command not the estimator's): recorded, no update, and the
+  /// next observe() starts a new window.
+  void observe_off_table(const JointState& measured) noexcept;
   double feedforward_nm(const TrajectoryTable& table, std::size_t k) const noexcept;
   void command_sent(double torque_nm) noexcept;
 
@@ -77,6 +92,14 @@ class AdaptiveFeedforward {
   std::uint64_t fallback_tick() const noexcept { return fallback_tick_; }
   /// Back to the nominal model and P₀, history cleared: a new run.
   void reset() noexcept;
+  /// History cleared (the drive applied 0 before the next tick), p̂, P and the state kept: a
+  /// new run of the same arm after a halt.
+  void restart() noexcept;
+  /// The last regression row formed and its instrument; valid once rows_formed() > 0.
+  const RegressionRow& last_row() const noexcept { return last_row_; }
+  const PendulumVector& last_instrument() const noexcept { return last_instrument_; }
+  /// Rows formed since construction or reset().
+  std::uint64_t rows_formed() const noexcept { return rows_formed_; }
 
  private:
   static constexpr std::size_t kRing = 128;  // > kMaxWindowTicks + max delay + 1, a power of two
@@ -96,8 +119,17 @@ class AdaptiveFeedforward {
   AdaptationState state_ = AdaptationState::adapting;
   std::uint64_t fallback_tick_ = 0;
 
-  std::uint64_t ticks_observed_ = 0;
+  std::uint64_t ticks_since_reset_ = 0;  // observe*() calls: fallback_tick()'s clock
+  // The history since construction, reset() or restart(), one entry per tick.
+  std::uint64_t ticks_ = 0;
   std::uint64_t commands_sent_ = 0;
+  // The table tracked, and where in the history its consecutive ticks began.
+  const TrajectoryTable* table_ = nullptr;
+  std::size_t last_k_ = 0;
+  std::uint64_t segment_start_ = 0;
+  RegressionRow last_row_{};
+  PendulumVector last_instrument_ = PendulumVector::Zero();
+  std::uint64_t rows_formed_ = 0;
   std::array<JointState, kRing> states_{};
   std::array<double, kRing> commands_nm_{};
 };

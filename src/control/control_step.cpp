@@ -9,8 +9,8 @@ ControlStep::ControlStep(const Controller& controller, const JointLimits& limits
   out_.estimate = model_;
 }
 
-void ControlStep::reset_adaptation() noexcept {
-  if (adaptive_) adaptive_->reset();
+void ControlStep::restart_adaptation() noexcept {
+  if (adaptive_) adaptive_->restart();
 }
 
 const StepOutput& ControlStep::track(const TrajectoryTable& table, std::size_t k, const JointState& measured,
@@ -20,7 +20,7 @@ const StepOutput& ControlStep::track(const TrajectoryTable& table, std::size_t k
   // Adaptation replaces the table's feedforward, learning adds its correction to it.
   double feedforward_change_nm = 0.0;
   if (adaptive_) {
-    adaptive_->observe(measured, table);
+    adaptive_->observe(measured, table, k);
     feedforward_change_nm = adaptive_->feedforward_nm(table, k) - u.feedforward_nm;
   }
   if (learning) feedforward_change_nm += learning->correction_nm(k);
@@ -44,6 +44,7 @@ const StepOutput& ControlStep::track_sample(const TrajectorySample& desired, con
   out_.feedforward_nm = command_scale * u.feedforward_nm;
   out_.feedback_nm = command_scale * u.feedback_nm;
   limit_and_send(command_scale * u.torque_nm, measured);
+  record_off_table(measured);
   return out_;
 }
 
@@ -51,7 +52,14 @@ const StepOutput& ControlStep::send(double command_nm, const JointState& measure
   out_.feedforward_nm = 0.0;
   out_.feedback_nm = command_nm;
   limit_and_send(command_nm, measured);
+  record_off_table(measured);
   return out_;
+}
+
+void ControlStep::record_off_table(const JointState& measured) noexcept {
+  if (!adaptive_) return;
+  adaptive_->observe_off_table(measured);
+  adaptive_->command_sent(out_.torque_nm);
 }
 
 void ControlStep::limit_and_send(double command_nm, const JointState& measured) noexcept {

@@ -14,9 +14,10 @@
 // Saturation is counted one way for every caller: a tick is saturated when the limiter saturated
 // *or* rate limited the command (StepOutput::saturated()).
 //
-// Adaptation's tick index: the k passed to track() must be the number of track() calls since
-// construction or reset_adaptation() (the estimator pairs its k-th observation with table tick k),
-// which both callers keep by tracking one table from its first sample.
+// Adaptation: the estimator is told the table and its tick k of every track(), and records the
+// state and torque of track_sample() and send() ticks too, so that its history is every tick's:
+// a new table (a plan taken, tracking after a stop profile) restarts its regression window
+// there, keeping the estimate (control/adaptive_feedforward.hpp), and no row mixes two tables.
 //
 // After construction every method is noexcept, allocation-free and bounded in time: real-time
 // safe. Construction does not allocate either (the adaptive estimator is fixed-size).
@@ -84,8 +85,9 @@ class ControlStep {
   double last_torque_nm() const noexcept { return limiter_.last_nm(); }
   /// Starts the rate limit from `torque_nm` (what the drive applies now, e.g. 0 after enabling).
   void reset_limiter(double torque_nm) noexcept { limiter_.reset(torque_nm); }
-  /// A new run of a new table from its first sample: the estimator restarts from the nominal model.
-  void reset_adaptation() noexcept;
+  /// A new run after the drive was halted (a resume): the estimator keeps its estimate and
+  /// restarts its history (AdaptiveFeedforward::restart()).
+  void restart_adaptation() noexcept;
 
   const Controller& controller() const noexcept { return controller_; }
   /// The adaptive estimator, if the joint adapts.
@@ -93,6 +95,8 @@ class ControlStep {
 
  private:
   void limit_and_send(double command_nm, const JointState& measured) noexcept;
+  // The adaptive estimator's history of a tick without a table.
+  void record_off_table(const JointState& measured) noexcept;
 
   Controller controller_;
   TorqueLimiter limiter_;

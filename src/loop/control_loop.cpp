@@ -108,7 +108,7 @@ void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
   stop_seen_ = stop_request_.load(std::memory_order_acquire);  // asked for while halted: nothing to stop
   for (ControlStep& s : steps_) {
     s.reset_limiter(0.0);
-    s.reset_adaptation();  // a new run after a fault, on tables that start where the joint is
+    s.restart_adaptation();  // a new run after a halt: the estimate carries on, its window restarts
   }
   run_samples_ = setup_.service ? kForever : longest(joints_) + setup_.hold_ticks;
   sample_ = 0;

@@ -72,10 +72,10 @@ TEST(AdaptiveFeedforward, ANonFiniteMeasurementFallsBackAndTheFeedforwardIsTheNo
   const TrajectoryTable table(kMove, kNominal, 0.001);
   AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 1);
   AdaptiveFeedforward reference(bounded(), kNominal, 0.001, 1);  // never adapts: no data
-  adaptive.observe({0.0, 0.0}, table);
+  adaptive.observe({0.0, 0.0}, table, 0);
   adaptive.command_sent(0.0);
   ASSERT_EQ(adaptive.state(), AdaptationState::adapting);
-  adaptive.observe({std::numeric_limits<double>::quiet_NaN(), 0.0}, table);
+  adaptive.observe({std::numeric_limits<double>::quiet_NaN(), 0.0}, table, 1);
   EXPECT_EQ(adaptive.state(), AdaptationState::fallen_back);
   EXPECT_EQ(adaptive.fallback_tick(), 1u);
   for (std::size_t k : {0u, 300u, 500u})
@@ -106,13 +106,96 @@ TEST(AdaptiveFeedforward, ATickAllocatesNothing) {
   double u = 0.0;
   test::start_counting_allocations();
   for (std::size_t k = 0; k < 1000; ++k) {
-    adaptive.observe({1e-3 * static_cast<double>(k), 0.1}, table);
+    adaptive.observe({1e-3 * static_cast<double>(k), 0.1}, table, k);
     u = adaptive.feedforward_nm(table, k);
     adaptive.command_sent(u);
   }
   const test::AllocationCounts counts = test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_TRUE(std::isfinite(u));
+}
+
+// A made-up measurement near tick k of `table`.
+JointState near(const TrajectoryTable& table, std::size_t k) {
+  const double wobble = 0.01 * std::sin(0.05 * static_cast<double>(k));
+  return {table.at(k).position_rad + wobble, table.at(k).velocity_rad_s - wobble};
+}
+
+// Estimator `a` adapts over table `first` on the arm (I = 1.2), then (restart() when `halted`)
+// goes on to table `second` from k = 0; a fresh estimator started from a's estimate there is fed
+// the same measurements and commands: every row they form must be the same.
+void expect_rows_of_a_fresh_estimator(int delay_ticks, bool halted) {
+  const double dt = 0.001;
+  const TrajectoryTable first(kMove, kNominal, dt);
+  const TrajectoryTable second(TrajectorySpec{1.0, 30.0, {MoveSpec{0.0, 0.5, 0.0, 0.5}}}, kNominal, dt);
+  LockstepPlant arm({1.2, 1.0, 1.0}, {0.0, 0.0}, dt, delay_ticks, 10);
+  Controller pd(ControllerMode::combined, {10.0, 10.0});
+  AdaptiveFeedforward a(bounded(), kNominal, dt, delay_ticks);
+  auto command = [&](const TrajectoryTable& table, std::size_t k) {
+    const ControlOutput u = pd.compute(table.at(k), arm.state());
+    return u.torque_nm - u.feedforward_nm + a.feedforward_nm(table, k);
+  };
+  for (std::size_t k = 0; k < 1500; ++k) {
+    a.observe(arm.state(), first, k);
+    const double u = command(first, k);
+    arm.step(u);
+    a.command_sent(u);
+  }
+  ASSERT_GT(a.rows_formed(), 0u);
+  ASSERT_EQ(a.state(), AdaptationState::adapting);
+  ASSERT_NEAR(a.estimate().inertia_kgm2, 1.2, 0.01);  // it has moved from 1.0: the test can tell
+  if (halted) a.restart();
+  AdaptiveFeedforward fresh(bounded(), a.estimate(), dt, delay_ticks);
+  const std::uint64_t rows_before = a.rows_formed();
+  for (std::size_t k = 0; k < second.size(); ++k) {
+    const JointState measured = arm.state();
+    a.observe(measured, second, k);
+    fresh.observe(measured, second, k);
+    // No row mixes the tables: the first is W ticks into the second.
+    ASSERT_EQ(a.rows_formed() - rows_before, fresh.rows_formed()) << "tick " << k;
+    if (fresh.rows_formed() > 0) {
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(a.last_row().phi[i], fresh.last_row().phi[i]) << "tick " << k << ", φ" << i;
+        ASSERT_EQ(a.last_instrument()[i], fresh.last_instrument()[i]) << "tick " << k << ", z" << i;
+      }
+      ASSERT_EQ(a.last_row().torque_nm, fresh.last_row().torque_nm) << "tick " << k;
+    }
+    const double u = command(second, k);
+    arm.step(u);
+    a.command_sent(u);
+    fresh.command_sent(u);
+  }
+  EXPECT_GT(fresh.rows_formed(), 900u);
+  EXPECT_EQ(a.state(), AdaptationState::adapting);
+}
+
+TEST(AdaptiveFeedforward, ANewTableRestartsTheWindowTheRowsAreAFreshEstimatorsStartedFromTheEstimate) {
+  // Straight from one table to the next: with no delay no row reaches back before the new table
+  // (with one, its first rows pair the periods with the commands really sent before it).
+  expect_rows_of_a_fresh_estimator(0, false);
+  // After a halt (restart()): the commands before it are 0, as a fresh estimator takes them.
+  expect_rows_of_a_fresh_estimator(1, true);
+}
+
+TEST(AdaptiveFeedforward, ATickOffATableEndsTheWindow) {
+  const double dt = 0.001;
+  const TrajectoryTable table(kMove, kNominal, dt);
+  AdaptiveFeedforward a(bounded(), kNominal, dt, 1);
+  for (std::size_t k = 0; k < 20; ++k) {
+    a.observe(near(table, k), table, k);
+    a.command_sent(0.0);
+  }
+  const std::uint64_t rows = a.rows_formed();
+  EXPECT_EQ(rows, 10u);  // ticks 10 … 19, W = 10
+  a.observe_off_table(near(table, 20));  // e.g. a stop profile's sample
+  a.command_sent(0.0);
+  for (std::size_t k = 21; k < 31; ++k) {  // the same table again, its k consecutive: still a new window
+    a.observe(near(table, k), table, k);
+    a.command_sent(0.0);
+  }
+  EXPECT_EQ(a.rows_formed(), rows);
+  a.observe(near(table, 31), table, 31);
+  EXPECT_EQ(a.rows_formed(), rows + 1);
 }
 
 }  // namespace
@@ -147,7 +230,7 @@ NoisyRun run_with_noise(const AdaptationSettings& a, double noise_scale) {
     const JointState truth = arm.state();
     const JointState seen{truth.position_rad + 1e-4 * noise_scale * n(rng), truth.velocity_rad_s + 2e-3 * noise_scale * n(rng)};
     ControlOutput u = pd.compute(table.at(k), seen);
-    adaptive.observe(seen, table);
+    adaptive.observe(seen, table, k);
     const double ff = adaptive.feedforward_nm(table, k);
     const double torque = u.torque_nm - u.feedforward_nm + ff;
     arm.step(torque);

@@ -4,9 +4,13 @@
 // statistics while it runs, and stops at once on an emergency stop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <thread>
+#include <vector>
 
+#include "hal/sim/sim_bus.hpp"
 #include "loop/loop_rig.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/wait.hpp"
@@ -244,6 +248,77 @@ TEST(ServiceMode, AfterAHaltTheSnapshotSaysSoAndMonitorKeepsThePositionLive) {
   EXPECT_NEAR(later.joints[0].position_rad, at_halt.joints[0].position_rad + 0.25, 1e-2);
   EXPECT_EQ(later.joints[0].torque_nm, 0.0);
   EXPECT_EQ(rig.loop->stats().cycles, at_halt.cycles);
+}
+
+// Adaptation across plans: each plan's table starts at k = 0, and the estimator restarts its
+// window there (control/adaptive_feedforward.hpp), keeping its estimate. The plant's inertia is
+// 1.2, the model's 1.0: over two moves, out (stopped by stop_motion() while fast, so that a stop
+// profile's ticks, without the hook, lie between the plans) and back, the estimate converges to
+// 1.2 and never falls back.
+TEST(ServiceModeAdaptation, TheEstimateCarriesOverFromPlanToPlanAndConverges) {
+  const PendulumParams model{1.0, 1.0, 1.0}, plant{1.2, 1.0, 1.0};
+  hal::SimBus bus({{plant, 0.0}}, 0.001, 1, 10);
+  bus.configure();
+  LoopSetup setup;
+  setup.period = std::chrono::milliseconds(1);
+  setup.overrun = {0, 0, 1};
+  setup.service = true;
+  setup.adaptation.settings.enabled = true;
+  setup.adaptation.settings.min_params = {0.5, 0.0, 0.0};
+  setup.adaptation.settings.max_params = {2.0, 3.0, 3.0};
+  setup.adaptation.delay_ticks = 1;
+  std::vector<LoopJoint> joints;
+  joints.push_back({TrajectoryTable(hold_at(0.0), model, 0.001), Controller(ControllerMode::combined, {10.0, 10.0}),
+                    JointLimits{}, model});
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  auto plan = [&](std::uint64_t id, double from_rad, double to_rad) {
+    auto p = std::make_unique<LoopPlan>();
+    p->id = id;
+    p->tables.emplace_back(TrajectorySpec{from_rad, 30.0, {MoveSpec{to_rad, 0.5, 0.0, 0.5}}}, model, 0.001);
+    return p;
+  };
+  {
+    std::jthread thread([&](std::stop_token st) { loop.run(st); });
+    auto wait_ticks = [&](std::uint64_t n) {
+      const std::uint64_t until = loop.cycles() + n;
+      ASSERT_TRUE(test::eventually([&] { return loop.cycles() >= until; }));
+    };
+    wait_ticks(100);
+    std::unique_ptr<LoopPlan> out = plan(1, 0.0, 1.0);
+    ASSERT_TRUE(loop.offer(out));
+    wait_ticks(400);  // 0.4 s into the 0.5 s move
+    loop.stop_motion(100);
+    wait_ticks(900);  // decelerated, held at rest
+    std::unique_ptr<LoopPlan> back = plan(2, loop.last_states()[0].position_rad, 0.0);
+    ASSERT_TRUE(loop.offer(back));
+    wait_ticks(1300);
+  }
+  std::vector<TelemetrySample> ticks;
+  telemetry.drain([&](const TelemetrySample& t) { ticks.push_back(t); });
+  ASSERT_GT(ticks.size(), 2500u);
+  // The estimate at the end of each plan, and how far from 1.2 it strays during the second.
+  double end_of_first = 0.0, end_of_second = 0.0, worst_in_second = 0.0;
+  std::size_t second_ticks = 0;
+  for (const TelemetrySample& t : ticks) {
+    const TelemetryJoint& j = t.joints[0];
+    ASSERT_EQ(j.adaptation, 1 + static_cast<unsigned>(AdaptationState::adapting)) << "fell back at tick " << t.tick;
+    ASSERT_TRUE(std::isfinite(j.estimate.inertia_kgm2));
+    if (t.plan_id == 1) end_of_first = j.estimate.inertia_kgm2;
+    if (t.plan_id == 2) {
+      end_of_second = j.estimate.inertia_kgm2;
+      worst_in_second = std::max(worst_in_second, std::abs(j.estimate.inertia_kgm2 - 1.2));
+      ++second_ticks;
+    }
+  }
+  ASSERT_GT(second_ticks, 1000u);
+  EXPECT_NEAR(end_of_first, 1.2, 0.01 * 1.2);
+  EXPECT_NEAR(end_of_second, 1.2, 0.005 * 1.2);
+  EXPECT_LE(worst_in_second, std::abs(end_of_first - 1.2) + 0.005);  // the second plan starts from the estimate
+  std::cout << "inertia estimate: end of plan 1 " << end_of_first << ", of plan 2 " << end_of_second
+            << ", worst in plan 2 |I - 1.2| " << worst_in_second << "\n";
 }
 
 }  // namespace
