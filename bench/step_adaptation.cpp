@@ -44,7 +44,7 @@ const Move& move() {
   return m;
 }
 
-// Runs the step over the move again and again; a new pass restarts the estimator (as a new plan
+// Runs the step over the move again and again; a new pass restarts the estimator's window (as a new plan
 // does), which the timing includes once per pass.
 void run(benchmark::State& state, ControlStep& step, const IterativeLearning* learning) {
   const Move& m = move();
@@ -53,7 +53,7 @@ void run(benchmark::State& state, ControlStep& step, const IterativeLearning* le
     benchmark::DoNotOptimize(step.track(m.table, k, m.measured[k], learning).torque_nm);
     if (++k == m.table.size()) {
       k = 0;
-      step.reset_adaptation();
+      step.restart_adaptation();
     }
   }
   state.counters["ns_per_tick"] =
