@@ -28,9 +28,9 @@ start_buses() {
   dir=$1; shift
   mkdir -p "$dir"
   start_candump "$dir/candump.log" "vcan0 vcan1" -r 8388608 || fail "$dir: no bus log"
-  "$build/hal/simdrive/jointd-simdrive" --config "$drive_config" --interface vcan0 2>"$dir/simdrive-vcan0.log" &
+  "$build/src/jointd-simdrive" --config "$drive_config" --interface vcan0 2>"$dir/simdrive-vcan0.log" &
   vcan0_drive_pid=$!
-  "$build/hal/simdrive/jointd-simdrive" --config "$drive_config" --interface vcan1 "$@" \
+  "$build/src/jointd-simdrive" --config "$drive_config" --interface vcan1 "$@" \
     2>"$dir/simdrive-vcan1.log" &
   vcan1_drive_pid=$!
   sleep 0.2  # the drives' sockets are bound before the master resets them

@@ -28,7 +28,7 @@ start_bus() {
   mkdir -p "$dir"
   # A large receive buffer: the guest's candump lags the bus.
   start_candump "$dir/candump.log" vcan0 -r 8388608 || fail "$dir: no bus log"
-  "$build/hal/simdrive/jointd-simdrive" --config "$drive_config" --interface vcan0 "$@" 2>"$dir/simdrive.log" &
+  "$build/src/jointd-simdrive" --config "$drive_config" --interface vcan0 "$@" 2>"$dir/simdrive.log" &
   drive_pid=$!
   sleep 0.2
 }

@@ -18,7 +18,7 @@ set -uo pipefail
 build=$1 source=$2 results=$3 jointd_config=$4 simdrive_config=$5 bound=$6
 mkdir -p "$results"
 
-"$build/hal/simdrive/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
+"$build/src/jointd-simdrive" --config "$simdrive_config" --interface vcan0 2>"$results/simdrive.log" &
 drive_pid=$!
 flood_pids=()
 trap 'kill -TERM "${flood_pids[@]}" $drive_pid 2>/dev/null' EXIT

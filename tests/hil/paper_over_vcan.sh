@@ -30,7 +30,7 @@ start_candump "$bus_log" "${ifaces[*]}" || exit 1
 drive_pids=()
 trap 'kill -TERM "${drive_pids[@]}" $candump_pid 2>/dev/null' EXIT
 for iface in "${ifaces[@]}"; do
-  "$build/hal/simdrive/jointd-simdrive" --config "${drive_config_of[$iface]}" --interface "$iface" \
+  "$build/src/jointd-simdrive" --config "${drive_config_of[$iface]}" --interface "$iface" \
     2>"$results/simdrive-$iface.log" &
   drive_pids+=($!)
 done

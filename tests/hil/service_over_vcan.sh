@@ -12,7 +12,7 @@ ctl() { "$build/src/jointctl" --socket "$socket" "$@"; }
 failures=0
 fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
-"$build/hal/simdrive/jointd-simdrive" --config "$source/tests/hil/data/simdrive-paper.yaml" --interface vcan0 \
+"$build/src/jointd-simdrive" --config "$source/tests/hil/data/simdrive-paper.yaml" --interface vcan0 \
   2>"$results/simdrive.log" &
 drive_pid=$!
 sleep 0.2

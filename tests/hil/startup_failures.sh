@@ -28,7 +28,7 @@ scenario() {
   if [ "${1:-}" != none ]; then
     local injections=()
     for i in "$@"; do injections+=(--inject "$i"); done
-    "$build/hal/simdrive/jointd-simdrive" --config "${variant:-$drive_config}" --interface vcan0 "${injections[@]}" \
+    "$build/src/jointd-simdrive" --config "${variant:-$drive_config}" --interface vcan0 "${injections[@]}" \
       2>"$dir/simdrive.log" &
     drive_pid=$!
     sleep 0.2
