@@ -292,7 +292,7 @@ TEST(ServiceModeAdaptation, TheEstimateCarriesOverFromPlanToPlanAndConverges) {
     wait_ticks(400);  // 0.4 s into the 0.5 s move
     loop.stop_motion(100);
     wait_ticks(900);  // decelerated, held at rest
-    std::unique_ptr<LoopPlan> back = plan(2, loop.last_states()[0].position_rad, 0.0);
+    std::unique_ptr<LoopPlan> back = plan(2, loop.snapshot().joints[0].position_rad, 0.0);
     ASSERT_TRUE(loop.offer(back));
     wait_ticks(1300);
   }
