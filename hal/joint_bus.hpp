@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <stdexcept>
 #include <string_view>
 
 #include "util/monotonic_clock.hpp"
@@ -46,6 +47,23 @@ enum class DriveStop : std::uint8_t {
 struct IoFault {
   FaultKind kind = FaultKind::feedback_lost;
   std::uint32_t joint = 0;  ///< the joint (drive) it concerns; 0 for the bus as a whole
+};
+
+/// Nothing enables a moving joint (docs/faults.md, "Enabling"). Before activate() enables the
+/// drives (at start-up, after a fault reset, on an automatic retry) it measures every joint's
+/// velocity with the drives still disabled (a released arm falls: the plant keeps moving) and
+/// waits up to `wait` for every |θ̇| ≤ max_velocity_rad_s; if one is still faster then, it throws
+/// hal::EnableRefused naming the joint and its velocity, and enables nothing. A
+/// max_velocity_rad_s of 0 or less turns the check off.
+struct EnableGuard {
+  double max_velocity_rad_s = 0.05;  ///< faults.max_enable_velocity_rad_s
+  std::chrono::nanoseconds wait{std::chrono::seconds(2)};  ///< faults.max_enable_wait_s
+};
+
+/// activate() refused to enable a joint that is still moving (EnableGuard).
+class EnableRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// One joint's measured state for the current tick.
