@@ -8,10 +8,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <time.h>
+
 #include <cassert>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -105,11 +108,26 @@ std::optional<Frame> from_can_frame(const can_frame& cf) noexcept {
   return frame;
 }
 
+/// Asks for the kernel's receive timestamp and drop count with every record; false when the
+/// socket type has none (the caller decides whether that matters).
+bool ask_for_receive_details(int fd) noexcept {
+  const int on = 1;
+  const bool stamped = ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) == 0;
+  ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);  // CAN_RAW has it; AF_UNIX ignores it
+  return stamped;
+}
+
 }  // namespace
+
+std::chrono::nanoseconds CanSocket::wall_now() noexcept {
+  timespec t{};
+  ::clock_gettime(CLOCK_REALTIME, &t);
+  return std::chrono::seconds(t.tv_sec) + std::chrono::nanoseconds(t.tv_nsec);
+}
 
 CanSocket::CanSocket(int fd, std::string name) noexcept : fd_(fd), name_(std::move(name)) {}
 
-CanSocket CanSocket::open(const std::string& interface, std::span<const std::uint16_t> cob_ids) {
+CanSocket CanSocket::open(const std::string& interface, std::span<const std::uint16_t> cob_ids, OwnFrames own) {
   const int index = usable_interface_index(interface);
   const std::vector<can_filter> filters = exact_filters(interface, cob_ids);
 
@@ -132,6 +150,14 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_classes, sizeof error_classes) < 0) {
     throw CanError("cannot set the error filter on '" + interface + "': " + errno_text(errno));
   }
+  if (own == OwnFrames::echoed) {
+    const int on = 1;
+    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &on, sizeof on) < 0)
+      throw CanError("cannot ask for own frames back on '" + interface + "': " + errno_text(errno));
+    owner.echoes_own_ = true;
+  }
+  if (!ask_for_receive_details(fd))
+    throw CanError("cannot ask for receive timestamps on '" + interface + "': " + errno_text(errno));
   sockaddr_can address{};
   address.can_family = AF_CAN;
   address.can_ifindex = index;
@@ -145,6 +171,7 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
 CanSocket CanSocket::adopt(int fd, std::string name) {
   if (fd < 0)
     throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
+  ask_for_receive_details(fd);  // a socket type without timestamps: receive() dates records itself
   return CanSocket(fd, std::move(name));
 }
 
@@ -158,7 +185,8 @@ CanSocket::CanSocket(CanSocket&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
       name_(std::move(other.name_)),
       stats_(other.stats_),
-      last_errno_(other.last_errno_) {}
+      last_errno_(other.last_errno_),
+      echoes_own_(other.echoes_own_) {}
 
 CanSocket& CanSocket::operator=(CanSocket&& other) noexcept {
   if (this != &other) {
@@ -167,6 +195,7 @@ CanSocket& CanSocket::operator=(CanSocket&& other) noexcept {
     name_ = std::move(other.name_);
     stats_ = other.stats_;
     last_errno_ = other.last_errno_;
+    echoes_own_ = other.echoes_own_;
   }
   return *this;
 }
@@ -203,10 +232,29 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
     // recvmsg, not recv: a longer record (a CAN FD frame, any datagram on an adopted fd) would be
     // cut to sizeof cf and look like a classic frame; MSG_TRUNC tells.
     iovec buffer{.iov_base = &cf, .iov_len = sizeof cf};
+    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))> control;
     msghdr message{};
     message.msg_iov = &buffer;
     message.msg_iovlen = 1;
+    message.msg_control = control.data();
+    message.msg_controllen = control.size();
     const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
+    std::chrono::nanoseconds at{0};
+    if (n > 0) {
+      for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+        if (c->cmsg_level != SOL_SOCKET) continue;
+        if (c->cmsg_type == SO_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+          timespec t;
+          std::memcpy(&t, CMSG_DATA(c), sizeof t);
+          at = std::chrono::seconds(t.tv_sec) + std::chrono::nanoseconds(t.tv_nsec);
+        } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+          std::uint32_t dropped;
+          std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+          stats_.rx_dropped = dropped;
+        }
+      }
+      if (at.count() == 0) at = wall_now();
+    }
     if (n > 0 && (message.msg_flags & MSG_TRUNC) != 0) {
       ++stats_.rx_ignored;
       continue;
@@ -214,11 +262,12 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
     if (n == static_cast<ssize_t>(sizeof cf)) {
       if ((cf.can_id & CAN_ERR_FLAG) != 0) {
         ++stats_.rx_error_frames;
-        return Received{.status = RxStatus::error_frame, .error = decode_error_frame(cf)};
+        return Received{.status = RxStatus::error_frame, .error = decode_error_frame(cf), .at = at};
       }
       if (const std::optional<Frame> frame = from_can_frame(cf)) {
         ++stats_.rx_frames;
-        return Received{.status = RxStatus::frame, .frame = *frame};
+        return Received{.status = RxStatus::frame, .frame = *frame,
+                        .own = (message.msg_flags & MSG_CONFIRM) != 0, .at = at};
       }
       ++stats_.rx_ignored;
       continue;

@@ -12,6 +12,7 @@
 
 #include <linux/can/error.h>
 
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -39,6 +40,12 @@ struct Received {
   RxStatus status = RxStatus::timeout;
   Frame frame{};       ///< status == frame only
   ErrorFrame error{};  ///< status == error_frame only
+  /// status == frame: the echo of a frame this socket sent (MSG_CONFIRM), on the wire at `at`.
+  bool own = false;
+  /// When the record arrived, CLOCK_REALTIME: the kernel's receive timestamp (SO_TIMESTAMPNS),
+  /// or, on a socket that gives none, the time receive() took it. For ordering frames against a
+  /// SYNC and for latencies, never for deadlines (those are the loop's MonotonicClock).
+  std::chrono::nanoseconds at{0};
 };
 
 /// Running totals since open; a tick reads them to report trouble without logging.
@@ -51,6 +58,9 @@ struct SocketStats {
   /// Records that are no classic 11-bit data frame (29-bit, RTR, wrong size): skipped.
   std::uint64_t rx_ignored = 0;
   std::uint64_t rx_failed = 0;
+  /// Frames the kernel dropped for this socket because its receive queue was full (SO_RXQ_OVFL:
+  /// the socket's running count, as of the last record received). 0 on an adopted socket.
+  std::uint64_t rx_dropped = 0;
 };
 
 class CanSocket {
@@ -63,15 +73,23 @@ class CanSocket {
   static constexpr std::uint32_t kErrorClasses =
       CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
 
+  /// Whether open() asks for the socket's own frames back (CAN_RAW_RECV_OWN_MSGS): each frame it
+  /// sent whose COB-ID passes its filter is received once it went on the wire, as Received::own.
+  enum class OwnFrames : std::uint8_t { dropped, echoed };
+
   /// Opens a CAN_RAW socket on `interface` that receives exactly the classic data frames whose
   /// 11-bit identifier is listed in `cob_ids` (none if empty) and the error frames of
-  /// kErrorClasses; own frames are not received back. Throws CanError when the interface does
-  /// not exist or is down, the kernel has no CAN, a COB-ID is not 11-bit, or binding fails.
-  static CanSocket open(const std::string& interface, std::span<const std::uint16_t> cob_ids);
+  /// kErrorClasses, each with its kernel receive timestamp and the socket's drop count; its own
+  /// frames only with OwnFrames::echoed. Throws CanError when the interface does not exist or
+  /// is down, the kernel has no CAN, a COB-ID is not 11-bit, or binding fails.
+  static CanSocket open(const std::string& interface, std::span<const std::uint16_t> cob_ids,
+                        OwnFrames own = OwnFrames::dropped);
 
   /// Takes ownership of a connected datagram socket whose records are `struct can_frame`, e.g.
   /// one end of socketpair(AF_UNIX, SOCK_SEQPACKET): for tests and fakes without CAN. No kernel
-  /// filtering happens on it. `name` appears in messages. Throws CanError if fd < 0.
+  /// filtering happens on it and no own frame comes back (echoes_own() is false); its records get
+  /// the kernel's receive timestamps where the socket type has them (AF_UNIX does). `name`
+  /// appears in messages. Throws CanError if fd < 0.
   static CanSocket adopt(int fd, std::string name);
 
   /// A second socket on the same file (dup): for a sender on another thread, e.g. the master's
@@ -96,6 +114,10 @@ class CanSocket {
   /// errno of the most recent queue_full or failed status.
   int last_errno() const noexcept { return last_errno_; }
   const std::string& name() const noexcept { return name_; }
+  /// The socket receives its own frames back once on the wire (opened with OwnFrames::echoed).
+  bool echoes_own() const noexcept { return echoes_own_; }
+  /// CLOCK_REALTIME now, the clock of Received::at.
+  static std::chrono::nanoseconds wall_now() noexcept;
   /// The file descriptor, for a caller that waits on several sockets in one poll (then receive()s).
   int fd() const noexcept { return fd_; }
 
@@ -106,6 +128,7 @@ class CanSocket {
   std::string name_;
   SocketStats stats_;
   int last_errno_ = 0;
+  bool echoes_own_ = false;
 };
 
 }  // namespace jointd::can

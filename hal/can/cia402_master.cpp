@@ -118,6 +118,7 @@ Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
                      "whether a cycle's feedback is fresh; make the TPDO with the statusword and position "
                      "actual synchronous");
     d.velocity_mapped = has(s.mapping.tx_fields(), ProcessField::velocity_actual);
+    d.missed_window.assign(std::max<std::uint32_t>(setup_.missed_window_syncs, 1), 0);
     drives_.push_back(d);
   }
 }
@@ -152,42 +153,80 @@ void Cia402Bus::open_socket() {
       ids.push_back(id);
     for (const PdoLayout& t : d.setup.mapping.tx()) ids.push_back(t.cob_id);
   }
-  socket_.emplace(CanSocket::open(setup_.interface, ids));
+  ids.push_back(kSyncCobId);  // its echo dates each SYNC (see "Matching answers to SYNCs")
+  socket_.emplace(CanSocket::open(setup_.interface, ids, CanSocket::OwnFrames::echoed));
 }
 
 bool Cia402Bus::Drive::fresh() const noexcept {
-  return std::all_of(tpdos.begin(), tpdos.end(), [](const TpdoTrack& t) { return t.owed == 0; });
+  return std::none_of(tpdos.begin(), tpdos.end(), [](const TpdoTrack& t) { return t.owed; });
 }
 
-void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept {
+void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chrono::nanoseconds at) noexcept {
   const PdoLayout& layout = d.setup.mapping.tpdos[k];
+  TpdoTrack& t = d.tpdos[k];
+  ++t.frames;
+  // Lengths as lely takes them: a longer PDO is used for its mapped bytes, a shorter one dropped.
+  Frame f = frame;
+  if (f.dlc > layout.dlc()) {
+    ++d.status.pdo_length_exceeded;
+    f.dlc = static_cast<std::uint8_t>(layout.dlc());
+  } else if (f.dlc < layout.dlc()) {
+    ++d.status.short_tpdos;
+    ++t.short_frames;
+    t.short_dlc = frame.dlc;
+    return;
+  }
   ProcessData data = d.actual;
   const Decoded<ProcessFields> got = unpack_pdo(layout, f, data);
   if (!got) {
     ++d.status.malformed_frames;
     return;
   }
-  d.actual = data;
-  TpdoTrack& t = d.tpdos[k];
-  bool on_time = false;  // the answer to the last SYNC it was due on
-  if (t.divider > 0) {
-    ++t.answers;
-    if (t.owed == 0 && settling_) {
-      // A straggler of the enabling cycles: the latest news, owed nothing.
-    } else if (t.owed == 0 && realigning_ && t.divider > 1) {
-      // The drive counts its n SYNCs from another one than the master: take its phase.
-      t.phase = static_cast<std::uint8_t>(syncs_ % t.divider);
-      ++t.due;
-      on_time = true;
-    } else if (t.owed == 0) {
-      ++d.status.extra_tpdos;
-    } else {
-      if (t.owed > 1) ++d.status.late_answers;
-      --t.owed;
-      on_time = t.owed == 0;
+  if (t.divider == 0) return take_values(d, k, data, *got, false);  // event-driven: news, owed nothing
+  // Without the echo, a frame stamped before the SYNC on the wire belongs to the SYNC before.
+  const bool before_this_sync = !socket_->echoes_own() && at < wire_at_;
+  bool on_time = false;
+  if (before_this_sync) {
+    if (!t.owed_before) {
+      ++d.status.duplicate_tpdos;
+      return;
     }
+    t.owed_before = false;
+    ++t.answers;
+    ++d.status.late_answers;
+  } else if (t.owed) {
+    t.owed = false;
+    t.answered = true;
+    ++t.answers;
+    if (wire_syncs_ <= finished_syncs_) {
+      ++d.status.late_answers;  // its tick is over: news, not that tick's answer
+    } else {
+      on_time = true;
+    }
+  } else if (t.answered) {
+    ++d.status.duplicate_tpdos;
+    return;
+  } else if (realigning_ && t.divider > 1) {
+    // The drive counts its n SYNCs from another one than the master: take its phase.
+    t.phase = static_cast<std::uint8_t>(wire_syncs_ % t.divider);
+    t.answered = true;
+    ++t.due;
+    ++t.answers;
+    on_time = true;
+  } else if (!settling_) {
+    ++d.status.extra_tpdos;  // settling: a straggler of the enabling cycles, owed nothing
   }
-  const ProcessFields fields = *got;
+  if (on_time) {
+    d.cycle_latency = std::max(d.cycle_latency, at - wire_at_);
+    if (realigning_) d.status.enabling_latency_max = std::max(d.status.enabling_latency_max, d.cycle_latency);
+  }
+  take_values(d, k, data, *got, on_time);
+}
+
+void Cia402Bus::take_values(Drive& d, std::size_t k, const ProcessData& data, ProcessFields fields,
+                            bool on_time) noexcept {
+  d.actual = data;
+  const TpdoTrack& t = d.tpdos[k];
   if (has(fields, ProcessField::statusword)) {
     const std::uint16_t before = d.status.statusword;
     d.status.statusword = data.statusword;
@@ -219,14 +258,41 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept {
   if (has(fields, ProcessField::torque_actual)) d.feedback.torque_nm = d.units.torque_nm(data.torque_actual_permille);
 }
 
+void Cia402Bus::dispatch(const Received& rx) noexcept {
+  if (rx.status == RxStatus::frame) dispatch(rx.frame, rx.at, rx.own);
+  else if (rx.status == RxStatus::error_frame) {
+    bus_errors_ = merge(bus_errors_, rx.error);
+    cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
+  }
+}
+
 void Cia402Bus::dispatch(const Frame& f) noexcept {
+  // Only an echoing socket lets SYNCs in: one that comes without its flag (through SdoClient, or a
+  // wait that kept no receive details) is taken as our echo, dated now.
+  dispatch(f, CanSocket::wall_now(), f.cob_id == kSyncCobId && socket_->echoes_own());
+}
+
+void Cia402Bus::dispatch(const Frame& f, std::chrono::nanoseconds at, bool own) noexcept {
+  if (f.cob_id == kSyncCobId) {
+    if (own) sync_on_wire(at);
+    else ++foreign_frames_;  // another SYNC producer on the bus
+    return;
+  }
   for (Drive& d : drives_) {
-    const NodeId n = d.setup.node;
     const std::span<const PdoLayout> tx = d.setup.mapping.tx();
     if (const auto t = std::find_if(tx.begin(), tx.end(), [&](const PdoLayout& l) { return l.cob_id == f.cob_id; });
         t != tx.end()) {
-      take_tpdo(d, static_cast<std::size_t>(t - tx.begin()), f);
-    } else if (f.cob_id == emcy_cob_id(n)) {
+      take_tpdo(d, static_cast<std::size_t>(t - tx.begin()), f, at);
+      return;
+    }
+  }
+  dispatch_other(f);
+}
+
+void Cia402Bus::dispatch_other(const Frame& f) noexcept {
+  for (Drive& d : drives_) {
+    const NodeId n = d.setup.node;
+    if (f.cob_id == emcy_cob_id(n)) {
       if (const auto e = decode_emcy(n, f)) {
         d.status.last_emcy_code = e->error_code;
         d.status.last_emcy_register = e->error_register;
@@ -256,58 +322,113 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
   ++foreign_frames_;
 }
 
+std::string Cia402Bus::missing_feedback_text(const Drive& d) const {
+  std::string text;
+  const std::span<const PdoLayout> tx = d.setup.mapping.tx();
+  for (std::size_t k = 0; k < tx.size(); ++k) {
+    const TpdoTrack& t = d.tpdos[k];
+    if (!t.owed) continue;
+    const std::string cob = hex(tx[k].cob_id, 3);
+    text += (text.empty() ? "" : "; ") + std::string("no answer on ") + cob + " to the last SYNC";
+    if (t.frames == 0) text += ", and no frame on " + cob + " since start-up";
+    else if (t.short_frames > 0)
+      text += ": " + std::to_string(t.short_frames) + " frame(s) on " + cob + " were too short (the last had DLC " +
+              std::to_string(t.short_dlc) + "), the mapping needs " + std::to_string(tx[k].dlc());
+  }
+  if (wire_syncs_ < syncs_) text += (text.empty() ? "" : "; ") + std::string("the last SYNC's echo did not come");
+  return text.empty() ? "no answer to the last SYNC" : text;
+}
+
 std::string Cia402Bus::bad_input_report() const {
   std::string report;
   for (const Drive& d : drives_)
-    if (d.status.malformed_frames + d.status.unexpected_frames + d.status.extra_tpdos > 0)
-      report += node_name(d.setup.node) + ": " + std::to_string(d.status.malformed_frames) + " malformed, " +
-                std::to_string(d.status.unexpected_frames) + " unexpected frame(s), " +
-                std::to_string(d.status.extra_tpdos) + " extra TPDO(s); ";
+    if (const DriveStatus& s = d.status; s.malformed_frames + s.unexpected_frames + s.extra_tpdos + s.duplicate_tpdos +
+                                             s.short_tpdos + s.pdo_length_exceeded + s.missed_syncs + s.late_answers >
+                                         0)
+      report += node_name(d.setup.node) + ": " + std::to_string(s.malformed_frames) + " malformed, " +
+                std::to_string(s.unexpected_frames) + " unexpected frame(s), " + std::to_string(s.extra_tpdos) +
+                " extra, " + std::to_string(s.duplicate_tpdos) + " duplicate, " + std::to_string(s.short_tpdos) +
+                " short TPDO(s) (dropped), " + std::to_string(s.pdo_length_exceeded) +
+                " longer than mapped (used), " + std::to_string(s.missed_syncs) + " missed SYNC(s) (held), " +
+                std::to_string(s.late_answers) + " late answer(s); ";
   if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
   if (socket_ && socket_->stats().rx_ignored > 0)
     report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
+  if (socket_ && socket_->stats().rx_dropped > 0)
+    report += std::to_string(socket_->stats().rx_dropped) + " frame(s) dropped by the kernel (receive queue full); ";
   return report.empty() ? report : "bad input ignored: " + report.substr(0, report.size() - 2);
 }
 
 void Cia402Bus::send_sync() noexcept {
+  // The last SYNC's echo did not come by now (dropped in a full receive queue, or late): it is
+  // taken as on the wire when it was sent, so that a lost echo costs at most this cycle.
+  while (socket_->echoes_own() && wire_syncs_ < syncs_) sync_on_wire(last_sync_at_);
+  const std::chrono::nanoseconds sent_at = CanSocket::wall_now();
   if (const std::uint8_t overflow = setup_.sync_counter_overflow.value_or(0); overflow > 0) {
-    sync_counter_ = sync_counter_ >= overflow ? 1 : static_cast<std::uint8_t>(sync_counter_ + 1);
-    sync_status_ = socket_->send(encode_sync(sync_counter_));
+    const auto next = static_cast<std::uint8_t>(sync_counter_ >= overflow ? 1 : sync_counter_ + 1);
+    sync_status_ = socket_->send(encode_sync(next));
+    if (sync_status_ == TxStatus::sent) sync_counter_ = next;
   } else {
     sync_status_ = socket_->send(encode_sync());
   }
-  ++syncs_;
-  for (Drive& d : drives_)
-    for (TpdoTrack& t : d.tpdos)
-      if (t.divider > 0 && syncs_ % t.divider == t.phase) {
-        ++t.due;
-        if (t.owed < kMaxOwedSyncs) ++t.owed;
-      }
   cycle_bus_error_.reset();
+  if (sync_status_ != TxStatus::sent) return;  // never queued: no drive counts it, it is owed nothing
+  ++syncs_;
+  last_sync_at_ = sent_at;
+  if (!socket_->echoes_own()) sync_on_wire(sent_at);
+}
+
+void Cia402Bus::sync_on_wire(std::chrono::nanoseconds at) noexcept {
+  if (wire_syncs_ >= syncs_) return;  // an echo of a SYNC from before NMT start
+  ++wire_syncs_;
+  wire_at_ = at;
+  for (Drive& d : drives_) {
+    d.cycle_latency = std::chrono::nanoseconds{0};
+    for (TpdoTrack& t : d.tpdos) {
+      if (t.divider == 0) continue;
+      t.owed_before = t.owed;  // for a frame stamped before this SYNC; older debts are forgiven
+      t.owed = wire_syncs_ % t.divider == t.phase;
+      t.answered = false;
+      if (t.owed) ++t.due;
+    }
+  }
+}
+
+void Cia402Bus::reset_matching() noexcept {
+  syncs_ = 0;
+  wire_syncs_ = 0;
+  finished_syncs_ = 0;
+  for (Drive& d : drives_) {
+    d.status.consecutive_missed = 0;
+    d.status.missed_in_window = 0;
+    std::fill(d.missed_window.begin(), d.missed_window.end(), std::uint8_t{0});
+    d.window_at = 0;
+    d.status.latency_last = d.status.latency_max = d.status.enabling_latency_max = std::chrono::nanoseconds{0};
+    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false;
+  }
 }
 
 bool Cia402Bus::complete() const noexcept {
-  return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.fresh(); });
+  // No SYNC queued this tick: nothing to wait for.
+  if (sync_status_ != TxStatus::sent) return true;
+  return wire_syncs_ == syncs_ && std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) { return d.fresh(); });
 }
 
 bool Cia402Bus::take_pending(hal::Clock::time_point deadline) noexcept {
-  // A time point in the past: receive() hands out what is queued and never waits.
+  // A time point in the past: receive() hands out what is queued and never waits. The queue is
+  // drained, complete or not (duplicates and late frames must not wait for the next tick).
   constexpr hal::Clock::time_point kNoWait{};
-  while (!complete()) {
+  while (true) {
     const Received rx = socket_->receive(kNoWait);
     switch (rx.status) {
-      case RxStatus::frame: dispatch(rx.frame); break;
-      case RxStatus::error_frame:
-        bus_errors_ = merge(bus_errors_, rx.error);
-        cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
-        break;
+      case RxStatus::frame:
+      case RxStatus::error_frame: dispatch(rx); break;
       case RxStatus::timeout: return true;
       case RxStatus::failed: cycle_bus_error_ = worse(cycle_bus_error_, FaultKind::controller_overflow); return false;
     }
     // What is queued comes whatever the time: a flood would keep it going.
     if (hal::Clock::now() >= deadline) return true;
   }
-  return true;
 }
 
 bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point deadline) noexcept {
@@ -319,7 +440,7 @@ bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point de
     nfds_t waiting = 0;
     for (std::size_t b = 0; b < buses.size(); ++b) {
       Cia402Bus& bus = *buses[b];
-      if (usable[b] && !bus.complete()) usable[b] = bus.take_pending(deadline);
+      if (usable[b]) usable[b] = bus.take_pending(deadline);
       if (usable[b] && !bus.complete()) wait_for[waiting++] = pollfd{.fd = bus.fd(), .events = POLLIN, .revents = 0};
     }
     if (waiting == 0) return std::all_of(buses.begin(), buses.end(), [](const Cia402Bus* b) { return b->complete(); });
@@ -372,15 +493,15 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
     worst = s;
     io_fault_ = {kind, static_cast<std::uint32_t>(joint)};
   };
-  if (sync_status_ != TxStatus::sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
+  const bool sync_sent = sync_status_ == TxStatus::sent;
+  if (!sync_sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
+  const bool on_wire = sync_sent && wire_syncs_ == syncs_;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
-    d.feedback.fresh = d.fresh();
+    d.feedback.fresh = on_wire && d.fresh();
     feedback[j] = d.feedback;
-    if (!d.feedback.fresh) {
-      ++d.status.feedback_late;
-      note(hal::IoStatus::feedback_late, FaultKind::feedback_lost, j);
-    }
+    // A SYNC never queued is no miss: the drive had nothing to answer.
+    if (sync_sent && count_miss(d, !d.feedback.fresh)) note(hal::IoStatus::drive_fault, FaultKind::feedback_lost, j);
     const PowerState s = d.status.power_state;
     if (s == PowerState::fault || s == PowerState::fault_reaction_active)
       note(hal::IoStatus::drive_fault, FaultKind::drive_fault, j);
@@ -394,7 +515,25 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
       note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
   }
   if (cycle_bus_error_) note(hal::IoStatus::bus_error, *cycle_bus_error_, 0);
+  finished_syncs_ = syncs_;
   return worst;
+}
+
+bool Cia402Bus::count_miss(Drive& d, bool missed) noexcept {
+  DriveStatus& s = d.status;
+  std::uint8_t& slot = d.missed_window[d.window_at];
+  s.missed_in_window = s.missed_in_window - slot + (missed ? 1u : 0u);
+  slot = missed ? 1 : 0;
+  d.window_at = (d.window_at + 1) % d.missed_window.size();
+  if (!missed) {
+    s.consecutive_missed = 0;
+    s.latency_last = d.cycle_latency;
+    s.latency_max = std::max(s.latency_max, d.cycle_latency);
+    return false;
+  }
+  ++s.missed_syncs;
+  ++s.consecutive_missed;
+  return s.consecutive_missed >= setup_.max_missed_syncs || s.missed_in_window > setup_.max_missed_in_window;
 }
 
 hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
@@ -527,14 +666,18 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       }
       if (now - since[j] > setup_.state_timeout) {
         const bool silent = !d.statusword_seen;
-        const bool not_following = d.status.power_state == PowerState::operation_enabled &&
+        const bool missing = !d.fresh();
+        const bool not_following = !missing && d.status.power_state == PowerState::operation_enabled &&
                                    d.setup.follows_command_bit && !(d.status.statusword & kStatuswordFollowsCommand);
         throw CanError(
             node_name(d.setup.node) + " did not reach " + goal + ": " +
-            (silent ? std::string("it sends no statusword in answer to SYNC")
-                    : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) + "' (statusword " +
-                          hex(d.status.statusword, 4) + ") for " + seconds_text(setup_.state_timeout) +
-                          ", sending controlword " + hex(controlwords[j], 2)) +
+            (silent    ? "no statusword from it in " + seconds_text(setup_.state_timeout) + ": " + missing_feedback_text(d)
+             : missing ? "its feedback is missing (" + missing_feedback_text(d) + "); its last statusword " +
+                             hex(d.status.statusword, 4) + " ('" + std::string(cia402::to_string(d.status.power_state)) +
+                             "') is stale"
+                       : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) + "' (statusword " +
+                             hex(d.status.statusword, 4) + ") for " + seconds_text(setup_.state_timeout) +
+                             ", sending controlword " + hex(controlwords[j], 2)) +
             (not_following ? "; statusword bit 12 (drive follows the command value) stays clear: the drive ignores "
                              "the target torque (check its enable inputs and mode; a drive that never sets the bit "
                              "needs follows_command_bit: false)"
@@ -559,7 +702,7 @@ void Cia402Bus::activate() {
   started_ = true;
   halt_.reset();
   // The drives count SYNCs (for transmission types n > 1) from NMT start; so does the master.
-  syncs_ = 0;
+  reset_matching();
   sync_counter_ = 0;
   // A heartbeat from before the start says pre-operational; only one sent after it may count
   // (CiA 301 does not make a drive send one at once on the change). The consumer time runs from

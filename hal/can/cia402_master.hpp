@@ -40,24 +40,35 @@
 //
 // Matching answers to SYNCs. SYNC goes out at the tick's deadline, every tick, whatever is still
 // missing from the last one, so that its period on the bus jitters only by the loop's wake-up
-// latency (docs/performance.md, "SYNC jitter"). A TPDO carries no SYNC counter, so the master
-// keeps, per drive and per synchronous TPDO (transmission type n = 1..240: the drive sends it on
-// every n-th SYNC, counted from the first SYNC after NMT start), the number of SYNCs still owed an
-// answer: +1 for each SYNC the TPDO is due on, −1 for each answer. A drive answers its SYNCs in
-// order, so an answer that leaves the count above 0 answers an older SYNC than the last: its
-// values are taken (they are the drive's latest news) but the cycle's feedback is not fresh; the
-// feedback of a cycle is fresh when no synchronous TPDO of the drive is owed an answer. An answer
-// while none is owed is an extra TPDO (a duplicate, or another sender on that COB-ID): counted,
-// and taken too. Event-driven TPDOs (254/255) update their values when they come and count for
-// nothing. Failure modes: a drive that skips a SYNC (never answers it) stays one answer behind and
-// is late on every later cycle, and the loop's feedback fault (max_bad_io_ticks) stops it (safe:
-// never "fresh" with an older SYNC's values); an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
-// answer to that SYNC, and the drive's own answer then for the next: the feedback is one period
-// older than it says (one period more delay, not detected) until the next activate(), which re-aligns the counts (the enabling and
-// stopping cycles do that every cycle; they are not real-time, and activate() ends by taking in
-// the stragglers of its last cycles, bounded, before the first real-time SYNC). The counts
-// saturate at kMaxOwedSyncs. An answer lost on the way (a drive's full transmit queue) is the
-// same as a skipped SYNC: late from then on, and stopped.
+// latency (docs/performance.md, "SYNC jitter"). A TPDO carries no SYNC counter, so time decides:
+// the answer to a SYNC is a TPDO received after that SYNC went on the wire and before the next
+// one did. On an opened socket the SYNC's own echo (CAN_RAW_RECV_OWN_MSGS, MSG_CONFIRM) marks
+// that moment in the receive queue itself: what is read before the echo belongs to the SYNC
+// before. A socket without the echo (an adopted socketpair in the tests) dates the SYNC by the
+// wall clock just before send() and each frame by its kernel receive timestamp (SO_TIMESTAMPNS):
+// a frame stamped before the SYNC belongs to the SYNC before. Per drive and per synchronous TPDO
+// (transmission type n = 1..240: the drive sends it on every n-th SYNC, counted from the first
+// SYNC after NMT start) the master keeps one flag, "owed": set when a SYNC it is due on goes on
+// the wire, cleared by its answer. A new SYNC forgives every older debt, so one lost frame costs
+// one cycle and nothing after it. The feedback of a cycle is fresh when its SYNC is on the wire
+// and no synchronous TPDO of the drive is owed by the tick's deadline. Cases:
+// - a missed answer (a drive that skipped the SYNC, a frame lost on the way, a receive overrun):
+//   that tick holds the last sample (JointFeedback::fresh = false), counted in
+//   DriveStatus::missed_syncs; read() stays ok until Cia402BusSetup::max_missed_syncs misses in
+//   a row, or more than max_missed_in_window in the last missed_window_syncs SYNCs: then it is
+//   drive_fault with FaultKind::feedback_lost, which the loop stops on at once;
+// - a late answer (it came after the tick's deadline, before the next SYNC went on the wire):
+//   taken as the drive's latest news, counted in late_answers, never the next cycle's answer;
+// - a second answer to one SYNC (a frame seen twice, another sender on the COB-ID): counted in
+//   duplicate_tpdos and dropped, so it never shifts a later cycle;
+// - a SYNC that was never queued (ENOBUFS): owed nothing (no drive counts it), the tick is
+//   send_failed (the loop's can.max_bad_io_ticks) and its feedback not fresh, but no miss;
+// - an answer where none is due (a divided TPDO off its phase): counted in extra_tpdos, taken.
+// Event-driven TPDOs (254/255) update their values when they come and count for nothing. The
+// socket is drained every tick until the deadline. Frame lengths as lely takes them: a TPDO
+// longer than its mapping is used (the mapped bytes) and counted (pdo_length_exceeded); a
+// shorter one is dropped and counted (short_tpdos). On-time answers also measure the drive
+// latency: SYNC on the wire → the drive's last TPDO of the cycle (DriveStatus::latency_*).
 //
 // Velocity without 0x606C. When no TPDO maps velocity actual, read() estimates it from the
 // position: the backward difference of two consecutive on-time samples of the TPDO that carries
@@ -101,6 +112,12 @@ struct Cia402BusSetup {
   /// From the end of SYNC on the bus to a drive's first TPDO on it (its sampling and queuing); part
   /// of the derived budget.
   std::chrono::nanoseconds drive_latency{200'000};
+  /// Feedback is lost (FaultKind::feedback_lost) after this many consecutive SYNCs without a
+  /// drive's answer (see "Matching answers to SYNCs")...
+  std::uint32_t max_missed_syncs = 3;
+  /// ... or when more than this many of the last missed_window_syncs SYNCs went unanswered.
+  std::uint32_t max_missed_in_window = 10;
+  std::uint32_t missed_window_syncs = 1000;
   double bitrate_bit_s = 1e6;  ///< the bus's, for the derived budget and the bus load
   /// 0x1019 SYNC counter overflow value as the drives have it: none or 0 sends SYNC without data;
   /// 2..240 sends a 1-byte counter 1, 2, ..., overflow, 1, ... (CiA 301). One value for the bus:
@@ -124,9 +141,6 @@ struct Cia402BusSetup {
   std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
 };
 
-/// Bound of Drive's owed-answer counts (see "Matching answers to SYNCs").
-inline constexpr std::uint8_t kMaxOwedSyncs = 16;
-
 /// What the master knows of one drive; updated by every read().
 struct DriveStatus {
   cia402::PowerState power_state = cia402::PowerState::unknown;
@@ -140,18 +154,33 @@ struct DriveStatus {
   std::uint64_t emcy_count = 0;
   /// Times the statusword's warning bit (7) was set (rising edges): counted, never a fault.
   std::uint64_t warnings = 0;
-  std::uint64_t feedback_late = 0;    ///< cycles without this drive's synchronous TPDOs by the deadline
-  /// Answers that came while more than one SYNC was owed one: late answers to an older SYNC,
-  /// taken as the latest news, but that cycle's feedback was not fresh.
+  /// Ticks whose SYNC went out but whose answer from this drive was not in by the deadline: each
+  /// held the last sample (see "Matching answers to SYNCs").
+  std::uint64_t missed_syncs = 0;
+  std::uint32_t consecutive_missed = 0;  ///< of them, in a row up to the last tick
+  std::uint32_t missed_in_window = 0;    ///< of them, in the last missed_window_syncs ticks
+  /// Answers that came after their tick's deadline, before the next SYNC went on the wire:
+  /// taken as the latest news, never as the next SYNC's answer.
   std::uint64_t late_answers = 0;
+  /// Second answers to one SYNC (a frame seen twice, another sender on the COB-ID): dropped.
+  std::uint64_t duplicate_tpdos = 0;
+  /// TPDOs longer than their mapping: the mapped bytes were used ("PDO length exceeded").
+  std::uint64_t pdo_length_exceeded = 0;
+  /// TPDOs shorter than their mapping: dropped.
+  std::uint64_t short_tpdos = 0;
+  /// SYNC on the wire → this drive's last TPDO of the cycle, over its on-time cycles since
+  /// activate(): the last and the largest; the largest of the enabling cycles alone.
+  std::chrono::nanoseconds latency_last{0};
+  std::chrono::nanoseconds latency_max{0};
+  std::chrono::nanoseconds enabling_latency_max{0};
   /// Frames on this node's COB-IDs that did not decode (wrong DLC, unknown SDO command or
   /// heartbeat state): ignored.
   std::uint64_t malformed_frames = 0;
   /// SDO responses that decoded but were not asked for (outside a transfer, or for another
   /// object than the one requested): ignored.
   std::uint64_t unexpected_frames = 0;
-  /// A synchronous TPDO while no SYNC was owed an answer: a duplicate, or another sender on that
-  /// COB-ID, which CAN cannot tell apart. Taken like an answer (the newer news): only counted.
+  /// A synchronous TPDO on a SYNC it is not due on (a divided TPDO off its phase, another
+  /// sender on that COB-ID): taken as the latest news, counted.
   std::uint64_t extra_tpdos = 0;
 };
 
@@ -233,9 +262,14 @@ class Cia402Bus final : public hal::JointBus {
   struct TpdoTrack {
     std::uint8_t divider = 0;  ///< its transmission type 1..240; 0: event-driven
     std::uint8_t phase = 0;    ///< due on the SYNCs whose count since NMT start is ≡ phase mod divider
-    std::uint8_t owed = 0;     ///< SYNCs due an answer, not yet answered; ≤ kMaxOwedSyncs
+    bool owed = false;         ///< due on the SYNC on the wire, not yet answered
+    bool owed_before = false;  ///< owed on the SYNC before when this one went on the wire
+    bool answered = false;     ///< answered on the SYNC on the wire
     std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
     std::uint64_t answers = 0; ///< answers since NMT start
+    std::uint64_t frames = 0;  ///< frames on its COB-ID since start-up, for start-up messages
+    std::uint64_t short_frames = 0;  ///< of them, too short for the mapping
+    std::uint8_t short_dlc = 0;      ///< the last short one's DLC
   };
   struct Drive {
     DriveSetup setup;
@@ -255,14 +289,36 @@ class Cia402Bus final : public hal::JointBus {
     bool booted = false;
     /// What each event-driven RPDO (indexed like setup.mapping.rpdos) carried when last sent.
     std::array<std::optional<Frame>, kMaxPdos> event_rpdo_sent{};
+    /// The last missed_window_syncs ticks, 1 where the drive missed (a ring at window_at).
+    std::vector<std::uint8_t> missed_window;
+    std::size_t window_at = 0;
+    std::chrono::nanoseconds cycle_latency{0};  ///< SYNC on the wire → its latest on-time TPDO
 
     bool fresh() const noexcept;
   };
 
   void open_socket();
+  /// A received frame or error frame: a TPDO, EMCY, heartbeat, SDO response, or the echo of our
+  /// SYNC (which starts its cycle: see "Matching answers to SYNCs").
+  void dispatch(const Received& rx) noexcept;
+  /// A frame without its receive details (from SdoClient): dated now, never an echo.
   void dispatch(const Frame& frame) noexcept;
-  void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
+  void dispatch(const Frame& frame, std::chrono::nanoseconds at, bool own) noexcept;
+  /// EMCY, heartbeat, SDO response; anything else is a foreign frame.
+  void dispatch_other(const Frame& frame) noexcept;
+  void take_tpdo(Drive& d, std::size_t k, const Frame& f, std::chrono::nanoseconds at) noexcept;
+  /// The values of an answer (or of an event-driven TPDO) into the drive's state.
+  void take_values(Drive& d, std::size_t k, const ProcessData& data, ProcessFields fields, bool on_time) noexcept;
   void send_sync() noexcept;
+  /// A SYNC went on the wire at `at`: older debts are forgiven, the TPDOs due on it are owed.
+  void sync_on_wire(std::chrono::nanoseconds at) noexcept;
+  /// The tick's verdict on one drive's feedback: counts a miss; true when its feedback is lost.
+  bool count_miss(Drive& d, bool missed) noexcept;
+  /// Zeroes the matching's counts and state at NMT start.
+  void reset_matching() noexcept;
+  /// Why a drive's cycle is not fresh, for start-up messages ("no answer on 0x281 to the last
+  /// SYNC: 37 frames on 0x281 had DLC 4, the mapping needs 8"). Not real-time.
+  std::string missing_feedback_text(const Drive& d) const;
   /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null); an
   /// event-driven RPDO only when its data changed since it was last sent, or when `all`.
   hal::IoStatus send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm,
@@ -287,7 +343,11 @@ class Cia402Bus final : public hal::JointBus {
   ErrorFrame bus_errors_{};
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   std::uint64_t foreign_frames_ = 0;
-  std::uint64_t syncs_ = 0;  ///< SYNCs sent since NMT start
+  std::uint64_t syncs_ = 0;  ///< SYNCs queued since NMT start
+  std::uint64_t wire_syncs_ = 0;  ///< of them, known on the wire (echoed; without echo: queued)
+  std::uint64_t finished_syncs_ = 0;  ///< syncs_ at the last finish_cycle(): its answers are late now
+  std::chrono::nanoseconds wire_at_{0};  ///< when the last SYNC went on the wire (CLOCK_REALTIME)
+  std::chrono::nanoseconds last_sync_at_{0};  ///< when the last SYNC was queued (CLOCK_REALTIME)
   std::uint8_t sync_counter_ = 0;  ///< the last SYNC counter sent (with sync_counter_overflow)
   TxStatus sync_status_ = TxStatus::sent;
   bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
