@@ -170,6 +170,7 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
   if (f.dlc > layout.dlc()) {
     ++d.status.pdo_length_exceeded;
     f.dlc = static_cast<std::uint8_t>(layout.dlc());
+    std::fill(f.data.begin() + f.dlc, f.data.end(), std::uint8_t{0});
   } else if (f.dlc < layout.dlc()) {
     ++d.status.short_tpdos;
     ++t.short_frames;

@@ -178,6 +178,14 @@ CanBackendSettings read_can(YamlMap m) {
                                          "): every drive would stop between two heartbeats; allowed: 0 (off) or > " +
                                          std::to_string(c.master_heartbeat_ms) + " (3 × is the default)");
   c.max_bad_io_ticks = static_cast<int>(m.integer_or("max_bad_io_ticks", c.max_bad_io_ticks, 1, 1000));
+  c.max_missed_syncs = static_cast<int>(m.integer_or("max_missed_syncs", c.max_missed_syncs, 1, 1000));
+  c.missed_window_syncs = static_cast<int>(m.integer_or("missed_window_syncs", c.missed_window_syncs, 1, 100000));
+  c.max_missed_in_window = static_cast<int>(m.integer_or("max_missed_in_window", c.max_missed_in_window, 0, 100000));
+  if (c.max_missed_in_window >= c.missed_window_syncs)
+    m.fail("max_missed_in_window", "value " + std::to_string(c.max_missed_in_window) + " is not below missed_window_syncs (" +
+                                       std::to_string(c.missed_window_syncs) +
+                                       "): the window bound could never trip; allowed: 0 to " +
+                                       std::to_string(c.missed_window_syncs - 1));
   c.nmt_on_stop = enum_choice_or(m, "nmt_on_stop", c.nmt_on_stop, kNmtOnStop);
   m.finish();
   return c;

@@ -74,7 +74,12 @@ struct CanBackendSettings {
   int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive on any bus may use it
   int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
   int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
-  int max_bad_io_ticks = 3;           ///< consecutive ticks of late feedback / bus trouble that stop the loop
+  int max_bad_io_ticks = 3;           ///< consecutive ticks of failed sends / bus trouble that stop the loop
+  /// Feedback lost: this many consecutive SYNCs without a drive's answer, or more than
+  /// max_missed_in_window of the last missed_window_syncs (can::Cia402BusSetup).
+  int max_missed_syncs = 3;
+  int max_missed_in_window = 10;
+  int missed_window_syncs = 1000;
   can::NmtOnStop nmt_on_stop = can::NmtOnStop::pre_operational;  ///< the NMT command after the stop
 };
 

@@ -23,6 +23,9 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
   s.period = seconds_to_ns(c.control_period_s);
   if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
   s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
+  s.max_missed_syncs = static_cast<std::uint32_t>(c.can.max_missed_syncs);
+  s.max_missed_in_window = static_cast<std::uint32_t>(c.can.max_missed_in_window);
+  s.missed_window_syncs = static_cast<std::uint32_t>(c.can.missed_window_syncs);
   s.bitrate_bit_s = b.bitrate_bit_s;
   s.boot_timeout = seconds_to_ns(c.can.boot_timeout_s);
   s.sdo_timeout = seconds_to_ns(c.can.sdo_timeout_s);

@@ -102,7 +102,7 @@ TEST_F(ArmAgainstSimDrives, ADriveLostOnTheSecondBusIsItsJointAndNamesItsBusAndN
   JointArray<hal::JointFeedback> fb(6);
   hal::IoStatus s = hal::IoStatus::ok;
   for (int k = 0; k < 2000 && s == hal::IoStatus::ok; ++k) s = tick(arm, fb, [](std::size_t) { return 0.0; });
-  EXPECT_EQ(s, hal::IoStatus::feedback_late);
+  EXPECT_EQ(s, hal::IoStatus::drive_fault);  // max_missed_syncs in a row
   EXPECT_EQ(arm.io_fault().kind, FaultKind::feedback_lost);
   EXPECT_EQ(arm.io_fault().joint, 3u);
   EXPECT_EQ(arm.where(arm.io_fault().joint).bus_name, "right");

@@ -155,7 +155,7 @@ TEST_F(MasterAgainstSimDrive, ADriveFaultDuringTheLoopIsReported) {
   EXPECT_EQ(bus.io_fault().kind, FaultKind::drive_fault);
 }
 
-TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
+TEST_F(MasterAgainstSimDrive, ASilentDriveIsLostFeedbackNotABlockedTick) {
   simdrive::FaultPlan faults;
   faults.go_silent_at_s.push_back(0.02);
   start(1, faults);
@@ -165,10 +165,10 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
   JointArray<hal::JointFeedback> fb(1);
   for (int k = 0; k < 30; ++k) tick(bus, fb, 0.0);
   const auto before = hal::Clock::now();
-  EXPECT_EQ(bus.read(hal::Clock::now() + 5ms, fb), hal::IoStatus::feedback_late);
+  EXPECT_EQ(bus.read(hal::Clock::now() + 5ms, fb), hal::IoStatus::drive_fault);  // missed 3 in a row by now
   EXPECT_LT(hal::Clock::now() - before, 100ms);  // the budget bounds the wait
   EXPECT_FALSE(fb[0].fresh);
-  EXPECT_GT(bus.status(0).feedback_late, 0u);
+  EXPECT_GE(bus.status(0).consecutive_missed, 3u);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
 }
 
@@ -177,6 +177,8 @@ TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProduc
   faults.go_silent_at_s.push_back(0.1);
   start(1, faults);
   setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 40 ms
+  setup_.max_missed_syncs = 1000;     // the silence is not to be seen as lost feedback first
+  setup_.max_missed_in_window = 999;
   Cia402Bus bus = make_bus();
   bus.configure();
   bus.activate();
@@ -235,14 +237,16 @@ TEST_F(MasterAgainstSimDrive, FramesWithTheWrongDlcOnOurCobIdsAreCountedAndIgnor
   inject(0x701, {0x04, 0x00});                                // heartbeat of 2 bytes: "stopped"
   inject(0x581, {0x43, 0x41, 0x60, 0x00});                    // SDO response of 4 bytes
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
-  EXPECT_EQ(bus.status(0).malformed_frames, 5u);
+  EXPECT_EQ(bus.status(0).malformed_frames, 3u);
+  EXPECT_EQ(bus.status(0).short_tpdos, 2u);  // too short for the mapping: dropped
   EXPECT_EQ(bus.status(0).emcy_count, 0u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
   tick(bus, fb, 1.0);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   bus.deactivate();
-  EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 5 malformed, 0 unexpected frame(s)"));
+  EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 3 malformed, 0 unexpected frame(s), 0 extra, "
+                                           "0 duplicate, 2 short TPDO(s) (dropped)"));
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
 }
 
@@ -283,18 +287,18 @@ TEST_F(MasterAgainstSimDrive, SdoResponsesNobodyAskedForAreCountedAndIgnored) {
 
 // Was "the drive's answer wins" while each tick waited, before its SYNC, for late answers: now
 // SYNC goes out first, so an impostor queued between ticks is what answers it (CAN cannot tell).
-TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsTakenForTheNextAnswer) {
+TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsADuplicateAndDropped) {
   start(1);
   JointArray<hal::JointFeedback> fb(1);
   Cia402Bus bus = make_bus();
   enable_holding_one_nm(bus, fb);
   const double position = fb[0].state.position_rad;
   // Well-formed, on node 1's COB-IDs, after node 1 already answered the last SYNC: an impostor.
+  // Received before the next SYNC, for a SYNC that had its answer: a second answer, dropped.
   inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x3F, 0x10, 0x27});  // fault, 2^30 increments, 10 N·m
   inject(0x281, {0xFF, 0xFF, 0xFF, 0x3F, 0x0A});
-  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::drive_fault);
-  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::fault);
-  // From the next tick on the drive's own answers (each one period old) are the feedback again.
+  EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 2u);
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
@@ -311,15 +315,15 @@ TEST_F(MasterAgainstSimDrive, ABacklogOfBadFramesIsTakenInOverSeveralTicksNotInO
   // reading until the queue is empty would have held the tick for all of them.
   constexpr std::uint64_t kBacklog = 260;
   for (std::uint64_t i = 0; i < kBacklog; ++i) inject(0x181, {0x27, 0x06, 0xFF, 0xFF, 0xFF, 0x7F, 0x10});
-  EXPECT_EQ(bus.read(hal::Clock::now(), fb), hal::IoStatus::feedback_late);
-  EXPECT_GT(bus.status(0).malformed_frames, 0u);
-  EXPECT_LT(bus.status(0).malformed_frames, kBacklog);
+  EXPECT_EQ(bus.read(hal::Clock::now(), fb), hal::IoStatus::ok);  // one miss: forgiven
+  EXPECT_FALSE(fb[0].fresh);
+  EXPECT_GT(bus.status(0).short_tpdos, 0u);
+  EXPECT_LT(bus.status(0).short_tpdos, kBacklog);
   // The next ticks take in the rest; then the drive's answers are on time again, and the command
   // never changed.
-  hal::IoStatus s = hal::IoStatus::feedback_late;
-  for (int k = 0; k < 10 && s != hal::IoStatus::ok; ++k) s = tick(bus, fb, 1.0);
-  EXPECT_EQ(s, hal::IoStatus::ok);
-  EXPECT_EQ(bus.status(0).malformed_frames, kBacklog);
+  for (int k = 0; k < 10 && !fb[0].fresh; ++k) EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(bus.status(0).short_tpdos, kBacklog);
   tick(bus, fb, 1.0);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
 }
@@ -347,7 +351,7 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   ASSERT_TRUE(jointd::test::eventually([&] { return sent >= 100; }));
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
-    EXPECT_TRUE(s == hal::IoStatus::ok || s == hal::IoStatus::feedback_late) << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", " << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
+    EXPECT_TRUE(s == hal::IoStatus::ok || bus.io_fault().kind == FaultKind::feedback_lost) << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", " << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
     if (fb[0].fresh) {
       EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12) << "tick " << k;
     }
@@ -355,22 +359,15 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   flooding = false;
   flood.join();
   // What is still queued is taken in; then the ticks are on time again, the command unchanged,
-  // unless the flood filled the queue so that the drive lost an answer: then the master stays
-  // one answer behind, late on every tick (hal/can/cia402_master.hpp: a lost answer is a skipped
-  // SYNC), and the loop would stop; the latest news still says the commanded torque.
-  hal::IoStatus s = hal::IoStatus::feedback_late;
-  for (int k = 0; k < 10 && s != hal::IoStatus::ok; ++k) s = tick(bus, fb, 1.0);
+  // even when the flood filled the queue so that the drive lost an answer: a lost answer costs its
+  // own cycle and nothing after it.
+  for (int k = 0; k < 10 && !fb[0].fresh; ++k) tick(bus, fb, 1.0);
   tick(bus, fb, 1.0);
+  EXPECT_TRUE(fb[0].fresh);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   EXPECT_GT(bus.status(0).malformed_frames, 0u);
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
-  sim_->stopped_drive(0);  // the drive's counters are its thread's
-  if (sim_->drive_socket().stats().tx_queue_full == 0) {
-    EXPECT_EQ(s, hal::IoStatus::ok);
-  } else {
-    EXPECT_EQ(s, hal::IoStatus::feedback_late);
-  }
 }
 
 // --- against a scripted drive: any mapping, late answers, warnings, bit 12, the error history ----
@@ -503,9 +500,11 @@ TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNo
   const double before = fb[0].state.velocity_rad_s;
   // The next answer comes one SYNC late: that tick and the next (whose pair is two periods apart)
   // hold the estimate; the one after has a consecutive on-time pair again.
-  drive_->hold_answers(1, 1);
-  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
+  drive_->delay_next_answer(10ms);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::ok);  // a miss, forgiven
+  EXPECT_FALSE(fb[0].fresh);
   EXPECT_EQ(fb[0].state.velocity_rad_s, before);
+  std::this_thread::sleep_for(30ms);  // the late answer comes before the next SYNC
   EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
   EXPECT_EQ(fb[0].state.velocity_rad_s, before);
   EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
@@ -525,12 +524,17 @@ TEST_F(MasterAgainstScriptedDrive, SendsSyncBeforeALateAnswerToTheLastOneIsTaken
   JointArray<hal::JointFeedback> fb(1);
   ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
   drive_->delay_next_answer(40ms);
-  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::feedback_late);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::ok);  // a miss, forgiven
   const std::uint64_t late_sync = drive_->syncs();
   const auto called = test::ScriptedDrive::Clock::now();
-  EXPECT_EQ(tick(bus, fb, 0.0, 500ms), hal::IoStatus::ok);  // the late answer, then this SYNC's
-  EXPECT_EQ(sample_of(fb[0]), late_sync + 1);
-  EXPECT_EQ(bus.status(0).late_answers, 2u);  // TPDO1 and TPDO2 of the late SYNC
+  EXPECT_EQ(tick(bus, fb, 0.0, 500ms), hal::IoStatus::ok);
+  // The late answer went on the wire after the next SYNC: by the rule it is that SYNC's answer
+  // (a TPDO carries no SYNC counter); the drive's own answer to it is then a second one, dropped.
+  EXPECT_EQ(sample_of(fb[0]), late_sync);
+  std::this_thread::sleep_for(5ms);  // the drive's own answer is in before the next SYNC
+  tick(bus, fb, 0.0);
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // and the next cycle is its own again
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 2u);  // TPDO1 and TPDO2 of that SYNC
   test::ScriptedDrive::Clock::time_point next_sync_at{}, late_answer_at{};
   for (const auto& e : drive_->events()) {
     if (e.kind == test::ScriptedDrive::Event::sync_received && e.sync == late_sync + 1) next_sync_at = e.at;
@@ -542,38 +546,173 @@ TEST_F(MasterAgainstScriptedDrive, SendsSyncBeforeALateAnswerToTheLastOneIsTaken
   EXPECT_LT(next_sync_at - called, 30ms);  // at once, not after the late answer (~37 ms later)
 }
 
-TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsMatchedToItsSyncAndTheCycleIsNotFresh) {
+TEST_F(MasterAgainstScriptedDrive, OneSkippedSyncIsForgivenHeldAndCounted) {
   start(default_mapping(*NodeId::from(1)));
   Cia402Bus bus = make_bus();
   bus.activate();
   JointArray<hal::JointFeedback> fb(1);
   ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
-  // Two answers in a row come one SYNC late: the second cycle receives only the first's answer.
-  drive_->hold_answers(2, 1);
-  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
-  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::feedback_late);
+  const std::uint64_t held = sample_of(fb[0]);
+  drive_->skip_answers(1);
+  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::ok);  // forgiven: no fault, not fresh
   EXPECT_FALSE(fb[0].fresh);
-  EXPECT_EQ(sample_of(fb[0]), drive_->syncs() - 1);  // the older SYNC's values: the latest news
-  EXPECT_EQ(bus.status(0).late_answers, 2u);
-  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);  // this SYNC's answer after the late one
-  EXPECT_TRUE(fb[0].fresh);
-  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());
-  EXPECT_EQ(bus.status(0).feedback_late, 2u);
-  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(sample_of(fb[0]), held);  // the last sample, held
+  EXPECT_EQ(bus.status(0).missed_syncs, 1u);
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    EXPECT_TRUE(fb[0].fresh) << k;  // the next cycle is fresh again, and every later one
+    EXPECT_EQ(sample_of(fb[0]), drive_->syncs()) << k;  // with its own SYNC's sample
+  }
+  EXPECT_EQ(bus.status(0).missed_syncs, 1u);
+  EXPECT_EQ(bus.status(0).consecutive_missed, 0u);
+  EXPECT_EQ(bus.status(0).late_answers + bus.status(0).duplicate_tpdos + bus.status(0).extra_tpdos, 0u);
 }
 
-TEST_F(MasterAgainstScriptedDrive, ADriveThatSkipsASyncStaysLate) {
+TEST_F(MasterAgainstScriptedDrive, ADuplicateTpdoIsCountedAndNeverShiftsALaterCycle) {
   start(default_mapping(*NodeId::from(1)));
   Cia402Bus bus = make_bus();
   bus.activate();
   JointArray<hal::JointFeedback> fb(1);
   ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
-  // Not a skip on the drive's side but the same to the master: an answer it never gets in time,
-  // followed by answers that come one SYNC late for good (held 1 SYNC each).
-  drive_->hold_answers(20, 1);
-  int late = 0;
-  for (int k = 0; k < 10; ++k) late += tick(bus, fb, 0.0, 3ms) == hal::IoStatus::feedback_late ? 1 : 0;
-  EXPECT_EQ(late, 10);  // never "fresh" with an older SYNC's values: the loop's feedback fault stops it
+  drive_->duplicate_answers(1);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  std::this_thread::sleep_for(5ms);  // the copies are in before the next SYNC
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    EXPECT_TRUE(fb[0].fresh) << k;
+    EXPECT_EQ(sample_of(fb[0]), drive_->syncs()) << k;  // each SYNC's answer is still its own
+  }
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 2u);  // TPDO1 and TPDO2, once each
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsCountedAndNotTakenAsTheNextCyclesAnswer) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  // After its tick's deadline, before the next SYNC: the master reads it only after that SYNC
+  // was sent, but its receive timestamp is older.
+  drive_->delay_next_answer(10ms);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::ok);
+  EXPECT_FALSE(fb[0].fresh);
+  std::this_thread::sleep_for(30ms);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // this SYNC's own answer, not the late one
+  EXPECT_EQ(bus.status(0).late_answers, 2u);     // TPDO1 and TPDO2 of the late SYNC
+  EXPECT_EQ(bus.status(0).missed_syncs, 1u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, ConsecutiveMissesUpToTheBoundAreLostFeedback) {
+  start(default_mapping(*NodeId::from(1)));
+  setup_.max_missed_syncs = 3;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  drive_->skip_answers(3);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::ok);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::ok);
+  EXPECT_EQ(tick(bus, fb, 0.0, 3ms), hal::IoStatus::drive_fault);  // the third in a row: the loop stops at once
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
+  EXPECT_FALSE(fb[0].fresh);
+  EXPECT_EQ(bus.status(0).consecutive_missed, 3u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, MoreMissesThanTheWindowAllowsAreLostFeedback) {
+  start(default_mapping(*NodeId::from(1)));
+  setup_.max_missed_in_window = 2;
+  setup_.missed_window_syncs = 100;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int miss = 1; miss <= 3; ++miss) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    drive_->skip_answers(1);
+    const hal::IoStatus s = tick(bus, fb, 0.0, 3ms);
+    EXPECT_EQ(s, miss <= 2 ? hal::IoStatus::ok : hal::IoStatus::drive_fault) << miss;  // 3 > 2 in 100
+    EXPECT_EQ(bus.status(0).missed_in_window, static_cast<std::uint32_t>(miss));
+  }
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
+  EXPECT_EQ(bus.status(0).consecutive_missed, 1u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, TpdosPaddedToDlc8AreUsedAndCounted) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_tpdo_dlc(8);
+  Cia402Bus bus = make_bus();
+  bus.activate();  // enables on padded frames
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+    EXPECT_TRUE(fb[0].fresh);
+    EXPECT_EQ(sample_of(fb[0]), drive_->syncs());
+  }
+  EXPECT_NEAR(fb[0].state.velocity_rad_s, 1000 * kRadPerIncrement, 1e-12);  // TPDO2, its mapped bytes
+  EXPECT_GT(bus.status(0).pdo_length_exceeded, 6u);  // two a cycle
+  EXPECT_EQ(bus.status(0).malformed_frames + bus.status(0).short_tpdos, 0u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, AShortTpdoIsDroppedAndCounted) {
+  start(default_mapping(*NodeId::from(1)));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  drive_->set_tpdo_dlc(3);
+  EXPECT_EQ(tick(bus, fb, 0.0, 5ms), hal::IoStatus::ok);  // one miss, forgiven
+  EXPECT_FALSE(fb[0].fresh);
+  drive_->set_tpdo_dlc(0);
+  EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(bus.status(0).short_tpdos, 2u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 1u);
+}
+
+TEST_F(MasterAgainstScriptedDrive, ShortTpdosAtStartUpAreNamedWithTheirDlc) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_tpdo_dlc(3);
+  Cia402Bus bus = make_bus();
+  try {
+    bus.activate();
+    FAIL() << "activated on TPDOs too short for the mapping";
+  } catch (const CanError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no statusword from it in 0.3 s: no answer on 0x181 to the last SYNC: "));
+    EXPECT_THAT(e.what(), HasSubstr("frame(s) on 0x181 were too short (the last had DLC 3), the mapping needs 8"));
+    EXPECT_THAT(e.what(), Not(HasSubstr("stuck in")));
+  }
+}
+
+TEST_F(MasterAgainstScriptedDrive, ASyncThatWasNeverQueuedIsOwedNothing) {
+  start(default_mapping(*NodeId::from(1)));
+  const int spare = ::dup(master_fd_);  // fills the master's side of the pair while the drive reads nothing
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  drive_->pause(true);
+  std::this_thread::sleep_for(2ms);
+  {
+    CanSocket filler = CanSocket::adopt(spare, "filler");
+    while (filler.send(Frame{.cob_id = 0x7FF, .dlc = 0}) == TxStatus::sent) {
+    }
+    EXPECT_EQ(bus.read(hal::Clock::now() + 3ms, fb), hal::IoStatus::send_failed);  // the SYNC: ENOBUFS/EAGAIN
+    EXPECT_EQ(bus.io_fault().kind, FaultKind::tx_queue_full);
+    EXPECT_FALSE(fb[0].fresh);
+    EXPECT_EQ(bus.status(0).missed_syncs, 0u);  // owed nothing: no miss
+    drive_->pause(false);
+    std::this_thread::sleep_for(50ms);  // the drive reads the filler
+  }
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok) << k;
+    EXPECT_TRUE(fb[0].fresh);
+    EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // master and drive count the same SYNCs
+  }
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
 }
 
 TEST_F(MasterAgainstScriptedDrive, WarningsAndEmcysAreCountedAndNeverStopTheRun) {
@@ -704,7 +843,7 @@ TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
   JointArray<hal::JointFeedback> fb(1);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok) << k;
   EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).feedback_late, 0u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
 }
 
 // Issue 13's compact mapping (pdo_map.hpp): target torque alone in the synchronous RPDO1, the

@@ -77,6 +77,14 @@ class ScriptedDrive {
     std::lock_guard lock(mutex_);
     script_.push_back({0, delay});
   }
+  /// The next `count` SYNCs get no answer at all (busy firmware, a frame lost on the way).
+  void skip_answers(int count) { skip_ += count; }
+  /// The next `count` SYNCs' answers each go out twice (a frame that reaches the master twice).
+  void duplicate_answers(int count) { duplicate_ += count; }
+  /// Every synchronous TPDO goes out with this DLC (padded with zeros, or cut); 0: as mapped.
+  void set_tpdo_dlc(std::uint8_t dlc) { tpdo_dlc_ = dlc; }
+  /// While paused the drive reads nothing: its receive queue, the master's transmit side, fills.
+  void pause(bool on) { paused_ = on; }
   void set_follows(bool on) { follows_ = on; }
   /// Enable operation (0x0F) in switched on falls back to ready to switch on (an enable input
   /// that bounces): the power state keeps changing and never reaches operation enabled.
@@ -163,9 +171,18 @@ class ScriptedDrive {
     data.modes_of_operation_display = 10;
     Pending p;
     p.sync = n;
+    if (skip_ > 0) {
+      --skip_;
+      return;
+    }
+    const int copies = duplicate_ > 0 ? (--duplicate_, 2) : 1;
     for (const PdoLayout& t : mapping_.tx()) {
       const bool sync = t.transmission_type >= 1 && t.transmission_type <= 240;
-      if (sync && n % t.transmission_type == 0) p.frames.push_back(pack_pdo(t, data));
+      if (sync && n % t.transmission_type == 0) {
+        Frame tpdo = pack_pdo(t, data);
+        if (const std::uint8_t dlc = tpdo_dlc_; dlc > 0) tpdo.dlc = dlc;  // the bytes beyond are zero
+        for (int c = 0; c < copies; ++c) p.frames.push_back(tpdo);
+      }
       if (!sync) {  // event-driven: when what it carries changed
         const Frame ev = pack_pdo(t, data);
         const auto last = std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.first == t.cob_id; });
@@ -237,6 +254,10 @@ class ScriptedDrive {
 
   void run() {
     while (!stop_) {
+      if (paused_) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
+      }
       const Received rx = socket_->receive(hal::Clock::now() + std::chrono::microseconds(200));
       if (rx.status == RxStatus::failed) return;
       std::lock_guard lock(mutex_);
@@ -264,6 +285,10 @@ class ScriptedDrive {
   std::atomic<bool> follows_{true};
   std::atomic<bool> flapping_{false};
   std::atomic<bool> warning_{false};
+  std::atomic<bool> paused_{false};
+  std::atomic<int> skip_{0};
+  std::atomic<int> duplicate_{0};
+  std::atomic<std::uint8_t> tpdo_dlc_{0};
   std::atomic<std::uint64_t> syncs_{0};
   std::atomic<std::int16_t> torque_{0};
   std::atomic<std::uint16_t> controlword_{0};

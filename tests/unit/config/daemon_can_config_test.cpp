@@ -35,6 +35,9 @@ TEST(CanConfig, DefaultsAreDocumented) {
   EXPECT_EQ(c.can.drive_consumer_time_ms, 300);
   EXPECT_DOUBLE_EQ(c.can.mode_switch_timeout_s, 5.0);
   EXPECT_EQ(c.can.sdo_retries, 2);
+  EXPECT_EQ(c.can.max_missed_syncs, 3);
+  EXPECT_EQ(c.can.max_missed_in_window, 10);
+  EXPECT_EQ(c.can.missed_window_syncs, 1000);
   EXPECT_FALSE(c.can.buses.at(0).sync_counter_overflow);
   EXPECT_EQ(c.can.nmt_on_stop, can::NmtOnStop::pre_operational);
   EXPECT_EQ(c.realtime.policy, RealtimePolicy::enforce);
@@ -66,6 +69,24 @@ TEST(CanConfig, ReadsEveryCanKey) {
   EXPECT_EQ(c.can.buses.at(0).sync_counter_overflow, 0);
   EXPECT_EQ(c.can.nmt_on_stop, can::NmtOnStop::stop);
   EXPECT_EQ(load(config_with("", "  nmt_on_stop: none\n")).can.nmt_on_stop, can::NmtOnStop::none);
+}
+
+TEST(CanConfig, ReadsTheMissedSyncBoundsAndRefusesAWindowBoundThatCannotTrip) {
+  const DaemonConfig c =
+      load(config_with("", "  max_missed_syncs: 5
+  max_missed_in_window: 20
+  missed_window_syncs: 500
+"));
+  EXPECT_EQ(c.can.max_missed_syncs, 5);
+  EXPECT_EQ(c.can.max_missed_in_window, 20);
+  EXPECT_EQ(c.can.missed_window_syncs, 500);
+  EXPECT_THAT(error_of(config_with("", "  max_missed_syncs: 0
+")), HasSubstr("can.max_missed_syncs"));
+  EXPECT_THAT(error_of(config_with("", "  max_missed_in_window: 100
+  missed_window_syncs: 100
+")),
+              HasSubstr("can.max_missed_in_window: value 100 is not below missed_window_syncs (100): the window bound "
+                        "could never trip; allowed: 0 to 99"));
 }
 
 TEST(CanConfig, RealtimePolicyIsReadAsItsEnum) {
