@@ -182,6 +182,22 @@ void Cia402Arm::deactivate() noexcept {
   }
 }
 
+MatchingCounts Cia402Arm::matching_counts() const noexcept {
+  MatchingCounts s;
+  for (const auto& b : buses_) {
+    s.rx_dropped += b->rx_dropped();
+    for (std::size_t d = 0; d < b->joint_count(); ++d) {
+      const DriveStatus& st = b->status(d);
+      s.missed_syncs += st.missed_syncs;
+      s.late_answers += st.late_answers;
+      s.duplicate_tpdos += st.duplicate_tpdos;
+      s.pdo_length_exceeded += st.pdo_length_exceeded;
+      s.short_tpdos += st.short_tpdos;
+    }
+  }
+  return s;
+}
+
 hal::IoFault Cia402Arm::arm_fault(std::size_t b) const noexcept {
   const hal::IoFault f = buses_[b]->io_fault();
   return {f.kind, arm_joint_[b][f.joint]};

@@ -95,6 +95,8 @@ class Cia402Arm final : public hal::JointBus {
   const DriveStatus& status(std::size_t joint) const noexcept;
   double rated_torque_nm(std::size_t joint) const noexcept;
   const SyncSkew& sync_skew() const noexcept { return skew_; }
+  /// The matching's counts (DriveStatus) and the kernel's drops, summed over buses and drives.
+  MatchingCounts matching_counts() const noexcept;
 
   /// The one wait's budget: the largest bus's Cia402Bus::feedback_budget().
   std::chrono::nanoseconds feedback_budget() const noexcept;

@@ -184,6 +184,16 @@ struct DriveStatus {
   std::uint64_t extra_tpdos = 0;
 };
 
+/// The matching's counts of DriveStatus and the kernel's drops, summed (Cia402Arm::matching_counts).
+struct MatchingCounts {
+  std::uint64_t missed_syncs = 0;
+  std::uint64_t late_answers = 0;
+  std::uint64_t duplicate_tpdos = 0;
+  std::uint64_t pdo_length_exceeded = 0;
+  std::uint64_t short_tpdos = 0;
+  std::uint64_t rx_dropped = 0;  ///< SocketStats::rx_dropped
+};
+
 class Cia402Bus;
 
 /// Waits for the feedback of the cycle that begin_cycle() started on each of `buses`: one ppoll
@@ -250,6 +260,8 @@ class Cia402Bus final : public hal::JointBus {
   std::uint64_t heartbeats_sent() const noexcept { return heartbeat_ ? heartbeat_->sent() : 0; }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
+  /// Frames the kernel dropped for this bus's socket, its receive queue full (SO_RXQ_OVFL).
+  std::uint64_t rx_dropped() const noexcept { return socket_ ? socket_->stats().rx_dropped : 0; }
   /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
   /// An opened socket's kernel filter keeps them out; an adopted one delivers them.
   std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }

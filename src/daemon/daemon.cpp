@@ -403,10 +403,16 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   // The joints are stopped and the code is the run's: reporting must not change it.
   try {
     const LoopSummary summary{outcome, config.controller, thread.report().sched_policy, names, &loop.stats()};
-    print_summary(std::cout, summary);
+    std::optional<BusSummary> bus_counts;
+    if (backend.can) {
+      const can::MatchingCounts m = backend.can->matching_counts();
+      bus_counts = BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded,
+                              m.short_tpdos, m.rx_dropped};
+    }
+    print_summary(std::cout, summary, bus_counts);
     if (!options.summary_json_path.empty()) {
       std::ofstream f(options.summary_json_path);
-      f << summary_to_json(summary).dump(2) << "\n";
+      f << summary_to_json(summary, bus_counts).dump(2) << "\n";
       f.close();
       if (!f) spdlog::error("cannot write the summary to {}: {}", options.summary_json_path, std::strerror(errno));
     }

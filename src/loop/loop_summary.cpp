@@ -15,7 +15,7 @@ nlohmann::json distribution_us(const LatencyStats& s) {
 
 }  // namespace
 
-nlohmann::json summary_to_json(const LoopSummary& summary) {
+nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<BusSummary>& bus_counts) {
   const LoopStats& st = *summary.stats;
   nlohmann::json joints = nlohmann::json::array();
   double e_max = 0.0, rmse = 0.0, percent = 0.0;
@@ -37,6 +37,14 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
              {"joint", summary.joint_names.at(f->joint)},
              {"tick", f->tick},
              {"reaction", std::string(to_string(f->reaction))}};
+  nlohmann::json bus = nullptr;
+  if (const auto& b = bus_counts)
+    bus = {{"missed_syncs", b->missed_syncs},
+           {"late_answers", b->late_answers},
+           {"duplicate_tpdos", b->duplicate_tpdos},
+           {"pdo_length_exceeded", b->pdo_length_exceeded},
+           {"short_tpdos", b->short_tpdos},
+           {"rx_dropped", b->rx_dropped}};
   return {{"end", describe(summary.outcome, summary.joint_names)},
           {"fault", fault},
           {"controller", std::string(to_string(summary.controller))},
@@ -54,11 +62,12 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
           {"compute_us", distribution_us(st.compute)},
           {"minor_faults_in_loop", st.minor_faults_in_loop},
           {"sched_policy", summary.sched_policy},
+          {"bus", bus},
           {"joints", joints}};
 }
 
-void print_summary(std::ostream& out, const LoopSummary& summary) {
-  const nlohmann::json j = summary_to_json(summary);
+void print_summary(std::ostream& out, const LoopSummary& summary, const std::optional<BusSummary>& bus) {
+  const nlohmann::json j = summary_to_json(summary, bus);
   char line[200];
   out << "\nTracking (" << to_string(summary.controller) << " controller), run " << describe(summary.outcome, summary.joint_names) << "\n";
   std::snprintf(line, sizeof line, "  %-16s %-13s %-13s %-13s %s\n", "Joint", "E_max (rad)", "RMSE (rad)",
@@ -80,6 +89,16 @@ void print_summary(std::ostream& out, const LoopSummary& summary) {
                 j["missed_periods"].get<unsigned long long>(), j["telemetry_dropped"].get<unsigned long long>(),
                 j["minor_faults_in_loop"].get<long>(), summary.sched_policy.c_str());
   out << line;
+  if (const auto& b = bus) {
+    std::snprintf(line, sizeof line,
+                  "CAN: %llu missed SYNC answer(s), %llu late, %llu duplicate, %llu padded, %llu short TPDO(s), "
+                  "%llu frame(s) dropped by the kernel\n",
+                  static_cast<unsigned long long>(b->missed_syncs), static_cast<unsigned long long>(b->late_answers),
+                  static_cast<unsigned long long>(b->duplicate_tpdos),
+                  static_cast<unsigned long long>(b->pdo_length_exceeded),
+                  static_cast<unsigned long long>(b->short_tpdos), static_cast<unsigned long long>(b->rx_dropped));
+    out << line;
+  }
   std::snprintf(line, sizeof line, "  wake-up latency  p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",
                 w["p50"].get<double>(), w["p99"].get<double>(), w["max"].get<double>());
   out << line;

@@ -91,6 +91,20 @@ TEST_F(CanSocketOnSocketpair, ReceiveReturnsQueuedFramesInOrder) {
   EXPECT_EQ(socket_->stats().rx_frames, 2u);
 }
 
+TEST_F(CanSocketOnSocketpair, EachRecordCarriesItsKernelReceiveTimeAndIsNoEcho) {
+  const std::chrono::nanoseconds before = CanSocket::wall_now();
+  put_on_bus(raw(0x181, {1, 2, 3, 4, 5, 6, 7, 8}));
+  std::this_thread::sleep_for(20ms);
+  const std::chrono::nanoseconds queued_by = CanSocket::wall_now();
+  const Received r = socket_->receive(in(1s));
+  ASSERT_EQ(r.status, RxStatus::frame);
+  EXPECT_GE(r.at, before);
+  EXPECT_LE(r.at, queued_by);  // when it arrived, not when it was read 20 ms later
+  EXPECT_FALSE(r.own);
+  EXPECT_FALSE(socket_->echoes_own());  // an adopted socket gives no echo
+  EXPECT_EQ(socket_->stats().rx_dropped, 0u);  // SO_RXQ_OVFL: CAN_RAW only
+}
+
 TEST_F(CanSocketOnSocketpair, ReceiveWaitsUntilTheDeadlineAndNoLonger) {
   const auto start = CanSocket::Clock::now();
   const Received r = socket_->receive(start + 30ms);
