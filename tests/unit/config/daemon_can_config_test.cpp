@@ -73,18 +73,12 @@ TEST(CanConfig, ReadsEveryCanKey) {
 
 TEST(CanConfig, ReadsTheMissedSyncBoundsAndRefusesAWindowBoundThatCannotTrip) {
   const DaemonConfig c =
-      load(config_with("", "  max_missed_syncs: 5
-  max_missed_in_window: 20
-  missed_window_syncs: 500
-"));
+      load(config_with("", "  max_missed_syncs: 5\n  max_missed_in_window: 20\n  missed_window_syncs: 500\n"));
   EXPECT_EQ(c.can.max_missed_syncs, 5);
   EXPECT_EQ(c.can.max_missed_in_window, 20);
   EXPECT_EQ(c.can.missed_window_syncs, 500);
-  EXPECT_THAT(error_of(config_with("", "  max_missed_syncs: 0
-")), HasSubstr("can.max_missed_syncs"));
-  EXPECT_THAT(error_of(config_with("", "  max_missed_in_window: 100
-  missed_window_syncs: 100
-")),
+  EXPECT_THAT(error_of(config_with("", "  max_missed_syncs: 0\n")), HasSubstr("can.max_missed_syncs"));
+  EXPECT_THAT(error_of(config_with("", "  max_missed_in_window: 100\n  missed_window_syncs: 100\n")),
               HasSubstr("can.max_missed_in_window: value 100 is not below missed_window_syncs (100): the window bound "
                         "could never trip; allowed: 0 to 99"));
 }
