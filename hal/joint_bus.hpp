@@ -32,7 +32,7 @@ enum class IoStatus : std::uint8_t {
   feedback_late,     ///< some joint's feedback did not arrive before the deadline
   send_failed,       ///< a frame could not be queued (tx queue full)
   bus_error,         ///< the bus reported an error (bus-off, error-passive, overflow)
-  drive_fault,       ///< a drive reports a fault or left its operational state
+  drive_fault,       ///< a drive reports a fault or left its operational state, or is lost (its feedback missing beyond the backend's bound)
 };
 
 std::string_view to_string(IoStatus status) noexcept;

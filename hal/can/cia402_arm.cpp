@@ -198,6 +198,10 @@ MatchingCounts Cia402Arm::matching_counts() const noexcept {
   return s;
 }
 
+std::string Cia402Arm::latency_report(std::chrono::nanoseconds loop_budget) const {
+  return joined([&](const Cia402Bus& b) { return b.latency_report(loop_budget); });
+}
+
 hal::IoFault Cia402Arm::arm_fault(std::size_t b) const noexcept {
   const hal::IoFault f = buses_[b]->io_fault();
   return {f.kind, arm_joint_[b][f.joint]};

@@ -105,6 +105,8 @@ class Cia402Arm final : public hal::JointBus {
   /// Each bus's report, named when there are several buses. Not real-time.
   const std::string& setup_report() const noexcept { return setup_report_; }
   const std::string& stop_report() const noexcept { return stop_report_; }
+  /// Each bus's Cia402Bus::latency_report(loop_budget), named when there are several. Not real-time.
+  std::string latency_report(std::chrono::nanoseconds loop_budget) const;
 
  private:
   struct Place {

@@ -340,6 +340,26 @@ std::string Cia402Bus::missing_feedback_text(const Drive& d) const {
   return text.empty() ? "no answer to the last SYNC" : text;
 }
 
+std::string Cia402Bus::latency_report(std::chrono::nanoseconds loop_budget) const {
+  const auto ms = [](std::chrono::nanoseconds d) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f ms", std::chrono::duration<double, std::milli>(d).count());
+    return std::string(buf);
+  };
+  std::string report, warning;
+  for (const Drive& d : drives_) {
+    const std::chrono::nanoseconds l = d.status.enabling_latency_max;
+    report += (report.empty() ? "" : ", ") + node_name(d.setup.node) + " " + ms(l);
+    if (l > setup_.period)
+      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the period " +
+                 ms(setup_.period) + ": its answers will be missed; raise control_period_s or shorten its mapping";
+    else if (l > loop_budget)
+      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the feedback budget " +
+                 ms(loop_budget) + ": its answers will be missed; raise can.feedback_budget_s above it";
+  }
+  return "SYNC -> last TPDO while enabling, at most: " + report + warning;
+}
+
 std::string Cia402Bus::bad_input_report() const {
   std::string report;
   for (const Drive& d : drives_)

@@ -251,6 +251,11 @@ class Cia402Bus final : public hal::JointBus {
   /// can deliver one cycle's feedback plus the drive latency (then every tick is late); nullopt
   /// when it is not, or when the budget is derived. Not real-time.
   std::optional<std::string> budget_warning() const;
+  /// The drive latency measured in the enabling cycles (SYNC on the wire → each drive's last TPDO,
+  /// the largest), for the log after activate(): "node 1 0.412 ms, node 2 0.388 ms"; with a
+  /// warning when one does not fit `loop_budget` (the loop's wait after SYNC) or the period.
+  /// Not real-time.
+  std::string latency_report(std::chrono::nanoseconds loop_budget) const;
   /// What deactivate() did, for the log ("node 1: quick stop active, NMT pre-operational"), with
   /// the error register and history of drives that were in fault.
   const std::string& stop_report() const noexcept { return stop_report_; }

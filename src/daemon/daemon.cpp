@@ -278,7 +278,12 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
         if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
         if (!config.telemetry.csv_path.empty()) writer.open_csv(config.telemetry.csv_path);  // before the first tick
         return SupervisorEvent::enabled;
-      case SupervisorAction::start_loop: handshake.start(); break;
+      case SupervisorAction::start_loop:
+        handshake.start();
+        // After the start: the log must not delay the first tick. The enabling cycles' figures
+        // are not written while the loop runs.
+        if (backend.can) spdlog::info("CAN drive latency: {}", backend.can->latency_report(setup.feedback_budget));
+        break;
       case SupervisorAction::abandon_start: handshake.end(); break;
       case SupervisorAction::stop_loop: thread.request_stop(); break;
       case SupervisorAction::hold_faulted:

@@ -14,7 +14,7 @@ namespace jointd {
 enum class FaultKind : std::uint8_t {
   stop_requested,        ///< SIGTERM / SIGINT: asked for, not a failure
   emergency_stop,        ///< an operator's estop command: asked for, at once
-  feedback_lost,         ///< a drive's feedback missing or late for max_bad_io_ticks ticks
+  feedback_lost,         ///< a drive's answers to SYNC missing beyond can.max_missed_syncs / the window bound
   feedback_stale,        ///< feedback frozen while torque is applied (stale_feedback_ticks)
   drive_fault,           ///< statusword fault bit (fault, or fault reaction active)
   drive_left_operation,  ///< a drive left operation enabled without being asked

@@ -606,6 +606,21 @@ TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsCountedAndNotTakenAsTheNextCycle
   EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
 }
 
+TEST_F(MasterAgainstScriptedDrive, MeasuresTheDriveLatencyWhileEnablingAndWarnsWhenItDoesNotFit) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->delay_next_answer(3ms);  // the first enabling cycle's answer: the largest
+  setup_.period = 20ms;             // longer than that: the budget is what does not fit
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  const std::chrono::nanoseconds l = bus.status(0).enabling_latency_max;
+  EXPECT_GE(l, 3ms);  // SYNC sent → its last TPDO received
+  EXPECT_LT(l, 200ms);
+  EXPECT_THAT(bus.latency_report(20ms), HasSubstr("SYNC -> last TPDO while enabling, at most: node 1 "));
+  EXPECT_THAT(bus.latency_report(20ms), Not(HasSubstr("will be missed")));
+  EXPECT_THAT(bus.latency_report(1ms), HasSubstr("more than the feedback budget 1.000 ms: its answers will be missed; "
+                                                 "raise can.feedback_budget_s above it"));
+}
+
 TEST_F(MasterAgainstScriptedDrive, ConsecutiveMissesUpToTheBoundAreLostFeedback) {
   start(default_mapping(*NodeId::from(1)));
   setup_.max_missed_syncs = 3;
