@@ -452,6 +452,7 @@ void Cia402Bus::set_up_drive(Drive& d) {
   settings.sync_counter_overflow = setup_.sync_counter_overflow;
   const CommissionedDrive c = commission_drive(sdo, d.setup, settings);
   d.units = c.units;
+  d.status.statusword = c.statusword;
   setup_report_ += (setup_report_.empty() ? "" : "; ") + c.report;
 }
 

@@ -13,6 +13,7 @@ namespace jointd::can::cia301 {
 inline constexpr ObjectAddress kDeviceType{0x1000, 0};              ///< u32, low 16 bits: profile
 inline constexpr ObjectAddress kCommunicationCyclePeriod{0x1006, 0};  ///< u32, µs
 inline constexpr ObjectAddress kDeviceName{0x1008, 0};              ///< visible string
+inline constexpr ObjectAddress kEmcyInhibitTime{0x1015, 0};         ///< u16, 100 µs
 inline constexpr ObjectAddress kConsumerHeartbeat1{0x1016, 1};      ///< u32, node << 16 | ms
 inline constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};   ///< u16, ms
 inline constexpr ObjectAddress kVendorId{0x1018, 1};                ///< u32

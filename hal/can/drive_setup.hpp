@@ -55,6 +55,18 @@ struct DriveSetup {
   bool write_max_torque = true;
   std::optional<std::int16_t> quick_stop_option_code;  ///< 0x605A, written when given
   AbortConnectionOption abort_connection = AbortConnectionOption::quick_stop;  ///< 0x6007
+  // --- PDO and EMCY timers (the can.* keys, docs/drives.md "Timers"), optional objects ------
+  /// 0x18xx:05 event timer of each event-driven TPDO (type 254/255): the drive sends it at least
+  /// this often, changed or not (0: only on its events).
+  std::uint16_t tpdo_event_timer_ms = 10;
+  /// 0x18xx:03 inhibit time of each event-driven TPDO: the least time between two of its frames.
+  std::uint16_t tpdo_inhibit_time_100us = 0;
+  /// 0x14xx:05 of each synchronous RPDO, the drive's deadline monitoring: no RPDO for this long
+  /// is its communication error (0: not monitored). Event-driven RPDOs (sent on a change only)
+  /// get 0.
+  std::uint16_t rpdo_deadline_ms = 100;
+  std::uint16_t emcy_inhibit_time_100us = 100;  ///< 0x1015: the least time between two EMCYs
+
   /// Wait after operation enabled until statusword bit 12 ("drive follows the command value",
   /// CST) is set, and treat it falling as the fault `drive_not_following`. Not all drives set it.
   bool follows_command_bit = true;

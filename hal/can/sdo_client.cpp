@@ -26,6 +26,7 @@ struct SdoClient::Upload {
   bool expedited = false;
   SdoData data{};
   std::vector<std::uint8_t> bytes;
+  bool truncated = false;  ///< Overflow::truncate cut it at the maximum
 };
 
 namespace {
@@ -50,10 +51,19 @@ SdoData sized_data(std::span<const std::uint8_t> bytes) {
   return SdoData::of_raw(raw, static_cast<std::uint8_t>(bytes.size()));
 }
 
-/// A drive's abort of `object`: what ends a segmented transfer besides its segments.
-bool is_abort_for(NodeId node, ObjectAddress object, const Frame& frame) {
+/// A drive's abort, whatever object it names: one server runs one transfer at a time, so an
+/// abort from it ends the one under way (some drives do not echo the index in their aborts).
+std::optional<SdoResponse> abort_in(NodeId node, const Frame& frame) {
   const auto r = decode_sdo_response(node, frame);
-  return r && r->kind == SdoResponseKind::abort && r->object == object;
+  if (r && r->kind == SdoResponseKind::abort) return *r;
+  return std::nullopt;
+}
+
+/// A VISIBLE_STRING's bytes without the NUL terminators some drives send.
+std::string without_nul_terminators(const std::vector<std::uint8_t>& bytes) {
+  std::string s(bytes.begin(), bytes.end());
+  s.erase(s.find_last_not_of('\0') + 1);
+  return s;
 }
 
 std::vector<std::uint8_t> bytes_of(SdoData d) {
@@ -73,7 +83,7 @@ std::string SdoClient::describe(NodeId node, ObjectAddress object) {
 // --- the transfers ---------------------------------------------------------------------------
 
 SdoData SdoClient::read(NodeId node, ObjectAddress object) {
-  const Upload u = upload(node, object, 4, "read");
+  const Upload u = upload(node, object, 4, "read", Overflow::fail);
   if (u.expedited) return u.data;
   if (u.bytes.empty())
     throw CanError(describe(node, object) + ": SDO read: the drive's segmented upload carried no data");
@@ -81,15 +91,18 @@ SdoData SdoClient::read(NodeId node, ObjectAddress object) {
 }
 
 std::vector<std::uint8_t> SdoClient::read_bytes(NodeId node, ObjectAddress object, std::size_t max_bytes) {
-  Upload u = upload(node, object, max_bytes, "read");
+  Upload u = upload(node, object, max_bytes, "read", Overflow::fail);
   return u.expedited ? bytes_of(u.data) : std::move(u.bytes);
 }
 
+
 std::string SdoClient::read_string(NodeId node, ObjectAddress object, std::size_t max_bytes) {
-  const std::vector<std::uint8_t> bytes = read_bytes(node, object, max_bytes);
-  std::string s(bytes.begin(), bytes.end());
-  s.erase(s.find_last_not_of('\0') + 1);
-  return s;
+  return without_nul_terminators(read_bytes(node, object, max_bytes));
+}
+
+SdoClient::StringPrefix SdoClient::read_string_prefix(NodeId node, ObjectAddress object, std::size_t max_bytes) {
+  const Upload u = upload(node, object, max_bytes, "read", Overflow::truncate);
+  return {without_nul_terminators(u.expedited ? bytes_of(u.data) : u.bytes), u.truncated};
 }
 
 void SdoClient::write(NodeId node, ObjectAddress object, SdoData data) {
@@ -109,7 +122,7 @@ void SdoClient::write_bytes(NodeId node, ObjectAddress object, std::span<const s
 }
 
 SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size_t max_bytes,
-                                    const std::string& what) {
+                                    const std::string& what, Overflow overflow) {
   const Transfer t{node, object, what};
   return with_retries(t, [&] {
     send(t, encode_sdo_read_request(node, object), "");
@@ -125,7 +138,7 @@ SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size
       fail(t, SdoAbortCode::command_specifier_unknown,
            "the drive answered a read with a write confirmation: " + to_candump(a.frame));
     const std::optional<std::uint32_t> size = r.segmented_size_bytes;
-    if (size && *size > max_bytes)
+    if (size && *size > max_bytes && overflow == Overflow::fail)
       fail(t, SdoAbortCode::out_of_memory,
            "the drive announced a segmented upload of " + std::to_string(*size) + " bytes, more than the " +
                std::to_string(max_bytes) + " this read takes");
@@ -139,14 +152,22 @@ SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size
           segment = *s;
           return true;
         }
-        return is_abort_for(node, object, frame);
+        return abort_in(node, frame).has_value();
       }, stage);
-      if (!segment) throw_drive_abort(t, decode_sdo_response(node, f)->abort_code);
+      if (!segment) throw_drive_abort(t, *abort_in(node, f));
       if (segment->toggle != toggle)
         fail(t, SdoAbortCode::toggle_bit_not_alternated,
              stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) +
                  ", the drive sent " + to_candump(f));
       u.bytes.insert(u.bytes.end(), segment->data().begin(), segment->data().end());
+      if (u.bytes.size() > max_bytes && overflow == Overflow::truncate) {
+        // Enough: the rest is not wanted. CiA 301 ends a transfer the client will not finish
+        // with an abort; the drive does not answer it.
+        u.bytes.resize(max_bytes);
+        u.truncated = true;
+        (void)socket_.send(encode_sdo_client_abort(node, object, SdoAbortCode::out_of_memory));
+        return u;
+      }
       if (u.bytes.size() > max_bytes)
         fail(t, SdoAbortCode::out_of_memory,
              stage + ": the segmented upload passed the " + std::to_string(max_bytes) + " bytes this read takes");
@@ -188,9 +209,9 @@ void SdoClient::download_segmented(NodeId node, ObjectAddress object, std::span<
           answer = *a;
           return true;
         }
-        return is_abort_for(node, object, frame);
+        return abort_in(node, frame).has_value();
       }, stage);
-      if (!answer) throw_drive_abort(t, decode_sdo_response(node, f)->abort_code);
+      if (!answer) throw_drive_abort(t, *abort_in(node, f));
       if (answer->toggle != toggle)
         fail(t, SdoAbortCode::toggle_bit_not_alternated,
              stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) +
@@ -245,11 +266,12 @@ SdoClient::Answer SdoClient::await_initiate_answer(const Transfer& t) {
   std::optional<SdoResponse> r;
   const Frame f = await(t, [&](const Frame& frame) {
     const auto d = decode_sdo_response(t.node, frame);
-    if (!d || d->object != t.object) return false;
+    // A response for another object (a stale or unsolicited one) is not ours; an abort is.
+    if (!d || (d->object != t.object && d->kind != SdoResponseKind::abort)) return false;
     r = *d;
     return true;
   }, "");
-  if (r->kind == SdoResponseKind::abort) throw_drive_abort(t, r->abort_code);
+  if (r->kind == SdoResponseKind::abort) throw_drive_abort(t, *r);
   return {*r, f};
 }
 
@@ -259,8 +281,13 @@ void SdoClient::fail(const Transfer& t, SdoAbortCode code, const std::string& me
                  code_text(code));
 }
 
-void SdoClient::throw_drive_abort(const Transfer& t, SdoAbortCode code) {
-  throw SdoAbortError(describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " + code_text(code), code);
+void SdoClient::throw_drive_abort(const Transfer& t, const SdoResponse& abort) {
+  char named[64] = "";
+  if (abort.object != t.object)
+    std::snprintf(named, sizeof named, " (the abort names object 0x%04X:%02X)", abort.object.index, abort.object.sub_index);
+  throw SdoAbortError(describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " +
+                          code_text(abort.abort_code) + named,
+                      abort.abort_code);
 }
 
 }  // namespace jointd::can

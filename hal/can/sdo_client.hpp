@@ -10,7 +10,9 @@
 //     their data;
 //   - segmented upload (0x41/0x40, then 0x60 | t<<4 requests), bounded by a maximum size;
 //   - expedited download (<= 4 bytes) and segmented download (0x21, then segments);
-//   - aborts from the drive for the object asked for, whatever their padding or reserved bits.
+//   - aborts from the drive, whatever their padding or reserved bits and whatever object they
+//     name (some drives do not echo the index): the node runs one transfer at a time, so its
+//     abort ends the one under way.
 // Not supported: block transfers (a drive that only offers those for an object answers the
 // initiate with an abort; jointd never asks for one), SDO over other COB-IDs than the default
 // 0x600 + n / 0x580 + n, several transfers at once.
@@ -85,6 +87,14 @@ class SdoClient {
   /// read_bytes() of a VISIBLE_STRING (0x1008 device name, 0x1009/0x100A versions), without the
   /// NUL terminators some drives send.
   std::string read_string(NodeId node, ObjectAddress object, std::size_t max_bytes = kDefaultMaxBytes);
+  /// read_string() of an optional, informative string (0x1008): a longer one is cut to its
+  /// first max_bytes rather than refused (the client ends the upload there with the abort
+  /// 0x05040005, as CiA 301 lets it), and says so.
+  struct StringPrefix {
+    std::string text;
+    bool truncated = false;  ///< the drive had more than max_bytes
+  };
+  StringPrefix read_string_prefix(NodeId node, ObjectAddress object, std::size_t max_bytes);
 
   /// Expedited write of 1..4 bytes.
   void write(NodeId node, ObjectAddress object, SdoData data);
@@ -100,7 +110,9 @@ class SdoClient {
     Frame frame;  ///< as it came, for messages
   };
 
-  Upload upload(NodeId node, ObjectAddress object, std::size_t max_bytes, const std::string& what);
+  /// What an upload longer than its maximum does: fail (abort and throw) or keep the maximum.
+  enum class Overflow : std::uint8_t { fail, truncate };
+  Upload upload(NodeId node, ObjectAddress object, std::size_t max_bytes, const std::string& what, Overflow overflow);
   void download_segmented(NodeId node, ObjectAddress object, std::span<const std::uint8_t> bytes);
 
   /// Runs one attempt of a transfer, again after each timeout while retries remain.
@@ -116,7 +128,9 @@ class SdoClient {
   Answer await_initiate_answer(const Transfer& t);
   /// Sends the drive an abort (best effort: the transfer failed already) and throws `message`.
   [[noreturn]] void fail(const Transfer& t, SdoAbortCode code, const std::string& message);
-  [[noreturn]] void throw_drive_abort(const Transfer& t, SdoAbortCode code);
+  /// Throws the drive's abort as SdoAbortError, naming the object the abort names when that is
+  /// not the transfer's.
+  [[noreturn]] void throw_drive_abort(const Transfer& t, const SdoResponse& abort);
 
   static std::string describe(NodeId node, ObjectAddress object);
 

@@ -162,7 +162,13 @@ CanBackendSettings read_can(YamlMap m) {
   c.sdo_retries = static_cast<int>(m.integer_or("sdo_retries", c.sdo_retries, 0, 10));
   c.state_timeout_s = m.number_or("state_timeout_s", c.state_timeout_s, {0.001, 10.0});
   c.mode_switch_timeout_s = m.number_or("mode_switch_timeout_s", c.mode_switch_timeout_s, {0.01, 60.0});
-  c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", 0, 0, 65535));
+  c.heartbeat_producer_ms = static_cast<int>(m.integer_or("heartbeat_producer_ms", c.heartbeat_producer_ms, 0, 65535));
+  c.tpdo_event_timer_ms = static_cast<int>(m.integer_or("tpdo_event_timer_ms", c.tpdo_event_timer_ms, 0, 65535));
+  c.tpdo_inhibit_time_100us =
+      static_cast<int>(m.integer_or("tpdo_inhibit_time_100us", c.tpdo_inhibit_time_100us, 0, 65535));
+  c.rpdo_deadline_periods = static_cast<int>(m.integer_or("rpdo_deadline_periods", c.rpdo_deadline_periods, 0, 1000));
+  c.emcy_inhibit_time_100us =
+      static_cast<int>(m.integer_or("emcy_inhibit_time_100us", c.emcy_inhibit_time_100us, 0, 65535));
   c.master_node_id = static_cast<int>(m.integer_or("master_node_id", c.master_node_id, 1, 127));
   c.master_heartbeat_ms = static_cast<int>(m.integer_or("master_heartbeat_ms", c.master_heartbeat_ms, 0, 10000));
   // Three periods: two heartbeats may be lost or late (a non-real-time thread on a loaded
@@ -311,6 +317,15 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   return out;
 }
 
+// The can.* timers every drive gets (docs/drives.md, "Timers"): the RPDO deadline in whole
+// milliseconds, rounded up from its periods.
+void set_drive_timers(const CanBackendSettings& can, double control_period_s, can::DriveSetup& d) {
+  d.tpdo_event_timer_ms = static_cast<std::uint16_t>(can.tpdo_event_timer_ms);
+  d.tpdo_inhibit_time_100us = static_cast<std::uint16_t>(can.tpdo_inhibit_time_100us);
+  d.rpdo_deadline_ms = static_cast<std::uint16_t>(std::ceil(can.rpdo_deadline_periods * control_period_s * 1000.0 - 1e-9));
+  d.emcy_inhibit_time_100us = static_cast<std::uint16_t>(can.emcy_inhibit_time_100us);
+}
+
 std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
 // Each bus's timing budget at load (hal/can/bus_timing.hpp), so that --check-config finds an
@@ -435,6 +450,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     } else {
       joint.drive = read_drive(j.map("drive"), c.can.buses);
       joint.drive.setup.torque_limit_nm = joint.limits.max_torque_nm;
+      set_drive_timers(c.can, c.control_period_s, joint.drive.setup);
       if (joint.drive.node_id == c.can.master_node_id)
         j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
                             " is jointd's own (can.master_node_id, its heartbeat's); allowed: any other node-ID, or "

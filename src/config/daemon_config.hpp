@@ -70,7 +70,11 @@ struct CanBackendSettings {
   int sdo_retries = 2;                ///< an SDO without an answer is sent again this often
   double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
   double mode_switch_timeout_s = 5.0;  ///< for 0x6061 to show CST after 0x6060 = 10
-  int heartbeat_producer_ms = 0;      ///< written to each drive's 0x1017 when > 0
+  int heartbeat_producer_ms = 10;     ///< each drive's 0x1017 (0: the drives send none)
+  int tpdo_event_timer_ms = 10;       ///< each event-driven TPDO's 0x18xx:05 (0: on events only)
+  int tpdo_inhibit_time_100us = 0;    ///< each event-driven TPDO's 0x18xx:03
+  int rpdo_deadline_periods = 100;    ///< each synchronous RPDO's 0x14xx:05, in control periods (0: none)
+  int emcy_inhibit_time_100us = 100;  ///< each drive's 0x1015
   int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive on any bus may use it
   int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
   int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms

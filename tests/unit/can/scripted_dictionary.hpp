@@ -18,6 +18,9 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <span>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -41,6 +44,12 @@ struct ScriptedDictionary {
   int mode_lag_reads = 0;                ///< reads of 0x6061 that show −1 after 0x6060 is written
   bool mode_never_follows = false;       ///< 0x6061 shows −1 forever
   bool answers_sdo = true;               ///< false: a node in NMT stopped, or not there
+  /// Writes of 0x60C2:02 other than this are aborted with 0x06090030 (a drive that takes only −3).
+  std::optional<std::int8_t> only_exponent;
+  bool aborts_without_index = false;     ///< every abort names object 0x0000:00
+  std::set<std::uint32_t> silent_objects;  ///< requests for these get no answer (a slow drive)
+  /// Given: reads of 0x1008 are this string by segmented upload (a long device name).
+  std::string segmented_device_name;
 
   // What happened (read under DictionaryBus::lock()).
   std::vector<Frame> sdo_requests;
@@ -53,7 +62,8 @@ struct ScriptedDictionary {
   }
 
   /// A drive as it ships: profile 402, CST supported, 1 rpm velocity unit, rated torque 2 N·m,
-  /// four RPDOs and three TPDOs of its own mapping (event-driven, 255), TPDO3 with "no RTR".
+  /// four RPDOs and three TPDOs of its own mapping (event-driven, 255, timers 0), TPDO3 with
+  /// "no RTR", EMCY inhibit 0, heartbeat off, in switch on disabled.
   static ScriptedDictionary as_shipped(NodeId n) {
     ScriptedDictionary d;
     d.node = n;
@@ -68,6 +78,7 @@ struct ScriptedDictionary {
     for (std::uint16_t k = 0; k < 4; ++k) {
       d.set({static_cast<std::uint16_t>(0x1400 + k), 1}, SdoData::of(std::uint32_t{0x200u + 0x100u * k + id}));
       d.set({static_cast<std::uint16_t>(0x1400 + k), 2}, SdoData::of(std::uint8_t{255}));
+      d.set({static_cast<std::uint16_t>(0x1400 + k), 5}, SdoData::of(std::uint16_t{0}));
       d.set({static_cast<std::uint16_t>(0x1600 + k), 0}, SdoData::of(std::uint8_t{1}));
       for (std::uint8_t s = 1; s <= 8; ++s) d.set({static_cast<std::uint16_t>(0x1600 + k), s}, SdoData::of(std::uint32_t{0}));
     }
@@ -75,10 +86,14 @@ struct ScriptedDictionary {
       const std::uint32_t no_rtr = k == 2 ? 1u << 30 : 0;
       d.set({static_cast<std::uint16_t>(0x1800 + k), 1}, SdoData::of(std::uint32_t{(0x180u + 0x100u * k + id) | no_rtr}));
       d.set({static_cast<std::uint16_t>(0x1800 + k), 2}, SdoData::of(std::uint8_t{255}));
+      d.set({static_cast<std::uint16_t>(0x1800 + k), 3}, SdoData::of(std::uint16_t{0}));
+      d.set({static_cast<std::uint16_t>(0x1800 + k), 5}, SdoData::of(std::uint16_t{0}));
       d.set({static_cast<std::uint16_t>(0x1A00 + k), 0}, SdoData::of(std::uint8_t{1}));
       for (std::uint8_t s = 1; s <= 8; ++s) d.set({static_cast<std::uint16_t>(0x1A00 + k), s}, SdoData::of(std::uint32_t{0}));
     }
+    d.set({0x1015, 0}, SdoData::of(std::uint16_t{0}));
     d.set({0x6007, 0}, SdoData::of(std::int16_t{1}));
+    d.set({0x6041, 0}, SdoData::of(std::uint16_t{0x0250}), false);  // switch on disabled, remote
     d.set({0x6040, 0}, SdoData::of(std::uint16_t{0x0F}));  // still enabled by a crashed run
     d.set({0x605A, 0}, SdoData::of(std::int16_t{2}));
     d.set({0x6060, 0}, SdoData::of(std::int8_t{0}));
@@ -98,20 +113,26 @@ struct ScriptedDictionary {
   std::optional<Frame> answer_sdo(const Frame& f) {
     sdo_requests.push_back(f);
     if (!answers_sdo || f.data[0] == 0x80) return std::nullopt;  // a client's abort has no answer
+    if (const auto segment = decode_sdo_upload_segment_request(node, f)) return upload_segment(segment->toggle);
     const auto req = decode_sdo_request(node, f);
     const ObjectAddress a{static_cast<std::uint16_t>(f.data[1] | f.data[2] << 8), f.data[3]};
-    if (!req) return encode_sdo_abort(node, a, SdoAbortCode::command_specifier_unknown);
+    if (silent_objects.contains(key(a))) return std::nullopt;
+    if (!req) return abort(a, SdoAbortCode::command_specifier_unknown);
+    if (req->kind == SdoRequestKind::read && a == ObjectAddress{0x1008, 0} && !segmented_device_name.empty()) {
+      upload_offset_ = 0;
+      return encode_sdo_upload_initiate_segmented(node, a, static_cast<std::uint32_t>(segmented_device_name.size()));
+    }
     const auto it = objects.find(key(a));
-    if (it == objects.end()) return encode_sdo_abort(node, a, SdoAbortCode::object_does_not_exist);
+    if (it == objects.end()) return abort(a, SdoAbortCode::object_does_not_exist);
     if (req->kind == SdoRequestKind::read) {
       if (a == ObjectAddress{0x6061, 0}) return encode_sdo_read_response(node, a, mode_display());
       return encode_sdo_read_response(node, a, it->second.value);
     }
-    if (const auto abort = write_aborts.find(key(a)); abort != write_aborts.end())
-      return encode_sdo_abort(node, a, abort->second);
-    if (!it->second.writable) return encode_sdo_abort(node, a, SdoAbortCode::write_of_read_only);
-    if (req->data.size_bytes() != it->second.value.size_bytes())
-      return encode_sdo_abort(node, a, SdoAbortCode::length_mismatch);
+    if (const auto refused = write_aborts.find(key(a)); refused != write_aborts.end()) return abort(a, refused->second);
+    if (!it->second.writable) return abort(a, SdoAbortCode::write_of_read_only);
+    if (req->data.size_bytes() != it->second.value.size_bytes()) return abort(a, SdoAbortCode::length_mismatch);
+    if (a == ObjectAddress{0x60C2, 2} && only_exponent && req->data.as<std::int8_t>() != *only_exponent)
+      return abort(a, SdoAbortCode::invalid_value);
     it->second.value = req->data;
     return encode_sdo_write_response(node, a);
   }
@@ -131,6 +152,17 @@ struct ScriptedDictionary {
   }
 
  private:
+  Frame abort(ObjectAddress a, SdoAbortCode code) const {
+    return encode_sdo_abort(node, aborts_without_index ? ObjectAddress{0, 0} : a, code);
+  }
+  Frame upload_segment(bool toggle) {
+    const std::size_t size = std::min<std::size_t>(7, segmented_device_name.size() - upload_offset_);
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(segmented_device_name.data()) + upload_offset_;
+    upload_offset_ += size;
+    return encode_sdo_upload_segment(node, toggle, std::span(bytes, size), upload_offset_ == segmented_device_name.size());
+  }
+  std::size_t upload_offset_ = 0;
+
   SdoData mode_display() {
     const SdoData minus_one = SdoData::of(std::int8_t{-1});
     if (mode_never_follows) return minus_one;

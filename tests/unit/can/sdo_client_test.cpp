@@ -141,13 +141,43 @@ Frame client_abort(ObjectAddress object, std::uint32_t code) {
 TEST_F(SdoClientOnAPair, AResponseForAnotherObjectIsPassedOnAndTheClientWaitsForItsOwn) {
   const Frame wrong_index = encode_sdo_read_response(kNode, {0x6077, 0}, SdoData::of<std::uint32_t>(1));
   const Frame wrong_sub = encode_sdo_read_response(kNode, {0x6076, 1}, SdoData::of<std::uint32_t>(2));
-  const Frame other_abort = encode_sdo_abort(kNode, {0x6060, 0}, SdoAbortCode::invalid_value);
   Frame short_one = encode_sdo_read_response(kNode, kRatedTorque, SdoData::of<std::uint32_t>(3));
   short_one.dlc = 5;  // announces 4 data bytes, holds 1
-  queue({wrong_index, wrong_sub, other_abort, short_one,
+  queue({wrong_index, wrong_sub, short_one,
          encode_sdo_read_response(kNode, kRatedTorque, SdoData::of<std::uint32_t>(10000))});
   EXPECT_EQ(client().read_as<std::uint32_t>(kNode, kRatedTorque), 10000u);
-  EXPECT_EQ(others_, (std::vector<Frame>{wrong_index, wrong_sub, other_abort, short_one}));
+  EXPECT_EQ(others_, (std::vector<Frame>{wrong_index, wrong_sub, short_one}));
+}
+
+// Some drives answer every abort with index 0 (or the last object they served): the node runs
+// one transfer at a time, so its abort is this transfer's, at once, never "no answer".
+TEST_F(SdoClientOnAPair, AnAbortNamingAnotherObjectAbortsThisTransferWithItsCode) {
+  queue({frame(0x581, {0x80, 0x00, 0x00, 0x00, 0x02, 0x00, 0x01, 0x06})});  // read-only, index 0
+  SdoClient sdo = client(2);
+  try {
+    sdo.write(kNode, {0x60C2, 2}, SdoData::of<std::int8_t>(-4));
+    ADD_FAILURE() << "no abort";
+  } catch (const SdoAbortError& e) {
+    EXPECT_EQ(e.code(), SdoAbortCode::write_of_read_only);
+    EXPECT_THAT(e.what(), HasSubstr("node 1: object 0x60C2:02: SDO write of 252 aborted by the drive: attempt to write a "
+                                    "read only object (0x06010002) (the abort names object 0x0000:00)"));
+  }
+  // One request, no retry, no abort back.
+  EXPECT_EQ(server_->receive(CanSocket::Clock::now() + 100ms).frame,
+            encode_sdo_write_request(kNode, {0x60C2, 2}, SdoData::of<std::int8_t>(-4)));
+  EXPECT_EQ(server_->receive(CanSocket::Clock::now() + 100ms).status, RxStatus::timeout);
+  EXPECT_TRUE(others_.empty());
+}
+
+TEST_F(SdoClientOnAPair, AnAbortNamingAnotherObjectEndsASegmentedUploadToo) {
+  ScriptedServer drive = serve(2, [](const Frame& request, std::size_t) -> std::vector<Frame> {
+    if (decode_sdo_request(kNode, request)) return {encode_sdo_upload_initiate_segmented(kNode, kDeviceName, 20)};
+    return {frame(0x581, {0x80, 0x00, 0x00, 0x00, 0x00, 0x00, 0x06, 0x06})};  // hardware error, index 0
+  });
+  EXPECT_THAT(error_of([&] { client().read_string(kNode, kDeviceName); }),
+              HasSubstr("SDO read aborted by the drive: access failed due to a hardware error (0x06060000) (the abort "
+                        "names object 0x0000:00)"));
+  EXPECT_EQ(drive.received().size(), 2u);
 }
 
 TEST_F(SdoClientOnAPair, OnlyWrongAnswersIsATimeoutNamingTheObject) {
@@ -298,6 +328,26 @@ TEST_F(SdoClientOnAPair, MoreThanTheMaximumIsRefusedNamingTheSize) {
               HasSubstr("node 1: object 0x1008:00: SDO read: the drive announced a segmented upload of 20 bytes, "
                         "more than the 16 this read takes; sent the drive an SDO abort: out of memory (0x05040005)"));
   EXPECT_EQ(drive.received().back(), client_abort(kDeviceName, 0x05040005));
+}
+
+TEST_F(SdoClientOnAPair, AStringPrefixCutsALongStringAndEndsTheUploadWithAnAbort) {
+  // 20 bytes announced, 16 wanted: the initiate, segments of 7 and 7, the third passes 16.
+  ScriptedServer drive = serve(5, segmented_upload_of(kDeviceName, kName));
+  const SdoClient::StringPrefix p = client().read_string_prefix(kNode, kDeviceName, 16);
+  EXPECT_EQ(p.text, kName.substr(0, 16));
+  EXPECT_TRUE(p.truncated);
+  EXPECT_THAT(drive.received(),
+              ElementsAre(encode_sdo_read_request(kNode, kDeviceName), frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}),
+                          frame(0x601, {0x70, 0, 0, 0, 0, 0, 0, 0}), frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}),
+                          client_abort(kDeviceName, 0x05040005)));
+}
+
+TEST_F(SdoClientOnAPair, AStringPrefixOfAShortStringIsTheWholeString) {
+  ScriptedServer drive = serve(4, segmented_upload_of(kDeviceName, kName));
+  const SdoClient::StringPrefix p = client().read_string_prefix(kNode, kDeviceName, 64);
+  EXPECT_EQ(p.text, kName);
+  EXPECT_FALSE(p.truncated);
+  EXPECT_EQ(drive.received().size(), 4u);  // no abort
 }
 
 TEST_F(SdoClientOnAPair, ADriveAbortDuringTheSegmentsEndsTheRead) {
