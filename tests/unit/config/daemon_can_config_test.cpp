@@ -155,6 +155,45 @@ TEST(CanConfig, Refusals) {
               HasSubstr("cob_id: value '0x080' is out of range"));
 }
 
+TEST(CanConfig, TheCommissioningTimersHaveDocumentedDefaults) {
+  const DaemonConfig c = load(config_with(""));
+  EXPECT_EQ(c.can.heartbeat_producer_ms, 10);  // every drive produces a heartbeat by default
+  const can::DriveSetup& d = c.joints[0].drive.setup;
+  EXPECT_EQ(d.tpdo_event_timer_ms, 10);
+  EXPECT_EQ(d.tpdo_inhibit_time_100us, 0);
+  EXPECT_EQ(d.rpdo_deadline_ms, 100);  // 100 periods of 1 ms
+  EXPECT_EQ(d.emcy_inhibit_time_100us, 100);
+}
+
+TEST(CanConfig, TheCommissioningTimersReachEveryDrive) {
+  const DaemonConfig c = load(config_with("", "  heartbeat_producer_ms: 0\n  tpdo_event_timer_ms: 25\n"
+                                              "  tpdo_inhibit_time_100us: 7\n  rpdo_deadline_periods: 0\n"
+                                              "  emcy_inhibit_time_100us: 0\n"));
+  EXPECT_EQ(c.can.heartbeat_producer_ms, 0);
+  const can::DriveSetup& d = c.joints[0].drive.setup;
+  EXPECT_EQ(d.tpdo_event_timer_ms, 25);
+  EXPECT_EQ(d.tpdo_inhibit_time_100us, 7);
+  EXPECT_EQ(d.rpdo_deadline_ms, 0);
+  EXPECT_EQ(d.emcy_inhibit_time_100us, 0);
+}
+
+TEST(CanConfig, TheRpdoDeadlineIsWholeMillisecondsRoundedUpFromItsPeriods) {
+  std::string at_2500us = config_with("", "  rpdo_deadline_periods: 3\n");
+  at_2500us.replace(at_2500us.find("0.001"), 5, "0.0025");
+  EXPECT_EQ(load(at_2500us).joints[0].drive.setup.rpdo_deadline_ms, 8);  // 7.5 ms
+  EXPECT_EQ(load(config_with("", "  rpdo_deadline_periods: 3\n")).joints[0].drive.setup.rpdo_deadline_ms, 3);
+}
+
+TEST(CanConfig, TheCommissioningTimersRefuseValuesOutOfRange) {
+  EXPECT_THAT(error_of(config_with("", "  tpdo_event_timer_ms: 70000\n")), HasSubstr("can.tpdo_event_timer_ms: value"));
+  EXPECT_THAT(error_of(config_with("", "  tpdo_inhibit_time_100us: -1\n")),
+              HasSubstr("can.tpdo_inhibit_time_100us: value"));
+  EXPECT_THAT(error_of(config_with("", "  rpdo_deadline_periods: 1001\n")), HasSubstr("can.rpdo_deadline_periods: value"));
+  EXPECT_THAT(error_of(config_with("", "  emcy_inhibit_time_100us: 65536\n")),
+              HasSubstr("can.emcy_inhibit_time_100us: value"));
+  EXPECT_THAT(error_of(config_with("", "  heartbeat_producer_ms: 65536\n")), HasSubstr("can.heartbeat_producer_ms: value"));
+}
+
 TEST(CanConfig, NoHeartbeatMeansNoConsumerEntryByDefault) {
   EXPECT_EQ(load(config_with("", "  master_heartbeat_ms: 0\n")).can.drive_consumer_time_ms, 0);
 }
