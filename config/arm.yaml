@@ -56,7 +56,7 @@ can:
   sdo_retries: 2               # an SDO without an answer is sent again this often
   state_timeout_s: 0.5
   mode_switch_timeout_s: 5.0   # 0x6061 polled until it shows CST (10)
-  heartbeat_producer_ms: 100   # each drive's 0x1017 (default 0: not written)
+  heartbeat_producer_ms: 100   # each drive's 0x1017 (default 10; 0: the drives send none)
   master_node_id: 127          # jointd's own heartbeat on 0x77F on every bus; no drive may use this node-ID
   master_heartbeat_ms: 100     # jointd's heartbeat period (0: none)
   drive_consumer_time_ms: 300  # each drive's 0x1016:01: stop (abort_connection_option) 300 ms after jointd's last heartbeat

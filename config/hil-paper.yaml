@@ -23,6 +23,8 @@ can:
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
+  heartbeat_producer_ms: 100   # each drive's 0x1017: the default 10 ms is too short for the guest's ms-level
+                               #   jitter and stalls (docs/hil.md)
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction

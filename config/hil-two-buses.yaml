@@ -41,6 +41,8 @@ can:
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
+  heartbeat_producer_ms: 1000  # each drive's 0x1017: the default 10 ms, even 100 ms, is shorter than the
+                               #   loaded guest's stalls (0.5 s seen, as for drive_consumer_time_ms)
   nmt_on_stop: pre_operational
 
 joints:

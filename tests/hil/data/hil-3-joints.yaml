@@ -15,6 +15,7 @@ can:
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
+  heartbeat_producer_ms: 100  # each drive's 0x1017: the default 10 ms is too short for the guest's jitter
 joints:
   - name: shoulder
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
