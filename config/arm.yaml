@@ -57,6 +57,10 @@ can:
   state_timeout_s: 0.5
   mode_switch_timeout_s: 5.0   # 0x6061 polled until it shows CST (10)
   heartbeat_producer_ms: 100   # each drive's 0x1017 (default 10; 0: the drives send none)
+  tpdo_event_timer_ms: 10      # each event-driven TPDO's 0x18xx:05: the compact mapping's statusword at least every 10 ms
+  tpdo_inhibit_time_100us: 0   # each event-driven TPDO's 0x18xx:03
+  rpdo_deadline_periods: 100   # each synchronous RPDO's 0x14xx:05 (the drive's deadline, where it has one): 100 ms at 1 kHz
+  emcy_inhibit_time_100us: 100 # each drive's 0x1015: at most one EMCY per 10 ms
   master_node_id: 127          # jointd's own heartbeat on 0x77F on every bus; no drive may use this node-ID
   master_heartbeat_ms: 100     # jointd's heartbeat period (0: none)
   drive_consumer_time_ms: 300  # each drive's 0x1016:01: stop (abort_connection_option) 300 ms after jointd's last heartbeat
