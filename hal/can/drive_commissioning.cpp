@@ -84,12 +84,16 @@ std::optional<T> read_optional(SdoClient& sdo, NodeId n, ObjectAddress a, Notes&
   return std::nullopt;
 }
 
-/// An optional object set to `value`, read before write: written only when the drive has
-/// another value (or its value cannot be read). A drive without the object, or with it
-/// read-only, keeps its own, noted; any other abort (a value out of its range) throws. Returns
-/// what the drive has afterwards, when known.
+/// When set_optional writes: when the drive has another value, or always (the timing objects:
+/// a drive may take up the cycle only when they are written).
+enum class Write : std::uint8_t { if_different, always };
+
+/// An optional object set to `value`, read before write. A drive without the object, or with it
+/// read-only at another value, keeps its own, noted; any other abort (a value out of its range)
+/// throws. Returns what the drive has afterwards, when known.
 template <std::integral T>
-std::optional<T> set_optional(SdoClient& sdo, NodeId n, ObjectAddress a, T value, Notes& notes) {
+std::optional<T> set_optional(SdoClient& sdo, NodeId n, ObjectAddress a, T value, Notes& notes,
+                              Write when = Write::if_different) {
   std::optional<T> current;
   try {
     current = sdo.read_as<T>(n, a);
@@ -101,7 +105,7 @@ std::optional<T> set_optional(SdoClient& sdo, NodeId n, ObjectAddress a, T value
   } catch (const CanError&) {
     // Unreadable (write-only, no answer, a wrong size): the write says what the drive takes.
   }
-  if (current == value) return current;
+  if (current == value && when == Write::if_different) return current;
   try {
     write(sdo, n, a, value);
     return value;
@@ -111,8 +115,9 @@ std::optional<T> set_optional(SdoClient& sdo, NodeId n, ObjectAddress a, T value
       return std::nullopt;
     }
     if (e.code() != SdoAbortCode::write_of_read_only) throw;
-    notes.add(object_name(a) + " read-only (" + (current ? std::to_string(*current) + ", " : std::string()) + "not " +
-              std::to_string(value) + ")");
+    if (current != value)
+      notes.add(object_name(a) + " read-only (" + (current ? std::to_string(*current) + ", " : std::string()) + "not " +
+                std::to_string(value) + ")");
     return current;
   }
 }
@@ -266,8 +271,13 @@ void write_interpolation_period(SdoClient& sdo, NodeId n, std::chrono::nanosecon
         continue;
       }
     }
-    const auto value = read_if_present<std::uint8_t>(sdo, n, kInterpolationPeriodValue);
-    if (value != ip->value) write(sdo, n, kInterpolationPeriodValue, ip->value);
+    // Written even when it holds the value already (Write::always); read-only at another value
+    // is no period the drive runs at: refused.
+    if (const auto held = set_optional(sdo, n, kInterpolationPeriodValue, ip->value, notes, Write::always);
+        held && *held != ip->value)
+      throw CanError(node_name(n) + ": 0x60C2:01 (interpolation time period value) is read-only and not " +
+                     std::to_string(ip->value) + " (" + std::to_string(ip->value) + " × 10^" + std::to_string(e) +
+                     " s, the control period of " + period_text(period) + ")");
     return;
   }
   if (!expressible)
@@ -290,7 +300,8 @@ void write_timing(SdoClient& sdo, NodeId n, const CommissioningSettings& s, Note
       (void)set_optional(sdo, n, cia301::kSyncCounterOverflow, *s.sync_counter_overflow, notes);
     }
   }
-  (void)set_optional(sdo, n, cia301::kCommunicationCyclePeriod, static_cast<std::uint32_t>(period_us), notes);
+  (void)set_optional(sdo, n, cia301::kCommunicationCyclePeriod, static_cast<std::uint32_t>(period_us), notes,
+                     Write::always);
   write_interpolation_period(sdo, n, s.period, notes);
 }
 

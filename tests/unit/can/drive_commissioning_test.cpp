@@ -435,6 +435,44 @@ TEST_F(Commissioning, TheMasterKnowsTheStatuswordBeforeAnyTpdo) {
 
 // --- 0x60C2 ----------------------------------------------------------------------------------
 
+// A drive may take up the cycle only when it is written (jointd-simdrive as shipped sets bit 12
+// only then): the timing goes out even when it is right already; its exponent only to change it.
+TEST_F(Commissioning, TheTimingIsWrittenEvenWhenTheDriveHoldsItAlready) {
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.set({0x1006, 0}, SdoData::of(std::uint32_t{1000}));
+  d.set({0x60C2, 1}, SdoData::of(std::uint8_t{1}));
+  d.set({0x60C2, 2}, SdoData::of(std::int8_t{-3}));
+  start(d);
+  const CommissionedDrive c = commission();
+  const auto lock = bus_->lock();
+  const std::vector<Frame>& sent = scripted().sdo_requests;
+  const auto end = static_cast<std::ptrdiff_t>(sent.size());
+  EXPECT_LT(position_of(sent, w(0x1006, 0, u32(1000))), end);
+  EXPECT_LT(position_of(sent, w(0x60C2, 1, u8(1))), end);
+  EXPECT_EQ(position_of(sent, w(0x60C2, 2, std::int8_t{-3})), end);
+  EXPECT_THAT(c.report, Not(HasSubstr("0x1006")));
+}
+
+TEST_F(Commissioning, ReadOnlyTimingThatHoldsThePeriodIsFine) {
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.set({0x1006, 0}, SdoData::of(std::uint32_t{1000}), false);
+  d.set({0x60C2, 1}, SdoData::of(std::uint8_t{1}), false);
+  d.set({0x60C2, 2}, SdoData::of(std::int8_t{-3}), false);
+  start(d);
+  const CommissionedDrive c = commission();
+  EXPECT_THAT(c.report, Not(HasSubstr("0x1006")));
+  EXPECT_THAT(c.report, Not(HasSubstr("0x60C2")));
+}
+
+TEST_F(Commissioning, AReadOnlyInterpolationValueAtAnotherPeriodIsRefused) {
+  ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
+  d.set({0x60C2, 1}, SdoData::of(std::uint8_t{2}), false);
+  d.set({0x60C2, 2}, SdoData::of(std::int8_t{-3}), false);
+  start(d);
+  EXPECT_THAT(refusal(), HasSubstr("node 1: 0x60C2:01 (interpolation time period value) is read-only and not 1 "
+                                   "(1 × 10^-3 s, the control period of 1000 µs)"));
+}
+
 TEST_F(Commissioning, ADriveThatTakesOnlyExponentMinus3TakesAMillisecondPeriod) {
   ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.only_exponent = -3;
