@@ -23,8 +23,8 @@ can:
   boot_timeout_s: 5.0
   sdo_timeout_s: 0.5
   state_timeout_s: 1.0
-  heartbeat_producer_ms: 100   # each drive's 0x1017: the default 10 ms is too short for the guest's ms-level
-                               #   jitter and stalls (docs/hil.md)
+  heartbeat_producer_ms: 1000  # each drive's 0x1017: the default 10 ms (even 100 ms) is shorter than the loaded
+                               #   guest's stalls (seen: heartbeat_lost at 100 ms, with 30..150 ms overruns)
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
