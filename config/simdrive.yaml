@@ -64,6 +64,33 @@ behaviour:
   slow_down_deceleration_rad_s2: 0.0
   quick_stop_deceleration_rad_s2: 0.0
   brake_gain_nm_s_rad: 200.0            # > 0
+  # 0x60C2:02 (the interpolation period's exponent): writable | read_only (abort 0x06010002, it
+  # stays -3) | only_minus_3 (any other exponent aborted with 0x06090030, as Nanotec drives).
+  # 0x6076 is read-only unless rated_torque_written_by_master.
+  interpolation_exponent: writable
+  # A real bus's imperfections (docs/hil.md), all off here:
+  skip_sync_every_n: 0                  # the synchronous TPDOs of every n-th SYNC after NMT start
+                                        # are not sent (0 none, else 2..1000000) ...
+  skip_sync_probability: 0.0            # ... and of any SYNC with this probability, in [0, 1)
+  duplicate_tpdo_every_n: 0             # TPDO1 of every n-th SYNC sent twice (0: never)
+  pad_tpdos: false                      # every TPDO with DLC 8 (zeros after the mapped bytes)
+  event_tpdos_on_start: true            # false: event-driven TPDOs only on a change (and their
+                                        # event timer), never on entering operational
+  heartbeat_on_state_change: true       # false: the heartbeat only on its period
+  # CANopenNode's SYNC consumer: from the first SYNC in pre-operational or operational on, no
+  # SYNC for sync_watchdog_factor x 0x1006 (when 0x1006 != 0) -> EMCY 0x8100, then
+  # sync_error_behaviour (0x1029:01): pre_operational (CANopenNode's Linux reference device) or
+  # fault (a drive fault 0x8100). The next SYNC clears the error (EMCY 0x0000).
+  strict_sync_watchdog: false
+  sync_watchdog_factor: 1.5             # 1..100
+  sync_error_behaviour: pre_operational
+  ignore_syncs_after_start_s: 0.0       # SYNCs this long after NMT start are ignored, 0..10 s
+  sdo_answer_delay_s: 0.0               # every SDO answer this long after its request, 0..10 s
+  # The synchronous TPDOs (sampled at the SYNC) go out min..max s after it, uniform per SYNC
+  # (max 0: a fixed delay of min), each in 0..1 s: a drive that answers at its next internal cycle.
+  sync_answer_delay_min_s: 0.0
+  sync_answer_delay_max_s: 0.0
+  random_seed: 1                        # of skip_sync_probability and the answer delay, 0..2^32-1
   # Defaults of 0x1016:01..04, at most 4: [{node_id: 127, time_ms: 300}, ...]. none: [].
   heartbeat_consumers: []
   # EMCY codes sent after every boot-up (reset node, power on), e.g. [0x8110] (CAN overrun):
@@ -121,4 +148,6 @@ nodes:
 #                                                     aborted (default code 0x06040041)
 #   {kind: mode_never_reached}                        0x6061 never follows 0x6060 (so operation
 #                                                     is never enabled)
+#   {kind: reboot, at_s: T}                           the drive reboots: boot-up frame, then
+#                                                     pre-operational with the stored mapping
 faults: []

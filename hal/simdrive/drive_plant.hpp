@@ -1,16 +1,21 @@
 #pragma once
 // The pendulum behind the simulated drive (src/model/pendulum.hpp, integrated with RK4), with the
-// drive's two notions of time:
+// drive's notions of time. The plant moves from power-on, as a real load does; what moves it is
+// either the master's SYNC or the drive's own clock:
 //
-//   lockstep   each SYNC advances the plant by exactly period_s, whatever the wall clock, so a
-//              run is deterministic. Between SYNCs the plant does not move: a torque change
-//              between SYNC k and k+1 acts over the whole period that ends at SYNC k+1.
-//   realtime   each SYNC advances the plant by the measured time since the previous one, and a
-//              torque change first advances it to the moment of the change.
+//   tracking   (lockstep mode, operation enabled) each SYNC advances the plant by exactly
+//              period_s, whatever the wall clock, so a run is deterministic. Between SYNCs the
+//              plant does not move: a torque change between SYNC k and k+1 acts over the whole
+//              period that ends at SYNC k+1. In this phase the result equals LockstepPlant
+//              (delay 0) bit for bit.
+//   own clock  (every other state, and realtime mode) the plant advances in steps of period_s
+//              from its last update on the drive's own clock (run_own_clock()), with the torque
+//              the drive applies (zero, or the quick stop's braking): a released arm falls.
+//              In realtime mode a SYNC and a torque change also advance it to their moment.
 //
-// Either way the plant stands still until the first SYNC (the master's SYNC starts the
-// experiment) and the torque is held constant between updates (zero-order hold). In lockstep the
-// result equals LockstepPlant(delay 0) bit for bit. After construction noexcept and
+// A plant at rest in an equilibrium (zero velocity and acceleration) stays exactly where it is,
+// so a tracking run that starts from rest at the bottom (θ = 0) is as deterministic as before.
+// The torque is held constant between updates (zero-order hold). After construction noexcept and
 // allocation-free (real-time safe).
 
 #include <chrono>
@@ -33,8 +38,18 @@ class DrivePlant {
   DrivePlant(const PendulumParams& params, JointState initial, PlantClock clock, double period_s,
              int substeps) noexcept;
 
-  /// The plant's part of a SYNC: advance to the SYNC's time with the torque held so far.
+  /// The plant's clock starts (power-on).
+  void start(Time now) noexcept;
+  /// Tracking: a SYNC advances the plant by one period with the torque held so far.
   void on_sync(Time now) noexcept;
+  /// Own clock: the next moment the plant advances, one period after its last update.
+  Time next_step() const noexcept;
+  /// Own clock: one period on from the last update (call while next_step() <= now).
+  void step() noexcept;
+  /// Realtime: advance to `now` (a SYNC's moment).
+  void advance_to_now(Time now) noexcept;
+  /// Zero velocity and acceleration with the torque applied: stepping would change nothing.
+  bool at_rest() const noexcept;
   /// From now on the motor produces torque_nm (realtime: after advancing to `now`).
   void set_torque(double torque_nm, Time now) noexcept;
 
@@ -50,8 +65,8 @@ class DrivePlant {
   double period_s_;
   int substeps_;
   double torque_nm_ = 0.0;
-  bool started_ = false;  // a SYNC has been seen
-  Time last_update_{};    // realtime: the time the state belongs to
+  bool started_ = false;  // start() was called
+  Time last_update_{};    // the time the state belongs to
 };
 
 }  // namespace jointd::simdrive

@@ -42,6 +42,20 @@ enum class FollowBit : std::uint8_t {
                  ///< period; until then target torque is ignored (torque 0)
 };
 
+/// What a SYNC timeout of the strict watchdog does after its EMCY 0x8100 (CiA 301's 0x1029:01
+/// communication error behaviour).
+enum class SyncErrorBehaviour : std::uint8_t {
+  pre_operational,  ///< the node goes to pre-operational (CANopenNode's Linux reference device)
+  fault,            ///< a drive fault with error code 0x8100
+};
+
+/// How 0x60C2:02 (interpolation time index, the exponent) takes a write.
+enum class InterpolationExponent : std::uint8_t {
+  writable,      ///< any exponent
+  read_only,     ///< abort 0x06010002; it stays −3
+  only_minus_3,  ///< −3 is taken, any other exponent aborted with 0x06090030 (as Nanotec drives)
+};
+
 /// What 0x6061 reads while a mode written to 0x6060 is not active yet.
 enum class PendingModeDisplay : std::uint8_t { previous, minus_one };
 
@@ -88,6 +102,42 @@ struct DriveProfile {
   double brake_gain_nm_s_rad = 200.0;
   /// Defaults of 0x1016 subs 1..4 (producer node-ID << 16 | time ms; 0 = off).
   std::array<std::uint32_t, kHeartbeatConsumers> heartbeat_consumers{};
+
+  /// 0x60C2:02 (0x60C2:01 is always writable).
+  InterpolationExponent interpolation_exponent = InterpolationExponent::writable;
+
+  // --- a real bus's imperfections (off in both profiles; docs/hil.md) ----------------------
+  /// The synchronous TPDOs of every n-th SYNC after NMT start are not sent (0: none skipped)...
+  std::uint32_t skip_sync_every_n = 0;
+  /// ... and those of any other SYNC with this probability (random, seeded by random_seed).
+  double skip_sync_probability = 0.0;
+  /// TPDO1 of every n-th SYNC after NMT start is sent twice (0: never).
+  std::uint32_t duplicate_tpdo_every_n = 0;
+  /// Every TPDO is sent with DLC 8, zero bytes after the mapped ones.
+  bool pad_tpdos = false;
+  /// False: event-driven TPDOs go out only on a change of their data (and by their event timer),
+  /// never on entering operational (Elmo-style).
+  bool event_tpdos_on_start = true;
+  /// False: the heartbeat goes out only on its period, never at once on an NMT state change.
+  bool heartbeat_on_state_change = true;
+  /// CANopenNode's SYNC consumer: from the first SYNC in pre-operational or operational on, no
+  /// SYNC for sync_watchdog_factor × 0x1006 (when 0x1006 ≠ 0) → EMCY 0x8100 and
+  /// sync_error_behaviour; the next SYNC clears the error (EMCY 0x0000). Independent of
+  /// sync_watchdog (the friendly drive's quick stop after sync_timeout_s).
+  bool strict_sync_watchdog = false;
+  double sync_watchdog_factor = 1.5;  ///< CANopenNode: 1.5
+  SyncErrorBehaviour sync_error_behaviour = SyncErrorBehaviour::pre_operational;
+  /// SYNCs received this long after NMT start are ignored (no TPDO, no RPDO applied).
+  double ignore_syncs_after_start_s = 0.0;
+  /// Every SDO answer goes out this long after its request.
+  double sdo_answer_delay_s = 0.0;
+  /// The synchronous TPDOs (sampled at the SYNC) go out this long after it: uniform in
+  /// [min, max] per SYNC (random, seeded); 0, 0: in the same call.
+  double sync_answer_delay_min_s = 0.0;
+  double sync_answer_delay_max_s = 0.0;
+  /// The seed of the drive's random choices (skip_sync_probability, sync_answer_delay); each node
+  /// mixes in its node-ID.
+  std::uint64_t random_seed = 1;
 
   // --- errors ---------------------------------------------------------------------------
   /// Warnings the drive reports at every boot (after the boot-up message): an EMCY each, in

@@ -9,6 +9,7 @@ FaultInjector::FaultInjector(FaultPlan plan, PlantClock clock, double period_s)
     : plan_(std::move(plan)), clock_(clock), period_s_(period_s) {
   for (const auto& f : plan_.drive_faults) drive_faults_.push_back(timed(f.at_s, 1));
   for (const double at_s : plan_.go_silent_at_s) silences_.push_back(timed(at_s, 1));
+  for (const double at_s : plan_.reboot_at_s) reboots_.push_back(timed(at_s, 1));
   for (const auto& m : plan_.malformed) malformed_.push_back(timed(m.at_s, m.count));
 }
 
@@ -36,6 +37,7 @@ FaultInjector::Due FaultInjector::due(std::optional<std::int64_t> sync_index, Ti
     if (fire(drive_faults_[i], sync_index, now)) d.drive_fault = plan_.drive_faults[i].error_code;
   }
   for (Timed& s : silences_) d.go_silent = fire(s, sync_index, now) || d.go_silent;
+  for (Timed& r : reboots_) d.reboot = fire(r, sync_index, now) || d.reboot;
   return d;
 }
 
@@ -65,7 +67,7 @@ FaultInjector::Due FaultInjector::at_time(Time now) noexcept {
 std::optional<FaultInjector::Time> FaultInjector::next_deadline() const noexcept {
   if (clock_ == PlantClock::lockstep || !started_at_) return std::nullopt;
   std::optional<double> next_s;
-  for (const auto* list : {&drive_faults_, &silences_}) {
+  for (const auto* list : {&drive_faults_, &silences_, &reboots_}) {
     for (const Timed& t : *list) {
       if (t.remaining > 0 && (!next_s || t.at_s < *next_s)) next_s = t.at_s;
     }

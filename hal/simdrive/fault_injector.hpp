@@ -23,6 +23,7 @@ class FaultInjector {
   struct Due {
     std::optional<std::uint16_t> drive_fault;
     bool go_silent = false;
+    bool reboot = false;
   };
   /// At a SYNC, also the malformed frames to send in answer to it.
   struct SyncDue : Due {
@@ -68,6 +69,7 @@ class FaultInjector {
   double period_s_;
   std::vector<Timed> drive_faults_;  // parallel to plan_.drive_faults
   std::vector<Timed> silences_;      // parallel to plan_.go_silent_at_s
+  std::vector<Timed> reboots_;       // parallel to plan_.reboot_at_s
   std::vector<Timed> malformed_;     // parallel to plan_.malformed
   std::optional<Time> started_at_;
   std::int64_t syncs_since_start_ = 0;

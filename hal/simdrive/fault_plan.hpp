@@ -56,6 +56,10 @@ struct FaultPlan {
   /// (no PDO, SDO, EMCY or heartbeat). Its own SYNC watchdog still removes the torque.
   std::vector<double> go_silent_at_s;
   std::vector<Malformed> malformed;
+  /// The drive reboots (a power glitch, its own watchdog): reset node, so a boot-up frame, then
+  /// pre-operational with the stored PDO mapping (as shipped) and the power state machine
+  /// restarted; the load keeps moving.
+  std::vector<double> reboot_at_s;
   /// The first this-many boot-up messages are not sent (kEveryBootUp: none is ever sent).
   int boot_ups_to_drop = 0;
   std::vector<SdoAbort> sdo_aborts;

@@ -2,6 +2,7 @@
 // The frames one call into the simulated drive produces: a fixed-capacity buffer, so that handling
 // a frame never allocates. Real-time safe.
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cstddef>
@@ -19,6 +20,8 @@ class FrameBuffer {
   static constexpr std::size_t kCapacity = 24;
 
   void clear() noexcept { size_ = 0; }
+  /// Keeps the first `size` frames (no more than there are).
+  void truncate(std::size_t size) noexcept { size_ = std::min(size, size_); }
   /// Precondition: fewer than kCapacity frames (the drive never produces more per call).
   void push(const can::Frame& frame) noexcept {
     assert(size_ < kCapacity);

@@ -51,10 +51,13 @@ SimDrive::SimDrive(const DriveSettings& settings, const DriveTiming& timing, Fau
       injector_(std::move(faults), timing.clock, timing.period_s),
       plant_(settings.plant, JointState{settings.initial_position_rad, 0.0}, timing.clock,
              timing.period_s, timing.plant_substeps),
-      pdos_(settings.node_id, settings.profile.rpdos, settings.profile.tpdos) {}
+      pdos_(settings.node_id, settings.profile.rpdos, settings.profile.tpdos),
+      random_state_(settings.profile.random_seed ^
+                    (std::uint64_t{settings.node_id.value()} * 0x9E3779B97F4A7C15ull)) {}
 
 std::span<const Frame> SimDrive::power_on(Time now) noexcept {
   out_.clear();
+  plant_.start(now);
   initialise(now, true);
   return output();
 }
@@ -62,6 +65,7 @@ std::span<const Frame> SimDrive::power_on(Time now) noexcept {
 std::span<const Frame> SimDrive::on_frame(const Frame& frame, Time now) noexcept {
   out_.clear();
   if (nmt_ == NmtState::boot_up || silent_) return output();
+  run_own_clock(now);
   const can::NodeId n = settings_.node_id;
 
   const auto rpdo_index = [&]() -> std::optional<std::size_t> {
@@ -88,7 +92,21 @@ std::span<const Frame> SimDrive::on_frame(const Frame& frame, Time now) noexcept
       handle_sync(now);
     }
   } else if (frame.cob_id == can::sdo_request_cob_id(n)) {
-    if (nmt_ != NmtState::stopped) handle_sdo(frame, now);
+    if (nmt_ != NmtState::stopped) {
+      const std::size_t before = out_.frames().size();
+      handle_sdo(frame, now);
+      if (settings_.profile.sdo_answer_delay_s > 0.0) {
+        // The answer (and only it) goes out after the delay.
+        const auto answers = out_.frames().subspan(before);
+        std::array<Frame, FrameBuffer::kCapacity> held{};
+        const std::size_t count = answers.size();
+        std::copy(answers.begin(), answers.end(), held.begin());
+        out_.truncate(before);
+        for (std::size_t i = 0; i < count; ++i) {
+          send_later(held[i], now + to_duration(settings_.profile.sdo_answer_delay_s));
+        }
+      }
+    }
   } else if (const auto k = rpdo_index()) {
     if (nmt_ == NmtState::operational) handle_rpdo(*k, frame, now);
   } else if (frame.cob_id > kHeartbeatFunction && frame.cob_id <= kHeartbeatFunction + 127 &&
@@ -98,6 +116,7 @@ std::span<const Frame> SimDrive::on_frame(const Frame& frame, Time now) noexcept
     ++counters_.foreign;
   }
   send_event_tpdos(now);
+  release_delayed(now);
   return output();
 }
 
@@ -105,7 +124,9 @@ std::span<const Frame> SimDrive::on_time(Time now) noexcept {
   out_.clear();
   if (nmt_ == NmtState::boot_up) return output();
 
+  run_own_clock(now);
   apply_injections(injector_.at_time(now), now);
+  check_strict_sync_watchdog(now);
   if (settings_.profile.sync_watchdog && psm_.operation_enabled() &&
       now - watchdog_since_ >= sync_timeout_) {
     sync_lost_ = true;
@@ -131,6 +152,7 @@ std::span<const Frame> SimDrive::on_time(Time now) noexcept {
     if (*next_heartbeat_ <= now) restart_heartbeat(now);
   }
   send_event_tpdos(now);
+  release_delayed(now);
   return output();
 }
 
@@ -144,7 +166,12 @@ SimDrive::Time SimDrive::next_deadline() const noexcept {
   if (psm_.transition_pending()) next = std::min(next, transition_since_ + sync_timeout_);
   if (mode_active_at_) next = std::min(next, *mode_active_at_);
   if (const auto injection = injector_.next_deadline()) next = std::min(next, *injection);
+  if (!tracking() && !plant_.at_rest()) next = std::min(next, plant_.next_step());
   if (silent_) return next;
+  if (strict_sync_armed_ && cycle_period_us_ != 0) {
+    next = std::min(next, last_sync_at_ + strict_sync_timeout());
+  }
+  if (delayed_count_ > 0) next = std::min(next, delayed_[0].at);
   for (std::size_t i = 0; i < kHeartbeatConsumers; ++i) {
     const auto time_ms = static_cast<std::uint16_t>(consumer_entries_[i]);
     if (consumers_[i].active && time_ms != 0) {
@@ -201,6 +228,8 @@ void SimDrive::reset_communication_objects() noexcept {
   pending_rpdos_ = {};
   upload_ = {};
   download_ = {};
+  strict_sync_armed_ = false;
+  delayed_count_ = 0;
 }
 
 void SimDrive::reset_application_objects() noexcept {
@@ -271,16 +300,24 @@ void SimDrive::enter_nmt_state(NmtState state, Time now) noexcept {
   if (state == nmt_) return;
   if (state != NmtState::operational) leave_operational(now);
   nmt_ = state;
-  if (heartbeat_ms_ != 0) {
+  if (heartbeat_ms_ != 0 && settings_.profile.heartbeat_on_state_change) {
     out_.push(can::encode_heartbeat(settings_.node_id, nmt_));
     restart_heartbeat(now);
   }
+  if (state == NmtState::stopped) strict_sync_armed_ = false;  // a stopped node watches no SYNC
   if (state == NmtState::operational) {
-    // Synchronous TPDOs go out at the first SYNC; event-driven ones at once (as CANopenNode).
+    // Synchronous TPDOs go out at the first SYNC; event-driven ones at once (as CANopenNode),
+    // or, without event_tpdos_on_start, at their first change as if the present data were sent.
+    syncs_in_operational_ = 0;
+    syncs_ignored_until_ = now + to_duration(settings_.profile.ignore_syncs_after_start_s);
     for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
-      const std::uint8_t type = pdos_.tpdos()[k].transmission_type;
+      const PdoParameter& p = pdos_.tpdos()[k];
       tpdo_states_[k] = TpdoState{};
-      tpdo_states_[k].syncs = type == 0 ? 0u : type - 1u;
+      tpdo_states_[k].syncs = p.transmission_type == 0 ? 0u : p.transmission_type - 1u;
+      if (!settings_.profile.event_tpdos_on_start && p.valid() && !p.synchronous()) {
+        tpdo_states_[k].last_sent = pack_tpdo(p);
+        tpdo_states_[k].last_sent_at = now;
+      }
     }
   }
 }
@@ -342,11 +379,21 @@ void SimDrive::check_consumers(Time now) noexcept {
 // --- process data -------------------------------------------------------------------------
 
 void SimDrive::handle_sync(Time now) noexcept {
-  plant_.on_sync(now);
+  if (nmt_ == NmtState::operational && now < syncs_ignored_until_) {
+    ++counters_.syncs_ignored;
+    return;
+  }
+  if (tracking()) {
+    plant_.on_sync(now);
+  } else if (timing_.clock == PlantClock::realtime) {
+    plant_.advance_to_now(now);  // run_own_clock() has brought it to the last whole period
+  }
+  if (settings_.profile.strict_sync_watchdog) strict_sync_armed_ = true;
+  last_sync_at_ = now;
 
   const FaultInjector::SyncDue due = injector_.at_sync(now);
   apply_injections(due, now);
-  if (silent_) return;
+  if (silent_ || due.reboot) return;
 
   if (nmt_ == NmtState::operational) send_sync_tpdos(due, now);
 
@@ -367,11 +414,70 @@ void SimDrive::handle_sync(Time now) noexcept {
   for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
     if (pending_rpdos_[k]) apply_rpdo(k, *std::exchange(pending_rpdos_[k], std::nullopt), now);
   }
-  if (psm_.state() == PowerState::quick_stop_active) {
-    brake(now);
-  } else {
-    set_applied_torque(commanded_permille(), now);
+  // In quick stop active the own clock brakes (run_own_clock); otherwise the command applies.
+  if (psm_.state() != PowerState::quick_stop_active) set_applied_torque(commanded_permille(), now);
+}
+
+bool SimDrive::tracking() const noexcept {
+  return timing_.clock == PlantClock::lockstep && psm_.operation_enabled();
+}
+
+void SimDrive::run_own_clock(Time now) noexcept {
+  while (!tracking() && plant_.next_step() <= now) {
+    if (psm_.state() == PowerState::quick_stop_active) brake(plant_.next_step());
+    plant_.step();
   }
+}
+
+SimDrive::Time::duration SimDrive::strict_sync_timeout() const noexcept {
+  return std::chrono::ceil<Time::duration>(std::chrono::duration<double, std::micro>(
+      settings_.profile.sync_watchdog_factor * cycle_period_us_));
+}
+
+void SimDrive::check_strict_sync_watchdog(Time now) noexcept {
+  if (!strict_sync_armed_ || cycle_period_us_ == 0 || silent_) return;
+  if (nmt_ != NmtState::pre_operational && nmt_ != NmtState::operational) return;
+  if (now - last_sync_at_ < strict_sync_timeout()) return;
+  strict_sync_armed_ = false;  // one timeout per loss; the next SYNC re-arms it
+  if (settings_.profile.sync_error_behaviour == SyncErrorBehaviour::fault) {
+    raise_drive_fault(emcy_code::kSyncLost, now);
+    return;
+  }
+  sync_lost_ = true;
+  send_emcy(emcy_code::kSyncLost);
+  enter_nmt_state(NmtState::pre_operational, now);
+}
+
+void SimDrive::send_later(const Frame& frame, Time at) noexcept {
+  if (delayed_count_ == kMaxDelayed) {
+    out_.push(frame);
+    return;
+  }
+  delayed_[delayed_count_++] = {.at = at, .frame = frame};
+}
+
+void SimDrive::release_delayed(Time now) noexcept {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < delayed_count_; ++i) {
+    if (delayed_[i].at <= now) {
+      out_.push(delayed_[i].frame);
+    } else {
+      delayed_[kept++] = delayed_[i];
+    }
+  }
+  delayed_count_ = kept;
+  // The earliest first, for next_deadline(): delays differ, the queue holds a handful.
+  std::sort(delayed_.begin(), delayed_.begin() + static_cast<std::ptrdiff_t>(delayed_count_),
+            [](const Delayed& a, const Delayed& b) { return a.at < b.at; });
+}
+
+double SimDrive::random_uniform() noexcept {
+  // splitmix64: small, seeded, the same sequence on every machine.
+  std::uint64_t z = (random_state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
 }
 
 bool SimDrive::follows_command() const noexcept {
@@ -395,10 +501,10 @@ std::int16_t SimDrive::commanded_permille() noexcept {
 }
 
 void SimDrive::brake(Time now) noexcept {
-  transition_since_ = now;  // SYNCs keep a ramp alive; the timeout only ends one without them
   const double v = plant_.state().velocity_rad_s;
   const double dt = timing_.period_s;
   if (ramp_active_) {
+    transition_since_ = now;  // a ramp under way is alive; the timeout ends only a stuck stop
     const double step = ramp_deceleration_rad_s2_ * dt;
     ramp_velocity_rad_s_ = std::abs(ramp_velocity_rad_s_) <= step
                                ? 0.0
@@ -437,12 +543,31 @@ Frame SimDrive::pack_tpdo(const PdoParameter& pdo) const noexcept {
       f.data[offset++] = static_cast<std::uint8_t>(raw >> (8 * b));
     }
   }
-  f.dlc = static_cast<std::uint8_t>(offset);
+  f.dlc = settings_.profile.pad_tpdos ? std::uint8_t{8} : static_cast<std::uint8_t>(offset);
   return f;
 }
 
 void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now) noexcept {
   const can::NodeId n = settings_.node_id;
+  const DriveProfile& profile = settings_.profile;
+  const std::uint64_t index = ++syncs_in_operational_;
+  const bool skip = (profile.skip_sync_every_n != 0 && index % profile.skip_sync_every_n == 0) ||
+                    (profile.skip_sync_probability > 0.0 &&
+                     random_uniform() < profile.skip_sync_probability);
+  const bool duplicate =
+      profile.duplicate_tpdo_every_n != 0 && index % profile.duplicate_tpdo_every_n == 0;
+  double delay_s = profile.sync_answer_delay_min_s;
+  if (profile.sync_answer_delay_max_s > delay_s) {
+    delay_s += random_uniform() * (profile.sync_answer_delay_max_s - delay_s);
+  }
+  const Time send_at = now + to_duration(delay_s);
+  const auto send = [&](const Frame& f) {
+    if (delay_s > 0.0) {
+      send_later(f, send_at);
+    } else {
+      out_.push(f);
+    }
+  };
   for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
     const PdoParameter& p = pdos_.tpdos()[k];
     TpdoState& t = tpdo_states_[k];
@@ -461,7 +586,16 @@ void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now
       f.dlc = static_cast<std::uint8_t>(f.dlc - 1);
       f.data[f.dlc] = 0;  // bytes past the DLC are zero in every frame
     }
-    out_.push(f);
+    if (skip) continue;
+    send(f);
+    if (k == 0 && duplicate) {
+      send(f);
+      ++counters_.tpdos_duplicated;
+    }
+  }
+  if (skip) {
+    ++counters_.syncs_skipped;
+    return;
   }
   if (malformed.unsolicited_sdo_response) {
     out_.push(can::encode_sdo_read_response(n, cia402::kStatusword, SdoData::of(statusword())));
@@ -579,6 +713,10 @@ std::optional<ObjectInfo> SimDrive::sdo_object(ObjectAddress object) noexcept {
   }
   if (object == cia402::kMotorRatedTorque && settings_.profile.rated_torque_written_by_master) {
     found.info->access = Access::read_write;
+  }
+  if (object == ObjectAddress{object::kInterpolationTimePeriod, 2} &&
+      settings_.profile.interpolation_exponent == InterpolationExponent::read_only) {
+    found.info->access = Access::read_only;
   }
   return found.info;
 }
@@ -852,7 +990,12 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
       if (object.sub_index == 1) {
         interpolation_value_ = *data.as<std::uint8_t>();
       } else {
-        interpolation_exponent_ = *data.as<std::int8_t>();
+        const std::int8_t exponent = *data.as<std::int8_t>();
+        if (exponent != -3 &&
+            settings_.profile.interpolation_exponent == InterpolationExponent::only_minus_3) {
+          return SdoAbortCode::invalid_value;
+        }
+        interpolation_exponent_ = exponent;
       }
       interpolation_written_ = true;
       return std::nullopt;
@@ -919,6 +1062,11 @@ void SimDrive::raise_drive_fault(std::uint16_t error_code, Time now) noexcept {
 void SimDrive::apply_injections(const FaultInjector::Due& due, Time now) noexcept {
   if (due.drive_fault) raise_drive_fault(*due.drive_fault, now);
   if (due.go_silent) silent_ = true;
+  if (due.reboot) {
+    ++counters_.reboots;
+    leave_operational(now);
+    initialise(now, true);  // reset node: boot-up, pre-operational, the stored mapping
+  }
 }
 
 void SimDrive::settle(PowerState before, Time now) noexcept {

@@ -146,6 +146,11 @@ struct DriveCounters {
   std::uint64_t nmt_malformed = 0;   ///< wrong DLC, unknown command or node-ID above 127
   std::uint64_t sync_malformed = 0;  ///< a SYNC whose length does not match 0x1019
   std::uint64_t foreign = 0;         ///< not an object of this node (another node's, unknown)
+  // The imperfections it was asked for (DriveProfile), as they happened:
+  std::uint64_t syncs_skipped = 0;     ///< SYNCs whose synchronous TPDOs were not sent
+  std::uint64_t tpdos_duplicated = 0;  ///< TPDOs sent twice
+  std::uint64_t syncs_ignored = 0;     ///< SYNCs ignored after NMT start
+  std::uint64_t reboots = 0;           ///< injected reboots
 };
 
 class SimDrive {
@@ -216,6 +221,18 @@ class SimDrive {
   void enter_nmt_state(can::NmtState state, Time now) noexcept;
   void leave_operational(Time now) noexcept;
   void handle_sync(Time now) noexcept;
+  /// Lockstep and operation enabled: the plant moves with SYNC only (drive_plant.hpp).
+  bool tracking() const noexcept;
+  /// Outside tracking, the plant (and the quick stop's brake) on the drive's own clock to `now`.
+  void run_own_clock(Time now) noexcept;
+  /// The strict SYNC watchdog's timeout (sync_watchdog_factor × 0x1006).
+  Time::duration strict_sync_timeout() const noexcept;
+  void check_strict_sync_watchdog(Time now) noexcept;
+  /// A frame to go out at `at` (an answer delay); at once when the queue is full.
+  void send_later(const can::Frame& frame, Time at) noexcept;
+  void release_delayed(Time now) noexcept;
+  /// Uniform in [0, 1), from the drive's seeded generator.
+  double random_uniform() noexcept;
   void send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now) noexcept;
   void send_event_tpdos(Time now) noexcept;
   can::Frame pack_tpdo(const PdoParameter& pdo) const noexcept;
@@ -299,6 +316,20 @@ class SimDrive {
   bool torque_limited_ = false;  // the last commanded torque was cut to 0x6072
   std::array<std::optional<can::Frame>, can::kMaxPdos> pending_rpdos_{};  // synchronous RPDOs
   std::array<TpdoState, can::kMaxPdos> tpdo_states_{};
+  std::uint64_t syncs_in_operational_ = 0;  // since the last NMT start: skip / duplicate every n
+  Time syncs_ignored_until_{};
+  bool strict_sync_armed_ = false;  // a SYNC seen since the strict watchdog last fired
+  Time last_sync_at_{};
+  std::uint64_t random_state_ = 0;
+
+  // Frames held back by an answer delay, in the order they were queued.
+  struct Delayed {
+    Time at{};
+    can::Frame frame{};
+  };
+  static constexpr std::size_t kMaxDelayed = 32;
+  std::array<Delayed, kMaxDelayed> delayed_{};
+  std::size_t delayed_count_ = 0;
 
   // The quick stop's ramp: the velocity the drive brakes along, rad/s.
   bool ramp_active_ = false;

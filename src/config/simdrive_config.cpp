@@ -22,8 +22,9 @@ constexpr std::int64_t kMaxIncrementsPerRevolution = std::int64_t{1} << 30;
 constexpr double kMaxTime_s = kMaxDurationS;
 
 std::vector<std::string> fault_kinds() {
-  return {"drive_fault", "go_silent",          "malformed_frame",  "drop_boot_up",
-          "sdo_abort",   "refuse_fault_reset", "refuse_mapping",   "mode_never_reached"};
+  return {"drive_fault", "go_silent",          "malformed_frame", "drop_boot_up",
+          "sdo_abort",   "refuse_fault_reset", "refuse_mapping",  "mode_never_reached",
+          "reboot"};
 }
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
@@ -83,6 +84,8 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
     plan.refused_mappings.push_back(refused);
   } else if (kind == "mode_never_reached") {
     plan.mode_never_reached = true;
+  } else if (kind == "reboot") {
+    plan.reboot_at_s.push_back(m.number("at_s", time_range));
   } else {
     plan.refuse_fault_reset = true;
   }
@@ -139,6 +142,48 @@ StoredPdos read_pdos(YamlMap& m, std::string_view key, PdoDirection direction,
     pdos[k] = read_pdo(list.map(k), direction, has_velocity_unit);
   }
   return pdos;
+}
+
+/// The bus imperfections of `behaviour` (docs/hil.md): all off unless asked for.
+void read_imperfections(YamlMap& m, DriveProfile& p) {
+  const auto count = [&](std::string_view key, std::uint32_t fallback) {
+    return static_cast<std::uint32_t>(m.integer_or(key, fallback, 0, 1'000'000));
+  };
+  const Range seconds{0.0, 10.0};
+  p.skip_sync_every_n = count("skip_sync_every_n", p.skip_sync_every_n);
+  if (p.skip_sync_every_n == 1) {
+    m.fail("skip_sync_every_n", "skip_sync_every_n 1 would skip every SYNC; allowed: 0 (none) or "
+                                "2..1000000");
+  }
+  p.skip_sync_probability =
+      m.number_or("skip_sync_probability", p.skip_sync_probability, {0.0, 1.0, false, true});
+  p.duplicate_tpdo_every_n = count("duplicate_tpdo_every_n", p.duplicate_tpdo_every_n);
+  p.pad_tpdos = m.boolean_or("pad_tpdos", p.pad_tpdos);
+  p.event_tpdos_on_start = m.boolean_or("event_tpdos_on_start", p.event_tpdos_on_start);
+  p.heartbeat_on_state_change =
+      m.boolean_or("heartbeat_on_state_change", p.heartbeat_on_state_change);
+  p.strict_sync_watchdog = m.boolean_or("strict_sync_watchdog", p.strict_sync_watchdog);
+  p.sync_watchdog_factor =
+      m.number_or("sync_watchdog_factor", p.sync_watchdog_factor, {1.0, 100.0});
+  p.sync_error_behaviour =
+      m.choice_or("sync_error_behaviour",
+                  p.sync_error_behaviour == SyncErrorBehaviour::fault ? "fault" : "pre_operational",
+                  {"pre_operational", "fault"}) == "fault"
+          ? SyncErrorBehaviour::fault
+          : SyncErrorBehaviour::pre_operational;
+  p.ignore_syncs_after_start_s =
+      m.number_or("ignore_syncs_after_start_s", p.ignore_syncs_after_start_s, seconds);
+  p.sdo_answer_delay_s = m.number_or("sdo_answer_delay_s", p.sdo_answer_delay_s, seconds);
+  p.sync_answer_delay_min_s =
+      m.number_or("sync_answer_delay_min_s", p.sync_answer_delay_min_s, {0.0, 1.0});
+  p.sync_answer_delay_max_s =
+      m.number_or("sync_answer_delay_max_s", p.sync_answer_delay_max_s, {0.0, 1.0});
+  if (p.sync_answer_delay_max_s != 0.0 && p.sync_answer_delay_max_s < p.sync_answer_delay_min_s) {
+    m.fail("sync_answer_delay_max_s", "sync_answer_delay_max_s is below sync_answer_delay_min_s; "
+                                      "allowed: 0 (a fixed delay of the minimum) or at least it");
+  }
+  p.random_seed = static_cast<std::uint64_t>(
+      m.integer_or("random_seed", static_cast<std::int64_t>(p.random_seed), 0, 0xFFFFFFFF));
 }
 
 /// `behaviour`: the profile's values, each key overriding one.
@@ -199,6 +244,14 @@ void read_behaviour(YamlMap m, DriveProfile& p) {
       "quick_stop_deceleration_rad_s2", p.quick_stop_deceleration_rad_s2, {0.0, 1e6});
   p.brake_gain_nm_s_rad =
       m.number_or("brake_gain_nm_s_rad", p.brake_gain_nm_s_rad, {0.0, 1e6, true, false});
+  const std::vector<std::string> exponent{"writable", "read_only", "only_minus_3"};
+  const std::string interpolation = m.choice_or(
+      "interpolation_exponent", exponent[static_cast<std::size_t>(p.interpolation_exponent)],
+      exponent);
+  p.interpolation_exponent = interpolation == "writable"    ? InterpolationExponent::writable
+                             : interpolation == "read_only" ? InterpolationExponent::read_only
+                                                            : InterpolationExponent::only_minus_3;
+  read_imperfections(m, p);
   if (m.has("heartbeat_consumers")) {
     const YamlList list = m.list("heartbeat_consumers");
     if (list.size() > kHeartbeatConsumers) list.fail("at most 4 heartbeat consumers");

@@ -13,4 +13,6 @@ jointd_unit_test(simdrive_tests
     pdo_parameters_test.cpp
     sim_drive_pdo_test.cpp
     sim_drive_real_drive_test.cpp
+    sim_drive_imperfections_test.cpp
+    sim_drive_own_clock_test.cpp
   LIBS jointd_simdrive_config)

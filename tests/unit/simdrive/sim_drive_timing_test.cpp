@@ -119,20 +119,6 @@ TEST_F(SimDriveTiming, RealtimeRemovesTorqueAtTheMomentOfAQuickStop) {
   EXPECT_NEAR(drive().plant_state().velocity_rad_s, 0.0004, 1e-12);
 }
 
-TEST_F(SimDriveTiming, TheStateStandsStillUntilTheFirstSync) {
-  settings.initial_position_rad = 1.0;  // gravity would swing it
-  for (const PlantClock clock : {PlantClock::lockstep, PlantClock::realtime}) {
-    timing.clock = clock;
-    power_on();
-    nmt(can::NmtCommand::start);
-    wait(1s);
-    sync();
-    EXPECT_EQ(drive().plant_state().position_rad, 1.0);
-    sync();
-    EXPECT_LT(drive().plant_state().position_rad, 1.0);
-  }
-}
-
 class SimDriveWatchdog : public SimDriveTiming {};
 
 TEST_F(SimDriveWatchdog, NoSyncForTheTimeoutIsAQuickStopWithEmcy8100) {
