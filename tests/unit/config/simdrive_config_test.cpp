@@ -232,6 +232,56 @@ TEST(SimDriveConfig, RejectsBehaviourItCannotBe) {
               HasSubstr("behaviour.boot_warning: unknown key 'boot_warning'"));
 }
 
+TEST(SimDriveConfig, ReadsTheBusImperfectionsAndTheReboot) {
+  const TempYaml file(
+      "behaviour:\n"
+      "  skip_sync_every_n: 50\n"
+      "  skip_sync_probability: 0.01\n"
+      "  duplicate_tpdo_every_n: 70\n"
+      "  pad_tpdos: true\n"
+      "  event_tpdos_on_start: false\n"
+      "  heartbeat_on_state_change: false\n"
+      "  strict_sync_watchdog: true\n"
+      "  sync_watchdog_factor: 2\n"
+      "  sync_error_behaviour: fault\n"
+      "  ignore_syncs_after_start_s: 0.05\n"
+      "  sdo_answer_delay_s: 0.02\n"
+      "  sync_answer_delay_min_s: 0.0003\n"
+      "  sync_answer_delay_max_s: 0.001\n"
+      "  random_seed: 7\n"
+      "  interpolation_exponent: only_minus_3\n"
+      "faults: [{kind: reboot, at_s: 1.5}]\n");
+  const SimDriveConfig c = load_simdrive_config(file.path());
+  const DriveProfile& p = c.nodes[0].profile;
+  EXPECT_EQ(p.skip_sync_every_n, 50u);
+  EXPECT_EQ(p.skip_sync_probability, 0.01);
+  EXPECT_EQ(p.duplicate_tpdo_every_n, 70u);
+  EXPECT_TRUE(p.pad_tpdos);
+  EXPECT_FALSE(p.event_tpdos_on_start);
+  EXPECT_FALSE(p.heartbeat_on_state_change);
+  EXPECT_TRUE(p.strict_sync_watchdog);
+  EXPECT_EQ(p.sync_watchdog_factor, 2.0);
+  EXPECT_EQ(p.sync_error_behaviour, SyncErrorBehaviour::fault);
+  EXPECT_EQ(p.ignore_syncs_after_start_s, 0.05);
+  EXPECT_EQ(p.sdo_answer_delay_s, 0.02);
+  EXPECT_EQ(p.sync_answer_delay_min_s, 0.0003);
+  EXPECT_EQ(p.sync_answer_delay_max_s, 0.001);
+  EXPECT_EQ(p.random_seed, 7u);
+  EXPECT_EQ(p.interpolation_exponent, InterpolationExponent::only_minus_3);
+  EXPECT_EQ(c.faults[0].reboot_at_s, std::vector<double>{1.5});
+
+  EXPECT_THAT(error_of("behaviour: {skip_sync_every_n: 1}\n"),
+              HasSubstr("behaviour.skip_sync_every_n: skip_sync_every_n 1 would skip every SYNC"));
+  EXPECT_THAT(error_of("behaviour: {skip_sync_probability: 1}\n"),
+              HasSubstr("behaviour.skip_sync_probability"));
+  EXPECT_THAT(error_of("behaviour: {sync_error_behaviour: stopped}\n"),
+              HasSubstr("value 'stopped' is not allowed; allowed: one of pre_operational, fault"));
+  EXPECT_THAT(error_of("behaviour: {sync_answer_delay_min_s: 0.002, sync_answer_delay_max_s: 0.001}\n"),
+              HasSubstr("sync_answer_delay_max_s is below sync_answer_delay_min_s"));
+  EXPECT_THAT(error_of("behaviour: {interpolation_exponent: fixed}\n"),
+              HasSubstr("behaviour.interpolation_exponent: value 'fixed' is not allowed"));
+}
+
 TEST(SimDriveConfig, InjectTakesTheKeysOfAFaultsEntry) {
   SimDriveConfig c = load_simdrive_config("config/simdrive.yaml");
   add_injected_fault(c, "{kind: drive_fault, at_s: 2.5, error_code: 0x4310}");
