@@ -137,6 +137,7 @@ nodes:
 #        tpdo1_wrong_dlc           TPDO1 with 7 data bytes instead of 8
 #        unsolicited_sdo_response  an SDO read response of 0x6041 besides the TPDOs
 #        foreign_node_tpdo1        TPDO1 sent on the COB-ID of node (n % 127) + 1
+#        no_answer                 no synchronous TPDO at all (count consecutive misses)
 #   {kind: drop_boot_up, count: N}                    the first N boot-ups are not sent
 #                                                     (count left out: none ever is)
 #   {kind: sdo_abort, index: 0x6076, sub_index: 0, abort_code: 0x08000000}

@@ -77,6 +77,11 @@ void DriveLog::summary(const can::SocketStats& socket) const {
         "{} malformed SYNC",
         drive.node_id().value(), c.rpdo_wrong_dlc, c.sdo_wrong_dlc, c.nmt_malformed,
         c.sync_malformed);
+    // What the drive was asked to get wrong, as it happened (bench/simdrive-soak compares it).
+    spdlog::info("node {}: imperfections: {} SYNC answers skipped, {} TPDOs sent twice, {} SYNCs "
+                 "ignored after NMT start, {} reboots",
+                 drive.node_id().value(), c.syncs_skipped, c.tpdos_duplicated, c.syncs_ignored,
+                 c.reboots);
     // How the drive was left: what a test of "the joint ends without torque" reads.
     spdlog::info("node {}: at exit {}, NMT {}, applied torque {} permille", drive.node_id().value(),
                  can::cia402::to_string(drive.power_state()), nmt_name(drive.nmt_state()),

@@ -54,6 +54,7 @@ FaultInjector::SyncDue FaultInjector::at_sync(Time now) noexcept {
       case MalformedFrame::tpdo1_wrong_dlc: d.tpdo1_wrong_dlc = true; break;
       case MalformedFrame::unsolicited_sdo_response: d.unsolicited_sdo_response = true; break;
       case MalformedFrame::foreign_node_tpdo1: d.foreign_node_tpdo1 = true; break;
+      case MalformedFrame::no_answer: d.no_answer = true; break;
     }
   }
   return d;

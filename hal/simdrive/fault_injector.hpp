@@ -30,6 +30,7 @@ class FaultInjector {
     bool tpdo1_wrong_dlc = false;
     bool unsolicited_sdo_response = false;
     bool foreign_node_tpdo1 = false;
+    bool no_answer = false;
   };
 
   /// Precondition: period_s > 0.

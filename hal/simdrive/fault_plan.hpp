@@ -24,6 +24,7 @@ enum class MalformedFrame : std::uint8_t {
   tpdo1_wrong_dlc,           ///< TPDO1 with 7 instead of 8 data bytes, in place of TPDO1
   unsolicited_sdo_response,  ///< an SDO read response (statusword) nobody asked for, besides TPDOs
   foreign_node_tpdo1,        ///< TPDO1 on the COB-ID of node n % 127 + 1, in place of TPDO1
+  no_answer,                 ///< no synchronous TPDO at all (consecutive misses)
 };
 
 struct FaultPlan {

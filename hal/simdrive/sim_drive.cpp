@@ -551,7 +551,8 @@ void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now
   const can::NodeId n = settings_.node_id;
   const DriveProfile& profile = settings_.profile;
   const std::uint64_t index = ++syncs_in_operational_;
-  const bool skip = (profile.skip_sync_every_n != 0 && index % profile.skip_sync_every_n == 0) ||
+  const bool skip = malformed.no_answer ||
+                    (profile.skip_sync_every_n != 0 && index % profile.skip_sync_every_n == 0) ||
                     (profile.skip_sync_probability > 0.0 &&
                      random_uniform() < profile.skip_sync_probability);
   const bool duplicate =

@@ -29,9 +29,11 @@ std::vector<std::string> fault_kinds() {
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
   const std::string frame =
-      m.choice("frame", {"tpdo1_wrong_dlc", "unsolicited_sdo_response", "foreign_node_tpdo1"});
+      m.choice("frame", {"tpdo1_wrong_dlc", "unsolicited_sdo_response", "foreign_node_tpdo1",
+                         "no_answer"});
   if (frame == "tpdo1_wrong_dlc") return MalformedFrame::tpdo1_wrong_dlc;
   if (frame == "unsolicited_sdo_response") return MalformedFrame::unsolicited_sdo_response;
+  if (frame == "no_answer") return MalformedFrame::no_answer;
   return MalformedFrame::foreign_node_tpdo1;
 }
 

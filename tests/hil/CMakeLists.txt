@@ -114,3 +114,17 @@ add_test(NAME hil.service_over_vcan
           ${CMAKE_CURRENT_SOURCE_DIR}/service_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/service_over_vcan/out)
 set_tests_properties(hil.service_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
+
+# A real bus's imperfections in the drive (tests/hil/imperfect_drives_over_vcan.sh has the list,
+# docs/hil.md the keys): the paper's move with a 1 s dwell completes within the paper run's bound
+# against a lossy, a padded, an event-only (compact mapping), a strictly SYNC-watching and a late
+# drive, and leaves no EMCY after the stop; a reboot mid-move stops it with drive_rebooted (exit
+# 4), five unanswered SYNCs with feedback_lost (exit 5) within 3 ticks. Each reports its largest
+# SYNC gap. One guest boot each here; scripts/test runs them all in one.
+foreach(scenario IN ITEMS lossy padded event-only strict-watchdog late reboot misses)
+  add_test(NAME hil.${scenario}_over_vcan
+    COMMAND ${with_vcan} --timeout 150 ${hil_results}/${scenario}_over_vcan --
+            ${CMAKE_CURRENT_SOURCE_DIR}/imperfect_drives_over_vcan.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${hil_results}/${scenario}_over_vcan/out ${scenario})
+  set_tests_properties(hil.${scenario}_over_vcan PROPERTIES LABELS hil TIMEOUT 200 RESOURCE_LOCK vcan)
+endforeach()

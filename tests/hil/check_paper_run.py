@@ -1,7 +1,10 @@
 """Checks a jointd run over vcan against the offline simulator (every joint) and the sequence of
 each bus in its bus log.
 
-check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD
+check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy]
+
+--lossy: the drive skips answers on purpose (jointd-simdrive's skip_sync_*): ticks with a problem
+are allowed up to the missed answers jointd's summary counts (bus.missed_syncs), which are printed.
 """
 import json
 import sys
@@ -10,6 +13,7 @@ summary = json.load(open(sys.argv[1]))
 offline = json.load(open(sys.argv[2]))["runs"][0]
 bus_log = sys.argv[3]
 bound = float(sys.argv[4])
+lossy = "--lossy" in sys.argv[5:]
 failures = 0
 
 
@@ -21,7 +25,14 @@ def check(ok, what):
 
 check(summary["end"] == "completed", f"jointd completed the trajectory (end: {summary['end']})")
 check(summary["cycles"] == offline["samples"], f"{summary['cycles']} ticks, as offline ({offline['samples']})")
-check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
+if lossy:
+    bus = summary.get("bus") or {}
+    missed = bus.get("missed_syncs", 0)
+    check(missed > 0, f"jointd counted the drive's skipped answers: bus {bus}")
+    check(summary["io_problem_ticks"] <= missed,
+          f"ticks with a problem ({summary['io_problem_ticks']}) no more than missed answers ({missed})")
+else:
+    check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
 check(len(summary["joints"]) == len(offline["joints"]),
       f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):

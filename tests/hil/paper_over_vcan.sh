@@ -5,7 +5,11 @@
 # with JOINTD_CONFIG against them. Passes when jointd completes, its tracking metrics equal the
 # offline simulator's (jointsim on the same config: delay 1, plant = model) for every joint to
 # within BOUND_RAD, and each bus's log (candump -L of all of them, kept as an artifact) shows NMT,
-# SDO, SYNC, RPDO1, TPDO1, TPDO2 in order. With a drive as shipped (its config has
+# SDO, SYNC, RPDO1, TPDO1, TPDO2 in order, and no gap between two SYNCs longer than 2 periods +
+# HIL_SYNC_GAP_ALLOWANCE_S (default 0.04 s, the guest's stalls; check_sync_gaps.py prints the
+# largest). With CHECK_CLEAN_STOP set, no EMCY but error resets after the stop (check_clean_stop.py);
+# with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted. With a
+# drive as shipped (its config has
 # `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
 # to have met them.
 set -uo pipefail
@@ -43,13 +47,24 @@ cat "$results/jointd.out"
 if [ "$status" -ne 0 ]; then
   echo "FAILED jointd exited $status:"; cat "$results/jointd.log"; exit 1
 fi
+started=$SECONDS
 "$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
+# CHECK_CLEAN_STOP: the drives stay up a second past jointd's exit, for a 0x1016 left armed to show.
+[ -n "${CHECK_CLEAN_STOP:-}" ] && ((SECONDS - started < 2)) && sleep 1
 kill -TERM "${drive_pids[@]}" 2>/dev/null
 wait "${drive_pids[@]}" 2>/dev/null
 stop_candump
 
+# LOSSY: the drive skips answers on purpose; ticks with a missed answer are expected, and counted.
 /usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
-  "$bus_log" "$bound" || exit 1
+  "$bus_log" "$bound" ${LOSSY:+--lossy} || exit 1
+# Every paper run: the largest SYNC gap on each bus, within 2 periods + the guest's allowance.
+period=$(awk '$1 == "control_period_s:" { print $2 }' "$jointd_config")
+/usr/bin/python3 "$source/tests/hil/check_sync_gaps.py" "$bus_log" "$period" \
+  "${HIL_SYNC_GAP_ALLOWANCE_S:-0.04}" "${ifaces[@]}" || exit 1
+if [ -n "${CHECK_CLEAN_STOP:-}" ]; then
+  /usr/bin/python3 "$source/tests/hil/check_clean_stop.py" "$bus_log" "${ifaces[@]}" || exit 1
+fi
 
 # A drive as shipped must have shown its ways on its bus, else this run proves nothing about them:
 # expedited answers 0x42, a segmented upload (0x1008), its boot warning EMCY 0x8110, 0x6061 read

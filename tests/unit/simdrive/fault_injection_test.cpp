@@ -112,6 +112,15 @@ TEST_F(FaultInjection, MalformedTpdo1WithWrongDlcInPlaceOfTpdo1ForCountSyncs) {
   EXPECT_EQ(answers[4][0].dlc, 8);
 }
 
+TEST_F(FaultInjection, NoAnswerForCountConsecutiveSyncs) {
+  faults.malformed.push_back({.at_s = 0.002, .frame = MalformedFrame::no_answer, .count = 3});
+  const auto answers = run_syncs(6);
+  for (const int k : {2, 3, 4}) EXPECT_THAT(answers[k], IsEmpty()) << k;
+  EXPECT_THAT(answers[1], SizeIs(2));
+  EXPECT_THAT(answers[5], SizeIs(2));
+  EXPECT_EQ(drive().counters().syncs_skipped, 3u);
+}
+
 TEST_F(FaultInjection, MalformedUnsolicitedSdoResponseBesidesTheTpdos) {
   faults.malformed.push_back({.at_s = 0.0, .frame = MalformedFrame::unsolicited_sdo_response});
   const auto answers = run_syncs(2);

@@ -1,0 +1,15 @@
+# The paper's drive (simdrive-paper.yaml) sending every TPDO with DLC 8 (zeros after the mapped
+# bytes), as some drives do (docs/hil.md, hil.imperfect_drives_over_vcan).
+mode: lockstep
+period_s: 0.001
+sync_timeout_s: 0.5
+heartbeat_ms: 0
+plant_substeps: 10
+behaviour:
+  pad_tpdos: true
+nodes:
+  - node_id: 1
+    rated_torque_mnm: 10000
+    increments_per_revolution: 1048576
+    initial_position_rad: 0.0
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
