@@ -25,7 +25,8 @@
 //       heartbeat and its consumer (SYNC is ignored). Leaving operational while operation is
 //       enabled is a quick stop (*): without RPDOs the master could no longer change the torque.
 // Heartbeat  every 0x1017 ms (0: off) with the NMT state, and at once on every NMT state
-//       change (*, as CANopenNode does), in pre-operational, operational and stopped.
+//       change (*, as CANopenNode does; not with profile.heartbeat_on_state_change false), in
+//       pre-operational, operational and stopped.
 // Heartbeat consumer  0x1016:01..04 (producer node-ID << 16 | ms). An entry watches from the
 //       producer's first heartbeat (a boot-up restarts that); no heartbeat for its time → EMCY
 //       0x8130 (error register 0x11) and 0x6007's reaction: 0 none, 1 fault (EMCY 0x8130 is the
@@ -43,7 +44,8 @@
 //       changes only in pre-operational, else 0x08000022). TPDOs pack the mapped objects' values
 //       little-endian in order. Synchronous TPDOs (type 1..240) go out at every n-th SYNC from
 //       the first SYNC after NMT start on, type 0 at a SYNC when their data changed; event-driven
-//       ones (254/255) at once on entering operational, then whenever their data differ from the
+//       ones (254/255) at once on entering operational (not with profile.event_tpdos_on_start
+//       false: the data then present count as sent), then whenever their data differ from the
 //       last sent (looked at after every call), no sooner than the inhibit time after the last,
 //       and when the event timer (if not 0) runs out. RPDOs of the mapped length (others are
 //       counted and ignored): synchronous ones (0..240) are latched and applied at the next
@@ -63,9 +65,9 @@
 //       10^exponent s) were written and equal the SYNC period; until then torque is 0.
 // Quick stop  by 0x605A: 0 switch on disabled at once; 1/2 (5/6) brake along a velocity ramp
 //       from the velocity at the stop to 0 at the slow-down / quick-stop deceleration, with
-//       torque = brake_gain · (v_ramp − v) within ±0x6072, evaluated at each SYNC (*: a drive
-//       brakes the motor with its velocity loop; without SYNC the lockstep plant does not move,
-//       so the stop ends sync_timeout_s after the last SYNC); at standstill (v_ramp = 0 and
+//       torque = brake_gain · (v_ramp − v) within ±0x6072, evaluated at each step of the drive's
+//       own clock (*: a drive brakes the motor with its velocity loop, SYNC or not); at
+//       standstill (v_ramp = 0 and
 //       |v| ≤ max(0.01 rad/s, one tick's deceleration)) 1/2 go to switch on disabled, 5/6 stay
 //       in quick stop active holding v = 0 until enable operation (transition 16) or disable
 //       voltage. With deceleration 0 (the friendly drive) the torque drops at once and 1/2 end at
@@ -73,6 +75,11 @@
 // Transitional states (fault reaction active, quick stop active without a ramp) are reported in
 //       the samples of exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or
 //       sync_timeout_s after they began (or the last SYNC of a ramp) when no SYNC comes.
+// Plant  moves from power-on (drive_plant.hpp): while tracking (lockstep, operation enabled) by
+//       one period per SYNC; in every other state (and in realtime mode) on the drive's own
+//       clock, one period at a time, with the torque it applies then (zero, or the quick stop's
+//       braking): a released, disabled, faulted or pre-operational arm falls under gravity and
+//       damping. A tracking run that starts at rest at θ = 0 is as deterministic as before.
 // SYNC k  (1) advance the plant to SYNC k with the torque applied so far, (2) fire the injected
 //       faults due, (3) sample and send the synchronous TPDOs due in operational (torque actual
 //       is the torque acting at that instant), (4) complete a transitional state, (5) re-arm the
@@ -82,6 +89,16 @@
 //       1-byte counter, else it must be empty; the other length is counted and ignored. 0x1019
 //       is written only while 0x1006 is 0 (0x08000022), to 0 or 2..240. How far the plant moves
 //       per SYNC (lockstep: one period; realtime: the measured time): drive_plant.hpp.
+// Imperfections (DriveProfile, all off by default; docs/hil.md): the synchronous TPDOs of every
+//       n-th SYNC (and of any at random, seeded) not sent; TPDO1 of every n-th SYNC twice; TPDOs
+//       padded to DLC 8; SYNCs ignored for a while after NMT start; SDO answers and synchronous
+//       TPDOs (sampled at their SYNC) sent late; 0x60C2:02 read-only or −3 only. Counted in
+//       DriveCounters.
+// Strict SYNC watchdog  with profile.strict_sync_watchdog (CANopenNode's SYNC consumer): armed
+//       by every SYNC in pre-operational or operational while 0x1006 ≠ 0; no SYNC for
+//       sync_watchdog_factor × 0x1006 → EMCY 0x8100 and the error behaviour: pre-operational
+//       (CANopenNode's Linux reference device) or a drive fault 0x8100. The next SYNC clears the
+//       communication error (EMCY 0x0000).
 // Communication loss  with profile.sync_watchdog (not as shipped): operation enabled and no
 //       SYNC for sync_timeout_s (armed on entering operation enabled, re-armed by each SYNC) →
 //       quick stop, EMCY 0x8100 (*: CiA 301 "communication", its generic code) with error

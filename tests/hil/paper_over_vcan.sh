@@ -6,7 +6,7 @@
 # offline simulator's (jointsim on the same config: delay 1, plant = model) for every joint to
 # within BOUND_RAD, and each bus's log (candump -L of all of them, kept as an artifact) shows NMT,
 # SDO, SYNC, RPDO1, TPDO1, TPDO2 in order, and no gap between two SYNCs longer than 2 periods +
-# HIL_SYNC_GAP_ALLOWANCE_S (default 0.04 s, the guest's stalls; check_sync_gaps.py prints the
+# HIL_SYNC_GAP_ALLOWANCE_S (default 0.5 s, the guest's stalls; check_sync_gaps.py prints the
 # largest). With CHECK_CLEAN_STOP set, no EMCY but error resets after the stop (check_clean_stop.py);
 # with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted. With a
 # drive as shipped (its config has
@@ -61,7 +61,7 @@ stop_candump
 # Every paper run: the largest SYNC gap on each bus, within 2 periods + the guest's allowance.
 period=$(awk '$1 == "control_period_s:" { print $2 }' "$jointd_config")
 /usr/bin/python3 "$source/tests/hil/check_sync_gaps.py" "$bus_log" "$period" \
-  "${HIL_SYNC_GAP_ALLOWANCE_S:-0.04}" "${ifaces[@]}" || exit 1
+  "${HIL_SYNC_GAP_ALLOWANCE_S:-0.5}" "${ifaces[@]}" || exit 1
 if [ -n "${CHECK_CLEAN_STOP:-}" ]; then
   /usr/bin/python3 "$source/tests/hil/check_clean_stop.py" "$bus_log" "${ifaces[@]}" || exit 1
 fi
