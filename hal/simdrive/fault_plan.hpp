@@ -24,6 +24,7 @@ enum class MalformedFrame : std::uint8_t {
   tpdo1_wrong_dlc,           ///< TPDO1 with 7 instead of 8 data bytes, in place of TPDO1
   unsolicited_sdo_response,  ///< an SDO read response (statusword) nobody asked for, besides TPDOs
   foreign_node_tpdo1,        ///< TPDO1 on the COB-ID of node n % 127 + 1, in place of TPDO1
+  no_answer,                 ///< no synchronous TPDO at all (consecutive misses)
 };
 
 struct FaultPlan {
@@ -56,6 +57,10 @@ struct FaultPlan {
   /// (no PDO, SDO, EMCY or heartbeat). Its own SYNC watchdog still removes the torque.
   std::vector<double> go_silent_at_s;
   std::vector<Malformed> malformed;
+  /// The drive reboots (a power glitch, its own watchdog): reset node, so a boot-up frame, then
+  /// pre-operational with the stored PDO mapping (as shipped) and the power state machine
+  /// restarted; the load keeps moving.
+  std::vector<double> reboot_at_s;
   /// The first this-many boot-up messages are not sent (kEveryBootUp: none is ever sent).
   int boot_ups_to_drop = 0;
   std::vector<SdoAbort> sdo_aborts;

@@ -25,7 +25,8 @@
 //       heartbeat and its consumer (SYNC is ignored). Leaving operational while operation is
 //       enabled is a quick stop (*): without RPDOs the master could no longer change the torque.
 // Heartbeat  every 0x1017 ms (0: off) with the NMT state, and at once on every NMT state
-//       change (*, as CANopenNode does), in pre-operational, operational and stopped.
+//       change (*, as CANopenNode does; not with profile.heartbeat_on_state_change false), in
+//       pre-operational, operational and stopped.
 // Heartbeat consumer  0x1016:01..04 (producer node-ID << 16 | ms). An entry watches from the
 //       producer's first heartbeat (a boot-up restarts that); no heartbeat for its time → EMCY
 //       0x8130 (error register 0x11) and 0x6007's reaction: 0 none, 1 fault (EMCY 0x8130 is the
@@ -43,7 +44,8 @@
 //       changes only in pre-operational, else 0x08000022). TPDOs pack the mapped objects' values
 //       little-endian in order. Synchronous TPDOs (type 1..240) go out at every n-th SYNC from
 //       the first SYNC after NMT start on, type 0 at a SYNC when their data changed; event-driven
-//       ones (254/255) at once on entering operational, then whenever their data differ from the
+//       ones (254/255) at once on entering operational (not with profile.event_tpdos_on_start
+//       false: the data then present count as sent), then whenever their data differ from the
 //       last sent (looked at after every call), no sooner than the inhibit time after the last,
 //       and when the event timer (if not 0) runs out. RPDOs of the mapped length (others are
 //       counted and ignored): synchronous ones (0..240) are latched and applied at the next
@@ -63,9 +65,9 @@
 //       10^exponent s) were written and equal the SYNC period; until then torque is 0.
 // Quick stop  by 0x605A: 0 switch on disabled at once; 1/2 (5/6) brake along a velocity ramp
 //       from the velocity at the stop to 0 at the slow-down / quick-stop deceleration, with
-//       torque = brake_gain · (v_ramp − v) within ±0x6072, evaluated at each SYNC (*: a drive
-//       brakes the motor with its velocity loop; without SYNC the lockstep plant does not move,
-//       so the stop ends sync_timeout_s after the last SYNC); at standstill (v_ramp = 0 and
+//       torque = brake_gain · (v_ramp − v) within ±0x6072, evaluated at each step of the drive's
+//       own clock (*: a drive brakes the motor with its velocity loop, SYNC or not); at
+//       standstill (v_ramp = 0 and
 //       |v| ≤ max(0.01 rad/s, one tick's deceleration)) 1/2 go to switch on disabled, 5/6 stay
 //       in quick stop active holding v = 0 until enable operation (transition 16) or disable
 //       voltage. With deceleration 0 (the friendly drive) the torque drops at once and 1/2 end at
@@ -73,6 +75,11 @@
 // Transitional states (fault reaction active, quick stop active without a ramp) are reported in
 //       the samples of exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or
 //       sync_timeout_s after they began (or the last SYNC of a ramp) when no SYNC comes.
+// Plant  moves from power-on (drive_plant.hpp): while tracking (lockstep, operation enabled) by
+//       one period per SYNC; in every other state (and in realtime mode) on the drive's own
+//       clock, one period at a time, with the torque it applies then (zero, or the quick stop's
+//       braking): a released, disabled, faulted or pre-operational arm falls under gravity and
+//       damping. A tracking run that starts at rest at θ = 0 is as deterministic as before.
 // SYNC k  (1) advance the plant to SYNC k with the torque applied so far, (2) fire the injected
 //       faults due, (3) sample and send the synchronous TPDOs due in operational (torque actual
 //       is the torque acting at that instant), (4) complete a transitional state, (5) re-arm the
@@ -82,6 +89,16 @@
 //       1-byte counter, else it must be empty; the other length is counted and ignored. 0x1019
 //       is written only while 0x1006 is 0 (0x08000022), to 0 or 2..240. How far the plant moves
 //       per SYNC (lockstep: one period; realtime: the measured time): drive_plant.hpp.
+// Imperfections (DriveProfile, all off by default; docs/hil.md): the synchronous TPDOs of every
+//       n-th SYNC (and of any at random, seeded) not sent; TPDO1 of every n-th SYNC twice; TPDOs
+//       padded to DLC 8; SYNCs ignored for a while after NMT start; SDO answers and synchronous
+//       TPDOs (sampled at their SYNC) sent late; 0x60C2:02 read-only or −3 only. Counted in
+//       DriveCounters.
+// Strict SYNC watchdog  with profile.strict_sync_watchdog (CANopenNode's SYNC consumer): armed
+//       by every SYNC in pre-operational or operational while 0x1006 ≠ 0; no SYNC for
+//       sync_watchdog_factor × 0x1006 → EMCY 0x8100 and the error behaviour: pre-operational
+//       (CANopenNode's Linux reference device) or a drive fault 0x8100. The next SYNC clears the
+//       communication error (EMCY 0x0000).
 // Communication loss  with profile.sync_watchdog (not as shipped): operation enabled and no
 //       SYNC for sync_timeout_s (armed on entering operation enabled, re-armed by each SYNC) →
 //       quick stop, EMCY 0x8100 (*: CiA 301 "communication", its generic code) with error
@@ -146,6 +163,11 @@ struct DriveCounters {
   std::uint64_t nmt_malformed = 0;   ///< wrong DLC, unknown command or node-ID above 127
   std::uint64_t sync_malformed = 0;  ///< a SYNC whose length does not match 0x1019
   std::uint64_t foreign = 0;         ///< not an object of this node (another node's, unknown)
+  // The imperfections it was asked for (DriveProfile), as they happened:
+  std::uint64_t syncs_skipped = 0;     ///< SYNCs whose synchronous TPDOs were not sent
+  std::uint64_t tpdos_duplicated = 0;  ///< TPDOs sent twice
+  std::uint64_t syncs_ignored = 0;     ///< SYNCs ignored after NMT start
+  std::uint64_t reboots = 0;           ///< injected reboots
 };
 
 class SimDrive {
@@ -216,6 +238,18 @@ class SimDrive {
   void enter_nmt_state(can::NmtState state, Time now) noexcept;
   void leave_operational(Time now) noexcept;
   void handle_sync(Time now) noexcept;
+  /// Lockstep and operation enabled: the plant moves with SYNC only (drive_plant.hpp).
+  bool tracking() const noexcept;
+  /// Outside tracking, the plant (and the quick stop's brake) on the drive's own clock to `now`.
+  void run_own_clock(Time now) noexcept;
+  /// The strict SYNC watchdog's timeout (sync_watchdog_factor × 0x1006).
+  Time::duration strict_sync_timeout() const noexcept;
+  void check_strict_sync_watchdog(Time now) noexcept;
+  /// A frame to go out at `at` (an answer delay); at once when the queue is full.
+  void send_later(const can::Frame& frame, Time at) noexcept;
+  void release_delayed(Time now) noexcept;
+  /// Uniform in [0, 1), from the drive's seeded generator.
+  double random_uniform() noexcept;
   void send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now) noexcept;
   void send_event_tpdos(Time now) noexcept;
   can::Frame pack_tpdo(const PdoParameter& pdo) const noexcept;
@@ -299,6 +333,20 @@ class SimDrive {
   bool torque_limited_ = false;  // the last commanded torque was cut to 0x6072
   std::array<std::optional<can::Frame>, can::kMaxPdos> pending_rpdos_{};  // synchronous RPDOs
   std::array<TpdoState, can::kMaxPdos> tpdo_states_{};
+  std::uint64_t syncs_in_operational_ = 0;  // since the last NMT start: skip / duplicate every n
+  Time syncs_ignored_until_{};
+  bool strict_sync_armed_ = false;  // a SYNC seen since the strict watchdog last fired
+  Time last_sync_at_{};
+  std::uint64_t random_state_ = 0;
+
+  // Frames held back by an answer delay, in the order they were queued.
+  struct Delayed {
+    Time at{};
+    can::Frame frame{};
+  };
+  static constexpr std::size_t kMaxDelayed = 32;
+  std::array<Delayed, kMaxDelayed> delayed_{};
+  std::size_t delayed_count_ = 0;
 
   // The quick stop's ramp: the velocity the drive brakes along, rad/s.
   bool ramp_active_ = false;
