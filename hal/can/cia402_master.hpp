@@ -94,6 +94,7 @@ struct Cia402BusSetup {
   /// The bus's name in messages (the config's can.buses[].name); empty: the interface's.
   std::string name;
   std::vector<DriveSetup> drives;
+  hal::EnableGuard enable_guard;  ///< activate() enables no joint moving faster (hal/joint_bus.hpp)
   std::chrono::nanoseconds period{1'000'000};  ///< the SYNC period (the loop's); also while enabling and stopping
   /// How long a drive may take to answer a SYNC while enabling and stopping (the loop's own wait is
   /// its config's). nullopt: derived from the bus timing, see Cia402Bus::feedback_budget().

@@ -1,10 +1,21 @@
 #pragma once
 // The in-process simulated plant: each joint a LockstepPlant (the pendulum of eq. 1, the same
-// zero-order hold and command delay as the offline simulator). Lock-step: write() advances
-// every joint by exactly one control period, whatever the wall clock does, so a jointd run
-// reproduces jointsim's numbers exactly. read() never waits. halt() takes the torque off (the
-// simulated drive's quick stop and disable are both "torque off"); activate() gives it back.
+// zero-order hold and command delay as the offline simulator). Lock-step while enabled: write()
+// advances every joint by exactly one control period, whatever the wall clock does, so a jointd
+// run reproduces jointsim's numbers exactly. read() never waits.
+//
+// Halted or disabled, the arm is not held: halt() (quick stop and disable alike: the simulated
+// drive takes the torque off, it does not brake) and deactivate() release it, and from then on the
+// plant runs on the wall clock with zero torque — gravity and damping act, a released arm falls
+// and swings as a real one does. Each read() (the loop's monitor(), status) and write() while
+// released first advances it by the whole control periods elapsed since. Before the first
+// activate() the arm rests at its initial position (as on a brake), so the first run starts there.
+//
+// activate() applies the EnableGuard (hal/joint_bus.hpp): with the arm released it waits, reading
+// the plant every period, for every |θ̇| ≤ max_velocity_rad_s, and throws EnableRefused naming the
+// joint and its velocity if one is still faster after `wait`.
 
+#include <string>
 #include <vector>
 
 #include "hal/joint_bus.hpp"
@@ -15,28 +26,37 @@ namespace jointd::hal {
 struct SimJointSetup {
   PendulumParams plant;
   double initial_position_rad = 0.0;  ///< the arm starts at rest here
+  std::string name{};                 ///< for EnableRefused's message (empty: the joint's index)
 };
 
 class SimBus final : public JointBus {
  public:
-  SimBus(std::vector<SimJointSetup> joints, double period_s, int delay_ticks, int plant_substeps);
+  SimBus(std::vector<SimJointSetup> joints, double period_s, int delay_ticks, int plant_substeps,
+         EnableGuard guard = {});
 
   std::size_t joint_count() const noexcept override { return setups_.size(); }
   void configure() override;
-  void activate() override { halted_ = false; }
-  void deactivate() noexcept override {}
+  void activate() override;
+  void deactivate() noexcept override { release(); }
 
   IoStatus read(Clock::time_point feedback_deadline, JointArray<JointFeedback>& feedback) noexcept override;
   IoStatus write(const JointArray<double>& torque_nm) noexcept override;
-  void halt(DriveStop) noexcept override { halted_ = true; }
+  void halt(DriveStop) noexcept override { release(); }
   IoFault io_fault() const noexcept override { return {}; }  // never not ok
 
  private:
+  void release() noexcept;
+  /// Released: advances every joint, torque off, to the wall clock's now.
+  void catch_up() noexcept;
+  void step_all(const JointArray<double>* torque_nm) noexcept;
+
   std::vector<SimJointSetup> setups_;
   double period_s_;
   int delay_ticks_;
   int plant_substeps_;
-  bool halted_ = false;
+  EnableGuard guard_;
+  bool released_ = false;
+  Clock::time_point advanced_to_{};  // released: the wall-clock time the plants have reached
   std::vector<LockstepPlant> plants_;  // built by configure(), never resized after
 };
 

@@ -40,6 +40,8 @@ constexpr std::array<NamedValue<OnComplete>, 3> kOnComplete{{{"hold", OnComplete
                                                               {"controlled_stop", OnComplete::controlled_stop},
                                                               {"quick_stop", OnComplete::quick_stop}}};
 enum class MappingName { standard, compact };
+constexpr std::array<NamedValue<AfterControlledStop>, 2> kAfterControlledStop{
+    {{"disable", AfterControlledStop::disable}, {"hold", AfterControlledStop::hold}}};
 constexpr std::array<NamedValue<MappingName>, 2> kMappings{{{"default", MappingName::standard},
                                                             {"compact", MappingName::compact}}};
 constexpr std::array<NamedValue<Backend>, 2> kBackends{{{"sim", Backend::sim}, {"can", Backend::can}}};
@@ -359,6 +361,9 @@ FaultSettings read_faults(YamlMap m) {
     r.finish();
   }
   f.controlled_stop_s = m.number_or("controlled_stop_s", f.controlled_stop_s, {0.0, 10.0, true, false});
+  f.after_controlled_stop = enum_choice_or(m, "after_controlled_stop", f.after_controlled_stop, kAfterControlledStop);
+  f.max_enable_velocity_rad_s = m.number_or("max_enable_velocity_rad_s", f.max_enable_velocity_rad_s, {0.0, 10.0});
+  f.max_enable_wait_s = m.number_or("max_enable_wait_s", f.max_enable_wait_s, {0.0, 60.0});
   f.stale_feedback_ticks = static_cast<std::uint32_t>(m.integer_or("stale_feedback_ticks", 0, 0, 100000));
   f.stale_feedback_min_torque_nm =
       m.number_or("stale_feedback_min_torque_nm", f.stale_feedback_min_torque_nm, Range::positive());

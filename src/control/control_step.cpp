@@ -48,14 +48,6 @@ const StepOutput& ControlStep::track_sample(const TrajectorySample& desired, con
   return out_;
 }
 
-const StepOutput& ControlStep::send(double command_nm, const JointState& measured) noexcept {
-  out_.feedforward_nm = 0.0;
-  out_.feedback_nm = command_nm;
-  limit_and_send(command_nm, measured);
-  record_off_table(measured);
-  return out_;
-}
-
 void ControlStep::record_off_table(const JointState& measured) noexcept {
   if (!adaptive_) return;
   adaptive_->observe_off_table(measured);

@@ -8,14 +8,14 @@
 //   adaptation  replaces the table's u_ff by the adaptive estimate's (control/adaptive_feedforward.hpp);
 //   learning    adds the correction c[k] of an IterativeLearning table (control/iterative_learning.hpp).
 // What stays the caller's, around the step: the ramp-in after a resume (command_scale scales the
-// controller's and the hook's output together), a stop profile's samples (track_sample(): no
-// table, so no hook), and the controlled stop's own torque (send(): only the limits).
+// controller's and the hook's output together), and a stop profile's samples (track_sample(): no
+// table, so no hook).
 //
 // Saturation is counted one way for every caller: a tick is saturated when the limiter saturated
 // *or* rate limited the command (StepOutput::saturated()).
 //
 // Adaptation: the estimator is told the table and its tick k of every track(), and records the
-// state and torque of track_sample() and send() ticks too, so that its history is every tick's:
+// state and torque of track_sample() ticks too, so that its history is every tick's:
 // a new table (a plan taken, tracking after a stop profile) restarts its regression window
 // there, keeping the estimate (control/adaptive_feedforward.hpp), and no row mixes two tables.
 //
@@ -75,9 +75,6 @@ class ControlStep {
   /// hook (the table's feedforward of the sample is used as it is).
   const StepOutput& track_sample(const TrajectorySample& desired, const JointState& measured,
                                  double command_scale = 1.0) noexcept;
-  /// A command the caller computed (the controlled stop's), through the same limits; reported as
-  /// feedback, with no feedforward.
-  const StepOutput& send(double command_nm, const JointState& measured) noexcept;
 
   /// The last tick's output.
   const StepOutput& output() const noexcept { return out_; }

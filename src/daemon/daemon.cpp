@@ -65,6 +65,12 @@ class EventLogger {
                         to_string(faults_.reaction(kind)));
         break;
       }
+      case LoopEventKind::stop_escalated: {
+        const std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
+        spdlog::error("tick {}: joint {} cannot come to rest inside its soft limits at the allowed deceleration: "
+                      "{}'s controlled stop is a quick stop instead", e.tick, joint, to_string(static_cast<FaultKind>(e.value)));
+        break;
+      }
       case LoopEventKind::halted:
         spdlog::info("tick {}: drives halted ({})", e.tick,
                      static_cast<hal::DriveStop>(e.value) == hal::DriveStop::quick_stop ? "quick stop" : "disable voltage");
@@ -291,6 +297,9 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
           bus->deactivate();
           bus->activate();
           loop.resume(hold_tables(config, measure(*bus, setup)));
+        } catch (const hal::EnableRefused& e) {  // the drives stay disabled; a later fault-reset may try again
+          spdlog::error("fault-reset refused: {}", e.what());
+          return SupervisorEvent::reset_failed;
         } catch (const std::exception& e) {
           spdlog::error("fault-reset failed: {}", e.what());
           return SupervisorEvent::reset_failed;
@@ -312,6 +321,9 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
           loop.resume(make_joint_tables(config, [&](std::size_t j) {
             return resume_from(config.joints[j].trajectory, elapsed_s, now[j].state.position_rad);
           }));
+        } catch (const hal::EnableRefused& e) {
+          spdlog::error("automatic retry refused: {}", e.what());
+          return SupervisorEvent::retry_failed;
         } catch (const std::exception& e) {
           spdlog::error("automatic retry failed: {}", e.what());
           return SupervisorEvent::retry_failed;

@@ -13,6 +13,10 @@ namespace {
 
 std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
+hal::EnableGuard enable_guard(const FaultSettings& f) {
+  return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};
+}
+
 }  // namespace
 
 can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
@@ -21,6 +25,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
   s.interface = b.interface;
   s.name = b.name;
   s.period = seconds_to_ns(c.control_period_s);
+  s.enable_guard = enable_guard(c.faults);
   if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
   s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
   s.bitrate_bit_s = b.bitrate_bit_s;
@@ -53,8 +58,9 @@ JointBackend make_backend(const DaemonConfig& c) {
     return {std::move(arm), raw};
   }
   std::vector<hal::SimJointSetup> joints;
-  for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad});
-  return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps)};
+  for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad, j.name});
+  return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
+                                        enable_guard(c.faults))};
 }
 
 std::vector<std::string> drive_locations(const JointBackend& backend) {

@@ -46,6 +46,18 @@ std::size_t longest(const std::vector<LoopJoint>& joints) noexcept {
 
 constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
 
+// A controlled stop's end (docs/faults.md): once its deceleration is over, the joints are at rest
+// when every |θ̇| ≤ kRestVelocity_rad_s; held at rest kRestHold_s, they are disabled; if they are
+// not at rest kMaxSettle_s after the deceleration, they are disabled all the same.
+constexpr double kRestVelocity_rad_s = 0.01;
+constexpr double kRestHold_s = 0.1;
+constexpr double kMaxSettle_s = 2.0;
+
+// Faults after which θ_d is not where the arm is: their stop starts from the measured state.
+bool stops_from_measured(FaultKind kind) noexcept {
+  return kind == FaultKind::following_error || kind == FaultKind::position_limit || kind == FaultKind::velocity_limit;
+}
+
 }  // namespace
 
 std::string_view to_string(LoopMotion motion) noexcept {
@@ -79,6 +91,8 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       setup_(setup),
       period_s_(std::chrono::duration<double>(setup.period).count()),
       ramp_ticks_(static_cast<std::uint32_t>(std::max(1.0, std::round(setup.faults.controlled_stop_s / period_s_)))),
+      rest_hold_ticks_(static_cast<std::uint32_t>(std::ceil(kRestHold_s / period_s_))),
+      max_settle_ticks_(static_cast<std::size_t>(std::ceil(kMaxSettle_s / period_s_))),
       telemetry_(telemetry),
       events_(events),
       heartbeat_(heartbeat),
@@ -88,7 +102,6 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       feedback_(bus.joint_count()),
       previous_feedback_(bus.joint_count()),
       stale_ticks_(bus.joint_count()),
-      ramp_from_nm_(bus.joint_count()),
       torque_nm_(bus.joint_count()),
       stop_(bus.joint_count()) {
   for (const LoopJoint& j : joints_) {
@@ -132,26 +145,52 @@ TrajectorySample ControlLoop::desired(std::size_t j) const noexcept {
   return table(j).at(sample_);
 }
 
+std::optional<std::uint32_t> ControlLoop::plan_stops(bool from_measured) noexcept {
+  std::optional<std::uint32_t> outside;
+  std::size_t ticks = 0;
+  for (std::uint32_t j = 0; j < joints_.size(); ++j) {
+    TrajectorySample from = desired(j);
+    if (from_measured) from = {feedback_[j].state.position_rad, feedback_[j].state.velocity_rad_s, 0.0};
+    const JointLimits& limits = joints_[j].limits;
+    const PlannedStop plan = plan_stop(from, setup_.faults.controlled_stop_s, period_s_,
+                                       stop_deceleration_rad_s2(limits, joints_[j].model), limits);
+    if (!plan.inside_limits && !outside) outside = j;
+    stop_[j] = plan.profile;
+    ticks = std::max(ticks, static_cast<std::size_t>(std::ceil(plan.profile.duration_s() / period_s_)));
+  }
+  decelerating_ = true;
+  stop_tick_ = 0;
+  stop_ticks_ = ticks;
+  return outside;
+}
+
 void ControlLoop::take_stop_request() noexcept {
   const std::uint64_t id = stop_request_.load(std::memory_order_acquire);
   if (id == stop_seen_) return;
   stop_seen_ = id;
-  stop_ticks_ = 0;
-  for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const TrajectorySample from = desired(j);
-    // The deceleration may use half the torque the limit leaves beyond the worst gravity load;
-    // the rest stays free for the feedback and the damping.
-    const PendulumParams& m = joints_[j].model;
-    const double spare_nm = joints_[j].limits.max_torque_nm - std::abs(m.gravity_torque_nm);
-    const double max_deceleration = std::isfinite(spare_nm) && spare_nm > 0.0 ? 0.5 * spare_nm / m.inertia_kgm2 : 0.0;
-    const double duration_s =
-        StopProfile::duration_for(from, std::max(setup_.faults.controlled_stop_s, period_s_), max_deceleration);
-    stop_[j] = StopProfile(from, duration_s);
-    stop_ticks_ = std::max(stop_ticks_, static_cast<std::size_t>(std::ceil(duration_s / period_s_)));
-  }
-  decelerating_ = true;
-  stop_tick_ = 0;
+  plan_stops(false);  // the desired trajectory stays inside the limits: a stop from it does too
   stop_id_ = id;
+}
+
+bool ControlLoop::begin_controlled_stop(FaultKind kind) noexcept {
+  const std::optional<std::uint32_t> outside = plan_stops(stops_from_measured(kind));
+  phase_ = Phase::stopping;
+  stop_id_ = 0;
+  rest_ticks_ = 0;
+  if (!outside) return true;
+  report(LoopEventKind::stop_escalated, static_cast<std::int64_t>(kind), *outside);
+  return false;
+}
+
+bool ControlLoop::stop_over(bool stop_requested) noexcept {
+  if (stop_tick_ <= stop_ticks_) return false;  // still decelerating
+  bool at_rest = true;
+  for (std::size_t j = 0; j < joints_.size(); ++j)
+    at_rest = at_rest && std::abs(feedback_[j].state.velocity_rad_s) <= kRestVelocity_rad_s;
+  rest_ticks_ = at_rest ? rest_ticks_ + 1 : 0;
+  const bool asked_to_end = stop_requested || (fault_ && fault_->kind == FaultKind::stop_requested);
+  if (setup_.faults.after_controlled_stop == AfterControlledStop::hold && !asked_to_end) return false;
+  return rest_ticks_ >= rest_hold_ticks_ || stop_tick_ - stop_ticks_ >= max_settle_ticks_;
 }
 
 LoopMotion ControlLoop::motion() const noexcept {
@@ -269,18 +308,23 @@ std::optional<FaultKind> ControlLoop::detect(hal::IoStatus read_status, std::uin
 }
 
 bool ControlLoop::react(FaultKind kind, std::uint32_t joint) noexcept {
-  const FaultReaction reaction = setup_.faults.reaction(kind);
+  FaultReaction reaction = setup_.faults.reaction(kind);
   report(LoopEventKind::fault, static_cast<std::int64_t>(kind), joint);
   // The first fault is the run's; a worse one during a controlled stop replaces an asked-for stop.
-  if (!fault_ || fault_->kind == FaultKind::stop_requested) fault_ = DetectedFault{kind, joint, tick_, reaction};
+  const bool the_runs = !fault_ || fault_->kind == FaultKind::stop_requested;
   sample_out_.fault = static_cast<std::uint8_t>(1 + static_cast<unsigned>(kind));
   if (reaction == FaultReaction::controlled_stop) {
-    if (phase_ == Phase::stopping) return false;
-    phase_ = Phase::stopping;
-    ramp_tick_ = 0;
-    for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = steps_[j].last_torque_nm();
-    return false;
+    if (phase_ == Phase::stopping) {
+      if (the_runs) fault_ = DetectedFault{kind, joint, tick_, reaction};
+      return false;
+    }
+    if (begin_controlled_stop(kind)) {
+      if (the_runs) fault_ = DetectedFault{kind, joint, tick_, reaction};
+      return false;
+    }
+    reaction = FaultReaction::quick_stop;  // it cannot come to rest inside the soft limits
   }
+  if (the_runs) fault_ = DetectedFault{kind, joint, tick_, reaction};
   bus_.halt(drive_stop(reaction));
   report(LoopEventKind::halted, static_cast<std::int64_t>(drive_stop(reaction)));
   return true;
@@ -313,27 +357,20 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     sample_out_.plan_id = decelerating_ ? stop_id_ : active ? active->id : 0;
     sample_out_.plan_sample = decelerating_ ? stop_tick_ : sample_;
     sample_out_.plan_samples = decelerating_ ? stop_ticks_ : active ? longest(active->tables) : longest(joints_);
-    const double ramp = static_cast<double>(ramp_tick_ + 1) / ramp_ticks_;
     const double ramp_in = ramp_in_ ? std::min(1.0, static_cast<double>(++ramp_in_tick_) / ramp_ticks_) : 1.0;
     if (ramp_in >= 1.0) ramp_in_ = false;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const JointState& measured = feedback_[j].state;
       ControlStep& step = steps_[j];
       TelemetryJoint& out = sample_out_.joints[j];
-      const IterativeLearning* learned = phase_ == Phase::tracking && !decelerating_ ? learning(j) : nullptr;
-      if (phase_ == Phase::tracking) {
-        const StepOutput& s = decelerating_ ? step.track_sample(desired(j), measured, ramp_in)
-                                            : step.track(table(j), sample_, measured, learned, ramp_in);
+      const IterativeLearning* learned = !decelerating_ ? learning(j) : nullptr;  // a stop has no table
+      const StepOutput& s = decelerating_ ? step.track_sample(desired(j), measured, ramp_in)
+                                          : step.track(table(j), sample_, measured, learned, ramp_in);
+      if (phase_ == Phase::tracking) {  // a controlled stop's error is not tracking's
         record_.error_rad[j] = s.error_rad;
         record_.tracked |= 1u << j;
         if (active && active->errors && !decelerating_) active->errors->record(j, sample_, s.error_rad);
-      } else {
-        // Gravity held by the model, the motion damped by the PD's k_d; reached at the ramp's end.
-        const double hold_nm = inverse_dynamics_nm(joints_[j].model, measured.position_rad, 0.0, 0.0) -
-                               step.controller().gains().kd_nms_per_rad * measured.velocity_rad_s;
-        step.send((1.0 - ramp) * ramp_from_nm_[j] + ramp * hold_nm, measured);
       }
-      const StepOutput& s = step.output();
       if (s.saturated()) ++record_.saturated;
       torque_nm_[j] = s.torque_nm;
       const AdaptiveFeedforward* adaptive = step.adaptive();
@@ -358,26 +395,26 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
     } else if (phase_ == Phase::tracking && stop.stop_requested()) {
       halted = react(FaultKind::stop_requested, 0);
     }
-    const bool stop_begins_now = was_tracking && phase_ == Phase::stopping;  // its ramp starts next tick
+    const bool stop_begins_now = was_tracking && phase_ == Phase::stopping;  // planned from this tick's state
     hal::IoStatus write_status = hal::IoStatus::ok;
     if (!halted) write_status = bus_.write(torque_nm_);
     last_write_status_ = write_status;
 
     bool end = halted;
-    if (!halted && phase_ == Phase::stopping && !stop_begins_now && ++ramp_tick_ >= ramp_ticks_) {
-      bus_.halt(hal::DriveStop::disable);
-      report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::disable));
-      end = true;
+    if (!halted && phase_ == Phase::stopping) {
+      ++stop_tick_;  // past the deceleration: held at rest
+      if (!stop_begins_now && stop_over(stop.stop_requested())) {
+        bus_.halt(hal::DriveStop::disable);
+        report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::disable));
+        end = true;
+      }
     } else if (!halted && phase_ == Phase::tracking && decelerating_) {
       if (stop_tick_ < stop_ticks_) ++stop_tick_;  // then held at rest
     } else if (!halted && phase_ == Phase::tracking && ++sample_ >= run_samples_ &&
                setup_.on_complete != OnComplete::hold) {  // hold: at() keeps the last sample
       ramp_in_ = false;
-      if (setup_.on_complete == OnComplete::controlled_stop) {  // not a fault: the ramp of one, from the next tick
-        phase_ = Phase::stopping;
-        ramp_tick_ = 0;
-        for (std::size_t j = 0; j < joints_.size(); ++j) ramp_from_nm_[j] = steps_[j].last_torque_nm();
-      } else {
+      // controlled_stop: not a fault, the stop of one from the trajectory's end, from the next tick.
+      if (setup_.on_complete != OnComplete::controlled_stop || !begin_controlled_stop(FaultKind::stop_requested)) {
         bus_.halt(hal::DriveStop::quick_stop);
         report(LoopEventKind::halted, static_cast<std::int64_t>(hal::DriveStop::quick_stop));
         end = true;

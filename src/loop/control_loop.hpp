@@ -4,14 +4,22 @@
 //   → faults? → bus.write(u) or bus.halt() → metrics, telemetry, heartbeat.
 // step_j is the joint's control step (control/control_step.hpp: controller → adaptation or
 // learning hook → limits), the same the offline simulator runs; the torque ramp-in after resume()
-// and the controlled stop's torque stay the loop's, around it.
+// stays the loop's, around it.
 //
 // Faults (safety/fault.hpp, docs/faults.md) are detected in the tick and reacted to in the same
 // tick, through one place (react()): the configured reaction of the fault table is
 //   quick_stop / disable  bus.halt(...) instead of this tick's write; the loop ends;
-//   controlled_stop       from this tick on the torque ramps over faults.controlled_stop_s from
-//                         the last one sent to the model's gravity-holding torque (plus the PD's
-//                         damping, −k_d·θ̇, so that the joint comes to rest), then bus.halt(disable).
+//   controlled_stop       from the next tick on every joint tracks, with its controller's
+//                         feedforward and feedback and its limits, a deceleration to rest
+//                         (loop/stop_profile.hpp, as stop_motion()'s) planned from this tick's
+//                         state — the measured one after a following error or a limit, the
+//                         desired one otherwise — at least faults.controlled_stop_s long, longer
+//                         if the torque limit needs it, shorter if it would come to rest beyond a
+//                         soft limit; then holds the rest position (gravity torque) until every
+//                         |θ̇| ≤ 0.01 rad/s for 0.1 s (at most 2 s), then bus.halt(disable) — or,
+//                         with faults.after_controlled_stop hold, holds on until a stop request.
+//                         A joint that cannot come to rest inside its soft limits at the allowed
+//                         deceleration escalates it to quick_stop (event stop_escalated).
 // A fault detected during a controlled stop that cannot be ridden out that way (the bus or the
 // drive failing) halts at once with its own reaction. A stop request (SIGTERM) is the fault
 // stop_requested. The end of the trajectory (and of its hold_ticks) is LoopSetup::on_complete:
@@ -154,7 +162,7 @@ enum class LoopMotion : std::uint8_t {
   following,        ///< a table: the configured trajectory or a plan, the hold at its end included
   decelerating,     ///< stop_motion(): the desired trajectory is coming to rest
   stopped,          ///< stop_motion(): the desired trajectory is at rest, held there
-  controlled_stop,  ///< a fault's controlled stop: the torque ramps to the holding torque
+  controlled_stop,  ///< a fault's controlled stop: decelerating to rest, or held there
   halted,           ///< the loop does not tick: the drives were halted (or it has not started)
 };
 
@@ -287,6 +295,13 @@ class ControlLoop {
   TrajectorySample desired(std::size_t j) const noexcept;
   /// Takes a stop request, if there is a new one (RT).
   void take_stop_request() noexcept;
+  /// Plans every joint's stop to rest (stop_) from its desired or measured state, and follows it
+  /// from this tick's state; the first joint that cannot come to rest inside its soft limits.
+  std::optional<std::uint32_t> plan_stops(bool from_measured) noexcept;
+  /// The controlled stop of fault `kind`; false, reported, when it has to be a quick stop instead.
+  bool begin_controlled_stop(FaultKind kind) noexcept;
+  /// After a tick of a controlled stop: true when it ends now with a disable.
+  bool stop_over(bool stop_requested) noexcept;
 
   /// Detects the faults of this tick, after read and control.
   std::optional<FaultKind> detect(hal::IoStatus read_status, std::uint32_t& joint) noexcept;
@@ -316,6 +331,8 @@ class ControlLoop {
   LoopSetup setup_;
   double period_s_;
   std::uint32_t ramp_ticks_;
+  std::uint32_t rest_hold_ticks_;  // a controlled stop holds the joints at rest this long
+  std::size_t max_settle_ticks_;   // ... but waits at most this long for them to be at rest
   SpscRing<TelemetrySample>& telemetry_;
   SpscRing<LoopEvent>& events_;
   Heartbeat& heartbeat_;
@@ -335,14 +352,13 @@ class ControlLoop {
   std::size_t sample_ = 0;        ///< index into the tables
   std::size_t run_samples_ = 0;   ///< table samples of this run, hold included
   Phase phase_ = Phase::tracking;
-  std::uint32_t ramp_tick_ = 0;
+  std::uint32_t rest_ticks_ = 0;  // a controlled stop's consecutive ticks at rest
   bool ramp_in_ = false;          ///< after resume(): the torque ramps up from zero
   std::uint32_t ramp_in_tick_ = 0;
   std::optional<DetectedFault> fault_;
   JointArray<hal::JointFeedback> feedback_;
   JointArray<hal::JointFeedback> previous_feedback_;
   JointArray<std::uint32_t> stale_ticks_;
-  JointArray<double> ramp_from_nm_;
   JointArray<double> torque_nm_;
   TelemetrySample sample_out_{};
   hal::IoStatus last_io_ = hal::IoStatus::ok;

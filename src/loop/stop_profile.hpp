@@ -1,7 +1,9 @@
 #pragma once
-// The desired trajectory of a stop in service mode (`jointctl stop`): from the desired state the
-// loop is following when the stop is taken — θ_d = θ0, θ̇_d = v0, θ̈_d = a0 — to rest, with no
-// step in any of them. The velocity is the cubic Hermite curve from (v0, a0) at t = 0 to (0, 0)
+// The desired trajectory of a stop — `jointctl stop` in service mode, and a fault's controlled
+// stop — from a start state θ0, v0, a0 to rest, with no step in any of them. `jointctl stop` and a
+// stop request start from the desired state the loop is following; a controlled stop after a
+// following error or a limit starts from the measured state with a0 = 0 (θ_d is not where the arm
+// is then, and its measured acceleration is not known), so that |θ̇_d| ≤ |v0| all the way. The velocity is the cubic Hermite curve from (v0, a0) at t = 0 to (0, 0)
 // at t = T (s = t/T):
 //   θ̇_d(t) = v0·(2s³ − 3s² + 1) + T·a0·(s³ − 2s² + s)
 //   θ_d(t)  = θ0 + T·[v0·(s⁴/2 − s³ + s) + T·a0·(s⁴/4 − 2s³/3 + s²/2)]
@@ -19,7 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
+#include "control/joint_limits.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -95,5 +99,43 @@ class StopProfile {
   double a0_rad_s2_ = 0.0;
   double duration_s_ = 1.0;
 };
+
+/// The deceleration a stop may plan for a joint: half the torque its limit leaves beyond the worst
+/// gravity load, through the model's inertia (the rest stays free for the feedback and the
+/// damping); 0, no bound, when the torque is unlimited; the smallest positive figure when the
+/// gravity load takes all of it.
+inline double stop_deceleration_rad_s2(const JointLimits& limits, const PendulumParams& model) noexcept {
+  if (!std::isfinite(limits.max_torque_nm)) return 0.0;
+  const double spare_nm = limits.max_torque_nm - std::abs(model.gravity_torque_nm);
+  return spare_nm > 0.0 ? 0.5 * spare_nm / model.inertia_kgm2 : std::numeric_limits<double>::min();
+}
+
+/// A planned stop, and whether it comes to rest inside the joint's soft limits.
+struct PlannedStop {
+  StopProfile profile;
+  bool inside_limits = true;
+};
+
+/// The stop from `from`: min_duration_s long, or longer if max_deceleration_rad_s2 (0: no bound)
+/// needs it; shortened, down to what that deceleration allows (and never below shortest_s), when
+/// its rest position would lie outside [min_position_rad, max_position_rad]. When even the
+/// shortest does (or the joint is outside already), the longest, with inside_limits false.
+inline PlannedStop plan_stop(const TrajectorySample& from, double min_duration_s, double shortest_s,
+                             double max_deceleration_rad_s2, const JointLimits& limits) noexcept {
+  const auto inside = [&](double duration_s) {
+    const double rest_rad = StopProfile(from, duration_s).rest_position_rad();
+    return rest_rad >= limits.min_position_rad && rest_rad <= limits.max_position_rad;
+  };
+  const double longest_s = StopProfile::duration_for(from, std::max(min_duration_s, shortest_s), max_deceleration_rad_s2);
+  if (inside(longest_s)) return {StopProfile(from, longest_s), true};
+  double lo_s = StopProfile::duration_for(from, shortest_s, max_deceleration_rad_s2);  // inside, if any is
+  if (!inside(lo_s)) return {StopProfile(from, longest_s), false};
+  double hi_s = longest_s;  // outside
+  for (int i = 0; i < 40; ++i) {
+    const double mid_s = 0.5 * (lo_s + hi_s);
+    (inside(mid_s) ? lo_s : hi_s) = mid_s;
+  }
+  return {StopProfile(from, lo_s), true};
+}
 
 }  // namespace jointd

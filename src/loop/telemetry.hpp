@@ -62,6 +62,8 @@ enum class LoopEventKind : std::uint8_t {
   overrun_fault,      ///< value: the OverrunFault that tripped
   fault,              ///< value: the FaultKind detected; joint: the joint it concerns
   halted,             ///< value: the hal::DriveStop sent to the drives
+  stop_escalated,     ///< value: the FaultKind whose controlled stop became a quick stop; joint: the
+                      ///< joint that could not come to rest inside its soft limits
 };
 
 struct LoopEvent {

@@ -35,7 +35,7 @@ inline constexpr std::size_t kFaultKindCount = 17;
 enum class FaultReaction : std::uint8_t {
   quick_stop,       ///< the drive brakes on its own quick-stop ramp (controlword 0x02)
   disable,          ///< torque off at once (controlword 0x00, disable voltage)
-  controlled_stop,  ///< jointd ramps the torque to the model's gravity-holding torque, then disables
+  controlled_stop,  ///< jointd decelerates the joint to rest, holds it, then disables (or holds on)
 };
 /// The reactions' names, indexed by FaultReaction: the config's faults.reactions and the logs.
 inline constexpr std::array<std::string_view, 3> kFaultReactionNames{"quick_stop", "disable", "controlled_stop"};
@@ -64,10 +64,19 @@ bool allows_controlled_stop(FaultKind kind) noexcept;
 /// The reaction a fault gets unless the config says otherwise (docs/faults.md).
 FaultReaction default_reaction(FaultKind kind) noexcept;
 
+/// What a controlled stop does once the joint is at rest (faults.after_controlled_stop).
+enum class AfterControlledStop : std::uint8_t {
+  disable,  ///< hold the gravity torque briefly, then disable the drives
+  hold,     ///< keep holding until a stop request (SIGTERM) or a fault that halts
+};
+
 /// The fault table of one run: a reaction per fault, and how the reactions behave.
 struct FaultSettings {
   std::array<FaultReaction, kFaultKindCount> reactions{};  ///< indexed by FaultKind
-  double controlled_stop_s = 0.5;            ///< the ramp to the gravity-holding torque, s
+  double controlled_stop_s = 0.5;            ///< a controlled stop's shortest deceleration, s
+  AfterControlledStop after_controlled_stop = AfterControlledStop::disable;
+  double max_enable_velocity_rad_s = 0.05;   ///< hal::EnableGuard: no joint is enabled faster; ≤ 0: off
+  double max_enable_wait_s = 2.0;            ///< hal::EnableGuard: how long enabling waits for that
   std::uint32_t stale_feedback_ticks = 0;    ///< identical feedback this many ticks is stale; 0: off
   double stale_feedback_min_torque_nm = 0.5; ///< ... while |u| is at least this
   std::uint32_t auto_retries = 0;            ///< fault reset and resume this many times, then exit

@@ -59,7 +59,7 @@ struct TrajectorySpec {
 /// What follows the end of a trajectory (and its hold_s) when nothing else is planned:
 enum class OnComplete : std::uint8_t {
   hold,             ///< keep the loop running at the final sample (static feedforward, PD) until stopped
-  controlled_stop,  ///< ramp to the model's gravity-holding torque, damped, then disable (docs/faults.md)
+  controlled_stop,  ///< decelerate to rest, hold, then disable (docs/faults.md, controlled stop)
   quick_stop,       ///< the drives' quick stop at once: an arm without brakes falls
 };
 

@@ -63,6 +63,8 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_on_complete_test.cpp
     loop/control_loop_arm_test.cpp
     loop/control_loop_learning_test.cpp
+    loop/control_loop_stop_test.cpp
+    hal/sim_bus_test.cpp
     daemon/timespec_test.cpp
     daemon/supervisor_test.cpp
     daemon/loop_config_test.cpp

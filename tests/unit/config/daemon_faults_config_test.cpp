@@ -87,5 +87,22 @@ TEST(FaultsConfig, RejectsUnknownFaultsAndReactions) {
   EXPECT_THAT(error_of(config_with("", "faults: {controlled_stop_s: 0}\n")), HasSubstr("controlled_stop_s"));
 }
 
+TEST(FaultsConfig, TheControlledStopsEndAndTheEnableGuard) {
+  const DaemonConfig defaults = load(config_with("", ""));
+  EXPECT_EQ(defaults.faults.after_controlled_stop, AfterControlledStop::disable);
+  EXPECT_EQ(defaults.faults.max_enable_velocity_rad_s, 0.05);
+  EXPECT_EQ(defaults.faults.max_enable_wait_s, 2.0);
+  const DaemonConfig c = load(config_with(
+      "", "faults: {after_controlled_stop: hold, max_enable_velocity_rad_s: 0.1, max_enable_wait_s: 5}\n"));
+  EXPECT_EQ(c.faults.after_controlled_stop, AfterControlledStop::hold);
+  EXPECT_EQ(c.faults.max_enable_velocity_rad_s, 0.1);
+  EXPECT_EQ(c.faults.max_enable_wait_s, 5.0);
+  EXPECT_EQ(load(config_with("", "faults: {max_enable_velocity_rad_s: 0}\n")).faults.max_enable_velocity_rad_s, 0.0);
+  EXPECT_THAT(error_of(config_with("", "faults: {after_controlled_stop: brake}\n")), HasSubstr("disable, hold"));
+  EXPECT_THAT(error_of(config_with("", "faults: {max_enable_velocity_rad_s: -1}\n")),
+              HasSubstr("max_enable_velocity_rad_s"));
+  EXPECT_THAT(error_of(config_with("", "faults: {max_enable_wait_s: 100}\n")), HasSubstr("max_enable_wait_s"));
+}
+
 }  // namespace
 }  // namespace jointd

@@ -123,6 +123,34 @@ struct HookedLoop {
   std::optional<ControlLoop> loop;
 };
 
+TEST(NoAllocation, TheLoopsControlledStop) {
+  // The plant's inertia twice the model's: the following error trips mid-move, and the controlled
+  // stop (planned in the tick, tracked to rest, held, disabled) runs on the RT thread.
+  hal::SimBus bus({{PendulumParams{2.0, 1.0, 1.0}, 0.0}}, 0.001, 0, 2);
+  bus.configure();
+  JointLimits limits;
+  limits.max_torque_nm = 20.0;
+  limits.max_torque_rate_nm_s = 10'000.0;
+  limits.max_following_error_rad = 0.02;
+  std::vector<LoopJoint> joints;
+  joints.push_back({TrajectoryTable(HookedLoop::kMove, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
+                    limits, PendulumParams{}});
+  LoopSetup setup;
+  setup.overrun = {0, 0, 1};
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  start_counting_allocations();
+  const LoopOutcome outcome = loop.run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::following_error);
+  EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
+}
+
 TEST(NoAllocation, TheLoopsTickWithAdaptiveFeedforward) {
   LoopSetup setup;
   setup.adaptation.settings.enabled = true;
