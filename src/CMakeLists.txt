@@ -58,6 +58,7 @@ add_library(jointd_config
   config/daemon_config.cpp
   config/flight_recorder_config.cpp
   config/config_paths.cpp
+  config/config_kind.cpp
 )
 target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
 

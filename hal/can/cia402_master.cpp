@@ -611,6 +611,7 @@ void Cia402Bus::activate() {
 std::string Cia402Bus::error_report(const Drive& d) {
   const NodeId n = d.setup.node;
   std::string r = node_name(n) + ": ";
+  const std::size_t nothing_read = r.size();
   try {
     SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
     r += "error register (0x1001) " + hex(sdo.read_as<std::uint8_t>(n, kErrorRegister), 2);
@@ -622,7 +623,7 @@ std::string Cia402Bus::error_report(const Drive& d) {
       r += (i == 1 ? ": " : ", ") + hex(entry, 8) + " (" + std::string(emcy_text(code)) + ")";
     }
   } catch (const CanError& e) {
-    r += std::string("error register and history not read: ") + e.what();
+    r += std::string(r.size() == nothing_read ? "error register and history" : ", the rest") + " not read: " + e.what();
   }
   return r;
 }

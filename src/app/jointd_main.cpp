@@ -16,24 +16,28 @@
 
 namespace {
 
-// The output directories a config names (relative ones already resolved against the config
-// file), with the setting that names each.
-std::vector<std::pair<std::filesystem::path, std::string>> output_directories(const jointd::DaemonConfig& c) {
+// The output directories a run writes into (relative ones in the config already resolved against
+// the config file), with the setting that names each: telemetry, flight records, the summary.
+std::vector<std::pair<std::filesystem::path, std::string>> output_directories(const jointd::DaemonConfig& c,
+                                                                              const jointd::DaemonOptions& options) {
   std::vector<std::pair<std::filesystem::path, std::string>> dirs;
-  if (!c.telemetry.csv_path.empty()) {
-    const std::filesystem::path parent = std::filesystem::path(c.telemetry.csv_path).parent_path();
-    dirs.emplace_back(parent.empty() ? std::filesystem::path(".") : parent, "telemetry.csv_path");
-  }
+  auto file_in = [&](const std::string& file, const char* setting) {
+    if (file.empty()) return;
+    const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+    dirs.emplace_back(parent.empty() ? std::filesystem::path(".") : parent, setting);
+  };
+  file_in(c.telemetry.csv_path, "telemetry.csv_path");
   if (!c.flight_recorder.directory.empty()) dirs.emplace_back(c.flight_recorder.directory, "flight_recorder.directory");
+  file_in(options.summary_json_path, "--summary-json");
   return dirs;
 }
 
 // --check-config: what loading cannot see, because it touches no files — an output directory
-// that could not be created. Returns the exit code.
-int check_config(const std::string& path) {
+// that cannot be created or written (each is tried, and nothing left behind). Returns the exit code.
+int check_config(const std::string& path, const jointd::DaemonOptions& options) {
   const jointd::DaemonConfig config = jointd::load_daemon_config(path);
   int code = jointd::kExitOk;
-  for (const auto& [dir, setting] : output_directories(config))
+  for (const auto& [dir, setting] : output_directories(config, options))
     if (const std::optional<std::string> why = jointd::output_directory_problem(dir)) {
       spdlog::error("config error: {}: {}: the directory {} cannot be created or written ({})", path, setting,
                     dir.string(), *why);
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
   jointd::setup_logging();
   jointd::block_stop_signals();  // before any thread starts: only the main thread takes them
   try {
-    if (!check_path.empty()) return check_config(check_path);
+    if (!check_path.empty()) return check_config(check_path, options);
     const jointd::DaemonConfig config = jointd::load_daemon_config(config_path);
     for (const std::string& note : config.notes) spdlog::info("{}", note);
     for (const std::string& warning : config.warnings) spdlog::warn("{}", warning);

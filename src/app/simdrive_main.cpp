@@ -45,8 +45,8 @@ constexpr int kExitCanError = 3;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "jointd-simdrive: simulated CiA 402 torque drives with a pendulum load, on SocketCAN"};
+  CLI::App app{"jointd-simdrive: simulated CiA 402 torque drives with a pendulum load, on SocketCAN",
+               "jointd-simdrive"};
   std::string config_path;
   std::string interface = "vcan0";
   std::vector<std::string> injections;

@@ -1,11 +1,13 @@
 #include "config/config_paths.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 namespace jointd {
 
@@ -18,16 +20,41 @@ std::string resolve_config_path(const std::string& config_file, const std::strin
 
 std::optional<std::string> output_directory_problem(const std::filesystem::path& directory) {
   std::error_code ec;
-  std::filesystem::path p = directory.empty() ? std::filesystem::path(".") : directory;
-  // The nearest part of the path that exists: the directory itself, or what would hold it.
+  const std::filesystem::path dir = directory.empty() ? std::filesystem::path(".") : directory;
+  // The nearest part of the path that exists (the directory itself, or what would hold it), and
+  // the missing ones below it, outermost first.
+  std::vector<std::filesystem::path> missing;
+  std::filesystem::path p = dir;
   while (!std::filesystem::exists(p, ec) && p.has_relative_path()) {
+    missing.insert(missing.begin(), p);
     const std::filesystem::path parent = p.parent_path();
     p = parent.empty() ? std::filesystem::path(".") : parent;
   }
   if (!std::filesystem::exists(p, ec)) return p.string() + " does not exist";
   if (!std::filesystem::is_directory(p, ec)) return p.string() + " is not a directory";
-  if (::access(p.c_str(), W_OK | X_OK) != 0) return p.string() + ": " + std::strerror(errno);
-  return std::nullopt;
+  // Permissions do not tell (root passes access() on /proc, where nothing can be created): what
+  // the run will do is tried, and undone.
+  std::optional<std::string> problem;
+  std::vector<std::filesystem::path> created;
+  for (const std::filesystem::path& d : missing) {
+    if (::mkdir(d.c_str(), 0755) != 0) {
+      problem = d.string() + " cannot be created: " + std::strerror(errno);
+      break;
+    }
+    created.push_back(d);
+  }
+  if (!problem) {
+    std::string probe = (dir / ".jointd-check-XXXXXX").string();
+    const int fd = ::mkstemp(probe.data());
+    if (fd < 0) {
+      problem = "no file can be created in " + dir.string() + ": " + std::strerror(errno);
+    } else {
+      ::close(fd);
+      ::unlink(probe.c_str());
+    }
+  }
+  for (auto d = created.rbegin(); d != created.rend(); ++d) ::rmdir(d->c_str());
+  return problem;
 }
 
 void make_output_directory(const std::filesystem::path& directory, const std::string& what) {

@@ -15,9 +15,9 @@ namespace jointd {
 /// gives "config/../out/x.csv").
 std::string resolve_config_path(const std::string& config_file, const std::string& path);
 
-/// Why files could not be created in `directory`, or nullopt when they can: it must be a
-/// writable directory, or not exist yet under a nearest existing ancestor that is a writable
-/// directory (so that it can be created). Touches nothing.
+/// Why files could not be created in `directory`, or nullopt when they can. Tried: the missing
+/// directories are created and a file in it, then all of it removed again, so that nothing is
+/// left behind ("/proc/nope cannot be created: No such file or directory").
 std::optional<std::string> output_directory_problem(const std::filesystem::path& directory);
 
 /// Creates `directory` and its missing parents (nothing when it exists). Throws

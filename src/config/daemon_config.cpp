@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "config/adaptation_config.hpp"
+#include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
@@ -373,13 +374,7 @@ std::size_t DaemonConfig::total_ticks() const { return run_ticks(to_sim_run(*thi
 
 DaemonConfig load_daemon_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
-  // A jointsim simulation config (scenarios, no backend) given to jointd: say so, rather than
-  // "missing required key 'controller'". Asked of a second reading of the file, so that
-  // "scenarios" does not become one of root's allowed keys.
-  if (YamlMap peek = load_yaml_file(path); peek.has("scenarios") && !peek.has("backend"))
-    peek.fail("scenarios", "this is a jointsim simulation config (scenarios, no backend), not a jointd config; "
-                           "allowed: run it with jointsim --config, or give jointd a config with a backend "
-                           "(config/sim.yaml, docs/config.md)");
+  expect_config_kind(path, ConfigKind::jointd);  // a jointsim or simdrive config says so
   DaemonConfig c;
   c.path = path;
   root.ignore("anchors");
@@ -406,7 +401,6 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   std::set<std::string> names;
-  std::set<std::pair<std::size_t, int>> node_ids;  // (bus, node-ID): unique per bus, not across buses
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
@@ -440,8 +434,13 @@ DaemonConfig load_daemon_config(const std::string& path) {
                             " is jointd's own (can.master_node_id, its heartbeat's); allowed: any other node-ID, or "
                             "set can.master_node_id");
       if (j.has("plant")) j.fail("plant", "only for backend sim (the plant is the real arm)");
-      if (!node_ids.insert({joint.drive.bus, joint.drive.node_id}).second)
-        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already used by another joint" +
+      // One joint per (bus, node-ID): the same node-ID on two buses is two drives.
+      const auto clash = std::find_if(c.joints.begin(), c.joints.end(), [&](const DaemonJoint& earlier) {
+        return earlier.drive.bus == joint.drive.bus && earlier.drive.node_id == joint.drive.node_id;
+      });
+      if (clash != c.joints.end())
+        j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) + " is already the drive of joint '" +
+                            clash->name + "' (joints[" + std::to_string(clash - c.joints.begin()) + "])" +
                             (c.can.buses.size() > 1 ? " on bus " + c.can.buses[joint.drive.bus].name : "") +
                             "; allowed: one joint per drive");
     }
@@ -499,7 +498,5 @@ SimRun to_sim_run(const DaemonConfig& config) {
     run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
   return run;
 }
-
-bool is_daemon_config(const std::string& path) { return load_yaml_file(path).has("backend"); }
 
 }  // namespace jointd

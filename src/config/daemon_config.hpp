@@ -147,7 +147,4 @@ DaemonConfig load_daemon_config(const std::string& path);
 /// can, whose plant is the real arm, the plant is taken to be the model and the delay one tick.
 SimRun to_sim_run(const DaemonConfig& config);
 
-/// True when the file is a daemon config (it names a backend) rather than a simulation config.
-bool is_daemon_config(const std::string& path);
-
 }  // namespace jointd

@@ -79,6 +79,47 @@ TrajectorySpec read_trajectory(YamlMap map, double control_period_s) {
   return t;
 }
 
+std::string degrees_hint(const TrajectorySpec& trajectory) {
+  for (std::size_t i = 0; i < trajectory.moves.size(); ++i) {
+    const double target_rad = trajectory.moves[i].target_rad;
+    if (std::abs(target_rad) <= 2.0 * std::numbers::pi) continue;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  " (moves[%zu].target_rad %.6g is more than 2π: degrees by mistake? %.6g° is %.6g rad)", i,
+                  target_rad, target_rad, target_rad * std::numbers::pi / 180.0);
+    return text;
+  }
+  return "";
+}
+
+void check_joint_positions(const YamlMap& joint, const TrajectorySpec& trajectory, const JointLimits& limits) {
+  char text[400];
+  YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
+  YamlMap spec = copy.map("trajectory");
+  // Fails at `key` of `map` when `position_rad` (what `what` names) is outside the soft limits.
+  auto check = [&](YamlMap& map, std::string_view key, const char* what, double position_rad) {
+    const bool below = position_rad < limits.min_position_rad - kSlackRad;
+    const bool above = position_rad > limits.max_position_rad + kSlackRad;
+    if (!below && !above) return;
+    std::snprintf(text, sizeof text,
+                  "%s %.6g rad is %s limits.%s %.6g: the run would stop with a position_limit fault%s; allowed: "
+                  "positions within [%.6g, %.6g]",
+                  what, position_rad, below ? "below" : "above", below ? "min_position_rad" : "max_position_rad",
+                  below ? limits.min_position_rad : limits.max_position_rad, degrees_hint(trajectory).c_str(),
+                  limits.min_position_rad, limits.max_position_rad);
+    map.fail(key, text);
+  };
+  if (spec.has("initial_position_rad"))
+    check(spec, "initial_position_rad", "the initial position", trajectory.initial_position_rad);
+  else
+    check(spec, "moves", "the initial position (initial_position_rad's default)", trajectory.initial_position_rad);
+  YamlList moves = spec.list("moves");
+  for (std::size_t i = 0; i < trajectory.moves.size(); ++i) {
+    YamlMap move = moves.map(i);
+    check(move, "target_rad", "the target", trajectory.moves[i].target_rad);
+  }
+}
+
 TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec& trajectory,
                                      const PendulumParams& model, const JointLimits& limits, double control_period_s,
                                      HoldCompensation compensation) {
@@ -89,11 +130,12 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
   }
   TorqueFeasibility f = check_torque_feasibility(trajectory, model, limits, control_period_s, compensation);
   if (f.accepted()) return f;
-  char budget[200];
+  char budget[400];
   std::snprintf(budget, sizeof budget,
                 "the trajectory needs %.4g N·m (peak |u_ff| of the model's inverse dynamics) but %.4g N·m are "
-                "allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g)",
-                f.needed_nm, f.allowed_nm, limits.max_torque_nm, trajectory.feedback_reserve_nm);
+                "allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g)%s",
+                f.needed_nm, f.allowed_nm, limits.max_torque_nm, trajectory.feedback_reserve_nm,
+                degrees_hint(trajectory).c_str());
   const std::string remedy = f.verdict == TorqueVerdict::too_fast
                                  ? "; make the moves slower or set trajectory.torque_limit_policy: time_scale"
                                  : "; no duration fits: the limit is below the torque that holds the path against gravity";
@@ -133,7 +175,6 @@ void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajec
                     s.position_rad, t_s, below ? "below" : "above", below ? "min_position_rad" : "max_position_rad",
                     below ? limits.min_position_rad : limits.max_position_rad, limits.min_position_rad,
                     limits.max_position_rad);
-      if (t_s <= trajectory.moves.front().start_delay_s) spec.fail(spec.has("initial_position_rad") ? "initial_position_rad" : "moves", text);
       spec.list("moves").map(move_at(t_s)).fail("target_rad", text);
     }
     if (std::abs(s.velocity_rad_s) > limits.max_velocity_rad_s) {
@@ -170,6 +211,9 @@ CommonJoint read_common_joint(YamlMap& j, std::size_t index, const CommonJointOp
   if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
   if (options.needs_max_torque && joint.limits.max_torque_nm == JointLimits::kOff)
     j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
+  // Where the joint goes before what it takes to get there: a target beyond a soft limit (or in
+  // degrees) is that mistake, not a torque problem.
+  if (options.check_state_limits) check_joint_positions(j, joint.trajectory, joint.limits);
   joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, options.control_period_s,
                                          options.compensation);
   joint.trajectory = joint.feasibility.spec;

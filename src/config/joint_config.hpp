@@ -36,11 +36,20 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                                      const PendulumParams& model, const JointLimits& limits, double control_period_s,
                                      HoldCompensation compensation);
 
+/// Checks where a joint's trajectory goes, before its torque is: trajectory.initial_position_rad
+/// and every move's target_rad within [min_position_rad, max_position_rad]. `joint` is the joint's
+/// map: a violation is a ConfigError at that key naming the limit (and degrees_hint's text).
+void check_joint_positions(const YamlMap& joint, const TrajectorySpec& trajectory, const JointLimits& limits);
+/// " (moves[i].target_rad 45 is more than 2π: degrees by mistake? 45° is 0.785398 rad)" for the
+/// first target beyond ±2π, for the messages a target in degrees leads to; "" when there is none.
+std::string degrees_hint(const TrajectorySpec& trajectory);
+
 /// Checks a joint's whole table (as the loop will run it: `trajectory`, after any time-scaling)
 /// against its soft limits: every θ_d within [min_position_rad, max_position_rad] and every |θ̇_d|
 /// within max_velocity_rad_s, so that a config that passes cannot fault on its own plan mid-move.
 /// `joint` is the joint's map: a violation is a ConfigError at the offending move's target_rad
-/// (position) or duration_s (velocity), or at trajectory.initial_position_rad, naming the limit.
+/// (position: the path between ends check_joint_positions passed) or duration_s (velocity),
+/// naming the limit.
 void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajectory, const PendulumParams& model,
                               const JointLimits& limits, double control_period_s);
 

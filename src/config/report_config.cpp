@@ -1,5 +1,6 @@
 #include "config/report_config.hpp"
 
+#include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
 #include "config/yaml_reader.hpp"
 
@@ -29,6 +30,7 @@ OverlayFigure read_overlay(YamlMap m) {
 }  // namespace
 
 std::vector<ReportSection> load_report_config(const std::string& path) {
+  expect_config_kind(path, ConfigKind::report);  // a jointd, jointsim or simdrive config says so
   YamlMap root = load_yaml_file(path);
   YamlList sections = root.list("sections");
   if (sections.size() == 0) sections.fail("list at least one section");

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "config/adaptation_config.hpp"
+#include "config/config_kind.hpp"
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
@@ -56,7 +57,16 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
 }  // namespace
 
 std::vector<SimRun> load_simulation_config(const std::string& path) {
-  if (is_daemon_config(path)) return {to_sim_run(load_daemon_config(path))};
+  if (config_kind(path) == ConfigKind::jointd) {
+    const DaemonConfig daemon = load_daemon_config(path);
+    if (daemon.mode == DaemonMode::service)
+      load_yaml_file(path).fail("mode", "this is a jointd service config: its moves come as commands over the control "
+                                        "socket, so it has no trajectory to simulate; allowed: run it with jointd "
+                                        "--config, or give jointsim a oneshot jointd config or a simulation config "
+                                        "(config/sim.yaml, config/paper.yaml)");
+    return {to_sim_run(daemon)};
+  }
+  expect_config_kind(path, ConfigKind::simulation);  // a report or simdrive config says so
   YamlMap root = load_yaml_file(path);
   root.ignore("anchors");  // holds the YAML anchors the scenarios refer to
   YamlList scenarios = root.list("scenarios");

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <ios>
 #include <sstream>
 
@@ -53,8 +55,17 @@ std::int64_t read_integer(const YAML::Node& v, const YamlLocation& where, std::i
   return i;
 }
 
+// Whether `longer` is `shorter` with a unit suffix: "target_rad" of "target", "duration_s" of
+// "duration" (one more '_'-separated word, itself without '_').
+bool adds_unit_suffix(std::string_view shorter, std::string_view longer) {
+  if (shorter.empty() || longer.size() < shorter.size() + 2 || !longer.starts_with(shorter)) return false;
+  const std::string_view suffix = longer.substr(shorter.size());
+  return suffix[0] == '_' && suffix.find('_', 1) == std::string_view::npos;
+}
+
 // The known name closest to `name`, when it is close enough to be a typo of it: at most 2 edits,
-// and fewer than half the name's length (so that "a" is no typo of "b"). Ties: the first in order.
+// and fewer than half the name's length (so that "a" is no typo of "b"), or the name without
+// (or with) its unit suffix. Ties: the first in order; a typo before a suffix.
 std::string closest_name(const std::string& name, const std::vector<std::string>& known) {
   std::string best;
   std::size_t best_distance = 3;
@@ -65,6 +76,9 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
       best_distance = d;
     }
   }
+  if (best.empty())
+    for (const std::string& k : known)
+      if (adds_unit_suffix(name, k) || adds_unit_suffix(k, name)) return k;
   return best;
 }
 
@@ -79,6 +93,22 @@ std::string read_choice(const YAML::Node& v, const YamlLocation& where, const st
       if (v.Scalar() == c) return c;
   where.fail(v.Mark(), "value " + describe_node(v) + " is not allowed; allowed: one of " + join(choices) +
                            (v.IsScalar() ? did_you_mean(v.Scalar(), choices) : ""));
+}
+
+// The first tab of the file up to the line of a syntax error (`error`) that is not in a comment:
+// yaml-cpp reports most tabs as a structure error ("end of map not found") a line or more later.
+std::optional<YAML::Mark> first_tab(const std::string& path, const YAML::Mark& error) {
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 0; std::getline(in, line) && (error.is_null() || number <= error.line); ++number) {
+    const std::size_t tab = line.find('\t');
+    if (tab == std::string::npos || line.find('#') < tab) continue;
+    YAML::Mark mark;
+    mark.line = number;
+    mark.column = static_cast<int>(tab);
+    return mark;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -143,7 +173,17 @@ bool YamlMap::is_map(std::string_view key) const {
 }
 
 YAML::Node YamlMap::value(std::string_view key) {
-  if (!has(key)) where_.fail(mark_, "missing required key '" + std::string(key) + "'");
+  if (!has(key)) {
+    // A key of the file that is no key of this map and a typo of the missing one: the mistake
+    // is at that key's line, and it is the same "unknown key" finish() would report.
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string& k = it->first.Scalar();
+      if (!known_.contains(k) && closest_name(k, {std::string(key)}) == key)
+        where_.child(k).fail(it->first.Mark(), "unknown key '" + k + "'" + did_you_mean(k, {std::string(key)}) +
+                                                   " (a required key, not given)");
+    }
+    where_.fail(mark_, "missing required key '" + std::string(key) + "'");
+  }
   read_.emplace(key);
   const YAML::Node& cnode = node_;
   return cnode[std::string(key)];
@@ -254,6 +294,9 @@ YamlMap load_yaml_file(const std::string& path) {
     YamlLocation(file, "").fail(e.mark, "not valid YAML: nested too deeply (the parser stops at depth " +
                                             std::to_string(e.depth()) + "); allowed: fewer levels");
   } catch (const YAML::Exception& e) {
+    if (const std::optional<YAML::Mark> tab = first_tab(path, e.mark))
+      YamlLocation(file, "").fail(*tab, "not valid YAML: a tab; allowed: spaces (YAML does not allow tabs for "
+                                        "indentation)");
     YamlLocation(file, "").fail(e.mark, "not valid YAML: " + e.msg);
   } catch (const std::ios_base::failure& e) {
     throw ConfigError(path + ": cannot read the file (" + e.code().message() + ")");

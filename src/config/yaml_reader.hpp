@@ -80,8 +80,10 @@ class YamlMap {
   }
 
   /// Rejects the first key that was never read, listing the keys this map was asked for; a key
-  /// close to one of them (edit distance 1 or 2, less than half its length) also gets
-  /// "did you mean 'x'?".
+  /// close to one of them (edit distance 1 or 2, less than half its length, or the same name
+  /// without or with its unit suffix: target for target_rad) also gets "did you mean 'x'?". A
+  /// required key that is missing while such a typo of it is present fails the same way, at the
+  /// typo's line.
   void finish() const;
   /// Fails at the key's position (or the map's when absent).
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;

@@ -195,14 +195,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   for (const DaemonJoint& j : config.joints) names.push_back(j.name);
   std::vector<LoopJoint> joints = make_loop_joints(config);
   LoopSetup setup = make_loop_setup(config);
-  const std::size_t total_ticks = config.total_ticks();
-  const char* then = config.mode == DaemonMode::service                 ? ""
-                     : config.on_complete == OnComplete::hold            ? ", then holding the target until SIGTERM"
-                     : config.on_complete == OnComplete::controlled_stop ? ", then a controlled stop"
-                                                                         : ", then a quick stop";
-  spdlog::info("{}: {} joint(s), {} controller, {:.0f} Hz, {} ticks ({:.3f} s){}", config.path, config.joints.size(),
-               to_string(config.controller), 1.0 / config.control_period_s, total_ticks,
-               static_cast<double>(total_ticks) * config.control_period_s, then);
+  spdlog::info("{}", describe_run(config));
 
   std::optional<CpuDmaLatencyRequest> dma_latency;
   if (policy != RealtimePolicy::none) {

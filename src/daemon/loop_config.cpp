@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <spdlog/fmt/fmt.h>
+
 namespace jointd {
 
 namespace {
@@ -47,6 +49,27 @@ std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
   for (std::size_t j = 0; j < config.joints.size(); ++j)
     tables.emplace_back(spec_of(j), config.joints[j].model, config.control_period_s, config.compensation);
   return tables;
+}
+
+std::string describe_run(const DaemonConfig& config) {
+  std::string what;
+  if (config.mode == DaemonMode::service) {
+    what = "service mode: holds where the joints are and moves on command (socket " + config.service.socket_path +
+           ") until SIGTERM";
+  } else {
+    const std::size_t ticks = config.total_ticks();
+    const char* then = config.on_complete == OnComplete::hold              ? ", then holding the target until SIGTERM"
+                       : config.on_complete == OnComplete::controlled_stop ? ", then a controlled stop"
+                                                                           : ", then a quick stop";
+    what = fmt::format("{} ticks ({:.3f} s){}", ticks, static_cast<double>(ticks) * config.control_period_s, then);
+  }
+  const std::string telemetry =
+      config.telemetry.csv_path.empty() ? "telemetry off (no telemetry.csv_path)" : "telemetry to " + config.telemetry.csv_path;
+  const std::string flight = config.flight_recorder.directory.empty()
+                                 ? "flight recorder off"
+                                 : "flight records to " + config.flight_recorder.directory;
+  return fmt::format("{}: {} joint(s), {} controller, {:.0f} Hz, {}; {}, {}", config.path, config.joints.size(),
+                     to_string(config.controller), 1.0 / config.control_period_s, what, telemetry, flight);
 }
 
 }  // namespace jointd

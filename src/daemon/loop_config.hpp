@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "config/daemon_config.hpp"
@@ -25,5 +26,10 @@ LoopSetup make_loop_setup(const DaemonConfig& config);
 /// service move. Not real-time (allocates).
 std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
                                                const std::function<TrajectorySpec(std::size_t joint)>& spec_of);
+
+/// jointd's start-up line: what it runs ("config/sim.yaml: 1 joint(s), combined controller,
+/// 1000 Hz, 4500 ticks (4.500 s), then a controlled stop"; in service mode: on command over the
+/// control socket, for as long as it runs), where its telemetry and flight records go.
+std::string describe_run(const DaemonConfig& config);
 
 }  // namespace jointd

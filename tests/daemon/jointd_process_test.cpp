@@ -211,6 +211,23 @@ TEST(JointdProcess, TelemetryGoesBesideTheConfigFileAndItsFolderIsCreated) {
   EXPECT_GT(count_lines((dir.path() / "out/t.csv").string()), 100u);  // not ./out/t.csv of the working directory
 }
 
+TEST(JointdProcess, CheckConfigTriesEachOutputDirectoryAndLeavesNothingBehind) {
+  const test::TempDir dir("check-outputs");
+  const std::filesystem::path config = dir.path() / "run.yaml";
+  std::ofstream(config) << daemon_short_with("telemetry: {ring_capacity_samples: 4096}",
+                                             "telemetry: {csv_path: /proc/nope/oc.csv, ring_capacity_samples: 4096}\n"
+                                             "flight_recorder: {directory: records/flight}");
+  test::ChildProcess check(JOINTD_EXE, {"--check-config", config.string(), "--summary-json", "/proc/nope2/s.json"});
+  EXPECT_EQ(check.wait(), 2);
+  EXPECT_EQ(check.out(), "");
+  EXPECT_THAT(check.err(), HasSubstr("telemetry.csv_path: the directory /proc/nope cannot be created or written "
+                                     "(/proc/nope cannot be created: No such file or directory)"));
+  EXPECT_THAT(check.err(), HasSubstr("--summary-json: the directory /proc/nope2 cannot be created or written"));
+  EXPECT_THAT(check.err(), ::testing::Not(HasSubstr("flight_recorder")));  // creatable: fine
+  // Creatable and tried: nothing is left of the flight records' directory.
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "records"));
+}
+
 TEST(JointdProcess, CheckConfigFindsAnOutputDirectoryThatCannotBeCreated) {
   const test::TempDir dir("unwritable-telemetry");
   std::ofstream(dir.path() / "file") << "x";
@@ -237,6 +254,17 @@ TEST(Programs, VersionNamesTheReleaseAndTheCommit) {
     test::ChildProcess p(exe, {"--version"});
     EXPECT_EQ(p.wait(), 0) << name;
     EXPECT_THAT(p.out(), ::testing::MatchesRegex(name + " [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-zA-Z.-]+\\)\n")) << name;
+  }
+}
+
+TEST(Programs, HelpNamesTheProgramNotItsPath) {
+  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
+           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
+           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+    test::ChildProcess p(exe, {"--help"});
+    EXPECT_EQ(p.wait(), 0) << name;
+    EXPECT_THAT(p.out(), HasSubstr("Usage: " + name + " ")) << name;
+    EXPECT_THAT(p.out(), ::testing::Not(HasSubstr("/" + name))) << name;
   }
 }
 
@@ -268,6 +296,25 @@ TEST(JointdProcess, CheckConfigOnAJointsimFileSaysSo) {
   EXPECT_THAT(check.err(), HasSubstr("config/paper.yaml:"));
   EXPECT_THAT(check.err(), HasSubstr("this is a jointsim simulation config"));
   EXPECT_THAT(check.err(), ::testing::Not(HasSubstr("missing required key 'controller'")));
+}
+
+TEST(JointdProcess, CheckConfigOnAReportOrSimdriveFileNamesItsKindAndProgram) {
+  for (const auto& [file, kind] : std::vector<std::pair<std::string, std::string>>{
+           {"config/report.yaml", "this is a jointsim report config, read by jointsim report --sections"},
+           {"config/simdrive.yaml", "this is a jointd-simdrive config, read by jointd-simdrive --config"}}) {
+    test::ChildProcess check(JOINTD_EXE, {"--check-config", file});
+    EXPECT_EQ(check.wait(), 2) << file;
+    EXPECT_THAT(check.err(), HasSubstr(file + ":")) << file;
+    EXPECT_THAT(check.err(), HasSubstr(kind + ", not a jointd config")) << file;
+    EXPECT_THAT(check.err(), ::testing::Not(HasSubstr("missing required key"))) << file;
+  }
+}
+
+TEST(JointsimProcess, AServiceConfigSaysItHasNoTrajectoryToSimulate) {
+  test::ChildProcess sim(JOINTSIM_EXE, {"--config", "config/service.yaml"});
+  EXPECT_EQ(sim.wait(), 2);
+  EXPECT_EQ(sim.out(), "");  // no table
+  EXPECT_THAT(sim.err(), HasSubstr("config/service.yaml:8:1: mode: this is a jointd service config"));
 }
 
 // A short oneshot run on the in-process plant; `extra` goes at the top level.

@@ -1,4 +1,4 @@
-# expect: joints[1].drive: node_id 1 is already used by another joint; allowed: one joint per drive
+# expect: joints[1].drive: node_id 1 is already the drive of joint 'shoulder' (joints[0]); allowed: one joint per drive
 # at: 21:5
 # tools: jointd jointsim
 # two joints on one drive

@@ -1,4 +1,4 @@
-# expect: (top level): not valid YAML: illegal tab when looking for indentation
+# expect: (top level): not valid YAML: a tab; allowed: spaces (YAML does not allow tabs for indentation)
 # at: 11:1
 # tools: jointd jointsim
 # a tab in the indentation

@@ -678,6 +678,22 @@ TEST_F(MasterAgainstScriptedDrive, AFaultPutsTheErrorRegisterAndHistoryInTheStop
                         "(current), 0x12348110 (monitoring, communication: CAN overrun (objects lost))"));
 }
 
+TEST_F(MasterAgainstScriptedDrive, ADriveWithoutErrorHistoryGetsTheRegisterAndWhyTheRestIsMissing) {
+  start(default_mapping(*NodeId::from(1)));
+  drive_->set_error_history(false);
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  EXPECT_EQ(tick(bus, fb, 0.2), hal::IoStatus::ok);
+  drive_->fault(0x2310, 0x03, {});
+  hal::IoStatus s = hal::IoStatus::ok;
+  for (int k = 0; k < 5 && s == hal::IoStatus::ok; ++k) s = tick(bus, fb, 0.2);
+  EXPECT_EQ(s, hal::IoStatus::drive_fault);
+  bus.halt(hal::DriveStop::disable);
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("node 1: error register (0x1001) 0x03, the rest not read: "));
+}
+
 TEST_F(MasterAgainstScriptedDrive, SendsTheSyncCounterWhenConfigured) {
   start(default_mapping(*NodeId::from(1)));
   setup_.sync_counter_overflow = 3;

@@ -82,6 +82,8 @@ class ScriptedDrive {
   /// that bounces): the power state keeps changing and never reaches operation enabled.
   void set_flapping(bool on) { flapping_ = on; }
   void set_warning(bool on) { warning_ = on; }
+  /// Without 0x1003 (it is optional in CiA 301): reading the error history is aborted.
+  void set_error_history(bool present) { has_error_history_ = present; }
   void send_emcy(std::uint16_t code, std::uint8_t error_register) {
     std::lock_guard lock(mutex_);
     emcys_.push_back({.error_code = code, .error_register = error_register});
@@ -214,6 +216,8 @@ class ScriptedDrive {
       if (req->kind == SdoRequestKind::write) socket_->send(encode_sdo_write_response(node_, o));
       else if (o.index == 0x1001 && o.sub_index == 0)
         socket_->send(encode_sdo_read_response(node_, o, SdoData::of<std::uint8_t>(error_register_)));
+      else if (o.index == 0x1003 && !has_error_history_)
+        socket_->send(encode_sdo_abort(node_, o, SdoAbortCode::object_does_not_exist));
       else if (o.index == 0x1003 && o.sub_index == 0)
         socket_->send(encode_sdo_read_response(node_, o, SdoData::of(static_cast<std::uint8_t>(history_.size()))));
       else if (o.index == 0x1003 && o.sub_index <= history_.size())
@@ -257,6 +261,7 @@ class ScriptedDrive {
   std::vector<Emcy> emcys_;
   std::vector<std::pair<std::uint16_t, Frame>> last_event_;
   std::vector<std::uint32_t> history_;
+  bool has_error_history_ = true;
   std::function<std::int32_t(std::uint64_t)> position_of_ = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
   std::uint8_t error_register_ = 0;
   cia402::PowerState state_ = cia402::PowerState::switch_on_disabled;

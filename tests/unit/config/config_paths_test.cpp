@@ -51,11 +51,15 @@ TEST(ConfigPaths, TelemetryAndFlightRecorderPathsFollowTheConfigFileNotTheWorkin
   EXPECT_EQ(c.flight_recorder.directory, (dir.path() / "../flight").string());
 }
 
-TEST(ConfigPaths, AnOutputDirectoryThatCannotBeCreatedIsFoundWithoutTouchingAnything) {
+TEST(ConfigPaths, AnOutputDirectoryThatCannotBeCreatedIsFoundLeavingNothingBehind) {
   const test::TempDir dir("config-paths-out");
   EXPECT_EQ(output_directory_problem(dir.path()), std::nullopt);
   EXPECT_EQ(output_directory_problem(dir.path() / "a/b/c"), std::nullopt);  // can be created
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // neither a/b/c nor the file tried in it
+  // Permissions say yes (root may write to /proc), creating says no: it is tried.
+  const auto proc = output_directory_problem("/proc/nope");
+  ASSERT_TRUE(proc.has_value());
+  EXPECT_THAT(*proc, HasSubstr("/proc/nope cannot be created: "));
   std::ofstream(dir.path() / "file") << "x";
   const auto problem = output_directory_problem(dir.path() / "file/sub");
   ASSERT_TRUE(problem.has_value());

@@ -98,8 +98,8 @@ TEST(BusesConfig, TheBusKeysAtTheCanLevelAreRefusedWithTheList) {
 
 TEST(BusesConfig, NodeIdsAreUniquePerBus) {
   EXPECT_THAT(error_of(config(kTwoBuses, joint(1, "left") + joint(1, "left") + joint(2, "right"))),
-              HasSubstr("joints[1].drive: node_id 1 is already used by another joint on bus left; allowed: one "
-                        "joint per drive"));
+              HasSubstr("joints[1].drive: node_id 1 is already the drive of joint 'joint0' (joints[0]) on bus left; "
+                        "allowed: one joint per drive"));
 }
 
 TEST(BusesConfig, TheMasterNodeIdIsRefusedOnEveryBus) {

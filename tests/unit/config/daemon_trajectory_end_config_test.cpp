@@ -92,5 +92,25 @@ TEST(TrajectoryLimitsConfig, ATrajectoryWithinItsLimitsIsAccepted) {
   EXPECT_NO_THROW(load(config_with("", "{max_position_rad: 1.0}", kOneMove)));
 }
 
+TEST(TrajectoryLimitsConfig, PositionsAreCheckedBeforeTorque) {
+  // 2.5 rad beyond a 2 rad limit with a 20 N·m torque limit the move cannot keep: the limit is the
+  // mistake, not the torque.
+  const std::string e = error_of(config_with("", "{max_torque_nm: 20.0, min_position_rad: -2.0, max_position_rad: 2.0}",
+                                             "      initial_position_rad: 2.5\n      moves:\n"
+                                             "        - {target_rad: -1.0, duration_s: 0.3}\n"));
+  EXPECT_THAT(e, HasSubstr("joints[0].trajectory.initial_position_rad: the initial position 2.5 rad is above "
+                           "limits.max_position_rad 2"));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr("N·m")));
+}
+
+TEST(TrajectoryLimitsConfig, ATargetBeyondTwoPiHintsAtDegreesInTheTorqueMessageToo) {
+  const std::string e = error_of(config_with("", "{max_torque_nm: 20.0}",
+                                             "      moves:\n        - {target_rad: 45, duration_s: 1.0}\n"));
+  EXPECT_THAT(e, HasSubstr("limits.max_torque_nm: the trajectory needs"));
+  EXPECT_THAT(e, HasSubstr("(moves[0].target_rad 45 is more than 2π: degrees by mistake? 45° is 0.785398 rad)"));
+  // Within ±2π: no hint.
+  EXPECT_THAT(error_of(config_with("", "{max_torque_nm: 2.0}", kOneMove)), ::testing::Not(HasSubstr("degrees")));
+}
+
 }  // namespace
 }  // namespace jointd

@@ -46,6 +46,42 @@ TEST(YamlMap, AnUnknownKeyCloseToAKnownOneGetsDidYouMean) {
               Not(HasSubstr("did you mean")));
 }
 
+TEST(YamlMap, AMisspelledRequiredKeyIsNamedAtItsOwnLineWithDidYouMean) {
+  auto read = [](YamlMap& m) {
+    m.number_or("hold_s", 0, Range::any());
+    m.number("control_period_s", Range::positive());
+  };
+  // Not "missing required key" at the map's start: the typo, at its line, with the guess.
+  EXPECT_THAT(error_of("hold_s: 1\ncontrol_perod_s: 0.001\n", read),
+              HasSubstr(":2:1: control_perod_s: unknown key 'control_perod_s'; did you mean 'control_period_s'? (a "
+                        "required key, not given)"));
+  // A key without its unit suffix is a typo of the key with it.
+  EXPECT_THAT(error_of("target: 1\n", [](YamlMap& m) { m.number("target_rad", Range::any()); }),
+              HasSubstr(":1:1: target: unknown key 'target'; did you mean 'target_rad'?"));
+  // Nothing close: still the missing key; a key the map reads itself is no typo of another.
+  EXPECT_THAT(error_of("colour: red\n", read), HasSubstr(":1:1: (top level): missing required key 'control_period_s'"));
+  EXPECT_THAT(error_of("joint: a\n", [](YamlMap& m) {
+                m.string_or("joint", "");
+                m.list("joints");
+              }),
+              HasSubstr("missing required key 'joints'"));
+}
+
+TEST(YamlMap, AnUnknownKeyWithoutItsUnitSuffixGetsDidYouMean) {
+  auto read = [](YamlMap& m) { m.number_or("duration_s", 1, Range::any()); };
+  EXPECT_THAT(error_of("duration: 3\n", read), HasSubstr("unknown key 'duration'; allowed: duration_s; did you mean "
+                                                         "'duration_s'?"));
+  // Not any longer name: one '_' word more only.
+  EXPECT_THAT(error_of("dur: 3\n", read), Not(HasSubstr("did you mean")));
+}
+
+TEST(YamlMap, ATabIsNamedAtItsLineNotAsTheStructureErrorItCauses) {
+  const std::string e = error_of("a:\n  b: 1\n\tc: 2\nd: 3\n", [](YamlMap&) {});
+  EXPECT_THAT(e, HasSubstr("reader.yaml:3:1: (top level): not valid YAML: a tab; allowed: spaces"));
+  // A tab in a comment is no mistake: a syntax error after it is reported as it is.
+  EXPECT_THAT(error_of("# a\tcomment\na: [1, 2\n", [](YamlMap&) {}), Not(HasSubstr("a tab")));
+}
+
 TEST(EditDistance, CountsInsertionsDeletionsAndSubstitutions) {
   EXPECT_EQ(edit_distance("overrun", "overrun"), 0u);
   EXPECT_EQ(edit_distance("overun", "overrun"), 1u);

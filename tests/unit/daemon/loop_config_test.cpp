@@ -3,6 +3,7 @@
 
 #include "daemon/loop_config.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,6 +47,22 @@ TEST(MakeJointTables, IsTheTableOfEachJointsSpecSampleBySample) {
       EXPECT_EQ(tables[j].at(k).feedforward_nm, direct.at(k).feedforward_nm) << "joint " << j << ", tick " << k;
     }
   }
+}
+
+TEST(DescribeRun, AOneshotRunSaysHowLongAndWhereItsOutputsGo) {
+  const DaemonConfig config = load_daemon_config("config/sim.yaml");
+  EXPECT_EQ(describe_run(config),
+            "config/sim.yaml: 1 joint(s), combined controller, 1000 Hz, 4500 ticks (4.500 s), then a controlled stop; "
+            "telemetry to config/../out/sim-telemetry.csv, flight records to config/../out/flight");
+}
+
+TEST(DescribeRun, ServiceModeSaysItMovesOnCommandNotATickCount) {
+  const DaemonConfig config = load_daemon_config("config/service.yaml");
+  const std::string line = describe_run(config);
+  EXPECT_THAT(line, ::testing::HasSubstr("service mode: holds where the joints are and moves on command (socket "
+                                         "/tmp/jointd-control.sock) until SIGTERM"));
+  EXPECT_THAT(line, ::testing::Not(::testing::HasSubstr("ticks")));
+  EXPECT_THAT(line, ::testing::HasSubstr("telemetry off (no telemetry.csv_path)"));
 }
 
 }  // namespace
