@@ -15,6 +15,9 @@ overrun:                       # the guest's timer jitter is milliseconds: overr
   window_ticks: 1000           #   per answered SYNC and the simulated drive runs in lock-step
   max_in_window: 0
 
+flight_recorder:               # after a fault, the telemetry around it in a file of its own
+  directory: ../out/flight     # relative to this file: out/flight of the repository
+
 backend: can
 can:
   interface: vcan0

@@ -20,6 +20,9 @@ overrun: {max_consecutive: 0, max_in_window: 0}   # lock-step plant: the figures
 telemetry:
   csv_path: ../out/sim-adaptive-telemetry.csv   # relative to this file
 
+flight_recorder:               # after a fault, the telemetry around it in a file of its own
+  directory: ../out/flight     # relative to this file: out/flight of the repository
+
 faults:
   controlled_stop_s: 0.5       # the end's ramp to the holding torque (not tracked: the figures are the move's)
 

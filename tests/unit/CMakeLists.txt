@@ -115,7 +115,13 @@ jointd_unit_test(adaptation_tests
 add_test(NAME doc_paths_exist COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${PROJECT_SOURCE_DIR})
 add_test(NAME doc_paths_check_finds_a_missing_path
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${CMAKE_CURRENT_SOURCE_DIR}/docs/missing-path)
-set_tests_properties(doc_paths_exist doc_paths_check_finds_a_missing_path PROPERTIES LABELS unit TIMEOUT 30)
+# README.md's config list: a config of config/ it does not name, and one it names that is gone.
+add_test(NAME doc_paths_check_finds_an_unnamed_and_a_missing_config
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${CMAKE_CURRENT_SOURCE_DIR}/docs/unnamed-config)
+set_tests_properties(doc_paths_exist doc_paths_check_finds_a_missing_path doc_paths_check_finds_an_unnamed_and_a_missing_config
+                     PROPERTIES LABELS unit TIMEOUT 30)
+set_tests_properties(doc_paths_check_finds_an_unnamed_and_a_missing_config PROPERTIES PASS_REGULAR_EXPRESSION
+  "README.md:3: config/gone.yaml does not exist\nREADME.md: config/unnamed.yaml is not named [^\n]*\ncheck-doc-paths: 2 paths named in 3 files, 1 missing; 1 config\\(s\\) not in README.md")
 set_tests_properties(doc_paths_check_finds_a_missing_path PROPERTIES
                      PASS_REGULAR_EXPRESSION "README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing")
 

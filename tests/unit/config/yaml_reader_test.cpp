@@ -76,8 +76,9 @@ TEST(YamlMap, AnUnknownKeyWithoutItsUnitSuffixGetsDidYouMean) {
 }
 
 TEST(YamlMap, ATabIsNamedAtItsLineNotAsTheStructureErrorItCauses) {
-  const std::string e = error_of("a:\n  b: 1\n\tc: 2\nd: 3\n", [](YamlMap&) {});
-  EXPECT_THAT(e, HasSubstr("reader.yaml:3:1: (top level): not valid YAML: a tab; allowed: spaces"));
+  // yaml-cpp says "illegal block entry" at the dash, after the tab.
+  const std::string e = error_of("a:\n  b: 1\n  c:\n\t- 1\n", [](YamlMap&) {});
+  EXPECT_THAT(e, HasSubstr("reader.yaml:4:1: (top level): not valid YAML: a tab; allowed: spaces"));
   // A tab in a comment is no mistake: a syntax error after it is reported as it is.
   EXPECT_THAT(error_of("# a\tcomment\na: [1, 2\n", [](YamlMap&) {}), Not(HasSubstr("a tab")));
 }

@@ -1,0 +1,1 @@
+# not named in the README
