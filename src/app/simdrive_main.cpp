@@ -18,6 +18,7 @@
 
 #include "app/command_line.hpp"
 #include "config/config_error.hpp"
+#include "config/config_kind.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
 #include "hal/simdrive/drive_bus.hpp"
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("simdrive"));
   try {
+    jointd::expect_config_kind(config_path, jointd::ConfigKind::simdrive);  // a jointd config says so
     jointd::simdrive::SimDriveConfig config = jointd::simdrive::load_simdrive_config(config_path);
     for (const std::string& fault : injections) jointd::simdrive::add_injected_fault(config, fault);
 
