@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <ios>
+#include <optional>
 #include <sstream>
 
 namespace jointd {
@@ -95,8 +95,9 @@ std::string read_choice(const YAML::Node& v, const YamlLocation& where, const st
                            (v.IsScalar() ? did_you_mean(v.Scalar(), choices) : ""));
 }
 
-// The first tab of the file up to the line of a syntax error (`error`) that is not in a comment:
-// yaml-cpp reports most tabs as a structure error ("end of map not found") a line or more later.
+// The first tab of the file, up to the line of a syntax error (`error`), that is not in a comment:
+// yaml-cpp reports a tab as the structure error it causes ("illegal block entry" a column later,
+// "end of map not found"), which does not say that the tab is the mistake.
 std::optional<YAML::Mark> first_tab(const std::string& path, const YAML::Mark& error) {
   std::ifstream in(path);
   std::string line;

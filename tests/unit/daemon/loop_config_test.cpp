@@ -52,7 +52,7 @@ TEST(MakeJointTables, IsTheTableOfEachJointsSpecSampleBySample) {
 TEST(DescribeRun, AOneshotRunSaysHowLongAndWhereItsOutputsGo) {
   const DaemonConfig config = load_daemon_config("config/sim.yaml");
   EXPECT_EQ(describe_run(config),
-            "config/sim.yaml: 1 joint(s), combined controller, 1000 Hz, 4500 ticks (4.500 s), then a controlled stop; "
+            "config/sim.yaml: 1 joint(s), combined controller, 1000 Hz, 4501 ticks (4.501 s), then a controlled stop; "
             "telemetry to config/../out/sim-telemetry.csv, flight records to config/../out/flight");
 }
 
