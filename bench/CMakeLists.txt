@@ -31,3 +31,8 @@ target_link_libraries(bench_service_flood PRIVATE jointd_service spdlog::spdlog 
 # One joint's control step without a hook, adaptive and learning, with the ratios (docs/performance.md).
 add_executable(bench_step_adaptation step_adaptation.cpp)
 target_link_libraries(bench_step_adaptation PRIVATE jointd_control benchmark::benchmark jointd_warnings)
+
+# Not Google Benchmark: SYNC send() against its deadline, without and with the timer's spin tail,
+# beside cyclictest (docs/performance.md, "SYNC send error").
+add_executable(bench_sync_send_error sync_send_error.cpp)
+target_link_libraries(bench_sync_send_error PRIVATE jointd_loop jointd_can jointd_warnings)

@@ -44,10 +44,17 @@ constexpr std::array<NamedValue<MappingName>, 2> kMappings{{{"default", MappingN
                                                             {"compact", MappingName::compact}}};
 constexpr std::array<NamedValue<Backend>, 2> kBackends{{{"sim", Backend::sim}, {"can", Backend::can}}};
 
-RealtimeSettings read_realtime(YamlMap m) {
+RealtimeSettings read_realtime(YamlMap m, double control_period_s) {
   RealtimeSettings r;
   r.policy = enum_choice_or(m, "policy", r.policy, kRealtimePolicies);
   r.priority = static_cast<int>(m.integer_or("priority", r.priority, 1, 99));
+  r.spin_us = static_cast<int>(m.integer_or("spin_us", r.spin_us, 0, 500));
+  // The loop's core is busy for spin_us of every period: at least half of it stays for the rest.
+  const long half_period_us = std::lround(control_period_s * 1e6 / 2);
+  if (r.spin_us >= half_period_us)
+    m.fail("spin_us", std::to_string(r.spin_us) + " us is not less than half the control period (" +
+                          std::to_string(half_period_us) + " us); allowed: 0 (off) to " +
+                          std::to_string(half_period_us - 1));
   if (m.has("cpu_affinity")) {
     YamlList cpus = m.list("cpu_affinity");
     // A CPU this machine does not have would only fail when the loop thread is pinned: found
@@ -390,7 +397,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (c.mode == DaemonMode::service && root.has("on_complete"))
     root.fail("on_complete", "only for mode: oneshot (service mode holds after every move until the next command)");
   c.on_complete = enum_choice_or(root, "on_complete", OnComplete::hold, kOnComplete);
-  if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"));
+  if (root.has("realtime")) c.realtime = read_realtime(root.map("realtime"), c.control_period_s);
   if (root.has("overrun")) c.overrun = read_overrun(root.map("overrun"));
   if (root.has("telemetry")) c.telemetry = read_telemetry(root.map("telemetry"));
   if (root.has("flight_recorder")) c.flight_recorder = read_flight_recorder_settings(root.map("flight_recorder"));

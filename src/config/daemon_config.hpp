@@ -29,6 +29,9 @@ struct RealtimeSettings {
   RealtimePolicy policy = RealtimePolicy::enforce;
   int priority = 80;            ///< SCHED_FIFO priority of the loop thread, 1..99
   std::vector<int> cpu_affinity;  ///< CPUs the loop thread may run on; empty: any
+  /// The loop timer's spin tail (loop/periodic_timer.hpp): sleep to deadline − spin_us, then spin
+  /// on the clock to the deadline. 0: off. 0..500 and less than half the control period.
+  int spin_us = 0;
 };
 
 struct OverrunSettings {

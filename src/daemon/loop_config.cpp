@@ -21,6 +21,7 @@ std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
 LoopSetup make_loop_setup(const DaemonConfig& config) {
   LoopSetup setup;
   setup.period = seconds_to_ns(config.control_period_s);
+  setup.spin = std::chrono::microseconds(config.realtime.spin_us);
   if (config.backend == Backend::can) {
     setup.max_bad_io_ticks = static_cast<std::uint32_t>(config.can.max_bad_io_ticks);
   }

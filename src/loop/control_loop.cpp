@@ -83,7 +83,7 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       events_(events),
       heartbeat_(heartbeat),
       overrun_policy_(setup.overrun),
-      timer_(setup.period),
+      timer_(setup.period, setup.spin),
       run_samples_(setup.service ? kForever : longest(joints_) + setup.hold_ticks),
       feedback_(bus.joint_count()),
       previous_feedback_(bus.joint_count()),

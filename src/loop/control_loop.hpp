@@ -96,6 +96,7 @@ struct LoopPlan {
 
 struct LoopSetup {
   std::chrono::nanoseconds period{1'000'000};
+  std::chrono::nanoseconds spin{0};  ///< the timer's spin tail before each deadline (PeriodicTimer); 0: off
   std::chrono::nanoseconds feedback_budget{0};  ///< how long read() may wait after the wake-up
   std::size_t hold_ticks = 0;                   ///< after the longest table, hold its end this long
   OverrunLimits overrun;

@@ -10,9 +10,14 @@
 // deadline is the following one, which may already have passed, so the loop catches up.
 //
 // next_deadline() is the pure arithmetic of that rule; PeriodicTimer adds the clock and the
-// sleep. Its constructor validates the period (start-up); start() and wait() are noexcept and
-// real-time safe (clock_gettime through the vDSO and clock_nanosleep, nothing else) and are
-// called from the loop's thread only.
+// sleep. Its constructor validates the period and the spin (start-up); start() and wait() are
+// noexcept and real-time safe (clock_gettime through the vDSO and clock_nanosleep, nothing else)
+// and are called from the loop's thread only.
+//
+// Spin tail (optional, spin > 0): wait() sleeps until deadline − spin and then reads the clock in
+// a busy loop until the deadline, so the tick starts within the clock's read time of its deadline
+// whenever the sleep's own wake-up latency is below spin. The price is the CPU: the loop's core is
+// busy for up to spin in every period (docs/performance.md, "SYNC send error").
 
 #include <chrono>
 #include <cstdint>
@@ -50,20 +55,24 @@ struct TimerTick {
 
 class PeriodicTimer {
  public:
-  /// Start-up. Throws std::invalid_argument unless period > 0.
-  explicit PeriodicTimer(std::chrono::nanoseconds period);
+  /// Start-up. Throws std::invalid_argument unless period > 0 and 0 ≤ spin < period.
+  explicit PeriodicTimer(std::chrono::nanoseconds period,
+                         std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero());
 
   /// Sets the first deadline one period from now. Call on the loop's thread before the first wait.
   void start() noexcept;
 
-  /// Sleeps until the current deadline (retrying the same deadline after a signal), then moves
-  /// the deadline on by the overrun rule. Returns at once if the deadline has already passed.
+  /// Sleeps until the current deadline − spin (retrying the same time after a signal), spins on
+  /// the clock until the deadline, then moves the deadline on by the overrun rule. Never returns
+  /// before the deadline; returns at once if it has already passed.
   [[nodiscard]] TimerTick wait() noexcept;
 
   std::chrono::nanoseconds period() const noexcept { return period_; }
+  std::chrono::nanoseconds spin() const noexcept { return spin_; }
 
  private:
   std::chrono::nanoseconds period_;
+  std::chrono::nanoseconds spin_;
   MonotonicClock::time_point deadline_{};
 };
 

@@ -76,6 +76,26 @@ TEST(CanConfig, RealtimePolicyIsReadAsItsEnum) {
                         "mean 'ignore'?"));
 }
 
+TEST(CanConfig, RealtimeSpinIsOffByDefaultAndShorterThanHalfThePeriod) {
+  EXPECT_EQ(load(config_with("")).realtime.spin_us, 0);
+  EXPECT_EQ(load("realtime: {spin_us: 100}\n" + config_with("")).realtime.spin_us, 100);
+  EXPECT_THAT(error_of("realtime: {spin_us: -1}\n" + config_with("")),
+              HasSubstr("realtime.spin_us: value '-1' is out of range"));
+  EXPECT_THAT(error_of("realtime: {spin_us: 501}\n" + config_with("")),
+              HasSubstr("realtime.spin_us: value '501' is out of range"));
+  // A bus at 4 kHz is refused for its timing: the in-process plant, which has none.
+  const std::string sim_at_4_khz =
+      "controller: combined\ncontrol_period_s: 0.00025\nbackend: sim\njoints:\n"
+      "  - model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
+      "    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
+      "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
+      "    trajectory: {moves: [{target_rad: 0.5, duration_s: 1.0}]}\n";
+  EXPECT_EQ(load("realtime: {spin_us: 124}\n" + sim_at_4_khz).realtime.spin_us, 124);
+  EXPECT_THAT(error_of("realtime: {spin_us: 125}\n" + sim_at_4_khz),
+              HasSubstr("realtime.spin_us: 125 us is not less than half the control period (125 us); allowed: 0 "
+                        "(off) to 124"));
+}
+
 TEST(CanConfig, ReadsEveryDriveKeyWithHexLiterals) {
   const DaemonConfig c = load(config_with(
       "      gear_ratio: 50\n      direction: -1\n      position_offset_inc: -1000\n"

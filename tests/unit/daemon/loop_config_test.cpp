@@ -31,6 +31,13 @@ TEST(MakeJointTables, BuildsOneTablePerJointFromItsSpecWithItsOwnModel) {
   }
 }
 
+TEST(MakeLoopSetup, GivesTheTimerTheConfiguredSpinTail) {
+  DaemonConfig config = load_daemon_config("tests/data/daemon-short.yaml");
+  EXPECT_EQ(make_loop_setup(config).spin, std::chrono::nanoseconds::zero());
+  config.realtime.spin_us = 150;
+  EXPECT_EQ(make_loop_setup(config).spin, std::chrono::microseconds(150));
+}
+
 TEST(MakeJointTables, IsTheTableOfEachJointsSpecSampleBySample) {
   const DaemonConfig config = load_daemon_config("tests/data/daemon-short.yaml");
   // A resume after a fault, 0.1 s into each joint's trajectory, from made-up measured positions.

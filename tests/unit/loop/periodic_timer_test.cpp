@@ -86,10 +86,21 @@ TEST(PeriodicTimer, RejectsNonPositivePeriods) {
   EXPECT_THROW(PeriodicTimer(-1ms), std::invalid_argument);
 }
 
+TEST(PeriodicTimer, RejectsASpinThatIsNegativeOrNotShorterThanThePeriod) {
+  EXPECT_THROW(PeriodicTimer(1ms, -1ns), std::invalid_argument);
+  EXPECT_THROW(PeriodicTimer(1ms, 1ms), std::invalid_argument);
+  EXPECT_EQ(PeriodicTimer(1ms).spin(), 0ns);
+  EXPECT_EQ(PeriodicTimer(1ms, 1ms - 1ns).spin(), 1ms - 1ns);
+}
+
 // Behaviour only, no timing bounds: deadlines advance by whole periods (one more per missed
 // period), and no wait returns before its deadline.
-TEST(PeriodicTimer, WakesOnAdvancingDeadlines) {
-  PeriodicTimer timer(1ms);
+// Without and with the spin tail (most of the period spun, so a wait that returned after its
+// sleep, before the deadline, would show as a negative latency).
+class PeriodicTimerWithSpin : public ::testing::TestWithParam<nanoseconds> {};
+
+TEST_P(PeriodicTimerWithSpin, WakesOnAdvancingDeadlines) {
+  PeriodicTimer timer(1ms, GetParam());
   EXPECT_EQ(timer.period(), 1ms);
   const Time before_start = MonotonicClock::now();
   timer.start();
@@ -110,7 +121,7 @@ std::atomic<int> signals_seen{0};
 void count_signal(int) { signals_seen.fetch_add(1, std::memory_order_relaxed); }
 
 // Signals interrupt clock_nanosleep with EINTR; the wait must go back to sleep until its deadline.
-TEST(PeriodicTimer, SignalsDoNotEndTheWaitEarly) {
+TEST_P(PeriodicTimerWithSpin, SignalsDoNotEndTheWaitEarly) {
   struct sigaction action{};
   action.sa_handler = count_signal;  // no SA_RESTART: the sleep is interrupted
   sigemptyset(&action.sa_mask);
@@ -125,7 +136,7 @@ TEST(PeriodicTimer, SignalsDoNotEndTheWaitEarly) {
       std::this_thread::sleep_for(1ms);
     }
   });
-  PeriodicTimer timer(20ms);
+  PeriodicTimer timer(20ms, GetParam() * 10);
   timer.start();
   std::vector<TimerTick> ticks;
   for (int i = 0; i < 3; ++i) ticks.push_back(timer.wait());
@@ -136,6 +147,8 @@ TEST(PeriodicTimer, SignalsDoNotEndTheWaitEarly) {
   EXPECT_GT(signals_seen.load(), 0);
   for (const TimerTick& tick : ticks) EXPECT_GE(tick.latency, 0ns);
 }
+
+INSTANTIATE_TEST_SUITE_P(NoTailAndATail, PeriodicTimerWithSpin, ::testing::Values(0ns, 900us));
 
 }  // namespace
 }  // namespace jointd
