@@ -223,14 +223,15 @@ class Cia402Bus final : public hal::JointBus {
   // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
   // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()
   // is readable, until complete() or the deadline), finish_cycle().
-  /// Sends SYNC (with the counter when configured), whatever the last one is still owed, and
-  /// counts what each synchronous TPDO is owed (see "Matching answers to SYNCs").
+  /// Sends SYNC (with the counter when configured), whatever the last one is still owed; what each
+  /// synchronous TPDO is owed starts when it is on the wire (see "Matching answers to SYNCs").
   void begin_cycle() noexcept;
   /// The socket's file descriptor, to wait on for take_pending(); valid from configure() on
   /// (or from construction, on an adopted socket).
   int fd() const noexcept { return socket_->fd(); }
-  /// Takes in what is queued on the socket without waiting, until complete(), the queue is empty,
-  /// or `deadline` has passed (checked after each record: a flood cannot hold the tick). false
+  /// Takes in what is queued on the socket without waiting, complete() or not (duplicates and late
+  /// answers are counted in their tick), until the queue is empty or `deadline` has passed
+  /// (checked after each record: a flood cannot hold the tick). false
   /// when the socket failed (a bus error this cycle): nothing more will come on it.
   bool take_pending(hal::Clock::time_point deadline) noexcept;
   /// Every synchronous TPDO of every drive has answered the last SYNC: the cycle's feedback is in.
