@@ -350,12 +350,12 @@ std::string Cia402Bus::latency_report(std::chrono::nanoseconds loop_budget) cons
   for (const Drive& d : drives_) {
     const std::chrono::nanoseconds l = d.status.enabling_latency_max;
     report += (report.empty() ? "" : ", ") + node_name(d.setup.node) + " " + ms(l);
-    if (l > setup_.period)
-      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the period " +
-                 ms(setup_.period) + ": its answers will be missed; raise control_period_s or shorten its mapping";
-    else if (l > loop_budget)
+    if (l > loop_budget)
       warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the feedback budget " +
                  ms(loop_budget) + ": its answers will be missed; raise can.feedback_budget_s above it";
+    else if (l > setup_.period)
+      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the period " +
+                 ms(setup_.period) + ": ticks that wait for it overrun; raise control_period_s or shorten its mapping";
   }
   return "SYNC -> last TPDO while enabling, at most: " + report + warning;
 }
