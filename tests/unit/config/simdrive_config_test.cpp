@@ -246,7 +246,7 @@ TEST(SimDriveConfig, InjectTakesTheKeysOfAFaultsEntry) {
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--inject '{kind: go_silent, at: 1}'"));
-    EXPECT_THAT(e.what(), HasSubstr("missing required key 'at_s'"));
+    EXPECT_THAT(e.what(), HasSubstr("at: unknown key 'at'; did you mean 'at_s'? (a required key, not given)"));
   }
   EXPECT_THROW(add_injected_fault(c, "{kind: go_silent, at_s: [1"), ConfigError);
   EXPECT_THROW(add_injected_fault(c, "drive_fault"), ConfigError);  // not a mapping
