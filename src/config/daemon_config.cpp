@@ -73,11 +73,19 @@ OverrunSettings read_overrun(YamlMap m) {
   return o;
 }
 
+constexpr std::uint64_t kMinTelemetryMaxBytes = std::uint64_t{1} << 20;
+
 TelemetrySettings read_telemetry(YamlMap m) {
   TelemetrySettings t;
   // Relative to the config file, not the working directory (config/config_paths.hpp).
   t.csv_path = resolve_config_path(m.where().file(), m.string_or("csv_path", ""));
   t.ring_capacity_samples = static_cast<int>(m.integer_or("ring_capacity_samples", t.ring_capacity_samples, 64, 1 << 20));
+  // A cap below a few ticks' rows would rotate at every tick: 0 (none), or 1 MiB up to 1 TiB.
+  t.max_bytes = static_cast<std::uint64_t>(m.integer_or("max_bytes", 0, 0, std::int64_t{1} << 40));
+  if (t.max_bytes != 0 && t.max_bytes < kMinTelemetryMaxBytes)
+    m.fail("max_bytes", "is " + std::to_string(t.max_bytes) + "; allowed: 0 (no cap) or " +
+                            std::to_string(kMinTelemetryMaxBytes) + " (1 MiB) to 2^40 bytes");
+  t.every_n_ticks = static_cast<std::uint32_t>(m.integer_or("every_n_ticks", t.every_n_ticks, 1, 1'000'000));
   m.finish();
   return t;
 }

@@ -40,6 +40,8 @@ struct OverrunSettings {
 struct TelemetrySettings {
   std::string csv_path;           ///< empty: no telemetry file
   int ring_capacity_samples = 8192;
+  std::uint64_t max_bytes = 0;    ///< rotate the file (to .1 … .3) once it holds this many bytes; 0: never
+  std::uint32_t every_n_ticks = 1;  ///< the file gets the ticks whose number is a multiple of this
 };
 
 struct SimBackendSettings {

@@ -28,6 +28,8 @@ using service::Command;
 constexpr const char* kDefaultSocket = "/run/jointd/control.sock";
 // watch refreshes at 10 Hz: well under the server's default rate limit of 20 requests/s.
 constexpr std::chrono::milliseconds kWatchPeriod{100};
+// How long fault-reset waits for the daemon's reset (enabling the drives, and on CAN their boot-up).
+constexpr std::chrono::seconds kResetWait{30};
 
 std::string number(const json& v, const char* format) {
   if (!v.is_number()) return "-";
@@ -217,13 +219,42 @@ int watch(service::ControlClient& client, std::ostream& out, std::ostream& err, 
       if (tty) out << "\n";
       return report(out, err, "watch", reply, raw);
     }
+    // Flushed every refresh: a pipe or a file (fully buffered) gets each line as it is made.
     if (raw) out << reply.dump() << "\n";
-    else if (tty) out << "\r" << fit_to_width(watch_line(reply), terminal_columns()) << "\x1b[K" << std::flush;
+    else if (tty) out << "\r" << fit_to_width(watch_line(reply), terminal_columns()) << "\x1b[K";
     else out << watch_line(reply) << "\n";
+    out << std::flush;
     // A plain sleep: SIGINT interrupts nothing here, the flag is read within one period.
     std::this_thread::sleep_for(kWatchPeriod);
   }
   if (tty) out << "\n";
+  return kExitOk;
+}
+
+// fault-reset answers `resetting` at once: the daemon's main thread runs the reset (the enable
+// sequence) after it. For a person, wait for its outcome, polling status as watch does.
+int fault_reset(service::ControlClient& client, std::ostream& out, std::ostream& err, bool raw) {
+  json s = client.request(service::FaultResetCommand{});
+  if (raw || !s.value("ok", false)) return report(out, err, "fault-reset", s, raw);
+  const auto until = std::chrono::steady_clock::now() + kResetWait;
+  while (s.value("state", std::string()) == "resetting" && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(kWatchPeriod);
+    s = client.request(service::StatusCommand{});
+    if (!s.value("ok", false)) return report(out, err, "fault-reset", s, raw);
+  }
+  const std::string state = s.value("state", std::string("?"));
+  if (state == "resetting") {
+    err << "jointctl fault-reset: still resetting after " << kResetWait.count()
+        << " s; jointctl status shows when it is done\n";
+    return kExitRefused;
+  }
+  if (state == "faulted") {
+    const json& f = s.value("fault", json());
+    err << "jointctl fault-reset: the reset failed: "
+        << (f.is_object() && f.contains("reset_failed") ? f["reset_failed"].get<std::string>() : fault_text(f)) << "\n";
+    return kExitRefused;
+  }
+  out << "fault reset: state " << state << "\n";
   return kExitOk;
 }
 
@@ -339,6 +370,7 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   try {
     service::ControlClient client(socket_path);
     if (name == "watch") return watch(client, out, err, out_is_terminal, raw, count, interrupted);
+    if (name == "fault-reset") return fault_reset(client, out, err, raw);
     if (name == "move") {
       service::MoveCommand m;
       m.trajectory = trajectory;

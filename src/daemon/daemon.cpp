@@ -276,7 +276,10 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
       case SupervisorAction::enable:
         bus->activate();
         if (service_mode) loop.resume(hold_tables(config, measure(*bus, setup)));  // torque ramps in from zero
-        if (!config.telemetry.csv_path.empty()) writer.open_csv(config.telemetry.csv_path);  // before the first tick
+        if (!config.telemetry.csv_path.empty())  // before the first tick
+          writer.open_csv(config.telemetry.csv_path,
+                          {config.telemetry.max_bytes, config.telemetry.every_n_ticks,
+                           [](const std::string& problem) { spdlog::error("{}", problem); }});
         return SupervisorEvent::enabled;
       case SupervisorAction::start_loop: handshake.start(); break;
       case SupervisorAction::abandon_start: handshake.end(); break;
@@ -293,6 +296,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
           loop.resume(hold_tables(config, measure(*bus, setup)));
         } catch (const std::exception& e) {
           spdlog::error("fault-reset failed: {}", e.what());
+          handler->set_reset_failed(e.what());
           return SupervisorEvent::reset_failed;
         }
         spdlog::info("fault reset: drives enabled, holding the measured position");

@@ -33,6 +33,7 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
                    static_cast<std::uint32_t>(config.overrun.window_ticks)};
   setup.faults = config.faults;
   setup.service = config.mode == DaemonMode::service;
+  setup.queued_plans = config.service.max_queued_moves + 1;  // the queue, and a move offered while one ends
   setup.compensation = config.compensation;
   setup.on_complete = config.on_complete;
   // The estimator pairs each measurement with the command that acted: the delay the plant or the

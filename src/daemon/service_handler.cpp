@@ -33,6 +33,17 @@ ServiceHandler::ServiceHandler(const DaemonConfig& config, ControlLoop& loop, st
   for (const DaemonJoint& j : config.joints) names_.push_back(j.name);
 }
 
+std::string_view ServiceHandler::to_string(State s) noexcept {
+  switch (s) {
+    case State::holding: return "holding";
+    case State::moving: return "moving";
+    case State::stopping: return "stopping";
+    case State::faulted: return "faulted";
+    case State::resetting: return "resetting";
+  }
+  return "?";
+}
+
 std::vector<double> ServiceHandler::desired_rad(const LoopSnapshot& now) const {
   std::vector<double> d;
   for (std::size_t j = 0; j < config_.joints.size(); ++j) d.push_back(now.joints[j].desired_rad);
@@ -42,21 +53,47 @@ std::vector<double> ServiceHandler::desired_rad(const LoopSnapshot& now) const {
 std::optional<LoopOutcome> ServiceHandler::fault(const LoopSnapshot& now) const {
   if (faulted_) return faulted_;
   // Detected by the loop and not yet handed to the daemon's main thread (a controlled stop under
-  // way, or halted within the last supervision period). SIGTERM's stop is not a fault to reset.
-  if (now.fault == 0) return std::nullopt;
+  // way, or halted within the last supervision period), at its own tick. A fault from before the
+  // last reset is still in the snapshot until the loop's first tick after it: it is reset. SIGTERM's
+  // stop is not a fault to reset.
+  if (now.fault == 0 || now.fault_tick < run_start_tick_) return std::nullopt;
   const auto kind = static_cast<FaultKind>(now.fault - 1);
   if (kind == FaultKind::stop_requested) return std::nullopt;
-  return LoopOutcome{DetectedFault{kind, now.fault_joint, now.cycles, config_.faults.reaction(kind)}};
+  return LoopOutcome{DetectedFault{kind, now.fault_joint, now.fault_tick, config_.faults.reaction(kind)}};
 }
 
-bool ServiceHandler::moving(const LoopSnapshot& now) const {
-  if (offered_id_ > now.plan_id) return !offered_stop_;
-  return now.motion == LoopMotion::following && now.plan_id > 0 && now.plan_sample < now.plan_samples;
+ServiceHandler::State ServiceHandler::state(const LoopSnapshot& now) const {
+  // Reset: from the request until the loop runs again after it (or the reset failed).
+  if (resetting_ || (!faulted_ && now.cycles <= run_start_tick_ && run_start_tick_ > 0)) return State::resetting;
+  if (now.motion == LoopMotion::controlled_stop) return State::stopping;  // a fault's, shown with its fault
+  if (fault(now)) return State::faulted;
+  if (stop_id_ > now.plan_id || now.motion == LoopMotion::decelerating) return State::stopping;
+  if (current(now)) return State::moving;
+  return State::holding;
 }
 
-bool ServiceHandler::stopping(const LoopSnapshot& now) const {
-  if (offered_id_ > now.plan_id) return offered_stop_;
-  return now.motion == LoopMotion::decelerating;
+void ServiceHandler::prune(const LoopSnapshot& now) {
+  while (!offered_.empty() && offered_.front().id < now.plan_id) offered_.pop_front();
+}
+
+const ServiceHandler::Move* ServiceHandler::current(const LoopSnapshot& now) const {
+  for (const Move& m : offered_) {
+    if (m.id > now.plan_id) return &m;  // offered, not taken yet: the loop takes it next
+    if (m.id == now.plan_id && now.motion == LoopMotion::following && now.plan_sample < now.plan_samples) return &m;
+  }
+  return nullptr;
+}
+
+std::size_t ServiceHandler::queued(const LoopSnapshot& now) const {
+  const Move* c = current(now);
+  std::size_t n = waiting_.size();
+  for (const Move& m : offered_) n += c && m.id > c->id;
+  return n;
+}
+
+bool ServiceHandler::waits_for_learning(const std::string& trajectory) const {
+  // A repetition's correction is learned from the run before it: it waits for that run's end.
+  return !trajectory.empty() && learning_.enabled() && learning_.awaiting();
 }
 
 std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(const Move& move,
@@ -104,16 +141,33 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
   return result;
 }
 
-std::optional<ProtocolError> ServiceHandler::start(Move& move, std::unique_ptr<LoopPlan> p) {
+std::optional<ProtocolError> ServiceHandler::offer(Move& move, std::unique_ptr<LoopPlan> p) {
   if (!move.trajectory.empty()) learning_.prepare(move.trajectory, *p);
-  if (!loop_.offer(p)) return ProtocolError{ErrorCode::busy, "the loop has not taken the previous command yet; retry"};
+  if (!loop_.offer(p)) return ProtocolError{ErrorCode::busy, "the loop's queue of moves is full; retry"};
   learning_.offered(move.id);
-  offered_id_ = move.id;
-  offered_stop_ = false;
-  offered_duration_s_ = move.duration_s;
-  offered_trajectory_ = move.trajectory;
-  offered_end_rad_ = move.end_rad;
+  offered_.push_back(std::move(move));
   return std::nullopt;
+}
+
+void ServiceHandler::offer_waiting(const LoopSnapshot& now) {
+  while (!waiting_.empty() && !waits_for_learning(waiting_.front().trajectory)) {
+    Move next = waiting_.front();
+    // Planned again, from where it starts, now that the repetition before it has been learned from.
+    const std::vector<double> from = current(now) ? offered_.back().end_rad : desired_rad(now);
+    auto planned = plan(next, from);
+    std::optional<ProtocolError> refusal;
+    if (auto* e = std::get_if<ProtocolError>(&planned)) refusal = *e;
+    else refusal = offer(next, std::move(std::get<std::unique_ptr<LoopPlan>>(planned)));
+    if (refusal && refusal->code == ErrorCode::busy) return;  // the loop's queue: the next pump
+    waiting_.pop_front();
+    if (!refusal) continue;
+    // The client was told `queued: true`: say why it did not run, and drop the moves behind it,
+    // which were checked from its end.
+    spdlog::error("queued move {} refused when its turn came: {}; {} move(s) behind it dropped", next.id,
+                  refusal->message, waiting_.size());
+    refused_ = std::make_pair(next.id, refusal->message);
+    waiting_.clear();
+  }
 }
 
 namespace {
@@ -135,6 +189,7 @@ service::CommandResult ServiceHandler::status() {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
   learning_.update(now);
+  prune(now);
   nlohmann::json joints = nlohmann::json::array();
   for (std::size_t j = 0; j < config_.joints.size(); ++j)
     joints.push_back({{"name", names_[j]},
@@ -142,33 +197,31 @@ service::CommandResult ServiceHandler::status() {
                       {"velocity_rad_s", now.joints[j].velocity_rad_s},
                       {"torque_nm", now.joints[j].torque_nm},
                       {"desired_rad", now.joints[j].desired_rad}});
+  const State s = state(now);
   const std::optional<LoopOutcome> f = fault(now);
   nlohmann::json fault_json = nullptr;
-  if (f && f->fault)
-    fault_json = {{"kind", std::string(to_string(f->fault->kind))},
+  if (f && f->fault) {
+    fault_json = {{"kind", std::string(jointd::to_string(f->fault->kind))},
                   {"joint", names_.at(f->fault->joint)},
+                  {"tick", f->fault->tick},
                   {"message", describe(*f, names_)}};
-  const bool is_moving = !f && moving(now);
+    if (reset_failure_) fault_json["reset_failed"] = *reset_failure_;
+  }
   nlohmann::json move = nullptr;
-  if (is_moving) {
+  if (const Move* m = s == State::moving ? current(now) : nullptr) {
     // Offered but not yet taken (the loop takes it at a tick boundary, after its ramp-in): 0 s in.
     const double elapsed_s =
-        now.plan_id == offered_id_ ? static_cast<double>(now.plan_sample) * config_.control_period_s : 0.0;
-    move = {{"move_id", offered_id_},
+        now.plan_id == m->id ? static_cast<double>(now.plan_sample) * config_.control_period_s : 0.0;
+    move = {{"move_id", m->id},
             {"elapsed_s", elapsed_s},
-            {"duration_s", offered_duration_s_},
-            {"progress", 100.0 * std::min(1.0, elapsed_s / offered_duration_s_)},
-            {"queued", queue_.size()}};
-    if (!offered_trajectory_.empty()) move["trajectory"] = offered_trajectory_;
+            {"duration_s", m->duration_s},
+            {"progress", 100.0 * std::min(1.0, elapsed_s / m->duration_s)},
+            {"queued", queued(now)}};
+    if (!m->trajectory.empty()) move["trajectory"] = m->trajectory;
   }
-  std::string state;
-  if (f && now.motion != LoopMotion::controlled_stop) state = "faulted";
-  else if (now.motion == LoopMotion::controlled_stop || stopping(now)) state = "stopping";
-  else if (is_moving) state = "moving";
-  else state = "holding";
   nlohmann::json refused = nullptr;
   if (refused_) refused = {{"move_id", refused_->first}, {"message", refused_->second}};
-  return nlohmann::json{{"state", state},
+  return nlohmann::json{{"state", std::string(to_string(s))},
                         {"fault", fault_json},
                         {"joints", joints},
                         {"move", move},
@@ -183,20 +236,26 @@ service::CommandResult ServiceHandler::move(const service::MoveCommand& command)
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
   learning_.update(now);  // before an offer: the loop retires the plan it ran on taking the next
-  if (const auto f = fault(now))
-    return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*f, names_) + "; send fault-reset first"};
-  if (stopping(now) || now.motion == LoopMotion::controlled_stop)
-    return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
-  const bool busy = moving(now) || !queue_.empty();
+  prune(now);
+  const State s = state(now);
+  if (s == State::faulted)
+    return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*fault(now), names_) + "; send fault-reset first"};
+  if (s == State::resetting)
+    return ProtocolError{ErrorCode::busy, "a fault reset is under way; retry once the state is holding"};
+  if (s == State::stopping) return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
+  const bool busy = s == State::moving || !waiting_.empty();
+  const Move* c = current(now);
   if (busy && config_.service.move_while_moving == MoveWhileMoving::refuse)
-    return ProtocolError{ErrorCode::busy, "a move is under way (move_id " + std::to_string(offered_id_) +
+    return ProtocolError{ErrorCode::busy, "a move is under way (move_id " + std::to_string(c ? c->id : 0) +
                                               "); service.move_while_moving is refuse"};
-  if (busy && queue_.size() >= config_.service.max_queued_moves)
-    return ProtocolError{ErrorCode::busy, "the queue is full (" + std::to_string(queue_.size()) +
+  if (busy && queued(now) >= config_.service.max_queued_moves)
+    return ProtocolError{ErrorCode::busy, "the queue is full (" + std::to_string(queued(now)) +
                                               " moves; service.max_queued_moves)"};
   Move m{next_id_, command.trajectory, command, {}, 0.0};
-  // Checked from where it will start: now, or where the move before it in line ends.
-  const std::vector<double> from = !busy ? desired_rad(now) : queue_.empty() ? offered_end_rad_ : queue_.back().end_rad;
+  // Planned from where it will start: θ_d now, or where the move before it in line ends.
+  const std::vector<double> from = !busy                ? desired_rad(now)
+                                   : !waiting_.empty() ? waiting_.back().end_rad
+                                                       : offered_.back().end_rad;
   auto planned = plan(m, from);
   if (auto* e = std::get_if<ProtocolError>(&planned)) {
     if (busy) e->message += " (from " + number(from.at(0)) + (from.size() > 1 ? " rad, ..." : " rad") +
@@ -205,33 +264,42 @@ service::CommandResult ServiceHandler::move(const service::MoveCommand& command)
   }
   std::unique_ptr<LoopPlan>& p = std::get<std::unique_ptr<LoopPlan>>(planned);
   record_plan(*p, config_.control_period_s, m.end_rad, m.duration_s);
-  ++next_id_;
-  if (busy) {
-    queue_.push_back(m);
-    return nlohmann::json{{"move_id", m.id}, {"queued", true}, {"duration_s", m.duration_s}};
+  const nlohmann::json reply{{"move_id", m.id}, {"queued", busy}, {"duration_s", m.duration_s}};
+  if (!waiting_.empty() || waits_for_learning(m.trajectory)) {
+    waiting_.push_back(std::move(m));
+  } else if (auto e = offer(m, std::move(p))) {
+    return *e;
   }
-  if (auto e = start(m, std::move(p))) return *e;
-  return nlohmann::json{{"move_id", m.id}, {"queued", false}, {"duration_s", m.duration_s}};
+  ++next_id_;
+  return reply;
 }
 
 service::CommandResult ServiceHandler::stop() {
   const std::lock_guard lock(mutex_);
-  if (fault(loop_.snapshot())) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
-  queue_.clear();
-  // The loop decelerates from where its desired trajectory is at its next tick (after taking a
-  // move offered just before, if any): no step, and from the state it really has.
-  const std::uint64_t id = next_id_++;
-  loop_.stop_motion(id);
-  offered_id_ = id;
-  offered_stop_ = true;
-  offered_duration_s_ = 0.0;
-  offered_trajectory_.clear();
-  return nlohmann::json{{"state", "stopping"}};
+  const State s = state(loop_.snapshot());
+  if (s == State::faulted) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
+  if (s == State::resetting)
+    return ProtocolError{ErrorCode::not_permitted, "a fault reset is under way: the drives are not moving"};
+  // The loop drops the moves queued before it and decelerates from where its desired trajectory
+  // is at its next tick (after taking a move offered just before, if any): no step, and from the
+  // state it really has.
+  waiting_.clear();
+  offered_.clear();
+  stop_id_ = next_id_++;
+  loop_.stop_motion(stop_id_);
+  return nlohmann::json{{"state", std::string(to_string(State::stopping))}};
 }
 
 service::CommandResult ServiceHandler::estop() {
   const std::lock_guard lock(mutex_);
-  queue_.clear();
+  waiting_.clear();
+  offered_.clear();
+  if (resetting_) {
+    // A reset not taken yet is called off; one under way is followed by the estop, at the loop's
+    // first tick (set_running()).
+    estop_during_reset_ = !std::exchange(reset_requested_, false);
+    resetting_ = false;
+  }
   if (!faulted_) {
     loop_.emergency_stop();
     // Faulted from now on for the commands, even before the loop has halted (set_faulted() then
@@ -239,17 +307,22 @@ service::CommandResult ServiceHandler::estop() {
     faulted_ = LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, loop_.cycles(),
                                          config_.faults.reaction(FaultKind::emergency_stop)}};
   }
-  return nlohmann::json{{"state", "faulted"},
-                        {"reaction", std::string(to_string(config_.faults.reaction(FaultKind::emergency_stop)))}};
+  return nlohmann::json{{"state", std::string(to_string(State::faulted))},
+                        {"reaction", std::string(jointd::to_string(config_.faults.reaction(FaultKind::emergency_stop)))}};
 }
 
 service::CommandResult ServiceHandler::fault_reset() {
   const std::lock_guard lock(mutex_);
+  const LoopSnapshot now = loop_.snapshot();
+  if (state(now) == State::resetting)
+    return ProtocolError{ErrorCode::not_permitted, "a fault reset is already under way; status shows when it is done"};
   // A fault the loop has detected counts even before the main thread has taken it over: it
   // resets once the drives are halted (take_fault_reset() is read only then).
-  if (!fault(loop_.snapshot())) return ProtocolError{ErrorCode::not_permitted, "there is no fault to reset"};
+  if (!fault(now)) return ProtocolError{ErrorCode::not_permitted, "there is no fault to reset"};
   reset_requested_ = true;
-  return nlohmann::json{{"state", "holding"}};
+  resetting_ = true;
+  reset_failure_.reset();
+  return nlohmann::json{{"state", std::string(to_string(State::resetting))}};
 }
 
 service::CommandResult ServiceHandler::stats() {
@@ -266,40 +339,44 @@ service::CommandResult ServiceHandler::stats() {
 
 void ServiceHandler::pump() {
   const std::lock_guard lock(mutex_);
-  if (faulted_) return;
+  if (faulted_ || resetting_) return;
   const LoopSnapshot now = loop_.snapshot();
   learning_.update(now);  // every supervision period, so that a repetition learns as soon as it ends
-  if (queue_.empty()) return;
-  if (fault(now) || moving(now) || stopping(now)) return;
-  Move next = queue_.front();
-  queue_.pop_front();
-  // Checked when queued from where the move before it ends, which is where θ_d is now; planned
-  // again from θ_d itself, so that it starts without a step.
-  auto planned = plan(next, desired_rad(now));
-  std::optional<ProtocolError> refusal;
-  if (auto* e = std::get_if<ProtocolError>(&planned)) refusal = *e;
-  else refusal = start(next, std::move(std::get<std::unique_ptr<LoopPlan>>(planned)));
-  if (!refusal) return;
-  // The client was told `queued: true`: say why it did not run, and drop the moves behind it,
-  // which were checked from its end.
-  spdlog::error("queued move {} refused when its turn came: {}; {} move(s) behind it dropped", next.id,
-                refusal->message, queue_.size());
-  refused_ = std::make_pair(next.id, refusal->message);
-  queue_.clear();
+  prune(now);
+  const State s = state(now);
+  if (s == State::holding || s == State::moving) offer_waiting(now);
 }
 
 void ServiceHandler::set_faulted(const LoopOutcome& outcome) {
   const std::lock_guard lock(mutex_);
   faulted_ = outcome;
-  queue_.clear();
+  waiting_.clear();
+  offered_.clear();
   learning_.abandon();
 }
 
 void ServiceHandler::set_running() {
   const std::lock_guard lock(mutex_);
   faulted_.reset();
-  offered_id_ = 0;
-  offered_stop_ = false;
+  resetting_ = false;
+  reset_requested_ = false;
+  stop_id_ = 0;
+  offered_.clear();
+  waiting_.clear();
+  run_start_tick_ = loop_.cycles();  // the loop does not run: its next tick is the new run's first
+  if (std::exchange(estop_during_reset_, false)) {
+    loop_.emergency_stop();
+    faulted_ = LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, run_start_tick_,
+                                         config_.faults.reaction(FaultKind::emergency_stop)}};
+  }
+}
+
+void ServiceHandler::set_reset_failed(const std::string& reason) {
+  const std::lock_guard lock(mutex_);
+  resetting_ = false;
+  reset_requested_ = false;
+  estop_during_reset_ = false;
+  reset_failure_ = reason;
 }
 
 bool ServiceHandler::take_fault_reset() {

@@ -3,22 +3,30 @@
 // docs/operating.md): what the loop is doing, read from the snapshot it publishes every tick
 // (ControlLoop::snapshot(): one tick's state, whole); its statistics read consistently
 // (ControlLoop::read_stats()); moves planned here, off the RT thread, from the joints' current
-// θ_d (so θ_d never jumps) and handed to the loop as a LoopPlan it takes at a tick boundary; a
-// queue of moves when move_while_moving is queue, each checked when queued from where it will
-// start (the end of the move before it); stop and estop as requests the loop carries out at its
-// next tick; fault-reset handed to the daemon's main thread, which owns the bus. With `learning`,
-// each run of a named trajectory is a repetition that learns its correction for the next one
-// (daemon/service_learning.hpp).
+// θ_d (so θ_d never jumps) and handed to the loop as LoopPlans; with move_while_moving queue, a
+// queued move is planned from where the move before it ends and queued in the loop at once, which
+// starts it in the tick after that move's last (no gap); stop and estop as requests the loop
+// carries out at its next tick; fault-reset handed to the daemon's main thread, which owns the
+// bus. With `learning`, each run of a named trajectory is a repetition that learns its correction
+// for the next one (daemon/service_learning.hpp): a repetition queued behind another waits here
+// until that one has been learned from, and is offered by pump().
+//
+// One state, one place: every command and status derive the service state (holding, moving,
+// stopping, faulted, resetting) from state(), under the mutex, from what this handler was told
+// (a fault, a reset asked for, under way, done or failed) and the loop's snapshot. A command that
+// changes the state records the change before it replies, so the reply and the next status agree.
 //
 // Thread use: the command methods run on the control server's thread; pump(), set_faulted(),
-// set_running() and take_fault_reset() on the daemon's main thread. One mutex orders them; none
-// of them waits for the loop.
+// set_running(), set_reset_failed() and take_fault_reset() on the daemon's main thread. One mutex
+// orders them; none of them waits for the loop.
 
 #include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "config/daemon_config.hpp"
@@ -39,17 +47,23 @@ class ServiceHandler final : public service::CommandHandler {
   service::CommandResult fault_reset() override;
   service::CommandResult stats() override;
 
-  /// Main thread, every supervision period: starts the next queued move once the loop is done
-  /// with the current one (a refusal then is logged and shown by status as `refused`).
+  /// Main thread, every supervision period: learns from a repetition that has ended and offers a
+  /// repetition that waited for it (a refusal then is logged and shown by status as `refused`).
   void pump();
   /// Main thread: the loop halted on this fault; moves are refused until a fault reset.
   void set_faulted(const LoopOutcome& outcome);
-  /// Main thread: the drives are enabled again and the loop holds the measured position.
+  /// Main thread: the reset is done, the drives are enabled again, the loop (not yet running)
+  /// holds the measured position. An estop that came during the reset is passed on to the loop.
   void set_running();
+  /// Main thread: the reset failed (`reason`); the fault stays.
+  void set_reset_failed(const std::string& reason);
   /// Main thread: true once, after a fault-reset request was accepted.
   bool take_fault_reset();
 
  private:
+  enum class State : std::uint8_t { holding, moving, stopping, faulted, resetting };
+  static std::string_view to_string(State s) noexcept;
+
   struct Move {
     std::uint64_t id = 0;
     std::string trajectory;  ///< named, or empty
@@ -60,15 +74,22 @@ class ServiceHandler final : public service::CommandHandler {
   /// The plan of a move from θ_d = from_rad (one per joint), or why it is refused.
   std::variant<std::unique_ptr<LoopPlan>, service::ProtocolError> plan(const Move& move,
                                                                           const std::vector<double>& from_rad) const;
-  /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot.
+  /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot
+  /// (this run's: detected since the last reset).
   std::optional<LoopOutcome> fault(const LoopSnapshot& now) const;
-  /// A move is offered and not yet taken, or the loop is following a move's table.
-  bool moving(const LoopSnapshot& now) const;
-  /// A stop is requested and not yet taken, or the loop's desired trajectory is decelerating.
-  bool stopping(const LoopSnapshot& now) const;
+  /// The service state, the one every reply and status report.
+  State state(const LoopSnapshot& now) const;
+  /// Forgets the offered moves the loop has left behind.
+  void prune(const LoopSnapshot& now);
+  /// The move the loop follows now or will take next (null: none).
+  const Move* current(const LoopSnapshot& now) const;
+  std::size_t queued(const LoopSnapshot& now) const;
   std::vector<double> desired_rad(const LoopSnapshot& now) const;
   /// Offers a planned move to the loop.
-  std::optional<service::ProtocolError> start(Move& move, std::unique_ptr<LoopPlan> plan);
+  std::optional<service::ProtocolError> offer(Move& move, std::unique_ptr<LoopPlan> plan);
+  /// Offers the moves waiting here (behind a repetition not yet learned from) whose turn it is.
+  void offer_waiting(const LoopSnapshot& now);
+  bool waits_for_learning(const std::string& trajectory) const;
 
   const DaemonConfig& config_;
   ControlLoop& loop_;
@@ -77,15 +98,16 @@ class ServiceHandler final : public service::CommandHandler {
 
   std::mutex mutex_;
   std::uint64_t next_id_ = 1;
-  std::uint64_t offered_id_ = 0;     // the last plan offered, or stop requested, to the loop
-  bool offered_stop_ = false;        // offered_id_ is a stop
-  double offered_duration_s_ = 0.0;
-  std::string offered_trajectory_;
-  std::vector<double> offered_end_rad_;  // where the offered move ends
-  std::deque<Move> queue_;
+  std::uint64_t stop_id_ = 0;            // the last stop requested of the loop
+  std::deque<Move> offered_;             // offered to the loop, oldest first, not yet left behind
+  std::deque<Move> waiting_;             // queued, not yet offered (behind a repetition)
+  std::uint64_t run_start_tick_ = 0;     // the loop's ticks at the last reset: older faults are reset
   std::optional<std::pair<std::uint64_t, std::string>> refused_;  // the last queued move refused when its turn came
   std::optional<LoopOutcome> faulted_;
-  bool reset_requested_ = false;
+  bool reset_requested_ = false;         // asked for, not yet taken by the main thread
+  bool resetting_ = false;               // asked for, not yet done or failed
+  bool estop_during_reset_ = false;
+  std::optional<std::string> reset_failure_;  // why the last reset failed (until the next one)
   ServiceLearning learning_;  // learning across repetitions of named trajectories
 };
 

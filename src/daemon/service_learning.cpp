@@ -61,13 +61,22 @@ void ServiceLearning::offered(std::uint64_t plan_id) {
 void ServiceLearning::update(const LoopSnapshot& now) {
   if (!running_ || running_->plan_id == 0) return;
   if (now.plan_id < running_->plan_id) return;  // offered, not taken yet
-  if (now.plan_id > running_->plan_id || now.motion != LoopMotion::following || now.fault != 0) {
-    running_.reset();  // stopped, faulted or replaced before its end
+  if (now.plan_id == running_->plan_id && now.motion == LoopMotion::following && now.fault == 0 &&
+      now.plan_sample < now.plan_samples)
+    return;  // under way
+  // Left, or at its end: followed to its end when every named joint's last sample has its error
+  // (the snapshot that shows this was published after it was recorded, and the loop records no
+  // more for this plan). A fault while on it teaches nothing.
+  const Learned& l = learned_.at(running_->trajectory);
+  bool to_end = now.plan_id > running_->plan_id || now.fault == 0;
+  for (std::size_t j : l.joints) {
+    const std::span<const double> e = running_->errors->joint(j);
+    to_end = to_end && !e.empty() && std::isfinite(e.back());
+  }
+  if (!to_end) {
+    running_.reset();  // stopped or faulted before its end
     return;
   }
-  if (now.plan_sample < now.plan_samples) return;  // under way
-  // Followed to its end: the snapshot that says so was published after the last sample's error
-  // was recorded, and the loop records no more for this plan.
   const Run run = std::move(*running_);
   running_.reset();
   learn(learned_.at(run.trajectory), run);

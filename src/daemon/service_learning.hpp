@@ -53,11 +53,15 @@ class ServiceLearning {
   /// offered is forgotten by the next prepare()).
   void offered(std::uint64_t plan_id);
   /// From the loop's snapshot: learns from the offered repetition once it has been followed to its
-  /// end; forgets it when the loop has left it for anything else. Call before every offer: the
-  /// loop retires a plan when it takes the next.
+  /// end — the snapshot shows its end, or the loop has left it with its last sample's error
+  /// recorded (a queued move follows it in the next tick) — and forgets it when the loop has left
+  /// it before its end (a stop, a fault).
   void update(const LoopSnapshot& now);
   /// The offered repetition will not end as planned (the loop halted on a fault).
   void abandon() noexcept { running_.reset(); }
+  /// A repetition is prepared or offered and not yet learned from (or forgotten): the next one
+  /// must wait for it, since its correction is learned from it.
+  bool awaiting() const noexcept { return running_.has_value(); }
 
   /// null when learning is off; else one entry per trajectory with a completed repetition:
   /// {trajectory, repetitions (completed), learning (the next one still learns), joints: [{name,

@@ -76,6 +76,7 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
                          SpscRing<TelemetrySample>& telemetry, SpscRing<LoopEvent>& events, Heartbeat& heartbeat)
     : bus_(bus),
       joints_(std::move(joints)),
+      plans_(std::max<std::size_t>(1, setup.queued_plans)),
       setup_(setup),
       period_s_(std::chrono::duration<double>(setup.period).count()),
       ramp_ticks_(static_cast<std::uint32_t>(std::max(1.0, std::round(setup.faults.controlled_stop_s / period_s_)))),
@@ -121,7 +122,11 @@ void ControlLoop::resume(std::vector<TrajectoryTable> tables) {
 ControlLoop::~ControlLoop() = default;
 
 void ControlLoop::take_offer() noexcept {
-  if (!plans_.take()) return;
+  // The last tick followed the plan's last sample (or the stop is at rest): the next starts now.
+  const LoopPlan* active = plans_.active();
+  const bool ended = decelerating_ ? stop_tick_ >= stop_ticks_
+                                   : sample_ >= (active ? longest(active->tables) : longest(joints_));
+  if (!ended || !plans_.take()) return;
   decelerating_ = false;
   sample_ = 0;
   run_samples_ = setup_.service ? kForever : longest(plans_.active()->tables) + setup_.hold_ticks;
@@ -136,6 +141,7 @@ void ControlLoop::take_stop_request() noexcept {
   const std::uint64_t id = stop_request_.load(std::memory_order_acquire);
   if (id == stop_seen_) return;
   stop_seen_ = id;
+  plans_.drop_offered_while([id](const LoopPlan& p) noexcept { return p.id < id; });  // queued before the stop
   stop_ticks_ = 0;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const TrajectorySample from = desired(j);
@@ -178,6 +184,7 @@ void ControlLoop::publish_snapshot(bool running) noexcept {
   s.motion = running ? motion() : LoopMotion::halted;
   s.fault = fault_ ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(fault_->kind)) : 0;
   s.fault_joint = fault_ ? fault_->joint : 0;
+  s.fault_tick = fault_ ? fault_->tick : 0;
   s.joint_count = static_cast<std::uint32_t>(joints_.size());
   for (std::size_t j = 0; j < joints_.size(); ++j)
     s.joints[j] = {sample_out_.joints[j].desired_rad, feedback_[j].state.position_rad,

@@ -25,7 +25,9 @@
 // is delayed by them rather than jumping θ_d (and the torque) forward.
 //
 // In service mode (LoopSetup::service) the end of a trajectory is not the end: the loop holds its
-// last sample until offer() hands it a new plan, which it takes at the next tick boundary
+// last sample until offer() hands it a new plan. Offered plans queue (LoopSetup::queued_plans);
+// the loop takes the next in the tick after the one that followed the last sample of the plan
+// before it (or, after stop_motion(), once at rest): queued moves follow each other without a gap
 // (loop/plan_handoff.hpp: the old plan is freed by a later offer, never on the RT thread).
 // stop_motion() asks the loop to bring the desired trajectory to rest from where it is at the
 // tick that takes the request — θ_d, θ̇_d and θ̈_d continue without a step (loop/stop_profile.hpp)
@@ -102,6 +104,7 @@ struct LoopSetup {
   std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
   FaultSettings faults;
   bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
+  std::size_t queued_plans = 1;  ///< service: plans offer() may queue ahead of the one followed (≥ 1)
   HoldCompensation compensation;  ///< as the tables were built: stop_motion()'s samples follow it
   /// Not service: what the end of the trajectory does. jointd's config defaults to hold
   /// (config/daemon_config.hpp); quick_stop here is what the loop did before it was a choice.
@@ -178,6 +181,7 @@ struct LoopSnapshot {
   LoopMotion motion = LoopMotion::halted;
   std::uint8_t fault = 0;            ///< 0: none; else 1 + FaultKind of the run's fault
   std::uint32_t fault_joint = 0;
+  std::uint64_t fault_tick = 0;      ///< the tick the run's fault was detected at (DetectedFault::tick)
   std::uint32_t joint_count = 0;
   std::array<SnapshotJoint, kMaxJoints> joints{};
 };
@@ -217,16 +221,17 @@ class ControlLoop {
   /// starts from zero, what the re-enabled drives apply, through the ramp of a controlled stop.
   void resume(std::vector<TrajectoryTable> tables);
 
-  /// Hands the running loop a plan, taken at the next tick boundary once the torque ramp-in after
-  /// resume() is over (the old one is freed here,
-  /// on the caller's thread, at a later offer). False, and the plan untaken, when the previous
-  /// offer has not been taken yet. Not real-time; one calling thread.
+  /// Queues a plan for the running loop, taken at the tick boundary where the plan before it has
+  /// ended (at once when it has), once the torque ramp-in after resume() is over (the old one is
+  /// freed here, on the caller's thread, at a later offer). False, and the plan untaken, when
+  /// LoopSetup::queued_plans offers are not taken yet. Not real-time; one calling thread.
   bool offer(std::unique_ptr<LoopPlan>& plan) { return plans_.offer(plan); }
   /// At the next tick (after taking an offered plan, if there is one): the desired trajectory of
   /// every joint decelerates from its current θ_d, θ̇_d, θ̈_d to rest (LoopSetup::faults'
   /// controlled_stop_s, longer if the joint's torque limit needs it) and holds there; the snapshot
-  /// shows plan_id `id` (> 0, the requester's) and motion decelerating, then stopped. A later
-  /// offered plan ends it. Any thread; a request with the id of the last one is ignored.
+  /// shows plan_id `id` (> 0, the requester's) and motion decelerating, then stopped. The plans
+  /// offered with a smaller id and not taken yet are dropped; a plan offered later starts once at
+  /// rest. Any thread; a request with the id of the last one is ignored.
   void stop_motion(std::uint64_t id) noexcept { stop_request_.store(id, std::memory_order_release); }
   /// The fault emergency_stop at the next tick: its reaction (quick stop by default). Any thread.
   void emergency_stop() noexcept { estop_.store(true, std::memory_order_release); }
@@ -304,7 +309,7 @@ class ControlLoop {
     if (!plan) return joints_[joint].learning.get();
     return joint < plan->learning.size() ? plan->learning[joint].get() : nullptr;
   }
-  /// Takes an offered plan, if there is one (RT).
+  /// Takes the next offered plan, if there is one and the current plan has ended (RT).
   void take_offer() noexcept;
 
   hal::JointBus& bus_;

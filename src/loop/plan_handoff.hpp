@@ -1,25 +1,30 @@
 #pragma once
 // The hand-over of plans from one non-RT thread (the offerer: the service handler) to the RT
-// loop (the taker), with every free on the offerer's side.
+// loop (the taker), with every free on the offerer's side. Plans queue: the offerer may offer up
+// to `queue_capacity` plans ahead, which the taker takes one at a time, each when it chooses (the
+// loop: when the plan before it has ended, so that queued moves follow without a gap).
 //
-// Ownership holds by construction: a plan is, at any time, in exactly one of four places — the
-// offerer's unique_ptr, the offered slot (at most one plan), the taker's active plan, or the ring
-// of retired plans — and each move between them is done by the one thread that owns both ends:
-//   offerer  unique_ptr → offered slot   (publish(): only if the slot is empty)
-//   taker    offered slot → active, old active → retired ring   (take(): only if the ring has room)
+// Ownership holds by construction: a plan is, at any time, in exactly one of five places — the
+// offerer's unique_ptr, the ring of offered plans, the taker's next plan (popped, not yet active),
+// the taker's active plan, or the ring of retired plans — and each move between them is done by
+// the one thread that owns both ends:
+//   offerer  unique_ptr → offered ring   (publish(): only if the ring has room)
+//   taker    offered ring → next → active, old active → retired ring   (take(): only if the
+//            retired ring has room); offered → retired   (drop_offered_while())
 //   offerer  retired ring → freed        (reclaim())
-// Nothing is ever overwritten: a full ring makes take() wait for a later tick instead (the
-// offerer frees the ring before each publish, so it holds at most the two plans retired while
-// one offer() runs; see plan_handoff_test.cpp). Only the offerer turns the slot from empty to
-// full and only the taker from full to empty, so a load and a store suffice on the taker's side.
+// Nothing is ever overwritten: a full retired ring makes take() wait for a later tick instead. It
+// never fills when the offerer frees the ring before each publish (offer() does): between two
+// reclaims the taker retires at most the plans offered, next and active when the first began
+// (queue_capacity + 2) and the one published after it, so queue_capacity + 3 always suffice (see
+// plan_handoff_test.cpp), and drop_offered_while() never has to leave a plan behind.
 //
-// Memory ordering: publish() releases the plan it stores, take() acquires it; the retired ring
-// (loop/spsc_ring.hpp) orders the retired plans the same way back. take() is real-time safe
-// (no allocation, no free, no lock); offer(), reclaim() and reset() free and are not.
+// Memory ordering: both rings (loop/spsc_ring.hpp) release what they store and acquire what they
+// hand out. take() and drop_offered_while() are real-time safe (no allocation, no free, no lock);
+// offer(), reclaim() and reset() free and are not.
 
-#include <atomic>
 #include <cstddef>
 #include <memory>
+#include <utility>
 
 #include "loop/spsc_ring.hpp"
 
@@ -28,14 +33,16 @@ namespace jointd {
 template <typename Plan>
 class PlanHandoff {
  public:
-  /// Room for `retired_capacity` (≥ 2, see above) retired plans; allocates (start-up).
-  explicit PlanHandoff(std::size_t retired_capacity = 4) : retired_(retired_capacity) {}
+  /// Room for `queue_capacity` (≥ 1) offered plans not yet taken and `retired_capacity` retired
+  /// ones (≥ queue_capacity + 3, see above; smaller only in tests); allocates (start-up).
+  explicit PlanHandoff(std::size_t queue_capacity = 1, std::size_t retired_capacity = 0)
+      : offered_(queue_capacity), retired_(retired_capacity ? retired_capacity : queue_capacity + 3) {}
   ~PlanHandoff() { reset(); }
   PlanHandoff(const PlanHandoff&) = delete;
   PlanHandoff& operator=(const PlanHandoff&) = delete;
 
-  /// Offerer: frees the retired plans, then publishes `plan` (moved from) unless one is still
-  /// offered (false: `plan` stays the caller's).
+  /// Offerer: frees the retired plans, then queues `plan` (moved from) unless `queue_capacity`
+  /// plans are offered and not taken yet (false: `plan` stays the caller's).
   bool offer(std::unique_ptr<Plan>& plan) {
     reclaim();
     return publish(plan);
@@ -46,36 +53,45 @@ class PlanHandoff {
   }
   /// Offerer, offer()'s second step.
   bool publish(std::unique_ptr<Plan>& plan) noexcept {
-    Plan* expected = nullptr;
-    if (!offered_.compare_exchange_strong(expected, plan.get(), std::memory_order_release, std::memory_order_relaxed))
-      return false;
+    if (!offered_.try_push(plan.get())) return false;
     plan.release();
     return true;
   }
 
-  /// Taker (RT): makes the offered plan active and retires the one it replaces. False when
+  /// Taker (RT): makes the oldest offered plan active and retires the one it replaces. False when
   /// nothing is offered, or the ring of retired plans is full (the plan stays offered).
   bool take() noexcept {
-    Plan* next = offered_.load(std::memory_order_acquire);
-    if (!next) return false;
+    if (!pop_next()) return false;
     if (active_ && !retired_.try_push(active_)) return false;
-    active_ = next;
-    offered_.store(nullptr, std::memory_order_release);
+    active_ = std::exchange(next_, nullptr);
     return true;
+  }
+  /// Taker (RT): retires the offered plans not taken yet, oldest first, as long as drop(const
+  /// Plan&) holds for them (the loop: the moves queued before a stop).
+  template <typename Predicate>
+  void drop_offered_while(Predicate&& drop) noexcept {
+    while (pop_next() && drop(std::as_const(*next_)) && retired_.try_push(next_)) next_ = nullptr;
   }
   /// Taker: the active plan, null before the first take().
   Plan* active() const noexcept { return active_; }
 
-  /// Neither side running: frees every plan (offered, active, retired).
+  /// Neither side running: frees every plan (offered, next, active, retired).
   void reset() noexcept {
     reclaim();
-    delete offered_.exchange(nullptr, std::memory_order_acq_rel);
-    delete active_;
-    active_ = nullptr;
+    offered_.drain([](Plan* const& p) noexcept { delete p; });
+    delete std::exchange(next_, nullptr);
+    delete std::exchange(active_, nullptr);
   }
 
  private:
-  std::atomic<Plan*> offered_{nullptr};
+  /// Taker: next_ is the oldest offered plan, if there is one.
+  bool pop_next() noexcept {
+    if (!next_) next_ = offered_.try_pop().value_or(nullptr);
+    return next_ != nullptr;
+  }
+
+  SpscRing<Plan*> offered_;
+  Plan* next_ = nullptr;
   Plan* active_ = nullptr;
   SpscRing<Plan*> retired_;
 };

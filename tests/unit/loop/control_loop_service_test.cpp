@@ -134,6 +134,96 @@ TEST(ServiceMode, TakingAPlanAllocatesNothingOnTheLoopThread) {
   EXPECT_EQ(counts.deallocations, 0u);  // the replaced plan is freed by the next offer, not here
 }
 
+// A service loop on the matched in-process plant, holding at 0 rad, with room for `queued` plans.
+struct QueueRig {
+  explicit QueueRig(std::size_t queued) {
+    bus.configure();
+    setup.period = std::chrono::milliseconds(1);
+    setup.overrun = {0, 0, 1};
+    setup.faults.controlled_stop_s = 0.1;
+    setup.service = true;
+    setup.queued_plans = queued;
+    std::vector<LoopJoint> joints;
+    joints.push_back({TrajectoryTable(hold_at(0.0), PendulumParams{}, 0.001),
+                      Controller(ControllerMode::combined, {}), JointLimits{}, PendulumParams{}});
+    loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  }
+  std::vector<TelemetrySample> samples() {
+    std::vector<TelemetrySample> out;
+    telemetry.drain([&](const TelemetrySample& t) { out.push_back(t); });
+    return out;
+  }
+  hal::SimBus bus{{{PendulumParams{}, 0.0}}, 0.001, 0, 2};
+  LoopSetup setup;
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+};
+
+void wait_for_ticks(ControlLoop& loop, std::uint64_t n) {
+  const std::uint64_t until = loop.cycles() + n;
+  EXPECT_TRUE(test::eventually([&] { return loop.cycles() >= until; })) << "stopped at " << loop.cycles();
+}
+
+// Queued plans follow each other without a gap: each starts in the tick after the one that
+// followed the last sample of the plan before it, from where that one ends (θ_d continues).
+TEST(ServiceModeQueue, QueuedPlansStartInTheTickThePlanBeforeThemEnds) {
+  QueueRig rig(4);
+  {
+    std::jthread thread([&](std::stop_token st) { rig.loop->run(st); });
+    wait_for_ticks(*rig.loop, 50);
+    std::unique_ptr<LoopPlan> a = move_plan(1, 0.0, 0.5), b = move_plan(2, 0.5, 0.2), c = move_plan(3, 0.2, 0.0);
+    ASSERT_TRUE(rig.loop->offer(a));
+    ASSERT_TRUE(rig.loop->offer(b));  // queued behind a, taken when a ends
+    ASSERT_TRUE(rig.loop->offer(c));
+    wait_for_ticks(*rig.loop, 2200);
+  }
+  const std::vector<TelemetrySample> s = rig.samples();
+  std::vector<std::uint64_t> ids{s.front().plan_id};
+  std::vector<std::int64_t> gaps_ticks;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    if (s[k].stopping) break;  // the stop request at the end of the scope
+    EXPECT_EQ(s[k].tick, s[k - 1].tick + 1);
+    EXPECT_NEAR(s[k].joints[0].desired_rad, s[k - 1].joints[0].desired_rad, 3.3e-3) << "θ_d steps at tick " << s[k].tick;
+    if (s[k].plan_id == s[k - 1].plan_id) continue;
+    ids.push_back(s[k].plan_id);
+    EXPECT_EQ(s[k].plan_sample, 0u);
+    if (s[k - 1].plan_id == 0) continue;  // the hold before the first plan: taken at once
+    // Ticks between the previous plan's last sample and this plan's first: 0 is no gap.
+    gaps_ticks.push_back(static_cast<std::int64_t>(s[k - 1].plan_samples) - 1 -
+                         static_cast<std::int64_t>(s[k - 1].plan_sample));
+    EXPECT_NEAR(s[k].joints[0].desired_rad, s[k - 1].joints[0].desired_rad, 1e-9);  // from where it ended
+  }
+  EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 1, 2, 3}));
+  EXPECT_EQ(gaps_ticks, (std::vector<std::int64_t>{0, 0}));
+  std::cout << "ticks between queued plans: " << ::testing::PrintToString(gaps_ticks) << "\n";
+  EXPECT_NEAR(s.back().joints[0].position_rad, 0.0, 1e-3);  // where the last one ends
+}
+
+// A stop drops the plans queued before it: the joint decelerates and stays at rest.
+TEST(ServiceModeQueue, AStopDropsThePlansQueuedBeforeIt) {
+  QueueRig rig(4);
+  {
+    std::jthread thread([&](std::stop_token st) { rig.loop->run(st); });
+    std::unique_ptr<LoopPlan> a = move_plan(1, 0.0, 0.5), b = move_plan(2, 0.5, 0.0);
+    ASSERT_TRUE(rig.loop->offer(a));
+    ASSERT_TRUE(rig.loop->offer(b));
+    wait_for_ticks(*rig.loop, 300);  // a under way
+    rig.loop->stop_motion(3);
+    wait_for_ticks(*rig.loop, 1500);  // b would have run by now
+    const LoopSnapshot snap = rig.loop->snapshot();
+    EXPECT_EQ(snap.plan_id, 3u);
+    EXPECT_EQ(snap.motion, LoopMotion::stopped);
+    // Offered after the stop: taken at rest.
+    std::unique_ptr<LoopPlan> d = move_plan(4, snap.joints[0].desired_rad, 0.0);
+    ASSERT_TRUE(rig.loop->offer(d));
+    wait_for_ticks(*rig.loop, 5);
+    EXPECT_EQ(rig.loop->snapshot().plan_id, 4u);
+  }
+  for (const TelemetrySample& t : rig.samples()) EXPECT_NE(t.plan_id, 2u) << "a dropped plan ran at tick " << t.tick;
+}
+
 // Issue 12 item 4: a stop decelerates θ_d from the state the loop is following at the tick that
 // takes it — no step back to an older θ_d, no jump in θ̇_d or θ̈_d — and holds at rest with the
 // model's static torque.

@@ -60,7 +60,7 @@ TEST_F(PlanHandoffTest, AnOfferWhileAnotherIsPendingWithATakeBetweenItsStepsLeak
 }
 
 TEST_F(PlanHandoffTest, AFullRetiredRingMakesTheTakeWaitInsteadOfOverwriting) {
-  PlanHandoff<Counted> h(1);
+  PlanHandoff<Counted> h(1, 1);  // a retired ring smaller than the offerer's reclaims keep free
   std::unique_ptr<Counted> p0 = plan(0), p1 = plan(1), p2 = plan(2);
   ASSERT_TRUE(h.offer(p0));
   ASSERT_TRUE(h.take());
@@ -73,6 +73,81 @@ TEST_F(PlanHandoffTest, AFullRetiredRingMakesTheTakeWaitInsteadOfOverwriting) {
   EXPECT_EQ(h.reclaim(), 1u);
   EXPECT_TRUE(h.take());
   EXPECT_EQ(h.active()->id, 2);
+}
+
+TEST_F(PlanHandoffTest, OfferedPlansQueueAndAreTakenOldestFirst) {
+  PlanHandoff<Counted> h(3);
+  std::unique_ptr<Counted> p1 = plan(1), p2 = plan(2), p3 = plan(3), p4 = plan(4);
+  ASSERT_TRUE(h.offer(p1));
+  ASSERT_TRUE(h.offer(p2));
+  ASSERT_TRUE(h.offer(p3));
+  EXPECT_FALSE(h.offer(p4));  // three queued: full
+  ASSERT_TRUE(p4);
+  for (int id = 1; id <= 3; ++id) {
+    ASSERT_TRUE(h.take());
+    EXPECT_EQ(h.active()->id, id);
+  }
+  EXPECT_FALSE(h.take());
+  EXPECT_TRUE(h.offer(p4));
+}
+
+TEST_F(PlanHandoffTest, DroppingRetiresTheQueuedPlansWhileThePredicateHolds) {
+  PlanHandoff<Counted> h(4);
+  std::unique_ptr<Counted> p1 = plan(1), p2 = plan(2), p3 = plan(3), p5 = plan(5);
+  ASSERT_TRUE(h.offer(p1));
+  ASSERT_TRUE(h.take());
+  ASSERT_TRUE(h.offer(p2));
+  ASSERT_TRUE(h.offer(p3));
+  ASSERT_TRUE(h.offer(p5));
+  h.drop_offered_while([](const Counted& c) { return c.id < 4; });  // a stop with id 4
+  EXPECT_EQ(h.active()->id, 1);  // the active plan is the taker's to replace
+  EXPECT_EQ(Counted::live, 4);   // retired, not freed: that is the offerer's
+  EXPECT_EQ(h.reclaim(), 2u);
+  ASSERT_TRUE(h.take());
+  EXPECT_EQ(h.active()->id, 5);
+  EXPECT_FALSE(h.take());
+}
+
+// The bound of plan_handoff.hpp: with queue_capacity + 3 retired slots, whatever the taker does
+// between and after the offerer's two steps (reclaim, publish), take() never finds the retired
+// ring full and drop_offered_while() never leaves a plan behind. Every pattern of taker actions
+// over five offers is tried: 0 nothing, 1 take, 2 take twice, 3 drop every queued plan.
+TEST_F(PlanHandoffTest, TheDefaultRetiredRingNeverFillsWhateverTheTakerDoesBetweenOffers) {
+  constexpr std::size_t kQueue = 2;
+  constexpr int kSteps = 5, kActions = 4;
+  int patterns = 1;
+  for (int i = 0; i < 2 * kSteps; ++i) patterns *= kActions;
+  for (int pattern = 0; pattern < patterns; ++pattern) {
+    PlanHandoff<Counted> h(kQueue);
+    std::size_t queued = 0, retired = 0;
+    bool active = false;
+    auto act = [&](int action) {
+      if (action == 3) {
+        h.drop_offered_while([](const Counted&) { return true; });
+        retired += queued;
+        queued = 0;
+      }
+      for (int t = 0; t < std::min(action, 2) && queued > 0; ++t) {
+        ASSERT_TRUE(h.take()) << "pattern " << pattern << ": the retired ring is full";
+        retired += active;
+        active = true;
+        --queued;
+      }
+    };
+    int p = pattern;
+    for (int step = 0; step < kSteps; ++step) {
+      ASSERT_EQ(h.reclaim(), retired) << "pattern " << pattern << ": a plan was left behind";
+      retired = 0;
+      act(p % kActions);
+      p /= kActions;
+      std::unique_ptr<Counted> c = plan(step);
+      if (h.publish(c)) ++queued;
+      act(p % kActions);
+      p /= kActions;
+    }
+    h.reset();
+    ASSERT_EQ(Counted::live, 0);
+  }
 }
 
 TEST_F(PlanHandoffTest, ResetFreesTheOfferedTheActiveAndTheRetired) {

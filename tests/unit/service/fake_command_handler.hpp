@@ -22,6 +22,7 @@ class FakeCommandHandler : public service::CommandHandler {
   bool throw_on_status = false;
   int queued = 0;
   int next_move_id = 1;
+  int resetting_statuses = 0;  ///< after a fault-reset: this many status replies say resetting
 
   service::CommandResult status() override {
     calls.push_back("status");
@@ -31,7 +32,8 @@ class FakeCommandHandler : public service::CommandHandler {
                         {"queued", queued}};
     nlohmann::json fault = nullptr;
     if (faulted) fault = {{"kind", "following_error"}, {"joint", "shoulder"}, {"message", "following_error on joint shoulder at tick 4211: quick_stop"}};
-    return nlohmann::json{{"state", faulted ? "faulted" : moving ? "moving" : "holding"},
+    const bool resetting = resetting_statuses > 0 && resetting_statuses-- > 0;
+    return nlohmann::json{{"state", resetting ? "resetting" : faulted ? "faulted" : moving ? "moving" : "holding"},
                           {"fault", fault},
                           {"move", move},
                           {"joints",
@@ -74,7 +76,8 @@ class FakeCommandHandler : public service::CommandHandler {
     calls.push_back("fault-reset");
     if (!faulted) return service::ProtocolError{service::ErrorCode::not_permitted, "no active fault"};
     faulted = false;
-    return nlohmann::json{{"state", "holding"}};
+    resetting_statuses = 2;  // as the daemon: the reset runs after the reply
+    return nlohmann::json{{"state", "resetting"}};
   }
   service::CommandResult stats() override {
     calls.push_back("stats");

@@ -1,6 +1,10 @@
 #include "ctl/jointctl.hpp"
 
+#include <poll.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -106,6 +110,50 @@ TEST_F(Jointctl, WatchPrintsOneLinePerRefreshUntilDone) {
   EXPECT_THAT(r.out, HasSubstr("holding | move none | shoulder +0.500 rad"));
   interrupted_ = true;  // Ctrl-C before the first refresh: a clean exit
   EXPECT_EQ(run({"watch"}).code, 0);
+}
+
+// A pipe (or a file) is fully buffered: each refresh's line must reach it while watch runs, not
+// when it exits.
+TEST_F(Jointctl, WatchIntoAPipeDeliversEachLineAsItIsMade) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  std::ofstream pipe_out("/proc/self/fd/" + std::to_string(fds[1]));  // a buffered stream, as stdout on a pipe
+  ASSERT_TRUE(pipe_out.is_open());
+  std::ostringstream err;
+  std::jthread watcher([&] {
+    const std::vector<std::string> args{"jointctl", "--socket", settings_.socket_path, "watch"};
+    std::vector<const char*> argv;
+    for (const auto& a : args) argv.push_back(a.c_str());
+    ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), pipe_out, err, false, interrupted_);
+  });
+  std::string got;
+  pollfd p{fds[0], POLLIN, 0};
+  while (std::count(got.begin(), got.end(), '\n') < 2 && poll(&p, 1, 2000) == 1) {
+    char buf[256];
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n <= 0) break;
+    got.append(buf, static_cast<std::size_t>(n));
+  }
+  interrupted_ = true;  // only now may watch exit
+  watcher.join();
+  close(fds[0]);
+  close(fds[1]);
+  EXPECT_GE(std::count(got.begin(), got.end(), '\n'), 2) << "while watch ran, the pipe got: '" << got << "'";
+  EXPECT_THAT(got, HasSubstr("holding | move none"));
+}
+
+// fault-reset's reply is `resetting` (the reset runs after it): jointctl waits for the outcome and
+// prints the state status then reports; a second one, with no fault left, is refused.
+TEST_F(Jointctl, FaultResetWaitsForTheResetAndPrintsTheStateItEndsIn) {
+  ASSERT_EQ(run({"estop"}).code, 0);
+  const Outcome r = run({"fault-reset"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "fault reset: state holding\n");
+  const Outcome again = run({"fault-reset"});
+  EXPECT_EQ(again.code, 1);
+  EXPECT_THAT(again.err, HasSubstr("not_permitted"));
+  EXPECT_THAT(stopped_handler().calls,
+              ::testing::ElementsAre("estop", "fault-reset", "status", "status", "status", "fault-reset"));
 }
 
 // Issue 12, item 14.
