@@ -275,6 +275,63 @@ TEST(JointdService, AQueuedMoveIsCheckedFromWhereItWillStart) {
   EXPECT_TRUE(s["refused"].is_null());
 }
 
+// fault-reset's reply says what status then says: `resetting` until the drives are enabled again
+// and the loop runs, then `holding` — never `faulted` after the reset was accepted. With no fault
+// left, a second fault-reset is refused, also right after the reset (when the snapshot still
+// showed the old fault).
+TEST(JointdService, TheFaultResetReplyAndEveryStatusAfterItAgreeAndASecondResetIsRefused) {
+  Service svc;
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding") << svc.jointd.err();
+  ASSERT_EQ(c.request(service::EstopCommand{})["state"], "faulted");
+  for (int i = 0; i < 50 && c.request(service::StatusCommand{})["loop"]["running"] == true; ++i)
+    std::this_thread::sleep_for(50ms);  // halted: the main thread waits for a fault-reset
+  const nlohmann::json r = c.request(service::FaultResetCommand{});
+  ASSERT_TRUE(r["ok"]) << r.dump();
+  EXPECT_EQ(r["state"], "resetting");
+  std::vector<std::string> states;
+  nlohmann::json s;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  do {
+    s = c.request(service::StatusCommand{});
+    states.push_back(s["state"].get<std::string>());
+    if (s["state"] == "holding") break;
+    std::this_thread::sleep_for(50ms);
+  } while (std::chrono::steady_clock::now() < until);
+  ASSERT_EQ(s["state"], "holding") << ::testing::PrintToString(states);
+  for (const std::string& state : states) EXPECT_TRUE(state == "resetting" || state == "holding") << state;
+  EXPECT_EQ(s["fault"], nullptr);
+  const nlohmann::json again = c.request(service::FaultResetCommand{});
+  EXPECT_EQ(again["error"], "not_permitted") << again.dump();
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "holding");
+}
+
+// While a fault's controlled stop runs, status names the fault at the tick it was detected, not
+// at the tick the status is read.
+TEST(JointdService, DuringAFaultsStopStatusGivesTheFaultsOwnTick) {
+  Service svc("{max_torque_nm: 20.0, max_following_error_rad: 0.01}",
+              "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 3.0}");
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  ASSERT_TRUE(c.request(inline_move(0.5, 1.0))["ok"]) << svc.jointd.err();
+  std::vector<nlohmann::json> faults;
+  nlohmann::json s;
+  const auto until = std::chrono::steady_clock::now() + 6s;
+  do {
+    s = c.request(service::StatusCommand{});
+    if (s["fault"].is_object()) faults.push_back(s["fault"]);
+    std::this_thread::sleep_for(45ms);  // within the rate limit of 20 requests/s
+  } while (s["state"] != "faulted" && std::chrono::steady_clock::now() < until);
+  ASSERT_EQ(s["state"], "faulted") << svc.jointd.err();
+  ASSERT_GE(faults.size(), 2u);  // seen during the stop (0.2 s) and after it
+  const std::uint64_t tick = faults.back()["tick"].get<std::uint64_t>();
+  for (const nlohmann::json& f : faults) {
+    EXPECT_EQ(f["kind"], "following_error");
+    EXPECT_EQ(f["tick"], tick) << f.dump();
+    EXPECT_THAT(f["message"].get<std::string>(), HasSubstr("at tick " + std::to_string(tick))) << f.dump();
+  }
+}
+
 TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   // The arm is not what the model says: three times its gravity torque. Holding at 0 rad is
   // fine (no gravity there); moving up, the PD falls behind by more than the 0.01 rad allowed.
