@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "safety/fault.hpp"
 #include "support/temp_dir.hpp"
@@ -194,6 +195,82 @@ TEST(TelemetryWriter, OpeningKeepsEarlierFilesAsNumberedGenerations) {
     EXPECT_EQ(column(lines, 1, "tick"), std::to_string(kept + 1 - n)) << path;
   }
   EXPECT_FALSE(std::filesystem::exists(csv + "." + std::to_string(kept + 1)));
+}
+
+// The ticks in a telemetry CSV, one per sample (its first joint's rows), and its size.
+std::vector<std::uint64_t> ticks_in(const std::string& path) {
+  const std::vector<std::string> lines = lines_of(path);
+  std::vector<std::uint64_t> ticks;
+  if (lines.empty()) return ticks;
+  std::stringstream header(lines[0]);
+  std::size_t tick_column = 0;
+  for (std::string name; std::getline(header, name, ',') && name != "tick";) ++tick_column;
+  for (std::size_t i = 1; i < lines.size(); i += 2) {  // two joints a tick
+    std::stringstream row(lines[i]);
+    std::string field;
+    for (std::size_t c = 0; c <= tick_column; ++c) std::getline(row, field, ',');
+    ticks.push_back(std::stoull(field));
+  }
+  return ticks;
+}
+
+// Rotation while the writer runs: the loop's samples arrive while files are closed, renamed and
+// created; every one of them is in exactly one of the files, in order, and no file goes past the
+// cap by more than one tick's rows.
+TEST(TelemetryWriter, RotationAtMaxBytesKeepsEverySampleAcrossTheFiles) {
+  test::TempDir dir("writer-cap");
+  const std::string csv = (dir.path() / "t.csv").string();
+  auto file_bytes = [&](int samples) {  // a file of the header and `samples` samples' rows
+    const std::filesystem::path probe = dir.path() / ("probe" + std::to_string(samples) + ".csv");
+    SpscRing<TelemetrySample> telemetry{128};
+    SpscRing<LoopEvent> events{4};
+    TelemetryWriter writer(telemetry, events, probe.string(), [](const LoopEvent&) {});
+    for (int k = 0; k < samples; ++k) EXPECT_TRUE(telemetry.try_push(sample(1000 + static_cast<std::uint64_t>(k))));
+    writer.finish();
+    return std::filesystem::file_size(probe);
+  };
+  const std::uint64_t sample_bytes = (file_bytes(100) - file_bytes(0)) / 100;  // on average
+  const std::uint64_t max_bytes = 500 * sample_bytes;  // ~500 samples a file
+  constexpr std::uint64_t kSamples = 1750;             // three and a half files: three rotations
+  std::uint64_t rotations = 0;
+  std::vector<std::string> problems;
+  {
+    SpscRing<TelemetrySample> telemetry{64};
+    SpscRing<LoopEvent> events{4};
+    TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {});
+    writer.open_csv(csv, {max_bytes, 1, [&](const std::string& p) { problems.push_back(p); }});
+    for (std::uint64_t k = 0; k < kSamples; ++k)  // as the loop: while the writer drains
+      while (!telemetry.try_push(sample(1000 + k))) std::this_thread::yield();
+    writer.finish();
+    rotations = writer.rotations();
+  }
+  EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  EXPECT_EQ(rotations, 3u);
+  std::vector<std::uint64_t> all;
+  for (int n = 3; n >= 0; --n) {  // oldest first
+    const std::string path = n == 0 ? csv : csv + "." + std::to_string(n);
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_LE(std::filesystem::file_size(path), max_bytes + 2 * sample_bytes) << path;
+    EXPECT_EQ(lines_of(path).at(0).substr(0, 6), lines_of(csv).at(0).substr(0, 6)) << path << ": no header";
+    const std::vector<std::uint64_t> t = ticks_in(path);
+    all.insert(all.end(), t.begin(), t.end());
+  }
+  ASSERT_EQ(all.size(), kSamples);
+  for (std::uint64_t k = 0; k < kSamples; ++k) ASSERT_EQ(all[k], 1000 + k) << "sample " << k;
+}
+
+TEST(TelemetryWriter, EveryNTicksWritesTheTicksThatAreMultiplesOfN) {
+  test::TempDir dir("writer-every");
+  const std::string csv = (dir.path() / "t.csv").string();
+  SpscRing<TelemetrySample> telemetry{256};
+  SpscRing<LoopEvent> events{4};
+  TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {});
+  writer.open_csv(csv, {0, 10, {}});
+  for (std::uint64_t k = 0; k < 200; ++k) ASSERT_TRUE(telemetry.try_push(sample(k)));
+  writer.finish();
+  std::vector<std::uint64_t> expected;
+  for (std::uint64_t k = 0; k < 200; k += 10) expected.push_back(k);
+  EXPECT_EQ(ticks_in(csv), expected);
 }
 
 TEST(TelemetryWriter, AFileThatCannotBeCreatedNamesTheReason) {
