@@ -13,23 +13,35 @@ nlohmann::json distribution_us(const LatencyStats& s) {
           {"count", s.count()}};
 }
 
+constexpr const char* kNoExcursion =
+    "no trajectory excursion theta_max to divide by: the run's own trajectory holds (service mode: each move has its own)";
+
 }  // namespace
 
 nlohmann::json summary_to_json(const LoopSummary& summary) {
   const LoopStats& st = *summary.stats;
   nlohmann::json joints = nlohmann::json::array();
-  double e_max = 0.0, rmse = 0.0, percent = 0.0;
+  double e_max = 0.0, rmse = 0.0;
+  nlohmann::json percent = nullptr;
   for (std::size_t j = 0; j < st.tracking.size(); ++j) {
     const TrackingMetrics& m = st.tracking[j];
-    const double p = m.percent_error(st.theta_max_rad[j]);
     e_max = std::max(e_max, m.e_max_rad());
     rmse = std::max(rmse, m.rmse_rad());
-    percent = std::max(percent, p);
-    joints.push_back({{"name", summary.joint_names.at(j)},
-                      {"e_max_rad", m.e_max_rad()},
-                      {"rmse_rad", m.rmse_rad()},
-                      {"percent_error", p},
-                      {"samples", m.count()}});
+    nlohmann::json joint{{"name", summary.joint_names.at(j)},
+                         {"e_max_rad", m.e_max_rad()},
+                         {"rmse_rad", m.rmse_rad()},
+                         {"percent_error", nullptr},
+                         {"samples", m.count()}};
+    // 100·E_max/θ_max needs the trajectory's excursion; a run that only holds (service mode,
+    // whose moves each have their own) has none: no figure rather than a wrong 0.
+    if (st.theta_max_rad[j] > 0.0) {
+      const double p = m.percent_error(st.theta_max_rad[j]);
+      joint["percent_error"] = p;
+      percent = percent.is_null() ? p : std::max(percent.get<double>(), p);
+    } else {
+      joint["percent_error_null_because"] = kNoExcursion;
+    }
+    joints.push_back(joint);
   }
   nlohmann::json fault = nullptr;
   if (const auto& f = summary.outcome.fault)
@@ -50,6 +62,7 @@ nlohmann::json summary_to_json(const LoopSummary& summary) {
           {"e_max_rad", e_max},
           {"rmse_rad", rmse},
           {"percent_error", percent},
+          {"percent_error_null_because", percent.is_null() ? nlohmann::json(kNoExcursion) : nlohmann::json(nullptr)},
           {"wake_latency_us", distribution_us(st.wake_latency)},
           {"compute_us", distribution_us(st.compute)},
           {"minor_faults_in_loop", st.minor_faults_in_loop},
@@ -65,10 +78,12 @@ void print_summary(std::ostream& out, const LoopSummary& summary) {
                 "Percent error", "Samples");
   out << line;
   for (const auto& joint : j["joints"]) {
-    std::snprintf(line, sizeof line, "  %-16s %-13.3e %-13.3e %-13.2f %llu\n",
+    char percent[32] = "n/a";  // no θ_max (summary_to_json says why)
+    if (joint["percent_error"].is_number())
+      std::snprintf(percent, sizeof percent, "%.2f", joint["percent_error"].get<double>());
+    std::snprintf(line, sizeof line, "  %-16s %-13.3e %-13.3e %-13s %llu\n",
                   joint["name"].get<std::string>().c_str(), joint["e_max_rad"].get<double>(),
-                  joint["rmse_rad"].get<double>(), joint["percent_error"].get<double>(),
-                  joint["samples"].get<unsigned long long>());
+                  joint["rmse_rad"].get<double>(), percent, joint["samples"].get<unsigned long long>());
     out << line;
   }
   const auto& w = j["wake_latency_us"];

@@ -112,6 +112,10 @@ TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
   const nlohmann::json st = c.request(service::StatsCommand{});
   EXPECT_EQ(st["end"], "running") << st.dump();  // not "completed": the run goes on
   EXPECT_EQ(st["fault"], nullptr);
+  // The run's trajectory holds (each move has its own θ_max): no percent error, not a wrong 0.
+  EXPECT_TRUE(st["percent_error"].is_null()) << st.dump();
+  EXPECT_THAT(st.value("percent_error_null_because", ""), HasSubstr("service mode"));
+  EXPECT_TRUE(st["joints"][0]["percent_error"].is_null()) << st.dump();
   s = svc.wait_for(c, "holding");
   // The compensated controller tracks to ~1e-6 rad: the target is reached to far better than 1e-3.
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.5, 1e-3);

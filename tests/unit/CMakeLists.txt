@@ -22,6 +22,7 @@ jointd_unit_test(core_tests
     config/daemon_faults_config_test.cpp
     config/config_paths_test.cpp
     config/daemon_trajectory_end_config_test.cpp
+    config/daemon_telemetry_config_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
