@@ -21,6 +21,9 @@ overrun:                       # a tick waking more than one period late is an o
 telemetry:
   csv_path: /var/lib/jointd/telemetry.csv   # StateDirectory of the unit; absent: no file
   ring_capacity_samples: 8192       # RT thread → writer thread buffer (8 s at 1 kHz)
+  max_bytes: 268435456              # 256 MiB a file, then rotated to .1 … .3: at most 1 GiB on disk
+                                    #   (~153 bytes a tick per joint: ~29 min a file at 1 kHz, one joint)
+  every_n_ticks: 1                  # every tick; 10 keeps one in ten (the flight recorder keeps all)
 
 flight_recorder:               # after a fault, the telemetry around it in a file of its own
   directory: /var/lib/jointd/flight   # under the StateDirectory of the unit; "" turns it off
