@@ -1,0 +1,126 @@
+// The service handler's state against a real loop on the in-process plant, driven step by step as
+// the daemon's main thread does (daemon/daemon.cpp): the fault-reset's reply and every status after
+// it agree, the old fault no longer counts after a reset, and an estop during a reset is not lost.
+#include "daemon/service_handler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "daemon/joint_backend.hpp"
+#include "daemon/loop_config.hpp"
+#include "support/daemon_config_text.hpp"
+
+namespace jointd {
+namespace {
+
+DaemonConfig config() {
+  return test::load_daemon_text(R"(controller: combined
+control_period_s: 0.001
+mode: service
+realtime: {policy: none}
+overrun: {max_consecutive: 0, max_in_window: 0}
+backend: sim
+sim: {delay_ticks: 1, plant_substeps: 2}
+flight_recorder: {directory: ""}
+faults: {controlled_stop_s: 0.05}
+service: {socket_path: /tmp/unused.sock}
+joints:
+  - name: shoulder
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+)",
+                                "handler.yaml");
+}
+
+struct Daemon {
+  Daemon() : c(config()), backend(make_backend(c)) {
+    backend.bus->configure();
+    backend.bus->activate();
+    loop.emplace(*backend.bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
+    loop->resume(hold());
+    handler.emplace(c, *loop, "SCHED_OTHER");
+  }
+  std::vector<TrajectoryTable> hold() { return make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }); }
+  // Runs the loop for `ticks` ticks, or until it halts; returns how it ended (a stop: none).
+  LoopOutcome run_for(std::uint64_t ticks) {
+    const std::uint64_t until = loop->cycles() + ticks;
+    std::stop_source stop;
+    LoopOutcome outcome;
+    std::jthread t([&] { outcome = loop->run(stop.get_token()); });
+    while (loop->cycles() < until && loop->snapshot().motion != LoopMotion::halted)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stop.request_stop();
+    t.join();
+    return outcome;
+  }
+  std::string state() { return std::get<nlohmann::json>(handler->status())["state"].get<std::string>(); }
+  bool refused(service::CommandResult r, service::ErrorCode code) {
+    const auto* e = std::get_if<service::ProtocolError>(&r);
+    return e && e->code == code;
+  }
+
+  DaemonConfig c;
+  JointBackend backend;
+  SpscRing<TelemetrySample> telemetry{16384};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+  std::optional<ServiceHandler> handler;
+};
+
+TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAndTheOldFaultIsGone) {
+  Daemon d;
+  d.run_for(50);
+  EXPECT_EQ(d.state(), "holding");
+  d.handler->estop();
+  const LoopOutcome halted = d.run_for(1000);
+  ASSERT_TRUE(halted.fault);
+  d.handler->set_faulted(halted);
+  EXPECT_EQ(d.state(), "faulted");
+  const auto reply = std::get<nlohmann::json>(d.handler->fault_reset());
+  EXPECT_EQ(reply["state"], "resetting");
+  EXPECT_EQ(d.state(), "resetting");  // the reply and the next status agree
+  EXPECT_TRUE(d.refused(d.handler->fault_reset(), service::ErrorCode::not_permitted));  // one is under way
+  ASSERT_TRUE(d.handler->take_fault_reset());
+  d.loop->resume(d.hold());
+  d.handler->set_running();
+  // The snapshot still shows the halt and its fault until the loop's first tick: still resetting.
+  EXPECT_EQ(d.state(), "resetting");
+  EXPECT_TRUE(d.refused(d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.5}}}), service::ErrorCode::busy));
+  d.run_for(20);
+  EXPECT_EQ(d.state(), "holding");
+  EXPECT_TRUE(d.refused(d.handler->fault_reset(), service::ErrorCode::not_permitted));  // no fault left
+}
+
+TEST(ServiceHandler, AnEstopDuringAResetUnderWayHaltsTheLoopAtItsFirstTick) {
+  Daemon d;
+  d.handler->estop();
+  d.handler->set_faulted(d.run_for(1000));
+  d.handler->fault_reset();
+  ASSERT_TRUE(d.handler->take_fault_reset());  // the main thread resets: deactivate, activate, ...
+  EXPECT_EQ(std::get<nlohmann::json>(d.handler->estop())["state"], "faulted");
+  EXPECT_EQ(d.state(), "faulted");
+  d.loop->resume(d.hold());  // ... resume (which forgets an estop asked for while halted) ...
+  d.handler->set_running();
+  EXPECT_EQ(d.state(), "faulted");
+  const std::uint64_t first_tick = d.loop->cycles();
+  const LoopOutcome o = d.run_for(1000);
+  ASSERT_TRUE(o.fault);
+  EXPECT_EQ(o.fault->kind, FaultKind::emergency_stop);
+  EXPECT_EQ(o.fault->tick, first_tick);
+}
+
+TEST(ServiceHandler, AnEstopCallsOffAResetNotYetStarted) {
+  Daemon d;
+  d.handler->estop();
+  d.handler->set_faulted(d.run_for(1000));
+  d.handler->fault_reset();
+  d.handler->estop();
+  EXPECT_FALSE(d.handler->take_fault_reset());
+  EXPECT_EQ(d.state(), "faulted");
+}
+
+}  // namespace
+}  // namespace jointd
