@@ -22,6 +22,7 @@ jointd_unit_test(core_tests
     config/daemon_faults_config_test.cpp
     config/config_paths_test.cpp
     config/daemon_trajectory_end_config_test.cpp
+    config/daemon_telemetry_config_test.cpp
     sim/simulator_test.cpp
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
@@ -69,6 +70,7 @@ jointd_unit_test(control_loop_tests
     daemon/supervisor_test.cpp
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
+    daemon/service_handler_test.cpp
   LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
