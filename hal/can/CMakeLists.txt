@@ -18,7 +18,8 @@ add_library(jointd_can
   can_socket.cpp
 )
 # The master's headers (jointd_cia402_master's); every other header of hal/can is the codec's.
-set(master_headers cia402_master.hpp cia402_arm.hpp sdo_client.hpp drive_commissioning.hpp heartbeat_producer.hpp)
+set(master_headers cia402_master.hpp cia402_arm.hpp sdo_client.hpp drive_commissioning.hpp heartbeat_producer.hpp
+    sync_keeper.hpp)
 file(GLOB codec_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
 list(REMOVE_ITEM codec_headers ${master_headers})
 list(TRANSFORM codec_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
@@ -28,6 +29,7 @@ jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR} ${codec_headers})
 target_link_libraries(jointd_can PUBLIC jointd_util PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 
 # The CiA 402 master: jointd's JointBus on SocketCAN.
-add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp)
+add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp
+            sync_keeper.cpp)
 jointd_public_headers(jointd_cia402_master ${PROJECT_SOURCE_DIR} ${master_headers})
 target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE $<BUILD_INTERFACE:jointd_warnings>)

@@ -1,7 +1,6 @@
 #include "hal/can/cia402_arm.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <exception>
 #include <thread>
 #include <utility>
@@ -16,26 +15,6 @@ std::vector<std::unique_ptr<Cia402Bus>> buses_of(std::vector<Cia402BusSetup> set
   std::vector<std::unique_ptr<Cia402Bus>> buses;
   for (Cia402BusSetup& s : setups) buses.push_back(std::make_unique<Cia402Bus>(std::move(s)));
   return buses;
-}
-
-// The loop's cycle on an activated bus, once a period, until `done`: SYNC, its answers within the
-// bus's feedback budget, operation enabled and zero torque. A fault it sees stays in the bus's
-// status for the loop's first tick to report.
-template <typename Done>
-void hold_enabled(Cia402Bus& bus, Done done) {
-  JointArray<hal::JointFeedback> feedback(bus.joint_count());
-  const JointArray<double> zero_nm(bus.joint_count());
-  Cia402Bus* const self = &bus;
-  auto next = hal::Clock::now();
-  while (!done()) {
-    bus.begin_cycle();
-    await_feedback({&self, 1}, hal::Clock::now() + bus.feedback_budget());
-    bus.finish_cycle(feedback);
-    bus.write(zero_nm);
-    // A budget longer than the period stretches the period rather than bunching SYNCs up.
-    next = std::max(next + bus.setup().period, hal::Clock::now());
-    std::this_thread::sleep_until(std::chrono::steady_clock::now() + (next - hal::Clock::now()));
-  }
 }
 
 }  // namespace
@@ -113,29 +92,26 @@ std::optional<std::string> Cia402Arm::budget_warning() const {
 }
 
 template <typename Step>
-void Cia402Arm::on_every_bus(Step step, std::atomic<bool>* not_all_started) {
+void Cia402Arm::on_every_bus(Step step) {
   if (buses_.size() == 1) return step(*buses_[0]);
   std::vector<std::exception_ptr> failed(buses_.size());
   {
-    std::vector<std::jthread> threads;
-    try {
-      for (std::size_t b = 0; b < buses_.size(); ++b)
-        threads.emplace_back([&, b] {
-          try {
-            step(*buses_[b]);
-          } catch (...) {
-            failed[b] = std::current_exception();
-          }
-        });
-    } catch (...) {
-      if (not_all_started) *not_all_started = true;  // before the started ones are joined
-      throw;
-    }
+    std::vector<std::jthread> threads;  // one that cannot be started throws: the started ones are joined
+    for (std::size_t b = 0; b < buses_.size(); ++b)
+      threads.emplace_back([&, b] {
+        try {
+          step(*buses_[b]);
+        } catch (...) {
+          failed[b] = std::current_exception();
+        }
+      });
   }  // joined
   for (std::size_t b = 0; b < buses_.size(); ++b) {
     if (!failed[b]) continue;
     try {
       std::rethrow_exception(failed[b]);
+    } catch (const hal::EnableRefused& e) {
+      throw hal::EnableRefused("bus " + std::string(name_of(b)) + ": " + e.what());
     } catch (const std::exception& e) {
       throw CanError("bus " + std::string(name_of(b)) + ": " + e.what());
     }
@@ -148,23 +124,9 @@ void Cia402Arm::configure() {
 }
 
 void Cia402Arm::activate() {
-  // A bus done first keeps its cycle running until every bus is done (or one failed): else its
-  // drives get no SYNC until the slowest bus is enabled, and a drive's SYNC watchdog stops them.
-  // Bounded: each bus's activate() is (its state timeouts).
-  std::atomic<std::size_t> enabling{buses_.size()};
-  std::atomic<bool> failed{false};
-  on_every_bus(
-      [&](Cia402Bus& b) {
-        try {
-          b.activate();
-        } catch (...) {
-          failed = true;
-          throw;
-        }
-        --enabling;
-        hold_enabled(b, [&] { return enabling == 0 || failed; });
-      },
-      &failed);
+  // Each bus keeps its SYNC running once enabled (its SyncKeeper) until the loop's first read():
+  // the slowest bus enabling leaves no hole on the others.
+  on_every_bus([](Cia402Bus& b) { b.activate(); });
 }
 
 void Cia402Arm::deactivate() noexcept {

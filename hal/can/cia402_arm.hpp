@@ -18,15 +18,14 @@
 //           arm's; where(joint) names the bus and node for the message. A fault on one bus is a
 //           status of read() like any other: the loop stops all joints by its reaction.
 // Lifecycle (not real-time): configure() and activate() run on every bus at once, a thread per
-// bus, joined; the first bus's exception (in bus order) is rethrown as CanError prefixed with
-// "bus NAME: ". In activate(), a bus that is enabled before the others keeps the loop's cycle
-// running (SYNC every period, its answers taken in, enable operation, zero torque) until every bus
-// is enabled or one failed, so that no drive's SYNC watchdog fires while the slowest bus enables;
-// a fault in that time stays in the bus's status for the loop's first read(). deactivate() (noexcept) likewise on every bus at once. With one bus no thread is
+// bus, joined; the first bus's exception (in bus order) is rethrown as CanError (hal::EnableRefused
+// as itself) prefixed with "bus NAME: ". In activate(), a bus that is enabled before the others
+// keeps its SYNC running (its SyncKeeper, hal/can/sync_keeper.hpp) until the loop's first read(),
+// so that no drive's SYNC watchdog fires while the slowest bus enables; the answers are taken in
+// by that read(). deactivate() (noexcept) likewise on every bus at once. With one bus no thread is
 // started and no prefix added: a one-bus arm behaves exactly as its Cia402Bus.
 
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -110,11 +109,9 @@ class Cia402Arm final : public hal::JointBus {
     std::size_t drive = 0;  ///< index on that bus
   };
   std::string_view name_of(std::size_t b) const noexcept;
-  /// Runs step on every bus at once (see the header comment); rethrows the first failure. When a
-  /// thread cannot be started, sets *not_all_started (if given) before joining the started ones:
-  /// a step that waits for the others must then end.
+  /// Runs step on every bus at once (see the header comment); rethrows the first failure.
   template <typename Step>
-  void on_every_bus(Step step, std::atomic<bool>* not_all_started = nullptr);
+  void on_every_bus(Step step);
   /// Each bus's report (setup or stop), named when there are several buses.
   template <typename Report>
   std::string joined(Report report) const;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cassert>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <utility>
@@ -35,9 +36,6 @@ constexpr std::uint16_t kPredefinedErrorField = 0x1003;    // CiA 301: sub 0 cou
 constexpr std::uint8_t kMaxErrorHistory = 16;              // read at most this many of 0x1003's entries
 constexpr std::uint16_t kStatuswordWarning = 1u << 7;
 constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive follows the command value"
-
-// How long activate() waits at most for the enabling cycles' last answers (see there).
-constexpr std::chrono::milliseconds kMaxSettle{50};
 
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
@@ -81,6 +79,16 @@ std::optional<FaultKind> worse(std::optional<FaultKind> a, std::optional<FaultKi
 constexpr int kMaxTransitionSteps = 6;
 
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
+
+std::string nmt_state_text(NmtState s) {
+  switch (s) {
+    case NmtState::boot_up: return "boot-up";
+    case NmtState::stopped: return "stopped";
+    case NmtState::operational: return "operational";
+    case NmtState::pre_operational: return "pre-operational";
+  }
+  return "unknown";
+}
 
 // The controlword that moves a drive one step towards operation enabled.
 std::uint16_t enable_step(PowerState s, bool fault_reset_edge) {
@@ -225,6 +233,8 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
     const std::span<const PdoLayout> tx = d.setup.mapping.tx();
     if (const auto t = std::find_if(tx.begin(), tx.end(), [&](const PdoLayout& l) { return l.cob_id == f.cob_id; });
         t != tx.end()) {
+      d.answered_since_start |= started_;
+      d.last_tpdo_sync = syncs_;
       take_tpdo(d, static_cast<std::size_t>(t - tx.begin()), f);
     } else if (f.cob_id == emcy_cob_id(n)) {
       if (const auto e = decode_emcy(n, f)) {
@@ -236,9 +246,12 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
       }
     } else if (f.cob_id == heartbeat_cob_id(n)) {
       if (const auto h = decode_heartbeat(n, f)) {
-        if (*h == NmtState::boot_up)
+        if (*h == NmtState::boot_up) {
           d.booted = true;  // a boot-up is no heartbeat: the drive is not yet started
-        else {
+          d.rebooted |= started_;  // after the start: it lost its power state and its mapping
+        } else if (started_ && (*h == NmtState::operational || d.answered_since_start)) {
+          // Before the start, or a pre-operational one the drive sent before it took the start
+          // (its first TPDO says it did): stale.
           d.status.heartbeat = *h;
           d.status.heartbeat_at = hal::Clock::now();
         }
@@ -269,6 +282,12 @@ std::string Cia402Bus::bad_input_report() const {
   return report.empty() ? report : "bad input ignored: " + report.substr(0, report.size() - 2);
 }
 
+void Cia402Bus::dispatch_settling(const Frame& f) noexcept {
+  settling_ = true;
+  dispatch(f);
+  settling_ = false;
+}
+
 void Cia402Bus::send_sync() noexcept {
   if (const std::uint8_t overflow = setup_.sync_counter_overflow.value_or(0); overflow > 0) {
     sync_counter_ = sync_counter_ >= overflow ? 1 : static_cast<std::uint8_t>(sync_counter_ + 1);
@@ -276,6 +295,14 @@ void Cia402Bus::send_sync() noexcept {
   } else {
     sync_status_ = socket_->send(encode_sync());
   }
+  sync_sent_at_ = hal::Clock::now();
+  syncs_sent_.fetch_add(1, std::memory_order_relaxed);
+  if (keeper_) keeper_->note_sync(sync_sent_at_, sync_counter_);
+  count_sync();
+  cycle_bus_error_.reset();
+}
+
+void Cia402Bus::count_sync() noexcept {
   ++syncs_;
   for (Drive& d : drives_)
     for (TpdoTrack& t : d.tpdos)
@@ -283,7 +310,6 @@ void Cia402Bus::send_sync() noexcept {
         ++t.due;
         if (t.owed < kMaxOwedSyncs) ++t.owed;
       }
-  cycle_bus_error_.reset();
 }
 
 bool Cia402Bus::complete() const noexcept {
@@ -351,8 +377,30 @@ hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlword
 }
 
 void Cia402Bus::begin_cycle() noexcept {
+  take_over_sync();
   realigning_ = false;
   send_sync();
+}
+
+void Cia402Bus::take_over_sync() noexcept {
+  if (!keeper_) return;
+  const SyncKeeper::Kept kept = keeper_->take();
+  if (kept.syncs == 0) return;
+  for (std::uint64_t k = 0; k < kept.syncs; ++k) count_sync();
+  sync_counter_ = kept.counter;
+  // Answers to the keeper's SYNCs are no late answers of the run's: its counts stay as they were.
+  std::array<std::uint64_t, kMaxJoints> late{};
+  for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
+  Cia402Bus* const self = this;
+  await_feedback({&self, 1}, kept.last_sent + feedback_budget());
+  // An answer still owed now is the last SYNC's, late (then taken as such by the next cycle), or
+  // one the drive skipped: at most one is owed.
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    Drive& d = drives_[j];
+    d.status.late_answers = late[j];
+    for (TpdoTrack& t : d.tpdos) t.owed = std::min<std::uint8_t>(t.owed, 1);
+    d.last_position_sample.reset();
+  }
 }
 
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
@@ -365,7 +413,7 @@ hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::J
 
 hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) noexcept {
   const hal::Clock::time_point now = hal::Clock::now();
-  const auto heartbeat_timeout = 2 * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
+  const auto heartbeat_timeout = kHeartbeatConsumerFactor * std::chrono::milliseconds(setup_.heartbeat_producer_ms);
   hal::IoStatus worst = hal::IoStatus::ok;
   auto note = [&](hal::IoStatus s, FaultKind kind, std::size_t joint) {
     if (s <= worst) return;
@@ -382,7 +430,9 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
       note(hal::IoStatus::feedback_late, FaultKind::feedback_lost, j);
     }
     const PowerState s = d.status.power_state;
-    if (s == PowerState::fault || s == PowerState::fault_reaction_active)
+    if (d.rebooted)
+      note(hal::IoStatus::drive_fault, FaultKind::drive_rebooted, j);
+    else if (s == PowerState::fault || s == PowerState::fault_reaction_active)
       note(hal::IoStatus::drive_fault, FaultKind::drive_fault, j);
     else if (s != PowerState::operation_enabled)
       note(hal::IoStatus::drive_fault, FaultKind::drive_left_operation, j);
@@ -398,6 +448,7 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
 }
 
 hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
+  if (keeper_) keeper_->release();  // the loop commands the drives: it alone sends SYNC now
   JointArray<std::uint16_t> controlwords(drives_.size());
   const std::uint16_t word = !halt_                             ? cw::kEnableOperation
                              : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
@@ -409,6 +460,8 @@ hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
 }
 
 void Cia402Bus::halt(hal::DriveStop stop) noexcept {
+  // The drives stop on their own now: the master's heartbeat no longer waits for ticks.
+  if (heartbeat_) heartbeat_->follow(nullptr);
   halt_ = stop;
   events_owed_ = true;  // the stop goes out on every RPDO, changed or not
   write(JointArray<double>(drives_.size()));
@@ -490,6 +543,11 @@ void Cia402Bus::configure() {
 
 template <typename Step, typename Done>
 void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
+  cycle_until(step, done, goal, setup_.state_timeout);
+}
+
+template <typename Step, typename Done>
+void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal, std::chrono::nanoseconds state_timeout) {
   std::vector<PowerState> last(drives_.size(), PowerState::unknown);
   std::vector<hal::Clock::time_point> since(drives_.size(), hal::Clock::now());
   JointArray<std::uint16_t> controlwords(drives_.size());
@@ -497,7 +555,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   // Each state has state_timeout, restarted when it changes; a drive whose state keeps changing
   // (an enable input that bounces) would restart it for ever: the whole transition, at most the
   // five steps from fault to operation enabled and the wait for bit 12, has a bound too.
-  const auto give_up = next + kMaxTransitionSteps * setup_.state_timeout;
+  const auto give_up = next + kMaxTransitionSteps * state_timeout;
   while (true) {
     // Not real-time: each cycle waits out its answers, so whatever is still owed now is given up
     // and the counts start again from this SYNC (see "Matching answers to SYNCs").
@@ -520,26 +578,27 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
       all_done = false;
       if (now > give_up) {
         throw CanError(node_name(d.setup.node) + " did not reach " + goal + " within " +
-                       seconds_text(kMaxTransitionSteps * setup_.state_timeout) +
+                       seconds_text(kMaxTransitionSteps * state_timeout) +
                        ": its power state keeps changing (last '" + std::string(cia402::to_string(d.status.power_state)) +
                        "', statusword " + hex(d.status.statusword, 4) + ", sending controlword " +
                        hex(controlwords[j], 2) + "): check its enable inputs and its fault log");
       }
-      if (now - since[j] > setup_.state_timeout) {
-        const bool silent = !d.statusword_seen;
+      if (now - since[j] > state_timeout) {
+        // A statusword that no TPDO renewed for kStaleSyncs SYNCs is no state of the drive's.
+        const bool silent = !d.answered_since_start || syncs_ - d.last_tpdo_sync > kStaleSyncs;
         const bool not_following = d.status.power_state == PowerState::operation_enabled &&
                                    d.setup.follows_command_bit && !(d.status.statusword & kStatuswordFollowsCommand);
         throw CanError(
             node_name(d.setup.node) + " did not reach " + goal + ": " +
-            (silent ? std::string("it sends no statusword in answer to SYNC")
+            (silent ? silence_text(d)
                     : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) + "' (statusword " +
-                          hex(d.status.statusword, 4) + ") for " + seconds_text(setup_.state_timeout) +
+                          hex(d.status.statusword, 4) + ") for " + seconds_text(state_timeout) +
                           ", sending controlword " + hex(controlwords[j], 2)) +
             (not_following ? "; statusword bit 12 (drive follows the command value) stays clear: the drive ignores "
                              "the target torque (check its enable inputs and mode; a drive that never sets the bit "
                              "needs follows_command_bit: false)"
                            : "") +
-            (d.status.last_emcy_code ? "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" +
+            (d.status.last_emcy_code && !silent ? "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" +
                                            std::string(emcy_text(d.status.last_emcy_code)) + ")"
                                      : ""));
       }
@@ -554,26 +613,129 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal) {
   }
 }
 
+std::string Cia402Bus::silence_text(const Drive& d) const {
+  std::string t = "missing feedback: ";
+  if (!d.answered_since_start)
+    t += "no TPDO from it in " + std::to_string(syncs_) + " SYNC(s) since NMT start";
+  else
+    t += "no TPDO from it for " + std::to_string(syncs_ - d.last_tpdo_sync) + " SYNC(s); the last statusword, that old, was " +
+         hex(d.status.statusword, 4) + " ('" + std::string(cia402::to_string(d.status.power_state)) + "')";
+  if (d.status.heartbeat)
+    t += "; its heartbeat says " + nmt_state_text(*d.status.heartbeat);
+  else if (setup_.heartbeat_producer_ms == 0)
+    t += "; its NMT state is unknown (no heartbeat asked for: can.heartbeat_producer_ms is 0)";
+  else
+    t += "; no heartbeat from it since NMT start";
+  if (d.status.last_emcy_code)
+    t += "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" + std::string(emcy_text(d.status.last_emcy_code)) + ")";
+  return t + ": did it leave operational (a SYNC or heartbeat watchdog of its own)?";
+}
+
+std::string Cia402Bus::nmt_change_text(const Drive& d) const {
+  const std::string last_emcy =
+      d.status.last_emcy_code ? " (last EMCY " + hex(d.status.last_emcy_code, 4) + " " +
+                                    std::string(emcy_text(d.status.last_emcy_code)) + ")"
+                              : "";
+  if (d.rebooted) return node_name(d.setup.node) + " rebooted: a boot-up during the run" + last_emcy;
+  if (d.status.heartbeat && *d.status.heartbeat != NmtState::operational)
+    return node_name(d.setup.node) + " went " + nmt_state_text(*d.status.heartbeat) + last_emcy;
+  return "";
+}
+
+void Cia402Bus::drain_queue() noexcept {
+  // A time point in the past: receive() hands out what is queued and never waits. Bounded: a
+  // flood cannot hold it.
+  constexpr hal::Clock::time_point kNoWait{};
+  constexpr int kMaxRecords = 4096;
+  for (int k = 0; k < kMaxRecords; ++k) {
+    const Received rx = socket_->receive(kNoWait);
+    if (rx.status == RxStatus::frame) dispatch_settling(rx.frame);
+    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
+    else return;
+  }
+}
+
+void Cia402Bus::write_consumers(bool armed) {
+  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch_settling(f); }, setup_.sdo_retries);
+  const std::uint32_t entry = static_cast<std::uint32_t>(setup_.master_node.value()) << 16 | setup_.drive_consumer_time_ms;
+  for (const Drive& d : drives_) sdo.write(d.setup.node, cia301::kConsumerHeartbeat1, SdoData::of(armed ? entry : 0u));
+  consumers_cleared_ = !armed;
+}
+
+void Cia402Bus::await_rest() {
+  const hal::EnableGuard& guard = setup_.enable_guard;
+  if (guard.max_velocity_rad_s <= 0.0) return;
+  // Fresh cycles in a row per drive: two give a velocity estimated from the position its pair.
+  std::vector<int> fresh(drives_.size(), 0);
+  const auto index = [this](const Drive& d) { return static_cast<std::size_t>(&d - drives_.data()); };
+  const auto at_rest = [&](const Drive& d) {
+    return fresh[index(d)] >= 2 && std::abs(d.feedback.state.velocity_rad_s) <= guard.max_velocity_rad_s;
+  };
+  const auto give_up = hal::Clock::now() + guard.wait;
+  cycle_until([](const Drive&, std::chrono::nanoseconds) { return cw::kSwitchOn; },
+              [&](const Drive& d) {
+                int& n = fresh[index(d)];
+                n = d.fresh() ? n + 1 : 0;
+                return at_rest(d) || hal::Clock::now() >= give_up;
+              },
+              "rest before 'operation enabled'", guard.wait + setup_.state_timeout);
+  for (const Drive& d : drives_) {
+    if (at_rest(d)) continue;
+    char velocity[32];
+    std::snprintf(velocity, sizeof velocity, "%.3g rad/s", d.feedback.state.velocity_rad_s);
+    throw hal::EnableRefused(
+        node_name(d.setup.node) + " not enabled: " +
+        (fresh[index(d)] >= 2 ? "its joint still moves at " + std::string(velocity)
+                              : std::string("no fresh velocity from it (missing feedback)")) +
+        " after " + seconds_text(guard.wait) + " in 'switched on' (at most " + std::to_string(guard.max_velocity_rad_s) +
+        " rad/s, faults.max_enable_velocity_rad_s): a moving joint is never enabled; bring it to rest");
+  }
+}
+
 void Cia402Bus::activate() {
+  if (!keeper_)
+    keeper_.emplace(socket_->duplicate(socket_->name() + " (SYNC keeper)"), setup_.period,
+                    setup_.sync_counter_overflow.value_or(0), syncs_sent_);
+  keeper_->stop();
+  // Heartbeats and boot-ups queued before the start (pre-operational, since configure() or the
+  // last stop) count for nothing: started_ is still false here.
+  drain_queue();
+  if (consumers_cleared_) {
+    if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::enter_pre_operational);  // stopped: no SDO
+    write_consumers(true);
+  }
   send_nmt(NmtCommand::start);
   started_ = true;
   halt_.reset();
   // The drives count SYNCs (for transmission types n > 1) from NMT start; so does the master.
   syncs_ = 0;
   sync_counter_ = 0;
-  // A heartbeat from before the start says pre-operational; only one sent after it may count
-  // (CiA 301 does not make a drive send one at once on the change). The consumer time runs from
-  // the start.
+  // Only a heartbeat sent after the start may count (CiA 301 does not make a drive send one at
+  // once on the change). The consumer time runs from the start.
   for (Drive& d : drives_) {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
     for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0;
     d.last_position_sample.reset();
     d.fault_seen = false;
+    d.rebooted = false;
+    d.answered_since_start = false;
+    d.last_tpdo_sync = 0;
   }
+  if (heartbeat_) heartbeat_->follow(&syncs_sent_);
+  const std::string goal = "'operation enabled'";
+  // Up to switched on (one that is enabled already goes back there): not yet enabled.
   cycle_until(
       [this](const Drive& d, std::chrono::nanoseconds in_state) {
+        const PowerState s = d.status.power_state;
+        if (s == PowerState::switched_on || s == PowerState::operation_enabled) return cw::kSwitchOn;
         // Fault reset acts on a rising edge of bit 7: 0x00 first, then 0x80, once per timeout.
+        return enable_step(s, in_state > setup_.period * 2);
+      },
+      [](const Drive& d) { return d.fresh() && d.status.power_state == PowerState::switched_on; }, goal);
+  await_rest();
+  cycle_until(
+      [this](const Drive& d, std::chrono::nanoseconds in_state) {
         return enable_step(d.status.power_state, in_state > setup_.period * 2);
       },
       // In control means in control: operation enabled, and (where the drive says so) following.
@@ -581,38 +743,19 @@ void Cia402Bus::activate() {
         return d.fresh() && d.status.power_state == PowerState::operation_enabled &&
                (!d.setup.follows_command_bit || (d.status.statusword & kStatuswordFollowsCommand));
       },
-      "'operation enabled'");
-  // The enabling cycles gave up on answers later than their window; take in what still comes of
-  // them before the first real-time SYNC, so that no straggler is taken for its answer: until each
-  // synchronous TPDO has had as many answers as SYNCs it was due on, or (a drive ignores the SYNCs
-  // that come before it is operational) for a bounded time.
-  settling_ = true;
-  for (Drive& d : drives_)
-    for (TpdoTrack& t : d.tpdos) t.owed = 0;
-  const auto answered_all = [this] {
-    return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) {
-      return std::all_of(d.tpdos.begin(), d.tpdos.end(), [](const TpdoTrack& t) { return t.answers >= t.due; });
-    });
-  };
-  const auto settled = hal::Clock::now() + std::max<std::chrono::nanoseconds>(
-                                               4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
-  while (!answered_all()) {
-    const Received rx = socket_->receive(settled);
-    if (rx.status == RxStatus::frame) dispatch(rx.frame);
-    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
-    else break;
-  }
-  settling_ = false;
+      goal);
   // The fault history starts now: a fault the enable sequence reset is not this run's.
   for (Drive& d : drives_) d.fault_seen = false;
   events_owed_ = true;
+  // SYNC goes on, a period after the last enabling cycle's, until the first read() takes it over.
+  keeper_->keep(sync_sent_at_ + setup_.period, sync_counter_);
 }
 
 std::string Cia402Bus::error_report(const Drive& d) {
   const NodeId n = d.setup.node;
   std::string r = node_name(n) + ": ";
   try {
-    SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); });
+    SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch_settling(f); });
     r += "error register (0x1001) " + hex(sdo.read_as<std::uint8_t>(n, kErrorRegister), 2);
     const auto count = sdo.read_as<std::uint8_t>(n, {kPredefinedErrorField, 0});
     r += ", error history (0x1003) " + std::to_string(count) + " entr" + (count == 1 ? "y" : "ies");
@@ -630,9 +773,12 @@ std::string Cia402Bus::error_report(const Drive& d) {
 void Cia402Bus::deactivate() noexcept {
   if (!socket_ || !started_) return;
   started_ = false;
+  // Through the SDOs below up to the NMT command: the master's heartbeat no longer waits for ticks.
+  if (heartbeat_) heartbeat_->follow(nullptr);
   const bool quick = halt_ == hal::DriveStop::quick_stop;
   std::string report;
   try {
+    if (keeper_) keeper_->stop();  // the stopping cycles send SYNC
     bool confirmed = false;
     try {
       cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
@@ -642,12 +788,26 @@ void Cia402Bus::deactivate() noexcept {
                            (quick && s == PowerState::quick_stop_active);
                   },
                   quick ? "'quick stop active'" : "'switch on disabled'");
+      // A quick stop ends in quick stop active with 0x605A = 5..8, the drive still powered:
+      // transition 12 (disable voltage) ends every stop in switch on disabled.
+      if (quick)
+        cycle_until([](const Drive&, std::chrono::nanoseconds) { return cw::kDisableVoltage; },
+                    [](const Drive& d) {
+                      const PowerState s = d.status.power_state;
+                      return s == PowerState::switch_on_disabled || s == PowerState::fault;
+                    },
+                    "'switch on disabled' after the quick stop");
       confirmed = true;
     } catch (const CanError& e) {
       report += std::string("stopping not confirmed: ") + e.what() + "; ";
     }
+    // SYNC goes on through the SDOs up to the NMT command: a drive that watches it stays quiet.
+    for (Drive& d : drives_)
+      for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    if (keeper_) keeper_->keep(sync_sent_at_ + setup_.period, sync_counter_);
     for (const Drive& d : drives_) {
       report += node_name(d.setup.node) + ": " + std::string(cia402::to_string(d.status.power_state));
+      if (const std::string change = nmt_change_text(d); !change.empty()) report += " (" + change + ")";
       if (d.status.emcy_count > 0)
         report += ", " + std::to_string(d.status.emcy_count) + " EMCY(s), last " + hex(d.status.last_emcy_code, 4) +
                   " (" + std::string(emcy_text(d.status.last_emcy_code)) + ", error register " +
@@ -658,9 +818,23 @@ void Cia402Bus::deactivate() noexcept {
     // Before the NMT command: a stopped drive answers no SDO.
     for (const Drive& d : drives_)
       if (d.fault_seen || d.status.power_state == PowerState::fault) report += error_report(d) + "; ";
+    // Disabled: nothing armed is left behind (an armed consumer would log EMCY 0x8130 once jointd's
+    // heartbeat stops). Not when the stop was not confirmed or the bus went off: the SDOs would
+    // only time out.
+    const bool consumers_armed = setup_.master_heartbeat.count() > 0 && setup_.drive_consumer_time_ms > 0;
+    if (consumers_armed && confirmed && !bus_errors_.bus_off) {
+      try {
+        write_consumers(false);
+        report += "heartbeat consumers (0x1016:01) cleared; ";
+      } catch (const CanError& e) {
+        report += std::string("heartbeat consumers (0x1016:01) not cleared: ") + e.what() + "; ";
+      }
+    }
+    if (keeper_) keeper_->stop();
     if (setup_.nmt_on_stop == NmtOnStop::pre_operational) send_nmt(NmtCommand::enter_pre_operational);
     if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::stop);
-    if (confirmed) report += "zero torque, " + std::string(quick ? "quick stop" : "disable voltage") + " confirmed";
+    if (confirmed)
+      report += "zero torque, " + std::string(quick ? "quick stop confirmed, then disable voltage" : "disable voltage confirmed");
     else report = report.substr(0, report.size() - 2);
   } catch (const std::exception& e) {
     report += std::string("stopping not confirmed: ") + e.what();

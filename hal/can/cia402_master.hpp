@@ -7,17 +7,26 @@
 //   0, 0x6071 = 0 to each drive); NMT reset communication (reset node when a drive refused the
 //   safe start, and once more for the drives without a boot-up); then commission each drive by
 //   SDO (hal/can/drive_commissioning.hpp: identity, PDO mapping, timing, CST, units, limits,
-//   heartbeat consumer and reaction). activate(): NMT start, SYNC running, then per drive shutdown → switch on →
-//   enable operation, each after the statusword confirms, zero torque; with
+//   heartbeat consumer and reaction). activate(): what is queued on the socket is taken in first
+//   (heartbeats and boot-ups from before the start count for nothing); a drive whose 0x1016:01 the
+//   last deactivate() cleared gets it back (SDO); NMT start, SYNC running, then per drive shutdown
+//   → switch on, each after the statusword confirms; the enable guard (Cia402BusSetup::enable_guard,
+//   hal::EnableGuard): in switched on, SYNC running, each drive's velocity from its TPDOs (or from
+//   its position) must fall to |θ̇| ≤ max within the guard's wait, else hal::EnableRefused naming
+//   the node and the velocity, nothing enabled; then enable operation, zero torque; with
 //   DriveSetup::follows_command_bit, then until statusword bit 12 ("drive follows the command
 //   value") is set too. Every step has a timeout (state_timeout) and throws can::CanError naming
-//   the node and the state it is in.
+//   the node and the state it is in; a statusword that is stale (no TPDO for kStaleSyncs SYNCs) is
+//   named as missing feedback with what the drive last said and its NMT state, never as its state.
+//   activate() returns with SYNC kept running (SyncKeeper, hal/can/sync_keeper.hpp) until the
+//   first read() takes it over: SYNC has no hole from NMT start to the loop's first tick.
 // read()/write() (real-time, noexcept, allocation-free): read() sends SYNC first thing, then takes
 //   in the TPDOs (by each drive's layouts, any COB-IDs) until every synchronous TPDO of every drive
 //   answered this SYNC or the deadline passed, and converts to SI units; write() sends each drive's
 //   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
 //   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
-//   heartbeats that are not "operational" or stop coming, and bus errors come back as IoStatus, in
+//   heartbeats that are not "operational" or stop coming, a drive's boot-up (drive_rebooted, in the
+//   tick it is taken in), and bus errors come back as IoStatus, in
 //   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
 //   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
 //   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
@@ -34,9 +43,32 @@
 // halt() (real-time): the RPDOs with quick stop (0x02) or disable voltage (0x00) and zero torque to
 //   every drive at once; every later write() repeats it (its event-driven RPDOs only if unsent).
 // deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
-//   SYNC running until the statusword confirms (bounded); for a drive that was in fault, reads its
-//   error register (0x1001) and error history (0x1003) by SDO into stop_report(); then the
-//   configured NMT command.
+//   SYNC running until the statusword confirms (bounded); after a quick stop, disable voltage
+//   (0x00, transition 12) until switch on disabled, whatever 0x605A left the drive in; for a drive
+//   that was in fault, reads its error register (0x1001) and error history (0x1003) by SDO into
+//   stop_report(); clears each disabled drive's heartbeat consumer (0x1016:01 = 0, so that the
+//   master's heartbeat stopping after the exit is no EMCY 0x8130 on it); then the configured NMT
+//   command. SYNC (the keeper) and the master heartbeat run until that command. Not on a stop that
+//   was not confirmed or a bus that went off (the SDOs would only time out). SIGKILL leaves the
+//   consumers armed: that is what they are for.
+//
+// SYNC without holes. From NMT start to the NMT command at the stop, SYNC goes out every period:
+// the enabling and stopping cycles (cycle_until) send it; between the enabling and the loop's
+// first tick, and in deactivate()'s SDO phase, the SyncKeeper does, continuing their schedule and
+// the SYNC counter; the first begin_cycle() takes it over (the answers to the keeper's SYNCs still
+// in flight are waited for, up to the feedback budget after its last: the first tick's SYNC goes
+// out within a period of the keeper's last). Until the first write() or halt() the keeper fills any
+// hole of a period the caller leaves (a read() from the lifecycle side, e.g. the daemon measuring
+// where the joints are); from then on the loop alone sends SYNC, and a stalled loop sends none.
+//
+// Heartbeats. A heartbeat from before the NMT start, or a non-operational one before the drive's
+// first TPDO after it (sent before it took the start), counts for nothing. After that a heartbeat
+// that is not "operational" (a drive's own SYNC or error behaviour put it in pre-operational or
+// stopped) is heartbeat_lost in the tick it is taken in, named in stop_report() with the EMCY that
+// came with it ("node 1 went pre-operational (last EMCY 0x8100 ...)"); with heartbeat_producer_ms
+// set, none for kHeartbeatConsumerFactor times that is heartbeat_lost too. A boot-up from a drive
+// after the start is drive_rebooted. The master's own heartbeat follows the SYNCs sent
+// (HeartbeatProducer::follow) from NMT start until halt() or deactivate().
 //
 // Matching answers to SYNCs. SYNC goes out at the tick's deadline, every tick, whatever is still
 // missing from the last one, so that its period on the bus jitters only by the loop's wake-up
@@ -54,8 +86,8 @@
 // never "fresh" with an older SYNC's values); an extra answer that arrives just before a SYNC (an impostor between ticks) is taken for the
 // answer to that SYNC, and the drive's own answer then for the next: the feedback is one period
 // older than it says (one period more delay, not detected) until the next activate(), which re-aligns the counts (the enabling and
-// stopping cycles do that every cycle; they are not real-time, and activate() ends by taking in
-// the stragglers of its last cycles, bounded, before the first real-time SYNC). The counts
+// stopping cycles do that every cycle; they are not real-time, and the first begin_cycle() takes
+// in the answers to the SyncKeeper's SYNCs, bounded, before its own SYNC). The counts
 // saturate at kMaxOwedSyncs. An answer lost on the way (a drive's full transmit queue) is the
 // same as a skipped SYNC: late from then on, and stopped.
 //
@@ -70,6 +102,7 @@
 // samples. The position actual's i32 wrapping around gives one wrong estimate.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <span>
@@ -85,6 +118,7 @@
 #include "hal/can/heartbeat_producer.hpp"
 #include "hal/can/nmt.hpp"
 #include "hal/can/pdo_map.hpp"
+#include "hal/can/sync_keeper.hpp"
 #include "hal/joint_bus.hpp"
 
 namespace jointd::can {
@@ -110,8 +144,8 @@ struct Cia402BusSetup {
   std::chrono::nanoseconds sdo_timeout{std::chrono::milliseconds(200)};
   unsigned sdo_retries = 2;  ///< an SDO without an answer is sent again this often (not the safe start's)
   std::chrono::nanoseconds state_timeout{std::chrono::milliseconds(500)};  ///< per power-state step
-  /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for twice this long
-  /// (the consumer time) has lost its heartbeat.
+  /// Written to 0x1017 when > 0; then a drive whose heartbeat does not come for
+  /// kHeartbeatConsumerFactor times this long (the consumer time) has lost its heartbeat.
   std::uint16_t heartbeat_producer_ms = 0;
   NmtOnStop nmt_on_stop = NmtOnStop::pre_operational;
 
@@ -122,7 +156,16 @@ struct Cia402BusSetup {
   /// Written to each drive's 0x1016:01 with master_node; 0: not written (nor 0x6007).
   std::uint16_t drive_consumer_time_ms = 300;
   std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
+  /// Nothing enables a moving joint: checked in switched on, before enable operation.
+  hal::EnableGuard enable_guard;
 };
+
+/// The consumer time of a drive's heartbeat: this many times its producer time (0x1017), so that
+/// one heartbeat lost or late by up to two periods (a loaded host, a busy drive) is no fault.
+inline constexpr int kHeartbeatConsumerFactor = 3;
+/// A statusword is stale after this many SYNCs without a TPDO from its drive: start-up names it
+/// as missing feedback, not as the drive's state.
+inline constexpr std::uint64_t kStaleSyncs = 3;
 
 /// Bound of Drive's owed-answer counts (see "Matching answers to SYNCs").
 inline constexpr std::uint8_t kMaxOwedSyncs = 16;
@@ -253,6 +296,9 @@ class Cia402Bus final : public hal::JointBus {
     bool following_confirmed = false;  ///< bit 12 was seen set in operation enabled since activate()
     bool fault_seen = false;  ///< in fault or fault reaction active since activate()
     bool booted = false;
+    bool rebooted = false;  ///< a boot-up after NMT start: drive_rebooted
+    bool answered_since_start = false;  ///< a TPDO since NMT start: its NMT state is operational
+    std::uint64_t last_tpdo_sync = 0;   ///< syncs_ when its last TPDO came
     /// What each event-driven RPDO (indexed like setup.mapping.rpdos) carried when last sent.
     std::array<std::optional<Frame>, kMaxPdos> event_rpdo_sent{};
 
@@ -261,6 +307,24 @@ class Cia402Bus final : public hal::JointBus {
 
   void open_socket();
   void dispatch(const Frame& frame) noexcept;
+  /// dispatch() for the lifecycle's SDO phases (the keeper's SYNCs are not counted there): an
+  /// answer owed nothing is the latest news.
+  void dispatch_settling(const Frame& frame) noexcept;
+  /// The bookkeeping of one SYNC sent (see "Matching answers to SYNCs").
+  void count_sync() noexcept;
+  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, the answers still in flight
+  /// waited for (up to the budget after its last); then at most one answer stays owed.
+  void take_over_sync() noexcept;
+  /// Takes in what is queued on the socket without waiting, outside the real-time phase.
+  void drain_queue() noexcept;
+  /// Writes 0x1016:01 (the consumer of the master's heartbeat) of every drive: its entry, or 0.
+  void write_consumers(bool armed);
+  /// What a drive that stopped answering said last, for start-up errors: its TPDOs' age, its
+  /// power state then, its NMT state and its last EMCY.
+  std::string silence_text(const Drive& d) const;
+  /// "node 1 went pre-operational (last EMCY 0x8100 ...)" for a drive whose heartbeat left
+  /// operational, "node 1 rebooted (boot-up during the run)"; empty otherwise.
+  std::string nmt_change_text(const Drive& d) const;
   void take_tpdo(Drive& d, std::size_t k, const Frame& f) noexcept;
   void send_sync() noexcept;
   /// Each drive's RPDOs: the controlword and the torque (zero when torque_nm is null); an
@@ -277,6 +341,11 @@ class Cia402Bus final : public hal::JointBus {
   /// drive is `done`, or throws after state_timeout naming the drive's state.
   template <typename Step, typename Done>
   void cycle_until(Step step, Done done, const std::string& goal);
+  /// cycle_until with its own time in one state (the enable guard's wait).
+  template <typename Step, typename Done>
+  void cycle_until(Step step, Done done, const std::string& goal, std::chrono::nanoseconds state_timeout);
+  /// The enable guard: in switched on, cycles until every drive is at rest, or throws EnableRefused.
+  void await_rest();
   /// The error register (0x1001) and error history (0x1003) of a drive, by SDO, for the report.
   std::string error_report(const Drive& d);
 
@@ -288,10 +357,14 @@ class Cia402Bus final : public hal::JointBus {
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   std::uint64_t foreign_frames_ = 0;
   std::uint64_t syncs_ = 0;  ///< SYNCs sent since NMT start
+  hal::Clock::time_point sync_sent_at_{};  ///< when the last SYNC of the master's own went
+  /// Every SYNC sent on this bus, the keeper's too: the master heartbeat follows it.
+  std::atomic<std::uint64_t> syncs_sent_{0};
+  bool consumers_cleared_ = false;  ///< deactivate() set 0x1016:01 = 0: activate() arms it again
   std::uint8_t sync_counter_ = 0;  ///< the last SYNC counter sent (with sync_counter_overflow)
   TxStatus sync_status_ = TxStatus::sent;
   bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
-  bool settling_ = false;    ///< after the enabling cycles: answers owed nothing are stragglers
+  bool settling_ = false;    ///< in a hand-over or an SDO phase: answers owed nothing are stragglers
   bool started_ = false;  ///< NMT start sent: deactivate() has work to do
   bool events_owed_ = false;  ///< the first write() after activate() sends every event-driven RPDO
   std::optional<hal::DriveStop> halt_;
@@ -299,6 +372,7 @@ class Cia402Bus final : public hal::JointBus {
   std::string stop_report_;
   std::string setup_report_;
   std::optional<HeartbeatProducer> heartbeat_;  // after socket_: stops before it closes
+  std::optional<SyncKeeper> keeper_;            // likewise
 };
 
 }  // namespace jointd::can

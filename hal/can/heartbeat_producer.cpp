@@ -16,15 +16,28 @@ HeartbeatProducer::~HeartbeatProducer() {
   if (thread_.joinable()) thread_.join();
 }
 
+void HeartbeatProducer::follow(const std::atomic<std::uint64_t>* ticks) noexcept {
+  ticks_.store(ticks, std::memory_order_release);
+  rebase_.store(true, std::memory_order_release);
+}
+
 void HeartbeatProducer::run(std::stop_token stop) {
   std::mutex m;
   std::condition_variable_any wake;
   const Frame heartbeat = encode_heartbeat(master_, NmtState::operational);
+  std::uint64_t last_ticks = 0;
   // Absolute times: the period does not drift with the time a send takes.
   auto next = std::chrono::steady_clock::now();
   std::unique_lock lock(m);
   while (!stop.stop_requested()) {
-    if (socket_.send(heartbeat) == TxStatus::sent) sent_.fetch_add(1, std::memory_order_relaxed);
+    bool due = true;
+    if (const std::atomic<std::uint64_t>* ticks = ticks_.load(std::memory_order_acquire)) {
+      const std::uint64_t now_ticks = ticks->load(std::memory_order_relaxed);
+      due = rebase_.exchange(false, std::memory_order_acq_rel) || now_ticks != last_ticks;
+      last_ticks = now_ticks;
+    }
+    if (!due) withheld_.fetch_add(1, std::memory_order_relaxed);
+    else if (socket_.send(heartbeat) == TxStatus::sent) sent_.fetch_add(1, std::memory_order_relaxed);
     else failed_.fetch_add(1, std::memory_order_relaxed);
     next += period_;
     wake.wait_until(lock, stop, next, [] { return false; });

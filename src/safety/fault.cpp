@@ -33,6 +33,7 @@ constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
     {FaultKind::velocity_limit, "velocity_limit", kExitLimitFault, true, FaultReaction::quick_stop},
     {FaultKind::following_error, "following_error", kExitLimitFault, true, FaultReaction::controlled_stop},
     {FaultKind::command_not_finite, "command_not_finite", kExitLimitFault, true, FaultReaction::controlled_stop},
+    {FaultKind::drive_rebooted, "drive_rebooted", kExitDriveFault, false, FaultReaction::disable},
 }};
 
 constexpr bool rows_in_order() {

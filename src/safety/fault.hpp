@@ -29,8 +29,9 @@ enum class FaultKind : std::uint8_t {
   velocity_limit,        ///< |θ̇| above the limit
   following_error,       ///< |θ − θ_d| above the limit
   command_not_finite,    ///< the controller produced NaN or infinity
+  drive_rebooted,        ///< a configured drive sent a boot-up during the run: it lost its power state and mapping
 };
-inline constexpr std::size_t kFaultKindCount = 17;
+inline constexpr std::size_t kFaultKindCount = 18;
 
 enum class FaultReaction : std::uint8_t {
   quick_stop,       ///< the drive brakes on its own quick-stop ramp (controlword 0x02)
@@ -46,7 +47,7 @@ enum ExitCode : int {
   kExitStartupFailure = 1, ///< something could not be set up; nothing moved
   kExitConfigError = 2,    ///< the config file is invalid; nothing started
   kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
-  kExitDriveFault = 4,     ///< a drive reported a fault, left operation enabled or stopped following; the joints were stopped
+  kExitDriveFault = 4,     ///< a drive reported a fault, left operation enabled, stopped following or rebooted; the joints were stopped
   kExitBusFault = 5,       ///< feedback, bus or heartbeat trouble for too long; the joints were stopped
   kExitLimitFault = 6,     ///< a position, velocity or following-error limit, or a non-finite command
 };

@@ -74,7 +74,7 @@ TEST(TelemetryCsv, AdaptationColumnNamesEveryValue) {
 TEST(TelemetryCsv, FaultColumnNamesEveryValue) {
   EXPECT_EQ(telemetry_fault_name(0), "none");
   EXPECT_EQ(telemetry_fault_name(1), "stop_requested");
-  EXPECT_EQ(telemetry_fault_name(static_cast<std::uint8_t>(kFaultKindCount)), "command_not_finite");
+  EXPECT_EQ(telemetry_fault_name(static_cast<std::uint8_t>(kFaultKindCount)), "drive_rebooted");
   EXPECT_EQ(telemetry_fault_name(static_cast<std::uint8_t>(kFaultKindCount + 1)), "unknown");
 }
 

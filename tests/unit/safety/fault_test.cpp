@@ -29,7 +29,8 @@ TEST(Fault, EveryKindHasAUniqueNameThatParsesBack) {
 TEST(Fault, ExitCodesGroupTheFaults) {
   EXPECT_EQ(exit_code(FaultKind::stop_requested), kExitOk);
   EXPECT_EQ(exit_code(FaultKind::overrun), kExitOverrunFault);
-  for (FaultKind k : {FaultKind::drive_fault, FaultKind::drive_left_operation, FaultKind::drive_not_following})
+  for (FaultKind k : {FaultKind::drive_fault, FaultKind::drive_left_operation, FaultKind::drive_not_following,
+                      FaultKind::drive_rebooted})
     EXPECT_EQ(exit_code(k), kExitDriveFault);
   for (FaultKind k : {FaultKind::feedback_lost, FaultKind::feedback_stale, FaultKind::heartbeat_lost, FaultKind::bus_off,
                       FaultKind::bus_error_passive, FaultKind::tx_queue_full, FaultKind::controller_overflow})

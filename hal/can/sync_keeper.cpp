@@ -1,0 +1,96 @@
+#include "hal/can/sync_keeper.hpp"
+
+#include <condition_variable>
+#include <mutex>
+
+#include "hal/can/sync.hpp"
+
+namespace jointd::can {
+
+SyncKeeper::SyncKeeper(CanSocket socket, std::chrono::nanoseconds period, std::uint8_t counter_overflow,
+                       std::atomic<std::uint64_t>& syncs_sent)
+    : socket_(std::move(socket)), period_(period), counter_overflow_(counter_overflow), syncs_sent_(syncs_sent) {}
+
+SyncKeeper::~SyncKeeper() { stop(); }
+
+SyncKeeper::State SyncKeeper::change(State to) noexcept {
+  State s = state_.load(std::memory_order_acquire);
+  while (true) {
+    if (s == sending) s = state_.load(std::memory_order_acquire);  // one send: wait it out
+    else if (state_.compare_exchange_weak(s, to, std::memory_order_acq_rel)) return s;
+  }
+}
+
+void SyncKeeper::keep(hal::Clock::time_point first, std::uint8_t counter) {
+  stop();
+  counter_.store(counter, std::memory_order_relaxed);
+  last_sent_ns_.store((first - period_).time_since_epoch().count(), std::memory_order_relaxed);
+  state_.store(keeping, std::memory_order_release);
+  thread_ = std::jthread([this, first](std::stop_token st) { run(st, first); });
+}
+
+SyncKeeper::Kept SyncKeeper::take() noexcept {
+  if (state_.load(std::memory_order_acquire) == keeping) change(filling);
+  Kept k;
+  k.syncs = kept_.exchange(0, std::memory_order_acq_rel);
+  k.counter = counter_.load(std::memory_order_relaxed);
+  k.last_sent = hal::Clock::time_point{hal::Clock::duration{last_sent_ns_.load(std::memory_order_relaxed)}};
+  return k;
+}
+
+void SyncKeeper::note_sync(hal::Clock::time_point at, std::uint8_t counter) noexcept {
+  counter_.store(counter, std::memory_order_relaxed);
+  last_sent_ns_.store(at.time_since_epoch().count(), std::memory_order_release);
+}
+
+void SyncKeeper::release() noexcept {
+  const State s = state_.load(std::memory_order_acquire);
+  if (s != off && s != released) change(released);
+}
+
+void SyncKeeper::stop() {
+  if (thread_.joinable()) {
+    thread_.request_stop();
+    thread_.join();
+  }
+  state_.store(off, std::memory_order_release);
+}
+
+void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
+  std::mutex m;
+  std::condition_variable_any wake;
+  std::unique_lock lock(m);
+  auto next = first;
+  while (!stop.stop_requested()) {
+    wake.wait_for(lock, stop, next - hal::Clock::now(), [] { return false; });
+    if (stop.stop_requested()) return;
+    State s = state_.load(std::memory_order_acquire);
+    if (s == released || s == off) return;
+    // Filling: a SYNC only where the master's own schedule left a hole of a period.
+    const hal::Clock::time_point due =
+        hal::Clock::time_point{hal::Clock::duration{last_sent_ns_.load(std::memory_order_acquire)}} + period_;
+    const hal::Clock::time_point now = hal::Clock::now();
+    if (now < due) {
+      next = due;
+      continue;
+    }
+    if (s == sending || !state_.compare_exchange_strong(s, sending, std::memory_order_acq_rel)) continue;
+    std::uint8_t counter = counter_.load(std::memory_order_relaxed);
+    if (counter_overflow_ > 0) {
+      counter = counter >= counter_overflow_ ? 1 : static_cast<std::uint8_t>(counter + 1);
+      socket_.send(encode_sync(counter));
+    } else {
+      socket_.send(encode_sync());
+    }
+    const hal::Clock::time_point sent_at = hal::Clock::now();
+    counter_.store(counter, std::memory_order_relaxed);
+    last_sent_ns_.store(sent_at.time_since_epoch().count(), std::memory_order_relaxed);
+    kept_.fetch_add(1, std::memory_order_relaxed);
+    syncs_sent_.fetch_add(1, std::memory_order_relaxed);
+    state_.store(s, std::memory_order_release);  // nobody changes a sending state
+    // The schedule is absolute (no drift), but a late wake-up does not bunch SYNCs up.
+    next = std::max(due + period_, sent_at + period_ / 2);
+  }
+}
+
+}  // namespace jointd::can

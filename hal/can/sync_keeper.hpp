@@ -1,0 +1,77 @@
+#pragma once
+// SYNC while no cycle of the master sends it: between the enabling cycles and the real-time
+// loop's first tick, and in deactivate()'s SDO phase, so that a drive that watches SYNC (CiA 301
+// 0x1006 with a SYNC consumer timeout, e.g. CANopenNode's at 1.5 × 0x1006) never sees a hole.
+//
+// keep() starts a thread that sends SYNC on a socket of its own (the master's is used by one
+// thread at a time) every period from the given time, continuing the SYNC counter when the bus
+// has one. It touches none of the master's state: what it sent is handed back by take().
+//
+// The hand-over to the master's cycle (Cia402Bus::begin_cycle) is take(): from then on the
+// keeper only fills holes, sending a SYNC when none went out for a period since the master's last
+// (note_sync()), so that a cycle from the lifecycle side (the daemon's read() of where the joints
+// are after enabling) is one cycle of an unbroken schedule. release() (the first write() or
+// halt(): the loop commands the drives) ends it for good: from then on the real-time loop alone
+// sends SYNC, and a stalled loop sends none. stop() ends the thread (not real-time).
+//
+// take(), note_sync() and release() are real-time: noexcept, allocation-free, lock-free; take()
+// and release() wait out a SYNC the keeper is sending at that moment (one send: microseconds).
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <thread>
+
+#include "hal/can/can_socket.hpp"
+#include "hal/joint_bus.hpp"
+
+namespace jointd::can {
+
+class SyncKeeper {
+ public:
+  /// What the keeper sent since the last take().
+  struct Kept {
+    std::uint64_t syncs = 0;              ///< SYNCs sent
+    std::uint8_t counter = 0;             ///< the last SYNC counter sent (with a counter overflow)
+    hal::Clock::time_point last_sent{};   ///< when the last of them went (valid when syncs > 0)
+  };
+
+  /// `counter_overflow` 0: SYNC without data; else the counter runs 1..overflow (CiA 301).
+  /// `syncs_sent` is advanced by every SYNC sent (the master heartbeat follows it).
+  SyncKeeper(CanSocket socket, std::chrono::nanoseconds period, std::uint8_t counter_overflow,
+             std::atomic<std::uint64_t>& syncs_sent);
+  SyncKeeper(const SyncKeeper&) = delete;
+  SyncKeeper& operator=(const SyncKeeper&) = delete;
+  ~SyncKeeper();
+
+  /// Starts keeping (ends a keeper still running first): the first SYNC at `first`, then every
+  /// period; `counter` is the last SYNC counter the master sent. Not real-time.
+  void keep(hal::Clock::time_point first, std::uint8_t counter);
+  /// The master's cycle takes the SYNC over; what the keeper sent since the last take().
+  Kept take() noexcept;
+  /// The master sent a SYNC at `at` with `counter`: the keeper's next one, if any, is a period later.
+  void note_sync(hal::Clock::time_point at, std::uint8_t counter) noexcept;
+  /// The loop commands the drives: the keeper sends no more SYNC until the next keep().
+  void release() noexcept;
+  /// Ends the thread; what it sent since the last take() stays for the next take(). Not real-time.
+  void stop();
+
+ private:
+  enum State : std::uint8_t { off, keeping, filling, sending, released };
+  /// Moves from any state but `sending` to `to`; returns the state it left.
+  State change(State to) noexcept;
+  void run(std::stop_token stop, hal::Clock::time_point first);
+
+  CanSocket socket_;
+  const std::chrono::nanoseconds period_;
+  const std::uint8_t counter_overflow_;
+  std::atomic<std::uint64_t>& syncs_sent_;
+  std::atomic<State> state_{off};
+  std::atomic<std::uint64_t> kept_{0};       ///< SYNCs sent since the last take()
+  std::atomic<std::uint8_t> counter_{0};     ///< the last counter sent, by anyone
+  std::atomic<hal::Clock::rep> last_sent_ns_{0};  ///< the last SYNC sent, by anyone
+  std::jthread thread_;
+};
+
+}  // namespace jointd::can
