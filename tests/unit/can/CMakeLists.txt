@@ -19,7 +19,7 @@ jointd_unit_test(can_tests
   LIBS jointd_can)
 
 jointd_unit_test(cia402_master_tests
-  SOURCES cia402_master_test.cpp cia402_arm_test.cpp
+  SOURCES cia402_master_test.cpp cia402_arm_test.cpp cia402_lifecycle_test.cpp
   LIBS jointd_cia402_master jointd_simdrive jointd_alloc_counter)
 
 # Commissioning against a scripted drive thread on a socketpair: every wait is bounded (SDO

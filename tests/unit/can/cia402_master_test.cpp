@@ -492,6 +492,7 @@ TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNo
   // θ = 10 n² increments at SYNC n: the backward difference is 10 (2n − 1) increments a period.
   drive_->set_position_of([](std::uint64_t n) { return static_cast<std::int32_t>(10 * n * n); });
   setup_.period = 2ms;
+  setup_.enable_guard.max_velocity_rad_s = 0.0;  // the joint moves while disabled too: no guard here
   Cia402Bus bus = make_bus();
   bus.activate();
   JointArray<hal::JointFeedback> fb(1);

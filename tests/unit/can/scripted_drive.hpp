@@ -106,6 +106,11 @@ class ScriptedDrive {
   std::uint64_t rpdos_received() const { return rpdos_; }
   /// Frames of RPDO k+1 (mapping.rpdos[k]) received.
   std::uint64_t rpdos_received(std::size_t k) const { return rpdo_frames_[k]; }
+  /// The NMT commands and SDO requests for this node, in the order they came.
+  std::vector<Frame> lifecycle_frames() const {
+    std::lock_guard lock(mutex_);
+    return lifecycle_frames_;
+  }
 
  private:
   struct Scripted {
@@ -187,6 +192,7 @@ class ScriptedDrive {
   void on_frame(const Frame& f) {
     if (f.cob_id == kSyncCobId) return on_sync(f);
     if (const auto nmt = decode_nmt(f); nmt && nmt->addresses(node_)) {
+      lifecycle_frames_.push_back(f);
       if (nmt->command == NmtCommand::start) {
         operational_ = true;
         syncs_ = 0;
@@ -210,6 +216,7 @@ class ScriptedDrive {
       }
     }
     if (const auto req = decode_sdo_request(node_, f)) {
+      lifecycle_frames_.push_back(f);
       const ObjectAddress o = req->object;
       if (req->kind == SdoRequestKind::write) socket_->send(encode_sdo_write_response(node_, o));
       else if (o.index == 0x1001 && o.sub_index == 0)
@@ -254,6 +261,7 @@ class ScriptedDrive {
   std::deque<Scripted> script_;
   std::deque<Pending> pending_;
   std::vector<Event> events_;
+  std::vector<Frame> lifecycle_frames_;
   std::vector<Emcy> emcys_;
   std::vector<std::pair<std::uint16_t, Frame>> last_event_;
   std::vector<std::uint32_t> history_;
