@@ -388,19 +388,28 @@ void Cia402Bus::take_over_sync() noexcept {
   if (kept.syncs == 0) return;
   for (std::uint64_t k = 0; k < kept.syncs; ++k) count_sync();
   sync_counter_ = kept.counter;
-  // Answers to the keeper's SYNCs are no late answers of the run's: its counts stay as they were.
-  std::array<std::uint64_t, kMaxJoints> late{};
-  for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
-  Cia402Bus* const self = this;
-  await_feedback({&self, 1}, kept.last_sent + feedback_budget());
-  // An answer still owed now is the last SYNC's, late (then taken as such by the next cycle), or
-  // one the drive skipped: at most one is owed.
-  for (std::size_t j = 0; j < drives_.size(); ++j) {
-    Drive& d = drives_[j];
-    d.status.late_answers = late[j];
-    for (TpdoTrack& t : d.tpdos) t.owed = std::min<std::uint8_t>(t.owed, 1);
+  // Every answer from the enabling cycles on is taken in as the latest news, owed nothing, until
+  // each synchronous TPDO has had as many answers as SYNCs it was due on (the enabling cycles'
+  // late ones included), or the budget after the keeper's last SYNC has passed (a drive that
+  // ignored the SYNCs before it was operational never catches up): then nothing is owed.
+  const auto answered_all = [this] {
+    return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) {
+      return std::all_of(d.tpdos.begin(), d.tpdos.end(), [](const TpdoTrack& t) { return t.answers >= t.due; });
+    });
+  };
+  settling_ = true;
+  for (Drive& d : drives_) {
+    for (TpdoTrack& t : d.tpdos) t.owed = 0;
     d.last_position_sample.reset();
   }
+  const hal::Clock::time_point settled = kept.last_sent + feedback_budget();
+  while (!answered_all()) {
+    const Received rx = socket_->receive(settled);
+    if (rx.status == RxStatus::frame) dispatch(rx.frame);
+    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
+    else break;
+  }
+  settling_ = false;
 }
 
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {

@@ -55,9 +55,9 @@
 // SYNC without holes. From NMT start to the NMT command at the stop, SYNC goes out every period:
 // the enabling and stopping cycles (cycle_until) send it; between the enabling and the loop's
 // first tick, and in deactivate()'s SDO phase, the SyncKeeper does, continuing their schedule and
-// the SYNC counter; the first begin_cycle() takes it over (the answers to the keeper's SYNCs still
-// in flight are waited for, up to the feedback budget after its last: the first tick's SYNC goes
-// out within a period of the keeper's last). Until the first write() or halt() the keeper fills any
+// the SYNC counter; the first begin_cycle() takes it over (every answer still owed since the
+// enabling, the keeper's SYNCs' included, is waited for, up to the feedback budget after the
+// keeper's last SYNC: the first tick's SYNC goes out within a period of that one). Until the first write() or halt() the keeper fills any
 // hole of a period the caller leaves (a read() from the lifecycle side, e.g. the daemon measuring
 // where the joints are); from then on the loop alone sends SYNC, and a stalled loop sends none.
 //
@@ -312,8 +312,8 @@ class Cia402Bus final : public hal::JointBus {
   void dispatch_settling(const Frame& frame) noexcept;
   /// The bookkeeping of one SYNC sent (see "Matching answers to SYNCs").
   void count_sync() noexcept;
-  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, the answers still in flight
-  /// waited for (up to the budget after its last); then at most one answer stays owed.
+  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, their answers and the
+  /// enabling cycles' late ones taken in (up to the budget after its last SYNC); then none is owed.
   void take_over_sync() noexcept;
   /// Takes in what is queued on the socket without waiting, outside the real-time phase.
   void drain_queue() noexcept;

@@ -23,6 +23,7 @@ SyncKeeper::State SyncKeeper::change(State to) noexcept {
 
 void SyncKeeper::keep(hal::Clock::time_point first, std::uint8_t counter) {
   stop();
+  kept_.store(0, std::memory_order_relaxed);
   counter_.store(counter, std::memory_order_relaxed);
   last_sent_ns_.store((first - period_).time_since_epoch().count(), std::memory_order_relaxed);
   state_.store(keeping, std::memory_order_release);
@@ -30,11 +31,15 @@ void SyncKeeper::keep(hal::Clock::time_point first, std::uint8_t counter) {
 }
 
 SyncKeeper::Kept SyncKeeper::take() noexcept {
-  if (state_.load(std::memory_order_acquire) == keeping) change(filling);
+  const State s = state_.load(std::memory_order_acquire);
+  const bool running = s != off && s != released;
+  if (running) change(filling);
   Kept k;
   k.syncs = kept_.exchange(0, std::memory_order_acq_rel);
   k.counter = counter_.load(std::memory_order_relaxed);
   k.last_sent = hal::Clock::time_point{hal::Clock::duration{last_sent_ns_.load(std::memory_order_relaxed)}};
+  // The caller's cycle has begun: no hole to fill for a period from now, its SYNC comes first.
+  if (running) last_sent_ns_.store(hal::Clock::now().time_since_epoch().count(), std::memory_order_release);
   return k;
 }
 

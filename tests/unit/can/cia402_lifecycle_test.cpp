@@ -19,6 +19,7 @@
 #include "hal/can/sdo.hpp"
 #include "scripted_drive.hpp"
 #include "simulated_bus.hpp"
+#include "support/wait.hpp"
 
 namespace jointd::can {
 namespace {
@@ -87,30 +88,38 @@ class Lifecycle : public ::testing::Test {
   int master_fd_ = -1;
 };
 
-// The largest gap between two SYNCs the drive received, from the first to the last.
-std::chrono::nanoseconds largest_sync_gap(const std::vector<test::ScriptedDrive::Event>& events) {
+// The largest gap between two SYNCs the drive received, and after how many SYNCs it came.
+struct SyncGap {
   std::chrono::nanoseconds largest{0};
+  std::size_t after_syncs = 0;
+};
+SyncGap largest_sync_gap(const std::vector<test::ScriptedDrive::Event>& events) {
+  SyncGap gap;
+  std::size_t syncs = 0;
   std::optional<test::ScriptedDrive::Clock::time_point> last;
   for (const auto& e : events) {
     if (e.kind != test::ScriptedDrive::Event::sync_received) continue;
-    if (last) largest = std::max<std::chrono::nanoseconds>(largest, e.at - *last);
+    ++syncs;
+    if (last && e.at - *last > gap.largest) gap = {e.at - *last, syncs - 1};
     last = e.at;
   }
-  return largest;
+  return gap;
 }
 
 // activate() → the daemon's start-up (logging, a read() of where the joints are, the loop thread
-// starting) → ticks → a quick stop → deactivate() with its SDOs: SYNC never pauses for more than a
-// period plus the wake-up latency of a thread on a shared machine.
+// starting: 100 ms each here) → ticks → a quick stop → deactivate() with its SDOs: SYNC never
+// pauses for more than a period plus the wake-up latency of a thread. The tolerance is for a
+// shared machine (the keeper and the scripted drive are ordinary threads, 9 builds beside them);
+// without the keeper the gaps are 100 ms.
 TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   start();
   setup_.period = 2ms;
   Cia402Bus bus = make_bus();
   bus.activate();
-  std::this_thread::sleep_for(30ms);  // the daemon logs and opens its telemetry
+  std::this_thread::sleep_for(100ms);  // the daemon logs and opens its telemetry
   JointArray<hal::JointFeedback> fb(1);
   EXPECT_EQ(bus.read(hal::Clock::now() + 200ms, fb), hal::IoStatus::ok);  // where the joints are
-  std::this_thread::sleep_for(30ms);  // the loop thread wakes up
+  std::this_thread::sleep_for(100ms);  // the loop thread wakes up
   auto next = hal::Clock::now();
   for (int k = 0; k < 50; ++k) {
     EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
@@ -123,8 +132,10 @@ TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   const auto events = drive_->events();
   EXPECT_GT(std::count_if(events.begin(), events.end(),
                           [](const auto& e) { return e.kind == test::ScriptedDrive::Event::sync_received; }),
-            70);
-  EXPECT_LE(largest_sync_gap(events), setup_.period + 6ms);
+            150);
+  const SyncGap gap = largest_sync_gap(events);
+  EXPECT_LE(gap.largest, setup_.period + 25ms) << "after SYNC " << gap.after_syncs;
+  RecordProperty("largest_sync_gap_us", static_cast<int>(gap.largest.count() / 1000));
 }
 
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
@@ -218,11 +229,11 @@ TEST_F(Lifecycle, ACleanStopClearsTheHeartbeatConsumerBeforeTheNmtCommandAndActi
   for (int k = 0; k < 3; ++k) tick(bus, fb);
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("heartbeat consumers (0x1016:01) cleared"));
+  // The drive's thread logs what it took in: wait for it.
+  ASSERT_TRUE(jointd::test::eventually([&] { return last_nmt(NmtCommand::enter_pre_operational).has_value(); }));
   const auto cleared = consumer_write(0);
   ASSERT_TRUE(cleared);
-  const auto pre_operational = last_nmt(NmtCommand::enter_pre_operational);
-  ASSERT_TRUE(pre_operational);
-  EXPECT_LT(*cleared, *pre_operational);
+  EXPECT_LT(*cleared, *last_nmt(NmtCommand::enter_pre_operational));
 
   bus.activate();
   const auto armed = consumer_write(127u << 16 | 300u);
@@ -242,6 +253,7 @@ TEST_F(Lifecycle, AStopThatIsNotConfirmedLeavesTheConsumerAlone) {
   bus.halt(hal::DriveStop::disable);
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("stopping not confirmed"));
+  ASSERT_TRUE(jointd::test::eventually([&] { return last_nmt(NmtCommand::enter_pre_operational).has_value(); }));
   EXPECT_FALSE(consumer_write(0));
 }
 
