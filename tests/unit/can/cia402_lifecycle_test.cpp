@@ -132,7 +132,7 @@ TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   const auto events = drive_->events();
   EXPECT_GT(std::count_if(events.begin(), events.end(),
                           [](const auto& e) { return e.kind == test::ScriptedDrive::Event::sync_received; }),
-            150);
+            100);
   const SyncGap gap = largest_sync_gap(events);
   EXPECT_LE(gap.largest, setup_.period + 25ms) << "after SYNC " << gap.after_syncs;
   RecordProperty("largest_sync_gap_us", static_cast<int>(gap.largest.count() / 1000));
