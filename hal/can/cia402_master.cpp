@@ -37,6 +37,9 @@ constexpr std::uint8_t kMaxErrorHistory = 16;              // read at most this 
 constexpr std::uint16_t kStatuswordWarning = 1u << 7;
 constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive follows the command value"
 
+// How long activate() waits at most for the enabling cycles' last answers, SYNC kept running.
+constexpr std::chrono::milliseconds kMaxSettle{50};
+
 // Error frames accumulate: what was ever reported stays visible.
 ErrorFrame merge(ErrorFrame a, const ErrorFrame& b) {
   a.tx_timeout |= b.tx_timeout;
@@ -388,27 +391,46 @@ void Cia402Bus::take_over_sync() noexcept {
   if (kept.syncs == 0) return;
   for (std::uint64_t k = 0; k < kept.syncs; ++k) count_sync();
   sync_counter_ = kept.counter;
+  // The answers to the keeper's last SYNCs, up to a period (or the budget, if longer) after its
+  // last: the first SYNC of the caller's goes out then at the latest, where the keeper's next
+  // would have. They are no late answers of the run's: those counts stay as they were.
+  std::array<std::uint64_t, kMaxJoints> late{};
+  for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
+  Cia402Bus* const self = this;
+  await_feedback({&self, 1}, kept.last_sent + std::max(feedback_budget(), setup_.period));
+  for (std::size_t j = 0; j < drives_.size(); ++j) {
+    Drive& d = drives_[j];
+    d.status.late_answers = late[j];
+    for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    d.last_position_sample.reset();
+  }
+}
+
+void Cia402Bus::settle_kept() {
   // Every answer from the enabling cycles on is taken in as the latest news, owed nothing, until
   // each synchronous TPDO has had as many answers as SYNCs it was due on (the enabling cycles'
-  // late ones included), or the budget after the keeper's last SYNC has passed (a drive that
-  // ignored the SYNCs before it was operational never catches up): then nothing is owed.
+  // late ones included), or for a bounded time (a drive that ignored the SYNCs before it was
+  // operational never catches up). The keeper's SYNCs are counted as they go.
   const auto answered_all = [this] {
     return std::all_of(drives_.begin(), drives_.end(), [](const Drive& d) {
       return std::all_of(d.tpdos.begin(), d.tpdos.end(), [](const TpdoTrack& t) { return t.answers >= t.due; });
     });
   };
   settling_ = true;
-  for (Drive& d : drives_) {
+  for (Drive& d : drives_)
     for (TpdoTrack& t : d.tpdos) t.owed = 0;
-    d.last_position_sample.reset();
-  }
-  const hal::Clock::time_point settled = kept.last_sent + feedback_budget();
-  while (!answered_all()) {
-    const Received rx = socket_->receive(settled);
+  const auto settled =
+      hal::Clock::now() + std::max<std::chrono::nanoseconds>(4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
+  while (true) {
+    for (std::uint64_t k = keeper_->collect(); k > 0; --k) count_sync();
+    if (answered_all()) break;
+    const Received rx = socket_->receive(std::min(settled, hal::Clock::now() + setup_.period));
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
-    else break;
+    else if (rx.status == RxStatus::failed || hal::Clock::now() >= settled) break;
   }
+  for (Drive& d : drives_)
+    for (TpdoTrack& t : d.tpdos) t.owed = 0;
   settling_ = false;
 }
 
@@ -758,6 +780,7 @@ void Cia402Bus::activate() {
   events_owed_ = true;
   // SYNC goes on, a period after the last enabling cycle's, until the first read() takes it over.
   keeper_->keep(sync_sent_at_ + setup_.period, sync_counter_);
+  settle_kept();
 }
 
 std::string Cia402Bus::error_report(const Drive& d) {
@@ -842,6 +865,7 @@ void Cia402Bus::deactivate() noexcept {
     if (keeper_) keeper_->stop();
     if (setup_.nmt_on_stop == NmtOnStop::pre_operational) send_nmt(NmtCommand::enter_pre_operational);
     if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::stop);
+    if (keeper_) report += "largest SYNC gap outside the loop " + seconds_text(keeper_->largest_gap()) + "; ";
     if (confirmed)
       report += "zero torque, " + std::string(quick ? "quick stop confirmed, then disable voltage" : "disable voltage confirmed");
     else report = report.substr(0, report.size() - 2);

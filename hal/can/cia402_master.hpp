@@ -55,9 +55,10 @@
 // SYNC without holes. From NMT start to the NMT command at the stop, SYNC goes out every period:
 // the enabling and stopping cycles (cycle_until) send it; between the enabling and the loop's
 // first tick, and in deactivate()'s SDO phase, the SyncKeeper does, continuing their schedule and
-// the SYNC counter; the first begin_cycle() takes it over (every answer still owed since the
-// enabling, the keeper's SYNCs' included, is waited for, up to the feedback budget after the
-// keeper's last SYNC: the first tick's SYNC goes out within a period of that one). Until the first write() or halt() the keeper fills any
+// the SYNC counter; activate() returns once the enabling cycles' late answers are in (bounded,
+// SYNC kept running); the first begin_cycle() takes it over (the answers to the keeper's SYNCs
+// are waited for up to a period, or the budget if longer, after its last: the first tick's SYNC
+// goes out where the keeper's next would have). Until the first write() or halt() the keeper fills any
 // hole of a period the caller leaves (a read() from the lifecycle side, e.g. the daemon measuring
 // where the joints are); from then on the loop alone sends SYNC, and a stalled loop sends none.
 //
@@ -262,6 +263,11 @@ class Cia402Bus final : public hal::JointBus {
   const std::string& setup_report() const noexcept { return setup_report_; }
   /// jointd's heartbeats sent so far (0 when none is produced).
   std::uint64_t heartbeats_sent() const noexcept { return heartbeat_ ? heartbeat_->sent() : 0; }
+  /// The largest time between two SYNCs sent outside the loop's ticks (SyncKeeper::largest_gap):
+  /// from the enabling to the first tick, and in deactivate()'s SDO phase. Also in stop_report().
+  std::chrono::nanoseconds largest_kept_sync_gap() const noexcept {
+    return keeper_ ? keeper_->largest_gap() : std::chrono::nanoseconds{0};
+  }
   /// Error frames seen since start: bus-off, error passive, controller overflows.
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
   /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
@@ -312,9 +318,12 @@ class Cia402Bus final : public hal::JointBus {
   void dispatch_settling(const Frame& frame) noexcept;
   /// The bookkeeping of one SYNC sent (see "Matching answers to SYNCs").
   void count_sync() noexcept;
-  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, their answers and the
-  /// enabling cycles' late ones taken in (up to the budget after its last SYNC); then none is owed.
+  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, their answers waited for
+  /// (up to a period, or the budget if longer, after its last SYNC); then none is owed.
   void take_over_sync() noexcept;
+  /// The end of activate(), SYNC kept running: the enabling cycles' late answers taken in
+  /// (bounded), so that none is taken for a later SYNC's.
+  void settle_kept();
   /// Takes in what is queued on the socket without waiting, outside the real-time phase.
   void drain_queue() noexcept;
   /// Writes 0x1016:01 (the consumer of the master's heartbeat) of every drive: its entry, or 0.

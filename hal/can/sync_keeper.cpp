@@ -1,5 +1,6 @@
 #include "hal/can/sync_keeper.hpp"
 
+#include <algorithm>
 #include <condition_variable>
 #include <mutex>
 
@@ -26,6 +27,7 @@ void SyncKeeper::keep(hal::Clock::time_point first, std::uint8_t counter) {
   kept_.store(0, std::memory_order_relaxed);
   counter_.store(counter, std::memory_order_relaxed);
   last_sent_ns_.store((first - period_).time_since_epoch().count(), std::memory_order_relaxed);
+  claimed_ns_.store(0, std::memory_order_relaxed);
   state_.store(keeping, std::memory_order_release);
   thread_ = std::jthread([this, first](std::stop_token st) { run(st, first); });
 }
@@ -39,13 +41,21 @@ SyncKeeper::Kept SyncKeeper::take() noexcept {
   k.counter = counter_.load(std::memory_order_relaxed);
   k.last_sent = hal::Clock::time_point{hal::Clock::duration{last_sent_ns_.load(std::memory_order_relaxed)}};
   // The caller's cycle has begun: no hole to fill for a period from now, its SYNC comes first.
-  if (running) last_sent_ns_.store(hal::Clock::now().time_since_epoch().count(), std::memory_order_release);
+  if (running) claimed_ns_.store(hal::Clock::now().time_since_epoch().count(), std::memory_order_release);
   return k;
 }
 
 void SyncKeeper::note_sync(hal::Clock::time_point at, std::uint8_t counter) noexcept {
+  const State s = state_.load(std::memory_order_relaxed);
+  if (s == off || s == released) return;  // the loop's own schedule: nothing to watch
   counter_.store(counter, std::memory_order_relaxed);
+  record_gap(at);
   last_sent_ns_.store(at.time_since_epoch().count(), std::memory_order_release);
+}
+
+void SyncKeeper::record_gap(hal::Clock::time_point sent_at) noexcept {
+  const hal::Clock::rep gap = sent_at.time_since_epoch().count() - last_sent_ns_.load(std::memory_order_relaxed);
+  if (gap > largest_gap_ns_.load(std::memory_order_relaxed)) largest_gap_ns_.store(gap, std::memory_order_relaxed);
 }
 
 void SyncKeeper::release() noexcept {
@@ -73,7 +83,9 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
     if (s == released || s == off) return;
     // Filling: a SYNC only where the master's own schedule left a hole of a period.
     const hal::Clock::time_point due =
-        hal::Clock::time_point{hal::Clock::duration{last_sent_ns_.load(std::memory_order_acquire)}} + period_;
+        hal::Clock::time_point{hal::Clock::duration{std::max(last_sent_ns_.load(std::memory_order_acquire),
+                                                             claimed_ns_.load(std::memory_order_acquire))}} +
+        period_;
     const hal::Clock::time_point now = hal::Clock::now();
     if (now < due) {
       next = due;
@@ -88,6 +100,7 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
       socket_.send(encode_sync());
     }
     const hal::Clock::time_point sent_at = hal::Clock::now();
+    record_gap(sent_at);
     counter_.store(counter, std::memory_order_relaxed);
     last_sent_ns_.store(sent_at.time_since_epoch().count(), std::memory_order_relaxed);
     kept_.fetch_add(1, std::memory_order_relaxed);

@@ -50,17 +50,25 @@ class SyncKeeper {
   void keep(hal::Clock::time_point first, std::uint8_t counter);
   /// The master's cycle takes the SYNC over; what the keeper sent since the last take().
   Kept take() noexcept;
+  /// The SYNCs sent since the last take() or collect(), without taking over (the keeper goes on).
+  std::uint64_t collect() noexcept { return kept_.exchange(0, std::memory_order_acq_rel); }
   /// The master sent a SYNC at `at` with `counter`: the keeper's next one, if any, is a period later.
   void note_sync(hal::Clock::time_point at, std::uint8_t counter) noexcept;
   /// The loop commands the drives: the keeper sends no more SYNC until the next keep().
   void release() noexcept;
   /// Ends the thread; what it sent since the last take() stays for the next take(). Not real-time.
   void stop();
+  /// The largest time between two SYNCs while it was running (its own and the master's it was
+  /// told of), since construction: the holes it did not fill, e.g. its own wake-up latency.
+  std::chrono::nanoseconds largest_gap() const noexcept {
+    return std::chrono::nanoseconds{largest_gap_ns_.load(std::memory_order_relaxed)};
+  }
 
  private:
   enum State : std::uint8_t { off, keeping, filling, sending, released };
   /// Moves from any state but `sending` to `to`; returns the state it left.
   State change(State to) noexcept;
+  void record_gap(hal::Clock::time_point sent_at) noexcept;
   void run(std::stop_token stop, hal::Clock::time_point first);
 
   CanSocket socket_;
@@ -71,6 +79,8 @@ class SyncKeeper {
   std::atomic<std::uint64_t> kept_{0};       ///< SYNCs sent since the last take()
   std::atomic<std::uint8_t> counter_{0};     ///< the last counter sent, by anyone
   std::atomic<hal::Clock::rep> last_sent_ns_{0};  ///< the last SYNC sent, by anyone
+  std::atomic<hal::Clock::rep> claimed_ns_{0};    ///< when take() last claimed the SYNC for the caller
+  std::atomic<hal::Clock::rep> largest_gap_ns_{0};
   std::jthread thread_;
 };
 

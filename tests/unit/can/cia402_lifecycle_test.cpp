@@ -136,6 +136,11 @@ TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   const SyncGap gap = largest_sync_gap(events);
   EXPECT_LE(gap.largest, setup_.period + 25ms) << "after SYNC " << gap.after_syncs;
   RecordProperty("largest_sync_gap_us", static_cast<int>(gap.largest.count() / 1000));
+  // On the sender's side (the keeper's wake-up latency alone).
+  EXPECT_LE(bus.largest_kept_sync_gap(), setup_.period + 25ms);
+  EXPECT_GE(bus.largest_kept_sync_gap(), setup_.period);
+  RecordProperty("largest_kept_sync_gap_us", static_cast<int>(bus.largest_kept_sync_gap().count() / 1000));
+  EXPECT_THAT(bus.stop_report(), HasSubstr("largest SYNC gap outside the loop"));
 }
 
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
