@@ -172,11 +172,11 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLateFeedbackNotABlockedTick) {
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
 }
 
-TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProducerTime) {
+TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterThreeTimesTheProducerTime) {
   simdrive::FaultPlan faults;
   faults.go_silent_at_s.push_back(0.1);
   start(1, faults);
-  setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 40 ms
+  setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 60 ms
   Cia402Bus bus = make_bus();
   bus.configure();
   bus.activate();
@@ -190,7 +190,7 @@ TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProduc
   EXPECT_EQ(s, hal::IoStatus::drive_fault);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::heartbeat_lost);
   EXPECT_TRUE(bus.status(0).heartbeat);  // they did come, before the drive fell silent
-  EXPECT_GE(hal::Clock::now() - bus.status(0).heartbeat_at, 40ms);
+  EXPECT_GE(hal::Clock::now() - bus.status(0).heartbeat_at, kHeartbeatConsumerFactor * 20ms);
 }
 
 TEST_F(MasterAgainstSimDrive, NoBootUpIsAClearStartUpError) {
