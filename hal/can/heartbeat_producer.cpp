@@ -26,6 +26,7 @@ void HeartbeatProducer::run(std::stop_token stop) {
   std::condition_variable_any wake;
   const Frame heartbeat = encode_heartbeat(master_, NmtState::operational);
   std::uint64_t last_ticks = 0;
+  int still = 0;  // periods in a row the followed counter stood still
   // Absolute times: the period does not drift with the time a send takes.
   auto next = std::chrono::steady_clock::now();
   std::unique_lock lock(m);
@@ -33,7 +34,8 @@ void HeartbeatProducer::run(std::stop_token stop) {
     bool due = true;
     if (const std::atomic<std::uint64_t>* ticks = ticks_.load(std::memory_order_acquire)) {
       const std::uint64_t now_ticks = ticks->load(std::memory_order_relaxed);
-      due = rebase_.exchange(false, std::memory_order_acq_rel) || now_ticks != last_ticks;
+      still = rebase_.exchange(false, std::memory_order_acq_rel) || now_ticks != last_ticks ? 0 : still + 1;
+      due = still < kStillPeriods;
       last_ticks = now_ticks;
     }
     if (!due) withheld_.fetch_add(1, std::memory_order_relaxed);

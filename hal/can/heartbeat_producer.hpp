@@ -6,10 +6,11 @@
 //
 // The heartbeat follows the loop: once told to follow() a tick counter (the master's SYNCs sent,
 // which the real-time loop advances every tick and the lifecycle code while it enables and
-// stops), a heartbeat goes out only when the counter advanced since the last one. A loop that
-// stalls stops it: its last heartbeat goes out at most one period after the last tick, and each
-// drive reacts (0x6007) one consumer time after that. Not following (configure(), the SDO phases),
-// it is sent every period.
+// stops), a heartbeat is withheld once the counter stood still for kStillPeriods periods in a row.
+// A loop that stalls stops it: its last heartbeat goes out at most kStillPeriods periods after the
+// last tick, and each drive reacts (0x6007) one consumer time after that; a loop late by less (a
+// loaded host: the UML guest's ticks come up to 100 ms late) keeps it. Not following
+// (configure(), after a halt, the stop), it is sent every period.
 //
 // Not real-time: an ordinary std::jthread at the default priority; a late heartbeat by a few ms
 // is well inside the consumer time (by default 3 periods). It sends on a socket of its own (the
@@ -27,14 +28,17 @@ namespace jointd::can {
 
 class HeartbeatProducer {
  public:
+  /// Periods the followed counter may stand still before the heartbeat is withheld.
+  static constexpr int kStillPeriods = 2;
+
   /// Starts sending at once, then every `period` (> 0), not following any counter.
   HeartbeatProducer(CanSocket socket, NodeId master, std::chrono::milliseconds period);
   HeartbeatProducer(const HeartbeatProducer&) = delete;
   HeartbeatProducer& operator=(const HeartbeatProducer&) = delete;
   ~HeartbeatProducer();
 
-  /// From now on a heartbeat goes out only when `*ticks` advanced since the last one (the first
-  /// one after this call goes out in any case); nullptr: every period again. `ticks` outlives the
+  /// From now on a heartbeat is withheld while `*ticks` stood still for kStillPeriods periods
+  /// (counted from this call); nullptr: every period again. `ticks` outlives the
   /// following. Real-time safe (one atomic store).
   void follow(const std::atomic<std::uint64_t>* ticks) noexcept;
 

@@ -329,7 +329,9 @@ TEST(MasterHeartbeat, StopsWhenTheTicksStop) {
   const std::uint64_t ticking = bus.heartbeats_sent();
   std::this_thread::sleep_for(100ms);  // a stalled loop: no SYNC either (the keeper was released)
   const std::uint64_t stalled = bus.heartbeats_sent();
-  EXPECT_LE(stalled - ticking, 1u);  // at most the one of the period the last tick fell in
+  // At most kStillPeriods more: the heartbeat stands still once the ticks did for that long.
+  EXPECT_LE(stalled - ticking, static_cast<std::uint64_t>(HeartbeatProducer::kStillPeriods));
+  EXPECT_LT(stalled - ticking, 5u);  // 10 periods stalled
   ticks_for(100ms);
   EXPECT_GE(bus.heartbeats_sent() - stalled, 5u);
   bus.deactivate();
