@@ -172,11 +172,11 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLostFeedbackNotABlockedTick) {
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
 }
 
-TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProducerTime) {
+TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterThreeTimesTheProducerTime) {
   simdrive::FaultPlan faults;
   faults.go_silent_at_s.push_back(0.1);
   start(1, faults);
-  setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 40 ms
+  setup_.heartbeat_producer_ms = 20;  // the master sets 0x1017; the consumer time is 60 ms
   setup_.max_missed_syncs = 1000;     // the silence is not to be seen as lost feedback first
   setup_.max_missed_in_window = 999;
   Cia402Bus bus = make_bus();
@@ -192,7 +192,7 @@ TEST_F(MasterAgainstSimDrive, HeartbeatsThatStopComingAreLostAfterTwiceTheProduc
   EXPECT_EQ(s, hal::IoStatus::drive_fault);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::heartbeat_lost);
   EXPECT_TRUE(bus.status(0).heartbeat);  // they did come, before the drive fell silent
-  EXPECT_GE(hal::Clock::now() - bus.status(0).heartbeat_at, 40ms);
+  EXPECT_GE(hal::Clock::now() - bus.status(0).heartbeat_at, kHeartbeatConsumerFactor * 20ms);
 }
 
 TEST_F(MasterAgainstSimDrive, NoBootUpIsAClearStartUpError) {
@@ -489,6 +489,7 @@ TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNo
   // θ = 10 n² increments at SYNC n: the backward difference is 10 (2n − 1) increments a period.
   drive_->set_position_of([](std::uint64_t n) { return static_cast<std::int32_t>(10 * n * n); });
   setup_.period = 2ms;
+  setup_.enable_guard.max_velocity_rad_s = 0.0;  // the joint moves while disabled too: no guard here
   Cia402Bus bus = make_bus();
   bus.activate();
   JointArray<hal::JointFeedback> fb(1);
