@@ -47,11 +47,18 @@ std::size_t longest(const std::vector<LoopJoint>& joints) noexcept {
 constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
 
 // A controlled stop's end (docs/faults.md): once its deceleration is over, the joints are at rest
-// when every |θ̇| ≤ kRestVelocity_rad_s; held at rest kRestHold_s, they are disabled; if they are
-// not at rest kMaxSettle_s after the deceleration, they are disabled all the same.
+// when every |θ̇| ≤ kRestVelocity_rad_s and |θ − θ_rest| ≤ kRestPosition_rad (not merely at the
+// turning point of an overshoot); held at rest kRestHold_s, they are disabled; if they are not at
+// rest kMaxSettle_s after the deceleration, they are disabled all the same.
 constexpr double kRestVelocity_rad_s = 0.01;
+constexpr double kRestPosition_rad = 0.01;
 constexpr double kRestHold_s = 0.1;
 constexpr double kMaxSettle_s = 2.0;
+
+// The ticks that last at least duration_s (0.1 s: 100 ticks of 1 ms, not 101 by rounding).
+std::size_t ticks_for(double duration_s, double period_s) noexcept {
+  return static_cast<std::size_t>(std::ceil(duration_s / period_s - 1e-9));
+}
 
 // Faults after which θ_d is not where the arm is: their stop starts from the measured state.
 bool stops_from_measured(FaultKind kind) noexcept {
@@ -91,8 +98,8 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       setup_(setup),
       period_s_(std::chrono::duration<double>(setup.period).count()),
       ramp_ticks_(static_cast<std::uint32_t>(std::max(1.0, std::round(setup.faults.controlled_stop_s / period_s_)))),
-      rest_hold_ticks_(static_cast<std::uint32_t>(std::ceil(kRestHold_s / period_s_))),
-      max_settle_ticks_(static_cast<std::size_t>(std::ceil(kMaxSettle_s / period_s_))),
+      rest_hold_ticks_(static_cast<std::uint32_t>(ticks_for(kRestHold_s, period_s_))),
+      max_settle_ticks_(ticks_for(kMaxSettle_s, period_s_)),
       telemetry_(telemetry),
       events_(events),
       heartbeat_(heartbeat),
@@ -156,7 +163,7 @@ std::optional<std::uint32_t> ControlLoop::plan_stops(bool from_measured) noexcep
                                        stop_deceleration_rad_s2(limits, joints_[j].model), limits);
     if (!plan.inside_limits && !outside) outside = j;
     stop_[j] = plan.profile;
-    ticks = std::max(ticks, static_cast<std::size_t>(std::ceil(plan.profile.duration_s() / period_s_)));
+    ticks = std::max(ticks, ticks_for(plan.profile.duration_s(), period_s_));
   }
   decelerating_ = true;
   stop_tick_ = 0;
@@ -185,8 +192,11 @@ bool ControlLoop::begin_controlled_stop(FaultKind kind) noexcept {
 bool ControlLoop::stop_over(bool stop_requested) noexcept {
   if (stop_tick_ <= stop_ticks_) return false;  // still decelerating
   bool at_rest = true;
-  for (std::size_t j = 0; j < joints_.size(); ++j)
-    at_rest = at_rest && std::abs(feedback_[j].state.velocity_rad_s) <= kRestVelocity_rad_s;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointState& s = feedback_[j].state;
+    at_rest = at_rest && std::abs(s.velocity_rad_s) <= kRestVelocity_rad_s &&
+              std::abs(s.position_rad - stop_[j].rest_position_rad()) <= kRestPosition_rad;
+  }
   rest_ticks_ = at_rest ? rest_ticks_ + 1 : 0;
   const bool asked_to_end = stop_requested || (fault_ && fault_->kind == FaultKind::stop_requested);
   if (setup_.faults.after_controlled_stop == AfterControlledStop::hold && !asked_to_end) return false;

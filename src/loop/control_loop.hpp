@@ -16,7 +16,8 @@
 //                         desired one otherwise — at least faults.controlled_stop_s long, longer
 //                         if the torque limit needs it, shorter if it would come to rest beyond a
 //                         soft limit; then holds the rest position (gravity torque) until every
-//                         |θ̇| ≤ 0.01 rad/s for 0.1 s (at most 2 s), then bus.halt(disable) — or,
+//                         |θ̇| ≤ 0.01 rad/s and |θ − θ_rest| ≤ 10 mrad for 0.1 s (waiting at most
+//                         2 s for that), then bus.halt(disable) — or,
 //                         with faults.after_controlled_stop hold, holds on until a stop request.
 //                         A joint that cannot come to rest inside its soft limits at the allowed
 //                         deceleration escalates it to quick_stop (event stop_escalated).

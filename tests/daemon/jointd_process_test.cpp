@@ -100,8 +100,9 @@ TEST(JointdProcess, SimAdaptiveGivesTheAdaptiveScenariosFiguresAndJointsimAgrees
     if (run["scenario"] == "adaptive") adaptive = run;
   ASSERT_FALSE(adaptive.is_null()) << scenarios.out();
 
-  // The tracked ticks, then the controlled stop's ramp (faults.controlled_stop_s: 0.5 s).
-  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>() + 500);
+  // The tracked ticks, then the controlled stop from rest: its 0.5 s deceleration
+  // (faults.controlled_stop_s), then 0.1 s held at rest.
+  EXPECT_EQ(s["cycles"].get<std::size_t>(), offline["samples"].get<std::size_t>() + 500 + 100);
   EXPECT_EQ(offline["samples"], adaptive["samples"]);
   EXPECT_NEAR(s["e_max_rad"].get<double>(), adaptive["e_max_rad"].get<double>(), 1e-9);
   EXPECT_NEAR(s["rmse_rad"].get<double>(), adaptive["rmse_rad"].get<double>(), 1e-9);

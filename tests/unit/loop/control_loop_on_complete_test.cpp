@@ -47,14 +47,15 @@ TEST(OnComplete, QuickStopHaltsAtTheEndOfTheTable) {
   EXPECT_EQ(rig.loop->stats().cycles, rig.table_size);
 }
 
-TEST(OnComplete, ControlledStopRampsToTheGravityTorqueThenDisablesAndIsNoFault) {
+TEST(OnComplete, ControlledStopHoldsAtRestThenDisablesAndIsNoFault) {
   EndRig rig(OnComplete::controlled_stop);
   const LoopOutcome outcome = rig.loop->run({});
   EXPECT_TRUE(outcome.completed());
   EXPECT_EQ(outcome.exit_code(), kExitOk);
   ASSERT_TRUE(rig.bus.halted);
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);
-  EXPECT_EQ(rig.loop->stats().cycles, rig.table_size + 100);  // the 0.1 s ramp after the last sample
+  // After the last sample, at rest: the 0.1 s stop's deceleration (none to make), 0.1 s at rest.
+  EXPECT_EQ(rig.loop->stats().cycles, rig.table_size + 100 + 100);
   // Near the target (the fast move leaves the PD some mrad to correct), the torque ends at the
   // gravity-holding torque there, without a jump.
   EXPECT_NEAR(rig.bus.torques.back(), std::sin(EndRig::kTarget), 0.05);

@@ -100,7 +100,7 @@ TEST(FaultTable, StaleFeedbackIsNotCheckedWhenOff) {
   EXPECT_TRUE(rig.run().completed());
 }
 
-TEST(FaultTable, AFollowingErrorGetsAControlledStopToTheGravityHoldingTorque) {
+TEST(FaultTable, AFollowingErrorGetsAControlledStopThatHoldsTheMeasuredJointAtRest) {
   JointLimits l;
   l.max_following_error_rad = 0.05;
   Rig rig(l);
@@ -109,16 +109,20 @@ TEST(FaultTable, AFollowingErrorGetsAControlledStopToTheGravityHoldingTorque) {
   const LoopOutcome o = rig.run();
   expect_fault(o, FaultKind::following_error, 400, kExitLimitFault);
   EXPECT_EQ(o.fault->reaction, FaultReaction::controlled_stop);
-  // 100 ramp ticks (0.1 s) after the detecting tick, then disable.
+  // A deceleration from the measured state (0.2 rad off θ_d: the PD's push towards θ_d goes in
+  // the first tick of the stop), held at rest, then disable.
   ASSERT_TRUE(rig.bus.halted);
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);
-  EXPECT_EQ(rig.bus.halt_tick, 501u);
+  EXPECT_GT(rig.bus.halt_tick, 400u + 100u + 100u);  // at least the 0.1 s deceleration and 0.1 s at rest
   EXPECT_EQ(rig.bus.writes_after_halt, 0);
-  // No jump: the ramp moves the torque in small steps.
-  EXPECT_LT(rig.max_step_from(401), 0.5);
-  // The last torque holds gravity at the measured position (the motion damped out by then).
+  // Then no jump: the stop starts with θ̈_d = 0, so the feedforward loses the move's I·θ̈_d
+  // (about 1 N·m here) over its first ticks; a torque-rate limit spreads that further.
+  EXPECT_LT(rig.max_step_from(402), 1.5);
+  // At rest, the last torque is the one that holds the real joint (0.2 rad behind the measured
+  // position) against gravity.
   std::vector<JointState> at = rig.loop->last_states();
-  EXPECT_NEAR(rig.bus.torques.back(), std::sin(at[0].position_rad) - 10.0 * at[0].velocity_rad_s, 1e-9);
+  EXPECT_LE(std::abs(at[0].velocity_rad_s), 0.01);
+  EXPECT_NEAR(rig.bus.torques.back(), std::sin(at[0].position_rad - 0.2), 0.01);
 }
 
 TEST(FaultTable, PositionAndVelocityLimits) {
@@ -129,7 +133,10 @@ TEST(FaultTable, PositionAndVelocityLimits) {
     const LoopOutcome o = rig.run();
     ASSERT_TRUE(o.fault);
     EXPECT_EQ(o.fault->kind, FaultKind::position_limit);
-    EXPECT_EQ(o.fault->reaction, FaultReaction::controlled_stop);
+    // Past the limit at 1.5 rad/s, it cannot come to rest inside it: the controlled stop
+    // escalates to a quick stop (ControlledStop.ThatCannotComeToRestInsideASoftLimit...).
+    EXPECT_EQ(o.fault->reaction, FaultReaction::quick_stop);
+    EXPECT_EQ(*rig.bus.halted, hal::DriveStop::quick_stop);
     EXPECT_EQ(o.exit_code(), kExitLimitFault);
     // Detected at the first tick past the limit.
     const std::vector<JointState> at = rig.loop->last_states();
@@ -156,14 +163,14 @@ TEST(FaultTable, ANonFiniteCommandIsNeverSent) {
   for (double u : rig.bus.torques) EXPECT_TRUE(std::isfinite(u));
 }
 
-TEST(FaultTable, AStopRequestRampsDownAndExitsZero) {
+TEST(FaultTable, AStopRequestStopsHoldsAndExitsZero) {
   Rig rig;
   std::stop_source stop;
   stop.request_stop();
   const LoopOutcome o = rig.run(stop.get_token());
   expect_fault(o, FaultKind::stop_requested, 0, kExitOk);
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);
-  EXPECT_EQ(rig.bus.halt_tick, 101u);
+  EXPECT_EQ(rig.bus.halt_tick, 200u);  // the 0.1 s deceleration, then 0.1 s at rest
 }
 
 TEST(FaultTable, ABusFaultDuringAControlledStopHaltsAtOnceAndIsTheRunsFault) {

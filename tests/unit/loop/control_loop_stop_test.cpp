@@ -234,9 +234,13 @@ TEST(ControlledStop, AfterControlledStopHoldKeepsHoldingUntilAStopRequest) {
   ASSERT_TRUE(rig.bus.halted);
   EXPECT_GE(rig.bus.halt_tick, 4000u);  // held until asked
   EXPECT_EQ(*rig.bus.halted, hal::DriveStop::disable);
-  // Held where it came to rest: only the PD's settling, mrad, over the 2.5 s hold.
-  const double at_rest = rig.bus.states[1500].position_rad;
-  EXPECT_NEAR(rig.bus.states[rig.bus.halt_tick].position_rad, at_rest, 5e-3);
+  // Held at rest where the stop planned it (θ0 + T·v0/2): over the last second only the PD's
+  // settling, a few mrad.
+  const std::size_t fault_tick = outcome.fault->tick;
+  const JointState& at_fault = rig.bus.states[fault_tick];
+  const double rest_rad = at_fault.position_rad + 0.5 * at_fault.velocity_rad_s / 2.0;
+  EXPECT_NEAR(rig.bus.states[rig.bus.halt_tick].position_rad, rest_rad, 5e-3);
+  EXPECT_NEAR(rig.bus.states[rig.bus.halt_tick].position_rad, rig.bus.states[3000].position_rad, 5e-3);
   EXPECT_LE(std::abs(rig.bus.states[rig.bus.halt_tick].velocity_rad_s), 0.01);
 }
 

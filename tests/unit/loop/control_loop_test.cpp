@@ -85,8 +85,9 @@ TEST(ControlLoop, StopsWhenAsked) {
   EXPECT_EQ(outcome.fault->kind, FaultKind::stop_requested);
   EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
   EXPECT_EQ(outcome.exit_code(), kExitOk);
-  // The controlled stop's ramp (0.5 s by default) follows the tick that saw the request.
-  EXPECT_EQ(rig.loop->stats().cycles, outcome.fault->tick + 1 + 500);
+  // The controlled stop follows the tick that saw the request: from rest, its 0.5 s deceleration
+  // (faults.controlled_stop_s by default; its last tick at rest), then 0.1 s held at rest.
+  EXPECT_EQ(rig.loop->stats().cycles, outcome.fault->tick + 500 + 100);
 }
 
 TEST(ControlLoop, TheTickAllocatesNothing) {
