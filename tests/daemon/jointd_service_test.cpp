@@ -40,7 +40,7 @@ backend: sim
 sim: {delay_ticks: 1, plant_substeps: 2}
 compensation: {delay_ticks: 1}
 flight_recorder: {directory: ""}
-faults: {controlled_stop_s: 0.2}
+faults: {controlled_stop_s: 0.2, max_enable_wait_s: 10}  # a released arm swings for seconds before a fault-reset may enable it
 service:
   socket_path: )" + socket + R"(
   move_while_moving: queue
@@ -222,7 +222,7 @@ TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   EXPECT_EQ(s["fault"]["kind"], "emergency_stop");
   EXPECT_EQ(c.request(inline_move(0.0, 1.0))["error"], "not_permitted");
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
-  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  EXPECT_EQ(svc.wait_for(c, "holding", 15s)["state"], "holding");  // once the released arm is at rest
   EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
 }
 
@@ -294,7 +294,7 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   EXPECT_EQ(st["wake_latency_us"]["count"], st["cycles"]);
   EXPECT_EQ(s["loop"]["running"], false);
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
-  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  EXPECT_EQ(svc.wait_for(c, "holding", 15s)["state"], "holding");  // once the released arm is at rest
   svc.jointd.signal(SIGTERM);
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
 }
