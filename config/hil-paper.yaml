@@ -26,7 +26,7 @@ can:
   nmt_on_stop: pre_operational
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
-  controlled_stop_s: 0.5       # controlled stop: ramp to the gravity-holding torque over this, then disable
+  controlled_stop_s: 0.5       # controlled stop: decelerate to rest over at least this, hold, then disable
   auto_retries: 0              # fault reset and resume from the measured position this many times
   reactions:                   # quick_stop | disable | controlled_stop (the defaults shown)
     stop_requested: controlled_stop

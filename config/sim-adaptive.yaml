@@ -10,7 +10,7 @@
 controller: combined
 control_period_s: 0.001        # 1 kHz
 hold_s: 0.0                    # the move's dwell is the run, as in config/adaptive.yaml
-on_complete: controlled_stop   # then ramp to the gravity-holding torque and disable (docs/faults.md)
+on_complete: controlled_stop   # then hold at rest briefly and disable (docs/faults.md)
 
 realtime:
   policy: none                 # an ordinary thread: runs anywhere (enforce on an arm, config/arm.yaml)
@@ -21,7 +21,7 @@ telemetry:
   csv_path: ../out/sim-adaptive-telemetry.csv   # relative to this file
 
 faults:
-  controlled_stop_s: 0.5       # the end's ramp to the holding torque (not tracked: the figures are the move's)
+  controlled_stop_s: 0.5       # the end's stop (not tracked: the figures are the move's)
 
 backend: sim
 sim:

@@ -33,7 +33,7 @@ sim:
   plant_substeps: 2            # RK4 steps per control period (2 and 10 agree to 1e-15 rad here)
 
 faults:                        # docs/faults.md: every fault, its detection bound and reaction
-  controlled_stop_s: 0.5       # controlled stop: ramp to the gravity-holding torque over this, then disable
+  controlled_stop_s: 0.5       # controlled stop: decelerate to rest over at least this, hold, then disable
   auto_retries: 0              # fault reset and resume from the measured position this many times
   reactions:                   # quick_stop | disable | controlled_stop (the defaults shown)
     stop_requested: controlled_stop

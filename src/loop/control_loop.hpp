@@ -86,7 +86,7 @@ struct LoopJoint {
   TrajectoryTable table;
   Controller controller;
   JointLimits limits;
-  PendulumParams model;  ///< the controller's model: the controlled stop's gravity-holding torque
+  PendulumParams model;  ///< the controller's model: the stops' feedforward and allowed deceleration
   /// Learning's correction table for `table` (null: none); dropped by resume(), whose tables differ.
   std::shared_ptr<const IterativeLearning> learning{};
 };

@@ -299,6 +299,26 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
 }
 
+TEST(JointdService, AFaultResetWhileTheArmStillMovesIsRefusedNamingItsVelocity) {
+  // No gravity, no damping in the plant: released by the estop mid-move, the arm coasts on for
+  // ever, and status shows it moving; the reset waits faults.max_enable_wait_s (10 s), then refuses.
+  Service svc("{max_torque_nm: 20.0}", "{inertia_kgm2: 1.0, damping_nms: 0.0, gravity_torque_nm: 0.0}");
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
+  std::this_thread::sleep_for(400ms);
+  EXPECT_EQ(c.request(service::EstopCommand{})["state"], "faulted");
+  const nlohmann::json s = svc.wait_for(c, "faulted");
+  EXPECT_GT(std::abs(s["joints"][0]["velocity_rad_s"].get<double>()), 0.1) << s.dump();
+  c.request(service::FaultResetCommand{});
+  std::this_thread::sleep_for(11s);
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "faulted");
+  svc.jointd.signal(SIGTERM);
+  svc.jointd.wait();
+  EXPECT_THAT(svc.jointd.err(), HasSubstr("fault-reset refused: joint shoulder is still moving at "));
+  EXPECT_THAT(svc.jointd.err(), HasSubstr("not enabling a moving joint"));
+}
+
 // Issue 12 item 5: a control socket that cannot be served is a start-up failure after the loop
 // thread exists; jointd must release that thread, say why, and exit 1 (it used to hang for ever).
 void expect_startup_failure_within_bounds(const std::string& socket, const std::string& why) {
