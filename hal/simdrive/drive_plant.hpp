@@ -38,7 +38,8 @@ class DrivePlant {
   DrivePlant(const PendulumParams& params, JointState initial, PlantClock clock, double period_s,
              int substeps) noexcept;
 
-  /// The plant's clock starts (power-on).
+  /// The own clock (re)starts at `now`: at power-on, and when tracking ends (until then the
+  /// lockstep plant waited for the next SYNC, so the time since the last one did not pass for it).
   void start(Time now) noexcept;
   /// Tracking: a SYNC advances the plant by one period with the torque held so far.
   void on_sync(Time now) noexcept;

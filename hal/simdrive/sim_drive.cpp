@@ -1073,6 +1073,9 @@ void SimDrive::apply_injections(const FaultInjector::Due& due, Time now) noexcep
 void SimDrive::settle(PowerState before, Time now) noexcept {
   const PowerState after = psm_.state();
   if (after == before) return;
+  if (before == PowerState::operation_enabled && timing_.clock == PlantClock::lockstep) {
+    plant_.start(now);  // tracking ends: from here the own clock (drive_plant.hpp)
+  }
   if (psm_.in_transition()) transition_since_ = now;
   if (after == PowerState::operation_enabled) watchdog_since_ = now;
   ramp_active_ = false;

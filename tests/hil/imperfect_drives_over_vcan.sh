@@ -15,7 +15,7 @@
 #                    can.max_missed_syncs (3) ticks of the first unanswered SYNC
 # The completing runs also check that the stop leaves no EMCY on the drive (1 s after jointd's
 # exit) and report the largest SYNC gap (paper_over_vcan.sh). Every run is the paper's move with a
-# 1 s dwell (config/hil-paper.yaml otherwise): 2.2 s of motion, to keep the guest time short.
+# 1 s dwell (config/hil-paper.yaml otherwise): 2701 ticks, to keep the guest time short.
 set -uo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
