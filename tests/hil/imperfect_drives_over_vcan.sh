@@ -78,10 +78,13 @@ for scenario in "$@"; do
       completes strict-watchdog \
         "$(jointd_config strict-watchdog 's/^control_period_s: 0.001/control_period_s: 0.02/; s/feedback_budget_s: 0.2 /feedback_budget_s: 0.015/')" \
         "$data/simdrive-strict-watchdog.yaml"
-      if grep -qiE ' vcan0 081#0081' "$results/strict-watchdog/candump.log"; then
-        fail "strict-watchdog: the drive's SYNC consumer timed out (EMCY 0x8100 on the bus)"
+      # Up to the stop (the last 201#0F00..., enable operation); after it, check_clean_stop.py.
+      log=$results/strict-watchdog/candump.log
+      stop_line=$(grep -nE ' vcan0 201#0F00' "$log" | tail -1 | cut -d: -f1)
+      if [ -z "$stop_line" ] || head -n "$stop_line" "$log" | grep -qiE ' vcan0 081#0081'; then
+        fail "strict-watchdog: the drive's SYNC consumer timed out during the run (EMCY 0x8100), or it was never enabled"
       else
-        echo "ok     strict-watchdog: no EMCY 0x8100 from the drive's 30 ms SYNC consumer"
+        echo "ok     strict-watchdog: no EMCY 0x8100 from the drive's 30 ms SYNC consumer up to the stop"
       fi ;;
     late) completes late "$(jointd_config late '')" "$data/simdrive-late.yaml" ;;
     reboot)
