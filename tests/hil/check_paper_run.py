@@ -57,7 +57,9 @@ for iface, on_bus in sorted(first.items()):
     # The master's safe start (controlword and target torque 0 by SDO) may come before its NMT reset;
     # the cyclic frames only after NMT and the SDO set-up.
     cyclic = [k for k in order if k not in ("NMT", "SDO")]
+    # An event-driven TPDO2 (the compact mapping's statusword, sent on a change) may come after RPDO1.
     check(order[:2] in (["NMT", "SDO"], ["SDO", "NMT"])
-          and cyclic in (["SYNC", "TPDO1", "TPDO2", "RPDO1"], ["SYNC", "RPDO1", "TPDO1", "TPDO2"]),
+          and cyclic in (["SYNC", "TPDO1", "TPDO2", "RPDO1"], ["SYNC", "RPDO1", "TPDO1", "TPDO2"],
+                         ["SYNC", "TPDO1", "RPDO1", "TPDO2"]),
           f"{iface}: bus log order of first frames: " + ", ".join(order))
 sys.exit(1 if failures else 0)
