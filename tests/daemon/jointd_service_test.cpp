@@ -40,7 +40,7 @@ backend: sim
 sim: {delay_ticks: 1, plant_substeps: 2}
 compensation: {delay_ticks: 1}
 flight_recorder: {directory: ""}
-faults: {controlled_stop_s: 0.2}
+faults: {controlled_stop_s: 0.2, max_enable_wait_s: 10}  # a released arm swings for seconds before a fault-reset may enable it
 service:
   socket_path: )" + socket + R"(
   move_while_moving: queue
@@ -226,7 +226,7 @@ TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   EXPECT_EQ(s["fault"]["kind"], "emergency_stop");
   EXPECT_EQ(c.request(inline_move(0.0, 1.0))["error"], "not_permitted");
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
-  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  EXPECT_EQ(svc.wait_for(c, "holding", 15s)["state"], "holding");  // once the released arm is at rest
   EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
 }
 
@@ -355,9 +355,29 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   EXPECT_EQ(st["wake_latency_us"]["count"], st["cycles"]);
   EXPECT_EQ(s["loop"]["running"], false);
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
-  EXPECT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  EXPECT_EQ(svc.wait_for(c, "holding", 15s)["state"], "holding");  // once the released arm is at rest
   svc.jointd.signal(SIGTERM);
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
+}
+
+TEST(JointdService, AFaultResetWhileTheArmStillMovesIsRefusedNamingItsVelocity) {
+  // No gravity, no damping in the plant: released by the estop mid-move, the arm coasts on for
+  // ever, and status shows it moving; the reset waits faults.max_enable_wait_s (10 s), then refuses.
+  Service svc("{max_torque_nm: 20.0}", "{inertia_kgm2: 1.0, damping_nms: 0.0, gravity_torque_nm: 0.0}");
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding");
+  ASSERT_TRUE(c.request(inline_move(1.0, 1.0))["ok"]);
+  std::this_thread::sleep_for(400ms);
+  EXPECT_EQ(c.request(service::EstopCommand{})["state"], "faulted");
+  const nlohmann::json s = svc.wait_for(c, "faulted");
+  EXPECT_GT(std::abs(s["joints"][0]["velocity_rad_s"].get<double>()), 0.1) << s.dump();
+  c.request(service::FaultResetCommand{});
+  std::this_thread::sleep_for(11s);
+  EXPECT_EQ(c.request(service::StatusCommand{})["state"], "faulted");
+  svc.jointd.signal(SIGTERM);
+  svc.jointd.wait();
+  EXPECT_THAT(svc.jointd.err(), HasSubstr("fault-reset refused: joint shoulder is still moving at "));
+  EXPECT_THAT(svc.jointd.err(), HasSubstr("not enabling a moving joint"));
 }
 
 // Issue 12 item 5: a control socket that cannot be served is a start-up failure after the loop
