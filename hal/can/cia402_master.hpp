@@ -179,8 +179,6 @@ struct Cia402BusSetup {
   /// Written to each drive's 0x1016:01 with master_node; 0: not written (nor 0x6007).
   std::uint16_t drive_consumer_time_ms = 300;
   std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to read 10
-  /// Nothing enables a moving joint: checked in switched on, before enable operation.
-  hal::EnableGuard enable_guard;
 };
 
 /// The consumer time of a drive's heartbeat: this many times its producer time (0x1017), so that
