@@ -860,10 +860,21 @@ void Cia402Bus::drain_queue() noexcept {
   }
 }
 
-void Cia402Bus::write_consumers(bool armed) {
+void Cia402Bus::write_watches(bool armed) {
   SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch_settling(f); }, setup_.sdo_retries);
   const std::uint32_t entry = static_cast<std::uint32_t>(setup_.master_node.value()) << 16 | setup_.drive_consumer_time_ms;
-  for (const Drive& d : drives_) sdo.write(d.setup.node, cia301::kConsumerHeartbeat1, SdoData::of(armed ? entry : 0u));
+  const auto period_us = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(setup_.period).count());
+  for (const Drive& d : drives_) {
+    sdo.write(d.setup.node, cia301::kConsumerHeartbeat1, SdoData::of(armed ? entry : 0u));
+    // A drive that watches SYNC (CANopenNode's consumer times out at 1.5 × 0x1006, in
+    // pre-operational too) would log EMCY 0x8100 once jointd stops sending it: 0x1006 = 0 turns
+    // that watch off. Optional: a drive without the object, or with it read-only, has no such watch
+    // to clear (or keeps its own).
+    try {
+      sdo.write(d.setup.node, cia301::kCommunicationCyclePeriod, SdoData::of(armed ? period_us : 0u));
+    } catch (const SdoAbortError&) {
+    }
+  }
   consumers_cleared_ = !armed;
 }
 
@@ -907,7 +918,7 @@ void Cia402Bus::activate() {
   drain_queue();
   if (consumers_cleared_) {
     if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::enter_pre_operational);  // stopped: no SDO
-    write_consumers(true);
+    write_watches(true);
   }
   send_nmt(NmtCommand::start);
   started_ = true;
@@ -1031,10 +1042,10 @@ void Cia402Bus::deactivate() noexcept {
     const bool consumers_armed = setup_.master_heartbeat.count() > 0 && setup_.drive_consumer_time_ms > 0;
     if (consumers_armed && confirmed && !bus_errors_.bus_off) {
       try {
-        write_consumers(false);
-        report += "heartbeat consumers (0x1016:01) cleared; ";
+        write_watches(false);
+        report += "heartbeat consumers (0x1016:01) and SYNC periods (0x1006) cleared; ";
       } catch (const CanError& e) {
-        report += std::string("heartbeat consumers (0x1016:01) not cleared: ") + e.what() + "; ";
+        report += std::string("heartbeat consumers (0x1016:01) and SYNC periods (0x1006) not cleared: ") + e.what() + "; ";
       }
     }
     if (keeper_) keeper_->stop();

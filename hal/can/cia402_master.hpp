@@ -395,8 +395,10 @@ class Cia402Bus final : public hal::JointBus {
   void settle_kept();
   /// Takes in what is queued on the socket without waiting, outside the real-time phase.
   void drain_queue() noexcept;
-  /// Writes 0x1016:01 (the consumer of the master's heartbeat) of every drive: its entry, or 0.
-  void write_consumers(bool armed);
+  /// Writes what watches jointd on every drive: 0x1016:01 (the consumer of the master's
+  /// heartbeat: its entry, or 0) and 0x1006 (the SYNC period a SYNC consumer watches: the
+  /// period, or 0; optional).
+  void write_watches(bool armed);
   /// What a drive that stopped answering said last, for start-up errors: its TPDOs' age, its
   /// power state then, its NMT state and its last EMCY.
   std::string silence_text(const Drive& d) const;

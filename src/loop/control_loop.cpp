@@ -383,7 +383,9 @@ LoopOutcome ControlLoop::run(std::stop_token stop) noexcept {
       const IterativeLearning* learned = !decelerating_ ? learning(j) : nullptr;  // a stop has no table
       const StepOutput& s = decelerating_ ? step.track_sample(desired(j), measured, ramp_in)
                                           : step.track(table(j), sample_, measured, learned, ramp_in);
-      if (phase_ == Phase::tracking) {  // a controlled stop's error is not tracking's
+      // A controlled stop's error is not tracking's; nor is a held sample's (a missed answer: the
+      // last one, a period or more old), which is no measurement of this tick.
+      if (phase_ == Phase::tracking && feedback_[j].fresh) {
         record_.error_rad[j] = s.error_rad;
         record_.tracked |= 1u << j;
         if (active && active->errors && !decelerating_) active->errors->record(j, sample_, s.error_rad);
@@ -467,7 +469,8 @@ void ControlLoop::publish(hal::IoStatus io, std::chrono::nanoseconds wake_latenc
   record_.compute_ns = compute.count();
   sample_out_.wake_latency_ns = wake_latency.count();
   sample_out_.compute_ns = compute.count();
-  sample_out_.status = status_bits(io) | (overran ? kTickOverrun : 0u);
+  const bool held = std::any_of(feedback_.begin(), feedback_.end(), [](const hal::JointFeedback& f) { return !f.fresh; });
+  sample_out_.status = status_bits(io) | (overran ? kTickOverrun : 0u) | (held ? kTickFeedbackLate : 0u);
   if (!telemetry_.try_push(sample_out_)) ++record_.telemetry_dropped;
   ++tick_;
   cycles_.store(tick_, std::memory_order_relaxed);

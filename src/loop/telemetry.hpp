@@ -14,7 +14,7 @@ namespace jointd {
 /// Status bits of a tick (TelemetrySample::status).
 enum TickStatus : std::uint32_t {
   kTickOverrun = 1u << 0,        ///< the tick woke more than one period late
-  kTickFeedbackLate = 1u << 1,   ///< some joint's feedback missed the tick's budget
+  kTickFeedbackLate = 1u << 1,   ///< some joint's feedback missed the tick's budget: its last sample is held
   kTickSendFailed = 1u << 2,     ///< a command could not be queued
   kTickBusError = 1u << 3,       ///< the bus reported an error
   kTickDriveFault = 1u << 4,     ///< a drive reports a fault

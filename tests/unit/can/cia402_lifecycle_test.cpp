@@ -233,7 +233,7 @@ TEST_F(Lifecycle, ACleanStopClearsTheHeartbeatConsumerBeforeTheNmtCommandAndActi
   JointArray<hal::JointFeedback> fb(1);
   for (int k = 0; k < 3; ++k) tick(bus, fb);
   bus.deactivate();
-  EXPECT_THAT(bus.stop_report(), HasSubstr("heartbeat consumers (0x1016:01) cleared"));
+  EXPECT_THAT(bus.stop_report(), HasSubstr("heartbeat consumers (0x1016:01) and SYNC periods (0x1006) cleared"));
   // The drive's thread logs what it took in: wait for it.
   ASSERT_TRUE(jointd::test::eventually([&] { return last_nmt(NmtCommand::enter_pre_operational).has_value(); }));
   const auto cleared = consumer_write(0);
