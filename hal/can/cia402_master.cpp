@@ -237,6 +237,8 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
 
 void Cia402Bus::take_values(Drive& d, std::size_t k, const ProcessData& data, ProcessFields fields,
                             bool on_time) noexcept {
+  d.answered_since_start |= started_;  // a TPDO taken (of its mapping's length) renews the state
+  d.last_tpdo_sync = syncs_;
   d.actual = data;
   const TpdoTrack& t = d.tpdos[k];
   if (has(fields, ProcessField::statusword)) {
@@ -287,15 +289,13 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
 void Cia402Bus::dispatch(const Frame& f, std::chrono::nanoseconds at, bool own) noexcept {
   if (f.cob_id == kSyncCobId) {
     if (own) sync_on_wire(at);
-    else if (!keeper_) ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
+    else if (!keeper_ || !keeper_->active()) ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
     return;
   }
   for (Drive& d : drives_) {
     const std::span<const PdoLayout> tx = d.setup.mapping.tx();
     if (const auto t = std::find_if(tx.begin(), tx.end(), [&](const PdoLayout& l) { return l.cob_id == f.cob_id; });
         t != tx.end()) {
-      d.answered_since_start |= started_;
-      d.last_tpdo_sync = syncs_;
       take_tpdo(d, static_cast<std::size_t>(t - tx.begin()), f, at);
       return;
     }

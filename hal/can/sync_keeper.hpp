@@ -58,6 +58,12 @@ class SyncKeeper {
   void release() noexcept;
   /// Ends the thread; what it sent since the last take() stays for the next take(). Not real-time.
   void stop();
+  /// It may send SYNC now (kept, filling holes, or sending): a SYNC from another socket of ours
+  /// is then the keeper's, not another producer's. Real-time.
+  bool active() const noexcept {
+    const State s = state_.load(std::memory_order_acquire);
+    return s == keeping || s == filling || s == sending;
+  }
   /// The largest time between two SYNCs while it was running (its own and the master's it was
   /// told of), since construction: the holes it did not fill, e.g. its own wake-up latency.
   std::chrono::nanoseconds largest_gap() const noexcept {

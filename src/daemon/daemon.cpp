@@ -300,6 +300,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
           loop.resume(hold_tables(config, measure(*bus, setup)));
         } catch (const hal::EnableRefused& e) {  // the drives stay disabled; a later fault-reset may try again
           spdlog::error("fault-reset refused: {}", e.what());
+          handler->set_reset_failed(e.what());
           return SupervisorEvent::reset_failed;
         } catch (const std::exception& e) {
           spdlog::error("fault-reset failed: {}", e.what());

@@ -697,7 +697,7 @@ TEST_F(MasterAgainstScriptedDrive, ShortTpdosAtStartUpAreNamedWithTheirDlc) {
     bus.activate();
     FAIL() << "activated on TPDOs too short for the mapping";
   } catch (const CanError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no statusword from it in 0.3 s: no answer on 0x181 to the last SYNC: "));
+    EXPECT_THAT(e.what(), HasSubstr("missing feedback: no TPDO from it in "));
     EXPECT_THAT(e.what(), HasSubstr("frame(s) on 0x181 were too short (the last had DLC 3), the mapping needs 8"));
     EXPECT_THAT(e.what(), Not(HasSubstr("stuck in")));
   }

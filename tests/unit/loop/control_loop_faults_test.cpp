@@ -31,8 +31,10 @@ class SlowBus final : public hal::JointBus {
     fb[0] = {};
     if (tick_++ >= slow_from) {
       std::this_thread::sleep_for(slow_for);
+      fb[0].fresh = status != hal::IoStatus::feedback_late;
       return status;
     }
+    fb[0].fresh = true;
     return hal::IoStatus::ok;
   }
   hal::IoStatus write(const JointArray<double>&) noexcept override { return hal::IoStatus::ok; }

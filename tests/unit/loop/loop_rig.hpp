@@ -86,7 +86,7 @@ struct Rig {
     faults.controlled_stop_s = 0.1;
     setup.faults = faults;
     setup.service = service;
-    bus.torques.reserve(4000);
+    bus.torques.reserve(100000);  // 100 s at 1 kHz: any test run here, its stops included
     loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
   }
   LoopOutcome run(std::stop_token stop = {}) { return loop->run(stop); }
