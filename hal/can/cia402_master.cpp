@@ -664,6 +664,8 @@ void Cia402Bus::halt(hal::DriveStop stop) noexcept {
   halt_ = stop;
   events_owed_ = true;  // the stop goes out on every RPDO, changed or not
   write(JointArray<double>(drives_.size()));
+  // The loop's ticks may end here: SYNC goes on until the stopping cycles take over.
+  if (keeper_) keeper_->refill(sync_sent_at_);
 }
 
 void Cia402Bus::send_nmt(NmtCommand command, NodeId node) {

@@ -63,6 +63,13 @@ void SyncKeeper::release() noexcept {
   if (s != off && s != released) change(released);
 }
 
+void SyncKeeper::refill(hal::Clock::time_point last_sync) noexcept {
+  if (state_.load(std::memory_order_acquire) != released) return;
+  last_sent_ns_.store(last_sync.time_since_epoch().count(), std::memory_order_release);
+  claimed_ns_.store(0, std::memory_order_release);
+  change(filling);
+}
+
 void SyncKeeper::stop() {
   if (thread_.joinable()) {
     thread_.request_stop();
@@ -80,7 +87,11 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
     wake.wait_for(lock, stop, next - hal::Clock::now(), [] { return false; });
     if (stop.stop_requested()) return;
     State s = state_.load(std::memory_order_acquire);
-    if (s == released || s == off) return;
+    if (s == off) return;
+    if (s == released) {  // the loop sends SYNC; refill() may hand it back after a halt
+      next = hal::Clock::now() + period_;
+      continue;
+    }
     // Filling: a SYNC only where the master's own schedule left a hole of a period.
     const hal::Clock::time_point due =
         hal::Clock::time_point{hal::Clock::duration{std::max(last_sent_ns_.load(std::memory_order_acquire),

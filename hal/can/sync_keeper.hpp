@@ -10,11 +10,14 @@
 // The hand-over to the master's cycle (Cia402Bus::begin_cycle) is take(): from then on the
 // keeper only fills holes, sending a SYNC when none went out for a period since the master's last
 // (note_sync()), so that a cycle from the lifecycle side (the daemon's read() of where the joints
-// are after enabling) is one cycle of an unbroken schedule. release() (the first write() or
-// halt(): the loop commands the drives) ends it for good: from then on the real-time loop alone
-// sends SYNC, and a stalled loop sends none. stop() ends the thread (not real-time).
+// are after enabling) is one cycle of an unbroken schedule. release() (every write(): the loop
+// commands the drives) idles it: the real-time loop alone sends SYNC, and a stalled loop sends
+// none. refill() (the master's halt(): the loop's ticks may end with it) makes it fill holes again
+// from the loop's last SYNC on, until the next write() or deactivate(), so that a drive's SYNC
+// watch sees no hole between the halt and the stopping cycles. stop() ends the thread (not
+// real-time).
 //
-// take(), note_sync() and release() are real-time: noexcept, allocation-free, lock-free; take()
+// take(), note_sync(), release() and refill() are real-time: noexcept, allocation-free, lock-free; take()
 // and release() wait out a SYNC the keeper is sending at that moment (one send: microseconds).
 
 #include <atomic>
@@ -56,6 +59,8 @@ class SyncKeeper {
   void note_sync(hal::Clock::time_point at, std::uint8_t counter) noexcept;
   /// The loop commands the drives: the keeper sends no more SYNC until the next keep().
   void release() noexcept;
+  /// After a halt: fill holes again, the first a period after `last_sync` (the loop's last).
+  void refill(hal::Clock::time_point last_sync) noexcept;
   /// Ends the thread; what it sent since the last take() stays for the next take(). Not real-time.
   void stop();
   /// It may send SYNC now (kept, filling holes, or sending): a SYNC from another socket of ours

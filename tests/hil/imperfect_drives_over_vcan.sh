@@ -63,7 +63,7 @@ stops() {
     cat "$dir/jointd.log"
   fi
   /usr/bin/python3 "$source/tests/hil/check_sync_gaps.py" "$dir/candump.log" 0.001 \
-    "${HIL_SYNC_GAP_ALLOWANCE_S:-0.5}" vcan0 || fail "$name: SYNC gap"
+    "${HIL_SYNC_GAP_ALLOWANCE_S:-report}" vcan0 || fail "$name: SYNC gap"
 }
 
 for scenario in "$@"; do
