@@ -7,8 +7,9 @@
 #   drive_killed  the drive process of vcan1 is killed (SIGKILL) mid-move: all of vcan1 is silent
 # Either way all six joints must stop: every drive on both buses is sent the reaction (quick stop
 # or disable) within max_bad_io_ticks (3) ticks of the first unanswered SYNC, and zero torque from
-# then on (check_bus_lost.py, from candump -L of both buses); jointd exits 5 (feedback_lost) with
-# a message that names the bus and the node; the drives that still listen end torque-free. (The
+# then on (check_bus_lost.py, from candump -L of both buses); jointd exits 5 (feedback_lost, or
+# heartbeat_lost when the drive's heartbeat runs out first) with a message that names the bus and
+# the node; the drives that still listen end torque-free. (The
 # silent or killed drive hears nothing more: stopping it is its own SYNC watchdog's job, tested
 # by hil.faults_over_vcan.)
 # Every run's logs are kept as artifacts.
@@ -49,11 +50,13 @@ stop_buses() {
 judge() {
   local name=$1 status=$2 bus=$3 node=$4 listening=$5
   local fault_line
-  fault_line=$(grep -m1 -F 'feedback_lost' "$dir/jointd.log")
+  # A silent drive loses both its feedback and its heartbeat: which bound runs out first depends
+  # on the guest's tick rate (3 missed SYNCs against the heartbeat's consumer time); both name it.
+  fault_line=$(grep -m1 -E 'fault (feedback_lost|heartbeat_lost) ' "$dir/jointd.log")
   if [ "$status" -eq 5 ] && [[ $fault_line == *"$bus"* && $fault_line =~ node\ $node ]]; then
     echo "ok     $name: exit 5, '$fault_line'"
   else
-    fail "$name: exit $status (expected 5 and a feedback_lost line naming $bus and node $node):"
+    fail "$name: exit $status (expected 5 and a feedback_lost or heartbeat_lost line naming $bus and node $node):"
     cat "$dir/jointd.log"
   fi
   /usr/bin/python3 "$source/tests/hil/check_bus_lost.py" "$dir/candump.log" vcan1 3 || fail "$name: bus check"
