@@ -548,6 +548,11 @@ void Cia402Bus::take_over_sync() noexcept {
   for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
   Cia402Bus* const self = this;
   await_feedback({&self, 1}, kept.last_sent + std::max(feedback_budget(), setup_.period));
+  // A wait longer than a period lets the keeper fill a hole meanwhile: its SYNCs count too, and
+  // the caller's SYNC goes on from its counter (else a drive sees one counter value twice).
+  const SyncKeeper::Kept more = keeper_->take();
+  for (std::uint64_t k = 0; k < more.syncs; ++k) count_sync();
+  if (more.syncs > 0) sync_counter_ = more.counter;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.status.late_answers = late[j];
