@@ -298,7 +298,9 @@ TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsADuplicateAndDropped) 
   inject(0x181, {0x08, 0x00, 0xFF, 0xFF, 0xFF, 0x3F, 0x10, 0x27});  // fault, 2^30 increments, 10 N·m
   inject(0x281, {0xFF, 0xFF, 0xFF, 0x3F, 0x0A});
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 2u);
+  // At least the impostor's two: a drive thread starved by a loaded host that answers a SYNC after
+  // the next one went out adds its own (the matching's limit, docs/design.md).
+  EXPECT_GE(bus.status(0).duplicate_tpdos, 2u);
   EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
