@@ -245,8 +245,10 @@ TEST_F(MasterAgainstSimDrive, FramesWithTheWrongDlcOnOurCobIdsAreCountedAndIgnor
   tick(bus, fb, 1.0);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
   bus.deactivate();
-  EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 3 malformed, 0 unexpected frame(s), 0 extra, "
-                                           "0 duplicate, 2 short TPDO(s) (dropped)"));
+  // The duplicates are not this test's: a drive thread starved by a loaded host that answers a
+  // SYNC after the next one went out adds some (the matching's limit, docs/design.md).
+  EXPECT_THAT(bus.stop_report(), HasSubstr("bad input ignored: node 1: 3 malformed, 0 unexpected frame(s), 0 extra, "));
+  EXPECT_THAT(bus.stop_report(), HasSubstr(" duplicate, 2 short TPDO(s) (dropped)"));
   EXPECT_EQ(bus.status(0).unexpected_frames, 0u);
 }
 
