@@ -53,9 +53,11 @@ SdoData sized_data(std::span<const std::uint8_t> bytes) {
 
 /// A drive's abort, whatever object it names: one server runs one transfer at a time, so an
 /// abort from it ends the one under way (some drives do not echo the index in their aborts).
+/// Only a whole SDO frame (8 bytes, as CiA 301 sends every SDO) counts so: a short frame on the
+/// response COB-ID is bad input, not the drive's word on a transfer it does not name.
 std::optional<SdoResponse> abort_in(NodeId node, const Frame& frame) {
   const auto r = decode_sdo_response(node, frame);
-  if (r && r->kind == SdoResponseKind::abort) return *r;
+  if (r && r->kind == SdoResponseKind::abort && frame.dlc == kMaxDataBytes) return *r;
   return std::nullopt;
 }
 
@@ -267,7 +269,7 @@ SdoClient::Answer SdoClient::await_initiate_answer(const Transfer& t) {
   const Frame f = await(t, [&](const Frame& frame) {
     const auto d = decode_sdo_response(t.node, frame);
     // A response for another object (a stale or unsolicited one) is not ours; an abort is.
-    if (!d || (d->object != t.object && d->kind != SdoResponseKind::abort)) return false;
+    if (!d || (d->object != t.object && !abort_in(t.node, frame))) return false;
     r = *d;
     return true;
   }, "");

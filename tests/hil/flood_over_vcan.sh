@@ -2,9 +2,11 @@
 # flood_over_vcan.sh BUILD_DIR SOURCE_DIR RESULT_DIR JOINTD_CONFIG SIMDRIVE_CONFIG BOUND_RAD
 # Run through with-vcan with vcan0 up: jointd tracks the paper's trajectory against jointd-simdrive
 # (lock-step) on vcan0 while cangen floods the bus with bad frames:
-#   - random COB-IDs over the whole 11-bit space with random data of 3, 6 or 7 bytes: lengths no
-#     object of the default mapping has (NMT 2, SYNC 0, EMCY/TPDO1/SDO 8, RPDO1 4, TPDO2 5,
-#     heartbeat 1), so none of them can pass for a real frame;
+#   - random COB-IDs over the whole 11-bit space with random data of 3 bytes, from three cangen
+#     processes: a length no object of the default mapping has (NMT 2, SYNC 0, EMCY/TPDO1/SDO 8,
+#     RPDO1 4, TPDO2 5, heartbeat 1) and shorter than every TPDO, so none of them can pass for a
+#     real frame (a TPDO longer than its mapping is used, as lely does: 6 or 7 random bytes on
+#     0x281 are a padded TPDO2 and can trip a velocity limit);
 #   - the COB-IDs of node 1 and the broadcast objects, each with a wrong length, both directions:
 #     what the master receives (TPDO1, TPDO2, EMCY, heartbeat, SDO response) and what the drive
 #     receives (RPDO1, SDO request, SYNC with a byte, NMT with one byte).
@@ -28,7 +30,7 @@ sleep 0.2  # the drive's socket is bound before the master resets it
 # the guest has one CPU that every process shares and makes each system call costly; see
 # docs/faults.md for what faster floods do there.
 : "${FLOOD_RANDOM_GAP_MS:=10}" "${FLOOD_OWN_GAP_MS:=20}"
-for length in ${FLOOD_RANDOM_LENGTHS:-3 6 7}; do  # "r": random lengths too (docs/faults.md)
+for length in ${FLOOD_RANDOM_LENGTHS:-3 3 3}; do  # "r": random lengths too (docs/faults.md)
   cangen vcan0 -I r -L "$length" -D r -g "$FLOOD_RANDOM_GAP_MS" -i &
   flood_pids+=($!)
 done
