@@ -1,6 +1,6 @@
 // Per-tick compute of the loop on the in-process plant: bus.read + controller + bus.write (the
 // plant's RK4 step), what ControlLoop::tick does between its two clock reads, for 1–8 joints
-// and for the plant sub-step counts a config may choose. Target (issue 3): ≤ 250 ns per joint.
+// and for the plant sub-step counts a config may choose. Target: ≤ 250 ns per joint.
 #include <benchmark/benchmark.h>
 
 #include "control/controller.hpp"

@@ -256,8 +256,8 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     } while (handshake.wait_next());
   });
   // From here on the loop thread exists: whatever throws below must end it before `thread` is
-  // joined on the way out, or jointd would wait for that thread for ever, its error unprinted
-  // (issue 12 item 5). A start that throws is the supervisor's start_failed (below); this is for
+  // joined on the way out, or jointd would wait for that thread for ever, its error unprinted.
+  // A start that throws is the supervisor's start_failed (below); this is for
   // what throws once the loop runs.
   struct EndLoopThread {
     LoopThreadHandshake& handshake;

@@ -191,7 +191,7 @@ TEST(JointdProcess, CheckConfigOnlyValidates) {
   EXPECT_THAT(missing.err(), HasSubstr("/nonexistent.yaml: cannot open the file"));
 }
 
-// Issue 12, items 11 and 15.
+// tests/data/daemon-short.yaml with one line replaced: the short run the process tests vary.
 std::string daemon_short_with(const std::string& from, const std::string& to) {
   std::ifstream in("tests/data/daemon-short.yaml");
   std::stringstream text;
@@ -343,8 +343,8 @@ std::string slurp(const std::string& path) {
 }
 
 TEST(JointdProcess, OnCompleteHoldKeepsTheJointAtTheTargetUntilSigterm) {
-  // Issue 12.2: the end of the trajectory quick-stopped the drives; an arm without brakes falls.
-  // hold is the default. The issue's move without dwell (0.9 s with its filter tail) is over a
+  // An arm without brakes falls when the end of the trajectory stops the drives: hold is the
+  // default. The issue's move without dwell (0.9 s with its filter tail) is over a
   // second before SIGTERM; the hold used to sag 17 mrad (E_max 1.7e-2 instead of ~1e-4).
   std::string text = short_run("");
   const std::string move = "{target_rad: 0.5, duration_s: 0.2, start_delay_s: 0.0}";
@@ -379,7 +379,7 @@ TEST(JointdProcess, OnCompleteQuickStopAndControlledStopEndTheRunByThemselves) {
 }
 
 TEST(JointdProcess, AFailedStartLeavesThePreviousTelemetryAsItWas) {
-  // Issue 12.9: the CSV was opened (truncated) before start-up had succeeded.
+  // The CSV is opened only once start-up has succeeded: a failed start truncates nothing.
   const std::string csv = "/tmp/jointd-failed-start-" + std::to_string(::getpid()) + ".csv";
   std::ofstream(csv) << "the previous run\n";
   // A CPU the machine lacks, enforced: the loop thread cannot be started.
@@ -410,7 +410,7 @@ TEST(JointdProcess, ARunKeepsThePreviousRunsTelemetryAsDot1) {
 }
 
 TEST(JointdProcess, ASummaryThatCannotBeWrittenKeepsTheFaultsExitCode) {
-  // Issue 12.10: the summary's write threw after the run, and a fault's exit 6 became 1.
+  // The summary's write threw after the run, and a fault's exit 6 became 1.
   test::TempFile config("fault.yaml", short_run("on_complete: quick_stop", "    limits: {max_following_error_rad: 1e-6}"));
   test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", "/nonexistent-dir/summary.json"});
   EXPECT_EQ(jointd.wait(), 6) << jointd.err();

@@ -230,7 +230,7 @@ TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
 }
 
-// Issue 12 item 4: after `stop`, status says stopping until the desired trajectory is at rest
+// After `stop`, status says stopping until the desired trajectory is at rest
 // (no phantom `moving`), then holding — with the joint at rest, not still swinging back to an
 // older θ_d.
 TEST(JointdService, StopReportsStoppingUntilAtRestThenHoldingAndNeverAPhantomMove) {
@@ -261,7 +261,7 @@ TEST(JointdService, StopReportsStoppingUntilAtRestThenHoldingAndNeverAPhantomMov
   EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), held, 1e-3);  // it was at rest
 }
 
-// Issue 12 item 6: a queued move is checked from where it will start (the end of the move before
+// A queued move is checked from where it will start (the end of the move before
 // it), not from where the joint is when it is queued: one that fits from here but not from there
 // is refused at once, instead of being accepted and then silently dropped.
 TEST(JointdService, AQueuedMoveIsCheckedFromWhereItWillStart) {
@@ -348,7 +348,7 @@ TEST(JointdService, AnInjectedFollowingErrorFaultsAndIsReset) {
   ASSERT_EQ(s["state"], "faulted") << svc.jointd.err();
   EXPECT_EQ(s["fault"]["kind"], "following_error");
   EXPECT_EQ(s["fault"]["joint"], "shoulder");
-  // Issue 12 item 8: stats says the run is faulted, and its counters are live, not frozen.
+  // Stats says the run is faulted, and its counters are live, not frozen.
   const nlohmann::json st = c.request(service::StatsCommand{});
   EXPECT_THAT(st.value("end", ""), HasSubstr("faulted: following_error on joint shoulder")) << st.dump();
   EXPECT_EQ(st["fault"]["kind"], "following_error");
@@ -380,7 +380,7 @@ TEST(JointdService, AFaultResetWhileTheArmStillMovesIsRefusedNamingItsVelocity) 
   EXPECT_THAT(svc.jointd.err(), HasSubstr("not enabling a moving joint"));
 }
 
-// Issue 12 item 5: a control socket that cannot be served is a start-up failure after the loop
+// A control socket that cannot be served is a start-up failure after the loop
 // thread exists; jointd must release that thread, say why, and exit 1 (it used to hang for ever).
 void expect_startup_failure_within_bounds(const std::string& socket, const std::string& why) {
   const test::TempFile config("unservable.yaml",

@@ -793,7 +793,7 @@ TEST_F(MasterAgainstScriptedDrive, ADriveThatNeverSetsBit12DoesNotActivate) {
 }
 
 // A drive whose state keeps changing restarts the per-state timeout at every change: the whole
-// transition has a bound of its own, or activate() would wait for ever (issue 12, item 17).
+// transition has a bound of its own, or activate() would wait for ever.
 TEST_F(MasterAgainstScriptedDrive, ADriveWhoseStateKeepsChangingDoesNotActivateForEver) {
   start(default_mapping(*NodeId::from(1)));
   drive_->set_flapping(true);
@@ -882,7 +882,7 @@ TEST_F(MasterAgainstScriptedDrive, ATpdoOnEverySecondSyncIsDueOnlyThere) {
   EXPECT_EQ(bus.status(0).missed_syncs, 0u);
 }
 
-// Issue 13's compact mapping (pdo_map.hpp): target torque alone in the synchronous RPDO1, the
+// The compact mapping (pdo_map.hpp): target torque alone in the synchronous RPDO1, the
 // controlword in the event-driven RPDO2 (sent on change); the statusword in the event-driven TPDO2.
 TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSendingTheControlwordOnChange) {
   start(compact_mapping(kNode));

@@ -1,4 +1,4 @@
-// Issue 12, items 11 and 15: paths in a config are relative to the config file, output
+// Paths in a config are relative to the config file, output
 // directories are checked (--check-config) or created with the reason when they cannot be, a
 // CPU the machine lacks and a jointsim file given to jointd are config errors.
 #include "config/config_paths.hpp"

@@ -1,4 +1,4 @@
-// jointd's `adaptation:` and `learning:` (issue 14): the same keys, reader and checks as
+// jointd's `adaptation:` and `learning:`: the same keys, reader and checks as
 // jointsim's scenarios, into DaemonConfig and on to the offline run of the same file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

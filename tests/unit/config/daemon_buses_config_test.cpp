@@ -1,4 +1,4 @@
-// Several CAN buses in jointd's config (issue 13): `can.buses`, each joint's `drive.bus`, node-IDs
+// Several CAN buses in jointd's config: `can.buses`, each joint's `drive.bus`, node-IDs
 // unique per bus, the one-bus form every existing config has, and each refusal with its place.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

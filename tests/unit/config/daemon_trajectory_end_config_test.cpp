@@ -1,5 +1,5 @@
-// jointd's config for the end of a trajectory (issue 12.2: on_complete) and the load-time check of
-// the whole table against the soft limits (issue 12.3).
+// jointd's config for the end of a trajectory (on_complete) and the load-time check of
+// the whole table against the soft limits.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

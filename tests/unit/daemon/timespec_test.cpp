@@ -1,4 +1,4 @@
-// Issue 12.10: jointd waited for its stop signals with timespec{0, ns}; from 1 s on, ns ≥ 10⁹ is
+// jointd once waited for its stop signals with timespec{0, ns}; from 1 s on, ns ≥ 10⁹ is
 // EINVAL and sigtimedwait returned at once (the supervision loop would have spun).
 #include <gtest/gtest.h>
 

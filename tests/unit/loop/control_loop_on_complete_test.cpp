@@ -1,4 +1,4 @@
-// The end of a trajectory as LoopSetup::on_complete chooses it (issue 12.2): the oneshot end
+// The end of a trajectory as LoopSetup::on_complete chooses it: the oneshot end
 // quick-stopped the drives, and an arm without brakes falls.
 #include <gtest/gtest.h>
 

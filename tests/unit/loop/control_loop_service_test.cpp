@@ -224,7 +224,7 @@ TEST(ServiceModeQueue, AStopDropsThePlansQueuedBeforeIt) {
   for (const TelemetrySample& t : rig.samples()) EXPECT_NE(t.plan_id, 2u) << "a dropped plan ran at tick " << t.tick;
 }
 
-// Issue 12 item 4: a stop decelerates θ_d from the state the loop is following at the tick that
+// A stop decelerates θ_d from the state the loop is following at the tick that
 // takes it — no step back to an older θ_d, no jump in θ̇_d or θ̈_d — and holds at rest with the
 // model's static torque.
 TEST(ServiceMode, AStopDeceleratesTheDesiredTrajectoryFromWhereItIsWithoutAStep) {
@@ -294,7 +294,7 @@ TEST(ServiceMode, TheSnapshotShowsAStopDeceleratingThenStoppedThenANewPlan) {
   EXPECT_NEAR(snap.joints[0].desired_rad, rest_rad, 1e-6);  // the plan starts where the stop rests
 }
 
-// Issue 12 item 8: the statistics a reader gets while the loop runs are whole ticks: every
+// The statistics a reader gets while the loop runs are whole ticks: every
 // counter and distribution agrees on how many ticks there were.
 TEST(ServiceMode, StatisticsReadWhileTheLoopRunsAreConsistent) {
   Rig rig({}, {}, {}, true);

@@ -64,7 +64,7 @@ struct StopCase {
   FaultSettings faults{};
 };
 
-JointLimits arm_limits() {  // config/sim.yaml's, with the following error of issue 19
+JointLimits arm_limits() {  // config/sim.yaml's, with a following-error limit that trips mid-move
   JointLimits l;
   l.max_torque_nm = 20.0;
   l.max_torque_rate_nm_s = 10'000.0;

@@ -68,7 +68,7 @@ TEST(NoAllocation, OverrunPolicyRecord) {
   EXPECT_EQ(counts.deallocations, 0u);
 }
 
-// Issue 13: nothing allocated per tick whatever the number of buses. Two buses of three
+// Nothing allocated per tick whatever the number of buses. Two buses of three
 // simulated drives each (in their own threads, which the counter does not see), joints
 // interleaved across them.
 TEST(NoAllocation, ArmOfTwoBusesReadWriteAndHalt) {

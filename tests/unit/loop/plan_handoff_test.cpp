@@ -40,7 +40,7 @@ TEST_F(PlanHandoffTest, RefusesASecondOfferUntilTheFirstIsTaken) {
   EXPECT_EQ(h.active()->id, 2);
 }
 
-// The interleaving that leaked with the old single retired_ slot (issue 12 item 7): an offer
+// The interleaving that leaked with the old single retired_ slot: an offer
 // made while another is pending, with the taker taking between the offer's two steps, then
 // taking the new plan too — the slot held the first retired plan and was overwritten.
 TEST_F(PlanHandoffTest, AnOfferWhileAnotherIsPendingWithATakeBetweenItsStepsLeaksNothing) {

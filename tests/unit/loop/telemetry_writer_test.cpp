@@ -147,7 +147,7 @@ TEST(TelemetryWriter, WritesTheOpenWindowWhenItFinishesBeforeThePostWindowEnds) 
   EXPECT_EQ(records.size(), 1u);
 }
 
-// Issue 12.9: a run's telemetry file replaced the previous one (and a start that then failed left
+// A run's telemetry file replaced the previous one (and a start that then failed left
 // only a header).
 // Row `row`'s value in the column named `name` of the header (lines[0]).
 std::string column(const std::vector<std::string>& lines, std::size_t row, const std::string& name) {
@@ -286,7 +286,7 @@ TEST(TelemetryWriter, AFileThatCannotBeCreatedNamesTheReason) {
 }
 
 TEST(TelemetrySample, ThePlanSampleIndexDoesNotWrapDuringALongHold) {
-  // Issue 12.10: a uint32 index wrapped after 2³² ticks (49.7 days at 1 kHz), and service mode
+  // A uint32 index wrapped after 2³² ticks (49.7 days at 1 kHz), and service mode
   // then read a hold as a move again (plan_sample < plan_samples). A century at 10 kHz fits now.
   const double century_at_10khz = 100.0 * 365.25 * 86400.0 * 1e4;
   EXPECT_GE(static_cast<double>(std::numeric_limits<decltype(TelemetrySample::plan_sample)>::max()), century_at_10khz);

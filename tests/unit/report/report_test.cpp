@@ -147,7 +147,7 @@ TEST_F(Report, AnUnknownKeyInTheSectionListIsAConfigError) {
 namespace jointd {
 namespace {
 
-// Issue 12, item 12: a two-joint run (tests/data/daemon-short.yaml: shoulder and elbow, their
+// A two-joint run (tests/data/daemon-short.yaml: shoulder and elbow, their
 // own plants and moves) gets one table row per joint and one curve per joint in its figures.
 SimRun two_joint_run() { return to_sim_run(load_daemon_config("tests/data/daemon-short.yaml")); }
 
@@ -222,7 +222,7 @@ TEST_F(MultiJointFigure, AnOverlayDrawsEveryJointOfEachCsv) {
   EXPECT_THAT(gp, Not(HasSubstr("1/0)")));
 }
 
-// Issue 12, item 11: an installed jointsim finds the script in its own tree, not at a path baked
+// An installed jointsim finds the script in its own tree, not at a path baked
 // in at build time.
 TEST(PlotScript, IsFoundInTheShareDirectoryBesideTheExecutablesBin) {
   const test::TempDir prefix("plot-prefix");

@@ -156,7 +156,6 @@ TEST_F(Jointctl, FaultResetWaitsForTheResetAndPrintsTheStateItEndsIn) {
               ::testing::ElementsAre("estop", "fault-reset", "status", "status", "status", "fault-reset"));
 }
 
-// Issue 12, item 14.
 TEST_F(Jointctl, TheSocketMayFollowTheCommandOrComeFromTheEnvironment) {
   std::vector<const char*> argv = {"jointctl", "status", "--socket", settings_.socket_path.c_str()};
   std::ostringstream out, err;

@@ -1,4 +1,4 @@
-// Issue 6's goal, on config/adaptive.yaml as committed: under the paper's true 20 % inertia error
+// The goal, on config/adaptive.yaml as committed: under the paper's true 20 % inertia error
 // (plant I = 1.2, model 1.0), T = 0.5 s, 1 kHz and one tick of command delay, the paper's combined
 // controller misses by ~5e-2 rad; adaptation and learning bring E_max to ≤ 1e-3 rad.
 

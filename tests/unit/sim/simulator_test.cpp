@@ -97,7 +97,7 @@ TEST(Simulator, JointsAreIndependentAndTheRunLastsForTheLongestTrajectory) {
 }
 
 TEST(Simulator, AHoldAfterAMoveWithoutDwellKeepsTheMovesTracking) {
-  // Issue 12.1: the hold froze the move's last sample (θ_d −0.39998, u_ff −0.066 N·m with its
+  // The hold froze the move's last sample (θ_d −0.39998, u_ff −0.066 N·m with its
   // inertia term) instead of the target at rest: the joint sagged 17 mrad during hold_s.
   SimRun run = one_joint_run(ControllerMode::combined, 0.001, 0, 10);
   run.joints[0].trajectory = {0.0, 30.0, {MoveSpec{-0.4, 0.8, 0.4, 0.0}}};

@@ -130,7 +130,7 @@ TEST(TrajectoryTable, UncompensatedSamplesReferToTheirOwnTick) {
   }
 }
 
-// Issue 12.1: a move without dwell ends while the smoothing filter still lags (θ_d −0.39998 for a
+// A move without dwell ends while the smoothing filter still lags (θ_d −0.39998 for a
 // target of −0.4); what the loop then holds must be the target at rest, with the static torque.
 const TrajectorySpec kNoDwell{0.0, 30.0, {MoveSpec{-0.4, 0.8, 0.4, 0.0}}};
 
