@@ -22,6 +22,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# The arm model (src/model/urdf_arm.*): Orocos KDL's dynamics and urdfdom's URDF parser
+# (console_bridge comes with urdfdom: its messages are captured into the model's errors).
+find_package(orocos_kdl 1.5 REQUIRED)
+find_package(urdfdom REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)

@@ -13,8 +13,20 @@ jointd_public_headers(jointd_safety ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_
 target_link_libraries(jointd_safety PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 
 add_library(jointd_model model/pendulum.cpp model/lockstep_plant.cpp)
-jointd_public_headers(jointd_model ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/model/*.hpp)
+file(GLOB model_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.hpp)
+list(FILTER model_headers EXCLUDE REGEX "/model/urdf_[^/]*$")
+target_sources(jointd_model PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} FILES ${model_headers})
 target_link_libraries(jointd_model PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+# The arm from a URDF (UrdfArm): urdfdom parses, Orocos KDL computes. Its own library, not
+# exported, so that only what builds an arm model links them (and the exported package does not
+# need them); its headers are not installed.
+add_library(jointd_arm_model model/urdf_arm.cpp model/urdf_to_kdl.cpp)
+target_include_directories(jointd_arm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(jointd_arm_model SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(jointd_arm_model PUBLIC jointd_model PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model
+                     
+                      console_bridge::console_bridge jointd_warnings)
 
 add_library(jointd_trajectory
   trajectory/sine_pulse.cpp

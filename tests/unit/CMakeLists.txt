@@ -3,6 +3,16 @@
 add_library(jointd_alloc_counter OBJECT support/alloc_counter.cpp)
 target_include_directories(jointd_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_alloc_counter PRIVATE jointd_warnings)
+# Interposes malloc and friends with counting versions (support/malloc_counter.hpp): only into
+# test programs that assert that a library calling malloc directly (Eigen, KDL) does not.
+add_library(jointd_malloc_counter OBJECT support/malloc_counter.cpp)
+target_include_directories(jointd_malloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jointd_malloc_counter PRIVATE jointd_warnings)
+
+# The arm model from a URDF (jointd_arm_model): closed forms, errors, no allocation.
+jointd_unit_test(arm_model_tests
+  SOURCES model/urdf_arm_test.cpp support/malloc_counter_test.cpp
+  LIBS jointd_arm_model jointd_alloc_counter jointd_malloc_counter Eigen3::Eigen)
 
 jointd_unit_test(core_tests
   SOURCES
