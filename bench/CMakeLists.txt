@@ -36,3 +36,10 @@ target_link_libraries(bench_step_adaptation PRIVATE jointd_control benchmark::be
 # beside cyclictest (docs/performance.md, "SYNC send error").
 add_executable(bench_sync_send_error sync_send_error.cpp)
 target_link_libraries(bench_sync_send_error PRIVATE jointd_loop jointd_can jointd_warnings)
+
+# The arm model's cost: inverse dynamics per sample, forward dynamics, one RK4 step of the coupled
+# plant, for the pendulum and the URDF arms of config/ (docs/performance.md, "The arm model").
+add_executable(bench_arm_model arm_model_bench.cpp)
+target_compile_definitions(bench_arm_model PRIVATE JOINTD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_link_libraries(bench_arm_model PRIVATE jointd_arm_model benchmark::benchmark benchmark::benchmark_main
+                      jointd_warnings)

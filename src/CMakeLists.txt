@@ -12,7 +12,7 @@ add_library(jointd_safety safety/fault.cpp)
 jointd_public_headers(jointd_safety ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/safety/*.hpp)
 target_link_libraries(jointd_safety PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 
-add_library(jointd_model model/pendulum.cpp model/lockstep_plant.cpp)
+add_library(jointd_model model/pendulum.cpp model/lockstep_plant.cpp model/arm_rk4.cpp)
 file(GLOB model_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.hpp)
 list(FILTER model_headers EXCLUDE REGEX "/model/urdf_[^/]*$")
 target_sources(jointd_model PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} FILES ${model_headers})

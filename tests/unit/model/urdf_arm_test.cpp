@@ -8,13 +8,16 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "model/arm_rk4.hpp"
 #include "model/pendulum.hpp"
 #include "model/pendulum_arm.hpp"
 #include "support/alloc_counter.hpp"
@@ -234,6 +237,47 @@ TEST(UrdfArm, SixJointArmLoadsInChainOrderAndIsConsistent) {
     arm.forward_dynamics(q, qd, tau, back);
     for (std::size_t j = 0; j < 6; ++j) EXPECT_NEAR(back[j], qdd[j], 1e-8) << "joint " << j;
   }
+}
+
+TEST(ArmRk4, APendulumArmStepsExactlyAsTheSingleJointIntegrator) {
+  const std::vector<PendulumParams> joints{{1.0, 1.0, 1.0}, {0.5, 0.2, 3.0}};
+  PendulumArm arm(joints);
+  std::array<double, 2> q{0.3, -1.2}, qd{0.7, 2.0};
+  const std::array<double, 2> tau{1.5, -0.5};
+  JointState x0{q[0], qd[0]}, x1{q[1], qd[1]};
+  for (int i = 0; i < 100; ++i) {
+    integrate_arm_rk4(arm, q, qd, tau, 0.001, 3);
+    x0 = integrate_rk4(joints[0], x0, tau[0], 0.001, 3);
+    x1 = integrate_rk4(joints[1], x1, tau[1], 0.001, 3);
+  }
+  EXPECT_EQ(q[0], x0.position_rad);
+  EXPECT_EQ(qd[0], x0.velocity_rad_s);
+  EXPECT_EQ(q[1], x1.position_rad);
+  EXPECT_EQ(qd[1], x1.velocity_rad_s);
+}
+
+TEST(ArmRk4, TheTwoLinkArmWithoutDampingKeepsItsEnergy) {
+  // Released from rest at q = (1, −0.5) under zero torque and zero damping, the energy stays.
+  const std::string urdf = [] {
+    std::ifstream in("config/two-link.urdf");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (std::size_t at; (at = text.find(R"(damping="0.5")")) != std::string::npos;) text.replace(at, 13, R"(damping="0")");
+    return text;
+  }();
+  UrdfArm arm = UrdfArm::from_urdf_string(urdf, "base_link", "tool");
+  const DoublePendulum dp;
+  const auto energy = [&](const std::array<double, 2>& q, const std::array<double, 2>& qd) {
+    const auto m = dp.mass(q[1]);
+    const double kinetic = 0.5 * (m[0] * qd[0] * qd[0] + 2 * m[1] * qd[0] * qd[1] + m[3] * qd[1] * qd[1]);
+    const double potential = -(dp.m1 * dp.c1 + dp.m2 * dp.l1) * kG * std::cos(q[0]) - dp.m2 * dp.c2 * kG * std::cos(q[0] + q[1]);
+    return kinetic + potential;
+  };
+  std::array<double, 2> q{1.0, -0.5}, qd{0.0, 0.0};
+  const std::array<double, 2> tau{0.0, 0.0};
+  const double e0 = energy(q, qd);
+  for (int i = 0; i < 2000; ++i) integrate_arm_rk4(arm, q, qd, tau, 0.001, 1);
+  EXPECT_NEAR(energy(q, qd), e0, 1e-8);
+  EXPECT_GT(std::abs(qd[0]) + std::abs(qd[1]), 0.1);  // it did move
 }
 
 // ---- errors: each names the file (or source) and the element
