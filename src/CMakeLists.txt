@@ -114,7 +114,7 @@ target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 j
 
 # jointd-simdrive: simulated CiA 402 drives (hal/simdrive) on a SocketCAN interface, and its config reader.
 add_library(jointd_simdrive_config config/simdrive_config.cpp)
-target_link_libraries(jointd_simdrive_config PUBLIC jointd_simdrive jointd_config PRIVATE jointd_warnings)
+target_link_libraries(jointd_simdrive_config PUBLIC jointd_simdrive jointd_config jointd_arm_model PRIVATE jointd_warnings)
 
 add_executable(jointd-simdrive app/simdrive_main.cpp)
 target_link_libraries(jointd-simdrive PRIVATE jointd_simdrive_config jointd_version CLI11::CLI11 spdlog::spdlog

@@ -8,6 +8,7 @@ add_library(jointd_simdrive
   pdo_parameters.cpp
   drive_profile.cpp
   drive_plant.cpp
+  arm_plant.cpp
   fault_injector.cpp
   sim_drive.cpp
   drive_log.cpp

@@ -17,8 +17,12 @@
 // so a tracking run that starts from rest at the bottom (θ = 0) is as deterministic as before.
 // The torque is held constant between updates (zero-order hold). After construction noexcept and
 // allocation-free (real-time safe).
+//
+// Or one joint of a coupled arm (arm_plant.hpp): the same calls, passed on to the arm that every
+// drive of the arm shares (lockstep mode only).
 
 #include <chrono>
+#include <cstddef>
 
 #include "util/monotonic_clock.hpp"
 #include <cstdint>
@@ -26,6 +30,8 @@
 #include "model/pendulum.hpp"
 
 namespace jointd::simdrive {
+
+class ArmPlant;
 
 enum class PlantClock : std::uint8_t { lockstep, realtime };
 
@@ -37,12 +43,16 @@ class DrivePlant {
   /// is integrated in chunks of at most period_s with `substeps` RK4 steps each.
   DrivePlant(const PendulumParams& params, JointState initial, PlantClock clock, double period_s,
              int substeps) noexcept;
+  /// Joint `joint` of `arm` (which outlives this plant).
+  DrivePlant(ArmPlant& arm, std::size_t joint) noexcept;
 
   /// The own clock (re)starts at `now`: at power-on, and when tracking ends (until then the
   /// lockstep plant waited for the next SYNC, so the time since the last one did not pass for it).
   void start(Time now) noexcept;
   /// Tracking: a SYNC advances the plant by one period with the torque held so far.
   void on_sync(Time now) noexcept;
+  /// Tracking begins (lockstep, operation enabled): from now on SYNCs move the plant.
+  void track() noexcept;
   /// Own clock: the next moment the plant advances, one period after its last update.
   Time next_step() const noexcept;
   /// Own clock: one period on from the last update (call while next_step() <= now).
@@ -54,12 +64,14 @@ class DrivePlant {
   /// From now on the motor produces torque_nm (realtime: after advancing to `now`).
   void set_torque(double torque_nm, Time now) noexcept;
 
-  const JointState& state() const noexcept { return state_; }
+  JointState state() const noexcept;
 
  private:
   void advance(double dt_s) noexcept;
   void advance_to(Time now) noexcept;  // realtime, once started: from last_update_ to now
 
+  ArmPlant* arm_ = nullptr;  // a joint of this arm, or the pendulum below
+  std::size_t joint_ = 0;
   PendulumParams params_;
   JointState state_;
   PlantClock clock_;

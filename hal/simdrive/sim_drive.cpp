@@ -44,13 +44,14 @@ can::NodeId other_node(can::NodeId n) noexcept {
 
 }  // namespace
 
-SimDrive::SimDrive(const DriveSettings& settings, const DriveTiming& timing, FaultPlan faults)
+SimDrive::SimDrive(const DriveSettings& settings, const DriveTiming& timing, FaultPlan faults, ArmPlant* arm)
     : settings_(settings),
       timing_(timing),
       sync_timeout_(to_duration(timing.sync_timeout_s)),
       injector_(std::move(faults), timing.clock, timing.period_s),
-      plant_(settings.plant, JointState{settings.initial_position_rad, 0.0}, timing.clock,
-             timing.period_s, timing.plant_substeps),
+      plant_(arm != nullptr ? DrivePlant(*arm, settings.arm_joint)
+                            : DrivePlant(settings.plant, JointState{settings.initial_position_rad, 0.0},
+                                         timing.clock, timing.period_s, timing.plant_substeps)),
       pdos_(settings.node_id, settings.profile.rpdos, settings.profile.tpdos),
       random_state_(settings.profile.random_seed ^
                     (std::uint64_t{settings.node_id.value()} * 0x9E3779B97F4A7C15ull)) {}
@@ -1075,6 +1076,9 @@ void SimDrive::settle(PowerState before, Time now) noexcept {
   if (after == before) return;
   if (before == PowerState::operation_enabled && timing_.clock == PlantClock::lockstep) {
     plant_.start(now);  // tracking ends: from here the own clock (drive_plant.hpp)
+  }
+  if (after == PowerState::operation_enabled && timing_.clock == PlantClock::lockstep) {
+    plant_.track();  // tracking begins: from here the SYNCs move the plant
   }
   if (psm_.in_transition()) transition_since_ = now;
   if (after == PowerState::operation_enabled) watchdog_since_ = now;

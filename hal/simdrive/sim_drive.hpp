@@ -75,7 +75,9 @@
 // Transitional states (fault reaction active, quick stop active without a ramp) are reported in
 //       the samples of exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or
 //       sync_timeout_s after they began (or the last SYNC of a ramp) when no SYNC comes.
-// Plant  moves from power-on (drive_plant.hpp): while tracking (lockstep, operation enabled) by
+// Plant  a pendulum of its own, or one joint of a coupled arm shared with other drives
+//       (arm_plant.hpp: one time for the arm, the first SYNC of a cycle on any bus steps it).
+//       Moves from power-on (drive_plant.hpp): while tracking (lockstep, operation enabled) by
 //       one period per SYNC; in every other state (and in realtime mode) on the drive's own
 //       clock, one period at a time, with the torque it applies then (zero, or the quick stop's
 //       braking): a released, disabled, faulted or pre-operational arm falls under gravity and
@@ -125,6 +127,7 @@
 #include "hal/can/nmt.hpp"
 #include "hal/can/pdo.hpp"
 #include "hal/can/sdo.hpp"
+#include "hal/simdrive/arm_plant.hpp"
 #include "hal/simdrive/drive_plant.hpp"
 #include "hal/simdrive/drive_profile.hpp"
 #include "hal/simdrive/fault_injector.hpp"
@@ -143,6 +146,7 @@ struct DriveSettings {
   std::uint32_t rated_torque_mnm = 10000;              ///< 0x6076; > 0
   std::uint32_t increments_per_revolution = 1u << 20;  ///< > 0
   PendulumParams plant{};             ///< the load, SI units (default: the paper's nominal arm)
+  std::size_t arm_joint = 0;          ///< with a coupled arm (SimDrive's `arm`): its joint, in chain order
   double initial_position_rad = 0.0;  ///< at rest there at power-on
   DriveProfile profile{};             ///< friendly by default (drive_profile.hpp)
 };
@@ -176,7 +180,9 @@ class SimDrive {
 
   /// Preconditions (config validation): the ranges documented in DriveSettings / DriveTiming.
   /// The drive is unpowered until power_on().
-  SimDrive(const DriveSettings& settings, const DriveTiming& timing, FaultPlan faults);
+  /// With `arm` (lockstep mode; it outlives the drive), the load is joint settings.arm_joint of
+  /// that coupled arm instead of settings.plant.
+  SimDrive(const DriveSettings& settings, const DriveTiming& timing, FaultPlan faults, ArmPlant* arm = nullptr);
 
   /// Initialisation: boot-up, then pre-operational. Call once, first.
   std::span<const can::Frame> power_on(Time now) noexcept;
@@ -197,7 +203,7 @@ class SimDrive {
   std::uint8_t error_register() const noexcept;
   /// The torque acting on the plant now, ‰ of rated torque.
   std::int16_t applied_torque_permille() const noexcept { return applied_permille_; }
-  const JointState& plant_state() const noexcept { return plant_.state(); }
+  JointState plant_state() const noexcept { return plant_.state(); }
   bool silent() const noexcept { return silent_; }
   const DriveCounters& counters() const noexcept { return counters_; }
   /// The PDO parameters in force (after construction: the stored ones).

@@ -1,6 +1,8 @@
-// jointd-simdrive: simulated CiA 402 drives (cyclic synchronous torque, a pendulum as the load)
-// answering on a CAN interface, for testing the master without hardware. See sim_drive.hpp for
-// the drive's behaviour and config/simdrive.yaml for the configuration. Runs until SIGTERM or
+// jointd-simdrive: simulated CiA 402 drives (cyclic synchronous torque, a pendulum as each one's
+// load, or one coupled arm behind all of them) answering on one or several CAN interfaces, for
+// testing the master without hardware: one thread per interface (the nodes whose `interface` names
+// it; the others on --interface). See sim_drive.hpp for the drive's behaviour and
+// config/simdrive.yaml for the configuration. Runs until SIGTERM or
 // SIGINT. Exit status: 0 after a signal, 1 unexpected error, 2 configuration error, 3 CAN error
 // (the interface cannot be opened, or the socket fails while running); CLI11's own codes (> 100)
 // for a bad command line.
@@ -10,10 +12,14 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/command_line.hpp"
@@ -21,6 +27,7 @@
 #include "config/config_kind.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
+#include "hal/simdrive/arm_plant.hpp"
 #include "hal/simdrive/drive_bus.hpp"
 #include "config/simdrive_config.hpp"
 
@@ -36,6 +43,38 @@ void install_stop_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
+}
+
+/// The drives of one interface, on their socket.
+struct Bus {
+  std::string interface;
+  std::vector<jointd::simdrive::SimDrive> drives;
+};
+
+/// Each bus on a thread of its own (the first on this one) until g_stop; the first exception of
+/// any stops the others and is rethrown here.
+void run_buses(std::vector<Bus>& buses) {
+  std::vector<jointd::can::CanSocket> sockets;
+  for (Bus& bus : buses) {
+    sockets.push_back(jointd::can::CanSocket::open(bus.interface, jointd::simdrive::drive_cob_ids(bus.drives)));
+  }
+  install_stop_handlers();
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto run = [&](std::size_t i) {
+    try {
+      jointd::simdrive::run_drives(sockets[i], buses[i].drives, g_stop);
+    } catch (...) {
+      const std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      g_stop.store(true, std::memory_order_relaxed);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t i = 1; i < buses.size(); ++i) threads.emplace_back(run, i);
+  run(0);
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 constexpr int kExitOk = 0;
@@ -71,18 +110,24 @@ int main(int argc, char** argv) {
     jointd::simdrive::SimDriveConfig config = jointd::simdrive::load_simdrive_config(config_path);
     for (const std::string& fault : injections) jointd::simdrive::add_injected_fault(config, fault);
 
-    std::vector<jointd::simdrive::SimDrive> drives;
-    for (std::size_t i = 0; i < config.nodes.size(); ++i) {
-      drives.emplace_back(config.nodes[i], config.timing, config.faults[i]);
+    std::unique_ptr<jointd::simdrive::ArmPlant> arm;
+    if (config.arm) {
+      arm = std::make_unique<jointd::simdrive::ArmPlant>(std::move(config.arm->model), config.arm->initial_rad,
+                                                         config.timing.period_s, config.timing.plant_substeps);
     }
-    jointd::can::CanSocket socket =
-        jointd::can::CanSocket::open(interface, jointd::simdrive::drive_cob_ids(drives));
-    install_stop_handlers();
-    spdlog::info(
-        "{} drive(s) on {} ({} mode, period {} s)", drives.size(), interface,
-        config.timing.clock == jointd::simdrive::PlantClock::lockstep ? "lockstep" : "realtime",
-        config.timing.period_s);
-    jointd::simdrive::run_drives(socket, drives, g_stop);
+    std::vector<Bus> buses;
+    for (std::size_t i = 0; i < config.nodes.size(); ++i) {
+      const std::string& name = config.interfaces[i].empty() ? interface : config.interfaces[i];
+      auto bus = std::find_if(buses.begin(), buses.end(), [&](const Bus& b) { return b.interface == name; });
+      if (bus == buses.end()) bus = buses.insert(buses.end(), Bus{name, {}});
+      bus->drives.emplace_back(config.nodes[i], config.timing, config.faults[i], arm.get());
+    }
+    for (const Bus& bus : buses) {
+      spdlog::info("{} drive(s) on {} ({} mode, period {} s{})", bus.drives.size(), bus.interface,
+                   config.timing.clock == jointd::simdrive::PlantClock::lockstep ? "lockstep" : "realtime",
+                   config.timing.period_s, arm ? ", one coupled arm of " + std::to_string(arm->dof()) + " joints" : "");
+    }
+    run_buses(buses);
     spdlog::info("stopped");
     return kExitOk;
   } catch (const jointd::ConfigError& e) {

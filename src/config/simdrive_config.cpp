@@ -6,10 +6,12 @@
 #include <limits>
 #include <memory>
 
+#include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
+#include "model/urdf_arm.hpp"
 #include "trajectory/trajectory_bounds.hpp"
 
 namespace jointd::simdrive {
@@ -44,10 +46,21 @@ FaultPlan& plan_for(YamlMap& m, SimDriveConfig& config) {
     m.fail("node_id", "missing required key 'node_id' (there is more than one node)");
   }
   const auto id = m.integer("node_id", can::NodeId::kMin, can::NodeId::kMax);
+  // Node-IDs are unique per interface: with several, `interface` says which node is meant.
+  const std::string interface = m.string_or("interface", "");
+  std::optional<std::size_t> found;
   for (std::size_t i = 0; i < config.nodes.size(); ++i) {
-    if (config.nodes[i].node_id.value() == id) return config.faults[i];
+    if (config.nodes[i].node_id.value() != id) continue;
+    if (!interface.empty() && config.interfaces[i] != interface) continue;
+    if (found) {
+      m.fail("node_id", "node " + std::to_string(id) +
+                            " is on more than one interface; allowed: add interface: NAME to say which");
+    }
+    found = i;
   }
-  m.fail("node_id", "node " + std::to_string(id) + " is not one of the configured nodes");
+  if (found) return config.faults[*found];
+  m.fail("node_id", "node " + std::to_string(id) + (interface.empty() ? "" : " on interface " + interface) +
+                        " is not one of the configured nodes");
 }
 
 void read_fault(YamlMap m, SimDriveConfig& config) {
@@ -285,7 +298,38 @@ void read_behaviour(YamlMap m, DriveProfile& p) {
   m.finish();
 }
 
-DriveSettings read_node(YamlMap m, const DriveProfile& profile) {
+/// `arm:` without the joints' nodes (checked in load_simdrive_config).
+SimArmConfig read_arm(YamlMap m, const std::string& config_file) {
+  const std::string urdf = m.string("urdf");
+  const std::string base_link = m.string("base_link");
+  const std::string tip_link = m.string("tip_link");
+  GravityVector gravity;
+  if (m.has("gravity_m_s2")) {
+    const YamlList g = m.list("gravity_m_s2");
+    if (g.size() != 3) g.fail("gravity_m_s2 must be [x, y, z] in m/s² (three numbers)");
+    const Range plausible{-100.0, 100.0};
+    gravity = {g.number(0, plausible), g.number(1, plausible), g.number(2, plausible)};
+  }
+  SimArmConfig arm;
+  try {
+    auto model = std::make_unique<UrdfArm>(
+        UrdfArm::from_urdf_file(resolve_config_path(config_file, urdf), base_link, tip_link, gravity));
+    for (const UrdfJoint& j : model->joints()) arm.joint_names.push_back(j.name);
+    arm.model = std::move(model);
+  } catch (const UrdfError& e) {
+    m.fail("urdf", e.what());
+  }
+  m.finish();
+  return arm;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+DriveSettings read_node(YamlMap& m, const DriveProfile& profile) {
   DriveSettings node{.node_id = *can::NodeId::from(static_cast<int>(
                          m.integer_or("node_id", 1, can::NodeId::kMin, can::NodeId::kMax)))};
   node.rated_torque_mnm = static_cast<std::uint32_t>(m.integer_or(
@@ -295,7 +339,6 @@ DriveSettings read_node(YamlMap m, const DriveProfile& profile) {
   node.initial_position_rad = m.number_or("initial_position_rad", 0.0, kAngleRange);
   if (m.has("plant")) node.plant = read_pendulum(m.map("plant"));
   node.profile = profile;
-  m.finish();
   return node;
 }
 
@@ -325,24 +368,62 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
                              ? DriveProfile{}
                              : DriveProfile::as_shipped();
   if (root.has("behaviour")) read_behaviour(root.map("behaviour"), profile);
+  if (root.has("arm")) {
+    if (config.timing.clock != PlantClock::lockstep) {
+      root.fail("arm", "a coupled arm runs in mode lockstep only; allowed: mode: lockstep, or no arm");
+    }
+    config.arm = read_arm(root.map("arm"), path);
+    config.arm->initial_rad.assign(config.arm->model->dof(), 0.0);
+  }
+  const std::vector<std::string> arm_joints = config.arm ? config.arm->joint_names : std::vector<std::string>{};
+  std::vector<bool> arm_joint_served(arm_joints.size(), false);
   if (root.has("nodes")) {
     YamlList nodes = root.list("nodes");
     if (nodes.size() == 0) nodes.fail("at least one node is needed");
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       YamlMap node = nodes.map(i);
-      const DriveSettings settings = read_node(node, profile);
-      const bool duplicate =
-          std::any_of(config.nodes.begin(), config.nodes.end(),
-                      [&](const DriveSettings& s) { return s.node_id == settings.node_id; });
-      if (duplicate) {
-        node.fail("node_id",
-                  "node " + std::to_string(settings.node_id.value()) +
-                      " is configured twice; allowed: each node-ID once");
+      DriveSettings settings = read_node(node, profile);
+      const std::string interface = node.string_or("interface", "");
+      for (std::size_t k = 0; k < config.nodes.size(); ++k) {
+        if (config.nodes[k].node_id == settings.node_id && config.interfaces[k] == interface) {
+          node.fail("node_id",
+                    "node " + std::to_string(settings.node_id.value()) + " is configured twice" +
+                        (interface.empty() ? "" : " on interface " + interface) +
+                        "; allowed: each node-ID once per interface");
+        }
       }
+      if (config.arm) {
+        if (node.has("plant")) node.fail("plant", "with arm: the load is the arm; allowed: no plant");
+        if (!node.has("joint")) {
+          node.fail("joint", "missing required key 'joint' (with arm: the URDF joint this node drives, one of " +
+                                 joined(arm_joints) + ")");
+        }
+        const std::string joint = node.string("joint");
+        const auto at = std::find(arm_joints.begin(), arm_joints.end(), joint);
+        if (at == arm_joints.end()) {
+          node.fail("joint", "'" + joint + "' is no driven joint of the arm; allowed: " + joined(arm_joints));
+        }
+        settings.arm_joint = static_cast<std::size_t>(at - arm_joints.begin());
+        if (arm_joint_served[settings.arm_joint]) {
+          node.fail("joint", "joint '" + joint + "' has a node already; allowed: one node per joint");
+        }
+        arm_joint_served[settings.arm_joint] = true;
+        config.arm->initial_rad[settings.arm_joint] = settings.initial_position_rad;
+      }
+      node.finish();
       config.nodes.push_back(settings);
+      config.interfaces.push_back(interface);
     }
   } else {
+    if (config.arm) root.fail("arm", "with arm: every driven joint needs a node in nodes (joint: NAME)");
     config.nodes.push_back(DriveSettings{.node_id = *can::NodeId::from(1), .profile = profile});
+    config.interfaces.emplace_back();
+  }
+  for (std::size_t j = 0; j < arm_joints.size(); ++j) {
+    if (!arm_joint_served[j]) {
+      root.fail("nodes", "joint '" + arm_joints[j] + "' of the arm has no node; allowed: one node per driven joint (" +
+                             joined(arm_joints) + ")");
+    }
   }
   config.faults.resize(config.nodes.size());
   if (root.has("faults")) {

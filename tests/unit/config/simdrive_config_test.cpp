@@ -163,6 +163,70 @@ TEST(SimDriveConfig, RejectsWithFileLineKeyAndWhatIsAllowed) {
       HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
 }
 
+// The two-link arm by absolute path: the temporary files are not beside config/.
+std::string two_link_arm() {
+  return "arm: {urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
+         ", base_link: base_link, tip_link: tool}\n";
+}
+
+TEST(SimDriveConfig, AnArmGivesEachNodeItsJointAndInterface) {
+  const TempYaml file(two_link_arm() +
+                      "nodes:\n"
+                      "  - {interface: vcan1, node_id: 1, joint: elbow, initial_position_rad: 0.25}\n"
+                      "  - {interface: vcan0, node_id: 1, joint: shoulder}\n");
+  const SimDriveConfig c = load_simdrive_config(file.path());
+  ASSERT_TRUE(c.arm.has_value());
+  EXPECT_EQ(c.arm->model->dof(), 2u);
+  EXPECT_EQ(c.arm->joint_names, (std::vector<std::string>{"shoulder", "elbow"}));
+  EXPECT_EQ(c.arm->initial_rad, (std::vector<double>{0.0, 0.25}));
+  ASSERT_EQ(c.nodes.size(), 2u);
+  EXPECT_EQ(c.nodes[0].arm_joint, 1u);
+  EXPECT_EQ(c.nodes[1].arm_joint, 0u);
+  EXPECT_EQ(c.interfaces, (std::vector<std::string>{"vcan1", "vcan0"}));
+}
+
+TEST(SimDriveConfig, AnArmsErrorsNameTheKeyAndWhatIsAllowed) {
+  const std::string arm = two_link_arm();
+  EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: shoulder}, {node_id: 2}]\n"),
+              HasSubstr("nodes[1].joint: missing required key 'joint' (with arm: the URDF joint this node drives, "
+                        "one of shoulder, elbow)"));
+  EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: wrist}]\n"),
+              HasSubstr("nodes[0].joint: 'wrist' is no driven joint of the arm; allowed: shoulder, elbow"));
+  EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: elbow}, {node_id: 2, joint: elbow}]\n"),
+              HasSubstr("nodes[1].joint: joint 'elbow' has a node already; allowed: one node per joint"));
+  EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: elbow}]\n"),
+              HasSubstr("nodes: joint 'shoulder' of the arm has no node; allowed: one node per driven joint"));
+  EXPECT_THAT(error_of(arm), HasSubstr("arm: with arm: every driven joint needs a node in nodes"));
+  EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: shoulder, plant: {inertia_kgm2: 1, damping_nms: 1, "
+                             "gravity_torque_nm: 1}}, {node_id: 2, joint: elbow}]\n"),
+              HasSubstr("nodes[0].plant: with arm: the load is the arm; allowed: no plant"));
+  EXPECT_THAT(error_of("mode: realtime\n" + arm),
+              HasSubstr("arm: a coupled arm runs in mode lockstep only"));
+  EXPECT_THAT(error_of("arm: {urdf: no-such.urdf, base_link: base_link, tip_link: tool}\n"),
+              HasSubstr("arm.urdf: cannot read URDF file"));
+  EXPECT_THAT(error_of("arm: {urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
+                       ", base_link: base_link, tip_link: hand}\n"),
+              HasSubstr("arm.urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
+                        ": tip_link 'hand' is no link of robot 'two_link'"));
+  EXPECT_THAT(error_of("arm: {urdf: x.urdf, base_link: b, tip_link: t, gravity_m_s2: [0, -9.81]}\n"),
+              HasSubstr("arm.gravity_m_s2: gravity_m_s2 must be [x, y, z] in m/s² (three numbers)"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1, joint: shoulder}]\n"), HasSubstr("nodes[0].joint: unknown key 'joint'"));
+}
+
+TEST(SimDriveConfig, NodeIdsAreUniquePerInterface) {
+  EXPECT_THAT(error_of("nodes: [{interface: vcan0, node_id: 2}, {interface: vcan0, node_id: 2}]\n"),
+              HasSubstr("nodes[1].node_id: node 2 is configured twice on interface vcan0; allowed: each node-ID "
+                        "once per interface"));
+  const TempYaml file("nodes: [{interface: vcan0, node_id: 2}, {interface: vcan1, node_id: 2}]\n"
+                      "faults: [{kind: refuse_fault_reset, node_id: 2, interface: vcan1}]\n");
+  const SimDriveConfig c = load_simdrive_config(file.path());
+  EXPECT_EQ(c.faults[0].refuse_fault_reset, false);
+  EXPECT_EQ(c.faults[1].refuse_fault_reset, true);
+  EXPECT_THAT(error_of("nodes: [{interface: vcan0, node_id: 2}, {interface: vcan1, node_id: 2}]\n"
+                       "faults: [{kind: refuse_fault_reset, node_id: 2}]\n"),
+              HasSubstr("faults[0].node_id: node 2 is on more than one interface; allowed: add interface: NAME"));
+}
+
 TEST(SimDriveConfig, TheShippedFileSpellsTheFriendlyProfile) {
   const SimDriveConfig c = load_simdrive_config("config/simdrive.yaml");
   EXPECT_TRUE(c.nodes[0].profile == DriveProfile{});
