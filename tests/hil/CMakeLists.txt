@@ -68,7 +68,17 @@ add_test(NAME hil.two_buses_as-shipped_over_vcan
           vcan0 vcan1=${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-two-buses-as-shipped.yaml)
 set_tests_properties(hil.two_buses_as-shipped_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
 
-# One of two buses loses its drive mid-move (a node falls silent; the bus's drive process is
+# The six-joint arm (config/hil-arm.yaml, config/arm.urdf) over vcan0 and vcan1 against one
+# jointd-simdrive serving all six nodes with one coupled plant (tests/hil/data/simdrive-arm.yaml):
+# every joint within the CAN bound of jointsim on the same config (docs/hil.md, "The arm").
+add_test(NAME hil.arm_over_vcan
+  COMMAND ${CMAKE_COMMAND} -E env ONE_DRIVE_PROCESS=1
+          ${with_vcan} --ifaces vcan0,vcan1 --timeout 360 ${hil_results}/arm_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/arm_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-arm.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm.yaml 1e-3 vcan0 vcan1)
+set_tests_properties(hil.arm_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
+ (a node falls silent; the bus's drive process is
 # killed): all six joints stop on both buses, and jointd's message names the bus and the node.
 add_test(NAME hil.bus_lost_over_vcan
   COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 420 ${hil_results}/bus_lost_over_vcan --

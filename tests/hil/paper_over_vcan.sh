@@ -11,7 +11,8 @@
 # with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted. With a
 # drive as shipped (its config has
 # `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
-# to have met them.
+# to have met them. With ONE_DRIVE_PROCESS set, one jointd-simdrive serves every IFACE with
+# SIMDRIVE_CONFIG (its nodes name their interfaces: one coupled arm behind all of them).
 set -uo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -33,11 +34,16 @@ done
 start_candump "$bus_log" "${ifaces[*]}" || exit 1
 drive_pids=()
 trap 'kill -TERM "${drive_pids[@]}" $candump_pid 2>/dev/null' EXIT
-for iface in "${ifaces[@]}"; do
-  "$build/src/jointd-simdrive" --config "${drive_config_of[$iface]}" --interface "$iface" \
-    2>"$results/simdrive-$iface.log" &
+if [ -n "${ONE_DRIVE_PROCESS:-}" ]; then
+  "$build/src/jointd-simdrive" --config "$simdrive_config" 2>"$results/simdrive.log" &
   drive_pids+=($!)
-done
+else
+  for iface in "${ifaces[@]}"; do
+    "$build/src/jointd-simdrive" --config "${drive_config_of[$iface]}" --interface "$iface" \
+      2>"$results/simdrive-$iface.log" &
+    drive_pids+=($!)
+  done
+fi
 sleep 0.2  # the drives' sockets are bound before the master resets them
 
 "$build/src/jointd" --config "$jointd_config" --summary-json "$results/summary.json" \
