@@ -32,6 +32,7 @@ add_library(jointd_trajectory
   trajectory/sine_pulse.cpp
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
+  trajectory/arm_tables.cpp
 )
 jointd_public_headers(jointd_trajectory ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.hpp)
 target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
@@ -71,8 +72,9 @@ add_library(jointd_config
   config/flight_recorder_config.cpp
   config/config_paths.cpp
   config/config_kind.cpp
+  config/arm_config.cpp
 )
-target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
+target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can jointd_arm_model yaml-cpp PRIVATE jointd_warnings)
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)

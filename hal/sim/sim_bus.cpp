@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <thread>
 
+#include "model/pendulum_arm.hpp"
+
 namespace jointd::hal {
 
 namespace {
@@ -14,18 +16,24 @@ constexpr std::int64_t kMaxCatchUpPeriods = 600'000;
 }  // namespace
 
 SimBus::SimBus(std::vector<SimJointSetup> joints, double period_s, int delay_ticks, int plant_substeps,
-               EnableGuard guard)
+               EnableGuard guard, std::shared_ptr<const ArmDynamics> arm)
     : setups_(std::move(joints)),
       period_s_(period_s),
       delay_ticks_(delay_ticks),
       plant_substeps_(plant_substeps),
-      guard_(guard) {}
+      guard_(guard),
+      arm_(std::move(arm)),
+      zero_nm_(setups_.size()) {}
 
 void SimBus::configure() {
-  plants_.clear();
-  plants_.reserve(setups_.size());
-  for (const SimJointSetup& s : setups_)
-    plants_.emplace_back(s.plant, JointState{s.initial_position_rad, 0.0}, period_s_, delay_ticks_, plant_substeps_);
+  std::vector<JointState> initial;
+  std::vector<PendulumParams> pendulums;
+  for (const SimJointSetup& s : setups_) {
+    initial.push_back({s.initial_position_rad, 0.0});
+    pendulums.push_back(s.plant);
+  }
+  plant_.emplace(arm_ ? *arm_ : static_cast<const ArmDynamics&>(PendulumArm(std::move(pendulums))), initial, period_s_,
+                 delay_ticks_, plant_substeps_);
   released_ = false;
 }
 
@@ -36,7 +44,8 @@ void SimBus::release() noexcept {
 }
 
 void SimBus::step_all(const JointArray<double>* torque_nm) noexcept {
-  for (std::size_t j = 0; j < plants_.size(); ++j) plants_[j].step(torque_nm ? (*torque_nm)[j] : 0.0);
+  const JointArray<double>& u = torque_nm ? *torque_nm : zero_nm_;
+  plant_->step(std::span<const double>(u.begin(), setups_.size()));
 }
 
 void SimBus::catch_up() noexcept {
@@ -56,9 +65,9 @@ void SimBus::activate() {
     while (true) {
       catch_up();
       std::size_t fastest = 0;
-      for (std::size_t j = 1; j < plants_.size(); ++j)
-        if (std::abs(plants_[j].state().velocity_rad_s) > std::abs(plants_[fastest].state().velocity_rad_s)) fastest = j;
-      const double v = plants_.empty() ? 0.0 : plants_[fastest].state().velocity_rad_s;
+      for (std::size_t j = 1; j < plant_->dof(); ++j)
+        if (std::abs(plant_->state(j).velocity_rad_s) > std::abs(plant_->state(fastest).velocity_rad_s)) fastest = j;
+      const double v = plant_->dof() == 0 ? 0.0 : plant_->state(fastest).velocity_rad_s;
       if (std::abs(v) <= guard_.max_velocity_rad_s) break;
       if (Clock::now() >= give_up) {
         const std::string name = setups_[fastest].name.empty() ? std::to_string(fastest) : setups_[fastest].name;
@@ -77,8 +86,7 @@ void SimBus::activate() {
 
 IoStatus SimBus::read(Clock::time_point, JointArray<JointFeedback>& feedback) noexcept {
   catch_up();
-  for (std::size_t j = 0; j < plants_.size(); ++j)
-    feedback[j] = {plants_[j].state(), plants_[j].applied_torque_nm(), true};
+  for (std::size_t j = 0; j < plant_->dof(); ++j) feedback[j] = {plant_->state(j), plant_->applied_torque_nm(j), true};
   return IoStatus::ok;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The in-process simulated plant: each joint a LockstepPlant (the pendulum of eq. 1, the same
-// zero-order hold and command delay as the offline simulator). Lock-step while enabled: write()
+// The in-process simulated plant: one LockstepPlant over all joints (the coupled arm, or each
+// joint the pendulum of eq. 1; the same zero-order hold and command delay as the offline simulator). Lock-step while enabled: write()
 // advances every joint by exactly one control period, whatever the wall clock does, so a jointd
 // run reproduces jointsim's numbers exactly. read() never waits.
 //
@@ -15,6 +15,8 @@
 // the plant every period, for every |θ̇| ≤ max_velocity_rad_s, and throws EnableRefused naming the
 // joint and its velocity if one is still faster after `wait`.
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,15 +26,17 @@
 namespace jointd::hal {
 
 struct SimJointSetup {
-  PendulumParams plant;
+  PendulumParams plant;               ///< without an arm model: the joint's pendulum
   double initial_position_rad = 0.0;  ///< the arm starts at rest here
   std::string name{};                 ///< for EnableRefused's message (empty: the joint's index)
 };
 
 class SimBus final : public JointBus {
  public:
+  /// `arm`: the simulated arm's dynamics, joints in the order of `joints`; null: every joint its
+  /// SimJointSetup::plant pendulum.
   SimBus(std::vector<SimJointSetup> joints, double period_s, int delay_ticks, int plant_substeps,
-         EnableGuard guard = {});
+         EnableGuard guard = {}, std::shared_ptr<const ArmDynamics> arm = {});
 
   std::size_t joint_count() const noexcept override { return setups_.size(); }
   void configure() override;
@@ -55,9 +59,11 @@ class SimBus final : public JointBus {
   int delay_ticks_;
   int plant_substeps_;
   EnableGuard guard_;
+  std::shared_ptr<const ArmDynamics> arm_;
   bool released_ = false;
   Clock::time_point advanced_to_{};  // released: the wall-clock time the plants have reached
-  std::vector<LockstepPlant> plants_;  // built by configure(), never resized after
+  std::optional<LockstepPlant> plant_;  // built by configure()
+  JointArray<double> zero_nm_;          // the torque of a released arm
 };
 
 }  // namespace jointd::hal

@@ -1,15 +1,24 @@
 #pragma once
-// One simulated joint as a torque drive presents it, advanced in lock-step with the control
-// loop (no wall clock): the state is sampled at tick boundaries, and the torque commanded at
-// tick k acts, held constant, over tick k + delay_ticks (zero-order hold; before that, zero).
-// delay_ticks = 0 is the paper's continuous-time assumption; 1 is what a CiA 402 loop has
-// (the drive applies a synchronous RPDO at the next SYNC).
+// The simulated arm as torque drives present it, advanced in lock-step with the control loop (no
+// wall clock): the state is sampled at tick boundaries, and the torque commanded at tick k acts,
+// held constant, over tick k + delay_ticks on every joint (zero-order hold; before that, zero).
+// delay_ticks = 0 is the paper's continuous-time assumption; 1 is what a CiA 402 loop has (the
+// drive applies a synchronous RPDO at the next SYNC).
+//
+// One coupled plant over all joints: classical RK4 on the arm's forward dynamics
+// (ArmDynamics::forward_dynamics, model/arm_dynamics.hpp), `substeps` steps per period. For a
+// PendulumArm every joint's arithmetic is integrate_rk4()'s (model/pendulum.hpp), operation for
+// operation, so its numbers are those of each joint integrated on its own.
 //
 // Used by the offline simulator and the in-process HAL backend, so both share one delay model.
 // After construction every call is noexcept and allocation-free (real-time safe).
 
-#include <array>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
 
+#include "model/arm_dynamics.hpp"
 #include "model/command_delay.hpp"
 #include "model/pendulum.hpp"
 
@@ -18,27 +27,36 @@ namespace jointd {
 class LockstepPlant {
  public:
   /// Preconditions (checked by config validation): period_s > 0, substeps ≥ 1,
-  /// 0 ≤ delay_ticks ≤ kMaxDelayTicks.
-  LockstepPlant(const PendulumParams& params, JointState initial, double period_s, int delay_ticks,
-                int substeps) noexcept;
+  /// 0 ≤ delay_ticks ≤ kMaxDelayTicks, initial.size() == arm.dof(). Works on its own clone of arm.
+  LockstepPlant(const ArmDynamics& arm, const std::vector<JointState>& initial, double period_s, int delay_ticks,
+                int substeps);
+  /// A single joint, the paper's pendulum.
+  LockstepPlant(const PendulumParams& params, JointState initial, double period_s, int delay_ticks, int substeps);
 
-  /// State at the current tick boundary.
-  const JointState& state() const noexcept { return state_; }
-  /// The torque that acted over the last step (the command of delay_ticks steps before it).
-  double applied_torque_nm() const noexcept { return applied_torque_nm_; }
+  std::size_t dof() const noexcept { return state_.size(); }
+  /// Joint j's state at the current tick boundary.
+  const JointState& state(std::size_t j = 0) const noexcept { return state_[j]; }
+  /// The torque that acted on joint j over the last step (the command of delay_ticks steps before it).
+  double applied_torque_nm(std::size_t j = 0) const noexcept { return applied_nm_[j]; }
 
-  /// Commands the torque for the current tick, then advances the plant by one period.
-  void step(double commanded_torque_nm) noexcept;
+  /// Commands every joint's torque for the current tick (size dof()), then advances the arm by one period.
+  void step(std::span<const double> commanded_torque_nm) noexcept;
+  /// step() of a single-joint plant.
+  void step(double commanded_torque_nm) noexcept { step(std::span<const double>(&commanded_torque_nm, 1)); }
 
  private:
-  PendulumParams params_;
-  JointState state_;
+  void integrate(std::span<const double> torque_nm) noexcept;
+
+  std::unique_ptr<ArmDynamics> arm_;
+  std::vector<JointState> state_;
   double period_s_;
   int delay_ticks_;
   int substeps_;
-  std::array<double, kMaxDelayTicks + 1> pending_{};  // ring: commands still to be applied
+  std::vector<double> pending_nm_;  // ring of (kMaxDelayTicks + 1) × dof: commands still to be applied
   int head_ = 0;
-  double applied_torque_nm_ = 0.0;
+  std::vector<double> applied_nm_;
+  // RK4 workspace, one entry per joint.
+  std::vector<double> q_, v_, a1_, a2_, a3_, a4_, v2_, v3_, v4_;
 };
 
 }  // namespace jointd

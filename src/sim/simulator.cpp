@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "model/lockstep_plant.hpp"
+#include "model/pendulum_arm.hpp"
+#include "trajectory/arm_tables.hpp"
 
 namespace jointd {
 
@@ -13,17 +15,37 @@ std::size_t run_ticks(const SimRun& run) {
   return ticks + static_cast<std::size_t>(std::llround(run.hold_s / run.control_period_s));
 }
 
+std::unique_ptr<ArmDynamics> model_dynamics(const SimRun& run) {
+  if (run.arm_model) return run.arm_model->clone();
+  std::vector<PendulumParams> joints;
+  for (const SimJoint& j : run.joints) joints.push_back(j.model);
+  return std::make_unique<PendulumArm>(std::move(joints));
+}
+
+std::unique_ptr<ArmDynamics> plant_dynamics(const SimRun& run) {
+  if (run.arm_plant) return run.arm_plant->clone();
+  std::vector<PendulumParams> joints;
+  for (const SimJoint& j : run.joints) joints.push_back(j.plant);
+  return std::make_unique<PendulumArm>(std::move(joints));
+}
+
+std::vector<TrajectoryTable> run_tables(const SimRun& run) {
+  std::vector<TrajectorySpec> specs;
+  for (const SimJoint& j : run.joints) specs.push_back(j.trajectory);
+  return build_arm_tables(specs, *model_dynamics(run), run.control_period_s, run.compensation);
+}
+
 SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<IterativeLearning>* learning) {
   const std::size_t n = run.joints.size();
-  std::vector<TrajectoryTable> tables;
-  std::vector<LockstepPlant> plants;
+  const std::vector<TrajectoryTable> tables = run_tables(run);
+  std::vector<JointState> initial;
+  for (const SimJoint& j : run.joints) initial.push_back({j.trajectory.initial_position_rad, 0.0});
+  LockstepPlant plant(*plant_dynamics(run), initial, run.control_period_s, run.delay_ticks, run.plant_substeps);
   std::vector<ControlStep> steps;
   const std::size_t ticks = run_ticks(run);
   const StepAdaptation adaptation{run.adaptation, run.delay_ticks};
+  std::vector<double> torque_nm(n);
   for (const SimJoint& j : run.joints) {
-    tables.emplace_back(j.trajectory, j.model, run.control_period_s, run.compensation);
-    plants.emplace_back(j.plant, JointState{j.trajectory.initial_position_rad, 0.0}, run.control_period_s,
-                        run.delay_ticks, run.plant_substeps);
     steps.emplace_back(Controller(run.controller, j.gains,
                                   ControllerCompensation{run.compensation, j.model, run.control_period_s}),
                        j.limits, j.model, run.control_period_s, adaptation);
@@ -40,13 +62,14 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
   for (std::size_t k = 0; k < ticks; ++k) {
     TickRecord rec{static_cast<double>(k) * run.control_period_s, JointArray<JointTick>(n)};
     for (std::size_t j = 0; j < n; ++j) {
-      const StepOutput& out = steps[j].track(tables[j], k, plants[j].state(), learning ? &(*learning)[j] : nullptr);
+      const StepOutput& out = steps[j].track(tables[j], k, plant.state(j), learning ? &(*learning)[j] : nullptr);
       if (out.saturated()) ++result.joints[j].saturated_ticks;
       result.joints[j].metrics.add(out.error_rad);
       rec.joints[j] = {out.desired_rad,    out.position_rad, out.velocity_rad_s, out.error_rad,   out.feedforward_nm,
                        out.feedback_nm,    out.torque_nm,    out.command_nm,     out.limit_flags, out.estimate};
-      plants[j].step(out.torque_nm);
+      torque_nm[j] = out.torque_nm;
     }
+    plant.step(torque_nm);
     if (record_ticks) result.ticks.push_back(rec);
     result.duration_s = rec.time_s;
   }

@@ -10,6 +10,7 @@
 // limited, as in jointd's loop (before, the simulator counted saturation only); a run without a
 // rate limit counts as before.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "control/tracking_metrics.hpp"
+#include "model/arm_dynamics.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
@@ -52,12 +54,24 @@ struct SimRun {
   /// compensation.delay_ticks (which may differ from the plant's delay_ticks, to study a mismatch).
   HoldCompensation compensation{};
   std::vector<SimJoint> joints;
+  /// With an `arm:` model (config/arm_config.hpp), the controller's model of the whole arm (the
+  /// tables' feedforward) and the simulated arm, joints in chain order; null: every joint its own
+  /// pendulum, SimJoint::model and SimJoint::plant.
+  std::shared_ptr<const ArmDynamics> arm_model{};
+  std::shared_ptr<const ArmDynamics> arm_plant{};
   AdaptationSettings adaptation;  ///< enabled: the feedforward is adaptive (control/adaptive_feedforward.hpp)
   LearningSettings learning;      ///< enabled: run by simulate_learning (sim/learning_run.hpp)
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
 std::size_t run_ticks(const SimRun& run);
+
+/// The run's controller model and simulated arm as ArmDynamics (own copies): arm_model and
+/// arm_plant, or a PendulumArm of the joints' model and plant.
+std::unique_ptr<ArmDynamics> model_dynamics(const SimRun& run);
+std::unique_ptr<ArmDynamics> plant_dynamics(const SimRun& run);
+/// Every joint's table of the run, with the feedforward of model_dynamics() (trajectory/arm_tables.hpp).
+std::vector<TrajectoryTable> run_tables(const SimRun& run);
 
 /// One joint at one tick, as recorded for CSV output.
 struct JointTick {

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "model/pendulum.hpp"
@@ -118,6 +119,10 @@ class TrajectoryTable {
   /// trajectory_ticks(spec, period_s) samples, at t_k = k·period_s.
   TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
                   HoldCompensation compensation = {});
+  /// A table of samples built elsewhere (trajectory/arm_tables.hpp: the whole arm's feedforward).
+  /// Precondition: samples not empty, the last one at rest (the sample held after the end).
+  TrajectoryTable(std::vector<TrajectorySample> samples, double period_s, double max_excursion_rad)
+      : samples_(std::move(samples)), period_s_(period_s), max_excursion_rad_(max_excursion_rad) {}
 
   std::size_t size() const noexcept { return samples_.size(); }
   double period_s() const noexcept { return period_s_; }

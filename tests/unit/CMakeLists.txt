@@ -21,6 +21,7 @@ jointd_unit_test(core_tests
     trajectory/sine_pulse_test.cpp
     trajectory/smoothing_filter_test.cpp
     trajectory/trajectory_table_test.cpp
+    trajectory/arm_tables_test.cpp
     trajectory/resume_test.cpp
     control/controller_test.cpp
     control/torque_feasibility_test.cpp
