@@ -9,7 +9,7 @@
     <child link="pendulum"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="10.0" effort="20.0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="10.0" effort="100.0"/>
     <dynamics damping="1.0" friction="0.0"/>
   </joint>
   <link name="pendulum">

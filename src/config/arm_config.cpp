@@ -125,13 +125,14 @@ JointLimits merge_urdf_limits(const YamlMap& joint, const UrdfJoint& urdf, Joint
 std::vector<PendulumParams> arm_stand_ins(ArmDynamics& arm, const std::vector<UrdfJoint>& joints) {
   const std::size_t n = arm.dof();
   const std::vector<double> zero(n, 0.0);
-  std::vector<double> unit(n), q(n), tau(n);
+  std::vector<double> unit(n), q(n), tau(n), g0(n);
+  arm.gravity(zero, g0);
   std::vector<PendulumParams> out;
   for (std::size_t j = 0; j < n; ++j) {
     unit.assign(n, 0.0);
     unit[j] = 1.0;
-    arm.inverse_dynamics(zero, zero, unit, tau);  // g(0) = 0 and no friction at rest: M(0)·e_j
-    const double inertia_kgm2 = tau[j];
+    arm.inverse_dynamics(zero, zero, unit, tau);  // at rest, no friction: M(0)·e_j + g(0)
+    const double inertia_kgm2 = tau[j] - g0[j];
     q.assign(n, 0.0);
     q[j] = std::numbers::pi / 2.0;
     arm.gravity(q, tau);
@@ -140,7 +141,7 @@ std::vector<PendulumParams> arm_stand_ins(ArmDynamics& arm, const std::vector<Ur
   return out;
 }
 
-void check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
+std::vector<TorqueFeasibility> check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
                       const std::vector<JointLimits>& limits, ArmDynamics& arm, double control_period_s,
                       HoldCompensation compensation) {
   for (std::size_t j = 0; j < specs.size(); ++j)
@@ -152,11 +153,13 @@ void check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>&
     }
   const std::vector<TrajectoryTable> tables = build_arm_tables(specs, arm, control_period_s, compensation);
   char text[400];
+  std::vector<TorqueFeasibility> verdicts;
   for (std::size_t j = 0; j < specs.size(); ++j) {
-    if (specs[j].torque_limit_policy == TorqueLimitPolicy::saturate) continue;
     const double allowed_nm = limits[j].max_torque_nm - specs[j].feedback_reserve_nm;
     const double needed_nm = tables[j].peak_feedforward_nm();
-    if (needed_nm <= allowed_nm) continue;
+    const bool fits = needed_nm <= allowed_nm;
+    verdicts.push_back({fits ? TorqueVerdict::fits : TorqueVerdict::saturates, needed_nm, allowed_nm, specs[j], needed_nm});
+    if (fits || specs[j].torque_limit_policy == TorqueLimitPolicy::saturate) continue;
     std::snprintf(text, sizeof text,
                   "the trajectory needs %.4g N·m (peak |u_ff| of the arm's inverse dynamics, every joint moving as "
                   "configured) but %.4g N·m are allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g); "
@@ -166,6 +169,7 @@ void check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>&
     if (joint.has("limits")) joint.map("limits").fail("max_torque_nm", text);
     joint.fail("trajectory", text);  // the limit is the URDF's <limit effort>
   }
+  return verdicts;
 }
 
 ArmStandIns finish_arm_joints(const YamlMap& map, const ArmConfig& arm, const std::vector<TrajectorySpec>& specs,
@@ -175,13 +179,13 @@ ArmStandIns finish_arm_joints(const YamlMap& map, const ArmConfig& arm, const st
   check_arm_joint_count(copy, "joints", specs.size(), arm);
   const std::unique_ptr<ArmDynamics> model = arm.model->clone();
   const std::unique_ptr<ArmDynamics> plant = arm.plant->clone();
-  ArmStandIns out{arm_stand_ins(*model, arm.model->joints()), arm_stand_ins(*plant, arm.plant->joints())};
+  ArmStandIns out{arm_stand_ins(*model, arm.model->joints()), arm_stand_ins(*plant, arm.plant->joints()), {}};
   // controller_model pendulums: the feedforward is each joint's pendulum, the torque check too.
   if (arm.pendulum_controller) {
     PendulumArm pendulums(out.model);
-    check_arm_torque(copy.list("joints"), specs, limits, pendulums, control_period_s, compensation);
+    out.feasibility = check_arm_torque(copy.list("joints"), specs, limits, pendulums, control_period_s, compensation);
   } else {
-    check_arm_torque(copy.list("joints"), specs, limits, *model, control_period_s, compensation);
+    out.feasibility = check_arm_torque(copy.list("joints"), specs, limits, *model, control_period_s, compensation);
   }
   return out;
 }

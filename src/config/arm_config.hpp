@@ -21,6 +21,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "control/joint_limits.hpp"
+#include "control/torque_feasibility.hpp"
 #include "model/pendulum.hpp"
 #include "model/urdf_arm.hpp"
 #include "trajectory/trajectory_table.hpp"
@@ -67,8 +68,8 @@ std::vector<PendulumParams> arm_stand_ins(ArmDynamics& arm, const std::vector<Ur
 /// limit less its feedback_reserve_nm: a ConfigError at the first offending joint's
 /// limits.max_torque_nm (in `joints`, the config's list) naming the torque needed and allowed. With
 /// `arm:`, a trajectory's torque_limit_policy time_scale is a ConfigError at it (the arm's moves
-/// are not scaled joint by joint).
-void check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
+/// are not scaled joint by joint). Returns each joint's verdict (needed and allowed torque).
+std::vector<TorqueFeasibility> check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
                       const std::vector<JointLimits>& limits, ArmDynamics& arm, double control_period_s,
                       HoldCompensation compensation);
 
@@ -78,6 +79,7 @@ void check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>&
 struct ArmStandIns {
   std::vector<PendulumParams> model;
   std::vector<PendulumParams> plant;
+  std::vector<TorqueFeasibility> feasibility;  ///< check_arm_torque's
 };
 ArmStandIns finish_arm_joints(const YamlMap& map, const ArmConfig& arm, const std::vector<TrajectorySpec>& specs,
                               const std::vector<JointLimits>& limits, double control_period_s,

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "config/adaptation_config.hpp"
+#include "config/arm_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
@@ -440,6 +441,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
+  const std::optional<ArmConfig> arm = read_arm(root);
   YamlList joints = root.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
@@ -447,9 +449,10 @@ DaemonConfig load_daemon_config(const std::string& path) {
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
-    joint.name = j.string_or("name", "joint" + std::to_string(i));
+    joint.name = arm ? j.string("name") : j.string_or("name", "joint" + std::to_string(i));
     if (!names.insert(joint.name).second)
       j.fail("name", "duplicate joint name '" + joint.name + "'; allowed: a name no other joint has");
+    if (arm) check_arm_joint(j, i, joint.name, *arm);
     const bool oneshot = c.mode == DaemonMode::oneshot;
     if (!oneshot && j.has("trajectory"))
       j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
@@ -460,7 +463,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
                                                          // service mode's moves are checked when asked for
                                                          .check_state_limits = oneshot,
                                                          .needs_max_torque = c.backend == Backend::can,
-                                                         .has_plant = c.backend == Backend::sim});
+                                                         .has_plant = c.backend == Backend::sim,
+                                                         .arm_joint = arm ? &arm->model->joints()[i] : nullptr});
     joint.model = common.model;
     joint.gains = common.gains;
     joint.trajectory = common.trajectory;
@@ -499,6 +503,25 @@ DaemonConfig load_daemon_config(const std::string& path) {
                                                      "'; allowed: a bus with at least one drive (or remove it)");
       }
   if (c.backend == Backend::can) check_buses_timing(c, root);
+  if (arm) {
+    std::vector<TrajectorySpec> specs;
+    std::vector<JointLimits> limits;
+    for (const DaemonJoint& j : c.joints) {
+      specs.push_back(j.trajectory);
+      limits.push_back(j.limits);
+    }
+    const ArmStandIns stand_ins = finish_arm_joints(root, *arm, specs, limits, c.control_period_s, c.compensation);
+    for (std::size_t j = 0; j < c.joints.size(); ++j) {
+      c.joints[j].model = stand_ins.model[j];
+      c.joints[j].plant = stand_ins.plant[j];
+      c.joints[j].feasibility = stand_ins.feasibility[j];
+    }
+    if (arm->pendulum_controller)
+      YamlMap(root).map("arm").fail("controller_model", "pendulums is for jointsim scenarios (a comparison); allowed: urdf");
+    c.arm_model = arm->model;
+    c.arm_plant = arm->plant;
+    if (root.has("adaptation")) root.fail("adaptation", kArmAdaptationRefused);
+  }
   std::vector<PendulumParams> models;
   for (const DaemonJoint& j : c.joints) models.push_back(j.model);
   read_adaptation_and_learning(root, models, c.control_period_s, c.adaptation, c.learning);
@@ -540,6 +563,8 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.learning = config.learning;
   for (const DaemonJoint& j : config.joints)
     run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
+  run.arm_model = config.arm_model;
+  run.arm_plant = can ? config.arm_model : config.arm_plant;
   return run;
 }
 

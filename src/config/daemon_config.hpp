@@ -2,6 +2,7 @@
 // jointd's configuration: one experiment on one backend, plus how the loop runs.
 // See config/sim.yaml for a commented example and docs/config.md for every key.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "hal/can/drive_setup.hpp"
 #include "hal/can/nmt.hpp"
 #include "loop/realtime.hpp"
+#include "model/arm_dynamics.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
 #include "sim/simulator.hpp"
@@ -143,6 +145,10 @@ struct DaemonConfig {
   DaemonMode mode = DaemonMode::oneshot;
   ServiceSettings service;  ///< mode service only
   std::vector<DaemonJoint> joints;
+  /// `arm:` (config/arm_config.hpp): the arm's URDF model; null: every joint its own pendulum. With
+  /// it, each joint's model and plant are its stand-in pendulum (arm_stand_ins).
+  std::shared_ptr<const ArmDynamics> arm_model{};
+  std::shared_ptr<const ArmDynamics> arm_plant{};  ///< backend sim: the simulated arm
   /// backend can: each bus's timing budget (hal/can/bus_timing.hpp) as loading found it, for
   /// jointd's start-up log and --check-config: `notes` the figures (and, on a virtual bus, what a
   /// real one would refuse), `warnings` a real bus above 70 % of the period. A budget over 100 %

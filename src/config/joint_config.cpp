@@ -1,5 +1,7 @@
 #include "config/joint_config.hpp"
 
+#include "config/arm_config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -204,22 +206,33 @@ void check_run_size(std::size_t ticks, std::size_t joints, double control_period
 
 CommonJoint read_common_joint(YamlMap& j, std::size_t index, const CommonJointOptions& options) {
   CommonJoint joint;
-  joint.model = read_model(j, index);
+  if (options.arm_joint) {
+    for (const char* key : {"model", "model_file", "plant"})
+      if (j.has(key))
+        j.fail(key, "with arm: the joint's dynamics are the URDF's (arm.urdf; the simulated arm's: arm.plant_urdf); "
+                    "allowed: no model, model_file or plant");
+  } else {
+    joint.model = read_model(j, index);
+  }
   joint.gains = read_gains(j.map("gains"));
   joint.trajectory = options.has_trajectory ? read_trajectory(j.map("trajectory"), options.control_period_s)
                                             : hold_at(0.0);  // replaced by a hold at the measured position
   if (j.has("limits")) joint.limits = read_limits(j.map("limits"));
+  if (options.arm_joint) joint.limits = merge_urdf_limits(j, *options.arm_joint, joint.limits);
   if (options.needs_max_torque && joint.limits.max_torque_nm == JointLimits::kOff)
     j.fail("limits", "a joint on a real drive needs limits.max_torque_nm (N·m, > 0): every command is saturated to it");
   // Where the joint goes before what it takes to get there: a target beyond a soft limit (or in
   // degrees) is that mistake, not a torque problem.
   if (options.check_state_limits) check_joint_positions(j, joint.trajectory, joint.limits);
-  joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, options.control_period_s,
-                                         options.compensation);
+  if (options.arm_joint)
+    joint.feasibility.spec = joint.trajectory;  // the whole arm's: check_arm_torque
+  else
+    joint.feasibility = check_joint_torque(j, joint.trajectory, joint.model, joint.limits, options.control_period_s,
+                                           options.compensation);
   joint.trajectory = joint.feasibility.spec;
   if (options.check_state_limits)
     check_joint_state_limits(j, joint.trajectory, joint.model, joint.limits, options.control_period_s);
-  if (options.has_plant) joint.plant = read_pendulum(j.map("plant"));
+  if (options.has_plant && !options.arm_joint) joint.plant = read_pendulum(j.map("plant"));
   return joint;
 }
 

@@ -8,6 +8,7 @@
 #include "control/torque_feasibility.hpp"
 #include "model/command_delay.hpp"
 #include "model/pendulum.hpp"
+#include "model/urdf_arm.hpp"
 #include "trajectory/trajectory_bounds.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -75,6 +76,10 @@ struct CommonJointOptions {
   bool check_state_limits = false;  ///< the whole table against the soft limits (check_joint_state_limits)
   bool needs_max_torque = false;    ///< limits.max_torque_nm is required (a real drive)
   bool has_plant = false;           ///< a `plant` map is read (the arm is simulated)
+  /// With `arm:`, the URDF's driven joint this one is (config/arm_config.hpp): no model, model_file
+  /// or plant is read (model and plant are left at their defaults, for the caller to set), limits
+  /// default to and are bounded by the URDF's, and the torque check is the whole arm's, done by the caller.
+  const UrdfJoint* arm_joint = nullptr;
 };
 
 /// Joint `index`'s common keys from its map `joint` (the caller reads the rest and finishes it):

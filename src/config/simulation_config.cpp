@@ -1,8 +1,10 @@
 #include "config/simulation_config.hpp"
 
+#include <optional>
 #include <set>
 
 #include "config/adaptation_config.hpp"
+#include "config/arm_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
@@ -23,19 +25,45 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
   base.plant_substeps = static_cast<int>(s.integer_or("plant_substeps", 10, 1, 1000));
   base.compensation = read_compensation(s, base.delay_ticks);
 
+  const std::optional<ArmConfig> arm = read_arm(s);
   YamlList joints = s.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
+    const UrdfJoint* arm_joint = nullptr;
+    if (arm) {
+      // With arm: a joint is the URDF's of that name (no name without arm: each is its own pendulum).
+      check_arm_joint(j, i, j.string("name"), *arm);
+      arm_joint = &arm->model->joints()[i];
+    }
     const CommonJoint joint = read_common_joint(j, i, {.control_period_s = base.control_period_s,
                                                       .compensation = base.compensation,
-                                                      .has_plant = true});
+                                                      .has_plant = true,
+                                                      .arm_joint = arm_joint});
     j.finish();
     base.joints.push_back({joint.plant, joint.model, joint.gains, joint.trajectory, joint.limits, joint.feasibility});
   }
+  if (arm) {
+    std::vector<TrajectorySpec> specs;
+    std::vector<JointLimits> limits;
+    for (const SimJoint& j : base.joints) {
+      specs.push_back(j.trajectory);
+      limits.push_back(j.limits);
+    }
+    const ArmStandIns stand_ins =
+        finish_arm_joints(s, *arm, specs, limits, base.control_period_s, base.compensation);
+    for (std::size_t j = 0; j < base.joints.size(); ++j) {
+      base.joints[j].model = stand_ins.model[j];
+      base.joints[j].plant = stand_ins.plant[j];
+      base.joints[j].feasibility = stand_ins.feasibility[j];
+    }
+    if (!arm->pendulum_controller) base.arm_model = arm->model;
+    base.arm_plant = arm->plant;
+  }
   check_run_size(run_ticks(base), base.joints.size(), base.control_period_s, s, "joints");
 
+  if (arm && s.has("adaptation")) s.fail("adaptation", kArmAdaptationRefused);
   std::vector<PendulumParams> models;
   for (const SimJoint& j : base.joints) models.push_back(j.model);
   read_adaptation_and_learning(s, models, base.control_period_s, base.adaptation, base.learning);

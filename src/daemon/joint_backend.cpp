@@ -63,7 +63,7 @@ JointBackend make_backend(const DaemonConfig& c) {
   std::vector<hal::SimJointSetup> joints;
   for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad, j.name});
   return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
-                                        enable_guard(c.faults))};
+                                        enable_guard(c.faults), c.arm_plant)};
 }
 
 std::vector<std::string> drive_locations(const JointBackend& backend) {

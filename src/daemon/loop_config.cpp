@@ -4,6 +4,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "trajectory/arm_tables.hpp"
+
 namespace jointd {
 
 namespace {
@@ -11,12 +13,16 @@ std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanosecon
 }  // namespace
 
 std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
+  std::vector<TrajectoryTable> tables =
+      make_joint_tables(config, [&](std::size_t j) { return config.joints[j].trajectory; });
   std::vector<LoopJoint> joints;
-  for (const DaemonJoint& j : config.joints)
-    joints.push_back({TrajectoryTable(j.trajectory, j.model, config.control_period_s, config.compensation),
+  for (std::size_t i = 0; i < config.joints.size(); ++i) {
+    const DaemonJoint& j = config.joints[i];
+    joints.push_back({std::move(tables[i]),
                       Controller(config.controller, j.gains,
                                  ControllerCompensation{config.compensation, j.model, config.control_period_s}),
                       j.limits, j.model});
+  }
   return joints;
 }
 
@@ -42,15 +48,15 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   // The estimator pairs each measurement with the command that acted: the delay the plant or the
   // drives really have, as jointsim simulates this file.
   setup.adaptation = {config.adaptation, to_sim_run(config).delay_ticks};
+  setup.arm = config.arm_model;
   return setup;
 }
 
 std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
                                                const std::function<TrajectorySpec(std::size_t joint)>& spec_of) {
-  std::vector<TrajectoryTable> tables;
-  for (std::size_t j = 0; j < config.joints.size(); ++j)
-    tables.emplace_back(spec_of(j), config.joints[j].model, config.control_period_s, config.compensation);
-  return tables;
+  std::vector<TrajectorySpec> specs;
+  for (std::size_t j = 0; j < config.joints.size(); ++j) specs.push_back(spec_of(j));
+  return build_arm_tables(specs, *model_dynamics(to_sim_run(config)), config.control_period_s, config.compensation);
 }
 
 std::string describe_run(const DaemonConfig& config) {

@@ -111,7 +111,9 @@ ControlLoop::ControlLoop(hal::JointBus& bus, std::vector<LoopJoint> joints, cons
       previous_feedback_(bus.joint_count()),
       stale_ticks_(bus.joint_count()),
       torque_nm_(bus.joint_count()),
-      stop_(bus.joint_count()) {
+      stop_(bus.joint_count()),
+      arm_(setup.arm ? setup.arm->clone() : nullptr),
+      stop_ff_nm_(bus.joint_count()) {
   for (const LoopJoint& j : joints_) {
     steps_.emplace_back(j.controller, j.limits, j.model, period_s_, setup.adaptation);
     stats_.tracking.emplace_back();
@@ -153,8 +155,19 @@ void ControlLoop::take_offer() noexcept {
 }
 
 TrajectorySample ControlLoop::desired(std::size_t j) const noexcept {
-  if (decelerating_) return stop_[j].sample(stop_tick_, period_s_, joints_[j].model, setup_.compensation);
-  return table(j).at(sample_);
+  if (!decelerating_) return table(j).at(sample_);
+  TrajectorySample s = stop_[j].sample(stop_tick_, period_s_, joints_[j].model, setup_.compensation);
+  if (arm_) s.feedforward_nm = arm_stop_feedforward_nm(j);
+  return s;
+}
+
+double ControlLoop::arm_stop_feedforward_nm(std::size_t j) const noexcept {
+  if (!stop_ff_valid_ || stop_ff_tick_ != stop_tick_) {
+    arm_stop_feedforward(*arm_, stop_, stop_tick_, period_s_, setup_.compensation, stop_ff_nm_);
+    stop_ff_tick_ = stop_tick_;
+    stop_ff_valid_ = true;
+  }
+  return stop_ff_nm_[j];
 }
 
 std::optional<std::uint32_t> ControlLoop::plan_stops(bool from_measured) noexcept {
@@ -173,6 +186,7 @@ std::optional<std::uint32_t> ControlLoop::plan_stops(bool from_measured) noexcep
   decelerating_ = true;
   stop_tick_ = 0;
   stop_ticks_ = ticks;
+  stop_ff_valid_ = false;  // new stops: their feedforward is computed afresh
   return outside;
 }
 

@@ -121,6 +121,9 @@ struct LoopSetup {
   OnComplete on_complete = OnComplete::quick_stop;
   /// Every joint's feedforward adapts (settings.enabled), from the joint's model; reset by resume().
   StepAdaptation adaptation{};
+  /// The arm's model (the config's `arm:`): a stop's feedforward is the whole arm's inverse
+  /// dynamics (arm_stop_feedforward); null: each joint's own model, StopProfile::sample().
+  std::shared_ptr<const ArmDynamics> arm{};
 };
 
 /// A fault as the loop detected it.
@@ -328,6 +331,9 @@ class ControlLoop {
   }
   /// Takes the next offered plan, if there is one and the current plan has ended (RT).
   void take_offer() noexcept;
+  /// With an arm model: joint j's feedforward at this tick of the stop, the whole arm's, computed
+  /// once per tick for all joints (RT).
+  double arm_stop_feedforward_nm(std::size_t j) const noexcept;
 
   hal::JointBus& bus_;
   std::vector<LoopJoint> joints_;
@@ -381,6 +387,10 @@ class ControlLoop {
   std::size_t stop_tick_ = 0;
   std::size_t stop_ticks_ = 0;        // the longest joint's deceleration
   JointArray<StopProfile> stop_;
+  std::unique_ptr<ArmDynamics> arm_;  // setup.arm's clone, the RT thread's own; null: none
+  mutable JointArray<double> stop_ff_nm_;  // arm_stop_feedforward_nm()'s, at stop tick stop_ff_tick_
+  mutable std::size_t stop_ff_tick_ = 0;
+  mutable bool stop_ff_valid_ = false;
 };
 
 }  // namespace jointd

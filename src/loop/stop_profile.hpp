@@ -24,6 +24,8 @@
 #include <limits>
 
 #include "control/joint_limits.hpp"
+#include "model/arm_dynamics.hpp"
+#include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
 
@@ -99,6 +101,38 @@ class StopProfile {
   double a0_rad_s2_ = 0.0;
   double duration_s_ = 1.0;
 };
+
+/// The whole arm's feedforward at tick k of every joint's stop (t = k·period_s), into out_nm: the
+/// arm's inverse dynamics along the stops, or with HoldCompensation its mean over
+/// [t_{k+d}, t_{k+d+1}] by Simpson's rule, as trajectory/arm_tables.hpp builds a table's; past the
+/// stops' end that is g(q) at the rest positions. What replaces sample()'s per-joint feedforward
+/// when the loop has an arm model. Real-time safe: `arm` is the loop's own clone.
+inline void arm_stop_feedforward(ArmDynamics& arm, const JointArray<StopProfile>& stops, std::size_t k,
+                                 double period_s, HoldCompensation compensation, JointArray<double>& out_nm) noexcept {
+  const std::size_t n = stops.size();
+  JointArray<double> q(n), qd(n), qdd(n), tau(n);
+  auto at = [&](double t_s) {
+    for (std::size_t j = 0; j < n; ++j) {
+      q[j] = stops[j].position_rad(t_s);
+      qd[j] = stops[j].velocity_rad_s(t_s);
+      qdd[j] = stops[j].acceleration_rad_s2(t_s);
+    }
+    arm.inverse_dynamics({q.begin(), n}, {qd.begin(), n}, {qdd.begin(), n}, {tau.begin(), n});
+  };
+  const double t = static_cast<double>(k) * period_s;
+  if (!compensation.enabled) {
+    at(t);
+    for (std::size_t j = 0; j < n; ++j) out_nm[j] = tau[j];
+    return;
+  }
+  const double a = t + compensation.delay_ticks * period_s;
+  for (std::size_t j = 0; j < n; ++j) out_nm[j] = 0.0;
+  for (int m = 0; m < 3; ++m) {
+    at(a + 0.5 * m * period_s);
+    const double w = m == 1 ? 4.0 / 6.0 : 1.0 / 6.0;
+    for (std::size_t j = 0; j < n; ++j) out_nm[j] += w * tau[j];
+  }
+}
 
 /// The deceleration a stop may plan for a joint: half the torque its limit leaves beyond the worst
 /// gravity load, through the model's inertia (the rest stays free for the feedback and the
