@@ -110,8 +110,18 @@ behaviour:
     - {cob_id: 0, valid: true, transmission_type: 1, inhibit_100us: 0, event_timer_ms: 0,
        objects: [0x606C0020, 0x60610008]}
 
+# One coupled arm as the load of every node instead of a pendulum each (lockstep mode only;
+# hal/simdrive/arm_plant.hpp): the URDF's chain from base_link to tip_link (relative to this
+# file), gravity in the base frame; each node then names the joint it drives (joint:, every
+# driven joint exactly once) and has no plant:. The first SYNC of each cycle on any interface
+# steps the whole arm with every joint's torque (zero while a drive is not in operation enabled).
+# arm: {urdf: arm.urdf, base_link: base_link, tip_link: tool0, gravity_m_s2: [0, 0, -9.81]}
+
 nodes:
-  - node_id: 1                          # 1..127, distinct
+  - node_id: 1                          # 1..127, distinct per interface
+    # interface: vcan1                  # the CAN interface it answers on (default: --interface);
+    #                                   #   one thread per interface, one process for all of them
+    # joint: shoulder_pan               # with arm: the URDF joint this node drives
     # Motor rated torque 0x6076 (mN·m): the unit of target / actual torque is 1 ‰ of it. 10 N·m
     # gives 0.01 N·m per ‰ and ±327.67 N·m in the i16 range: the paper's fast move (T = 0.5 s,
     # I = 1.2, peak about 30 N·m) uses 3000 ‰ with ample headroom for feedback, and 0.01 N·m is
@@ -125,7 +135,8 @@ nodes:
       gravity_torque_nm: 1.0            # mgl_e ≥ 0
 
 # Injected faults, for the master's safety tests; also given on the command line as
-# --inject '{kind: ..., ...}' with the same keys. node_id may be left out with one node.
+# --inject '{kind: ..., ...}' with the same keys. node_id may be left out with one node;
+# interface: NAME says which node is meant when its node-ID is on several interfaces.
 # Timed faults (at_s) count from the node's first NMT start: in lockstep mode at SYNC
 # k = ceil(at_s / period_s) counting that NMT start's first SYNC as 0; in realtime mode at the
 # wall time at_s after it. Each fires once.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 #include "model/arm_rk4.hpp"
 
@@ -64,7 +65,8 @@ bool ArmPlant::at_rest() const noexcept {
     return false;
   std::array<double, kMaxJoints> qdd{};
   model_->forward_dynamics({q_.data(), dof_}, {qd_.data(), dof_}, {tau_.data(), dof_}, {qdd.data(), dof_});
-  return std::all_of(qdd.begin(), qdd.begin() + static_cast<std::ptrdiff_t>(dof_), [](double a) { return a == 0.0; });
+  return std::all_of(qdd.begin(), qdd.begin() + static_cast<std::ptrdiff_t>(dof_),
+                     [](double a) { return std::abs(a) <= kRestAcceleration_rad_s2; });
 }
 
 void ArmPlant::set_torque(std::size_t joint, double torque_nm) noexcept {

@@ -32,6 +32,7 @@ namespace jointd::simdrive {
 class ArmPlant {
  public:
   using Time = MonotonicClock::time_point;
+  static constexpr double kRestAcceleration_rad_s2 = 1e-9;
 
   /// Preconditions (config validation): initial_rad.size() == model->dof() ≤ kMaxJoints,
   /// period_s > 0, substeps ≥ 1. The arm is at rest at initial_rad.
@@ -46,6 +47,10 @@ class ArmPlant {
   void on_sync(std::size_t joint, Time now) noexcept;
   Time next_step() const noexcept;
   void step() noexcept;
+  /// Zero velocity and |q̈| ≤ kRestAcceleration_rad_s2 in every joint with the torques applied:
+  /// an equilibrium as exact as the URDF's numbers give it (g(q) of a hanging arm is about
+  /// 1e-15 N·m, not 0), in which the own clock does not step the arm (a period's step would move a
+  /// joint by less than 1e-15 rad, and would cost a simulated drive's thread its time).
   bool at_rest() const noexcept;
   void set_torque(std::size_t joint, double torque_nm) noexcept;
   JointState state(std::size_t joint) const noexcept;

@@ -78,7 +78,8 @@ add_test(NAME hil.arm_over_vcan
           ${hil_results}/arm_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-arm.yaml
           ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm.yaml 1e-3 vcan0 vcan1)
 set_tests_properties(hil.arm_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
- (a node falls silent; the bus's drive process is
+
+# One of two buses loses its drive mid-move (a node falls silent; the bus's drive process is
 # killed): all six joints stop on both buses, and jointd's message names the bus and the node.
 add_test(NAME hil.bus_lost_over_vcan
   COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 420 ${hil_results}/bus_lost_over_vcan --

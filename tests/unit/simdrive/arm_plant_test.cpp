@@ -126,6 +126,16 @@ TEST(ArmPlant, AtRestOnlyInAnEquilibriumWithTheTorquesApplied) {
   EXPECT_TRUE(arm->at_rest());
   arm->set_torque(1, 0.5);
   EXPECT_FALSE(arm->at_rest());
+  arm->set_torque(1, 1e-10);  // q̈ = 2e-10 rad/s²: within the rest tolerance
+  EXPECT_TRUE(arm->at_rest());
+}
+
+TEST(ArmPlant, TheSixJointArmHangingAtTheHilStartIsAtRest) {
+  // tests/hil/data/simdrive-arm.yaml's start: g(q) is about 1e-15 N·m there.
+  auto model = std::make_unique<UrdfArm>(UrdfArm::from_urdf_file("config/arm.urdf", "base_link", "tool0"));
+  const ArmPlant arm(std::move(model), {0.0, 1.5707963267948966, 0.0, -1.7997630478738029, -1.5707963267948966, 0.0},
+                     kPeriodS, kSubsteps);
+  EXPECT_TRUE(arm.at_rest());
 }
 
 TEST(ArmPlant, AReleasedElbowFallsAndMovesTheShoulder) {
