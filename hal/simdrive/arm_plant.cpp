@@ -55,12 +55,16 @@ void ArmPlant::step() noexcept {
   const std::lock_guard lock(mutex_);
   const Time next = next_step_locked();
   if (next == Time::max()) return;
-  advance();
+  if (!at_rest_locked()) advance();
   last_update_ = next;
 }
 
 bool ArmPlant::at_rest() const noexcept {
   const std::lock_guard lock(mutex_);
+  return at_rest_locked();
+}
+
+bool ArmPlant::at_rest_locked() const noexcept {
   if (std::any_of(qd_.begin(), qd_.begin() + static_cast<std::ptrdiff_t>(dof_), [](double v) { return v != 0.0; }))
     return false;
   std::array<double, kMaxJoints> qdd{};

@@ -58,6 +58,7 @@ class ArmPlant {
  private:
   void advance() noexcept;  // one period, every joint's torque; mutex held
   Time next_step_locked() const noexcept;
+  bool at_rest_locked() const noexcept;
 
   mutable std::mutex mutex_;
   std::unique_ptr<ArmDynamics> model_;

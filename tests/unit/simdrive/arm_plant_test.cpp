@@ -138,6 +138,15 @@ TEST(ArmPlant, TheSixJointArmHangingAtTheHilStartIsAtRest) {
   EXPECT_TRUE(arm.at_rest());
 }
 
+TEST(ArmPlant, TheOwnClockPassesOverAnArmAtRest) {
+  auto arm = pendulums({0.0, 0.0, 0.0});
+  const Time t0{};
+  for (std::size_t j = 0; j < 3; ++j) arm->start(j, t0);
+  arm->step();
+  EXPECT_EQ(arm->next_step(), t0 + 2ms);  // the period passed
+  EXPECT_EQ(arm->state(0).position_rad, 0.0);
+}
+
 TEST(ArmPlant, AReleasedElbowFallsAndMovesTheShoulder) {
   // The two-link arm, shoulder tracking with zero torque, elbow disabled (zero torque), released
   // at elbow 1 rad: the elbow falls and, coupled, the shoulder moves although nothing drives it.
