@@ -10,9 +10,9 @@
 # in every joint, so it stays put while jointd commissions the drives one by one (a drive not yet
 # enabled applies no torque). Every joint moves by the paper's sine pulse from there and back is
 # not asked: one move, then the test's quick stop.
-# Gains: each joint's closed loop at about 30 rad/s, critically damped, from the arm's inertia about
-# that joint at the start (M_jj: 0.175, 3.58, 0.710, 0.0193, 0.00422, 0.000150 kg·m²): kp = 900·M_jj,
-# kd = 60·M_jj; the feedforward (the arm's inverse dynamics) does the rest. The wrists' inertias
+# Gains: each joint's closed loop at about 10 rad/s, critically damped, from the arm's inertia about
+# that joint at the start (M_jj: 0.175, 3.58, 0.710, 0.0193, 0.00422, 0.000150 kg·m²): kp = 100·M_jj,
+# kd = 20·M_jj (at 30 rad/s jointsim's run of this file oscillated, wrist_1 up to 3.9 rad/s); the feedforward (the arm's inverse dynamics) does the rest. The wrists' inertias
 # are the link's alone (the URDF has no rotor inertia), hence their small gains. Each drive's rated
 # torque (0x6076) is chosen so that its ‰ resolution suits the joint's torques.
 # Guest settings as config/hil-two-buses.yaml (see its comments for each): both buses virtual.
@@ -49,32 +49,32 @@ arm: {urdf: arm.urdf, base_link: base_link, tip_link: tool0}
 
 joints:
   - name: shoulder_pan
-    gains: {kp_nm_per_rad: 150, kd_nms_per_rad: 10}
+    gains: {kp_nm_per_rad: 17.5, kd_nms_per_rad: 3.5}
     trajectory: {initial_position_rad: 0.0, moves: [{target_rad: 0.5, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan0, node_id: 1, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 50, max_following_error_rad: 0.2}
   - name: shoulder_lift
-    gains: {kp_nm_per_rad: 3000, kd_nms_per_rad: 200}
+    gains: {kp_nm_per_rad: 358, kd_nms_per_rad: 72}
     trajectory: {initial_position_rad: 1.5707963267948966, moves: [{target_rad: 1.8707963267948966, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan0, node_id: 2, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 150, max_following_error_rad: 0.2}
   - name: elbow
-    gains: {kp_nm_per_rad: 600, kd_nms_per_rad: 40}
+    gains: {kp_nm_per_rad: 71, kd_nms_per_rad: 14}
     trajectory: {initial_position_rad: 0.0, moves: [{target_rad: 0.4, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan0, node_id: 3, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 100, max_following_error_rad: 0.2}
   - name: wrist_1
-    gains: {kp_nm_per_rad: 15, kd_nms_per_rad: 1}
+    gains: {kp_nm_per_rad: 1.93, kd_nms_per_rad: 0.39}
     trajectory: {initial_position_rad: -1.799763047873803, moves: [{target_rad: -1.4997630478738029, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan1, node_id: 1, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 28, max_following_error_rad: 0.2}
   - name: wrist_2
-    gains: {kp_nm_per_rad: 4, kd_nms_per_rad: 0.25}
+    gains: {kp_nm_per_rad: 0.42, kd_nms_per_rad: 0.084}
     trajectory: {initial_position_rad: -1.5707963267948966, moves: [{target_rad: -1.2707963267948965, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan1, node_id: 2, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 5, max_following_error_rad: 0.2}
   - name: wrist_3
-    gains: {kp_nm_per_rad: 0.15, kd_nms_per_rad: 0.01}
+    gains: {kp_nm_per_rad: 0.015, kd_nms_per_rad: 0.003}
     trajectory: {initial_position_rad: 0.0, moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan1, node_id: 3, increments_per_revolution: 1048576}
     limits: {max_torque_nm: 1, max_following_error_rad: 0.2}
