@@ -74,7 +74,8 @@ add_library(jointd_config
   config/config_kind.cpp
   config/arm_config.cpp
 )
-target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can jointd_arm_model yaml-cpp PRIVATE jointd_warnings)
+target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can jointd_arm_model yaml-cpp
+                      PRIVATE urdfdom::urdfdom_model jointd_warnings)
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)

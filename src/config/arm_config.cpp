@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include <urdf_parser/urdf_parser.h>
+
 #include "config/config_paths.hpp"
 #include "model/pendulum_arm.hpp"
 #include "trajectory/arm_tables.hpp"
@@ -35,6 +37,16 @@ std::shared_ptr<const UrdfArm> load_arm(YamlMap& m, std::string_view key, const 
   } catch (const UrdfError& e) {
     m.fail(key, e.what());
   }
+}
+
+// Why the URDF's joint `name` is not one of the chain's driven joints (read again: start-up only).
+std::string why_not_driven(const ArmConfig& arm, const std::string& name) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(arm.urdf_path);
+  const urdf::JointConstSharedPtr joint = model ? model->getJoint(name) : nullptr;
+  if (!joint) return "is not a joint of " + arm.urdf_path;
+  const std::string between = " (between links " + joint->parent_link_name + " and " + joint->child_link_name + ")";
+  if (joint->type == urdf::Joint::FIXED) return "is a fixed joint of " + arm.urdf_path + between + ": nothing to drive";
+  return "is not on " + chain(arm) + between;
 }
 
 }  // namespace
@@ -77,7 +89,7 @@ void check_arm_joint(const YamlMap& joint, std::size_t index, const std::string&
   const auto found = std::find_if(urdf.begin(), urdf.end(), [&](const UrdfJoint& j) { return j.name == name; });
   std::string why;
   if (found == urdf.end())
-    why = "is not a driven joint of " + chain(arm) + " (a fixed joint, another type, or not between the two links)";
+    why = why_not_driven(arm, name);
   else
     why = "is driven joint " + std::to_string(found - urdf.begin()) + " of " + chain(arm) + ", not " +
           std::to_string(index) + ": the joints must be listed in chain order";

@@ -35,6 +35,8 @@ jointd_unit_test(core_tests
     config/daemon_trajectory_end_config_test.cpp
     config/daemon_telemetry_config_test.cpp
     sim/simulator_test.cpp
+    sim/arm_runs_test.cpp
+    config/arm_config_test.cpp
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
     report/report_test.cpp

@@ -1,0 +1,48 @@
+// The arm model's runs: the URDF pendulum reproduces the paper's tables, the two-link arm's figures.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "config/simulation_config.hpp"
+#include "sim/learning_run.hpp"
+#include "sim/simulator.hpp"
+
+namespace jointd {
+namespace {
+
+TEST(ArmRuns, ThePendulumAsAUrdfGivesThePapersTablesInEveryRun) {
+  const std::vector<SimRun> urdf = load_simulation_config("config/paper-urdf.yaml");
+  const std::vector<SimRun> paper = load_simulation_config("config/paper.yaml");
+  ASSERT_EQ(urdf.size(), paper.size());
+  for (std::size_t i = 0; i < paper.size(); ++i) {
+    ASSERT_EQ(urdf[i].scenario, paper[i].scenario);
+    ASSERT_EQ(urdf[i].controller, paper[i].controller);
+    ASSERT_TRUE(urdf[i].arm_model);
+    const SimResult a = simulate(urdf[i], false), b = simulate(paper[i], false);
+    const TrackingMetrics &ma = a.joints.at(0).metrics, &mb = b.joints.at(0).metrics;
+    EXPECT_EQ(ma.count(), mb.count());
+    EXPECT_NEAR(ma.e_max_rad(), mb.e_max_rad(), 1e-9) << paper[i].scenario << " " << to_string(paper[i].controller);
+    EXPECT_NEAR(ma.rmse_rad(), mb.rmse_rad(), 1e-9) << paper[i].scenario << " " << to_string(paper[i].controller);
+    EXPECT_NEAR(a.joints[0].peak_feedforward_nm, b.joints[0].peak_feedforward_nm, 1e-9) << paper[i].scenario;
+  }
+}
+
+TEST(ArmRuns, TwoLinkRunsThreeSecondsAndTheArmsFeedforwardBeatsEachJointsPendulum) {
+  std::map<std::string, SimResult> r;
+  for (const SimRun& run : load_simulation_config("config/two-link.yaml"))
+    r[run.scenario + "/" + std::string(to_string(run.controller))] = simulate(run, false);
+  ASSERT_EQ(r.size(), 4u);
+  for (const auto& [name, result] : r) EXPECT_EQ(result.joints.at(0).metrics.count(), 3001u) << name;
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double fb = r["two-link/feedback"].joints[j].metrics.e_max_rad();
+    const double ff = r["two-link/feedforward"].joints[j].metrics.e_max_rad();
+    const double both = r["two-link/combined"].joints[j].metrics.e_max_rad();
+    const double pendulums = r["two-link-pendulums/combined"].joints[j].metrics.e_max_rad();
+    EXPECT_LT(both, ff) << j;
+    EXPECT_LT(ff, fb) << j;
+    EXPECT_LT(10.0 * both, pendulums) << j;  // the coupling is most of the error a model per joint leaves
+  }
+}
+
+}  // namespace
+}  // namespace jointd
