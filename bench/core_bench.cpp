@@ -4,6 +4,7 @@
 #include "config/simulation_config.hpp"
 #include "control/torque_feasibility.hpp"
 #include "sim/simulator.hpp"
+#include "trajectory/arm_tables.hpp"
 
 namespace {
 
@@ -61,6 +62,32 @@ void BM_TimeScaling(benchmark::State& state) {
     benchmark::DoNotOptimize(jointd::check_torque_feasibility(spec, {1.0, 1.0, 1.0}, limits, 0.001));
 }
 BENCHMARK(BM_TimeScaling)->Unit(benchmark::kMillisecond);
+
+// Start-up: every joint's table with the whole arm's RNE feedforward (trajectory/arm_tables.hpp),
+// config/two-link.yaml (2 joints, 3001 samples) and config/arm-sim.yaml (UR5, 6 joints, 3001
+// samples); the counter is the time per sample (one RNE of the whole arm, plus the kinematics).
+void arm_tables(benchmark::State& state, const char* path, jointd::HoldCompensation compensation) {
+  const jointd::SimRun run = jointd::load_simulation_config(path).front();
+  std::vector<jointd::TrajectorySpec> specs;
+  for (const jointd::SimJoint& j : run.joints) specs.push_back(j.trajectory);
+  const std::unique_ptr<jointd::ArmDynamics> arm = jointd::model_dynamics(run);
+  std::size_t samples = 0;
+  for (auto _ : state) {
+    const std::vector<jointd::TrajectoryTable> t = jointd::build_arm_tables(specs, *arm, run.control_period_s, compensation);
+    samples = t.front().size();
+    benchmark::DoNotOptimize(t.front().at(100));
+  }
+  state.counters["samples"] = static_cast<double>(samples);
+  state.counters["us_per_sample"] = benchmark::Counter(static_cast<double>(samples) * 1e-6,
+                                                       benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(arm_tables, two_link, "config/two-link.yaml", jointd::HoldCompensation{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arm_tables, two_link_compensated, "config/two-link.yaml", jointd::HoldCompensation{true, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arm_tables, six_joints, "config/arm-sim.yaml", jointd::HoldCompensation{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arm_tables, six_joints_compensated, "config/arm-sim.yaml", jointd::HoldCompensation{true, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
