@@ -1,12 +1,12 @@
 #include "config/joint_config.hpp"
 
-#include "config/arm_config.hpp"
-
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+
+#include "config/arm_config.hpp"
 
 namespace jointd {
 

@@ -131,6 +131,7 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
         return ProtocolError{ErrorCode::rejected, "joint " + joint.name + ": target_rad " + number(m.target_rad) +
                                                       " is outside its soft limits; allowed: [" +
                                                       number(l.min_position_rad) + ", " + number(l.max_position_rad) + "]"};
+    if (config_.arm_model) continue;  // the whole arm's torque: from the tables, below
     const TorqueFeasibility f = check_torque_feasibility(specs[j], joint.model, l, period_s, config_.compensation);
     if (f.verdict != TorqueVerdict::fits)
       return ProtocolError{ErrorCode::rejected, "joint " + joint.name + ": the move needs " + number(f.needed_nm) +
@@ -138,6 +139,15 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
                                                     "; allowed: a longer duration_s"};
   }
   result->tables = make_joint_tables(config_, [&](std::size_t j) { return specs[j]; });
+  for (std::size_t j = 0; j < specs.size() && config_.arm_model; ++j) {
+    const double needed_nm = result->tables[j].peak_feedforward_nm();
+    if (needed_nm > config_.joints[j].limits.max_torque_nm)
+      return ProtocolError{ErrorCode::rejected, "joint " + config_.joints[j].name + ": the move needs " +
+                                                    number(needed_nm) + " N·m (the arm's inverse dynamics) but " +
+                                                    "limits.max_torque_nm allows " +
+                                                    number(config_.joints[j].limits.max_torque_nm) +
+                                                    "; allowed: a longer duration_s"};
+  }
   return result;
 }
 

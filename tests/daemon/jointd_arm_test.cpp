@@ -20,8 +20,9 @@ TEST(JointdArm, TwoLinkOnTheCoupledPlantMatchesJointsimsCombinedRunPerJoint) {
 
   test::ChildProcess jointsim(JOINTSIM_EXE, {"--config", "config/two-link.yaml", "--format", "json"});
   ASSERT_EQ(jointsim.wait(), 0) << jointsim.err();
+  const nlohmann::json offline = nlohmann::json::parse(jointsim.out());
   nlohmann::json combined;
-  for (const nlohmann::json& r : nlohmann::json::parse(jointsim.out())["runs"])
+  for (const nlohmann::json& r : offline["runs"])
     if (r["scenario"] == "two-link" && r["controller"] == "combined") combined = r;
   ASSERT_FALSE(combined.is_null()) << jointsim.out();
 

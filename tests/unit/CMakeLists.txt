@@ -65,7 +65,7 @@ jointd_unit_test(no_allocation_tests
   SOURCES
     support/alloc_counter_test.cpp
     loop/no_allocation_test.cpp
-  LIBS jointd_loop jointd_hal_sim jointd_cia402_master jointd_simdrive jointd_alloc_counter)
+  LIBS jointd_loop jointd_hal_sim jointd_cia402_master jointd_simdrive jointd_arm_model jointd_alloc_counter)
 
 jointd_unit_test(control_loop_tests
   SOURCES
@@ -78,6 +78,7 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_arm_test.cpp
     loop/control_loop_learning_test.cpp
     loop/control_loop_stop_test.cpp
+    loop/arm_stop_feedforward_test.cpp
     hal/sim_bus_test.cpp
     daemon/timespec_test.cpp
     daemon/supervisor_test.cpp

@@ -17,7 +17,9 @@
 #include "loop/latency_stats.hpp"
 #include "loop/overrun_policy.hpp"
 #include "loop/spsc_ring.hpp"
+#include "model/urdf_arm.hpp"
 #include "support/alloc_counter.hpp"
+#include "trajectory/arm_tables.hpp"
 
 namespace jointd {
 namespace {
@@ -137,6 +139,39 @@ TEST(NoAllocation, TheLoopsControlledStop) {
                     limits, PendulumParams{}});
   LoopSetup setup;
   setup.overrun = {0, 0, 1};
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  start_counting_allocations();
+  const LoopOutcome outcome = loop.run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  ASSERT_TRUE(outcome.fault);
+  EXPECT_EQ(outcome.fault->kind, FaultKind::following_error);
+  EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
+}
+
+TEST(NoAllocation, TheLoopsControlledStopOnACoupledArm) {
+  // The two-link arm of config/two-link.urdf as plant (in-process, coupled) and model (tables and
+  // the stop's feedforward): a tight following-error bound trips mid-move, and the stop's
+  // feedforward is the arm's inverse dynamics every tick on the loop's clone.
+  auto arm = std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "tool"));
+  hal::SimBus bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm);
+  bus.configure();
+  JointLimits limits;
+  limits.max_torque_nm = 60.0;
+  limits.max_following_error_rad = 2e-4;
+  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}}, {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.5}}}};
+  std::unique_ptr<ArmDynamics> model = arm->clone();
+  std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, {});
+  std::vector<LoopJoint> joints;
+  for (std::size_t j = 0; j < 2; ++j)
+    joints.push_back({std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}), limits, PendulumParams{}});
+  LoopSetup setup;
+  setup.overrun = {0, 0, 1};
+  setup.arm = arm;
   SpscRing<TelemetrySample> telemetry{8192};
   SpscRing<LoopEvent> events{1024};
   Heartbeat heartbeat;
