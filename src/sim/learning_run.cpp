@@ -1,13 +1,21 @@
 #include "sim/learning_run.hpp"
 
+#include "trajectory/arm_tables.hpp"
+
 namespace jointd {
 
 SimResult simulate_learning(const SimRun& run, bool record_ticks) {
   const std::size_t ticks = run_ticks(run);
+  std::vector<TrajectorySpec> specs;
+  for (const SimJoint& j : run.joints) specs.push_back(j.trajectory);
+  // The uncompensated tables of the run's model (the whole arm's with `arm:`).
+  const std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model_dynamics(run), run.control_period_s, {});
   std::vector<IterativeLearning> learners;
-  for (const SimJoint& j : run.joints)
-    learners.emplace_back(run.learning, j.model, j.gains, TrajectoryTable(j.trajectory, j.model, run.control_period_s),
-                          ticks, run.control_period_s, run.delay_ticks);
+  for (std::size_t j = 0; j < run.joints.size(); ++j) {
+    const SimJoint& joint = run.joints[j];
+    learners.emplace_back(run.learning, joint.model, joint.gains, tables[j], ticks, run.control_period_s,
+                          run.delay_ticks);
+  }
 
   std::vector<std::vector<double>> e_max(run.joints.size());
   std::vector<double> error_rad(ticks);
