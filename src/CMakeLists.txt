@@ -42,7 +42,7 @@ target_link_libraries(jointd_identification PUBLIC jointd_control PRIVATE jointd
 
 # The offline lock-step simulator and jointsim's outputs (tables, JSON, CSV, gnuplot figures).
 add_library(jointd_sim sim/simulator.cpp sim/learning_run.cpp sim/run_output.cpp)
-target_link_libraries(jointd_sim PUBLIC jointd_control nlohmann_json::nlohmann_json PRIVATE jointd_warnings)
+target_link_libraries(jointd_sim PUBLIC jointd_tick nlohmann_json::nlohmann_json PRIVATE jointd_warnings)
 target_compile_definitions(jointd_sim PRIVATE
   JOINTD_SOURCE_DATA_DIR="${JOINTD_SOURCE_DATA_DIR}" JOINTD_INSTALL_DATA_DIR="${JOINTD_INSTALL_DATA_DIR}")
 

@@ -538,6 +538,8 @@ SimRun to_sim_run(const DaemonConfig& config) {
   run.compensation = config.compensation;
   run.adaptation = config.adaptation;
   run.learning = config.learning;
+  run.faults = config.faults;
+  run.on_complete = config.on_complete;
   for (const DaemonJoint& j : config.joints)
     run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
   return run;

@@ -2,10 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "model/lockstep_plant.hpp"
 
 namespace jointd {
+
+namespace {
+
+// The tick's set-up for an offline run: what make_loop_setup gives jointd for the same file.
+LoopSetup tick_setup(const SimRun& run, std::size_t hold_ticks) {
+  LoopSetup setup;
+  setup.period = std::chrono::nanoseconds(std::llround(run.control_period_s * 1e9));
+  setup.hold_ticks = hold_ticks;
+  setup.faults = run.faults;
+  setup.compensation = run.compensation;
+  setup.on_complete = run.on_complete;
+  setup.adaptation = {run.adaptation, run.delay_ticks};
+  return setup;
+}
+
+}  // namespace
 
 std::size_t run_ticks(const SimRun& run) {
   std::size_t ticks = 0;
@@ -15,44 +32,67 @@ std::size_t run_ticks(const SimRun& run) {
 
 SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<IterativeLearning>* learning) {
   const std::size_t n = run.joints.size();
-  std::vector<TrajectoryTable> tables;
+  std::vector<LoopJoint> joints;
   std::vector<LockstepPlant> plants;
-  std::vector<ControlStep> steps;
   const std::size_t ticks = run_ticks(run);
-  const StepAdaptation adaptation{run.adaptation, run.delay_ticks};
-  for (const SimJoint& j : run.joints) {
-    tables.emplace_back(j.trajectory, j.model, run.control_period_s, run.compensation);
-    plants.emplace_back(j.plant, JointState{j.trajectory.initial_position_rad, 0.0}, run.control_period_s,
+  std::size_t longest = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const SimJoint& sj = run.joints[j];
+    TrajectoryTable table(sj.trajectory, sj.model, run.control_period_s, run.compensation);
+    longest = std::max(longest, table.size());
+    // The caller's correction tables, not owned (an aliasing pointer with no owner).
+    std::shared_ptr<const IterativeLearning> learned;
+    if (learning) learned = std::shared_ptr<const IterativeLearning>(std::shared_ptr<void>(), &(*learning)[j]);
+    joints.push_back({std::move(table),
+                      Controller(run.controller, sj.gains,
+                                 ControllerCompensation{run.compensation, sj.model, run.control_period_s}),
+                      sj.limits, sj.model, std::move(learned)});
+    plants.emplace_back(sj.plant, JointState{sj.trajectory.initial_position_rad, 0.0}, run.control_period_s,
                         run.delay_ticks, run.plant_substeps);
-    steps.emplace_back(Controller(run.controller, j.gains,
-                                  ControllerCompensation{run.compensation, j.model, run.control_period_s}),
-                       j.limits, j.model, run.control_period_s, adaptation);
   }
 
   SimResult result;
   result.joints.resize(n);
   for (std::size_t j = 0; j < n; ++j) {
-    result.joints[j].theta_max_rad = tables[j].max_excursion_rad();
-    result.joints[j].peak_feedforward_nm = tables[j].peak_feedforward_nm();
+    result.joints[j].theta_max_rad = joints[j].table.max_excursion_rad();
+    result.joints[j].peak_feedforward_nm = joints[j].table.peak_feedforward_nm();
   }
   if (record_ticks) result.ticks.reserve(ticks);
 
-  for (std::size_t k = 0; k < ticks; ++k) {
-    TickRecord rec{static_cast<double>(k) * run.control_period_s, JointArray<JointTick>(n)};
+  ArmTick arm(std::move(joints), tick_setup(run, ticks - longest));
+  arm.start_run();
+  ArmTickInput in;
+  for (std::size_t k = 0;; ++k) {
+    const bool stopping = arm.mode() == ArmMode::controlled_stop;
+    if (k >= ticks && !stopping) break;
+    for (std::size_t j = 0; j < n; ++j) arm.feedback()[j] = {plants[j].state(), plants[j].applied_torque_nm(), true};
+    in.emergency_stop = false;
+    in.stop_signal = k >= ticks;  // a controlled stop under way goes on to its end
+    for (const SimRequest& r : run.requests) {
+      if (r.tick != k) continue;
+      if (r.kind == SimRequest::Kind::stop_motion) ++in.stop_id;
+      if (r.kind == SimRequest::Kind::stop_signal) in.stop_signal = true;
+      if (r.kind == SimRequest::Kind::emergency_stop) in.emergency_stop = true;
+    }
+    const ArmTickOutput& out = arm.tick(in);
+    TickRecord rec{out.sample.time_s, JointArray<JointTick>(n)};
     for (std::size_t j = 0; j < n; ++j) {
-      const StepOutput& out = steps[j].track(tables[j], k, plants[j].state(), learning ? &(*learning)[j] : nullptr);
-      if (out.saturated()) ++result.joints[j].saturated_ticks;
-      result.joints[j].metrics.add(out.error_rad);
-      rec.joints[j] = {out.desired_rad,    out.position_rad, out.velocity_rad_s, out.error_rad,   out.feedforward_nm,
-                       out.feedback_nm,    out.torque_nm,    out.command_nm,     out.limit_flags, out.estimate};
-      plants[j].step(out.torque_nm);
+      const TelemetryJoint& t = out.sample.joints[j];
+      if (t.limit_flags & (kTorqueSaturated | kTorqueRateLimited)) ++result.joints[j].saturated_ticks;
+      if (out.record.tracked & (1u << j)) result.joints[j].metrics.add(out.record.error_rad[j]);
+      rec.joints[j] = {t.desired_rad,    t.position_rad, t.velocity_rad_s, t.position_rad - t.desired_rad,
+                       t.feedforward_nm, t.feedback_nm,  t.torque_nm,      t.command_nm,
+                       t.limit_flags,    t.estimate};
+      if (out.write) plants[j].step(out.torque_nm[j]);
     }
     if (record_ticks) result.ticks.push_back(rec);
     result.duration_s = rec.time_s;
+    if (out.end) break;
   }
+  result.fault = arm.fault();
   result.adaptive = run.adaptation.enabled;
   for (std::size_t j = 0; j < n && result.adaptive; ++j) {
-    const AdaptiveFeedforward& a = *steps[j].adaptive();
+    const AdaptiveFeedforward& a = *arm.step(j).adaptive();
     result.joints[j].final_estimate = a.estimate();
     result.joints[j].fell_back = a.state() == AdaptationState::fallen_back;
     if (result.joints[j].fell_back)

@@ -1,15 +1,17 @@
 #pragma once
-// The offline lock-step simulator: no wall clock. Every control tick k (t_k = k·period):
-// read the plant state, run each joint's control step (control/control_step.hpp: the controller
-// on the precomputed table, the adaptation or learning hook, the joint's torque limits —
-// saturation, rate limit — the same step jointd's loop runs), hand the torque to the plant, which
-// applies it with zero-order hold after delay_ticks and integrates one period with RK4 sub-steps.
-// The error E_k = θ(t_k) − θ_d(t_k) feeds the metrics.
+// The offline lock-step simulator: no wall clock. Every control tick k (t_k = k·period): read the
+// plant state, run the arm's tick (loop/arm_tick.hpp: each joint's control step on its table, the
+// faults and their reactions, the stops, on_complete — the same tick jointd's loop runs), hand the
+// torque to the plant, which applies it with zero-order hold after delay_ticks and integrates one
+// period with RK4 sub-steps. The error E_k = θ(t_k) − θ_d(t_k) of the ticks that track a trajectory
+// feeds the metrics (not a controlled stop's), as in jointd's statistics.
 //
-// Since the step is shared, a tick counts as saturated when its command was saturated *or* rate
-// limited, as in jointd's loop (before, the simulator counted saturation only); a run without a
-// rate limit counts as before.
+// A run lasts run_ticks() ticks, or less when the tick halts the drives (a fault, the end with a
+// quick stop or a controlled stop); a controlled stop under way at run_ticks() goes on to its end
+// as if a stop signal came then (a hold, on_complete hold or a stop request's, ends at run_ticks()).
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "control/tracking_metrics.hpp"
+#include "loop/arm_tick.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
@@ -33,11 +36,22 @@ struct SimJoint {
   PendulumParams model;
   PdGains gains;
   TrajectorySpec trajectory;
-  /// Only the torque limits act here; the state limits are the daemon's faults, not simulated.
+  /// The torque limits, and the state limits whose violations are faults (as in jointd).
   JointLimits limits{};
   /// How the trajectory was checked against limits.max_torque_nm at loading (informative: the
   /// simulator runs `trajectory`, which is feasibility.spec when it was checked).
   TorqueFeasibility feasibility{};
+};
+
+/// A request a run receives at a tick, as jointd's loop takes it in that tick (studies and tests).
+struct SimRequest {
+  enum class Kind : std::uint8_t {
+    stop_motion,     ///< jointctl stop: decelerate the desired trajectory to rest and hold there
+    stop_signal,     ///< SIGTERM: the fault stop_requested
+    emergency_stop,  ///< jointctl estop
+  };
+  std::size_t tick = 0;
+  Kind kind = Kind::stop_motion;
 };
 
 struct SimRun {
@@ -54,6 +68,9 @@ struct SimRun {
   std::vector<SimJoint> joints;
   AdaptationSettings adaptation;  ///< enabled: the feedforward is adaptive (control/adaptive_feedforward.hpp)
   LearningSettings learning;      ///< enabled: run by simulate_learning (sim/learning_run.hpp)
+  FaultSettings faults;           ///< the reactions to faults, as jointd's faults: block
+  OnComplete on_complete = OnComplete::quick_stop;  ///< what the end of the trajectory does
+  std::vector<SimRequest> requests;  ///< what arrives from outside during the run, by tick
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
@@ -97,9 +114,10 @@ struct SimResult {
   std::vector<JointResult> joints;
   std::vector<TickRecord> ticks;  ///< filled only when asked for
   bool adaptive = false;          ///< the run's feedforward adapted (JointTick::estimate is set)
+  std::optional<DetectedFault> fault;  ///< the fault (a stop signal included) that ended the run, as jointd's
 };
 
-/// Runs until the longest joint trajectory ends, plus hold_s. Preconditions: as validated by config loading.
+/// Runs the run (see the header comment). Preconditions: as validated by config loading.
 /// `learning`, when given, holds one correction table per joint, added to u_ff.
 SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<IterativeLearning>* learning = nullptr);
 
