@@ -36,3 +36,8 @@ target_link_libraries(bench_step_adaptation PRIVATE jointd_control benchmark::be
 # beside cyclictest (docs/performance.md, "SYNC send error").
 add_executable(bench_sync_send_error sync_send_error.cpp)
 target_link_libraries(bench_sync_send_error PRIVATE jointd_loop jointd_can jointd_warnings)
+
+# Not Google Benchmark: the worst tick's statistics work after a reader held them, capped and not
+# (docs/performance.md, "The statistics drain").
+add_executable(bench_stats_drain stats_drain.cpp)
+target_link_libraries(bench_stats_drain PRIVATE jointd_loop jointd_warnings)

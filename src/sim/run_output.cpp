@@ -146,6 +146,7 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
       out << (several ? "  " : ", ") << "control period " << format("%.3g", run.control_period_s * 1e3)
           << " ms, delay " << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s)
           << " s simulated\n";
+      if (results[i].fault) out << "  ended by " << describe(LoopOutcome{results[i].fault}, {}) << "\n";
       if (run.compensation.enabled)
         out << "  compensating the hold and a delay of " << run.compensation.delay_ticks << " tick(s)\n";
       for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
@@ -224,6 +225,7 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                     {"percent_error", w.percent_error},
                     {"saturated_fraction", w.saturated_fraction},
                     {"joints", joints}});
+    if (res.fault) list.back()["fault"] = describe(LoopOutcome{res.fault}, {});
     if (run.adaptation.enabled) list.back()["adaptation"] = "rls";
     // A learning run's metrics are its last repetition's.
     if (run.learning.enabled())

@@ -45,6 +45,8 @@ jointd_unit_test(loop_tests
     loop/sd_notify_test.cpp
     loop/watchdog_supervisor_test.cpp
     loop/plan_handoff_test.cpp
+    loop/arm_tick_test.cpp
+    loop/stats_drain_test.cpp
     loop/seqlock_test.cpp
   LIBS jointd_loop)
 
