@@ -265,16 +265,16 @@ TEST(ArmTickRun, AFaultWhoseReactionHaltsReplacesTheTicksTorques) {
 
 TEST(ArmTickRun, AControlledStopThatCannotRestInsideTheSoftLimitsEscalatesToAQuickStop) {
   JointLimits limits;
-  limits.max_following_error_rad = 0.01;
-  limits.max_torque_nm = 3.0;  // a slow deceleration ...
-  limits.max_position_rad = 0.6;  // ... and a limit close ahead
-  Arm a({}, limits, PendulumParams{1.5, 1.0, 1.0});
+  limits.max_torque_nm = 3.0;     // a slow deceleration (1 rad/s²) ...
+  limits.max_position_rad = 0.6;  // ... and the move passes this limit: a position_limit fault
+  Arm a({}, limits);
   a.arm.start_run();
   const ArmTickOutput last = a.run();
   EXPECT_TRUE(has_event(last, LoopEventKind::stop_escalated));
   EXPECT_EQ(last.halt, hal::DriveStop::quick_stop);
   EXPECT_FALSE(last.write);
   ASSERT_TRUE(a.arm.fault());
+  EXPECT_EQ(a.arm.fault()->kind, FaultKind::position_limit);
   EXPECT_EQ(a.arm.fault()->reaction, FaultReaction::quick_stop);
 }
 
@@ -289,6 +289,7 @@ TEST(ArmTickRun, AStopRequestDeceleratesThenHoldsWithoutEnd) {
   const double at_request_rad = a.arm.snapshot(true).joints[0].desired_rad;
   while (a.arm.mode() == M::decelerating) a.tick();
   EXPECT_EQ(a.arm.mode(), M::holding);
+  a.tick();  // the first tick that tracks the rest position
   const double rest = a.arm.snapshot(true).joints[0].desired_rad;
   EXPECT_GT(rest, at_request_rad);  // it was moving up: it comes to rest beyond
   for (int k = 0; k < 3000; ++k) ASSERT_FALSE(a.tick().end);  // past the table's end: still holding
