@@ -2,7 +2,8 @@
 // (loop/stats_drain.hpp). A reader thread holds them while the ring fills (4096 ticks of six
 // joints), lets go, and each following account() — what the RT thread does once per tick — is
 // timed until the backlog is applied: applying it all in one tick, as without a cap, against the
-// cap per tick. Prints the worst account(), the ticks the backlog took, and an ordinary tick's.
+// cap per tick. Prints the ticks the backlog took, the worst and the median account() among them
+// (the worst includes any preemption of this thread), and an ordinary tick's (median).
 // Run: build/bench/bench_stats_drain (docs/performance.md, "The statistics drain").
 
 #include <algorithm>
@@ -33,6 +34,7 @@ LoopTickRecord record(std::size_t k) {
 
 struct Figures {
   double worst_us = 0;
+  double median_us = 0;  // of the ticks that applied the backlog
   double ordinary_us = 0;
   std::size_t drain_ticks = 0;
 };
@@ -69,31 +71,37 @@ Figures measure(std::size_t max_per_tick) {
   release = true;
   reader.join();
   std::size_t pending = StatsDrain::kRingRecords - 1;
+  std::vector<double> drain_us;
   while (pending > 0) {
     LoopTickRecord r = record(k++);
     const auto t0 = MonotonicClock::now();
     const std::size_t applied = drain.account(r);
     const double us = std::chrono::duration<double, std::micro>(MonotonicClock::now() - t0).count();
     f.worst_us = std::max(f.worst_us, us);
+    drain_us.push_back(us);
     pending = pending + 1 - std::min(pending + 1, applied);
     ++f.drain_ticks;
   }
+  std::sort(drain_us.begin(), drain_us.end());
+  f.median_us = drain_us[drain_us.size() / 2];
   return f;
 }
 
 void report(const char* what, std::size_t max_per_tick) {
   constexpr int kRepeats = 20;
   Figures worst;
-  std::vector<double> ordinary;
+  std::vector<double> ordinary, median;
   for (int i = 0; i < kRepeats; ++i) {
     const Figures f = measure(max_per_tick);
     worst.worst_us = std::max(worst.worst_us, f.worst_us);
     worst.drain_ticks = std::max(worst.drain_ticks, f.drain_ticks);
     ordinary.push_back(f.ordinary_us);
+    median.push_back(f.median_us);
   }
   std::sort(ordinary.begin(), ordinary.end());
-  std::printf("%-34s worst account() %8.1f us   backlog applied in %4zu ticks   ordinary tick %5.2f us\n", what,
-              worst.worst_us, worst.drain_ticks, ordinary[ordinary.size() / 2]);
+  std::sort(median.begin(), median.end());
+  std::printf("%-34s backlog applied in %4zu ticks: worst account() %6.1f us, median %6.2f us; ordinary tick %5.2f us\n",
+              what, worst.drain_ticks, worst.worst_us, median[median.size() / 2], ordinary[ordinary.size() / 2]);
 }
 
 }  // namespace

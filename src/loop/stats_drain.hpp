@@ -8,7 +8,8 @@
 // kRingRecords ticks pile up), the backlog is worked off over the next ticks instead of in one,
 // so no tick pays for a reader's stall (docs/performance.md has the figures). A reader (read())
 // waits for the RT thread to finish one account() (a few µs at most) and applies everything
-// pending before it looks. Ticks that find the ring full are counted (ticks_unrecorded).
+// pending before it looks. Ticks that find the ring full are counted (ticks_unrecorded); the
+// count travels with the next record the ring takes.
 //
 // account() is noexcept, allocation-free and bounded: real-time safe. read() is not real-time.
 
@@ -50,8 +51,8 @@ struct LoopStats {
 class StatsDrain {
  public:
   static constexpr std::size_t kRingRecords = 4096;
-  /// Pending records one account() applies at most: 64 take ~2 µs here, and a full ring is
-  /// worked off in 66 ticks.
+  /// Pending records one account() applies at most: 64 take ~1.2 µs here (bench/stats_drain.cpp),
+  /// and a full ring is worked off in 65 ticks.
   static constexpr std::size_t kMaxAppliedPerTick = 64;
 
   /// Start-up (allocates): one entry of theta_max_rad per joint.
