@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
+#include "sim/run_output.hpp"
 #include "trajectory/smoothing_filter.hpp"
 
 namespace jointd {
@@ -108,6 +110,27 @@ TEST(Simulator, AHoldAfterAMoveWithoutDwellKeepsTheMovesTracking) {
   EXPECT_NEAR(last.desired_rad, -0.4, 1e-9);
   EXPECT_NEAR(last.position_rad, -0.4, 1e-5);  // was 17 mrad off
   EXPECT_NEAR(last.feedforward_nm, -std::sin(0.4), 1e-9);
+}
+
+TEST(Simulator, AStateLimitIsJointdsFaultWithItsReactionAndJointsimSaysSo) {
+  SimRun run = one_joint_run(ControllerMode::combined, 0.001, 0, 4);
+  run.joints[0].plant.inertia_kgm2 = 1.5;  // heavier than the model: the error grows during the move
+  run.joints[0].limits.max_following_error_rad = 0.01;
+  const SimResult r = simulate(run, true);
+  ASSERT_TRUE(r.fault);
+  EXPECT_EQ(r.fault->kind, FaultKind::following_error);
+  EXPECT_EQ(r.fault->reaction, FaultReaction::controlled_stop);
+  EXPECT_LT(r.ticks.size(), run_ticks(run));  // the controlled stop ended the run: disabled at rest
+  EXPECT_LT(std::abs(r.ticks.back().joints[0].velocity_rad_s), 0.01);
+  EXPECT_EQ(r.joints[0].metrics.count(), r.fault->tick + 1);  // the stop's ticks are not tracking's
+  std::ostringstream text;
+  print_tables(text, {run}, {r});
+  EXPECT_NE(text.str().find("ended by following_error on joint 0 at tick " + std::to_string(r.fault->tick) +
+                            ": controlled_stop"),
+            std::string::npos)
+      << text.str();
+  EXPECT_EQ(runs_to_json({run}, {r})["runs"][0]["fault"],
+            "following_error on joint 0 at tick " + std::to_string(r.fault->tick) + ": controlled_stop");
 }
 
 }  // namespace
