@@ -120,7 +120,7 @@ TEST(Simulator, AStateLimitIsJointdsFaultWithItsReactionAndJointsimSaysSo) {
   ASSERT_TRUE(r.fault);
   EXPECT_EQ(r.fault->kind, FaultKind::following_error);
   EXPECT_EQ(r.fault->reaction, FaultReaction::controlled_stop);
-  EXPECT_LT(r.ticks.size(), run_ticks(run));  // the controlled stop ended the run: disabled at rest
+  EXPECT_GT(r.ticks.size(), r.fault->tick + 500);  // the stop (0.5 s) and its hold, then the disable at rest
   EXPECT_LT(std::abs(r.ticks.back().joints[0].velocity_rad_s), 0.01);
   EXPECT_EQ(r.joints[0].metrics.count(), r.fault->tick + 1);  // the stop's ticks are not tracking's
   std::ostringstream text;
