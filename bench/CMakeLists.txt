@@ -43,3 +43,7 @@ add_executable(bench_arm_model arm_model_bench.cpp)
 target_compile_definitions(bench_arm_model PRIVATE JOINTD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_link_libraries(bench_arm_model PRIVATE jointd_arm_model benchmark::benchmark benchmark::benchmark_main
                       jointd_warnings)
+# Not Google Benchmark: the worst tick's statistics work after a reader held them, capped and not
+# (docs/performance.md, "The statistics drain").
+add_executable(bench_stats_drain stats_drain.cpp)
+target_link_libraries(bench_stats_drain PRIVATE jointd_loop jointd_warnings)
