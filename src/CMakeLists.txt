@@ -20,6 +20,8 @@ add_library(jointd_trajectory
   trajectory/sine_pulse.cpp
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
+  trajectory/quintic.cpp
+  trajectory/waypoint_path.cpp
 )
 jointd_public_headers(jointd_trajectory ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.hpp)
 target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTERFACE:jointd_warnings>)

@@ -82,6 +82,11 @@ std::string move_durations_text(const TrajectorySpec& t) {
   return text.empty() ? "-" : text;
 }
 
+// The paper's T: the first move's duration; a waypoint path's whole duration.
+double trajectory_period_s(const TrajectorySpec& t) {
+  return t.moves.empty() ? t.total_duration_s() : t.moves.front().duration_s;
+}
+
 nlohmann::json move_durations_json(const TrajectorySpec& t) {
   nlohmann::json list = nlohmann::json::array();
   for (const MoveSpec& m : t.moves) list.push_back(m.duration_s);
@@ -198,7 +203,7 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"saturated_fraction", jr.saturated_fraction()},
                         {"torque_verdict", verdict_name(run.joints[j].feasibility.verdict)},
                         {"needed_torque_nm", run.joints[j].feasibility.needed_nm},
-                        {"trajectory_period_s", run.joints[j].trajectory.moves.front().duration_s},
+                        {"trajectory_period_s", trajectory_period_s(run.joints[j].trajectory)},
                         {"move_durations_s", move_durations_json(run.joints[j].trajectory)}});
       if (res.adaptive)
         joints.back()["adaptation"] = {{"final_estimate", params_json(jr.final_estimate)},
@@ -212,7 +217,7 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                     {"controller", std::string(to_string(run.controller))},
                     {"plant_inertia_kgm2", first.plant.inertia_kgm2},
                     {"model_inertia_kgm2", first.model.inertia_kgm2},
-                    {"trajectory_period_s", first.trajectory.moves.front().duration_s},
+                    {"trajectory_period_s", trajectory_period_s(first.trajectory)},
                     {"duration_s", res.duration_s},
                     {"control_period_s", run.control_period_s},
                     {"delay_ticks", run.delay_ticks},

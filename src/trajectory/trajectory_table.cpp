@@ -37,7 +37,13 @@ std::vector<InputEvent> input_events(const TrajectorySpec& spec) {
 
 // Where the trajectory comes to rest: the raw position after its last move.
 double final_position_rad(const TrajectorySpec& spec) noexcept {
+  if (!spec.knots.empty()) return spec.knots.back().motion.position_rad;
   return spec.moves.empty() ? spec.initial_position_rad : spec.moves.back().target_rad;
+}
+
+// A waypoint path's samples: its last knot's t_s, and ticks 0 … the first at or after it.
+std::size_t knot_ticks(const TrajectorySpec& spec, double period_s) {
+  return static_cast<std::size_t>(std::ceil(spec.knots.back().t_s / period_s - 1e-9)) + 1;
 }
 
 }  // namespace
@@ -47,6 +53,13 @@ TrajectorySpec hold_at(double position_rad) {
 }
 
 TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad) {
+  if (!spec.knots.empty()) {
+    TrajectorySpec resumed;
+    resumed.initial_position_rad = position_rad;
+    resumed.filter_cutoff_hz = spec.filter_cutoff_hz;
+    resumed.moves.push_back({final_position_rad(spec), spec.total_duration_s(), 0.0, 0.0});
+    return resumed;
+  }
   TrajectorySpec resumed = spec;
   resumed.initial_position_rad = position_rad;
   resumed.moves.clear();
@@ -60,6 +73,7 @@ TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double 
 }
 
 double TrajectorySpec::total_duration_s() const noexcept {
+  if (!knots.empty()) return knots.back().t_s;
   double t = 0.0;
   for (const MoveSpec& m : moves) t += m.start_delay_s + m.duration_s + m.dwell_s;
   return t;
@@ -67,11 +81,13 @@ double TrajectorySpec::total_duration_s() const noexcept {
 
 double TrajectorySpec::max_excursion_rad() const noexcept {
   double e = 0.0;
+  for (const Knot& k : knots) e = std::max(e, std::abs(k.motion.position_rad - initial_position_rad));
   for (const MoveSpec& m : moves) e = std::max(e, std::abs(m.target_rad - initial_position_rad));
   return e;
 }
 
 std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) {
+  if (!spec.knots.empty()) return knot_ticks(spec, period_s);
   std::size_t last = static_cast<std::size_t>(std::llround(spec.total_duration_s() / period_s));
   // The moves end when their raw accelerations do; the filter then still lags (by 2/ω_f, some
   // 1e-5 rad after a 1 rad move at 30 Hz). Run it on, input zero, to the first tick from which
@@ -110,14 +126,13 @@ std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s) {
   return last + hi + 1;
 }
 
-TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
-                                 HoldCompensation compensation)
-    : period_s_(period_s), max_excursion_rad_(spec.max_excursion_rad()) {
-  const std::size_t ticks = trajectory_ticks(spec, period_s);
-  const std::size_t delay = compensation.enabled ? static_cast<std::size_t>(compensation.delay_ticks) : 0;
-  // With compensation the last samples look d ticks ahead, past the end (where the move holds).
-  const std::size_t intervals = ticks + delay;
-  std::vector<TrajectorySample> states;  // at the start of each interval, eq. 24 at that instant
+namespace {
+
+// The samples at the start of each of `intervals` ticks, eq. 24 at that instant, with the
+// interval means: the smoothed sine-pulse moves, through the exact filter.
+std::vector<TrajectorySample> filtered_states(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
+                                              std::size_t intervals) {
+  std::vector<TrajectorySample> states;
   states.reserve(intervals);
   const std::vector<InputEvent> events = input_events(spec);
   // Events closer to a tick than this are taken as on it (guards 0.25/0.001 ≠ 250 in floating point).
@@ -161,6 +176,44 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
     states.back().interval = {(filter.velocity_rad_s() - vel) / period_s, (filter.position_rad() - pos) / period_s,
                               sin_integral_s / period_s};
   }
+  return states;
+}
+
+// The same for a waypoint path: the quintic spline, exact at every instant; ⟨sin θ⟩ by
+// Simpson's rule, as the filter's.
+std::vector<TrajectorySample> spline_states(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
+                                            std::size_t intervals) {
+  std::vector<TrajectorySample> states;
+  states.reserve(intervals);
+  std::size_t segment = 0;
+  JointMotion now = spline_at(spec.knots, 0.0, segment);
+  for (std::size_t k = 0; k < intervals; ++k) {
+    const double t = static_cast<double>(k) * period_s;
+    const JointMotion mid = spline_at(spec.knots, t + period_s / 2.0, segment);
+    const JointMotion next = spline_at(spec.knots, static_cast<double>(k + 1) * period_s, segment);
+    states.push_back({now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2,
+                      inverse_dynamics_nm(model, now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2),
+                      now.position_rad, now.velocity_rad_s,
+                      IntervalMean{(next.velocity_rad_s - now.velocity_rad_s) / period_s,
+                                   (next.position_rad - now.position_rad) / period_s,
+                                   (std::sin(now.position_rad) + 4.0 * std::sin(mid.position_rad) +
+                                    std::sin(next.position_rad)) / 6.0}});
+    now = next;
+  }
+  return states;
+}
+
+}  // namespace
+
+TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParams& model, double period_s,
+                                 HoldCompensation compensation)
+    : period_s_(period_s), max_excursion_rad_(spec.max_excursion_rad()) {
+  const std::size_t ticks = trajectory_ticks(spec, period_s);
+  const std::size_t delay = compensation.enabled ? static_cast<std::size_t>(compensation.delay_ticks) : 0;
+  // With compensation the last samples look d ticks ahead, past the end (where the move holds).
+  const std::size_t intervals = ticks + delay;
+  std::vector<TrajectorySample> states = spec.knots.empty() ? filtered_states(spec, model, period_s, intervals)
+                                                            : spline_states(spec, model, period_s, intervals);
 
   if (!compensation.enabled) {
     samples_ = std::move(states);

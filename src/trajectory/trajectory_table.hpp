@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "model/pendulum.hpp"
+#include "trajectory/waypoint_path.hpp"
 
 namespace jointd {
 
@@ -49,10 +50,14 @@ struct TrajectorySpec {
   TorqueLimitPolicy torque_limit_policy = TorqueLimitPolicy::refuse;
   /// Torque kept free for the feedback when checking the feedforward against the limit, N·m.
   double feedback_reserve_nm = 0.0;
+  /// A waypoint path instead of moves (trajectory/waypoint_path.hpp): when not empty, the
+  /// trajectory is the quintic spline through these knots, not smoothed (it is C² already);
+  /// moves is empty and initial_position_rad is the first knot's position.
+  std::vector<Knot> knots{};
 
-  /// Sum over moves of start delay, duration and dwell.
+  /// Sum over moves of start delay, duration and dwell; a waypoint path's last knot's t_s.
   double total_duration_s() const noexcept;
-  /// θ_max of eq. 30: the largest |target − initial position| over the moves.
+  /// θ_max of eq. 30: the largest |target − initial position| over the moves (or the knots).
   double max_excursion_rad() const noexcept;
 };
 
@@ -65,7 +70,9 @@ enum class OnComplete : std::uint8_t {
 
 /// The trajectory that resumes `spec`, elapsed_s into it, from a joint now at position_rad (after
 /// a fault): the moves not yet finished — the one in progress planned again in full from
-/// position_rad — or, when all were, the last one again, back to its target. Not real-time.
+/// position_rad — or, when all were, the last one again, back to its target. A waypoint path
+/// resumes as one move from position_rad to its last waypoint, as long as the whole path (a
+/// path cannot be re-timed from an arbitrary state). Not real-time.
 TrajectorySpec resume_from(const TrajectorySpec& spec, double elapsed_s, double position_rad);
 
 /// How the table anticipates the zero-order hold and the command delay (off: the paper's values at t_k).
@@ -79,7 +86,8 @@ TrajectorySpec hold_at(double position_rad);
 
 /// Samples in the trajectory's table at this control period: ticks 0 … round(duration/period),
 /// and beyond, when the last move's dwell is too short for it, on until the smoothing filter has
-/// settled to within 1e-9 rad of the final target (some 0.1 s at 30 Hz). Start-up only (allocates).
+/// settled to within 1e-9 rad of the final target (some 0.1 s at 30 Hz). A waypoint path: ticks 0
+/// up to the first at or after its last knot (where it is at rest). Start-up only (allocates).
 std::size_t trajectory_ticks(const TrajectorySpec& spec, double period_s);
 
 /// The means of the regressor of eq. 1 (model/pendulum_regressor.hpp) over one period of the

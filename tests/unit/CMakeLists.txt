@@ -137,3 +137,10 @@ add_test(NAME layers_check_finds_an_upward_include
 set_tests_properties(layers_point_down layers_check_finds_an_upward_include PROPERTIES LABELS unit TIMEOUT 30)
 set_tests_properties(layers_check_finds_an_upward_include PROPERTIES
                      PASS_REGULAR_EXPRESSION "^src/model/pendulum.hpp:3: loop/control_loop.hpp: model includes loop, which is not below it\ncheck-layers: 4 includes in 4 files, 1 not pointing down\n$")
+
+# Trajectories of the whole arm: the quintic waypoint path, its limit checks, arm_moves.
+jointd_unit_test(arm_trajectory_tests
+  SOURCES
+    trajectory/quintic_test.cpp
+    trajectory/waypoint_path_test.cpp
+  LIBS jointd_control)
