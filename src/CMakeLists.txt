@@ -22,6 +22,7 @@ add_library(jointd_trajectory
   trajectory/trajectory_table.cpp
   trajectory/quintic.cpp
   trajectory/waypoint_path.cpp
+  trajectory/arm_trajectory.cpp
 )
 jointd_public_headers(jointd_trajectory ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.hpp)
 target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
@@ -35,6 +36,7 @@ add_library(jointd_control
   control/torque_feasibility.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
+  control/arm_path_check.cpp
 )
 jointd_public_headers(jointd_control ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/control/*.hpp)
 target_link_libraries(jointd_control PUBLIC jointd_trajectory PRIVATE $<BUILD_INTERFACE:jointd_warnings>)

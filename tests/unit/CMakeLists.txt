@@ -143,4 +143,5 @@ jointd_unit_test(arm_trajectory_tests
   SOURCES
     trajectory/quintic_test.cpp
     trajectory/waypoint_path_test.cpp
+    control/arm_path_check_test.cpp
   LIBS jointd_control)
