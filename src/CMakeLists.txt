@@ -55,6 +55,7 @@ target_compile_definitions(jointd_sim PRIVATE
 add_library(jointd_config
   config/yaml_reader.cpp
   config/joint_config.cpp
+  config/arm_trajectory_config.cpp
   config/service_config.cpp
   config/simulation_config.cpp
   config/adaptation_config.cpp

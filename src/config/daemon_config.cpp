@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "config/adaptation_config.hpp"
+#include "config/arm_trajectory_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
@@ -444,6 +445,10 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   std::set<std::string> names;
+  const bool arm_trajectory = has_arm_trajectory(root);
+  if (arm_trajectory && c.mode == DaemonMode::service)
+    root.fail(root.has("arm_moves") ? "arm_moves" : "waypoints",
+              "only for mode: oneshot; allowed in mode service: the move and trajectory commands (docs/operating.md)");
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
@@ -454,11 +459,17 @@ DaemonConfig load_daemon_config(const std::string& path) {
     if (!oneshot && j.has("trajectory"))
       j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
                            "service.trajectories (named) or move commands");
+    if (arm_trajectory && j.has("trajectory"))
+      j.fail("trajectory", std::string("the arm's trajectory is the config's ") +
+                               (root.has("arm_moves") ? "arm_moves" : "waypoints") +
+                               "; allowed: a joint's own trajectory, or arm_moves or waypoints for all");
+    const bool own_trajectory = oneshot && !arm_trajectory;
     const CommonJoint common = read_common_joint(j, i, {.control_period_s = c.control_period_s,
                                                          .compensation = c.compensation,
-                                                         .has_trajectory = oneshot,
-                                                         // service mode's moves are checked when asked for
-                                                         .check_state_limits = oneshot,
+                                                         .has_trajectory = own_trajectory,
+                                                         // service mode's moves are checked when asked
+                                                         // for, the arm's trajectory below
+                                                         .check_state_limits = own_trajectory,
                                                          .needs_max_torque = c.backend == Backend::can,
                                                          .has_plant = c.backend == Backend::sim});
     joint.model = common.model;
@@ -501,6 +512,16 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (c.backend == Backend::can) check_buses_timing(c, root);
   std::vector<PendulumParams> models;
   for (const DaemonJoint& j : c.joints) models.push_back(j.model);
+  if (arm_trajectory) {
+    std::vector<ArmPathJoint> path_joints;
+    for (const DaemonJoint& j : c.joints) path_joints.push_back({j.name, j.limits});
+    const std::vector<TorqueFeasibility> verdicts =
+        read_arm_trajectory(root, path_joints, models, c.control_period_s, c.compensation);
+    for (std::size_t j = 0; j < c.joints.size(); ++j) {
+      c.joints[j].feasibility = verdicts[j];
+      c.joints[j].trajectory = verdicts[j].spec;
+    }
+  }
   read_adaptation_and_learning(root, models, c.control_period_s, c.adaptation, c.learning);
   if (c.controller == ControllerMode::feedback && (c.adaptation.enabled || c.learning.enabled()))
     root.fail(c.adaptation.enabled ? "adaptation" : "learning", std::string("with controller feedback: ") +

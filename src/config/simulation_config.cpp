@@ -3,6 +3,7 @@
 #include <set>
 
 #include "config/adaptation_config.hpp"
+#include "config/arm_trajectory_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/daemon_config.hpp"
 #include "config/joint_config.hpp"
@@ -26,13 +27,33 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
   YamlList joints = s.list("joints");
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
+  const bool arm_trajectory = has_arm_trajectory(s);
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
+    if (arm_trajectory && j.has("trajectory"))
+      j.fail("trajectory", std::string("the arm's trajectory is the scenario's ") +
+                               (s.has("arm_moves") ? "arm_moves" : "waypoints") +
+                               "; allowed: a joint's own trajectory, or arm_moves or waypoints for all");
     const CommonJoint joint = read_common_joint(j, i, {.control_period_s = base.control_period_s,
                                                       .compensation = base.compensation,
+                                                      .has_trajectory = !arm_trajectory,
                                                       .has_plant = true});
     j.finish();
     base.joints.push_back({joint.plant, joint.model, joint.gains, joint.trajectory, joint.limits, joint.feasibility});
+  }
+  if (arm_trajectory) {
+    std::vector<ArmPathJoint> path_joints;
+    std::vector<PendulumParams> path_models;
+    for (std::size_t j = 0; j < base.joints.size(); ++j) {
+      path_joints.push_back({"joints[" + std::to_string(j) + "]", base.joints[j].limits});
+      path_models.push_back(base.joints[j].model);
+    }
+    const std::vector<TorqueFeasibility> verdicts =
+        read_arm_trajectory(s, path_joints, path_models, base.control_period_s, base.compensation);
+    for (std::size_t j = 0; j < base.joints.size(); ++j) {
+      base.joints[j].feasibility = verdicts[j];
+      base.joints[j].trajectory = verdicts[j].spec;
+    }
   }
   check_run_size(run_ticks(base), base.joints.size(), base.control_period_s, s, "joints");
 

@@ -281,6 +281,10 @@ std::int64_t YamlList::integer(std::size_t index, std::int64_t min, std::int64_t
   return read_integer(node_[index], where_.element(index), min, max);
 }
 
+double YamlList::number(std::size_t index, const Range& allowed) const {
+  return read_number(node_[index], where_.element(index), allowed);
+}
+
 YamlMap load_yaml_file(const std::string& path) {
   auto file = std::make_shared<const std::string>(path);
   // A directory opens as a stream and fails only when read, with an std::ios_base::failure.

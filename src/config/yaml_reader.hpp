@@ -110,6 +110,7 @@ class YamlList {
   /// Element as a string that must be one of `choices`.
   std::string choice(std::size_t index, const std::vector<std::string>& choices) const;
   std::int64_t integer(std::size_t index, std::int64_t min, std::int64_t max) const;
+  double number(std::size_t index, const Range& allowed) const;
   [[noreturn]] void fail(const std::string& message) const { where_.fail(node_.Mark(), message); }
   /// Fails at element `index`'s position, its path list[index].
   [[noreturn]] void fail_at(std::size_t index, const std::string& message) const {

@@ -144,4 +144,5 @@ jointd_unit_test(arm_trajectory_tests
     trajectory/quintic_test.cpp
     trajectory/waypoint_path_test.cpp
     control/arm_path_check_test.cpp
-  LIBS jointd_control)
+    config/arm_trajectory_config_test.cpp
+  LIBS jointd_config)
