@@ -94,7 +94,7 @@ target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERS
 
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)
-target_link_libraries(jointd_ctl PUBLIC jointd_protocol PRIVATE jointd_version CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd_ctl PUBLIC jointd_protocol PRIVATE jointd_version CLI11::CLI11 yaml-cpp jointd_warnings)
 
 add_executable(jointctl app/jointctl_main.cpp)
 target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "app/command_line.hpp"
 #include "service/control_client.hpp"
@@ -139,9 +140,9 @@ void print_stats(std::ostream& out, const json& r) {
 void print_reply(std::ostream& out, const std::string& command, const json& reply) {
   if (command == "status") return print_status(out, reply);
   if (command == "stats") return print_stats(out, reply);
-  if (command == "move") {
+  if (command == "move" || command == "trajectory") {
     const bool queued = reply.value("queued", false);
-    out << (queued ? "move queued" : "move started");
+    out << command << (queued ? " queued" : " started");
     if (reply.contains("move_id")) out << " as #" << reply["move_id"].dump();
     if (reply.value("duration_s", json()).is_number()) out << ", " << number(reply["duration_s"], "%.3f") << " s";
     else if (queued) out << ", starts when the moves before it end";
@@ -286,6 +287,44 @@ std::optional<std::string> resolve_joint(const std::string& text, const json& st
   return "--joint " + text + ": no such joint; allowed: an index or one of " + (names.empty() ? "(none)" : names);
 }
 
+// A YAML node as JSON: maps, lists, numbers and strings (a quoted scalar stays a string).
+json yaml_to_json(const YAML::Node& node) {
+  if (node.IsMap()) {
+    json object = json::object();
+    for (const auto& item : node) object[item.first.as<std::string>()] = yaml_to_json(item.second);
+    return object;
+  }
+  if (node.IsSequence()) {
+    json list = json::array();
+    for (const auto& item : node) list.push_back(yaml_to_json(item));
+    return list;
+  }
+  if (!node.IsScalar()) return nullptr;
+  double d = 0.0;
+  if (node.Tag() != "!" && YAML::convert<double>::decode(node, d)) return d;
+  return node.as<std::string>();
+}
+
+// The trajectory command of a file of waypoints, YAML or JSON ({joint_names, waypoints}), checked
+// as the daemon's parser checks a request; or the usage error's message.
+std::variant<service::TrajectoryCommand, std::string> read_trajectory_file(const std::string& path) {
+  json request;
+  try {
+    request = yaml_to_json(YAML::LoadFile(path));  // JSON is YAML
+  } catch (const YAML::BadFile&) {
+    return path + ": cannot open the file";
+  } catch (const YAML::Exception& e) {
+    return path + ": not valid YAML or JSON: " + e.msg;
+  }
+  if (!request.is_object())
+    return path + ": allowed: a map {joint_names (optional), waypoints: [{t_s, positions_rad, velocities_rad_s}]}";
+  request["cmd"] = "trajectory";
+  request["id"] = 0;
+  const service::ParsedRequest parsed = service::parse_request(request.dump(-1, ' ', false, json::error_handler_t::replace));
+  if (const auto* e = std::get_if<service::ProtocolError>(&parsed.body)) return path + ": " + e->message;
+  return std::get<service::TrajectoryCommand>(std::get<Command>(parsed.body));
+}
+
 bool is_index(const std::string& text) {
   return !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
 }
@@ -314,6 +353,12 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   move->add_option("--joint", joints, "joint index or name (repeat for several joints)");
   move->add_option("--to", targets_rad, "target angle, rad (one per --joint)");
   move->add_option("--in", durations_s, "duration, s (one per --joint)");
+  CLI::App* trajectory_cmd =
+      app.add_subcommand("trajectory", "follow timed waypoints from a YAML or JSON file (docs/operating.md)");
+  std::string trajectory_file;
+  trajectory_cmd->add_option("FILE", trajectory_file, "{joint_names (optional), waypoints: [{t_s, positions_rad, "
+                                                      "velocities_rad_s (optional)}]}")
+      ->required();
   app.add_subcommand("stop", "controlled stop, then hold");
   app.add_subcommand("estop", "the configured fault reaction, at once");
   app.add_subcommand("fault-reset", "clear a fault that is no longer present");
@@ -341,6 +386,11 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   if (name == "estop") command = service::EstopCommand{};
   if (name == "fault-reset") command = service::FaultResetCommand{};
   if (name == "stats") command = service::StatsCommand{};
+  if (name == "trajectory") {
+    auto t = read_trajectory_file(trajectory_file);
+    if (const auto* problem = std::get_if<std::string>(&t)) return usage(*problem);
+    command = std::get<service::TrajectoryCommand>(t);
+  }
   if (name == "move") {
     if (joints.size() != targets_rad.size() || joints.size() != durations_s.size())
       return usage("give one --to and one --in per --joint");

@@ -1,11 +1,15 @@
 #include "daemon/service_handler.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <spdlog/spdlog.h>
 
+#include "control/arm_path_check.hpp"
 #include "control/torque_feasibility.hpp"
+#include "model/pendulum_arm.hpp"
+#include "trajectory/arm_trajectory.hpp"
 #include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
 
@@ -19,6 +23,11 @@ using service::ProtocolError;
 // After each move, the loop holds its table's last sample: give the smoothing filter time to
 // bring it to rest (30 Hz: time constant 5 ms).
 constexpr double kSettleS = 0.1;
+
+// A trajectory command's first waypoint is where the arm is: its θ_d, to within this. The path
+// then starts from θ_d exactly (a planner's start state is the measured position, which the
+// feedback keeps within the following error of θ_d; this is well inside every such limit).
+constexpr double kPathStartToleranceRad = 0.01;
 
 std::string number(double v) {
   char buf[32];
@@ -103,6 +112,15 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
   std::vector<TrajectorySpec> specs;
   for (std::size_t j = 0; j < config_.joints.size(); ++j) specs.push_back(hold_at(from_rad.at(j)));
   auto add = [&](std::size_t joint, MoveSpec m) { specs[joint].moves.push_back(m); };
+  if (!move.path.waypoints.empty()) {
+    auto path = plan_path(move.path, from_rad);
+    if (auto* e = std::get_if<ProtocolError>(&path)) return *e;
+    auto result = std::make_unique<LoopPlan>();
+    result->id = move.id;
+    const auto& path_specs = std::get<std::vector<TrajectorySpec>>(path);
+    result->tables = make_joint_tables(config_, [&](std::size_t j) { return path_specs[j]; });
+    return result;
+  }
   if (!move.trajectory.empty()) {
     const NamedTrajectory* named = config_.service.find_trajectory(move.trajectory);
     if (!named) return ProtocolError{ErrorCode::rejected, "no trajectory '" + move.trajectory + "' in " + config_.path};
@@ -139,6 +157,65 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
   }
   result->tables = make_joint_tables(config_, [&](std::size_t j) { return specs[j]; });
   return result;
+}
+
+std::variant<std::vector<TrajectorySpec>, ProtocolError> ServiceHandler::plan_path(
+    const service::TrajectoryCommand& path, const std::vector<double>& from_rad) const {
+  // The request's joints, as indices of the config's; the others hold where they are.
+  std::vector<std::size_t> named;
+  if (path.joint_names.empty()) {
+    for (std::size_t j = 0; j < config_.joints.size(); ++j) named.push_back(j);
+  } else {
+    for (std::size_t i = 0; i < path.joint_names.size(); ++i) {
+      const auto it = std::find(names_.begin(), names_.end(), path.joint_names[i]);
+      if (it == names_.end()) {
+        std::string all;
+        for (const std::string& n : names_) all += (all.empty() ? "" : ", ") + n;
+        return ProtocolError{ErrorCode::rejected, "joint_names[" + std::to_string(i) + "] '" + path.joint_names[i] +
+                                                      "' is not a joint of " + config_.path + "; allowed: " + all};
+      }
+      named.push_back(static_cast<std::size_t>(it - names_.begin()));
+    }
+  }
+  std::vector<Waypoint> waypoints;
+  for (std::size_t i = 0; i < path.waypoints.size(); ++i) {
+    const Waypoint& w = path.waypoints[i];
+    const std::string where = "waypoint " + std::to_string(i) + " (t_s " + number(w.t_s) + "): ";
+    if (w.positions_rad.size() != named.size() || (!w.velocities_rad_s.empty() && w.velocities_rad_s.size() != named.size()))
+      return ProtocolError{ErrorCode::bad_field, where + std::to_string(w.positions_rad.size()) + " positions_rad and " +
+                                                     std::to_string(w.velocities_rad_s.size()) +
+                                                     " velocities_rad_s; allowed: " + std::to_string(named.size()) +
+                                                     " of each (one per joint of joint_names), velocities optional"};
+    Waypoint full{w.t_s, from_rad, {}};
+    if (!w.velocities_rad_s.empty()) full.velocities_rad_s.assign(from_rad.size(), 0.0);
+    for (std::size_t k = 0; k < named.size(); ++k) {
+      full.positions_rad[named[k]] = w.positions_rad[k];
+      if (!w.velocities_rad_s.empty()) full.velocities_rad_s[named[k]] = w.velocities_rad_s[k];
+    }
+    waypoints.push_back(std::move(full));
+  }
+  // The path starts where θ_d is: no step.
+  for (std::size_t k = 0; k < named.size(); ++k) {
+    const std::size_t j = named[k];
+    const double start = waypoints.front().positions_rad[j];
+    if (std::abs(start - from_rad[j]) > kPathStartToleranceRad)
+      return ProtocolError{ErrorCode::rejected, "waypoint 0 (t_s " + number(waypoints.front().t_s) + "): joint " +
+                                                    names_[j] + ": positions_rad[" + std::to_string(k) + "] " +
+                                                    number(start) + " is not where the joint is (θ_d " +
+                                                    number(from_rad[j]) + "); allowed: within " +
+                                                    number(kPathStartToleranceRad) + " rad of it"};
+    waypoints.front().positions_rad[j] = from_rad[j];
+  }
+  std::vector<ArmPathJoint> joints;
+  std::vector<PendulumParams> models;
+  for (const DaemonJoint& j : config_.joints) {
+    joints.push_back({j.name, j.limits});
+    models.push_back(j.model);
+  }
+  PendulumArm arm(models);
+  if (const auto e = check_waypoints(waypoints, joints, arm, config_.control_period_s))
+    return ProtocolError{ErrorCode::rejected, e->message};
+  return waypoint_trajectories(waypoints, joints.size());
 }
 
 std::optional<ProtocolError> ServiceHandler::offer(Move& move, std::unique_ptr<LoopPlan> p) {
@@ -233,6 +310,14 @@ service::CommandResult ServiceHandler::status() {
 }
 
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
+  return submit(Move{0, command.trajectory, command, {}, {}, 0.0});
+}
+
+service::CommandResult ServiceHandler::trajectory(const service::TrajectoryCommand& trajectory) {
+  return submit(Move{0, {}, {}, trajectory, {}, 0.0});
+}
+
+service::CommandResult ServiceHandler::submit(Move m) {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
   learning_.update(now);  // before an offer: the loop retires the plan it ran on taking the next
@@ -251,7 +336,7 @@ service::CommandResult ServiceHandler::move(const service::MoveCommand& command)
   if (busy && queued(now) >= config_.service.max_queued_moves)
     return ProtocolError{ErrorCode::busy, "the queue is full (" + std::to_string(queued(now)) +
                                               " moves; service.max_queued_moves)"};
-  Move m{next_id_, command.trajectory, command, {}, 0.0};
+  m.id = next_id_;
   // Planned from where it will start: θ_d now, or where the move before it in line ends.
   const std::vector<double> from = !busy                ? desired_rad(now)
                                    : !waiting_.empty() ? waiting_.back().end_rad

@@ -46,6 +46,7 @@ class ServiceHandler final : public service::CommandHandler {
   service::CommandResult estop() override;
   service::CommandResult fault_reset() override;
   service::CommandResult stats() override;
+  service::CommandResult trajectory(const service::TrajectoryCommand& trajectory) override;
 
   /// Main thread, every supervision period: learns from a repetition that has ended and offers a
   /// repetition that waited for it (a refusal then is logged and shown by status as `refused`).
@@ -68,12 +69,18 @@ class ServiceHandler final : public service::CommandHandler {
     std::uint64_t id = 0;
     std::string trajectory;  ///< named, or empty
     service::MoveCommand command;
+    service::TrajectoryCommand path;  ///< a trajectory command's waypoints (none: a move)
     std::vector<double> end_rad;  ///< where each joint is when it ends, as planned
     double duration_s = 0.0;
   };
   /// The plan of a move from θ_d = from_rad (one per joint), or why it is refused.
   std::variant<std::unique_ptr<LoopPlan>, service::ProtocolError> plan(const Move& move,
                                                                           const std::vector<double>& from_rad) const;
+  /// Joint j's trajectories through the path's waypoints from θ_d = from_rad, checked, or why not.
+  std::variant<std::vector<TrajectorySpec>, service::ProtocolError> plan_path(const service::TrajectoryCommand& path,
+                                                                               const std::vector<double>& from_rad) const;
+  /// A move or trajectory: refused in the states that refuse one, else planned and offered or queued.
+  service::CommandResult submit(Move move);
   /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot
   /// (this run's: detected since the last reset).
   std::optional<LoopOutcome> fault(const LoopSnapshot& now) const;

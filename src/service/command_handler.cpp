@@ -12,6 +12,7 @@ CommandResult dispatch(CommandHandler& handler, const Command& command) {
       CommandResult operator()(const EstopCommand&) const { return h.estop(); }
       CommandResult operator()(const FaultResetCommand&) const { return h.fault_reset(); }
       CommandResult operator()(const StatsCommand&) const { return h.stats(); }
+      CommandResult operator()(const TrajectoryCommand& t) const { return h.trajectory(t); }
     };
     return std::visit(Call{handler}, command);
   } catch (const std::exception& e) {

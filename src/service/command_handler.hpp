@@ -38,6 +38,9 @@ class CommandHandler {
   virtual CommandResult fault_reset() = 0;
   /// The summary fields of --summary-json, as of now.
   virtual CommandResult stats() = 0;
+  /// Checks the waypoints as a config's (every limit, the torque through the arm's model), then
+  /// starts or queues the path like a move.
+  virtual CommandResult trajectory(const TrajectoryCommand& trajectory) = 0;
 };
 
 /// Calls the handler's method for `command`; its exceptions become `internal` errors.

@@ -1,5 +1,6 @@
 #include "service/protocol.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <set>
@@ -24,6 +25,7 @@ const std::array<CommandInfo, std::variant_size_v<Command>>& commands() {
       {"estop", {}},
       {"fault-reset", {}},
       {"stats", {}},
+      {"trajectory", {"joint_names", "waypoints"}},
   }};
   return table;
 }
@@ -126,6 +128,77 @@ MoveCommand read_move(const json& request) {
   return move;
 }
 
+std::vector<double> read_numbers(const json& w, const std::string& path, std::string_view key) {
+  const auto it = w.find(key);
+  const std::string where = path + std::string(key);
+  const std::string allowed = "a list of 1 to " + std::to_string(kMaxJoints) + " numbers, one per joint";
+  if (it == w.end()) bad_field("missing field '" + where + "': " + allowed);
+  if (!it->is_array() || it->empty() || it->size() > kMaxJoints)
+    bad_field("'" + where + "' is " + shown(*it) + "; allowed: " + allowed);
+  std::vector<double> values;
+  for (std::size_t j = 0; j < it->size(); ++j) {
+    if (!(*it)[j].is_number())
+      bad_field("'" + where + "[" + std::to_string(j) + "]' is a " + type_of((*it)[j]) + "; allowed: a number");
+    values.push_back((*it)[j].get<double>());
+  }
+  return values;
+}
+
+TrajectoryCommand read_trajectory(const json& request) {
+  TrajectoryCommand t;
+  if (const auto names = request.find("joint_names"); names != request.end()) {
+    const std::string allowed = "a list of 1 to " + std::to_string(kMaxJoints) + " distinct joint names";
+    if (!names->is_array() || names->empty() || names->size() > kMaxJoints)
+      bad_field("'joint_names' is " + shown(*names) + "; allowed: " + allowed);
+    for (std::size_t i = 0; i < names->size(); ++i) {
+      const json& n = (*names)[i];
+      if (!n.is_string() || n.get_ref<const std::string&>().empty())
+        bad_field("'joint_names[" + std::to_string(i) + "]' is " + shown(n) + "; allowed: " + allowed);
+      if (std::find(t.joint_names.begin(), t.joint_names.end(), n.get<std::string>()) != t.joint_names.end())
+        bad_field("'joint_names[" + std::to_string(i) + "]' is " + shown(n) + " again; allowed: " + allowed);
+      t.joint_names.push_back(n.get<std::string>());
+    }
+  }
+  const auto points = request.find("waypoints");
+  const std::string allowed = "a list of 2 to " + std::to_string(kMaxWaypoints) +
+                              " objects {t_s, positions_rad, velocities_rad_s (optional)}";
+  if (points == request.end()) bad_field("missing field 'waypoints': " + allowed);
+  if (!points->is_array() || points->size() < 2 || points->size() > kMaxWaypoints)
+    bad_field("'waypoints' is " + shown(*points) + "; allowed: " + allowed);
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const json& w = (*points)[i];
+    const std::string path = "waypoints[" + std::to_string(i) + "].";
+    if (!w.is_object()) bad_field("'waypoints[" + std::to_string(i) + "]' is a " + type_of(w) + "; allowed: " + allowed);
+    only_fields(w, path, {"t_s", "positions_rad", "velocities_rad_s"}, "a waypoint");
+    Waypoint p;
+    p.t_s = finite_number(w, path, "t_s", 0.0, false, kMaxDurationS, "s");
+    p.positions_rad = read_numbers(w, path, "positions_rad");
+    if (w.contains("velocities_rad_s")) p.velocities_rad_s = read_numbers(w, path, "velocities_rad_s");
+    t.waypoints.push_back(std::move(p));
+  }
+  return t;
+}
+
+// Refuses a line nested deeper than kMaxRequestDepth (brackets outside strings), before parsing.
+bool too_deep(std::string_view line) noexcept {
+  std::size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : line) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxRequestDepth) return true;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return false;
+}
+
 template <std::size_t I = 0>
 Command make_command(std::size_t index, const json& request) {
   if constexpr (I < std::variant_size_v<Command>) {
@@ -133,6 +206,8 @@ Command make_command(std::size_t index, const json& request) {
     if (index != I) return make_command<I + 1>(index, request);
     if constexpr (std::is_same_v<T, MoveCommand>) {
       return read_move(request);
+    } else if constexpr (std::is_same_v<T, TrajectoryCommand>) {
+      return read_trajectory(request);
     } else {
       return T{};
     }
@@ -178,6 +253,14 @@ json command_fields(const Command& command) {
     for (const JointMove& m : move->joints)
       fields["joints"].push_back({{"joint", m.joint}, {"target_rad", m.target_rad}, {"duration_s", m.duration_s}});
   }
+  if (const auto* t = std::get_if<TrajectoryCommand>(&command)) {
+    if (!t->joint_names.empty()) fields["joint_names"] = t->joint_names;
+    for (const Waypoint& w : t->waypoints) {
+      json point{{"t_s", w.t_s}, {"positions_rad", w.positions_rad}};
+      if (!w.velocities_rad_s.empty()) point["velocities_rad_s"] = w.velocities_rad_s;
+      fields["waypoints"].push_back(point);
+    }
+  }
   fields["cmd"] = commands()[command.index()].name;
   return fields;
 }
@@ -211,6 +294,12 @@ ParsedRequest parse_request(std::string_view line) noexcept {
       out.body = ProtocolError{ErrorCode::line_too_long, "request of " + std::to_string(line.size()) +
                                                              " bytes; allowed: at most " +
                                                              std::to_string(kMaxRequestBytes) + " bytes per line"};
+      return out;
+    }
+    if (too_deep(line)) {
+      out.body = ProtocolError{ErrorCode::bad_json, "nested deeper than " + std::to_string(kMaxRequestDepth) +
+                                                        " levels; allowed: one JSON object per line, at most " +
+                                                        std::to_string(kMaxRequestDepth) + " levels deep"};
       return out;
     }
     const json request = json::parse(line, nullptr, false);

@@ -1,6 +1,6 @@
 #pragma once
 // The control socket's protocol (docs/operating.md): one JSON object per line each way.
-//   request  {"id": N, "cmd": "status" | "move" | "stop" | "estop" | "fault-reset" | "stats", ...}
+//   request  {"id": N, "cmd": "status" | "move" | "stop" | "estop" | "fault-reset" | "stats" | "trajectory", ...}
 //   reply    {"id": N, "ok": true, ...payload}  or  {"id": N, "ok": false, "error": CODE, "message": TEXT}
 // The reply echoes the request's id; a reply that answers no request (the line could not be
 // read, the server closes the connection) has "id": null.
@@ -19,13 +19,19 @@
 
 #include "model/joint_array.hpp"               // kMaxJoints
 #include "trajectory/trajectory_bounds.hpp"  // kMaxAngleRad, kMaxDurationS
+#include "trajectory/waypoint_path.hpp"
 #include "util/identifier.hpp"               // is_valid_trajectory_name
 
 namespace jointd::service {
 
 /// The longest request line, without its '\n'. Longer lines are refused (line_too_long) before
-/// any parsing, which also bounds the JSON parser's recursion depth.
-inline constexpr std::size_t kMaxRequestBytes = 4096;
+/// any parsing. 256 KiB: a trajectory of some 2000 waypoints of six joints.
+inline constexpr std::size_t kMaxRequestBytes = 256 * 1024;
+/// The deepest nesting of arrays and objects a request may have (a trajectory has 4 levels);
+/// deeper lines are refused (bad_json) before parsing, which bounds every recursion over the JSON.
+inline constexpr std::size_t kMaxRequestDepth = 16;
+/// The most waypoints of one trajectory command.
+inline constexpr std::size_t kMaxWaypoints = 10000;
 /// Request ids are non-negative integers a double represents exactly (2^53 − 1), so that
 /// clients in languages whose numbers are doubles can match replies.
 inline constexpr std::uint64_t kMaxRequestId = (std::uint64_t{1} << 53) - 1;
@@ -74,7 +80,16 @@ struct MoveCommand {
   std::vector<JointMove> joints;  ///< empty: named
 };
 
-using Command = std::variant<StatusCommand, MoveCommand, StopCommand, EstopCommand, FaultResetCommand, StatsCommand>;
+/// Timed waypoints of some joints, as a planner sends a JointTrajectory (MoveIt's joint_names and
+/// points). The parser checks form and types only; the handler checks the path as a config's
+/// waypoints are (control/arm_path_check.hpp check_waypoints), the joints not named holding.
+struct TrajectoryCommand {
+  std::vector<std::string> joint_names;  ///< distinct; empty: every joint, in the config's order
+  std::vector<Waypoint> waypoints;       ///< 2 to kMaxWaypoints; positions (and velocities) per named joint
+};
+
+using Command = std::variant<StatusCommand, MoveCommand, StopCommand, EstopCommand, FaultResetCommand, StatsCommand,
+                             TrajectoryCommand>;
 
 /// The command names, in the order of Command's alternatives.
 std::vector<std::string> command_names();

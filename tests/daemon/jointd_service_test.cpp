@@ -123,6 +123,28 @@ TEST(JointdService, HoldsThenMovesAndReachesTheTarget) {
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
 }
 
+TEST(JointdService, FollowsATrajectoryOfWaypointsAndRefusesOneBeyondALimit) {
+  Service svc;
+  ControlClient c = svc.client();
+  ASSERT_EQ(svc.wait_for(c, "holding")["state"], "holding") << svc.jointd.err();
+  service::TrajectoryCommand path{{"shoulder"}, {{0.0, {0.0}, {}}, {0.5, {0.3}, {}}, {1.0, {0.6}, {0.0}}}};
+  const nlohmann::json m = c.request(path);
+  ASSERT_TRUE(m["ok"]) << m.dump();
+  EXPECT_EQ(m["queued"], false);
+  EXPECT_NEAR(m["duration_s"].get<double>(), 1.001, 1e-9);
+  EXPECT_EQ(svc.wait_for(c, "moving", 1s)["state"], "moving");
+  const nlohmann::json s = svc.wait_for(c, "holding");
+  EXPECT_NEAR(s["joints"][0]["desired_rad"].get<double>(), 0.6, 1e-12);
+  EXPECT_NEAR(s["joints"][0]["position_rad"].get<double>(), 0.6, 1e-3);
+  // From 0.6 rad: a waypoint above max_position_rad 1.2.
+  const nlohmann::json refused = c.request(service::TrajectoryCommand{{}, {{0.0, {0.6}, {}}, {1.0, {1.3}, {}}}});
+  EXPECT_EQ(refused["error"], "rejected") << refused.dump();
+  EXPECT_EQ(refused["message"], "waypoint 1 (t_s 1): joint shoulder: positions_rad[0] 1.3 is above "
+                                "limits.max_position_rad 1.2; allowed: positions within [-1, 1.2]");
+  svc.jointd.signal(SIGTERM);
+  EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
+}
+
 TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
   Service svc;
   ControlClient a = svc.client(), b = svc.client();

@@ -65,7 +65,24 @@ inline std::vector<BadRequest> bad_request_corpus() {
       {"{\"id\": 23, \"cmd\": \"move\", \"joints\": [{\"joint\": 1, \"target_rad\": 1, \"duration_s\": 1},"
        " {\"joint\": 1, \"target_rad\": 0, \"duration_s\": 1}]}",
        ErrorCode::bad_field, "'joints[1].joint' is 1 again; allowed: each joint once per move", true},
-      {std::string(service::kMaxRequestBytes + 1, ' '), ErrorCode::line_too_long, "allowed: at most 4096 bytes", false},
+      {std::string(service::kMaxRequestBytes + 1, ' '), ErrorCode::line_too_long, "allowed: at most 262144 bytes", false},
+      {"{\"id\": 24, \"cmd\": \"status\", \"x\": " + std::string(17, '[') + std::string(17, ']') + "}",
+       ErrorCode::bad_json, "nested deeper than 16 levels", false},
+      {"{\"id\": 25, \"cmd\": \"trajectory\"}", ErrorCode::bad_field,
+       "missing field 'waypoints': a list of 2 to 10000 objects {t_s, positions_rad, velocities_rad_s (optional)}", true},
+      {"{\"id\": 26, \"cmd\": \"trajectory\", \"waypoints\": [{\"t_s\": 0, \"positions_rad\": [0]}]}",
+       ErrorCode::bad_field, "'waypoints' is [{\"positions_rad\":[0],\"t_s\":0}]; allowed: a list of 2 to", true},
+      {"{\"id\": 27, \"cmd\": \"trajectory\", \"waypoints\": [{\"t_s\": 0, \"positions_rad\": [0]},"
+       " {\"t_s\": 1, \"positions_rad\": [\"1\"]}]}",
+       ErrorCode::bad_field, "'waypoints[1].positions_rad[0]' is a string; allowed: a number", true},
+      {"{\"id\": 28, \"cmd\": \"trajectory\", \"waypoints\": [{\"t_s\": 0, \"positions_rad\": [0]},"
+       " {\"t_s\": -1, \"positions_rad\": [1]}]}",
+       ErrorCode::bad_field, "'waypoints[1].t_s' is -1; allowed: a number in [0.0, 1000000.0] s", true},
+      {"{\"id\": 29, \"cmd\": \"trajectory\", \"joint_names\": [\"a\", \"a\"], \"waypoints\": []}",
+       ErrorCode::bad_field, "'joint_names[1]' is \"a\" again", true},
+      {"{\"id\": 30, \"cmd\": \"trajectory\", \"waypoints\": [{\"t_s\": 0, \"positions_rad\": [0], \"accel\": [0]},"
+       " {\"t_s\": 1, \"positions_rad\": [1]}]}",
+       ErrorCode::bad_field, "unknown field 'waypoints[0].accel' for a waypoint; allowed: t_s, positions_rad, velocities_rad_s", true},
   };
 }
 

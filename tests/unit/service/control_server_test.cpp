@@ -113,7 +113,7 @@ TEST(ControlServer, AnOversizedLineIsRefusedAndTheConnectionClosed) {
     const json r = reply_of(*c);
     EXPECT_EQ(r["error"], "line_too_long");
     EXPECT_TRUE(r["id"].is_null());
-    EXPECT_THAT(r["message"].get<std::string>(), HasSubstr("at most 4096 bytes"));
+    EXPECT_THAT(r["message"].get<std::string>(), HasSubstr("at most 262144 bytes"));
     EXPECT_TRUE(closed_by_server(*c));
   }
   EXPECT_EQ(f.server().client_count(), 0u);

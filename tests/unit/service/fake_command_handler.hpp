@@ -17,6 +17,7 @@ class FakeCommandHandler : public service::CommandHandler {
 
   std::vector<std::string> calls;          ///< command names, in call order
   std::vector<service::MoveCommand> moves;  ///< every move passed in, accepted or not
+  std::vector<service::TrajectoryCommand> trajectories;  ///< every trajectory passed in
   bool moving = false;
   bool faulted = false;
   bool throw_on_status = false;
@@ -82,6 +83,13 @@ class FakeCommandHandler : public service::CommandHandler {
   service::CommandResult stats() override {
     calls.push_back("stats");
     return nlohmann::json{{"cycles", 1234}, {"overruns", 0}, {"e_max_rad", 1e-3}};
+  }
+  service::CommandResult trajectory(const service::TrajectoryCommand& t) override {
+    calls.push_back("trajectory");
+    trajectories.push_back(t);
+    if (faulted) return service::ProtocolError{service::ErrorCode::not_permitted, "faulted: send fault-reset first"};
+    moving = true;
+    return nlohmann::json{{"move_id", next_move_id++}, {"queued", false}, {"duration_s", t.waypoints.back().t_s}};
   }
 
  private:

@@ -13,6 +13,7 @@
 
 #include "service/control_client.hpp"
 #include "service/server_fixture.hpp"
+#include "support/temp_file.hpp"
 
 namespace jointd {
 namespace {
@@ -82,6 +83,41 @@ TEST_F(Jointctl, MoveSendsOneTargetPerJoint) {
   EXPECT_EQ(h.moves[0].joints[1].joint, 1u);
   EXPECT_DOUBLE_EQ(h.moves[0].joints[1].target_rad, -0.25);
   EXPECT_DOUBLE_EQ(h.moves[0].joints[1].duration_s, 2.0);
+}
+
+TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAYamlOrJsonFile) {
+  const test::TempFile yaml("path.yaml",
+                            "joint_names: [elbow]\n"
+                            "waypoints:\n"
+                            "  - {t_s: 0, positions_rad: [0.0]}\n"
+                            "  - {t_s: 1.5, positions_rad: [0.4], velocities_rad_s: [0]}\n");
+  const test::TempFile json_file("path.json",
+                                 R"({"waypoints": [{"t_s": 0, "positions_rad": [0, 0]}, {"t_s": 2, "positions_rad": [1, 2]}]})");
+  const Outcome a = run({"trajectory", yaml.path()});
+  EXPECT_EQ(a.code, 0) << a.err;
+  EXPECT_THAT(a.out, HasSubstr("trajectory started as #1, 1.500 s"));
+  EXPECT_EQ(run({"trajectory", json_file.path()}).code, 0);
+  const auto& h = stopped_handler();
+  ASSERT_EQ(h.trajectories.size(), 2u);
+  EXPECT_EQ(h.trajectories[0].joint_names, (std::vector<std::string>{"elbow"}));
+  EXPECT_EQ(h.trajectories[0].waypoints[1].t_s, 1.5);
+  EXPECT_EQ(h.trajectories[0].waypoints[1].positions_rad, (std::vector<double>{0.4}));
+  EXPECT_EQ(h.trajectories[0].waypoints[1].velocities_rad_s, (std::vector<double>{0.0}));
+  EXPECT_TRUE(h.trajectories[1].joint_names.empty());
+  EXPECT_EQ(h.trajectories[1].waypoints[1].positions_rad, (std::vector<double>{1.0, 2.0}));
+}
+
+TEST_F(Jointctl, ABadTrajectoryFileIsAUsageErrorNamingTheField) {
+  const test::TempFile bad("bad.yaml", "waypoints:\n  - {t_s: 0, positions_rad: [0]}\n  - {t_s: 1, positions: [1]}\n");
+  const Outcome r = run({"trajectory", bad.path()});
+  EXPECT_EQ(r.code, ctl::kExitUsage);
+  EXPECT_THAT(r.err, HasSubstr("jointctl trajectory: " + bad.path() +
+                               ": unknown field 'waypoints[1].positions' for a waypoint; allowed: t_s, positions_rad, "
+                               "velocities_rad_s"));
+  const Outcome missing = run({"trajectory", "/nonexistent/path.yaml"});
+  EXPECT_EQ(missing.code, ctl::kExitUsage);
+  EXPECT_THAT(missing.err, HasSubstr("/nonexistent/path.yaml: cannot open the file"));
+  EXPECT_TRUE(stopped_handler().calls.empty());
 }
 
 TEST_F(Jointctl, ARefusalExitsNonZeroWithTheDaemonsMessage) {

@@ -23,7 +23,8 @@ TEST(Protocol, EveryCommandParsesToItsType) {
   EXPECT_TRUE(std::holds_alternative<EstopCommand>(parsed_command(R"({"id": 3, "cmd": "estop"})")));
   EXPECT_TRUE(std::holds_alternative<FaultResetCommand>(parsed_command(R"({"id": 4, "cmd": "fault-reset"})")));
   EXPECT_TRUE(std::holds_alternative<StatsCommand>(parsed_command(R"({"id": 5, "cmd": "stats"})")));
-  EXPECT_EQ(command_names(), (std::vector<std::string>{"status", "move", "stop", "estop", "fault-reset", "stats"}));
+  EXPECT_EQ(command_names(),
+            (std::vector<std::string>{"status", "move", "stop", "estop", "fault-reset", "stats", "trajectory"}));
 }
 
 TEST(Protocol, AMoveIsNamedOrInline) {
@@ -40,6 +41,30 @@ TEST(Protocol, AMoveIsNamedOrInline) {
   EXPECT_DOUBLE_EQ(inline_move.joints[0].duration_s, 2.0);
   EXPECT_EQ(inline_move.joints[1].joint, 0u);
   EXPECT_DOUBLE_EQ(inline_move.joints[1].duration_s, 0.25);
+}
+
+TEST(Protocol, ATrajectoryHasJointNamesAndWaypoints) {
+  const auto t = std::get<TrajectoryCommand>(parsed_command(
+      R"({"id": 3, "cmd": "trajectory", "joint_names": ["elbow", "shoulder"], "waypoints": [)"
+      R"({"t_s": 0, "positions_rad": [0.1, 0.2]}, {"t_s": 1.5, "positions_rad": [0.3, -0.4], "velocities_rad_s": [0, 0]}]})"));
+  EXPECT_EQ(t.joint_names, (std::vector<std::string>{"elbow", "shoulder"}));
+  ASSERT_EQ(t.waypoints.size(), 2u);
+  EXPECT_EQ(t.waypoints[1].t_s, 1.5);
+  EXPECT_EQ(t.waypoints[1].positions_rad, (std::vector<double>{0.3, -0.4}));
+  EXPECT_EQ(t.waypoints[1].velocities_rad_s, (std::vector<double>{0.0, 0.0}));
+  EXPECT_TRUE(t.waypoints[0].velocities_rad_s.empty());
+  // Without joint_names: every joint, in the config's order (the handler knows them).
+  EXPECT_TRUE(std::get<TrajectoryCommand>(parsed_command(R"({"id": 4, "cmd": "trajectory", "waypoints": [)"
+                                                         R"({"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions_rad": [1]}]})"))
+                  .joint_names.empty());
+}
+
+TEST(Protocol, ATrajectoryRequestLineIsThisJson) {
+  const TrajectoryCommand t{{"shoulder"}, {{0.0, {0.5}, {}}, {2.0, {1.0}, {0.0}}}};
+  EXPECT_EQ(request_line(7, t),
+            R"({"cmd":"trajectory","id":7,"joint_names":["shoulder"],"waypoints":[{"positions_rad":[0.5],"t_s":0.0},)"
+            R"({"positions_rad":[1.0],"t_s":2.0,"velocities_rad_s":[0.0]}]})"
+            "\n");
 }
 
 TEST(Protocol, TheIdIsKeptForTheReply) {

@@ -1,0 +1,139 @@
+// The service handler's trajectory command against a real loop on the in-process plant: a path
+// through waypoints runs to its last waypoint, the joints not named hold, and every bad path is
+// rejected naming the waypoint, the joint and the limit.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "daemon/joint_backend.hpp"
+#include "daemon/loop_config.hpp"
+#include "daemon/service_handler.hpp"
+#include "support/daemon_config_text.hpp"
+
+namespace jointd {
+namespace {
+
+using ::testing::HasSubstr;
+using service::ErrorCode;
+using service::TrajectoryCommand;
+
+DaemonConfig config() {
+  return test::load_daemon_text(R"(controller: combined
+control_period_s: 0.001
+mode: service
+realtime: {policy: none}
+overrun: {max_consecutive: 0, max_in_window: 0}
+backend: sim
+sim: {delay_ticks: 0, plant_substeps: 2}
+flight_recorder: {directory: ""}
+service: {socket_path: /tmp/unused.sock}
+joints:
+  - name: shoulder
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    limits: {max_velocity_rad_s: 1.5, max_torque_nm: 20}
+  - name: elbow
+    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
+    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    limits: {max_position_rad: 0.8}
+)",
+                                "trajectory.yaml");
+}
+
+struct Service {
+  Service() : c(config()), backend(make_backend(c)) {
+    backend.bus->configure();
+    backend.bus->activate();
+    loop.emplace(*backend.bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
+    loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
+    handler.emplace(c, *loop, "SCHED_OTHER");
+  }
+  void run_for(std::uint64_t ticks) {
+    const std::uint64_t until = loop->cycles() + ticks;
+    std::stop_source stop;
+    std::jthread t([&] { loop->run(stop.get_token()); });
+    while (loop->cycles() < until && loop->snapshot().motion != LoopMotion::halted)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stop.request_stop();
+    t.join();
+  }
+  nlohmann::json status() { return std::get<nlohmann::json>(handler->status()); }
+  std::string refusal(const TrajectoryCommand& t, ErrorCode code = ErrorCode::rejected) {
+    const service::CommandResult r = handler->trajectory(t);
+    const auto* e = std::get_if<service::ProtocolError>(&r);
+    if (!e) return "accepted";
+    EXPECT_EQ(service::to_string(e->code), service::to_string(code)) << e->message;
+    return e->message;
+  }
+
+  DaemonConfig c;
+  JointBackend backend;
+  SpscRing<TelemetrySample> telemetry{16384};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+  std::optional<ServiceHandler> handler;
+};
+
+TEST(ServiceTrajectory, APathRunsToItsLastWaypointAndHolds) {
+  Service s;
+  s.run_for(20);
+  const TrajectoryCommand path{{}, {{0.0, {0.0, 0.0}, {}}, {1.0, {0.5, 0.3}, {}}, {2.0, {0.8, 0.6}, {0.0, 0.0}}}};
+  const auto reply = std::get<nlohmann::json>(s.handler->trajectory(path));
+  EXPECT_EQ(reply["move_id"], 1);
+  EXPECT_EQ(reply["queued"], false);
+  EXPECT_NEAR(reply["duration_s"].get<double>(), 2.001, 1e-9);  // ticks 0 … 2000
+  s.run_for(200);
+  EXPECT_EQ(s.status()["state"], "moving");
+  s.run_for(2000);
+  const nlohmann::json st = s.status();
+  EXPECT_EQ(st["state"], "holding");
+  EXPECT_NEAR(st["joints"][0]["desired_rad"].get<double>(), 0.8, 1e-12);
+  EXPECT_NEAR(st["joints"][1]["desired_rad"].get<double>(), 0.6, 1e-12);
+  EXPECT_NEAR(st["joints"][1]["position_rad"].get<double>(), 0.6, 1e-3);
+}
+
+TEST(ServiceTrajectory, TheJointsNotNamedHold) {
+  Service s;
+  s.run_for(20);
+  ASSERT_TRUE(std::holds_alternative<nlohmann::json>(
+      s.handler->trajectory({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}})));
+  s.run_for(600);
+  const nlohmann::json st = s.status();
+  EXPECT_EQ(st["joints"][0]["desired_rad"], 0.0);
+  EXPECT_GT(st["joints"][1]["desired_rad"].get<double>(), 0.1);
+}
+
+TEST(ServiceTrajectory, ABadPathIsRejectedNamingTheWaypointTheJointAndTheLimit) {
+  Service s;
+  s.run_for(20);
+  EXPECT_EQ(s.refusal({{"wrist"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}),
+            "joint_names[0] 'wrist' is not a joint of " + s.c.path + "; allowed: shoulder, elbow");
+  EXPECT_EQ(s.refusal({{"elbow"}, {{0.0, {0.2}, {}}, {1.0, {0.4}, {}}}}),
+            "waypoint 0 (t_s 0): joint elbow: positions_rad[0] 0.2 is not where the joint is (θ_d 0); allowed: "
+            "within 0.01 rad of it");
+  EXPECT_EQ(s.refusal({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.9}, {}}}}),
+            "waypoint 1 (t_s 1): joint elbow: positions_rad[1] 0.9 is above limits.max_position_rad 0.8; allowed: "
+            "positions within [-inf, 0.8]");
+  EXPECT_THAT(s.refusal({{"shoulder"}, {{0.0, {0.0}, {}}, {0.5, {0.5}, {}}}}),
+              HasSubstr("between waypoint 0 (t_s 0) and 1 (t_s 0.5): joint shoulder: |θ̇_d| reaches 1.5"));
+  EXPECT_THAT(s.refusal({{}, {{0.0, {0.0, 0.0}, {}}, {0.5, {0.1}, {}}}}, ErrorCode::bad_field),
+              HasSubstr("waypoint 1 (t_s 0.5): 1 positions_rad and 0 velocities_rad_s; allowed: 2 of each"));
+  EXPECT_THAT(s.refusal({{}, {{0.0, {0.0, 0.0}, {}}, {0.5, {0.1, 0.1}, {}}, {0.2, {0.1, 0.1}, {}}}}),
+              HasSubstr("waypoint 2 (t_s 0.2): t_s is not at least one control period"));
+  EXPECT_EQ(s.status()["state"], "holding");  // nothing was offered
+}
+
+TEST(ServiceTrajectory, ATrajectoryDuringAMoveIsRefusedAsAMoveIs) {
+  Service s;
+  s.run_for(20);
+  ASSERT_TRUE(std::holds_alternative<nlohmann::json>(s.handler->move(service::MoveCommand{"", {{0, 0.2, 1.0}}})));
+  EXPECT_THAT(s.refusal({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}, ErrorCode::busy),
+              HasSubstr("a move is under way (move_id 1)"));
+}
+
+}  // namespace
+}  // namespace jointd
