@@ -114,6 +114,18 @@ TEST(WaypointPath, BadFormsAreNamed) {
   EXPECT_EQ(message({{0.0, {0.0, 0.0}, {}}, {nan, {1.0, 1.0}, {}}}), "waypoint 1: t_s is not finite");
 }
 
+TEST(WaypointPath, APathResumesAsOneMoveToItsLastWaypoint) {
+  TrajectorySpec spec;
+  spec.knots = joint_knots(three_points(), 0);
+  spec.initial_position_rad = 0.0;
+  const TrajectorySpec resumed = resume_from(spec, 1.2, 0.7);
+  EXPECT_TRUE(resumed.knots.empty());
+  ASSERT_EQ(resumed.moves.size(), 1u);
+  EXPECT_EQ(resumed.initial_position_rad, 0.7);
+  EXPECT_EQ(resumed.moves[0].target_rad, 0.4);
+  EXPECT_EQ(resumed.moves[0].duration_s, 3.0);
+}
+
 TEST(WaypointPath, SegmentOfNamesTheWaypointBeforeTheTime) {
   const auto w = three_points();
   EXPECT_EQ(segment_of(w, 0.0), 0u);
