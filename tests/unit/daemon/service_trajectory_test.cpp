@@ -27,6 +27,7 @@ overrun: {max_consecutive: 0, max_in_window: 0}
 backend: sim
 sim: {delay_ticks: 0, plant_substeps: 2}
 flight_recorder: {directory: ""}
+faults: {controlled_stop_s: 0.05}
 service: {socket_path: /tmp/unused.sock}
 joints:
   - name: shoulder
@@ -51,14 +52,17 @@ struct Service {
     loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
     handler.emplace(c, *loop, "SCHED_OTHER");
   }
+  ~Service() {
+    thread.request_stop();
+    thread.join();
+  }
+  void start() {
+    thread = std::jthread([this](std::stop_token stop) { loop->run(stop); });
+  }
+  // Waits (at most 10 s) until the loop has run `ticks` more ticks.
   void run_for(std::uint64_t ticks) {
     const std::uint64_t until = loop->cycles() + ticks;
-    std::stop_source stop;
-    std::jthread t([&] { loop->run(stop.get_token()); });
-    while (loop->cycles() < until && loop->snapshot().motion != LoopMotion::halted)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    stop.request_stop();
-    t.join();
+    for (int i = 0; i < 10000 && loop->cycles() < until; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   nlohmann::json status() { return std::get<nlohmann::json>(handler->status()); }
   std::string refusal(const TrajectoryCommand& t, ErrorCode code = ErrorCode::rejected) {
@@ -76,11 +80,13 @@ struct Service {
   Heartbeat heartbeat;
   std::optional<ControlLoop> loop;
   std::optional<ServiceHandler> handler;
+  std::jthread thread;
 };
 
 TEST(ServiceTrajectory, APathRunsToItsLastWaypointAndHolds) {
   Service s;
-  s.run_for(20);
+  s.start();
+  s.run_for(100);
   const TrajectoryCommand path{{}, {{0.0, {0.0, 0.0}, {}}, {1.0, {0.5, 0.3}, {}}, {2.0, {0.8, 0.6}, {0.0, 0.0}}}};
   const auto reply = std::get<nlohmann::json>(s.handler->trajectory(path));
   EXPECT_EQ(reply["move_id"], 1);
@@ -98,7 +104,8 @@ TEST(ServiceTrajectory, APathRunsToItsLastWaypointAndHolds) {
 
 TEST(ServiceTrajectory, TheJointsNotNamedHold) {
   Service s;
-  s.run_for(20);
+  s.start();
+  s.run_for(100);
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(
       s.handler->trajectory({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}})));
   s.run_for(600);
@@ -109,7 +116,8 @@ TEST(ServiceTrajectory, TheJointsNotNamedHold) {
 
 TEST(ServiceTrajectory, ABadPathIsRejectedNamingTheWaypointTheJointAndTheLimit) {
   Service s;
-  s.run_for(20);
+  s.start();
+  s.run_for(100);
   EXPECT_EQ(s.refusal({{"wrist"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}),
             "joint_names[0] 'wrist' is not a joint of " + s.c.path + "; allowed: shoulder, elbow");
   EXPECT_EQ(s.refusal({{"elbow"}, {{0.0, {0.2}, {}}, {1.0, {0.4}, {}}}}),
@@ -129,7 +137,8 @@ TEST(ServiceTrajectory, ABadPathIsRejectedNamingTheWaypointTheJointAndTheLimit) 
 
 TEST(ServiceTrajectory, ATrajectoryDuringAMoveIsRefusedAsAMoveIs) {
   Service s;
-  s.run_for(20);
+  s.start();
+  s.run_for(100);
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(s.handler->move(service::MoveCommand{"", {{0, 0.2, 1.0}}})));
   EXPECT_THAT(s.refusal({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}, ErrorCode::busy),
               HasSubstr("a move is under way (move_id 1)"));

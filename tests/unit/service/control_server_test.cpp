@@ -106,8 +106,15 @@ TEST(ControlServer, AnOversizedLineIsRefusedAndTheConnectionClosed) {
   ControlClient unterminated(f.path());
   ControlClient terminated(f.path());
   f.pump();
-  unterminated.send_raw(std::string(kMaxRequestBytes + 100, 'x'));  // no newline ever comes
-  terminated.send_raw("{\"id\": 1, \"cmd\": \"status\", \"pad\": \"" + std::string(kMaxRequestBytes, 'p') + "\"}\n");
+  // In pieces the server reads as they come: a line this long does not fit in the socket's buffer.
+  auto send_in_pieces = [&](ControlClient& c, const std::string& bytes) {
+    for (std::size_t at = 0; at < bytes.size(); at += 8192) {
+      c.send_raw(bytes.substr(at, 8192));
+      f.pump();
+    }
+  };
+  send_in_pieces(unterminated, std::string(kMaxRequestBytes + 100, 'x'));  // no newline ever comes
+  send_in_pieces(terminated, "{\"id\": 1, \"cmd\": \"status\", \"pad\": \"" + std::string(kMaxRequestBytes, 'p') + "\"}\n");
   f.pump();
   for (ControlClient* c : {&unterminated, &terminated}) {
     const json r = reply_of(*c);
