@@ -1,4 +1,4 @@
-# expect: overun: unknown key 'overun'; allowed: adaptation, anchors, backend, can, compensation, control_period_s, controller, faults, flight_recorder, hold_s, joints, learning, mode, on_complete, overrun, realtime, service, sim, telemetry; did you mean 'overrun'?
+# expect: overun: unknown key 'overun'; allowed: adaptation, anchors, arm_moves, backend, can, compensation, control_period_s, controller, faults, flight_recorder, hold_s, joints, learning, mode, on_complete, overrun, realtime, service, sim, telemetry, waypoints; did you mean 'overrun'?
 # at: 8:1
 # tools: jointd jointsim
 # an unknown top-level key (a typo of overrun)
