@@ -33,6 +33,9 @@ add_library(jointd_trajectory
   trajectory/smoothing_filter.cpp
   trajectory/trajectory_table.cpp
   trajectory/arm_tables.cpp
+  trajectory/quintic.cpp
+  trajectory/waypoint_path.cpp
+  trajectory/arm_trajectory.cpp
 )
 jointd_public_headers(jointd_trajectory ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.hpp)
 target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
@@ -46,6 +49,7 @@ add_library(jointd_control
   control/torque_feasibility.cpp
   control/tracking_metrics.cpp
   control/tracking_csv.cpp
+  control/arm_path_check.cpp
 )
 jointd_public_headers(jointd_control ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/control/*.hpp)
 target_link_libraries(jointd_control PUBLIC jointd_trajectory PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
@@ -64,6 +68,7 @@ target_compile_definitions(jointd_sim PRIVATE
 add_library(jointd_config
   config/yaml_reader.cpp
   config/joint_config.cpp
+  config/arm_trajectory_config.cpp
   config/service_config.cpp
   config/simulation_config.cpp
   config/adaptation_config.cpp
@@ -104,7 +109,7 @@ target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERS
 
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)
-target_link_libraries(jointd_ctl PUBLIC jointd_protocol PRIVATE jointd_version CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd_ctl PUBLIC jointd_protocol PRIVATE jointd_version CLI11::CLI11 yaml-cpp jointd_warnings)
 
 add_executable(jointctl app/jointctl_main.cpp)
 target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)

@@ -14,6 +14,7 @@
 
 #include "config/adaptation_config.hpp"
 #include "config/arm_config.hpp"
+#include "config/arm_trajectory_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
 #include "config/joint_config.hpp"
@@ -446,6 +447,10 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (joints.size() == 0 || joints.size() > kMaxJoints)
     joints.fail("expected 1 to " + std::to_string(kMaxJoints) + " joints, got " + std::to_string(joints.size()));
   std::set<std::string> names;
+  const bool arm_trajectory = has_arm_trajectory(root);
+  if (arm_trajectory && c.mode == DaemonMode::service)
+    root.fail(root.has("arm_moves") ? "arm_moves" : "waypoints",
+              "only for mode: oneshot; allowed in mode service: the move and trajectory commands (docs/operating.md)");
   for (std::size_t i = 0; i < joints.size(); ++i) {
     YamlMap j = joints.map(i);
     DaemonJoint joint;
@@ -457,11 +462,17 @@ DaemonConfig load_daemon_config(const std::string& path) {
     if (!oneshot && j.has("trajectory"))
       j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
                            "service.trajectories (named) or move commands");
+    if (arm_trajectory && j.has("trajectory"))
+      j.fail("trajectory", std::string("the arm's trajectory is the config's ") +
+                               (root.has("arm_moves") ? "arm_moves" : "waypoints") +
+                               "; allowed: a joint's own trajectory, or arm_moves or waypoints for all");
+    const bool own_trajectory = oneshot && !arm_trajectory;
     const CommonJoint common = read_common_joint(j, i, {.control_period_s = c.control_period_s,
                                                          .compensation = c.compensation,
-                                                         .has_trajectory = oneshot,
-                                                         // service mode's moves are checked when asked for
-                                                         .check_state_limits = oneshot,
+                                                         .has_trajectory = own_trajectory,
+                                                         // service mode's moves are checked when asked
+                                                         // for, the arm's trajectory below
+                                                         .check_state_limits = own_trajectory,
                                                          .needs_max_torque = c.backend == Backend::can,
                                                          .has_plant = c.backend == Backend::sim,
                                                          .arm_joint = arm ? &arm->model->joints()[i] : nullptr});
@@ -503,6 +514,21 @@ DaemonConfig load_daemon_config(const std::string& path) {
                                                      "'; allowed: a bus with at least one drive (or remove it)");
       }
   if (c.backend == Backend::can) check_buses_timing(c, root);
+  if (arm_trajectory) {
+    std::vector<ArmPathJoint> path_joints;
+    std::vector<PendulumParams> models;
+    for (const DaemonJoint& j : c.joints) {
+      path_joints.push_back({j.name, j.limits});
+      models.push_back(j.model);
+    }
+    const std::vector<TorqueFeasibility> verdicts =
+        read_arm_trajectory(root, path_joints, models, arm ? arm->model.get() : nullptr, c.control_period_s,
+                            c.compensation);
+    for (std::size_t j = 0; j < c.joints.size(); ++j) {
+      c.joints[j].feasibility = verdicts[j];
+      c.joints[j].trajectory = verdicts[j].spec;
+    }
+  }
   if (arm) {
     std::vector<TrajectorySpec> specs;
     std::vector<JointLimits> limits;

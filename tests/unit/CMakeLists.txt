@@ -87,6 +87,7 @@ jointd_unit_test(control_loop_tests
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
+    daemon/service_trajectory_test.cpp
   LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
@@ -153,3 +154,12 @@ add_test(NAME layers_check_finds_an_upward_include
 set_tests_properties(layers_point_down layers_check_finds_an_upward_include PROPERTIES LABELS unit TIMEOUT 30)
 set_tests_properties(layers_check_finds_an_upward_include PROPERTIES
                      PASS_REGULAR_EXPRESSION "^src/model/pendulum.hpp:3: loop/control_loop.hpp: model includes loop, which is not below it\ncheck-layers: 4 includes in 4 files, 1 not pointing down\n$")
+
+# Trajectories of the whole arm: the quintic waypoint path, its limit checks, arm_moves.
+jointd_unit_test(arm_trajectory_tests
+  SOURCES
+    trajectory/quintic_test.cpp
+    trajectory/waypoint_path_test.cpp
+    control/arm_path_check_test.cpp
+    config/arm_trajectory_config_test.cpp
+  LIBS jointd_config)
