@@ -52,7 +52,6 @@ add_library(jointd_config
   config/yaml_reader.cpp
   config/joint_config.cpp
   config/service_config.cpp
-  config/simulation_config.cpp
   config/adaptation_config.cpp
   config/report_config.cpp
   config/daemon_config.cpp
@@ -60,11 +59,15 @@ add_library(jointd_config
   config/config_paths.cpp
   config/config_kind.cpp
 )
-target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
+target_link_libraries(jointd_config PUBLIC jointd_control jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
+
+# jointsim's configs, and a jointd config's experiment on the offline simulator (to_sim_run).
+add_library(jointd_sim_config config/simulation_config.cpp)
+target_link_libraries(jointd_sim_config PUBLIC jointd_config jointd_sim PRIVATE jointd_warnings)
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)
-target_link_libraries(jointd_report PUBLIC jointd_config jointd_sim PRIVATE jointd_warnings)
+target_link_libraries(jointd_report PUBLIC jointd_sim_config PRIVATE jointd_warnings)
 
 add_subdirectory(loop)
 
@@ -72,7 +75,8 @@ add_subdirectory(loop)
 add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/loop_config.cpp
+add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/feedback_budget.cpp
+            daemon/event_logger.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
             daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config

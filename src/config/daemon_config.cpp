@@ -174,7 +174,7 @@ CanBackendSettings read_can(YamlMap m) {
   CanBackendSettings c;
   c.buses = read_buses(m);
   if (m.has("feedback_budget_s")) c.feedback_budget_s = m.number("feedback_budget_s", {1e-5, 1.0});
-  c.drive_latency_s = m.number_or("drive_latency_s", c.drive_latency_s, {0.0, 0.1});
+  if (m.has("drive_latency_s")) c.drive_latency_s = m.number("drive_latency_s", {0.0, 0.1});
   c.boot_timeout_s = m.number_or("boot_timeout_s", c.boot_timeout_s, {0.01, 60.0});
   c.sdo_timeout_s = m.number_or("sdo_timeout_s", c.sdo_timeout_s, {0.001, 10.0});
   c.sdo_retries = static_cast<int>(m.integer_or("sdo_retries", c.sdo_retries, 0, 10));
@@ -365,7 +365,7 @@ void check_buses_timing(DaemonConfig& c, const YamlMap& root) {
       if (j.drive.bus == b) drives.push_back(j.drive.setup);
     const can::BusTimingReport report = can::check_bus_timing(
         bus.name, drives, seconds_to_ns(c.control_period_s), bus.bitrate_bit_s,
-        static_cast<std::uint8_t>(bus.sync_counter_overflow.value_or(0)), seconds_to_ns(c.can.drive_latency_s));
+        static_cast<std::uint8_t>(bus.sync_counter_overflow.value_or(0)), seconds_to_ns(c.can.drive_latency_or_assumed_s()));
     if (bus.is_virtual) {
       c.notes.push_back("virtual bus, not enforced: " +
                         (report.refusal ? "a real bus at this bitrate would refuse it: " + *report.refusal
@@ -413,7 +413,13 @@ FaultSettings read_faults(YamlMap m) {
 
 }  // namespace
 
-std::size_t DaemonConfig::total_ticks() const { return run_ticks(to_sim_run(*this)); }
+std::size_t DaemonConfig::total_ticks() const {
+  std::size_t longest = 0;
+  for (const DaemonJoint& j : joints) longest = std::max(longest, trajectory_ticks(j.trajectory, control_period_s));
+  return longest + static_cast<std::size_t>(std::llround(hold_s / control_period_s));
+}
+
+int DaemonConfig::command_delay_ticks() const noexcept { return backend == Backend::can ? 1 : sim.delay_ticks; }
 
 DaemonConfig load_daemon_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
@@ -436,7 +442,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (c.backend == Backend::sim && root.has("sim")) c.sim = read_sim(root.map("sim"));
   if (c.backend == Backend::can) c.can = read_can(root.map("can"));
   if (root.has("faults")) c.faults = read_faults(root.map("faults"));
-  c.compensation = read_compensation(root, c.backend == Backend::can ? 1 : c.sim.delay_ticks);
+  c.compensation = read_compensation(root, c.command_delay_ticks());
   const char* other = c.backend == Backend::can ? "sim" : "can";
   if (root.has(other)) root.fail(other, std::string("only for backend ") + other);
 
@@ -512,8 +518,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
                           "is a repetition (docs/operating.md); a oneshot run moves once and cannot bring the arm "
                           "back to rest at the move's start for the next repetition; allowed: mode: service, or "
                           "learning in a jointsim scenario config (config/adaptive.yaml)");
-  const SimRun run = to_sim_run(c);
-  check_run_size(run_ticks(run), run.joints.size(), run.control_period_s, root, "joints");
+  check_run_size(c.total_ticks(), c.joints.size(), c.control_period_s, root, "joints");
   if (c.mode == DaemonMode::service) {
     std::vector<std::string> joint_names;
     for (const DaemonJoint& j : c.joints) joint_names.push_back(j.name);
@@ -523,24 +528,6 @@ DaemonConfig load_daemon_config(const std::string& path) {
   }
   root.finish();
   return c;
-}
-
-SimRun to_sim_run(const DaemonConfig& config) {
-  SimRun run;
-  run.scenario = std::filesystem::path(config.path).stem().string();
-  run.title = "jointd " + config.path + " on the offline simulator";
-  run.controller = config.controller;
-  run.control_period_s = config.control_period_s;
-  const bool can = config.backend == Backend::can;
-  run.delay_ticks = can ? 1 : config.sim.delay_ticks;  // a CiA 402 drive applies an RPDO at the next SYNC
-  run.plant_substeps = config.sim.plant_substeps;
-  run.hold_s = config.hold_s;
-  run.compensation = config.compensation;
-  run.adaptation = config.adaptation;
-  run.learning = config.learning;
-  for (const DaemonJoint& j : config.joints)
-    run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
-  return run;
 }
 
 }  // namespace jointd

@@ -18,7 +18,6 @@
 #include "loop/realtime.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
-#include "sim/simulator.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {
@@ -66,10 +65,15 @@ struct CanBusSettings {
 /// backend can: the CiA 402 buses and what is the same on all of them.
 struct CanBackendSettings {
   std::vector<CanBusSettings> buses;  ///< at least one; DriveSettings::bus indexes it
-  /// How long a tick waits for the drives' TPDOs after SYNC; not given: derived from the
-  /// mapping's bus time and drive_latency_s (can::Cia402Bus::feedback_budget()).
+  /// How long a tick waits for the drives' TPDOs after SYNC; not given: the mapping's bus time
+  /// plus drive_latency_s, or without that the latency measured while enabling
+  /// (daemon/feedback_budget.hpp).
   std::optional<double> feedback_budget_s;
-  double drive_latency_s = 0.0002;    ///< a drive's SYNC → TPDO reaction time
+  /// A drive's SYNC → first TPDO reaction time; not given: measured while enabling, and assumed
+  /// to be kAssumedDriveLatencyS for the bus timing at load and the master's own waits.
+  std::optional<double> drive_latency_s;
+  static constexpr double kAssumedDriveLatencyS = 0.0002;
+  double drive_latency_or_assumed_s() const noexcept { return drive_latency_s.value_or(kAssumedDriveLatencyS); }
   double boot_timeout_s = 2.0;
   double sdo_timeout_s = 0.2;
   int sdo_retries = 2;                ///< an SDO without an answer is sent again this often
@@ -152,13 +156,13 @@ struct DaemonConfig {
 
   /// Ticks the loop runs: the longest trajectory plus the hold.
   std::size_t total_ticks() const;
+  /// Ticks from a torque command to its acting on the joint: sim.delay_ticks, or 1 on CAN (a
+  /// CiA 402 drive applies an RPDO at the next SYNC). The default of compensation.delay_ticks, and
+  /// the delay the adaptation and the learning look through.
+  int command_delay_ticks() const noexcept;
 };
 
 /// Loads and validates the whole file before anything starts. Throws ConfigError.
 DaemonConfig load_daemon_config(const std::string& path);
-
-/// The same experiment on the offline simulator: jointsim and jointd on one file. For backend
-/// can, whose plant is the real arm, the plant is taken to be the model and the delay one tick.
-SimRun to_sim_run(const DaemonConfig& config);
 
 }  // namespace jointd

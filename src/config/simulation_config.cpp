@@ -1,5 +1,6 @@
 #include "config/simulation_config.hpp"
 
+#include <filesystem>
 #include <set>
 
 #include "config/adaptation_config.hpp"
@@ -81,6 +82,24 @@ std::vector<SimRun> load_simulation_config(const std::string& path) {
   }
   root.finish();
   return runs;
+}
+
+SimRun to_sim_run(const DaemonConfig& config) {
+  SimRun run;
+  run.scenario = std::filesystem::path(config.path).stem().string();
+  run.title = "jointd " + config.path + " on the offline simulator";
+  run.controller = config.controller;
+  run.control_period_s = config.control_period_s;
+  const bool can = config.backend == Backend::can;
+  run.delay_ticks = config.command_delay_ticks();
+  run.plant_substeps = config.sim.plant_substeps;
+  run.hold_s = config.hold_s;
+  run.compensation = config.compensation;
+  run.adaptation = config.adaptation;
+  run.learning = config.learning;
+  for (const DaemonJoint& j : config.joints)
+    run.joints.push_back({can ? j.model : j.plant, j.model, j.gains, j.trajectory, j.limits, j.feasibility});
+  return run;
 }
 
 }  // namespace jointd

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "config/daemon_config.hpp"
 #include "sim/simulator.hpp"
 
 namespace jointd {
@@ -13,5 +14,9 @@ namespace jointd {
 /// in file order. A jointd config (one that names a backend) is accepted too: its one
 /// experiment becomes one run, so jointsim and jointd can run the same file. Throws ConfigError.
 std::vector<SimRun> load_simulation_config(const std::string& path);
+
+/// A jointd config's experiment on the offline simulator: jointsim and jointd on one file. For
+/// backend can, whose plant is the real arm, the plant is taken to be the model.
+SimRun to_sim_run(const DaemonConfig& config);
 
 }  // namespace jointd

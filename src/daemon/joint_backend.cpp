@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include "daemon/feedback_budget.hpp"
 #include "hal/sim/sim_bus.hpp"
 
 namespace jointd {
@@ -17,6 +19,104 @@ hal::EnableGuard enable_guard(const FaultSettings& f) {
   return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};
 }
 
+class SimBackend final : public JointBackend {
+ public:
+  explicit SimBackend(const DaemonConfig& c) : bus_(joints(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
+                                                    enable_guard(c.faults)) {}
+  hal::JointBus& bus() noexcept override { return bus_; }
+
+ private:
+  static std::vector<hal::SimJointSetup> joints(const DaemonConfig& c) {
+    std::vector<hal::SimJointSetup> joints;
+    for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad, j.name});
+    return joints;
+  }
+  hal::SimBus bus_;
+};
+
+class CanBackend final : public JointBackend {
+ public:
+  explicit CanBackend(const DaemonConfig& c) : config_(c), arm_(buses(c), bus_of_joint(c)) {
+    // Each bus's load and timing is in the config's notes and warnings (check_bus_timing),
+    // which jointd logs at start-up.
+  }
+  hal::JointBus& bus() noexcept override { return arm_; }
+
+  void log_configured() const override {
+    spdlog::info("drives configured: {}", arm_.setup_report());
+    for (std::size_t j = 0; j < config_.joints.size(); ++j)
+      spdlog::info("joint {}: drive node {} ready, rated torque {:.3f} N·m, torque limit {:.3f} N·m",
+                   config_.joints[j].name, config_.joints[j].drive.node_id, arm_.rated_torque_nm(j),
+                   config_.joints[j].limits.max_torque_nm);
+  }
+
+  std::chrono::nanoseconds fix_feedback_budget() override {
+    BudgetRule rule;
+    rule.period = seconds_to_ns(config_.control_period_s);
+    if (config_.can.feedback_budget_s || config_.can.drive_latency_s) {
+      rule.configured = arm_.feedback_budget();  // the configured one, or the bus time + drive_latency_s
+      rule.configured_by = config_.can.feedback_budget_s ? "can.feedback_budget_s"
+                                                         : "the mapping's bus time and can.drive_latency_s";
+    }
+    rule.virtual_buses = std::all_of(config_.can.buses.begin(), config_.can.buses.end(),
+                                     [](const CanBusSettings& b) { return b.is_virtual; });
+    std::vector<MeasuredLatency> measured;
+    const std::vector<std::string> where = drive_locations();
+    for (std::size_t j = 0; j < where.size(); ++j) measured.push_back({where[j], arm_.status(j).enabling_latency_max});
+    budget_ = jointd::fix_feedback_budget(rule, measured);
+    return budget_.budget;
+  }
+
+  void log_enabled() const override {
+    if (const auto warning = arm_.budget_warning()) spdlog::warn("CAN: {}", *warning);
+    spdlog::info("CAN feedback budget {:.0f} us after SYNC ({})", 1e-3 * static_cast<double>(budget_.budget.count()),
+                 budget_.how);
+    if (budget_.warning) spdlog::warn("CAN: {}", *budget_.warning);
+    spdlog::info("CAN drive latency: {}", arm_.latency_report(budget_.budget));
+  }
+
+  void log_stopped() const override { spdlog::info("drives stopped: {}", arm_.stop_report()); }
+
+  void log_run_end() const override {
+    if (arm_.bus_count() < 2) return;
+    const can::SyncSkew& s = arm_.sync_skew();
+    spdlog::info("SYNC skew between the {} CAN buses: max {:.1f} us, mean {:.1f} us over {} ticks (first to last SYNC sent)",
+                 arm_.bus_count(), 1e-3 * static_cast<double>(s.max().count()),
+                 1e-3 * static_cast<double>(s.mean().count()), s.samples());
+  }
+
+  std::vector<std::string> drive_locations() const override {
+    std::vector<std::string> where(arm_.joint_count());
+    for (std::size_t j = 0; j < where.size(); ++j) {
+      const can::DriveLocation l = arm_.where(j);
+      where[j] = "bus " + std::string(l.bus_name) + ", node " + std::to_string(l.node.value());
+    }
+    return where;
+  }
+
+  std::optional<BusSummary> bus_summary() const override {
+    const can::MatchingCounts m = arm_.matching_counts();
+    return BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded, m.short_tpdos,
+                      m.rx_dropped};
+  }
+
+ private:
+  static std::vector<can::Cia402BusSetup> buses(const DaemonConfig& c) {
+    std::vector<can::Cia402BusSetup> buses;
+    for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
+    return buses;
+  }
+  static std::vector<std::size_t> bus_of_joint(const DaemonConfig& c) {
+    std::vector<std::size_t> bus_of_joint;
+    for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
+    return bus_of_joint;
+  }
+
+  const DaemonConfig& config_;
+  can::Cia402Arm arm_;
+  FeedbackBudget budget_;
+};
+
 }  // namespace
 
 can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
@@ -27,7 +127,7 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
   s.period = seconds_to_ns(c.control_period_s);
   s.enable_guard = enable_guard(c.faults);
   if (c.can.feedback_budget_s) s.feedback_budget = seconds_to_ns(*c.can.feedback_budget_s);
-  s.drive_latency = seconds_to_ns(c.can.drive_latency_s);
+  s.drive_latency = seconds_to_ns(c.can.drive_latency_or_assumed_s());
   s.max_missed_syncs = static_cast<std::uint32_t>(c.can.max_missed_syncs);
   s.max_missed_in_window = static_cast<std::uint32_t>(c.can.max_missed_in_window);
   s.missed_window_syncs = static_cast<std::uint32_t>(c.can.missed_window_syncs);
@@ -48,40 +148,9 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
   return s;
 }
 
-JointBackend make_backend(const DaemonConfig& c) {
-  if (c.backend == Backend::can) {
-    std::vector<can::Cia402BusSetup> buses;
-    // Each bus's load and timing is in the config's notes and warnings (check_bus_timing),
-    // which jointd logs at start-up.
-    for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
-    std::vector<std::size_t> bus_of_joint;
-    for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
-    auto arm = std::make_unique<can::Cia402Arm>(std::move(buses), std::move(bus_of_joint));
-    can::Cia402Arm* raw = arm.get();
-    return {std::move(arm), raw};
-  }
-  std::vector<hal::SimJointSetup> joints;
-  for (const DaemonJoint& j : c.joints) joints.push_back({j.plant, j.trajectory.initial_position_rad, j.name});
-  return {std::make_unique<hal::SimBus>(std::move(joints), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
-                                        enable_guard(c.faults))};
-}
-
-std::vector<std::string> drive_locations(const JointBackend& backend) {
-  std::vector<std::string> where(backend.bus->joint_count());
-  if (!backend.can) return where;
-  for (std::size_t j = 0; j < where.size(); ++j) {
-    const can::DriveLocation l = backend.can->where(j);
-    where[j] = "bus " + std::string(l.bus_name) + ", node " + std::to_string(l.node.value());
-  }
-  return where;
-}
-
-void log_sync_skew(const JointBackend& backend) {
-  if (!backend.can || backend.can->bus_count() < 2) return;
-  const can::SyncSkew& s = backend.can->sync_skew();
-  spdlog::info("SYNC skew between the {} CAN buses: max {:.1f} us, mean {:.1f} us over {} ticks (first to last SYNC sent)",
-               backend.can->bus_count(), 1e-3 * static_cast<double>(s.max().count()),
-               1e-3 * static_cast<double>(s.mean().count()), s.samples());
+std::unique_ptr<JointBackend> make_backend(const DaemonConfig& c) {
+  if (c.backend == Backend::can) return std::make_unique<CanBackend>(c);
+  return std::make_unique<SimBackend>(c);
 }
 
 }  // namespace jointd

@@ -41,7 +41,7 @@ LoopSetup make_loop_setup(const DaemonConfig& config) {
   setup.on_complete = config.on_complete;
   // The estimator pairs each measurement with the command that acted: the delay the plant or the
   // drives really have, as jointsim simulates this file.
-  setup.adaptation = {config.adaptation, to_sim_run(config).delay_ticks};
+  setup.adaptation = {config.adaptation, config.command_delay_ticks()};
   return setup;
 }
 

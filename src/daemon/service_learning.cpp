@@ -11,7 +11,7 @@ namespace jointd {
 ServiceLearning::ServiceLearning(const DaemonConfig& config)
     // The delay the learning looks through is the drive's (the simulated one's), from a command to
     // its torque acting, not the controller's assumption of it: as jointsim runs the file.
-    : config_(config), settings_(config.learning), delay_ticks_(to_sim_run(config).delay_ticks) {}
+    : config_(config), settings_(config.learning), delay_ticks_(config.command_delay_ticks()) {}
 
 void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
   running_.reset();

@@ -259,6 +259,9 @@ class ControlLoop {
   /// While run() is not running (halted after a fault): reads the joints' feedback and publishes
   /// it in the snapshot, so that status is not frozen while the drives are off. Not real-time.
   void monitor() noexcept;
+  /// Each tick's wait for feedback after its wake-up (LoopSetup::feedback_budget), fixed once the
+  /// drives are enabled. Only while run() is not running.
+  void set_feedback_budget(std::chrono::nanoseconds budget) noexcept { setup_.feedback_budget = budget; }
 
   /// The measured state of each joint at the last tick (not real-time: after run() returned).
   std::vector<JointState> last_states() const;

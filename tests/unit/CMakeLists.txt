@@ -71,7 +71,7 @@ jointd_unit_test(control_loop_tests
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
-  LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
+  LIBS jointd_daemon jointd_sim_config jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
 jointd_unit_test(flight_recorder_tests
@@ -112,7 +112,7 @@ jointd_unit_test(adaptation_tests
     control/adaptive_feedforward_test.cpp
     control/iterative_learning_test.cpp
     sim/adaptation_goal_test.cpp
-  LIBS jointd_identification jointd_config jointd_alloc_counter)
+  LIBS jointd_identification jointd_sim_config jointd_alloc_counter)
 
 # Issue 12, item 16: every repository path that README.md, docs/*.md and config/*.yaml's comments
 # name exists; and the check finds a missing one (and nothing else) in a small made-up repository.

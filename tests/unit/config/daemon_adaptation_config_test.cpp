@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "config/daemon_config.hpp"
+#include "config/simulation_config.hpp"
 #include "support/daemon_config_text.hpp"
 
 namespace jointd {

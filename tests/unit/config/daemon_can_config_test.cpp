@@ -29,7 +29,8 @@ std::string error_of(const std::string& text) { return test::daemon_config_error
 TEST(CanConfig, DefaultsAreDocumented) {
   const DaemonConfig c = load(config_with(""));
   EXPECT_FALSE(c.can.feedback_budget_s);  // not given: derived
-  EXPECT_DOUBLE_EQ(c.can.drive_latency_s, 0.0002);
+  EXPECT_FALSE(c.can.drive_latency_s);  // measured while enabling
+  EXPECT_DOUBLE_EQ(c.can.drive_latency_or_assumed_s(), 0.0002);
   EXPECT_EQ(c.can.master_node_id, 127);
   EXPECT_EQ(c.can.master_heartbeat_ms, 100);
   EXPECT_EQ(c.can.drive_consumer_time_ms, 300);

@@ -34,11 +34,11 @@ joints:
                                 "handler.yaml");
 }
 
-struct Daemon {
-  Daemon() : c(config()), backend(make_backend(c)) {
-    backend.bus->configure();
-    backend.bus->activate();
-    loop.emplace(*backend.bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
+struct Rig {
+  Rig() : c(config()), backend(make_backend(c)) {
+    backend->bus().configure();
+    backend->bus().activate();
+    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
     loop->resume(hold());
     handler.emplace(c, *loop, "SCHED_OTHER");
   }
@@ -62,7 +62,7 @@ struct Daemon {
   }
 
   DaemonConfig c;
-  JointBackend backend;
+  std::unique_ptr<JointBackend> backend;
   SpscRing<TelemetrySample> telemetry{16384};
   SpscRing<LoopEvent> events{1024};
   Heartbeat heartbeat;
@@ -71,7 +71,7 @@ struct Daemon {
 };
 
 TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAndTheOldFaultIsGone) {
-  Daemon d;
+  Rig d;
   d.run_for(50);
   EXPECT_EQ(d.state(), "holding");
   d.handler->estop();
@@ -95,7 +95,7 @@ TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAn
 }
 
 TEST(ServiceHandler, AnEstopDuringAResetUnderWayHaltsTheLoopAtItsFirstTick) {
-  Daemon d;
+  Rig d;
   d.handler->estop();
   d.handler->set_faulted(d.run_for(1000));
   d.handler->fault_reset();
@@ -113,7 +113,7 @@ TEST(ServiceHandler, AnEstopDuringAResetUnderWayHaltsTheLoopAtItsFirstTick) {
 }
 
 TEST(ServiceHandler, AnEstopCallsOffAResetNotYetStarted) {
-  Daemon d;
+  Rig d;
   d.handler->estop();
   d.handler->set_faulted(d.run_for(1000));
   d.handler->fault_reset();

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "config/daemon_config.hpp"
+#include "config/simulation_config.hpp"
 #include "daemon/loop_config.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "sim/simulator.hpp"

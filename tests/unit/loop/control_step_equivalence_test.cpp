@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "config/simulation_config.hpp"
 #include "daemon/loop_config.hpp"
 #include "hal/sim/sim_bus.hpp"
 #include "sim/simulator.hpp"
