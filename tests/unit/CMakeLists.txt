@@ -71,6 +71,8 @@ jointd_unit_test(control_loop_tests
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
+    daemon/daemon_test.cpp
+    daemon/feedback_budget_test.cpp
   LIBS jointd_daemon jointd_sim_config jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
