@@ -63,7 +63,9 @@ void block_stop_signals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
-Daemon::RealtimeMemory::RealtimeMemory(RealtimePolicy policy) {
+Daemon::RealtimeMemory::RealtimeMemory(const DaemonConfig& config) {
+  spdlog::info("{}", describe_run(config));  // the start-up line comes first
+  const RealtimePolicy policy = config.realtime.policy;
   if (policy == RealtimePolicy::none) return;
   if (auto shortfall = lock_memory(policy)) spdlog::warn("real-time: {}", *shortfall);
   dma_latency.emplace();
@@ -84,7 +86,7 @@ Daemon::ConfiguredBus::~ConfiguredBus() { bus.deactivate(); }
 Daemon::Daemon(const DaemonConfig& config, std::unique_ptr<JointBackend> backend)
     : config_(config),
       names_(joint_names(config)),
-      memory_((spdlog::info("{}", describe_run(config)), config.realtime.policy)),
+      memory_(config),
       notifier_(SystemdNotifier::from_environment()),
       telemetry_(static_cast<std::size_t>(config.telemetry.ring_capacity_samples)),
       events_(kEventRingCapacity),

@@ -69,7 +69,7 @@ class Daemon {
 
  private:
   struct RealtimeMemory {  // memory locked and /dev/cpu_dma_latency held before anything allocates
-    explicit RealtimeMemory(RealtimePolicy policy);
+    explicit RealtimeMemory(const DaemonConfig& config);
     std::optional<CpuDmaLatencyRequest> dma_latency;
   };
   struct ConfiguredBus {  // configured on construction; whatever fails later, the joints are stopped

@@ -76,7 +76,7 @@ void ServiceHandler::prune(const LoopSnapshot& now) {
   while (!offered_.empty() && offered_.front().id < now.plan_id) offered_.pop_front();
 }
 
-const ServiceHandler::Move* ServiceHandler::current(const LoopSnapshot& now) const {
+const ServiceHandler::Move* ServiceHandler::current_offered(const LoopSnapshot& now) const {
   for (const Move& m : offered_) {
     if (m.id > now.plan_id) return &m;  // offered, not taken yet: the loop takes it next
     if (m.id == now.plan_id && now.motion == LoopMotion::following && now.plan_sample < now.plan_samples) return &m;
@@ -84,10 +84,16 @@ const ServiceHandler::Move* ServiceHandler::current(const LoopSnapshot& now) con
   return nullptr;
 }
 
+const ServiceHandler::Move* ServiceHandler::current(const LoopSnapshot& now) const {
+  if (const Move* m = current_offered(now)) return m;
+  return waiting_.empty() ? nullptr : &waiting_.front();  // accepted, offered at the next pump()
+}
+
 std::size_t ServiceHandler::queued(const LoopSnapshot& now) const {
-  const Move* c = current(now);
+  const Move* c = current_offered(now);
+  if (!c) return waiting_.empty() ? 0 : waiting_.size() - 1;
   std::size_t n = waiting_.size();
-  for (const Move& m : offered_) n += c && m.id > c->id;
+  for (const Move& m : offered_) n += m.id > c->id;
   return n;
 }
 
@@ -153,7 +159,7 @@ void ServiceHandler::offer_waiting(const LoopSnapshot& now) {
   while (!waiting_.empty() && !waits_for_learning(waiting_.front().trajectory)) {
     Move next = waiting_.front();
     // Planned again, from where it starts, now that the repetition before it has been learned from.
-    const std::vector<double> from = current(now) ? offered_.back().end_rad : desired_rad(now);
+    const std::vector<double> from = current_offered(now) ? offered_.back().end_rad : desired_rad(now);
     auto planned = plan(next, from);
     std::optional<ProtocolError> refusal;
     if (auto* e = std::get_if<ProtocolError>(&planned)) refusal = *e;
@@ -188,7 +194,6 @@ void record_plan(const LoopPlan& p, double period_s, std::vector<double>& end_ra
 service::CommandResult ServiceHandler::status() {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
-  learning_.update(now);
   prune(now);
   nlohmann::json joints = nlohmann::json::array();
   for (std::size_t j = 0; j < config_.joints.size(); ++j)
@@ -235,7 +240,6 @@ service::CommandResult ServiceHandler::status() {
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
-  learning_.update(now);  // before an offer: the loop retires the plan it ran on taking the next
   prune(now);
   const State s = state(now);
   if (s == State::faulted)
@@ -338,10 +342,19 @@ service::CommandResult ServiceHandler::stats() {
 }
 
 void ServiceHandler::pump() {
+  std::optional<ServiceLearning::Lesson> lesson;
+  {
+    const std::lock_guard lock(mutex_);
+    if (faulted_ || resetting_) return;
+    lesson = learning_.take_lesson(loop_.snapshot());
+  }
+  // Off the mutex: the commands are answered while a repetition is learned from (a move of a
+  // named trajectory meanwhile waits for it, in waiting_).
+  if (lesson) lesson->learn();
   const std::lock_guard lock(mutex_);
+  if (lesson) learning_.commit(std::move(*lesson));
   if (faulted_ || resetting_) return;
   const LoopSnapshot now = loop_.snapshot();
-  learning_.update(now);  // every supervision period, so that a repetition learns as soon as it ends
   prune(now);
   const State s = state(now);
   if (s == State::holding || s == State::moving) offer_waiting(now);

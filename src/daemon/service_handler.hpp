@@ -47,8 +47,9 @@ class ServiceHandler final : public service::CommandHandler {
   service::CommandResult fault_reset() override;
   service::CommandResult stats() override;
 
-  /// Main thread, every supervision period: learns from a repetition that has ended and offers a
-  /// repetition that waited for it (a refusal then is logged and shown by status as `refused`).
+  /// Main thread, every supervision period: learns from a repetition that has ended (off the
+  /// mutex: commands are answered meanwhile) and offers a repetition that waited for it (a
+  /// refusal then is logged and shown by status as `refused`). The only place that learns.
   void pump();
   /// Main thread: the loop halted on this fault; moves are refused until a fault reset.
   void set_faulted(const LoopOutcome& outcome);
@@ -81,7 +82,9 @@ class ServiceHandler final : public service::CommandHandler {
   State state(const LoopSnapshot& now) const;
   /// Forgets the offered moves the loop has left behind.
   void prune(const LoopSnapshot& now);
-  /// The move the loop follows now or will take next (null: none).
+  /// The move the loop follows now or will take next (null: none) ...
+  const Move* current_offered(const LoopSnapshot& now) const;
+  /// ... or else the first accepted move waiting here to be offered.
   const Move* current(const LoopSnapshot& now) const;
   std::size_t queued(const LoopSnapshot& now) const;
   std::vector<double> desired_rad(const LoopSnapshot& now) const;

@@ -59,11 +59,18 @@ void ServiceLearning::offered(std::uint64_t plan_id) {
 }
 
 void ServiceLearning::update(const LoopSnapshot& now) {
-  if (!running_ || running_->plan_id == 0) return;
-  if (now.plan_id < running_->plan_id) return;  // offered, not taken yet
+  std::optional<Lesson> lesson = take_lesson(now);
+  if (!lesson) return;
+  lesson->learn();
+  commit(std::move(*lesson));
+}
+
+std::optional<ServiceLearning::Lesson> ServiceLearning::take_lesson(const LoopSnapshot& now) {
+  if (!running_ || running_->plan_id == 0) return std::nullopt;
+  if (now.plan_id < running_->plan_id) return std::nullopt;  // offered, not taken yet
   if (now.plan_id == running_->plan_id && now.motion == LoopMotion::following && now.fault == 0 &&
       now.plan_sample < now.plan_samples)
-    return;  // under way
+    return std::nullopt;  // under way
   // Left, or at its end: followed to its end when every named joint's last sample has its error
   // (the snapshot that shows this was published after it was recorded, and the loop records no
   // more for this plan). A fault while on it teaches nothing.
@@ -75,31 +82,45 @@ void ServiceLearning::update(const LoopSnapshot& now) {
   }
   if (!to_end) {
     running_.reset();  // stopped or faulted before its end
-    return;
+    return std::nullopt;
   }
-  const Run run = std::move(*running_);
-  running_.reset();
-  learn(learned_.at(run.trajectory), run);
+  Lesson lesson;
+  lesson.trajectory = running_->trajectory;
+  lesson.errors = running_->errors;
+  lesson.joints = l.joints;
+  lesson.learners = l.learners;
+  // Repetitions 1 … K−1 learn; from K on the correction stays as learned.
+  lesson.learns = l.repetitions + 1 < static_cast<std::size_t>(settings_.repetitions);
+  return lesson;
 }
 
-void ServiceLearning::learn(Learned& l, const Run& run) {
-  ++l.repetitions;
-  const auto k = static_cast<std::size_t>(settings_.repetitions);
-  const bool learns = l.repetitions < k;
-  std::string e_max;
-  for (std::size_t i = 0; i < l.joints.size(); ++i) {
-    const std::span<const double> error_rad = run.errors->joint(l.joints[i]);
+void ServiceLearning::Lesson::learn() {
+  e_max_rad.clear();
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const std::span<const double> error_rad = errors->joint(joints[i]);
     TrackingMetrics m;
     for (double e : error_rad)
       if (std::isfinite(e)) m.add(e);
-    if (l.repetitions <= k) l.e_max_rad[i].push_back(m.e_max_rad());
-    l.last_e_max_rad[i] = m.e_max_rad();
-    if (learns) l.learners[i].learn(error_rad);
-    e_max += fmt::format("{}{} {:.3e} rad", i ? ", " : "", config_.joints[l.joints[i]].name, m.e_max_rad());
+    e_max_rad.push_back(m.e_max_rad());
+    if (learns) learners[i].learn(error_rad);
   }
-  spdlog::info("learning: trajectory '{}' repetition {}: E_max {}{}", run.trajectory, l.repetitions, e_max,
-               learns ? "; its correction learned from it"
-                      : l.repetitions == k ? "; learning.repetitions reached: the correction stays as learned" : "");
+}
+
+void ServiceLearning::commit(Lesson lesson) {
+  running_.reset();
+  Learned& l = learned_.at(lesson.trajectory);
+  ++l.repetitions;
+  const auto k = static_cast<std::size_t>(settings_.repetitions);
+  std::string e_max;
+  for (std::size_t i = 0; i < l.joints.size(); ++i) {
+    if (l.repetitions <= k) l.e_max_rad[i].push_back(lesson.e_max_rad[i]);
+    l.last_e_max_rad[i] = lesson.e_max_rad[i];
+    if (lesson.learns) l.learners[i] = std::move(lesson.learners[i]);
+    e_max += fmt::format("{}{} {:.3e} rad", i ? ", " : "", config_.joints[l.joints[i]].name, lesson.e_max_rad[i]);
+  }
+  spdlog::info("learning: trajectory '{}' repetition {}: E_max {}{}", lesson.trajectory, l.repetitions, e_max,
+               lesson.learns ? "; its correction learned from it"
+               : l.repetitions == k ? "; learning.repetitions reached: the correction stays as learned" : "");
 }
 
 nlohmann::json ServiceLearning::status() const {

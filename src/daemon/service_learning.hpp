@@ -15,7 +15,8 @@
 // and teaches nothing. A run that does not end as planned (a stop, a fault, a reset) teaches
 // nothing either. Each repetition's E_max per joint is logged and listed by status().
 //
-// Not real-time; allocates. Not thread-safe: the service handler calls it under its mutex.
+// Not real-time; allocates. Not thread-safe: the service handler calls it under its mutex, except
+// Lesson::learn(), which touches only its lesson.
 
 #include <cstdint>
 #include <map>
@@ -57,6 +58,28 @@ class ServiceLearning {
   /// recorded (a queued move follows it in the next tick) — and forgets it when the loop has left
   /// it before its end (a stop, a fault).
   void update(const LoopSnapshot& now);
+
+  /// update() in three steps, so that the learning itself (IterativeLearning::learn over the
+  /// whole table) runs off the caller's lock: take_lesson() (cheap) returns the repetition
+  /// followed to its end with copies of what learning changes; Lesson::learn() learns (no access
+  /// to this object); commit() keeps its result. Between take_lesson() and commit() the next
+  /// repetition waits (awaiting() stays true).
+  class Lesson {
+   public:
+    /// Learns from the repetition's errors; the expensive part.
+    void learn();
+
+   private:
+    friend class ServiceLearning;
+    std::string trajectory;
+    std::shared_ptr<PlanErrors> errors;
+    std::vector<std::size_t> joints;
+    std::vector<IterativeLearning> learners;  // copies; learned into when `learns`
+    bool learns = false;
+    std::vector<double> e_max_rad;  // per joint, computed by learn()
+  };
+  std::optional<Lesson> take_lesson(const LoopSnapshot& now);
+  void commit(Lesson lesson);
   /// The offered repetition will not end as planned (the loop halted on a fault).
   void abandon() noexcept { running_.reset(); }
   /// A repetition is prepared or offered and not yet learned from (or forgotten): the next one
@@ -83,8 +106,6 @@ class ServiceLearning {
     std::shared_ptr<PlanErrors> errors;
     std::uint64_t plan_id = 0;  // 0: prepared, not offered
   };
-
-  void learn(Learned& learned, const Run& run);
 
   const DaemonConfig& config_;
   LearningSettings settings_;

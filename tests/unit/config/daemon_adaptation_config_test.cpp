@@ -41,6 +41,10 @@ TEST(DaemonAdaptationConfig, ReadAndPassedToTheOfflineRun) {
   const SimRun run = to_sim_run(c);
   EXPECT_TRUE(run.adaptation.enabled);
   EXPECT_EQ(run.adaptation.window_ticks, 5);
+  // The delay the adaptation looks through is the backend's command delay, in jointd and jointsim.
+  EXPECT_EQ(c.command_delay_ticks(), 1);  // sim.delay_ticks
+  EXPECT_EQ(run.delay_ticks, c.command_delay_ticks());
+  EXPECT_EQ(run_ticks(run), c.total_ticks());
 
   // Learning: service mode's (docs/operating.md).
   const DaemonConfig l = load(daemon("feedforward", "learning: {repetitions: 3, learning_gain: 0.5}\n", true));

@@ -30,6 +30,7 @@ TEST(CanConfig, DefaultsAreDocumented) {
   const DaemonConfig c = load(config_with(""));
   EXPECT_FALSE(c.can.feedback_budget_s);  // not given: derived
   EXPECT_FALSE(c.can.drive_latency_s);  // measured while enabling
+  EXPECT_EQ(c.command_delay_ticks(), 1);  // a CiA 402 drive applies an RPDO at the next SYNC
   EXPECT_DOUBLE_EQ(c.can.drive_latency_or_assumed_s(), 0.0002);
   EXPECT_EQ(c.can.master_node_id, 127);
   EXPECT_EQ(c.can.master_heartbeat_ms, 100);
