@@ -235,31 +235,32 @@ void Daemon::supervise() {
   };
   bool ready_sent = false;
   auto next_status = std::chrono::steady_clock::now();
-  // The states that wait: running, faulted, shutting down (setting up, enabling and retrying are
-  // passed within feed()). Until the loop has ended for good.
+  // The states that wait (supervisor_wait; the others pass within feed()), until the loop has
+  // ended for good.
   while (supervisor_.state() != SupervisorState::shutting_down || !run_done()) {
-    if (supervisor_.state() == SupervisorState::faulted) {
-      // Halted: the drives are stopped, the loop is not ticking, on purpose: keep the watchdog fed
-      // from here. A reset asked for in the same period as a stop signal is not done: a stop wins.
-      wait_period();
+    const SupervisorWait wait = supervisor_wait(supervisor_.state());
+    wait_period();
+    if (wait.loop_halted) {
+      // The drives are stopped, the loop is not ticking, on purpose: keep the watchdog fed from
+      // here. A reset asked for in the same period as a stop signal is not done: a stop wins.
       heartbeat_.beat();
       loop_.monitor();  // status shows where the joints are, not where they were at the halt
       if (handler_->take_fault_reset()) feed(SupervisorEvent::fault_reset_asked);
-      continue;
     }
-    wait_period();
-    if (handler_) handler_->pump();
-    if (!ready_sent && loop_.cycles() > 0) {  // READY=1 only once the loop really runs
-      notifier_.ready();
-      ready_sent = true;
+    if (wait.loop_ticks) {
+      if (handler_) handler_->pump();
+      if (!ready_sent && loop_.cycles() > 0) {  // READY=1 only once the loop really runs
+        notifier_.ready();
+        ready_sent = true;
+      }
+      if (std::chrono::steady_clock::now() >= next_status) {
+        next_status += kStatusPeriod;
+        notifier_.status("running: tick " + std::to_string(loop_.cycles()) + ", overruns " +
+                         std::to_string(loop_.overruns()));
+      }
+      if (run_done())
+        feed(outcome_.fault ? SupervisorEvent::loop_faulted : SupervisorEvent::loop_completed, outcome_.exit_code());
     }
-    if (std::chrono::steady_clock::now() >= next_status) {
-      next_status += kStatusPeriod;
-      notifier_.status("running: tick " + std::to_string(loop_.cycles()) + ", overruns " +
-                       std::to_string(loop_.overruns()));
-    }
-    if (run_done())
-      feed(outcome_.fault ? SupervisorEvent::loop_faulted : SupervisorEvent::loop_completed, outcome_.exit_code());
   }
   handshake_.end();
   thread_.join();

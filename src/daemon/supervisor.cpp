@@ -38,9 +38,23 @@ constexpr std::array kTable = {
     SupervisorRow{S::shutting_down, E::stop_signal,       G::always,           S::shutting_down, A::stop_loop},
 };
 
+// The waits, one row per state, in the enum's order.
+constexpr std::array kWaits = {
+    //            loop_ticks  loop_halted
+    SupervisorWait{false,      false},  // setting_up
+    SupervisorWait{false,      false},  // enabling
+    SupervisorWait{true,       false},  // running
+    SupervisorWait{false,      true},   // faulted
+    SupervisorWait{false,      false},  // retrying
+    SupervisorWait{true,       false},  // shutting_down: until the loop has ended
+};
+static_assert(kWaits.size() == static_cast<std::size_t>(S::shutting_down) + 1);
+
 }  // namespace
 
 std::span<const SupervisorRow> supervisor_table() noexcept { return kTable; }
+
+SupervisorWait supervisor_wait(SupervisorState state) noexcept { return kWaits[static_cast<std::size_t>(state)]; }
 
 bool holds(SupervisorGuard guard, const SupervisorContext& c) noexcept {
   const bool oneshot = c.mode == DaemonMode::oneshot;

@@ -1,8 +1,9 @@
 #pragma once
 // jointd's supervisor as a state machine: the states of a run, the events that move it on, and
 // the action the daemon's main thread performs on each transition — all of them in one table
-// (the rows in supervisor.cpp; docs/design.md, "Around the loop"). Pure values: no threads, no
-// I/O, no allocation. run_daemon (daemon/daemon.hpp) performs the actions and feeds the events;
+// (the rows in supervisor.cpp; docs/design.md, "Around the loop"), and what the main thread does
+// in each state while it waits. Pure values: no threads, no I/O, no allocation. Daemon
+// (daemon/daemon.hpp) performs the actions and feeds the events;
 // tests/unit/daemon/supervisor_test.cpp checks every row and whole runs.
 //
 //   setting_up ──configured/enable──► enabling ──enabled/start_loop──► running
@@ -11,7 +12,7 @@
 //   retrying ──retry_done/resume_loop──► running;  retry_failed ──► shutting_down
 //   any state ──stop_signal──► shutting_down
 //
-// The daemon takes SIGTERM/SIGINT where it waits: running, faulted, shutting_down. Set-up,
+// The daemon takes SIGTERM/SIGINT where it waits (supervisor_wait): running, faulted, shutting_down. Set-up,
 // enabling and a retry do not wait; a signal that comes then stays pending (blocked in every
 // thread, block_stop_signals) and is taken by the next wait, in running. Their stop_signal rows
 // keep the table total, so that a stop wins from every state.
@@ -89,8 +90,20 @@ struct SupervisorTransition {
   friend bool operator==(const SupervisorTransition&, const SupervisorTransition&) = default;
 };
 
+/// What the daemon's main thread does in a state while it waits there for SIGTERM/SIGINT and the
+/// next event, one supervision period at a time (either flag: the state waits). Setting up,
+/// enabling and retrying do not wait: each passes within one action.
+struct SupervisorWait {
+  bool loop_ticks = false;   ///< the loop runs: the service handler's pump, READY/STATUS, the loop's end
+  bool loop_halted = false;  ///< halted on purpose: the loop's heartbeat beaten for the watchdog, the
+                             ///< joints' feedback published, a fault-reset taken
+  friend bool operator==(const SupervisorWait&, const SupervisorWait&) = default;
+};
+
 /// The transition table, one row per (state, event, guard).
 std::span<const SupervisorRow> supervisor_table() noexcept;
+/// The wait of each state (one row per state, in supervisor.cpp beside the transitions).
+SupervisorWait supervisor_wait(SupervisorState state) noexcept;
 
 bool holds(SupervisorGuard guard, const SupervisorContext& context) noexcept;
 

@@ -58,6 +58,18 @@ bool same(const SupervisorRow& a, const SupervisorRow& b) {
   return a.state == b.state && a.event == b.event && a.guard == b.guard && a.next == b.next && a.action == b.action;
 }
 
+// The main thread waits where signals are taken: running and shutting down with the loop ticking,
+// faulted with it halted; the other states pass within one action.
+TEST(SupervisorTable, EachStateWaitsAsDesigned) {
+  using W = SupervisorWait;
+  EXPECT_EQ(supervisor_wait(SupervisorState::setting_up), (W{false, false}));
+  EXPECT_EQ(supervisor_wait(SupervisorState::enabling), (W{false, false}));
+  EXPECT_EQ(supervisor_wait(SupervisorState::running), (W{true, false}));
+  EXPECT_EQ(supervisor_wait(SupervisorState::faulted), (W{false, true}));
+  EXPECT_EQ(supervisor_wait(SupervisorState::retrying), (W{false, false}));
+  EXPECT_EQ(supervisor_wait(SupervisorState::shutting_down), (W{true, false}));
+}
+
 TEST(SupervisorTable, HasExactlyTheDesignedRows) {
   const auto table = supervisor_table();
   ASSERT_EQ(table.size(), kExpected.size());
