@@ -53,10 +53,14 @@ class CanBackend final : public JointBackend {
   std::chrono::nanoseconds fix_feedback_budget() override {
     BudgetRule rule;
     rule.period = seconds_to_ns(config_.control_period_s);
+    // The master's budget: the configured one, or the mapping's bus time + can.drive_latency_s
+    // (without it, + the assumed latency: the floor of the derived budget).
     if (config_.can.feedback_budget_s || config_.can.drive_latency_s) {
-      rule.configured = arm_.feedback_budget();  // the configured one, or the bus time + drive_latency_s
+      rule.configured = arm_.feedback_budget();
       rule.configured_by = config_.can.feedback_budget_s ? "can.feedback_budget_s"
                                                          : "the mapping's bus time and can.drive_latency_s";
+    } else {
+      rule.floor = arm_.feedback_budget();
     }
     rule.virtual_buses = std::all_of(config_.can.buses.begin(), config_.can.buses.end(),
                                      [](const CanBusSettings& b) { return b.is_virtual; });

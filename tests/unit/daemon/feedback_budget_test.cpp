@@ -13,7 +13,11 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
-BudgetRule at_1khz() { return BudgetRule{1ms, std::nullopt, "", false}; }
+BudgetRule at_1khz() {
+  BudgetRule r;
+  r.period = 1ms;
+  return r;
+}
 
 TEST(FeedbackBudget, DerivedIsOneAndAHalfTimesTheLargestMeasuredLatencyPlusAFixedPart) {
   const std::vector<MeasuredLatency> m{{"bus can0, node 1", 200us}, {"bus can0, node 2", 300us}};
@@ -40,20 +44,29 @@ TEST(FeedbackBudget, ConfiguredIsUsedWhateverWasMeasured) {
   EXPECT_EQ(b.how, "from can.feedback_budget_s");
 }
 
+TEST(FeedbackBudget, ADerivedBudgetIsNeverBelowTheAssumedLatencysOne) {
+  BudgetRule r = at_1khz();
+  r.floor = 440us;
+  const std::vector<MeasuredLatency> m{{"bus can0, node 1", 100us}};
+  const FeedbackBudget b = fix_feedback_budget(r, m);
+  EXPECT_EQ(b.budget, 440us);  // not 250 µs
+  EXPECT_THAT(b.how, HasSubstr("raised"));
+}
+
 TEST(FeedbackBudget, ALatencyThatCannotFitThePeriodRefusesStartUpNamingTheDriveAndTheFigure) {
   const std::vector<MeasuredLatency> m{{"bus can0, node 1", 100us}, {"bus can1, node 4", 800us}};
-  for (const bool configured : {false, true}) {
-    BudgetRule r = at_1khz();
-    if (configured) r.configured = 900us;
-    try {
-      fix_feedback_budget(r, m);
-      FAIL() << "accepted";
-    } catch (const std::runtime_error& e) {
-      EXPECT_THAT(e.what(), HasSubstr("bus can1, node 4 answers SYNC in up to 0.800 ms"));
-      EXPECT_THAT(e.what(), HasSubstr("0.750 ms"));
-      EXPECT_THAT(e.what(), HasSubstr("allowed: a longer control_period_s"));
-    }
+  try {
+    fix_feedback_budget(at_1khz(), m);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bus can1, node 4 answers SYNC in up to 0.800 ms"));
+    EXPECT_THAT(e.what(), HasSubstr("0.750 ms"));
+    EXPECT_THAT(e.what(), HasSubstr("allowed: a longer control_period_s"));
   }
+  // A configured budget is the user's: the latency report names the slow drive.
+  BudgetRule r = at_1khz();
+  r.configured = 200ms;
+  EXPECT_EQ(fix_feedback_budget(r, m).budget, 200ms);
 }
 
 TEST(FeedbackBudget, OnVirtualBusesALatencyThatCannotFitIsAWarning) {
