@@ -196,5 +196,36 @@ TEST(ServiceLearning, APlanNotYetTakenIsWaitedFor) {
   EXPECT_EQ(learning.status()[0]["repetitions"], 1);
 }
 
+// The service handler learns in three steps, the middle one off its lock: until the lesson is
+// committed the next repetition waits (awaiting), and the lesson changes nothing it does not own.
+TEST(ServiceLearning, ALessonIsTakenLearnedOffTheLearnerAndCommitted) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan p = out_plan(c, 1, 0.0);
+  learning.prepare("out", p);
+  learning.offered(1);
+  const std::size_t n = p.tables[1].size();
+  for (std::size_t k = 0; k < n; ++k) p.errors->record(1, k, 1e-2);
+  EXPECT_FALSE(learning.take_lesson(at(p, n / 2)));  // under way
+  std::optional<ServiceLearning::Lesson> lesson = learning.take_lesson(at(p, at(p, 0).plan_samples));
+  ASSERT_TRUE(lesson);
+  EXPECT_TRUE(learning.awaiting());  // the next repetition waits for the commit
+  EXPECT_EQ(learning.status(), nlohmann::json::array());  // nothing learned yet
+  lesson->learn();
+  EXPECT_EQ(learning.status(), nlohmann::json::array());  // learn() touches only the lesson
+  learning.commit(std::move(*lesson));
+  EXPECT_FALSE(learning.awaiting());
+  ASSERT_EQ(learning.status().size(), 1u);
+  EXPECT_EQ(learning.status()[0]["repetitions"], 1);
+  EXPECT_NEAR(learning.status()[0]["joints"][0]["last_e_max_rad"].get<double>(), 1e-2, 1e-12);
+  // The next repetition carries the learned correction: not zero any more.
+  LoopPlan next = out_plan(c, 2, 0.0);
+  learning.prepare("out", next);
+  ASSERT_NE(next.learning[1], nullptr);
+  double largest_nm = 0.0;
+  for (std::size_t k = 0; k < n; ++k) largest_nm = std::max(largest_nm, std::abs(next.learning[1]->correction_nm(k)));
+  EXPECT_GT(largest_nm, 0.0);
+}
+
 }  // namespace
 }  // namespace jointd
