@@ -70,7 +70,6 @@ add_library(jointd_config
   config/joint_config.cpp
   config/arm_trajectory_config.cpp
   config/service_config.cpp
-  config/simulation_config.cpp
   config/adaptation_config.cpp
   config/report_config.cpp
   config/daemon_config.cpp
@@ -79,12 +78,16 @@ add_library(jointd_config
   config/config_kind.cpp
   config/arm_config.cpp
 )
-target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can jointd_arm_model yaml-cpp
+target_link_libraries(jointd_config PUBLIC jointd_control jointd_safety jointd_can jointd_arm_model yaml-cpp
                       PRIVATE urdfdom::urdfdom_model jointd_warnings)
+
+# jointsim's configs, and a jointd config's experiment on the offline simulator (to_sim_run).
+add_library(jointd_sim_config config/simulation_config.cpp)
+target_link_libraries(jointd_sim_config PUBLIC jointd_config jointd_sim PRIVATE jointd_warnings)
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)
-target_link_libraries(jointd_report PUBLIC jointd_config jointd_sim PRIVATE jointd_warnings)
+target_link_libraries(jointd_report PUBLIC jointd_sim_config PRIVATE jointd_warnings)
 
 add_subdirectory(loop)
 
@@ -92,7 +95,8 @@ add_subdirectory(loop)
 add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
-add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/loop_config.cpp
+add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/feedback_budget.cpp
+            daemon/event_logger.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
             daemon/flight_recording.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config
