@@ -89,7 +89,7 @@ class ControlLoop {
   void monitor() noexcept;
   /// Each tick's wait for feedback after its wake-up (LoopSetup::feedback_budget), fixed once the
   /// drives are enabled. Only while run() is not running.
-  void set_feedback_budget(std::chrono::nanoseconds budget) noexcept { setup_.feedback_budget = budget; }
+  void set_feedback_budget(std::chrono::nanoseconds budget) noexcept { feedback_budget_ = budget; }
 
   /// The measured state of each joint at the last tick (not real-time: after run() returned).
   std::vector<JointState> last_states() const;
