@@ -164,4 +164,4 @@ jointd_unit_test(arm_trajectory_tests
     trajectory/waypoint_path_test.cpp
     control/arm_path_check_test.cpp
     config/arm_trajectory_config_test.cpp
-  LIBS jointd_config)
+  LIBS jointd_sim_config)
