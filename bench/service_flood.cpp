@@ -44,6 +44,7 @@ class InstantHandler : public CommandHandler {
   CommandResult estop() override { return nlohmann::json::object(); }
   CommandResult fault_reset() override { return nlohmann::json::object(); }
   CommandResult stats() override { return nlohmann::json::object(); }
+  CommandResult trajectory(const TrajectoryCommand&) override { return nlohmann::json{{"move_id", 1}}; }
 };
 
 struct FloodResult {
