@@ -14,6 +14,7 @@
 
 #include "config/adaptation_config.hpp"
 #include "config/arm_config.hpp"
+#include "model/pendulum_arm.hpp"
 #include "config/arm_trajectory_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
@@ -422,6 +423,13 @@ std::size_t DaemonConfig::total_ticks() const {
 }
 
 int DaemonConfig::command_delay_ticks() const noexcept { return backend == Backend::can ? 1 : sim.delay_ticks; }
+
+std::unique_ptr<ArmDynamics> DaemonConfig::controller_dynamics() const {
+  if (arm_model) return arm_model->clone();
+  std::vector<PendulumParams> models;
+  for (const DaemonJoint& j : joints) models.push_back(j.model);
+  return std::make_unique<PendulumArm>(std::move(models));
+}
 
 DaemonConfig load_daemon_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);

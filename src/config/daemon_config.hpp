@@ -166,6 +166,9 @@ struct DaemonConfig {
   /// CiA 402 drive applies an RPDO at the next SYNC). The default of compensation.delay_ticks, and
   /// the delay the adaptation and the learning look through.
   int command_delay_ticks() const noexcept;
+  /// The controller's model of the arm, an own copy: arm_model's, or each joint's pendulum
+  /// (PendulumArm of the joints' `model`): the tables' feedforward and the paths' torque checks.
+  std::unique_ptr<ArmDynamics> controller_dynamics() const;
 };
 
 /// Loads and validates the whole file before anything starts. Throws ConfigError.

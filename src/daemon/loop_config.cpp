@@ -56,7 +56,7 @@ std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
                                                const std::function<TrajectorySpec(std::size_t joint)>& spec_of) {
   std::vector<TrajectorySpec> specs;
   for (std::size_t j = 0; j < config.joints.size(); ++j) specs.push_back(spec_of(j));
-  return build_arm_tables(specs, *model_dynamics(to_sim_run(config)), config.control_period_s, config.compensation);
+  return build_arm_tables(specs, *config.controller_dynamics(), config.control_period_s, config.compensation);
 }
 
 std::string describe_run(const DaemonConfig& config) {

@@ -8,7 +8,6 @@
 
 #include "control/arm_path_check.hpp"
 #include "control/torque_feasibility.hpp"
-#include "model/pendulum_arm.hpp"
 #include "trajectory/arm_trajectory.hpp"
 #include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
@@ -223,14 +222,8 @@ std::variant<std::vector<TrajectorySpec>, ProtocolError> ServiceHandler::plan_pa
     waypoints.front().positions_rad[j] = from_rad[j];
   }
   std::vector<ArmPathJoint> joints;
-  std::vector<PendulumParams> models;
-  for (const DaemonJoint& j : config_.joints) {
-    joints.push_back({j.name, j.limits});
-    models.push_back(j.model);
-  }
-  // The torque through the controller's model: the arm's, or each joint's pendulum.
-  const std::unique_ptr<ArmDynamics> arm =
-      config_.arm_model ? config_.arm_model->clone() : std::make_unique<PendulumArm>(models);
+  for (const DaemonJoint& j : config_.joints) joints.push_back({j.name, j.limits});
+  const std::unique_ptr<ArmDynamics> arm = config_.controller_dynamics();
   if (const auto e = check_waypoints(waypoints, joints, *arm, config_.control_period_s))
     return ProtocolError{ErrorCode::rejected, e->message};
   return waypoint_trajectories(waypoints, joints.size());
