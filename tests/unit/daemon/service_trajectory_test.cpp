@@ -46,9 +46,9 @@ joints:
 
 struct Service {
   Service() : c(config()), backend(make_backend(c)) {
-    backend.bus->configure();
-    backend.bus->activate();
-    loop.emplace(*backend.bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
+    backend->bus().configure();
+    backend->bus().activate();
+    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
     loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
     handler.emplace(c, *loop, "SCHED_OTHER");
   }
@@ -74,7 +74,7 @@ struct Service {
   }
 
   DaemonConfig c;
-  JointBackend backend;
+  std::unique_ptr<JointBackend> backend;
   SpscRing<TelemetrySample> telemetry{16384};
   SpscRing<LoopEvent> events{1024};
   Heartbeat heartbeat;
