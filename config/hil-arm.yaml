@@ -14,7 +14,10 @@
 # that joint at the start (M_jj: 0.175, 3.58, 0.710, 0.0193, 0.00422, 0.000150 kg·m²): kp = 100·M_jj,
 # kd = 20·M_jj (at 30 rad/s jointsim's run of this file oscillated, wrist_1 up to 3.9 rad/s); the feedforward (the arm's inverse dynamics) does the rest. The wrists' inertias
 # are the link's alone (the URDF has no rotor inertia), hence their small gains. Each drive's rated
-# torque (0x6076) is chosen so that its ‰ resolution suits the joint's torques.
+# torque (0x6076, tests/hil/data/simdrive-arm.yaml) is chosen so that its ‰ resolution suits the
+# joint's torques: wrist_3 needs 0.8 mN·m at most, and with 0x6076 = 100 mN·m its 0.1 mN·m steps
+# over kp = 0.015 N·m/rad were 3e-3 rad of E_max (measured); 10 mN·m gives 0.01 mN·m steps and at
+# most 0.33 N·m (its max_torque_nm 0.3).
 # Guest settings as config/hil-two-buses.yaml (see its comments for each): both buses virtual.
 
 controller: combined
@@ -77,4 +80,4 @@ joints:
     gains: {kp_nm_per_rad: 0.015, kd_nms_per_rad: 0.003}
     trajectory: {initial_position_rad: 0.0, moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 0.5}]}
     drive: {bus: vcan1, node_id: 3, increments_per_revolution: 1048576}
-    limits: {max_torque_nm: 1, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 0.3, max_following_error_rad: 0.2}

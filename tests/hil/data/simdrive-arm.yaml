@@ -19,7 +19,7 @@ nodes:
      initial_position_rad: 0.0}
   - {interface: vcan1, node_id: 1, joint: wrist_1, rated_torque_mnm: 5000, increments_per_revolution: 1048576,
      initial_position_rad: -1.799763047873803}
-  - {interface: vcan1, node_id: 2, joint: wrist_2, rated_torque_mnm: 1000, increments_per_revolution: 1048576,
+  - {interface: vcan1, node_id: 2, joint: wrist_2, rated_torque_mnm: 200, increments_per_revolution: 1048576,
      initial_position_rad: -1.5707963267948966}
-  - {interface: vcan1, node_id: 3, joint: wrist_3, rated_torque_mnm: 100, increments_per_revolution: 1048576,
+  - {interface: vcan1, node_id: 3, joint: wrist_3, rated_torque_mnm: 10, increments_per_revolution: 1048576,
      initial_position_rad: 0.0}
