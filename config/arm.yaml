@@ -2,7 +2,7 @@
 # of two CAN buses (can0: shoulder and elbow, can1: the wrist), node-IDs 1..3 on each. Before the
 # first run set, for each joint, drive.node_id, drive.increments_per_revolution (the encoder's
 # counts per motor revolution) and gear_ratio, and the limits the joint may safely see
-# (limits.max_torque_nm is required); measure or identify the model (docs/config.md). jointd
+# (limits.max_torque_nm is required), and the arm's URDF (arm:, below; docs/config.md). jointd
 # configures each drive at every start from its drive: block; docs/drives.md says what it writes
 # and how to set each key from the drive's manual. Every can: key, and every drive: key on the
 # first joint, is shown with its default. Bring the interfaces up first:
@@ -73,10 +73,16 @@ faults:                        # docs/faults.md: every fault, its detection boun
     stop_requested: controlled_stop
     following_error: controlled_stop
 
+# The arm's rigid-body model: config/arm.urdf (a UR5 from Universal Robots' published parameters;
+# replace it with your arm's URDF). The joints below are its driven joints, by name and in chain
+# order; their limits default to the URDF's <limit> and may only be tighter (docs/config.md).
+# Gains: each joint's loop at about 10 rad/s, critically damped, for the UR5's inertia about each
+# joint (as config/hil-arm.yaml, which runs them against the simulated arm): retune for your arm.
+arm: {urdf: arm.urdf, base_link: base_link, tip_link: tool0}
+
 joints:
   - name: shoulder_pan
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 17.5, kd_nms_per_rad: 3.5}
     trajectory:
       moves: [{target_rad: 1.0, duration_s: 1.0, dwell_s: 1.0}]
     drive:
@@ -98,49 +104,44 @@ joints:
       mapping: compact             # docs/drives.md: target torque every SYNC, controlword on change;
                                    # position and velocity every SYNC, statusword on change
     limits:                    # every key optional but max_torque_nm (docs/config.md, docs/faults.md)
-      max_torque_nm: 10.0      # saturation: every command, and the drive's RPDO
+      max_torque_nm: 150.0      # saturation: every command, and the drive's RPDO
       max_torque_rate_nm_s: 10000.0
       min_position_rad: -0.5   # soft limits: outside is a fault
       max_position_rad: 1.5
-      max_velocity_rad_s: 4.0
+      max_velocity_rad_s: 3.0
       max_following_error_rad: 0.2
   - name: shoulder_lift
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 358, kd_nms_per_rad: 72}
     trajectory:
       moves: [{target_rad: 0.5, duration_s: 1.0, dwell_s: 1.0}]
     drive: {bus: can0, node_id: 2, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
-    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
-             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 150.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 3.0, max_following_error_rad: 0.2}
   - name: elbow
-    model: {inertia_kgm2: 0.5, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 71, kd_nms_per_rad: 14}
     trajectory:
       moves: [{target_rad: 0.5, duration_s: 1.0, dwell_s: 1.0}]
     drive: {bus: can0, node_id: 3, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
-    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
-             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 150.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 3.0, max_following_error_rad: 0.2}
   - name: wrist_1
-    model: {inertia_kgm2: 0.1, damping_nms: 0.5, gravity_torque_nm: 0.2}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 1.93, kd_nms_per_rad: 0.39}
     trajectory:
       moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
     drive: {bus: can1, node_id: 1, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
-    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
-             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 28.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 3.0, max_following_error_rad: 0.2}
   - name: wrist_2
-    model: {inertia_kgm2: 0.1, damping_nms: 0.5, gravity_torque_nm: 0.2}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 0.42, kd_nms_per_rad: 0.084}
     trajectory:
       moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
     drive: {bus: can1, node_id: 2, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
-    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
-             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 28.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 3.0, max_following_error_rad: 0.2}
   - name: wrist_3
-    model: {inertia_kgm2: 0.05, damping_nms: 0.5, gravity_torque_nm: 0.2}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
+    gains: {kp_nm_per_rad: 0.015, kd_nms_per_rad: 0.003}
     trajectory:
       moves: [{target_rad: 0.3, duration_s: 1.0, dwell_s: 1.0}]
     drive: {bus: can1, node_id: 3, increments_per_revolution: 1048576, gear_ratio: 1.0, mapping: compact}
-    limits: {max_torque_nm: 10.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
-             max_velocity_rad_s: 4.0, max_following_error_rad: 0.2}
+    limits: {max_torque_nm: 28.0, max_torque_rate_nm_s: 10000.0, min_position_rad: -0.5, max_position_rad: 1.5,
+             max_velocity_rad_s: 3.0, max_following_error_rad: 0.2}
