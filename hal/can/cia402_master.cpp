@@ -216,6 +216,8 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
       on_time = true;
     }
   } else if (t.answered) {
+    // In a lifecycle phase the keeper's SYNCs are answered too: the latest news, no duplicate.
+    if (settling_) return take_values(d, k, data, *got, false);
     ++d.status.duplicate_tpdos;
     return;
   } else if (realigning_ && t.divider > 1) {
@@ -288,8 +290,12 @@ void Cia402Bus::dispatch(const Frame& f) noexcept {
 
 void Cia402Bus::dispatch(const Frame& f, std::chrono::nanoseconds at, bool own) noexcept {
   if (f.cob_id == kSyncCobId) {
-    if (own) sync_on_wire(at);
-    else if (!keeper_ || !keeper_->active()) ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
+    // An echo stamped before the last SYNC was queued is an older SYNC's, read late (a tick that
+    // could not drain its queue): send_sync() took that SYNC as on the wire already, and counting
+    // the echo again would date the newer SYNC by it (its answers then a period off).
+    if (own) {
+      if (at >= last_sync_at_) sync_on_wire(at);
+    } else if (!keeper_ || !keeper_->active()) ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
     return;
   }
   for (Drive& d : drives_) {
