@@ -18,6 +18,7 @@
 
 #include "hal/can/cia402_master.hpp"
 #include "scripted_drive.hpp"
+#include "util/time_conversion.hpp"
 
 namespace {
 
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
     auto deadline = hal::Clock::now() + 10 * period;
     hal::Clock::time_point last_woke{};
     for (int k = 0; k < ticks; ++k) {
-      const timespec ts = hal::Clock::to_timespec(deadline);
+      const timespec ts = to_timespec(deadline.time_since_epoch());
       while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
       }
       const auto woke = hal::Clock::now();

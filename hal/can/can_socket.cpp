@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "hal/can/can_error.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd::can {
 namespace {
@@ -168,6 +169,23 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
   return owner;
 }
 
+ReceiveDetails receive_details(const msghdr& message) noexcept {
+  ReceiveDetails details;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&message), c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+      timespec t;
+      std::memcpy(&t, CMSG_DATA(c), sizeof t);
+      details.at = std::chrono::seconds(t.tv_sec) + std::chrono::nanoseconds(t.tv_nsec);
+    } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+      std::uint32_t dropped;
+      std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+      details.dropped = dropped;
+    }
+  }
+  return details;
+}
+
 CanSocket CanSocket::adopt(int fd, std::string name) {
   if (fd < 0)
     throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
@@ -241,19 +259,9 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
     const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
     std::chrono::nanoseconds at{0};
     if (n > 0) {
-      for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
-        if (c->cmsg_level != SOL_SOCKET) continue;
-        if (c->cmsg_type == SO_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
-          timespec t;
-          std::memcpy(&t, CMSG_DATA(c), sizeof t);
-          at = std::chrono::seconds(t.tv_sec) + std::chrono::nanoseconds(t.tv_nsec);
-        } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
-          std::uint32_t dropped;
-          std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
-          stats_.rx_dropped = dropped;
-        }
-      }
-      if (at.count() == 0) at = wall_now();
+      const ReceiveDetails details = receive_details(message);
+      if (details.dropped) stats_.rx_dropped = *details.dropped;
+      at = details.at.count() != 0 ? details.at : wall_now();
     }
     if (n > 0 && (message.msg_flags & MSG_TRUNC) != 0) {
       ++stats_.rx_ignored;
@@ -287,8 +295,7 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
     // recomputed from the monotonic clock on every pass; an early wake-up just loops.
     const Clock::time_point now = Clock::now();
     if (now >= deadline) return Received{.status = RxStatus::timeout};
-    // The remaining time converts to a timespec like a time point does.
-    const timespec budget = Clock::to_timespec(Clock::time_point{deadline - now});
+    const timespec budget = to_timespec(deadline - now);
     pollfd wait_for{.fd = fd_, .events = POLLIN, .revents = 0};
     if (::ppoll(&wait_for, 1, &budget, nullptr) < 0 && errno != EINTR) {
       last_errno_ = errno;

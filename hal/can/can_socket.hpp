@@ -11,9 +11,11 @@
 // the caller's deadline.
 
 #include <linux/can/error.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -62,6 +64,18 @@ struct SocketStats {
   /// the socket's running count, as of the last record received). 0 on an adopted socket.
   std::uint64_t rx_dropped = 0;
 };
+
+/// What a received record's control messages say (CanSocket::receive asks for both).
+struct ReceiveDetails {
+  /// The kernel's receive timestamp (SO_TIMESTAMPNS), CLOCK_REALTIME; 0 when there was none.
+  std::chrono::nanoseconds at{0};
+  /// The socket's running count of frames the kernel dropped, its receive queue full
+  /// (SO_RXQ_OVFL, a u32 that wraps); none when the record did not carry it.
+  std::optional<std::uint32_t> dropped;
+};
+/// Parses the control messages of a record received with recvmsg(); others are skipped.
+/// Real-time: noexcept, allocation-free.
+ReceiveDetails receive_details(const msghdr& message) noexcept;
 
 class CanSocket {
  public:

@@ -148,6 +148,7 @@ MatchingCounts Cia402Arm::matching_counts() const noexcept {
   MatchingCounts s;
   for (const auto& b : buses_) {
     s.rx_dropped += b->rx_dropped();
+    s.rx_drop_ticks += b->rx_drop_ticks();
     for (std::size_t d = 0; d < b->joint_count(); ++d) {
       const DriveStatus& st = b->status(d);
       s.missed_syncs += st.missed_syncs;

@@ -17,6 +17,7 @@
 #include "hal/can/emcy.hpp"
 #include "hal/can/sdo_client.hpp"
 #include "hal/can/sync.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd::can {
 
@@ -122,6 +123,10 @@ Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
         any_synchronous = true;
       }
       if (tx[k].maps(pdo_object::kPositionActual.index)) d.position_tpdo = static_cast<int>(k);
+      if (!is_synchronous(tx[k]) && tx[k].maps(pdo_object::kStatusword.index)) {
+        d.event_statusword_tpdo = static_cast<int>(k);
+        d.statusword_late_after = event_statusword_late_after(std::chrono::milliseconds(s.tpdo_event_timer_ms), setup_.period);
+      }
     }
     if (!any_synchronous)
       throw CanError(node_name(s.node) +
@@ -168,8 +173,19 @@ void Cia402Bus::open_socket() {
   socket_.emplace(CanSocket::open(setup_.interface, ids, CanSocket::OwnFrames::echoed));
 }
 
+std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds event_timer,
+                                                    std::chrono::nanoseconds period) noexcept {
+  if (event_timer.count() <= 0) return std::chrono::nanoseconds{0};
+  return 2 * event_timer + period;
+}
+
+bool Cia402Bus::Drive::statusword_late(std::chrono::nanoseconds now) const noexcept {
+  if (statusword_late_after.count() == 0) return false;
+  return now - tpdos[static_cast<std::size_t>(event_statusword_tpdo)].came_at > statusword_late_after;
+}
+
 bool Cia402Bus::Drive::fresh() const noexcept {
-  return std::none_of(tpdos.begin(), tpdos.end(), [](const TpdoTrack& t) { return t.owed; });
+  return std::none_of(tpdos.begin(), tpdos.end(), [](const TpdoTrack& t) { return t.owed || t.kept_owed > 0; });
 }
 
 void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chrono::nanoseconds at) noexcept {
@@ -194,7 +210,15 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
     ++d.status.malformed_frames;
     return;
   }
-  if (t.divider == 0) return take_values(d, k, data, *got, false);  // event-driven: news, owed nothing
+  if (t.divider == 0) {  // event-driven: news, owed nothing
+    t.came_at = at;
+    return take_values(d, k, data, *got, false);
+  }
+  if (t.kept_owed > 0) {  // a drive answers in order: the answer to a SYNC of the keeper's
+    --t.kept_owed;
+    ++t.answers;
+    return take_values(d, k, data, *got, false);
+  }
   // Without the echo, a frame stamped before the SYNC on the wire belongs to the SYNC before.
   const bool before_this_sync = !socket_->echoes_own() && at < wire_at_;
   bool on_time = false;
@@ -393,7 +417,8 @@ std::string Cia402Bus::bad_input_report() const {
                 " extra, " + std::to_string(s.duplicate_tpdos) + " duplicate, " + std::to_string(s.short_tpdos) +
                 " short TPDO(s) (dropped), " + std::to_string(s.pdo_length_exceeded) +
                 " longer than mapped (used), " + std::to_string(s.missed_syncs) + " missed SYNC(s) (held), " +
-                std::to_string(s.late_answers) + " late answer(s); ";
+                std::to_string(s.late_answers) + " late answer(s), " + std::to_string(s.late_statuswords) +
+                " late event-driven statusword(s); ";
   if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
   if (socket_ && socket_->stats().rx_ignored > 0)
     report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
@@ -439,6 +464,7 @@ void Cia402Bus::sync_on_wire(std::chrono::nanoseconds at) noexcept {
     for (TpdoTrack& t : d.tpdos) {
       if (t.divider == 0) continue;
       t.owed_before = t.owed;  // for a frame stamped before this SYNC; older debts are forgiven
+      t.kept_owed = 0;
       t.owed = wire_syncs_ % t.divider == t.phase;
       t.answered = false;
       if (t.owed) ++t.due;
@@ -456,19 +482,19 @@ void Cia402Bus::reset_matching() noexcept {
     std::fill(d.missed_window.begin(), d.missed_window.end(), std::uint8_t{0});
     d.window_at = 0;
     d.status.latency_last = d.status.latency_max = d.status.enabling_latency_max = std::chrono::nanoseconds{0};
-    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false;
+    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = 0;
   }
 }
 
 void Cia402Bus::count_sync() noexcept {
   // A SYNC the keeper sent: on the wire, it keeps the divided TPDOs' phase; its answers are
-  // taken as the latest news (settling_), owed nothing.
+  // taken as the latest news, owed nothing else.
   ++syncs_;
   ++wire_syncs_;
   for (Drive& d : drives_)
     for (TpdoTrack& t : d.tpdos) {
       t.owed = t.owed_before = t.answered = false;
-      if (t.divider > 0 && wire_syncs_ % t.divider == t.phase) ++t.due;
+      if (t.divider > 0 && wire_syncs_ % t.divider == t.phase) ++t.due, ++t.kept_owed;
     }
 }
 
@@ -511,7 +537,7 @@ bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point de
     // ppoll takes a relative timeout: recomputed from the monotonic clock on every pass.
     const hal::Clock::time_point now = hal::Clock::now();
     if (now >= deadline) return false;
-    const timespec budget = hal::Clock::to_timespec(hal::Clock::time_point{deadline - now});
+    const timespec budget = to_timespec(deadline - now);
     if (::ppoll(wait_for.data(), waiting, &budget, nullptr) < 0 && errno != EINTR) return false;
   }
 }
@@ -541,19 +567,24 @@ void Cia402Bus::begin_cycle() noexcept {
   send_sync();
 }
 
-void Cia402Bus::take_over_sync() noexcept {
-  if (!keeper_) return;
+std::uint64_t Cia402Bus::take_kept() noexcept {
   const SyncKeeper::Kept kept = keeper_->take();
-  if (kept.syncs == 0) return;
+  if (kept.syncs == 0) return 0;
   for (std::uint64_t k = 0; k < kept.syncs; ++k) count_sync();
   sync_counter_ = kept.counter;
+  Cia402Bus* const self = this;
+  await_feedback({&self, 1}, kept.last_sent + std::max(feedback_budget(), setup_.period));
+  return kept.syncs;
+}
+
+void Cia402Bus::take_over_sync() noexcept {
+  if (!keeper_) return;
   // The answers to the keeper's last SYNCs, up to a period (or the budget, if longer) after its
   // last: the first SYNC of the caller's goes out then at the latest, where the keeper's next
   // would have. They are no late answers of the run's: those counts stay as they were.
   std::array<std::uint64_t, kMaxJoints> late{};
   for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
-  Cia402Bus* const self = this;
-  await_feedback({&self, 1}, kept.last_sent + std::max(feedback_budget(), setup_.period));
+  if (take_kept() == 0) return;
   // A wait longer than a period lets the keeper fill a hole meanwhile: its SYNCs count too, and
   // the caller's SYNC goes on from its counter (else a drive sees one counter value twice).
   const SyncKeeper::Kept more = keeper_->take();
@@ -582,10 +613,13 @@ void Cia402Bus::settle_kept() {
     for (TpdoTrack& t : d.tpdos) t.owed = 0;
   const auto settled =
       hal::Clock::now() + std::max<std::chrono::nanoseconds>(4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
-  while (true) {
+  const auto count_kept = [this] {
     for (std::uint64_t k = keeper_->collect(); k > 0; --k) count_sync();
-    if (answered_all()) break;
+  };
+  count_kept();
+  while (!answered_all()) {
     const Received rx = socket_->receive(std::min(settled, hal::Clock::now() + setup_.period));
+    count_kept();  // a SYNC is counted before its answers are taken
     if (rx.status == RxStatus::frame) dispatch(rx.frame);
     else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
     else if (rx.status == RxStatus::failed || hal::Clock::now() >= settled) break;
@@ -615,9 +649,13 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
   const bool sync_sent = sync_status_ == TxStatus::sent;
   if (!sync_sent) note(hal::IoStatus::send_failed, FaultKind::tx_queue_full, 0);
   const bool on_wire = sync_sent && wire_syncs_ == syncs_;
+  const std::chrono::nanoseconds wall_now = CanSocket::wall_now();
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
-    d.feedback.fresh = on_wire && d.fresh();
+    // An event-driven statusword that stopped coming is late feedback, like a missed answer.
+    const bool statusword_late = sync_sent && d.statusword_late(wall_now);
+    if (statusword_late) ++d.status.late_statuswords;
+    d.feedback.fresh = on_wire && d.fresh() && !statusword_late;
     feedback[j] = d.feedback;
     // A SYNC never queued is no miss: the drive had nothing to answer.
     if (sync_sent && count_miss(d, !d.feedback.fresh)) note(hal::IoStatus::drive_fault, FaultKind::feedback_lost, j);
@@ -636,6 +674,7 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
       note(hal::IoStatus::drive_fault, FaultKind::heartbeat_lost, j);
   }
   if (cycle_bus_error_) note(hal::IoStatus::bus_error, *cycle_bus_error_, 0);
+  rx_drops_.tick(socket_->stats().rx_dropped);
   finished_syncs_ = syncs_;
   return worst;
 }
@@ -944,7 +983,8 @@ void Cia402Bus::activate() {
   for (Drive& d : drives_) {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
-    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0;
+    // An event-driven statusword's age runs from the start (its SDO read came before).
+    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now();
     d.last_position_sample.reset();
     d.fault_seen = false;
     d.rebooted = false;
@@ -1009,7 +1049,10 @@ void Cia402Bus::deactivate() noexcept {
   const bool quick = halt_ == hal::DriveStop::quick_stop;
   std::string report;
   try {
-    if (keeper_) keeper_->stop();  // the stopping cycles send SYNC
+    if (keeper_) {
+      keeper_->stop();  // the stopping cycles send SYNC
+      take_kept();      // the SYNCs it sent since the halt, and their answers: no duplicates
+    }
     bool confirmed = false;
     try {
       cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },

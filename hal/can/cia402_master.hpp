@@ -134,6 +134,7 @@
 #include "hal/can/heartbeat_producer.hpp"
 #include "hal/can/nmt.hpp"
 #include "hal/can/pdo_map.hpp"
+#include "hal/can/rx_drops.hpp"
 #include "hal/can/sync_keeper.hpp"
 #include "hal/joint_bus.hpp"
 
@@ -188,6 +189,13 @@ inline constexpr int kHeartbeatConsumerFactor = 3;
 /// as missing feedback, not as the drive's state.
 inline constexpr std::uint64_t kStaleSyncs = 3;
 
+/// The age at which an event-driven statusword (its TPDO of type 254/255, repeated by the
+/// drive's event timer 0x18xx:05) is late feedback: twice the event timer, so that one repetition
+/// lost is forgiven, plus one period for the bus and the tick's own timing. 0 (not watched) when
+/// the timer is 0: the drive sends it only on a change.
+std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds event_timer,
+                                                    std::chrono::nanoseconds period) noexcept;
+
 /// What the master knows of one drive; updated by every read().
 struct DriveStatus {
   cia402::PowerState power_state = cia402::PowerState::unknown;
@@ -209,6 +217,9 @@ struct DriveStatus {
   /// Answers that came after their tick's deadline, before the next SYNC went on the wire:
   /// taken as the latest news, never as the next SYNC's answer.
   std::uint64_t late_answers = 0;
+  /// Ticks whose event-driven statusword was older than event_statusword_late_after(): each held
+  /// the last sample and counted in missed_syncs too, like a missed answer.
+  std::uint64_t late_statuswords = 0;
   /// Second answers to one SYNC (a frame seen twice, another sender on the COB-ID): dropped.
   std::uint64_t duplicate_tpdos = 0;
   /// TPDOs longer than their mapping: the mapped bytes were used ("PDO length exceeded").
@@ -239,6 +250,7 @@ struct MatchingCounts {
   std::uint64_t pdo_length_exceeded = 0;
   std::uint64_t short_tpdos = 0;
   std::uint64_t rx_dropped = 0;  ///< SocketStats::rx_dropped
+  std::uint64_t rx_drop_ticks = 0;  ///< ticks in which the kernel dropped frames (Cia402Bus::rx_drop_ticks)
 };
 
 class Cia402Bus;
@@ -320,6 +332,10 @@ class Cia402Bus final : public hal::JointBus {
   const ErrorFrame& bus_errors() const noexcept { return bus_errors_; }
   /// Frames the kernel dropped for this bus's socket, its receive queue full (SO_RXQ_OVFL).
   std::uint64_t rx_dropped() const noexcept { return socket_ ? socket_->stats().rx_dropped : 0; }
+  /// Of them, those the last finish_cycle() saw dropped since the one before; real-time.
+  std::uint32_t rx_dropped_last_tick() const noexcept { return rx_drops_.last(); }
+  /// The ticks in which the kernel dropped frames of this bus's socket.
+  std::uint64_t rx_drop_ticks() const noexcept { return rx_drops_.ticks(); }
   /// Frames on none of the drives' COB-IDs (another node's objects, unknown COB-IDs), ignored.
   /// An opened socket's kernel filter keeps them out; an adopted one delivers them.
   std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }
@@ -335,6 +351,11 @@ class Cia402Bus final : public hal::JointBus {
     bool owed = false;         ///< due on the SYNC on the wire, not yet answered
     bool owed_before = false;  ///< owed on the SYNC before when this one went on the wire
     bool answered = false;     ///< answered on the SYNC on the wire
+    /// Answers owed to the SyncKeeper's SYNCs counted since the master's last SYNC: a drive answers
+    /// in order, so its next answers are theirs (the latest news, owed nothing else).
+    std::uint32_t kept_owed = 0;
+    /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start.
+    std::chrono::nanoseconds came_at{0};
     std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
     std::uint64_t answers = 0; ///< answers since NMT start
     std::uint64_t frames = 0;  ///< frames on its COB-ID since start-up, for start-up messages
@@ -350,6 +371,8 @@ class Cia402Bus final : public hal::JointBus {
     ProcessData command;  ///< what the RPDOs carry
     std::array<TpdoTrack, kMaxPdos> tpdos{};  ///< indexed like setup.mapping.tpdos
     int position_tpdo = -1;  ///< the TPDO that maps position actual
+    int event_statusword_tpdo = -1;  ///< an event-driven TPDO that maps the statusword
+    std::chrono::nanoseconds statusword_late_after{0};  ///< event_statusword_late_after() for it; 0: not watched
     bool velocity_mapped = true;  ///< some TPDO maps velocity actual; else estimated from position
     std::optional<std::uint64_t> last_position_sample;  ///< `due` of the last on-time position sample
     double last_position_rad = 0.0;  ///< its position
@@ -368,6 +391,8 @@ class Cia402Bus final : public hal::JointBus {
     std::chrono::nanoseconds cycle_latency{0};  ///< SYNC on the wire → its latest on-time TPDO
 
     bool fresh() const noexcept;
+    /// Its event-driven statusword is older than statusword_late_after at `now` (CLOCK_REALTIME).
+    bool statusword_late(std::chrono::nanoseconds now) const noexcept;
   };
 
   void open_socket();
@@ -385,10 +410,14 @@ class Cia402Bus final : public hal::JointBus {
   /// dispatch() for the lifecycle's SDO phases (the keeper's SYNCs are not counted there): an
   /// answer owed nothing is the latest news.
   void dispatch_settling(const Frame& frame) noexcept;
-  /// The bookkeeping of one SYNC the SyncKeeper sent: on the wire, owed nothing.
+  /// The bookkeeping of one SYNC the SyncKeeper sent: on the wire; each synchronous TPDO due on
+  /// it owes it an answer (kept_owed), which is the latest news when it comes.
   void count_sync() noexcept;
-  /// begin_cycle()'s hand-over from the SyncKeeper: its SYNCs counted, their answers waited for
-  /// (up to a period, or the budget if longer, after its last SYNC); then none is owed.
+  /// The SYNCs the keeper sent since its last take() counted, and their answers waited for up to
+  /// a period (or the budget, if longer) after its last one: none is then taken for the
+  /// master's next SYNC's answer, nor counted as a duplicate. Returns how many it counted.
+  std::uint64_t take_kept() noexcept;
+  /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
   void take_over_sync() noexcept;
   /// The end of activate(), SYNC kept running: the enabling cycles' late answers taken in
   /// (bounded), so that none is taken for a later SYNC's.
@@ -442,6 +471,7 @@ class Cia402Bus final : public hal::JointBus {
   std::vector<Drive> drives_;
   std::chrono::nanoseconds derived_budget_{0};
   ErrorFrame bus_errors_{};
+  RxDropsPerTick rx_drops_;
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   std::uint64_t foreign_frames_ = 0;
   std::uint64_t syncs_ = 0;  ///< SYNCs queued since NMT start

@@ -104,6 +104,8 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
     }
     if (s == sending || !state_.compare_exchange_strong(s, sending, std::memory_order_acq_rel)) continue;
     std::uint8_t counter = counter_.load(std::memory_order_relaxed);
+    // Counted before it goes out: the master that collects it never takes its answer first.
+    kept_.fetch_add(1, std::memory_order_acq_rel);
     if (counter_overflow_ > 0) {
       counter = counter >= counter_overflow_ ? 1 : static_cast<std::uint8_t>(counter + 1);
       socket_.send(encode_sync(counter));
@@ -114,7 +116,6 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
     record_gap(sent_at);
     counter_.store(counter, std::memory_order_relaxed);
     last_sent_ns_.store(sent_at.time_since_epoch().count(), std::memory_order_relaxed);
-    kept_.fetch_add(1, std::memory_order_relaxed);
     syncs_sent_.fetch_add(1, std::memory_order_relaxed);
     state_.store(s, std::memory_order_release);  // nobody changes a sending state
     // The schedule is absolute (no drift), but a late wake-up does not bunch SYNCs up.

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <thread>
 
+#include "util/time_conversion.hpp"
+
 namespace jointd::hal {
 
 namespace {
@@ -41,7 +43,7 @@ void SimBus::step_all(const JointArray<double>* torque_nm) noexcept {
 
 void SimBus::catch_up() noexcept {
   if (!released_) return;
-  const auto period = std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+  const auto period = seconds_to_ns(period_s_);
   const Clock::time_point now = Clock::now();
   if (now <= advanced_to_) return;
   const std::int64_t periods = (now - advanced_to_) / period;
@@ -52,7 +54,7 @@ void SimBus::catch_up() noexcept {
 void SimBus::activate() {
   if (released_ && guard_.max_velocity_rad_s > 0.0) {
     const Clock::time_point give_up = Clock::now() + guard_.wait;
-    const auto period = std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+    const auto period = seconds_to_ns(period_s_);
     while (true) {
       catch_up();
       std::size_t fastest = 0;
@@ -89,7 +91,7 @@ IoStatus SimBus::write(const JointArray<double>& torque_nm) noexcept {
   }
   catch_up();  // released: the torque is off; a write is one more period of the fall
   step_all(nullptr);
-  advanced_to_ += std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+  advanced_to_ += seconds_to_ns(period_s_);
   return IoStatus::ok;
 }
 

@@ -21,6 +21,7 @@
 #include "model/command_delay.hpp"
 #include "model/joint_array.hpp"
 #include "util/identifier.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
@@ -351,8 +352,6 @@ void set_drive_timers(const CanBackendSettings& can, double control_period_s, ca
   d.rpdo_deadline_ms = static_cast<std::uint16_t>(std::ceil(can.rpdo_deadline_periods * control_period_s * 1000.0 - 1e-9));
   d.emcy_inhibit_time_100us = static_cast<std::uint16_t>(can.emcy_inhibit_time_100us);
 }
-
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
 // Each bus's timing budget at load (hal/can/bus_timing.hpp), so that --check-config finds an
 // over-full bus without one: refused on a real bus is an error at the bus's entry (or at can:

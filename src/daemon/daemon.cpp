@@ -28,6 +28,7 @@
 #include "loop/sd_notify.hpp"
 #include "loop/telemetry_writer.hpp"
 #include "loop/watchdog_supervisor.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
@@ -179,11 +180,6 @@ class LoopThreadHandshake {
 };
 
 }  // namespace
-
-timespec to_timespec(std::chrono::nanoseconds duration) noexcept {
-  const auto s = std::chrono::duration_cast<std::chrono::seconds>(duration);
-  return timespec{static_cast<time_t>(s.count()), static_cast<long>((duration - s).count())};
-}
 
 void block_stop_signals() {
   sigset_t set;
@@ -422,7 +418,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     if (backend.can) {
       const can::MatchingCounts m = backend.can->matching_counts();
       bus_counts = BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded,
-                              m.short_tpdos, m.rx_dropped};
+                              m.short_tpdos, m.rx_dropped, m.rx_drop_ticks};
     }
     print_summary(std::cout, summary, bus_counts);
     if (!options.summary_json_path.empty()) {

@@ -4,8 +4,6 @@
 // stop the joints safely, report. The main thread must have blocked SIGTERM and SIGINT before
 // any thread was started (block_stop_signals), so that only it receives them.
 
-#include <time.h>
-
 #include <chrono>
 #include <string>
 
@@ -27,9 +25,5 @@ void block_stop_signals();
 /// would turn a fault's code into 1, "nothing moved"). The telemetry file is opened only once the
 /// drives are enabled (an earlier file is kept as PATH.1, loop/telemetry_writer.hpp).
 int run_daemon(const DaemonConfig& config, const DaemonOptions& options);
-
-/// A duration as a timespec for the system calls that take one, normalised (0 ≤ tv_nsec < 10⁹,
-/// else EINVAL). duration ≥ 0.
-timespec to_timespec(std::chrono::nanoseconds duration) noexcept;
 
 }  // namespace jointd

@@ -6,12 +6,11 @@
 #include <cmath>
 
 #include "hal/sim/sim_bus.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
 namespace {
-
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
 hal::EnableGuard enable_guard(const FaultSettings& f) {
   return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};

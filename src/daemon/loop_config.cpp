@@ -4,11 +4,9 @@
 
 #include <spdlog/fmt/fmt.h>
 
-namespace jointd {
+#include "util/time_conversion.hpp"
 
-namespace {
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
-}  // namespace
+namespace jointd {
 
 std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
   std::vector<LoopJoint> joints;

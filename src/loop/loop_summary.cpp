@@ -56,7 +56,8 @@ nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<B
            {"duplicate_tpdos", b->duplicate_tpdos},
            {"pdo_length_exceeded", b->pdo_length_exceeded},
            {"short_tpdos", b->short_tpdos},
-           {"rx_dropped", b->rx_dropped}};
+           {"rx_dropped", b->rx_dropped},
+           {"rx_drop_ticks", b->rx_drop_ticks}};
   return {{"end", describe(summary.outcome, summary.joint_names)},
           {"fault", fault},
           {"controller", std::string(to_string(summary.controller))},
@@ -107,11 +108,12 @@ void print_summary(std::ostream& out, const LoopSummary& summary, const std::opt
   if (const auto& b = bus) {
     std::snprintf(line, sizeof line,
                   "CAN: %llu missed SYNC answer(s), %llu late, %llu duplicate, %llu padded, %llu short TPDO(s), "
-                  "%llu frame(s) dropped by the kernel\n",
+                  "%llu frame(s) dropped by the kernel in %llu tick(s)\n",
                   static_cast<unsigned long long>(b->missed_syncs), static_cast<unsigned long long>(b->late_answers),
                   static_cast<unsigned long long>(b->duplicate_tpdos),
                   static_cast<unsigned long long>(b->pdo_length_exceeded),
-                  static_cast<unsigned long long>(b->short_tpdos), static_cast<unsigned long long>(b->rx_dropped));
+                  static_cast<unsigned long long>(b->short_tpdos), static_cast<unsigned long long>(b->rx_dropped),
+                  static_cast<unsigned long long>(b->rx_drop_ticks));
     out << line;
   }
   std::snprintf(line, sizeof line, "  wake-up latency  p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",

@@ -21,6 +21,7 @@ struct BusSummary {
   std::uint64_t pdo_length_exceeded = 0;  ///< TPDOs longer than mapped, used
   std::uint64_t short_tpdos = 0;          ///< TPDOs shorter than mapped, dropped
   std::uint64_t rx_dropped = 0;           ///< frames the kernel dropped, receive queue full (SO_RXQ_OVFL)
+  std::uint64_t rx_drop_ticks = 0;        ///< ticks in which it dropped some
 };
 
 struct LoopSummary {
@@ -34,7 +35,7 @@ struct LoopSummary {
 /// end (describe(outcome)), fault {kind, joint, tick, reaction} or null, cycles, overruns, missed_periods, telemetry_dropped, e_max_rad, rmse_rad, percent_error (worst
 /// joint), wake_latency_us and compute_us {p50, p99, max}, minor_faults_in_loop, sched_policy,
 /// end, bus {missed_syncs, late_answers, duplicate_tpdos, pdo_length_exceeded, short_tpdos,
-/// rx_dropped} (null without CAN), and per joint its tracking metrics.
+/// rx_dropped, rx_drop_ticks} (null without CAN), and per joint its tracking metrics.
 /// `bus`: backend can only.
 nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<BusSummary>& bus = std::nullopt);
 

@@ -4,11 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "util/time_conversion.hpp"
+
 namespace jointd {
 namespace {
 
 void sleep_until(MonotonicClock::time_point t) noexcept {
-  const timespec until = MonotonicClock::to_timespec(t);
+  const timespec until = to_timespec(t.time_since_epoch());
   // clock_nanosleep returns the error instead of setting errno. Besides EINTR it can only report
   // arguments this class never passes (an invalid clock or timespec), so those need no handling.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {

@@ -1,7 +1,8 @@
 #pragma once
 // CLOCK_MONOTONIC as a std::chrono clock, so the loop's deadlines and timestamps cannot be mixed
-// with wall-clock time by accident and convert to the timespec that clock_nanosleep takes without
-// relying on how the standard library implements steady_clock.
+// with wall-clock time by accident and convert to the timespec that clock_nanosleep takes
+// (to_timespec(t.time_since_epoch()), util/time_conversion.hpp) without relying on how the
+// standard library implements steady_clock.
 //
 // Real-time safe: now() reads the clock through the vDSO (no system call, no allocation).
 
@@ -22,13 +23,6 @@ struct MonotonicClock {
     // Cannot fail: CLOCK_MONOTONIC always exists and ts is a valid address.
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return time_point{std::chrono::seconds{ts.tv_sec} + std::chrono::nanoseconds{ts.tv_nsec}};
-  }
-
-  static timespec to_timespec(time_point t) noexcept {
-    const auto since_epoch = t.time_since_epoch();
-    const auto whole_s = std::chrono::floor<std::chrono::seconds>(since_epoch);
-    return timespec{static_cast<std::time_t>(whole_s.count()),
-                    static_cast<long>((since_epoch - whole_s).count())};
   }
 };
 

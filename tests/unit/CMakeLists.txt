@@ -39,6 +39,7 @@ jointd_unit_test(loop_tests
   SOURCES
     loop/spsc_ring_test.cpp
     loop/periodic_timer_test.cpp
+    util/time_conversion_test.cpp
     loop/overrun_policy_test.cpp
     loop/latency_stats_test.cpp
     loop/realtime_test.cpp
@@ -66,7 +67,6 @@ jointd_unit_test(control_loop_tests
     loop/control_loop_learning_test.cpp
     loop/control_loop_stop_test.cpp
     hal/sim_bus_test.cpp
-    daemon/timespec_test.cpp
     daemon/supervisor_test.cpp
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp

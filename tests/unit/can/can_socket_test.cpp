@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
+#include <linux/can/raw.h>
 #include <sched.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -24,6 +25,7 @@
 
 #include "frame_testing.hpp"
 #include "hal/can/can_error.hpp"
+#include "hal/can/rx_drops.hpp"
 
 namespace jointd::can {
 namespace {
@@ -103,6 +105,54 @@ TEST_F(CanSocketOnSocketpair, EachRecordCarriesItsKernelReceiveTimeAndIsNoEcho) 
   EXPECT_FALSE(r.own);
   EXPECT_FALSE(socket_->echoes_own());  // an adopted socket gives no echo
   EXPECT_EQ(socket_->stats().rx_dropped, 0u);  // SO_RXQ_OVFL: CAN_RAW only
+}
+
+// SO_RXQ_OVFL comes only from CAN_RAW (AF_UNIX gives none): its parsing on a crafted message.
+TEST(ReceiveDetails, TakesTheTimestampAndTheDropCountAndSkipsOtherControlMessages) {
+  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(int)) + CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+      control{};
+  msghdr message{};
+  message.msg_control = control.data();
+  message.msg_controllen = control.size();
+  cmsghdr* c = CMSG_FIRSTHDR(&message);
+  c->cmsg_level = SOL_CAN_RAW;  // another level's: skipped
+  c->cmsg_type = SO_RXQ_OVFL;
+  c->cmsg_len = CMSG_LEN(sizeof(int));
+  const int other = 99;
+  std::memcpy(CMSG_DATA(c), &other, sizeof other);
+  c = CMSG_NXTHDR(&message, c);
+  c->cmsg_level = SOL_SOCKET;
+  c->cmsg_type = SO_TIMESTAMPNS;
+  c->cmsg_len = CMSG_LEN(sizeof(timespec));
+  const timespec stamp{1'700'000'000, 123'456'789};
+  std::memcpy(CMSG_DATA(c), &stamp, sizeof stamp);
+  c = CMSG_NXTHDR(&message, c);
+  c->cmsg_level = SOL_SOCKET;
+  c->cmsg_type = SO_RXQ_OVFL;
+  c->cmsg_len = CMSG_LEN(sizeof(std::uint32_t));
+  const std::uint32_t dropped = 4'000'000'007u;
+  std::memcpy(CMSG_DATA(c), &dropped, sizeof dropped);
+
+  const ReceiveDetails d = receive_details(message);
+  EXPECT_EQ(d.at, 1'700'000'000s + 123'456'789ns);
+  ASSERT_TRUE(d.dropped.has_value());
+  EXPECT_EQ(*d.dropped, 4'000'000'007u);
+
+  message.msg_controllen = 0;  // a record without control messages
+  const ReceiveDetails none = receive_details(message);
+  EXPECT_EQ(none.at, 0ns);
+  EXPECT_FALSE(none.dropped.has_value());
+}
+
+TEST(RxDropsPerTick, CountsEachTicksDropsAndTheTicksWithDropsAcrossTheKernelsWrap) {
+  RxDropsPerTick drops;
+  EXPECT_EQ(drops.tick(0), 0u);
+  EXPECT_EQ(drops.tick(5), 5u);
+  EXPECT_EQ(drops.last(), 5u);
+  EXPECT_EQ(drops.tick(5), 0u);  // none since: the running count stands
+  EXPECT_EQ(drops.tick(0xFFFF'FFFEu), 0xFFFF'FFF9u);
+  EXPECT_EQ(drops.tick(1), 3u);  // the u32 wrapped: ...FFFF, 0, 1
+  EXPECT_EQ(drops.ticks(), 3u);
 }
 
 TEST_F(CanSocketOnSocketpair, ReceiveWaitsUntilTheDeadlineAndNoLonger) {

@@ -18,6 +18,7 @@
 #include <numbers>
 
 #include "hal/can/can_error.hpp"
+#include "hal/can/cia402_objects.hpp"
 #include "hal/can/emcy.hpp"
 #include "hal/simdrive/drive_bus.hpp"
 #include "scripted_dictionary.hpp"
@@ -307,6 +308,48 @@ TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsADuplicateAndDropped) 
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
   EXPECT_NEAR(fb[0].state.position_rad, position, 0.01);
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
+}
+
+// The SyncKeeper's SYNCs are answered like any (the drive cannot tell them from the loop's): their
+// answers are the latest news, never extra, duplicate or the next SYNC's answer.
+TEST_F(MasterAgainstSimDrive, AnswersToTheKeepersSyncsBeforeTheFirstTickAreNoExtraTpdos) {
+  start(1);
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.activate();
+  std::this_thread::sleep_for(30ms);  // the daemon's start-up between activate() and the first tick
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(tick(bus, fb, 1.0), hal::IoStatus::ok);
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+}
+
+TEST_F(MasterAgainstSimDrive, AnswersToTheKeepersSyncsBetweenTheHaltAndTheStopAreNoDuplicates) {
+  start(1);
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  bus.halt(hal::DriveStop::quick_stop);
+  std::this_thread::sleep_for(30ms);  // the loop's end and the daemon's until deactivate(): SYNC kept
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
+  EXPECT_GT(bus.largest_kept_sync_gap(), 0ns);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+}
+
+TEST_F(MasterAgainstSimDrive, AnswersToTheKeepersSyncsInTheStopsSdoPhaseAreNoDuplicates) {
+  start(1);
+  setup_.sdo_timeout = 30ms;
+  setup_.sdo_retries = 0;
+  JointArray<hal::JointFeedback> fb(1);
+  Cia402Bus bus = make_bus();
+  enable_holding_one_nm(bus, fb);
+  sim_->silence_object(0, cia301::kCommunicationCyclePeriod);  // 30 ms of SDO phase, SYNC kept
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("not cleared"));
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
 }
 
 TEST_F(MasterAgainstSimDrive, ABacklogOfBadFramesIsTakenInOverSeveralTicksNotInOne) {
@@ -921,6 +964,46 @@ TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSending
 
 // The same against the simulated drive (hal/simdrive), which takes the mapping by SDO itself,
 // applies an event-driven RPDO at once and watches SYNC, not RPDOs, for a lost master.
+// The compact mapping's statusword is event-driven: the drive repeats it by its event timer (10
+// ms). One that stops coming is late feedback once it is older than twice the timer plus a
+// period (21 ms): held like a missed answer, counted, and lost by the same bounds.
+TEST_F(MasterAgainstScriptedDrive, AnEventDrivenStatuswordOlderThanItsEventTimerIsLateFeedback) {
+  start(compact_mapping(kNode));
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  const auto paced_tick = [&] {  // at the period, as the loop ticks
+    const auto next = hal::Clock::now() + 1ms;
+    const hal::IoStatus s = tick(bus, fb, 0.5);
+    std::this_thread::sleep_until(std::chrono::steady_clock::now() + (next - hal::Clock::now()));
+    return s;
+  };
+  for (int k = 0; k < 50; ++k) {  // unchanged, repeated by its timer: every tick fresh
+    ASSERT_EQ(paced_tick(), hal::IoStatus::ok) << k;
+    EXPECT_TRUE(fb[0].fresh) << k;
+  }
+  drive_->silence_event_tpdos(true);
+  const auto silenced = hal::Clock::now();
+  hal::IoStatus s = hal::IoStatus::ok;
+  std::optional<hal::Clock::duration> first_late;
+  for (int k = 0; k < 1000 && s == hal::IoStatus::ok; ++k) {
+    s = paced_tick();
+    if (!fb[0].fresh && !first_late) first_late = hal::Clock::now() - silenced;
+  }
+  EXPECT_EQ(s, hal::IoStatus::drive_fault);
+  EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
+  ASSERT_TRUE(first_late.has_value());
+  EXPECT_GE(*first_late, 11ms);  // its last repetition at most 10 ms before the silence
+  EXPECT_EQ(bus.status(0).late_statuswords, 3u);  // can.max_missed_syncs in a row
+  EXPECT_EQ(bus.status(0).missed_syncs, 3u);
+}
+
+TEST(EventStatuswordLateAfter, IsTwiceTheEventTimerPlusAPeriodAndOffWithoutATimer) {
+  EXPECT_EQ(event_statusword_late_after(10ms, 1ms), 21ms);
+  EXPECT_EQ(event_statusword_late_after(10ms, 4ms), 24ms);
+  EXPECT_EQ(event_statusword_late_after(0ms, 1ms), 0ms);
+}
+
 TEST(MasterAgainstSimDriveCompact, EnablesTracksAndHaltsWithTheCompactMapping) {
   test::SimulatedBus sim(2, {}, std::nullopt, compact_mapping);
   Cia402Bus bus(sim.setup, sim.master_socket("master-end"));

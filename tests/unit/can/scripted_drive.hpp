@@ -85,6 +85,12 @@ class ScriptedDrive {
   void set_tpdo_dlc(std::uint8_t dlc) { tpdo_dlc_ = dlc; }
   /// While paused the drive reads nothing: its receive queue, the master's transmit side, fills.
   void pause(bool on) { paused_ = on; }
+  /// Event-driven TPDOs go out with a SYNC's answer when what they carry changed, or when their
+  /// event timer (default 10 ms, jointd's default 0x18xx:05) ran out since they last went; 0:
+  /// only on a change.
+  void set_event_timer(std::chrono::milliseconds timer) { event_timer_ms_ = timer.count(); }
+  /// Event-driven TPDOs are not sent at all (an event TPDO that stopped coming).
+  void silence_event_tpdos(bool on) { events_silent_ = on; }
   void set_follows(bool on) { follows_ = on; }
   /// Enable operation (0x0F) in switched on falls back to ready to switch on (an enable input
   /// that bounces): the power state keeps changing and never reaches operation enabled.
@@ -190,12 +196,14 @@ class ScriptedDrive {
         if (const std::uint8_t dlc = tpdo_dlc_; dlc > 0) tpdo.dlc = dlc;  // the bytes beyond are zero
         for (int c = 0; c < copies; ++c) p.frames.push_back(tpdo);
       }
-      if (!sync) {  // event-driven: when what it carries changed
+      if (!sync && !events_silent_) {  // event-driven: when what it carries changed, or its timer is due
         const Frame ev = pack_pdo(t, data);
-        const auto last = std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.first == t.cob_id; });
-        if (last == last_event_.end()) last_event_.push_back({t.cob_id, ev});
-        else if (last->second == ev) continue;
-        else last->second = ev;
+        const auto last = std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.cob_id == t.cob_id; });
+        const std::chrono::milliseconds timer{event_timer_ms_.load()};
+        const Clock::time_point now = Clock::now();
+        if (last == last_event_.end()) last_event_.push_back({t.cob_id, ev, now});
+        else if (last->frame == ev && (timer.count() == 0 || now - last->at < timer)) continue;
+        else *last = {t.cob_id, ev, now};
         p.frames.push_back(ev);
       }
     }
@@ -288,7 +296,12 @@ class ScriptedDrive {
   std::vector<Event> events_;
   std::vector<Frame> lifecycle_frames_;
   std::vector<Emcy> emcys_;
-  std::vector<std::pair<std::uint16_t, Frame>> last_event_;
+  struct EventSent {
+    std::uint16_t cob_id;
+    Frame frame;
+    Clock::time_point at;  ///< when it went out
+  };
+  std::vector<EventSent> last_event_;
   std::vector<std::uint32_t> history_;
   bool has_error_history_ = true;
   std::function<std::int32_t(std::uint64_t)> position_of_ = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
@@ -299,6 +312,8 @@ class ScriptedDrive {
   std::atomic<bool> flapping_{false};
   std::atomic<bool> warning_{false};
   std::atomic<bool> paused_{false};
+  std::atomic<std::chrono::milliseconds::rep> event_timer_ms_{10};
+  std::atomic<bool> events_silent_{false};
   std::atomic<int> skip_{0};
   std::atomic<int> duplicate_{0};
   std::atomic<std::uint8_t> tpdo_dlc_{0};

@@ -95,6 +95,12 @@ class SimulatedBus {
     std::copy_n(data.begin(), f.dlc, f.data.begin());
     proxy_->to_master(f);
   }
+  /// From now on the requests for `object` of drive i (node-ID i + 1), one of the commissioning
+  /// objects answered in between, get no answer: a slow SDO phase.
+  void silence_object(std::size_t i, ObjectAddress object) {
+    const auto lock = proxy_->lock();
+    proxy_->drive(i).silent_objects.insert(ScriptedDictionary::key(object));
+  }
   /// A drive, once the drives' thread has ended: its state is read without a race (ThreadSanitizer).
   const simdrive::SimDrive& stopped_drive(std::size_t i) {
     stop = true;

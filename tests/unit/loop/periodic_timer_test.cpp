@@ -75,12 +75,6 @@ TEST(NextDeadline, HandlesLongStallsFarFromTheEpoch) {
 
 static_assert(next_deadline(Time{0ns}, Time{25ns}, 10ns).missed_periods == 2, "usable at compile time");
 
-TEST(MonotonicClock, ConvertsToTimespec) {
-  const timespec ts = MonotonicClock::to_timespec(Time{3s + 141'592'653ns});
-  EXPECT_EQ(ts.tv_sec, 3);
-  EXPECT_EQ(ts.tv_nsec, 141'592'653);
-}
-
 TEST(PeriodicTimer, RejectsNonPositivePeriods) {
   EXPECT_THROW(PeriodicTimer(0ns), std::invalid_argument);
   EXPECT_THROW(PeriodicTimer(-1ms), std::invalid_argument);

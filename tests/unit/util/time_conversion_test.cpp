@@ -1,5 +1,8 @@
-// jointd once waited for its stop signals with timespec{0, ns}; from 1 s on, ns ≥ 10⁹ is
-// EINVAL and sigtimedwait returned at once (the supervision loop would have spun).
+// seconds_to_ns and to_timespec (util/time_conversion.hpp). jointd once waited for its stop
+// signals with timespec{0, ns}; from 1 s on, ns >= 10^9 is EINVAL and sigtimedwait returned at once
+// (the supervision loop would have spun).
+#include "util/time_conversion.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cerrno>
@@ -8,12 +11,20 @@
 #include <chrono>
 #include <csignal>
 
-#include "daemon/daemon.hpp"
+#include "util/monotonic_clock.hpp"
 
 namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
+
+TEST(SecondsToNs, RoundsToTheNearestNanosecond) {
+  EXPECT_EQ(seconds_to_ns(0.001), 1ms);  // 0.001 * 1e9 is 999999.99999...: rounded, not cut
+  EXPECT_EQ(seconds_to_ns(2.5e-4), 250us);
+  EXPECT_EQ(seconds_to_ns(1.0000000004), 1s);
+  EXPECT_EQ(seconds_to_ns(1.0000000006), 1s + 1ns);
+  EXPECT_EQ(seconds_to_ns(0.0), 0ns);
+}
 
 TEST(ToTimespec, SplitsIntoSecondsAndNanosecondsBelowOneSecond) {
   struct Case {
@@ -27,6 +38,12 @@ TEST(ToTimespec, SplitsIntoSecondsAndNanosecondsBelowOneSecond) {
     EXPECT_EQ(ts.tv_sec, c.sec) << c.duration.count();
     EXPECT_EQ(ts.tv_nsec, c.nsec) << c.duration.count();
   }
+}
+
+TEST(ToTimespec, TakesAMonotonicTimePointSinceItsEpoch) {
+  const timespec ts = to_timespec(MonotonicClock::time_point{3s + 141'592'653ns}.time_since_epoch());
+  EXPECT_EQ(ts.tv_sec, 3);
+  EXPECT_EQ(ts.tv_nsec, 141'592'653);
 }
 
 TEST(ToTimespec, SigtimedwaitAcceptsItAndWaitsTheWholeTime) {
