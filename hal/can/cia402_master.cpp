@@ -214,8 +214,10 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
     t.came_at = at;
     return take_values(d, k, data, *got, false);
   }
-  if (t.kept_owed > 0) {  // a drive answers in order: the answer to a SYNC of the keeper's
-    --t.kept_owed;
+  // A drive answers in order: while the keeper's SYNCs (those counted since the master's SYNC
+  // before the one on the wire) are owed answers, its next answers are theirs, however late.
+  if (t.kept_before > 0 || t.kept_owed > 0) {
+    --(t.kept_before > 0 ? t.kept_before : t.kept_owed);
     ++t.answers;
     return take_values(d, k, data, *got, false);
   }
@@ -224,7 +226,8 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
   bool on_time = false;
   if (before_this_sync) {
     if (!t.owed_before) {
-      ++d.status.duplicate_tpdos;
+      // In the enabling and stopping cycles a straggler of an earlier cycle (see below).
+      if (!realigning_ && !settling_) ++d.status.duplicate_tpdos;
       return;
     }
     t.owed_before = false;
@@ -242,6 +245,10 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
   } else if (t.answered) {
     // In a lifecycle phase the keeper's SYNCs are answered too: the latest news, no duplicate.
     if (settling_) return take_values(d, k, data, *got, false);
+    // The enabling and stopping cycles give up what is owed at every SYNC: a second answer there
+    // is a straggler of an earlier cycle's (a drive that answered late), older than the one taken:
+    // dropped, no duplicate (those count in the loop's ticks).
+    if (realigning_) return;
     ++d.status.duplicate_tpdos;
     return;
   } else if (realigning_ && t.divider > 1) {
@@ -464,7 +471,7 @@ void Cia402Bus::sync_on_wire(std::chrono::nanoseconds at) noexcept {
     for (TpdoTrack& t : d.tpdos) {
       if (t.divider == 0) continue;
       t.owed_before = t.owed;  // for a frame stamped before this SYNC; older debts are forgiven
-      t.kept_owed = 0;
+      t.kept_before = std::exchange(t.kept_owed, 0);
       t.owed = wire_syncs_ % t.divider == t.phase;
       t.answered = false;
       if (t.owed) ++t.due;
@@ -482,7 +489,7 @@ void Cia402Bus::reset_matching() noexcept {
     std::fill(d.missed_window.begin(), d.missed_window.end(), std::uint8_t{0});
     d.window_at = 0;
     d.status.latency_last = d.status.latency_max = d.status.enabling_latency_max = std::chrono::nanoseconds{0};
-    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = t.kept_before = 0;
   }
 }
 

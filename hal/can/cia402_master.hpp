@@ -354,6 +354,8 @@ class Cia402Bus final : public hal::JointBus {
     /// Answers owed to the SyncKeeper's SYNCs counted since the master's last SYNC: a drive answers
     /// in order, so its next answers are theirs (the latest news, owed nothing else).
     std::uint32_t kept_owed = 0;
+    /// kept_owed when the master's SYNC went on the wire: still theirs, forgiven at its next SYNC.
+    std::uint32_t kept_before = 0;
     /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start.
     std::chrono::nanoseconds came_at{0};
     std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start

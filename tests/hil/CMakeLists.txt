@@ -34,6 +34,7 @@ set_tests_properties(hil.can_socket_smoke hil.with_vcan hil.simdrive_smoke PROPE
 # 6.3e-4 rad for the 3-joint run's smallest k_p = 8. See docs/hil.md. as-shipped: the same
 # config/hil-paper.yaml against the drive as it comes out of its box (tests/hil/data/
 # simdrive-as-shipped.yaml): jointd's commissioning must make it track as the friendly one does.
+# The friendly drive sends no TPDO twice: the paper run counts no duplicate (NO_DUPLICATES).
 foreach(run IN ITEMS paper as-shipped 3-joints)
   if(run STREQUAL paper OR run STREQUAL as-shipped)
     set(jointd_config ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml)
@@ -42,8 +43,12 @@ foreach(run IN ITEMS paper as-shipped 3-joints)
     set(jointd_config ${CMAKE_CURRENT_SOURCE_DIR}/data/hil-${run}.yaml)
     set(bound 6.3e-4)
   endif()
+  set(checks)
+  if(run STREQUAL paper)
+    set(checks env NO_DUPLICATES=1)
+  endif()
   add_test(NAME hil.${run}_over_vcan
-    COMMAND ${with_vcan} --timeout 240 ${hil_results}/${run}_over_vcan --
+    COMMAND ${with_vcan} --timeout 240 ${hil_results}/${run}_over_vcan -- ${checks}
             ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
             ${hil_results}/${run}_over_vcan/out ${jointd_config}
             ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-${run}.yaml ${bound})

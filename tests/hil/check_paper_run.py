@@ -1,10 +1,12 @@
 """Checks a jointd run over vcan against the offline simulator (every joint) and the sequence of
 each bus in its bus log.
 
-check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy]
+check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy] [--no-duplicates]
 
 --lossy: the drive skips answers on purpose (jointd-simdrive's skip_sync_*): ticks with a problem
 are allowed up to the missed answers jointd's summary counts (bus.missed_syncs), which are printed.
+--no-duplicates: the drive sends no TPDO twice, so jointd's summary must count none
+(bus.duplicate_tpdos 0): the SYNC keeper's SYNCs and the stop's are answered too, never twice.
 """
 import json
 import sys
@@ -14,6 +16,7 @@ offline = json.load(open(sys.argv[2]))["runs"][0]
 bus_log = sys.argv[3]
 bound = float(sys.argv[4])
 lossy = "--lossy" in sys.argv[5:]
+no_duplicates = "--no-duplicates" in sys.argv[5:]
 failures = 0
 
 
@@ -33,6 +36,9 @@ if lossy:
           f"ticks with a problem ({summary['io_problem_ticks']}) no more than missed answers ({missed})")
 else:
     check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
+if no_duplicates:
+    bus = summary.get("bus") or {}
+    check(bus.get("duplicate_tpdos") == 0, f"no duplicate TPDO counted, none sent twice: bus {bus}")
 check(len(summary["joints"]) == len(offline["joints"]),
       f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):

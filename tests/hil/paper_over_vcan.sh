@@ -8,7 +8,8 @@
 # SDO, SYNC, RPDO1, TPDO1, TPDO2 in order; check_sync_gaps.py prints the largest gap between two
 # SYNCs, and asserts it <= 2 periods + HIL_SYNC_GAP_ALLOWANCE_S when that is set (unset: reported
 # only, for the guest's stalls of up to seconds under load). With CHECK_CLEAN_STOP set, no EMCY but error resets after the stop (check_clean_stop.py);
-# with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted. With a
+# with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted; with
+# NO_DUPLICATES set, jointd must count no duplicate TPDO (the drive sends none twice). With a
 # drive as shipped (its config has
 # `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
 # to have met them.
@@ -57,7 +58,7 @@ stop_candump
 
 # LOSSY: the drive skips answers on purpose; ticks with a missed answer are expected, and counted.
 /usr/bin/python3 "$source/tests/hil/check_paper_run.py" "$results/summary.json" "$results/offline.json" \
-  "$bus_log" "$bound" ${LOSSY:+--lossy} || exit 1
+  "$bus_log" "$bound" ${LOSSY:+--lossy} ${NO_DUPLICATES:+--no-duplicates} || exit 1
 # Every paper run: the largest SYNC gap on each bus, within 2 periods + the guest's allowance.
 period=$(awk '$1 == "control_period_s:" { print $2 }' "$jointd_config")
 /usr/bin/python3 "$source/tests/hil/check_sync_gaps.py" "$bus_log" "$period" \

@@ -335,7 +335,8 @@ TEST_F(MasterAgainstSimDrive, AnswersToTheKeepersSyncsBetweenTheHaltAndTheStopAr
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
   EXPECT_GT(bus.largest_kept_sync_gap(), 0ns);
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u) << "missed " << bus.status(0).missed_syncs << ", late "
+                                               << bus.status(0).late_answers << ", extra " << bus.status(0).extra_tpdos;
   EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
 }
 
@@ -651,6 +652,28 @@ TEST_F(MasterAgainstScriptedDrive, ALateAnswerIsCountedAndNotTakenAsTheNextCycle
   EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // this SYNC's own answer, not the late one
   EXPECT_EQ(bus.status(0).late_answers, 2u);     // TPDO1 and TPDO2 of the late SYNC
   EXPECT_EQ(bus.status(0).missed_syncs, 1u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+}
+
+// A drive starved while the master stops it (a loaded host) takes in the SYNCs queued meanwhile at
+// once and answers each: in the stopping cycles (whose debts are given up at every SYNC) several
+// answers come in one cycle. The older ones are stragglers, dropped; no duplicate, which counts
+// in the loop's ticks alone.
+TEST_F(MasterAgainstScriptedDrive, StragglersInTheStoppingCyclesAreNoDuplicates) {
+  start(default_mapping(*NodeId::from(1)));
+  setup_.feedback_budget = 5ms;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
+  bus.halt(hal::DriveStop::disable);
+  drive_->pause(true);
+  std::jthread starved([this] {
+    std::this_thread::sleep_for(30ms);
+    drive_->pause(false);
+  });
+  bus.deactivate();
+  EXPECT_THAT(bus.stop_report(), HasSubstr("disable voltage confirmed"));
   EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
 }
 
