@@ -97,8 +97,18 @@
 // - a SYNC that was never queued (ENOBUFS): owed nothing (no drive counts it), the tick is
 //   send_failed (the loop's can.max_bad_io_ticks) and its feedback not fresh, but no miss;
 // - an answer where none is due (a divided TPDO off its phase): counted in extra_tpdos, taken.
-// Event-driven TPDOs (254/255) update their values when they come and count for nothing. The
-// socket is drained every tick until the deadline. Frame lengths as lely takes them: a TPDO
+// - an answer to a SYNC of the SyncKeeper's: each keeper SYNC a TPDO is due on owes one answer
+//   (counted when the master takes the keeper's SYNCs: the hand-over, after a halt), and a drive
+//   answers in order, so its next answers are theirs however late: the latest news, no extra or
+//   duplicate; what is still owed at the master's second SYNC after them is forgiven;
+// - a second answer in the enabling and stopping cycles (which give up what is owed at every
+//   SYNC): a straggler of an earlier cycle, dropped, no duplicate.
+// Event-driven TPDOs (254/255) update their values when they come and count for nothing, but an
+// event-driven statusword older than event_statusword_late_after() (twice its event timer plus a
+// period) is late feedback: the tick is held like a missed answer (late_statuswords and
+// missed_syncs), so feedback_lost comes by the same bounds. The kernel's receive-queue drops are
+// taken per tick (rx_dropped_last_tick(), rx_drop_ticks()). The socket is drained every tick
+// until the deadline. Frame lengths as lely takes them: a TPDO
 // longer than its mapping is used (the mapped bytes) and counted (pdo_length_exceeded); a
 // shorter one is dropped and counted (short_tpdos). On-time answers also measure the drive
 // latency: SYNC on the wire → the drive's last TPDO of the cycle (DriveStatus::latency_*).

@@ -34,7 +34,8 @@ set_tests_properties(hil.can_socket_smoke hil.with_vcan hil.simdrive_smoke PROPE
 # 6.3e-4 rad for the 3-joint run's smallest k_p = 8. See docs/hil.md. as-shipped: the same
 # config/hil-paper.yaml against the drive as it comes out of its box (tests/hil/data/
 # simdrive-as-shipped.yaml): jointd's commissioning must make it track as the friendly one does.
-# The friendly drive sends no TPDO twice: the paper run counts no duplicate (NO_DUPLICATES).
+# The friendly drive sends no TPDO twice: the paper run counts a duplicate only beside a miss or a
+# late answer, where time cannot tell (NO_DUPLICATES, check_paper_run.py --no-duplicates).
 foreach(run IN ITEMS paper as-shipped 3-joints)
   if(run STREQUAL paper OR run STREQUAL as-shipped)
     set(jointd_config ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml)

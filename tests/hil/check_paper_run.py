@@ -5,8 +5,11 @@ check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy] [--
 
 --lossy: the drive skips answers on purpose (jointd-simdrive's skip_sync_*): ticks with a problem
 are allowed up to the missed answers jointd's summary counts (bus.missed_syncs), which are printed.
---no-duplicates: the drive sends no TPDO twice, so jointd's summary must count none
-(bus.duplicate_tpdos 0): the SYNC keeper's SYNCs and the stop's are answered too, never twice.
+--no-duplicates: the drive sends no TPDO twice, so jointd's summary counts a duplicate only where
+time cannot tell an answer from the next SYNC's (docs/design.md): a drive answer that came after
+the next SYNC (the guest's stalls) shifts its two TPDOs once, with a miss or a late answer beside
+it. So: bus.duplicate_tpdos <= 2 x (missed_syncs + late_answers); 0 when nothing was missed. The
+SYNC keeper's SYNCs and the stop's cycles add none (they added ~40 before).
 """
 import json
 import sys
@@ -38,7 +41,10 @@ else:
     check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
 if no_duplicates:
     bus = summary.get("bus") or {}
-    check(bus.get("duplicate_tpdos") == 0, f"no duplicate TPDO counted, none sent twice: bus {bus}")
+    explained = 2 * (bus.get("missed_syncs", 0) + bus.get("late_answers", 0))
+    check(bus.get("duplicate_tpdos", 0) <= explained,
+          f"duplicate TPDOs counted ({bus.get('duplicate_tpdos')}) only beside misses or late answers (at most "
+          f"{explained}), none sent twice: bus {bus}")
 check(len(summary["joints"]) == len(offline["joints"]),
       f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):

@@ -9,7 +9,8 @@
 # SYNCs, and asserts it <= 2 periods + HIL_SYNC_GAP_ALLOWANCE_S when that is set (unset: reported
 # only, for the guest's stalls of up to seconds under load). With CHECK_CLEAN_STOP set, no EMCY but error resets after the stop (check_clean_stop.py);
 # with LOSSY set, ticks with a missed answer are allowed up to the misses jointd counted; with
-# NO_DUPLICATES set, jointd must count no duplicate TPDO (the drive sends none twice). With a
+# NO_DUPLICATES set, jointd may count a duplicate TPDO only beside a miss or a late answer (the
+# drive sends none twice; check_paper_run.py --no-duplicates). With a
 # drive as shipped (its config has
 # `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
 # to have met them.

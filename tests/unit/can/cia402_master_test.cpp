@@ -674,7 +674,7 @@ TEST_F(MasterAgainstScriptedDrive, StragglersInTheStoppingCyclesAreNoDuplicates)
   });
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(), HasSubstr("disable voltage confirmed"));
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u) << bus.stop_report();
 }
 
 TEST_F(MasterAgainstScriptedDrive, MeasuresTheDriveLatencyWhileEnablingAndWarnsWhenItDoesNotFit) {
