@@ -179,9 +179,12 @@ std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds e
   return 2 * event_timer + period;
 }
 
-bool Cia402Bus::Drive::statusword_late(std::chrono::nanoseconds now) const noexcept {
+bool Cia402Bus::Drive::statusword_late(std::chrono::nanoseconds now, std::uint64_t syncs,
+                                       std::chrono::nanoseconds period) const noexcept {
   if (statusword_late_after.count() == 0) return false;
-  return now - tpdos[static_cast<std::size_t>(event_statusword_tpdo)].came_at > statusword_late_after;
+  const TpdoTrack& t = tpdos[static_cast<std::size_t>(event_statusword_tpdo)];
+  return now - t.came_at > statusword_late_after &&
+         static_cast<std::int64_t>(syncs - t.came_at_sync) * period > statusword_late_after;
 }
 
 bool Cia402Bus::Drive::fresh() const noexcept {
@@ -212,6 +215,7 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
   }
   if (t.divider == 0) {  // event-driven: news, owed nothing
     t.came_at = at;
+    t.came_at_sync = syncs_;
     return take_values(d, k, data, *got, false);
   }
   // A drive answers in order: while the keeper's SYNCs (those counted since the master's SYNC
@@ -660,7 +664,7 @@ hal::IoStatus Cia402Bus::finish_cycle(JointArray<hal::JointFeedback>& feedback) 
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     // An event-driven statusword that stopped coming is late feedback, like a missed answer.
-    const bool statusword_late = sync_sent && d.statusword_late(wall_now);
+    const bool statusword_late = sync_sent && d.statusword_late(wall_now, syncs_, setup_.period);
     if (statusword_late) ++d.status.late_statuswords;
     d.feedback.fresh = on_wire && d.fresh() && !statusword_late;
     feedback[j] = d.feedback;
@@ -991,7 +995,8 @@ void Cia402Bus::activate() {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
     // An event-driven statusword's age runs from the start (its SDO read came before).
-    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now();
+    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now(),
+                              t.came_at_sync = 0;
     d.last_position_sample.reset();
     d.fault_seen = false;
     d.rebooted = false;

@@ -201,8 +201,10 @@ inline constexpr std::uint64_t kStaleSyncs = 3;
 
 /// The age at which an event-driven statusword (its TPDO of type 254/255, repeated by the
 /// drive's event timer 0x18xx:05) is late feedback: twice the event timer, so that one repetition
-/// lost is forgiven, plus one period for the bus and the tick's own timing. 0 (not watched) when
-/// the timer is 0: the drive sends it only on a change.
+/// lost is forgiven, plus one period for the bus and the tick's own timing; in time and in the
+/// SYNCs sent meanwhile (that age over the period), so that a stalled host (whose loop sent no
+/// SYNC, the drive's frames not yet in) or ticks faster than the period are no late feedback. 0
+/// (not watched) when the timer is 0: the drive sends it only on a change.
 std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds event_timer,
                                                     std::chrono::nanoseconds period) noexcept;
 
@@ -366,8 +368,9 @@ class Cia402Bus final : public hal::JointBus {
     std::uint32_t kept_owed = 0;
     /// kept_owed when the master's SYNC went on the wire: still theirs, forgiven at its next SYNC.
     std::uint32_t kept_before = 0;
-    /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start.
+    /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start...
     std::chrono::nanoseconds came_at{0};
+    std::uint64_t came_at_sync = 0;  ///< ... and syncs_ then
     std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
     std::uint64_t answers = 0; ///< answers since NMT start
     std::uint64_t frames = 0;  ///< frames on its COB-ID since start-up, for start-up messages
@@ -403,8 +406,9 @@ class Cia402Bus final : public hal::JointBus {
     std::chrono::nanoseconds cycle_latency{0};  ///< SYNC on the wire → its latest on-time TPDO
 
     bool fresh() const noexcept;
-    /// Its event-driven statusword is older than statusword_late_after at `now` (CLOCK_REALTIME).
-    bool statusword_late(std::chrono::nanoseconds now) const noexcept;
+    /// Its event-driven statusword is older than statusword_late_after at `now` (CLOCK_REALTIME),
+    /// and so many periods' SYNCs went out since: `syncs` now.
+    bool statusword_late(std::chrono::nanoseconds now, std::uint64_t syncs, std::chrono::nanoseconds period) const noexcept;
   };
 
   void open_socket();
