@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "model/pendulum_arm.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd::hal {
 
@@ -50,7 +51,7 @@ void SimBus::step_all(const JointArray<double>* torque_nm) noexcept {
 
 void SimBus::catch_up() noexcept {
   if (!released_) return;
-  const auto period = std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+  const auto period = seconds_to_ns(period_s_);
   const Clock::time_point now = Clock::now();
   if (now <= advanced_to_) return;
   const std::int64_t periods = (now - advanced_to_) / period;
@@ -61,7 +62,7 @@ void SimBus::catch_up() noexcept {
 void SimBus::activate() {
   if (released_ && guard_.max_velocity_rad_s > 0.0) {
     const Clock::time_point give_up = Clock::now() + guard_.wait;
-    const auto period = std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+    const auto period = seconds_to_ns(period_s_);
     while (true) {
       catch_up();
       std::size_t fastest = 0;
@@ -97,7 +98,7 @@ IoStatus SimBus::write(const JointArray<double>& torque_nm) noexcept {
   }
   catch_up();  // released: the torque is off; a write is one more period of the fall
   step_all(nullptr);
-  advanced_to_ += std::chrono::nanoseconds(std::llround(period_s_ * 1e9));
+  advanced_to_ += seconds_to_ns(period_s_);
   return IoStatus::ok;
 }
 

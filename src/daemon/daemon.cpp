@@ -13,6 +13,7 @@
 #include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
 #include "loop/watchdog_supervisor.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
@@ -49,11 +50,6 @@ RealtimeThreadConfig thread_config(const DaemonConfig& config) {
 }
 
 }  // namespace
-
-timespec to_timespec(std::chrono::nanoseconds duration) noexcept {
-  const auto s = std::chrono::duration_cast<std::chrono::seconds>(duration);
-  return timespec{static_cast<time_t>(s.count()), static_cast<long>((duration - s).count())};
-}
 
 void block_stop_signals() {
   sigset_t set;

@@ -8,12 +8,11 @@
 
 #include "daemon/feedback_budget.hpp"
 #include "hal/sim/sim_bus.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
 namespace {
-
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
 
 hal::EnableGuard enable_guard(const FaultSettings& f) {
   return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};
@@ -101,7 +100,7 @@ class CanBackend final : public JointBackend {
   std::optional<BusSummary> bus_summary() const override {
     const can::MatchingCounts m = arm_.matching_counts();
     return BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded, m.short_tpdos,
-                      m.rx_dropped};
+                      m.rx_dropped, m.rx_drop_ticks};
   }
 
  private:

@@ -5,12 +5,9 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "trajectory/arm_tables.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
-
-namespace {
-std::chrono::nanoseconds seconds_to_ns(double s) { return std::chrono::nanoseconds(std::llround(s * 1e9)); }
-}  // namespace
 
 std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
   std::vector<TrajectoryTable> tables =

@@ -7,6 +7,7 @@
 #include "model/lockstep_plant.hpp"
 #include "model/pendulum_arm.hpp"
 #include "trajectory/arm_tables.hpp"
+#include "util/time_conversion.hpp"
 
 namespace jointd {
 
@@ -15,7 +16,7 @@ namespace {
 // The tick's set-up for an offline run: what make_loop_setup gives jointd for the same file.
 LoopSetup tick_setup(const SimRun& run, std::size_t hold_ticks) {
   LoopSetup setup;
-  setup.period = std::chrono::nanoseconds(std::llround(run.control_period_s * 1e9));
+  setup.period = seconds_to_ns(run.control_period_s);
   setup.hold_ticks = hold_ticks;
   setup.faults = run.faults;
   setup.compensation = run.compensation;

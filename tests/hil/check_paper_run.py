@@ -1,10 +1,15 @@
 """Checks a jointd run over vcan against the offline simulator (every joint) and the sequence of
 each bus in its bus log.
 
-check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy]
+check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy] [--no-duplicates]
 
 --lossy: the drive skips answers on purpose (jointd-simdrive's skip_sync_*): ticks with a problem
 are allowed up to the missed answers jointd's summary counts (bus.missed_syncs), which are printed.
+--no-duplicates: the drive sends no TPDO twice, so jointd's summary counts a duplicate only where
+time cannot tell an answer from the next SYNC's (docs/design.md): a drive answer that came after
+the next SYNC (the guest's stalls) shifts its two TPDOs once, with a miss or a late answer beside
+it. So: bus.duplicate_tpdos <= 2 x (missed_syncs + late_answers); 0 when nothing was missed. The
+SYNC keeper's SYNCs and the stop's cycles add none (they added ~40 before).
 """
 import json
 import sys
@@ -14,6 +19,7 @@ offline = json.load(open(sys.argv[2]))["runs"][0]
 bus_log = sys.argv[3]
 bound = float(sys.argv[4])
 lossy = "--lossy" in sys.argv[5:]
+no_duplicates = "--no-duplicates" in sys.argv[5:]
 failures = 0
 
 
@@ -33,6 +39,12 @@ if lossy:
           f"ticks with a problem ({summary['io_problem_ticks']}) no more than missed answers ({missed})")
 else:
     check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
+if no_duplicates:
+    bus = summary.get("bus") or {}
+    explained = 2 * (bus.get("missed_syncs", 0) + bus.get("late_answers", 0))
+    check(bus.get("duplicate_tpdos", 0) <= explained,
+          f"duplicate TPDOs counted ({bus.get('duplicate_tpdos')}) only beside misses or late answers (at most "
+          f"{explained}), none sent twice: bus {bus}")
 check(len(summary["joints"]) == len(offline["joints"]),
       f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):
