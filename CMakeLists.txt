@@ -25,6 +25,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+# The drives' EDS files (CiA 306, INI) are read with libinih (Debian libinih-dev).
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 find_package(GTest REQUIRED)
 if(JOINTD_BENCHMARKS)
   find_package(benchmark REQUIRED)

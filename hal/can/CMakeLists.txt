@@ -21,7 +21,7 @@ add_library(jointd_can
 set(master_headers cia402_master.hpp cia402_arm.hpp sdo_client.hpp drive_commissioning.hpp heartbeat_producer.hpp
     sync_keeper.hpp)
 file(GLOB codec_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
-list(REMOVE_ITEM codec_headers ${master_headers})
+list(REMOVE_ITEM codec_headers ${master_headers} eds.hpp eds_check.hpp)
 list(TRANSFORM codec_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(TRANSFORM master_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR} ${codec_headers})
@@ -33,3 +33,9 @@ add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp
             sync_keeper.cpp)
 jointd_public_headers(jointd_cia402_master ${PROJECT_SOURCE_DIR} ${master_headers})
 target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
+
+# A drive's EDS (CiA 306) and the check of a drive's configuration against it: start-up only,
+# for the config loader (not part of the installed API).
+add_library(jointd_can_eds eds.cpp eds_check.cpp)
+target_include_directories(jointd_can_eds PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(jointd_can_eds PUBLIC jointd_can PRIVATE PkgConfig::INIH $<BUILD_INTERFACE:jointd_warnings>)

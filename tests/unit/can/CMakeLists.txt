@@ -18,6 +18,8 @@ jointd_unit_test(can_tests
     drive_units_test.cpp
   LIBS jointd_can)
 
+jointd_unit_test(eds_tests SOURCES eds_test.cpp LIBS jointd_can_eds)
+
 jointd_unit_test(cia402_master_tests
   SOURCES cia402_master_test.cpp cia402_arm_test.cpp cia402_lifecycle_test.cpp
   LIBS jointd_cia402_master jointd_simdrive jointd_alloc_counter)
