@@ -183,11 +183,7 @@ std::vector<std::string> describe_eds_default_mapping(const Eds& eds, NodeId nod
       const EdsEntry* cob = eds.find(comm, 1);
       if (!cob) continue;
       const auto cob_id = default_number(cob->default_value, node);
-      const std::string name = std::string(d.name) + std::to_string(p + 1);
-      if (!cob_id || (*cob_id & kPdoInvalid) != 0) {
-        lines.push_back(name + " not valid");
-        continue;
-      }
+      if (!cob_id || (*cob_id & kPdoInvalid) != 0) continue;
       const EdsEntry* type = eds.find(comm, 2);
       const auto t = type ? default_number(type->default_value, node) : std::nullopt;
       const EdsEntry* count = eds.find(map, 0);

@@ -38,7 +38,7 @@ EdsReview check_against_eds(const Eds& eds, const DriveSetup& setup, const EdsWr
 
 /// The EDS's default mapping (its DefaultValues of 0x1400..0x1403 / 0x1600..0x1603 and
 /// 0x1800..0x1803 / 0x1A00..0x1A03, for `node`), one PDO per line: "TPDO1 0x181 type 255:
-/// 0x6041:00/16 0x6064:00/32"; a PDO whose default COB-ID has bit 31 set is "not valid".
+/// 0x6041:00/16 0x6064:00/32"; a PDO whose default COB-ID has bit 31 set (not valid) is left out.
 std::vector<std::string> describe_eds_default_mapping(const Eds& eds, NodeId node);
 /// The same lines for the mapping jointd writes.
 std::vector<std::string> describe_mapping(const PdoMapping& mapping);

@@ -12,6 +12,7 @@ add_library(jointd_simdrive
   sim_drive.cpp
   drive_log.cpp
   drive_bus.cpp
+  eds_writer.cpp
 )
 # Users include "hal/simdrive/<header>.hpp": the include root is the project root.
 target_include_directories(jointd_simdrive PUBLIC ${PROJECT_SOURCE_DIR})

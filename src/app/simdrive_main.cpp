@@ -1,7 +1,8 @@
 // jointd-simdrive: simulated CiA 402 drives (cyclic synchronous torque, a pendulum as the load)
 // answering on a CAN interface, for testing the master without hardware. See sim_drive.hpp for
 // the drive's behaviour and config/simdrive.yaml for the configuration. Runs until SIGTERM or
-// SIGINT. Exit status: 0 after a signal, 1 unexpected error, 2 configuration error, 3 CAN error
+// SIGINT; with --write-eds FILE it writes the drives' EDS (hal/simdrive/eds_writer.hpp) and exits.
+// Exit status: 0 after a signal, 1 unexpected error, 2 configuration error, 3 CAN error
 // (the interface cannot be opened, or the socket fails while running); CLI11's own codes (> 100)
 // for a bad command line.
 
@@ -12,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
 #include "hal/simdrive/drive_bus.hpp"
+#include "hal/simdrive/eds_writer.hpp"
 #include "config/simdrive_config.hpp"
 
 namespace {
@@ -43,6 +46,27 @@ constexpr int kExitUnexpected = 1;
 constexpr int kExitConfigError = 2;
 constexpr int kExitCanError = 3;
 
+// --write-eds: one EDS for the config's drives, which must share a profile (an EDS is per device
+// type, its node-ID is $NODEID).
+int write_eds_file(const jointd::simdrive::SimDriveConfig& config, const std::string& config_path, const std::string& path) {
+  for (const jointd::simdrive::DriveSettings& n : config.nodes)
+    if (!(n.profile == config.nodes.front().profile)) {
+      spdlog::error("config error: {}: node {} has another profile than node {}; --write-eds writes one EDS for drives "
+                    "of one profile (write one config per profile)",
+                    config_path, n.node_id.value(), config.nodes.front().node_id.value());
+      return kExitConfigError;
+    }
+  std::ofstream out(path);
+  out << jointd::simdrive::write_eds(config.nodes.front().profile);
+  out.close();
+  if (!out) {
+    spdlog::error("cannot write the EDS to {}", path);
+    return kExitUnexpected;
+  }
+  spdlog::info("EDS of {} written to {}", config.nodes.front().profile.device_name, path);
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,6 +75,7 @@ int main(int argc, char** argv) {
   std::string config_path;
   std::string interface = "vcan0";
   std::vector<std::string> injections;
+  std::string eds_path;
   app.add_option("--config", config_path, "configuration file (YAML), see config/simdrive.yaml")
       ->required()
       ->check(CLI::ExistingFile);
@@ -58,6 +83,8 @@ int main(int argc, char** argv) {
   app.add_option("--inject", injections,
                  "an extra fault, as a YAML mapping with the keys of a 'faults' entry, e.g. "
                  "'{kind: drive_fault, at_s: 2.5}'; repeatable");
+  app.add_option("--write-eds", eds_path,
+                 "write the EDS (CiA 306) of the configured drives' profile to this file and exit (no CAN)");
   jointd::add_version_flag(app, "jointd-simdrive");
   try {
     app.parse(argc, argv);
@@ -70,6 +97,7 @@ int main(int argc, char** argv) {
     jointd::expect_config_kind(config_path, jointd::ConfigKind::simdrive);  // a jointd config says so
     jointd::simdrive::SimDriveConfig config = jointd::simdrive::load_simdrive_config(config_path);
     for (const std::string& fault : injections) jointd::simdrive::add_injected_fault(config, fault);
+    if (!eds_path.empty()) return write_eds_file(config, config_path, eds_path);
 
     std::vector<jointd::simdrive::SimDrive> drives;
     for (std::size_t i = 0; i < config.nodes.size(); ++i) {
