@@ -56,11 +56,12 @@ add_library(jointd_config
   config/adaptation_config.cpp
   config/report_config.cpp
   config/daemon_config.cpp
+  config/drive_eds.cpp
   config/flight_recorder_config.cpp
   config/config_paths.cpp
   config/config_kind.cpp
 )
-target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_warnings)
+target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can yaml-cpp PRIVATE jointd_can_eds jointd_warnings)
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)

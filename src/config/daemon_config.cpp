@@ -15,6 +15,7 @@
 #include "config/adaptation_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
+#include "config/drive_eds.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "hal/can/bus_timing.hpp"
@@ -311,6 +312,11 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   can::DriveSetup& d = out.setup;
   out.bus = read_drive_bus(m, buses);
   out.node_id = static_cast<int>(m.integer("node_id", 1, 127));
+  if (m.has("eds")) {
+    std::filesystem::path eds = m.string("eds");
+    if (eds.is_relative()) eds = std::filesystem::path(m.where().file()).parent_path() / eds;
+    out.eds_path = eds.string();
+  }
   d.node = *can::NodeId::from(out.node_id);
   d.increments_per_revolution = static_cast<double>(m.integer("increments_per_revolution", 1, 1LL << 31));
   d.gear_ratio = m.number_or("gear_ratio", 1.0, {0.0, 1e6, true, false});
@@ -473,6 +479,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
       joint.drive = read_drive(j.map("drive"), c.can.buses);
       joint.drive.setup.torque_limit_nm = joint.limits.max_torque_nm;
       set_drive_timers(c.can, c.control_period_s, joint.drive.setup);
+      if (!joint.drive.eds_path.empty()) check_drive_eds(j.map("drive"), joint.drive, c.can, joint.name, c.notes);
       if (joint.drive.node_id == c.can.master_node_id)
         j.fail("drive", "node_id " + std::to_string(joint.drive.node_id) +
                             " is jointd's own (can.master_node_id, its heartbeat's); allowed: any other node-ID, or "

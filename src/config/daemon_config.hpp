@@ -96,6 +96,9 @@ struct CanBackendSettings {
 struct DriveSettings {
   std::size_t bus = 0;  ///< index into CanBackendSettings::buses (`drive.bus` names it)
   int node_id = 1;      ///< unique on its bus
+  /// `drive.eds`, relative to the config file: the drive's EDS the config is checked against
+  /// (config/drive_eds.hpp); empty: none.
+  std::string eds_path;
   /// Everything the master configures on it; torque_limit_nm is the joint's limits.max_torque_nm.
   can::DriveSetup setup;
 };

@@ -4,7 +4,7 @@ add_custom_target(jointd_daemon_tests)
 add_dependencies(jointd_daemon_tests daemon_tests service_process_tests bad_config_tests)
 
 # jointd and jointsim as processes (label "daemon"): real binaries, real signals, a real notify socket.
-add_executable(daemon_tests jointd_process_test.cpp)
+add_executable(daemon_tests jointd_process_test.cpp drive_eds_test.cpp)
 target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gmock GTest::gtest_main
                       jointd_warnings)
 target_include_directories(daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
