@@ -8,16 +8,19 @@
 //   write(torques)            sends the tick's torque commands;
 //   halt(stop)                the drives' own stop, sent at once: the loop's reaction to a fault
 //                             (or the end of a controlled stop); write() sends no torque after it;
-//   io_fault()                after a read or write that was not ok, which fault it was.
+//   io_fault()                after a read or write that was not ok, which fault it was;
+//   drive_states(out)         each joint's drive as of the last read (none for a plant without drives).
 // Trouble in a tick is a status value, never an exception. deactivate() is safe in any state: it
 // confirms the halt (or, if none was sent, disables the drives) and leaves them safe.
 
 #include <chrono>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string_view>
 
 #include "util/monotonic_clock.hpp"
+#include "hal/drive_state.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
@@ -89,6 +92,9 @@ class JointBus {
   virtual IoStatus write(const JointArray<double>& torque_nm) noexcept = 0;
   virtual void halt(DriveStop stop) noexcept = 0;
   virtual IoFault io_fault() const noexcept = 0;
+  /// Fills out[j] (out has joint_count() entries) for each joint j whose drive the backend knows;
+  /// leaves out as it is otherwise. Real-time: noexcept, allocation-free.
+  virtual void drive_states(std::span<DriveState> out) const noexcept { (void)out; }
 };
 
 }  // namespace jointd::hal

@@ -75,7 +75,7 @@ add_subdirectory(service)
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
 add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
-            daemon/flight_recording.cpp)
+            daemon/flight_recording.cpp daemon/drive_report.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config
                       jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_warnings)
 target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records

@@ -191,6 +191,13 @@ hal::IoStatus Cia402Arm::read(hal::Clock::time_point deadline, JointArray<hal::J
   return worst;
 }
 
+void Cia402Arm::drive_states(std::span<hal::DriveState> out) const noexcept {
+  for (std::size_t j = 0; j < joints_.size() && j < out.size(); ++j) {
+    out[j] = buses_[joints_[j].bus]->drive_state(joints_[j].drive);
+    out[j].bus = static_cast<std::uint8_t>(joints_[j].bus);
+  }
+}
+
 hal::IoStatus Cia402Arm::write(const JointArray<double>& torque_nm) noexcept {
   for (std::size_t j = 0; j < joints_.size(); ++j) bus_torque_nm_[joints_[j].bus][joints_[j].drive] = torque_nm[j];
   hal::IoStatus worst = hal::IoStatus::ok;

@@ -86,6 +86,8 @@ class Cia402Arm final : public hal::JointBus {
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
+  /// Each joint's drive, with the index of its bus.
+  void drive_states(std::span<hal::DriveState> out) const noexcept override;
 
   std::size_t bus_count() const noexcept { return buses_.size(); }
   Cia402Bus& bus(std::size_t b) noexcept { return *buses_[b]; }

@@ -251,6 +251,7 @@ void Cia402Bus::take_values(Drive& d, std::size_t k, const ProcessData& data, Pr
       d.fault_seen = true;
     d.statusword_seen = true;
   }
+  if (has(fields, ProcessField::modes_of_operation_display)) d.status.mode_display = data.modes_of_operation_display;
   if (has(fields, ProcessField::position_actual)) {
     const double position_rad = d.units.position_rad(data.position_actual_inc);
     d.feedback.state.position_rad = position_rad;
@@ -310,6 +311,7 @@ void Cia402Bus::dispatch_other(const Frame& f) noexcept {
       if (const auto e = decode_emcy(n, f)) {
         d.status.last_emcy_code = e->error_code;
         d.status.last_emcy_register = e->error_register;
+        d.status.last_emcy_at = hal::Clock::now();
         if (!e->is_error_reset()) ++d.status.emcy_count;
       } else {
         ++d.status.malformed_frames;
@@ -1067,6 +1069,35 @@ void Cia402Bus::deactivate() noexcept {
   }
   if (const std::string bad = bad_input_report(); !bad.empty()) report += "; " + bad;
   stop_report_ = report;
+}
+
+hal::DriveState Cia402Bus::drive_state(std::size_t joint) const noexcept {
+  const Drive& d = drives_[joint];
+  const DriveStatus& st = d.status;
+  hal::DriveState s;
+  s.node = d.setup.node.value();
+  s.statusword = st.statusword;
+  s.mode_display = st.mode_display;
+  s.error_register = st.last_emcy_register;
+  s.last_emcy_code = st.last_emcy_code;
+  s.last_emcy_at_ns = st.last_emcy_at == hal::Clock::time_point{} ? 0 : st.last_emcy_at.time_since_epoch().count();
+  s.emcys = st.emcy_count;
+  s.warnings = st.warnings;
+  s.missed_answers = st.missed_syncs;
+  s.late_answers = st.late_answers;
+  s.duplicate_tpdos = st.duplicate_tpdos;
+  s.long_tpdos = st.pdo_length_exceeded;
+  s.short_tpdos = st.short_tpdos;
+  s.malformed_frames = st.malformed_frames;
+  s.rx_dropped = rx_dropped();
+  s.enabling_latency_max_ns = st.enabling_latency_max.count();
+  s.latency_last_ns = st.latency_last.count();
+  s.latency_max_ns = st.latency_max.count();
+  return s;
+}
+
+void Cia402Bus::drive_states(std::span<hal::DriveState> out) const noexcept {
+  for (std::size_t j = 0; j < drives_.size() && j < out.size(); ++j) out[j] = drive_state(j);
 }
 
 }  // namespace jointd::can

@@ -196,6 +196,8 @@ struct DriveStatus {
   hal::Clock::time_point heartbeat_at{};  ///< when it came
   std::uint16_t last_emcy_code = 0;      ///< 0: none, or the drive reset its errors; emcy_text() says what
   std::uint8_t last_emcy_register = 0;   ///< its error register (0x1001 at the time)
+  hal::Clock::time_point last_emcy_at{};  ///< when it was taken in; epoch: none
+  std::int8_t mode_display = 0;  ///< 0x6061 from the last TPDO that maps it
   /// EMCYs other than error resets (warnings included, e.g. 0x8110 CAN overrun at boot): counted
   /// for the summary, never a fault by themselves (a fault is the statusword's).
   std::uint64_t emcy_count = 0;
@@ -266,6 +268,9 @@ class Cia402Bus final : public hal::JointBus {
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
+  void drive_states(std::span<hal::DriveState> out) const noexcept override;
+  /// Drive `joint`'s state (the bus index left 0).
+  hal::DriveState drive_state(std::size_t joint) const noexcept;
 
   // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
   // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()

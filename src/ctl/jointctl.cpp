@@ -93,6 +93,48 @@ void print_status(std::ostream& out, const json& r) {
   out << "loop    " << loop.value("cycles", 0) << " cycles, " << loop.value("overruns", 0) << " overruns\n";
 }
 
+}  // namespace
+
+void print_drives(std::ostream& out, const json& r) {
+  const json drives = r.value("drives", json::array());
+  if (!drives.is_array() || drives.empty()) {
+    out << "drives  none (the in-process plant: backend sim)\n";
+    return;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "drives  %-16s %-8s %4s  %-22s %10s %4s %4s  %s\n", "joint", "bus", "node", "state",
+                "statusword", "mode", "err", "last EMCY");
+  out << line;
+  for (const json& d : drives) {
+    const json e = d.value("last_emcy", json());
+    char word[16], reg[8];
+    std::snprintf(word, sizeof word, "0x%04X", d.value("statusword", 0U));
+    std::snprintf(reg, sizeof reg, "0x%02X", d.value("error_register", 0U));
+    std::string emcy = "none";
+    if (e.is_object()) {
+      char code[16];
+      std::snprintf(code, sizeof code, "0x%04X", e.value("code", 0U));
+      emcy = std::string(code) + " " + e.value("text", std::string()) + ", " + number(e.value("age_s", json()), "%.1f") +
+             " s ago";
+    }
+    std::snprintf(line, sizeof line, "        %-16s %-8s %4d  %-22s %10s %4d %4s  %s\n", d.value("joint", "?").c_str(),
+                  d.value("bus", "?").c_str(), d.value("node", 0), d.value("power_state", "?").c_str(), word,
+                  d.value("mode_display", 0), reg, emcy.c_str());
+    out << line;
+    const json c = d.value("counters", json::object());
+    const json l = d.value("latency_ms", json::object());
+    out << "        answers missed " << c.value("missed_answers", 0ULL) << ", late " << c.value("late_answers", 0ULL)
+        << ", duplicate " << c.value("duplicate_tpdos", 0ULL) << ", long " << c.value("long_tpdos", 0ULL) << ", short "
+        << c.value("short_tpdos", 0ULL) << ", malformed " << c.value("malformed_frames", 0ULL) << "; EMCYs "
+        << c.value("emcys", 0ULL) << ", warnings " << c.value("warnings", 0ULL) << "; kernel drops "
+        << c.value("rx_dropped", 0ULL) << "; latency ms enabling " << number(l.value("enabling_max", json()), "%.3f")
+        << ", last " << number(l.value("last", json()), "%.3f") << ", max " << number(l.value("max", json()), "%.3f")
+        << "\n";
+  }
+}
+
+namespace {
+
 std::string watch_line(const json& r) {
   std::string text = r.value("state", "?");
   const json fault = r.value("fault", json());
@@ -138,6 +180,7 @@ void print_stats(std::ostream& out, const json& r) {
 
 void print_reply(std::ostream& out, const std::string& command, const json& reply) {
   if (command == "status") return print_status(out, reply);
+  if (command == "drives") return print_drives(out, reply);
   if (command == "stats") return print_stats(out, reply);
   if (command == "move") {
     const bool queued = reply.value("queued", false);
@@ -318,6 +361,7 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_subcommand("estop", "the configured fault reaction, at once");
   app.add_subcommand("fault-reset", "clear a fault that is no longer present");
   app.add_subcommand("stats", "the loop's statistics, as of now");
+  app.add_subcommand("drives", "each drive: CiA 402 state, statusword, last EMCY, the master's counters, latency");
   CLI::App* watch_cmd = app.add_subcommand("watch", "status refreshed at 10 Hz until Ctrl-C");
   long count = 0;
   watch_cmd->add_option("--count", count, "stop after this many refreshes (0: until Ctrl-C)")
@@ -336,7 +380,7 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   };
 
   Command command;
-  if (name == "status") command = service::StatusCommand{};
+  if (name == "status" || name == "drives") command = service::StatusCommand{};
   if (name == "stop") command = service::StopCommand{};
   if (name == "estop") command = service::EstopCommand{};
   if (name == "fault-reset") command = service::FaultResetCommand{};

@@ -26,6 +26,10 @@ std::string fault_text(const nlohmann::json& fault);
 /// ending in '~' when cut: watch's line never wraps.
 std::string fit_to_width(const std::string& line, std::size_t columns);
 
+/// `jointctl drives`: a status reply's drives (daemon/drive_report.hpp), a line of state and a line
+/// of the master's counters and latency each; "none" with the sim backend.
+void print_drives(std::ostream& out, const nlohmann::json& status);
+
 /// Runs one jointctl invocation. `--socket` may come before or after the command; without it,
 /// $JOINTD_SOCKET, else /run/jointd/control.sock. `--joint` takes an index or a joint name (the
 /// names the daemon's status lists); --to and --in are checked here (finite, in range) before

@@ -16,6 +16,7 @@
 #include <semaphore>
 #include <utility>
 
+#include "daemon/drive_report.hpp"
 #include "daemon/flight_recording.hpp"
 #include "daemon/joint_backend.hpp"
 #include "daemon/loop_config.hpp"
@@ -177,6 +178,15 @@ class LoopThreadHandshake {
   bool started_ = false;  // main thread only, like ended_
   bool ended_ = false;
 };
+
+// The summary's JSON with each drive's state at the end (daemon/drive_report.hpp); the sim
+// backend's has none.
+nlohmann::json with_drives(nlohmann::json summary, const DaemonConfig& config, const hal::JointBus& bus) {
+  std::array<hal::DriveState, kMaxJoints> drives{};
+  bus.drive_states({drives.data(), bus.joint_count()});
+  summary["drives"] = drives_json(config, {drives.data(), bus.joint_count()}, MonotonicClock::now());
+  return summary;
+}
 
 }  // namespace
 
@@ -427,7 +437,7 @@ int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
     print_summary(std::cout, summary, bus_counts);
     if (!options.summary_json_path.empty()) {
       std::ofstream f(options.summary_json_path);
-      f << summary_to_json(summary, bus_counts).dump(2) << "\n";
+      f << with_drives(summary_to_json(summary, bus_counts), config, *bus).dump(2) << "\n";
       f.close();
       if (!f) spdlog::error("cannot write the summary to {}: {}", options.summary_json_path, std::strerror(errno));
     }

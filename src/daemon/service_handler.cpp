@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "control/torque_feasibility.hpp"
+#include "daemon/drive_report.hpp"
 #include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
 
@@ -227,6 +228,7 @@ service::CommandResult ServiceHandler::status() {
                         {"move", move},
                         {"refused", refused},
                         {"learning", learning_.status()},
+                        {"drives", drives_json(config_, {now.drives.data(), config_.joints.size()}, MonotonicClock::now())},
                         {"loop", {{"cycles", now.cycles}, {"overruns", now.overruns},
                                   {"missed_periods", now.missed_periods},
                                   {"running", now.motion != LoopMotion::halted}}}};

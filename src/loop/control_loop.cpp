@@ -238,6 +238,7 @@ void ControlLoop::publish_snapshot(bool running) noexcept {
   for (std::size_t j = 0; j < joints_.size(); ++j)
     s.joints[j] = {sample_out_.joints[j].desired_rad, feedback_[j].state.position_rad,
                    feedback_[j].state.velocity_rad_s, running ? torque_nm_[j] : 0.0};
+  bus_.drive_states({s.drives.data(), joints_.size()});
   snapshot_.publish(s);
 }
 

@@ -194,6 +194,8 @@ struct LoopSnapshot {
   std::uint64_t fault_tick = 0;      ///< the tick the run's fault was detected at (DetectedFault::tick)
   std::uint32_t joint_count = 0;
   std::array<SnapshotJoint, kMaxJoints> joints{};
+  /// Each joint's drive as of the tick's read (hal::JointBus::drive_states; zero: no drive).
+  std::array<hal::DriveState, kMaxJoints> drives{};
 };
 
 /// One tick's contribution to LoopStats, as the RT thread hands it over.

@@ -39,8 +39,23 @@ class FakeCommandHandler : public service::CommandHandler {
                           {"joints",
                            {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}},
                             {{"name", "elbow"}, {"position_rad", -0.25}, {"velocity_rad_s", 0.0}, {"torque_nm", -0.25}}}},
-                          {"loop", {{"cycles", 1234}, {"overruns", 0}, {"missed_periods", 0}}}};
+                          {"loop", {{"cycles", 1234}, {"overruns", 0}, {"missed_periods", 0}}},
+                          {"drives", nlohmann::json::parse(kDrives)}};
   }
+
+  /// Two drives as jointd reports them (daemon/drive_report.hpp): one with a warning EMCY and a
+  /// late answer.
+  static constexpr const char* kDrives = R"json([
+    {"joint": "shoulder", "bus": "can0", "node": 1, "power_state": "operation enabled", "statusword": 4279,
+     "mode_display": 10, "error_register": 129, "last_emcy": {"code": 33040, "text": "CAN overrun (objects lost)", "age_s": 3.25},
+     "counters": {"missed_answers": 0, "late_answers": 1, "duplicate_tpdos": 0, "long_tpdos": 0, "short_tpdos": 0,
+                  "malformed_frames": 0, "emcys": 1, "warnings": 1, "rx_dropped": 0},
+     "latency_ms": {"enabling_max": 0.412, "last": 0.301, "max": 0.533}},
+    {"joint": "elbow", "bus": "can0", "node": 2, "power_state": "switch on disabled", "statusword": 592,
+     "mode_display": 0, "error_register": 0, "last_emcy": null,
+     "counters": {"missed_answers": 3, "late_answers": 0, "duplicate_tpdos": 2, "long_tpdos": 0, "short_tpdos": 0,
+                  "malformed_frames": 0, "emcys": 0, "warnings": 0, "rx_dropped": 5},
+     "latency_ms": {"enabling_max": 0.0, "last": 0.0, "max": 0.0}}])json";
 
   service::CommandResult move(const service::MoveCommand& m) override {
     calls.push_back("move");

@@ -64,6 +64,26 @@ TEST_F(Jointctl, StatusPrintsStateJointsAndMove) {
   EXPECT_THAT(r.out, HasSubstr("1234 cycles"));
 }
 
+TEST_F(Jointctl, DrivesPrintsEachDrivesStateAndCounters) {
+  const Outcome r = run({"drives"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "drives  joint            bus      node  state                  statusword mode  err  last EMCY\n"
+            "        shoulder         can0        1  operation enabled          0x10B7   10 0x81  0x8110 CAN overrun "
+            "(objects lost), 3.2 s ago\n"
+            "        answers missed 0, late 1, duplicate 0, long 0, short 0, malformed 0; EMCYs 1, warnings 1; kernel "
+            "drops 0; latency ms enabling 0.412, last 0.301, max 0.533\n"
+            "        elbow            can0        2  switch on disabled         0x0250    0 0x00  none\n"
+            "        answers missed 3, late 0, duplicate 2, long 0, short 0, malformed 0; EMCYs 0, warnings 0; kernel "
+            "drops 5; latency ms enabling 0.000, last 0.000, max 0.000\n");
+}
+
+TEST(JointctlText, DrivesWithoutDrivesSaysSo) {
+  std::ostringstream out;
+  ctl::print_drives(out, {{"state", "holding"}, {"drives", json::array()}});
+  EXPECT_EQ(out.str(), "drives  none (the in-process plant: backend sim)\n");
+}
+
 TEST_F(Jointctl, JsonPrintsTheRawReply) {
   const Outcome r = run({"--json", "stats"});
   EXPECT_EQ(r.code, 0);
