@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # service_over_vcan.sh BUILD_DIR SOURCE_DIR RESULT_DIR: run through with-vcan with vcan0 up.
 # jointd in service mode (tests/hil/data/hil-service.yaml) against jointd-simdrive in lock-step:
-# it must hold, take `jointctl move --joint 0 --to 0.5 --in 1.0`, reach 0.5 rad to within the
-# CAN units' quantisation (2.6e-4 rad, docs/hil.md; 1e-3 allowed), hold, then stop on SIGTERM
-# with exit 0 and the drive torque-free.
+# it must hold, show its drive in status and `jointctl drives` (enabled, CST, its latency), take
+# `jointctl move --joint 0 --to 0.5 --in 1.0`, reach 0.5 rad to within the CAN units'
+# quantisation (2.6e-4 rad, docs/hil.md; 1e-3 allowed), hold, then stop on SIGTERM with exit 0
+# and the drive torque-free.
 set -uo pipefail
 build=$1 source=$2 results=$3
 mkdir -p "$results"
@@ -31,6 +32,18 @@ state_is() {
 position() { ctl --json status | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["joints"][0]["position_rad"])'; }
 
 if state_is holding; then echo "ok     holding after start-up"; else fail "never holding:"; cat "$results/jointd.log"; fi
+# The drive as status shows it: enabled in CST, its latency measured while enabling.
+drive=$(ctl --json status | /usr/bin/python3 -c '
+import json, sys
+d = json.load(sys.stdin)["drives"][0]
+ok = d["node"] == 1 and d["power_state"] == "operation enabled" and d["mode_display"] == 10 and d["latency_ms"]["enabling_max"] > 0
+print(("ok " if ok else "bad ") + json.dumps(d))')
+case "$drive" in ok*) echo "ok     status drives: ${drive#ok }" ;; *) fail "status drives: $drive" ;; esac
+if ctl drives | grep -qE '^ +shoulder +vcan0 +1  operation enabled +0x[0-9A-F]{4} +10 '; then
+  echo "ok     jointctl drives"
+else
+  fail "jointctl drives: $(ctl drives)"
+fi
 if ctl move --joint 0 --to 0.5 --in 1.0; then echo "ok     move accepted"; else fail "move refused"; fi
 state_is moving && echo "ok     moving"
 if state_is holding; then echo "ok     holding after the move"; else fail "the move did not end"; fi

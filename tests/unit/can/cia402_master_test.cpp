@@ -139,6 +139,24 @@ TEST_F(MasterAgainstSimDrive, SaturatesTheCommandToTheTorqueLimit) {
   EXPECT_NEAR(fb[0].torque_nm, 0.0, 1e-12);  // a non-finite command is zero torque
 }
 
+TEST_F(MasterAgainstSimDrive, PublishesEachDrivesStateModeAndLatency) {
+  start(1);
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.activate();
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 5; ++k) tick(bus, fb, 0.0);
+  std::array<hal::DriveState, 1> published{};
+  bus.drive_states(published);
+  EXPECT_EQ(published[0].node, 1);
+  EXPECT_EQ(cia402::decode_power_state(published[0].statusword), cia402::PowerState::operation_enabled);
+  EXPECT_EQ(published[0].mode_display, 10);  // CST, from TPDO2 of the default mapping
+  EXPECT_EQ(published[0].last_emcy_at_ns, 0);  // none
+  EXPECT_GT(published[0].latency_max_ns, 0);
+  EXPECT_GT(published[0].enabling_latency_max_ns, 0);
+  EXPECT_EQ(published[0].missed_answers, bus.status(0).missed_syncs);
+}
+
 TEST_F(MasterAgainstSimDrive, ADriveFaultDuringTheLoopIsReported) {
   simdrive::FaultPlan faults;
   faults.drive_faults.push_back({0.05, 0x2310});
@@ -752,6 +770,17 @@ TEST_F(MasterAgainstScriptedDrive, WarningsAndEmcysAreCountedAndNeverStopTheRun)
   EXPECT_EQ(bus.status(0).last_emcy_register, 0x11);
   EXPECT_EQ(bus.status(0).warnings, 2u);  // rising edges of bit 7
   EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::operation_enabled);
+  // What status publishes of it: the EMCY with its register and time, the counts.
+  std::array<hal::DriveState, 1> published{};
+  bus.drive_states(published);
+  EXPECT_EQ(published[0].node, 1);
+  EXPECT_EQ(published[0].last_emcy_code, 0x8110);
+  EXPECT_EQ(published[0].error_register, 0x11);
+  EXPECT_GT(published[0].last_emcy_at_ns, 0);
+  EXPECT_LE(published[0].last_emcy_at_ns, hal::Clock::now().time_since_epoch().count());
+  EXPECT_EQ(published[0].emcys, 1u);
+  EXPECT_EQ(published[0].warnings, 2u);
+  EXPECT_EQ(published[0].statusword, bus.status(0).statusword);
   bus.deactivate();
   EXPECT_THAT(bus.stop_report(),
               HasSubstr("1 EMCY(s), last 0x8110 (monitoring, communication: CAN overrun (objects lost), error register 0x11)"));
