@@ -75,9 +75,9 @@ add_subdirectory(service)
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
 add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
-            daemon/flight_recording.cpp daemon/drive_report.cpp)
+            daemon/flight_recording.cpp daemon/drive_report.cpp daemon/commission.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config
-                      jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_warnings)
+                      jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_can_eds jointd_warnings)
 target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 # --version of every program (app/version.hpp): only this file sees the commit, so a new commit

@@ -129,6 +129,14 @@ void Cia402Arm::activate() {
   on_every_bus([](Cia402Bus& b) { b.activate(); });
 }
 
+const hal::JointFeedback& Cia402Arm::last_feedback(std::size_t joint) const noexcept {
+  return buses_[joints_[joint].bus]->last_feedback(joints_[joint].drive);
+}
+
+void Cia402Arm::observe_disabled(std::chrono::nanoseconds duration) {
+  on_every_bus([duration](Cia402Bus& b) { b.observe_disabled(duration); });
+}
+
 void Cia402Arm::deactivate() noexcept {
   try {
     on_every_bus([](Cia402Bus& b) { b.deactivate(); });

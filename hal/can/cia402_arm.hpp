@@ -81,6 +81,8 @@ class Cia402Arm final : public hal::JointBus {
   void configure() override;
   void activate() override;
   void deactivate() noexcept override;
+  /// Cia402Bus::observe_disabled on every bus at once (jointd --commission).
+  void observe_disabled(std::chrono::nanoseconds duration);
 
   hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
@@ -94,6 +96,8 @@ class Cia402Arm final : public hal::JointBus {
   const Cia402Bus& bus(std::size_t b) const noexcept { return *buses_[b]; }
   DriveLocation where(std::size_t joint) const noexcept;
   const DriveStatus& status(std::size_t joint) const noexcept;
+  /// Cia402Bus::last_feedback of the joint's drive.
+  const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept;
   double rated_torque_nm(std::size_t joint) const noexcept;
   const SyncSkew& sync_skew() const noexcept { return skew_; }
   /// The matching's counts (DriveStatus) and the kernel's drops, summed over buses and drives.

@@ -917,18 +917,7 @@ void Cia402Bus::await_rest() {
   }
 }
 
-void Cia402Bus::activate() {
-  if (!keeper_)
-    keeper_.emplace(socket_->duplicate(socket_->name() + " (SYNC keeper)"), setup_.period,
-                    setup_.sync_counter_overflow.value_or(0), syncs_sent_);
-  keeper_->stop();
-  // Heartbeats and boot-ups queued before the start (pre-operational, since configure() or the
-  // last stop) count for nothing: started_ is still false here.
-  drain_queue();
-  if (consumers_cleared_) {
-    if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::enter_pre_operational);  // stopped: no SDO
-    write_watches(true);
-  }
+void Cia402Bus::start_nodes() {
   send_nmt(NmtCommand::start);
   started_ = true;
   halt_.reset();
@@ -948,6 +937,32 @@ void Cia402Bus::activate() {
     d.last_tpdo_sync = 0;
   }
   if (heartbeat_) heartbeat_->follow(&syncs_sent_);
+}
+
+void Cia402Bus::observe_disabled(std::chrono::nanoseconds duration) {
+  drain_queue();
+  start_nodes();
+  const auto end = hal::Clock::now() + duration;
+  cycle_until([](const Drive&, std::chrono::nanoseconds) { return cw::kDisableVoltage; },
+              [end](const Drive& d) {
+                return hal::Clock::now() >= end && d.fresh() && d.status.power_state == PowerState::switch_on_disabled;
+              },
+              "'switch on disabled' with fresh feedback", duration + setup_.state_timeout);
+}
+
+void Cia402Bus::activate() {
+  if (!keeper_)
+    keeper_.emplace(socket_->duplicate(socket_->name() + " (SYNC keeper)"), setup_.period,
+                    setup_.sync_counter_overflow.value_or(0), syncs_sent_);
+  keeper_->stop();
+  // Heartbeats and boot-ups queued before the start (pre-operational, since configure() or the
+  // last stop) count for nothing: started_ is still false here.
+  drain_queue();
+  if (consumers_cleared_) {
+    if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::enter_pre_operational);  // stopped: no SDO
+    write_watches(true);
+  }
+  start_nodes();
   const std::string goal = "'operation enabled'";
   // Up to switched on (one that is enabled already goes back there): not yet enabled.
   cycle_until(

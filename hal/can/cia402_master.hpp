@@ -263,6 +263,15 @@ class Cia402Bus final : public hal::JointBus {
   void configure() override;
   void activate() override;
   void deactivate() noexcept override;
+  /// The commissioning run's look at the drives (jointd --commission, src/daemon/commission.hpp),
+  /// after configure() and instead of activate(): NMT start, then SYNC cycles for `duration` with
+  /// every drive sent disable voltage (controlword 0) and zero torque, so that nothing is ever
+  /// enabled, while the answers are matched and the latency measured as in the enabling cycles
+  /// (DriveStatus::enabling_latency_max). Throws CanError naming a drive whose feedback did not
+  /// come fresh in switch on disabled by the end. deactivate() then stops it as after a run.
+  void observe_disabled(std::chrono::nanoseconds duration);
+  /// A drive's last converted feedback (position in joint units), as read() gave it.
+  const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept { return drives_[joint].feedback; }
 
   hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
@@ -430,6 +439,9 @@ class Cia402Bus final : public hal::JointBus {
   bool await_boot_up();
   std::string missing_boot_ups() const;
   void set_up_drive(Drive& d);
+  /// NMT start and the matching's, heartbeats' and drives' bookkeeping from it (activate() and
+  /// observe_disabled()).
+  void start_nodes();
   /// Runs SYNC cycles, sending each drive the controlword `step(drive)` chooses, until every
   /// drive is `done`, or throws after state_timeout naming the drive's state.
   template <typename Step, typename Done>

@@ -11,6 +11,7 @@
 #include "config/config_error.hpp"
 #include "config/config_paths.hpp"
 #include "config/daemon_config.hpp"
+#include "daemon/commission.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/logging.hpp"
 
@@ -53,11 +54,14 @@ int check_config(const std::string& path, const jointd::DaemonOptions& options) 
 
 int main(int argc, char** argv) {
   CLI::App app{"jointd: makes robot-arm joints follow a planned trajectory (SCHED_FIFO loop)", "jointd"};
-  std::string config_path, check_path;
+  std::string config_path, check_path, commission_path;
   jointd::DaemonOptions options;
   auto* run = app.add_option("--config", config_path, "config file (YAML) to run");
   auto* check = app.add_option("--check-config", check_path, "only validate this config file");
+  auto* commission = app.add_option("--commission", commission_path,
+                                    "commission the drives of this config (backend can) without enabling them, and report");
   run->excludes(check);
+  commission->excludes(run)->excludes(check);
   app.add_option("--summary-json", options.summary_json_path, "write the end-of-run summary here as JSON");
   jointd::add_version_flag(app, "jointd");
   try {
@@ -65,8 +69,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return jointd::command_line_exit(app, e, "jointd", std::cout, std::cerr);
   }
-  if (config_path.empty() && check_path.empty()) {
-    std::cerr << "jointd: --config FILE or --check-config FILE is required (see jointd --help)\n";
+  if (config_path.empty() && check_path.empty() && commission_path.empty()) {
+    std::cerr << "jointd: --config FILE, --check-config FILE or --commission FILE is required (see jointd --help)\n";
     return jointd::kExitUsage;
   }
 
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
   jointd::block_stop_signals();  // before any thread starts: only the main thread takes them
   try {
     if (!check_path.empty()) return check_config(check_path, options);
+    if (!commission_path.empty()) return jointd::run_commission(jointd::load_daemon_config(commission_path), std::cout);
     const jointd::DaemonConfig config = jointd::load_daemon_config(config_path);
     for (const std::string& note : config.notes) spdlog::info("{}", note);
     for (const std::string& warning : config.warnings) spdlog::warn("{}", warning);

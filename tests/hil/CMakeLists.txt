@@ -50,6 +50,18 @@ foreach(run IN ITEMS paper as-shipped 3-joints)
   set_tests_properties(hil.${run}_over_vcan PROPERTIES LABELS hil TIMEOUT 300 RESOURCE_LOCK vcan)
 endforeach()
 
+# jointd --commission config/hil-paper.yaml against the friendly and the as-shipped drive: exit 0
+# with the report, and from the drive's side nothing enabled, no torque but 0 (docs/drives.md,
+# "The commissioning run").
+foreach(drive IN ITEMS paper as-shipped)
+  add_test(NAME hil.commission_${drive}_over_vcan
+    COMMAND ${with_vcan} --timeout 120 ${hil_results}/commission_${drive}_over_vcan --
+            ${CMAKE_CURRENT_SOURCE_DIR}/commission_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${hil_results}/commission_${drive}_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-paper.yaml
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-${drive}.yaml)
+  set_tests_properties(hil.commission_${drive}_over_vcan PROPERTIES LABELS hil TIMEOUT 180 RESOURCE_LOCK vcan)
+endforeach()
+
 # Six joints on two buses (config/hil-two-buses.yaml: nodes 1-3 on vcan0 and on vcan1), one
 # jointd-simdrive process per interface: every joint within the paper run's bound of jointsim.
 add_test(NAME hil.two_buses_over_vcan
