@@ -139,6 +139,18 @@ TEST_F(MasterAgainstSimDrive, SaturatesTheCommandToTheTorqueLimit) {
   EXPECT_NEAR(fb[0].torque_nm, 0.0, 1e-12);  // a non-finite command is zero torque
 }
 
+TEST_F(MasterAgainstSimDrive, TheCommissioningRunsLookEnablesNothingAndMeasuresTheLatency) {
+  start(1);
+  Cia402Bus bus = make_bus();
+  bus.configure();
+  bus.observe_disabled(std::chrono::milliseconds(100));
+  EXPECT_EQ(bus.status(0).power_state, cia402::PowerState::switch_on_disabled);
+  EXPECT_GT(bus.status(0).enabling_latency_max.count(), 0);  // TPDOs came: the drive was operational
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  bus.deactivate();
+  EXPECT_EQ(stopped_drive(0).power_state(), simdrive::PowerState::switch_on_disabled);  // as the drive sees it
+}
+
 TEST_F(MasterAgainstSimDrive, PublishesEachDrivesStateModeAndLatency) {
   start(1);
   Cia402Bus bus = make_bus();
