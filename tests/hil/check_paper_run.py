@@ -35,6 +35,13 @@ else:
     check(summary["io_problem_ticks"] == 0, f"no tick with late feedback or a drive fault ({summary['io_problem_ticks']})")
 check(len(summary["joints"]) == len(offline["joints"]),
       f"{len(summary['joints'])} joints, as offline ({len(offline['joints'])})")
+# The summary's drives (daemon/drive_report.hpp): one per joint, the master's counts of it.
+drives = summary.get("drives") or []
+check(len(drives) == len(summary["joints"]) and all(d["node"] >= 1 and d["latency_ms"]["enabling_max"] > 0 for d in drives),
+      f"the summary has each joint's drive with its measured latency ({len(drives)} drive(s))")
+if drives:
+    check(sum(d["counters"]["missed_answers"] for d in drives) == (summary.get("bus") or {}).get("missed_syncs", 0),
+          "the drives' missed answers add up to the bus's")
 for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):
     for key in ("e_max_rad", "rmse_rad"):
         diff = abs(joint_hil[key] - joint_off[key])
