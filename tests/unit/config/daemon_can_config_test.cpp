@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "config/config_error.hpp"
 #include "config/daemon_config.hpp"
 #include "support/daemon_config_text.hpp"
@@ -231,6 +233,34 @@ TEST(CanConfig, TheCommissioningTimersRefuseValuesOutOfRange) {
 
 TEST(CanConfig, NoHeartbeatMeansNoConsumerEntryByDefault) {
   EXPECT_EQ(load(config_with("", "  master_heartbeat_ms: 0\n")).can.drive_consumer_time_ms, 0);
+}
+
+}  // namespace
+}  // namespace jointd
+
+namespace jointd {
+namespace {
+
+// drive.eds (config/drive_eds.hpp): the EDS is read relative to the config file, and a mapping it
+// does not take is refused at the eds key; without it nothing is checked.
+TEST(CanConfigEds, AnEdsIsResolvedBesideTheConfigFile) {
+  const std::string e = error_of(config_with("      eds: no-such-drive.eds\n"));
+  EXPECT_THAT(e, HasSubstr("joints[0].drive.eds: "));
+  EXPECT_THAT(e, HasSubstr("/no-such-drive.eds: cannot be read (expected the drive's EDS file, CiA 306)"));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr(": no-such-drive.eds:")));  // not relative to the working directory
+}
+
+TEST(CanConfigEds, AMappingTheEdsDoesNotTakeIsRefused) {
+  const std::string eds = std::filesystem::absolute("tests/data/bad-configs/eds/statusword-not-mappable.eds").string();
+  EXPECT_THAT(error_of(config_with("      eds: " + eds + "\n")),
+              HasSubstr("joints[0].drive.eds: " + eds +
+                        ": TPDO1 entry 1 [1A00sub1] maps 0x6041:00 (16 bits): [6041] '6041' is not PDO-mappable"));
+}
+
+TEST(CanConfigEds, WithoutAnEdsNothingIsChecked) {
+  const DaemonConfig c = load(config_with(""));
+  EXPECT_EQ(c.joints[0].drive.eds_path, "");
+  for (const std::string& note : c.notes) EXPECT_THAT(note, ::testing::Not(HasSubstr("the EDS's default")));
 }
 
 }  // namespace
