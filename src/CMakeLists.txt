@@ -73,13 +73,14 @@ add_library(jointd_config
   config/adaptation_config.cpp
   config/report_config.cpp
   config/daemon_config.cpp
+  config/drive_eds.cpp
   config/flight_recorder_config.cpp
   config/config_paths.cpp
   config/config_kind.cpp
   config/arm_config.cpp
 )
 target_link_libraries(jointd_config PUBLIC jointd_control jointd_safety jointd_can jointd_arm_model yaml-cpp
-                      PRIVATE urdfdom::urdfdom_model jointd_warnings)
+                      PRIVATE urdfdom::urdfdom_model jointd_can_eds jointd_warnings)
 
 # jointsim's configs, and a jointd config's experiment on the offline simulator (to_sim_run).
 add_library(jointd_sim_config config/simulation_config.cpp)
@@ -98,9 +99,9 @@ add_subdirectory(service)
 add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/feedback_budget.cpp
             daemon/event_logger.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
-            daemon/flight_recording.cpp)
+            daemon/flight_recording.cpp daemon/drive_report.cpp daemon/commission.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_hal_sim jointd_cia402_master jointd_service jointd_config
-                      jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_warnings)
+                      jointd_util spdlog::spdlog PkgConfig::SYSTEMD PRIVATE jointd_can_eds jointd_warnings)
 target_compile_definitions(jointd_daemon PRIVATE JOINTD_VERSION="${PROJECT_VERSION}")  # in flight records
 
 # --version of every program (app/version.hpp): only this file sees the commit, so a new commit

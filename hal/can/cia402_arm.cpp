@@ -129,6 +129,14 @@ void Cia402Arm::activate() {
   on_every_bus([](Cia402Bus& b) { b.activate(); });
 }
 
+const hal::JointFeedback& Cia402Arm::last_feedback(std::size_t joint) const noexcept {
+  return buses_[joints_[joint].bus]->last_feedback(joints_[joint].drive);
+}
+
+void Cia402Arm::observe_disabled(std::chrono::nanoseconds duration) {
+  on_every_bus([duration](Cia402Bus& b) { b.observe_disabled(duration); });
+}
+
 void Cia402Arm::deactivate() noexcept {
   try {
     on_every_bus([](Cia402Bus& b) { b.deactivate(); });
@@ -190,6 +198,13 @@ hal::IoStatus Cia402Arm::read(hal::Clock::time_point deadline, JointArray<hal::J
   }
   for (std::size_t j = 0; j < joints_.size(); ++j) feedback[j] = bus_feedback_[joints_[j].bus][joints_[j].drive];
   return worst;
+}
+
+void Cia402Arm::drive_states(std::span<hal::DriveState> out) const noexcept {
+  for (std::size_t j = 0; j < joints_.size() && j < out.size(); ++j) {
+    out[j] = buses_[joints_[j].bus]->drive_state(joints_[j].drive);
+    out[j].bus = static_cast<std::uint8_t>(joints_[j].bus);
+  }
 }
 
 hal::IoStatus Cia402Arm::write(const JointArray<double>& torque_nm) noexcept {

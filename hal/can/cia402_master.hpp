@@ -216,6 +216,8 @@ struct DriveStatus {
   hal::Clock::time_point heartbeat_at{};  ///< when it came
   std::uint16_t last_emcy_code = 0;      ///< 0: none, or the drive reset its errors; emcy_text() says what
   std::uint8_t last_emcy_register = 0;   ///< its error register (0x1001 at the time)
+  hal::Clock::time_point last_emcy_at{};  ///< when it was taken in; epoch: none
+  std::int8_t mode_display = 0;  ///< 0x6061 from the last TPDO that maps it
   /// EMCYs other than error resets (warnings included, e.g. 0x8110 CAN overrun at boot): counted
   /// for the summary, never a fault by themselves (a fault is the statusword's).
   std::uint64_t emcy_count = 0;
@@ -285,11 +287,23 @@ class Cia402Bus final : public hal::JointBus {
   void configure() override;
   void activate() override;
   void deactivate() noexcept override;
+  /// The commissioning run's look at the drives (jointd --commission, src/daemon/commission.hpp),
+  /// after configure() and instead of activate(): NMT start, then SYNC cycles for `duration` with
+  /// every drive sent disable voltage (controlword 0) and zero torque, so that nothing is ever
+  /// enabled, while the answers are matched and the latency measured as in the enabling cycles
+  /// (DriveStatus::enabling_latency_max). Throws CanError naming a drive whose feedback did not
+  /// come fresh in switch on disabled by the end. deactivate() then stops it as after a run.
+  void observe_disabled(std::chrono::nanoseconds duration);
+  /// A drive's last converted feedback (position in joint units), as read() gave it.
+  const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept { return drives_[joint].feedback; }
 
   hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
+  void drive_states(std::span<hal::DriveState> out) const noexcept override;
+  /// Drive `joint`'s state (the bus index left 0).
+  hal::DriveState drive_state(std::size_t joint) const noexcept;
 
   // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
   // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()
@@ -470,6 +484,9 @@ class Cia402Bus final : public hal::JointBus {
   bool await_boot_up();
   std::string missing_boot_ups() const;
   void set_up_drive(Drive& d);
+  /// NMT start and the matching's, heartbeats' and drives' bookkeeping from it (activate() and
+  /// observe_disabled()).
+  void start_nodes();
   /// Runs SYNC cycles, sending each drive the controlword `step(drive)` chooses, until every
   /// drive is `done`, or throws after state_timeout naming the drive's state.
   template <typename Step, typename Done>

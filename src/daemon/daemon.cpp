@@ -9,6 +9,7 @@
 #include <iostream>
 #include <utility>
 
+#include "daemon/drive_report.hpp"
 #include "daemon/event_logger.hpp"
 #include "daemon/loop_config.hpp"
 #include "loop/loop_summary.hpp"
@@ -47,6 +48,15 @@ RealtimeThreadConfig thread_config(const DaemonConfig& config) {
   rt.cpus = config.realtime.cpu_affinity;
   rt.policy = config.realtime.policy;
   return rt;
+}
+
+// The summary's JSON with each drive's state at the end (daemon/drive_report.hpp); the sim
+// backend's has none.
+nlohmann::json with_drives(nlohmann::json summary, const DaemonConfig& config, const hal::JointBus& bus) {
+  std::array<hal::DriveState, kMaxJoints> drives{};
+  bus.drive_states({drives.data(), bus.joint_count()});
+  summary["drives"] = drives_json(config, {drives.data(), bus.joint_count()}, MonotonicClock::now());
+  return summary;
 }
 
 }  // namespace
@@ -284,7 +294,7 @@ int Daemon::finish(const DaemonOptions& options) {
     print_summary(std::cout, summary, bus_counts);
     if (!options.summary_json_path.empty()) {
       std::ofstream f(options.summary_json_path);
-      f << summary_to_json(summary, bus_counts).dump(2) << "\n";
+      f << with_drives(summary_to_json(summary, bus_counts), config_, backend_->bus()).dump(2) << "\n";
       f.close();
       if (!f) spdlog::error("cannot write the summary to {}: {}", options.summary_json_path, std::strerror(errno));
     }

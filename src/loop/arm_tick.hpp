@@ -164,6 +164,9 @@ struct LoopSnapshot {
   std::uint64_t fault_tick = 0;      ///< the tick the run's fault was detected at (DetectedFault::tick)
   std::uint32_t joint_count = 0;
   std::array<SnapshotJoint, kMaxJoints> joints{};
+  /// Each joint's drive as of the tick's read (hal::JointBus::drive_states, filled in by the loop;
+  /// zero: no drive).
+  std::array<hal::DriveState, kMaxJoints> drives{};
 };
 
 /// One tick's contribution to the loop's statistics (loop/stats_drain.hpp). The tick fills what it

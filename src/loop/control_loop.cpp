@@ -113,7 +113,7 @@ void ControlLoop::publish(const ArmTickOutput& out, hal::IoStatus io, const Time
   cycles_.store(arm_.ticks(), std::memory_order_relaxed);
   if (wake.overran()) overruns_.store(overruns_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   stats_.account(record_);
-  snapshot_.publish(arm_.snapshot(!out.end));
+  publish_snapshot(!out.end);
   heartbeat_.beat();
 }
 
@@ -129,7 +129,13 @@ LoopSnapshot ControlLoop::snapshot() const noexcept {
 
 void ControlLoop::monitor() noexcept {
   bus_.read(MonotonicClock::now() + feedback_budget_, arm_.feedback());
-  snapshot_.publish(arm_.snapshot(false));
+  publish_snapshot(false);
+}
+
+void ControlLoop::publish_snapshot(bool running) noexcept {
+  LoopSnapshot s = arm_.snapshot(running);
+  bus_.drive_states({s.drives.data(), bus_.joint_count()});
+  snapshot_.publish(s);
 }
 
 std::vector<JointState> ControlLoop::last_states() const {

@@ -112,6 +112,8 @@ class ControlLoop {
   void publish(const ArmTickOutput& out, hal::IoStatus io, const TimerTick& wake,
                MonotonicClock::time_point start) noexcept;
   void report(const LoopEvent& event) noexcept;
+  /// The tick's snapshot with the drives' states, published whole.
+  void publish_snapshot(bool running) noexcept;
 
   hal::JointBus& bus_;
   ArmTick arm_;
