@@ -75,12 +75,16 @@ message(STATUS "jointd ${PROJECT_VERSION}, git ${JOINTD_GIT_COMMIT}")
 set(JOINTD_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/scripts")
 set(JOINTD_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/jointd")
 
-# jointd_public_headers(TARGET BASE GLOB...): the headers the globs find (new ones too) as TARGET's
-# public file set, included as paths relative to BASE here and installed under include/jointd/
-# with the same paths (the exported package, cmake/jointdConfig.cmake.in).
+# jointd_public_headers(TARGET BASE HEADER...): the HEADERs (paths relative to BASE, listed one by
+# one: the installed API is what is named here, a new header is not in it until added) as TARGET's
+# public file set. In the tree they are included as paths relative to BASE; installed, they are
+# include/jointd/<the same path>, included as <jointd/control/controller.hpp>. The installed
+# headers include each other as the tree does ("model/pendulum.hpp"), so include/jointd/ is on the
+# installed interface too (the exported package, packaging/jointdConfig.cmake).
 function(jointd_public_headers target base)
-  file(GLOB headers CONFIGURE_DEPENDS ${ARGN})
+  list(TRANSFORM ARGN PREPEND ${base}/ OUTPUT_VARIABLE headers)
   target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${base} FILES ${headers})
+  target_include_directories(${target} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endfunction()
 
 enable_testing()

@@ -17,19 +17,37 @@ add_library(jointd_can
   error_frame.cpp
   can_socket.cpp
 )
-# The master's headers (jointd_cia402_master's); every other header of hal/can is the codec's.
-set(master_headers cia402_master.hpp cia402_arm.hpp sdo_client.hpp drive_commissioning.hpp heartbeat_producer.hpp
-    sync_keeper.hpp)
-file(GLOB codec_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
-list(REMOVE_ITEM codec_headers ${master_headers})
-list(TRANSFORM codec_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-list(TRANSFORM master_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR} ${codec_headers})
+# The codec's and the socket's headers (installed: the exported package's jointd::can_codec).
+jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR}
+  hal/can/bus_load.hpp
+  hal/can/bus_timing.hpp
+  hal/can/can_error.hpp
+  hal/can/can_socket.hpp
+  hal/can/cia402_codec.hpp
+  hal/can/cia402_objects.hpp
+  hal/can/cia402_state.hpp
+  hal/can/cob_id.hpp
+  hal/can/decode_status.hpp
+  hal/can/drive_setup.hpp
+  hal/can/drive_units.hpp
+  hal/can/emcy.hpp
+  hal/can/error_frame.hpp
+  hal/can/frame.hpp
+  hal/can/little_endian.hpp
+  hal/can/nmt.hpp
+  hal/can/pdo.hpp
+  hal/can/pdo_map.hpp
+  hal/can/sdo.hpp
+  hal/can/sdo_abort.hpp
+  hal/can/sync.hpp
+)
 # CanSocket's deadlines are util/monotonic_clock.hpp's.
 target_link_libraries(jointd_can PUBLIC jointd_util PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 
 # The CiA 402 master: jointd's JointBus on SocketCAN.
 add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp
             sync_keeper.cpp)
-jointd_public_headers(jointd_cia402_master ${PROJECT_SOURCE_DIR} ${master_headers})
+jointd_public_headers(jointd_cia402_master ${PROJECT_SOURCE_DIR} hal/can/cia402_arm.hpp hal/can/cia402_master.hpp
+                      hal/can/drive_commissioning.hpp hal/can/heartbeat_producer.hpp hal/can/sdo_client.hpp
+                      hal/can/sync_keeper.hpp)
 target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE $<BUILD_INTERFACE:jointd_warnings>)

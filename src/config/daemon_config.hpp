@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "config/daemon_mode.hpp"
 #include "config/flight_recorder_config.hpp"
 #include "control/adaptive_feedforward.hpp"
 #include "control/iterative_learning.hpp"
@@ -112,10 +113,6 @@ struct DaemonJoint {
 };
 
 enum class Backend { sim, can };
-
-/// oneshot: run the joints' trajectories once and exit. service: enable, hold the measured
-/// position and take commands on the control socket (docs/operating.md).
-enum class DaemonMode { oneshot, service };
 
 struct DaemonConfig {
   std::string path;  ///< the file it was loaded from

@@ -23,7 +23,7 @@
 #include "daemon/supervisor.hpp"
 #include "service/control_server.hpp"
 #include "loop/control_loop.hpp"
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 #include "loop/realtime.hpp"
 #include "loop/sd_notify.hpp"
 #include "loop/telemetry_writer.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "config/daemon_config.hpp"
-#include "safety/fault.hpp"  // exit codes
+#include "safety/exit_code.hpp"
 
 namespace jointd {
 

@@ -7,7 +7,7 @@
 
 #include "control/torque_feasibility.hpp"
 #include "daemon/loop_config.hpp"
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 
 namespace jointd {
 

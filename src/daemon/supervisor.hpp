@@ -19,8 +19,8 @@
 #include <cstdint>
 #include <span>
 
-#include "config/daemon_config.hpp"
-#include "safety/fault.hpp"  // ExitCode
+#include "config/daemon_mode.hpp"
+#include "safety/exit_code.hpp"
 
 namespace jointd {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Offline identification of the pendulum's parameters (eq. 1) from recorded tracking data — a
-// jointsim run CSV or jointd's telemetry (control/tracking_csv.hpp) — by linear least squares on
+// jointsim run CSV or jointd's telemetry (io/tracking_csv.hpp) — by linear least squares on
 // the window-integrated equation of motion (model/pendulum_regressor.hpp): no numerical
 // differentiation. Windows do not share samples, so that white measurement noise leaves the rows'
 // residuals independent and the covariance σ²(XᵀX)⁻¹ of the estimate is an honest figure.
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "control/tracking_csv.hpp"
+#include "io/tracking_csv.hpp"
 #include "model/pendulum.hpp"
 
 namespace jointd {

@@ -78,7 +78,7 @@
 #include "loop/stop_profile.hpp"
 #include "loop/telemetry.hpp"
 #include "loop/watchdog_supervisor.hpp"
-#include "safety/fault.hpp"
+#include "safety/exit_code.hpp"
 #include "trajectory/trajectory_table.hpp"
 
 namespace jointd {

@@ -1,7 +1,7 @@
 #include "loop/telemetry_csv.hpp"
 
 #include "control/adaptive_feedforward.hpp"
-#include "control/tracking_csv.hpp"
+#include "io/tracking_csv.hpp"
 #include "safety/fault.hpp"
 
 namespace jointd {

@@ -1,7 +1,7 @@
 #pragma once
 // The telemetry CSV: one row per joint per tick, the same in jointd's telemetry file and in every
 // flight record, so that one reader takes both. The columns, after the tracking ones that every
-// CSV of jointd starts with (control/tracking_csv.hpp):
+// CSV of jointd starts with (io/tracking_csv.hpp):
 //   tick             the loop's tick
 //   wake_latency_us  wake-up − deadline, µs
 //   compute_us       read + control + write, µs

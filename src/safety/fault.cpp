@@ -9,31 +9,30 @@ namespace {
 struct FaultRow {
   FaultKind kind;
   std::string_view name;
-  ExitCode exit;
   bool controlled_stop_possible;
   FaultReaction default_reaction;
 };
 
 // Indexed by FaultKind.
 constexpr std::array<FaultRow, kFaultKindCount> kFaults{{
-    {FaultKind::stop_requested, "stop_requested", kExitOk, true, FaultReaction::controlled_stop},
-    {FaultKind::emergency_stop, "emergency_stop", kExitOk, true, FaultReaction::quick_stop},
-    {FaultKind::feedback_lost, "feedback_lost", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::feedback_stale, "feedback_stale", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::drive_fault, "drive_fault", kExitDriveFault, false, FaultReaction::disable},
-    {FaultKind::drive_left_operation, "drive_left_operation", kExitDriveFault, false, FaultReaction::disable},
-    {FaultKind::drive_not_following, "drive_not_following", kExitDriveFault, false, FaultReaction::quick_stop},
-    {FaultKind::heartbeat_lost, "heartbeat_lost", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::bus_off, "bus_off", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::bus_error_passive, "bus_error_passive", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::tx_queue_full, "tx_queue_full", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::controller_overflow, "controller_overflow", kExitBusFault, false, FaultReaction::quick_stop},
-    {FaultKind::overrun, "overrun", kExitOverrunFault, true, FaultReaction::quick_stop},
-    {FaultKind::position_limit, "position_limit", kExitLimitFault, true, FaultReaction::controlled_stop},
-    {FaultKind::velocity_limit, "velocity_limit", kExitLimitFault, true, FaultReaction::quick_stop},
-    {FaultKind::following_error, "following_error", kExitLimitFault, true, FaultReaction::controlled_stop},
-    {FaultKind::command_not_finite, "command_not_finite", kExitLimitFault, true, FaultReaction::controlled_stop},
-    {FaultKind::drive_rebooted, "drive_rebooted", kExitDriveFault, false, FaultReaction::disable},
+    {FaultKind::stop_requested, "stop_requested", true, FaultReaction::controlled_stop},
+    {FaultKind::emergency_stop, "emergency_stop", true, FaultReaction::quick_stop},
+    {FaultKind::feedback_lost, "feedback_lost", false, FaultReaction::quick_stop},
+    {FaultKind::feedback_stale, "feedback_stale", false, FaultReaction::quick_stop},
+    {FaultKind::drive_fault, "drive_fault", false, FaultReaction::disable},
+    {FaultKind::drive_left_operation, "drive_left_operation", false, FaultReaction::disable},
+    {FaultKind::drive_not_following, "drive_not_following", false, FaultReaction::quick_stop},
+    {FaultKind::heartbeat_lost, "heartbeat_lost", false, FaultReaction::quick_stop},
+    {FaultKind::bus_off, "bus_off", false, FaultReaction::quick_stop},
+    {FaultKind::bus_error_passive, "bus_error_passive", false, FaultReaction::quick_stop},
+    {FaultKind::tx_queue_full, "tx_queue_full", false, FaultReaction::quick_stop},
+    {FaultKind::controller_overflow, "controller_overflow", false, FaultReaction::quick_stop},
+    {FaultKind::overrun, "overrun", true, FaultReaction::quick_stop},
+    {FaultKind::position_limit, "position_limit", true, FaultReaction::controlled_stop},
+    {FaultKind::velocity_limit, "velocity_limit", true, FaultReaction::quick_stop},
+    {FaultKind::following_error, "following_error", true, FaultReaction::controlled_stop},
+    {FaultKind::command_not_finite, "command_not_finite", true, FaultReaction::controlled_stop},
+    {FaultKind::drive_rebooted, "drive_rebooted", false, FaultReaction::disable},
 }};
 
 constexpr bool rows_in_order() {
@@ -62,8 +61,6 @@ std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) n
     if (kFaultReactionNames[i] == name) return static_cast<FaultReaction>(i);
   return std::nullopt;
 }
-
-ExitCode exit_code(FaultKind kind) noexcept { return row(kind).exit; }
 
 bool allows_controlled_stop(FaultKind kind) noexcept { return row(kind).controlled_stop_possible; }
 

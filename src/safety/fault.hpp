@@ -1,7 +1,8 @@
 #pragma once
-// Every reason jointd stops a motion, the reactions it can take, and the exit code each ends
-// with. One table (the rows in safety/fault.cpp) maps a fault to its default reaction; docs/faults.md lists them all
-// with their detection bounds. Pure values: real-time safe.
+// Every reason jointd stops a motion and the reactions it can take. One table (the rows in
+// safety/fault.cpp) maps a fault to its default reaction; docs/faults.md lists them all with their
+// detection bounds. Pure values: real-time safe. The process exit codes are the programs', not the
+// HAL's: safety/exit_code.hpp.
 
 #include <array>
 #include <cstddef>
@@ -41,24 +42,11 @@ enum class FaultReaction : std::uint8_t {
 /// The reactions' names, indexed by FaultReaction: the config's faults.reactions and the logs.
 inline constexpr std::array<std::string_view, 3> kFaultReactionNames{"quick_stop", "disable", "controlled_stop"};
 
-/// jointd's exit codes (README.md, docs/faults.md).
-enum ExitCode : int {
-  kExitOk = 0,             ///< the trajectory completed, or a stop was asked for (SIGTERM/SIGINT)
-  kExitStartupFailure = 1, ///< something could not be set up; nothing moved
-  kExitConfigError = 2,    ///< the config file is invalid; nothing started
-  kExitOverrunFault = 3,   ///< the loop could not keep its rate; the joints were stopped
-  kExitDriveFault = 4,     ///< a drive reported a fault, left operation enabled, stopped following or rebooted; the joints were stopped
-  kExitBusFault = 5,       ///< feedback, bus or heartbeat trouble for too long; the joints were stopped
-  kExitLimitFault = 6,     ///< a position, velocity or following-error limit, or a non-finite command
-};
-
 std::string_view to_string(FaultKind kind) noexcept;
 std::string_view to_string(FaultReaction reaction) noexcept;
 std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept;
 std::optional<FaultReaction> fault_reaction_from_string(std::string_view name) noexcept;
 
-/// The exit code a run that ended with this fault returns.
-ExitCode exit_code(FaultKind kind) noexcept;
 /// False for faults where jointd can no longer command torque (the bus or the drive is the
 /// problem): only the drive's own reactions (quick stop, disable) are possible there.
 bool allows_controlled_stop(FaultKind kind) noexcept;

@@ -1,6 +1,6 @@
 #include "sim/run_output.hpp"
 
-#include "control/tracking_csv.hpp"
+#include "io/tracking_csv.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -27,7 +27,7 @@ jointd_unit_test(core_tests
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
     report/report_test.cpp
-  LIBS jointd_report)
+  LIBS jointd_report jointd_exit_code)
 
 add_executable(can_config_tests config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp)
 target_link_libraries(can_config_tests PRIVATE jointd_config GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
@@ -71,7 +71,7 @@ jointd_unit_test(control_loop_tests
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
-  LIBS jointd_daemon jointd_simdrive jointd_alloc_counter)
+  LIBS jointd_daemon jointd_hal_sim jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
 jointd_unit_test(flight_recorder_tests
@@ -129,11 +129,17 @@ set_tests_properties(doc_paths_check_finds_an_unnamed_and_a_missing_config PROPE
 set_tests_properties(doc_paths_check_finds_a_missing_path PROPERTIES
                      PASS_REGULAR_EXPRESSION "README.md:3: src/no/such/file.cpp does not exist\ncheck-doc-paths: 2 paths named in 2 files, 1 missing")
 
-# Issue 14: every #include "..." of src/ and hal/ points down the layers (docs/design.md, "Layers");
-# and the check finds an upward include (and nothing else) in a small made-up tree.
+# Every #include "..." and every CMake link line of src/ and hal/ points down the layers
+# (docs/design.md, "Layers"); and the check finds an upward include, and an upward link, a library
+# the layer may not link and a PUBLIC link no header needs (and nothing else), in small made-up trees.
 add_test(NAME layers_point_down COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${PROJECT_SOURCE_DIR})
 add_test(NAME layers_check_finds_an_upward_include
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${CMAKE_CURRENT_SOURCE_DIR}/layers/upward-include)
-set_tests_properties(layers_point_down layers_check_finds_an_upward_include PROPERTIES LABELS unit TIMEOUT 30)
+add_test(NAME layers_check_finds_bad_links
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${CMAKE_CURRENT_SOURCE_DIR}/layers/upward-link)
+set_tests_properties(layers_point_down layers_check_finds_an_upward_include layers_check_finds_bad_links
+                     PROPERTIES LABELS unit TIMEOUT 30)
 set_tests_properties(layers_check_finds_an_upward_include PROPERTIES
-                     PASS_REGULAR_EXPRESSION "^src/model/pendulum.hpp:3: loop/control_loop.hpp: model includes loop, which is not below it\ncheck-layers: 4 includes in 4 files, 1 not pointing down\n$")
+                     PASS_REGULAR_EXPRESSION "^src/model/pendulum.hpp:3: loop/control_loop.hpp: model includes loop, which is not below it\ncheck-layers: 4 includes in 4 files, 1 not pointing down; 0 links of 0 targets, 0 not as the layers allow\n$")
+set_tests_properties(layers_check_finds_bad_links PROPERTIES PASS_REGULAR_EXPRESSION
+  "^src/CMakeLists.txt:4: jointd_model links jointd_loop: model links loop, which is not below it\nsrc/CMakeLists.txt:7: jointd_loop links Eigen3::Eigen PUBLIC, but no header of jointd_loop includes Eigen/...: make it PRIVATE\nsrc/CMakeLists.txt:7: jointd_loop links yaml-cpp: loop may not \\(from config up only\\)\ncheck-layers: 3 includes in 4 files, 0 not pointing down; 5 links of 2 targets, 3 not as the layers allow\n$")

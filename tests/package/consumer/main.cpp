@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "control/controller.hpp"
-#include "hal/can/drive_commissioning.hpp"
-#include "hal/can/pdo.hpp"
+#include <jointd/control/controller.hpp>
+#include <jointd/hal/can/drive_commissioning.hpp>
+#include <jointd/hal/can/pdo.hpp>
 
 int main() {
   int failures = 0;

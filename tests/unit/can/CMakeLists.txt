@@ -20,7 +20,7 @@ jointd_unit_test(can_tests
 
 jointd_unit_test(cia402_master_tests
   SOURCES cia402_master_test.cpp cia402_arm_test.cpp cia402_lifecycle_test.cpp
-  LIBS jointd_cia402_master jointd_simdrive jointd_alloc_counter)
+  LIBS jointd_cia402_master jointd_simdrive jointd_exit_code jointd_alloc_counter)
 
 # Commissioning against a scripted drive thread on a socketpair: every wait is bounded (SDO
 # timeouts of 50..200 ms, boot-up 200 ms, mode switch 100 ms); the TIMEOUT is the backstop.

@@ -17,6 +17,7 @@
 #include "hal/can/cia402_objects.hpp"
 #include "hal/can/emcy.hpp"
 #include "hal/can/sdo.hpp"
+#include "safety/exit_code.hpp"
 #include "scripted_drive.hpp"
 #include "simulated_bus.hpp"
 #include "support/wait.hpp"

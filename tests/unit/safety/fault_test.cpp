@@ -1,4 +1,5 @@
 #include "safety/fault.hpp"
+#include "safety/exit_code.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 
 #include <algorithm>
 #include <cstdio>

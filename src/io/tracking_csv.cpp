@@ -1,4 +1,4 @@
-#include "control/tracking_csv.hpp"
+#include "io/tracking_csv.hpp"
 
 #include <array>
 #include <charconv>
