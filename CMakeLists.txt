@@ -94,9 +94,11 @@ add_subdirectory(hal/can)
 add_subdirectory(hal/simdrive)
 
 # The exported package (`find_package(jointd)`, component "dev"): jointd::control (model,
-# trajectory, control) and jointd::can (the CANopen codec, the SocketCAN socket and the CiA 402
-# master, with the joint-bus interface it implements), static libraries whose headers install under
-# include/jointd/ (`#include "control/controller.hpp"`, `#include "hal/can/pdo.hpp"`).
+# trajectory, control), jointd::can (the CiA 402 master, with the joint-bus interface it
+# implements, the CANopen codec and the SocketCAN socket) and jointd::can_codec (the codec and the
+# socket alone), static libraries whose listed headers install under include/jointd/
+# (`#include <jointd/control/controller.hpp>`, `#include <jointd/hal/can/pdo.hpp>`).
+# The in-tree names: jointd_can is the codec, jointd_cia402_master the master.
 # Position-independent, so that they can go into a shared library (a ros2_control plugin).
 # tests/package/consumer builds against it. The .deb carries the runtime only (CPACK_INSTALL_CMAKE_PROJECTS).
 set(jointd_exported jointd_util jointd_safety jointd_model jointd_trajectory jointd_control jointd_hal jointd_can
@@ -109,6 +111,7 @@ set_target_properties(jointd_can PROPERTIES EXPORT_NAME can_codec)
 set_target_properties(jointd_cia402_master PROPERTIES EXPORT_NAME can)
 add_library(jointd::control ALIAS jointd_control)
 add_library(jointd::can ALIAS jointd_cia402_master)
+add_library(jointd::can_codec ALIAS jointd_can)
 install(TARGETS ${jointd_exported} EXPORT jointdTargets COMPONENT dev
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jointd)

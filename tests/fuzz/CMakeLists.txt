@@ -3,7 +3,7 @@
 # tests/CMakeLists.txt; seeds in corpus/<name>/.
 jointd_fuzz_target(daemon_config SOURCES daemon_config_fuzz.cpp LIBS jointd_config)
 jointd_fuzz_target(simulation_config SOURCES simulation_config_fuzz.cpp LIBS jointd_config)
-jointd_fuzz_target(simdrive_config SOURCES simdrive_config_fuzz.cpp LIBS jointd_simdrive_config)
+jointd_fuzz_target(simdrive_config SOURCES simdrive_config_fuzz.cpp LIBS jointd_simdrive_config jointd_config)
 jointd_fuzz_target(can_codec SOURCES can_codec_fuzz.cpp LIBS jointd_can)
 jointd_fuzz_target(simdrive_frames SOURCES simdrive_frames_fuzz.cpp LIBS jointd_simdrive)
 jointd_fuzz_target(master_frames SOURCES master_frames_fuzz.cpp LIBS jointd_cia402_master)

@@ -27,7 +27,7 @@ jointd_unit_test(core_tests
     sim/paper_claims_test.cpp
     sim/beyond_paper_test.cpp
     report/report_test.cpp
-  LIBS jointd_report jointd_exit_code)
+  LIBS jointd_report jointd_config jointd_sim jointd_exit_code)
 
 add_executable(can_config_tests config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp)
 target_link_libraries(can_config_tests PRIVATE jointd_config GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)

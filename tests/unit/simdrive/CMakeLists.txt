@@ -15,4 +15,4 @@ jointd_unit_test(simdrive_tests
     sim_drive_real_drive_test.cpp
     sim_drive_imperfections_test.cpp
     sim_drive_own_clock_test.cpp
-  LIBS jointd_simdrive_config)
+  LIBS jointd_simdrive_config jointd_config)
