@@ -82,7 +82,7 @@ jointd_unit_test(flight_recorder_tests
     loop/flight_recorder_test.cpp
     loop/telemetry_writer_test.cpp
     daemon/flight_recording_test.cpp
-  LIBS jointd_daemon jointd_alloc_counter)
+  LIBS jointd_daemon spdlog::spdlog jointd_alloc_counter)
 
 # The shipped unit must pass systemd-analyze verify; the checker must catch what verify only warns about.
 add_test(NAME systemd_unit_verifies
