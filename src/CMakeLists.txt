@@ -80,6 +80,7 @@ target_link_libraries(jointd_config PUBLIC jointd_sim jointd_safety jointd_can y
 
 # jointsim report: the docs' tables and figures from config/report.yaml's sections.
 add_library(jointd_report report/report.cpp)
+target_include_directories(jointd_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_report PRIVATE jointd_config jointd_sim jointd_warnings)
 
 add_subdirectory(loop)
@@ -107,6 +108,7 @@ target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERS
 
 # jointctl's logic (command line, printing), apart from its main so that tests can run it.
 add_library(jointd_ctl ctl/jointctl.cpp)
+target_include_directories(jointd_ctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_ctl PUBLIC nlohmann_json::nlohmann_json PRIVATE jointd_protocol jointd_version CLI11::CLI11
                       jointd_warnings)
 
@@ -122,6 +124,7 @@ target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 j
 
 # jointd-simdrive: simulated CiA 402 drives (hal/simdrive) on a SocketCAN interface, and its config reader.
 add_library(jointd_simdrive_config config/simdrive_config.cpp)
+target_include_directories(jointd_simdrive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_simdrive_config PUBLIC jointd_simdrive PRIVATE jointd_config jointd_warnings)
 
 add_executable(jointd-simdrive app/simdrive_main.cpp)
