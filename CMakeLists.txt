@@ -81,12 +81,16 @@ message(STATUS "jointd ${PROJECT_VERSION}, git ${JOINTD_GIT_COMMIT}")
 set(JOINTD_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/scripts")
 set(JOINTD_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/jointd")
 
-# jointd_public_headers(TARGET BASE GLOB...): the headers the globs find (new ones too) as TARGET's
-# public file set, included as paths relative to BASE here and installed under include/jointd/
-# with the same paths (the exported package, cmake/jointdConfig.cmake.in).
+# jointd_public_headers(TARGET BASE HEADER...): the HEADERs (paths relative to BASE, listed one by
+# one: the installed API is what is named here, a new header is not in it until added) as TARGET's
+# public file set. In the tree they are included as paths relative to BASE; installed, they are
+# include/jointd/<the same path>, included as <jointd/control/controller.hpp>. The installed
+# headers include each other as the tree does ("model/pendulum.hpp"), so include/jointd/ is on the
+# installed interface too (the exported package, packaging/jointdConfig.cmake).
 function(jointd_public_headers target base)
-  file(GLOB headers CONFIGURE_DEPENDS ${ARGN})
+  list(TRANSFORM ARGN PREPEND ${base}/ OUTPUT_VARIABLE headers)
   target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${base} FILES ${headers})
+  target_include_directories(${target} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endfunction()
 
 enable_testing()
@@ -96,9 +100,11 @@ add_subdirectory(hal/can)
 add_subdirectory(hal/simdrive)
 
 # The exported package (`find_package(jointd)`, component "dev"): jointd::control (model,
-# trajectory, control) and jointd::can (the CANopen codec, the SocketCAN socket and the CiA 402
-# master, with the joint-bus interface it implements), static libraries whose headers install under
-# include/jointd/ (`#include "control/controller.hpp"`, `#include "hal/can/pdo.hpp"`).
+# trajectory, control), jointd::can (the CiA 402 master, with the joint-bus interface it
+# implements, the CANopen codec and the SocketCAN socket) and jointd::can_codec (the codec and the
+# socket alone), static libraries whose listed headers install under include/jointd/
+# (`#include <jointd/control/controller.hpp>`, `#include <jointd/hal/can/pdo.hpp>`).
+# The in-tree names: jointd_can is the codec, jointd_cia402_master the master.
 # Position-independent, so that they can go into a shared library (a ros2_control plugin).
 # tests/package/consumer builds against it. The .deb carries the runtime only (CPACK_INSTALL_CMAKE_PROJECTS).
 set(jointd_exported jointd_util jointd_safety jointd_model jointd_trajectory jointd_control jointd_hal jointd_can
@@ -111,6 +117,7 @@ set_target_properties(jointd_can PROPERTIES EXPORT_NAME can_codec)
 set_target_properties(jointd_cia402_master PROPERTIES EXPORT_NAME can)
 add_library(jointd::control ALIAS jointd_control)
 add_library(jointd::can ALIAS jointd_cia402_master)
+add_library(jointd::can_codec ALIAS jointd_can)
 install(TARGETS ${jointd_exported} EXPORT jointdTargets COMPONENT dev
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jointd)

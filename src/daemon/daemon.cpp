@@ -12,7 +12,7 @@
 #include "daemon/drive_report.hpp"
 #include "daemon/event_logger.hpp"
 #include "daemon/loop_config.hpp"
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 #include "loop/watchdog_supervisor.hpp"
 #include "util/time_conversion.hpp"
 

@@ -23,7 +23,7 @@
 #include "loop/realtime.hpp"
 #include "loop/sd_notify.hpp"
 #include "loop/telemetry_writer.hpp"
-#include "safety/fault.hpp"  // exit codes
+#include "safety/exit_code.hpp"
 #include "service/control_server.hpp"
 
 namespace jointd {

@@ -16,7 +16,7 @@
 #include "config/daemon_config.hpp"
 #include "hal/can/cia402_arm.hpp"
 #include "hal/joint_bus.hpp"
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 
 namespace jointd {
 

@@ -11,7 +11,7 @@
 #include "daemon/drive_report.hpp"
 #include "trajectory/arm_trajectory.hpp"
 #include "daemon/loop_config.hpp"
-#include "loop/loop_summary.hpp"
+#include "daemon/loop_summary.hpp"
 
 namespace jointd {
 

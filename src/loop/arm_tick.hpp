@@ -65,6 +65,7 @@
 #include "loop/plan_handoff.hpp"
 #include "loop/stop_profile.hpp"
 #include "loop/telemetry.hpp"
+#include "safety/exit_code.hpp"
 #include "safety/fault.hpp"
 #include "trajectory/trajectory_table.hpp"
 
