@@ -51,8 +51,7 @@ int run_commission(const DaemonConfig& config, std::ostream& out) {
     out << "commissioning: the config is backend sim; --commission needs backend can (its drives)\n";
     return kExitConfigError;
   }
-  JointBackend backend = make_backend(config);
-  can::Cia402Arm& arm = *backend.can;
+  can::Cia402Arm arm(cia402_buses(config), bus_of_joints(config));
   struct Deactivate {  // whatever fails, the drives end as after a run
     can::Cia402Arm& arm;
     ~Deactivate() { arm.deactivate(); }

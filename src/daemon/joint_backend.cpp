@@ -18,6 +18,22 @@ hal::EnableGuard enable_guard(const FaultSettings& f) {
   return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};
 }
 
+}  // namespace
+
+std::vector<can::Cia402BusSetup> cia402_buses(const DaemonConfig& c) {
+  std::vector<can::Cia402BusSetup> buses;
+  for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
+  return buses;
+}
+
+std::vector<std::size_t> bus_of_joints(const DaemonConfig& c) {
+  std::vector<std::size_t> bus_of_joint;
+  for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
+  return bus_of_joint;
+}
+
+namespace {
+
 class SimBackend final : public JointBackend {
  public:
   explicit SimBackend(const DaemonConfig& c) : bus_(joints(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
@@ -35,7 +51,7 @@ class SimBackend final : public JointBackend {
 
 class CanBackend final : public JointBackend {
  public:
-  explicit CanBackend(const DaemonConfig& c) : config_(c), arm_(buses(c), bus_of_joint(c)) {
+  explicit CanBackend(const DaemonConfig& c) : config_(c), arm_(cia402_buses(c), bus_of_joints(c)) {
     // Each bus's load and timing is in the config's notes and warnings (check_bus_timing),
     // which jointd logs at start-up.
   }
@@ -104,17 +120,6 @@ class CanBackend final : public JointBackend {
   }
 
  private:
-  static std::vector<can::Cia402BusSetup> buses(const DaemonConfig& c) {
-    std::vector<can::Cia402BusSetup> buses;
-    for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
-    return buses;
-  }
-  static std::vector<std::size_t> bus_of_joint(const DaemonConfig& c) {
-    std::vector<std::size_t> bus_of_joint;
-    for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
-    return bus_of_joint;
-  }
-
   const DaemonConfig& config_;
   can::Cia402Arm arm_;
   FeedbackBudget budget_;

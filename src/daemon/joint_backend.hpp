@@ -48,6 +48,9 @@ class JointBackend {
 /// The master's set-up of bus `bus` (an index into config.can.buses): the global `can:` settings,
 /// that bus's interface, name, bitrate and SYNC counter, and the drives of the joints on it.
 can::Cia402BusSetup cia402_setup(const DaemonConfig& config, std::size_t bus);
+/// Every bus's set-up (cia402_setup), and the bus of each joint's drive: a Cia402Arm's arguments.
+std::vector<can::Cia402BusSetup> cia402_buses(const DaemonConfig& config);
+std::vector<std::size_t> bus_of_joints(const DaemonConfig& config);
 
 /// The backend the config asks for. Throws what the backend's constructor throws (a mapping
 /// without a synchronous TPDO).
