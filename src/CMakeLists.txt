@@ -136,7 +136,7 @@ target_compile_definitions(jointd_version PRIVATE JOINTD_VERSION="${PROJECT_VERS
 add_library(jointd_ctl ctl/jointctl.cpp)
 target_include_directories(jointd_ctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointd_ctl PUBLIC nlohmann_json::nlohmann_json PRIVATE jointd_protocol jointd_version CLI11::CLI11
-                      yaml-cpp jointd_warnings)
+                      jointd_warnings)
 
 add_executable(jointctl app/jointctl_main.cpp)
 target_link_libraries(jointctl PRIVATE jointd_ctl jointd_warnings)
@@ -146,7 +146,7 @@ target_link_libraries(jointsim PRIVATE jointd_report jointd_identification joint
                       CLI11::CLI11 jointd_warnings)
 
 add_executable(jointd app/jointd_main.cpp)
-target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 jointd_warnings)
+target_link_libraries(jointd PRIVATE jointd_daemon jointd_version CLI11::CLI11 spdlog::spdlog jointd_warnings)
 
 # jointd-simdrive: simulated CiA 402 drives (hal/simdrive) on a SocketCAN interface, and its config reader.
 add_library(jointd_simdrive_config config/simdrive_config.cpp)

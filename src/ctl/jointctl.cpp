@@ -1,5 +1,6 @@
 #include "ctl/jointctl.hpp"
 
+#include <fstream>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -14,7 +15,6 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "app/command_line.hpp"
 #include "service/control_client.hpp"
@@ -330,35 +330,14 @@ std::optional<std::string> resolve_joint(const std::string& text, const json& st
   return "--joint " + text + ": no such joint; allowed: an index or one of " + (names.empty() ? "(none)" : names);
 }
 
-// A YAML node as JSON: maps, lists, numbers and strings (a quoted scalar stays a string).
-json yaml_to_json(const YAML::Node& node) {
-  if (node.IsMap()) {
-    json object = json::object();
-    for (const auto& item : node) object[item.first.as<std::string>()] = yaml_to_json(item.second);
-    return object;
-  }
-  if (node.IsSequence()) {
-    json list = json::array();
-    for (const auto& item : node) list.push_back(yaml_to_json(item));
-    return list;
-  }
-  if (!node.IsScalar()) return nullptr;
-  double d = 0.0;
-  if (node.Tag() != "!" && YAML::convert<double>::decode(node, d)) return d;
-  return node.as<std::string>();
-}
-
-// The trajectory command of a file of waypoints, YAML or JSON ({joint_names, waypoints}), checked
-// as the daemon's parser checks a request; or the usage error's message.
+// The trajectory command of a JSON file of waypoints ({joint_names, waypoints}), checked as the
+// daemon's parser checks a request; or the usage error's message. JSON only: jointctl is the
+// socket's client and links no YAML reader (docs/design.md, "Layers").
 std::variant<service::TrajectoryCommand, std::string> read_trajectory_file(const std::string& path) {
-  json request;
-  try {
-    request = yaml_to_json(YAML::LoadFile(path));  // JSON is YAML
-  } catch (const YAML::BadFile&) {
-    return path + ": cannot open the file";
-  } catch (const YAML::Exception& e) {
-    return path + ": not valid YAML or JSON: " + e.msg;
-  }
+  std::ifstream in(path);
+  if (!in) return path + ": cannot open the file";
+  json request = json::parse(in, nullptr, false);
+  if (request.is_discarded()) return path + ": not valid JSON";
   if (!request.is_object())
     return path + ": allowed: a map {joint_names (optional), waypoints: [{t_s, positions_rad, velocities_rad_s}]}";
   request["cmd"] = "trajectory";
@@ -397,7 +376,7 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   move->add_option("--to", targets_rad, "target angle, rad (one per --joint)");
   move->add_option("--in", durations_s, "duration, s (one per --joint)");
   CLI::App* trajectory_cmd =
-      app.add_subcommand("trajectory", "follow timed waypoints from a YAML or JSON file (docs/operating.md)");
+      app.add_subcommand("trajectory", "follow timed waypoints from a JSON file (docs/operating.md)");
   std::string trajectory_file;
   trajectory_cmd->add_option("FILE", trajectory_file, "{joint_names (optional), waypoints: [{t_s, positions_rad, "
                                                       "velocities_rad_s (optional)}]}")

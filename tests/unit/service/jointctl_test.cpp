@@ -105,12 +105,10 @@ TEST_F(Jointctl, MoveSendsOneTargetPerJoint) {
   EXPECT_DOUBLE_EQ(h.moves[0].joints[1].duration_s, 2.0);
 }
 
-TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAYamlOrJsonFile) {
-  const test::TempFile yaml("path.yaml",
-                            "joint_names: [elbow]\n"
-                            "waypoints:\n"
-                            "  - {t_s: 0, positions_rad: [0.0]}\n"
-                            "  - {t_s: 1.5, positions_rad: [0.4], velocities_rad_s: [0]}\n");
+TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAJsonFile) {
+  const test::TempFile yaml("named.json",
+                            R"({"joint_names": ["elbow"], "waypoints": [{"t_s": 0, "positions_rad": [0.0]},
+                                {"t_s": 1.5, "positions_rad": [0.4], "velocities_rad_s": [0]}]})");
   const test::TempFile json_file("path.json",
                                  R"({"waypoints": [{"t_s": 0, "positions_rad": [0, 0]}, {"t_s": 2, "positions_rad": [1, 2]}]})");
   const Outcome a = run({"trajectory", yaml.path()});
@@ -128,7 +126,7 @@ TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAYamlOrJsonFile) {
 }
 
 TEST_F(Jointctl, ABadTrajectoryFileIsAUsageErrorNamingTheField) {
-  const test::TempFile bad("bad.yaml", "waypoints:\n  - {t_s: 0, positions_rad: [0]}\n  - {t_s: 1, positions: [1]}\n");
+  const test::TempFile bad("bad.json", R"({"waypoints": [{"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions": [1]}]})");
   const Outcome r = run({"trajectory", bad.path()});
   EXPECT_EQ(r.code, ctl::kExitUsage);
   EXPECT_THAT(r.err, HasSubstr("jointctl trajectory: " + bad.path() +
@@ -137,6 +135,8 @@ TEST_F(Jointctl, ABadTrajectoryFileIsAUsageErrorNamingTheField) {
   const Outcome missing = run({"trajectory", "/nonexistent/path.yaml"});
   EXPECT_EQ(missing.code, ctl::kExitUsage);
   EXPECT_THAT(missing.err, HasSubstr("/nonexistent/path.yaml: cannot open the file"));
+  const test::TempFile yaml("path.yaml", "waypoints:\n  - {t_s: 0, positions_rad: [0]}\n");
+  EXPECT_THAT(run({"trajectory", yaml.path()}).err, HasSubstr(yaml.path() + ": not valid JSON"));
   EXPECT_TRUE(stopped_handler().calls.empty());
 }
 
