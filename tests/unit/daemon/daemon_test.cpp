@@ -3,6 +3,8 @@
 // the main thread feeds them.
 #include "daemon/daemon.hpp"
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -107,9 +109,15 @@ joints:
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
 )";
 
+// Each test process its own control socket: ctest runs this file's tests in parallel.
+DaemonConfig with_own_socket(DaemonConfig config) {
+  config.service.socket_path = "/tmp/jointd-daemon-test-" + std::to_string(::getpid()) + ".sock";
+  return config;
+}
+
 struct Rig {
   explicit Rig(const char* text, std::chrono::nanoseconds budget = 0ns)
-      : config(test::load_daemon_text(text, "daemon.yaml")), bus(config) {
+      : config(with_own_socket(test::load_daemon_text(text, "daemon.yaml"))), bus(config) {
     auto b = std::make_unique<FakeBackend>(bus, budget);
     backend = b.get();
     daemon.emplace(config, std::move(b));
