@@ -345,7 +345,7 @@ std::string slurp(const std::string& path) {
 TEST(JointdProcess, OnCompleteHoldKeepsTheJointAtTheTargetUntilSigterm) {
   // An arm without brakes falls when the end of the trajectory stops the drives: hold is the
   // default. The move without dwell (0.9 s with its filter tail) is over a
-  // second before SIGTERM; the hold used to sag 17 mrad (E_max 1.7e-2 instead of ~1e-4).
+  // second before SIGTERM; a hold without the gravity term sags 17 mrad (E_max 1.7e-2, not ~1e-4).
   std::string text = short_run("");
   const std::string move = "{target_rad: 0.5, duration_s: 0.2, start_delay_s: 0.0}";
   text.replace(text.find(move), move.size(), "{target_rad: -0.4, duration_s: 0.8, start_delay_s: 0.0}");

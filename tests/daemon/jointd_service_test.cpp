@@ -403,7 +403,7 @@ TEST(JointdService, AFaultResetWhileTheArmStillMovesIsRefusedNamingItsVelocity) 
 }
 
 // A control socket that cannot be served is a start-up failure after the loop
-// thread exists; jointd must release that thread, say why, and exit 1 (it used to hang for ever).
+// thread exists; jointd must release that thread, say why, and exit 1, never wait for ever.
 void expect_startup_failure_within_bounds(const std::string& socket, const std::string& why) {
   const test::TempFile config("unservable.yaml",
                               service_config("{max_torque_nm: 20.0}",

@@ -92,7 +92,7 @@ jointd_unit_test(control_loop_tests
     daemon/feedback_budget_test.cpp
   LIBS jointd_daemon jointd_sim_config jointd_hal_sim jointd_simdrive jointd_alloc_counter)
 
-# Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
+# The flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.
 jointd_unit_test(flight_recorder_tests
   SOURCES
     util/sha256_test.cpp
@@ -133,7 +133,7 @@ jointd_unit_test(adaptation_tests
     sim/adaptation_goal_test.cpp
   LIBS jointd_identification jointd_sim_config jointd_alloc_counter)
 
-# Issue 12, item 16: every repository path that README.md, docs/*.md and config/*.yaml's comments
+# Every repository path that README.md, docs/*.md and config/*.yaml's comments
 # name exists; and the check finds a missing one (and nothing else) in a small made-up repository.
 add_test(NAME doc_paths_exist COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-doc-paths ${PROJECT_SOURCE_DIR})
 add_test(NAME doc_paths_check_finds_a_missing_path

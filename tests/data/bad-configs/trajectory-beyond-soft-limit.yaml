@@ -1,7 +1,7 @@
 # expect: joints[0].trajectory.moves[0].target_rad: the target 1.6 rad is above limits.max_position_rad 1.5: the run would stop with a position_limit fault; allowed: positions within [-0.5, 1.5]
 # at: 14:16
 # tools: jointd jointsim
-# a target beyond the soft limit: it used to pass --check-config, then fault (position_limit, exit 6) mid-move
+# a target beyond the soft limit: refused at load, not a position_limit fault (exit 6) mid-move
 controller: combined
 control_period_s: 0.001
 backend: sim

@@ -318,8 +318,8 @@ TEST_F(MasterAgainstSimDrive, SdoResponsesNobodyAskedForAreCountedAndIgnored) {
   EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12);
 }
 
-// Was "the drive's answer wins" while each tick waited, before its SYNC, for late answers: now
-// SYNC goes out first, so an impostor queued between ticks is what answers it (CAN cannot tell).
+// A TPDO received between ticks, after the drive answered the last SYNC, is a second answer to
+// that SYNC (CAN cannot tell who sent it): counted as a duplicate and dropped, never applied.
 TEST_F(MasterAgainstSimDrive, AnImpostorTpdoBetweenTicksIsADuplicateAndDropped) {
   start(1);
   JointArray<hal::JointFeedback> fb(1);

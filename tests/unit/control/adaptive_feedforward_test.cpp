@@ -92,7 +92,7 @@ TEST(AdaptiveFeedforward, WithTheNominalModelTheLeadIsTheHoldCompensatedTablesFe
   const AdaptiveFeedforward adaptive(bounded(), kNominal, 0.001, 2);
   for (std::size_t k : {0u, 260u, 400u, 600u, 5000u}) {
     EXPECT_NEAR(adaptive.feedforward_nm(table, k), compensated.at(k).feedforward_nm, 1e-12) << k;
-    // and not the two samples' average it used to be (which is off by ~θ⃛·Δt²/12 in I·θ̈)
+    // and not the two samples' average (which is off by ~θ⃛·Δt²/12 in I·θ̈)
     if (k == 260u) {
       EXPECT_GT(std::abs(adaptive.feedforward_nm(table, k) -
                          0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm)), 1e-9);
