@@ -3,129 +3,29 @@
 // torque mode (CST, 0x6060 = 10), each drive with its configured PDO mapping (DriveSetup::mapping,
 // docs/drives.md; by default docs/design.md's RPDO1 / TPDO1 / TPDO2).
 //
-// configure() (start-up): open the socket; start jointd's own heartbeat; the safe start (0x6040 =
-//   0, 0x6071 = 0 to each drive); NMT reset communication (reset node when a drive refused the
-//   safe start, and once more for the drives without a boot-up); then commission each drive by
-//   SDO (hal/can/drive_commissioning.hpp: identity, PDO mapping, timing, CST, units, limits,
-//   heartbeat consumer and reaction). activate(): what is queued on the socket is taken in first
-//   (heartbeats and boot-ups from before the start count for nothing); a drive whose 0x1016:01 the
-//   last deactivate() cleared gets it back (SDO); NMT start, SYNC running, then per drive shutdown
-//   → switch on, each after the statusword confirms; the enable guard (Cia402BusSetup::enable_guard,
-//   hal::EnableGuard): in switched on, SYNC running, each drive's velocity from its TPDOs (or from
-//   its position) must fall to |θ̇| ≤ max within the guard's wait, else hal::EnableRefused naming
-//   the node and the velocity, nothing enabled; then enable operation, zero torque; with
-//   DriveSetup::follows_command_bit, then until statusword bit 12 ("drive follows the command
-//   value") is set too. Every step has a timeout (state_timeout) and throws can::CanError naming
-//   the node and the state it is in; a statusword that is stale (no TPDO for kStaleSyncs SYNCs) is
-//   named as missing feedback with what the drive last said and its NMT state, never as its state.
-//   activate() returns with SYNC kept running (SyncKeeper, hal/can/sync_keeper.hpp) until the
-//   first read() takes it over: SYNC has no hole from NMT start to the loop's first tick.
-// read()/write() (real-time, noexcept, allocation-free): read() sends SYNC first thing, then takes
-//   in the TPDOs (by each drive's layouts, any COB-IDs) until every synchronous TPDO of every drive
-//   answered this SYNC or the deadline passed, and converts to SI units; write() sends each drive's
-//   RPDOs (controlword and target torque saturated to the joint's limit and to i16, wherever the
-//   mapping puts them). Late feedback, drive faults, a drive that stops following the command,
-//   heartbeats that are not "operational" or stop coming, a drive's boot-up (drive_rebooted, in the
-//   tick it is taken in), and bus errors come back as IoStatus, in
-//   detail as io_fault(), and in status(). EMCYs and warnings are counted, never a fault by
-//   themselves. Bad input (frames that do not decode, were not asked for, or are for no drive of
-//   ours) is counted (DriveStatus, foreign_frames()) and ignored: it never changes a command. A
-//   flood of it can only make feedback late: the tick keeps its deadline. A well-formed frame on a
-//   drive's COB-ID is that drive's: CAN has no sender address (docs/faults.md, "Bad input").
-//   read() is the composition of three public pieces: begin_cycle() (SYNC), await_feedback()
-//   (the wait, here over this bus alone) and finish_cycle() (conversion and faults); Cia402Arm
-//   (hal/can/cia402_arm.hpp) runs the same pieces over several buses, SYNC on all of them
-//   first, then one wait for all.
-//   An RPDO with an event-driven transmission type (254/255, e.g. the controlword alone in a
-//   compact mapping) is sent only when its data changed since it was last sent, and always by the
-//   first write() after activate() and by halt(); the drive applies it at once. Synchronous
-//   RPDOs go out with every write(). The enabling and stopping cycles send every RPDO each cycle.
-// halt() (real-time): the RPDOs with quick stop (0x02) or disable voltage (0x00) and zero torque to
-//   every drive at once; every later write() repeats it (its event-driven RPDOs only if unsent).
-// deactivate() (noexcept): the halt's stop (disable voltage if none was sent), zero torque, with
-//   SYNC running until the statusword confirms (bounded); after a quick stop, disable voltage
-//   (0x00, transition 12) until switch on disabled, whatever 0x605A left the drive in; for a drive
-//   that was in fault, reads its error register (0x1001) and error history (0x1003) by SDO into
-//   stop_report(); clears each disabled drive's heartbeat consumer (0x1016:01 = 0, so that the
-//   master's heartbeat stopping after the exit is no EMCY 0x8130 on it); then the configured NMT
-//   command. SYNC (the keeper) and the master heartbeat run until that command. Not on a stop that
-//   was not confirmed or a bus that went off (the SDOs would only time out). SIGKILL leaves the
-//   consumers armed: that is what they are for.
+// configure() (start-up, throws can::CanError naming the node and the step): opens the socket,
+//   starts jointd's heartbeat, the safe start (0x6040 = 0, 0x6071 = 0), NMT reset communication,
+//   then commissions each drive by SDO (hal/can/drive_commissioning.hpp).
+// activate() (throws): NMT start, SYNC running, shutdown → switch on, the enable guard
+//   (hal::EnableRefused naming the node and its velocity, nothing enabled), enable operation with
+//   zero torque; returns with SYNC kept running by the SyncKeeper until the first read().
+// read()/write() (real-time, noexcept, allocation-free): read() sends SYNC first, takes in the
+//   TPDOs until every synchronous one answered or the feedback deadline passed, and converts to SI
+//   units (rad, rad/s, N·m); write() sends each drive's RPDOs, the torque saturated to the joint's
+//   limit and to i16 (an event-driven RPDO, type 254/255, only when its data changed, and always
+//   by the first write() after activate() and by halt()). Faults come back as IoStatus, in detail as io_fault(), and in status().
+//   read() is begin_cycle() + await_feedback() + finish_cycle(), which Cia402Arm runs over
+//   several buses. Bad frames are counted and ignored, never a command.
+// halt() (real-time): quick stop or disable voltage and zero torque to every drive; every later
+//   write() repeats it.
+// deactivate() (noexcept, bounded): the stop confirmed by the statusword, switch on disabled, the
+//   error history of a faulted drive into stop_report(), the heartbeat consumers cleared, then the
+//   configured NMT command.
 //
-// SYNC without holes. From NMT start to the NMT command at the stop, SYNC goes out every period:
-// the enabling and stopping cycles (cycle_until) send it; between the enabling and the loop's
-// first tick, and in deactivate()'s SDO phase, the SyncKeeper does, continuing their schedule and
-// the SYNC counter; activate() returns once the enabling cycles' late answers are in (bounded,
-// SYNC kept running); the first begin_cycle() takes it over (the answers to the keeper's SYNCs
-// are waited for up to a period, or the budget if longer, after its last: the first tick's SYNC
-// goes out where the keeper's next would have). Until the first write() or halt() the keeper fills any
-// hole of a period the caller leaves (a read() from the lifecycle side, e.g. the daemon measuring
-// where the joints are); from then on the loop alone sends SYNC, and a stalled loop sends none.
-//
-// Heartbeats. A heartbeat from before the NMT start, or a non-operational one before the drive's
-// first TPDO after it (sent before it took the start), counts for nothing. After that a heartbeat
-// that is not "operational" (a drive's own SYNC or error behaviour put it in pre-operational or
-// stopped) is heartbeat_lost in the tick it is taken in, named in stop_report() with the EMCY that
-// came with it ("node 1 went pre-operational (last EMCY 0x8100 ...)"); with heartbeat_producer_ms
-// set, none for kHeartbeatConsumerFactor times that is heartbeat_lost too. A boot-up from a drive
-// after the start is drive_rebooted. The master's own heartbeat follows the SYNCs sent
-// (HeartbeatProducer::follow) from NMT start until halt() or deactivate().
-//
-// Matching answers to SYNCs. SYNC goes out at the tick's deadline, every tick, whatever is still
-// missing from the last one, so that its period on the bus jitters only by the loop's wake-up
-// latency (docs/performance.md, "SYNC jitter"). A TPDO carries no SYNC counter, so time decides:
-// the answer to a SYNC is a TPDO received after that SYNC went on the wire and before the next
-// one did. On an opened socket the SYNC's own echo (CAN_RAW_RECV_OWN_MSGS, MSG_CONFIRM) marks
-// that moment in the receive queue itself: what is read before the echo belongs to the SYNC
-// before. A socket without the echo (an adopted socketpair in the tests) dates the SYNC by the
-// wall clock just before send() and each frame by its kernel receive timestamp (SO_TIMESTAMPNS):
-// a frame stamped before the SYNC belongs to the SYNC before. Per drive and per synchronous TPDO
-// (transmission type n = 1..240: the drive sends it on every n-th SYNC, counted from the first
-// SYNC after NMT start) the master keeps one flag, "owed": set when a SYNC it is due on goes on
-// the wire, cleared by its answer. A new SYNC forgives every older debt, so one lost frame costs
-// one cycle and nothing after it. The feedback of a cycle is fresh when its SYNC is on the wire
-// and no synchronous TPDO of the drive is owed by the tick's deadline. Cases:
-// - a missed answer (a drive that skipped the SYNC, a frame lost on the way, a receive overrun):
-//   that tick holds the last sample (JointFeedback::fresh = false), counted in
-//   DriveStatus::missed_syncs; read() stays ok until Cia402BusSetup::max_missed_syncs misses in
-//   a row, or more than max_missed_in_window in the last missed_window_syncs SYNCs: then it is
-//   drive_fault with FaultKind::feedback_lost, which the loop stops on at once;
-// - a late answer (it came after the tick's deadline, before the next SYNC went on the wire):
-//   taken as the drive's latest news, counted in late_answers, never the next cycle's answer;
-// - a second answer to one SYNC (a frame seen twice, another sender on the COB-ID): counted in
-//   duplicate_tpdos and dropped, so it never shifts a later cycle;
-// - a SYNC that was never queued (ENOBUFS): owed nothing (no drive counts it), the tick is
-//   send_failed (the loop's can.max_bad_io_ticks) and its feedback not fresh, but no miss;
-// - an answer where none is due (a divided TPDO off its phase): counted in extra_tpdos, taken.
-// - an answer to a SYNC of the SyncKeeper's: each keeper SYNC a TPDO is due on owes one answer
-//   (counted when the master takes the keeper's SYNCs: the hand-over, after a halt), and a drive
-//   answers in order, so its next answers are theirs however late: the latest news, no extra or
-//   duplicate; what is still owed at the master's second SYNC after them is forgiven;
-// - a second answer in the enabling and stopping cycles (which give up what is owed at every
-//   SYNC): a straggler of an earlier cycle, dropped, no duplicate.
-// Event-driven TPDOs (254/255) update their values when they come and count for nothing, but an
-// event-driven statusword older than event_statusword_late_after() (twice its event timer plus a
-// period) is late feedback: the tick is held like a missed answer (late_statuswords and
-// missed_syncs), so feedback_lost comes by the same bounds. The kernel's receive-queue drops are
-// taken per tick (rx_dropped_last_tick(), rx_drop_ticks()). The socket is drained every tick
-// until the deadline. Frame lengths as lely takes them: a TPDO
-// longer than its mapping is used (the mapped bytes) and counted (pdo_length_exceeded); a
-// shorter one is dropped and counted (short_tpdos). On-time answers also measure the drive
-// latency: SYNC on the wire → the drive's last TPDO of the cycle (DriveStatus::latency_*).
-// Between activate() and the loop's first tick, and in deactivate()'s SDO phase, the SyncKeeper
-// (hal/can/sync_keeper.hpp) sends SYNC from a socket of its own: its SYNCs keep the divided
-// TPDOs' phase and are owed nothing (count_sync()); the first begin_cycle() takes in their
-// answers, bounded, before its own SYNC.
-//
-// Velocity without 0x606C. When no TPDO maps velocity actual, read() estimates it from the
-// position: the backward difference of two consecutive on-time samples of the TPDO that carries
-// position actual, over the time between their SYNCs (n × period; positions are sampled at SYNC,
-// so one SYNC period apart in the drive's clock, whatever the loop's wake-up jitter):
-//   θ̇_k = (θ_k − θ_{k−1}) / (n · period).
-// Its quantisation is one increment per n periods: 2π / (increments per joint revolution · n ·
-// period) rad/s (2^20 increments, 1 ms: 6.0e-3 rad/s). A sample that came late (or a cycle without
-// one) holds the last estimate, and the difference restarts at the next pair of consecutive on-time
-// samples. The position actual's i32 wrapping around gives one wrong estimate.
+// The rules behind these calls are in docs/design.md, "CANopen CiA 402 on SocketCAN": matching
+// answers to SYNCs (what is a miss, a late answer, a duplicate, an extra TPDO), SYNC without
+// holes (the SyncKeeper), heartbeats in order, the power state machine and the velocity estimate
+// when no TPDO maps 0x606C.
 
 #include <array>
 #include <atomic>
