@@ -18,22 +18,6 @@ hal::EnableGuard enable_guard(const FaultSettings& f) {
   return {f.max_enable_velocity_rad_s, seconds_to_ns(f.max_enable_wait_s)};
 }
 
-}  // namespace
-
-std::vector<can::Cia402BusSetup> cia402_buses(const DaemonConfig& c) {
-  std::vector<can::Cia402BusSetup> buses;
-  for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
-  return buses;
-}
-
-std::vector<std::size_t> bus_of_joints(const DaemonConfig& c) {
-  std::vector<std::size_t> bus_of_joint;
-  for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
-  return bus_of_joint;
-}
-
-namespace {
-
 class SimBackend final : public JointBackend {
  public:
   explicit SimBackend(const DaemonConfig& c) : bus_(joints(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
@@ -154,6 +138,18 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& c, std::size_t bus) {
   for (const DaemonJoint& j : c.joints)
     if (j.drive.bus == bus) s.drives.push_back(j.drive.setup);
   return s;
+}
+
+std::vector<can::Cia402BusSetup> cia402_buses(const DaemonConfig& c) {
+  std::vector<can::Cia402BusSetup> buses;
+  for (std::size_t b = 0; b < c.can.buses.size(); ++b) buses.push_back(cia402_setup(c, b));
+  return buses;
+}
+
+std::vector<std::size_t> bus_of_joints(const DaemonConfig& c) {
+  std::vector<std::size_t> bus_of_joint;
+  for (const DaemonJoint& j : c.joints) bus_of_joint.push_back(j.drive.bus);
+  return bus_of_joint;
 }
 
 std::unique_ptr<JointBackend> make_backend(const DaemonConfig& c) {
