@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "config/arm_trajectory_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
@@ -87,5 +88,45 @@ ArmStandIns finish_arm_joints(const YamlMap& map, const ArmConfig& arm, const st
 
 /// Why `adaptation:` and `identification` do not go with `arm:`, for their messages.
 extern const char* const kArmAdaptationRefused;
+
+/// The readers' arm-wide step after the last joint of `map` (a jointd config or a jointsim
+/// scenario, holding `joints`), the same for both: with arm_moves or waypoints, every joint's
+/// trajectory and torque verdict from them (read_arm_trajectory, the path checked through `arm`'s
+/// model or, without `arm:`, through the joints' pendulums; `names` name the joints in its
+/// messages); then with `arm:`, finish_arm_joints (each joint's stand-in pendulums of the model
+/// and of the plant, the arm's torque verdicts), and `adaptation:` refused. `Joint` is a
+/// DaemonJoint or a SimJoint: its model, plant, trajectory, limits and feasibility.
+template <class Joint>
+void read_arm_joints(YamlMap& map, const ArmConfig* arm, const std::vector<std::string>& names,
+                     std::vector<Joint>& joints, double control_period_s, HoldCompensation compensation) {
+  if (has_arm_trajectory(map)) {
+    std::vector<ArmPathJoint> path_joints;
+    std::vector<PendulumParams> models;
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      path_joints.push_back({names[j], joints[j].limits});
+      models.push_back(joints[j].model);
+    }
+    const std::vector<TorqueFeasibility> verdicts = read_arm_trajectory(
+        map, path_joints, models, arm ? arm->model.get() : nullptr, control_period_s, compensation);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      joints[j].feasibility = verdicts[j];
+      joints[j].trajectory = verdicts[j].spec;
+    }
+  }
+  if (!arm) return;
+  std::vector<TrajectorySpec> specs;
+  std::vector<JointLimits> limits;
+  for (const Joint& j : joints) {
+    specs.push_back(j.trajectory);
+    limits.push_back(j.limits);
+  }
+  const ArmStandIns stand_ins = finish_arm_joints(map, *arm, specs, limits, control_period_s, compensation);
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    joints[j].model = stand_ins.model[j];
+    joints[j].plant = stand_ins.plant[j];
+    joints[j].feasibility = stand_ins.feasibility[j];
+  }
+  if (map.has("adaptation")) map.fail("adaptation", kArmAdaptationRefused);
+}
 
 }  // namespace jointd

@@ -534,39 +534,14 @@ DaemonConfig load_daemon_config(const std::string& path) {
                                                      "'; allowed: a bus with at least one drive (or remove it)");
       }
   if (c.backend == Backend::can) check_buses_timing(c, root);
-  if (arm_trajectory) {
-    std::vector<ArmPathJoint> path_joints;
-    std::vector<PendulumParams> models;
-    for (const DaemonJoint& j : c.joints) {
-      path_joints.push_back({j.name, j.limits});
-      models.push_back(j.model);
-    }
-    const std::vector<TorqueFeasibility> verdicts =
-        read_arm_trajectory(root, path_joints, models, arm ? arm->model.get() : nullptr, c.control_period_s,
-                            c.compensation);
-    for (std::size_t j = 0; j < c.joints.size(); ++j) {
-      c.joints[j].feasibility = verdicts[j];
-      c.joints[j].trajectory = verdicts[j].spec;
-    }
-  }
+  std::vector<std::string> joint_names;
+  for (const DaemonJoint& j : c.joints) joint_names.push_back(j.name);
+  read_arm_joints(root, arm ? &*arm : nullptr, joint_names, c.joints, c.control_period_s, c.compensation);
   if (arm) {
-    std::vector<TrajectorySpec> specs;
-    std::vector<JointLimits> limits;
-    for (const DaemonJoint& j : c.joints) {
-      specs.push_back(j.trajectory);
-      limits.push_back(j.limits);
-    }
-    const ArmStandIns stand_ins = finish_arm_joints(root, *arm, specs, limits, c.control_period_s, c.compensation);
-    for (std::size_t j = 0; j < c.joints.size(); ++j) {
-      c.joints[j].model = stand_ins.model[j];
-      c.joints[j].plant = stand_ins.plant[j];
-      c.joints[j].feasibility = stand_ins.feasibility[j];
-    }
     if (arm->pendulum_controller)
       YamlMap(root).map("arm").fail("controller_model", "pendulums is for jointsim scenarios (a comparison); allowed: urdf");
     c.arm_model = arm->model;
     c.arm_plant = arm->plant;
-    if (root.has("adaptation")) root.fail("adaptation", kArmAdaptationRefused);
   }
   std::vector<PendulumParams> models;
   for (const DaemonJoint& j : c.joints) models.push_back(j.model);
@@ -583,8 +558,6 @@ DaemonConfig load_daemon_config(const std::string& path) {
                           "learning in a jointsim scenario config (config/adaptive.yaml)");
   check_run_size(c.total_ticks(), c.joints.size(), c.control_period_s, root, "joints");
   if (c.mode == DaemonMode::service) {
-    std::vector<std::string> joint_names;
-    for (const DaemonJoint& j : c.joints) joint_names.push_back(j.name);
     if (root.has("service")) c.service = read_service_settings(root.map("service"), joint_names, c.control_period_s);
   } else if (root.has("service")) {
     root.fail("service", "only for mode: service");

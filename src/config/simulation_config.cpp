@@ -52,41 +52,15 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
     j.finish();
     base.joints.push_back({joint.plant, joint.model, joint.gains, joint.trajectory, joint.limits, joint.feasibility});
   }
-  if (arm_trajectory) {
-    std::vector<ArmPathJoint> path_joints;
-    std::vector<PendulumParams> path_models;
-    for (std::size_t j = 0; j < base.joints.size(); ++j) {
-      path_joints.push_back({"joints[" + std::to_string(j) + "]", base.joints[j].limits});
-      path_models.push_back(base.joints[j].model);
-    }
-    const std::vector<TorqueFeasibility> verdicts =
-        read_arm_trajectory(s, path_joints, path_models, arm ? arm->model.get() : nullptr, base.control_period_s,
-                            base.compensation);
-    for (std::size_t j = 0; j < base.joints.size(); ++j) {
-      base.joints[j].feasibility = verdicts[j];
-      base.joints[j].trajectory = verdicts[j].spec;
-    }
-  }
+  std::vector<std::string> joint_names;  // a scenario's joints are named by their place (a name is for arm:)
+  for (std::size_t j = 0; j < base.joints.size(); ++j) joint_names.push_back("joints[" + std::to_string(j) + "]");
+  read_arm_joints(s, arm ? &*arm : nullptr, joint_names, base.joints, base.control_period_s, base.compensation);
   if (arm) {
-    std::vector<TrajectorySpec> specs;
-    std::vector<JointLimits> limits;
-    for (const SimJoint& j : base.joints) {
-      specs.push_back(j.trajectory);
-      limits.push_back(j.limits);
-    }
-    const ArmStandIns stand_ins =
-        finish_arm_joints(s, *arm, specs, limits, base.control_period_s, base.compensation);
-    for (std::size_t j = 0; j < base.joints.size(); ++j) {
-      base.joints[j].model = stand_ins.model[j];
-      base.joints[j].plant = stand_ins.plant[j];
-      base.joints[j].feasibility = stand_ins.feasibility[j];
-    }
     if (!arm->pendulum_controller) base.arm_model = arm->model;
     base.arm_plant = arm->plant;
   }
   check_run_size(run_ticks(base), base.joints.size(), base.control_period_s, s, "joints");
 
-  if (arm && s.has("adaptation")) s.fail("adaptation", kArmAdaptationRefused);
   std::vector<PendulumParams> models;
   for (const SimJoint& j : base.joints) models.push_back(j.model);
   read_adaptation_and_learning(s, models, base.control_period_s, base.adaptation, base.learning);
