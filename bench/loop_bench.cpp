@@ -1,15 +1,19 @@
-// Per-tick costs of the loop's building blocks: a telemetry record through the SPSC ring, and one
-// latency sample into the histogram.
+// Per-tick costs of the loop's building blocks: a telemetry record through the SPSC ring, one
+// latency sample into the histogram, and the loop's snapshot into its seqlock.
 
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <thread>
 
+#include "loop/arm_tick.hpp"
 #include "loop/latency_stats.hpp"
+#include "loop/seqlock.hpp"
 #include "loop/spsc_ring.hpp"
 
 namespace jointd {
@@ -68,6 +72,30 @@ void BM_LatencyStatsAdd(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_LatencyStatsAdd);
+
+// The snapshot the loop publishes every tick (ControlLoop::publish_snapshot: Seqlock::publish of
+// a LoopSnapshot), with its drives' states (kMaxJoints hal::DriveState) and without them: the
+// same bytes up to its `drives` array. Each tick's value differs (its first word), as the loop's.
+struct SnapshotWithoutDrives {
+  std::array<std::byte, offsetof(LoopSnapshot, drives)> bytes{};
+};
+
+template <typename Snapshot>
+void BM_PublishSnapshot(benchmark::State& state) {
+  Seqlock<Snapshot> published;
+  Snapshot s{};
+  std::uint64_t tick = 0;
+  for (auto _ : state) {
+    ++tick;
+    std::memcpy(static_cast<void*>(&s), &tick, sizeof tick);
+    published.publish(s);
+    benchmark::ClobberMemory();
+  }
+  state.counters["bytes"] = static_cast<double>(sizeof(Snapshot));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(BM_PublishSnapshot, LoopSnapshot)->Name("BM_PublishSnapshot/with_drives");
+BENCHMARK_TEMPLATE(BM_PublishSnapshot, SnapshotWithoutDrives)->Name("BM_PublishSnapshot/without_drives");
 
 }  // namespace
 }  // namespace jointd
