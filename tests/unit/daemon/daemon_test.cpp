@@ -76,38 +76,12 @@ class FakeBackend final : public JointBackend {
   std::chrono::nanoseconds budget_;
 };
 
-const char* kOneshot = R"(controller: combined
-control_period_s: 0.001
-on_complete: quick_stop
-realtime: {policy: none}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 2}
-flight_recorder: {directory: ""}
-faults: {auto_retries: 1}
-joints:
-  - name: shoulder
-    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-    trajectory: {moves: [{target_rad: 0.1, duration_s: 0.05}]}
-)";
+const std::string kOneshot =
+    test::sim_config_text("oneshot", 1, "on_complete: quick_stop\nfaults: {auto_retries: 1}\n",
+                          std::string(test::kShoulder) + "    trajectory: {moves: [{target_rad: 0.1, duration_s: 0.05}]}\n");
 
-const char* kService = R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: none}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 2}
-flight_recorder: {directory: ""}
-service: {socket_path: /tmp/jointd-daemon-test.sock}
-joints:
-  - name: shoulder
-    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-)";
+const std::string kService =
+    test::sim_config_text("service", 1, "service: {socket_path: /tmp/jointd-daemon-test.sock}\n", test::kShoulder);
 
 // Each test process its own control socket: ctest runs this file's tests in parallel.
 DaemonConfig with_own_socket(DaemonConfig config) {
@@ -116,7 +90,7 @@ DaemonConfig with_own_socket(DaemonConfig config) {
 }
 
 struct Rig {
-  explicit Rig(const char* text, std::chrono::nanoseconds budget = 0ns)
+  explicit Rig(const std::string& text, std::chrono::nanoseconds budget = 0ns)
       : config(with_own_socket(test::load_daemon_text(text, "daemon.yaml"))), bus(config) {
     auto b = std::make_unique<FakeBackend>(bus, budget);
     backend = b.get();

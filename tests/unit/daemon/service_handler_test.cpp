@@ -5,69 +5,27 @@
 
 #include <gtest/gtest.h>
 
-#include <thread>
-
-#include "daemon/joint_backend.hpp"
-#include "daemon/loop_config.hpp"
 #include "support/daemon_config_text.hpp"
+#include "support/service_rig.hpp"
 
 namespace jointd {
 namespace {
 
 DaemonConfig config() {
-  return test::load_daemon_text(R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: none}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 2}
-flight_recorder: {directory: ""}
-faults: {controlled_stop_s: 0.05}
-service: {socket_path: /tmp/unused.sock}
-joints:
-  - name: shoulder
-    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-)",
+  return test::load_daemon_text(test::sim_config_text("service", 1,
+                                                          "faults: {controlled_stop_s: 0.05}\n"
+                                                          "service: {socket_path: /tmp/unused.sock}\n",
+                                                          test::kShoulder),
                                 "handler.yaml");
 }
 
-struct Rig {
-  Rig() : c(config()), backend(make_backend(c)) {
-    backend->bus().configure();
-    backend->bus().activate();
-    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
-    loop->resume(hold());
-    handler.emplace(c, *loop, "SCHED_OTHER");
-  }
-  std::vector<TrajectoryTable> hold() { return make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }); }
-  // Runs the loop for `ticks` ticks, or until it halts; returns how it ended (a stop: none).
-  LoopOutcome run_for(std::uint64_t ticks) {
-    const std::uint64_t until = loop->cycles() + ticks;
-    std::stop_source stop;
-    LoopOutcome outcome;
-    std::jthread t([&] { outcome = loop->run(stop.get_token()); });
-    while (loop->cycles() < until && loop->snapshot().motion != LoopMotion::halted)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    stop.request_stop();
-    t.join();
-    return outcome;
-  }
-  std::string state() { return std::get<nlohmann::json>(handler->status())["state"].get<std::string>(); }
-  bool refused(service::CommandResult r, service::ErrorCode code) {
-    const auto* e = std::get_if<service::ProtocolError>(&r);
+struct Rig : test::ServiceRig {
+  Rig() : ServiceRig(config()) {}
+  std::string state() { return status()["state"].get<std::string>(); }
+  static bool refused(const service::CommandResult& r, service::ErrorCode code) {
+    const service::ProtocolError* e = test::refusal_of(r);
     return e && e->code == code;
   }
-
-  DaemonConfig c;
-  std::unique_ptr<JointBackend> backend;
-  SpscRing<TelemetrySample> telemetry{16384};
-  SpscRing<LoopEvent> events{1024};
-  Heartbeat heartbeat;
-  std::optional<ControlLoop> loop;
-  std::optional<ServiceHandler> handler;
 };
 
 TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAndTheOldFaultIsGone) {

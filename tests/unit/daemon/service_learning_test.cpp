@@ -12,29 +12,19 @@ namespace jointd {
 namespace {
 
 DaemonConfig config(int repetitions) {
-  return test::load_daemon_text(R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: none}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 2}
-flight_recorder: {directory: ""}
-learning: {repetitions: )" + std::to_string(repetitions) + R"(}
+  return test::load_daemon_text(test::sim_config_text("service", 1, "learning: {repetitions: " +
+                                                                      std::to_string(repetitions) + R"(}
 service:
   socket_path: /tmp/unused.sock
   trajectories:
     - name: out
       joints: [{joint: elbow, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0}]}]
-joints:
-  - name: shoulder
-    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-  - name: elbow
+)",
+                                                      std::string(test::kShoulder) + R"(  - name: elbow
     plant: {inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-)",
+)"),
                                 "service-learning.yaml");
 }
 

@@ -4,12 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <thread>
-
-#include "daemon/joint_backend.hpp"
-#include "daemon/loop_config.hpp"
-#include "daemon/service_handler.hpp"
 #include "support/daemon_config_text.hpp"
+#include "support/service_rig.hpp"
 
 namespace jointd {
 namespace {
@@ -19,82 +15,43 @@ using service::ErrorCode;
 using service::TrajectoryCommand;
 
 DaemonConfig config() {
-  return test::load_daemon_text(R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: none}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 0, plant_substeps: 2}
-flight_recorder: {directory: ""}
-faults: {controlled_stop_s: 0.05}
-service: {socket_path: /tmp/unused.sock}
-joints:
-  - name: shoulder
-    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
-    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-    limits: {max_velocity_rad_s: 1.5, max_torque_nm: 20}
+  return test::load_daemon_text(test::sim_config_text("service", 0,
+                                                          "faults: {controlled_stop_s: 0.05}\n"
+                                                          "service: {socket_path: /tmp/unused.sock}\n",
+                                                          std::string(test::kShoulder) +
+                                                              R"(    limits: {max_velocity_rad_s: 1.5, max_torque_nm: 20}
   - name: elbow
     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
     limits: {max_position_rad: 0.8}
-)",
+)"),
                                 "trajectory.yaml");
 }
 
-struct Service {
-  Service() : c(config()), backend(make_backend(c)) {
-    backend->bus().configure();
-    backend->bus().activate();
-    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
-    loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
-    handler.emplace(c, *loop, "SCHED_OTHER");
-  }
-  ~Service() {
-    thread.request_stop();
-    thread.join();
-  }
-  void start() {
-    thread = std::jthread([this](std::stop_token stop) { loop->run(stop); });
-  }
-  // Waits (at most 10 s) until the loop has run `ticks` more ticks.
-  void run_for(std::uint64_t ticks) {
-    const std::uint64_t until = loop->cycles() + ticks;
-    for (int i = 0; i < 10000 && loop->cycles() < until; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  nlohmann::json status() { return std::get<nlohmann::json>(handler->status()); }
+struct Service : test::ServiceRig {
+  Service() : ServiceRig(config()) {}
   std::string refusal(const TrajectoryCommand& t, ErrorCode code = ErrorCode::rejected) {
     const service::CommandResult r = handler->trajectory(t);
-    const auto* e = std::get_if<service::ProtocolError>(&r);
+    const service::ProtocolError* e = test::refusal_of(r);
     if (!e) return "accepted";
     EXPECT_EQ(service::to_string(e->code), service::to_string(code)) << e->message;
     return e->message;
   }
-
-  DaemonConfig c;
-  std::unique_ptr<JointBackend> backend;
-  SpscRing<TelemetrySample> telemetry{16384};
-  SpscRing<LoopEvent> events{1024};
-  Heartbeat heartbeat;
-  std::optional<ControlLoop> loop;
-  std::optional<ServiceHandler> handler;
-  std::jthread thread;
 };
 
 TEST(ServiceTrajectory, APathRunsToItsLastWaypointAndHolds) {
   Service s;
   s.start();
-  s.run_for(100);
+  s.wait_ticks(100);
   const TrajectoryCommand path{{}, {{0.0, {0.0, 0.0}, {}}, {1.0, {0.5, 0.3}, {}}, {2.0, {0.8, 0.6}, {0.0, 0.0}}}};
   const auto reply = std::get<nlohmann::json>(s.handler->trajectory(path));
   EXPECT_EQ(reply["move_id"], 1);
   EXPECT_EQ(reply["queued"], false);
   EXPECT_NEAR(reply["duration_s"].get<double>(), 2.001, 1e-9);  // ticks 0 … 2000
-  s.run_for(200);
+  s.wait_ticks(200);
   EXPECT_EQ(s.status()["state"], "moving");
-  s.run_for(2000);
+  s.wait_ticks(2000);
   const nlohmann::json st = s.status();
   EXPECT_EQ(st["state"], "holding");
   EXPECT_NEAR(st["joints"][0]["desired_rad"].get<double>(), 0.8, 1e-12);
@@ -105,10 +62,10 @@ TEST(ServiceTrajectory, APathRunsToItsLastWaypointAndHolds) {
 TEST(ServiceTrajectory, TheJointsNotNamedHold) {
   Service s;
   s.start();
-  s.run_for(100);
+  s.wait_ticks(100);
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(
       s.handler->trajectory({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}})));
-  s.run_for(600);
+  s.wait_ticks(600);
   const nlohmann::json st = s.status();
   EXPECT_EQ(st["joints"][0]["desired_rad"], 0.0);
   EXPECT_GT(st["joints"][1]["desired_rad"].get<double>(), 0.1);
@@ -117,7 +74,7 @@ TEST(ServiceTrajectory, TheJointsNotNamedHold) {
 TEST(ServiceTrajectory, ABadPathIsRejectedNamingTheWaypointTheJointAndTheLimit) {
   Service s;
   s.start();
-  s.run_for(100);
+  s.wait_ticks(100);
   EXPECT_EQ(s.refusal({{"wrist"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}),
             "joint_names[0] 'wrist' is not a joint of " + s.c.path + "; allowed: shoulder, elbow");
   EXPECT_EQ(s.refusal({{"elbow"}, {{0.0, {0.2}, {}}, {1.0, {0.4}, {}}}}),
@@ -138,7 +95,7 @@ TEST(ServiceTrajectory, ABadPathIsRejectedNamingTheWaypointTheJointAndTheLimit) 
 TEST(ServiceTrajectory, ATrajectoryDuringAMoveIsRefusedAsAMoveIs) {
   Service s;
   s.start();
-  s.run_for(100);
+  s.wait_ticks(100);
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(s.handler->move(service::MoveCommand{"", {{0, 0.2, 1.0}}})));
   EXPECT_THAT(s.refusal({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}}, ErrorCode::busy),
               HasSubstr("a move is under way (move_id 1)"));
