@@ -585,8 +585,16 @@ std::uint64_t Cia402Bus::take_kept() noexcept {
   if (kept.syncs == 0) return 0;
   for (std::uint64_t k = 0; k < kept.syncs; ++k) count_sync();
   sync_counter_ = kept.counter;
-  Cia402Bus* const self = this;
-  await_feedback({&self, 1}, kept.last_sent + std::max(feedback_budget(), setup_.period));
+  // A wait longer than a period lets the keeper fill a hole meanwhile: each SYNC it sends is
+  // counted before the next frame is taken (it counts it before sending), so that its answers are
+  // its own, not extra TPDOs, and no debt is left for the master's SYNCs' answers to pay.
+  const hal::Clock::time_point until = kept.last_sent + std::max(feedback_budget(), setup_.period);
+  while (!complete()) {
+    const Received rx = socket_->receive(until);
+    for (std::uint64_t k = keeper_->collect(); k > 0; --k) count_sync();
+    if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed) break;
+    dispatch(rx);
+  }
   return kept.syncs;
 }
 
@@ -598,11 +606,11 @@ void Cia402Bus::take_over_sync() noexcept {
   std::array<std::uint64_t, kMaxJoints> late{};
   for (std::size_t j = 0; j < drives_.size(); ++j) late[j] = drives_[j].status.late_answers;
   if (take_kept() == 0) return;
-  // A wait longer than a period lets the keeper fill a hole meanwhile: its SYNCs count too, and
-  // the caller's SYNC goes on from its counter (else a drive sees one counter value twice).
+  // A SYNC the keeper sent since take_kept() counted its last counts too, and the caller's SYNC
+  // goes on from the keeper's counter (else a drive sees one counter value twice).
   const SyncKeeper::Kept more = keeper_->take();
   for (std::uint64_t k = 0; k < more.syncs; ++k) count_sync();
-  if (more.syncs > 0) sync_counter_ = more.counter;
+  sync_counter_ = more.counter;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.status.late_answers = late[j];

@@ -445,7 +445,9 @@ class Cia402Bus final : public hal::JointBus {
   void count_sync() noexcept;
   /// The SYNCs the keeper sent since its last take() counted, and their answers waited for up to
   /// a period (or the budget, if longer) after its last one: none is then taken for the
-  /// master's next SYNC's answer, nor counted as a duplicate. Returns how many it counted.
+  /// master's next SYNC's answer, nor counted as a duplicate. A SYNC the keeper fills a hole of
+  /// that wait with is counted before the next frame is taken, so that its answers are its own.
+  /// Returns how many it counted before the wait.
   std::uint64_t take_kept() noexcept;
   /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
   void take_over_sync() noexcept;

@@ -144,6 +144,31 @@ TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   EXPECT_THAT(bus.stop_report(), HasSubstr("largest SYNC gap outside the loop"));
 }
 
+// The hand-over when the drive answers late: its answers to the keeper's last SYNCs come 30 ms
+// after the first of them, so the first tick waits for them while the keeper fills the holes of
+// that wait; the answers to those SYNCs come in the same burst. Each is counted as the keeper's
+// SYNC it answers: no extra TPDO, and no debt left for the first ticks' own answers to pay (a
+// miss, and a tick that waits out its whole budget).
+TEST_F(Lifecycle, AnswersToTheKeepersSyncsSentDuringTheHandOverAreTheirsNotExtraTpdos) {
+  start();
+  setup_.period = 1ms;
+  setup_.feedback_budget = 100ms;  // the drive's 30 ms are within it, whatever the machine's load
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  drive_->delay_next_answer(30ms);  // later answers queue behind it
+  std::this_thread::sleep_for(20ms);  // the daemon's start-up
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
+    std::this_thread::sleep_for(setup_.period);
+  }
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  bus.halt(hal::DriveStop::quick_stop);
+  bus.deactivate();
+}
+
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
 // they are not the drive's state now.
 TEST_F(Lifecycle, PreOperationalHeartbeatsQueuedBeforeTheStartAreIgnored) {
