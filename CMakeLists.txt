@@ -103,7 +103,7 @@ add_subdirectory(hal/simdrive)
 # trajectory, control), jointd::can (the CiA 402 master, with the joint-bus interface it
 # implements, the CANopen codec and the SocketCAN socket) and jointd::can_codec (the codec and the
 # socket alone), static libraries whose listed headers install under include/jointd/
-# (`#include <jointd/control/controller.hpp>`, `#include <jointd/hal/can/pdo.hpp>`).
+# (`#include <jointd/control/controller.hpp>`, `#include <jointd/hal/can/pdo_map.hpp>`).
 # The in-tree names: jointd_can is the codec, jointd_cia402_master the master.
 # Position-independent, so that they can go into a shared library (a ros2_control plugin).
 # tests/package/consumer builds against it. The .deb carries the runtime only (CPACK_INSTALL_CMAKE_PROJECTS).

@@ -9,7 +9,6 @@ add_library(jointd_can
   emcy.cpp
   sdo.cpp
   sdo_abort.cpp
-  pdo.cpp
   pdo_map.cpp
   cia402_state.cpp
   bus_load.cpp
@@ -35,7 +34,6 @@ jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR}
   hal/can/frame.hpp
   hal/can/little_endian.hpp
   hal/can/nmt.hpp
-  hal/can/pdo.hpp
   hal/can/pdo_map.hpp
   hal/can/sdo.hpp
   hal/can/sdo_abort.hpp

@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "hal/can/little_endian.hpp"
 
 namespace jointd::can {
 
@@ -22,30 +21,29 @@ constexpr std::uint8_t field_of(const MappedObject& o) noexcept {
   return 0;
 }
 
-// One known object at byte `offset` of the frame's data.
-void store_field(FrameData& bytes, std::size_t offset, std::uint8_t field, const ProcessData& d) noexcept {
+// A known field's value as a mapping entry's raw bits (two's complement for the signed ones).
+std::uint32_t raw_of_field(std::uint8_t field, const ProcessData& d) noexcept {
   switch (static_cast<ProcessField>(field)) {
-    case ProcessField::controlword: store_le(bytes, offset, d.controlword); break;
-    case ProcessField::target_torque: store_le(bytes, offset, d.target_torque_permille); break;
-    case ProcessField::statusword: store_le(bytes, offset, d.statusword); break;
-    case ProcessField::position_actual: store_le(bytes, offset, d.position_actual_inc); break;
-    case ProcessField::velocity_actual: store_le(bytes, offset, d.velocity_actual); break;
-    case ProcessField::torque_actual: store_le(bytes, offset, d.torque_actual_permille); break;
-    case ProcessField::modes_of_operation_display: store_le(bytes, offset, d.modes_of_operation_display); break;
+    case ProcessField::controlword: return d.controlword;
+    case ProcessField::target_torque: return static_cast<std::uint16_t>(d.target_torque_permille);
+    case ProcessField::statusword: return d.statusword;
+    case ProcessField::position_actual: return static_cast<std::uint32_t>(d.position_actual_inc);
+    case ProcessField::velocity_actual: return static_cast<std::uint32_t>(d.velocity_actual);
+    case ProcessField::torque_actual: return static_cast<std::uint16_t>(d.torque_actual_permille);
+    case ProcessField::modes_of_operation_display: return static_cast<std::uint8_t>(d.modes_of_operation_display);
   }
+  return 0;
 }
 
-void load_field(const FrameData& bytes, std::size_t offset, std::uint8_t field, ProcessData& d) noexcept {
+void set_field(std::uint8_t field, std::uint32_t raw, ProcessData& d) noexcept {
   switch (static_cast<ProcessField>(field)) {
-    case ProcessField::controlword: d.controlword = load_le<std::uint16_t>(bytes, offset); break;
-    case ProcessField::target_torque: d.target_torque_permille = load_le<std::int16_t>(bytes, offset); break;
-    case ProcessField::statusword: d.statusword = load_le<std::uint16_t>(bytes, offset); break;
-    case ProcessField::position_actual: d.position_actual_inc = load_le<std::int32_t>(bytes, offset); break;
-    case ProcessField::velocity_actual: d.velocity_actual = load_le<std::int32_t>(bytes, offset); break;
-    case ProcessField::torque_actual: d.torque_actual_permille = load_le<std::int16_t>(bytes, offset); break;
-    case ProcessField::modes_of_operation_display:
-      d.modes_of_operation_display = load_le<std::int8_t>(bytes, offset);
-      break;
+    case ProcessField::controlword: d.controlword = static_cast<std::uint16_t>(raw); break;
+    case ProcessField::target_torque: d.target_torque_permille = static_cast<std::int16_t>(raw); break;
+    case ProcessField::statusword: d.statusword = static_cast<std::uint16_t>(raw); break;
+    case ProcessField::position_actual: d.position_actual_inc = static_cast<std::int32_t>(raw); break;
+    case ProcessField::velocity_actual: d.velocity_actual = static_cast<std::int32_t>(raw); break;
+    case ProcessField::torque_actual: d.torque_actual_permille = static_cast<std::int16_t>(raw); break;
+    case ProcessField::modes_of_operation_display: d.modes_of_operation_display = static_cast<std::int8_t>(raw); break;
   }
 }
 
@@ -103,27 +101,22 @@ ProcessFields fields_of(const PdoLayout& layout) noexcept {
 
 Frame pack_pdo(const PdoLayout& layout, const ProcessData& data) noexcept {
   Frame f{.cob_id = layout.cob_id, .dlc = layout.dlc()};
-  std::size_t offset = 0;
-  for (const MappedObject& o : layout.entries()) {
-    if (offset + o.bits / 8 > kMaxDataBytes) break;  // check_layout refuses such a layout
-    if (const std::uint8_t field = field_of(o)) store_field(f.data, offset, field, data);
-    offset += o.bits / 8;
-  }
+  pack_entries(layout.entries(), f.data, [&](const MappedObject& o) noexcept {
+    const std::uint8_t field = field_of(o);
+    return field != 0 ? raw_of_field(field, data) : 0u;
+  });
   return f;
 }
 
 Decoded<ProcessFields> unpack_pdo(const PdoLayout& layout, const Frame& frame, ProcessData& data) noexcept {
   if (const DecodeStatus s = check_frame(frame, layout.cob_id, layout.dlc()); s != DecodeStatus::ok) return s;
   ProcessFields read = 0;
-  std::size_t offset = 0;
-  for (const MappedObject& o : layout.entries()) {
-    if (offset + o.bits / 8 > kMaxDataBytes) break;
+  unpack_entries(layout.entries(), frame.data, [&](const MappedObject& o, std::uint32_t raw) noexcept {
     if (const std::uint8_t field = field_of(o)) {
-      load_field(frame.data, offset, field, data);
+      set_field(field, raw, data);
       read = static_cast<ProcessFields>(read | field);
     }
-    offset += o.bits / 8;
-  }
+  });
   return read;
 }
 

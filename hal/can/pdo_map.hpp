@@ -22,6 +22,7 @@
 #include "hal/can/cob_id.hpp"
 #include "hal/can/decode_status.hpp"
 #include "hal/can/frame.hpp"
+#include "hal/can/little_endian.hpp"
 
 namespace jointd::can {
 
@@ -42,6 +43,35 @@ struct MappedObject {
 };
 
 inline constexpr std::size_t kMaxMappedObjects = 8;  ///< CiA 301: sub 1..8 hold 8 bytes' worth
+
+/// The one packing of a mapping, for both sides (the master's ProcessData below, the simulated
+/// drive's object dictionary): `entries` little-endian from byte 0 of `data`, each its bits / 8
+/// low bytes of raw_of(entry) (a std::uint32_t). Returns the bytes used. An entry that would end
+/// past byte 8 is left out with those after it (check_layout refuses such a layout).
+template <class RawOf>
+constexpr std::uint8_t pack_entries(std::span<const MappedObject> entries, FrameData& data, RawOf&& raw_of) noexcept {
+  std::size_t offset = 0;
+  for (const MappedObject& o : entries) {
+    const std::size_t size = o.bits / 8u;
+    if (offset + size > kMaxDataBytes) break;
+    store_le_bytes(data, offset, size, raw_of(o));
+    offset += size;
+  }
+  return static_cast<std::uint8_t>(offset);
+}
+
+/// The reverse: visit(entry, raw) for each entry in order, raw its bytes of `data` zero-extended
+/// (a std::uint32_t), up to the first entry that would end past byte 8.
+template <class Visit>
+constexpr void unpack_entries(std::span<const MappedObject> entries, const FrameData& data, Visit&& visit) noexcept {
+  std::size_t offset = 0;
+  for (const MappedObject& o : entries) {
+    const std::size_t size = o.bits / 8u;
+    if (offset + size > kMaxDataBytes) break;
+    visit(o, static_cast<std::uint32_t>(load_le_bytes(data, offset, size)));
+    offset += size;
+  }
+}
 /// Transmission types (sub 2 of the communication parameter).
 inline constexpr std::uint8_t kTransmissionEverySync = 1;          ///< 1..240: every n-th SYNC
 inline constexpr std::uint8_t kTransmissionMaxSyncDivider = 240;

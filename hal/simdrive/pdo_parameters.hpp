@@ -21,6 +21,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 
 #include "hal/can/cob_id.hpp"
 #include "hal/can/pdo_map.hpp"
@@ -42,6 +43,8 @@ struct PdoParameter {
 
   bool valid() const noexcept { return (cob_id_entry & can::kPdoInvalid) == 0; }
   std::uint16_t cob_id() const noexcept { return static_cast<std::uint16_t>(cob_id_entry & 0x7FF); }
+  /// Mapping sub 1..count.
+  std::span<const can::MappedObject> entries() const noexcept { return {objects.data(), count}; }
   /// The mapped bytes, sub 1..count.
   std::uint8_t length_bytes() const noexcept;
   /// Transmission type 0..240: on SYNC (RPDO: applied at the next SYNC).

@@ -534,17 +534,11 @@ void SimDrive::brake(Time now) noexcept {
 }
 
 Frame SimDrive::pack_tpdo(const PdoParameter& pdo) const noexcept {
-  Frame f{};
-  f.cob_id = pdo.cob_id();
-  std::size_t offset = 0;
-  for (std::uint8_t i = 0; i < pdo.count; ++i) {
-    const can::MappedObject& o = pdo.objects[i];
-    const std::uint32_t raw = read_object({o.index, o.sub_index}).raw();
-    for (std::uint8_t b = 0; b < bytes_of(o) && offset < f.data.size(); ++b) {
-      f.data[offset++] = static_cast<std::uint8_t>(raw >> (8 * b));
-    }
-  }
-  f.dlc = settings_.profile.pad_tpdos ? std::uint8_t{8} : static_cast<std::uint8_t>(offset);
+  Frame f{.cob_id = pdo.cob_id()};
+  const std::uint8_t used = can::pack_entries(pdo.entries(), f.data, [this](const can::MappedObject& o) noexcept {
+    return read_object({o.index, o.sub_index}).raw();
+  });
+  f.dlc = settings_.profile.pad_tpdos ? std::uint8_t{8} : used;
   return f;
 }
 
@@ -639,25 +633,17 @@ void SimDrive::handle_rpdo(std::size_t k, const Frame& frame, Time now) noexcept
 }
 
 void SimDrive::apply_rpdo(std::size_t k, const Frame& frame, Time now) noexcept {
-  const PdoParameter& p = pdos_.rpdos()[k];
-  std::size_t offset = 0;
   std::optional<std::uint16_t> controlword;
-  for (std::uint8_t i = 0; i < p.count; ++i) {
-    const can::MappedObject& o = p.objects[i];
-    const std::uint8_t size = bytes_of(o);
-    std::uint32_t raw = 0;
-    for (std::uint8_t b = 0; b < size; ++b) {
-      raw |= static_cast<std::uint32_t>(frame.data[offset + b]) << (8 * b);
-    }
-    offset += size;
-    const ObjectAddress object{o.index, o.sub_index};
-    if (object == cia402::kControlword) {
-      controlword = static_cast<std::uint16_t>(raw);  // last: the values it acts with first
-    } else if (o.index > 0x0007) {                     // not a dummy entry
-      // A value the object refuses is dropped, as a real drive does (there is no one to tell).
-      (void)write_object(object, SdoData::of_raw(raw, size), now);
-    }
-  }
+  can::unpack_entries(pdos_.rpdos()[k].entries(), frame.data,
+                      [&](const can::MappedObject& o, std::uint32_t raw) noexcept {
+                        const ObjectAddress object{o.index, o.sub_index};
+                        if (object == cia402::kControlword) {
+                          controlword = static_cast<std::uint16_t>(raw);  // last: the values it acts with first
+                        } else if (o.index > 0x0007) {                     // not a dummy entry
+                          // A value the object refuses is dropped, as a real drive does (there is no one to tell).
+                          (void)write_object(object, SdoData::of_raw(raw, bytes_of(o)), now);
+                        }
+                      });
   if (controlword) apply_controlword(*controlword, now);
 }
 
@@ -730,10 +716,9 @@ void SimDrive::start_upload(ObjectAddress object) noexcept {
   if (info->size_bytes == 0) {  // the device name: segmented unless it fits in 4 bytes
     const std::string& name = settings_.profile.device_name;
     if (name.size() <= 4) {
-      std::uint32_t raw = 0;
-      for (std::size_t i = 0; i < name.size(); ++i) {
-        raw |= static_cast<std::uint32_t>(static_cast<unsigned char>(name[i])) << (8 * i);
-      }
+      can::FrameData bytes{};
+      std::memcpy(bytes.data(), name.data(), name.size());
+      const auto raw = static_cast<std::uint32_t>(can::load_le_bytes(bytes, 0, name.size()));
       out_.push(can::encode_sdo_read_response(
           n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size()))));
       return;
@@ -805,7 +790,7 @@ void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress un
     download_ = {};
     return;
   }
-  if (download_.size_bytes + segment.size_bytes > download_.bytes.size()) {
+  if (download_.size_bytes + segment.size_bytes > Download::kMaxBytes) {
     out_.push(can::encode_sdo_abort(n, object, SdoAbortCode::length_too_high));
     download_ = {};
     return;
@@ -819,8 +804,7 @@ void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress un
     return;
   }
   const Download done = std::exchange(download_, Download{});
-  std::uint32_t raw = 0;
-  for (std::uint8_t i = 0; i < done.size_bytes; ++i) raw |= std::uint32_t{done.bytes[i]} << (8 * i);
+  const auto raw = static_cast<std::uint32_t>(can::load_le_bytes(done.bytes, 0, done.size_bytes));
   // The last segment is answered with the write's outcome: its response, or the abort.
   std::optional<SdoAbortCode> abort = SdoAbortCode::length_too_low;
   if (done.size_bytes > 0) {

@@ -125,7 +125,8 @@
 #include "hal/can/cob_id.hpp"
 #include "hal/can/frame.hpp"
 #include "hal/can/nmt.hpp"
-#include "hal/can/pdo.hpp"
+#include "hal/can/little_endian.hpp"
+#include "hal/can/pdo_map.hpp"
 #include "hal/can/sdo.hpp"
 #include "hal/simdrive/arm_plant.hpp"
 #include "hal/simdrive/drive_plant.hpp"
@@ -232,7 +233,8 @@ class SimDrive {
   struct Download {
     bool active = false;
     can::ObjectAddress object{};
-    std::array<std::uint8_t, 4> bytes{};
+    static constexpr std::uint8_t kMaxBytes = 4;
+    can::FrameData bytes{};  ///< the first size_bytes (at most kMaxBytes) received
     std::uint8_t size_bytes = 0;
     bool toggle = false;
   };

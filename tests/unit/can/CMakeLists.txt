@@ -7,7 +7,6 @@ jointd_unit_test(can_tests
     emcy_test.cpp
     sdo_test.cpp
     sdo_abort_test.cpp
-    pdo_test.cpp
     pdo_map_test.cpp
     cia402_state_test.cpp
     bus_load_test.cpp

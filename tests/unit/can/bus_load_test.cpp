@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "hal/can/pdo.hpp"
+#include "hal/can/pdo_map.hpp"
 
 namespace jointd::can {
 namespace {
@@ -15,6 +15,12 @@ TEST(BusLoad, WorstCaseFrameBits) {
   EXPECT_EQ(frame_bits_worst_case(4), 95u);
   EXPECT_EQ(frame_bits_worst_case(8), 135u);  // 135 µs at 1 Mbit/s
 }
+
+// docs/design.md's default mapping: RPDO1 4, TPDO1 8, TPDO2 5 data bytes.
+const NodeId kNode1 = *NodeId::from(1);
+const std::uint8_t kRpdo1Dlc = default_rpdo1(kNode1).dlc();
+const std::uint8_t kTpdo1Dlc = default_tpdo1(kNode1).dlc();
+const std::uint8_t kTpdo2Dlc = default_tpdo2(kNode1).dlc();
 
 TEST(BusLoad, OneJointAt2500HzIsAboutTheWholeBus) {
   // SYNC + RPDO1 + TPDO1 + TPDO2 = 55 + 95 + 135 + 105 = 390 bits.

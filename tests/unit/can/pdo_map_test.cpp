@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <utility>
+#include <vector>
+
 #include "frame_testing.hpp"
 
 namespace jointd::can {
@@ -68,6 +72,43 @@ TEST(PdoMap, UnknownObjectsAreSkippedOnReadAndZeroOnWrite) {
   EXPECT_EQ(d.statusword, 0x1237);
   EXPECT_EQ(d.modes_of_operation_display, 10);
   EXPECT_EQ(pack_pdo(l, d), frame(0x381, {0, 0, 0, 0, 0x37, 0x12, 0, 0x0A}));
+}
+
+// The entry-wise packing both sides share (the simulated drive reads any object of its dictionary):
+// each entry its low bits / 8 bytes of the raw value, little-endian, from byte 0.
+TEST(PdoEntries, PackTakesEachEntrysLowBytesInOrder) {
+  const std::array<MappedObject, 4> entries{{{0x2000, 1, 8}, {0x60FD, 0, 32}, po::kStatusword, {0x0005, 0, 8}}};
+  FrameData data{};
+  const std::uint8_t used = pack_entries(entries, data, [](const MappedObject& o) noexcept -> std::uint32_t {
+    if (o.index == 0x2000) return 0x1234AB;  // only the low byte fits an 8-bit entry
+    if (o.index == 0x60FD) return 0xDDCCBBAA;
+    if (o == po::kStatusword) return 0xFFFF0637;
+    return 0x7E;
+  });
+  EXPECT_EQ(used, 8);
+  EXPECT_EQ(data, (FrameData{0xAB, 0xAA, 0xBB, 0xCC, 0xDD, 0x37, 0x06, 0x7E}));
+}
+
+TEST(PdoEntries, UnpackGivesEachEntryItsBytesZeroExtended) {
+  const std::array<MappedObject, 3> entries{{po::kTargetTorque, {0x2001, 2, 8}, {0x60FE, 1, 32}}};
+  std::vector<std::pair<MappedObject, std::uint32_t>> seen;
+  unpack_entries(entries, FrameData{0x9C, 0xFF, 0x80, 0x01, 0x02, 0x03, 0x84, 0x55},
+                 [&](const MappedObject& o, std::uint32_t raw) noexcept { seen.emplace_back(o, raw); });
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(seen[0], std::make_pair(po::kTargetTorque, 0xFF9Cu));  // −100 as the drive's i16 bits
+  EXPECT_EQ(seen[1], std::make_pair(MappedObject{0x2001, 2, 8}, 0x80u));
+  EXPECT_EQ(seen[2], std::make_pair(MappedObject{0x60FE, 1, 32}, 0x84030201u));
+}
+
+// Past byte 8 an entry is left out, with those after it, on both sides (check_layout refuses it).
+TEST(PdoEntries, AnEntryPastTheEighthByteIsLeftOut) {
+  const std::array<MappedObject, 3> entries{{po::kPositionActual, po::kVelocityActual, po::kStatusword}};
+  FrameData data{};
+  EXPECT_EQ(pack_entries(entries, data, [](const MappedObject&) noexcept { return 0x01020304u; }), 8);
+  EXPECT_EQ(data, (FrameData{0x04, 0x03, 0x02, 0x01, 0x04, 0x03, 0x02, 0x01}));
+  int visited = 0;
+  unpack_entries(entries, data, [&](const MappedObject&, std::uint32_t) noexcept { ++visited; });
+  EXPECT_EQ(visited, 2);
 }
 
 TEST(PdoMap, WrongLengthOrCobIdIsNotThisPdo) {

@@ -77,8 +77,8 @@ TEST_F(DriveUnitsOnTheBus, TargetTorquePerMilleBecomesNewtonMetresOnThePlant) {
   const Frames last = sync();
   EXPECT_NEAR(drive().plant_state().velocity_rad_s, 1.01, 1e-12);
   // 1.01 rad/s · 1000 / 2π = 160.75 increments/s.
-  EXPECT_EQ(can::decode_tpdo2(kNode, last.at(1))->velocity_actual_inc_s, 161);
-  EXPECT_EQ(can::decode_tpdo1(kNode, last.at(0))->torque_actual_permille, 400);
+  EXPECT_EQ(process_data(last.at(1)).velocity_actual, 161);
+  EXPECT_EQ(process_data(last.at(0)).torque_actual_permille, 400);
 }
 
 TEST(VelocityUnit, OnlyRevolutionsPerMinuteOrSecondWithAPowerOfTen) {

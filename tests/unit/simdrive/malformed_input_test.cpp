@@ -20,7 +20,7 @@ TEST_F(MalformedInput, RpdoWithWrongDlcIsIgnoredAndCounted) {
   rpdo(0x0F, 100);
   sync();
   for (const std::uint8_t dlc : std::initializer_list<std::uint8_t>{0, 1, 2, 3, 5, 8}) {
-    Frame f = can::encode_rpdo1(kNode, {0x0F, 900});
+    Frame f = can::pack_pdo(can::default_rpdo1(kNode), {.controlword = 0x0F, .target_torque_permille = 900});
     f.dlc = dlc;
     receive(f);
     sync();
@@ -72,7 +72,7 @@ TEST_F(MalformedInput, ARandomStreamNeverAppliesTorqueThatWasNotCommanded) {
               .dlc = static_cast<std::uint8_t>(length(random))};
       for (std::uint8_t b = 0; b < f.dlc; ++b) f.data[b] = static_cast<std::uint8_t>(byte(random));
       const bool valid_rpdo = f.cob_id == 0x201 && f.dlc == 4;
-      if (valid_rpdo) f = can::encode_rpdo1(kNode, {0x0F, 250});  // the master's, unchanged
+      if (valid_rpdo) f = can::pack_pdo(can::default_rpdo1(kNode), {.controlword = 0x0F, .target_torque_permille = 250});  // the master's, unchanged
       receive(f);
       if (byte(random) < 64) wait(1ms);
       const std::int16_t applied = drive().applied_torque_permille();

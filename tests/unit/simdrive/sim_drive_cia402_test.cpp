@@ -112,7 +112,7 @@ TEST_F(SimDriveCia402, QuickStopRemovesTorqueReportsQuickStopActiveOnceThenSwitc
   ASSERT_TRUE(tpdo1_statusword(reported));
   EXPECT_EQ(*tpdo1_statusword(reported), 0x0217);
   EXPECT_TRUE(is(*tpdo1_statusword(reported), kQuickStopActive));
-  EXPECT_EQ(can::decode_tpdo1(kNode, reported[0])->torque_actual_permille, 0);
+  EXPECT_EQ(process_data(reported[0]).torque_actual_permille, 0);
 
   rpdo(0x0F, 800);  // no way back from the quick stop
   EXPECT_TRUE(is(*tpdo1_statusword(sync()), kSwitchOnDisabled));

@@ -12,7 +12,7 @@
 #include "hal/can/cia402_objects.hpp"
 #include "hal/can/cob_id.hpp"
 #include "hal/can/nmt.hpp"
-#include "hal/can/pdo.hpp"
+#include "hal/can/pdo_map.hpp"
 #include "hal/can/sdo.hpp"
 #include "hal/can/sync.hpp"
 #include "hal/simdrive/sim_drive.hpp"
@@ -25,6 +25,15 @@ using can::test::frame;
 using Frames = std::vector<Frame>;
 
 inline const can::NodeId kNode = *can::NodeId::from(1);
+
+/// The fields of docs/design.md's default mapping that `f` carries (kNode's RPDO1, TPDO1 or
+/// TPDO2, hal/can/pdo_map.hpp); the others zero.
+inline can::ProcessData process_data(const Frame& f) {
+  can::ProcessData d;
+  for (const can::PdoLayout& l : {can::default_rpdo1(kNode), can::default_tpdo1(kNode), can::default_tpdo2(kNode)})
+    (void)can::unpack_pdo(l, f, d);
+  return d;
+}
 
 // docs/design.md's statusword table: `statusword & mask == value`.
 struct StatePattern {
@@ -89,7 +98,8 @@ class DriveHarness {
     return receive(f);
   }
   Frames rpdo(std::uint16_t controlword, std::int16_t torque_permille = 0) {
-    return receive(can::encode_rpdo1(kNode, {controlword, torque_permille}));
+    return receive(can::pack_pdo(can::default_rpdo1(kNode),
+                                 {.controlword = controlword, .target_torque_permille = torque_permille}));
   }
   Frames sdo_read(can::ObjectAddress object) {
     return receive(can::encode_sdo_read_request(kNode, object));
@@ -100,8 +110,9 @@ class DriveHarness {
 
   /// The statusword of the TPDO1 among `frames`, or std::nullopt.
   static std::optional<std::uint16_t> tpdo1_statusword(const Frames& frames) {
+    can::ProcessData d;
     for (const Frame& f : frames) {
-      if (const auto t = can::decode_tpdo1(kNode, f)) return t->statusword;
+      if (can::unpack_pdo(can::default_tpdo1(kNode), f, d)) return d.statusword;
     }
     return std::nullopt;
   }

@@ -35,12 +35,12 @@ TEST_F(SimDriveTiming, ATorqueSentAfterSyncKActsFromSyncKPlusOne) {
   rpdo(0x0F, 100);           // sent after SYNC k
   const Frames k1 = sync();  // SYNC k+1: the state has not felt it, torque actual still 0
   EXPECT_EQ(drive().plant_state().velocity_rad_s, 0.0);
-  EXPECT_EQ(can::decode_tpdo1(kNode, k1[0])->torque_actual_permille, 0);
+  EXPECT_EQ(process_data(k1[0]).torque_actual_permille, 0);
   EXPECT_EQ(drive().applied_torque_permille(), 100);  // latched after the sample
 
   const Frames k2 = sync();  // SYNC k+2: one period of 1 N·m
   EXPECT_NEAR(drive().plant_state().velocity_rad_s, timing.period_s, 1e-15);
-  EXPECT_EQ(can::decode_tpdo1(kNode, k2[0])->torque_actual_permille, 100);
+  EXPECT_EQ(process_data(k2[0]).torque_actual_permille, 100);
 }
 
 TEST_F(SimDriveTiming, OnlyTheLatestRpdoBeforeASyncCounts) {
@@ -70,7 +70,7 @@ TEST_F(SimDriveTiming, LockstepEqualsLockstepPlantWithOneTickOfDelayBitForBit) {
     ASSERT_EQ(drive().plant_state().velocity_rad_s, reference.state().velocity_rad_s) << k;
     // A P law on the TPDO's quantised position towards 1 rad, plus a ripple: a realistic command.
     const double theta_rad =
-        can::decode_tpdo1(kNode, sampled.at(0))->position_actual_inc * rad_per_increment;
+        process_data(sampled.at(0)).position_actual_inc * rad_per_increment;
     const auto permille = static_cast<std::int16_t>(
         std::lround(1000.0 * (1.0 - theta_rad) + 50.0 * std::sin(0.01 * k)));
     rpdo(0x0F, permille);
