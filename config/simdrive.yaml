@@ -112,7 +112,10 @@ behaviour:
 
 # One coupled arm as the load of every node instead of a pendulum each (lockstep mode only;
 # hal/simdrive/arm_plant.hpp): the URDF's chain from base_link to tip_link (relative to this
-# file), gravity in the base frame; each node then names the joint it drives (joint:, every
+# file), gravity in the base frame. The keys, their errors and the relative paths are jointd's
+# `arm:` (docs/config.md, "Arm model"; one reader, src/config/arm_config.hpp): plant_urdf, where
+# given, is the arm this drive simulates; controller_model: pendulums (jointsim's) is refused.
+# Each node then names the joint it drives (joint:, every
 # driven joint exactly once) and has no plant:. The first SYNC of each cycle on any interface
 # steps the whole arm with every joint's torque (zero while a drive is not in operation enabled).
 # arm: {urdf: arm.urdf, base_link: base_link, tip_link: tool0, gravity_m_s2: [0, 0, -9.81]}

@@ -6,12 +6,11 @@
 #include <limits>
 #include <memory>
 
-#include "config/config_paths.hpp"
+#include "config/arm_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
-#include "model/urdf_arm.hpp"
 #include "trajectory/trajectory_bounds.hpp"
 
 namespace jointd::simdrive {
@@ -298,29 +297,19 @@ void read_behaviour(YamlMap m, DriveProfile& p) {
   m.finish();
 }
 
-/// `arm:` without the joints' nodes (checked in load_simdrive_config).
-SimArmConfig read_arm(YamlMap m, const std::string& config_file) {
-  const std::string urdf = m.string("urdf");
-  const std::string base_link = m.string("base_link");
-  const std::string tip_link = m.string("tip_link");
-  GravityVector gravity;
-  if (m.has("gravity_m_s2")) {
-    const YamlList g = m.list("gravity_m_s2");
-    if (g.size() != 3) g.fail("gravity_m_s2 must be [x, y, z] in m/s² (three numbers)");
-    const Range plausible{-100.0, 100.0};
-    gravity = {g.number(0, plausible), g.number(1, plausible), g.number(2, plausible)};
-  }
-  SimArmConfig arm;
-  try {
-    auto model = std::make_unique<UrdfArm>(
-        UrdfArm::from_urdf_file(resolve_config_path(config_file, urdf), base_link, tip_link, gravity));
-    for (const UrdfJoint& j : model->joints()) arm.joint_names.push_back(j.name);
-    arm.model = std::move(model);
-  } catch (const UrdfError& e) {
-    m.fail("urdf", e.what());
-  }
-  m.finish();
-  return arm;
+/// `arm:` as jointd reads it (config/arm_config.hpp: the same keys, errors and relative paths), without
+/// the joints' nodes (checked in load_simdrive_config). The drive's arm is the simulated one:
+/// arm.plant_urdf where it is given.
+SimArmConfig read_sim_arm(YamlMap& root) {
+  const ArmConfig arm = *read_arm(root);
+  if (arm.pendulum_controller)
+    YamlMap(root).map("arm").fail("controller_model",
+                                  "pendulums is for jointsim scenarios (a comparison); allowed: urdf");
+  SimArmConfig sim;
+  for (const UrdfJoint& j : arm.plant->joints()) sim.joint_names.push_back(j.name);
+  sim.model = arm.plant->clone();
+  sim.initial_rad.assign(sim.model->dof(), 0.0);
+  return sim;
 }
 
 std::string joined(const std::vector<std::string>& names) {
@@ -372,8 +361,7 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
     if (config.timing.clock != PlantClock::lockstep) {
       root.fail("arm", "a coupled arm runs in mode lockstep only; allowed: mode: lockstep, or no arm");
     }
-    config.arm = read_arm(root.map("arm"), path);
-    config.arm->initial_rad.assign(config.arm->model->dof(), 0.0);
+    config.arm = read_sim_arm(root);
   }
   const std::vector<std::string> arm_joints = config.arm ? config.arm->joint_names : std::vector<std::string>{};
   std::vector<bool> arm_joint_served(arm_joints.size(), false);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -185,6 +186,20 @@ TEST(SimDriveConfig, AnArmGivesEachNodeItsJointAndInterface) {
   EXPECT_EQ(c.interfaces, (std::vector<std::string>{"vcan1", "vcan0"}));
 }
 
+// The drive simulates the arm: arm.plant_urdf where a config gives one (jointd's meaning of it).
+TEST(SimDriveConfig, AnArmsPlantUrdfIsTheDrivesArm) {
+  const TempYaml file("arm: {urdf: " + std::filesystem::absolute("config/pendulum.urdf").string() +
+                      ", plant_urdf: " + std::filesystem::absolute("config/pendulum-heavy.urdf").string() +
+                      ", base_link: base_link, tip_link: pendulum}\n"
+                      "nodes: [{node_id: 1, joint: joint1}]\n");
+  const SimDriveConfig c = load_simdrive_config(file.path());
+  ASSERT_TRUE(c.arm.has_value());
+  const std::array<double, 1> q{0.0}, qd{0.0}, tau{1.0};
+  std::array<double, 1> qdd{};
+  c.arm->model->forward_dynamics(q, qd, tau, qdd);
+  EXPECT_NEAR(qdd[0], 1.0 / 1.2, 1e-9);  // pendulum-heavy.urdf: I = 1.2 kg·m²
+}
+
 TEST(SimDriveConfig, AnArmsErrorsNameTheKeyAndWhatIsAllowed) {
   const std::string arm = two_link_arm();
   EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: shoulder}, {node_id: 2}]\n"),
@@ -208,8 +223,13 @@ TEST(SimDriveConfig, AnArmsErrorsNameTheKeyAndWhatIsAllowed) {
                        ", base_link: base_link, tip_link: hand}\n"),
               HasSubstr("arm.urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
                         ": tip_link 'hand' is no link of robot 'two_link'"));
+  // jointd's reader of arm: (config/arm_config.hpp), so jointd's messages.
   EXPECT_THAT(error_of("arm: {urdf: x.urdf, base_link: b, tip_link: t, gravity_m_s2: [0, -9.81]}\n"),
-              HasSubstr("arm.gravity_m_s2: gravity_m_s2 must be [x, y, z] in m/s² (three numbers)"));
+              HasSubstr("arm.gravity_m_s2: expected [x, y, z] in m/s² (the base link's frame), got 2 numbers"));
+  EXPECT_THAT(error_of("arm: {urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
+                       ", base_link: base_link, tip_link: tool, controller_model: pendulums}\n"
+                       "nodes: [{node_id: 1, joint: shoulder}, {node_id: 2, joint: elbow}]\n"),
+              HasSubstr("arm.controller_model: pendulums is for jointsim scenarios (a comparison); allowed: urdf"));
   EXPECT_THAT(error_of("nodes: [{node_id: 1, joint: shoulder}]\n"), HasSubstr("nodes[0].joint: unknown key 'joint'"));
 }
 
