@@ -8,7 +8,7 @@
 
 #include <jointd/control/controller.hpp>
 #include <jointd/hal/can/drive_commissioning.hpp>
-#include <jointd/hal/can/pdo.hpp>
+#include <jointd/hal/can/pdo_map.hpp>
 
 int main() {
   int failures = 0;
@@ -32,7 +32,8 @@ int main() {
   const auto node = jointd::can::NodeId::from(5);
   check(node.has_value(), "node-ID");
   if (node) {
-    const jointd::can::Frame frame = jointd::can::encode_rpdo1(*node, {0x000F, 450});
+    const jointd::can::Frame frame = jointd::can::pack_pdo(jointd::can::default_rpdo1(*node),
+                                                           {.controlword = 0x000F, .target_torque_permille = 450});
     check(frame.cob_id == 0x205 && frame.dlc == 4, "RPDO1 COB-ID or length");
     check(frame.data[0] == 0x0F && frame.data[1] == 0x00 && frame.data[2] == 0xC2 && frame.data[3] == 0x01,
           "RPDO1 bytes");
