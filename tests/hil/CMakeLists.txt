@@ -8,6 +8,8 @@ set(with_vcan ${CMAKE_CURRENT_SOURCE_DIR}/with-vcan)
 
 add_executable(can_socket_smoke can_socket_smoke.cpp)
 target_link_libraries(can_socket_smoke PRIVATE jointd_can jointd_warnings)
+add_executable(arm_fall arm_fall.cpp)
+target_link_libraries(arm_fall PRIVATE jointd_arm_model jointd_model jointd_warnings)
 
 add_test(NAME hil.can_socket_smoke
   COMMAND ${with_vcan} --ifaces vcan0,vcan1 --timeout 90 ${hil_results}/can_socket_smoke --
@@ -88,14 +90,20 @@ set_tests_properties(hil.two_buses_as-shipped_over_vcan PROPERTIES LABELS hil TI
 
 # The six-joint arm (config/hil-arm.yaml, config/arm.urdf) over vcan0 and vcan1 against one
 # jointd-simdrive serving all six nodes with one coupled plant (tests/hil/data/simdrive-arm.yaml):
-# every joint within the CAN bound of jointsim on the same config (docs/hil.md, "The arm").
+# every joint within its CAN bound of jointsim on the same config (derived joint by joint in
+# docs/hil.md, "The arm's bound"); then the same arm released where the moves end, never enabled,
+# must fall as its in-process integration says (arm_released.sh).
 add_test(NAME hil.arm_over_vcan
   COMMAND ${CMAKE_COMMAND} -E env ONE_DRIVE_PROCESS=1
-          ${with_vcan} --ifaces vcan0,vcan1 --timeout 360 ${hil_results}/arm_over_vcan --
+          ARM_RELEASED=${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm-released.yaml
+          ${with_vcan} --ifaces vcan0,vcan1 --timeout 600 ${hil_results}/arm_over_vcan --
           ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/arm_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-arm.yaml
-          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm.yaml 1e-3 vcan0 vcan1)
-set_tests_properties(hil.arm_over_vcan PROPERTIES LABELS hil TIMEOUT 420 RESOURCE_LOCK vcan)
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm.yaml
+          2.924e-4,7.643e-5,1.475e-4,1.302e-3,2.447e-4,3.400e-4 vcan0 vcan1)
+# 600 s: at load average 11 the guest ran 2101 ticks at 5-7 a second (2026-12-24), and the released
+# arm adds a drive's boot and its SDO readings (up to 80 s, one cansend a second in that guest).
+set_tests_properties(hil.arm_over_vcan PROPERTIES LABELS hil TIMEOUT 660 RESOURCE_LOCK vcan)
 
 # One of two buses loses its drive mid-move (a node falls silent; the bus's drive process is
 # killed): all six joints stop on both buses, and jointd's message names the bus and the node.

@@ -3,6 +3,9 @@ each bus in its bus log.
 
 check_paper_run.py SUMMARY_JSON OFFLINE_JSON CANDUMP_LOG BOUND_RAD [--lossy] [--no-duplicates]
 
+BOUND_RAD: one bound for every joint, or one per joint in the config's order, comma-separated
+(the arm's, derived joint by joint in docs/hil.md, "The arm's bound").
+
 --lossy: the drive skips answers on purpose (jointd-simdrive's skip_sync_*): ticks with a problem
 are allowed up to the missed answers jointd's summary counts (bus.missed_syncs), which are printed.
 --no-duplicates: the drive sends no TPDO twice, so jointd's summary counts a duplicate only where
@@ -17,7 +20,7 @@ import sys
 summary = json.load(open(sys.argv[1]))
 offline = json.load(open(sys.argv[2]))["runs"][0]
 bus_log = sys.argv[3]
-bound = float(sys.argv[4])
+bounds = [float(b) for b in sys.argv[4].split(",")]
 lossy = "--lossy" in sys.argv[5:]
 no_duplicates = "--no-duplicates" in sys.argv[5:]
 failures = 0
@@ -54,11 +57,14 @@ check(len(drives) == len(summary["joints"]) and all(d["node"] >= 1 and d["latenc
 if drives:
     check(sum(d["counters"]["missed_answers"] for d in drives) == (summary.get("bus") or {}).get("missed_syncs", 0),
           "the drives' missed answers add up to the bus's")
-for joint_hil, joint_off in zip(summary["joints"], offline["joints"]):
+check(len(bounds) in (1, len(summary["joints"])),
+      f"{len(bounds)} bound(s) for {len(summary['joints'])} joints: one, or one per joint")
+for index, (joint_hil, joint_off) in enumerate(zip(summary["joints"], offline["joints"])):
+    bound = bounds[index if len(bounds) > 1 else 0]
     for key in ("e_max_rad", "rmse_rad"):
         diff = abs(joint_hil[key] - joint_off[key])
         check(diff <= bound, f"{joint_hil['name']} {key}: vcan {joint_hil[key]:.6e}, offline {joint_off[key]:.6e}, "
-                             f"|difference| {diff:.2e} <= {bound:.1e} rad")
+                             f"|difference| {diff:.2e} <= {bound:.2e} rad")
 
 # The first appearance of each kind of frame, in bus order, on each bus of the log (candump -L
 # names each frame's interface).

@@ -63,3 +63,13 @@ mid_motion() {
   done
   return 1
 }
+
+# read_positions SIMDRIVE_CONFIG: one SDO read of position actual (0x6064) to each node of the
+# config (its nodes name their interfaces: `{interface: IF, node_id: N, ...}`), by cansend; the
+# answers are for the bus log.
+read_positions() {
+  local iface id
+  while read -r iface id; do
+    cansend "$iface" "$(printf '%03X' $((0x600 + id)))#4064600000000000"
+  done < <(sed -nE 's/.*\{interface: *([a-z0-9]+), *node_id: *([0-9]+).*/\1 \2/p' "$1")
+}

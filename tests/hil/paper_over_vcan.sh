@@ -14,7 +14,9 @@
 # drive as shipped (its config has
 # `profile: as_shipped`) its bus must also show its as-shipped behaviours, so that the run is known
 # to have met them. With ONE_DRIVE_PROCESS set, one jointd-simdrive serves every IFACE with
-# SIMDRIVE_CONFIG (its nodes name their interfaces: one coupled arm behind all of them).
+# SIMDRIVE_CONFIG (its nodes name their interfaces: one coupled arm behind all of them). With
+# ARM_RELEASED set to such a config, arm_released.sh follows: that arm, never enabled, must fall as
+# its in-process integration says.
 set -uo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -55,6 +57,8 @@ cat "$results/jointd.out"
 if [ "$status" -ne 0 ]; then
   echo "FAILED jointd exited $status:"; cat "$results/jointd.log"; exit 1
 fi
+# ARM_RELEASED: where the arm is after the stop (disabled, pre-operational): check_arm_stopped.py.
+[ -n "${ARM_RELEASED:-}" ] && { sleep 0.3; read_positions "$simdrive_config"; }
 started=$SECONDS
 "$build/src/jointsim" --config "$jointd_config" --format json >"$results/offline.json" || exit 1
 # CHECK_CLEAN_STOP: the drives stay up a second past jointd's exit, for a 0x1016 left armed to show.
@@ -72,6 +76,14 @@ period=$(awk '$1 == "control_period_s:" { print $2 }' "$jointd_config")
   "${HIL_SYNC_GAP_ALLOWANCE_S:-report}" "${ifaces[@]}" || exit 1
 if [ -n "${CHECK_CLEAN_STOP:-}" ]; then
   /usr/bin/python3 "$source/tests/hil/check_clean_stop.py" "$bus_log" "${ifaces[@]}" || exit 1
+fi
+
+# ARM_RELEASED: the arm without SYNC or torque, on the drive's own clock: after the stop it fell
+# from where it was held (check_arm_stopped.py), and released at power-on it falls as its
+# in-process integration says (arm_released.sh).
+if [ -n "${ARM_RELEASED:-}" ]; then
+  /usr/bin/python3 "$source/tests/hil/check_arm_stopped.py" "$bus_log" || exit 1
+  "$source/tests/hil/arm_released.sh" "$build" "$source" "$results" "$ARM_RELEASED" "${ifaces[@]}" || exit 1
 fi
 
 # A drive as shipped must have shown its ways on its bus, else this run proves nothing about them:
