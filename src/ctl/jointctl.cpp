@@ -18,6 +18,7 @@
 
 #include "app/command_line.hpp"
 #include "service/control_client.hpp"
+#include "service/drive_text.hpp"
 
 namespace jointd::ctl {
 
@@ -107,30 +108,14 @@ void print_drives(std::ostream& out, const json& r) {
                 "statusword", "mode", "err", "last EMCY");
   out << line;
   for (const json& d : drives) {
-    const json e = d.value("last_emcy", json());
     char word[16], reg[8];
     std::snprintf(word, sizeof word, "0x%04X", d.value("statusword", 0U));
     std::snprintf(reg, sizeof reg, "0x%02X", d.value("error_register", 0U));
-    std::string emcy = "none";
-    if (e.is_object()) {
-      char code[16];
-      std::snprintf(code, sizeof code, "0x%04X", e.value("code", 0U));
-      emcy = std::string(code) + " " + e.value("text", std::string()) + ", " + number(e.value("age_s", json()), "%.1f") +
-             " s ago";
-    }
     std::snprintf(line, sizeof line, "        %-16s %-8s %4d  %-22s %10s %4d %4s  %s\n", d.value("joint", "?").c_str(),
                   d.value("bus", "?").c_str(), d.value("node", 0), d.value("power_state", "?").c_str(), word,
-                  d.value("mode_display", 0), reg, emcy.c_str());
+                  d.value("mode_display", 0), reg, service::drive_emcy_text(d).c_str());
     out << line;
-    const json c = d.value("counters", json::object());
-    const json l = d.value("latency_ms", json::object());
-    out << "        answers missed " << c.value("missed_answers", 0ULL) << ", late " << c.value("late_answers", 0ULL)
-        << ", duplicate " << c.value("duplicate_tpdos", 0ULL) << ", long " << c.value("long_tpdos", 0ULL) << ", short "
-        << c.value("short_tpdos", 0ULL) << ", malformed " << c.value("malformed_frames", 0ULL) << "; EMCYs "
-        << c.value("emcys", 0ULL) << ", warnings " << c.value("warnings", 0ULL) << "; kernel drops "
-        << c.value("rx_dropped", 0ULL) << "; latency ms enabling " << number(l.value("enabling_max", json()), "%.3f")
-        << ", last " << number(l.value("last", json()), "%.3f") << ", max " << number(l.value("max", json()), "%.3f")
-        << "\n";
+    out << "        " << service::drive_counters_text(d) << "\n";
   }
 }
 
@@ -213,7 +198,9 @@ void print_reply(std::ostream& out, const std::string& command, const json& repl
 // Prints the reply and turns it into the exit code.
 int report(std::ostream& out, std::ostream& err, const std::string& command, const json& reply, bool raw) {
   const bool ok = reply.value("ok", false);
-  if (raw) out << reply.dump() << "\n";
+  // `drives` asks for status: its --json is the status's drives alone, as the field has them.
+  if (raw && ok && command == "drives") out << reply.value("drives", json::array()).dump() << "\n";
+  else if (raw) out << reply.dump() << "\n";
   else if (ok) print_reply(out, command, reply);
   if (!ok) {
     err << "jointctl " << command << ": " << reply.value("error", std::string("error")) << ": "

@@ -27,7 +27,8 @@ std::string fault_text(const nlohmann::json& fault);
 std::string fit_to_width(const std::string& line, std::size_t columns);
 
 /// `jointctl drives`: a status reply's drives (daemon/drive_report.hpp), a line of state and a line
-/// of the master's counters and latency each; "none" with the sim backend.
+/// of the master's counters and latency each; "none" with the sim backend. With --json it prints
+/// the reply's `drives` field alone (an array, `[]` with the sim backend).
 void print_drives(std::ostream& out, const nlohmann::json& status);
 
 /// Runs one jointctl invocation. `--socket` may come before or after the command; without it,

@@ -50,13 +50,12 @@ RealtimeThreadConfig thread_config(const DaemonConfig& config) {
   return rt;
 }
 
-// The summary's JSON with each drive's state at the end (daemon/drive_report.hpp); the sim
-// backend's has none.
-nlohmann::json with_drives(nlohmann::json summary, const DaemonConfig& config, const hal::JointBus& bus) {
+// Each drive's state at the end, for the summary (daemon/drive_report.hpp); the sim backend has
+// none.
+nlohmann::json drives_at_end(const DaemonConfig& config, const hal::JointBus& bus) {
   std::array<hal::DriveState, kMaxJoints> drives{};
   bus.drive_states({drives.data(), bus.joint_count()});
-  summary["drives"] = drives_json(config, {drives.data(), bus.joint_count()}, MonotonicClock::now());
-  return summary;
+  return drives_json(config, {drives.data(), bus.joint_count()}, MonotonicClock::now());
 }
 
 }  // namespace
@@ -291,10 +290,13 @@ int Daemon::finish(const DaemonOptions& options) {
   try {
     const LoopSummary summary{outcome_, config_.controller, thread_.report().sched_policy, names_, &loop_.stats()};
     const std::optional<BusSummary> bus_counts = backend_->bus_summary();
-    print_summary(std::cout, summary, bus_counts);
+    const nlohmann::json drives = drives_at_end(config_, backend_->bus());
+    print_summary(std::cout, summary, bus_counts, drives);
     if (!options.summary_json_path.empty()) {
+      nlohmann::json json = summary_to_json(summary, bus_counts);
+      json["drives"] = drives;
       std::ofstream f(options.summary_json_path);
-      f << with_drives(summary_to_json(summary, bus_counts), config_, backend_->bus()).dump(2) << "\n";
+      f << json.dump(2) << "\n";
       f.close();
       if (!f) spdlog::error("cannot write the summary to {}: {}", options.summary_json_path, std::strerror(errno));
     }

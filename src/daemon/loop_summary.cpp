@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "service/drive_text.hpp"
+
 namespace jointd {
 
 namespace {
@@ -80,7 +82,8 @@ nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<B
           {"joints", joints}};
 }
 
-void print_summary(std::ostream& out, const LoopSummary& summary, const std::optional<BusSummary>& bus) {
+void print_summary(std::ostream& out, const LoopSummary& summary, const std::optional<BusSummary>& bus,
+                   const nlohmann::json& drives) {
   const nlohmann::json j = summary_to_json(summary, bus);
   char line[200];
   out << "\nTracking (" << to_string(summary.controller) << " controller), run " << describe(summary.outcome, summary.joint_names) << "\n";
@@ -122,6 +125,16 @@ void print_summary(std::ostream& out, const LoopSummary& summary, const std::opt
   std::snprintf(line, sizeof line, "  tick compute     p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",
                 c["p50"].get<double>(), c["p99"].get<double>(), c["max"].get<double>());
   out << line;
+  for (const auto& d : drives) {
+    char word[8], reg[8];
+    std::snprintf(word, sizeof word, "%04X", d.value("statusword", 0U));
+    std::snprintf(reg, sizeof reg, "%02X", d.value("error_register", 0U));
+    std::snprintf(line, sizeof line, "Drive %-16s %s node %d: ", d.value("joint", "?").c_str(), d.value("bus", "?").c_str(),
+                  d.value("node", 0));
+    out << line << d.value("power_state", "?") << " (statusword 0x" << word << ", mode " << d.value("mode_display", 0)
+        << ", error register 0x" << reg << "), last EMCY " << service::drive_emcy_text(d) << "; "
+        << service::drive_counters_text(d) << "\n";
+  }
 }
 
 }  // namespace jointd

@@ -39,7 +39,10 @@ struct LoopSummary {
 /// `bus`: backend can only.
 nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<BusSummary>& bus = std::nullopt);
 
-/// The tracking table (one row per joint) and the loop's statistics.
-void print_summary(std::ostream& out, const LoopSummary& summary, const std::optional<BusSummary>& bus = std::nullopt);
+/// The tracking table (one row per joint), the loop's statistics and, with `drives` (the JSON
+/// summary's `drives` field, daemon/drive_report.hpp), one line per drive: its state, last EMCY,
+/// the master's counters and latency (service/drive_text.hpp, as `jointctl drives`).
+void print_summary(std::ostream& out, const LoopSummary& summary, const std::optional<BusSummary>& bus = std::nullopt,
+                   const nlohmann::json& drives = nlohmann::json::array());
 
 }  // namespace jointd

@@ -4,6 +4,7 @@
 add_library(jointd_protocol
   protocol.cpp
   control_client.cpp
+  drive_text.cpp
 )
 # What it includes from below (model/joint_array.hpp, trajectory/trajectory_bounds.hpp,
 # util/identifier.hpp) is constants and inline functions: it links no other layer, so jointctl is

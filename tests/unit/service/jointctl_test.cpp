@@ -79,6 +79,13 @@ TEST_F(Jointctl, DrivesPrintsEachDrivesStateAndCounters) {
             "drops 5; latency ms enabling 0.000, last 0.000, max 0.000\n");
 }
 
+// --json: the drives alone, in the shape of status's `drives` field, nothing else of status.
+TEST_F(Jointctl, DrivesJsonPrintsTheDrivesFieldAlone) {
+  const Outcome r = run({"--json", "drives"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, json::parse(test::FakeCommandHandler::kDrives).dump() + "\n");
+}
+
 TEST(JointctlText, DrivesWithoutDrivesSaysSo) {
   std::ostringstream out;
   ctl::print_drives(out, {{"state", "holding"}, {"drives", json::array()}});
