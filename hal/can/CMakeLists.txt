@@ -45,10 +45,10 @@ jointd_public_headers(jointd_can ${PROJECT_SOURCE_DIR}
 target_link_libraries(jointd_can PUBLIC jointd_util PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 
 # The CiA 402 master: jointd's JointBus on SocketCAN.
-add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp heartbeat_producer.cpp
-            sync_keeper.cpp)
+add_library(jointd_cia402_master cia402_master.cpp cia402_arm.cpp sdo_client.cpp drive_commissioning.cpp drive_readback.cpp
+            heartbeat_producer.cpp sync_keeper.cpp)
 jointd_public_headers(jointd_cia402_master ${PROJECT_SOURCE_DIR} hal/can/cia402_arm.hpp hal/can/cia402_master.hpp
-                      hal/can/drive_commissioning.hpp hal/can/heartbeat_producer.hpp hal/can/rx_drops.hpp
+                      hal/can/drive_commissioning.hpp hal/can/drive_readback.hpp hal/can/heartbeat_producer.hpp hal/can/rx_drops.hpp
                       hal/can/sdo_client.hpp hal/can/sync_keeper.hpp)
 target_link_libraries(jointd_cia402_master PUBLIC jointd_can jointd_hal PRIVATE $<BUILD_INTERFACE:jointd_warnings>)
 

@@ -68,6 +68,14 @@ double Cia402Arm::rated_torque_nm(std::size_t joint) const noexcept {
   return buses_[joints_[joint].bus]->rated_torque_nm(joints_[joint].drive);
 }
 
+DriveReadBack Cia402Arm::read_back(std::size_t joint) {
+  return buses_[joints_[joint].bus]->read_back(joints_[joint].drive);
+}
+
+const std::string& Cia402Arm::device_name(std::size_t joint) const noexcept {
+  return buses_[joints_[joint].bus]->device_name(joints_[joint].drive);
+}
+
 std::chrono::nanoseconds Cia402Arm::feedback_budget() const noexcept {
   std::chrono::nanoseconds budget{0};
   for (const auto& b : buses_) budget = std::max(budget, b->feedback_budget());

@@ -99,6 +99,9 @@ class Cia402Arm final : public hal::JointBus {
   /// Cia402Bus::last_feedback of the joint's drive.
   const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept;
   double rated_torque_nm(std::size_t joint) const noexcept;
+  /// Cia402Bus::read_back and device_name of the joint's drive (jointd --commission).
+  DriveReadBack read_back(std::size_t joint);
+  const std::string& device_name(std::size_t joint) const noexcept;
   const SyncSkew& sync_skew() const noexcept { return skew_; }
   /// The matching's counts (DriveStatus) and the kernel's drops, summed over buses and drives.
   MatchingCounts matching_counts() const noexcept;

@@ -769,8 +769,14 @@ void Cia402Bus::set_up_drive(Drive& d) {
   settings.sync_counter_overflow = setup_.sync_counter_overflow;
   const CommissionedDrive c = commission_drive(sdo, d.setup, settings);
   d.units = c.units;
+  d.device_name = c.device_name;
   d.status.statusword = c.statusword;
   setup_report_ += (setup_report_.empty() ? "" : "; ") + c.report;
+}
+
+DriveReadBack Cia402Bus::read_back(std::size_t joint) {
+  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
+  return can::read_back(sdo, drives_[joint].setup);
 }
 
 void Cia402Bus::configure() {

@@ -139,6 +139,7 @@
 #include "hal/can/can_socket.hpp"
 #include "hal/can/cia402_state.hpp"
 #include "hal/can/cob_id.hpp"
+#include "hal/can/drive_readback.hpp"
 #include "hal/can/drive_setup.hpp"
 #include "hal/can/drive_units.hpp"
 #include "hal/can/heartbeat_producer.hpp"
@@ -294,6 +295,11 @@ class Cia402Bus final : public hal::JointBus {
   /// (DriveStatus::enabling_latency_max). Throws CanError naming a drive whose feedback did not
   /// come fresh in switch on disabled by the end. deactivate() then stops it as after a run.
   void observe_disabled(std::chrono::nanoseconds duration);
+  /// What drive `joint` holds of its commissioning, read back by SDO (hal/can/drive_readback.hpp):
+  /// after configure(), for jointd --commission. Not real-time; throws CanError.
+  DriveReadBack read_back(std::size_t joint);
+  /// Drive `joint`'s device name (0x1008) as configure() read it; empty when it has none.
+  const std::string& device_name(std::size_t joint) const noexcept { return drives_[joint].device_name; }
   /// A drive's last converted feedback (position in joint units), as read() gave it.
   const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept { return drives_[joint].feedback; }
 
@@ -394,6 +400,7 @@ class Cia402Bus final : public hal::JointBus {
   struct Drive {
     DriveSetup setup;
     DriveUnits units;
+    std::string device_name;  ///< 0x1008, as commissioning read it
     DriveStatus status;
     hal::JointFeedback feedback;
     ProcessData actual;   ///< what the TPDOs carried last

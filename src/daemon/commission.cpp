@@ -4,6 +4,7 @@
 #include <exception>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "daemon/joint_backend.hpp"
 #include "hal/can/cia402_state.hpp"
@@ -25,13 +26,24 @@ std::string fixed(double v, const char* format) {
   return b;
 }
 
-void print_drive(std::ostream& out, const DaemonConfig& config, const can::Cia402Arm& arm, std::size_t j) {
-  const DaemonJoint& joint = config.joints[j];
-  const can::DriveSetup& d = joint.drive.setup;
+// What commissioning left on the drive: its name and identity, the mapping it holds (read back)
+// and where that differs from what was written.
+void print_held(std::ostream& out, const DaemonConfig& config, const can::Cia402Arm& arm, std::size_t j,
+                const can::DriveReadBack& held) {
   const can::DriveLocation at = arm.where(j);
+  out << "joint " << config.joints[j].name << " (bus " << at.bus_name << ", node " << static_cast<int>(at.node.value())
+      << ")\n";
+  const std::string& name = arm.device_name(j);
+  out << "  device           " << (name.empty() ? std::string("no name (0x1008)") : "'" + name + "' (0x1008)")
+      << "; identity (0x1018) " << can::describe_identity(held) << "\n";
+  for (const std::string& line : can::describe_mapping(held.mapping)) out << "  mapping held     " << line << "\n";
+  for (const std::string& d : held.differences) out << "  not as written   " << d << "\n";
+}
+
+// What the look with the drive disabled found: units, state and position, latency.
+void print_observed(std::ostream& out, const DaemonConfig& config, const can::Cia402Arm& arm, std::size_t j) {
+  const can::DriveSetup& d = config.joints[j].drive.setup;
   const can::DriveStatus& st = arm.status(j);
-  out << "joint " << joint.name << " (bus " << at.bus_name << ", node " << static_cast<int>(at.node.value()) << ")\n";
-  for (const std::string& line : can::describe_mapping(d.mapping)) out << "  mapping written  " << line << "\n";
   out << "  units            " << fixed(d.increments_per_revolution, "%.0f") << " increments per motor revolution, gear "
       << fixed(d.gear_ratio, "%g") << ", direction " << d.direction << ", offset "
       << (d.zero_at_start ? std::string("the reading at start") : std::to_string(d.position_offset_inc) + " increments")
@@ -44,6 +56,19 @@ void print_drive(std::ostream& out, const DaemonConfig& config, const can::Cia40
       << "; EMCYs " << st.emcy_count << ", warnings " << st.warnings << "\n";
 }
 
+// The reason for exit 1 when a drive holds another mapping than written; empty when none does.
+std::string mapping_differences(const can::Cia402Arm& arm, const std::vector<can::DriveReadBack>& held) {
+  std::string reason;
+  for (std::size_t j = 0; j < held.size(); ++j) {
+    if (held[j].differences.empty()) continue;
+    std::string objects;
+    for (const std::string& d : held[j].differences) objects += (objects.empty() ? "" : "; ") + d;
+    reason += std::string(reason.empty() ? "" : "; ") + "node " + std::to_string(arm.where(j).node.value()) + " on " +
+              std::string(arm.where(j).bus_name) + " holds another PDO mapping than written: " + objects;
+  }
+  return reason;
+}
+
 }  // namespace
 
 int run_commission(const DaemonConfig& config, std::ostream& out) {
@@ -52,20 +77,37 @@ int run_commission(const DaemonConfig& config, std::ostream& out) {
     return kExitConfigError;
   }
   can::Cia402Arm arm(cia402_buses(config), bus_of_joints(config));
+  return run_commission(config, arm, out);
+}
+
+int run_commission(const DaemonConfig& config, can::Cia402Arm& arm, std::ostream& out) {
   struct Deactivate {  // whatever fails, the drives end as after a run
     can::Cia402Arm& arm;
     ~Deactivate() { arm.deactivate(); }
   } deactivate{arm};
+  const auto failed = [&out](const std::string& reason) {
+    out << "commissioning failed: " << reason << "\n";
+    out << "result: the config cannot drive these drives (nothing was enabled)\n";
+    return kExitStartupFailure;
+  };
+  std::vector<can::DriveReadBack> held;
   try {
     arm.configure();
     out << "drives configured: " << arm.setup_report() << "\n";
+    for (std::size_t j = 0; j < config.joints.size(); ++j) held.push_back(arm.read_back(j));
+    // A drive that holds another mapping would be misread: no SYNC with it.
+    if (const std::string reason = mapping_differences(arm, held); !reason.empty()) {
+      for (std::size_t j = 0; j < config.joints.size(); ++j) print_held(out, config, arm, j, held[j]);
+      return failed(reason);
+    }
     arm.observe_disabled(kCommissionObserve);
   } catch (const std::exception& e) {
-    out << "commissioning failed: " << e.what() << "\n";
-    out << "result: the config cannot drive these drives (nothing was enabled)\n";
-    return kExitStartupFailure;
+    return failed(e.what());
   }
-  for (std::size_t j = 0; j < config.joints.size(); ++j) print_drive(out, config, arm, j);
+  for (std::size_t j = 0; j < config.joints.size(); ++j) {
+    print_held(out, config, arm, j, held[j]);
+    print_observed(out, config, arm, j);
+  }
   const std::chrono::nanoseconds budget = arm.feedback_budget();
   out << "feedback budget " << ms(budget) << " after SYNC"
       << (config.can.feedback_budget_s ? "" : " (derived from the mapping's bus time and can.drive_latency_s)") << "\n";

@@ -91,6 +91,7 @@ jointd_unit_test(control_loop_tests
     daemon/daemon_test.cpp
     daemon/feedback_budget_test.cpp
     daemon/loop_summary_test.cpp
+    daemon/commission_test.cpp
   LIBS jointd_daemon jointd_sim_config jointd_hal_sim jointd_simdrive jointd_alloc_counter)
 
 # Issue 5, the flight recorder: its SHA-256, config block, telemetry rows, recorder, writer and daemon set-up.

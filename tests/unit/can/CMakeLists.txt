@@ -26,7 +26,7 @@ jointd_unit_test(cia402_master_tests
 
 # Commissioning against a scripted drive thread on a socketpair: every wait is bounded (SDO
 # timeouts of 50..200 ms, boot-up 200 ms, mode switch 100 ms); the TIMEOUT is the backstop.
-add_executable(drive_commissioning_tests drive_commissioning_test.cpp)
+add_executable(drive_commissioning_tests drive_commissioning_test.cpp drive_readback_test.cpp)
 target_link_libraries(drive_commissioning_tests PRIVATE jointd_cia402_master GTest::gtest GTest::gmock
                       GTest::gtest_main jointd_warnings)
 target_include_directories(drive_commissioning_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)

@@ -50,6 +50,9 @@ struct ScriptedDictionary {
   std::set<std::uint32_t> silent_objects;  ///< requests for these get no answer (a slow drive)
   /// Given: reads of 0x1008 are this string by segmented upload (a long device name).
   std::string segmented_device_name;
+  /// Reads of these objects answer this value, whatever was written (a drive that acknowledges a
+  /// write and keeps its own value).
+  std::map<std::uint32_t, SdoData> read_overrides;
 
   // What happened (read under DictionaryBus::lock()).
   std::vector<Frame> sdo_requests;
@@ -126,6 +129,8 @@ struct ScriptedDictionary {
     if (it == objects.end()) return abort(a, SdoAbortCode::object_does_not_exist);
     if (req->kind == SdoRequestKind::read) {
       if (a == ObjectAddress{0x6061, 0}) return encode_sdo_read_response(node, a, mode_display());
+      if (const auto kept = read_overrides.find(key(a)); kept != read_overrides.end())
+        return encode_sdo_read_response(node, a, kept->second);
       return encode_sdo_read_response(node, a, it->second.value);
     }
     if (const auto refused = write_aborts.find(key(a)); refused != write_aborts.end()) return abort(a, refused->second);
