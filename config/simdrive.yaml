@@ -162,4 +162,10 @@ nodes:
 #                                                     is never enabled)
 #   {kind: reboot, at_s: T}                           the drive reboots: boot-up frame, then
 #                                                     pre-operational with the stored mapping
+#   {kind: warning, at_s: T, error_code: 0x4310}      an EMCY with the code (default 0x4310, drive
+#                                                     temperature), then statusword bit 7 and the
+#                                                     code's error register bits until reset node;
+#                                                     the power state stays
+#   {kind: late_answer, at_s: T, delay_s: D}          the synchronous TPDOs of the SYNC at T go out
+#                                                     D s after it (0 < D ≤ 1): one late answer
 faults: []

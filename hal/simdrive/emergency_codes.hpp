@@ -16,6 +16,8 @@ inline constexpr std::uint16_t kSyncLost = 0x8100;
 inline constexpr std::uint16_t kHeartbeatLost = 0x8130;
 /// CiA 402 "Continuous over current (device internal)": the default of an injected drive fault.
 inline constexpr std::uint16_t kDefaultDriveFault = 0x2310;
+/// CiA 402 "Drive temperature" (device): the default of an injected warning.
+inline constexpr std::uint16_t kDefaultWarning = 0x4310;
 }  // namespace emcy_code
 
 namespace error_register {

@@ -11,6 +11,8 @@ FaultInjector::FaultInjector(FaultPlan plan, PlantClock clock, double period_s)
   for (const double at_s : plan_.go_silent_at_s) silences_.push_back(timed(at_s, 1));
   for (const double at_s : plan_.reboot_at_s) reboots_.push_back(timed(at_s, 1));
   for (const auto& m : plan_.malformed) malformed_.push_back(timed(m.at_s, m.count));
+  for (const auto& w : plan_.warnings) warnings_.push_back(timed(w.at_s, 1));
+  for (const auto& l : plan_.late_answers) late_answers_.push_back(timed(l.at_s, 1));
 }
 
 FaultInjector::Timed FaultInjector::timed(double at_s, int count) const noexcept {
@@ -36,6 +38,9 @@ FaultInjector::Due FaultInjector::due(std::optional<std::int64_t> sync_index, Ti
   for (std::size_t i = 0; i < drive_faults_.size() && !d.drive_fault; ++i) {
     if (fire(drive_faults_[i], sync_index, now)) d.drive_fault = plan_.drive_faults[i].error_code;
   }
+  for (std::size_t i = 0; i < warnings_.size() && !d.warning; ++i) {
+    if (fire(warnings_[i], sync_index, now)) d.warning = plan_.warnings[i].error_code;
+  }
   for (Timed& s : silences_) d.go_silent = fire(s, sync_index, now) || d.go_silent;
   for (Timed& r : reboots_) d.reboot = fire(r, sync_index, now) || d.reboot;
   return d;
@@ -47,7 +52,8 @@ FaultInjector::SyncDue FaultInjector::at_sync(Time now) noexcept {
   const std::optional<std::int64_t> index =
       clock_ == PlantClock::lockstep ? std::optional(syncs_since_start_) : std::nullopt;
   ++syncs_since_start_;
-  SyncDue d{due(index, now)};
+  SyncDue d;
+  static_cast<Due&>(d) = due(index, now);
   for (std::size_t i = 0; i < malformed_.size(); ++i) {
     if (!fire(malformed_[i], index, now)) continue;
     switch (plan_.malformed[i].frame) {
@@ -56,6 +62,9 @@ FaultInjector::SyncDue FaultInjector::at_sync(Time now) noexcept {
       case MalformedFrame::foreign_node_tpdo1: d.foreign_node_tpdo1 = true; break;
       case MalformedFrame::no_answer: d.no_answer = true; break;
     }
+  }
+  for (std::size_t i = 0; i < late_answers_.size() && !d.answer_delay_s; ++i) {
+    if (fire(late_answers_[i], index, now)) d.answer_delay_s = plan_.late_answers[i].delay_s;
   }
   return d;
 }
@@ -68,7 +77,7 @@ FaultInjector::Due FaultInjector::at_time(Time now) noexcept {
 std::optional<FaultInjector::Time> FaultInjector::next_deadline() const noexcept {
   if (clock_ == PlantClock::lockstep || !started_at_) return std::nullopt;
   std::optional<double> next_s;
-  for (const auto* list : {&drive_faults_, &silences_, &reboots_}) {
+  for (const auto* list : {&drive_faults_, &warnings_, &silences_, &reboots_}) {
     for (const Timed& t : *list) {
       if (t.remaining > 0 && (!next_s || t.at_s < *next_s)) next_s = t.at_s;
     }

@@ -22,6 +22,7 @@ class FaultInjector {
   /// fault due at the same moment follows at the next call).
   struct Due {
     std::optional<std::uint16_t> drive_fault;
+    std::optional<std::uint16_t> warning;  ///< the EMCY code of a warning to raise (one per call)
     bool go_silent = false;
     bool reboot = false;
   };
@@ -31,6 +32,7 @@ class FaultInjector {
     bool unsolicited_sdo_response = false;
     bool foreign_node_tpdo1 = false;
     bool no_answer = false;
+    std::optional<double> answer_delay_s;  ///< this SYNC's TPDOs go out this long after it
   };
 
   /// Precondition: period_s > 0.
@@ -72,6 +74,8 @@ class FaultInjector {
   std::vector<Timed> silences_;      // parallel to plan_.go_silent_at_s
   std::vector<Timed> reboots_;       // parallel to plan_.reboot_at_s
   std::vector<Timed> malformed_;     // parallel to plan_.malformed
+  std::vector<Timed> warnings_;      // parallel to plan_.warnings
+  std::vector<Timed> late_answers_;  // parallel to plan_.late_answers
   std::optional<Time> started_at_;
   std::int64_t syncs_since_start_ = 0;
   int boot_ups_dropped_ = 0;

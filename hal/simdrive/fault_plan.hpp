@@ -50,6 +50,17 @@ struct FaultPlan {
     can::ObjectAddress object;
     can::SdoAbortCode code = can::SdoAbortCode::object_not_mappable;
   };
+  /// A warning: an EMCY with this code, and from then on statusword bit 7 (warning) and the
+  /// code's error register bits, until reset node; the drive stays in its power state.
+  struct Warning {
+    double at_s = 0.0;
+    std::uint16_t error_code = emcy_code::kDefaultWarning;
+  };
+  /// The synchronous TPDOs of the SYNC due at at_s go out delay_s after it: one late answer.
+  struct LateAnswer {
+    double at_s = 0.0;
+    double delay_s = 0.0;
+  };
   static constexpr int kEveryBootUp = std::numeric_limits<int>::max();
 
   std::vector<DriveFault> drive_faults;
@@ -57,6 +68,8 @@ struct FaultPlan {
   /// (no PDO, SDO, EMCY or heartbeat). Its own SYNC watchdog still removes the torque.
   std::vector<double> go_silent_at_s;
   std::vector<Malformed> malformed;
+  std::vector<Warning> warnings;
+  std::vector<LateAnswer> late_answers;
   /// The drive reboots (a power glitch, its own watchdog): reset node, so a boot-up frame, then
   /// pre-operational with the stored PDO mapping (as shipped) and the power state machine
   /// restarted; the load keeps moving.

@@ -201,12 +201,13 @@ std::uint8_t SimDrive::error_register() const noexcept {
   if (sync_lost_) bits |= error_register::bits_for(emcy_code::kSyncLost);
   if (heartbeat_lost_) bits |= error_register::bits_for(emcy_code::kHeartbeatLost);
   for (const std::uint16_t w : settings_.profile.boot_warnings) bits |= error_register::bits_for(w);
+  if (warning_) bits |= error_register::bits_for(*warning_);
   return bits;
 }
 
 std::uint16_t SimDrive::statusword() const noexcept {
   std::uint16_t sw = psm_.statusword();
-  if (!settings_.profile.boot_warnings.empty()) sw |= statusword::kWarning;
+  if (!settings_.profile.boot_warnings.empty() || warning_) sw |= statusword::kWarning;
   if (psm_.operation_enabled() && torque_limited_) sw |= statusword::kInternalLimitActive;
   if (psm_.operation_enabled() && settings_.profile.follow_bit != FollowBit::never &&
       follows_command()) {
@@ -261,6 +262,7 @@ void SimDrive::initialise(Time now, bool reset_application) noexcept {
   if (reset_application) {
     reset_application_objects();
     if (!injector_.refuses_fault_reset()) drive_fault_.reset();
+    warning_.reset();
     set_applied_torque(0, now);
   }
   // CiA 301: the boot-up message is the first thing a node sends after initialisation.
@@ -562,6 +564,7 @@ void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now
   if (profile.sync_answer_delay_max_s > delay_s) {
     delay_s += random_uniform() * (profile.sync_answer_delay_max_s - delay_s);
   }
+  if (malformed.answer_delay_s) delay_s = *malformed.answer_delay_s;  // an injected late answer
   const Time send_at = now + to_duration(delay_s);
   const auto send = [&](const Frame& f) {
     if (delay_s > 0.0) {
@@ -1063,6 +1066,10 @@ void SimDrive::raise_drive_fault(std::uint16_t error_code, Time now) noexcept {
 
 void SimDrive::apply_injections(const FaultInjector::Due& due, Time now) noexcept {
   if (due.drive_fault) raise_drive_fault(*due.drive_fault, now);
+  if (due.warning) {
+    warning_ = *due.warning;
+    send_emcy(*due.warning);
+  }
   if (due.go_silent) silent_ = true;
   if (due.reboot) {
     ++counters_.reboots;

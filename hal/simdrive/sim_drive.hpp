@@ -361,6 +361,7 @@ class SimDrive {
 
   // Errors behind 0x1001 and 0x1003.
   std::optional<std::uint16_t> drive_fault_;  // EMCY code of the fault present, until reset
+  std::optional<std::uint16_t> warning_;      // EMCY code of an injected warning, until reset node
   bool sync_lost_ = false;
   bool heartbeat_lost_ = false;
   std::array<std::uint32_t, kErrorHistoryLength> error_history_{};  // newest first

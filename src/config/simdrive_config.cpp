@@ -22,11 +22,13 @@ const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
 constexpr std::int64_t kMaxIncrementsPerRevolution = std::int64_t{1} << 30;
 // Long enough for any experiment, short enough that a typo in seconds is caught.
 constexpr double kMaxTime_s = kMaxDurationS;
+// A late answer is late by less than a second: later, it is a lost one (go_silent, no_answer).
+constexpr double kMaxLateAnswer_s = 1.0;
 
 std::vector<std::string> fault_kinds() {
   return {"drive_fault", "go_silent",          "malformed_frame", "drop_boot_up",
           "sdo_abort",   "refuse_fault_reset", "refuse_mapping",  "mode_never_reached",
-          "reboot"};
+          "reboot",      "warning",            "late_answer"};
 }
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
@@ -101,6 +103,13 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
     plan.mode_never_reached = true;
   } else if (kind == "reboot") {
     plan.reboot_at_s.push_back(m.number("at_s", time_range));
+  } else if (kind == "warning") {
+    plan.warnings.push_back({.at_s = m.number("at_s", time_range),
+                             .error_code = static_cast<std::uint16_t>(
+                                 m.integer_or("error_code", emcy_code::kDefaultWarning, 1, 0xFFFF))});
+  } else if (kind == "late_answer") {
+    plan.late_answers.push_back(
+        {.at_s = m.number("at_s", time_range), .delay_s = m.number("delay_s", Range{0.0, kMaxLateAnswer_s, true, false})});
   } else {
     plan.refuse_fault_reset = true;
   }

@@ -269,6 +269,28 @@ TEST(SimDriveConfig, BehaviourKeysOverrideTheProfileForEveryNode) {
   EXPECT_FALSE(c.faults[0].mode_never_reached);
 }
 
+TEST(SimDriveConfig, ReadsAWarningAndALateAnswer) {
+  const TempYaml file(
+      "nodes: [{node_id: 1}]\n"
+      "faults: [{kind: warning, at_s: 2.0}, {kind: warning, at_s: 3.0, error_code: 0x3210}, "
+      "{kind: late_answer, at_s: 4.0, delay_s: 0.015}]\n");
+  const SimDriveConfig config = load_simdrive_config(file.path());
+  const FaultPlan& plan = config.faults[0];
+  ASSERT_EQ(plan.warnings.size(), 2u);
+  EXPECT_EQ(plan.warnings[0].at_s, 2.0);
+  EXPECT_EQ(plan.warnings[0].error_code, 0x4310);  // drive temperature
+  EXPECT_EQ(plan.warnings[1].error_code, 0x3210);
+  ASSERT_EQ(plan.late_answers.size(), 1u);
+  EXPECT_EQ(plan.late_answers[0].at_s, 4.0);
+  EXPECT_EQ(plan.late_answers[0].delay_s, 0.015);
+  EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: late_answer, at_s: 1.0, delay_s: 2.0}]\n"),
+              HasSubstr("faults[0].delay_s"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: late_answer, at_s: 1.0}]\n"),
+              HasSubstr("delay_s"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: warning, at_s: 1.0, error_code: 0}]\n"),
+              HasSubstr("faults[0].error_code"));
+}
+
 TEST(SimDriveConfig, RejectsBehaviourItCannotBe) {
   EXPECT_THAT(error_of("profile: real\n"), HasSubstr("profile: value 'real' is not allowed"));
   EXPECT_THAT(error_of("behaviour: {velocity_unit: 0x00B54700}\n"),

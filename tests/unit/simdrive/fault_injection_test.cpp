@@ -121,6 +121,29 @@ TEST_F(FaultInjection, NoAnswerForCountConsecutiveSyncs) {
   EXPECT_EQ(drive().counters().syncs_skipped, 3u);
 }
 
+TEST_F(FaultInjection, AWarningIsAnEmcyThenStatuswordBit7AndTheDriveKeepsItsState) {
+  faults.warnings.push_back({.at_s = 0.002, .error_code = 0x4310});
+  const auto answers = run_syncs(4);
+  EXPECT_FALSE(*tpdo1_statusword(answers[1]) & 0x0080);
+  // SYNC 2: the EMCY (temperature: error register 0x09), then the TPDOs with bit 7.
+  EXPECT_THAT(answers[2], Contains(frame(0x081, {0x10, 0x43, 0x09, 0, 0, 0, 0, 0})));
+  for (const int k : {2, 3}) {
+    EXPECT_TRUE(*tpdo1_statusword(answers[k]) & 0x0080) << k;
+    EXPECT_TRUE(is(*tpdo1_statusword(answers[k]), kSwitchOnDisabled)) << k;
+  }
+  EXPECT_THAT(answers[3], SizeIs(2));  // one EMCY, not repeated
+}
+
+TEST_F(FaultInjection, ALateAnswerSendsThatSyncsTpdosDelaySAfterIt) {
+  faults.late_answers.push_back({.at_s = 0.002, .delay_s = 0.0007});
+  const auto answers = run_syncs(3);
+  EXPECT_THAT(answers[1], SizeIs(2));
+  EXPECT_THAT(answers[2], IsEmpty());
+  EXPECT_THAT(wait(699us), IsEmpty());
+  EXPECT_THAT(wait(1us), SizeIs(2));  // TPDO1 and TPDO2 of SYNC 2
+  EXPECT_THAT(sync(), SizeIs(2));     // SYNC 3 on time again
+}
+
 TEST_F(FaultInjection, MalformedUnsolicitedSdoResponseBesidesTheTpdos) {
   faults.malformed.push_back({.at_s = 0.0, .frame = MalformedFrame::unsolicited_sdo_response});
   const auto answers = run_syncs(2);
