@@ -2,7 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include "config/simulation_config.hpp"
+#include "control/arm_predictor.hpp"
 #include "control/torque_feasibility.hpp"
+#include "model/pendulum_arm.hpp"
 #include "sim/simulator.hpp"
 #include "trajectory/arm_tables.hpp"
 
@@ -35,18 +37,25 @@ void BM_SimulateAllPaperRuns(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulateAllPaperRuns)->Unit(benchmark::kMillisecond);
 
-// The per-tick controller call: the paper's (delay −1 here) and the compensated one predicting
-// over d ticks (d RK4 integrations of Controller::kPredictorSubsteps steps each).
+// The per-tick controller call: the paper's (delay −1 here) and the compensated one, its
+// feedback on the state the whole arm's predictor gives over d ticks (d RK4 integrations of
+// ArmPredictor::kSubsteps steps each, on the paper's pendulum).
 void BM_ControllerCompute(benchmark::State& state) {
   const jointd::SimJoint& j = paper_runs().front().joints.front();
   const int delay = static_cast<int>(state.range(0));
   const jointd::HoldCompensation hold{delay >= 0, delay < 0 ? 0 : delay};
   const jointd::TrajectoryTable table(j.trajectory, j.model, 0.001, hold);
-  jointd::Controller controller(jointd::ControllerMode::combined, j.gains, {hold, j.model, 0.001});
+  const jointd::Controller controller(jointd::ControllerMode::combined, j.gains, hold.enabled);
+  jointd::ArmPredictor predictor(jointd::PendulumArm({j.model}), hold.delay_ticks, 0.001);
   std::size_t k = 0;
   for (auto _ : state) {
     const jointd::TrajectorySample& desired = table.at(k);
-    benchmark::DoNotOptimize(controller.compute(desired, {desired.position_rad + 1e-3, desired.velocity_rad_s}));
+    const jointd::JointState measured{desired.position_rad + 1e-3, desired.velocity_rad_s};
+    jointd::JointState fed_back;
+    predictor.predict({&measured, 1}, {&fed_back, 1});
+    const jointd::ControlOutput u = controller.compute(desired, fed_back);
+    predictor.sent({&u.torque_nm, 1});
+    benchmark::DoNotOptimize(u);
     k = k + 1 < table.size() ? k + 1 : 0;
   }
 }

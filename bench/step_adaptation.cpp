@@ -34,7 +34,7 @@ struct Move {
     LockstepPlant plant({1.2, 1.0, 1.0}, JointState{}, kPeriodS, kDelayTicks, 2);
     for (std::size_t k = 0; k < table.size(); ++k) {
       measured.push_back(plant.state());
-      plant.step(step.track(table, k, plant.state()).torque_nm);
+      plant.step(step.track(table, k, plant.state(), plant.state()).torque_nm);
     }
   }
 };
@@ -50,7 +50,7 @@ void run(benchmark::State& state, ControlStep& step, const IterativeLearning* le
   const Move& m = move();
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(step.track(m.table, k, m.measured[k], learning).torque_nm);
+    benchmark::DoNotOptimize(step.track(m.table, k, m.measured[k], m.measured[k], learning).torque_nm);
     if (++k == m.table.size()) {
       k = 0;
       step.restart_adaptation();

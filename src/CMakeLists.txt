@@ -52,6 +52,7 @@ target_link_libraries(jointd_trajectory PUBLIC jointd_model PRIVATE $<BUILD_INTE
 
 add_library(jointd_control
   control/controller.cpp
+  control/arm_predictor.cpp
   control/control_step.cpp
   control/adaptive_feedforward.cpp
   control/iterative_learning.cpp
@@ -60,7 +61,7 @@ add_library(jointd_control
   control/tracking_metrics.cpp
   control/arm_path_check.cpp
 )
-jointd_public_headers(jointd_control ${CMAKE_CURRENT_SOURCE_DIR} control/adaptive_feedforward.hpp
+jointd_public_headers(jointd_control ${CMAKE_CURRENT_SOURCE_DIR} control/adaptive_feedforward.hpp control/arm_predictor.hpp
                       control/arm_path_check.hpp control/control_step.hpp control/controller.hpp control/iterative_learning.hpp
                       control/joint_limits.hpp control/torque_feasibility.hpp control/tracking_metrics.hpp)
 target_link_libraries(jointd_control PUBLIC jointd_trajectory PRIVATE $<BUILD_INTERFACE:jointd_warnings>)

@@ -14,9 +14,10 @@ void ControlStep::restart_adaptation() noexcept {
 }
 
 const StepOutput& ControlStep::track(const TrajectoryTable& table, std::size_t k, const JointState& measured,
-                                     const IterativeLearning* learning, double command_scale) noexcept {
+                                     const JointState& fed_back, const IterativeLearning* learning,
+                                     double command_scale) noexcept {
   const TrajectorySample& desired = table.at(k);
-  ControlOutput u = controller_.compute(desired, measured);
+  ControlOutput u = controller_.compute(desired, fed_back);
   // Adaptation replaces the table's feedforward, learning adds its correction to it.
   double feedforward_change_nm = 0.0;
   if (adaptive_) {
@@ -37,8 +38,8 @@ const StepOutput& ControlStep::track(const TrajectoryTable& table, std::size_t k
 }
 
 const StepOutput& ControlStep::track_sample(const TrajectorySample& desired, const JointState& measured,
-                                            double command_scale) noexcept {
-  const ControlOutput u = controller_.compute(desired, measured);
+                                            const JointState& fed_back, double command_scale) noexcept {
+  const ControlOutput u = controller_.compute(desired, fed_back);
   out_.desired_rad = desired.position_rad;
   out_.error_rad = measured.position_rad - desired.position_rad;
   out_.feedforward_nm = command_scale * u.feedforward_nm;
@@ -56,7 +57,6 @@ void ControlStep::record_off_table(const JointState& measured) noexcept {
 
 void ControlStep::limit_and_send(double command_nm, const JointState& measured) noexcept {
   const LimitedTorque limited = limiter_.apply(command_nm);
-  controller_.torque_sent(limited.torque_nm);
   out_.position_rad = measured.position_rad;
   out_.velocity_rad_s = measured.velocity_rad_s;
   out_.command_nm = command_nm;

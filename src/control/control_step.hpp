@@ -69,12 +69,16 @@ class ControlStep {
               const StepAdaptation& adaptation = {}) noexcept;
 
   /// Tracking: sample k of `table`, the hook applied. `learning`, when given, adds its c[k].
+  /// `fed_back`: what the feedback acts on, the measured state or, for a compensated controller,
+  /// the state predicted at t_{k+d} (control/arm_predictor.hpp); `measured` is what the error,
+  /// the adaptation and the output show.
   const StepOutput& track(const TrajectoryTable& table, std::size_t k, const JointState& measured,
-                          const IterativeLearning* learning = nullptr, double command_scale = 1.0) noexcept;
+                          const JointState& fed_back, const IterativeLearning* learning = nullptr,
+                          double command_scale = 1.0) noexcept;
   /// Tracking a sample that is not a table's (a stop profile): the controller and the limits, no
   /// hook (the table's feedforward of the sample is used as it is).
   const StepOutput& track_sample(const TrajectorySample& desired, const JointState& measured,
-                                 double command_scale = 1.0) noexcept;
+                                 const JointState& fed_back, double command_scale = 1.0) noexcept;
 
   /// The last tick's output.
   const StepOutput& output() const noexcept { return out_; }

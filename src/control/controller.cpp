@@ -25,35 +25,17 @@ std::optional<ControllerMode> controller_mode_from_string(std::string_view name)
   return std::nullopt;
 }
 
-ControlOutput Controller::compute(const TrajectorySample& desired, const JointState& measured) noexcept {
+ControlOutput Controller::compute(const TrajectorySample& desired, const JointState& fed_back) const noexcept {
   ControlOutput out;
   if (mode_ != ControllerMode::feedback) out.feedforward_nm = desired.feedforward_nm;
-  const int d = predicted_ticks();
   if (mode_ != ControllerMode::feedforward) {
-    if (compensation_.hold.enabled) {
-      // The state at t_{k+d}: the torques still in flight act first, oldest first.
-      JointState predicted = measured;
-      for (int i = 0; i < d; ++i)
-        predicted = integrate_rk4(compensation_.model, predicted, sent_nm_[(head_ + i) % d], compensation_.period_s,
-                                  kPredictorSubsteps);
-      out.feedback_nm = -gains_.kp_nm_per_rad * (predicted.position_rad - desired.reference_position_rad) -
-                        gains_.kd_nms_per_rad * (predicted.velocity_rad_s - desired.reference_velocity_rad_s);
-    } else {
-      out.feedback_nm = -gains_.kp_nm_per_rad * (measured.position_rad - desired.position_rad) -
-                        gains_.kd_nms_per_rad * (measured.velocity_rad_s - desired.velocity_rad_s);
-    }
+    const double position_rad = compensated_ ? desired.reference_position_rad : desired.position_rad;
+    const double velocity_rad_s = compensated_ ? desired.reference_velocity_rad_s : desired.velocity_rad_s;
+    out.feedback_nm = -gains_.kp_nm_per_rad * (fed_back.position_rad - position_rad) -
+                      gains_.kd_nms_per_rad * (fed_back.velocity_rad_s - velocity_rad_s);
   }
   out.torque_nm = out.feedforward_nm + out.feedback_nm;
-  if (d > 0) {
-    sent_nm_[head_] = out.torque_nm;  // the oldest has just started to act: it leaves the ring
-    head_ = (head_ + 1) % d;
-  }
   return out;
-}
-
-void Controller::torque_sent(double torque_nm) noexcept {
-  const int d = predicted_ticks();
-  if (d > 0) sent_nm_[(head_ + d - 1) % d] = torque_nm;
 }
 
 }  // namespace jointd

@@ -16,8 +16,7 @@ std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
   for (std::size_t i = 0; i < config.joints.size(); ++i) {
     const DaemonJoint& j = config.joints[i];
     joints.push_back({std::move(tables[i]),
-                      Controller(config.controller, j.gains,
-                                 ControllerCompensation{config.compensation, j.model, config.control_period_s}),
+                      Controller(config.controller, j.gains, config.compensation.enabled),
                       j.limits, j.model});
   }
   return joints;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "model/pendulum_arm.hpp"
+
 namespace jointd {
 
 namespace {
@@ -75,6 +77,15 @@ std::size_t longest(const std::vector<TrajectoryTable>& tables) noexcept {
   std::size_t n = 0;
   for (const TrajectoryTable& t : tables) n = std::max(n, t.size());
   return n;
+}
+
+// The compensation's predictor: the arm's model, or each joint's own pendulum.
+ArmPredictor make_predictor(const std::vector<LoopJoint>& joints, const LoopSetup& setup, double period_s) {
+  const int delay = setup.compensation.enabled ? setup.compensation.delay_ticks : 0;
+  if (setup.arm) return ArmPredictor(*setup.arm, delay, period_s);
+  std::vector<PendulumParams> models;
+  for (const LoopJoint& j : joints) models.push_back(j.model);
+  return ArmPredictor(PendulumArm(std::move(models)), delay, period_s);
 }
 
 std::uint8_t fault_code(const std::optional<DetectedFault>& f) noexcept {
@@ -164,6 +175,9 @@ ArmTick::ArmTick(std::vector<LoopJoint> joints, const LoopSetup& setup)
       stale_ticks_(joints_.size()),
       stop_(joints_.size()),
       arm_(setup.arm ? setup.arm->clone() : nullptr),
+      predictor_(make_predictor(joints_, setup, period_s_)),
+      measured_(joints_.size()),
+      fed_back_(joints_.size()),
       stop_ff_nm_(joints_.size()) {
   out_.torque_nm = JointArray<double>(joints_.size());
   for (const LoopJoint& j : joints_) steps_.emplace_back(j.controller, j.limits, j.model, period_s_, setup.adaptation);
@@ -193,6 +207,7 @@ void ArmTick::start_run() noexcept {
   fault_.reset();
   bad_io_ticks_ = 0;
   for (std::uint32_t& s : stale_ticks_) s = 0;
+  predictor_.clear();  // the drives were off: no torque is in flight
   on(E::run_started);
 }
 
@@ -315,12 +330,16 @@ bool ArmTick::stop_over(bool stop_signal) const noexcept {
 
 void ArmTick::step_joints(double ramp_scale) noexcept {
   const LoopPlan* active = plans_.active();
-  for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const JointState& measured = feedback_[j].state;
+  const std::size_t n = joints_.size();
+  for (std::size_t j = 0; j < n; ++j) measured_[j] = feedback_[j].state;
+  predictor_.predict({measured_.begin(), n}, {fed_back_.begin(), n});
+  for (std::size_t j = 0; j < n; ++j) {
+    const JointState& measured = measured_[j];
     ControlStep& step = steps_[j];
     const IterativeLearning* learned = on_stop_profile_ ? nullptr : learning(j);  // a stop has no table
-    const StepOutput& s = on_stop_profile_ ? step.track_sample(desired(j), measured, ramp_scale)
-                                           : step.track(table(j), sample_, measured, learned, ramp_scale);
+    const StepOutput& s = on_stop_profile_
+                              ? step.track_sample(desired(j), measured, fed_back_[j], ramp_scale)
+                              : step.track(table(j), sample_, measured, fed_back_[j], learned, ramp_scale);
     // A controlled stop's error is not tracking's; nor is a held sample's (a missed answer: the
     // last one, a period or more old), which is no measurement of this tick.
     if (mode_ != M::controlled_stop && feedback_[j].fresh) {
@@ -461,6 +480,8 @@ const ArmTickOutput& ArmTick::tick(const ArmTickInput& in) noexcept {
     case M::holding:
     case M::halted: break;
   }
+
+  if (out_.write) predictor_.sent({out_.torque_nm.begin(), joints_.size()});
 
   if (tick_ == 0) report(LoopEventKind::started, 0);
   if (in.overran) {

@@ -56,6 +56,7 @@
 #include <string_view>
 #include <vector>
 
+#include "control/arm_predictor.hpp"
 #include "control/control_step.hpp"
 #include "control/controller.hpp"
 #include "control/joint_limits.hpp"
@@ -76,7 +77,7 @@ struct LoopJoint {
   TrajectoryTable table;
   Controller controller;
   JointLimits limits;
-  PendulumParams model;  ///< the controller's model: the stops' feedforward and allowed deceleration
+  PendulumParams model;  ///< the controller's model without an arm: the stops' feedforward and allowed deceleration, the predictor's
   /// Learning's correction table for `table` (null: none); dropped by resume(), whose tables differ.
   std::shared_ptr<const IterativeLearning> learning{};
 };
@@ -103,14 +104,17 @@ struct LoopSetup {
   FaultSettings faults;
   bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
   std::size_t queued_plans = 1;  ///< service: plans offer() may queue ahead of the one followed (≥ 1)
-  HoldCompensation compensation;  ///< as the tables were built: the stops' samples follow it
+  /// As the tables were built: the stops' samples follow it, and the feedback acts on the whole
+  /// arm's state predicted over its delay (control/arm_predictor.hpp).
+  HoldCompensation compensation;
   /// Not service: what the end of the trajectory does. jointd's config defaults to hold
   /// (config/daemon_config.hpp).
   OnComplete on_complete = OnComplete::quick_stop;
   /// Every joint's feedforward adapts (settings.enabled), from the joint's model; reset by resume().
   StepAdaptation adaptation{};
   /// The arm's model (the config's `arm:`): a stop's feedforward is the whole arm's inverse
-  /// dynamics (arm_stop_feedforward); null: each joint's own model, StopProfile::sample().
+  /// dynamics (arm_stop_feedforward), and the compensation's predictor integrates it; null: each
+  /// joint's own model (StopProfile::sample(), a PendulumArm of LoopJoint::model).
   std::shared_ptr<const ArmDynamics> arm{};
 };
 
@@ -381,6 +385,9 @@ class ArmTick {
   std::uint32_t rest_ticks_ = 0; // a controlled stop's consecutive ticks at rest
   JointArray<StopProfile> stop_;
   std::unique_ptr<ArmDynamics> arm_;       // setup.arm's clone, this tick's own; null: none
+  ArmPredictor predictor_;                 // the state at t_{k+d} the feedback acts on (compensation)
+  JointArray<JointState> measured_;        // this tick's measured states, for the predictor
+  JointArray<JointState> fed_back_;        // ... and what the feedback acts on
   mutable JointArray<double> stop_ff_nm_;  // the arm's stop feedforward at stop tick stop_ff_tick_
   mutable std::size_t stop_ff_tick_ = 0;
   mutable bool stop_ff_valid_ = false;

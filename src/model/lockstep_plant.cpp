@@ -1,5 +1,10 @@
 #include "model/lockstep_plant.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "model/arm_rk4.hpp"
+#include "model/joint_array.hpp"
 #include "model/pendulum_arm.hpp"
 
 namespace jointd {
@@ -18,14 +23,12 @@ LockstepPlant::LockstepPlant(const ArmDynamics& arm, const std::vector<JointStat
       pending_nm_(static_cast<std::size_t>(kSlots) * initial.size(), 0.0),
       applied_nm_(initial.size(), 0.0),
       q_(initial.size()),
-      v_(initial.size()),
-      a1_(initial.size()),
-      a2_(initial.size()),
-      a3_(initial.size()),
-      a4_(initial.size()),
-      v2_(initial.size()),
-      v3_(initial.size()),
-      v4_(initial.size()) {}
+      v_(initial.size()) {
+  if (initial.size() != arm_->dof() || initial.size() > kMaxJoints)
+    throw std::invalid_argument("lock-step plant of " + std::to_string(arm_->dof()) + " joints given " +
+                                std::to_string(initial.size()) + " initial states; allowed: one per joint, at most " +
+                                std::to_string(kMaxJoints));
+}
 
 LockstepPlant::LockstepPlant(const PendulumParams& params, JointState initial, double period_s, int delay_ticks,
                              int substeps)
@@ -46,36 +49,13 @@ void LockstepPlant::step(std::span<const double> commanded_torque_nm) noexcept {
 }
 
 void LockstepPlant::integrate(std::span<const double> torque_nm) noexcept {
-  // integrate_rk4() (model/pendulum.hpp) on the whole arm: the same operations per joint.
   const std::size_t n = state_.size();
-  const double h = period_s_ / substeps_;
-  for (int i = 0; i < substeps_; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      q_[j] = state_[j].position_rad;
-      v_[j] = state_[j].velocity_rad_s;
-    }
-    arm_->forward_dynamics(q_, v_, torque_nm, a1_);
-    for (std::size_t j = 0; j < n; ++j) {
-      q_[j] = state_[j].position_rad + 0.5 * h * state_[j].velocity_rad_s;
-      v2_[j] = state_[j].velocity_rad_s + 0.5 * h * a1_[j];
-    }
-    arm_->forward_dynamics(q_, v2_, torque_nm, a2_);
-    for (std::size_t j = 0; j < n; ++j) {
-      q_[j] = state_[j].position_rad + 0.5 * h * v2_[j];
-      v3_[j] = state_[j].velocity_rad_s + 0.5 * h * a2_[j];
-    }
-    arm_->forward_dynamics(q_, v3_, torque_nm, a3_);
-    for (std::size_t j = 0; j < n; ++j) {
-      q_[j] = state_[j].position_rad + h * v3_[j];
-      v4_[j] = state_[j].velocity_rad_s + h * a3_[j];
-    }
-    arm_->forward_dynamics(q_, v4_, torque_nm, a4_);
-    for (std::size_t j = 0; j < n; ++j) {
-      JointState& x = state_[j];
-      x.position_rad += h / 6.0 * (x.velocity_rad_s + 2.0 * v2_[j] + 2.0 * v3_[j] + v4_[j]);
-      x.velocity_rad_s += h / 6.0 * (a1_[j] + 2.0 * a2_[j] + 2.0 * a3_[j] + a4_[j]);
-    }
+  for (std::size_t j = 0; j < n; ++j) {
+    q_[j] = state_[j].position_rad;
+    v_[j] = state_[j].velocity_rad_s;
   }
+  integrate_arm_rk4(*arm_, q_, v_, torque_nm, period_s_, substeps_);
+  for (std::size_t j = 0; j < n; ++j) state_[j] = {q_[j], v_[j]};
 }
 
 }  // namespace jointd

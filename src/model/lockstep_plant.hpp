@@ -5,10 +5,10 @@
 // delay_ticks = 0 is the paper's continuous-time assumption; 1 is what a CiA 402 loop has (the
 // drive applies a synchronous RPDO at the next SYNC).
 //
-// One coupled plant over all joints: classical RK4 on the arm's forward dynamics
-// (ArmDynamics::forward_dynamics, model/arm_dynamics.hpp), `substeps` steps per period. For a
-// PendulumArm every joint's arithmetic is integrate_rk4()'s (model/pendulum.hpp), operation for
-// operation, so its numbers are those of each joint integrated on its own.
+// One coupled plant over all joints: integrate_arm_rk4() (model/arm_rk4.hpp), classical RK4 on
+// the arm's forward dynamics, `substeps` steps per period. For a PendulumArm every joint's
+// arithmetic is integrate_rk4()'s (model/pendulum.hpp), operation for operation, so its numbers
+// are those of each joint integrated on its own.
 //
 // Used by the offline simulator and the in-process HAL backend, so both share one delay model.
 // After construction every call is noexcept and allocation-free (real-time safe).
@@ -27,7 +27,8 @@ namespace jointd {
 class LockstepPlant {
  public:
   /// Preconditions (checked by config validation): period_s > 0, substeps ≥ 1,
-  /// 0 ≤ delay_ticks ≤ kMaxDelayTicks, initial.size() == arm.dof(). Works on its own clone of arm.
+  /// 0 ≤ delay_ticks ≤ kMaxDelayTicks. Throws std::invalid_argument unless initial.size() ==
+  /// arm.dof() ≤ kMaxJoints. Works on its own clone of arm.
   LockstepPlant(const ArmDynamics& arm, const std::vector<JointState>& initial, double period_s, int delay_ticks,
                 int substeps);
   /// A single joint, the paper's pendulum.
@@ -55,8 +56,7 @@ class LockstepPlant {
   std::vector<double> pending_nm_;  // ring of (kMaxDelayTicks + 1) × dof: commands still to be applied
   int head_ = 0;
   std::vector<double> applied_nm_;
-  // RK4 workspace, one entry per joint.
-  std::vector<double> q_, v_, a1_, a2_, a3_, a4_, v2_, v3_, v4_;
+  std::vector<double> q_, v_;  // the state as integrate_arm_rk4 takes it
 };
 
 }  // namespace jointd

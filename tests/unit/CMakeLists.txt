@@ -24,6 +24,7 @@ jointd_unit_test(core_tests
     trajectory/arm_tables_test.cpp
     trajectory/resume_test.cpp
     control/controller_test.cpp
+    control/arm_predictor_test.cpp
     control/torque_feasibility_test.cpp
     control/joint_limits_test.cpp
     safety/fault_test.cpp
