@@ -44,5 +44,26 @@ TEST(ArmRuns, TwoLinkRunsThreeSecondsAndTheArmsFeedforwardBeatsEachJointsPendulu
   }
 }
 
+TEST(ArmRuns, TwoLinkCompensationAtDelayOneAndTwoBeatsTheUncompensatedCombinedController) {
+  // The compensated feedback acts on the whole arm's prediction (control/arm_predictor.hpp): with
+  // a predictor per joint on its pendulum stand-in, the elbow's error was 3.4e-3 rad at delay 1,
+  // worse than uncompensated (1.4e-4).
+  SimRun base;
+  for (const SimRun& run : load_simulation_config("config/two-link.yaml"))
+    if (run.scenario == "two-link" && run.controller == ControllerMode::combined) base = run;
+  ASSERT_TRUE(base.arm_model);
+  for (int delay : {1, 2}) {
+    SimRun plain = base, compensated = base;
+    plain.delay_ticks = compensated.delay_ticks = delay;
+    compensated.compensation = {true, delay};
+    const SimResult a = simulate(plain, false), b = simulate(compensated, false);
+    for (std::size_t j = 0; j < 2; ++j) {
+      const double without = a.joints.at(j).metrics.e_max_rad(), with = b.joints.at(j).metrics.e_max_rad();
+      EXPECT_LT(100.0 * with, without) << "delay " << delay << " joint " << j;
+      EXPECT_LT(with, 2e-6) << "delay " << delay << " joint " << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jointd
