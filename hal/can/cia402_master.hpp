@@ -13,9 +13,10 @@
 //   TPDOs until every synchronous one answered or the feedback deadline passed, and converts to SI
 //   units (rad, rad/s, N·m); write() sends each drive's RPDOs, the torque saturated to the joint's
 //   limit and to i16 (an event-driven RPDO, type 254/255, only when its data changed, and always
-//   by the first write() after activate() and by halt()). Faults come back as IoStatus, in detail as io_fault(), and in status().
-//   read() is begin_cycle() + await_feedback() + finish_cycle(), which Cia402Arm runs over
-//   several buses. Bad frames are counted and ignored, never a command.
+//   by the first write() after activate() and by halt()). Faults come back as IoStatus, in
+//   detail as io_fault(), and in status(). read() is begin_cycle() + await_feedback() +
+//   finish_cycle(), which Cia402Arm runs over several buses. Bad frames are counted and ignored,
+//   never a command.
 // halt() (real-time): quick stop or disable voltage and zero torque to every drive; every later
 //   write() repeats it.
 // deactivate() (noexcept, bounded): the stop confirmed by the statusword, switch on disabled, the
