@@ -522,6 +522,7 @@ bool Cia402Bus::take_pending(hal::Clock::time_point deadline) noexcept {
   // drained, complete or not (duplicates and late frames must not wait for the next tick).
   constexpr hal::Clock::time_point kNoWait{};
   while (true) {
+    count_filled_syncs();  // before the frames that may answer them
     const Received rx = socket_->receive(kNoWait);
     switch (rx.status) {
       case RxStatus::frame:
@@ -591,11 +592,29 @@ std::uint64_t Cia402Bus::take_kept() noexcept {
   const hal::Clock::time_point until = kept.last_sent + std::max(feedback_budget(), setup_.period);
   while (!complete()) {
     const Received rx = socket_->receive(until);
-    for (std::uint64_t k = keeper_->collect(); k > 0; --k) count_sync();
+    count_filled_syncs();
     if (rx.status == RxStatus::timeout || rx.status == RxStatus::failed) break;
     dispatch(rx);
   }
   return kept.syncs;
+}
+
+void Cia402Bus::count_filled_syncs() noexcept {
+  if (!keeper_ || !keeper_->active()) return;
+  const std::uint64_t filled = keeper_->collect();
+  if (filled == 0) return;
+  // On the wire after the SYNC the master is waiting on: what that one is owed stays owed, and a
+  // drive answers in order, so the answers after it are theirs.
+  const std::uint8_t overflow = setup_.sync_counter_overflow.value_or(0);
+  for (std::uint64_t k = 0; k < filled; ++k) {
+    ++syncs_;
+    ++wire_syncs_;
+    // The keeper continues the master's counter as send_sync() does: the next SYNC follows it.
+    if (overflow > 0) sync_counter_ = static_cast<std::uint8_t>(sync_counter_ >= overflow ? 1 : sync_counter_ + 1);
+    for (Drive& d : drives_)
+      for (TpdoTrack& t : d.tpdos)
+        if (t.divider > 0 && wire_syncs_ % t.divider == t.phase) ++t.due, ++t.kept_owed;
+  }
 }
 
 void Cia402Bus::take_over_sync() noexcept {

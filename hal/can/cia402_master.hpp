@@ -98,7 +98,8 @@
 //   send_failed (the loop's can.max_bad_io_ticks) and its feedback not fresh, but no miss;
 // - an answer where none is due (a divided TPDO off its phase): counted in extra_tpdos, taken.
 // - an answer to a SYNC of the SyncKeeper's: each keeper SYNC a TPDO is due on owes one answer
-//   (counted when the master takes the keeper's SYNCs: the hand-over, after a halt), and a drive
+//   (counted when the master takes the keeper's SYNCs: the hand-over, after a halt; those it fills
+//   a wait of the master's with, as they go: count_filled_syncs()), and a drive
 //   answers in order, so its next answers are theirs however late: the latest news, no extra or
 //   duplicate; what is still owed at the master's second SYNC after them is forgiven;
 // - a second answer in the enabling and stopping cycles (which give up what is owed at every
@@ -449,6 +450,11 @@ class Cia402Bus final : public hal::JointBus {
   /// that wait with is counted before the next frame is taken, so that its answers are its own.
   /// Returns how many it counted before the wait.
   std::uint64_t take_kept() noexcept;
+  /// The SYNCs the keeper filled the holes of a wait of the master's with (take_kept()'s, or a
+  /// cycle's before the first write() or after a halt), counted before the frames that may answer
+  /// them are taken: each synchronous TPDO due on one owes it an answer (kept_owed), and what the
+  /// master's own SYNC is owed stays owed. Real-time.
+  void count_filled_syncs() noexcept;
   /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
   void take_over_sync() noexcept;
   /// The end of activate(), SYNC kept running: the enabling cycles' late answers taken in

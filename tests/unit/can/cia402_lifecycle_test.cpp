@@ -169,6 +169,30 @@ TEST_F(Lifecycle, AnswersToTheKeepersSyncsSentDuringTheHandOverAreTheirsNotExtra
   bus.deactivate();
 }
 
+// A drive later than the hand-over's wait (its 20 ms budget): the first tick waits for it, and
+// until the first write() the keeper fills the holes of that wait too. Those SYNCs are counted
+// before their answers are taken: no duplicates, no miss, and the next tick does not wait out its
+// deadline for answers already taken.
+TEST_F(Lifecycle, AnswersToTheKeepersSyncsDuringTheFirstTicksWaitAreTheirsNotDuplicates) {
+  start();
+  setup_.period = 1ms;
+  setup_.feedback_budget = 20ms;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  drive_->delay_next_answer(100ms);  // within the first tick's deadline (200 ms)
+  std::this_thread::sleep_for(50ms);
+  JointArray<hal::JointFeedback> fb(1);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
+    std::this_thread::sleep_for(setup_.period);
+  }
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  bus.halt(hal::DriveStop::quick_stop);
+  bus.deactivate();
+}
+
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
 // they are not the drive's state now.
 TEST_F(Lifecycle, PreOperationalHeartbeatsQueuedBeforeTheStartAreIgnored) {
