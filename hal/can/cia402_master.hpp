@@ -357,6 +357,11 @@ class Cia402Bus final : public hal::JointBus {
   /// that wait with is counted before the next frame is taken, so that its answers are its own.
   /// Returns how many it counted before the wait.
   std::uint64_t take_kept() noexcept;
+  /// The SYNCs the keeper filled the holes of a wait of the master's with (take_kept()'s, or a
+  /// cycle's before the first write() or after a halt), counted before the frames that may answer
+  /// them are taken: each synchronous TPDO due on one owes it an answer (kept_owed), and what the
+  /// master's own SYNC is owed stays owed. Real-time.
+  void count_filled_syncs() noexcept;
   /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
   void take_over_sync() noexcept;
   /// The end of activate(), SYNC kept running: the enabling cycles' late answers taken in
