@@ -10,7 +10,9 @@ before the drive took the request. So a reading answered at t_answer to a reques
 t_request shows the arm at a time within [t_request - t_last_boot - period,
 t_answer - t_first_boot + kBootSlack_s] of its release, and must lie within the
 reference's positions over that window, widened by one increment each side (the drive rounds to
-increments, ±1/2, as the reference's endpoints do not). The arm must also have fallen: a joint
+increments, ±1/2, as the reference's endpoints do not). A reading whose window is longer than kMaxWindow_s (the guest
+took that long to answer) is printed, not judged: over it a spinning wrist covers radians; each
+joint needs at least one judged reading. The arm must also have fallen: a joint
 whose reference moved by more than kFallen_rad at its last reading moved in the drive's too.
 """
 import math
@@ -21,6 +23,7 @@ import sys
 
 kBootSlack_s = 0.010  # power-on to the first boot-up frame on the bus
 kFallen_rad = 0.05
+kMaxWindow_s = 0.2
 
 config_path, arm_fall, bus_log = sys.argv[1:4]
 text = open(config_path).read()
@@ -85,10 +88,15 @@ for iface, node_id, t_request, t_answer, raw in readings:
     last = min(len(reference) - 1, int(math.ceil((t_answer - t_boot + kBootSlack_s) / period_s)))
     window = [reference[k][j] for k in range(first, last + 1)]
     low, high = min(window) - inc_rad, max(window) + inc_rad
-    check(low <= q <= high,
-          f"{nodes[j][2]} ({iface} node {node_id}) at {t_answer - t_boot:.3f} s after boot-up: {q:.6f} rad, "
-          f"the integrated arm {low + inc_rad:.6f}..{high - inc_rad:.6f} rad over {first}..{last} ms")
+    what = (f"{nodes[j][2]} ({iface} node {node_id}) at {t_answer - t_boot:.3f} s after boot-up: {q:.6f} rad, "
+            f"the integrated arm {low + inc_rad:.6f}..{high - inc_rad:.6f} rad over periods {first}..{last}")
+    if (last - first) * period_s > kMaxWindow_s:
+        print(f"not judged: {what} (answered {(t_answer - t_request) * 1e3:.0f} ms after the request)")
+        continue
+    check(low <= q <= high, what)
     latest[j] = (q, reference[last][j])
+check(len(latest) == len(nodes), f"{len(latest)} of {len(nodes)} joints with a reading judged (a window of at most "
+                                 f"{kMaxWindow_s} s)")
 moved = [j for j, (q, ref) in latest.items() if abs(ref - nodes[j][3]) > kFallen_rad]
 check(len(moved) > 0, f"the integrated arm fell ({len(moved)} joint(s) moved by more than {kFallen_rad} rad)")
 for j in moved:
