@@ -17,7 +17,8 @@ using FrameData = std::array<std::uint8_t, kMaxDataBytes>;
 
 /// The low `size_bytes` bytes of `bits` at `offset`: a field whose width is known only at run time
 /// (a PDO mapping entry, an SDO's data). Precondition: offset + size_bytes <= kMaxDataBytes.
-constexpr void store_le_bytes(FrameData& data, std::size_t offset, std::size_t size_bytes, std::uint64_t bits) noexcept {
+constexpr void store_le_bytes(FrameData& data, std::size_t offset, std::size_t size_bytes,
+                              std::uint64_t bits) noexcept {
   assert(size_bytes <= sizeof(bits) && offset + size_bytes <= kMaxDataBytes);
   for (std::size_t i = 0; i < size_bytes; ++i) data[offset + i] = static_cast<std::uint8_t>(bits >> (8 * i));
 }
