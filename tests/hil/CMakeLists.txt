@@ -68,6 +68,15 @@ foreach(drive IN ITEMS paper as-shipped)
   set_tests_properties(hil.commission_${drive}_over_vcan PROPERTIES LABELS hil TIMEOUT 180 RESOURCE_LOCK vcan)
 endforeach()
 
+# The drives' fields in status over vcan: a warning EMCY and a late answer injected in the drive,
+# read back by `jointctl drives --json` while jointd runs, against the bus (docs/drives.md,
+# "Seeing the drives").
+add_test(NAME hil.drives_status_over_vcan
+  COMMAND ${with_vcan} --timeout 150 ${hil_results}/drives_status_over_vcan --
+          ${CMAKE_CURRENT_SOURCE_DIR}/drives_status_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${hil_results}/drives_status_over_vcan/out)
+set_tests_properties(hil.drives_status_over_vcan PROPERTIES LABELS hil TIMEOUT 200 RESOURCE_LOCK vcan)
+
 # Six joints on two buses (config/hil-two-buses.yaml: nodes 1-3 on vcan0 and on vcan1), one
 # jointd-simdrive process per interface: every joint within the paper run's bound of jointsim.
 add_test(NAME hil.two_buses_over_vcan
