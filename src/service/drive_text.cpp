@@ -20,8 +20,8 @@ std::string drive_emcy_text(const nlohmann::json& drive) {
   if (!e.is_object()) return "none";
   char code[16];
   std::snprintf(code, sizeof code, "0x%04X", e.value("code", 0U));
-  return std::string(code) + " " + e.value("text", std::string()) + ", " + number(e.value("age_s", nlohmann::json()), "%.1f") +
-         " s ago";
+  return std::string(code) + " " + e.value("text", std::string()) + ", " +
+         number(e.value("age_s", nlohmann::json()), "%.1f") + " s ago";
 }
 
 std::string drive_counters_text(const nlohmann::json& drive) {
@@ -33,7 +33,8 @@ std::string drive_counters_text(const nlohmann::json& drive) {
          ", malformed " + count("malformed_frames") + "; EMCYs " + count("emcys") + ", warnings " + count("warnings") +
          "; kernel drops " + count("rx_dropped") + "; latency ms enabling " +
          number(l.value("enabling_max", nlohmann::json()), "%.3f") + ", last " +
-         number(l.value("last", nlohmann::json()), "%.3f") + ", max " + number(l.value("max", nlohmann::json()), "%.3f");
+         number(l.value("last", nlohmann::json()), "%.3f") + ", max " +
+         number(l.value("max", nlohmann::json()), "%.3f");
 }
 
 }  // namespace jointd::service

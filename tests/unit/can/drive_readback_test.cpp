@@ -55,9 +55,9 @@ TEST_F(ReadBack, ADriveThatHoldsWhatWasWrittenShowsTheMappingAndItsIdentity) {
             "vendor-ID 0x0000029C, product code 0x00001234, revision number absent, serial number absent");
   // 0x1018:01..04, then per PDO used: COB-ID, transmission type, count, entries.
   EXPECT_EQ(read_back_requests(),
-            (std::vector<Frame>{r(0x1018, 1), r(0x1018, 2), r(0x1018, 3), r(0x1018, 4),
-                                r(0x1400, 1), r(0x1400, 2), r(0x1600, 0), r(0x1600, 1), r(0x1600, 2),
-                                r(0x1800, 1), r(0x1800, 2), r(0x1A00, 0), r(0x1A00, 1), r(0x1A00, 2), r(0x1A00, 3),
+            (std::vector<Frame>{r(0x1018, 1), r(0x1018, 2), r(0x1018, 3), r(0x1018, 4), r(0x1400, 1),
+                                r(0x1400, 2), r(0x1600, 0), r(0x1600, 1), r(0x1600, 2), r(0x1800, 1),
+                                r(0x1800, 2), r(0x1A00, 0), r(0x1A00, 1), r(0x1A00, 2), r(0x1A00, 3),
                                 r(0x1801, 1), r(0x1801, 2), r(0x1A01, 0), r(0x1A01, 1), r(0x1A01, 2)}));
 }
 
@@ -77,9 +77,9 @@ TEST_F(ReadBack, ACountTransmissionTypeOrCobIdTheDriveDidNotTakeIsNamed) {
   drive.read_overrides[ScriptedDictionary::key({0x1801, 2})] = SdoData::of(std::uint8_t{255});
   drive.read_overrides[ScriptedDictionary::key({0x1400, 1})] = SdoData::of(std::uint32_t{0x80000201});
   const DriveReadBack held = commission_and_read_back(std::move(drive));
-  EXPECT_THAT(held.differences,
-              ElementsAre("0x1400:01 (COB-ID) reads 0x80000201 (not valid), written 0x00000201",
-                          "0x1801:02 (transmission type) reads 255, written 1", "0x1A01:00 (entries) reads 1, written 2"));
+  EXPECT_THAT(held.differences, ElementsAre("0x1400:01 (COB-ID) reads 0x80000201 (not valid), written 0x00000201",
+                                            "0x1801:02 (transmission type) reads 255, written 1",
+                                            "0x1A01:00 (entries) reads 1, written 2"));
   EXPECT_EQ(held.mapping.tpdos[1].count, 1);
 }
 
@@ -89,8 +89,9 @@ TEST_F(ReadBack, AnIdentityWithoutTheOptionalSubsNotesThemAndAnUnreadableOne) {
   drive.set({0x1018, 4}, SdoData::of(std::uint32_t{0x12345678}), false);
   drive.silent_objects.insert(ScriptedDictionary::key({0x1018, 2}));
   const DriveReadBack held = commission_and_read_back(std::move(drive));
-  EXPECT_EQ(describe_identity(held), "vendor-ID 0x0000029C, product code not read (no valid answer), revision number "
-                                     "0x00010002, serial number 0x12345678");
+  EXPECT_EQ(describe_identity(held),
+            "vendor-ID 0x0000029C, product code not read (no valid answer), revision number "
+            "0x00010002, serial number 0x12345678");
   EXPECT_TRUE(held.differences.empty());
 }
 

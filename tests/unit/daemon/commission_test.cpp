@@ -38,8 +38,9 @@ TEST(Commission, ADriveThatHoldsAnotherMappingThanWrittenIsExit1NamingTheObject)
   std::ostringstream out;
   EXPECT_EQ(run_commission(config, arm, out), kExitStartupFailure);
   const std::string text = out.str();
-  EXPECT_THAT(text, HasSubstr("  device           'AB12' (0x1008); identity (0x1018) vendor-ID 0x0000029C, product code "
-                              "0x00001234, revision number absent, serial number absent\n"));
+  EXPECT_THAT(text,
+              HasSubstr("  device           'AB12' (0x1008); identity (0x1018) vendor-ID 0x0000029C, product code "
+                        "0x00001234, revision number absent, serial number absent\n"));
   EXPECT_THAT(text, HasSubstr("  mapping held     TPDO1 0x181 type 1: 0x6041:00/16 0x6077:00/16 0x6077:00/16\n"));
   EXPECT_THAT(text, HasSubstr("  not as written   0x1A00:02 reads 0x60770010 (0x6077:00/16), written 0x60640020 "
                               "(0x6064:00/32)\n"));
