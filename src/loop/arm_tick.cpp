@@ -302,14 +302,22 @@ TrajectorySample ArmTick::desired(std::size_t j) const noexcept {
 }
 
 std::optional<std::uint32_t> ArmTick::plan_stops(bool from_measured) noexcept {
+  const std::size_t n = joints_.size();
+  JointArray<TrajectorySample> from(n);
+  JointArray<double> deceleration_rad_s2(n), max_torque_nm(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    from[j] = desired(j);
+    if (from_measured) from[j] = {feedback_[j].state.position_rad, feedback_[j].state.velocity_rad_s, 0.0};
+    max_torque_nm[j] = joints_[j].limits.max_torque_nm;
+    deceleration_rad_s2[j] = stop_deceleration_rad_s2(joints_[j].limits, joints_[j].model);
+  }
+  if (arm_) arm_stop_decelerations(*arm_, from, max_torque_nm, setup_.faults.controlled_stop_s, deceleration_rad_s2);
   std::optional<std::uint32_t> outside;
   std::size_t ticks = 0;
-  for (std::uint32_t j = 0; j < joints_.size(); ++j) {
-    TrajectorySample from = desired(j);
-    if (from_measured) from = {feedback_[j].state.position_rad, feedback_[j].state.velocity_rad_s, 0.0};
+  for (std::uint32_t j = 0; j < n; ++j) {
     const JointLimits& limits = joints_[j].limits;
-    const PlannedStop plan = plan_stop(from, setup_.faults.controlled_stop_s, period_s_,
-                                       stop_deceleration_rad_s2(limits, joints_[j].model), limits);
+    const PlannedStop plan =
+        plan_stop(from[j], setup_.faults.controlled_stop_s, period_s_, deceleration_rad_s2[j], limits);
     if (!plan.inside_limits && !outside) outside = j;
     stop_[j] = plan.profile;
     ticks = std::max(ticks, ticks_for(plan.profile.duration_s(), period_s_));

@@ -144,6 +144,67 @@ inline double stop_deceleration_rad_s2(const JointLimits& limits, const Pendulum
   return spare_nm > 0.0 ? 0.5 * spare_nm / model.inertia_kgm2 : std::numeric_limits<double>::min();
 }
 
+/// The decelerations a stop of the whole arm may plan, into out_rad_s2, one per joint (0: no
+/// bound, the torque unlimited; the smallest positive figure when gravity takes all of the
+/// joint's torque), for stops from `from` at least min_duration_s long. From the arm at the start
+/// positions q0: M(q0) column by column (inverse_dynamics with a unit acceleration at q̇ = 0, less
+/// g(q0)) and g(q0). Joint i alone could decelerate by own_i = (limit_i − |g_i(q0)|) / M_ii; the
+/// shortest stop asks need_i = 1.5·|v0_i| / min_duration_s of it. Every joint gets
+/// a_i = min(need_i, s·own_i) with one scale s ≤ ½, the largest that keeps the inertial torque
+/// each joint is asked for, Σ_i |M_ji(q0)|·a_i, within half of what its limit leaves beyond
+/// gravity: the coupling is bounded by the row sums, and the other half stays free for the
+/// feedback, the damping, the Coriolis torques and the change of M and g along the stop, as for
+/// a single joint. Independent joints (diagonal M) get s = ½: stop_deceleration_rad_s2 at q0.
+/// Real-time safe: `arm` is the loop's own clone, and the workspace is fixed-size.
+inline void arm_stop_decelerations(ArmDynamics& arm, const JointArray<TrajectorySample>& from,
+                                   const JointArray<double>& max_torque_nm, double min_duration_s,
+                                   JointArray<double>& out_rad_s2) noexcept {
+  const std::size_t n = from.size();
+  JointArray<double> q(n), zero(n), unit(n), g(n), tau(n), spare_nm(n), own(n), need(n);
+  JointArray<JointArray<double>> m(n);  // m[j][i] = M_ji(q0)
+  for (std::size_t j = 0; j < n; ++j) {
+    q[j] = from[j].position_rad;
+    zero[j] = 0.0;
+    unit[j] = 0.0;
+    m[j] = JointArray<double>(n);
+  }
+  arm.gravity({q.begin(), n}, {g.begin(), n});
+  for (std::size_t i = 0; i < n; ++i) {
+    unit[i] = 1.0;
+    arm.inverse_dynamics({q.begin(), n}, {zero.begin(), n}, {unit.begin(), n}, {tau.begin(), n});
+    unit[i] = 0.0;
+    for (std::size_t j = 0; j < n; ++j) m[j][i] = tau[j] - g[j];
+  }
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    spare_nm[i] = max_torque_nm[i] - std::abs(g[i]);
+    own[i] = !std::isfinite(max_torque_nm[i]) ? kInfinity : spare_nm[i] > 0.0 ? spare_nm[i] / m[i][i] : 0.0;
+    need[i] = 1.5 * std::abs(from[i].velocity_rad_s) / min_duration_s;
+  }
+  const auto planned = [&](std::size_t i, double s) { return std::min(need[i], s * own[i]); };
+  // Rows a joint cannot hold at all (spare ≤ 0) bound nothing: that joint gets the smallest figure.
+  const auto fits = [&](double s) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!std::isfinite(max_torque_nm[j]) || spare_nm[j] <= 0.0) continue;
+      double asked_nm = 0.0;
+      for (std::size_t i = 0; i < n; ++i) asked_nm += std::abs(m[j][i]) * planned(i, s);
+      if (asked_nm > 0.5 * spare_nm[j] * (1.0 + 1e-12)) return false;  // rounding: s = ½ fits a diagonal M
+    }
+    return true;
+  };
+  double lo = 0.0, hi = 0.5;  // lo fits (nothing decelerates); the largest s ≤ ½ that fits
+  if (fits(hi)) lo = hi;
+  for (int k = 0; k < 60 && lo < hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? lo : hi) = mid;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(max_torque_nm[i])) out_rad_s2[i] = 0.0;
+    else if (spare_nm[i] <= 0.0 || lo * own[i] <= 0.0) out_rad_s2[i] = std::numeric_limits<double>::min();
+    else out_rad_s2[i] = lo * own[i];
+  }
+}
+
 /// A planned stop, and whether it comes to rest inside the joint's soft limits.
 struct PlannedStop {
   StopProfile profile;

@@ -89,6 +89,7 @@ jointd_unit_test(control_loop_tests
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
     daemon/service_trajectory_test.cpp
+    daemon/service_arm_test.cpp
     daemon/daemon_test.cpp
     daemon/feedback_budget_test.cpp
   LIBS jointd_daemon jointd_sim_config jointd_hal_sim jointd_simdrive jointd_alloc_counter)

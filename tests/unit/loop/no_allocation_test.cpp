@@ -186,6 +186,37 @@ TEST(NoAllocation, TheLoopsControlledStopOnACoupledArm) {
   EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
 }
 
+TEST(NoAllocation, TheLoopsCompensatedTickOnACoupledArm) {
+  // The two-link arm with one tick of delay and its compensation: every tick predicts the whole
+  // arm over the torque in flight (control/arm_predictor.hpp) on the RT thread, then the run ends
+  // with a quick stop.
+  auto arm = std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "tool"));
+  hal::SimBus bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm);
+  bus.configure();
+  const HoldCompensation compensation{true, 1};
+  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.2}}}, {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.2}}}};
+  std::unique_ptr<ArmDynamics> model = arm->clone();
+  std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, compensation);
+  std::vector<LoopJoint> joints;
+  for (std::size_t j = 0; j < 2; ++j)
+    joints.push_back({std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}, true), JointLimits{},
+                      PendulumParams{}});
+  LoopSetup setup;
+  setup.overrun = {0, 0, 1};
+  setup.arm = arm;
+  setup.compensation = compensation;
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  start_counting_allocations();
+  const LoopOutcome outcome = loop.run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  EXPECT_TRUE(outcome.completed());
+}
+
 TEST(NoAllocation, TheLoopsTickWithAdaptiveFeedforward) {
   LoopSetup setup;
   setup.adaptation.settings.enabled = true;

@@ -1,6 +1,7 @@
 // The arm model's runs: the URDF pendulum reproduces the paper's tables, the two-link arm's figures.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "config/simulation_config.hpp"
@@ -63,6 +64,49 @@ TEST(ArmRuns, TwoLinkCompensationAtDelayOneAndTwoBeatsTheUncompensatedCombinedCo
       EXPECT_LT(with, 2e-6) << "delay " << delay << " joint " << j;
     }
   }
+}
+
+// A controlled stop of the two-link arm from its fastest point, the elbow's torque limit low: the
+// shoulder's deceleration asks the elbow for M_21·q̈_1, which a stop planned per joint (each
+// joint's pendulum stand-in) does not see; the arm's own M(q) and g(q) (arm_stop_decelerations)
+// keep every joint's command within its limit.
+TEST(ArmRuns, TwoLinkControlledStopFromItsFastestPointStaysWithinEveryJointsLimitAndEndsAtRest) {
+  SimRun run;
+  for (const SimRun& r : load_simulation_config("config/two-link.yaml"))
+    if (r.scenario == "two-link" && r.controller == ControllerMode::combined) run = r;
+  ASSERT_TRUE(run.arm_model);
+  const double limits_nm[2] = {60.0, 4.0};
+  for (std::size_t j = 0; j < 2; ++j) run.joints[j].limits.max_torque_nm = limits_nm[j];
+  run.faults.controlled_stop_s = 0.1;
+  run.faults.reactions[static_cast<std::size_t>(FaultKind::stop_requested)] = FaultReaction::controlled_stop;
+
+  const SimResult free_run = simulate(run, true);
+  std::size_t fastest = 0;
+  for (std::size_t k = 0; k < free_run.ticks.size(); ++k)
+    if (std::abs(free_run.ticks[k].joints[0].velocity_rad_s) > std::abs(free_run.ticks[fastest].joints[0].velocity_rad_s))
+      fastest = k;
+  ASSERT_GT(fastest, 0u);
+  for (std::size_t k = 0; k <= fastest; ++k)
+    for (std::size_t j = 0; j < 2; ++j) ASSERT_LE(std::abs(free_run.ticks[k].joints[j].command_nm), limits_nm[j]) << k;
+
+  run.requests = {{fastest, SimRequest::Kind::stop_signal}};
+  const SimResult r = simulate(run, true);
+  ASSERT_TRUE(r.fault);
+  EXPECT_EQ(r.fault->kind, FaultKind::stop_requested);
+  EXPECT_EQ(r.fault->reaction, FaultReaction::controlled_stop);
+  ASSERT_GT(r.ticks.size(), fastest + 100);
+  const double start_speed[2] = {std::abs(r.ticks[fastest].joints[0].velocity_rad_s),
+                                 std::abs(r.ticks[fastest].joints[1].velocity_rad_s)};
+  for (std::size_t k = fastest; k < r.ticks.size(); ++k)
+    for (std::size_t j = 0; j < 2; ++j) {
+      const JointTick& t = r.ticks[k].joints[j];
+      EXPECT_LE(std::abs(t.command_nm), limits_nm[j]) << "joint " << j << " at " << r.ticks[k].time_s << " s";
+      EXPECT_LE(std::abs(t.velocity_rad_s), start_speed[j] + 1e-3) << "joint " << j << " at " << r.ticks[k].time_s;
+    }
+  // Disabled at rest (|θ̇| ≤ 0.01 rad/s for the last 0.1 s), not after the 2 s the stop waits at most.
+  for (std::size_t k = r.ticks.size() - 100; k < r.ticks.size(); ++k)
+    for (std::size_t j = 0; j < 2; ++j) EXPECT_LE(std::abs(r.ticks[k].joints[j].velocity_rad_s), 0.01) << k;
+  EXPECT_LT(r.duration_s, r.ticks[fastest].time_s + 2.0);
 }
 
 }  // namespace

@@ -1,0 +1,122 @@
+// Service mode with `arm:`: the two-link arm (config/two-link.urdf) on the in-process coupled
+// plant, with one tick of delay and its compensation: a move, then a trajectory through
+// waypoints, each held at its end with the whole arm's g(q) (a pendulum per joint would hold the
+// elbow with the wrong gravity torque, 1e-2 rad off).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "daemon/joint_backend.hpp"
+#include "daemon/loop_config.hpp"
+#include "daemon/service_handler.hpp"
+#include "model/urdf_arm.hpp"
+#include "support/daemon_config_text.hpp"
+
+namespace jointd {
+namespace {
+
+using service::MoveCommand;
+using service::TrajectoryCommand;
+
+std::string urdf_path() { return (std::filesystem::current_path() / "config/two-link.urdf").string(); }
+
+DaemonConfig config() {
+  return test::load_daemon_text(R"(controller: combined
+control_period_s: 0.001
+mode: service
+realtime: {policy: none}
+overrun: {max_consecutive: 0, max_in_window: 0}
+backend: sim
+sim: {delay_ticks: 1, plant_substeps: 10}
+compensation: {delay_ticks: 1}
+flight_recorder: {directory: ""}
+faults: {controlled_stop_s: 0.2}
+service: {socket_path: /tmp/unused-arm.sock}
+arm: {urdf: )" + urdf_path() + R"(, base_link: base_link, tip_link: tool}
+joints:
+  - name: shoulder
+    gains: {kp_nm_per_rad: 100.0, kd_nms_per_rad: 20.0}
+  - name: elbow
+    gains: {kp_nm_per_rad: 50.0, kd_nms_per_rad: 10.0}
+)",
+                                "service-arm.yaml");
+}
+
+struct Service {
+  Service() : c(config()), backend(make_backend(c)) {
+    backend->bus().configure();
+    backend->bus().activate();
+    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
+    loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
+    handler.emplace(c, *loop, "SCHED_OTHER");
+  }
+  ~Service() {
+    thread.request_stop();
+    thread.join();
+  }
+  void start() {
+    thread = std::jthread([this](std::stop_token stop) { loop->run(stop); });
+  }
+  // Waits (at most 20 s) until the loop has run `ticks` more ticks.
+  void run_for(std::uint64_t ticks) {
+    const std::uint64_t until = loop->cycles() + ticks;
+    for (int i = 0; i < 20000 && loop->cycles() < until; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  nlohmann::json status() { return std::get<nlohmann::json>(handler->status()); }
+
+  // Held at (q1, q2): at rest there, each joint's torque the arm's gravity torque g(q).
+  void expect_held_at(double q1_rad, double q2_rad) {
+    const nlohmann::json st = status();
+    EXPECT_EQ(st["state"], "holding");
+    UrdfArm arm = UrdfArm::from_urdf_file(urdf_path(), "base_link", "tool");
+    const std::vector<double> q{q1_rad, q2_rad};
+    std::vector<double> g(2);
+    arm.gravity(q, g);
+    for (std::size_t j = 0; j < 2; ++j) {
+      const nlohmann::json& joint = st["joints"][j];
+      EXPECT_NEAR(joint["desired_rad"].get<double>(), q[j], 1e-12) << j;
+      EXPECT_NEAR(joint["position_rad"].get<double>(), q[j], 1e-4) << j;
+      EXPECT_NEAR(joint["velocity_rad_s"].get<double>(), 0.0, 1e-3) << j;
+      EXPECT_NEAR(joint["torque_nm"].get<double>(), g[j], 1e-2) << j;
+    }
+  }
+
+  DaemonConfig c;
+  std::unique_ptr<JointBackend> backend;
+  SpscRing<TelemetrySample> telemetry{16384};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+  std::optional<ServiceHandler> handler;
+  std::jthread thread;
+};
+
+TEST(ServiceArm, AMoveThenAPathThroughWaypointsEachHeldWithTheArmsGravity) {
+  Service s;
+  ASSERT_TRUE(s.c.arm_model);
+  s.start();
+  s.run_for(100);
+  s.expect_held_at(0.0, 0.0);
+
+  const auto move = s.handler->move(MoveCommand{"", {{0, 0.5, 1.0}, {1, 0.3, 1.0}}});
+  ASSERT_TRUE(std::holds_alternative<nlohmann::json>(move));
+  s.run_for(200);
+  EXPECT_EQ(s.status()["state"], "moving");
+  s.run_for(1500);
+  s.expect_held_at(0.5, 0.3);
+
+  const TrajectoryCommand path{{}, {{0.0, {0.5, 0.3}, {}}, {1.0, {0.9, 0.6}, {}}, {2.0, {1.2, -0.2}, {0.0, 0.0}}}};
+  const auto reply = s.handler->trajectory(path);
+  ASSERT_TRUE(std::holds_alternative<nlohmann::json>(reply));
+  s.run_for(200);
+  EXPECT_EQ(s.status()["state"], "moving");
+  s.run_for(2500);
+  s.expect_held_at(1.2, -0.2);
+  const nlohmann::json st = s.status();
+  EXPECT_EQ(st["fault"], nullptr) << st.dump();
+}
+
+}  // namespace
+}  // namespace jointd
