@@ -69,13 +69,14 @@ TEST(ArmRuns, TwoLinkCompensationAtDelayOneAndTwoBeatsTheUncompensatedCombinedCo
 // A controlled stop of the two-link arm from its fastest point, the elbow's torque limit low: the
 // shoulder's deceleration asks the elbow for M_21·q̈_1, which a stop planned per joint (each
 // joint's pendulum stand-in) does not see; the arm's own M(q) and g(q) (arm_stop_decelerations)
-// keep every joint's command within its limit.
+// keep every joint's command within its limit (measured: the elbow asks at most 1.93 N·m of its 3;
+// planned per joint it asked more than 3).
 TEST(ArmRuns, TwoLinkControlledStopFromItsFastestPointStaysWithinEveryJointsLimitAndEndsAtRest) {
   SimRun run;
   for (const SimRun& r : load_simulation_config("config/two-link.yaml"))
     if (r.scenario == "two-link" && r.controller == ControllerMode::combined) run = r;
   ASSERT_TRUE(run.arm_model);
-  const double limits_nm[2] = {60.0, 4.0};
+  const double limits_nm[2] = {60.0, 3.0};
   for (std::size_t j = 0; j < 2; ++j) run.joints[j].limits.max_torque_nm = limits_nm[j];
   run.faults.controlled_stop_s = 0.1;
   run.faults.reactions[static_cast<std::size_t>(FaultKind::stop_requested)] = FaultReaction::controlled_stop;
