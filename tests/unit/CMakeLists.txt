@@ -89,6 +89,7 @@ jointd_unit_test(control_loop_tests
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp
     daemon/service_trajectory_test.cpp
+    daemon/service_arm_test.cpp
     daemon/daemon_test.cpp
     daemon/feedback_budget_test.cpp
     daemon/loop_summary_test.cpp
