@@ -79,7 +79,7 @@ std::string Cia402Arm::joined(Report report) const {
   if (buses_.size() == 1) return std::string(report(*buses_[0]));
   std::string all;
   for (std::size_t b = 0; b < buses_.size(); ++b) {
-    const std::string r(report(*buses_[b]));
+    const std::string& r = report(*buses_[b]);
     if (!r.empty()) all += (all.empty() ? "" : "; ") + std::string("bus ") + std::string(name_of(b)) + ": " + r;
   }
   return all;

@@ -606,7 +606,7 @@ void Cia402Bus::take_over_sync() noexcept {
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.status.late_answers = late[j];
-    for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = false;
     d.last_position_sample.reset();
   }
 }
@@ -623,7 +623,7 @@ void Cia402Bus::settle_kept() {
   };
   settling_ = true;
   for (Drive& d : drives_)
-    for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = false;
   const auto settled =
       hal::Clock::now() + std::max<std::chrono::nanoseconds>(4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
   const auto count_kept = [this] {
@@ -638,7 +638,7 @@ void Cia402Bus::settle_kept() {
     else if (rx.status == RxStatus::failed || hal::Clock::now() >= settled) break;
   }
   for (Drive& d : drives_)
-    for (TpdoTrack& t : d.tpdos) t.owed = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = false;
   settling_ = false;
 }
 
@@ -825,7 +825,7 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal, std::
     // Not real-time: each cycle waits out its answers, so whatever is still owed now is given up
     // and the counts start again from this SYNC (see "Matching answers to SYNCs").
     for (Drive& d : drives_)
-      for (TpdoTrack& t : d.tpdos) t.owed = 0;
+      for (TpdoTrack& t : d.tpdos) t.owed = false;
     realigning_ = true;
     send_sync();
     Cia402Bus* const self = this;
@@ -986,7 +986,7 @@ void Cia402Bus::start_nodes() {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
     // An event-driven statusword's age runs from the start (its SDO read came before).
-    for (TpdoTrack& t : d.tpdos) t.owed = 0, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now(),
+    for (TpdoTrack& t : d.tpdos) t.owed = false, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now(),
                               t.came_at_sync = 0;
     d.last_position_sample.reset();
     d.fault_seen = false;
@@ -1106,7 +1106,7 @@ void Cia402Bus::deactivate() noexcept {
     }
     // SYNC goes on through the SDOs up to the NMT command: a drive that watches it stays quiet.
     for (Drive& d : drives_)
-      for (TpdoTrack& t : d.tpdos) t.owed = 0;
+      for (TpdoTrack& t : d.tpdos) t.owed = false;
     if (keeper_) keeper_->keep(sync_sent_at_ + setup_.period, sync_counter_);
     for (const Drive& d : drives_) {
       report += node_name(d.setup.node) + ": " + std::string(cia402::to_string(d.status.power_state));

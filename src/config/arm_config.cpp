@@ -95,9 +95,8 @@ void check_arm_joint(const YamlMap& joint, std::size_t index, const std::string&
           std::to_string(index) + ": the joints must be listed in chain order";
   const std::string expected = index < urdf.size() ? "joint " + std::to_string(index) + " here is '" + urdf[index].name + "'"
                                                    : "the URDF has only " + std::to_string(urdf.size()) + " driven joint(s)";
-  YamlMap copy = joint;
-  copy.fail("name", "joint '" + name + "' " + why + "; allowed: the URDF's driven joints in chain order (" +
-                        chain_names(arm) + "): " + expected);
+  joint.fail("name", "joint '" + name + "' " + why + "; allowed: the URDF's driven joints in chain order (" +
+                         chain_names(arm) + "): " + expected);
 }
 
 void check_arm_joint_count(const YamlMap& map, std::string_view key, std::size_t joints, const ArmConfig& arm) {

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ranges>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -53,7 +54,7 @@ std::optional<std::string> output_directory_problem(const std::filesystem::path&
       ::unlink(probe.c_str());
     }
   }
-  for (auto d = created.rbegin(); d != created.rend(); ++d) ::rmdir(d->c_str());
+  for (const std::filesystem::path& d : std::views::reverse(created)) ::rmdir(d.c_str());
   return problem;
 }
 

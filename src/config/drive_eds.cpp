@@ -22,9 +22,9 @@ void check_drive_eds(const YamlMap& drive_map, const DriveSettings& drive, const
     for (const std::string& e : review.errors) all += (all.empty() ? "" : "; ") + e;
     drive_map.fail("eds", all + " (docs/drives.md, \"Checking the config against the EDS\")");
   }
-  const std::string who = "joint " + joint_name + " (node " + std::to_string(drive.node_id) + ")";
-  for (const std::string& n : review.notes) notes.push_back(who + ": " + n);
-  std::string mapping = who + ": mapping, the EDS's default | jointd's:";
+  const std::string who = "joint " + joint_name + " (node " + std::to_string(drive.node_id) + "): ";
+  for (const std::string& n : review.notes) notes.push_back(who + n);
+  std::string mapping = who + "mapping, the EDS's default | jointd's:";
   const std::vector<std::string> theirs = can::describe_eds_default_mapping(eds, drive.setup.node);
   const std::vector<std::string> ours = can::describe_mapping(drive.setup.mapping);
   for (const std::string& l : theirs) mapping += "\n  EDS:    " + l;

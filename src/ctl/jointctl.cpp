@@ -245,10 +245,10 @@ std::string fit_to_width(const std::string& line, std::size_t columns) {
   if (chars <= room) return line;
   std::string out;
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const bool starts_char = (static_cast<unsigned char>(line[i]) & 0xC0) != 0x80;
+  for (const char c : line) {
+    const bool starts_char = (static_cast<unsigned char>(c) & 0xC0) != 0x80;
     if (starts_char && ++kept > room - 1) break;
-    out += line[i];
+    out += c;
   }
   return out + "~";
 }

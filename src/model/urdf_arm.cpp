@@ -48,8 +48,8 @@ double friction_nm(const UrdfJoint& joint, double velocity_rad_s) noexcept {
 }  // namespace
 
 struct UrdfArm::Kdl {
-  Kdl(KDL::Chain chain_in, std::vector<UrdfJoint> joints_in, const KDL::Vector& gravity)
-      : chain(std::move(chain_in)),
+  Kdl(const KDL::Chain& chain_in, std::vector<UrdfJoint> joints_in, const KDL::Vector& gravity)
+      : chain(chain_in),
         joints(std::move(joints_in)),
         gravity_m_s2(gravity),
         rne(chain, gravity),
@@ -112,7 +112,7 @@ UrdfArm UrdfArm::from_urdf_string(const std::string& urdf_xml, const std::string
                       (messages.errors().empty() ? std::string("urdfdom could not parse it") : messages.errors()));
   }
   UrdfChain parsed = chain_from_urdf(*model, base_link, tip_link, source_name);
-  auto kdl = std::make_unique<Kdl>(std::move(parsed.chain), std::move(parsed.joints),
+  auto kdl = std::make_unique<Kdl>(parsed.chain, std::move(parsed.joints),
                                    KDL::Vector(gravity_m_s2.x, gravity_m_s2.y, gravity_m_s2.z));
   UrdfArm arm(std::move(kdl));
   // A mass matrix that is not positive definite has no forward dynamics: a joint that moves no

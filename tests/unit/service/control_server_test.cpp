@@ -114,7 +114,7 @@ TEST(ControlServer, AnOversizedLineIsRefusedAndTheConnectionClosed) {
     }
   };
   send_in_pieces(unterminated, std::string(kMaxRequestBytes + 100, 'x'));  // no newline ever comes
-  send_in_pieces(terminated, "{\"id\": 1, \"cmd\": \"status\", \"pad\": \"" + std::string(kMaxRequestBytes, 'p') + "\"}\n");
+  send_in_pieces(terminated, R"({"id": 1, "cmd": "status", "pad": ")" + std::string(kMaxRequestBytes, 'p') + "\"}\n");
   f.pump();
   for (ControlClient* c : {&unterminated, &terminated}) {
     const json r = reply_of(*c);
@@ -339,12 +339,15 @@ TEST(ControlServer, OutOfFileDescriptorsPausesAcceptingInsteadOfSpinning) {
   ServerFixture f;
   UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM, 0));  // made before the limit: connect needs no new fd
   std::vector<UniqueFd> fillers;  // fill every free fd below the client's: accept finds none
-  for (UniqueFd d(::open("/dev/null", O_RDONLY)); d && d.get() < fd.get(); d.reset(::open("/dev/null", O_RDONLY)))
+  for (;;) {
+    UniqueFd d(::open("/dev/null", O_RDONLY));
+    if (!d || d.get() >= fd.get()) break;
     fillers.push_back(std::move(d));
+  }
   rlimit saved{};
   ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &saved), 0);
   rlimit tight = saved;
-  tight.rlim_cur = static_cast<rlim_t>(fd.get() + 1);  // no fd above the client's: accept gets EMFILE
+  tight.rlim_cur = static_cast<rlim_t>(fd.get()) + 1;  // no fd above the client's: accept gets EMFILE
   ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &tight), 0);
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;

@@ -40,12 +40,15 @@ void note_malloc() noexcept {
 }  // namespace jointd::test
 
 #ifndef JOINTD_MALLOC_COUNTER_OFF
-// glibc's own implementations, which its malloc, calloc, ... are aliases of.
+// glibc's own implementations, which its malloc, calloc, ... are aliases of (reserved names:
+// they are glibc's, declared here because its headers do not).
 extern "C" {
+// NOLINTBEGIN(bugprone-reserved-identifier)
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
+// NOLINTEND(bugprone-reserved-identifier)
 
 void* malloc(std::size_t bytes) {
   jointd::test::note_malloc();
