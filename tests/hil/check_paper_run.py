@@ -59,6 +59,8 @@ if drives:
           "the drives' missed answers add up to the bus's")
 check(len(bounds) in (1, len(summary["joints"])),
       f"{len(bounds)} bound(s) for {len(summary['joints'])} joints: one, or one per joint")
+if len(bounds) not in (1, len(summary["joints"])):
+    sys.exit(1)
 for index, (joint_hil, joint_off) in enumerate(zip(summary["joints"], offline["joints"])):
     bound = bounds[index if len(bounds) > 1 else 0]
     for key in ("e_max_rad", "rmse_rad"):
