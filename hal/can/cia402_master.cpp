@@ -246,6 +246,11 @@ void Cia402Bus::take_tpdo(Drive& d, std::size_t k, const Frame& frame, std::chro
     } else {
       on_time = true;
     }
+  } else if (t.filled_owed > 0) {
+    // After the answer to the master's SYNC, those to the keeper's that filled its wait.
+    --t.filled_owed;
+    ++t.answers;
+    return take_values(d, k, data, *got, false);
   } else if (t.answered) {
     // In a lifecycle phase the keeper's SYNCs are answered too: the latest news, no duplicate.
     if (settling_) return take_values(d, k, data, *got, false);
@@ -477,7 +482,7 @@ void Cia402Bus::sync_on_wire(std::chrono::nanoseconds at) noexcept {
     for (TpdoTrack& t : d.tpdos) {
       if (t.divider == 0) continue;
       t.owed_before = t.owed;  // for a frame stamped before this SYNC; older debts are forgiven
-      t.kept_before = std::exchange(t.kept_owed, 0);
+      t.kept_before = std::exchange(t.kept_owed, 0) + std::exchange(t.filled_owed, 0);
       t.owed = wire_syncs_ % t.divider == t.phase;
       t.answered = false;
       if (t.owed) ++t.due;
@@ -495,7 +500,7 @@ void Cia402Bus::reset_matching() noexcept {
     std::fill(d.missed_window.begin(), d.missed_window.end(), std::uint8_t{0});
     d.window_at = 0;
     d.status.latency_last = d.status.latency_max = d.status.enabling_latency_max = std::chrono::nanoseconds{0};
-    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = t.kept_before = 0;
+    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = t.kept_before = t.filled_owed = 0;
   }
 }
 
@@ -603,8 +608,8 @@ void Cia402Bus::count_filled_syncs() noexcept {
   if (!keeper_ || !keeper_->active()) return;
   const std::uint64_t filled = keeper_->collect();
   if (filled == 0) return;
-  // On the wire after the SYNC the master is waiting on: what that one is owed stays owed, and a
-  // drive answers in order, so the answers after it are theirs.
+  // On the wire after the SYNC (or the keeper's SYNCs) the master is waiting on: a drive answers
+  // in order, so their answers come after those.
   const std::uint8_t overflow = setup_.sync_counter_overflow.value_or(0);
   for (std::uint64_t k = 0; k < filled; ++k) {
     ++syncs_;
@@ -613,7 +618,7 @@ void Cia402Bus::count_filled_syncs() noexcept {
     if (overflow > 0) sync_counter_ = static_cast<std::uint8_t>(sync_counter_ >= overflow ? 1 : sync_counter_ + 1);
     for (Drive& d : drives_)
       for (TpdoTrack& t : d.tpdos)
-        if (t.divider > 0 && wire_syncs_ % t.divider == t.phase) ++t.due, ++t.kept_owed;
+        if (t.divider > 0 && wire_syncs_ % t.divider == t.phase) ++t.due, ++t.filled_owed;
   }
 }
 

@@ -383,6 +383,10 @@ class Cia402Bus final : public hal::JointBus {
     std::uint32_t kept_owed = 0;
     /// kept_owed when the master's SYNC went on the wire: still theirs, forgiven at its next SYNC.
     std::uint32_t kept_before = 0;
+    /// Answers owed to the keeper's SYNCs that filled a wait of the master's (count_filled_syncs):
+    /// they come after the answers owed before them, and nobody waits for them; older debts at
+    /// the master's next SYNC.
+    std::uint32_t filled_owed = 0;
     /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start...
     std::chrono::nanoseconds came_at{0};
     std::uint64_t came_at_sync = 0;  ///< ... and syncs_ then
@@ -452,8 +456,9 @@ class Cia402Bus final : public hal::JointBus {
   std::uint64_t take_kept() noexcept;
   /// The SYNCs the keeper filled the holes of a wait of the master's with (take_kept()'s, or a
   /// cycle's before the first write() or after a halt), counted before the frames that may answer
-  /// them are taken: each synchronous TPDO due on one owes it an answer (kept_owed), and what the
-  /// master's own SYNC is owed stays owed. Real-time.
+  /// them are taken: each synchronous TPDO due on one owes it an answer (filled_owed), after what
+  /// was owed before it; the wait does not wait for them (a drive that answers late would make it
+  /// chase them). Real-time.
   void count_filled_syncs() noexcept;
   /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
   void take_over_sync() noexcept;

@@ -193,6 +193,29 @@ TEST_F(Lifecycle, AnswersToTheKeepersSyncsDuringTheFirstTicksWaitAreTheirsNotDup
   bus.deactivate();
 }
 
+// A drive that stays late (each answer goes out once 3 more SYNCs came): a read() before the first
+// write() ends with its own SYNC's answer, which the keeper's SYNCs filling its wait bring out; it
+// does not chase the answers to those SYNCs (each would need more of them) up to its deadline.
+TEST_F(Lifecycle, AWaitTheKeeperFillsEndsWithItsOwnAnswer) {
+  start();
+  setup_.period = 2ms;
+  setup_.feedback_budget = 100ms;
+  Cia402Bus bus = make_bus();
+  bus.activate();
+  drive_->hold_answers(1000, 3);
+  std::this_thread::sleep_for(20ms);  // the daemon's start-up
+  JointArray<hal::JointFeedback> fb(1);
+  const auto before = hal::Clock::now();
+  EXPECT_EQ(bus.read(before + 500ms, fb), hal::IoStatus::ok);  // where the joints are
+  EXPECT_LT(hal::Clock::now() - before, 250ms);  // about four periods, on a loaded machine more
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  bus.halt(hal::DriveStop::quick_stop);
+  bus.deactivate();
+}
+
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
 // they are not the drive's state now.
 TEST_F(Lifecycle, PreOperationalHeartbeatsQueuedBeforeTheStartAreIgnored) {
