@@ -155,6 +155,14 @@ EdsReview check_against_eds(const Eds& eds, const DriveSetup& setup, const EdsWr
   }
   if (!eds.find(cia402::kSupportedDriveModes.index, 0))
     r.notes.push_back(eds.file + ": no [6502] (supported drive modes): CST support is not confirmed before 0x6060 = 10");
+  // A drive that ships with 0x6076 = 0 (its motor data not yet written) refuses commissioning
+  // unless jointd writes it: said here, before the bus.
+  if (setup.rated_torque_mnm == 0)
+    if (const EdsEntry* e = eds.find(cia402::kMotorRatedTorque.index, 0);
+        e && !e->default_value.empty() && e->default_value.find_first_not_of("0xX") == std::string::npos)
+      r.notes.push_back(eds.file + ": " + named(*e) + " has DefaultValue=" + e->default_value +
+                        ": a drive that still holds it is refused at start (motor rated torque 0); give "
+                        "drive.rated_torque_mnm, the motor's rated torque in mN·m");
   if (setup.rated_torque_mnm > 0)
     if (const EdsEntry* e = eds.find(cia402::kMotorRatedTorque.index, 0); e && !writable(e->access))
       r.notes.push_back(eds.file + ": " + named(*e) + " is AccessType=" + std::string(to_string(e->access)) +

@@ -108,11 +108,18 @@ int run_commission(const DaemonConfig& config, can::Cia402Arm& arm, std::ostream
     print_held(out, config, arm, j, held[j]);
     print_observed(out, config, arm, j);
   }
-  const std::chrono::nanoseconds budget = arm.feedback_budget();
-  out << "feedback budget " << ms(budget) << " after SYNC"
-      << (config.can.feedback_budget_s ? "" : " (derived from the mapping's bus time and can.drive_latency_s)") << "\n";
-  out << "drive latency: " << arm.latency_report(budget) << "\n";
+  // The budget the run would fix from the latency measured here: what start-up would refuse is
+  // refused here too.
+  FeedbackBudget budget;
+  try {
+    budget = can_feedback_budget(config, arm);
+  } catch (const std::exception& e) {
+    return failed(e.what());
+  }
+  out << "feedback budget " << ms(budget.budget) << " after SYNC (" << budget.how << ")\n";
+  out << "drive latency: " << arm.latency_report(budget.budget) << "\n";
   if (const auto warning = arm.budget_warning()) out << "warning: " << *warning << "\n";
+  if (budget.warning) out << "warning: " << *budget.warning << "\n";
   out << "result: every drive can be driven by this config (nothing was enabled; torque 0 throughout)\n";
   return kExitOk;
 }

@@ -32,6 +32,29 @@ std::vector<std::size_t> bus_of_joints(const DaemonConfig& c) {
   return bus_of_joint;
 }
 
+FeedbackBudget can_feedback_budget(const DaemonConfig& c, const can::Cia402Arm& arm) {
+  BudgetRule rule;
+  rule.period = seconds_to_ns(c.control_period_s);
+  // The master's budget: the configured one, or the mapping's bus time + can.drive_latency_s
+  // (without it, + the assumed latency: the floor of the derived budget).
+  if (c.can.feedback_budget_s || c.can.drive_latency_s) {
+    rule.configured = arm.feedback_budget();
+    rule.configured_by =
+        c.can.feedback_budget_s ? "can.feedback_budget_s" : "the mapping's bus time and can.drive_latency_s";
+  } else {
+    rule.floor = arm.feedback_budget();
+  }
+  rule.virtual_buses =
+      std::all_of(c.can.buses.begin(), c.can.buses.end(), [](const CanBusSettings& b) { return b.is_virtual; });
+  std::vector<MeasuredLatency> measured;
+  for (std::size_t j = 0; j < arm.joint_count(); ++j) {
+    const can::DriveLocation l = arm.where(j);
+    measured.push_back({"bus " + std::string(l.bus_name) + ", node " + std::to_string(l.node.value()),
+                        arm.status(j).enabling_latency_max});
+  }
+  return fix_feedback_budget(rule, measured);
+}
+
 namespace {
 
 class SimBackend final : public JointBackend {
@@ -66,23 +89,7 @@ class CanBackend final : public JointBackend {
   }
 
   std::chrono::nanoseconds fix_feedback_budget() override {
-    BudgetRule rule;
-    rule.period = seconds_to_ns(config_.control_period_s);
-    // The master's budget: the configured one, or the mapping's bus time + can.drive_latency_s
-    // (without it, + the assumed latency: the floor of the derived budget).
-    if (config_.can.feedback_budget_s || config_.can.drive_latency_s) {
-      rule.configured = arm_.feedback_budget();
-      rule.configured_by = config_.can.feedback_budget_s ? "can.feedback_budget_s"
-                                                         : "the mapping's bus time and can.drive_latency_s";
-    } else {
-      rule.floor = arm_.feedback_budget();
-    }
-    rule.virtual_buses = std::all_of(config_.can.buses.begin(), config_.can.buses.end(),
-                                     [](const CanBusSettings& b) { return b.is_virtual; });
-    std::vector<MeasuredLatency> measured;
-    const std::vector<std::string> where = drive_locations();
-    for (std::size_t j = 0; j < where.size(); ++j) measured.push_back({where[j], arm_.status(j).enabling_latency_max});
-    budget_ = jointd::fix_feedback_budget(rule, measured);
+    budget_ = can_feedback_budget(config_, arm_);
     return budget_.budget;
   }
 

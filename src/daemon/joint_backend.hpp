@@ -16,6 +16,7 @@
 #include "config/daemon_config.hpp"
 #include "hal/can/cia402_arm.hpp"
 #include "hal/joint_bus.hpp"
+#include "daemon/feedback_budget.hpp"
 #include "daemon/loop_summary.hpp"
 
 namespace jointd {
@@ -51,6 +52,10 @@ can::Cia402BusSetup cia402_setup(const DaemonConfig& config, std::size_t bus);
 /// Every bus's set-up (cia402_setup), and the bus of each joint's drive: a Cia402Arm's arguments.
 std::vector<can::Cia402BusSetup> cia402_buses(const DaemonConfig& config);
 std::vector<std::size_t> bus_of_joints(const DaemonConfig& config);
+/// The loop's feedback budget for `arm`'s drives once their latency is measured (the enabling,
+/// or --commission's cycles with the drives disabled): daemon/feedback_budget.hpp's rule from the
+/// config. Throws std::runtime_error when a derived budget cannot fit the period on a real bus.
+FeedbackBudget can_feedback_budget(const DaemonConfig& config, const can::Cia402Arm& arm);
 
 /// The backend the config asks for. Throws what the backend's constructor throws (a mapping
 /// without a synchronous TPDO).

@@ -16,6 +16,7 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 
 std::string var(const std::string& section, const char* type, const char* access, bool pdo,
                 const std::string& value = "") {
@@ -203,6 +204,21 @@ TEST(EdsCheck, OptionalObjectsAbsentOrReadOnlyAreNoted) {
                                    "vendor.eds: no [60A9] (0x60A9:00): 0x606C is taken in drive.velocity_unit",
                                    "vendor.eds: no [6502] (supported drive modes): CST support is not confirmed before "
                                    "0x6060 = 10"));
+}
+
+TEST(EdsCheck, ARatedTorqueOfZeroByDefaultIsNotedUnlessTheConfigGivesOne) {
+  std::string text = good_eds();
+  const auto at = text.find("\nAccessType=", text.find("[6076]\n"));
+  text.insert(at, "\nDefaultValue=0x00000000");
+  EXPECT_THAT(review(text).notes,
+              ElementsAre("vendor.eds: [6076] '6076' has DefaultValue=0x00000000: a drive that still holds it is refused "
+                          "at start (motor rated torque 0); give drive.rated_torque_mnm, the motor's rated torque in "
+                          "mN·m"));
+  EXPECT_THAT(review(good_eds()).notes, IsEmpty());  // no default: the drive's own value
+  DriveSetup given = setup();
+  given.rated_torque_mnm = 2000;
+  for (const std::string& note : check_against_eds(parse_eds(text, "vendor.eds"), given, {}).notes)
+    EXPECT_THAT(note, Not(HasSubstr("DefaultValue=0x00000000")));
 }
 
 TEST(EdsCheck, TheDefaultMappingIsPrintedBesideJointds) {
