@@ -41,7 +41,7 @@ target_link_libraries(bench_sync_send_error PRIVATE jointd_loop jointd_can joint
 # plant, for the pendulum and the URDF arms of config/ (docs/performance.md, "The arm model").
 add_executable(bench_arm_model arm_model_bench.cpp)
 target_compile_definitions(bench_arm_model PRIVATE JOINTD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-target_link_libraries(bench_arm_model PRIVATE jointd_arm_model benchmark::benchmark benchmark::benchmark_main
+target_link_libraries(bench_arm_model PRIVATE jointd_arm_model jointd_control benchmark::benchmark benchmark::benchmark_main
                       jointd_warnings)
 # Not Google Benchmark: the worst tick's statistics work after a reader held them, capped and not
 # (docs/performance.md, "The statistics drain").

@@ -1,7 +1,9 @@
 // What the arm model costs: one inverse dynamics sample (RNE + friction: what building a
 // feedforward table costs per sample and joint set), one forward dynamics (M, C·q̇, g and the
 // Cholesky solve), and one RK4 step of the coupled plant (four forward dynamics), for the paper's
-// pendulum as PendulumArm and as a URDF, the two-link arm and the six-joint arm (config/*.urdf).
+// pendulum as PendulumArm and as a URDF, the two-link arm and the six-joint arm (config/*.urdf);
+// and the delay compensation's prediction over one tick of delay (the tick's per-tick cost with
+// `compensation: {delay_ticks: 1}`: one RK4 integration of ArmPredictor::kSubsteps steps).
 // States vary per iteration so that KDL's per-joint pose cache does not help. Figures:
 // docs/performance.md, "The arm model".
 #include <benchmark/benchmark.h>
@@ -10,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "control/arm_predictor.hpp"
 #include "model/arm_rk4.hpp"
 #include "model/pendulum_arm.hpp"
 #include "model/urdf_arm.hpp"
@@ -81,8 +84,24 @@ void BM_PlantRk4Step(benchmark::State& state) {
   state.SetLabel(label(static_cast<int>(state.range(0))));
 }
 
+void BM_PredictOneTick(benchmark::State& state) {
+  auto arm = make_arm(static_cast<int>(state.range(0)));
+  const std::size_t n = arm->dof();
+  ArmPredictor predictor(*arm, 1, 0.001);
+  std::array<JointState, 6> measured{}, predicted{};
+  const std::array<double, 6> torque{1, 2, 3, 4, 5, 6};
+  for (auto _ : state) {
+    predictor.predict({measured.data(), n}, {predicted.data(), n});
+    predictor.sent({torque.data(), n});
+    benchmark::DoNotOptimize(predicted);
+    measured[0].position_rad = measured[0].position_rad > 1.0 ? 0.0 : measured[0].position_rad + 1e-6;
+  }
+  state.SetLabel(label(static_cast<int>(state.range(0))));
+}
+
 BENCHMARK(BM_InverseDynamics)->DenseRange(0, 3);
 BENCHMARK(BM_ForwardDynamics)->DenseRange(0, 3);
 BENCHMARK(BM_PlantRk4Step)->DenseRange(0, 3);
+BENCHMARK(BM_PredictOneTick)->DenseRange(0, 3);
 
 }  // namespace
