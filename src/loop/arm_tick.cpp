@@ -345,9 +345,8 @@ void ArmTick::step_joints(double ramp_scale) noexcept {
     const JointState& measured = measured_[j];
     ControlStep& step = steps_[j];
     const IterativeLearning* learned = on_stop_profile_ ? nullptr : learning(j);  // a stop has no table
-    const StepOutput& s = on_stop_profile_
-                              ? step.track_sample(desired(j), measured, fed_back_[j], ramp_scale)
-                              : step.track(table(j), sample_, measured, fed_back_[j], learned, ramp_scale);
+    const StepOutput& s = on_stop_profile_ ? step.track_sample(desired(j), measured, fed_back_[j], ramp_scale)
+                                           : step.track(table(j), sample_, measured, fed_back_[j], learned, ramp_scale);
     // A controlled stop's error is not tracking's; nor is a held sample's (a missed answer: the
     // last one, a period or more old), which is no measurement of this tick.
     if (mode_ != M::controlled_stop && feedback_[j].fresh) {

@@ -199,9 +199,12 @@ inline void arm_stop_decelerations(ArmDynamics& arm, const JointArray<Trajectory
     (fits(mid) ? lo : hi) = mid;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(max_torque_nm[i])) out_rad_s2[i] = 0.0;
-    else if (spare_nm[i] <= 0.0 || lo * own[i] <= 0.0) out_rad_s2[i] = std::numeric_limits<double>::min();
-    else out_rad_s2[i] = lo * own[i];
+    if (!std::isfinite(max_torque_nm[i]))
+      out_rad_s2[i] = 0.0;
+    else if (spare_nm[i] <= 0.0 || lo * own[i] <= 0.0)
+      out_rad_s2[i] = std::numeric_limits<double>::min();
+    else
+      out_rad_s2[i] = lo * own[i];
   }
 }
 

@@ -124,7 +124,8 @@ TEST(ArmPredictor, WithoutDelayThePredictionIsTheMeasuredState) {
 }
 
 TEST(ArmPredictor, RefusesADelayBeyondItsRing) {
-  EXPECT_THROW(ArmPredictor(PendulumArm(std::vector<PendulumParams>(1)), kMaxDelayTicks + 1, kPeriodS), std::invalid_argument);
+  EXPECT_THROW(ArmPredictor(PendulumArm(std::vector<PendulumParams>(1)), kMaxDelayTicks + 1, kPeriodS),
+               std::invalid_argument);
   EXPECT_THROW(ArmPredictor(PendulumArm(std::vector<PendulumParams>(1)), -1, kPeriodS), std::invalid_argument);
   EXPECT_THROW(ArmPredictor(PendulumArm(std::vector<PendulumParams>(1)), 1, 0.0), std::invalid_argument);
 }

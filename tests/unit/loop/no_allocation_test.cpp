@@ -194,7 +194,8 @@ TEST(NoAllocation, TheLoopsCompensatedTickOnACoupledArm) {
   hal::SimBus bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm);
   bus.configure();
   const HoldCompensation compensation{true, 1};
-  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.2}}}, {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.2}}}};
+  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.2}}},
+                                          {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.2}}}};
   std::unique_ptr<ArmDynamics> model = arm->clone();
   std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, compensation);
   std::vector<LoopJoint> joints;

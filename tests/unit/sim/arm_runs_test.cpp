@@ -84,7 +84,8 @@ TEST(ArmRuns, TwoLinkControlledStopFromItsFastestPointStaysWithinEveryJointsLimi
   const SimResult free_run = simulate(run, true);
   std::size_t fastest = 0;
   for (std::size_t k = 0; k < free_run.ticks.size(); ++k)
-    if (std::abs(free_run.ticks[k].joints[0].velocity_rad_s) > std::abs(free_run.ticks[fastest].joints[0].velocity_rad_s))
+    if (std::abs(free_run.ticks[k].joints[0].velocity_rad_s) >
+        std::abs(free_run.ticks[fastest].joints[0].velocity_rad_s))
       fastest = k;
   ASSERT_GT(fastest, 0u);
   for (std::size_t k = 0; k <= fastest; ++k)
