@@ -1,6 +1,7 @@
 #include "control/iterative_learning.hpp"
 
 #include <algorithm>
+#include <ranges>
 #include <cmath>
 #include <numbers>
 
@@ -13,7 +14,7 @@ void zero_phase_low_pass(std::vector<double>& x, double a) noexcept {
   double y = x.front();
   for (double& v : x) v = y = a * y + (1.0 - a) * v;
   y = x.back();
-  for (auto it = x.rbegin(); it != x.rend(); ++it) *it = y = a * y + (1.0 - a) * *it;
+  for (double& v : std::views::reverse(x)) v = y = a * y + (1.0 - a) * v;
 }
 
 }  // namespace

@@ -132,6 +132,10 @@ CpuDmaLatencyRequest::~CpuDmaLatencyRequest() {
 
 // Owned by RealtimeThread, read by the thread until it is joined.
 struct RealtimeThread::Launch {
+  // A constructor, not aggregate initialization from make_unique's parentheses (C++20's P0960,
+  // which clang 14, the one clang-tidy builds on, does not have).
+  Launch(Body body_in, std::string name_in, std::size_t stack_bytes)
+      : body(std::move(body_in)), name(std::move(name_in)), prefault_stack_bytes(stack_bytes) {}
   Body body;
   std::string name;
   std::size_t prefault_stack_bytes;
