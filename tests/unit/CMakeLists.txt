@@ -42,11 +42,9 @@ jointd_unit_test(core_tests
     report/report_test.cpp
   LIBS jointd_report jointd_config jointd_sim jointd_exit_code)
 
-add_executable(can_config_tests config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp)
-target_link_libraries(can_config_tests PRIVATE jointd_config GTest::gtest GTest::gmock GTest::gtest_main jointd_warnings)
-target_include_directories(can_config_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
-gtest_discover_tests(can_config_tests PROPERTIES LABELS unit TIMEOUT 30
-                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+jointd_unit_test(can_config_tests
+  SOURCES config/daemon_can_config_test.cpp config/daemon_buses_config_test.cpp
+  LIBS jointd_config)
 
 jointd_unit_test(loop_tests
   SOURCES
