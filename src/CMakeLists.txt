@@ -115,8 +115,8 @@ add_subdirectory(service)
 
 # The daemon's orchestration: start-up, supervision, service mode, shutdown, logging.
 # PUBLIC: what its headers include (the loop, the CAN master, the server's seam, the config, JSON).
-add_library(jointd_daemon daemon/daemon.cpp daemon/supervisor.cpp daemon/joint_backend.cpp daemon/feedback_budget.cpp
-            daemon/event_logger.cpp daemon/loop_config.cpp
+add_library(jointd_daemon daemon/daemon.cpp daemon/daemon_state.cpp daemon/supervisor.cpp daemon/joint_backend.cpp
+            daemon/feedback_budget.cpp daemon/event_logger.cpp daemon/loop_config.cpp
             daemon/service_handler.cpp daemon/service_learning.cpp daemon/logging.cpp
             daemon/flight_recording.cpp daemon/drive_report.cpp daemon/commission.cpp daemon/loop_summary.cpp)
 target_link_libraries(jointd_daemon PUBLIC jointd_loop jointd_cia402_master jointd_service jointd_config

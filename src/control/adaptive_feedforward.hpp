@@ -65,6 +65,7 @@ struct AdaptationSettings {
 };
 
 enum class AdaptationState : std::uint8_t { adapting, fallen_back };
+inline constexpr std::size_t kAdaptationStateCount = 2;
 
 class AdaptiveFeedforward {
  public:

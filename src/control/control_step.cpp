@@ -25,7 +25,6 @@ const StepOutput& ControlStep::track(const TrajectoryTable& table, std::size_t k
   }
   if (learning) feedforward_change_nm += learning->correction_nm(k);
   out_.desired_rad = desired.position_rad;
-  out_.error_rad = measured.position_rad - desired.position_rad;
   out_.feedforward_nm = command_scale * (u.feedforward_nm + feedforward_change_nm);
   out_.feedback_nm = command_scale * u.feedback_nm;
   limit_and_send(command_scale * (u.torque_nm + feedforward_change_nm), measured);
@@ -40,7 +39,6 @@ const StepOutput& ControlStep::track_sample(const TrajectorySample& desired, con
                                             double command_scale) noexcept {
   const ControlOutput u = controller_.compute(desired, measured);
   out_.desired_rad = desired.position_rad;
-  out_.error_rad = measured.position_rad - desired.position_rad;
   out_.feedforward_nm = command_scale * u.feedforward_nm;
   out_.feedback_nm = command_scale * u.feedback_nm;
   limit_and_send(command_scale * u.torque_nm, measured);

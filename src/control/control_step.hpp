@@ -40,7 +40,6 @@ struct StepOutput {
   double desired_rad = 0.0;     ///< θ_d of the sample tracked (the stop's: its own)
   double position_rad = 0.0;    ///< measured
   double velocity_rad_s = 0.0;  ///< measured
-  double error_rad = 0.0;       ///< θ − θ_d
   double feedforward_nm = 0.0;  ///< u_ff as applied: the table's, the estimate's, + c[k]; × command_scale
   double feedback_nm = 0.0;     ///< u_fb as applied, × command_scale
   double command_nm = 0.0;      ///< u as asked, before the limits
@@ -50,6 +49,7 @@ struct StepOutput {
   /// model after a fall-back); otherwise the model the step was built with.
   PendulumParams estimate{};
 
+  double error_rad() const noexcept { return position_rad - desired_rad; }  ///< θ − θ_d
   bool saturated() const noexcept { return (limit_flags & (kTorqueSaturated | kTorqueRateLimited)) != 0; }
 };
 

@@ -161,7 +161,7 @@ std::optional<SupervisorEvent> Daemon::perform(SupervisorAction action) {
     case SupervisorAction::hold_faulted:
       handler_->set_faulted(outcome_);
       spdlog::warn("{}: drives halted; waiting for fault-reset", describe(outcome_, names_));
-      notifier_.status("faulted: " + describe(outcome_, names_));
+      notifier_.status(std::string(to_string(state())) + ": " + describe(outcome_, names_));
       break;
     case SupervisorAction::reset: return reset();
     case SupervisorAction::retry: return retry();
@@ -209,8 +209,17 @@ std::optional<SupervisorEvent> Daemon::retry() {
 }
 
 void Daemon::feed(SupervisorEvent event, ExitCode exit_code) {
-  for (std::optional<SupervisorEvent> next = perform(supervisor_.on(event, exit_code)); next;)
-    next = perform(supervisor_.on(*next));
+  auto transition = [&](SupervisorEvent e, ExitCode code) {
+    const SupervisorAction action = supervisor_.on(e, code);
+    if (handler_) handler_->set_supervisor(supervisor_.state());  // before the action: status sees the new state
+    return action;
+  };
+  for (std::optional<SupervisorEvent> next = perform(transition(event, exit_code)); next;)
+    next = perform(transition(*next, kExitOk));
+}
+
+DaemonState Daemon::state() {
+  return handler_ ? handler_->state() : daemon_state(snapshot_facts(supervisor_.state(), loop_.snapshot()));
 }
 
 int Daemon::run(const DaemonOptions& options) {
@@ -261,8 +270,8 @@ void Daemon::supervise() {
       }
       if (std::chrono::steady_clock::now() >= next_status) {
         next_status += kStatusPeriod;
-        notifier_.status("running: tick " + std::to_string(loop_.cycles()) + ", overruns " +
-                         std::to_string(loop_.overruns()));
+        notifier_.status(std::string(to_string(state())) + ": tick " + std::to_string(loop_.cycles()) +
+                         ", overruns " + std::to_string(loop_.overruns()));
       }
       if (run_done())
         feed(outcome_.fault ? SupervisorEvent::loop_faulted : SupervisorEvent::loop_completed, outcome_.exit_code());

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "config/daemon_config.hpp"
+#include "daemon/daemon_state.hpp"
 #include "daemon/flight_recording.hpp"
 #include "daemon/joint_backend.hpp"
 #include "daemon/loop_thread_handshake.hpp"
@@ -60,6 +61,9 @@ class Daemon {
   /// The loop thread has ended a run: outcome() is its outcome.
   bool run_done() const { return handshake_.run_done(); }
 
+  /// What jointd is doing (daemon/daemon_state.hpp): the service handler's state in service mode,
+  /// else the supervisor's and the snapshot's. systemd's STATUS= line begins with it.
+  DaemonState state();
   const Supervisor& supervisor() const noexcept { return supervisor_; }
   ControlLoop& loop() noexcept { return loop_; }
   ServiceHandler* handler() noexcept { return handler_ ? &*handler_ : nullptr; }

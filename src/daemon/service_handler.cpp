@@ -42,17 +42,6 @@ ServiceHandler::ServiceHandler(const DaemonConfig& config, ControlLoop& loop, st
   for (const DaemonJoint& j : config.joints) names_.push_back(j.name);
 }
 
-std::string_view ServiceHandler::to_string(State s) noexcept {
-  switch (s) {
-    case State::holding: return "holding";
-    case State::moving: return "moving";
-    case State::stopping: return "stopping";
-    case State::faulted: return "faulted";
-    case State::resetting: return "resetting";
-  }
-  return "?";
-}
-
 std::vector<double> ServiceHandler::desired_rad(const LoopSnapshot& now) const {
   std::vector<double> d;
   for (std::size_t j = 0; j < config_.joints.size(); ++j) d.push_back(now.joints[j].desired_rad);
@@ -65,20 +54,27 @@ std::optional<LoopOutcome> ServiceHandler::fault(const LoopSnapshot& now) const 
   // way, or halted within the last supervision period), at its own tick. A fault from before the
   // last reset is still in the snapshot until the loop's first tick after it: it is reset. SIGTERM's
   // stop is not a fault to reset.
-  if (now.fault == 0 || now.fault_tick < run_start_tick_) return std::nullopt;
-  const auto kind = static_cast<FaultKind>(now.fault - 1);
-  if (kind == FaultKind::stop_requested) return std::nullopt;
-  return LoopOutcome{DetectedFault{kind, now.fault_joint, now.fault_tick, config_.faults.reaction(kind)}};
+  const std::optional<FaultKind> kind = decode_optional<FaultKind>(now.fault);
+  if (!kind || now.fault_tick < run_start_tick_ || *kind == FaultKind::stop_requested) return std::nullopt;
+  return LoopOutcome{DetectedFault{*kind, now.fault_joint, now.fault_tick, config_.faults.reaction(*kind)}};
 }
 
-ServiceHandler::State ServiceHandler::state(const LoopSnapshot& now) const {
-  // Reset: from the request until the loop runs again after it (or the reset failed).
-  if (resetting_ || (!faulted_ && now.cycles <= run_start_tick_ && run_start_tick_ > 0)) return State::resetting;
-  if (now.motion == LoopMotion::controlled_stop) return State::stopping;  // a fault's, shown with its fault
-  if (fault(now)) return State::faulted;
-  if (stop_id_ > now.plan_id || now.motion == LoopMotion::decelerating) return State::stopping;
-  if (current(now)) return State::moving;
-  return State::holding;
+DaemonState ServiceHandler::state(const LoopSnapshot& now) const {
+  DaemonFacts f;
+  f.supervisor = supervisor_;
+  f.mode = now.mode;
+  f.fault = fault(now).has_value();
+  f.reset_asked = resetting_;
+  // Reset and resumed: the snapshot shows the halt (and its fault) until the loop's first tick.
+  f.resumed = !faulted_ && run_start_tick_ > 0 && now.cycles <= run_start_tick_;
+  f.stop_pending = stop_id_ > now.plan_id;
+  f.move = current(now) != nullptr;
+  return daemon_state(f);
+}
+
+DaemonState ServiceHandler::state() {
+  const std::lock_guard lock(mutex_);
+  return state(loop_.snapshot());
 }
 
 void ServiceHandler::prune(const LoopSnapshot& now) {
@@ -88,7 +84,7 @@ void ServiceHandler::prune(const LoopSnapshot& now) {
 const ServiceHandler::Move* ServiceHandler::current_offered(const LoopSnapshot& now) const {
   for (const Move& m : offered_) {
     if (m.id > now.plan_id) return &m;  // offered, not taken yet: the loop takes it next
-    if (m.id == now.plan_id && now.motion == LoopMotion::following && now.plan_sample < now.plan_samples) return &m;
+    if (m.id == now.plan_id && follows_table(now.mode) && now.plan_sample < now.plan_samples) return &m;
   }
   return nullptr;
 }
@@ -285,7 +281,7 @@ service::CommandResult ServiceHandler::status() {
                       {"velocity_rad_s", now.joints[j].velocity_rad_s},
                       {"torque_nm", now.joints[j].torque_nm},
                       {"desired_rad", now.joints[j].desired_rad}});
-  const State s = state(now);
+  const DaemonState s = state(now);
   const std::optional<LoopOutcome> f = fault(now);
   nlohmann::json fault_json = nullptr;
   if (f && f->fault) {
@@ -296,7 +292,7 @@ service::CommandResult ServiceHandler::status() {
     if (reset_failure_) fault_json["reset_failed"] = *reset_failure_;
   }
   nlohmann::json move = nullptr;
-  if (const Move* m = s == State::moving ? current(now) : nullptr) {
+  if (const Move* m = s == DaemonState::moving ? current(now) : nullptr) {
     // Offered but not yet taken (the loop takes it at a tick boundary, after its ramp-in): 0 s in.
     const double elapsed_s =
         now.plan_id == m->id ? static_cast<double>(now.plan_sample) * config_.control_period_s : 0.0;
@@ -309,7 +305,7 @@ service::CommandResult ServiceHandler::status() {
   }
   nlohmann::json refused = nullptr;
   if (refused_) refused = {{"move_id", refused_->first}, {"message", refused_->second}};
-  return nlohmann::json{{"state", std::string(to_string(s))},
+  return nlohmann::json{{"state", std::string(jointd::to_string(s))},
                         {"fault", fault_json},
                         {"joints", joints},
                         {"move", move},
@@ -318,7 +314,7 @@ service::CommandResult ServiceHandler::status() {
                         {"drives", drives_json(config_, {now.drives.data(), config_.joints.size()}, MonotonicClock::now())},
                         {"loop", {{"cycles", now.cycles}, {"overruns", now.overruns},
                                   {"missed_periods", now.missed_periods},
-                                  {"running", now.motion != LoopMotion::halted}}}};
+                                  {"running", now.mode != ArmMode::halted}}}};
 }
 
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
@@ -333,13 +329,14 @@ service::CommandResult ServiceHandler::submit(Move m) {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
   prune(now);
-  const State s = state(now);
-  if (s == State::faulted)
+  const DaemonState s = state(now);
+  if (s == DaemonState::starting) return ProtocolError{ErrorCode::busy, "jointd is starting; retry once the state is holding"};
+  if (s == DaemonState::faulted)
     return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*fault(now), names_) + "; send fault-reset first"};
-  if (s == State::resetting)
+  if (s == DaemonState::resetting)
     return ProtocolError{ErrorCode::busy, "a fault reset is under way; retry once the state is holding"};
-  if (s == State::stopping) return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
-  const bool busy = s == State::moving || !waiting_.empty();
+  if (s == DaemonState::stopping) return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
+  const bool busy = s == DaemonState::moving || !waiting_.empty();
   const Move* c = current(now);
   if (busy && config_.service.move_while_moving == MoveWhileMoving::refuse)
     return ProtocolError{ErrorCode::busy, "a move is under way (move_id " + std::to_string(c ? c->id : 0) +
@@ -372,9 +369,9 @@ service::CommandResult ServiceHandler::submit(Move m) {
 
 service::CommandResult ServiceHandler::stop() {
   const std::lock_guard lock(mutex_);
-  const State s = state(loop_.snapshot());
-  if (s == State::faulted) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
-  if (s == State::resetting)
+  const DaemonState s = state(loop_.snapshot());
+  if (s == DaemonState::faulted) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
+  if (s == DaemonState::resetting)
     return ProtocolError{ErrorCode::not_permitted, "a fault reset is under way: the drives are not moving"};
   // The loop drops the moves queued before it and decelerates from where its desired trajectory
   // is at its next tick (after taking a move offered just before, if any): no step, and from the
@@ -383,7 +380,7 @@ service::CommandResult ServiceHandler::stop() {
   offered_.clear();
   stop_id_ = next_id_++;
   loop_.stop_motion(stop_id_);
-  return nlohmann::json{{"state", std::string(to_string(State::stopping))}};
+  return nlohmann::json{{"state", std::string(jointd::to_string(DaemonState::stopping))}};
 }
 
 service::CommandResult ServiceHandler::estop() {
@@ -403,14 +400,14 @@ service::CommandResult ServiceHandler::estop() {
     faulted_ = LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, loop_.cycles(),
                                          config_.faults.reaction(FaultKind::emergency_stop)}};
   }
-  return nlohmann::json{{"state", std::string(to_string(State::faulted))},
+  return nlohmann::json{{"state", std::string(jointd::to_string(DaemonState::faulted))},
                         {"reaction", std::string(jointd::to_string(config_.faults.reaction(FaultKind::emergency_stop)))}};
 }
 
 service::CommandResult ServiceHandler::fault_reset() {
   const std::lock_guard lock(mutex_);
   const LoopSnapshot now = loop_.snapshot();
-  if (state(now) == State::resetting)
+  if (state(now) == DaemonState::resetting)
     return ProtocolError{ErrorCode::not_permitted, "a fault reset is already under way; status shows when it is done"};
   // A fault the loop has detected counts even before the main thread has taken it over: it
   // resets once the drives are halted (take_fault_reset() is read only then).
@@ -418,7 +415,7 @@ service::CommandResult ServiceHandler::fault_reset() {
   reset_requested_ = true;
   resetting_ = true;
   reset_failure_.reset();
-  return nlohmann::json{{"state", std::string(to_string(State::resetting))}};
+  return nlohmann::json{{"state", std::string(jointd::to_string(DaemonState::resetting))}};
 }
 
 service::CommandResult ServiceHandler::stats() {
@@ -448,8 +445,8 @@ void ServiceHandler::pump() {
   if (faulted_ || resetting_) return;
   const LoopSnapshot now = loop_.snapshot();
   prune(now);
-  const State s = state(now);
-  if (s == State::holding || s == State::moving) offer_waiting(now);
+  const DaemonState s = state(now);
+  if (s == DaemonState::holding || s == DaemonState::moving) offer_waiting(now);
 }
 
 void ServiceHandler::set_faulted(const LoopOutcome& outcome) {
@@ -458,6 +455,11 @@ void ServiceHandler::set_faulted(const LoopOutcome& outcome) {
   waiting_.clear();
   offered_.clear();
   learning_.abandon();
+}
+
+void ServiceHandler::set_supervisor(SupervisorState state) {
+  const std::lock_guard lock(mutex_);
+  supervisor_ = state;
 }
 
 void ServiceHandler::set_running() {

@@ -11,14 +11,15 @@
 // for the next one (daemon/service_learning.hpp): a repetition queued behind another waits here
 // until that one has been learned from, and is offered by pump().
 //
-// One state, one place: every command and status derive the service state (holding, moving,
-// stopping, faulted, resetting) from state(), under the mutex, from what this handler was told
-// (a fault, a reset asked for, under way, done or failed) and the loop's snapshot. A command that
-// changes the state records the change before it replies, so the reply and the next status agree.
+// One state, one place: every command and status take the daemon's state from state(), under the
+// mutex: daemon_state() (daemon/daemon_state.hpp) of the supervisor's state (handed over by the
+// daemon at each transition), the loop's snapshot, and the requests accepted here that neither has
+// taken yet (a fault-reset, an estop, a stop, moves). A command that changes the state records the
+// request before it replies, so the reply and the next status agree.
 //
-// Thread use: the command methods run on the control server's thread; pump(), set_faulted(),
-// set_running(), set_reset_failed() and take_fault_reset() on the daemon's main thread. One mutex
-// orders them; none of them waits for the loop.
+// Thread use: the command methods run on the control server's thread; pump(), state(),
+// set_supervisor(), set_faulted(), set_running(), set_reset_failed() and take_fault_reset() on the
+// daemon's main thread. One mutex orders them; none of them waits for the loop.
 
 #include <deque>
 #include <mutex>
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "config/daemon_config.hpp"
+#include "daemon/daemon_state.hpp"
 #include "daemon/service_learning.hpp"
 #include "loop/control_loop.hpp"
 #include "service/command_handler.hpp"
@@ -48,6 +50,10 @@ class ServiceHandler final : public service::CommandHandler {
   service::CommandResult stats() override;
   service::CommandResult trajectory(const service::TrajectoryCommand& trajectory) override;
 
+  /// The state status reports now.
+  DaemonState state();
+  /// Main thread: the supervisor's state, after each of its transitions.
+  void set_supervisor(SupervisorState state);
   /// Main thread, every supervision period: learns from a repetition that has ended (off the
   /// mutex: commands are answered meanwhile) and offers a repetition that waited for it (a
   /// refusal then is logged and shown by status as `refused`). The only place that learns.
@@ -63,9 +69,6 @@ class ServiceHandler final : public service::CommandHandler {
   bool take_fault_reset();
 
  private:
-  enum class State : std::uint8_t { holding, moving, stopping, faulted, resetting };
-  static std::string_view to_string(State s) noexcept;
-
   struct Move {
     std::uint64_t id = 0;
     std::string trajectory;  ///< named, or empty
@@ -85,8 +88,8 @@ class ServiceHandler final : public service::CommandHandler {
   /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot
   /// (this run's: detected since the last reset).
   std::optional<LoopOutcome> fault(const LoopSnapshot& now) const;
-  /// The service state, the one every reply and status report.
-  State state(const LoopSnapshot& now) const;
+  /// The daemon's state, the one every reply and status report.
+  DaemonState state(const LoopSnapshot& now) const;
   /// Forgets the offered moves the loop has left behind.
   void prune(const LoopSnapshot& now);
   /// The move the loop follows now or will take next (null: none) ...
@@ -107,6 +110,7 @@ class ServiceHandler final : public service::CommandHandler {
   std::vector<std::string> names_;
 
   std::mutex mutex_;
+  SupervisorState supervisor_ = SupervisorState::setting_up;
   std::uint64_t next_id_ = 1;
   std::uint64_t stop_id_ = 0;            // the last stop requested of the loop
   std::deque<Move> offered_;             // offered to the loop, oldest first, not yet left behind
@@ -115,7 +119,7 @@ class ServiceHandler final : public service::CommandHandler {
   std::optional<std::pair<std::uint64_t, std::string>> refused_;  // the last queued move refused when its turn came
   std::optional<LoopOutcome> faulted_;
   bool reset_requested_ = false;         // asked for, not yet taken by the main thread
-  bool resetting_ = false;               // asked for, not yet done or failed
+  bool resetting_ = false;               // a reset asked for, not yet done or failed
   bool estop_during_reset_ = false;
   std::optional<std::string> reset_failure_;  // why the last reset failed (until the next one)
   ServiceLearning learning_;  // learning across repetitions of named trajectories

@@ -68,7 +68,7 @@ void ServiceLearning::update(const LoopSnapshot& now) {
 std::optional<ServiceLearning::Lesson> ServiceLearning::take_lesson(const LoopSnapshot& now) {
   if (!running_ || running_->plan_id == 0) return std::nullopt;
   if (now.plan_id < running_->plan_id) return std::nullopt;  // offered, not taken yet
-  if (now.plan_id == running_->plan_id && now.motion == LoopMotion::following && now.fault == 0 &&
+  if (now.plan_id == running_->plan_id && follows_table(now.mode) && now.fault == 0 &&
       now.plan_sample < now.plan_samples)
     return std::nullopt;  // under way
   // Left, or at its end: followed to its end when every named joint's last sample has its error

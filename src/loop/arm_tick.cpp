@@ -78,7 +78,7 @@ std::size_t longest(const std::vector<TrajectoryTable>& tables) noexcept {
 }
 
 std::uint8_t fault_code(const std::optional<DetectedFault>& f) noexcept {
-  return f ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(f->kind)) : 0;
+  return encode_optional(f ? std::optional{f->kind} : std::nullopt);
 }
 
 }  // namespace
@@ -102,18 +102,6 @@ ArmTransition next_transition(ArmMode mode, ArmEvent event, const ArmContext& co
   return {mode, A::none};
 }
 
-LoopMotion to_motion(ArmMode mode) noexcept {
-  switch (mode) {
-    case M::ramp_in:
-    case M::tracking: return LoopMotion::following;
-    case M::decelerating: return LoopMotion::decelerating;
-    case M::holding: return LoopMotion::stopped;
-    case M::controlled_stop: return LoopMotion::controlled_stop;
-    case M::halted: return LoopMotion::halted;
-  }
-  return LoopMotion::halted;
-}
-
 std::string_view to_string(ArmMode mode) noexcept {
   switch (mode) {
     case M::ramp_in: return "ramp_in";
@@ -122,17 +110,6 @@ std::string_view to_string(ArmMode mode) noexcept {
     case M::holding: return "holding";
     case M::controlled_stop: return "controlled_stop";
     case M::halted: return "halted";
-  }
-  return "?";
-}
-
-std::string_view to_string(LoopMotion motion) noexcept {
-  switch (motion) {
-    case LoopMotion::following: return "following";
-    case LoopMotion::decelerating: return "decelerating";
-    case LoopMotion::stopped: return "stopped";
-    case LoopMotion::controlled_stop: return "controlled_stop";
-    case LoopMotion::halted: return "halted";
   }
   return "?";
 }
@@ -324,18 +301,15 @@ void ArmTick::step_joints(double ramp_scale) noexcept {
     // A controlled stop's error is not tracking's; nor is a held sample's (a missed answer: the
     // last one, a period or more old), which is no measurement of this tick.
     if (mode_ != M::controlled_stop && feedback_[j].fresh) {
-      out_.record.error_rad[j] = s.error_rad;
+      out_.record.error_rad[j] = s.error_rad();
       out_.record.tracked |= 1u << j;
-      if (active && active->errors && !on_stop_profile_) active->errors->record(j, sample_, s.error_rad);
+      if (active && active->errors && !on_stop_profile_) active->errors->record(j, sample_, s.error_rad());
     }
     if (s.saturated()) ++out_.record.saturated;
     out_.torque_nm[j] = s.torque_nm;
     const AdaptiveFeedforward* adaptive = step.adaptive();
-    out_.sample.joints[j] = {
-        s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm, s.feedback_nm, s.torque_nm, s.command_nm,
-        s.limit_flags,
-        adaptive ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(adaptive->state())) : std::uint8_t{0},
-        learned != nullptr, s.estimate, learned ? ramp_scale * learned->correction_nm(sample_) : 0.0};
+    out_.sample.joints[j] = {s, encode_optional(adaptive ? std::optional{adaptive->state()} : std::nullopt),
+                             learned != nullptr, learned ? ramp_scale * learned->correction_nm(sample_) : 0.0};
   }
 }
 
@@ -359,13 +333,13 @@ std::optional<FaultKind> ArmTick::detect(const ArmTickInput& in, std::uint32_t& 
       stale_ticks_[j] = frozen ? stale_ticks_[j] + 1 : 0;
       if (stale_ticks_[j] >= setup_.faults.stale_feedback_ticks) return FaultKind::feedback_stale;
     }
-    switch (check_state(joints_[j].limits, fb.state, out_.sample.joints[j].desired_rad)) {
+    switch (check_state(joints_[j].limits, fb.state, out_.sample.joints[j].step.desired_rad)) {
       case StateViolation::none: break;
       case StateViolation::position: return FaultKind::position_limit;
       case StateViolation::velocity: return FaultKind::velocity_limit;
       case StateViolation::following_error: return FaultKind::following_error;
     }
-    if (out_.sample.joints[j].limit_flags & kTorqueNotFinite) return FaultKind::command_not_finite;
+    if (out_.sample.joints[j].step.limit_flags & kTorqueNotFinite) return FaultKind::command_not_finite;
   }
   joint = 0;
   return std::nullopt;
@@ -376,7 +350,7 @@ void ArmTick::react(FaultKind kind, std::uint32_t joint) noexcept {
   report(LoopEventKind::fault, static_cast<std::int64_t>(kind), joint);
   // The first fault is the run's; a worse one during a controlled stop replaces an asked-for stop.
   const bool the_runs = !fault_ || fault_->kind == FaultKind::stop_requested;
-  out_.sample.fault = static_cast<std::uint8_t>(1 + static_cast<unsigned>(kind));
+  out_.sample.fault = encode_optional(std::optional{kind});
   on(E::fault, kind, configured);
   // What was done: a controlled stop that cannot come to rest inside the soft limits is a quick stop.
   const FaultReaction taken = mode_ == M::controlled_stop ? FaultReaction::controlled_stop
@@ -484,14 +458,14 @@ LoopSnapshot ArmTick::snapshot(bool running) const noexcept {
   s.plan_id = on_stop_profile_ ? stop_id_ : (active ? active->id : 0);
   s.plan_sample = on_stop_profile_ ? stop_tick_ : sample_;
   s.plan_samples = on_stop_profile_ ? stop_ticks_ : plan_length();
-  s.motion = running ? to_motion(mode_) : LoopMotion::halted;
+  s.mode = running ? mode_ : ArmMode::halted;
   s.fault = fault_code(fault_);
   s.fault_joint = fault_ ? fault_->joint : 0;
   s.fault_tick = fault_ ? fault_->tick : 0;
   s.joint_count = static_cast<std::uint32_t>(joints_.size());
   const bool torque_on = running && mode_ != M::halted;
   for (std::size_t j = 0; j < joints_.size(); ++j)
-    s.joints[j] = {out_.sample.joints[j].desired_rad, feedback_[j].state.position_rad,
+    s.joints[j] = {out_.sample.joints[j].step.desired_rad, feedback_[j].state.position_rad,
                    feedback_[j].state.velocity_rad_s, torque_on ? out_.torque_nm[j] : 0.0};
   return s;
 }

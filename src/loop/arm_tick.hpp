@@ -133,16 +133,18 @@ struct LoopOutcome {
 /// "completed", or the fault and its reaction ("following_error on joint 0 at tick 812: controlled_stop").
 std::string describe(const LoopOutcome& outcome, const std::vector<std::string>& joint_names);
 
-/// What the loop is doing, as the snapshot shows it (LoopSnapshot::motion).
-enum class LoopMotion : std::uint8_t {
-  following,        ///< a table: the configured trajectory or a plan, the hold at its end included
-  decelerating,     ///< stop_motion(): the desired trajectory is coming to rest
-  stopped,          ///< stop_motion(): the desired trajectory is at rest, held there
-  controlled_stop,  ///< a fault's controlled stop: decelerating to rest, or held there
-  halted,           ///< the loop does not tick: the drives were halted (or it has not started)
+/// What the arm is doing: the tick's mode (its transitions: the table in arm_tick.cpp).
+enum class ArmMode : std::uint8_t {
+  ramp_in,          ///< tracking while the torque ramps in after resume(); requests wait
+  tracking,         ///< a table: the trajectory, a plan, or the hold at its end
+  decelerating,     ///< a stop request's deceleration to rest
+  holding,          ///< a stop request's rest position, held
+  controlled_stop,  ///< a fault's (or the completion's) deceleration to rest, then held until it ends
+  halted,           ///< the drives were halted: no tick runs
 };
 
-std::string_view to_string(LoopMotion motion) noexcept;
+/// ramp_in or tracking: a table is followed (the trajectory, a plan, or the hold at its end).
+constexpr bool follows_table(ArmMode mode) noexcept { return mode == ArmMode::ramp_in || mode == ArmMode::tracking; }
 
 struct SnapshotJoint {
   double desired_rad = 0.0;     ///< θ_d at this tick
@@ -159,8 +161,8 @@ struct LoopSnapshot {
   std::uint64_t plan_id = 0;         ///< the plan or stop being followed (0: the configured trajectory)
   std::uint64_t plan_sample = 0;     ///< its sample (a stop: ticks since it began)
   std::uint64_t plan_samples = 0;    ///< its length (a stop: its deceleration's ticks)
-  LoopMotion motion = LoopMotion::halted;
-  std::uint8_t fault = 0;            ///< 0: none; else 1 + FaultKind of the run's fault
+  ArmMode mode = ArmMode::halted;    ///< halted also while the loop does not tick
+  std::uint8_t fault = 0;            ///< the run's FaultKind, encode_optional()'s byte (loop/telemetry.hpp)
   std::uint32_t fault_joint = 0;
   std::uint64_t fault_tick = 0;      ///< the tick the run's fault was detected at (DetectedFault::tick)
   std::uint32_t joint_count = 0;
@@ -188,16 +190,7 @@ struct LoopTickRecord {
   std::array<double, kMaxJoints> error_rad{};
 };
 
-// The state machine.
-
-enum class ArmMode : std::uint8_t {
-  ramp_in,          ///< tracking while the torque ramps in after resume(); requests wait
-  tracking,         ///< a table: the trajectory, a plan, or the hold at its end
-  decelerating,     ///< a stop request's deceleration to rest
-  holding,          ///< a stop request's rest position, held
-  controlled_stop,  ///< a fault's (or the completion's) deceleration to rest, then held until it ends
-  halted,           ///< the drives were halted: no tick runs
-};
+// The state machine (ArmMode: above).
 
 enum class ArmEvent : std::uint8_t {
   run_started,   ///< run() begins
@@ -256,7 +249,6 @@ std::span<const ArmRow> arm_table() noexcept;
 bool holds(ArmGuard guard, const ArmContext& context) noexcept;
 /// The row for mode and event whose guard holds; without one, nothing changes: {mode, none}.
 ArmTransition next_transition(ArmMode mode, ArmEvent event, const ArmContext& context) noexcept;
-LoopMotion to_motion(ArmMode mode) noexcept;
 std::string_view to_string(ArmMode mode) noexcept;
 
 /// What the bus and the outside asked for, for one tick.

@@ -4,12 +4,44 @@
 // something changes that a person should read in the log.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 
+#include "control/adaptive_feedforward.hpp"
+#include "control/control_step.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
+#include "safety/fault.hpp"
 
 namespace jointd {
+
+// An optional enum in a fixed-size record (TelemetrySample::fault, TelemetryJoint::adaptation,
+// LoopSnapshot::fault) is one byte: 0 none, else 1 + the enumerator. encode_optional() and
+// decode_optional() are the one place that knows it.
+
+/// The enumerators of each enum recorded so (0 … count − 1).
+template <typename Enum>
+inline constexpr std::size_t kRecordedEnumCount = 0;
+template <>
+inline constexpr std::size_t kRecordedEnumCount<FaultKind> = kFaultKindCount;
+template <>
+inline constexpr std::size_t kRecordedEnumCount<AdaptationState> = kAdaptationStateCount;
+
+template <typename Enum>
+constexpr std::uint8_t encode_optional(std::optional<Enum> value) noexcept {
+  static_assert(kRecordedEnumCount<Enum> > 0 && kRecordedEnumCount<Enum> < 256);
+  return value ? static_cast<std::uint8_t>(1 + static_cast<unsigned>(*value)) : std::uint8_t{0};
+}
+
+/// The enumerator a byte holds: none for 0, and none for a byte beyond the enum (tell the two
+/// apart by code != 0, e.g. to show "unknown").
+template <typename Enum>
+constexpr std::optional<Enum> decode_optional(std::uint8_t code) noexcept {
+  static_assert(kRecordedEnumCount<Enum> > 0 && kRecordedEnumCount<Enum> < 256);
+  if (code == 0 || code > kRecordedEnumCount<Enum>) return std::nullopt;
+  return static_cast<Enum>(code - 1);
+}
 
 /// Status bits of a tick (TelemetrySample::status).
 enum TickStatus : std::uint32_t {
@@ -20,23 +52,15 @@ enum TickStatus : std::uint32_t {
   kTickDriveFault = 1u << 4,     ///< a drive reports a fault
 };
 
+/// One joint's tick in telemetry: the control step's output, and what the tick adds about its
+/// feedforward.
 struct TelemetryJoint {
-  double desired_rad;
-  double position_rad;
-  double velocity_rad_s;
-  double feedforward_nm;
-  double feedback_nm;
-  double torque_nm;       ///< u as sent, after the limits
-  double command_nm;      ///< u as the controller asked, before the limits
-  std::uint8_t limit_flags;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
-  /// 0: the joint's feedforward does not adapt; else 1 + the AdaptationState of its adaptive
-  /// feedforward (control/adaptive_feedforward.hpp).
+  StepOutput step{};  ///< as the control step computed it (its estimate: in the CSV only when adaptation ≠ 0)
+  /// The AdaptationState of the joint's adaptive feedforward (control/adaptive_feedforward.hpp),
+  /// encode_optional()'s byte: 0 when it does not adapt.
   std::uint8_t adaptation = 0;
   bool learning = false;      ///< a learned correction table is added to the joint's u_ff
-  /// The parameters the feedforward used: an adaptive joint's estimate (the nominal model after a
-  /// fall-back), else the model (the telemetry CSV shows them only when adaptation ≠ 0).
-  PendulumParams estimate{};
-  double learning_nm = 0.0;   ///< learning: the correction added to u_ff this tick (in feedforward_nm)
+  double learning_nm = 0.0;   ///< learning: the correction added to u_ff this tick (in step.feedforward_nm)
 };
 
 struct TelemetrySample {
@@ -46,7 +70,7 @@ struct TelemetrySample {
   std::int64_t compute_ns;       ///< read + control + write
   std::uint32_t status;          ///< TickStatus bits
   std::uint32_t joint_count;
-  std::uint8_t fault;            ///< 0: none; else 1 + FaultKind of the active fault (safety/fault.hpp)
+  std::uint8_t fault;            ///< the active FaultKind (safety/fault.hpp), encode_optional()'s byte
   bool stopping;                 ///< a controlled stop is under way
   std::uint64_t plan_id;         ///< the trajectory being followed: 0 the configured one, else a LoopPlan's
   // 64 bits: a hold goes on ticking the sample index (2³² ticks are 49.7 days at 1 kHz).

@@ -24,7 +24,7 @@ SimResult simulate_learning(const SimRun& run, bool record_ticks) {
     result = simulate(run, true, &learners);
     for (std::size_t j = 0; j < learners.size(); ++j) {
       e_max[j].push_back(result.joints[j].metrics.e_max_rad());
-      for (std::size_t k = 0; k < ticks; ++k) error_rad[k] = result.ticks[k].joints[j].error_rad;
+      for (std::size_t k = 0; k < ticks; ++k) error_rad[k] = result.ticks[k].joints[j].error_rad();
       if (rep < run.learning.repetitions) learners[j].learn(error_rad);
     }
   }

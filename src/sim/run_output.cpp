@@ -249,7 +249,7 @@ void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
                result.adaptive ? ",inertia_hat_kgm2,damping_hat_nms,gravity_torque_hat_nm" : "");
   for (const TickRecord& t : result.ticks)
     for (std::size_t j = 0; j < t.joints.size(); ++j) {
-      const JointTick& s = t.joints[j];
+      const StepOutput& s = t.joints[j];
       write_tracking_csv_columns(f, t.time_s, j, s.desired_rad, s.position_rad, s.velocity_rad_s, s.feedforward_nm,
                                  s.feedback_nm, s.torque_nm);
       std::fprintf(f, ",%.12g", s.command_nm);

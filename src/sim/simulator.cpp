@@ -100,14 +100,12 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
       if (r.kind == SimRequest::Kind::emergency_stop) in.emergency_stop = true;
     }
     const ArmTickOutput& out = arm.tick(in);
-    TickRecord rec{out.sample.time_s, JointArray<JointTick>(n)};
+    TickRecord rec{out.sample.time_s, JointArray<StepOutput>(n)};
     for (std::size_t j = 0; j < n; ++j) {
-      const TelemetryJoint& t = out.sample.joints[j];
-      if (t.limit_flags & (kTorqueSaturated | kTorqueRateLimited)) ++result.joints[j].saturated_ticks;
+      const StepOutput& t = out.sample.joints[j].step;
+      if (t.saturated()) ++result.joints[j].saturated_ticks;
       if (out.record.tracked & (1u << j)) result.joints[j].metrics.add(out.record.error_rad[j]);
-      rec.joints[j] = {t.desired_rad,    t.position_rad, t.velocity_rad_s, t.position_rad - t.desired_rad,
-                       t.feedforward_nm, t.feedback_nm,  t.torque_nm,      t.command_nm,
-                       t.limit_flags,    t.estimate};
+      rec.joints[j] = t;
     }
     if (out.write) plant.step({out.torque_nm.begin(), n});
     if (record_ticks) result.ticks.push_back(rec);

@@ -90,23 +90,10 @@ std::unique_ptr<ArmDynamics> plant_dynamics(const SimRun& run);
 /// Every joint's table of the run, with the feedforward of model_dynamics() (trajectory/arm_tables.hpp).
 std::vector<TrajectoryTable> run_tables(const SimRun& run);
 
-/// One joint at one tick, as recorded for CSV output.
-struct JointTick {
-  double desired_rad = 0.0;
-  double position_rad = 0.0;
-  double velocity_rad_s = 0.0;
-  double error_rad = 0.0;
-  double feedforward_nm = 0.0;
-  double feedback_nm = 0.0;
-  double torque_nm = 0.0;     ///< u as sent, after the limits
-  double command_nm = 0.0;    ///< u as the controller asked, before the limits
-  std::uint8_t limit_flags = 0;  ///< TorqueLimitFlag bits (control/joint_limits.hpp)
-  PendulumParams estimate{};  ///< adaptive runs: the parameters the feedforward used; else the model
-};
-
+/// One tick, as recorded for CSV output: each joint's control step.
 struct TickRecord {
   double time_s = 0.0;
-  JointArray<JointTick> joints;
+  JointArray<StepOutput> joints;
 };
 
 struct JointResult {
@@ -127,7 +114,7 @@ struct SimResult {
   double duration_s = 0.0;  ///< last tick's time
   std::vector<JointResult> joints;
   std::vector<TickRecord> ticks;  ///< filled only when asked for
-  bool adaptive = false;          ///< the run's feedforward adapted (JointTick::estimate is set)
+  bool adaptive = false;          ///< the run's feedforward adapted (StepOutput::estimate is the estimate)
   std::optional<DetectedFault> fault;  ///< the fault (a stop signal included) that ended the run, as jointd's
 };
 

@@ -169,7 +169,7 @@ TEST(JointdProcess, NotifiesSystemdReadyStatusAndWatchdogOverARealSocket) {
     return std::any_of(got.begin(), got.end(), [&](const std::string& g) { return g.find(m) != std::string::npos; });
   };
   EXPECT_TRUE(has("READY=1"));
-  EXPECT_TRUE(has("STATUS=running: tick"));
+  EXPECT_TRUE(has("STATUS=moving: tick"));  // the configured trajectory under way (daemon/daemon_state.hpp)
   EXPECT_TRUE(has("WATCHDOG=1"));
   EXPECT_TRUE(has("STOPPING=1"));
 }

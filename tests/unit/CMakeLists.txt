@@ -62,6 +62,7 @@ jointd_unit_test(loop_tests
     loop/arm_tick_test.cpp
     loop/stats_drain_test.cpp
     loop/seqlock_test.cpp
+    loop/telemetry_test.cpp
   LIBS jointd_loop)
 
 jointd_unit_test(no_allocation_tests
@@ -84,6 +85,7 @@ jointd_unit_test(control_loop_tests
     loop/arm_stop_feedforward_test.cpp
     hal/sim_bus_test.cpp
     daemon/supervisor_test.cpp
+    daemon/daemon_state_test.cpp
     daemon/loop_config_test.cpp
     daemon/service_learning_test.cpp
     daemon/service_handler_test.cpp

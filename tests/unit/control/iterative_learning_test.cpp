@@ -114,7 +114,7 @@ std::vector<double> learning_with_noisy_error(double q_filter_cutoff_hz, double 
   for (int rep = 0; rep < repetitions; ++rep) {
     const SimResult r = simulate(run, true, &learners);
     e_max.push_back(r.joints[0].metrics.e_max_rad());
-    for (std::size_t k = 0; k < ticks; ++k) error[k] = r.ticks[k].joints[0].error_rad + n(rng);
+    for (std::size_t k = 0; k < ticks; ++k) error[k] = r.ticks[k].joints[0].error_rad() + n(rng);
     learners[0].learn(error);
   }
   return e_max;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <thread>
 
 #include "daemon/joint_backend.hpp"
@@ -14,7 +15,7 @@
 namespace jointd {
 namespace {
 
-DaemonConfig config() {
+DaemonConfig config(const std::string& service) {
   return test::load_daemon_text(R"(controller: combined
 control_period_s: 0.001
 mode: service
@@ -24,7 +25,7 @@ backend: sim
 sim: {delay_ticks: 1, plant_substeps: 2}
 flight_recorder: {directory: ""}
 faults: {controlled_stop_s: 0.05}
-service: {socket_path: /tmp/unused.sock}
+service: )" + service + R"(
 joints:
   - name: shoulder
     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
@@ -35,12 +36,25 @@ joints:
 }
 
 struct Rig {
-  Rig() : c(config()), backend(make_backend(c)) {
+  explicit Rig(const std::string& service = "{socket_path: /tmp/unused.sock}")
+      : c(config(service)), backend(make_backend(c)) {
     backend->bus().configure();
     backend->bus().activate();
     loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
     loop->resume(hold());
     handler.emplace(c, *loop, "SCHED_OTHER");
+    handler->set_supervisor(SupervisorState::running);
+  }
+  // As the daemon does when the loop halts on a fault (supervisor: running → faulted, hold_faulted).
+  void faulted(const LoopOutcome& outcome) {
+    handler->set_supervisor(SupervisorState::faulted);
+    handler->set_faulted(outcome);
+  }
+  // ... and when the reset is done (reset_done: faulted → running, resume_loop).
+  void reset_done() {
+    loop->resume(hold());
+    handler->set_running();
+    handler->set_supervisor(SupervisorState::running);
   }
   std::vector<TrajectoryTable> hold() { return make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }); }
   // Runs the loop for `ticks` ticks, or until it halts; returns how it ended (a stop: none).
@@ -49,7 +63,7 @@ struct Rig {
     std::stop_source stop;
     LoopOutcome outcome;
     std::jthread t([&] { outcome = loop->run(stop.get_token()); });
-    while (loop->cycles() < until && loop->snapshot().motion != LoopMotion::halted)
+    while (loop->cycles() < until && loop->snapshot().mode != ArmMode::halted)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     stop.request_stop();
     t.join();
@@ -77,15 +91,14 @@ TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAn
   d.handler->estop();
   const LoopOutcome halted = d.run_for(1000);
   ASSERT_TRUE(halted.fault);
-  d.handler->set_faulted(halted);
+  d.faulted(halted);
   EXPECT_EQ(d.state(), "faulted");
   const auto reply = std::get<nlohmann::json>(d.handler->fault_reset());
   EXPECT_EQ(reply["state"], "resetting");
   EXPECT_EQ(d.state(), "resetting");  // the reply and the next status agree
   EXPECT_TRUE(d.refused(d.handler->fault_reset(), service::ErrorCode::not_permitted));  // one is under way
   ASSERT_TRUE(d.handler->take_fault_reset());
-  d.loop->resume(d.hold());
-  d.handler->set_running();
+  d.reset_done();
   // The snapshot still shows the halt and its fault until the loop's first tick: still resetting.
   EXPECT_EQ(d.state(), "resetting");
   EXPECT_TRUE(d.refused(d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.5}}}), service::ErrorCode::busy));
@@ -97,13 +110,12 @@ TEST(ServiceHandler, AfterAResetStatusSaysResettingUntilTheLoopRunsThenHoldingAn
 TEST(ServiceHandler, AnEstopDuringAResetUnderWayHaltsTheLoopAtItsFirstTick) {
   Rig d;
   d.handler->estop();
-  d.handler->set_faulted(d.run_for(1000));
+  d.faulted(d.run_for(1000));
   d.handler->fault_reset();
   ASSERT_TRUE(d.handler->take_fault_reset());  // the main thread resets: deactivate, activate, ...
   EXPECT_EQ(std::get<nlohmann::json>(d.handler->estop())["state"], "faulted");
   EXPECT_EQ(d.state(), "faulted");
-  d.loop->resume(d.hold());  // ... resume (which forgets an estop asked for while halted) ...
-  d.handler->set_running();
+  d.reset_done();  // ... resume (which forgets an estop asked for while halted) ...
   EXPECT_EQ(d.state(), "faulted");
   const std::uint64_t first_tick = d.loop->cycles();
   const LoopOutcome o = d.run_for(1000);
@@ -115,11 +127,62 @@ TEST(ServiceHandler, AnEstopDuringAResetUnderWayHaltsTheLoopAtItsFirstTick) {
 TEST(ServiceHandler, AnEstopCallsOffAResetNotYetStarted) {
   Rig d;
   d.handler->estop();
-  d.handler->set_faulted(d.run_for(1000));
+  d.faulted(d.run_for(1000));
   d.handler->fault_reset();
   d.handler->estop();
   EXPECT_FALSE(d.handler->take_fault_reset());
   EXPECT_EQ(d.state(), "faulted");
+}
+
+// The states status shows while the loop runs on its own thread, each change once, in order, from
+// `act` on until it shows `until` (or 5 s).
+std::vector<std::string> states_while(Rig& d, const std::function<void()>& act, const std::string& until) {
+  std::stop_source stop;
+  std::jthread t([&] { d.loop->run(stop.get_token()); });
+  while (d.loop->cycles() < 100) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // past the ramp-in
+  act();
+  std::vector<std::string> seen;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < end && (seen.empty() || seen.back() != until)) {
+    const std::string s = d.state();
+    if (seen.empty() || seen.back() != s) seen.push_back(s);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  stop.request_stop();
+  return seen;
+}
+
+TEST(ServiceHandler, AMoveIsMovingUntilItsEndThenHolding) {
+  Rig d;
+  const auto seen = states_while(d, [&] { d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}}); }, "holding");
+  EXPECT_EQ(seen, (std::vector<std::string>{"moving", "holding"}));
+}
+
+TEST(ServiceHandler, AQueuedMoveFollowsWithoutHoldingInBetween) {
+  Rig d("{socket_path: /tmp/unused.sock, move_while_moving: queue}");
+  bool queued = false;
+  const auto seen = states_while(d, [&] {
+    d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}});
+    queued = std::get<nlohmann::json>(d.handler->move(service::MoveCommand{"", {{0, 0.0, 0.1}}}))["queued"];
+  }, "holding");
+  EXPECT_TRUE(queued);
+  EXPECT_EQ(seen, (std::vector<std::string>{"moving", "holding"}));
+}
+
+TEST(ServiceHandler, AStopIsStoppingUntilAtRestThenHoldingAndAnEstopFaulted) {
+  Rig d;
+  std::vector<std::string> seen = states_while(d, [&] {
+    d.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    d.handler->stop();
+  }, "holding");
+  EXPECT_EQ(seen, (std::vector<std::string>{"stopping", "holding"}));
+  Rig e;
+  seen = states_while(e, [&] {
+    e.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
+    e.handler->estop();
+  }, "faulted");
+  EXPECT_EQ(seen, (std::vector<std::string>{"faulted"}));
 }
 
 }  // namespace

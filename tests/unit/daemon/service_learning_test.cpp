@@ -49,12 +49,12 @@ LoopPlan out_plan(const DaemonConfig& c, std::uint64_t id, double elbow_from_rad
   return p;
 }
 
-LoopSnapshot at(const LoopPlan& p, std::size_t sample, LoopMotion motion = LoopMotion::following) {
+LoopSnapshot at(const LoopPlan& p, std::size_t sample, ArmMode mode = ArmMode::tracking) {
   LoopSnapshot s;
   s.plan_id = p.id;
   s.plan_sample = sample;
   s.plan_samples = std::max(p.tables[0].size(), p.tables[1].size());
-  s.motion = motion;
+  s.mode = mode;
   return s;
 }
 
@@ -162,7 +162,7 @@ TEST(ServiceLearning, ARunFromElsewhereIsNotARepetition) {
 
 TEST(ServiceLearning, ARunStoppedFaultedOrReplacedBeforeItsEndTeachesNothing) {
   const DaemonConfig c = config(3);
-  for (const LoopMotion how : {LoopMotion::decelerating, LoopMotion::halted}) {
+  for (const ArmMode how : {ArmMode::decelerating, ArmMode::halted}) {
     ServiceLearning learning(c);
     LoopPlan p = out_plan(c, 1, 0.0);
     learning.prepare("out", p);

@@ -38,7 +38,7 @@ std::vector<TrackingCsvRow> record(const SimRun& run, double position_noise_rad,
   std::normal_distribution<double> vel(0.0, velocity_noise_rad_s > 0 ? velocity_noise_rad_s : 1.0);
   std::vector<TrackingCsvRow> rows;
   for (const TickRecord& t : r.ticks) {
-    const JointTick& s = t.joints[0];
+    const StepOutput& s = t.joints[0];
     const double theta = s.position_rad + (position_noise_rad > 0 ? pos(rng) : 0.0);
     const double omega = s.velocity_rad_s + (velocity_noise_rad_s > 0 ? vel(rng) : 0.0);
     rows.push_back({t.time_s, 0, s.desired_rad, theta, omega, theta - s.desired_rad, s.feedforward_nm, s.feedback_nm,

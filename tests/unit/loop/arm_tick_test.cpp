@@ -117,13 +117,10 @@ TEST(ArmTickTable, OnCompleteHoldHasNoRow) {
               (ArmTransition{mode, A::none}));
 }
 
-TEST(ArmTickTable, ModesShowAsTheSnapshotsMotions) {
-  EXPECT_EQ(to_motion(M::ramp_in), LoopMotion::following);
-  EXPECT_EQ(to_motion(M::tracking), LoopMotion::following);
-  EXPECT_EQ(to_motion(M::decelerating), LoopMotion::decelerating);
-  EXPECT_EQ(to_motion(M::holding), LoopMotion::stopped);
-  EXPECT_EQ(to_motion(M::controlled_stop), LoopMotion::controlled_stop);
-  EXPECT_EQ(to_motion(M::halted), LoopMotion::halted);
+TEST(ArmTickTable, RampInAndTrackingFollowATableTheOthersDoNot) {
+  for (M mode : {M::ramp_in, M::tracking}) EXPECT_TRUE(follows_table(mode)) << to_string(mode);
+  for (M mode : {M::decelerating, M::holding, M::controlled_stop, M::halted})
+    EXPECT_FALSE(follows_table(mode)) << to_string(mode);
 }
 
 // The tick on the paper's pendulum, lock-step: one joint, a 1 rad move in 1 s after 0.1 s.

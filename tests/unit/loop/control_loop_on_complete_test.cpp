@@ -92,11 +92,11 @@ TEST(OnComplete, HoldKeepsTheJointAtTheTargetUntilAStopRequest) {
   });
   ASSERT_TRUE(hold_begins && hold_ends);
   for (const TelemetrySample* s : {&*hold_begins, &*hold_ends}) {
-    EXPECT_EQ(s->joints[0].desired_rad, EndRig::kTarget);
-    EXPECT_NEAR(s->joints[0].feedforward_nm, std::sin(EndRig::kTarget), 1e-12);  // static: no inertia term
+    EXPECT_EQ(s->joints[0].step.desired_rad, EndRig::kTarget);
+    EXPECT_NEAR(s->joints[0].step.feedforward_nm, std::sin(EndRig::kTarget), 1e-12);  // static: no inertia term
   }
-  const double error_begins = std::abs(hold_begins->joints[0].position_rad - EndRig::kTarget);
-  const double error_ends = std::abs(hold_ends->joints[0].position_rad - EndRig::kTarget);
+  const double error_begins = std::abs(hold_begins->joints[0].step.position_rad - EndRig::kTarget);
+  const double error_ends = std::abs(hold_ends->joints[0].step.position_rad - EndRig::kTarget);
   EXPECT_LT(error_ends, 0.5 * error_begins + 1e-6);
   EXPECT_LT(error_ends, 5e-3);
 }

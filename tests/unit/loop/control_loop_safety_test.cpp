@@ -213,10 +213,10 @@ TEST(Limits, SaturationIsCountedAndFlaggedButNoFault) {
   EXPECT_GT(rig.loop->stats().saturated_ticks, 0u);
   std::uint64_t flagged = 0;
   rig.telemetry.drain([&](const TelemetrySample& s) {
-    if (s.joints[0].limit_flags & kTorqueSaturated) {
+    if (s.joints[0].step.limit_flags & kTorqueSaturated) {
       ++flagged;
-      EXPECT_GT(std::abs(s.joints[0].command_nm), 5.0);
-      EXPECT_EQ(std::abs(s.joints[0].torque_nm), 5.0);
+      EXPECT_GT(std::abs(s.joints[0].step.command_nm), 5.0);
+      EXPECT_EQ(std::abs(s.joints[0].step.torque_nm), 5.0);
     }
   });
   EXPECT_EQ(flagged, rig.loop->stats().saturated_ticks);
@@ -247,7 +247,7 @@ TEST(Recovery, AResumedRunStartsAtTheMeasuredPositionWithoutAStepInTorque) {
   // θ_d starts where the joint is now, and the move still reaches its target.
   const std::optional<TelemetrySample> first = rig.telemetry.try_pop();
   ASSERT_TRUE(first);
-  EXPECT_DOUBLE_EQ(first->joints[0].desired_rad, first->joints[0].position_rad);
+  EXPECT_DOUBLE_EQ(first->joints[0].step.desired_rad, first->joints[0].step.position_rad);
   EXPECT_NEAR(rig.loop->last_states()[0].position_rad, 1.0, 1e-2);
 }
 

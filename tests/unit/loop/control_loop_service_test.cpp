@@ -91,10 +91,10 @@ TEST(ServiceMode, TakesOfferedPlansAtATickBoundaryAndFollowsThem) {
       ids.push_back(id);
     }
     if (last_desired) {
-      EXPECT_NEAR(s.joints[0].desired_rad, *last_desired, 3.3e-3);
+      EXPECT_NEAR(s.joints[0].step.desired_rad, *last_desired, 3.3e-3);
     }
-    last_desired = s.joints[0].desired_rad;
-    position_rad = s.joints[0].position_rad;
+    last_desired = s.joints[0].step.desired_rad;
+    position_rad = s.joints[0].step.position_rad;
   });
   EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 7, 8}));
   EXPECT_NEAR(position_rad, 0.0, 1e-3);  // where the second move ended
@@ -185,7 +185,8 @@ TEST(ServiceModeQueue, QueuedPlansStartInTheTickThePlanBeforeThemEnds) {
   for (std::size_t k = 1; k < s.size(); ++k) {
     if (s[k].stopping) break;  // the stop request at the end of the scope
     EXPECT_EQ(s[k].tick, s[k - 1].tick + 1);
-    EXPECT_NEAR(s[k].joints[0].desired_rad, s[k - 1].joints[0].desired_rad, 3.3e-3) << "θ_d steps at tick " << s[k].tick;
+    EXPECT_NEAR(s[k].joints[0].step.desired_rad, s[k - 1].joints[0].step.desired_rad, 3.3e-3)
+        << "θ_d steps at tick " << s[k].tick;
     if (s[k].plan_id == s[k - 1].plan_id) continue;
     ids.push_back(s[k].plan_id);
     EXPECT_EQ(s[k].plan_sample, 0u);
@@ -193,12 +194,12 @@ TEST(ServiceModeQueue, QueuedPlansStartInTheTickThePlanBeforeThemEnds) {
     // Ticks between the previous plan's last sample and this plan's first: 0 is no gap.
     gaps_ticks.push_back(static_cast<std::int64_t>(s[k - 1].plan_samples) - 1 -
                          static_cast<std::int64_t>(s[k - 1].plan_sample));
-    EXPECT_NEAR(s[k].joints[0].desired_rad, s[k - 1].joints[0].desired_rad, 1e-9);  // from where it ended
+    EXPECT_NEAR(s[k].joints[0].step.desired_rad, s[k - 1].joints[0].step.desired_rad, 1e-9);  // from where it ended
   }
   EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 1, 2, 3}));
   EXPECT_EQ(gaps_ticks, (std::vector<std::int64_t>{0, 0}));
   std::cout << "ticks between queued plans: " << ::testing::PrintToString(gaps_ticks) << "\n";
-  EXPECT_NEAR(s.back().joints[0].position_rad, 0.0, 1e-3);  // where the last one ends
+  EXPECT_NEAR(s.back().joints[0].step.position_rad, 0.0, 1e-3);  // where the last one ends
 }
 
 // A stop drops the plans queued before it: the joint decelerates and stays at rest.
@@ -214,7 +215,7 @@ TEST(ServiceModeQueue, AStopDropsThePlansQueuedBeforeIt) {
     wait_for_ticks(*rig.loop, 1500);  // b would have run by now
     const LoopSnapshot snap = rig.loop->snapshot();
     EXPECT_EQ(snap.plan_id, 3u);
-    EXPECT_EQ(snap.motion, LoopMotion::stopped);
+    EXPECT_EQ(snap.mode, ArmMode::holding);
     // Offered after the stop: taken at rest.
     std::unique_ptr<LoopPlan> d = move_plan(4, snap.joints[0].desired_rad, 0.0);
     ASSERT_TRUE(rig.loop->offer(d));
@@ -245,7 +246,7 @@ TEST(ServiceMode, AStopDeceleratesTheDesiredTrajectoryFromWhereItIsWithoutAStep)
   while (k0 < s.size() && s[k0].plan_id != 9) ++k0;
   ASSERT_GT(k0, 400u);
   ASSERT_LT(k0 + 200, s.size());
-  auto d = [&](std::size_t k) { return s[k].joints[0].desired_rad; };
+  auto d = [&](std::size_t k) { return s[k].joints[0].step.desired_rad; };
   // The velocity at the stop, from θ_d itself: the deceleration starts from it.
   const double v0_rad_tick = d(k0 - 1) - d(k0 - 2);
   EXPECT_GT(v0_rad_tick, 1.5e-3);
@@ -262,8 +263,8 @@ TEST(ServiceMode, AStopDeceleratesTheDesiredTrajectoryFromWhereItIsWithoutAStep)
   const TelemetrySample& last = s.back();
   EXPECT_EQ(last.plan_sample, last.plan_samples);
   EXPECT_DOUBLE_EQ(d(s.size() - 1), d(s.size() - 100));
-  EXPECT_NEAR(last.joints[0].feedforward_nm, std::sin(last.joints[0].desired_rad), 1e-12);
-  EXPECT_NEAR(last.joints[0].position_rad, last.joints[0].desired_rad, 1e-3);
+  EXPECT_NEAR(last.joints[0].step.feedforward_nm, std::sin(last.joints[0].step.desired_rad), 1e-12);
+  EXPECT_NEAR(last.joints[0].step.position_rad, last.joints[0].step.desired_rad, 1e-3);
   // θ0 + T·(v0/2 + T·a0/12), with θ̇_d and θ̈_d at the stop from θ_d's differences.
   const double a0_rad_s2 = (d(k0) - 2 * d(k0 - 1) + d(k0 - 2)) / 1e-6;
   const double v0_rad_s = (d(k0) - d(k0 - 1)) / 1e-3 + a0_rad_s2 * 0.5e-3;
@@ -278,11 +279,11 @@ TEST(ServiceMode, TheSnapshotShowsAStopDeceleratingThenStoppedThenANewPlan) {
   LoopSnapshot snap;
   for (int i = 0; i < 1000 && (snap = rig.loop->snapshot()).plan_id != 9; ++i) run.wait_ticks(1);
   ASSERT_EQ(snap.plan_id, 9u);
-  EXPECT_EQ(snap.motion, LoopMotion::decelerating);
+  EXPECT_EQ(snap.mode, ArmMode::decelerating);
   EXPECT_EQ(snap.plan_samples, 100u);  // T = 0.1 s
   run.wait_ticks(150);
   snap = rig.loop->snapshot();
-  EXPECT_EQ(snap.motion, LoopMotion::stopped);
+  EXPECT_EQ(snap.mode, ArmMode::holding);
   EXPECT_EQ(snap.plan_sample, snap.plan_samples);
   const double rest_rad = snap.joints[0].desired_rad;
   std::unique_ptr<LoopPlan> next = move_plan(10, rest_rad, 0.0);
@@ -290,7 +291,7 @@ TEST(ServiceMode, TheSnapshotShowsAStopDeceleratingThenStoppedThenANewPlan) {
   run.wait_ticks(5);
   snap = rig.loop->snapshot();
   EXPECT_EQ(snap.plan_id, 10u);
-  EXPECT_EQ(snap.motion, LoopMotion::following);
+  EXPECT_TRUE(follows_table(snap.mode)) << to_string(snap.mode);
   EXPECT_NEAR(snap.joints[0].desired_rad, rest_rad, 1e-6);  // the plan starts where the stop rests
 }
 
@@ -310,7 +311,7 @@ TEST(ServiceMode, StatisticsReadWhileTheLoopRunsAreConsistent) {
       last_cycles = st.cycles;
     });
     const LoopSnapshot snap = rig.loop->snapshot();
-    EXPECT_EQ(snap.motion, LoopMotion::following);
+    EXPECT_TRUE(follows_table(snap.mode)) << to_string(snap.mode);
     EXPECT_EQ(snap.joint_count, 1u);
     run.wait_ticks(1);
   }
@@ -326,14 +327,14 @@ TEST(ServiceMode, AfterAHaltTheSnapshotSaysSoAndMonitorKeepsThePositionLive) {
     run.thread.join();
   }
   const LoopSnapshot at_halt = rig.loop->snapshot();
-  EXPECT_EQ(at_halt.motion, LoopMotion::halted);
-  EXPECT_EQ(at_halt.fault, 1 + static_cast<unsigned>(FaultKind::emergency_stop));
+  EXPECT_EQ(at_halt.mode, ArmMode::halted);
+  EXPECT_EQ(decode_optional<FaultKind>(at_halt.fault), FaultKind::emergency_stop);
   // The joint moves on while the drives are off (here: the bus reports it 0.25 rad further).
   rig.bus.from = 0;
   rig.bus.position_offset_rad = 0.25;
   rig.loop->monitor();
   const LoopSnapshot later = rig.loop->snapshot();
-  EXPECT_EQ(later.motion, LoopMotion::halted);
+  EXPECT_EQ(later.mode, ArmMode::halted);
   EXPECT_EQ(later.cycles, at_halt.cycles);  // the loop does not tick
   EXPECT_NEAR(later.joints[0].position_rad, at_halt.joints[0].position_rad + 0.25, 1e-2);
   EXPECT_EQ(later.joints[0].torque_nm, 0.0);
@@ -394,12 +395,12 @@ TEST(ServiceModeAdaptation, TheEstimateCarriesOverFromPlanToPlanAndConverges) {
   std::size_t second_ticks = 0;
   for (const TelemetrySample& t : ticks) {
     const TelemetryJoint& j = t.joints[0];
-    ASSERT_EQ(j.adaptation, 1 + static_cast<unsigned>(AdaptationState::adapting)) << "fell back at tick " << t.tick;
-    ASSERT_TRUE(std::isfinite(j.estimate.inertia_kgm2));
-    if (t.plan_id == 1) end_of_first = j.estimate.inertia_kgm2;
+    ASSERT_EQ(decode_optional<AdaptationState>(j.adaptation), AdaptationState::adapting) << "fell back at tick " << t.tick;
+    ASSERT_TRUE(std::isfinite(j.step.estimate.inertia_kgm2));
+    if (t.plan_id == 1) end_of_first = j.step.estimate.inertia_kgm2;
     if (t.plan_id == 2) {
-      end_of_second = j.estimate.inertia_kgm2;
-      worst_in_second = std::max(worst_in_second, std::abs(j.estimate.inertia_kgm2 - 1.2));
+      end_of_second = j.step.estimate.inertia_kgm2;
+      worst_in_second = std::max(worst_in_second, std::abs(j.step.estimate.inertia_kgm2 - 1.2));
       ++second_ticks;
     }
   }

@@ -109,8 +109,8 @@ SimResult expect_same_ticks(const std::string& text, const std::vector<SimReques
   const std::vector<TelemetrySample>& loop = run.ticks;
   EXPECT_EQ(loop.size(), offline.ticks.size());
   for (std::size_t k = 0; k < std::min(loop.size(), offline.ticks.size()); ++k) {
-    const TelemetryJoint& a = loop[k].joints[0];
-    const JointTick& b = offline.ticks[k].joints[0];
+    const StepOutput& a = loop[k].joints[0].step;
+    const StepOutput& b = offline.ticks[k].joints[0];
     EXPECT_NEAR(loop[k].time_s, offline.ticks[k].time_s, kTolerance) << "tick " << k;
     EXPECT_NEAR(a.desired_rad, b.desired_rad, kTolerance) << "desired, tick " << k;
     EXPECT_NEAR(a.position_rad, b.position_rad, kTolerance) << "position, tick " << k;

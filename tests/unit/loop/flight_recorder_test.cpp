@@ -31,8 +31,8 @@ TelemetrySample sample(std::uint64_t k) {
   s.compute_ns = 2000;
   s.joint_count = kJoints;
   for (std::uint32_t j = 0; j < kJoints; ++j)
-    s.joints[j] = {0.001 * static_cast<double>(k), 0.001 * static_cast<double>(k) - 0.01 * j, 0.1, 1.0, 0.5, 1.5 + j, 2.0 + j,
-                   static_cast<std::uint8_t>(j)};
+    s.joints[j] = {{0.001 * static_cast<double>(k), 0.001 * static_cast<double>(k) - 0.01 * j, 0.1, 1.0, 0.5, 2.0 + j,
+                    1.5 + j, static_cast<std::uint8_t>(j)}};
   return s;
 }
 

@@ -223,8 +223,8 @@ TEST(NoAllocation, TheLoopsTickWithALearningCorrection) {
   rig.telemetry.drain([&](const TelemetrySample& s) {
     if (s.tick != 300) return;
     seen = true;
-    EXPECT_NE(s.joints[0].feedforward_nm, table.at(300).feedforward_nm);
-    EXPECT_NEAR(s.joints[0].feedforward_nm, table.at(300).feedforward_nm + learning->correction_nm(300), 1e-12);
+    EXPECT_NE(s.joints[0].step.feedforward_nm, table.at(300).feedforward_nm);
+    EXPECT_NEAR(s.joints[0].step.feedforward_nm, table.at(300).feedforward_nm + learning->correction_nm(300), 1e-12);
   });
   EXPECT_TRUE(seen);
 }

@@ -39,9 +39,9 @@ TEST(TelemetryCsv, OneRowPerJointWithTheCommandBeforeLimitsItsFlagsAndTheFaultBy
   s.compute_ns = 6'789;
   s.status = kTickOverrun | kTickFeedbackLate;
   s.joint_count = 2;
-  s.fault = 1 + static_cast<std::uint8_t>(FaultKind::following_error);
-  s.joints[0] = {0.5, 0.25, 1.0, 2.0, -0.5, 1.5, 1.5, 0, 0, false, {}, 0.0};
-  s.joints[1] = {0.0, 0.0, 0.0, 0.0, 9.0, 5.0, 9.0, kTorqueSaturated | kTorqueRateLimited, 0, false, {}, 0.0};
+  s.fault = encode_optional(std::optional{FaultKind::following_error});
+  s.joints[0] = {{0.5, 0.25, 1.0, 2.0, -0.5, 1.5, 1.5, 0}, 0, false, 0.0};
+  s.joints[1] = {{0.0, 0.0, 0.0, 0.0, 9.0, 9.0, 5.0, kTorqueSaturated | kTorqueRateLimited}, 0, false, 0.0};
   // Neither joint adapts nor learns: those five columns are empty.
   EXPECT_EQ(written([&](std::FILE* f) { write_telemetry_csv_rows(f, s); }),
             "0.042000,0,0.5,0.25,1,-0.25,2,-0.5,1.5,42,12.345,6.789,3,1.5,0,following_error,,,,,\n"
@@ -53,11 +53,11 @@ TEST(TelemetryCsv, AdaptiveAndLearningJointsShowTheirEstimateStateAndCorrection)
   s.tick = 7;
   s.time_s = 0.007;
   s.joint_count = 3;
-  const auto adapting = static_cast<std::uint8_t>(1 + static_cast<unsigned>(AdaptationState::adapting));
-  const auto fallen_back = static_cast<std::uint8_t>(1 + static_cast<unsigned>(AdaptationState::fallen_back));
-  s.joints[0] = {1.0, 1.0, 0.0, 3.0, 0.0, 3.0, 3.0, 0, adapting, false, {1.1875, 0.96875, 1.015625}, 0.0};
-  s.joints[1] = {1.0, 1.0, 0.0, 2.0, 0.0, 2.0, 2.0, 0, fallen_back, false, {1.0, 1.0, 1.0}, 0.0};
-  s.joints[2] = {1.0, 1.0, 0.0, 2.25, 0.0, 2.25, 2.25, 0, 0, true, {}, -0.125};
+  const std::uint8_t adapting = encode_optional(std::optional{AdaptationState::adapting});
+  const std::uint8_t fallen_back = encode_optional(std::optional{AdaptationState::fallen_back});
+  s.joints[0] = {{1.0, 1.0, 0.0, 3.0, 0.0, 3.0, 3.0, 0, {1.1875, 0.96875, 1.015625}}, adapting, false, 0.0};
+  s.joints[1] = {{1.0, 1.0, 0.0, 2.0, 0.0, 2.0, 2.0, 0, {1.0, 1.0, 1.0}}, fallen_back, false, 0.0};
+  s.joints[2] = {{1.0, 1.0, 0.0, 2.25, 0.0, 2.25, 2.25, 0}, 0, true, -0.125};
   EXPECT_EQ(written([&](std::FILE* f) { write_telemetry_csv_rows(f, s); }),
             "0.007000,0,1,1,0,0,3,0,3,7,0.000,0.000,0,3,0,none,1.1875,0.96875,1.015625,adapting,\n"
             "0.007000,1,1,1,0,0,2,0,2,7,0.000,0.000,0,2,0,none,1,1,1,fallen_back,\n"

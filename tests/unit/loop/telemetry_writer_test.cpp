@@ -23,9 +23,9 @@ TelemetrySample sample(std::uint64_t k) {
   s.tick = k;
   s.time_s = 0.001 * static_cast<double>(k);
   s.joint_count = 2;
-  s.fault = k >= 150 ? 1 + static_cast<std::uint8_t>(FaultKind::following_error) : 0;
+  s.fault = encode_optional(k >= 150 ? std::optional{FaultKind::following_error} : std::nullopt);
   for (std::uint32_t j = 0; j < 2; ++j)
-    s.joints[j] = {0.01 * static_cast<double>(k), 0.02 * static_cast<double>(k), 0.5, 1.0, 0.25 * j, 1.25, 3.0, 1};
+    s.joints[j] = {{0.01 * static_cast<double>(k), 0.02 * static_cast<double>(k), 0.5, 1.0, 0.25 * j, 3.0, 1.25, 1}};
   return s;
 }
 

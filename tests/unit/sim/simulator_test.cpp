@@ -106,7 +106,7 @@ TEST(Simulator, AHoldAfterAMoveWithoutDwellKeepsTheMovesTracking) {
   run.hold_s = 1.0;
   const SimResult r = simulate(run, true);
   EXPECT_LT(r.joints[0].metrics.e_max_rad(), 1e-3);
-  const JointTick& last = r.ticks.back().joints[0];
+  const StepOutput& last = r.ticks.back().joints[0];
   EXPECT_NEAR(last.desired_rad, -0.4, 1e-9);
   EXPECT_NEAR(last.position_rad, -0.4, 1e-5);  // was 17 mrad off
   EXPECT_NEAR(last.feedforward_nm, -std::sin(0.4), 1e-9);
