@@ -32,7 +32,7 @@ std::string_view to_string(DaemonState state) noexcept;
 struct DaemonFacts {
   SupervisorState supervisor = SupervisorState::setting_up;
   ArmMode mode = ArmMode::halted;  ///< the snapshot's (halted: the loop does not tick)
-  bool fault = false;         ///< a fault of this run, not a requested stop: the loop's, handed over, or an estop accepted
+  bool fault = false;  ///< a fault of this run, not a requested stop: the loop's, handed over, or an estop accepted
   bool reset_asked = false;   ///< a fault-reset accepted and not yet done or failed
   bool resumed = false;       ///< the reset is done; the loop has not ticked since
   bool stop_pending = false;  ///< a stop request the loop has not taken yet

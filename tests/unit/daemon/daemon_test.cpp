@@ -203,6 +203,8 @@ TEST(Daemon, ResetDeactivatesActivatesAndHoldsWhereTheJointIs) {
 TEST(Daemon, ARefusedResetLeavesTheFaultAndSaysWhy) {
   Rig r(kService);
   r.daemon->perform(SupervisorAction::enable);
+  // As feed() leaves it after loop_faulted: the supervisor faulted, the handler told the fault.
+  r.daemon->handler()->set_supervisor(SupervisorState::faulted);
   r.daemon->handler()->set_faulted(LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, 0, FaultReaction::quick_stop}});
   r.bus.calls.clear();
   r.bus.refuse = true;

@@ -51,6 +51,7 @@ struct Service {
     loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
     loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
     handler.emplace(c, *loop, "SCHED_OTHER");
+    handler->set_supervisor(SupervisorState::running);  // as the daemon does once the loop runs
   }
   ~Service() {
     thread.request_stop();

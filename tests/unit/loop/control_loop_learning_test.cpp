@@ -75,7 +75,7 @@ TEST(ServiceModeLearning, ThePlansCorrectionIsAddedAndItsErrorsRecordedWithoutAl
     EXPECT_TRUE(q.learning);
     EXPECT_EQ(q.adaptation, 0);
     EXPECT_EQ(q.learning_nm, learning->correction_nm(t.plan_sample));
-    EXPECT_EQ(errors->joint(0)[t.plan_sample], q.position_rad - q.desired_rad) << "sample " << t.plan_sample;
+    EXPECT_EQ(errors->joint(0)[t.plan_sample], q.step.position_rad - q.step.desired_rad) << "sample " << t.plan_sample;
   });
   EXPECT_EQ(seen, n);
   EXPECT_GT(std::abs(learning->correction_nm(n / 2)), 1e-3);
