@@ -28,6 +28,7 @@ struct ServiceRig {
     loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
     loop->resume(hold());
     handler.emplace(c, *loop, "SCHED_OTHER");
+    handler->set_supervisor(SupervisorState::running);  // as the daemon does once the loop runs
   }
   /// Every joint holding at 0 rad.
   std::vector<TrajectoryTable> hold() const {
@@ -44,7 +45,7 @@ struct ServiceRig {
     // The snapshot shows the last run's end until this run's first tick.
     const auto ended = [&] {
       const std::uint64_t now = loop->cycles();
-      return now >= from + ticks || (now > from && loop->snapshot().motion == LoopMotion::halted);
+      return now >= from + ticks || (now > from && loop->snapshot().mode == ArmMode::halted);
     };
     while (!ended() && std::chrono::steady_clock::now() < give_up)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
