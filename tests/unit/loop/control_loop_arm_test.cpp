@@ -20,6 +20,12 @@ TEST(ControlLoopOnAnArm, ADriveFaultOnOneBusStopsTheJointsOfEveryBus) {
   can::test::SimulatedBus left(2), right(2, fault, /*faulty_node=*/2);  // right node 2: joint 3
   left.setup.name = "left";
   right.setup.name = "right";
+  // A shared machine starves the drives' thread now and then: missed answers are not what this
+  // test is about (the loop's freshness bounds have their own tests), only the drive's fault ends it.
+  for (can::Cia402BusSetup* s : {&left.setup, &right.setup}) {
+    s->max_missed_syncs = 1000;
+    s->max_missed_in_window = 1000;
+  }
   std::vector<std::unique_ptr<can::Cia402Bus>> buses;
   buses.push_back(std::make_unique<can::Cia402Bus>(left.setup, left.master_socket("left")));
   buses.push_back(std::make_unique<can::Cia402Bus>(right.setup, right.master_socket("right")));
