@@ -16,8 +16,6 @@ using ::testing::IsEmpty;
 using can::SdoData;
 
 constexpr std::uint32_t kStatusword = 0x60410010;
-constexpr std::uint32_t kPosition = 0x60640020;
-constexpr std::uint32_t kVelocity = 0x606C0020;
 constexpr std::uint32_t kTorqueActual = 0x60770010;
 constexpr std::uint32_t kControlword = 0x60400010;
 constexpr std::uint32_t kTargetTorque = 0x60710010;
