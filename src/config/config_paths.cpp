@@ -3,9 +3,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <ranges>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -54,7 +54,7 @@ std::optional<std::string> output_directory_problem(const std::filesystem::path&
       ::unlink(probe.c_str());
     }
   }
-  for (const std::filesystem::path& d : std::views::reverse(created)) ::rmdir(d.c_str());
+  std::for_each(created.rbegin(), created.rend(), [](const std::filesystem::path& d) { ::rmdir(d.c_str()); });
   return problem;
 }
 

@@ -1,7 +1,6 @@
 #include "control/iterative_learning.hpp"
 
 #include <algorithm>
-#include <ranges>
 #include <cmath>
 #include <numbers>
 
@@ -14,7 +13,7 @@ void zero_phase_low_pass(std::vector<double>& x, double a) noexcept {
   double y = x.front();
   for (double& v : x) v = y = a * y + (1.0 - a) * v;
   y = x.back();
-  for (double& v : std::views::reverse(x)) v = y = a * y + (1.0 - a) * v;
+  std::for_each(x.rbegin(), x.rend(), [&](double& v) { v = y = a * y + (1.0 - a) * v; });
 }
 
 }  // namespace
