@@ -101,7 +101,7 @@ TEST(ArmRuns, TwoLinkControlledStopFromItsFastestPointStaysWithinEveryJointsLimi
                                  std::abs(r.ticks[fastest].joints[1].velocity_rad_s)};
   for (std::size_t k = fastest; k < r.ticks.size(); ++k)
     for (std::size_t j = 0; j < 2; ++j) {
-      const JointTick& t = r.ticks[k].joints[j];
+      const StepOutput& t = r.ticks[k].joints[j];
       EXPECT_LE(std::abs(t.command_nm), limits_nm[j]) << "joint " << j << " at " << r.ticks[k].time_s << " s";
       EXPECT_LE(std::abs(t.velocity_rad_s), start_speed[j] + 1e-3) << "joint " << j << " at " << r.ticks[k].time_s;
     }
