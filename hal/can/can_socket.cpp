@@ -21,18 +21,13 @@
 #include <vector>
 
 #include "hal/can/can_error.hpp"
+#include "hal/can/hex_text.hpp"
 #include "util/time_conversion.hpp"
 
 namespace jointd::can {
 namespace {
 
 std::string errno_text(int err) { return std::strerror(err); }
-
-std::string hex(std::uint32_t value) {
-  char text[16];
-  std::snprintf(text, sizeof text, "0x%X", value);
-  return text;
-}
 
 /// The interface's IFF_* flags, asked on a throw-away AF_UNIX socket so that a down interface
 /// is reported as such even by a kernel without CAN. Precondition: a valid interface name.

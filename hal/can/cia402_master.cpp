@@ -15,6 +15,7 @@
 #include "hal/can/cia402_objects.hpp"
 #include "hal/can/drive_commissioning.hpp"
 #include "hal/can/emcy.hpp"
+#include "hal/can/hex_text.hpp"
 #include "hal/can/sdo_client.hpp"
 #include "hal/can/sync.hpp"
 #include "util/time_conversion.hpp"
@@ -25,12 +26,6 @@ namespace {
 
 using cia402::PowerState;
 namespace cw = cia402::controlword;
-
-std::string hex(unsigned value, int digits) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%0*X", digits, value);
-  return buf;
-}
 
 constexpr ObjectAddress kErrorRegister{0x1001, 0};        // CiA 301, u8
 constexpr std::uint16_t kPredefinedErrorField = 0x1003;    // CiA 301: sub 0 count (u8), subs 1.. u32, newest first

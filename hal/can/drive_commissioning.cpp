@@ -9,17 +9,12 @@
 #include <vector>
 
 #include "hal/can/cia402_objects.hpp"
+#include "hal/can/hex_text.hpp"
 #include "hal/can/sdo_abort.hpp"
 
 namespace jointd::can {
 
 namespace {
-
-std::string hex(std::uint32_t value, int digits) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%0*X", digits, static_cast<unsigned>(value));
-  return buf;
-}
 
 std::string node_name(NodeId n) { return "node " + std::to_string(n.value()); }
 

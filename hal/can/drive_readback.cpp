@@ -4,17 +4,12 @@
 #include <cstdio>
 
 #include "hal/can/cia402_objects.hpp"
+#include "hal/can/hex_text.hpp"
 #include "hal/can/sdo_abort.hpp"
 
 namespace jointd::can {
 
 namespace {
-
-std::string hex(std::uint32_t value, int digits) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%0*X", digits, static_cast<unsigned>(value));
-  return buf;
-}
 
 std::string address(std::uint16_t index, std::uint8_t sub) { return hex(index, 4) + ":" + hex(sub, 2).substr(2); }
 

@@ -6,11 +6,13 @@
 #include <vector>
 
 #include "hal/can/cia402_objects.hpp"
+#include "hal/can/hex_text.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
 
 namespace jointd::simdrive {
 namespace {
 
+using can::hex;
 using can::ObjectAddress;
 
 // The objects whose values are signed (the dictionary knows sizes, not signedness).
@@ -21,12 +23,6 @@ constexpr ObjectAddress kSigned[] = {
     can::cia402::kVelocityActual,            can::cia402::kTargetTorque,
     can::cia402::kTorqueActual,              can::cia402::kInterpolationPeriodExponent,
 };
-
-std::string hex(std::uint32_t v, int digits) {
-  char b[16];
-  std::snprintf(b, sizeof b, "0x%0*X", digits, v);
-  return b;
-}
 
 std::string section_name(std::uint16_t index) {
   char b[8];

@@ -9,6 +9,7 @@
 #include "config/arm_config.hpp"
 #include "config/joint_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "hal/can/hex_text.hpp"
 #include "hal/simdrive/drive_units.hpp"
 #include "hal/simdrive/object_dictionary.hpp"
 #include "trajectory/trajectory_bounds.hpp"
@@ -115,12 +116,6 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
   m.finish();
 }
 
-std::string hex(std::uint32_t value) {
-  char text[16];
-  std::snprintf(text, sizeof text, "0x%08X", value);
-  return text;
-}
-
 /// One PDO of `behaviour.rpdos` / `tpdos`; its entries must be mappable in `direction`.
 StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
   StoredPdo p;
@@ -142,7 +137,7 @@ StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
       const auto entry = can::MappedObject::from_entry(
           static_cast<std::uint32_t>(objects.integer(i, 0, 0xFFFFFFFF)));
       if (check_mappable(entry, direction, has_velocity_unit)) {
-        objects.fail("entry " + hex(entry.entry()) + " (index << 16 | sub << 8 | bits) cannot be " +
+        objects.fail("entry " + can::hex(entry.entry(), 8) + " (index << 16 | sub << 8 | bits) cannot be " +
                      "mapped into this PDO; allowed: the objects of hal/simdrive/object_dictionary.hpp "
                      "marked R (RPDO) or T (TPDO), with their width in bits");
       }
@@ -225,7 +220,7 @@ void read_behaviour(YamlMap m, DriveProfile& p) {
   p.sdo_size_indicated = m.boolean_or("sdo_size_indicated", p.sdo_size_indicated);
   p.velocity_unit = u32("velocity_unit", p.velocity_unit);
   if (p.velocity_unit != 0 && !valid_velocity_unit(p.velocity_unit)) {
-    m.fail("velocity_unit", "velocity_unit " + hex(p.velocity_unit) +
+    m.fail("velocity_unit", "velocity_unit " + can::hex(p.velocity_unit, 8) +
                                 " is not one this drive reports in; allowed: 0 (increments/s, "
                                 "no 0x60A9) or 0xEEB4TT00 with EE a power of ten -9..9, TT 0x47 "
                                 "(minute) or 0x03 (second), e.g. 0x00B44700 = 1 rpm");

@@ -6,13 +6,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <thread>
 
-#include "daemon/joint_backend.hpp"
-#include "daemon/loop_config.hpp"
-#include "daemon/service_handler.hpp"
 #include "model/urdf_arm.hpp"
 #include "support/daemon_config_text.hpp"
+#include "support/service_rig.hpp"
 
 namespace jointd {
 namespace {
@@ -44,27 +41,8 @@ joints:
                                 "service-arm.yaml");
 }
 
-struct Service {
-  Service() : c(config()), backend(make_backend(c)) {
-    backend->bus().configure();
-    backend->bus().activate();
-    loop.emplace(backend->bus(), make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
-    loop->resume(make_joint_tables(c, [](std::size_t) { return hold_at(0.0); }));
-    handler.emplace(c, *loop, "SCHED_OTHER");
-  }
-  ~Service() {
-    thread.request_stop();
-    thread.join();
-  }
-  void start() {
-    thread = std::jthread([this](std::stop_token stop) { loop->run(stop); });
-  }
-  // Waits (at most 20 s) until the loop has run `ticks` more ticks.
-  void run_for(std::uint64_t ticks) {
-    const std::uint64_t until = loop->cycles() + ticks;
-    for (int i = 0; i < 20000 && loop->cycles() < until; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  nlohmann::json status() { return std::get<nlohmann::json>(handler->status()); }
+struct Service : test::ServiceRig {
+  Service() : ServiceRig(config()) {}
 
   // Held at (q1, q2): at rest there, each joint's torque the arm's gravity torque g(q).
   void expect_held_at(double q1_rad, double q2_rad) {
@@ -82,37 +60,28 @@ struct Service {
       EXPECT_NEAR(joint["torque_nm"].get<double>(), g[j], 1e-2) << j;
     }
   }
-
-  DaemonConfig c;
-  std::unique_ptr<JointBackend> backend;
-  SpscRing<TelemetrySample> telemetry{16384};
-  SpscRing<LoopEvent> events{1024};
-  Heartbeat heartbeat;
-  std::optional<ControlLoop> loop;
-  std::optional<ServiceHandler> handler;
-  std::jthread thread;
 };
 
 TEST(ServiceArm, AMoveThenAPathThroughWaypointsEachHeldWithTheArmsGravity) {
   Service s;
   ASSERT_TRUE(s.c.arm_model);
   s.start();
-  s.run_for(100);
+  s.wait_ticks(100);
   s.expect_held_at(0.0, 0.0);
 
   const auto move = s.handler->move(MoveCommand{"", {{0, 0.5, 1.0}, {1, 0.3, 1.0}}});
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(move));
-  s.run_for(200);
+  s.wait_ticks(200);
   EXPECT_EQ(s.status()["state"], "moving");
-  s.run_for(1500);
+  s.wait_ticks(1500);
   s.expect_held_at(0.5, 0.3);
 
   const TrajectoryCommand path{{}, {{0.0, {0.5, 0.3}, {}}, {1.0, {0.9, 0.6}, {}}, {2.0, {1.2, -0.2}, {0.0, 0.0}}}};
   const auto reply = s.handler->trajectory(path);
   ASSERT_TRUE(std::holds_alternative<nlohmann::json>(reply));
-  s.run_for(200);
+  s.wait_ticks(200);
   EXPECT_EQ(s.status()["state"], "moving");
-  s.run_for(2500);
+  s.wait_ticks(2500);
   s.expect_held_at(1.2, -0.2);
   const nlohmann::json st = s.status();
   EXPECT_EQ(st["fault"], nullptr) << st.dump();
