@@ -72,7 +72,8 @@ void read_pdo(SdoClient& sdo, NodeId n, std::uint16_t communication, std::uint16
 DriveReadBack read_back(SdoClient& sdo, const DriveSetup& setup) {
   const NodeId n = setup.node;
   DriveReadBack r;
-  for (std::uint8_t sub = 1; sub <= r.identity.size(); ++sub) r.identity[sub - 1] = read_identity(sdo, n, sub);
+  for (std::size_t i = 0; i < r.identity.size(); ++i)
+    r.identity[i] = read_identity(sdo, n, static_cast<std::uint8_t>(i + 1));  // 0x1018:01..04
   const PdoMapping& written = setup.mapping;
   r.mapping.rpdo_count = written.rpdo_count;
   r.mapping.tpdo_count = written.tpdo_count;
