@@ -160,7 +160,7 @@ TEST(Cia402ArmMap, RefusesJointsThatDoNotFitTheBuses) {
   };
   EXPECT_NO_THROW(Cia402Arm(buses_of(2, 1), {1, 0, 0}));
   try {
-    Cia402Arm(buses_of(2, 1), {0, 1, 1});
+    const Cia402Arm arm(buses_of(2, 1), {0, 1, 1});
     FAIL() << "two joints on a bus with one drive";
   } catch (const CanError& e) {
     EXPECT_THAT(e.what(), HasSubstr("bus can0 has 2 drive(s) but 1 joint(s) name it"));
