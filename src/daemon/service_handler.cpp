@@ -103,8 +103,9 @@ std::size_t ServiceHandler::queued(const LoopSnapshot& now) const {
 }
 
 bool ServiceHandler::waits_for_learning(const std::string& trajectory) const {
-  // A repetition's correction is learned from the run before it: it waits for that run's end.
-  return !trajectory.empty() && learning_.enabled() && learning_.awaiting();
+  // A repetition's correction is learned from the run of its trajectory before it: it waits for
+  // that run's end (and not for the runs of other trajectories).
+  return !trajectory.empty() && learning_.enabled() && learning_.awaiting(trajectory);
 }
 
 std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(const Move& move,

@@ -1,5 +1,6 @@
 #include "daemon/service_learning.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -14,7 +15,7 @@ ServiceLearning::ServiceLearning(const DaemonConfig& config)
     : config_(config), settings_(config.learning), delay_ticks_(config.command_delay_ticks()) {}
 
 void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
-  running_.reset();
+  if (!runs_.empty() && runs_.back().plan_id == 0) runs_.pop_back();  // prepared, never offered
   if (!enabled()) return;
   const NamedTrajectory* named = config_.service.find_trajectory(name);
   if (!named) return;
@@ -51,11 +52,15 @@ void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
     samples[j] = plan.tables[j].size();
   }
   plan.errors = std::make_shared<PlanErrors>(samples);
-  running_ = Run{name, plan.errors, 0};
+  runs_.push_back(Run{name, plan.errors, 0});
 }
 
 void ServiceLearning::offered(std::uint64_t plan_id) {
-  if (running_ && running_->plan_id == 0) running_->plan_id = plan_id;
+  if (!runs_.empty() && runs_.back().plan_id == 0) runs_.back().plan_id = plan_id;
+}
+
+bool ServiceLearning::awaiting(const std::string& trajectory) const noexcept {
+  return std::any_of(runs_.begin(), runs_.end(), [&](const Run& r) { return r.trajectory == trajectory; });
 }
 
 void ServiceLearning::update(const LoopSnapshot& now) {
@@ -66,32 +71,38 @@ void ServiceLearning::update(const LoopSnapshot& now) {
 }
 
 std::optional<ServiceLearning::Lesson> ServiceLearning::take_lesson(const LoopSnapshot& now) {
-  if (!running_ || running_->plan_id == 0) return std::nullopt;
-  if (now.plan_id < running_->plan_id) return std::nullopt;  // offered, not taken yet
-  if (now.plan_id == running_->plan_id && follows_table(now.mode) && now.fault == 0 &&
-      now.plan_sample < now.plan_samples)
-    return std::nullopt;  // under way
-  // Left, or at its end: followed to its end when every named joint's last sample has its error
-  // (the snapshot that shows this was published after it was recorded, and the loop records no
-  // more for this plan). A fault while on it teaches nothing.
-  const Learned& l = learned_.at(running_->trajectory);
-  bool to_end = now.plan_id > running_->plan_id || now.fault == 0;
-  for (std::size_t j : l.joints) {
-    const std::span<const double> e = running_->errors->joint(j);
-    to_end = to_end && !e.empty() && std::isfinite(e.back());
+  // The oldest run first: the loop follows the runs in the order they were offered.
+  while (!runs_.empty()) {
+    const Run& run = runs_.front();
+    if (run.plan_id == 0) return std::nullopt;             // prepared, not offered yet
+    if (now.plan_id < run.plan_id) return std::nullopt;   // offered, not taken yet
+    if (now.plan_id == run.plan_id && follows_table(now.mode) && now.fault == 0 &&
+        now.plan_sample < now.plan_samples)
+      return std::nullopt;  // under way
+    // Left, or at its end: followed to its end when every named joint's last sample has its error
+    // (the snapshot that shows this was published after it was recorded, and the loop records no
+    // more for this plan). A fault while on it teaches nothing; nor does a run the loop dropped
+    // untaken (a stop), which has no error recorded.
+    const Learned& l = learned_.at(run.trajectory);
+    bool to_end = now.plan_id > run.plan_id || now.fault == 0;
+    for (std::size_t j : l.joints) {
+      const std::span<const double> e = run.errors->joint(j);
+      to_end = to_end && !e.empty() && std::isfinite(e.back());
+    }
+    if (!to_end) {
+      runs_.pop_front();  // stopped or faulted before its end
+      continue;
+    }
+    Lesson lesson;
+    lesson.trajectory = run.trajectory;
+    lesson.errors = run.errors;
+    lesson.joints = l.joints;
+    lesson.learners = l.learners;
+    // Repetitions 1 … K−1 learn; from K on the correction stays as learned.
+    lesson.learns = l.repetitions + 1 < static_cast<std::size_t>(settings_.repetitions);
+    return lesson;
   }
-  if (!to_end) {
-    running_.reset();  // stopped or faulted before its end
-    return std::nullopt;
-  }
-  Lesson lesson;
-  lesson.trajectory = running_->trajectory;
-  lesson.errors = running_->errors;
-  lesson.joints = l.joints;
-  lesson.learners = l.learners;
-  // Repetitions 1 … K−1 learn; from K on the correction stays as learned.
-  lesson.learns = l.repetitions + 1 < static_cast<std::size_t>(settings_.repetitions);
-  return lesson;
+  return std::nullopt;
 }
 
 void ServiceLearning::Lesson::learn() {
@@ -107,7 +118,8 @@ void ServiceLearning::Lesson::learn() {
 }
 
 void ServiceLearning::commit(Lesson lesson) {
-  running_.reset();
+  // Its run is the oldest, unless abandon() came between take_lesson() and here.
+  if (!runs_.empty() && runs_.front().errors == lesson.errors) runs_.pop_front();
   Learned& l = learned_.at(lesson.trajectory);
   ++l.repetitions;
   const auto k = static_cast<std::size_t>(settings_.repetitions);

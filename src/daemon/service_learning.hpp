@@ -11,7 +11,9 @@
 // does not wander with the noise of later runs.
 //
 // A repetition repeats the first one: every named joint starts where it started then (θ_d within
-// kStartToleranceRad). A run from elsewhere is not a repetition: it runs without the correction
+// kStartToleranceRad). Runs of different trajectories may be in flight together (a move queued
+// behind another starts in the tick the other ends); a run waits only for the run of its own
+// trajectory before it, whose error its correction is learned from. A run from elsewhere is not a repetition: it runs without the correction
 // and teaches nothing. A run that does not end as planned (a stop, a fault, a reset) teaches
 // nothing either. Each repetition's E_max per joint is logged and listed by status().
 //
@@ -19,6 +21,7 @@
 // Lesson::learn(), which touches only its lesson.
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -51,7 +54,8 @@ class ServiceLearning {
   /// or the run is not a repetition (logged).
   void prepare(const std::string& name, LoopPlan& plan);
   /// The plan prepare() made has been offered to the loop as `plan_id` (a plan that is not
-  /// offered is forgotten by the next prepare()).
+  /// offered is forgotten by the next prepare()). Plans are offered in the order the loop takes
+  /// them.
   void offered(std::uint64_t plan_id);
   /// From the loop's snapshot: learns from the offered repetition once it has been followed to its
   /// end — the snapshot shows its end, or the loop has left it with its last sample's error
@@ -60,10 +64,10 @@ class ServiceLearning {
   void update(const LoopSnapshot& now);
 
   /// update() in three steps, so that the learning itself (IterativeLearning::learn over the
-  /// whole table) runs off the caller's lock: take_lesson() (cheap) returns the repetition
-  /// followed to its end with copies of what learning changes; Lesson::learn() learns (no access
-  /// to this object); commit() keeps its result. Between take_lesson() and commit() the next
-  /// repetition waits (awaiting() stays true).
+  /// whole table) runs off the caller's lock: take_lesson() (cheap) returns the oldest repetition
+  /// in flight once followed to its end, with copies of what learning changes; Lesson::learn()
+  /// learns (no access to this object); commit() keeps its result. Between take_lesson() and
+  /// commit() the next repetition of the same trajectory waits (awaiting() stays true).
   class Lesson {
    public:
     /// Learns from the repetition's errors; the expensive part.
@@ -80,11 +84,11 @@ class ServiceLearning {
   };
   std::optional<Lesson> take_lesson(const LoopSnapshot& now);
   void commit(Lesson lesson);
-  /// The offered repetition will not end as planned (the loop halted on a fault).
-  void abandon() noexcept { running_.reset(); }
-  /// A repetition is prepared or offered and not yet learned from (or forgotten): the next one
-  /// must wait for it, since its correction is learned from it.
-  bool awaiting() const noexcept { return running_.has_value(); }
+  /// The repetitions in flight will not end as planned (the loop halted on a fault).
+  void abandon() noexcept { runs_.clear(); }
+  /// A repetition of `trajectory` is prepared or offered and not yet learned from (or forgotten):
+  /// the next one must wait for it, since its correction is learned from it.
+  bool awaiting(const std::string& trajectory) const noexcept;
 
   /// null when learning is off; else one entry per trajectory with a completed repetition:
   /// {trajectory, repetitions (completed), learning (the next one still learns), joints: [{name,
@@ -101,7 +105,7 @@ class ServiceLearning {
     std::vector<std::vector<double>> e_max_rad;  // per named joint, repetitions 1 … K
     std::vector<double> last_e_max_rad;  // per named joint, the last repetition's
   };
-  struct Run {  // a repetition prepared or offered, not yet learned from
+  struct Run {  // a repetition prepared or offered, not yet learned from or forgotten
     std::string trajectory;
     std::shared_ptr<PlanErrors> errors;
     std::uint64_t plan_id = 0;  // 0: prepared, not offered
@@ -111,7 +115,7 @@ class ServiceLearning {
   LearningSettings settings_;
   int delay_ticks_;
   std::map<std::string, Learned> learned_;
-  std::optional<Run> running_;
+  std::deque<Run> runs_;  // in the order the loop takes them; only the last may be unoffered
 };
 
 }  // namespace jointd

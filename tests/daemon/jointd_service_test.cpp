@@ -170,9 +170,9 @@ TEST(JointdService, QueuesANamedMoveBehindTheCurrentOneAndAnswersTwoClients) {
 // Learning across repetitions (docs/operating.md): the plant's inertia is 1.2 and the model's 1.0,
 // as in config/adaptive.yaml's learning scenario (where jointsim's E_max per repetition is 5.4e-2,
 // 3.7e-3, 4.8e-4, 4.8e-5 rad). Each completed run of `out` (and of `back`) teaches the correction
-// of its next run; status lists E_max per repetition, and it falls (seen here: 5.3e-2, 7.8e-3,
-// 8.8e-4, 2.4e-4 rad: the PD's slow pole, 1.1 rad/s, leaves each run starting a little off rest
-// after a dwell of 1 s, where jointsim's repetitions start at rest).
+// of its next run; status lists E_max per repetition, and it falls (seen here, the same in every
+// run: 5.35e-2, 7.74e-3, 8.57e-4, 2.28e-4 rad: the PD's slow pole, 1.1 rad/s, leaves each run
+// starting a little off rest after a dwell of 1 s, where jointsim's repetitions start at rest).
 TEST(JointdService, LearningAcrossRepetitionsOfANamedTrajectoryLowersItsEMax) {
   Service svc("{max_torque_nm: 40.0, min_position_rad: -1.0, max_position_rad: 1.2}",
               "{inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}",
@@ -188,17 +188,27 @@ TEST(JointdService, LearningAcrossRepetitionsOfANamedTrajectoryLowersItsEMax) {
       if (t["trajectory"] == name) return t;
     return nlohmann::json{{"repetitions", 0}};
   };
+  // Each run is queued while the one before it runs, as soon as the run of its own trajectory
+  // before it has been learned from: every run then starts in the tick the one before it ends, so
+  // the runs, and their errors, do not depend on when this test asks.
   nlohmann::json s;
-  for (int rep = 1; rep <= 4; ++rep) {
-    const nlohmann::json a = c.request(out), b = c.request(back);  // `back` queued behind `out`
-    ASSERT_TRUE(a["ok"] && b["ok"]) << a.dump() << b.dump();
+  auto wait_learned = [&](const std::string& name, int repetitions) {
     const auto until = std::chrono::steady_clock::now() + 15s;
     do {
-      std::this_thread::sleep_for(100ms);
       s = c.request(service::StatusCommand{});
-    } while (learned(s, "back")["repetitions"] < rep && std::chrono::steady_clock::now() < until);
-    ASSERT_EQ(learned(s, "back")["repetitions"], rep) << s.dump() << svc.jointd.err();
+      if (learned(s, name)["repetitions"] >= repetitions) return true;
+      std::this_thread::sleep_for(100ms);  // jointd answers up to 20 requests a second
+    } while (std::chrono::steady_clock::now() < until);
+    return false;
+  };
+  for (int rep = 1; rep <= 4; ++rep) {
+    for (const service::MoveCommand* m : {&out, &back}) {
+      ASSERT_TRUE(wait_learned(m->trajectory, rep - 1)) << s.dump() << svc.jointd.err();
+      const nlohmann::json r = c.request(*m);
+      ASSERT_TRUE(r["ok"]) << r.dump();
+    }
   }
+  ASSERT_TRUE(wait_learned("back", 4)) << s.dump() << svc.jointd.err();
   const nlohmann::json t = learned(s, "out");
   EXPECT_EQ(t["repetitions"], 4);
   EXPECT_EQ(t["learning"], false);  // repetition 4 of 4: the correction stays as learned

@@ -19,6 +19,8 @@ service:
   trajectories:
     - name: out
       joints: [{joint: elbow, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0}]}]
+    - name: back
+      joints: [{joint: elbow, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0}]}]
 )",
                                                       std::string(test::kShoulder) + R"(  - name: elbow
     plant: {inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}
@@ -199,12 +201,12 @@ TEST(ServiceLearning, ALessonIsTakenLearnedOffTheLearnerAndCommitted) {
   EXPECT_FALSE(learning.take_lesson(at(p, n / 2)));  // under way
   std::optional<ServiceLearning::Lesson> lesson = learning.take_lesson(at(p, at(p, 0).plan_samples));
   ASSERT_TRUE(lesson);
-  EXPECT_TRUE(learning.awaiting());  // the next repetition waits for the commit
+  EXPECT_TRUE(learning.awaiting("out"));  // the next repetition waits for the commit
   EXPECT_EQ(learning.status(), nlohmann::json::array());  // nothing learned yet
   lesson->learn();
   EXPECT_EQ(learning.status(), nlohmann::json::array());  // learn() touches only the lesson
   learning.commit(std::move(*lesson));
-  EXPECT_FALSE(learning.awaiting());
+  EXPECT_FALSE(learning.awaiting("out"));
   ASSERT_EQ(learning.status().size(), 1u);
   EXPECT_EQ(learning.status()[0]["repetitions"], 1);
   EXPECT_NEAR(learning.status()[0]["joints"][0]["last_e_max_rad"].get<double>(), 1e-2, 1e-12);
@@ -215,6 +217,54 @@ TEST(ServiceLearning, ALessonIsTakenLearnedOffTheLearnerAndCommitted) {
   double largest_nm = 0.0;
   for (std::size_t k = 0; k < n; ++k) largest_nm = std::max(largest_nm, std::abs(next.learning[1]->correction_nm(k)));
   EXPECT_GT(largest_nm, 0.0);
+}
+
+// Runs of two trajectories queued back to back are both in flight: each is learned from in turn,
+// and a run waits only for the run of its own trajectory before it. A stop that drops them both
+// forgets them both.
+TEST(ServiceLearning, RunsOfTwoTrajectoriesInFlightAreLearnedFromInTheOrderTheyRun) {
+  const DaemonConfig c = config(3);
+  ServiceLearning learning(c);
+  LoopPlan out = out_plan(c, 1, 0.0), back = out_plan(c, 2, 0.0);  // the tables serve for both
+  learning.prepare("out", out);
+  learning.offered(1);
+  learning.prepare("back", back);
+  learning.offered(2);
+  ASSERT_NE(back.errors, nullptr);
+  EXPECT_TRUE(learning.awaiting("out"));
+  EXPECT_TRUE(learning.awaiting("back"));
+  const std::size_t n = out.tables[1].size();
+  for (std::size_t k = 0; k < n; ++k) out.errors->record(1, k, 2e-2);
+  EXPECT_FALSE(learning.take_lesson(at(out, n / 2)));  // under way
+  std::optional<ServiceLearning::Lesson> lesson = learning.take_lesson(at(back, 0));  // out left at its end
+  ASSERT_TRUE(lesson);
+  lesson->learn();
+  learning.commit(std::move(*lesson));
+  EXPECT_FALSE(learning.awaiting("out"));  // its next repetition may be queued behind `back`
+  EXPECT_TRUE(learning.awaiting("back"));
+  EXPECT_FALSE(learning.take_lesson(at(back, n / 2)));
+  for (std::size_t k = 0; k < n; ++k) back.errors->record(1, k, 1e-2);
+  learning.update(at(back, at(back, 0).plan_samples));
+  EXPECT_FALSE(learning.awaiting("back"));
+  const nlohmann::json s = learning.status();
+  ASSERT_EQ(s.size(), 2u) << s.dump();  // by name: back, out
+  EXPECT_EQ(s[0]["trajectory"], "back");
+  EXPECT_NEAR(s[0]["joints"][0]["last_e_max_rad"].get<double>(), 1e-2, 1e-12);
+  EXPECT_EQ(s[1]["trajectory"], "out");
+  EXPECT_NEAR(s[1]["joints"][0]["last_e_max_rad"].get<double>(), 2e-2, 1e-12);
+
+  LoopPlan out2 = out_plan(c, 3, 0.0), back2 = out_plan(c, 4, 0.0);
+  learning.prepare("out", out2);
+  learning.offered(3);
+  learning.prepare("back", back2);
+  learning.offered(4);
+  for (std::size_t k = 0; k < n / 2; ++k) out2.errors->record(1, k, 1e-3);
+  LoopSnapshot stopped = at(out2, n / 2, ArmMode::decelerating);
+  stopped.plan_id = 5;  // the stop's id: both plans left, `back` never taken
+  EXPECT_FALSE(learning.take_lesson(stopped));
+  EXPECT_FALSE(learning.awaiting("out"));
+  EXPECT_FALSE(learning.awaiting("back"));
+  EXPECT_EQ(learning.status()[1]["repetitions"], 1);
 }
 
 }  // namespace
