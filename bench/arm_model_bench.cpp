@@ -38,8 +38,8 @@ const char* label(int which) {
 }
 
 struct Sample {
-  std::array<double, 6> q{0.1, -0.5, 0.7, 0.2, -0.3, 0.4}, qd{0.5, 0.4, -0.3, 0.2, 0.1, -0.6},
-      qdd{1, 2, 3, 4, 5, 6}, out{};
+  std::array<double, 6> q{0.1, -0.5, 0.7, 0.2, -0.3, 0.4}, qd{0.5, 0.4, -0.3, 0.2, 0.1, -0.6}, qdd{1, 2, 3, 4, 5, 6},
+      out{};
   void vary() noexcept {
     q[0] += 1e-6;
     if (q[0] > 1.0) q[0] = 0.0;

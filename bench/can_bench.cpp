@@ -21,7 +21,8 @@ using namespace std::chrono_literals;
 void BM_CodecPerDrivePerTick(benchmark::State& state) {
   const can::NodeId n = *can::NodeId::from(1);
   const can::PdoMapping m = can::default_mapping(n);
-  const can::Frame t1 = can::pack_pdo(m.tpdos[0], {.statusword = 0x0237, .position_actual_inc = 123456, .torque_actual_permille = -42});
+  const can::Frame t1 =
+      can::pack_pdo(m.tpdos[0], {.statusword = 0x0237, .position_actual_inc = 123456, .torque_actual_permille = -42});
   const can::Frame t2 = can::pack_pdo(m.tpdos[1], {.velocity_actual = -98765, .modes_of_operation_display = 10});
   can::ProcessData command{.controlword = 0x0F};
   for (auto _ : state) {

@@ -67,8 +67,7 @@ void BM_TimeScaling(benchmark::State& state) {
   spec.torque_limit_policy = jointd::TorqueLimitPolicy::time_scale;
   jointd::JointLimits limits;
   limits.max_torque_nm = 10.0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(jointd::check_torque_feasibility(spec, {1.0, 1.0, 1.0}, limits, 0.001));
+  for (auto _ : state) benchmark::DoNotOptimize(jointd::check_torque_feasibility(spec, {1.0, 1.0, 1.0}, limits, 0.001));
 }
 BENCHMARK(BM_TimeScaling)->Unit(benchmark::kMillisecond);
 
@@ -82,19 +81,21 @@ void arm_tables(benchmark::State& state, const char* path, jointd::HoldCompensat
   const std::unique_ptr<jointd::ArmDynamics> arm = jointd::model_dynamics(run);
   std::size_t samples = 0;
   for (auto _ : state) {
-    const std::vector<jointd::TrajectoryTable> t = jointd::build_arm_tables(specs, *arm, run.control_period_s, compensation);
+    const std::vector<jointd::TrajectoryTable> t =
+        jointd::build_arm_tables(specs, *arm, run.control_period_s, compensation);
     samples = t.front().size();
     benchmark::DoNotOptimize(t.front().at(100));
   }
   state.counters["samples"] = static_cast<double>(samples);
-  state.counters["us_per_sample"] = benchmark::Counter(static_cast<double>(samples) * 1e-6,
-                                                       benchmark::Counter::kIsIterationInvariantRate |
-                                                           benchmark::Counter::kInvert);
+  state.counters["us_per_sample"] = benchmark::Counter(
+      static_cast<double>(samples) * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(arm_tables, two_link, "config/two-link.yaml", jointd::HoldCompensation{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arm_tables, two_link, "config/two-link.yaml", jointd::HoldCompensation{})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(arm_tables, two_link_compensated, "config/two-link.yaml", jointd::HoldCompensation{true, 1})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(arm_tables, six_joints, "config/arm-sim.yaml", jointd::HoldCompensation{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arm_tables, six_joints, "config/arm-sim.yaml", jointd::HoldCompensation{})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(arm_tables, six_joints_compensated, "config/arm-sim.yaml", jointd::HoldCompensation{true, 1})
     ->Unit(benchmark::kMillisecond);
 

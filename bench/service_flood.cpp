@@ -35,9 +35,12 @@ using Clock = std::chrono::steady_clock;
 class InstantHandler : public CommandHandler {
  public:
   CommandResult status() override {
-    return nlohmann::json{{"state", "holding"}, {"fault", nullptr}, {"move", nullptr},
-                          {"joints", {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}}}},
-                          {"loop", {{"cycles", 1}, {"overruns", 0}, {"missed_periods", 0}}}};
+    return nlohmann::json{
+        {"state", "holding"},
+        {"fault", nullptr},
+        {"move", nullptr},
+        {"joints", {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}}}},
+        {"loop", {{"cycles", 1}, {"overruns", 0}, {"missed_periods", 0}}}};
   }
   CommandResult move(const MoveCommand&) override { return nlohmann::json{{"move_id", 1}}; }
   CommandResult stop() override { return nlohmann::json::object(); }
@@ -79,7 +82,8 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   InstantHandler handler;
   ServiceSettings s;
-  s.socket_path = (std::filesystem::temp_directory_path() / ("jointd-flood-" + std::to_string(::getpid()) + ".sock")).string();
+  s.socket_path =
+      (std::filesystem::temp_directory_path() / ("jointd-flood-" + std::to_string(::getpid()) + ".sock")).string();
   s.socket_group = "root";
 
   {  // Phase 1
@@ -136,7 +140,8 @@ int main(int argc, char** argv) {
     while (server.counters().clients_dropped == 0 && Clock::now() - t0 < std::chrono::seconds(10))
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::printf("a client that never reads: dropped after %llu requests, %.1f ms (%s)\n",
-                static_cast<unsigned long long>(sent), std::chrono::duration<double, std::milli>(Clock::now() - t0).count(),
+                static_cast<unsigned long long>(sent),
+                std::chrono::duration<double, std::milli>(Clock::now() - t0).count(),
                 server.counters().clients_dropped ? "dropped" : "NOT dropped");
   }
   return 0;

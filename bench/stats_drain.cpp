@@ -100,8 +100,9 @@ void report(const char* what, std::size_t max_per_tick) {
   }
   std::sort(ordinary.begin(), ordinary.end());
   std::sort(median.begin(), median.end());
-  std::printf("%-34s backlog applied in %4zu ticks: worst account() %6.1f us, median %6.2f us; ordinary tick %5.2f us\n",
-              what, worst.drain_ticks, worst.worst_us, median[median.size() / 2], ordinary[ordinary.size() / 2]);
+  std::printf(
+      "%-34s backlog applied in %4zu ticks: worst account() %6.1f us, median %6.2f us; ordinary tick %5.2f us\n", what,
+      worst.drain_ticks, worst.worst_us, median[median.size() / 2], ordinary[ordinary.size() / 2]);
 }
 
 }  // namespace

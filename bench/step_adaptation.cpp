@@ -56,8 +56,8 @@ void run(benchmark::State& state, ControlStep& step, const IterativeLearning* le
       step.restart_adaptation();
     }
   }
-  state.counters["ns_per_tick"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_tick"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 ControlStep make_step(const StepAdaptation& adaptation = {}) {
@@ -89,7 +89,8 @@ void BM_StepLearning(benchmark::State& state) {
   s.repetitions = 5;
   IterativeLearning learning(s, m.model, m.gains, m.table, m.table.size(), kPeriodS, kDelayTicks);
   std::vector<double> error_rad;
-  for (std::size_t k = 0; k < m.table.size(); ++k) error_rad.push_back(m.measured[k].position_rad - m.table.at(k).position_rad);
+  for (std::size_t k = 0; k < m.table.size(); ++k)
+    error_rad.push_back(m.measured[k].position_rad - m.table.at(k).position_rad);
   learning.learn(error_rad);  // a correction that is not all zeros
   ControlStep step = make_step();
   run(state, step, &learning);
@@ -113,8 +114,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     if (ns_per_tick_.empty() || ns_per_tick_.front().first != "BM_StepPlain") return;  // filtered out
     const double plain_ns = ns_per_tick_.front().second;
     std::printf("\n%-34s %12s %8s\n", "one joint's control step", "CPU ns/tick", "ratio");
-    for (const auto& [name, ns] : ns_per_tick_)
-      std::printf("%-34s %12.1f %8.2f\n", name.c_str(), ns, ns / plain_ns);
+    for (const auto& [name, ns] : ns_per_tick_) std::printf("%-34s %12.1f %8.2f\n", name.c_str(), ns, ns / plain_ns);
   }
 
  private:

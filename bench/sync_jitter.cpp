@@ -36,7 +36,8 @@ Summary summarise(std::vector<double> us) {
 }
 
 void print(const char* what, const Summary& s) {
-  std::printf("%-34s min %8.1f  median %8.1f  p99 %8.1f  max %8.1f us\n", what, s.min_us, s.median_us, s.p99_us, s.max_us);
+  std::printf("%-34s min %8.1f  median %8.1f  p99 %8.1f  max %8.1f us\n", what, s.min_us, s.median_us, s.p99_us,
+              s.max_us);
 }
 
 }  // namespace

@@ -90,17 +90,18 @@ void run_timer(Phase& phase, std::chrono::nanoseconds spin, long ticks, can::Can
 
 /// cyclictest for `ticks` loops; its per-loop latencies appended to `latency_us`. False if it failed.
 bool run_cyclictest(std::vector<double>& latency_us, long ticks, int priority, int cpu) {
-  const std::string command = "cyclictest --mlockall --quiet --verbose --threads=1 --priority=" +
-                              std::to_string(priority) + " --affinity=" + std::to_string(cpu) +
-                              " --interval=" + std::to_string(kPeriod.count()) + " --loops=" + std::to_string(ticks) +
-                              " 2>/dev/null";
+  const std::string command =
+      "cyclictest --mlockall --quiet --verbose --threads=1 --priority=" + std::to_string(priority) +
+      " --affinity=" + std::to_string(cpu) + " --interval=" + std::to_string(kPeriod.count()) +
+      " --loops=" + std::to_string(ticks) + " 2>/dev/null";
   FILE* out = ::popen(command.c_str(), "r");
   if (out == nullptr) return false;
   char line[256];
   long thread = 0, loop = 0, latency = 0;
   const std::size_t before = latency_us.size();
   while (std::fgets(line, sizeof line, out) != nullptr)
-    if (std::sscanf(line, " %ld: %ld: %ld", &thread, &loop, &latency) == 3) latency_us.push_back(static_cast<double>(latency));
+    if (std::sscanf(line, " %ld: %ld: %ld", &thread, &loop, &latency) == 3)
+      latency_us.push_back(static_cast<double>(latency));
   return ::pclose(out) == 0 && latency_us.size() > before;
 }
 
@@ -158,11 +159,12 @@ int main(int argc, char** argv) {
     run_timer(tail, std::chrono::microseconds(spin_us), ticks, socket, fds[1]);
   }
 
-  std::printf("%d round(s) of 3 phases x %ld ticks at %lld us on CPU %d (%s), SCHED_FIFO %d %s, memory %s, "
-              "C-states %s; SYNC not sent: %ld / %ld\n",
-              rounds, ticks, static_cast<long long>(kPeriod.count()), cpu, pinned ? "pinned" : "NOT pinned", priority,
-              fifo ? "yes" : "NO (not permitted)", locked ? "locked" : "not locked",
-              no_cstates ? "off (cpu_dma_latency 0)" : "as they are", plain.not_sent, tail.not_sent);
+  std::printf(
+      "%d round(s) of 3 phases x %ld ticks at %lld us on CPU %d (%s), SCHED_FIFO %d %s, memory %s, "
+      "C-states %s; SYNC not sent: %ld / %ld\n",
+      rounds, ticks, static_cast<long long>(kPeriod.count()), cpu, pinned ? "pinned" : "NOT pinned", priority,
+      fifo ? "yes" : "NO (not permitted)", locked ? "locked" : "not locked",
+      no_cstates ? "off (cpu_dma_latency 0)" : "as they are", plain.not_sent, tail.not_sent);
   const Quantiles ct = quantiles(cyclictest_us), off = quantiles(plain.error_us), on = quantiles(tail.error_us);
   const std::string tail_row = "SYNC send error, spin " + std::to_string(spin_us) + " us";
   std::printf("%-34s %9s %9s %9s\n", "(us)", "p50", "p99", "max");

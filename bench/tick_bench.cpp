@@ -25,8 +25,7 @@ void BM_TickOnInProcessPlant(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
     bus.read(MonotonicClock::time_point{}, feedback);
-    for (std::size_t j = 0; j < joints; ++j)
-      torque[j] = controller.compute(table.at(k), feedback[j].state).torque_nm;
+    for (std::size_t j = 0; j < joints; ++j) torque[j] = controller.compute(table.at(k), feedback[j].state).torque_nm;
     bus.write(torque);
     k = k + 1 < table.size() ? k + 1 : 0;
     benchmark::DoNotOptimize(torque);
@@ -34,8 +33,6 @@ void BM_TickOnInProcessPlant(benchmark::State& state) {
   state.counters["ns_per_joint"] = benchmark::Counter(static_cast<double>(state.iterations() * joints),
                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_TickOnInProcessPlant)
-    ->ArgNames({"joints", "substeps"})
-    ->ArgsProduct({{1, 3, 8}, {1, 2, 10}});
+BENCHMARK(BM_TickOnInProcessPlant)->ArgNames({"joints", "substeps"})->ArgsProduct({{1, 3, 8}, {1, 2, 10}});
 
 }  // namespace

@@ -19,11 +19,11 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "util/monotonic_clock.hpp"
 #include "hal/drive_state.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "safety/fault.hpp"
+#include "util/monotonic_clock.hpp"
 
 namespace jointd::hal {
 
@@ -32,10 +32,11 @@ using Clock = MonotonicClock;  // the loop's clock
 /// The worst thing that happened in one read or write.
 enum class IoStatus : std::uint8_t {
   ok = 0,
-  feedback_late,     ///< some joint's feedback did not arrive before the deadline
-  send_failed,       ///< a frame could not be queued (tx queue full)
-  bus_error,         ///< the bus reported an error (bus-off, error-passive, overflow)
-  drive_fault,       ///< a drive reports a fault or left its operational state, or is lost (its feedback missing beyond the backend's bound)
+  feedback_late,  ///< some joint's feedback did not arrive before the deadline
+  send_failed,    ///< a frame could not be queued (tx queue full)
+  bus_error,      ///< the bus reported an error (bus-off, error-passive, overflow)
+  drive_fault,  ///< a drive reports a fault or left its operational state, or is lost (its feedback missing beyond the
+                ///< backend's bound)
 };
 
 std::string_view to_string(IoStatus status) noexcept;
@@ -59,7 +60,7 @@ struct IoFault {
 /// hal::EnableRefused naming the joint and its velocity, and enables nothing. A
 /// max_velocity_rad_s of 0 or less turns the check off.
 struct EnableGuard {
-  double max_velocity_rad_s = 0.05;  ///< faults.max_enable_velocity_rad_s
+  double max_velocity_rad_s = 0.05;                        ///< faults.max_enable_velocity_rad_s
   std::chrono::nanoseconds wait{std::chrono::seconds(2)};  ///< faults.max_enable_wait_s
 };
 

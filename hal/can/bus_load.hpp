@@ -11,9 +11,7 @@
 namespace jointd::can {
 
 /// 55 + 10·data_bytes.
-constexpr unsigned frame_bits_worst_case(std::uint8_t data_bytes) noexcept {
-  return 55u + 10u * data_bytes;
-}
+constexpr unsigned frame_bits_worst_case(std::uint8_t data_bytes) noexcept { return 55u + 10u * data_bytes; }
 
 /// Worst-case bits of one cycle that sends one frame of each listed data length.
 unsigned cycle_bits_worst_case(std::span<const std::uint8_t> frame_data_bytes) noexcept;

@@ -54,12 +54,16 @@ CycleBits cycle_bits(std::span<const DriveSetup> drives, std::uint8_t sync_count
   b.sync = frame_bits_worst_case(sync_data_bytes(sync_counter_overflow));
   for (const DriveSetup& d : drives) {
     for (const PdoLayout& t : d.mapping.tx()) {
-      if (is_synchronous(t)) b.tpdos += frame_bits_worst_case(t.dlc());
-      else ++b.event_driven_pdos;
+      if (is_synchronous(t))
+        b.tpdos += frame_bits_worst_case(t.dlc());
+      else
+        ++b.event_driven_pdos;
     }
     for (const PdoLayout& r : d.mapping.rx()) {
-      if (is_synchronous(r)) b.rpdos += frame_bits_worst_case(r.dlc());
-      else ++b.event_driven_pdos;
+      if (is_synchronous(r))
+        b.rpdos += frame_bits_worst_case(r.dlc());
+      else
+        ++b.event_driven_pdos;
     }
   }
   return b;
@@ -97,18 +101,18 @@ BusTimingReport check_bus_timing(std::string_view bus_name, std::span<const Driv
   t.latency_chain = cycle_feedback_bus_time(drives, bitrate_bit_s, sync_counter_overflow) + drive_latency +
                     compute_allowance + bit_time(t.bits.rpdos, bitrate_bit_s);
   const bool chain_too_long = t.latency_chain > period;
-  t.verdict = t.cycle_fraction > 1.0 || chain_too_long   ? BusTimingVerdict::refused
+  t.verdict = t.cycle_fraction > 1.0 || chain_too_long     ? BusTimingVerdict::refused
               : t.cycle_fraction > kBusTimeWarningFraction ? BusTimingVerdict::warning
                                                            : BusTimingVerdict::ok;
 
   r.summary = "bus " + std::string(bus_name) + ": " + std::to_string(drives.size()) +
               (drives.size() == 1 ? " drive" : " drives") + " at " + rate_text(period) + ", " +
-              bitrate_text(bitrate_bit_s) + ": cycle " + std::to_string(t.bits.total()) + " bits = " +
-              percent(t.cycle_fraction) + " of the period (SYNC " + std::to_string(t.bits.sync) + ", TPDOs " +
-              std::to_string(t.bits.tpdos) + ", RPDOs " + std::to_string(t.bits.rpdos) + "), average load " +
-              percent(t.average_load) + "; latency chain " + ms(t.latency_chain) +
-              (chain_too_long ? " > " : " of ") + "the " + ms(period) + " period (drive latency " +
-              ms(drive_latency) + ", compute " + ms(compute_allowance) + ")";
+              bitrate_text(bitrate_bit_s) + ": cycle " + std::to_string(t.bits.total()) +
+              " bits = " + percent(t.cycle_fraction) + " of the period (SYNC " + std::to_string(t.bits.sync) +
+              ", TPDOs " + std::to_string(t.bits.tpdos) + ", RPDOs " + std::to_string(t.bits.rpdos) +
+              "), average load " + percent(t.average_load) + "; latency chain " + ms(t.latency_chain) +
+              (chain_too_long ? " > " : " of ") + "the " + ms(period) + " period (drive latency " + ms(drive_latency) +
+              ", compute " + ms(compute_allowance) + ")";
   if (t.bits.event_driven_pdos > 0)
     r.summary += "; " + std::to_string(t.bits.event_driven_pdos) + " event-driven PDO(s) sent on change, not counted";
 
@@ -123,7 +127,8 @@ BusTimingReport check_bus_timing(std::string_view bus_name, std::span<const Driv
     }
     case BusTimingVerdict::warning:
       r.warning = r.summary + "; above " + percent(kBusTimeWarningFraction) +
-                  ": little room left for event-driven frames, EMCYs, SDOs and retransmissions; " + std::string(kOptions);
+                  ": little room left for event-driven frames, EMCYs, SDOs and retransmissions; " +
+                  std::string(kOptions);
       break;
     case BusTimingVerdict::ok: break;
   }

@@ -46,9 +46,9 @@ inline constexpr std::chrono::nanoseconds kComputeAllowance = std::chrono::micro
 
 /// Worst-case bits per cycle of one bus, by kind (55 + 10·n each).
 struct CycleBits {
-  unsigned sync = 0;   ///< the SYNC frame
-  unsigned tpdos = 0;  ///< every synchronous TPDO of every drive, all due at once
-  unsigned rpdos = 0;  ///< every synchronous RPDO of every drive
+  unsigned sync = 0;               ///< the SYNC frame
+  unsigned tpdos = 0;              ///< every synchronous TPDO of every drive, all due at once
+  unsigned rpdos = 0;              ///< every synchronous RPDO of every drive
   unsigned event_driven_pdos = 0;  ///< how many PDOs (TPDOs and RPDOs) are event-driven: not counted
 
   constexpr unsigned total() const noexcept { return sync + tpdos + rpdos; }
@@ -74,8 +74,8 @@ enum class BusTimingVerdict : std::uint8_t { ok, warning, refused };
 /// One bus's budget, in numbers.
 struct BusTiming {
   CycleBits bits;
-  double cycle_fraction = 0.0;  ///< the worst cycle's bus time / period (1.0 = 100 %)
-  double average_load = 0.0;    ///< cyclic_bus_load at the period's rate
+  double cycle_fraction = 0.0;                ///< the worst cycle's bus time / period (1.0 = 100 %)
+  double average_load = 0.0;                  ///< cyclic_bus_load at the period's rate
   std::chrono::nanoseconds latency_chain{0};  ///< SYNC → drive latency → TPDOs → compute → RPDOs
   BusTimingVerdict verdict = BusTimingVerdict::ok;
 };

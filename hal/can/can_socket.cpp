@@ -1,20 +1,20 @@
 #include "hal/can/can_socket.hpp"
 
+#include <fcntl.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <time.h>
 
+#include <array>
 #include <cassert>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -39,8 +39,7 @@ short interface_flags(const std::string& interface) {
   const int err = errno;
   if (s >= 0) ::close(s);
   if (result < 0) {
-    throw CanError("cannot read the state of CAN interface '" + interface +
-                   "': " + errno_text(err));
+    throw CanError("cannot read the state of CAN interface '" + interface + "': " + errno_text(err));
   }
   return request.ifr_flags;
 }
@@ -54,23 +53,21 @@ int usable_interface_index(const std::string& interface) {
   const unsigned index = ::if_nametoindex(interface.c_str());
   if (index == 0) {
     throw CanError("CAN interface '" + interface + "' does not exist (" + errno_text(errno) +
-                   "); a virtual one is made with: ip link add dev " + interface +
-                   " type vcan && ip link set up " + interface);
+                   "); a virtual one is made with: ip link add dev " + interface + " type vcan && ip link set up " +
+                   interface);
   }
   if ((interface_flags(interface) & IFF_UP) == 0) {
-    throw CanError("CAN interface '" + interface + "' is down; bring it up with: ip link set up " +
-                   interface + " (a real controller also needs its bitrate: ip link set " +
-                   interface + " up type can bitrate 1000000)");
+    throw CanError("CAN interface '" + interface + "' is down; bring it up with: ip link set up " + interface +
+                   " (a real controller also needs its bitrate: ip link set " + interface +
+                   " up type can bitrate 1000000)");
   }
   return static_cast<int>(index);
 }
 
-std::vector<can_filter> exact_filters(const std::string& interface,
-                                      std::span<const std::uint16_t> cob_ids) {
+std::vector<can_filter> exact_filters(const std::string& interface, std::span<const std::uint16_t> cob_ids) {
   if (cob_ids.size() > CAN_RAW_FILTER_MAX) {
-    throw CanError("too many COB-IDs for CAN interface '" + interface +
-                   "': " + std::to_string(cob_ids.size()) + " (at most " +
-                   std::to_string(CAN_RAW_FILTER_MAX) + ")");
+    throw CanError("too many COB-IDs for CAN interface '" + interface + "': " + std::to_string(cob_ids.size()) +
+                   " (at most " + std::to_string(CAN_RAW_FILTER_MAX) + ")");
   }
   std::vector<can_filter> filters;
   filters.reserve(cob_ids.size());
@@ -131,10 +128,9 @@ CanSocket CanSocket::open(const std::string& interface, std::span<const std::uin
   if (fd < 0) {
     const int err = errno;
     throw CanError("cannot open a CAN_RAW socket for '" + interface + "': " + errno_text(err) +
-                   (err == EAFNOSUPPORT
-                        ? " (this kernel has no CAN support: load the can and can-raw modules, "
-                          "or run the command through tests/hil/with-vcan)"
-                        : ""));
+                   (err == EAFNOSUPPORT ? " (this kernel has no CAN support: load the can and can-raw modules, "
+                                          "or run the command through tests/hil/with-vcan)"
+                                        : ""));
   }
   CanSocket owner(fd, interface);  // closes fd when a step below throws
 
@@ -182,8 +178,7 @@ ReceiveDetails receive_details(const msghdr& message) noexcept {
 }
 
 CanSocket CanSocket::adopt(int fd, std::string name) {
-  if (fd < 0)
-    throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
+  if (fd < 0) throw CanError("cannot adopt an invalid file descriptor as CAN socket '" + name + "'");
   ask_for_receive_details(fd);  // a socket type without timestamps: receive() dates records itself
   return CanSocket(fd, std::move(name));
 }
@@ -269,8 +264,8 @@ Received CanSocket::receive(Clock::time_point deadline) noexcept {
       }
       if (const std::optional<Frame> frame = from_can_frame(cf)) {
         ++stats_.rx_frames;
-        return Received{.status = RxStatus::frame, .frame = *frame,
-                        .own = (message.msg_flags & MSG_CONFIRM) != 0, .at = at};
+        return Received{
+            .status = RxStatus::frame, .frame = *frame, .own = (message.msg_flags & MSG_CONFIRM) != 0, .at = at};
       }
       ++stats_.rx_ignored;
       continue;

@@ -84,8 +84,7 @@ class CanSocket {
   /// Error classes delivered as error frames (CAN_RAW_ERR_FILTER): what the master acts on.
   /// Arbitration, protocol, bus and ACK errors are left out: on a broken bus they come with
   /// every frame and would flood the loop; their effect shows as tx_queue_full and bus-off.
-  static constexpr std::uint32_t kErrorClasses =
-      CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
+  static constexpr std::uint32_t kErrorClasses = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
 
   /// Whether open() asks for the socket's own frames back (CAN_RAW_RECV_OWN_MSGS): each frame it
   /// sent whose COB-ID passes its filter is received once it went on the wire, as Received::own.

@@ -22,7 +22,8 @@ std::vector<std::unique_ptr<Cia402Bus>> buses_of(std::vector<Cia402BusSetup> set
 Cia402Arm::Cia402Arm(std::vector<std::unique_ptr<Cia402Bus>> buses, std::vector<std::size_t> bus_of_joint)
     : buses_(std::move(buses)), arm_joint_(buses_.size()), bus_feedback_(buses_.size()), bus_torque_nm_(buses_.size()) {
   if (buses_.empty() || buses_.size() > kMaxJoints)
-    throw CanError("an arm needs 1 to " + std::to_string(kMaxJoints) + " CAN buses, not " + std::to_string(buses_.size()));
+    throw CanError("an arm needs 1 to " + std::to_string(kMaxJoints) + " CAN buses, not " +
+                   std::to_string(buses_.size()));
   if (bus_of_joint.size() > kMaxJoints)
     throw CanError(std::to_string(bus_of_joint.size()) + " joints: at most " + std::to_string(kMaxJoints));
   std::vector<std::size_t> on_bus(buses_.size(), 0);

@@ -41,8 +41,8 @@ namespace jointd::can {
 
 /// Where a joint's drive is, for messages ("bus can1, node 2").
 struct DriveLocation {
-  std::size_t bus = 0;         ///< index of the bus in the arm
-  std::string_view bus_name;   ///< Cia402BusSetup::name, or its interface when that is empty
+  std::size_t bus = 0;        ///< index of the bus in the arm
+  std::string_view bus_name;  ///< Cia402BusSetup::name, or its interface when that is empty
   std::string_view interface;
   NodeId node = *NodeId::from(1);
 };
@@ -84,7 +84,8 @@ class Cia402Arm final : public hal::JointBus {
   /// Cia402Bus::observe_disabled on every bus at once (jointd --commission).
   void observe_disabled(std::chrono::nanoseconds duration);
 
-  hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
+  hal::IoStatus read(hal::Clock::time_point feedback_deadline,
+                     JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
@@ -134,8 +135,8 @@ class Cia402Arm final : public hal::JointBus {
   std::array<Cia402Bus*, kMaxJoints> raw_{};  ///< buses_ for await_feedback
   std::vector<Place> joints_;
   std::vector<std::array<std::uint32_t, kMaxJoints>> arm_joint_;  ///< [bus][drive] → joint
-  std::vector<JointArray<hal::JointFeedback>> bus_feedback_;  ///< per bus, per tick
-  std::vector<JointArray<double>> bus_torque_nm_;            ///< per bus, per tick
+  std::vector<JointArray<hal::JointFeedback>> bus_feedback_;      ///< per bus, per tick
+  std::vector<JointArray<double>> bus_torque_nm_;                 ///< per bus, per tick
   SyncSkew skew_;
   hal::IoFault io_fault_;
   std::string setup_report_;

@@ -27,9 +27,9 @@ namespace {
 using cia402::PowerState;
 namespace cw = cia402::controlword;
 
-constexpr ObjectAddress kErrorRegister{0x1001, 0};        // CiA 301, u8
-constexpr std::uint16_t kPredefinedErrorField = 0x1003;    // CiA 301: sub 0 count (u8), subs 1.. u32, newest first
-constexpr std::uint8_t kMaxErrorHistory = 16;              // read at most this many of 0x1003's entries
+constexpr ObjectAddress kErrorRegister{0x1001, 0};       // CiA 301, u8
+constexpr std::uint16_t kPredefinedErrorField = 0x1003;  // CiA 301: sub 0 count (u8), subs 1.. u32, newest first
+constexpr std::uint8_t kMaxErrorHistory = 16;            // read at most this many of 0x1003's entries
 constexpr std::uint16_t kStatuswordWarning = 1u << 7;
 constexpr std::uint16_t kStatuswordFollowsCommand = 1u << 12;  // CST: "drive follows the command value"
 
@@ -104,8 +104,9 @@ std::uint16_t enable_step(PowerState s, bool fault_reset_edge) {
 }  // namespace
 
 Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
-  derived_budget_ = cycle_feedback_bus_time(setup_.drives, setup_.bitrate_bit_s, setup_.sync_counter_overflow.value_or(0)) +
-                    setup_.drive_latency;
+  derived_budget_ =
+      cycle_feedback_bus_time(setup_.drives, setup_.bitrate_bit_s, setup_.sync_counter_overflow.value_or(0)) +
+      setup_.drive_latency;
   for (const DriveSetup& s : setup_.drives) {
     Drive d;
     d.setup = s;
@@ -120,7 +121,8 @@ Cia402Bus::Cia402Bus(Cia402BusSetup setup) : setup_(std::move(setup)) {
       if (tx[k].maps(pdo_object::kPositionActual.index)) d.position_tpdo = static_cast<int>(k);
       if (!is_synchronous(tx[k]) && tx[k].maps(pdo_object::kStatusword.index)) {
         d.event_statusword_tpdo = static_cast<int>(k);
-        d.statusword_late_after = event_statusword_late_after(std::chrono::milliseconds(s.tpdo_event_timer_ms), setup_.period);
+        d.statusword_late_after =
+            event_statusword_late_after(std::chrono::milliseconds(s.tpdo_event_timer_ms), setup_.period);
       }
     }
     if (!any_synchronous)
@@ -150,8 +152,9 @@ std::optional<std::string> Cia402Bus::budget_warning() const {
   std::size_t tpdos = 0;
   for (const Drive& d : drives_)
     for (const TpdoTrack& t : d.tpdos) tpdos += t.divider > 0 ? 1 : 0;
-  return "feedback budget " + us(*setup_.feedback_budget) + " is shorter than the bus can deliver a cycle's feedback: SYNC + " +
-         std::to_string(tpdos) + " synchronous TPDO(s) take up to " + us(derived_budget_ - setup_.drive_latency) + " at " +
+  return "feedback budget " + us(*setup_.feedback_budget) +
+         " is shorter than the bus can deliver a cycle's feedback: SYNC + " + std::to_string(tpdos) +
+         " synchronous TPDO(s) take up to " + us(derived_budget_ - setup_.drive_latency) + " at " +
          std::to_string(static_cast<long long>(setup_.bitrate_bit_s / 1000)) + " kbit/s, plus the drive latency " +
          us(setup_.drive_latency) + " = " + us(derived_budget_) +
          ": feedback will be late on every tick; raise the budget or leave it out to derive it";
@@ -160,7 +163,8 @@ std::optional<std::string> Cia402Bus::budget_warning() const {
 void Cia402Bus::open_socket() {
   std::vector<std::uint16_t> ids;
   for (const Drive& d : drives_) {
-    for (std::uint16_t id : {emcy_cob_id(d.setup.node), sdo_response_cob_id(d.setup.node), heartbeat_cob_id(d.setup.node)})
+    for (std::uint16_t id :
+         {emcy_cob_id(d.setup.node), sdo_response_cob_id(d.setup.node), heartbeat_cob_id(d.setup.node)})
       ids.push_back(id);
     for (const PdoLayout& t : d.setup.mapping.tx()) ids.push_back(t.cob_id);
   }
@@ -169,7 +173,7 @@ void Cia402Bus::open_socket() {
 }
 
 std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds event_timer,
-                                                    std::chrono::nanoseconds period) noexcept {
+                                                     std::chrono::nanoseconds period) noexcept {
   if (event_timer.count() <= 0) return std::chrono::nanoseconds{0};
   return 2 * event_timer + period;
 }
@@ -306,12 +310,14 @@ void Cia402Bus::take_values(Drive& d, std::size_t k, const ProcessData& data, Pr
       }
     }
   }
-  if (has(fields, ProcessField::velocity_actual)) d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(data.velocity_actual);
+  if (has(fields, ProcessField::velocity_actual))
+    d.feedback.state.velocity_rad_s = d.units.velocity_rad_s(data.velocity_actual);
   if (has(fields, ProcessField::torque_actual)) d.feedback.torque_nm = d.units.torque_nm(data.torque_actual_permille);
 }
 
 void Cia402Bus::dispatch(const Received& rx) noexcept {
-  if (rx.status == RxStatus::frame) dispatch(rx.frame, rx.at, rx.own);
+  if (rx.status == RxStatus::frame)
+    dispatch(rx.frame, rx.at, rx.own);
   else if (rx.status == RxStatus::error_frame) {
     bus_errors_ = merge(bus_errors_, rx.error);
     cycle_bus_error_ = worse(cycle_bus_error_, bus_fault_of(rx.error));
@@ -331,7 +337,8 @@ void Cia402Bus::dispatch(const Frame& f, std::chrono::nanoseconds at, bool own) 
     // the echo again would date the newer SYNC by it (its answers then a period off).
     if (own) {
       if (at >= last_sync_at_) sync_on_wire(at);
-    } else if (!keeper_ || !keeper_->active()) ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
+    } else if (!keeper_ || !keeper_->active())
+      ++foreign_frames_;  // another SYNC producer on the bus (the keeper's are ours)
     return;
   }
   for (Drive& d : drives_) {
@@ -360,7 +367,7 @@ void Cia402Bus::dispatch_other(const Frame& f) noexcept {
     } else if (f.cob_id == heartbeat_cob_id(n)) {
       if (const auto h = decode_heartbeat(n, f)) {
         if (*h == NmtState::boot_up) {
-          d.booted = true;  // a boot-up is no heartbeat: the drive is not yet started
+          d.booted = true;         // a boot-up is no heartbeat: the drive is not yet started
           d.rebooted |= started_;  // after the start: it lost its power state and its mapping
         } else if (started_ && (*h == NmtState::operational || d.answered_since_start)) {
           // Before the start, or a pre-operational one the drive sent before it took the start
@@ -390,7 +397,8 @@ std::string Cia402Bus::missing_feedback_text(const Drive& d) const {
     if (!t.owed) continue;
     const std::string cob = hex(tx[k].cob_id, 3);
     text += (text.empty() ? "" : "; ") + std::string("no answer on ") + cob + " to the last SYNC";
-    if (t.frames == 0) text += ", and no frame on " + cob + " since start-up";
+    if (t.frames == 0)
+      text += ", and no frame on " + cob + " since start-up";
     else if (t.short_frames > 0)
       text += ": " + std::to_string(t.short_frames) + " frame(s) on " + cob + " were too short (the last had DLC " +
               std::to_string(t.short_dlc) + "), the mapping needs " + std::to_string(tx[k].dlc());
@@ -410,8 +418,9 @@ std::string Cia402Bus::latency_report(std::chrono::nanoseconds loop_budget) cons
     const std::chrono::nanoseconds l = d.status.enabling_latency_max;
     report += (report.empty() ? "" : ", ") + node_name(d.setup.node) + " " + ms(l);
     if (l > loop_budget)
-      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the feedback budget " +
-                 ms(loop_budget) + ": its answers will be missed; raise can.feedback_budget_s above it";
+      warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) +
+                 ", more than the feedback budget " + ms(loop_budget) +
+                 ": its answers will be missed; raise can.feedback_budget_s above it";
     else if (l > setup_.period)
       warning += "; " + node_name(d.setup.node) + " answers SYNC in up to " + ms(l) + ", more than the period " +
                  ms(setup_.period) + ": ticks that wait for it overrun; raise control_period_s or shorten its mapping";
@@ -428,10 +437,9 @@ std::string Cia402Bus::bad_input_report() const {
       report += node_name(d.setup.node) + ": " + std::to_string(s.malformed_frames) + " malformed, " +
                 std::to_string(s.unexpected_frames) + " unexpected frame(s), " + std::to_string(s.extra_tpdos) +
                 " extra, " + std::to_string(s.duplicate_tpdos) + " duplicate, " + std::to_string(s.short_tpdos) +
-                " short TPDO(s) (dropped), " + std::to_string(s.pdo_length_exceeded) +
-                " longer than mapped (used), " + std::to_string(s.missed_syncs) + " missed SYNC(s) (held), " +
-                std::to_string(s.late_answers) + " late answer(s), " + std::to_string(s.late_statuswords) +
-                " late event-driven statusword(s); ";
+                " short TPDO(s) (dropped), " + std::to_string(s.pdo_length_exceeded) + " longer than mapped (used), " +
+                std::to_string(s.missed_syncs) + " missed SYNC(s) (held), " + std::to_string(s.late_answers) +
+                " late answer(s), " + std::to_string(s.late_statuswords) + " late event-driven statusword(s); ";
   if (foreign_frames_ > 0) report += std::to_string(foreign_frames_) + " frame(s) for no drive of ours; ";
   if (socket_ && socket_->stats().rx_ignored > 0)
     report += std::to_string(socket_->stats().rx_ignored) + " record(s) that are no classic CAN frame; ";
@@ -495,7 +503,8 @@ void Cia402Bus::reset_matching() noexcept {
     std::fill(d.missed_window.begin(), d.missed_window.end(), std::uint8_t{0});
     d.window_at = 0;
     d.status.latency_last = d.status.latency_max = d.status.enabling_latency_max = std::chrono::nanoseconds{0};
-    for (TpdoTrack& t : d.tpdos) t.owed = t.owed_before = t.answered = false, t.kept_owed = t.kept_before = t.filled_owed = 0;
+    for (TpdoTrack& t : d.tpdos)
+      t.owed = t.owed_before = t.answered = false, t.kept_owed = t.kept_before = t.filled_owed = 0;
   }
 }
 
@@ -556,20 +565,23 @@ bool await_feedback(std::span<Cia402Bus* const> buses, hal::Clock::time_point de
   }
 }
 
-hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlwords,
-                                    const JointArray<double>* torque_nm, bool all) noexcept {
+hal::IoStatus Cia402Bus::send_rpdos(const JointArray<std::uint16_t>& controlwords, const JointArray<double>* torque_nm,
+                                    bool all) noexcept {
   hal::IoStatus worst = hal::IoStatus::ok;
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     Drive& d = drives_[j];
     d.command.controlword = controlwords[j];
-    d.command.target_torque_permille = torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
+    d.command.target_torque_permille =
+        torque_nm ? d.units.torque_permille((*torque_nm)[j], d.setup.torque_limit_nm) : 0;
     const std::span<const PdoLayout> rx = d.setup.mapping.rx();
     for (std::size_t k = 0; k < rx.size(); ++k) {
       const Frame f = pack_pdo(rx[k], d.command);
       const bool event_driven = rx[k].transmission_type >= kTransmissionEventManufacturer;
       if (event_driven && !all && d.event_rpdo_sent[k] == f) continue;
-      if (socket_->send(f) != TxStatus::sent) worst = hal::IoStatus::send_failed;
-      else if (event_driven) d.event_rpdo_sent[k] = f;  // one that did not go out is sent again
+      if (socket_->send(f) != TxStatus::sent)
+        worst = hal::IoStatus::send_failed;
+      else if (event_driven)
+        d.event_rpdo_sent[k] = f;  // one that did not go out is sent again
     }
   }
   return worst;
@@ -651,8 +663,8 @@ void Cia402Bus::settle_kept() {
   settling_ = true;
   for (Drive& d : drives_)
     for (TpdoTrack& t : d.tpdos) t.owed = false;
-  const auto settled =
-      hal::Clock::now() + std::max<std::chrono::nanoseconds>(4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
+  const auto settled = hal::Clock::now() +
+                       std::max<std::chrono::nanoseconds>(4 * std::max(feedback_budget(), setup_.period), kMaxSettle);
   const auto count_kept = [this] {
     for (std::uint64_t k = keeper_->collect(); k > 0; --k) count_sync();
   };
@@ -660,9 +672,12 @@ void Cia402Bus::settle_kept() {
   while (!answered_all()) {
     const Received rx = socket_->receive(std::min(settled, hal::Clock::now() + setup_.period));
     count_kept();  // a SYNC is counted before its answers are taken
-    if (rx.status == RxStatus::frame) dispatch(rx.frame);
-    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
-    else if (rx.status == RxStatus::failed || hal::Clock::now() >= settled) break;
+    if (rx.status == RxStatus::frame)
+      dispatch(rx.frame);
+    else if (rx.status == RxStatus::error_frame)
+      bus_errors_ = merge(bus_errors_, rx.error);
+    else if (rx.status == RxStatus::failed || hal::Clock::now() >= settled)
+      break;
   }
   for (Drive& d : drives_)
     for (TpdoTrack& t : d.tpdos) t.owed = false;
@@ -739,7 +754,7 @@ bool Cia402Bus::count_miss(Drive& d, bool missed) noexcept {
 hal::IoStatus Cia402Bus::write(const JointArray<double>& torque_nm) noexcept {
   if (keeper_) keeper_->release();  // the loop commands the drives: it alone sends SYNC now
   JointArray<std::uint16_t> controlwords(drives_.size());
-  const std::uint16_t word = !halt_                             ? cw::kEnableOperation
+  const std::uint16_t word = !halt_                                 ? cw::kEnableOperation
                              : *halt_ == hal::DriveStop::quick_stop ? cw::kQuickStop
                                                                     : cw::kDisableVoltage;
   for (std::uint16_t& c : controlwords) c = word;
@@ -786,7 +801,8 @@ bool Cia402Bus::await_boot_up() {
 }
 
 void Cia402Bus::set_up_drive(Drive& d) {
-  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
+  SdoClient sdo(
+      *socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
   CommissioningSettings settings;
   settings.period = setup_.period;
   settings.mode_switch_timeout = setup_.mode_switch_timeout;
@@ -802,7 +818,8 @@ void Cia402Bus::set_up_drive(Drive& d) {
 }
 
 DriveReadBack Cia402Bus::read_back(std::size_t joint) {
-  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
+  SdoClient sdo(
+      *socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch(f); }, setup_.sdo_retries);
   return can::read_back(sdo, drives_[joint].setup);
 }
 
@@ -876,10 +893,10 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal, std::
       all_done = false;
       if (now > give_up) {
         throw CanError(node_name(d.setup.node) + " did not reach " + goal + " within " +
-                       seconds_text(kMaxTransitionSteps * state_timeout) +
-                       ": its power state keeps changing (last '" + std::string(cia402::to_string(d.status.power_state)) +
-                       "', statusword " + hex(d.status.statusword, 4) + ", sending controlword " +
-                       hex(controlwords[j], 2) + "): check its enable inputs and its fault log");
+                       seconds_text(kMaxTransitionSteps * state_timeout) + ": its power state keeps changing (last '" +
+                       std::string(cia402::to_string(d.status.power_state)) + "', statusword " +
+                       hex(d.status.statusword, 4) + ", sending controlword " + hex(controlwords[j], 2) +
+                       "): check its enable inputs and its fault log");
       }
       if (now - since[j] > state_timeout) {
         // A statusword that no TPDO renewed for kStaleSyncs SYNCs is no state of the drive's.
@@ -891,8 +908,8 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal, std::
             node_name(d.setup.node) + " did not reach " + goal + ": " +
             (silent    ? silence_text(d)
              : missing ? "its feedback is missing (" + missing_feedback_text(d) + "); its last statusword " +
-                             hex(d.status.statusword, 4) + " ('" + std::string(cia402::to_string(d.status.power_state)) +
-                             "') is stale"
+                             hex(d.status.statusword, 4) + " ('" +
+                             std::string(cia402::to_string(d.status.power_state)) + "') is stale"
                        : "stuck in '" + std::string(cia402::to_string(d.status.power_state)) + "' (statusword " +
                              hex(d.status.statusword, 4) + ") for " + seconds_text(state_timeout) +
                              ", sending controlword " + hex(controlwords[j], 2)) +
@@ -901,8 +918,8 @@ void Cia402Bus::cycle_until(Step step, Done done, const std::string& goal, std::
                              "needs follows_command_bit: false)"
                            : "") +
             (d.status.last_emcy_code && !silent ? "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" +
-                                           std::string(emcy_text(d.status.last_emcy_code)) + ")"
-                                     : ""));
+                                                      std::string(emcy_text(d.status.last_emcy_code)) + ")"
+                                                : ""));
       }
     }
     if (all_done) {
@@ -920,8 +937,9 @@ std::string Cia402Bus::silence_text(const Drive& d) const {
   if (!d.answered_since_start)
     t += "no TPDO from it in " + std::to_string(syncs_) + " SYNC(s) since NMT start";
   else
-    t += "no TPDO from it for " + std::to_string(syncs_ - d.last_tpdo_sync) + " SYNC(s); the last statusword, that old, was " +
-         hex(d.status.statusword, 4) + " ('" + std::string(cia402::to_string(d.status.power_state)) + "')";
+    t += "no TPDO from it for " + std::to_string(syncs_ - d.last_tpdo_sync) +
+         " SYNC(s); the last statusword, that old, was " + hex(d.status.statusword, 4) + " ('" +
+         std::string(cia402::to_string(d.status.power_state)) + "')";
   t += " (" + missing_feedback_text(d) + ")";
   if (d.status.heartbeat)
     t += "; its heartbeat says " + nmt_state_text(*d.status.heartbeat);
@@ -930,15 +948,15 @@ std::string Cia402Bus::silence_text(const Drive& d) const {
   else
     t += "; no heartbeat from it since NMT start";
   if (d.status.last_emcy_code)
-    t += "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" + std::string(emcy_text(d.status.last_emcy_code)) + ")";
+    t +=
+        "; last EMCY " + hex(d.status.last_emcy_code, 4) + " (" + std::string(emcy_text(d.status.last_emcy_code)) + ")";
   return t + ": did it leave operational (a SYNC or heartbeat watchdog of its own)?";
 }
 
 std::string Cia402Bus::nmt_change_text(const Drive& d) const {
-  const std::string last_emcy =
-      d.status.last_emcy_code ? " (last EMCY " + hex(d.status.last_emcy_code, 4) + " " +
-                                    std::string(emcy_text(d.status.last_emcy_code)) + ")"
-                              : "";
+  const std::string last_emcy = d.status.last_emcy_code ? " (last EMCY " + hex(d.status.last_emcy_code, 4) + " " +
+                                                              std::string(emcy_text(d.status.last_emcy_code)) + ")"
+                                                        : "";
   if (d.rebooted) return node_name(d.setup.node) + " rebooted: a boot-up during the run" + last_emcy;
   if (d.status.heartbeat && *d.status.heartbeat != NmtState::operational)
     return node_name(d.setup.node) + " went " + nmt_state_text(*d.status.heartbeat) + last_emcy;
@@ -952,16 +970,22 @@ void Cia402Bus::drain_queue() noexcept {
   constexpr int kMaxRecords = 4096;
   for (int k = 0; k < kMaxRecords; ++k) {
     const Received rx = socket_->receive(kNoWait);
-    if (rx.status == RxStatus::frame) dispatch_settling(rx.frame);
-    else if (rx.status == RxStatus::error_frame) bus_errors_ = merge(bus_errors_, rx.error);
-    else return;
+    if (rx.status == RxStatus::frame)
+      dispatch_settling(rx.frame);
+    else if (rx.status == RxStatus::error_frame)
+      bus_errors_ = merge(bus_errors_, rx.error);
+    else
+      return;
   }
 }
 
 void Cia402Bus::write_watches(bool armed) {
-  SdoClient sdo(*socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch_settling(f); }, setup_.sdo_retries);
-  const std::uint32_t entry = static_cast<std::uint32_t>(setup_.master_node.value()) << 16 | setup_.drive_consumer_time_ms;
-  const auto period_us = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(setup_.period).count());
+  SdoClient sdo(
+      *socket_, setup_.sdo_timeout, [this](const Frame& f) { dispatch_settling(f); }, setup_.sdo_retries);
+  const std::uint32_t entry =
+      static_cast<std::uint32_t>(setup_.master_node.value()) << 16 | setup_.drive_consumer_time_ms;
+  const auto period_us =
+      static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(setup_.period).count());
   for (const Drive& d : drives_) {
     sdo.write(d.setup.node, cia301::kConsumerHeartbeat1, SdoData::of(armed ? entry : 0u));
     // A drive that watches SYNC (CANopenNode's consumer times out at 1.5 × 0x1006, in
@@ -1001,7 +1025,8 @@ void Cia402Bus::await_rest() {
         node_name(d.setup.node) + " not enabled: " +
         (fresh[index(d)] >= 2 ? "its joint still moves at " + std::string(velocity)
                               : std::string("no fresh velocity from it (missing feedback)")) +
-        " after " + seconds_text(guard.wait) + " in 'switched on' (at most " + std::to_string(guard.max_velocity_rad_s) +
+        " after " + seconds_text(guard.wait) + " in 'switched on' (at most " +
+        std::to_string(guard.max_velocity_rad_s) +
         " rad/s, faults.max_enable_velocity_rad_s): a moving joint is never enabled; bring it to rest");
   }
 }
@@ -1019,8 +1044,8 @@ void Cia402Bus::start_nodes() {
     d.status.heartbeat.reset();
     d.status.heartbeat_at = hal::Clock::now();
     // An event-driven statusword's age runs from the start (its SDO read came before).
-    for (TpdoTrack& t : d.tpdos) t.owed = false, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now(),
-                              t.came_at_sync = 0;
+    for (TpdoTrack& t : d.tpdos)
+      t.owed = false, t.due = 0, t.answers = 0, t.phase = 0, t.came_at = CanSocket::wall_now(), t.came_at_sync = 0;
     d.last_position_sample.reset();
     d.fault_seen = false;
     d.rebooted = false;
@@ -1117,13 +1142,14 @@ void Cia402Bus::deactivate() noexcept {
     }
     bool confirmed = false;
     try {
-      cycle_until([quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
-                  [quick](const Drive& d) {
-                    const PowerState s = d.status.power_state;
-                    return s == PowerState::switch_on_disabled || s == PowerState::fault ||
-                           (quick && s == PowerState::quick_stop_active);
-                  },
-                  quick ? "'quick stop active'" : "'switch on disabled'");
+      cycle_until(
+          [quick](const Drive&, std::chrono::nanoseconds) { return quick ? cw::kQuickStop : cw::kDisableVoltage; },
+          [quick](const Drive& d) {
+            const PowerState s = d.status.power_state;
+            return s == PowerState::switch_on_disabled || s == PowerState::fault ||
+                   (quick && s == PowerState::quick_stop_active);
+          },
+          quick ? "'quick stop active'" : "'switch on disabled'");
       // A quick stop ends in quick stop active with 0x605A = 5..8, the drive still powered:
       // transition 12 (disable voltage) ends every stop in switch on disabled.
       if (quick)
@@ -1163,7 +1189,8 @@ void Cia402Bus::deactivate() noexcept {
         write_watches(false);
         report += "heartbeat consumers (0x1016:01) and SYNC periods (0x1006) cleared; ";
       } catch (const CanError& e) {
-        report += std::string("heartbeat consumers (0x1016:01) and SYNC periods (0x1006) not cleared: ") + e.what() + "; ";
+        report +=
+            std::string("heartbeat consumers (0x1016:01) and SYNC periods (0x1006) not cleared: ") + e.what() + "; ";
       }
     }
     if (keeper_) keeper_->stop();
@@ -1171,8 +1198,10 @@ void Cia402Bus::deactivate() noexcept {
     if (setup_.nmt_on_stop == NmtOnStop::stop) send_nmt(NmtCommand::stop);
     if (keeper_) report += "largest SYNC gap outside the loop " + seconds_text(keeper_->largest_gap()) + "; ";
     if (confirmed)
-      report += "zero torque, " + std::string(quick ? "quick stop confirmed, then disable voltage" : "disable voltage confirmed");
-    else report = report.substr(0, report.size() - 2);
+      report += "zero torque, " +
+                std::string(quick ? "quick stop confirmed, then disable voltage" : "disable voltage confirmed");
+    else
+      report = report.substr(0, report.size() - 2);
   } catch (const std::exception& e) {
     report += std::string("stopping not confirmed: ") + e.what();
   }

@@ -57,7 +57,7 @@ struct Cia402BusSetup {
   /// The bus's name in messages (the config's can.buses[].name); empty: the interface's.
   std::string name;
   std::vector<DriveSetup> drives;
-  hal::EnableGuard enable_guard;  ///< activate() enables no joint moving faster (hal/joint_bus.hpp)
+  hal::EnableGuard enable_guard;               ///< activate() enables no joint moving faster (hal/joint_bus.hpp)
   std::chrono::nanoseconds period{1'000'000};  ///< the SYNC period (the loop's); also while enabling and stopping
   /// How long a drive may take to answer a SYNC while enabling and stopping (the loop's own wait is
   /// its config's). nullopt: derived from the bus timing, see Cia402Bus::feedback_budget().
@@ -108,18 +108,18 @@ inline constexpr std::uint64_t kStaleSyncs = 3;
 /// SYNC, the drive's frames not yet in) or ticks faster than the period are no late feedback. 0
 /// (not watched) when the timer is 0: the drive sends it only on a change.
 std::chrono::nanoseconds event_statusword_late_after(std::chrono::milliseconds event_timer,
-                                                    std::chrono::nanoseconds period) noexcept;
+                                                     std::chrono::nanoseconds period) noexcept;
 
 /// What the master knows of one drive; updated by every read().
 struct DriveStatus {
   cia402::PowerState power_state = cia402::PowerState::unknown;
   std::uint16_t statusword = 0;
-  std::optional<NmtState> heartbeat;  ///< the last heartbeat's state, if any came
+  std::optional<NmtState> heartbeat;      ///< the last heartbeat's state, if any came
   hal::Clock::time_point heartbeat_at{};  ///< when it came
-  std::uint16_t last_emcy_code = 0;      ///< 0: none, or the drive reset its errors; emcy_text() says what
-  std::uint8_t last_emcy_register = 0;   ///< its error register (0x1001 at the time)
+  std::uint16_t last_emcy_code = 0;       ///< 0: none, or the drive reset its errors; emcy_text() says what
+  std::uint8_t last_emcy_register = 0;    ///< its error register (0x1001 at the time)
   hal::Clock::time_point last_emcy_at{};  ///< when it was taken in; epoch: none
-  std::int8_t mode_display = 0;  ///< 0x6061 from the last TPDO that maps it
+  std::int8_t mode_display = 0;           ///< 0x6061 from the last TPDO that maps it
   /// EMCYs other than error resets (warnings included, e.g. 0x8110 CAN overrun at boot): counted
   /// for the summary, never a fault by themselves (a fault is the statusword's).
   std::uint64_t emcy_count = 0;
@@ -165,7 +165,7 @@ struct MatchingCounts {
   std::uint64_t duplicate_tpdos = 0;
   std::uint64_t pdo_length_exceeded = 0;
   std::uint64_t short_tpdos = 0;
-  std::uint64_t rx_dropped = 0;  ///< SocketStats::rx_dropped
+  std::uint64_t rx_dropped = 0;     ///< SocketStats::rx_dropped
   std::uint64_t rx_drop_ticks = 0;  ///< ticks in which the kernel dropped frames (Cia402Bus::rx_drop_ticks)
 };
 
@@ -204,7 +204,8 @@ class Cia402Bus final : public hal::JointBus {
   /// A drive's last converted feedback (position in joint units), as read() gave it.
   const hal::JointFeedback& last_feedback(std::size_t joint) const noexcept { return drives_[joint].feedback; }
 
-  hal::IoStatus read(hal::Clock::time_point feedback_deadline, JointArray<hal::JointFeedback>& feedback) noexcept override;
+  hal::IoStatus read(hal::Clock::time_point feedback_deadline,
+                     JointArray<hal::JointFeedback>& feedback) noexcept override;
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override;
   void halt(hal::DriveStop stop) noexcept override;
   hal::IoFault io_fault() const noexcept override { return io_fault_; }
@@ -296,9 +297,9 @@ class Cia402Bus final : public hal::JointBus {
     /// Event-driven: when it last came (CLOCK_REALTIME, as Received::at), or NMT start...
     std::chrono::nanoseconds came_at{0};
     std::uint64_t came_at_sync = 0;  ///< ... and syncs_ then
-    std::uint64_t due = 0;     ///< SYNCs it was due on since NMT start
-    std::uint64_t answers = 0; ///< answers since NMT start
-    std::uint64_t frames = 0;  ///< frames on its COB-ID since start-up, for start-up messages
+    std::uint64_t due = 0;           ///< SYNCs it was due on since NMT start
+    std::uint64_t answers = 0;       ///< answers since NMT start
+    std::uint64_t frames = 0;        ///< frames on its COB-ID since start-up, for start-up messages
     std::uint64_t short_frames = 0;  ///< of them, too short for the mapping
     std::uint8_t short_dlc = 0;      ///< the last short one's DLC
   };
@@ -308,20 +309,20 @@ class Cia402Bus final : public hal::JointBus {
     std::string device_name;  ///< 0x1008, as commissioning read it
     DriveStatus status;
     hal::JointFeedback feedback;
-    ProcessData actual;   ///< what the TPDOs carried last
-    ProcessData command;  ///< what the RPDOs carry
-    std::array<TpdoTrack, kMaxPdos> tpdos{};  ///< indexed like setup.mapping.tpdos
-    int position_tpdo = -1;  ///< the TPDO that maps position actual
-    int event_statusword_tpdo = -1;  ///< an event-driven TPDO that maps the statusword
+    ProcessData actual;                                 ///< what the TPDOs carried last
+    ProcessData command;                                ///< what the RPDOs carry
+    std::array<TpdoTrack, kMaxPdos> tpdos{};            ///< indexed like setup.mapping.tpdos
+    int position_tpdo = -1;                             ///< the TPDO that maps position actual
+    int event_statusword_tpdo = -1;                     ///< an event-driven TPDO that maps the statusword
     std::chrono::nanoseconds statusword_late_after{0};  ///< event_statusword_late_after() for it; 0: not watched
     bool velocity_mapped = true;  ///< some TPDO maps velocity actual; else estimated from position
     std::optional<std::uint64_t> last_position_sample;  ///< `due` of the last on-time position sample
-    double last_position_rad = 0.0;  ///< its position
-    bool statusword_seen = false;  ///< any statusword since start-up
-    bool following_confirmed = false;  ///< bit 12 was seen set in operation enabled since activate()
-    bool fault_seen = false;  ///< in fault or fault reaction active since activate()
+    double last_position_rad = 0.0;                     ///< its position
+    bool statusword_seen = false;                       ///< any statusword since start-up
+    bool following_confirmed = false;                   ///< bit 12 was seen set in operation enabled since activate()
+    bool fault_seen = false;                            ///< in fault or fault reaction active since activate()
     bool booted = false;
-    bool rebooted = false;  ///< a boot-up after NMT start: drive_rebooted
+    bool rebooted = false;              ///< a boot-up after NMT start: drive_rebooted
     bool answered_since_start = false;  ///< a TPDO since NMT start: its NMT state is operational
     std::uint64_t last_tpdo_sync = 0;   ///< syncs_ when its last TPDO came
     /// What each event-driven RPDO (indexed like setup.mapping.rpdos) carried when last sent.
@@ -334,7 +335,8 @@ class Cia402Bus final : public hal::JointBus {
     bool fresh() const noexcept;
     /// Its event-driven statusword is older than statusword_late_after at `now` (CLOCK_REALTIME),
     /// and so many periods' SYNCs went out since: `syncs` now.
-    bool statusword_late(std::chrono::nanoseconds now, std::uint64_t syncs, std::chrono::nanoseconds period) const noexcept;
+    bool statusword_late(std::chrono::nanoseconds now, std::uint64_t syncs,
+                         std::chrono::nanoseconds period) const noexcept;
   };
 
   void open_socket();
@@ -427,20 +429,20 @@ class Cia402Bus final : public hal::JointBus {
   RxDropsPerTick rx_drops_;
   std::optional<FaultKind> cycle_bus_error_;  ///< the worst error frame of this cycle
   std::uint64_t foreign_frames_ = 0;
-  std::uint64_t syncs_ = 0;  ///< SYNCs queued since NMT start
-  std::uint64_t wire_syncs_ = 0;  ///< of them, known on the wire (echoed; without echo: queued)
-  std::uint64_t finished_syncs_ = 0;  ///< syncs_ at the last finish_cycle(): its answers are late now
-  std::chrono::nanoseconds wire_at_{0};  ///< when the last SYNC went on the wire (CLOCK_REALTIME)
+  std::uint64_t syncs_ = 0;                   ///< SYNCs queued since NMT start
+  std::uint64_t wire_syncs_ = 0;              ///< of them, known on the wire (echoed; without echo: queued)
+  std::uint64_t finished_syncs_ = 0;          ///< syncs_ at the last finish_cycle(): its answers are late now
+  std::chrono::nanoseconds wire_at_{0};       ///< when the last SYNC went on the wire (CLOCK_REALTIME)
   std::chrono::nanoseconds last_sync_at_{0};  ///< when the last SYNC was queued (CLOCK_REALTIME)
-  hal::Clock::time_point sync_sent_at_{};  ///< when the last SYNC of the master's own went
+  hal::Clock::time_point sync_sent_at_{};     ///< when the last SYNC of the master's own went
   /// Every SYNC sent on this bus, the keeper's too: the master heartbeat follows it.
   std::atomic<std::uint64_t> syncs_sent_{0};
   bool consumers_cleared_ = false;  ///< deactivate() set 0x1016:01 = 0: activate() arms it again
-  std::uint8_t sync_counter_ = 0;  ///< the last SYNC counter sent (with sync_counter_overflow)
+  std::uint8_t sync_counter_ = 0;   ///< the last SYNC counter sent (with sync_counter_overflow)
   TxStatus sync_status_ = TxStatus::sent;
-  bool realigning_ = false;  ///< in cycle_until: a divided TPDO's first answer sets its phase
-  bool settling_ = false;    ///< in a hand-over or an SDO phase: answers owed nothing are stragglers
-  bool started_ = false;  ///< NMT start sent: deactivate() has work to do
+  bool realigning_ = false;   ///< in cycle_until: a divided TPDO's first answer sets its phase
+  bool settling_ = false;     ///< in a hand-over or an SDO phase: answers owed nothing are stragglers
+  bool started_ = false;      ///< NMT start sent: deactivate() has work to do
   bool events_owed_ = false;  ///< the first write() after activate() sends every event-driven RPDO
   std::optional<hal::DriveStop> halt_;
   hal::IoFault io_fault_;

@@ -10,15 +10,15 @@
 
 namespace jointd::can::cia301 {
 
-inline constexpr ObjectAddress kDeviceType{0x1000, 0};              ///< u32, low 16 bits: profile
+inline constexpr ObjectAddress kDeviceType{0x1000, 0};                ///< u32, low 16 bits: profile
 inline constexpr ObjectAddress kCommunicationCyclePeriod{0x1006, 0};  ///< u32, µs
-inline constexpr ObjectAddress kDeviceName{0x1008, 0};              ///< visible string
-inline constexpr ObjectAddress kEmcyInhibitTime{0x1015, 0};         ///< u16, 100 µs
-inline constexpr ObjectAddress kConsumerHeartbeat1{0x1016, 1};      ///< u32, node << 16 | ms
-inline constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};   ///< u16, ms
-inline constexpr ObjectAddress kVendorId{0x1018, 1};                ///< u32
-inline constexpr ObjectAddress kProductCode{0x1018, 2};             ///< u32
-inline constexpr ObjectAddress kSyncCounterOverflow{0x1019, 0};     ///< u8, 0 or 2..240
+inline constexpr ObjectAddress kDeviceName{0x1008, 0};                ///< visible string
+inline constexpr ObjectAddress kEmcyInhibitTime{0x1015, 0};           ///< u16, 100 µs
+inline constexpr ObjectAddress kConsumerHeartbeat1{0x1016, 1};        ///< u32, node << 16 | ms
+inline constexpr ObjectAddress kProducerHeartbeatTime{0x1017, 0};     ///< u16, ms
+inline constexpr ObjectAddress kVendorId{0x1018, 1};                  ///< u32
+inline constexpr ObjectAddress kProductCode{0x1018, 2};               ///< u32
+inline constexpr ObjectAddress kSyncCounterOverflow{0x1019, 0};       ///< u8, 0 or 2..240
 
 /// PDO parameter records: 0x1400 + k / 0x1600 + k is RPDO k+1, 0x1800 + k / 0x1A00 + k TPDO k+1.
 inline constexpr std::uint16_t kRpdoCommunication = 0x1400;
@@ -40,21 +40,21 @@ namespace jointd::can::cia402 {
 
 inline constexpr ObjectAddress kAbortConnectionOptionCode{0x6007, 0};  ///< i16
 
-inline constexpr ObjectAddress kControlword{0x6040, 0};              ///< u16
-inline constexpr ObjectAddress kStatusword{0x6041, 0};               ///< u16
-inline constexpr ObjectAddress kQuickStopOptionCode{0x605A, 0};      ///< i16
-inline constexpr ObjectAddress kModesOfOperation{0x6060, 0};         ///< i8
-inline constexpr ObjectAddress kModesOfOperationDisplay{0x6061, 0};  ///< i8
-inline constexpr ObjectAddress kPositionActual{0x6064, 0};           ///< i32, increments
-inline constexpr ObjectAddress kVelocityActual{0x606C, 0};           ///< i32, 0x60A9's unit
-inline constexpr ObjectAddress kTargetTorque{0x6071, 0};             ///< i16, ‰ of rated torque
-inline constexpr ObjectAddress kMotorRatedTorque{0x6076, 0};         ///< u32, mN·m
-inline constexpr ObjectAddress kMaxTorque{0x6072, 0};                ///< u16, ‰ of rated torque
-inline constexpr ObjectAddress kTorqueActual{0x6077, 0};             ///< i16, ‰ of rated torque
-inline constexpr ObjectAddress kSiUnitVelocity{0x60A9, 0};           ///< u32, drive_units.hpp
+inline constexpr ObjectAddress kControlword{0x6040, 0};                  ///< u16
+inline constexpr ObjectAddress kStatusword{0x6041, 0};                   ///< u16
+inline constexpr ObjectAddress kQuickStopOptionCode{0x605A, 0};          ///< i16
+inline constexpr ObjectAddress kModesOfOperation{0x6060, 0};             ///< i8
+inline constexpr ObjectAddress kModesOfOperationDisplay{0x6061, 0};      ///< i8
+inline constexpr ObjectAddress kPositionActual{0x6064, 0};               ///< i32, increments
+inline constexpr ObjectAddress kVelocityActual{0x606C, 0};               ///< i32, 0x60A9's unit
+inline constexpr ObjectAddress kTargetTorque{0x6071, 0};                 ///< i16, ‰ of rated torque
+inline constexpr ObjectAddress kMotorRatedTorque{0x6076, 0};             ///< u32, mN·m
+inline constexpr ObjectAddress kMaxTorque{0x6072, 0};                    ///< u16, ‰ of rated torque
+inline constexpr ObjectAddress kTorqueActual{0x6077, 0};                 ///< i16, ‰ of rated torque
+inline constexpr ObjectAddress kSiUnitVelocity{0x60A9, 0};               ///< u32, drive_units.hpp
 inline constexpr ObjectAddress kInterpolationPeriodValue{0x60C2, 1};     ///< u8
 inline constexpr ObjectAddress kInterpolationPeriodExponent{0x60C2, 2};  ///< i8, power of ten (s)
-inline constexpr ObjectAddress kSupportedDriveModes{0x6502, 0};      ///< u32
+inline constexpr ObjectAddress kSupportedDriveModes{0x6502, 0};          ///< u32
 
 /// 0x6502's bit for cyclic synchronous torque mode.
 inline constexpr std::uint32_t kSupportsCyclicSynchronousTorque = 1u << 9;

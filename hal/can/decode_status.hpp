@@ -22,8 +22,7 @@ enum class DecodeStatus : std::uint8_t {
 std::string_view to_string(DecodeStatus status) noexcept;
 
 /// The first check of every decoder: is this the expected object with its fixed length?
-constexpr DecodeStatus check_frame(const Frame& frame, std::uint16_t cob_id,
-                                   std::uint8_t dlc) noexcept {
+constexpr DecodeStatus check_frame(const Frame& frame, std::uint16_t cob_id, std::uint8_t dlc) noexcept {
   if (frame.cob_id != cob_id) return DecodeStatus::wrong_cob_id;
   if (frame.dlc != dlc) return DecodeStatus::wrong_dlc;
   return DecodeStatus::ok;
@@ -36,9 +35,7 @@ template <typename T>
 class Decoded {
  public:
   constexpr Decoded(const T& value) noexcept : value_(value) {}
-  constexpr Decoded(DecodeStatus failure) noexcept : status_(failure) {
-    assert(failure != DecodeStatus::ok);
-  }
+  constexpr Decoded(DecodeStatus failure) noexcept : status_(failure) { assert(failure != DecodeStatus::ok); }
 
   constexpr bool has_value() const noexcept { return status_ == DecodeStatus::ok; }
   constexpr explicit operator bool() const noexcept { return has_value(); }

@@ -71,8 +71,9 @@ std::optional<T> read_optional(SdoClient& sdo, NodeId n, ObjectAddress a, Notes&
   try {
     return sdo.read_as<T>(n, a);
   } catch (const SdoAbortError& e) {
-    notes.add(is_missing(e) ? "no " + object_name(a)
-                            : object_name(a) + " not read (abort " + hex(static_cast<std::uint32_t>(e.code()), 8) + ")");
+    notes.add(is_missing(e)
+                  ? "no " + object_name(a)
+                  : object_name(a) + " not read (abort " + hex(static_cast<std::uint32_t>(e.code()), 8) + ")");
   } catch (const CanError&) {
     notes.add(object_name(a) + " not read (no valid answer)");
   }
@@ -134,8 +135,9 @@ void check_identity(SdoClient& sdo, const DriveSetup& setup, CommissionedDrive& 
     if (!expected) return;
     const auto actual = sdo.read_as<std::uint32_t>(n, a);
     if (actual != *expected)
-      throw CanError(node_name(n) + ": " + what + " (" + address(a) + ") is " + hex(actual, 8) + ", the config expects " +
-                     hex(*expected, 8) + ": another drive than configured at this node-ID (or fix drive." +
+      throw CanError(node_name(n) + ": " + what + " (" + address(a) + ") is " + hex(actual, 8) +
+                     ", the config expects " + hex(*expected, 8) +
+                     ": another drive than configured at this node-ID (or fix drive." +
                      (a == cia301::kVendorId ? "expected_vendor_id" : "expected_product_code") + ")");
   };
   check(setup.expected_vendor_id, cia301::kVendorId, "vendor-ID");
@@ -193,8 +195,8 @@ void write_mapping(SdoClient& sdo, const DriveSetup& setup, Notes& notes) {
   const NodeId n = setup.node;
   // Event-driven TPDOs get their timers; an RPDO's event timer is the drive's deadline, for
   // the synchronous ones (sent every cycle) only: an event-driven RPDO comes on a change.
-  const std::array<PdoTimer, 2> event_tpdo{{{kPdoInhibitTime, setup.tpdo_inhibit_time_100us},
-                                           {kPdoEventTimer, setup.tpdo_event_timer_ms}}};
+  const std::array<PdoTimer, 2> event_tpdo{
+      {{kPdoInhibitTime, setup.tpdo_inhibit_time_100us}, {kPdoEventTimer, setup.tpdo_event_timer_ms}}};
   const std::array<PdoTimer, 1> sync_rpdo{{{kPdoEventTimer, setup.rpdo_deadline_ms}}};
   const std::array<PdoTimer, 1> event_rpdo{{{kPdoEventTimer, 0}}};
   for (std::uint16_t k = 0; k < kMaxPdos; ++k) {
@@ -225,8 +227,10 @@ constexpr std::array<std::int8_t, 10> kInterpolationExponents = {-3, -4, -5, -6,
 
 std::string period_text(std::chrono::nanoseconds period) {
   char buf[32];
-  if (period.count() % 1000 == 0) std::snprintf(buf, sizeof buf, "%lld µs", static_cast<long long>(period.count() / 1000));
-  else std::snprintf(buf, sizeof buf, "%lld ns", static_cast<long long>(period.count()));
+  if (period.count() % 1000 == 0)
+    std::snprintf(buf, sizeof buf, "%lld µs", static_cast<long long>(period.count() / 1000));
+  else
+    std::snprintf(buf, sizeof buf, "%lld ns", static_cast<long long>(period.count()));
   return buf;
 }
 
@@ -262,7 +266,8 @@ void write_interpolation_period(SdoClient& sdo, NodeId n, std::chrono::nanosecon
           return;
         }
         refused += (refused.empty() ? "" : ", ") + std::to_string(ip->value) + " × 10^" + std::to_string(e) + " (" +
-                   std::string(sdo_abort_message(abort.code())) + ", " + hex(static_cast<std::uint32_t>(abort.code()), 8) + ")";
+                   std::string(sdo_abort_message(abort.code())) + ", " +
+                   hex(static_cast<std::uint32_t>(abort.code()), 8) + ")";
         continue;
       }
     }
@@ -281,8 +286,8 @@ void write_interpolation_period(SdoClient& sdo, NodeId n, std::chrono::nanosecon
                    "1 ms, 500 µs, 250 µs");
   throw CanError(node_name(n) + ": 0x60C2 (interpolation time period) cannot hold the control period of " +
                  period_text(period) + ": the drive" +
-                 (exponent ? " keeps exponent " + std::to_string(*exponent) + " (0x60C2:02) and" : "") +
-                 " refused " + refused + ": choose a period its exponent expresses" +
+                 (exponent ? " keeps exponent " + std::to_string(*exponent) + " (0x60C2:02) and" : "") + " refused " +
+                 refused + ": choose a period its exponent expresses" +
                  (exponent ? " (a whole number × 10^" + std::to_string(*exponent) + " s, at most 255)" : ""));
 }
 
@@ -313,8 +318,9 @@ void enter_cst(SdoClient& sdo, NodeId n, const CommissioningSettings& s, Notes& 
     const auto mode = sdo.read_as<std::int8_t>(n, cia402::kModesOfOperationDisplay);
     if (mode == kModeCyclicSynchronousTorque) return;
     if (std::chrono::steady_clock::now() >= deadline)
-      throw CanError(node_name(n) + ": modes of operation display (0x6061) still reads " + std::to_string(mode) +
-                     " " + seconds_text(s.mode_switch_timeout) + " after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode "
+      throw CanError(node_name(n) + ": modes of operation display (0x6061) still reads " + std::to_string(mode) + " " +
+                     seconds_text(s.mode_switch_timeout) +
+                     " after setting 0x6060 = 10: the drive does not enter cyclic synchronous torque mode "
                      "(a slow drive: raise can.mode_switch_timeout_s)");
     std::this_thread::sleep_for(s.mode_poll_interval);
   }
@@ -339,7 +345,8 @@ void read_units(SdoClient& sdo, const DriveSetup& setup, CommissionedDrive& out,
   if (setup.rated_torque_mnm > 0) (void)set_optional(sdo, n, cia402::kMotorRatedTorque, setup.rated_torque_mnm, notes);
   const auto rated_mnm = sdo.read_as<std::uint32_t>(n, cia402::kMotorRatedTorque);
   if (rated_mnm == 0)
-    throw CanError(node_name(n) + ": motor rated torque (0x6076) is 0 mN·m: torques in per mille of it are undefined; "
+    throw CanError(node_name(n) +
+                   ": motor rated torque (0x6076) is 0 mN·m: torques in per mille of it are undefined; "
                    "set drive.rated_torque_mnm to the motor's rated torque from its data sheet");
   out.units.rated_torque_nm = rated_mnm / 1000.0;
   if (setup.zero_at_start) out.units.position_offset_inc = sdo.read_as<std::int32_t>(n, cia402::kPositionActual);
@@ -384,7 +391,8 @@ DriveUnits configured_units(const DriveSetup& setup) noexcept {
   return u;
 }
 
-std::optional<InterpolationPeriod> interpolation_period(std::chrono::nanoseconds period, std::int8_t exponent) noexcept {
+std::optional<InterpolationPeriod> interpolation_period(std::chrono::nanoseconds period,
+                                                        std::int8_t exponent) noexcept {
   if (period.count() <= 0 || exponent > 0 || exponent < -9) return std::nullopt;
   std::int64_t unit_ns = 1'000'000'000;  // 10^0 s
   for (int e = 0; e > exponent; --e) unit_ns /= 10;
@@ -426,7 +434,8 @@ CommissionedDrive commission_drive(SdoClient& sdo, const DriveSetup& setup, cons
   // Last, still in pre-operational: what the drive's state is before the first TPDO says it.
   out.statusword = sdo.read_as<std::uint16_t>(setup.node, cia402::kStatusword);
   char text[256];
-  std::snprintf(text, sizeof text, "%s%s%s (device type 0x%08X): %u RPDO(s), %u TPDO(s), rated torque %.4g N·m, gear %.6g, "
+  std::snprintf(text, sizeof text,
+                "%s%s%s (device type 0x%08X): %u RPDO(s), %u TPDO(s), rated torque %.4g N·m, gear %.6g, "
                 "direction %+d, offset %d inc, 0x606C unit %.6g rad/s",
                 node_name(setup.node).c_str(), out.device_name.empty() ? "" : " ", out.device_name.c_str(),
                 static_cast<unsigned>(out.device_type), setup.mapping.rpdo_count, setup.mapping.tpdo_count,

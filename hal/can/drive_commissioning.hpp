@@ -43,7 +43,7 @@ namespace jointd::can {
 
 /// What every drive of the bus gets alike.
 struct CommissioningSettings {
-  std::chrono::nanoseconds period{std::chrono::milliseconds(1)};  ///< SYNC period: 0x1006, 0x60C2
+  std::chrono::nanoseconds period{std::chrono::milliseconds(1)};          ///< SYNC period: 0x1006, 0x60C2
   std::chrono::nanoseconds mode_switch_timeout{std::chrono::seconds(5)};  ///< 0x6061 to follow 0x6060
   std::chrono::nanoseconds mode_poll_interval{std::chrono::milliseconds(20)};
   NodeId master_node = *NodeId::from(127);  ///< the producer in 0x1016:01
@@ -56,9 +56,9 @@ struct CommissioningSettings {
 
 /// What commissioning found out and set.
 struct CommissionedDrive {
-  DriveUnits units;                 ///< with the drive's rated torque, velocity unit and offset
-  std::uint32_t device_type = 0;    ///< 0x1000
-  std::string device_name;          ///< 0x1008 (its first 64 bytes); empty when the drive has none
+  DriveUnits units;               ///< with the drive's rated torque, velocity unit and offset
+  std::uint32_t device_type = 0;  ///< 0x1000
+  std::string device_name;        ///< 0x1008 (its first 64 bytes); empty when the drive has none
   /// 0x6041 read by SDO at the end, in pre-operational: the drive's state before any TPDO.
   std::uint16_t statusword = 0;
   /// 0x1017 as the drive has it now: what it produces (0: none, or it has no 0x1017).

@@ -53,7 +53,7 @@ struct DriveSetup {
   // --- drive-side reactions and options -----------------------------------------------------
   /// 0x6072 max torque (‰ of rated torque) written from limits.max_torque_nm when true.
   bool write_max_torque = true;
-  std::optional<std::int16_t> quick_stop_option_code;  ///< 0x605A, written when given
+  std::optional<std::int16_t> quick_stop_option_code;                          ///< 0x605A, written when given
   AbortConnectionOption abort_connection = AbortConnectionOption::quick_stop;  ///< 0x6007
   // --- PDO and EMCY timers (the can.* keys, docs/drives.md "Timers"), optional objects ------
   /// 0x18xx:05 event timer of each event-driven TPDO (type 254/255): the drive sends it at least

@@ -49,7 +49,8 @@ struct DriveUnits {
   double position_rad(std::int32_t increments) const noexcept {
     const auto from_zero = static_cast<std::int32_t>(static_cast<std::uint32_t>(increments) -
                                                      static_cast<std::uint32_t>(position_offset_inc));
-    return static_cast<double>(from_zero) * (direction * 2.0 * std::numbers::pi / (increments_per_revolution * gear_ratio));
+    return static_cast<double>(from_zero) *
+           (direction * 2.0 * std::numbers::pi / (increments_per_revolution * gear_ratio));
   }
   /// Joint velocity of a 0x606C value.
   double velocity_rad_s(std::int32_t raw) const noexcept {
@@ -74,7 +75,8 @@ struct DriveUnits {
   /// The encoder reading at a joint angle, wrapped modulo 2^32 like the drive's counter.
   /// Precondition: position_rad finite.
   std::int32_t position_increments(double position_rad) const noexcept {
-    const double counts = std::round(position_rad * (direction * increments_per_revolution * gear_ratio / (2.0 * std::numbers::pi)));
+    const double counts =
+        std::round(position_rad * (direction * increments_per_revolution * gear_ratio / (2.0 * std::numbers::pi)));
     // fmod keeps the conversion to i64 defined for any finite angle; i64 → u32 is modulo 2^32.
     const auto from_zero = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::fmod(counts, 0x1p32)));
     return static_cast<std::int32_t>(from_zero + static_cast<std::uint32_t>(position_offset_inc));
@@ -106,9 +108,12 @@ inline std::optional<double> velocity_unit_rad_s(std::uint32_t code, double incr
   const auto reserved = static_cast<std::uint8_t>(code);
   if (position_unit != kUnitRevolution || reserved != 0 || exponent < -9 || exponent > 9) return std::nullopt;
   double per_second = 0.0;
-  if (time_unit == kUnitSecond) per_second = 1.0;
-  else if (time_unit == kUnitMinute) per_second = 1.0 / 60.0;
-  else return std::nullopt;
+  if (time_unit == kUnitSecond)
+    per_second = 1.0;
+  else if (time_unit == kUnitMinute)
+    per_second = 1.0 / 60.0;
+  else
+    return std::nullopt;
   return 2.0 * std::numbers::pi * per_second * std::pow(10.0, exponent);
 }
 

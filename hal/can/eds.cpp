@@ -16,7 +16,8 @@ namespace {
 
 std::string lower(std::string_view s) {
   std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return out;
 }
 
@@ -79,7 +80,8 @@ std::optional<std::uint32_t> number(std::string_view s) noexcept {
 const std::string& required(const Section& s, const std::string& key, const std::string& file) {
   const auto it = s.keys.find(key);
   if (it == s.keys.end())
-    throw EdsError(file + ": [" + s.name + "]: no " + key + "; every object entry needs ParameterName, DataType and AccessType (CiA 306)");
+    throw EdsError(file + ": [" + s.name + "]: no " + key +
+                   "; every object entry needs ParameterName, DataType and AccessType (CiA 306)");
   return it->second;
 }
 
@@ -91,12 +93,14 @@ EdsEntry entry_of(const Section& s, std::uint16_t index, std::uint8_t sub, const
   e.name = s.keys.contains("parametername") ? s.keys.at("parametername") : "";
   const std::string& type = required(s, "datatype", file);
   const auto t = number(type);
-  if (!t || *t > 0xFFFF) throw EdsError(file + ": [" + s.name + "]: DataType '" + type + "' is not a data type number (e.g. 0x0007)");
+  if (!t || *t > 0xFFFF)
+    throw EdsError(file + ": [" + s.name + "]: DataType '" + type + "' is not a data type number (e.g. 0x0007)");
   e.data_type = static_cast<std::uint16_t>(*t);
   const std::string access = lower(required(s, "accesstype", file));
   const auto a = std::find_if(kAccess.begin(), kAccess.end(), [&](const auto& p) { return p.first == access; });
   if (a == kAccess.end())
-    throw EdsError(file + ": [" + s.name + "]: AccessType '" + s.keys.at("accesstype") + "'; allowed: ro, wo, rw, rwr, rww, const");
+    throw EdsError(file + ": [" + s.name + "]: AccessType '" + s.keys.at("accesstype") +
+                   "'; allowed: ro, wo, rw, rwr, rww, const");
   e.access = a->second;
   if (const auto m = s.keys.find("pdomapping"); m != s.keys.end()) {
     const auto v = number(m->second);
@@ -111,7 +115,8 @@ std::uint8_t pdo_count(const Section& s, const char* key, const std::string& fil
   const auto it = s.keys.find(lower(key));
   if (it == s.keys.end()) return 0;
   const auto v = number(it->second);
-  if (!v || *v > 512) throw EdsError(file + ": [DeviceInfo]: " + key + " '" + it->second + "' is not a PDO count (0..512)");
+  if (!v || *v > 512)
+    throw EdsError(file + ": [DeviceInfo]: " + key + " '" + it->second + "' is not a PDO count (0..512)");
   return static_cast<std::uint8_t>(std::min<std::uint32_t>(*v, 255));
 }
 
@@ -132,7 +137,8 @@ Eds parse_eds(std::string_view text, std::string file) {
   const std::string copy(text);
   const int line = ini_parse_string(copy.c_str(), on_key, &reader);
   if (line != 0)
-    throw EdsError(file + ":" + std::to_string(line) + ": not an INI line (expected [section], key=value or a ; comment)");
+    throw EdsError(file + ":" + std::to_string(line) +
+                   ": not an INI line (expected [section], key=value or a ; comment)");
   Eds eds;
   eds.file = std::move(file);
   for (const Section& s : reader.sections) {
@@ -151,7 +157,8 @@ Eds parse_eds(std::string_view text, std::string file) {
         all_hex(name.substr(7))) {
       const unsigned sub = hex(name.substr(7));
       if (sub > 0xFF) throw EdsError(eds.file + ": [" + s.name + "]: sub-index above 0xFF");
-      eds.entries.push_back(entry_of(s, static_cast<std::uint16_t>(hex(name.substr(0, 4))), static_cast<std::uint8_t>(sub), eds.file));
+      eds.entries.push_back(
+          entry_of(s, static_cast<std::uint16_t>(hex(name.substr(0, 4))), static_cast<std::uint8_t>(sub), eds.file));
     }
   }
   return eds;
@@ -201,7 +208,8 @@ std::optional<std::uint32_t> default_number(std::string_view value, NodeId node)
   s.reserve(value.size());
   for (const char c : value) s.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(c))));
   std::uint32_t add = 0;
-  for (const std::string_view token : {std::string_view("$NODEID+"), std::string_view("+$NODEID"), std::string_view("$NODEID")}) {
+  for (const std::string_view token :
+       {std::string_view("$NODEID+"), std::string_view("+$NODEID"), std::string_view("$NODEID")}) {
     if (const auto at = s.find(token); at != std::string::npos) {
       s.erase(at, token.size());
       add = node.value();

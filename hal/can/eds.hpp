@@ -32,8 +32,8 @@ enum class EdsAccess : std::uint8_t { ro, wo, rw, rwr, rww, const_value };
 struct EdsEntry {
   std::uint16_t index = 0;
   std::uint8_t sub_index = 0;
-  std::string section;  ///< as the file spells it: "6041", "1A00sub1"
-  std::string name;     ///< ParameterName
+  std::string section;          ///< as the file spells it: "6041", "1A00sub1"
+  std::string name;             ///< ParameterName
   std::uint16_t data_type = 0;  ///< DataType: 0x0002 INTEGER8 .. 0x0007 UNSIGNED32, 0x0009 VISIBLE_STRING, ...
   EdsAccess access = EdsAccess::ro;
   bool pdo_mapping = false;   ///< PDOMapping=1

@@ -44,9 +44,10 @@ constexpr Direction kTx{"TPDO", kTpdoCommunication, kTpdoMappingBase, false};
 
 void check_entry(const Eds& eds, const Direction& d, std::size_t pdo, std::size_t k, MappedObject o,
                  std::vector<std::string>& errors) {
-  const std::string where = eds.file + ": " + d.name + std::to_string(pdo + 1) + " entry " + std::to_string(k + 1) + " " +
-                            section_of(eds, static_cast<std::uint16_t>(d.mapping + pdo), static_cast<std::uint8_t>(k + 1)) +
-                            " maps " + address(o.index, o.sub_index) + " (" + std::to_string(o.bits) + " bits): ";
+  const std::string where =
+      eds.file + ": " + d.name + std::to_string(pdo + 1) + " entry " + std::to_string(k + 1) + " " +
+      section_of(eds, static_cast<std::uint16_t>(d.mapping + pdo), static_cast<std::uint8_t>(k + 1)) + " maps " +
+      address(o.index, o.sub_index) + " (" + std::to_string(o.bits) + " bits): ";
   if (d.receive && o.sub_index == 0 && o.index >= 0x0002 && o.index <= 0x0007) {
     if (data_type_bits(o.index) != o.bits)
       errors.push_back(where + "a dummy of data type " + address(o.index, 0).substr(0, 6) + " is " +
@@ -55,7 +56,8 @@ void check_entry(const Eds& eds, const Direction& d, std::size_t pdo, std::size_
   }
   const EdsEntry* e = eds.find(o.index, o.sub_index);
   if (!e) {
-    errors.push_back(where + "the EDS has no " + section_of(eds, o.index, o.sub_index) + "; expected the object the drive maps");
+    errors.push_back(where + "the EDS has no " + section_of(eds, o.index, o.sub_index) +
+                     "; expected the object the drive maps");
     return;
   }
   if (!e->pdo_mapping) errors.push_back(where + named(*e) + " is not PDO-mappable (PDOMapping=0)");
@@ -80,8 +82,8 @@ void check_pdo_objects(const Eds& eds, const Direction& d, std::size_t pdo, std:
       errors.push_back(eds.file + ": " + which + " needs " + section_of(eds, index, sub) + " (" + what +
                        "), which the EDS does not have");
     else if (!writable(e->access))
-      errors.push_back(eds.file + ": " + which + ": " + named(*e) + " (" + what + ") is AccessType=" +
-                       std::string(to_string(e->access)) + "; jointd writes it (expected rw)");
+      errors.push_back(eds.file + ": " + which + ": " + named(*e) + " (" + what +
+                       ") is AccessType=" + std::string(to_string(e->access)) + "; jointd writes it (expected rw)");
   };
   need(static_cast<std::uint16_t>(d.communication + pdo), 1, "COB-ID");
   need(static_cast<std::uint16_t>(d.communication + pdo), 2, "transmission type");
@@ -93,8 +95,8 @@ void check_pdo_objects(const Eds& eds, const Direction& d, std::size_t pdo, std:
 void check_direction(const Eds& eds, const Direction& d, std::span<const PdoLayout> pdos, std::uint8_t supported,
                      std::vector<std::string>& errors) {
   if (pdos.size() > supported)
-    errors.push_back(eds.file + ": the mapping uses " + std::to_string(pdos.size()) + " " + d.name + "s; [DeviceInfo] " +
-                     (d.receive ? "NrOfRXPDO" : "NrOfTXPDO") + "=" + std::to_string(supported));
+    errors.push_back(eds.file + ": the mapping uses " + std::to_string(pdos.size()) + " " + d.name +
+                     "s; [DeviceInfo] " + (d.receive ? "NrOfRXPDO" : "NrOfTXPDO") + "=" + std::to_string(supported));
   for (std::size_t p = 0; p < pdos.size(); ++p) {
     check_pdo_objects(eds, d, p, pdos[p].count, errors);
     for (std::size_t k = 0; k < pdos[p].count; ++k) check_entry(eds, d, p, k, pdos[p].objects[k], errors);
@@ -120,8 +122,9 @@ EdsReview check_against_eds(const Eds& eds, const DriveSetup& setup, const EdsWr
   };
   for (const auto& [o, what] : required)
     if (!eds.find(o.index, o.sub_index))
-      r.errors.push_back(eds.file + ": no " + section_of(eds, o.index, o.sub_index) + " (" + address(o.index, o.sub_index) +
-                         ", " + what + "); expected in every CiA 402 drive jointd commissions");
+      r.errors.push_back(eds.file + ": no " + section_of(eds, o.index, o.sub_index) + " (" +
+                         address(o.index, o.sub_index) + ", " + what +
+                         "); expected in every CiA 402 drive jointd commissions");
 
   struct Optional {
     ObjectAddress object;
@@ -131,13 +134,16 @@ EdsReview check_against_eds(const Eds& eds, const DriveSetup& setup, const EdsWr
   const Optional optional[] = {
       {cia402::kInterpolationPeriodValue, true, "the drive keeps its interpolation period"},
       {cia402::kInterpolationPeriodExponent, true, "the drive keeps its interpolation period's exponent"},
-      {cia301::kCommunicationCyclePeriod, true, "the drive keeps its communication cycle period (no SYNC watchdog from jointd's period)"},
+      {cia301::kCommunicationCyclePeriod, true,
+       "the drive keeps its communication cycle period (no SYNC watchdog from jointd's period)"},
       {cia301::kEmcyInhibitTime, true, "the drive keeps its EMCY inhibit time"},
-      {cia301::kConsumerHeartbeat1, writes.heartbeat_consumer, "the drive keeps its heartbeat consumer: it does not watch jointd"},
+      {cia301::kConsumerHeartbeat1, writes.heartbeat_consumer,
+       "the drive keeps its heartbeat consumer: it does not watch jointd"},
       {cia402::kAbortConnectionOptionCode, writes.heartbeat_consumer, "the drive keeps its reaction to a lost master"},
       {cia301::kProducerHeartbeatTime, writes.heartbeat_producer, "the drive sends no heartbeat jointd can watch"},
       {cia301::kSyncCounterOverflow, writes.sync_counter, "the drive keeps its SYNC counter setting"},
-      {cia402::kMaxTorque, setup.write_max_torque, "the drive keeps its max torque (only jointd's saturation limits the torque)"},
+      {cia402::kMaxTorque, setup.write_max_torque,
+       "the drive keeps its max torque (only jointd's saturation limits the torque)"},
       {cia402::kQuickStopOptionCode, setup.quick_stop_option_code.has_value(), "the drive keeps its quick stop option"},
       {cia402::kSiUnitVelocity, setup.velocity_source == VelocitySource::read_60a9,
        "0x606C is taken in drive.velocity_unit"},
@@ -150,11 +156,12 @@ EdsReview check_against_eds(const Eds& eds, const DriveSetup& setup, const EdsWr
       r.notes.push_back(eds.file + ": no " + section_of(eds, o.object.index, o.object.sub_index) + " (" + at +
                         "): " + o.consequence);
     else if (o.object == cia402::kSiUnitVelocity ? !readable(e->access) : !writable(e->access))
-      r.notes.push_back(eds.file + ": " + named(*e) + " (" + at + ") is AccessType=" + std::string(to_string(e->access)) +
-                        ": " + o.consequence);
+      r.notes.push_back(eds.file + ": " + named(*e) + " (" + at +
+                        ") is AccessType=" + std::string(to_string(e->access)) + ": " + o.consequence);
   }
   if (!eds.find(cia402::kSupportedDriveModes.index, 0))
-    r.notes.push_back(eds.file + ": no [6502] (supported drive modes): CST support is not confirmed before 0x6060 = 10");
+    r.notes.push_back(eds.file +
+                      ": no [6502] (supported drive modes): CST support is not confirmed before 0x6060 = 10");
   // A drive that ships with 0x6076 = 0 (its motor data not yet written) refuses commissioning
   // unless jointd writes it: said here, before the bus.
   if (setup.rated_torque_mnm == 0)

@@ -8,7 +8,9 @@
 namespace jointd::can {
 
 HeartbeatProducer::HeartbeatProducer(CanSocket socket, NodeId master, std::chrono::milliseconds period)
-    : socket_(std::move(socket)), master_(master), period_(period),
+    : socket_(std::move(socket)),
+      master_(master),
+      period_(period),
       thread_([this](std::stop_token stop) { run(stop); }) {}
 
 HeartbeatProducer::~HeartbeatProducer() {
@@ -38,9 +40,12 @@ void HeartbeatProducer::run(std::stop_token stop) {
       due = still < kStillPeriods;
       last_ticks = now_ticks;
     }
-    if (!due) withheld_.fetch_add(1, std::memory_order_relaxed);
-    else if (socket_.send(heartbeat) == TxStatus::sent) sent_.fetch_add(1, std::memory_order_relaxed);
-    else failed_.fetch_add(1, std::memory_order_relaxed);
+    if (!due)
+      withheld_.fetch_add(1, std::memory_order_relaxed);
+    else if (socket_.send(heartbeat) == TxStatus::sent)
+      sent_.fetch_add(1, std::memory_order_relaxed);
+    else
+      failed_.fetch_add(1, std::memory_order_relaxed);
     next += period_;
     wake.wait_until(lock, stop, next, [] { return false; });
   }

@@ -33,9 +33,7 @@ bool is_nmt_state(std::uint8_t state) noexcept {
 
 }  // namespace
 
-Frame encode_nmt(NmtCommand command, NodeId node) noexcept {
-  return nmt_frame(command, node.value());
-}
+Frame encode_nmt(NmtCommand command, NodeId node) noexcept { return nmt_frame(command, node.value()); }
 
 Frame encode_nmt_all(NmtCommand command) noexcept { return nmt_frame(command, 0); }
 

@@ -73,7 +73,7 @@ constexpr void unpack_entries(std::span<const MappedObject> entries, const Frame
   }
 }
 /// Transmission types (sub 2 of the communication parameter).
-inline constexpr std::uint8_t kTransmissionEverySync = 1;          ///< 1..240: every n-th SYNC
+inline constexpr std::uint8_t kTransmissionEverySync = 1;  ///< 1..240: every n-th SYNC
 inline constexpr std::uint8_t kTransmissionMaxSyncDivider = 240;
 inline constexpr std::uint8_t kTransmissionEventManufacturer = 254;
 inline constexpr std::uint8_t kTransmissionEventProfile = 255;
@@ -103,23 +103,23 @@ constexpr bool is_synchronous(const PdoLayout& layout) noexcept {
 
 /// The CiA 402 objects jointd exchanges every cycle, in the drive's units.
 namespace pdo_object {
-inline constexpr MappedObject kControlword{0x6040, 0, 16};            ///< u16
-inline constexpr MappedObject kStatusword{0x6041, 0, 16};             ///< u16
-inline constexpr MappedObject kModesOfOperationDisplay{0x6061, 0, 8}; ///< i8
-inline constexpr MappedObject kPositionActual{0x6064, 0, 32};         ///< i32, increments
-inline constexpr MappedObject kVelocityActual{0x606C, 0, 32};         ///< i32, the drive's velocity unit
-inline constexpr MappedObject kTargetTorque{0x6071, 0, 16};           ///< i16, ‰ of 0x6076
-inline constexpr MappedObject kTorqueActual{0x6077, 0, 16};           ///< i16, ‰ of 0x6076
+inline constexpr MappedObject kControlword{0x6040, 0, 16};             ///< u16
+inline constexpr MappedObject kStatusword{0x6041, 0, 16};              ///< u16
+inline constexpr MappedObject kModesOfOperationDisplay{0x6061, 0, 8};  ///< i8
+inline constexpr MappedObject kPositionActual{0x6064, 0, 32};          ///< i32, increments
+inline constexpr MappedObject kVelocityActual{0x606C, 0, 32};          ///< i32, the drive's velocity unit
+inline constexpr MappedObject kTargetTorque{0x6071, 0, 16};            ///< i16, ‰ of 0x6076
+inline constexpr MappedObject kTorqueActual{0x6077, 0, 16};            ///< i16, ‰ of 0x6076
 }  // namespace pdo_object
 
 /// The cyclic values of one drive, as the PDOs carry them.
 struct ProcessData {
-  std::uint16_t controlword = 0;             ///< 0x6040
-  std::int16_t target_torque_permille = 0;   ///< 0x6071
-  std::uint16_t statusword = 0;              ///< 0x6041
-  std::int32_t position_actual_inc = 0;      ///< 0x6064
-  std::int32_t velocity_actual = 0;          ///< 0x606C, the drive's velocity unit (0x60A9)
-  std::int16_t torque_actual_permille = 0;   ///< 0x6077
+  std::uint16_t controlword = 0;               ///< 0x6040
+  std::int16_t target_torque_permille = 0;     ///< 0x6071
+  std::uint16_t statusword = 0;                ///< 0x6041
+  std::int32_t position_actual_inc = 0;        ///< 0x6064
+  std::int32_t velocity_actual = 0;            ///< 0x606C, the drive's velocity unit (0x60A9)
+  std::int16_t torque_actual_permille = 0;     ///< 0x6077
   std::int8_t modes_of_operation_display = 0;  ///< 0x6061
   friend bool operator==(const ProcessData&, const ProcessData&) = default;
 };

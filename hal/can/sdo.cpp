@@ -51,10 +51,9 @@ constexpr std::uint8_t specifier(std::uint8_t command) noexcept {
   return static_cast<std::uint8_t>(command & kSpecifierMask);
 }
 
-constexpr std::uint8_t segment_command(std::uint8_t base, bool toggle, std::size_t size_bytes,
-                                       bool last) noexcept {
-  return static_cast<std::uint8_t>(base | (toggle ? kToggle : 0) |
-                                   ((kSdoSegmentMaxBytes - size_bytes) << 1) | (last ? kLast : 0));
+constexpr std::uint8_t segment_command(std::uint8_t base, bool toggle, std::size_t size_bytes, bool last) noexcept {
+  return static_cast<std::uint8_t>(base | (toggle ? kToggle : 0) | ((kSdoSegmentMaxBytes - size_bytes) << 1) |
+                                   (last ? kLast : 0));
 }
 
 Frame sdo_frame(std::uint16_t cob_id, std::uint8_t command, ObjectAddress object) noexcept {
@@ -65,16 +64,15 @@ Frame sdo_frame(std::uint16_t cob_id, std::uint8_t command, ObjectAddress object
   return f;
 }
 
-Frame expedited_frame(std::uint16_t cob_id, std::uint8_t base, ObjectAddress object,
-                      SdoData data) noexcept {
+Frame expedited_frame(std::uint16_t cob_id, std::uint8_t base, ObjectAddress object, SdoData data) noexcept {
   Frame f = sdo_frame(cob_id, expedited_command(base, data.size_bytes()), object);
   // Only the announced bytes: SdoData keeps the bits above its size zero.
   store_le(f.data, kDataOffset, data.raw());
   return f;
 }
 
-Frame segment_frame(std::uint16_t cob_id, std::uint8_t base, bool toggle,
-                    std::span<const std::uint8_t> bytes, bool last) noexcept {
+Frame segment_frame(std::uint16_t cob_id, std::uint8_t base, bool toggle, std::span<const std::uint8_t> bytes,
+                    bool last) noexcept {
   assert(bytes.size() <= kSdoSegmentMaxBytes);
   Frame f{.cob_id = cob_id, .dlc = 8};
   f.data[0] = segment_command(base, toggle, bytes.size(), last);
@@ -139,15 +137,13 @@ Frame encode_sdo_upload_segment_request(NodeId node, bool toggle) noexcept {
   return toggle_frame(sdo_request_cob_id(node), kCcsUploadSegment, toggle);
 }
 
-Frame encode_sdo_download_initiate_segmented(NodeId node, ObjectAddress object,
-                                             std::uint32_t size_bytes) noexcept {
+Frame encode_sdo_download_initiate_segmented(NodeId node, ObjectAddress object, std::uint32_t size_bytes) noexcept {
   Frame f = sdo_frame(sdo_request_cob_id(node), kCcsDownloadInitiate | kSizeIndicated, object);
   store_le(f.data, kDataOffset, size_bytes);
   return f;
 }
 
-Frame encode_sdo_download_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes,
-                                  bool last) noexcept {
+Frame encode_sdo_download_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes, bool last) noexcept {
   return segment_frame(sdo_request_cob_id(node), kCcsDownloadSegment, toggle, bytes, last);
 }
 
@@ -162,15 +158,15 @@ Decoded<SdoResponse> decode_sdo_response(NodeId node, const Frame& frame) noexce
   if (frame.dlc < kAddressedDlc) return DecodeStatus::wrong_dlc;
   const std::uint8_t command = frame.data[0];
   // 0..4: a frame holds at most 8 bytes whatever its dlc claims.
-  const std::uint8_t data_dlc = static_cast<std::uint8_t>(std::min<std::size_t>(frame.dlc, kMaxDataBytes) - kDataOffset);
+  const std::uint8_t data_dlc =
+      static_cast<std::uint8_t>(std::min<std::size_t>(frame.dlc, kMaxDataBytes) - kDataOffset);
   SdoResponse r{.object = object_of(frame)};
   switch (specifier(command)) {
     case kScsDownloadInitiate: r.kind = SdoResponseKind::write_done; return r;
     case kAbort:
       r.kind = SdoResponseKind::abort;
       // Without its code an abort is still an abort (lely reads it so): a general error.
-      r.abort_code = data_dlc == 4 ? static_cast<SdoAbortCode>(data_bytes(frame, 4))
-                                   : SdoAbortCode::general_error;
+      r.abort_code = data_dlc == 4 ? static_cast<SdoAbortCode>(data_bytes(frame, 4)) : SdoAbortCode::general_error;
       return r;
     case kScsUploadInitiate:
       if ((command & kExpedited) == 0) {
@@ -210,8 +206,7 @@ Decoded<SdoToggle> decode_sdo_download_segment_response(NodeId node, const Frame
 // --- server side ----------------------------------------------------------------------------
 
 Decoded<SdoRequest> decode_sdo_request(NodeId node, const Frame& frame) noexcept {
-  if (const DecodeStatus s = check_frame(frame, sdo_request_cob_id(node), 8);
-      s != DecodeStatus::ok) {
+  if (const DecodeStatus s = check_frame(frame, sdo_request_cob_id(node), 8); s != DecodeStatus::ok) {
     return s;
   }
   const std::uint8_t command = frame.data[0];
@@ -227,8 +222,7 @@ Decoded<SdoRequest> decode_sdo_request(NodeId node, const Frame& frame) noexcept
   return r;
 }
 
-Decoded<SdoDownloadInitiate> decode_sdo_download_initiate_segmented(NodeId node,
-                                                                    const Frame& frame) noexcept {
+Decoded<SdoDownloadInitiate> decode_sdo_download_initiate_segmented(NodeId node, const Frame& frame) noexcept {
   if (const DecodeStatus s = check_request(node, frame, kCcsDownloadInitiate); s != DecodeStatus::ok) {
     return s;
   }
@@ -269,15 +263,13 @@ Frame encode_sdo_read_response_unsized(NodeId node, ObjectAddress object, SdoDat
   return f;
 }
 
-Frame encode_sdo_upload_initiate_segmented(NodeId node, ObjectAddress object,
-                                           std::uint32_t size_bytes) noexcept {
+Frame encode_sdo_upload_initiate_segmented(NodeId node, ObjectAddress object, std::uint32_t size_bytes) noexcept {
   Frame f = sdo_frame(sdo_response_cob_id(node), kScsUploadInitiate | kSizeIndicated, object);
   store_le(f.data, kDataOffset, size_bytes);
   return f;
 }
 
-Frame encode_sdo_upload_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes,
-                                bool last) noexcept {
+Frame encode_sdo_upload_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes, bool last) noexcept {
   return segment_frame(sdo_response_cob_id(node), kScsUploadSegment, toggle, bytes, last);
 }
 

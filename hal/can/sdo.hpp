@@ -66,10 +66,8 @@ class SdoData {
 
   /// The bytes of an integer of 1, 2 or 4 bytes (i8 10 → one byte 0x0A).
   template <std::integral T>
-    requires(sizeof(T) <= 4)
-  static constexpr SdoData of(T value) noexcept {
-    return SdoData(static_cast<std::make_unsigned_t<T>>(value),
-                   static_cast<std::uint8_t>(sizeof(T)), true);
+  requires(sizeof(T) <= 4) static constexpr SdoData of(T value) noexcept {
+    return SdoData(static_cast<std::make_unsigned_t<T>>(value), static_cast<std::uint8_t>(sizeof(T)), true);
   }
   /// Precondition: 1 <= size_bytes <= 4. Bits above size_bytes are dropped.
   static constexpr SdoData of_raw(std::uint32_t value, std::uint8_t size_bytes) noexcept {
@@ -89,8 +87,7 @@ class SdoData {
   /// mismatch means master and drive disagree on the object's type. Without: T's low bytes, or
   /// std::nullopt when the frame held fewer than sizeof(T) bytes.
   template <std::integral T>
-    requires(sizeof(T) <= 4)
-  constexpr std::optional<T> as() const noexcept {
+  requires(sizeof(T) <= 4) constexpr std::optional<T> as() const noexcept {
     if (size_indicated_ ? size_bytes_ != sizeof(T) : size_bytes_ < sizeof(T)) return std::nullopt;
     return static_cast<T>(static_cast<std::make_unsigned_t<T>>(raw_ & mask(sizeof(T))));
   }
@@ -115,13 +112,12 @@ inline constexpr std::size_t kSdoSegmentMaxBytes = 7;
 /// One segment of a segmented upload or download: its data and its protocol bits.
 struct SdoSegment {
   std::array<std::uint8_t, kSdoSegmentMaxBytes> bytes{};  ///< past size_bytes: zero
-  std::uint8_t size_bytes = 0;                              ///< 0..7
+  std::uint8_t size_bytes = 0;                            ///< 0..7
   bool toggle = false;
   bool last = false;  ///< c: no segment follows
 
   /// Precondition: data.size() <= kSdoSegmentMaxBytes.
-  static constexpr SdoSegment of(std::span<const std::uint8_t> data, bool toggle,
-                                 bool last) noexcept {
+  static constexpr SdoSegment of(std::span<const std::uint8_t> data, bool toggle, bool last) noexcept {
     assert(data.size() <= kSdoSegmentMaxBytes);
     SdoSegment s{.size_bytes = static_cast<std::uint8_t>(data.size()), .toggle = toggle, .last = last};
     for (std::size_t i = 0; i < data.size(); ++i) s.bytes[i] = data[i];
@@ -154,12 +150,10 @@ Frame encode_sdo_write_request(NodeId node, ObjectAddress object, SdoData data) 
 /// Upload segment request 0x60 | t<<4 on 0x600 + n: "send the next segment".
 Frame encode_sdo_upload_segment_request(NodeId node, bool toggle) noexcept;
 /// Segmented download initiate 0x21 with the u32 size, on 0x600 + n.
-Frame encode_sdo_download_initiate_segmented(NodeId node, ObjectAddress object,
-                                             std::uint32_t size_bytes) noexcept;
+Frame encode_sdo_download_initiate_segmented(NodeId node, ObjectAddress object, std::uint32_t size_bytes) noexcept;
 /// Download segment 0x00 | t<<4 | n<<1 | c with the bytes (n = 7 − their count), on 0x600 + n.
 /// Precondition: bytes.size() <= kSdoSegmentMaxBytes.
-Frame encode_sdo_download_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes,
-                                  bool last) noexcept;
+Frame encode_sdo_download_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes, bool last) noexcept;
 /// A client's abort 0x80 on 0x600 + n (e.g. protocol_timed_out when the server went silent).
 Frame encode_sdo_client_abort(NodeId node, ObjectAddress object, SdoAbortCode code) noexcept;
 
@@ -175,8 +169,8 @@ struct SdoResponse {
   SdoResponseKind kind = SdoResponseKind::abort;
   /// As echoed by the server: the caller checks it is the one it asked for.
   ObjectAddress object{};
-  SdoData data{};  ///< read_data only
-  std::optional<std::uint32_t> segmented_size_bytes{};  ///< read_segmented only: the announced size
+  SdoData data{};                                         ///< read_data only
+  std::optional<std::uint32_t> segmented_size_bytes{};    ///< read_segmented only: the announced size
   SdoAbortCode abort_code = SdoAbortCode::general_error;  ///< abort only
   friend bool operator==(const SdoResponse&, const SdoResponse&) = default;
 };
@@ -216,8 +210,7 @@ struct SdoDownloadInitiate {
 };
 
 /// Expects a segmented download initiate (ccs 1, e = 0) to `node`, 8 bytes.
-Decoded<SdoDownloadInitiate> decode_sdo_download_initiate_segmented(NodeId node,
-                                                                    const Frame& frame) noexcept;
+Decoded<SdoDownloadInitiate> decode_sdo_download_initiate_segmented(NodeId node, const Frame& frame) noexcept;
 /// Expects a download segment (ccs 0) to `node`, 8 bytes.
 Decoded<SdoSegment> decode_sdo_download_segment(NodeId node, const Frame& frame) noexcept;
 /// Expects an upload segment request (ccs 3, 0x60 | t<<4) to `node`, 8 bytes.
@@ -231,12 +224,10 @@ Frame encode_sdo_read_response(NodeId node, ObjectAddress object, SdoData data) 
 /// data bytes, zero-extended (what some drives send; the client goes by the object's type).
 Frame encode_sdo_read_response_unsized(NodeId node, ObjectAddress object, SdoData data) noexcept;
 /// Segmented upload initiate response 0x41 with the u32 size, on 0x580 + n.
-Frame encode_sdo_upload_initiate_segmented(NodeId node, ObjectAddress object,
-                                           std::uint32_t size_bytes) noexcept;
+Frame encode_sdo_upload_initiate_segmented(NodeId node, ObjectAddress object, std::uint32_t size_bytes) noexcept;
 /// Upload segment 0x00 | t<<4 | n<<1 | c with the bytes (n = 7 − their count), on 0x580 + n.
 /// Precondition: bytes.size() <= kSdoSegmentMaxBytes.
-Frame encode_sdo_upload_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes,
-                                bool last) noexcept;
+Frame encode_sdo_upload_segment(NodeId node, bool toggle, std::span<const std::uint8_t> bytes, bool last) noexcept;
 /// Write response 0x60 on 0x580 + n: an expedited write is done, or a segmented download may
 /// start.
 Frame encode_sdo_write_response(NodeId node, ObjectAddress object) noexcept;

@@ -14,13 +14,11 @@ std::string_view sdo_abort_message(SdoAbortCode code) noexcept {
     case write_of_read_only: return "attempt to write a read only object";
     case object_does_not_exist: return "object does not exist in the object dictionary";
     case object_not_mappable: return "object cannot be mapped to the PDO";
-    case pdo_length_exceeded:
-      return "the number and length of the objects to be mapped would exceed the PDO length";
+    case pdo_length_exceeded: return "the number and length of the objects to be mapped would exceed the PDO length";
     case parameter_incompatibility: return "general parameter incompatibility";
     case internal_incompatibility: return "general internal incompatibility in the device";
     case hardware_error: return "access failed due to a hardware error";
-    case length_mismatch:
-      return "data type does not match, length of service parameter does not match";
+    case length_mismatch: return "data type does not match, length of service parameter does not match";
     case length_too_high: return "data type does not match, length of service parameter too high";
     case length_too_low: return "data type does not match, length of service parameter too low";
     case sub_index_does_not_exist: return "sub-index does not exist";
@@ -35,8 +33,7 @@ std::string_view sdo_abort_message(SdoAbortCode code) noexcept {
     case cannot_store_device_state:
       return "data cannot be transferred or stored to the application because of the present "
              "device state";
-    case no_object_dictionary:
-      return "object dictionary dynamic generation fails or no object dictionary is present";
+    case no_object_dictionary: return "object dictionary dynamic generation fails or no object dictionary is present";
     case no_data_available: return "no data available";
   }
   return "unknown SDO abort code";

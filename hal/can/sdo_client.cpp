@@ -97,7 +97,6 @@ std::vector<std::uint8_t> SdoClient::read_bytes(NodeId node, ObjectAddress objec
   return u.expedited ? bytes_of(u.data) : std::move(u.bytes);
 }
 
-
 std::string SdoClient::read_string(NodeId node, ObjectAddress object, std::size_t max_bytes) {
   return without_nul_terminators(read_bytes(node, object, max_bytes));
 }
@@ -113,7 +112,8 @@ void SdoClient::write(NodeId node, ObjectAddress object, SdoData data) {
     send(t, encode_sdo_write_request(node, object, data), "");
     const Answer a = await_initiate_answer(t);
     if (a.response.kind != SdoResponseKind::write_done)
-      fail(t, SdoAbortCode::command_specifier_unknown, "the drive answered a write with read data: " + to_candump(a.frame));
+      fail(t, SdoAbortCode::command_specifier_unknown,
+           "the drive answered a write with read data: " + to_candump(a.frame));
   });
 }
 
@@ -123,8 +123,8 @@ void SdoClient::write_bytes(NodeId node, ObjectAddress object, std::span<const s
   download_segmented(node, object, bytes);
 }
 
-SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size_t max_bytes,
-                                    const std::string& what, Overflow overflow) {
+SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size_t max_bytes, const std::string& what,
+                                    Overflow overflow) {
   const Transfer t{node, object, what};
   return with_retries(t, [&] {
     send(t, encode_sdo_read_request(node, object), "");
@@ -149,18 +149,21 @@ SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size
       const std::string stage = "upload segment " + std::to_string(n);
       send(t, encode_sdo_upload_segment_request(node, toggle), stage);
       std::optional<SdoSegment> segment;
-      const Frame f = await(t, [&](const Frame& frame) {
-        if (const auto s = decode_sdo_upload_segment(node, frame)) {
-          segment = *s;
-          return true;
-        }
-        return abort_in(node, frame).has_value();
-      }, stage);
+      const Frame f = await(
+          t,
+          [&](const Frame& frame) {
+            if (const auto s = decode_sdo_upload_segment(node, frame)) {
+              segment = *s;
+              return true;
+            }
+            return abort_in(node, frame).has_value();
+          },
+          stage);
       if (!segment) throw_drive_abort(t, *abort_in(node, f));
       if (segment->toggle != toggle)
         fail(t, SdoAbortCode::toggle_bit_not_alternated,
-             stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) +
-                 ", the drive sent " + to_candump(f));
+             stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) + ", the drive sent " +
+                 to_candump(f));
       u.bytes.insert(u.bytes.end(), segment->data().begin(), segment->data().end());
       if (u.bytes.size() > max_bytes && overflow == Overflow::truncate) {
         // Enough: the rest is not wanted. CiA 301 ends a transfer the client will not finish
@@ -175,19 +178,19 @@ SdoClient::Upload SdoClient::upload(NodeId node, ObjectAddress object, std::size
              stage + ": the segmented upload passed the " + std::to_string(max_bytes) + " bytes this read takes");
       if (size && u.bytes.size() > *size)
         fail(t, SdoAbortCode::length_too_high,
-             stage + ": the drive sent " + std::to_string(u.bytes.size()) + " bytes of the " +
-                 std::to_string(*size) + " it announced");
+             stage + ": the drive sent " + std::to_string(u.bytes.size()) + " bytes of the " + std::to_string(*size) +
+                 " it announced");
       if (!segment->last) {
         // Segments of no data (n = 7) must not keep a read going forever.
         if (n > max_bytes)
-          fail(t, SdoAbortCode::out_of_memory, stage + ": the segmented upload does not end (" +
-                                                   std::to_string(u.bytes.size()) + " bytes so far)");
+          fail(t, SdoAbortCode::out_of_memory,
+               stage + ": the segmented upload does not end (" + std::to_string(u.bytes.size()) + " bytes so far)");
         continue;
       }
       if (size && u.bytes.size() < *size)
         fail(t, SdoAbortCode::length_too_low,
-             stage + " was the last with " + std::to_string(u.bytes.size()) + " bytes of the " +
-                 std::to_string(*size) + " the drive announced");
+             stage + " was the last with " + std::to_string(u.bytes.size()) + " bytes of the " + std::to_string(*size) +
+                 " the drive announced");
       return u;
     }
   });
@@ -198,7 +201,8 @@ void SdoClient::download_segmented(NodeId node, ObjectAddress object, std::span<
   with_retries(t, [&] {
     send(t, encode_sdo_download_initiate_segmented(node, object, static_cast<std::uint32_t>(bytes.size())), "");
     if (const Answer a = await_initiate_answer(t); a.response.kind != SdoResponseKind::write_done)
-      fail(t, SdoAbortCode::command_specifier_unknown, "the drive answered a write with read data: " + to_candump(a.frame));
+      fail(t, SdoAbortCode::command_specifier_unknown,
+           "the drive answered a write with read data: " + to_candump(a.frame));
     bool toggle = false;
     for (std::size_t offset = 0, n = 1; offset < bytes.size(); offset += kSdoSegmentMaxBytes, ++n, toggle = !toggle) {
       const std::size_t size = std::min(kSdoSegmentMaxBytes, bytes.size() - offset);
@@ -206,18 +210,21 @@ void SdoClient::download_segmented(NodeId node, ObjectAddress object, std::span<
       const std::string stage = "download segment " + std::to_string(n);
       send(t, encode_sdo_download_segment(node, toggle, bytes.subspan(offset, size), last), stage);
       std::optional<SdoToggle> answer;
-      const Frame f = await(t, [&](const Frame& frame) {
-        if (const auto a = decode_sdo_download_segment_response(node, frame)) {
-          answer = *a;
-          return true;
-        }
-        return abort_in(node, frame).has_value();
-      }, stage);
+      const Frame f = await(
+          t,
+          [&](const Frame& frame) {
+            if (const auto a = decode_sdo_download_segment_response(node, frame)) {
+              answer = *a;
+              return true;
+            }
+            return abort_in(node, frame).has_value();
+          },
+          stage);
       if (!answer) throw_drive_abort(t, *abort_in(node, f));
       if (answer->toggle != toggle)
         fail(t, SdoAbortCode::toggle_bit_not_alternated,
-             stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) +
-                 ", the drive sent " + to_candump(f));
+             stage + ": toggle bit not alternated: expected t = " + std::to_string(int{toggle}) + ", the drive sent " +
+                 to_candump(f));
     }
   });
 }
@@ -236,16 +243,17 @@ auto SdoClient::with_retries(const Transfer& t, Attempt attempt) -> decltype(att
       if (n < retries_) continue;
       throw CanError(describe(t.node, t.object) + ": no answer to the SDO " + t.what +
                      (s.stage.empty() ? "" : " (" + s.stage + ")") + " within " + ms_text(timeout_) +
-                     (n == 0 ? "" : ", " + std::to_string(n + 1) + " attempts") +
-                     "; sent the drive an SDO abort (" + hex32(static_cast<std::uint32_t>(SdoAbortCode::protocol_timed_out)) + ")");
+                     (n == 0 ? "" : ", " + std::to_string(n + 1) + " attempts") + "; sent the drive an SDO abort (" +
+                     hex32(static_cast<std::uint32_t>(SdoAbortCode::protocol_timed_out)) + ")");
     }
   }
 }
 
 void SdoClient::send(const Transfer& t, const Frame& frame, const std::string& stage) {
   if (socket_.send(frame) != TxStatus::sent)
-    throw CanError(describe(t.node, t.object) + ": cannot send the SDO " + t.what + (stage.empty() ? "" : " (" + stage + ")") +
-                   " on " + socket_.name() + " (transmit queue full or interface down)");
+    throw CanError(describe(t.node, t.object) + ": cannot send the SDO " + t.what +
+                   (stage.empty() ? "" : " (" + stage + ")") + " on " + socket_.name() +
+                   " (transmit queue full or interface down)");
 }
 
 Frame SdoClient::await(const Transfer& t, const std::function<bool(const Frame&)>& take, const std::string& stage) {
@@ -266,30 +274,34 @@ Frame SdoClient::await(const Transfer& t, const std::function<bool(const Frame&)
 
 SdoClient::Answer SdoClient::await_initiate_answer(const Transfer& t) {
   std::optional<SdoResponse> r;
-  const Frame f = await(t, [&](const Frame& frame) {
-    const auto d = decode_sdo_response(t.node, frame);
-    // A response for another object (a stale or unsolicited one) is not ours; an abort is.
-    if (!d || (d->object != t.object && !abort_in(t.node, frame))) return false;
-    r = *d;
-    return true;
-  }, "");
+  const Frame f = await(
+      t,
+      [&](const Frame& frame) {
+        const auto d = decode_sdo_response(t.node, frame);
+        // A response for another object (a stale or unsolicited one) is not ours; an abort is.
+        if (!d || (d->object != t.object && !abort_in(t.node, frame))) return false;
+        r = *d;
+        return true;
+      },
+      "");
   if (r->kind == SdoResponseKind::abort) throw_drive_abort(t, *r);
   return {*r, f};
 }
 
 void SdoClient::fail(const Transfer& t, SdoAbortCode code, const std::string& message) {
   (void)socket_.send(encode_sdo_client_abort(t.node, t.object, code));
-  throw CanError(describe(t.node, t.object) + ": SDO " + t.what + ": " + message + "; sent the drive an SDO abort: " +
-                 code_text(code));
+  throw CanError(describe(t.node, t.object) + ": SDO " + t.what + ": " + message +
+                 "; sent the drive an SDO abort: " + code_text(code));
 }
 
 void SdoClient::throw_drive_abort(const Transfer& t, const SdoResponse& abort) {
   char named[64] = "";
   if (abort.object != t.object)
-    std::snprintf(named, sizeof named, " (the abort names object 0x%04X:%02X)", abort.object.index, abort.object.sub_index);
-  throw SdoAbortError(describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " +
-                          code_text(abort.abort_code) + named,
-                      abort.abort_code);
+    std::snprintf(named, sizeof named, " (the abort names object 0x%04X:%02X)", abort.object.index,
+                  abort.object.sub_index);
+  throw SdoAbortError(
+      describe(t.node, t.object) + ": SDO " + t.what + " aborted by the drive: " + code_text(abort.abort_code) + named,
+      abort.abort_code);
 }
 
 }  // namespace jointd::can

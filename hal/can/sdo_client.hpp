@@ -62,8 +62,7 @@ class SdoClient {
 
   /// `timeout` bounds each wait for one answer (a segmented transfer waits once per segment).
   /// `retries`: how many times a transfer the drive left unanswered starts again (0: never).
-  SdoClient(CanSocket& socket, std::chrono::nanoseconds timeout, OtherFrame on_other_frame,
-            unsigned retries = 0)
+  SdoClient(CanSocket& socket, std::chrono::nanoseconds timeout, OtherFrame on_other_frame, unsigned retries = 0)
       : socket_(socket), timeout_(timeout), on_other_(std::move(on_other_frame)), retries_(retries) {}
 
   /// The object's value of 1..4 bytes: an expedited answer (with or without its size), or a
@@ -73,8 +72,7 @@ class SdoClient {
   /// read() of an object of type T: an answer whose indicated size is not sizeof(T) is an error;
   /// one without a size gives T's low bytes.
   template <std::integral T>
-    requires(sizeof(T) <= 4)
-  T read_as(NodeId node, ObjectAddress object) {
+  requires(sizeof(T) <= 4) T read_as(NodeId node, ObjectAddress object) {
     const SdoData d = read(node, object);
     if (const auto v = d.as<T>()) return *v;
     throw CanError(describe(node, object) + ": expected " + std::to_string(sizeof(T)) + " data bytes, the drive sent " +

@@ -17,8 +17,10 @@ SyncKeeper::~SyncKeeper() { stop(); }
 SyncKeeper::State SyncKeeper::change(State to) noexcept {
   State s = state_.load(std::memory_order_acquire);
   while (true) {
-    if (s == sending) s = state_.load(std::memory_order_acquire);  // one send: wait it out
-    else if (state_.compare_exchange_weak(s, to, std::memory_order_acq_rel)) return s;
+    if (s == sending)
+      s = state_.load(std::memory_order_acquire);  // one send: wait it out
+    else if (state_.compare_exchange_weak(s, to, std::memory_order_acq_rel))
+      return s;
   }
 }
 
@@ -94,8 +96,8 @@ void SyncKeeper::run(std::stop_token stop, hal::Clock::time_point first) {
     }
     // Filling: a SYNC only where the master's own schedule left a hole of a period.
     const hal::Clock::time_point due =
-        hal::Clock::time_point{hal::Clock::duration{std::max(last_sent_ns_.load(std::memory_order_acquire),
-                                                             claimed_ns_.load(std::memory_order_acquire))}} +
+        hal::Clock::time_point{hal::Clock::duration{
+            std::max(last_sent_ns_.load(std::memory_order_acquire), claimed_ns_.load(std::memory_order_acquire))}} +
         period_;
     const hal::Clock::time_point now = hal::Clock::now();
     if (now < due) {

@@ -35,9 +35,9 @@ class SyncKeeper {
  public:
   /// What the keeper sent since the last take().
   struct Kept {
-    std::uint64_t syncs = 0;              ///< SYNCs sent
-    std::uint8_t counter = 0;             ///< the last SYNC counter sent (with a counter overflow)
-    hal::Clock::time_point last_sent{};   ///< when the last of them went (valid when syncs > 0)
+    std::uint64_t syncs = 0;             ///< SYNCs sent
+    std::uint8_t counter = 0;            ///< the last SYNC counter sent (with a counter overflow)
+    hal::Clock::time_point last_sent{};  ///< when the last of them went (valid when syncs > 0)
   };
 
   /// `counter_overflow` 0: SYNC without data; else the counter runs 1..overflow (CiA 301).
@@ -87,8 +87,8 @@ class SyncKeeper {
   const std::uint8_t counter_overflow_;
   std::atomic<std::uint64_t>& syncs_sent_;
   std::atomic<State> state_{off};
-  std::atomic<std::uint64_t> kept_{0};       ///< SYNCs sent since the last take()
-  std::atomic<std::uint8_t> counter_{0};     ///< the last counter sent, by anyone
+  std::atomic<std::uint64_t> kept_{0};            ///< SYNCs sent since the last take()
+  std::atomic<std::uint8_t> counter_{0};          ///< the last counter sent, by anyone
   std::atomic<hal::Clock::rep> last_sent_ns_{0};  ///< the last SYNC sent, by anyone
   std::atomic<hal::Clock::rep> claimed_ns_{0};    ///< when take() last claimed the SYNC for the caller
   std::atomic<hal::Clock::rep> largest_gap_ns_{0};

@@ -1,8 +1,8 @@
 #pragma once
 // The in-process simulated plant: one LockstepPlant over all joints (the coupled arm, or each
-// joint the pendulum of eq. 1; the same zero-order hold and command delay as the offline simulator). Lock-step while enabled: write()
-// advances every joint by exactly one control period, whatever the wall clock does, so a jointd
-// run reproduces jointsim's numbers exactly. read() never waits.
+// joint the pendulum of eq. 1; the same zero-order hold and command delay as the offline simulator). Lock-step while
+// enabled: write() advances every joint by exactly one control period, whatever the wall clock does, so a jointd run
+// reproduces jointsim's numbers exactly. read() never waits.
 //
 // Halted or disabled, the arm is not held: halt() (quick stop and disable alike: the simulated
 // drive takes the torque off, it does not brake) and deactivate() release it, and from then on the
@@ -61,7 +61,7 @@ class SimBus final : public JointBus {
   EnableGuard guard_;
   std::shared_ptr<const ArmDynamics> arm_;
   bool released_ = false;
-  Clock::time_point advanced_to_{};  // released: the wall-clock time the plants have reached
+  Clock::time_point advanced_to_{};     // released: the wall-clock time the plants have reached
   std::optional<LockstepPlant> plant_;  // built by configure()
   JointArray<double> zero_nm_;          // the torque of a released arm
 };

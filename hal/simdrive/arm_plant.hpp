@@ -36,8 +36,7 @@ class ArmPlant {
 
   /// Preconditions (config validation): initial_rad.size() == model->dof() ≤ kMaxJoints,
   /// period_s > 0, substeps ≥ 1. The arm is at rest at initial_rad.
-  ArmPlant(std::unique_ptr<ArmDynamics> model, const std::vector<double>& initial_rad, double period_s,
-           int substeps);
+  ArmPlant(std::unique_ptr<ArmDynamics> model, const std::vector<double>& initial_rad, double period_s, int substeps);
 
   std::size_t dof() const noexcept { return dof_; }
 
@@ -68,7 +67,7 @@ class ArmPlant {
   std::array<double, kMaxJoints> q_{}, qd_{}, tau_{};
   std::array<bool, kMaxJoints> tracking_{};
   std::array<std::uint64_t, kMaxJoints> cycles_{};  // SYNC cycles each tracking joint has seen
-  std::uint64_t steps_ = 0;                          // SYNC cycles the arm has advanced
+  std::uint64_t steps_ = 0;                         // SYNC cycles the arm has advanced
   bool started_ = false;
   Time last_update_{};
 };

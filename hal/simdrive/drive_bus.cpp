@@ -17,9 +17,8 @@ using Clock = can::CanSocket::Clock;
 
 [[noreturn]] void socket_failed(const can::CanSocket& socket, std::string_view what) {
   const int err = socket.last_errno();
-  throw can::CanError(
-      "CAN interface '" + socket.name() + "': " + std::string(what) + " failed: " +
-      (err == 0 ? std::string("the peer closed the connection") : std::strerror(err)));
+  throw can::CanError("CAN interface '" + socket.name() + "': " + std::string(what) +
+                      " failed: " + (err == 0 ? std::string("the peer closed the connection") : std::strerror(err)));
 }
 
 void send_all(can::CanSocket& socket, std::span<const can::Frame> frames) {
@@ -29,9 +28,8 @@ void send_all(can::CanSocket& socket, std::span<const can::Frame> frames) {
 }
 
 void log_error_frame(const can::ErrorFrame& e) {
-  spdlog::warn("CAN error frame:{}{}{}{}{}", e.bus_off ? " bus-off" : "",
-               e.error_passive() ? " error-passive" : "", e.tx_timeout ? " tx-timeout" : "",
-               e.rx_overflow || e.tx_overflow ? " controller-overflow" : "",
+  spdlog::warn("CAN error frame:{}{}{}{}{}", e.bus_off ? " bus-off" : "", e.error_passive() ? " error-passive" : "",
+               e.tx_timeout ? " tx-timeout" : "", e.rx_overflow || e.tx_overflow ? " controller-overflow" : "",
                e.restarted ? " restarted" : "");
 }
 
@@ -46,15 +44,14 @@ std::vector<std::uint16_t> drive_cob_ids(std::span<const SimDrive> drives) {
     add(can::sdo_request_cob_id(d.node_id()));
     for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
       const auto function = static_cast<std::uint16_t>(0x200 + 0x100 * k);
-      add(can::node_cob_id(function, d.node_id()));          // predefined connection set
-      add(d.pdo_parameters().rpdos()[k].cob_id());           // the stored one, if another
+      add(can::node_cob_id(function, d.node_id()));  // predefined connection set
+      add(d.pdo_parameters().rpdos()[k].cob_id());   // the stored one, if another
     }
   }
   // Any node's heartbeat: the master's is the one 0x1016 is written to watch, at run time.
   for (int id = can::NodeId::kMin; id <= can::NodeId::kMax; ++id) {
     const auto node = *can::NodeId::from(id);
-    const bool own = std::any_of(drives.begin(), drives.end(),
-                                 [&](const SimDrive& d) { return d.node_id() == node; });
+    const bool own = std::any_of(drives.begin(), drives.end(), [&](const SimDrive& d) { return d.node_id() == node; });
     if (!own) add(can::heartbeat_cob_id(node));
   }
   return ids;

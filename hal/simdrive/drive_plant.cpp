@@ -6,8 +6,8 @@
 
 namespace jointd::simdrive {
 
-DrivePlant::DrivePlant(const PendulumParams& params, JointState initial, PlantClock clock,
-                       double period_s, int substeps) noexcept
+DrivePlant::DrivePlant(const PendulumParams& params, JointState initial, PlantClock clock, double period_s,
+                       int substeps) noexcept
     : params_(params), state_(initial), clock_(clock), period_s_(period_s), substeps_(substeps) {}
 
 DrivePlant::DrivePlant(ArmPlant& arm, std::size_t joint) noexcept
@@ -34,8 +34,7 @@ JointState DrivePlant::state() const noexcept { return arm_ != nullptr ? arm_->s
 DrivePlant::Time DrivePlant::next_step() const noexcept {
   if (arm_ != nullptr) return arm_->next_step();
   if (!started_) return Time::max();
-  return last_update_ + std::chrono::round<Time::duration>(
-                            std::chrono::duration<double>(period_s_));
+  return last_update_ + std::chrono::round<Time::duration>(std::chrono::duration<double>(period_s_));
 }
 
 void DrivePlant::step() noexcept {

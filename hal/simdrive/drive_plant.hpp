@@ -24,8 +24,8 @@
 #include <chrono>
 #include <cstddef>
 
-#include "util/monotonic_clock.hpp"
 #include <cstdint>
+#include "util/monotonic_clock.hpp"
 
 #include "model/pendulum.hpp"
 

@@ -23,7 +23,7 @@ struct StoredPdo {
   /// Sub 1 without the node: 0 = the predefined connection set's COB-ID for the node
   /// (RPDO k+1: 0x200 + 0x100·k + n, TPDO k+1: 0x180 + 0x100·k + n); else this 11-bit COB-ID.
   std::uint16_t cob_id = 0;
-  bool valid = false;  ///< bit 31 of sub 1 clear
+  bool valid = false;                                               ///< bit 31 of sub 1 clear
   std::uint8_t transmission_type = can::kTransmissionEventProfile;  ///< sub 2
   std::uint16_t inhibit_100us = 0;                                  ///< sub 3
   std::uint16_t event_timer_ms = 0;                                 ///< sub 5
@@ -91,8 +91,8 @@ struct DriveProfile {
 
   // --- state machine and reactions ------------------------------------------------------
   FollowBit follow_bit = FollowBit::always;
-  bool sync_watchdog = true;  ///< quick stop + EMCY 0x8100 after sync_timeout_s without SYNC
-  std::int16_t quick_stop_option = 2;      ///< default of 0x605A: 0, 1, 2, 5 or 6
+  bool sync_watchdog = true;                 ///< quick stop + EMCY 0x8100 after sync_timeout_s without SYNC
+  std::int16_t quick_stop_option = 2;        ///< default of 0x605A: 0, 1, 2, 5 or 6
   std::int16_t abort_connection_option = 1;  ///< default of 0x6007: 0..3
   /// The ramps of quick stop options 1/5 (slow-down) and 2/6 (quick stop), rad/s² of the motor;
   /// 0 = no ramp: torque off at once and the stop completes at the next SYNC (friendly).

@@ -11,13 +11,11 @@ namespace jointd::simdrive {
 /// round(θ / 2π · increments_per_revolution), wrapped modulo 2^32 into i32 the way a multi-turn
 /// encoder counter overflows (after ±2^31 increments: ±2048 turns at 2^20 increments/turn).
 /// Precondition: position_rad finite, increments_per_revolution > 0.
-std::int32_t position_increments(double position_rad,
-                                 std::uint32_t increments_per_revolution) noexcept;
+std::int32_t position_increments(double position_rad, std::uint32_t increments_per_revolution) noexcept;
 
 /// round(θ̇ / 2π · increments_per_revolution), saturated to the i32 range (a speed does not wrap).
 /// Precondition: velocity_rad_s finite, increments_per_revolution > 0.
-std::int32_t velocity_increments_s(double velocity_rad_s,
-                                   std::uint32_t increments_per_revolution) noexcept;
+std::int32_t velocity_increments_s(double velocity_rad_s, std::uint32_t increments_per_revolution) noexcept;
 
 /// Whether `unit` is a 0x60A9 code the drive can report in: position unit 0xB4 (revolution),
 /// time unit 0x47 (minute) or 0x03 (second), power of ten −9..+9, low byte 0.

@@ -17,11 +17,16 @@ using can::ObjectAddress;
 
 // The objects whose values are signed (the dictionary knows sizes, not signedness).
 constexpr ObjectAddress kSigned[] = {
-    {object::kAbortConnectionOptionCode, 0}, {object::kQuickStopOptionCode, 0},
-    {object::kFaultReactionOptionCode, 0},   can::cia402::kModesOfOperation,
-    can::cia402::kModesOfOperationDisplay,   can::cia402::kPositionActual,
-    can::cia402::kVelocityActual,            can::cia402::kTargetTorque,
-    can::cia402::kTorqueActual,              can::cia402::kInterpolationPeriodExponent,
+    {object::kAbortConnectionOptionCode, 0},
+    {object::kQuickStopOptionCode, 0},
+    {object::kFaultReactionOptionCode, 0},
+    can::cia402::kModesOfOperation,
+    can::cia402::kModesOfOperationDisplay,
+    can::cia402::kPositionActual,
+    can::cia402::kVelocityActual,
+    can::cia402::kTargetTorque,
+    can::cia402::kTorqueActual,
+    can::cia402::kInterpolationPeriodExponent,
 };
 
 std::string section_name(std::uint16_t index) {
@@ -67,7 +72,8 @@ std::optional<std::string> default_value(const DriveProfile& p, ObjectAddress a)
     if (s == 3) return std::to_string(t.inhibit_100us);
     if (s == 5) return std::to_string(t.event_timer_ms);
   }
-  for (const auto& [base, pdos] : {std::pair{object::kRpdoMapping, &p.rpdos}, std::pair{object::kTpdoMapping, &p.tpdos}})
+  for (const auto& [base, pdos] :
+       {std::pair{object::kRpdoMapping, &p.rpdos}, std::pair{object::kTpdoMapping, &p.tpdos}})
     if (const int k = pdo(base); k >= 0) {
       const StoredPdo& m = (*pdos)[static_cast<std::size_t>(k)];
       if (s == 0) return std::to_string(m.count);
@@ -78,7 +84,8 @@ std::optional<std::string> default_value(const DriveProfile& p, ObjectAddress a)
   if (a == ObjectAddress{object::kIdentity, 1}) return hex(p.vendor_id, 8);
   if (a == ObjectAddress{object::kIdentity, 2}) return hex(p.product_code, 8);
   if (a == ObjectAddress{object::kIdentity, 3}) return hex(p.revision, 8);
-  if (i == object::kConsumerHeartbeat && s >= 1 && s <= kHeartbeatConsumers) return hex(p.heartbeat_consumers[s - 1u], 8);
+  if (i == object::kConsumerHeartbeat && s >= 1 && s <= kHeartbeatConsumers)
+    return hex(p.heartbeat_consumers[s - 1u], 8);
   if (a == ObjectAddress{object::kSiUnitVelocity, 0}) return hex(p.velocity_unit, 8);
   if (a == ObjectAddress{object::kMaxTorque, 0}) return std::to_string(p.max_torque_permille);
   if (a == ObjectAddress{object::kQuickStopOptionCode, 0}) return std::to_string(p.quick_stop_option);
@@ -92,7 +99,8 @@ struct Found {
   ObjectInfo info;
 };
 
-void write_entry(std::ostream& out, const DriveProfile& p, const std::string& section, ObjectAddress a, ObjectInfo info) {
+void write_entry(std::ostream& out, const DriveProfile& p, const std::string& section, ObjectAddress a,
+                 ObjectInfo info) {
   if (a == can::cia402::kMotorRatedTorque && p.rated_torque_written_by_master) info.access = Access::read_write;
   out << "[" << section << "]\n";
   out << "ParameterName=" << section << "\n";
@@ -114,8 +122,10 @@ std::string write_eds(const DriveProfile& p) {
     std::vector<Found> subs;
     for (unsigned s = 0; s <= 0xFE; ++s) {
       const Lookup l = find_object({i, static_cast<std::uint8_t>(s)}, velocity_unit);
-      if (l.info) subs.push_back({static_cast<std::uint8_t>(s), *l.info});
-      else if (s == 0 && l.missing == can::SdoAbortCode::object_does_not_exist) break;
+      if (l.info)
+        subs.push_back({static_cast<std::uint8_t>(s), *l.info});
+      else if (s == 0 && l.missing == can::SdoAbortCode::object_does_not_exist)
+        break;
     }
     if (subs.empty()) continue;
     indices.push_back(i);
@@ -131,8 +141,9 @@ std::string write_eds(const DriveProfile& p) {
   out << "; The EDS of a jointd-simdrive drive (hal/simdrive/eds_writer.hpp), written by jointd-simdrive --write-eds.\n"
       << "[FileInfo]\nFileName=jointd-simdrive.eds\nFileVersion=1\nFileRevision=0\nEDSVersion=4.0\n"
       << "Description=" << p.device_name << "\nCreatedBy=jointd-simdrive\n\n"
-      << "[DeviceInfo]\nVendorName=jointd-simdrive\nVendorNumber=" << hex(p.vendor_id, 8) << "\nProductName="
-      << p.device_name << "\nProductNumber=" << hex(p.product_code, 8) << "\nRevisionNumber=" << hex(p.revision, 8)
+      << "[DeviceInfo]\nVendorName=jointd-simdrive\nVendorNumber=" << hex(p.vendor_id, 8)
+      << "\nProductName=" << p.device_name << "\nProductNumber=" << hex(p.product_code, 8)
+      << "\nRevisionNumber=" << hex(p.revision, 8)
       << "\nBaudRate_1000=1\nSimpleBootUpSlave=1\nGranularity=8\nNrOfRXPDO=" << can::kMaxPdos
       << "\nNrOfTXPDO=" << can::kMaxPdos << "\nLSS_Supported=0\n\n"
       << "[DummyUsage]\nDummy0002=1\nDummy0003=1\nDummy0004=1\nDummy0005=1\nDummy0006=1\nDummy0007=1\n\n";

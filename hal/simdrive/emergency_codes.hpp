@@ -34,9 +34,7 @@ inline constexpr std::uint8_t kManufacturer = 0x80;
 /// 0 for kErrorReset.
 constexpr std::uint8_t bits_for(std::uint16_t code) noexcept {
   if (code == emcy_code::kErrorReset) return 0;
-  const auto with_generic = [](std::uint8_t bit) {
-    return static_cast<std::uint8_t>(kGeneric | bit);
-  };
+  const auto with_generic = [](std::uint8_t bit) { return static_cast<std::uint8_t>(kGeneric | bit); };
   switch (code >> 12) {
     case 0x2: return with_generic(kCurrent);
     case 0x3: return with_generic(kVoltage);

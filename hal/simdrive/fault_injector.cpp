@@ -27,8 +27,8 @@ void FaultInjector::on_nmt_start(Time now) noexcept {
 
 bool FaultInjector::fire(Timed& t, std::optional<std::int64_t> sync_index, Time now) noexcept {
   if (t.remaining == 0 || !started_at_) return false;
-  const bool due = sync_index ? *sync_index >= t.at_sync
-                              : std::chrono::duration<double>(now - *started_at_).count() >= t.at_s;
+  const bool due =
+      sync_index ? *sync_index >= t.at_sync : std::chrono::duration<double>(now - *started_at_).count() >= t.at_s;
   if (due) --t.remaining;
   return due;
 }
@@ -93,18 +93,15 @@ bool FaultInjector::drop_boot_up() noexcept {
   return true;
 }
 
-std::optional<can::SdoAbortCode> FaultInjector::sdo_abort_for(
-    can::ObjectAddress object) const noexcept {
+std::optional<can::SdoAbortCode> FaultInjector::sdo_abort_for(can::ObjectAddress object) const noexcept {
   for (const auto& a : plan_.sdo_aborts) {
     if (a.object == object) return a.code;
   }
   return std::nullopt;
 }
 
-std::optional<can::SdoAbortCode> FaultInjector::mapping_abort_for(
-    std::uint32_t entry) const noexcept {
-  const can::ObjectAddress object{static_cast<std::uint16_t>(entry >> 16),
-                                  static_cast<std::uint8_t>(entry >> 8)};
+std::optional<can::SdoAbortCode> FaultInjector::mapping_abort_for(std::uint32_t entry) const noexcept {
+  const can::ObjectAddress object{static_cast<std::uint16_t>(entry >> 16), static_cast<std::uint8_t>(entry >> 8)};
   for (const FaultPlan::RefusedMapping& r : plan_.refused_mappings) {
     if (r.object == object) return r.code;
   }

@@ -4,10 +4,10 @@
 
 #include <chrono>
 
-#include "util/monotonic_clock.hpp"
 #include <cstdint>
 #include <optional>
 #include <vector>
+#include "util/monotonic_clock.hpp"
 
 #include "hal/simdrive/drive_plant.hpp"
 #include "hal/simdrive/fault_plan.hpp"

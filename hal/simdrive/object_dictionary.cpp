@@ -18,9 +18,7 @@ struct Entry {
   ObjectInfo info;
 };
 
-constexpr ObjectInfo ro(std::uint8_t size, bool tx = false) {
-  return {size, Access::read_only, false, tx};
-}
+constexpr ObjectInfo ro(std::uint8_t size, bool tx = false) { return {size, Access::read_only, false, tx}; }
 constexpr ObjectInfo rw(std::uint8_t size, bool rx = false, bool tx = false) {
   return {size, Access::read_write, rx, tx};
 }
@@ -107,8 +105,7 @@ Lookup find_object(ObjectAddress object, bool has_velocity_unit) noexcept {
     index_exists = index_exists || e.address.index == object.index;
   }
   return {.info = std::nullopt,
-          .missing = index_exists ? SdoAbortCode::sub_index_does_not_exist
-                                  : SdoAbortCode::object_does_not_exist};
+          .missing = index_exists ? SdoAbortCode::sub_index_does_not_exist : SdoAbortCode::object_does_not_exist};
 }
 
 std::optional<SdoAbortCode> check_write(const ObjectInfo& info, can::SdoData data) noexcept {

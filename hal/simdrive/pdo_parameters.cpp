@@ -11,8 +11,8 @@ constexpr std::size_t kMaxPdoBits = 64;
 /// CiA 301's restricted CAN-IDs (NMT, SYNC/EMCY, TIME, SDO, LSS, NMT error control), as
 /// CANopenNode's CO_IS_RESTRICTED_CAN_ID has them.
 constexpr bool restricted(std::uint16_t id) noexcept {
-  return id <= 0x7F || (id >= 0x101 && id <= 0x180) || (id >= 0x581 && id <= 0x5FF) ||
-         (id >= 0x601 && id <= 0x67F) || (id >= 0x6E0 && id <= 0x6FF) || id >= 0x701;
+  return id <= 0x7F || (id >= 0x101 && id <= 0x180) || (id >= 0x581 && id <= 0x5FF) || (id >= 0x601 && id <= 0x67F) ||
+         (id >= 0x6E0 && id <= 0x6FF) || id >= 0x701;
 }
 
 PdoParameter from_stored(const StoredPdo& s, std::uint16_t predefined_cob_id) noexcept {
@@ -43,10 +43,8 @@ PdoParameters::PdoParameters(can::NodeId node, const StoredPdos& stored_rpdos,
                              const StoredPdos& stored_tpdos) noexcept {
   for (std::size_t k = 0; k < can::kMaxPdos; ++k) {
     const auto offset = static_cast<std::uint16_t>(0x100 * k);
-    stored_rpdos_[k] = from_stored(
-        stored_rpdos[k], can::node_cob_id(static_cast<std::uint16_t>(0x200 + offset), node));
-    stored_tpdos_[k] = from_stored(
-        stored_tpdos[k], can::node_cob_id(static_cast<std::uint16_t>(0x180 + offset), node));
+    stored_rpdos_[k] = from_stored(stored_rpdos[k], can::node_cob_id(static_cast<std::uint16_t>(0x200 + offset), node));
+    stored_tpdos_[k] = from_stored(stored_tpdos[k], can::node_cob_id(static_cast<std::uint16_t>(0x180 + offset), node));
   }
   restore();
 }
@@ -115,8 +113,8 @@ std::optional<SdoAbortCode> PdoParameters::write(can::ObjectAddress object, can:
     case 1: {
       const bool valid = (value & can::kPdoInvalid) == 0;
       const auto id = static_cast<std::uint16_t>(value & 0x7FF);
-      if ((value & kCobIdReservedBits) != 0 || (valid && p.valid() && id != p.cob_id()) ||
-          (valid && restricted(id)) || (valid && p.count == 0)) {
+      if ((value & kCobIdReservedBits) != 0 || (valid && p.valid() && id != p.cob_id()) || (valid && restricted(id)) ||
+          (valid && p.count == 0)) {
         return SdoAbortCode::invalid_value;
       }
       p.cob_id_entry = value & (can::kPdoInvalid | 0x7FFu);
@@ -134,9 +132,7 @@ std::optional<SdoAbortCode> PdoParameters::write(can::ObjectAddress object, can:
       if (p.valid()) return SdoAbortCode::invalid_value;
       p.inhibit_100us = static_cast<std::uint16_t>(value);
       return std::nullopt;
-    default:
-      p.event_timer_ms = static_cast<std::uint16_t>(value);
-      return std::nullopt;
+    default: p.event_timer_ms = static_cast<std::uint16_t>(value); return std::nullopt;
   }
 }
 

@@ -53,8 +53,7 @@ struct PdoParameter {
 
 class PdoParameters {
  public:
-  PdoParameters(can::NodeId node, const StoredPdos& stored_rpdos,
-                const StoredPdos& stored_tpdos) noexcept;
+  PdoParameters(can::NodeId node, const StoredPdos& stored_rpdos, const StoredPdos& stored_tpdos) noexcept;
 
   /// Back to the stored values (reset communication, reset node).
   void restore() noexcept;
@@ -64,8 +63,7 @@ class PdoParameters {
   std::uint32_t read(can::ObjectAddress object) const noexcept;
   /// Precondition as read(); `data` has the object's size. `has_velocity_unit` as in
   /// check_mappable.
-  std::optional<can::SdoAbortCode> write(can::ObjectAddress object, can::SdoData data,
-                                         bool has_velocity_unit) noexcept;
+  std::optional<can::SdoAbortCode> write(can::ObjectAddress object, can::SdoData data, bool has_velocity_unit) noexcept;
 
   const std::array<PdoParameter, can::kMaxPdos>& rpdos() const noexcept { return rpdos_; }
   const std::array<PdoParameter, can::kMaxPdos>& tpdos() const noexcept { return tpdos_; }

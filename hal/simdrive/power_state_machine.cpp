@@ -3,13 +3,7 @@
 namespace jointd::simdrive {
 namespace {
 
-enum class Command : std::uint8_t {
-  disable_voltage,
-  quick_stop,
-  shutdown,
-  switch_on,
-  enable_operation
-};
+enum class Command : std::uint8_t { disable_voltage, quick_stop, shutdown, switch_on, enable_operation };
 
 constexpr std::uint16_t kSwitchOnBit = 1u << 0;
 constexpr std::uint16_t kEnableVoltageBit = 1u << 1;
@@ -40,8 +34,7 @@ void PowerStateMachine::finish_initialisation(bool fault_present) noexcept {
 
 void PowerStateMachine::on_controlword(std::uint16_t controlword, bool cst_selected,
                                        bool fault_reset_allowed) noexcept {
-  const bool fault_reset_edge =
-      (controlword & kFaultResetBit) != 0 && (last_controlword_ & kFaultResetBit) == 0;
+  const bool fault_reset_edge = (controlword & kFaultResetBit) != 0 && (last_controlword_ & kFaultResetBit) == 0;
   last_controlword_ = controlword;
   enable_refused_ = false;
 
@@ -138,12 +131,8 @@ std::uint16_t PowerStateMachine::statusword() const noexcept {
     case PowerState::switch_on_disabled: bits = kSwitchOnDisabled | kQuickStop; break;
     case PowerState::ready_to_switch_on: bits = kReadyToSwitchOn | kQuickStop; break;
     case PowerState::switched_on: bits = kReadyToSwitchOn | kSwitchedOn | kQuickStop; break;
-    case PowerState::operation_enabled:
-      bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled | kQuickStop;
-      break;
-    case PowerState::quick_stop_active:
-      bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled;
-      break;
+    case PowerState::operation_enabled: bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled | kQuickStop; break;
+    case PowerState::quick_stop_active: bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled; break;
     case PowerState::fault_reaction_active:
       bits = kReadyToSwitchOn | kSwitchedOn | kOperationEnabled | kFault | kQuickStop;
       break;

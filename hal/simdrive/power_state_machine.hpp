@@ -55,8 +55,7 @@ class PowerStateMachine {
   /// Evaluates one controlword (the state machine is level-triggered except for fault reset).
   /// cst_selected: modes of operation is 10. fault_reset_allowed: false makes the drive stay in
   /// fault (fault injection "refuse to leave fault").
-  void on_controlword(std::uint16_t controlword, bool cst_selected,
-                      bool fault_reset_allowed) noexcept;
+  void on_controlword(std::uint16_t controlword, bool cst_selected, bool fault_reset_allowed) noexcept;
 
   /// Transition 13 from any state but fault reaction active and fault.
   void raise_fault() noexcept;

@@ -33,14 +33,11 @@ constexpr std::uint8_t kBootUpState = 0x00;
 std::uint8_t bytes_of(const can::MappedObject& o) noexcept { return static_cast<std::uint8_t>(o.bits / 8); }
 
 std::chrono::steady_clock::duration to_duration(double seconds) {
-  return std::chrono::ceil<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(seconds));
+  return std::chrono::ceil<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 /// The node whose COB-IDs a "foreign node" TPDO1 uses: the next one, 127 wrapping to 1.
-can::NodeId other_node(can::NodeId n) noexcept {
-  return *can::NodeId::from(n.value() % can::NodeId::kMax + 1);
-}
+can::NodeId other_node(can::NodeId n) noexcept { return *can::NodeId::from(n.value() % can::NodeId::kMax + 1); }
 
 }  // namespace
 
@@ -50,11 +47,10 @@ SimDrive::SimDrive(const DriveSettings& settings, const DriveTiming& timing, Fau
       sync_timeout_(to_duration(timing.sync_timeout_s)),
       injector_(std::move(faults), timing.clock, timing.period_s),
       plant_(arm != nullptr ? DrivePlant(*arm, settings.arm_joint)
-                            : DrivePlant(settings.plant, JointState{settings.initial_position_rad, 0.0},
-                                         timing.clock, timing.period_s, timing.plant_substeps)),
+                            : DrivePlant(settings.plant, JointState{settings.initial_position_rad, 0.0}, timing.clock,
+                                         timing.period_s, timing.plant_substeps)),
       pdos_(settings.node_id, settings.profile.rpdos, settings.profile.tpdos),
-      random_state_(settings.profile.random_seed ^
-                    (std::uint64_t{settings.node_id.value()} * 0x9E3779B97F4A7C15ull)) {}
+      random_state_(settings.profile.random_seed ^ (std::uint64_t{settings.node_id.value()} * 0x9E3779B97F4A7C15ull)) {}
 
 std::span<const Frame> SimDrive::power_on(Time now) noexcept {
   out_.clear();
@@ -128,8 +124,7 @@ std::span<const Frame> SimDrive::on_time(Time now) noexcept {
   run_own_clock(now);
   apply_injections(injector_.at_time(now), now);
   check_strict_sync_watchdog(now);
-  if (settings_.profile.sync_watchdog && psm_.operation_enabled() &&
-      now - watchdog_since_ >= sync_timeout_) {
+  if (settings_.profile.sync_watchdog && psm_.operation_enabled() && now - watchdog_since_ >= sync_timeout_) {
     sync_lost_ = true;
     const PowerState before = psm_.state();
     psm_.quick_stop();
@@ -209,8 +204,7 @@ std::uint16_t SimDrive::statusword() const noexcept {
   std::uint16_t sw = psm_.statusword();
   if (!settings_.profile.boot_warnings.empty() || warning_) sw |= statusword::kWarning;
   if (psm_.operation_enabled() && torque_limited_) sw |= statusword::kInternalLimitActive;
-  if (psm_.operation_enabled() && settings_.profile.follow_bit != FollowBit::never &&
-      follows_command()) {
+  if (psm_.operation_enabled() && settings_.profile.follow_bit != FollowBit::never && follows_command()) {
     sw |= statusword::kFollowsCommand;
   }
   return sw;
@@ -401,8 +395,7 @@ void SimDrive::handle_sync(Time now) noexcept {
   if (nmt_ == NmtState::operational) send_sync_tpdos(due, now);
 
   if (psm_.state() == PowerState::fault_reaction_active ||
-      (psm_.state() == PowerState::quick_stop_active && !ramp_active_ &&
-       !psm_.stays_in_quick_stop())) {
+      (psm_.state() == PowerState::quick_stop_active && !ramp_active_ && !psm_.stays_in_quick_stop())) {
     const PowerState before = psm_.state();
     psm_.complete_transition();
     settle(before, now);
@@ -421,9 +414,7 @@ void SimDrive::handle_sync(Time now) noexcept {
   if (psm_.state() != PowerState::quick_stop_active) set_applied_torque(commanded_permille(), now);
 }
 
-bool SimDrive::tracking() const noexcept {
-  return timing_.clock == PlantClock::lockstep && psm_.operation_enabled();
-}
+bool SimDrive::tracking() const noexcept { return timing_.clock == PlantClock::lockstep && psm_.operation_enabled(); }
 
 void SimDrive::run_own_clock(Time now) noexcept {
   while (!tracking() && plant_.next_step() <= now) {
@@ -433,8 +424,8 @@ void SimDrive::run_own_clock(Time now) noexcept {
 }
 
 SimDrive::Time::duration SimDrive::strict_sync_timeout() const noexcept {
-  return std::chrono::ceil<Time::duration>(std::chrono::duration<double, std::micro>(
-      settings_.profile.sync_watchdog_factor * cycle_period_us_));
+  return std::chrono::ceil<Time::duration>(
+      std::chrono::duration<double, std::micro>(settings_.profile.sync_watchdog_factor * cycle_period_us_));
 }
 
 void SimDrive::check_strict_sync_watchdog(Time now) noexcept {
@@ -487,10 +478,8 @@ bool SimDrive::follows_command() const noexcept {
   if (settings_.profile.follow_bit != FollowBit::needs_timing) return true;
   // 0x1006 and 0x60C2 both written, both equal to the SYNC period.
   const double period_us = timing_.period_s * 1e6;
-  const double interpolation_s =
-      interpolation_value_ * std::pow(10.0, static_cast<double>(interpolation_exponent_));
-  return cycle_period_written_ && interpolation_written_ &&
-         std::abs(cycle_period_us_ - period_us) < 0.5 &&
+  const double interpolation_s = interpolation_value_ * std::pow(10.0, static_cast<double>(interpolation_exponent_));
+  return cycle_period_written_ && interpolation_written_ && std::abs(cycle_period_us_ - period_us) < 0.5 &&
          std::abs(interpolation_s - timing_.period_s) < 1e-9 + 1e-6 * timing_.period_s;
 }
 
@@ -509,9 +498,8 @@ void SimDrive::brake(Time now) noexcept {
   if (ramp_active_) {
     transition_since_ = now;  // a ramp under way is alive; the timeout ends only a stuck stop
     const double step = ramp_deceleration_rad_s2_ * dt;
-    ramp_velocity_rad_s_ = std::abs(ramp_velocity_rad_s_) <= step
-                               ? 0.0
-                               : ramp_velocity_rad_s_ - std::copysign(step, ramp_velocity_rad_s_);
+    ramp_velocity_rad_s_ =
+        std::abs(ramp_velocity_rad_s_) <= step ? 0.0 : ramp_velocity_rad_s_ - std::copysign(step, ramp_velocity_rad_s_);
     if (ramp_velocity_rad_s_ == 0.0 && std::abs(v) <= std::max(0.01, step)) {
       ramp_active_ = false;
       if (!psm_.stays_in_quick_stop()) {
@@ -528,11 +516,10 @@ void SimDrive::brake(Time now) noexcept {
   // The velocity loop along the ramp (or holding zero in quick stop active, options 5/6).
   const double rated_nm = rated_torque_mnm_ / 1e3;
   const double limit_nm = rated_nm * std::min<int>(max_torque_permille_, 32767) / 1e3;
-  const double torque = std::clamp(settings_.profile.brake_gain_nm_s_rad *
-                                       (ramp_velocity_rad_s_ - v), -limit_nm, limit_nm);
+  const double torque =
+      std::clamp(settings_.profile.brake_gain_nm_s_rad * (ramp_velocity_rad_s_ - v), -limit_nm, limit_nm);
   const double permille = rated_nm > 0.0 ? torque / rated_nm * 1e3 : 0.0;
-  set_applied_torque(static_cast<std::int16_t>(std::clamp(std::round(permille), -32767.0, 32767.0)),
-                     now);
+  set_applied_torque(static_cast<std::int16_t>(std::clamp(std::round(permille), -32767.0, 32767.0)), now);
 }
 
 Frame SimDrive::pack_tpdo(const PdoParameter& pdo) const noexcept {
@@ -548,12 +535,9 @@ void SimDrive::send_sync_tpdos(const FaultInjector::SyncDue& malformed, Time now
   const can::NodeId n = settings_.node_id;
   const DriveProfile& profile = settings_.profile;
   const std::uint64_t index = ++syncs_in_operational_;
-  const bool skip = malformed.no_answer ||
-                    (profile.skip_sync_every_n != 0 && index % profile.skip_sync_every_n == 0) ||
-                    (profile.skip_sync_probability > 0.0 &&
-                     random_uniform() < profile.skip_sync_probability);
-  const bool duplicate =
-      profile.duplicate_tpdo_every_n != 0 && index % profile.duplicate_tpdo_every_n == 0;
+  const bool skip = malformed.no_answer || (profile.skip_sync_every_n != 0 && index % profile.skip_sync_every_n == 0) ||
+                    (profile.skip_sync_probability > 0.0 && random_uniform() < profile.skip_sync_probability);
+  const bool duplicate = profile.duplicate_tpdo_every_n != 0 && index % profile.duplicate_tpdo_every_n == 0;
   double delay_s = profile.sync_answer_delay_min_s;
   if (profile.sync_answer_delay_max_s > delay_s) {
     delay_s += random_uniform() * (profile.sync_answer_delay_max_s - delay_s);
@@ -610,8 +594,8 @@ void SimDrive::send_event_tpdos(Time now) noexcept {
     const Frame f = pack_tpdo(p);
     if (t.last_sent) {
       const bool changed = f != *t.last_sent;
-      const bool timer_due = p.event_timer_ms != 0 &&
-                             now - t.last_sent_at >= std::chrono::milliseconds(p.event_timer_ms);
+      const bool timer_due =
+          p.event_timer_ms != 0 && now - t.last_sent_at >= std::chrono::milliseconds(p.event_timer_ms);
       const bool inhibited = now - t.last_sent_at < std::chrono::microseconds(100 * p.inhibit_100us);
       if (!(changed || timer_due) || inhibited) continue;
     }
@@ -642,7 +626,7 @@ void SimDrive::apply_rpdo(std::size_t k, const Frame& frame, Time now) noexcept 
                         const ObjectAddress object{o.index, o.sub_index};
                         if (object == cia402::kControlword) {
                           controlword = static_cast<std::uint16_t>(raw);  // last: the values it acts with first
-                        } else if (o.index > 0x0007) {                     // not a dummy entry
+                        } else if (o.index > 0x0007) {                    // not a dummy entry
                           // A value the object refuses is dropped, as a real drive does (there is no one to tell).
                           (void)write_object(object, SdoData::of_raw(raw, bytes_of(o)), now);
                         }
@@ -659,8 +643,7 @@ void SimDrive::handle_sdo(const Frame& frame, Time now) noexcept {
   }
   const can::NodeId n = settings_.node_id;
   // Past the DLC check the frame has 8 bytes, so the object address is there to echo.
-  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1),
-                             .sub_index = frame.data[3]};
+  const ObjectAddress object{.index = can::load_le<std::uint16_t>(frame.data, 1), .sub_index = frame.data[3]};
   // Only a transfer's own next segment continues it; anything else ends it.
   const Upload upload = std::exchange(upload_, Upload{});
   const Download download = std::exchange(download_, Download{});
@@ -722,20 +705,17 @@ void SimDrive::start_upload(ObjectAddress object) noexcept {
       can::FrameData bytes{};
       std::memcpy(bytes.data(), name.data(), name.size());
       const auto raw = static_cast<std::uint32_t>(can::load_le_bytes(bytes, 0, name.size()));
-      out_.push(can::encode_sdo_read_response(
-          n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size()))));
+      out_.push(can::encode_sdo_read_response(n, object, SdoData::of_raw(raw, static_cast<std::uint8_t>(name.size()))));
       return;
     }
     upload_.active = true;
     upload_.object = object;
-    out_.push(can::encode_sdo_upload_initiate_segmented(n, object,
-                                                        static_cast<std::uint32_t>(name.size())));
+    out_.push(can::encode_sdo_upload_initiate_segmented(n, object, static_cast<std::uint32_t>(name.size())));
     return;
   }
   const SdoData value = read_object(object);
-  out_.push(settings_.profile.sdo_size_indicated
-                ? can::encode_sdo_read_response(n, object, value)
-                : can::encode_sdo_read_response_unsized(n, object, value));
+  out_.push(settings_.profile.sdo_size_indicated ? can::encode_sdo_read_response(n, object, value)
+                                                 : can::encode_sdo_read_response_unsized(n, object, value));
 }
 
 void SimDrive::upload_segment(bool toggle, ObjectAddress object) noexcept {
@@ -770,9 +750,8 @@ void SimDrive::start_download(ObjectAddress object, std::optional<std::uint32_t>
   }
   // Every writable object fits in 4 bytes: a longer announced size cannot be right.
   if (size_bytes && *size_bytes != info->size_bytes) {
-    out_.push(can::encode_sdo_abort(n, object,
-                                    *size_bytes > info->size_bytes ? SdoAbortCode::length_too_high
-                                                                   : SdoAbortCode::length_too_low));
+    out_.push(can::encode_sdo_abort(
+        n, object, *size_bytes > info->size_bytes ? SdoAbortCode::length_too_high : SdoAbortCode::length_too_low));
     return;
   }
   download_.active = true;
@@ -780,8 +759,7 @@ void SimDrive::start_download(ObjectAddress object, std::optional<std::uint32_t>
   out_.push(can::encode_sdo_write_response(n, object));
 }
 
-void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress unexpected,
-                                Time now) noexcept {
+void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress unexpected, Time now) noexcept {
   const can::NodeId n = settings_.node_id;
   if (!download_.active) {
     out_.push(can::encode_sdo_abort(n, unexpected, SdoAbortCode::command_specifier_unknown));
@@ -798,8 +776,7 @@ void SimDrive::download_segment(const can::SdoSegment& segment, ObjectAddress un
     download_ = {};
     return;
   }
-  std::memcpy(download_.bytes.data() + download_.size_bytes, segment.bytes.data(),
-              segment.size_bytes);
+  std::memcpy(download_.bytes.data() + download_.size_bytes, segment.bytes.data(), segment.size_bytes);
   download_.size_bytes = static_cast<std::uint8_t>(download_.size_bytes + segment.size_bytes);
   download_.toggle = !download_.toggle;
   if (!segment.last) {
@@ -825,8 +802,7 @@ void SimDrive::write_by_sdo(ObjectAddress object, SdoData data, Time now) noexce
   if (!info) return;
   auto abort = check_write(*info, data);
   if (!abort) abort = write_object(object, data, now);
-  out_.push(abort ? can::encode_sdo_abort(n, object, *abort)
-                  : can::encode_sdo_write_response(n, object));
+  out_.push(abort ? can::encode_sdo_abort(n, object, *abort) : can::encode_sdo_write_response(n, object));
 }
 
 std::int32_t SimDrive::velocity_actual() const noexcept {
@@ -848,9 +824,8 @@ SdoData SimDrive::read_object(ObjectAddress object) const noexcept {
     case object::kErrorRegister: return SdoData::of(error_register());
     case object::kErrorHistory:
       if (object.sub_index == 0) return SdoData::of(error_history_count_);
-      return SdoData::of(object.sub_index <= error_history_count_
-                             ? error_history_[object.sub_index - 1u]
-                             : std::uint32_t{0});
+      return SdoData::of(object.sub_index <= error_history_count_ ? error_history_[object.sub_index - 1u]
+                                                                  : std::uint32_t{0});
     case object::kCommunicationCyclePeriod: return SdoData::of(cycle_period_us_);
     case object::kConsumerHeartbeat:
       if (object.sub_index == 0) return SdoData::of(static_cast<std::uint8_t>(kHeartbeatConsumers));
@@ -892,8 +867,7 @@ SdoData SimDrive::read_object(ObjectAddress object) const noexcept {
   return SdoData::of(applied_permille_);  // kTorqueActual: find_object admitted nothing else
 }
 
-std::optional<SdoAbortCode> SimDrive::write_communication_object(ObjectAddress object,
-                                                                 SdoData data,
+std::optional<SdoAbortCode> SimDrive::write_communication_object(ObjectAddress object, SdoData data,
                                                                  Time now) noexcept {
   const std::uint32_t raw = data.raw();
   if (PdoParameters::handles(object.index)) {
@@ -923,8 +897,8 @@ std::optional<SdoAbortCode> SimDrive::write_communication_object(ObjectAddress o
       // CiA 301: two active entries for one producer are refused.
       for (std::size_t j = 0; j < kHeartbeatConsumers; ++j) {
         const std::uint32_t other = consumer_entries_[j];
-        if (j != i && static_cast<std::uint16_t>(raw) != 0 &&
-            static_cast<std::uint16_t>(other) != 0 && ((other >> 16) & 0xFF) == producer) {
+        if (j != i && static_cast<std::uint16_t>(raw) != 0 && static_cast<std::uint16_t>(other) != 0 &&
+            ((other >> 16) & 0xFF) == producer) {
           return SdoAbortCode::parameter_incompatibility;
         }
       }
@@ -946,8 +920,7 @@ std::optional<SdoAbortCode> SimDrive::write_communication_object(ObjectAddress o
   }
 }
 
-std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData data,
-                                                   Time now) noexcept {
+std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData data, Time now) noexcept {
   // check_write has matched the size, so as<T>() of the object's type has a value.
   if (object.index < 0x2000) return write_communication_object(object, data, now);
   switch (object.index) {
@@ -980,8 +953,7 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
         interpolation_value_ = *data.as<std::uint8_t>();
       } else {
         const std::int8_t exponent = *data.as<std::int8_t>();
-        if (exponent != -3 &&
-            settings_.profile.interpolation_exponent == InterpolationExponent::only_minus_3) {
+        if (exponent != -3 && settings_.profile.interpolation_exponent == InterpolationExponent::only_minus_3) {
           return SdoAbortCode::invalid_value;
         }
         interpolation_exponent_ = exponent;
@@ -997,8 +969,7 @@ std::optional<SdoAbortCode> SimDrive::write_object(ObjectAddress object, SdoData
   if (object == cia402::kModesOfOperation) {
     const std::int8_t mode = *data.as<std::int8_t>();
     // Modes 1..10 are bits 0..9 of 0x6502; only the supported ones are accepted.
-    if (mode < 1 || mode > 10 ||
-        (settings_.profile.supported_drive_modes & (1u << (mode - 1))) == 0) {
+    if (mode < 1 || mode > 10 || (settings_.profile.supported_drive_modes & (1u << (mode - 1))) == 0) {
       return SdoAbortCode::invalid_value;
     }
     write_mode(mode, now);
@@ -1076,11 +1047,9 @@ void SimDrive::settle(PowerState before, Time now) noexcept {
   ramp_active_ = false;
   if (after == PowerState::quick_stop_active && before == PowerState::operation_enabled) {
     const std::int16_t option = quick_stop_option_;
-    ramp_deceleration_rad_s2_ = option == 1 || option == 5
-                                    ? settings_.profile.slow_down_deceleration_rad_s2
-                                : option == 2 || option == 6
-                                    ? settings_.profile.quick_stop_deceleration_rad_s2
-                                    : 0.0;
+    ramp_deceleration_rad_s2_ = option == 1 || option == 5   ? settings_.profile.slow_down_deceleration_rad_s2
+                                : option == 2 || option == 6 ? settings_.profile.quick_stop_deceleration_rad_s2
+                                                             : 0.0;
     if (option == 0) {
       // Option 0: disable the drive function at once; the motor coasts.
       psm_.disable_voltage();
@@ -1109,15 +1078,14 @@ void SimDrive::record_error(std::uint16_t error_code) noexcept {
   // 0x1003: newest first, the oldest falls off the end.
   for (std::size_t i = kErrorHistoryLength - 1; i > 0; --i) error_history_[i] = error_history_[i - 1];
   error_history_[0] = error_code;
-  error_history_count_ = static_cast<std::uint8_t>(
-      std::min<std::size_t>(error_history_count_ + 1u, kErrorHistoryLength));
+  error_history_count_ =
+      static_cast<std::uint8_t>(std::min<std::size_t>(error_history_count_ + 1u, kErrorHistoryLength));
 }
 
 void SimDrive::send_emcy(std::uint16_t error_code) noexcept {
   if (error_code != emcy_code::kErrorReset) record_error(error_code);
   if (nmt_ == NmtState::stopped) return;  // CiA 301: a stopped node sends only NMT error control
-  out_.push(can::encode_emcy(settings_.node_id,
-                             {.error_code = error_code, .error_register = error_register()}));
+  out_.push(can::encode_emcy(settings_.node_id, {.error_code = error_code, .error_register = error_register()}));
 }
 
 std::span<const Frame> SimDrive::output() noexcept {

@@ -117,15 +117,15 @@
 
 #include <chrono>
 
-#include "util/monotonic_clock.hpp"
 #include <cstdint>
 #include <optional>
 #include <span>
+#include "util/monotonic_clock.hpp"
 
 #include "hal/can/cob_id.hpp"
 #include "hal/can/frame.hpp"
-#include "hal/can/nmt.hpp"
 #include "hal/can/little_endian.hpp"
+#include "hal/can/nmt.hpp"
 #include "hal/can/pdo_map.hpp"
 #include "hal/can/sdo.hpp"
 #include "hal/simdrive/arm_plant.hpp"
@@ -146,7 +146,7 @@ struct DriveSettings {
   can::NodeId node_id;
   std::uint32_t rated_torque_mnm = 10000;              ///< 0x6076; > 0
   std::uint32_t increments_per_revolution = 1u << 20;  ///< > 0
-  PendulumParams plant{};             ///< the load, SI units (default: the paper's nominal arm)
+  PendulumParams plant{};                              ///< the load, SI units (default: the paper's nominal arm)
   std::size_t arm_joint = 0;          ///< with a coupled arm (SimDrive's `arm`): its joint, in chain order
   double initial_position_rad = 0.0;  ///< at rest there at power-on
   DriveProfile profile{};             ///< friendly by default (drive_profile.hpp)
@@ -272,14 +272,11 @@ class SimDrive {
   void upload_segment(bool toggle, can::ObjectAddress object) noexcept;
   void start_download(can::ObjectAddress object, std::optional<std::uint32_t> size_bytes) noexcept;
   /// `unexpected`: the bytes 1..3 to echo in the abort when no download is in progress.
-  void download_segment(const can::SdoSegment& segment, can::ObjectAddress unexpected,
-                        Time now) noexcept;
+  void download_segment(const can::SdoSegment& segment, can::ObjectAddress unexpected, Time now) noexcept;
   void write_by_sdo(can::ObjectAddress object, can::SdoData data, Time now) noexcept;
   can::SdoData read_object(can::ObjectAddress object) const noexcept;
-  std::optional<can::SdoAbortCode> write_object(can::ObjectAddress object, can::SdoData data,
-                                                Time now) noexcept;
-  std::optional<can::SdoAbortCode> write_communication_object(can::ObjectAddress object,
-                                                              can::SdoData data,
+  std::optional<can::SdoAbortCode> write_object(can::ObjectAddress object, can::SdoData data, Time now) noexcept;
+  std::optional<can::SdoAbortCode> write_communication_object(can::ObjectAddress object, can::SdoData data,
                                                               Time now) noexcept;
   void write_mode(std::int8_t mode, Time now) noexcept;
   void apply_controlword(std::uint16_t controlword, Time now) noexcept;
@@ -316,29 +313,29 @@ class SimDrive {
 
   // Communication objects (0x1000-0x1FFF but the PDOs'), restored by reset communication.
   std::uint16_t heartbeat_ms_ = 0;
-  std::uint32_t cycle_period_us_ = 0;     // 0x1006
+  std::uint32_t cycle_period_us_ = 0;  // 0x1006
   bool cycle_period_written_ = false;
-  std::uint8_t sync_counter_overflow_ = 0;  // 0x1019
+  std::uint8_t sync_counter_overflow_ = 0;                             // 0x1019
   std::array<std::uint32_t, kHeartbeatConsumers> consumer_entries_{};  // 0x1016
   std::array<Consumer, kHeartbeatConsumers> consumers_{};
 
   // Application objects, restored by reset node.
   std::uint16_t controlword_ = 0;
-  std::int8_t mode_of_operation_ = 0;  // 0x6060
-  std::int8_t mode_display_ = 0;       // 0x6061
+  std::int8_t mode_of_operation_ = 0;   // 0x6060
+  std::int8_t mode_display_ = 0;        // 0x6061
   std::optional<Time> mode_active_at_;  // when 0x6061 follows a written 0x6060
   std::int16_t target_torque_permille_ = 0;
-  std::uint16_t max_torque_permille_ = 0;  // 0x6072
-  std::uint32_t rated_torque_mnm_ = 0;     // 0x6076
-  std::int16_t quick_stop_option_ = 0;     // 0x605A
+  std::uint16_t max_torque_permille_ = 0;     // 0x6072
+  std::uint32_t rated_torque_mnm_ = 0;        // 0x6076
+  std::int16_t quick_stop_option_ = 0;        // 0x605A
   std::int16_t abort_connection_option_ = 0;  // 0x6007
-  std::uint32_t velocity_unit_ = 0;        // 0x60A9
-  std::uint8_t interpolation_value_ = 1;   // 0x60C2:01
-  std::int8_t interpolation_exponent_ = -3;  // 0x60C2:02
+  std::uint32_t velocity_unit_ = 0;           // 0x60A9
+  std::uint8_t interpolation_value_ = 1;      // 0x60C2:01
+  std::int8_t interpolation_exponent_ = -3;   // 0x60C2:02
   bool interpolation_written_ = false;
 
   std::int16_t applied_permille_ = 0;
-  bool torque_limited_ = false;  // the last commanded torque was cut to 0x6072
+  bool torque_limited_ = false;                                           // the last commanded torque was cut to 0x6072
   std::array<std::optional<can::Frame>, can::kMaxPdos> pending_rpdos_{};  // synchronous RPDOs
   std::array<TpdoState, can::kMaxPdos> tpdo_states_{};
   std::uint64_t syncs_in_operational_ = 0;  // since the last NMT start: skip / duplicate every n

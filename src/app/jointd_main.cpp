@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
   jointd::DaemonOptions options;
   auto* run = app.add_option("--config", config_path, "config file (YAML) to run");
   auto* check = app.add_option("--check-config", check_path, "only validate this config file");
-  auto* commission = app.add_option("--commission", commission_path,
-                                    "commission the drives of this config (backend can) without enabling them, and report");
+  auto* commission =
+      app.add_option("--commission", commission_path,
+                     "commission the drives of this config (backend can) without enabling them, and report");
   run->excludes(check);
   commission->excludes(run)->excludes(check);
   app.add_option("--summary-json", options.summary_json_path, "write the end-of-run summary here as JSON");

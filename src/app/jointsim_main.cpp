@@ -13,8 +13,8 @@
 #include "config/config_error.hpp"
 #include "config/simulation_config.hpp"
 #include "identification/pendulum_identification.hpp"
-#include "sim/learning_run.hpp"
 #include "report/report.hpp"
+#include "sim/learning_run.hpp"
 #include "sim/run_output.hpp"
 #include "sim/simulator.hpp"
 
@@ -63,11 +63,13 @@ int main(int argc, char** argv) {
   app.add_option("--format", format, "output on stdout")->check(CLI::IsMember({"text", "json"}));
   app.add_option("--out", out_dir, "folder for a CSV and a PNG figure per run");
 
-  CLI::App* ident = app.add_subcommand("identify", "estimate I, b, mgl_e from a tracking CSV (jointsim run or jointd telemetry)");
+  CLI::App* ident =
+      app.add_subcommand("identify", "estimate I, b, mgl_e from a tracking CSV (jointsim run or jointd telemetry)");
   std::string csv_path, model_out;
   jointd::IdentificationOptions options;
   int delay = -1;
-  ident->add_option("csv", csv_path, "the CSV: time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, ... u_nm")->required();
+  ident->add_option("csv", csv_path, "the CSV: time_s, joint, theta_d_rad, theta_rad, theta_dot_rad_s, ... u_nm")
+      ->required();
   ident->add_option("--out", model_out, "write the identified model (YAML) here");
   ident->add_option("--window-ticks", options.window_ticks, "periods each regression row integrates over")
       ->check(CLI::Range(1, 1000));

@@ -27,12 +27,12 @@
 #include "app/command_line.hpp"
 #include "config/config_error.hpp"
 #include "config/config_kind.hpp"
+#include "config/simdrive_config.hpp"
 #include "hal/can/can_error.hpp"
 #include "hal/can/can_socket.hpp"
 #include "hal/simdrive/arm_plant.hpp"
 #include "hal/simdrive/drive_bus.hpp"
 #include "hal/simdrive/eds_writer.hpp"
-#include "config/simdrive_config.hpp"
 
 namespace {
 
@@ -87,12 +87,14 @@ constexpr int kExitCanError = 3;
 
 // --write-eds: one EDS for the config's drives, which must share a profile (an EDS is per device
 // type, its node-ID is $NODEID).
-int write_eds_file(const jointd::simdrive::SimDriveConfig& config, const std::string& config_path, const std::string& path) {
+int write_eds_file(const jointd::simdrive::SimDriveConfig& config, const std::string& config_path,
+                   const std::string& path) {
   for (const jointd::simdrive::DriveSettings& n : config.nodes)
     if (!(n.profile == config.nodes.front().profile)) {
-      spdlog::error("config error: {}: node {} has another profile than node {}; --write-eds writes one EDS for drives "
-                    "of one profile (write one config per profile)",
-                    config_path, n.node_id.value(), config.nodes.front().node_id.value());
+      spdlog::error(
+          "config error: {}: node {} has another profile than node {}; --write-eds writes one EDS for drives "
+          "of one profile (write one config per profile)",
+          config_path, n.node_id.value(), config.nodes.front().node_id.value());
       return kExitConfigError;
     }
   std::ofstream out(path);

@@ -8,7 +8,8 @@ AdaptationSettings read_adaptation(YamlMap map) {
   AdaptationSettings a;
   a.enabled = map.boolean_or("enabled", false);
   a.forgetting_factor = map.number_or("forgetting_factor", a.forgetting_factor, {0.9, 1.0});
-  a.window_ticks = static_cast<int>(map.integer_or("window_ticks", a.window_ticks, 1, AdaptationSettings::kMaxWindowTicks));
+  a.window_ticks =
+      static_cast<int>(map.integer_or("window_ticks", a.window_ticks, 1, AdaptationSettings::kMaxWindowTicks));
   a.initial_covariance = map.number_or("initial_covariance", a.initial_covariance, {0.0, 1e6, true, false});
   a.max_covariance_trace = map.number_or("max_covariance_trace", a.max_covariance_trace, {0.0, 1e9, true, false});
   if (map.has("lower_bounds")) a.min_params = read_pendulum(map.map("lower_bounds"));
@@ -27,7 +28,8 @@ LearningSettings read_learning(YamlMap map, double control_period_s) {
   LearningSettings l;
   l.repetitions = static_cast<int>(map.integer("repetitions", 0, 1000));
   l.learning_gain = map.number_or("learning_gain", l.learning_gain, {0.0, 2.0, true, true});
-  l.q_filter_cutoff_hz = map.number_or("q_filter_cutoff_hz", l.q_filter_cutoff_hz, {0.0, 0.5 / control_period_s, true, true});
+  l.q_filter_cutoff_hz =
+      map.number_or("q_filter_cutoff_hz", l.q_filter_cutoff_hz, {0.0, 0.5 / control_period_s, true, true});
   l.max_correction_nm = map.number_or("max_correction_nm", l.max_correction_nm, Range::positive());
   map.finish();
   return l;

@@ -2,8 +2,8 @@
 // Reading the `adaptation` and `learning` blocks of a jointsim scenario or of jointd's config
 // (docs/config.md). Start-up only; throws ConfigError.
 
-#include "config/yaml_reader.hpp"
 #include <vector>
+#include "config/yaml_reader.hpp"
 
 #include "control/adaptive_feedforward.hpp"
 #include "control/iterative_learning.hpp"

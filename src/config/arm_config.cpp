@@ -33,7 +33,8 @@ std::string chain(const ArmConfig& arm) {
 std::shared_ptr<const UrdfArm> load_arm(YamlMap& m, std::string_view key, const std::string& path,
                                         const ArmConfig& arm) {
   try {
-    return std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file(path, arm.base_link, arm.tip_link, arm.gravity_m_s2));
+    return std::make_shared<const UrdfArm>(
+        UrdfArm::from_urdf_file(path, arm.base_link, arm.tip_link, arm.gravity_m_s2));
   } catch (const UrdfError& e) {
     m.fail(key, e.what());
   }
@@ -60,11 +61,13 @@ std::optional<ArmConfig> read_arm(YamlMap& map) {
   arm.tip_link = m.string("tip_link");
   if (m.has("gravity_m_s2")) {
     YamlList g = m.list("gravity_m_s2");
-    if (g.size() != 3) g.fail("expected [x, y, z] in m/s² (the base link's frame), got " + std::to_string(g.size()) + " numbers");
+    if (g.size() != 3)
+      g.fail("expected [x, y, z] in m/s² (the base link's frame), got " + std::to_string(g.size()) + " numbers");
     arm.gravity_m_s2 = {g.number(0, {-100.0, 100.0}), g.number(1, {-100.0, 100.0}), g.number(2, {-100.0, 100.0})};
   }
   arm.model = load_arm(m, "urdf", arm.urdf_path, arm);
-  if (arm.model->dof() == 0) m.fail("tip_link", chain(arm) + " has no driven joint; allowed: a chain with at least one");
+  if (arm.model->dof() == 0)
+    m.fail("tip_link", chain(arm) + " has no driven joint; allowed: a chain with at least one");
   if (m.has("plant_urdf")) {
     arm.plant_urdf_path = resolve_config_path(m.where().file(), m.string("plant_urdf"));
     arm.plant = load_arm(m, "plant_urdf", arm.plant_urdf_path, arm);
@@ -93,8 +96,9 @@ void check_arm_joint(const YamlMap& joint, std::size_t index, const std::string&
   else
     why = "is driven joint " + std::to_string(found - urdf.begin()) + " of " + chain(arm) + ", not " +
           std::to_string(index) + ": the joints must be listed in chain order";
-  const std::string expected = index < urdf.size() ? "joint " + std::to_string(index) + " here is '" + urdf[index].name + "'"
-                                                   : "the URDF has only " + std::to_string(urdf.size()) + " driven joint(s)";
+  const std::string expected = index < urdf.size()
+                                   ? "joint " + std::to_string(index) + " here is '" + urdf[index].name + "'"
+                                   : "the URDF has only " + std::to_string(urdf.size()) + " driven joint(s)";
   joint.fail("name", "joint '" + name + "' " + why + "; allowed: the URDF's driven joints in chain order (" +
                          chain_names(arm) + "): " + expected);
 }
@@ -122,8 +126,8 @@ JointLimits merge_urdf_limits(const YamlMap& joint, const UrdfJoint& urdf, Joint
       return;
     }
     if (upper ? value <= urdf_value : value >= urdf_value) return;
-    std::snprintf(text, sizeof text, "%.6g is beyond the URDF's %s %.6g for joint '%s'; allowed: %s %.6g",
-                  value, urdf_what, urdf_value, urdf.name.c_str(), upper ? "at most" : "at least", urdf_value);
+    std::snprintf(text, sizeof text, "%.6g is beyond the URDF's %s %.6g for joint '%s'; allowed: %s %.6g", value,
+                  urdf_what, urdf_value, urdf.name.c_str(), upper ? "at most" : "at least", urdf_value);
     l.fail(key, text);
   };
   bound("min_position_rad", limits.min_position_rad, urdf.lower_rad, false, "<limit lower>");
@@ -153,14 +157,15 @@ std::vector<PendulumParams> arm_stand_ins(ArmDynamics& arm, const std::vector<Ur
 }
 
 std::vector<TorqueFeasibility> check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
-                      const std::vector<JointLimits>& limits, ArmDynamics& arm, double control_period_s,
-                      HoldCompensation compensation) {
+                                                const std::vector<JointLimits>& limits, ArmDynamics& arm,
+                                                double control_period_s, HoldCompensation compensation) {
   for (std::size_t j = 0; j < specs.size(); ++j)
     if (specs[j].torque_limit_policy == TorqueLimitPolicy::time_scale) {
       YamlMap joint = joints.map(j);
-      joint.map("trajectory").fail("torque_limit_policy",
-                                   "time_scale slows a joint's moves down on its own, and with arm: the joints' "
-                                   "torques depend on each other's motion; allowed: refuse (the default) or saturate");
+      joint.map("trajectory")
+          .fail("torque_limit_policy",
+                "time_scale slows a joint's moves down on its own, and with arm: the joints' "
+                "torques depend on each other's motion; allowed: refuse (the default) or saturate");
     }
   const std::vector<TrajectoryTable> tables = build_arm_tables(specs, arm, control_period_s, compensation);
   char text[400];
@@ -169,7 +174,8 @@ std::vector<TorqueFeasibility> check_arm_torque(const YamlList& joints, const st
     const double allowed_nm = limits[j].max_torque_nm - specs[j].feedback_reserve_nm;
     const double needed_nm = tables[j].peak_feedforward_nm();
     const bool fits = needed_nm <= allowed_nm;
-    verdicts.push_back({fits ? TorqueVerdict::fits : TorqueVerdict::saturates, needed_nm, allowed_nm, specs[j], needed_nm});
+    verdicts.push_back(
+        {fits ? TorqueVerdict::fits : TorqueVerdict::saturates, needed_nm, allowed_nm, specs[j], needed_nm});
     if (fits || specs[j].torque_limit_policy == TorqueLimitPolicy::saturate) continue;
     std::snprintf(text, sizeof text,
                   "the trajectory needs %.4g N·m (peak |u_ff| of the arm's inverse dynamics, every joint moving as "

@@ -71,8 +71,8 @@ std::vector<PendulumParams> arm_stand_ins(ArmDynamics& arm, const std::vector<Ur
 /// `arm:`, a trajectory's torque_limit_policy time_scale is a ConfigError at it (the arm's moves
 /// are not scaled joint by joint). Returns each joint's verdict (needed and allowed torque).
 std::vector<TorqueFeasibility> check_arm_torque(const YamlList& joints, const std::vector<TrajectorySpec>& specs,
-                      const std::vector<JointLimits>& limits, ArmDynamics& arm, double control_period_s,
-                      HoldCompensation compensation);
+                                                const std::vector<JointLimits>& limits, ArmDynamics& arm,
+                                                double control_period_s, HoldCompensation compensation);
 
 /// What the readers do after the last joint of a config with `arm:` (`map` holds its list
 /// `joints`): check_arm_joint_count, check_arm_torque, and each joint's stand-in pendulum of the
@@ -106,8 +106,8 @@ void read_arm_joints(YamlMap& map, const ArmConfig* arm, const std::vector<std::
       path_joints.push_back({names[j], joints[j].limits});
       models.push_back(joints[j].model);
     }
-    const std::vector<TorqueFeasibility> verdicts = read_arm_trajectory(
-        map, path_joints, models, arm ? arm->model.get() : nullptr, control_period_s, compensation);
+    const std::vector<TorqueFeasibility> verdicts =
+        read_arm_trajectory(map, path_joints, models, arm ? arm->model.get() : nullptr, control_period_s, compensation);
     for (std::size_t j = 0; j < joints.size(); ++j) {
       joints[j].feasibility = verdicts[j];
       joints[j].trajectory = verdicts[j].spec;

@@ -80,8 +80,9 @@ std::vector<TorqueFeasibility> read_arm_trajectory(YamlMap& map, const std::vect
     if (trajectory_ticks(specs.front(), control_period_s) * joints.size() <= kMaxRunSamples)
       if (const auto v = check_arm_path(specs, joints, arm, control_period_s))
         list.fail_at(move_at(moves, static_cast<double>(v->tick) * control_period_s),
-                     v->message + "; allowed: targets within the joints' limits, a longer duration_s where the move "
-                                  "is too fast");
+                     v->message +
+                         "; allowed: targets within the joints' limits, a longer duration_s where the move "
+                         "is too fast");
   } else {
     YamlList list = map.list("waypoints");
     const std::vector<Waypoint> waypoints = read_waypoints(list, joints.size());

@@ -14,7 +14,6 @@
 
 #include "config/adaptation_config.hpp"
 #include "config/arm_config.hpp"
-#include "model/pendulum_arm.hpp"
 #include "config/arm_trajectory_config.hpp"
 #include "config/config_kind.hpp"
 #include "config/config_paths.hpp"
@@ -24,6 +23,7 @@
 #include "hal/can/bus_timing.hpp"
 #include "model/command_delay.hpp"
 #include "model/joint_array.hpp"
+#include "model/pendulum_arm.hpp"
 #include "util/identifier.hpp"
 #include "util/time_conversion.hpp"
 
@@ -41,15 +41,16 @@ constexpr std::array<NamedValue<can::AbortConnectionOption>, 4> kAbortConnection
      {"fault", can::AbortConnectionOption::fault},
      {"disable_voltage", can::AbortConnectionOption::disable_voltage},
      {"quick_stop", can::AbortConnectionOption::quick_stop}}};
-constexpr std::array<NamedValue<DaemonMode>, 2> kModes{{{"oneshot", DaemonMode::oneshot}, {"service", DaemonMode::service}}};
+constexpr std::array<NamedValue<DaemonMode>, 2> kModes{
+    {{"oneshot", DaemonMode::oneshot}, {"service", DaemonMode::service}}};
 constexpr std::array<NamedValue<OnComplete>, 3> kOnComplete{{{"hold", OnComplete::hold},
-                                                              {"controlled_stop", OnComplete::controlled_stop},
-                                                              {"quick_stop", OnComplete::quick_stop}}};
+                                                             {"controlled_stop", OnComplete::controlled_stop},
+                                                             {"quick_stop", OnComplete::quick_stop}}};
 enum class MappingName { standard, compact };
 constexpr std::array<NamedValue<AfterControlledStop>, 2> kAfterControlledStop{
     {{"disable", AfterControlledStop::disable}, {"hold", AfterControlledStop::hold}}};
-constexpr std::array<NamedValue<MappingName>, 2> kMappings{{{"default", MappingName::standard},
-                                                            {"compact", MappingName::compact}}};
+constexpr std::array<NamedValue<MappingName>, 2> kMappings{
+    {{"default", MappingName::standard}, {"compact", MappingName::compact}}};
 constexpr std::array<NamedValue<Backend>, 2> kBackends{{{"sim", Backend::sim}, {"can", Backend::can}}};
 
 RealtimeSettings read_realtime(YamlMap m, double control_period_s) {
@@ -94,7 +95,8 @@ TelemetrySettings read_telemetry(YamlMap m) {
   TelemetrySettings t;
   // Relative to the config file, not the working directory (config/config_paths.hpp).
   t.csv_path = resolve_config_path(m.where().file(), m.string_or("csv_path", ""));
-  t.ring_capacity_samples = static_cast<int>(m.integer_or("ring_capacity_samples", t.ring_capacity_samples, 64, 1 << 20));
+  t.ring_capacity_samples =
+      static_cast<int>(m.integer_or("ring_capacity_samples", t.ring_capacity_samples, 64, 1 << 20));
   // A cap below a few ticks' rows would rotate at every tick: 0 (none), or 1 MiB up to 1 TiB.
   t.max_bytes = static_cast<std::uint64_t>(m.integer_or("max_bytes", 0, 0, std::int64_t{1} << 40));
   if (t.max_bytes != 0 && t.max_bytes < kMinTelemetryMaxBytes)
@@ -163,11 +165,10 @@ std::vector<CanBusSettings> read_buses(YamlMap& can) {
       e.fail("name", "value '" + b.name + "' is not a bus name; allowed: 1 to 15 letters, digits, '_' or '-'");
     read_bus_keys(e, b);
     for (const CanBusSettings& other : buses) {
-      if (other.name == b.name)
-        e.fail("name", "duplicate bus name '" + b.name + "'; allowed: a name no other bus has");
+      if (other.name == b.name) e.fail("name", "duplicate bus name '" + b.name + "'; allowed: a name no other bus has");
       if (other.interface == b.interface)
-        e.fail("interface", "interface '" + b.interface + "' is already bus '" + other.name +
-                                "'s; allowed: one bus per interface");
+        e.fail("interface",
+               "interface '" + b.interface + "' is already bus '" + other.name + "'s; allowed: one bus per interface");
     }
     e.finish();
     buses.push_back(b);
@@ -199,8 +200,9 @@ CanBackendSettings read_can(YamlMap m) {
   const int consumer_default = c.master_heartbeat_ms > 0 ? 3 * c.master_heartbeat_ms : 0;
   c.drive_consumer_time_ms = static_cast<int>(m.integer_or("drive_consumer_time_ms", consumer_default, 0, 65535));
   if (c.master_heartbeat_ms == 0 && c.drive_consumer_time_ms > 0)
-    m.fail("drive_consumer_time_ms", "a drive cannot watch a heartbeat jointd does not send (master_heartbeat_ms: 0); "
-                                     "allowed: 0, or set master_heartbeat_ms");
+    m.fail("drive_consumer_time_ms",
+           "a drive cannot watch a heartbeat jointd does not send (master_heartbeat_ms: 0); "
+           "allowed: 0, or set master_heartbeat_ms");
   if (c.master_heartbeat_ms > 0 && c.drive_consumer_time_ms > 0 && c.drive_consumer_time_ms <= c.master_heartbeat_ms)
     m.fail("drive_consumer_time_ms", "value " + std::to_string(c.drive_consumer_time_ms) +
                                          " is not above master_heartbeat_ms (" + std::to_string(c.master_heartbeat_ms) +
@@ -211,8 +213,8 @@ CanBackendSettings read_can(YamlMap m) {
   c.missed_window_syncs = static_cast<int>(m.integer_or("missed_window_syncs", c.missed_window_syncs, 1, 100000));
   c.max_missed_in_window = static_cast<int>(m.integer_or("max_missed_in_window", c.max_missed_in_window, 0, 100000));
   if (c.max_missed_in_window >= c.missed_window_syncs)
-    m.fail("max_missed_in_window", "value " + std::to_string(c.max_missed_in_window) + " is not below missed_window_syncs (" +
-                                       std::to_string(c.missed_window_syncs) +
+    m.fail("max_missed_in_window", "value " + std::to_string(c.max_missed_in_window) +
+                                       " is not below missed_window_syncs (" + std::to_string(c.missed_window_syncs) +
                                        "): the window bound could never trip; allowed: 0 to " +
                                        std::to_string(c.missed_window_syncs - 1));
   c.nmt_on_stop = enum_choice_or(m, "nmt_on_stop", c.nmt_on_stop, kNmtOnStop);
@@ -244,8 +246,9 @@ void read_velocity_unit(YamlMap& m, can::DriveSetup& d) {
     return;
   }
   if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0])))
-    m.fail("velocity_unit", "value '" + text + "' is not allowed; allowed: auto, increments_per_s, rpm or a 0x60A9 code "
-                            "such as 0x00B44700");
+    m.fail("velocity_unit", "value '" + text +
+                                "' is not allowed; allowed: auto, increments_per_s, rpm or a 0x60A9 code "
+                                "such as 0x00B44700");
   d.velocity_unit = read_u32(m, "velocity_unit");
   if (!can::velocity_unit_rad_s(d.velocity_unit, d.increments_per_revolution)) {
     char code[16];
@@ -273,13 +276,15 @@ can::MappedObject read_mapped_object(YamlList& objects, std::size_t i) {
 std::uint8_t read_pdos(YamlMap& m, std::string_view key, std::uint16_t base, can::NodeId node,
                        std::array<can::PdoLayout, can::kMaxPdos>& out) {
   YamlList pdos = m.list(key);
-  if (pdos.size() == 0 || pdos.size() > can::kMaxPdos) pdos.fail("expected 1 to 4 PDOs, got " + std::to_string(pdos.size()));
+  if (pdos.size() == 0 || pdos.size() > can::kMaxPdos)
+    pdos.fail("expected 1 to 4 PDOs, got " + std::to_string(pdos.size()));
   for (std::size_t k = 0; k < pdos.size(); ++k) {
     YamlMap p = pdos.map(k);
     can::PdoLayout& l = out[k];
     l = {};
     l.cob_id = static_cast<std::uint16_t>(p.integer_or("cob_id", base + 0x100 * k + node.value(), 0x181, 0x57F));
-    l.transmission_type = static_cast<std::uint8_t>(p.integer_or("transmission_type", can::kTransmissionEverySync, 0, 255));
+    l.transmission_type =
+        static_cast<std::uint8_t>(p.integer_or("transmission_type", can::kTransmissionEverySync, 0, 255));
     YamlList objects = p.list("objects");
     if (objects.size() == 0 || objects.size() > can::kMaxMappedObjects)
       objects.fail("expected 1 to 8 objects, got " + std::to_string(objects.size()));
@@ -328,7 +333,8 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   if (d.direction == 0) m.fail("direction", "value '0' is not allowed; allowed: 1 or -1");
   d.zero_at_start = m.boolean_or("zero_at_start", false);
   if (m.has("position_offset_inc")) {
-    if (d.zero_at_start) m.fail("position_offset_inc", "give either position_offset_inc or zero_at_start: true, not both");
+    if (d.zero_at_start)
+      m.fail("position_offset_inc", "give either position_offset_inc or zero_at_start: true, not both");
     d.position_offset_inc = static_cast<std::int32_t>(m.integer("position_offset_inc", INT32_MIN, INT32_MAX));
   }
   read_velocity_unit(m, d);
@@ -338,8 +344,8 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
   d.follows_command_bit = m.boolean_or("follows_command_bit", d.follows_command_bit);
   if (m.has("quick_stop_option_code"))
     d.quick_stop_option_code = static_cast<std::int16_t>(m.integer("quick_stop_option_code", INT16_MIN, INT16_MAX));
-  d.abort_connection = enum_choice_or(m, "abort_connection_option", can::AbortConnectionOption::quick_stop,
-                                      kAbortConnectionOptions);
+  d.abort_connection =
+      enum_choice_or(m, "abort_connection_option", can::AbortConnectionOption::quick_stop, kAbortConnectionOptions);
   d.write_max_torque = m.boolean_or("write_max_torque", d.write_max_torque);
   if (!m.has("mapping"))
     d.mapping = can::default_mapping(d.node);
@@ -347,7 +353,7 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
     d.mapping = read_mapping(m.map("mapping"), d.node);
   else  // a name: one of the documented mappings (docs/drives.md)
     d.mapping = enum_choice(m, "mapping", kMappings) == MappingName::compact ? can::compact_mapping(d.node)
-                                                                            : can::default_mapping(d.node);
+                                                                             : can::default_mapping(d.node);
   if (const auto e = can::check_mapping(d.mapping)) m.fail("mapping", *e + " (docs/drives.md, \"PDO mapping\")");
   m.finish();
   return out;
@@ -358,7 +364,8 @@ DriveSettings read_drive(YamlMap m, const std::vector<CanBusSettings>& buses) {
 void set_drive_timers(const CanBackendSettings& can, double control_period_s, can::DriveSetup& d) {
   d.tpdo_event_timer_ms = static_cast<std::uint16_t>(can.tpdo_event_timer_ms);
   d.tpdo_inhibit_time_100us = static_cast<std::uint16_t>(can.tpdo_inhibit_time_100us);
-  d.rpdo_deadline_ms = static_cast<std::uint16_t>(std::ceil(can.rpdo_deadline_periods * control_period_s * 1000.0 - 1e-9));
+  d.rpdo_deadline_ms =
+      static_cast<std::uint16_t>(std::ceil(can.rpdo_deadline_periods * control_period_s * 1000.0 - 1e-9));
   d.emcy_inhibit_time_100us = static_cast<std::uint16_t>(can.emcy_inhibit_time_100us);
 }
 
@@ -371,9 +378,10 @@ void check_buses_timing(DaemonConfig& c, const YamlMap& root) {
     std::vector<can::DriveSetup> drives;
     for (const DaemonJoint& j : c.joints)
       if (j.drive.bus == b) drives.push_back(j.drive.setup);
-    const can::BusTimingReport report = can::check_bus_timing(
-        bus.name, drives, seconds_to_ns(c.control_period_s), bus.bitrate_bit_s,
-        static_cast<std::uint8_t>(bus.sync_counter_overflow.value_or(0)), seconds_to_ns(c.can.drive_latency_or_assumed_s()));
+    const can::BusTimingReport report =
+        can::check_bus_timing(bus.name, drives, seconds_to_ns(c.control_period_s), bus.bitrate_bit_s,
+                              static_cast<std::uint8_t>(bus.sync_counter_overflow.value_or(0)),
+                              seconds_to_ns(c.can.drive_latency_or_assumed_s()));
     if (bus.is_virtual) {
       c.notes.push_back("virtual bus, not enforced: " +
                         (report.refusal ? "a real bus at this bitrate would refuse it: " + *report.refusal
@@ -479,22 +487,24 @@ DaemonConfig load_daemon_config(const std::string& path) {
     if (arm) check_arm_joint(j, i, joint.name, *arm);
     const bool oneshot = c.mode == DaemonMode::oneshot;
     if (!oneshot && j.has("trajectory"))
-      j.fail("trajectory", "mode service holds the measured position and moves on command; allowed: "
-                           "service.trajectories (named) or move commands");
+      j.fail("trajectory",
+             "mode service holds the measured position and moves on command; allowed: "
+             "service.trajectories (named) or move commands");
     if (arm_trajectory && j.has("trajectory"))
       j.fail("trajectory", std::string("the arm's trajectory is the config's ") +
                                (root.has("arm_moves") ? "arm_moves" : "waypoints") +
                                "; allowed: a joint's own trajectory, or arm_moves or waypoints for all");
     const bool own_trajectory = oneshot && !arm_trajectory;
-    const CommonJoint common = read_common_joint(j, i, {.control_period_s = c.control_period_s,
-                                                         .compensation = c.compensation,
-                                                         .has_trajectory = own_trajectory,
-                                                         // service mode's moves are checked when asked
-                                                         // for, the arm's trajectory below
-                                                         .check_state_limits = own_trajectory,
-                                                         .needs_max_torque = c.backend == Backend::can,
-                                                         .has_plant = c.backend == Backend::sim,
-                                                         .arm_joint = arm ? &arm->model->joints()[i] : nullptr});
+    const CommonJoint common = read_common_joint(j, i,
+                                                 {.control_period_s = c.control_period_s,
+                                                  .compensation = c.compensation,
+                                                  .has_trajectory = own_trajectory,
+                                                  // service mode's moves are checked when asked
+                                                  // for, the arm's trajectory below
+                                                  .check_state_limits = own_trajectory,
+                                                  .needs_max_torque = c.backend == Backend::can,
+                                                  .has_plant = c.backend == Backend::sim,
+                                                  .arm_joint = arm ? &arm->model->joints()[i] : nullptr});
     joint.model = common.model;
     joint.gains = common.gains;
     joint.trajectory = common.trajectory;
@@ -539,7 +549,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
   read_arm_joints(root, arm ? &*arm : nullptr, joint_names, c.joints, c.control_period_s, c.compensation);
   if (arm) {
     if (arm->pendulum_controller)
-      YamlMap(root).map("arm").fail("controller_model", "pendulums is for jointsim scenarios (a comparison); allowed: urdf");
+      YamlMap(root).map("arm").fail("controller_model",
+                                    "pendulums is for jointsim scenarios (a comparison); allowed: urdf");
     c.arm_model = arm->model;
     c.arm_plant = arm->plant;
   }
@@ -547,15 +558,16 @@ DaemonConfig load_daemon_config(const std::string& path) {
   for (const DaemonJoint& j : c.joints) models.push_back(j.model);
   read_adaptation_and_learning(root, models, c.control_period_s, c.adaptation, c.learning);
   if (c.controller == ControllerMode::feedback && (c.adaptation.enabled || c.learning.enabled()))
-    root.fail(c.adaptation.enabled ? "adaptation" : "learning", std::string("with controller feedback: ") +
-                                                                    kAdaptationNeedsFeedforward);
+    root.fail(c.adaptation.enabled ? "adaptation" : "learning",
+              std::string("with controller feedback: ") + kAdaptationNeedsFeedforward);
   // jointsim's learning run starts every repetition at rest at the move's start; a running arm
   // cannot be put back there between the repetitions of a oneshot run.
   if (c.mode == DaemonMode::oneshot && c.learning.enabled())
-    root.fail("learning", "only for mode: service, where every run of a named trajectory of service.trajectories "
-                          "is a repetition (docs/operating.md); a oneshot run moves once and cannot bring the arm "
-                          "back to rest at the move's start for the next repetition; allowed: mode: service, or "
-                          "learning in a jointsim scenario config (config/adaptive.yaml)");
+    root.fail("learning",
+              "only for mode: service, where every run of a named trajectory of service.trajectories "
+              "is a repetition (docs/operating.md); a oneshot run moves once and cannot bring the arm "
+              "back to rest at the move's start for the next repetition; allowed: mode: service, or "
+              "learning in a jointsim scenario config (config/adaptive.yaml)");
   check_run_size(c.total_ticks(), c.joints.size(), c.control_period_s, root, "joints");
   if (c.mode == DaemonMode::service) {
     if (root.has("service")) c.service = read_service_settings(root.map("service"), joint_names, c.control_period_s);

@@ -9,10 +9,10 @@
 
 #include "config/daemon_mode.hpp"
 #include "config/flight_recorder_config.hpp"
-#include "control/adaptive_feedforward.hpp"
-#include "control/iterative_learning.hpp"
-#include "control/controller.hpp"
 #include "config/service_config.hpp"
+#include "control/adaptive_feedforward.hpp"
+#include "control/controller.hpp"
+#include "control/iterative_learning.hpp"
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "hal/can/drive_setup.hpp"
@@ -29,7 +29,7 @@ struct RealtimeSettings {
   /// enforce: no SCHED_FIFO or memory lock is a start-up error; ignore: warn and run without;
   /// none: do not ask (an ordinary thread, memory not locked).
   RealtimePolicy policy = RealtimePolicy::enforce;
-  int priority = 80;            ///< SCHED_FIFO priority of the loop thread, 1..99
+  int priority = 80;              ///< SCHED_FIFO priority of the loop thread, 1..99
   std::vector<int> cpu_affinity;  ///< CPUs the loop thread may run on; empty: any
   /// The loop timer's spin tail (loop/periodic_timer.hpp): sleep to deadline − spin_us, then spin
   /// on the clock to the deadline. 0: off. 0..500 and less than half the control period.
@@ -37,29 +37,29 @@ struct RealtimeSettings {
 };
 
 struct OverrunSettings {
-  int max_consecutive = 3;   ///< this many overrunning ticks in a row is a fault
-  int window_ticks = 1000;   ///< ... or max_in_window overruns among the last window_ticks ticks
+  int max_consecutive = 3;  ///< this many overrunning ticks in a row is a fault
+  int window_ticks = 1000;  ///< ... or max_in_window overruns among the last window_ticks ticks
   int max_in_window = 10;
 };
 
 struct TelemetrySettings {
-  std::string csv_path;           ///< empty: no telemetry file
+  std::string csv_path;  ///< empty: no telemetry file
   int ring_capacity_samples = 8192;
-  std::uint64_t max_bytes = 0;    ///< rotate the file (to .1 … .3) once it holds this many bytes; 0: never
+  std::uint64_t max_bytes = 0;      ///< rotate the file (to .1 … .3) once it holds this many bytes; 0: never
   std::uint32_t every_n_ticks = 1;  ///< the file gets the ticks whose number is a multiple of this
 };
 
 struct SimBackendSettings {
-  int delay_ticks = 0;     ///< command delay of the simulated drive (1 is what CANopen has)
+  int delay_ticks = 0;  ///< command delay of the simulated drive (1 is what CANopen has)
   int plant_substeps = 10;
 };
 
 /// backend can: one CAN bus, an entry of `can.buses` (or, without that list, the `can:` block's
 /// interface, bitrate_bit_s and sync_counter_overflow, named after the interface).
 struct CanBusSettings {
-  std::string name;                   ///< what the joints' drive.bus names; unique
-  std::string interface = "can0";     ///< the SocketCAN interface; unique
-  double bitrate_bit_s = 1e6;         ///< for the bus-load figure, the timing budget and the mapping's bus time
+  std::string name;                          ///< what the joints' drive.bus names; unique
+  std::string interface = "can0";            ///< the SocketCAN interface; unique
+  double bitrate_bit_s = 1e6;                ///< for the bus-load figure, the timing budget and the mapping's bus time
   std::optional<int> sync_counter_overflow;  ///< 0x1019 of this bus's drives when given
   /// vcan: no bitrate, so the timing budget is computed at bitrate_bit_s and printed, not enforced.
   bool is_virtual = false;
@@ -79,18 +79,18 @@ struct CanBackendSettings {
   double drive_latency_or_assumed_s() const noexcept { return drive_latency_s.value_or(kAssumedDriveLatencyS); }
   double boot_timeout_s = 2.0;
   double sdo_timeout_s = 0.2;
-  int sdo_retries = 2;                ///< an SDO without an answer is sent again this often
-  double state_timeout_s = 0.5;       ///< per power-state step while enabling and stopping
+  int sdo_retries = 2;                 ///< an SDO without an answer is sent again this often
+  double state_timeout_s = 0.5;        ///< per power-state step while enabling and stopping
   double mode_switch_timeout_s = 5.0;  ///< for 0x6061 to show CST after 0x6060 = 10
-  int heartbeat_producer_ms = 10;     ///< each drive's 0x1017 (0: the drives send none)
-  int tpdo_event_timer_ms = 10;       ///< each event-driven TPDO's 0x18xx:05 (0: on events only)
-  int tpdo_inhibit_time_100us = 0;    ///< each event-driven TPDO's 0x18xx:03
-  int rpdo_deadline_periods = 100;    ///< each synchronous RPDO's 0x14xx:05, in control periods (0: none)
-  int emcy_inhibit_time_100us = 100;  ///< each drive's 0x1015
-  int master_node_id = 127;           ///< jointd's heartbeat on 0x700 + this; no drive on any bus may use it
-  int master_heartbeat_ms = 100;      ///< jointd's heartbeat period; 0: none (nor 0x1016)
-  int drive_consumer_time_ms = 300;   ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
-  int max_bad_io_ticks = 3;           ///< consecutive ticks of failed sends / bus trouble that stop the loop
+  int heartbeat_producer_ms = 10;      ///< each drive's 0x1017 (0: the drives send none)
+  int tpdo_event_timer_ms = 10;        ///< each event-driven TPDO's 0x18xx:05 (0: on events only)
+  int tpdo_inhibit_time_100us = 0;     ///< each event-driven TPDO's 0x18xx:03
+  int rpdo_deadline_periods = 100;     ///< each synchronous RPDO's 0x14xx:05, in control periods (0: none)
+  int emcy_inhibit_time_100us = 100;   ///< each drive's 0x1015
+  int master_node_id = 127;            ///< jointd's heartbeat on 0x700 + this; no drive on any bus may use it
+  int master_heartbeat_ms = 100;       ///< jointd's heartbeat period; 0: none (nor 0x1016)
+  int drive_consumer_time_ms = 300;    ///< each drive's 0x1016:01 time; default 3 × master_heartbeat_ms
+  int max_bad_io_ticks = 3;            ///< consecutive ticks of failed sends / bus trouble that stop the loop
   /// Feedback lost: this many consecutive SYNCs without a drive's answer, or more than
   /// max_missed_in_window of the last missed_window_syncs (can::Cia402BusSetup).
   int max_missed_syncs = 3;
@@ -115,10 +115,10 @@ struct DaemonJoint {
   PendulumParams model;
   PdGains gains;
   TrajectorySpec trajectory;
-  JointLimits limits;    ///< backend can: max_torque_nm is required
+  JointLimits limits;             ///< backend can: max_torque_nm is required
   TorqueFeasibility feasibility;  ///< the trajectory checked against max_torque_nm (trajectory is its spec)
-  PendulumParams plant;  ///< backend sim only: the simulated arm
-  DriveSettings drive;   ///< backend can only
+  PendulumParams plant;           ///< backend sim only: the simulated arm
+  DriveSettings drive;            ///< backend can only
 };
 
 enum class Backend { sim, can };

@@ -12,9 +12,10 @@ namespace jointd {
 
 namespace {
 const Range kAngleRange{-kMaxAngleRad, kMaxAngleRad};
-constexpr std::array<NamedValue<TorqueLimitPolicy>, 3> kTorqueLimitPolicies{{{"refuse", TorqueLimitPolicy::refuse},
-                                                                              {"time_scale", TorqueLimitPolicy::time_scale},
-                                                                              {"saturate", TorqueLimitPolicy::saturate}}};
+constexpr std::array<NamedValue<TorqueLimitPolicy>, 3> kTorqueLimitPolicies{
+    {{"refuse", TorqueLimitPolicy::refuse},
+     {"time_scale", TorqueLimitPolicy::time_scale},
+     {"saturate", TorqueLimitPolicy::saturate}}};
 constexpr double kSlackRad = 1e-9;
 }  // namespace
 
@@ -87,8 +88,8 @@ std::string degrees_hint(const TrajectorySpec& trajectory) {
     if (std::abs(target_rad) <= 2.0 * std::numbers::pi) continue;
     char text[200];
     std::snprintf(text, sizeof text,
-                  " (moves[%zu].target_rad %.6g is more than 2π: degrees by mistake? %.6g° is %.6g rad)", i,
-                  target_rad, target_rad, target_rad * std::numbers::pi / 180.0);
+                  " (moves[%zu].target_rad %.6g is more than 2π: degrees by mistake? %.6g° is %.6g rad)", i, target_rad,
+                  target_rad, target_rad * std::numbers::pi / 180.0);
     return text;
   }
   return "";
@@ -138,16 +139,18 @@ TorqueFeasibility check_joint_torque(const YamlMap& joint, const TrajectorySpec&
                 "allowed (max_torque_nm %.4g − trajectory.feedback_reserve_nm %.4g)%s",
                 f.needed_nm, f.allowed_nm, limits.max_torque_nm, trajectory.feedback_reserve_nm,
                 degrees_hint(trajectory).c_str());
-  const std::string remedy = f.verdict == TorqueVerdict::too_fast
-                                 ? "; make the moves slower or set trajectory.torque_limit_policy: time_scale"
-                                 : "; no duration fits: the limit is below the torque that holds the path against gravity";
+  const std::string remedy =
+      f.verdict == TorqueVerdict::too_fast
+          ? "; make the moves slower or set trajectory.torque_limit_policy: time_scale"
+          : "; no duration fits: the limit is below the torque that holds the path against gravity";
   YamlMap copy = joint;  // map() marks keys as read; the caller's map stays as it is
   copy.map("limits").fail("max_torque_nm", budget + remedy);
 }
 
 void check_joint_state_limits(const YamlMap& joint, const TrajectorySpec& trajectory, const PendulumParams& model,
                               const JointLimits& limits, double control_period_s) {
-  const bool position_on = limits.min_position_rad != -JointLimits::kOff || limits.max_position_rad != JointLimits::kOff;
+  const bool position_on =
+      limits.min_position_rad != -JointLimits::kOff || limits.max_position_rad != JointLimits::kOff;
   if (!position_on && limits.max_velocity_rad_s == JointLimits::kOff) return;
   if (trajectory_ticks(trajectory, control_period_s) > kMaxRunSamples) return;  // check_run_size rejects it
   const TrajectoryTable table(trajectory, model, control_period_s);
@@ -199,8 +202,7 @@ void check_run_size(std::size_t ticks, std::size_t joints, double control_period
                 "%zu (precomputed at start-up, %zu bytes each): shorten the moves or hold_s, or lengthen "
                 "control_period_s",
                 ticks, static_cast<double>(ticks) * control_period_s, control_period_s, joints,
-                static_cast<double>(ticks) * static_cast<double>(joints), kMaxRunSamples,
-                sizeof(TrajectorySample));
+                static_cast<double>(ticks) * static_cast<double>(joints), kMaxRunSamples, sizeof(TrajectorySample));
   map.fail(key, text);
 }
 
@@ -209,8 +211,9 @@ CommonJoint read_common_joint(YamlMap& j, std::size_t index, const CommonJointOp
   if (options.arm_joint) {
     for (const char* key : {"model", "model_file", "plant"})
       if (j.has(key))
-        j.fail(key, "with arm: the joint's dynamics are the URDF's (arm.urdf; the simulated arm's: arm.plant_urdf); "
-                    "allowed: no model, model_file or plant");
+        j.fail(key,
+               "with arm: the joint's dynamics are the URDF's (arm.urdf; the simulated arm's: arm.plant_urdf); "
+               "allowed: no model, model_file or plant");
   } else {
     joint.model = read_model(j, index);
   }

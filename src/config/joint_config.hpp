@@ -60,8 +60,8 @@ void check_run_size(std::size_t ticks, std::size_t joints, double control_period
 
 /// The keys a joint has in every config file, read and checked.
 struct CommonJoint {
-  PendulumParams plant;           ///< CommonJointOptions::has_plant only: the simulated arm
-  PendulumParams model;           ///< `model`, or `model_file`
+  PendulumParams plant;  ///< CommonJointOptions::has_plant only: the simulated arm
+  PendulumParams model;  ///< `model`, or `model_file`
   PdGains gains;
   TrajectorySpec trajectory;      ///< the one to run: feasibility.spec (time-scaled when it says so)
   JointLimits limits;             ///< `limits`, optional (absent: off)

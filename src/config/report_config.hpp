@@ -16,7 +16,7 @@ struct OverlayCurve {
 
 /// One figure with a signal of several runs of a section on one axis.
 struct OverlayFigure {
-  std::string name;   ///< file stem of the PNG
+  std::string name;  ///< file stem of the PNG
   std::string title;
   std::string signal = "error";  ///< error | abs_error (log scale) | torque (as sent) | command (before limits)
   std::vector<OverlayCurve> curves;
@@ -25,8 +25,8 @@ struct OverlayFigure {
 struct ReportSection {
   std::string document;  ///< the markdown file (without .md) the section goes into
   std::string title;
-  std::string config;    ///< the simulation config it runs (a relative path in the list is relative to the list's file)
-  std::string text;      ///< a paragraph put above the table (optional)
+  std::string config;  ///< the simulation config it runs (a relative path in the list is relative to the list's file)
+  std::string text;    ///< a paragraph put above the table (optional)
   bool run_figures = false;  ///< a paper-style figure per run (position, error, inputs)
   std::vector<OverlayFigure> overlays;
 };

@@ -15,7 +15,6 @@
 
 namespace jointd {
 
-
 enum class MoveWhileMoving { refuse, queue };
 
 /// One joint's part of a named trajectory: its moves, done one after the other from wherever the

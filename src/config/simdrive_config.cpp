@@ -26,15 +26,13 @@ constexpr double kMaxTime_s = kMaxDurationS;
 constexpr double kMaxLateAnswer_s = 1.0;
 
 std::vector<std::string> fault_kinds() {
-  return {"drive_fault", "go_silent",          "malformed_frame", "drop_boot_up",
-          "sdo_abort",   "refuse_fault_reset", "refuse_mapping",  "mode_never_reached",
-          "reboot",      "warning",            "late_answer"};
+  return {"drive_fault",    "go_silent",          "malformed_frame", "drop_boot_up", "sdo_abort",  "refuse_fault_reset",
+          "refuse_mapping", "mode_never_reached", "reboot",          "warning",      "late_answer"};
 }
 
 MalformedFrame read_malformed_frame(YamlMap& m) {
   const std::string frame =
-      m.choice("frame", {"tpdo1_wrong_dlc", "unsolicited_sdo_response", "foreign_node_tpdo1",
-                         "no_answer"});
+      m.choice("frame", {"tpdo1_wrong_dlc", "unsolicited_sdo_response", "foreign_node_tpdo1", "no_answer"});
   if (frame == "tpdo1_wrong_dlc") return MalformedFrame::tpdo1_wrong_dlc;
   if (frame == "unsolicited_sdo_response") return MalformedFrame::unsolicited_sdo_response;
   if (frame == "no_answer") return MalformedFrame::no_answer;
@@ -71,8 +69,8 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
   const Range time_range{0.0, kMaxTime_s};
   if (kind == "drive_fault") {
     plan.drive_faults.push_back({.at_s = m.number("at_s", time_range),
-                                 .error_code = static_cast<std::uint16_t>(m.integer_or(
-                                     "error_code", emcy_code::kDefaultDriveFault, 1, 0xFFFF))});
+                                 .error_code = static_cast<std::uint16_t>(
+                                     m.integer_or("error_code", emcy_code::kDefaultDriveFault, 1, 0xFFFF))});
   } else if (kind == "go_silent") {
     plan.go_silent_at_s.push_back(m.number("at_s", time_range));
   } else if (kind == "malformed_frame") {
@@ -82,34 +80,33 @@ void read_fault(YamlMap m, SimDriveConfig& config) {
     malformed.count = static_cast<int>(m.integer_or("count", 1, 1, 1'000'000));
     plan.malformed.push_back(malformed);
   } else if (kind == "drop_boot_up") {
-    plan.boot_ups_to_drop = static_cast<int>(
-        m.integer_or("count", FaultPlan::kEveryBootUp, 1, FaultPlan::kEveryBootUp));
+    plan.boot_ups_to_drop =
+        static_cast<int>(m.integer_or("count", FaultPlan::kEveryBootUp, 1, FaultPlan::kEveryBootUp));
   } else if (kind == "sdo_abort") {
     FaultPlan::SdoAbort abort;
     abort.object.index = static_cast<std::uint16_t>(m.integer("index", 0, 0xFFFF));
     abort.object.sub_index = static_cast<std::uint8_t>(m.integer_or("sub_index", 0, 0, 0xFF));
-    abort.code = static_cast<can::SdoAbortCode>(m.integer_or(
-        "abort_code", static_cast<std::int64_t>(can::SdoAbortCode::general_error), 1, 0xFFFFFFFF));
+    abort.code = static_cast<can::SdoAbortCode>(
+        m.integer_or("abort_code", static_cast<std::int64_t>(can::SdoAbortCode::general_error), 1, 0xFFFFFFFF));
     plan.sdo_aborts.push_back(abort);
   } else if (kind == "refuse_mapping") {
     FaultPlan::RefusedMapping refused;
     refused.object.index = static_cast<std::uint16_t>(m.integer("index", 0, 0xFFFF));
     refused.object.sub_index = static_cast<std::uint8_t>(m.integer_or("sub_index", 0, 0, 0xFF));
-    refused.code = static_cast<can::SdoAbortCode>(m.integer_or(
-        "abort_code", static_cast<std::int64_t>(can::SdoAbortCode::object_not_mappable), 1,
-        0xFFFFFFFF));
+    refused.code = static_cast<can::SdoAbortCode>(
+        m.integer_or("abort_code", static_cast<std::int64_t>(can::SdoAbortCode::object_not_mappable), 1, 0xFFFFFFFF));
     plan.refused_mappings.push_back(refused);
   } else if (kind == "mode_never_reached") {
     plan.mode_never_reached = true;
   } else if (kind == "reboot") {
     plan.reboot_at_s.push_back(m.number("at_s", time_range));
   } else if (kind == "warning") {
-    plan.warnings.push_back({.at_s = m.number("at_s", time_range),
-                             .error_code = static_cast<std::uint16_t>(
-                                 m.integer_or("error_code", emcy_code::kDefaultWarning, 1, 0xFFFF))});
+    plan.warnings.push_back(
+        {.at_s = m.number("at_s", time_range),
+         .error_code = static_cast<std::uint16_t>(m.integer_or("error_code", emcy_code::kDefaultWarning, 1, 0xFFFF))});
   } else if (kind == "late_answer") {
-    plan.late_answers.push_back(
-        {.at_s = m.number("at_s", time_range), .delay_s = m.number("delay_s", Range{0.0, kMaxLateAnswer_s, true, false})});
+    plan.late_answers.push_back({.at_s = m.number("at_s", time_range),
+                                 .delay_s = m.number("delay_s", Range{0.0, kMaxLateAnswer_s, true, false})});
   } else {
     plan.refuse_fault_reset = true;
   }
@@ -123,8 +120,8 @@ StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
   p.valid = m.boolean_or("valid", true);
   const auto type = m.integer_or("transmission_type", p.transmission_type, 0, 255);
   if (type > can::kTransmissionMaxSyncDivider && type < can::kTransmissionEventManufacturer) {
-    m.fail("transmission_type", "transmission type " + std::to_string(type) +
-                                    " is not supported; allowed: 0..240 (SYNC), 254, 255 (event)");
+    m.fail("transmission_type",
+           "transmission type " + std::to_string(type) + " is not supported; allowed: 0..240 (SYNC), 254, 255 (event)");
   }
   p.transmission_type = static_cast<std::uint8_t>(type);
   p.inhibit_100us = static_cast<std::uint16_t>(m.integer_or("inhibit_100us", 0, 0, 0xFFFF));
@@ -134,8 +131,7 @@ StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
     if (objects.size() > can::kMaxMappedObjects) objects.fail("at most 8 mapped objects");
     std::size_t bits = 0;
     for (std::size_t i = 0; i < objects.size(); ++i) {
-      const auto entry = can::MappedObject::from_entry(
-          static_cast<std::uint32_t>(objects.integer(i, 0, 0xFFFFFFFF)));
+      const auto entry = can::MappedObject::from_entry(static_cast<std::uint32_t>(objects.integer(i, 0, 0xFFFFFFFF)));
       if (check_mappable(entry, direction, has_velocity_unit)) {
         objects.fail("entry " + can::hex(entry.entry(), 8) + " (index << 16 | sub << 8 | bits) cannot be " +
                      "mapped into this PDO; allowed: the objects of hal/simdrive/object_dictionary.hpp "
@@ -151,8 +147,7 @@ StoredPdo read_pdo(YamlMap m, PdoDirection direction, bool has_velocity_unit) {
   return p;
 }
 
-StoredPdos read_pdos(YamlMap& m, std::string_view key, PdoDirection direction,
-                     bool has_velocity_unit) {
+StoredPdos read_pdos(YamlMap& m, std::string_view key, PdoDirection direction, bool has_velocity_unit) {
   const YamlList list = m.list(key);
   if (list.size() > can::kMaxPdos) list.fail("at most 4 PDOs");
   StoredPdos pdos{};
@@ -170,38 +165,34 @@ void read_imperfections(YamlMap& m, DriveProfile& p) {
   const Range seconds{0.0, 10.0};
   p.skip_sync_every_n = count("skip_sync_every_n", p.skip_sync_every_n);
   if (p.skip_sync_every_n == 1) {
-    m.fail("skip_sync_every_n", "skip_sync_every_n 1 would skip every SYNC; allowed: 0 (none) or "
-                                "2..1000000");
+    m.fail("skip_sync_every_n",
+           "skip_sync_every_n 1 would skip every SYNC; allowed: 0 (none) or "
+           "2..1000000");
   }
-  p.skip_sync_probability =
-      m.number_or("skip_sync_probability", p.skip_sync_probability, {0.0, 1.0, false, true});
+  p.skip_sync_probability = m.number_or("skip_sync_probability", p.skip_sync_probability, {0.0, 1.0, false, true});
   p.duplicate_tpdo_every_n = count("duplicate_tpdo_every_n", p.duplicate_tpdo_every_n);
   p.pad_tpdos = m.boolean_or("pad_tpdos", p.pad_tpdos);
   p.event_tpdos_on_start = m.boolean_or("event_tpdos_on_start", p.event_tpdos_on_start);
-  p.heartbeat_on_state_change =
-      m.boolean_or("heartbeat_on_state_change", p.heartbeat_on_state_change);
+  p.heartbeat_on_state_change = m.boolean_or("heartbeat_on_state_change", p.heartbeat_on_state_change);
   p.strict_sync_watchdog = m.boolean_or("strict_sync_watchdog", p.strict_sync_watchdog);
-  p.sync_watchdog_factor =
-      m.number_or("sync_watchdog_factor", p.sync_watchdog_factor, {1.0, 100.0});
+  p.sync_watchdog_factor = m.number_or("sync_watchdog_factor", p.sync_watchdog_factor, {1.0, 100.0});
   p.sync_error_behaviour =
       m.choice_or("sync_error_behaviour",
                   p.sync_error_behaviour == SyncErrorBehaviour::fault ? "fault" : "pre_operational",
                   {"pre_operational", "fault"}) == "fault"
           ? SyncErrorBehaviour::fault
           : SyncErrorBehaviour::pre_operational;
-  p.ignore_syncs_after_start_s =
-      m.number_or("ignore_syncs_after_start_s", p.ignore_syncs_after_start_s, seconds);
+  p.ignore_syncs_after_start_s = m.number_or("ignore_syncs_after_start_s", p.ignore_syncs_after_start_s, seconds);
   p.sdo_answer_delay_s = m.number_or("sdo_answer_delay_s", p.sdo_answer_delay_s, seconds);
-  p.sync_answer_delay_min_s =
-      m.number_or("sync_answer_delay_min_s", p.sync_answer_delay_min_s, {0.0, 1.0});
-  p.sync_answer_delay_max_s =
-      m.number_or("sync_answer_delay_max_s", p.sync_answer_delay_max_s, {0.0, 1.0});
+  p.sync_answer_delay_min_s = m.number_or("sync_answer_delay_min_s", p.sync_answer_delay_min_s, {0.0, 1.0});
+  p.sync_answer_delay_max_s = m.number_or("sync_answer_delay_max_s", p.sync_answer_delay_max_s, {0.0, 1.0});
   if (p.sync_answer_delay_max_s != 0.0 && p.sync_answer_delay_max_s < p.sync_answer_delay_min_s) {
-    m.fail("sync_answer_delay_max_s", "sync_answer_delay_max_s is below sync_answer_delay_min_s; "
-                                      "allowed: 0 (a fixed delay of the minimum) or at least it");
+    m.fail("sync_answer_delay_max_s",
+           "sync_answer_delay_max_s is below sync_answer_delay_min_s; "
+           "allowed: 0 (a fixed delay of the minimum) or at least it");
   }
-  p.random_seed = static_cast<std::uint64_t>(
-      m.integer_or("random_seed", static_cast<std::int64_t>(p.random_seed), 0, 0xFFFFFFFF));
+  p.random_seed =
+      static_cast<std::uint64_t>(m.integer_or("random_seed", static_cast<std::int64_t>(p.random_seed), 0, 0xFFFFFFFF));
 }
 
 /// `behaviour`: the profile's values, each key overriding one.
@@ -227,45 +218,42 @@ void read_behaviour(YamlMap m, DriveProfile& p) {
   }
   p.max_torque_permille =
       static_cast<std::uint16_t>(m.integer_or("max_torque_permille", p.max_torque_permille, 0, 0xFFFF));
-  p.rated_torque_written_by_master =
-      m.boolean_or("rated_torque_written_by_master", p.rated_torque_written_by_master);
+  p.rated_torque_written_by_master = m.boolean_or("rated_torque_written_by_master", p.rated_torque_written_by_master);
   p.supported_drive_modes = u32("supported_drive_modes", p.supported_drive_modes);
   if ((p.supported_drive_modes & (1u << 9)) == 0) {
-    m.fail("supported_drive_modes", "supported_drive_modes must have bit 9 (CST): this is a "
-                                    "torque drive");
+    m.fail("supported_drive_modes",
+           "supported_drive_modes must have bit 9 (CST): this is a "
+           "torque drive");
   }
   p.mode_switch_delay_s = m.number_or("mode_switch_delay_s", p.mode_switch_delay_s, {0.0, 60.0});
   p.pending_mode_display =
-      m.choice_or("pending_mode_display", p.pending_mode_display == PendingModeDisplay::previous
-                                              ? "previous" : "minus_one",
+      m.choice_or("pending_mode_display",
+                  p.pending_mode_display == PendingModeDisplay::previous ? "previous" : "minus_one",
                   {"previous", "minus_one"}) == "previous"
           ? PendingModeDisplay::previous
           : PendingModeDisplay::minus_one;
   const std::vector<std::string> follow{"never", "always", "needs_timing"};
-  const std::string follow_bit =
-      m.choice_or("follow_bit", follow[static_cast<std::size_t>(p.follow_bit)], follow);
+  const std::string follow_bit = m.choice_or("follow_bit", follow[static_cast<std::size_t>(p.follow_bit)], follow);
   p.follow_bit = follow_bit == "never"    ? FollowBit::never
                  : follow_bit == "always" ? FollowBit::always
                                           : FollowBit::needs_timing;
   p.sync_watchdog = m.boolean_or("sync_watchdog", p.sync_watchdog);
-  p.quick_stop_option =
-      static_cast<std::int16_t>(m.integer_or("quick_stop_option", p.quick_stop_option, 0, 6));
+  p.quick_stop_option = static_cast<std::int16_t>(m.integer_or("quick_stop_option", p.quick_stop_option, 0, 6));
   if (p.quick_stop_option == 3 || p.quick_stop_option == 4) {
-    m.fail("quick_stop_option", "quick_stop_option 3 and 4 (current / voltage limit ramps) are not "
-                                "supported; allowed: 0, 1, 2, 5, 6");
+    m.fail("quick_stop_option",
+           "quick_stop_option 3 and 4 (current / voltage limit ramps) are not "
+           "supported; allowed: 0, 1, 2, 5, 6");
   }
-  p.abort_connection_option = static_cast<std::int16_t>(
-      m.integer_or("abort_connection_option", p.abort_connection_option, 0, 3));
-  p.slow_down_deceleration_rad_s2 = m.number_or(
-      "slow_down_deceleration_rad_s2", p.slow_down_deceleration_rad_s2, {0.0, 1e6});
-  p.quick_stop_deceleration_rad_s2 = m.number_or(
-      "quick_stop_deceleration_rad_s2", p.quick_stop_deceleration_rad_s2, {0.0, 1e6});
-  p.brake_gain_nm_s_rad =
-      m.number_or("brake_gain_nm_s_rad", p.brake_gain_nm_s_rad, {0.0, 1e6, true, false});
+  p.abort_connection_option =
+      static_cast<std::int16_t>(m.integer_or("abort_connection_option", p.abort_connection_option, 0, 3));
+  p.slow_down_deceleration_rad_s2 =
+      m.number_or("slow_down_deceleration_rad_s2", p.slow_down_deceleration_rad_s2, {0.0, 1e6});
+  p.quick_stop_deceleration_rad_s2 =
+      m.number_or("quick_stop_deceleration_rad_s2", p.quick_stop_deceleration_rad_s2, {0.0, 1e6});
+  p.brake_gain_nm_s_rad = m.number_or("brake_gain_nm_s_rad", p.brake_gain_nm_s_rad, {0.0, 1e6, true, false});
   const std::vector<std::string> exponent{"writable", "read_only", "only_minus_3"};
-  const std::string interpolation = m.choice_or(
-      "interpolation_exponent", exponent[static_cast<std::size_t>(p.interpolation_exponent)],
-      exponent);
+  const std::string interpolation =
+      m.choice_or("interpolation_exponent", exponent[static_cast<std::size_t>(p.interpolation_exponent)], exponent);
   p.interpolation_exponent = interpolation == "writable"    ? InterpolationExponent::writable
                              : interpolation == "read_only" ? InterpolationExponent::read_only
                                                             : InterpolationExponent::only_minus_3;
@@ -323,12 +311,12 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 DriveSettings read_node(YamlMap& m, const DriveProfile& profile) {
-  DriveSettings node{.node_id = *can::NodeId::from(static_cast<int>(
-                         m.integer_or("node_id", 1, can::NodeId::kMin, can::NodeId::kMax)))};
-  node.rated_torque_mnm = static_cast<std::uint32_t>(m.integer_or(
-      "rated_torque_mnm", node.rated_torque_mnm, 1, std::numeric_limits<std::uint32_t>::max()));
-  node.increments_per_revolution = static_cast<std::uint32_t>(m.integer_or(
-      "increments_per_revolution", node.increments_per_revolution, 1, kMaxIncrementsPerRevolution));
+  DriveSettings node{.node_id = *can::NodeId::from(
+                         static_cast<int>(m.integer_or("node_id", 1, can::NodeId::kMin, can::NodeId::kMax)))};
+  node.rated_torque_mnm = static_cast<std::uint32_t>(
+      m.integer_or("rated_torque_mnm", node.rated_torque_mnm, 1, std::numeric_limits<std::uint32_t>::max()));
+  node.increments_per_revolution = static_cast<std::uint32_t>(
+      m.integer_or("increments_per_revolution", node.increments_per_revolution, 1, kMaxIncrementsPerRevolution));
   node.initial_position_rad = m.number_or("initial_position_rad", 0.0, kAngleRange);
   if (m.has("plant")) node.plant = read_pendulum(m.map("plant"));
   node.profile = profile;
@@ -337,15 +325,12 @@ DriveSettings read_node(YamlMap& m, const DriveProfile& profile) {
 
 DriveTiming read_timing(YamlMap& m) {
   DriveTiming t;
-  t.clock = m.choice_or("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep"
-                ? PlantClock::lockstep
-                : PlantClock::realtime;
+  t.clock = m.choice_or("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? PlantClock::lockstep
+                                                                                    : PlantClock::realtime;
   t.period_s = m.number_or("period_s", t.period_s, {0.0, 1.0, true, false});
   // At least one period: a timeout shorter than the SYNC period would fire every cycle.
-  t.sync_timeout_s =
-      m.number_or("sync_timeout_s", t.sync_timeout_s, {t.period_s, 60.0, true, false});
-  t.heartbeat_ms =
-      static_cast<std::uint16_t>(m.integer_or("heartbeat_ms", t.heartbeat_ms, 0, 0xFFFF));
+  t.sync_timeout_s = m.number_or("sync_timeout_s", t.sync_timeout_s, {t.period_s, 60.0, true, false});
+  t.heartbeat_ms = static_cast<std::uint16_t>(m.integer_or("heartbeat_ms", t.heartbeat_ms, 0, 0xFFFF));
   t.plant_substeps = static_cast<int>(m.integer_or("plant_substeps", t.plant_substeps, 1, 1000));
   return t;
 }
@@ -356,8 +341,7 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
   YamlMap root = load_yaml_file(path);
   SimDriveConfig config;
   config.timing = read_timing(root);
-  DriveProfile profile = root.choice_or("profile", "friendly", {"friendly", "as_shipped"}) ==
-                                 "friendly"
+  DriveProfile profile = root.choice_or("profile", "friendly", {"friendly", "as_shipped"}) == "friendly"
                              ? DriveProfile{}
                              : DriveProfile::as_shipped();
   if (root.has("behaviour")) read_behaviour(root.map("behaviour"), profile);
@@ -378,10 +362,9 @@ SimDriveConfig load_simdrive_config(const std::string& path) {
       const std::string interface = node.string_or("interface", "");
       for (std::size_t k = 0; k < config.nodes.size(); ++k) {
         if (config.nodes[k].node_id == settings.node_id && config.interfaces[k] == interface) {
-          node.fail("node_id",
-                    "node " + std::to_string(settings.node_id.value()) + " is configured twice" +
-                        (interface.empty() ? "" : " on interface " + interface) +
-                        "; allowed: each node-ID once per interface");
+          node.fail("node_id", "node " + std::to_string(settings.node_id.value()) + " is configured twice" +
+                                   (interface.empty() ? "" : " on interface " + interface) +
+                                   "; allowed: each node-ID once per interface");
         }
       }
       if (config.arm) {

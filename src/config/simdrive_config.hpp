@@ -17,17 +17,17 @@ namespace jointd::simdrive {
 /// `arm:`: one coupled arm as the load of every node (hal/simdrive/arm_plant.hpp), each node
 /// driving the URDF joint its `joint:` names (DriveSettings::arm_joint).
 struct SimArmConfig {
-  std::unique_ptr<ArmDynamics> model;  ///< the arm of arm.urdf from arm.base_link to arm.tip_link
+  std::unique_ptr<ArmDynamics> model;    ///< the arm of arm.urdf from arm.base_link to arm.tip_link
   std::vector<std::string> joint_names;  ///< its driven joints in chain order
-  std::vector<double> initial_rad;     ///< per joint in chain order: its node's initial_position_rad
+  std::vector<double> initial_rad;       ///< per joint in chain order: its node's initial_position_rad
 };
 
 struct SimDriveConfig {
   DriveTiming timing;
-  std::vector<DriveSettings> nodes;  ///< at least one, distinct node-IDs per interface
+  std::vector<DriveSettings> nodes;     ///< at least one, distinct node-IDs per interface
   std::vector<std::string> interfaces;  ///< parallel to nodes: the node's `interface` ("" = the command line's)
-  std::vector<FaultPlan> faults;     ///< parallel to nodes
-  std::optional<SimArmConfig> arm;   ///< lockstep mode only; every URDF joint has exactly one node
+  std::vector<FaultPlan> faults;        ///< parallel to nodes
+  std::optional<SimArmConfig> arm;      ///< lockstep mode only; every URDF joint has exactly one node
 };
 
 SimDriveConfig load_simdrive_config(const std::string& path);

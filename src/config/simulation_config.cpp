@@ -44,11 +44,12 @@ std::vector<SimRun> read_scenario(YamlMap& s) {
       j.fail("trajectory", std::string("the arm's trajectory is the scenario's ") +
                                (s.has("arm_moves") ? "arm_moves" : "waypoints") +
                                "; allowed: a joint's own trajectory, or arm_moves or waypoints for all");
-    const CommonJoint joint = read_common_joint(j, i, {.control_period_s = base.control_period_s,
-                                                      .compensation = base.compensation,
-                                                      .has_trajectory = !arm_trajectory,
-                                                      .has_plant = true,
-                                                      .arm_joint = arm_joint});
+    const CommonJoint joint = read_common_joint(j, i,
+                                                {.control_period_s = base.control_period_s,
+                                                 .compensation = base.compensation,
+                                                 .has_trajectory = !arm_trajectory,
+                                                 .has_plant = true,
+                                                 .arm_joint = arm_joint});
     j.finish();
     base.joints.push_back({joint.plant, joint.model, joint.gains, joint.trajectory, joint.limits, joint.feasibility});
   }
@@ -85,10 +86,11 @@ std::vector<SimRun> load_simulation_config(const std::string& path) {
   if (config_kind(path) == ConfigKind::jointd) {
     const DaemonConfig daemon = load_daemon_config(path);
     if (daemon.mode == DaemonMode::service)
-      load_yaml_file(path).fail("mode", "this is a jointd service config: its moves come as commands over the control "
-                                        "socket, so it has no trajectory to simulate; allowed: run it with jointd "
-                                        "--config, or give jointsim a oneshot jointd config or a simulation config "
-                                        "(config/sim.yaml, config/paper.yaml)");
+      load_yaml_file(path).fail("mode",
+                                "this is a jointd service config: its moves come as commands over the control "
+                                "socket, so it has no trajectory to simulate; allowed: run it with jointd "
+                                "--config, or give jointsim a oneshot jointd config or a simulation config "
+                                "(config/sim.yaml, config/paper.yaml)");
     return {to_sim_run(daemon)};
   }
   expect_config_kind(path, ConfigKind::simulation);  // a report or simdrive config says so

@@ -226,9 +226,7 @@ std::string YamlMap::string(std::string_view key) {
   return v.Scalar();
 }
 
-std::string YamlMap::string_or(std::string_view key, std::string fallback) {
-  return has(key) ? string(key) : fallback;
-}
+std::string YamlMap::string_or(std::string_view key, std::string fallback) { return has(key) ? string(key) : fallback; }
 
 std::string YamlMap::choice(std::string_view key, const std::vector<std::string>& choices) {
   return read_choice(value(key), where_.child(key), choices);
@@ -256,7 +254,6 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
-
 
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
@@ -300,8 +297,9 @@ YamlMap load_yaml_file(const std::string& path) {
                                             std::to_string(e.depth()) + "); allowed: fewer levels");
   } catch (const YAML::Exception& e) {
     if (const std::optional<YAML::Mark> tab = first_tab(path, e.mark))
-      YamlLocation(file, "").fail(*tab, "not valid YAML: a tab; allowed: spaces (YAML does not allow tabs for "
-                                        "indentation)");
+      YamlLocation(file, "").fail(*tab,
+                                  "not valid YAML: a tab; allowed: spaces (YAML does not allow tabs for "
+                                  "indentation)");
     YamlLocation(file, "").fail(e.mark, "not valid YAML: " + e.msg);
   } catch (const std::ios_base::failure& e) {
     throw ConfigError(path + ": cannot read the file (" + e.code().message() + ")");

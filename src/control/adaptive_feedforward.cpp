@@ -61,7 +61,9 @@ void AdaptiveFeedforward::observe(const JointState& measured, const TrajectoryTa
   // Period m acted under the command of tick m − d; before the first command the drive applied 0.
   auto applied = [&](int i) {
     const std::int64_t m = static_cast<std::int64_t>(first) + i - delay_ticks_;
-    return m < 0 || static_cast<std::uint64_t>(m) >= commands_sent_ ? 0.0 : commands_nm_[static_cast<std::uint64_t>(m) % kRing];
+    return m < 0 || static_cast<std::uint64_t>(m) >= commands_sent_
+               ? 0.0
+               : commands_nm_[static_cast<std::uint64_t>(m) % kRing];
   };
   // The instrument: the same window of the desired trajectory — known in advance, free of
   // measurement noise, and close to the motion while the arm tracks.

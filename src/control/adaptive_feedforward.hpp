@@ -54,14 +54,14 @@ struct AdaptationSettings {
   static constexpr int kMaxWindowTicks = 64;
 
   bool enabled = false;
-  double forgetting_factor = 0.999;         ///< λ in (0, 1]: memory of about 1/(1−λ) updates
-  int window_ticks = 10;                    ///< W: periods each regression row integrates over, 1…kMaxWindowTicks
-  double initial_covariance = 10.0;         ///< P₀ = this·identity, in the parameters' units squared
-  double max_covariance_trace = 100.0;      ///< forgetting pauses while trace(P) is above this
-  PendulumParams min_params{0.1, 0.0, 0.0};    ///< projection bounds, lower
+  double forgetting_factor = 0.999;             ///< λ in (0, 1]: memory of about 1/(1−λ) updates
+  int window_ticks = 10;                        ///< W: periods each regression row integrates over, 1…kMaxWindowTicks
+  double initial_covariance = 10.0;             ///< P₀ = this·identity, in the parameters' units squared
+  double max_covariance_trace = 100.0;          ///< forgetting pauses while trace(P) is above this
+  PendulumParams min_params{0.1, 0.0, 0.0};     ///< projection bounds, lower
   PendulumParams max_params{10.0, 10.0, 10.0};  ///< projection bounds, upper
-  double max_prediction_error_nm = 1.0;     ///< RMS a-priori prediction error that counts as divergence
-  int prediction_error_window_ticks = 100;  ///< time constant (updates) of that RMS
+  double max_prediction_error_nm = 1.0;         ///< RMS a-priori prediction error that counts as divergence
+  int prediction_error_window_ticks = 100;      ///< time constant (updates) of that RMS
 };
 
 enum class AdaptationState : std::uint8_t { adapting, fallen_back };

@@ -40,8 +40,8 @@ std::optional<PathViolation> check_arm_path(const std::vector<TrajectorySpec>& s
       const char* name = joints[j].name.c_str();
       if (q[j] < l.min_position_rad - kSlackRad || q[j] > l.max_position_rad + kSlackRad) {
         const bool below = q[j] < l.min_position_rad;
-        std::snprintf(text, sizeof text, "joint %s: θ_d reaches %.6g rad at t = %.4g s, %s limits.%s %.6g", name,
-                      q[j], t_s, below ? "below" : "above", below ? "min_position_rad" : "max_position_rad",
+        std::snprintf(text, sizeof text, "joint %s: θ_d reaches %.6g rad at t = %.4g s, %s limits.%s %.6g", name, q[j],
+                      t_s, below ? "below" : "above", below ? "min_position_rad" : "max_position_rad",
                       below ? l.min_position_rad : l.max_position_rad);
         return PathViolation{k, text};
       }
@@ -92,8 +92,8 @@ std::optional<WaypointError> check_waypoints(const std::vector<Waypoint>& waypoi
   if (std::abs(waypoints[i].t_s - t_s) < period_s / 2)
     std::snprintf(text, sizeof text, "waypoint %zu (t_s %.6g): ", i, waypoints[i].t_s);
   else
-    std::snprintf(text, sizeof text, "between waypoint %zu (t_s %.6g) and %zu (t_s %.6g): ", i, waypoints[i].t_s,
-                  i + 1, waypoints[i + 1].t_s);
+    std::snprintf(text, sizeof text, "between waypoint %zu (t_s %.6g) and %zu (t_s %.6g): ", i, waypoints[i].t_s, i + 1,
+                  waypoints[i + 1].t_s);
   return WaypointError{i, text + v->message +
                               "; allowed: waypoints within the joint's limits, further apart in time where the path "
                               "is too fast"};

@@ -33,8 +33,7 @@ struct PathViolation {
 
 /// Checks `specs` (one per joint of `joints`, in the order of arm's joints) at period_s.
 std::optional<PathViolation> check_arm_path(const std::vector<TrajectorySpec>& specs,
-                                            const std::vector<ArmPathJoint>& joints, ArmDynamics& arm,
-                                            double period_s);
+                                            const std::vector<ArmPathJoint>& joints, ArmDynamics& arm, double period_s);
 
 /// The whole check of waypoints: their form (check_waypoint_form), then the path's limits
 /// (check_arm_path). A limit is named with the waypoint whose segment breaks it.

@@ -37,13 +37,13 @@ namespace jointd {
 
 /// One joint's tick as computed: what telemetry shows and the caller sends.
 struct StepOutput {
-  double desired_rad = 0.0;     ///< θ_d of the sample tracked (the stop's: its own)
-  double position_rad = 0.0;    ///< measured
-  double velocity_rad_s = 0.0;  ///< measured
-  double feedforward_nm = 0.0;  ///< u_ff as applied: the table's, the estimate's, + c[k]; × command_scale
-  double feedback_nm = 0.0;     ///< u_fb as applied, × command_scale
-  double command_nm = 0.0;      ///< u as asked, before the limits
-  double torque_nm = 0.0;       ///< u as sent, after the limits
+  double desired_rad = 0.0;      ///< θ_d of the sample tracked (the stop's: its own)
+  double position_rad = 0.0;     ///< measured
+  double velocity_rad_s = 0.0;   ///< measured
+  double feedforward_nm = 0.0;   ///< u_ff as applied: the table's, the estimate's, + c[k]; × command_scale
+  double feedback_nm = 0.0;      ///< u_fb as applied, × command_scale
+  double command_nm = 0.0;       ///< u as asked, before the limits
+  double torque_nm = 0.0;        ///< u as sent, after the limits
   std::uint8_t limit_flags = 0;  ///< TorqueLimitFlag bits
   /// Adaptive joints: the parameters the feedforward used this tick (the estimate, or the nominal
   /// model after a fall-back); otherwise the model the step was built with.

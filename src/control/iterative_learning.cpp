@@ -51,8 +51,8 @@ void IterativeLearning::learn(std::span<const double> error_rad) noexcept {
     const double de = (e(hi) - e(lo)) / (static_cast<double>(hi - lo) * h);
     const std::size_t c = std::clamp<std::size_t>(k, 1, n - 2);
     const double dde = (e(c + 1) - 2.0 * e(c) + e(c - 1)) / (h * h);
-    inverse_nm_[k] = model_.inertia_kgm2 * dde + (model_.damping_nms + gains_.kd_nms_per_rad) * de +
-                     stiffness_nm_per_rad_[k] * e(k);
+    inverse_nm_[k] =
+        model_.inertia_kgm2 * dde + (model_.damping_nms + gains_.kd_nms_per_rad) * de + stiffness_nm_per_rad_[k] * e(k);
   }
   const auto d = static_cast<std::size_t>(delay_ticks_);
   for (std::size_t k = 0; k < n; ++k) {

@@ -29,7 +29,8 @@ LimitedTorque TorqueLimiter::apply(double command_nm) noexcept {
   return out;
 }
 
-StateViolation check_state(const JointLimits& limits, const JointState& measured, double desired_position_rad) noexcept {
+StateViolation check_state(const JointLimits& limits, const JointState& measured,
+                           double desired_position_rad) noexcept {
   const double p = measured.position_rad;
   if (!(p >= limits.min_position_rad && p <= limits.max_position_rad)) return StateViolation::position;
   if (!(std::abs(measured.velocity_rad_s) <= limits.max_velocity_rad_s)) return StateViolation::velocity;

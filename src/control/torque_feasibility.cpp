@@ -12,8 +12,7 @@ constexpr double kRelativeTolerance = 1e-6;
 }  // namespace
 
 TorqueFeasibility check_torque_feasibility(const TrajectorySpec& spec, const PendulumParams& model,
-                                           const JointLimits& limits, double period_s,
-                                           HoldCompensation compensation) {
+                                           const JointLimits& limits, double period_s, HoldCompensation compensation) {
   auto peak_nm = [&](const TrajectorySpec& s) {
     return TrajectoryTable(s, model, period_s, compensation).peak_feedforward_nm();
   };
@@ -24,8 +23,8 @@ TorqueFeasibility check_torque_feasibility(const TrajectorySpec& spec, const Pen
   r.scaled_needed_nm = r.needed_nm;
   if (r.needed_nm <= r.allowed_nm) return r;
   if (spec.torque_limit_policy != TorqueLimitPolicy::time_scale) {
-    r.verdict = spec.torque_limit_policy == TorqueLimitPolicy::saturate ? TorqueVerdict::saturates
-                                                                         : TorqueVerdict::too_fast;
+    r.verdict =
+        spec.torque_limit_policy == TorqueLimitPolicy::saturate ? TorqueVerdict::saturates : TorqueVerdict::too_fast;
     return r;
   }
 

@@ -34,14 +34,12 @@ enum class TorqueVerdict {
 
 struct TorqueFeasibility {
   TorqueVerdict verdict = TorqueVerdict::fits;
-  double needed_nm = 0.0;   ///< peak |u_ff| of the trajectory as given
-  double allowed_nm = 0.0;  ///< max_torque_nm − feedback_reserve_nm
-  TrajectorySpec spec;      ///< the trajectory to run: as given, or time-scaled
+  double needed_nm = 0.0;         ///< peak |u_ff| of the trajectory as given
+  double allowed_nm = 0.0;        ///< max_torque_nm − feedback_reserve_nm
+  TrajectorySpec spec;            ///< the trajectory to run: as given, or time-scaled
   double scaled_needed_nm = 0.0;  ///< peak |u_ff| of spec (≤ allowed_nm unless refused)
 
-  bool accepted() const noexcept {
-    return verdict != TorqueVerdict::too_fast && verdict != TorqueVerdict::unreachable;
-  }
+  bool accepted() const noexcept { return verdict != TorqueVerdict::too_fast && verdict != TorqueVerdict::unreachable; }
 };
 
 /// Checks `spec` (with its torque_limit_policy and feedback_reserve_nm) against limits.max_torque_nm.

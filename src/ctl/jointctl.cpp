@@ -1,8 +1,8 @@
 #include "ctl/jointctl.hpp"
 
-#include <fstream>
 #include <sys/ioctl.h>
 #include <unistd.h>
+#include <fstream>
 
 #include <algorithm>
 #include <cctype>
@@ -43,8 +43,10 @@ std::string number(const json& v, const char* format) {
 std::string move_text(const json& move) {
   if (!move.is_object()) return "none";
   std::string text = move.contains("move_id") ? "#" + move["move_id"].dump() : "";
-  if (move.contains("trajectory")) text += " trajectory " + move["trajectory"].get<std::string>();
-  else text += " inline";
+  if (move.contains("trajectory"))
+    text += " trajectory " + move["trajectory"].get<std::string>();
+  else
+    text += " inline";
   text += " " + number(move.value("progress", json()), "%.0f") + "%";
   if (move.value("duration_s", json()).is_number()) text += " of " + number(move["duration_s"], "%.2f") + " s";
   if (move.value("queued", 0) > 0) text += ", " + move["queued"].dump() + " queued";
@@ -58,7 +60,8 @@ std::string move_text(const json& move) {
 std::string fault_text(const json& fault) {
   if (!fault.is_object()) return "none";
   const std::string kind = fault.value("kind", "fault");
-  const std::string message = fault.contains("message") && fault["message"].is_string() ? fault["message"].get<std::string>() : "";
+  const std::string message =
+      fault.contains("message") && fault["message"].is_string() ? fault["message"].get<std::string>() : "";
   std::string spoken = kind;  // "emergency stop at tick 3884: quick_stop" for emergency_stop
   std::replace(spoken.begin(), spoken.end(), '_', ' ');
   if (!message.empty() && (message.rfind(kind, 0) == 0 || message.rfind(spoken, 0) == 0)) return message;
@@ -82,7 +85,8 @@ void print_status(std::ostream& out, const json& r) {
   out << "fault   " << fault_text(r.value("fault", json())) << "\n";
   out << "move    " << move_text(r.value("move", json())) << "\n";
   char line[160];
-  std::snprintf(line, sizeof line, "joints  %-16s %14s %14s %12s\n", "name", "position_rad", "velocity_rad_s", "torque_nm");
+  std::snprintf(line, sizeof line, "joints  %-16s %14s %14s %12s\n", "name", "position_rad", "velocity_rad_s",
+                "torque_nm");
   out << line;
   for (const json& j : r.value("joints", json::array())) {
     std::snprintf(line, sizeof line, "        %-16s %14s %14s %12s\n", j.value("name", "?").c_str(),
@@ -134,8 +138,8 @@ std::string watch_line(const json& r) {
 }
 
 void print_stats(std::ostream& out, const json& r) {
-  out << "run     " << r.value("end", std::string("?")) << " (" << r.value("controller", std::string("?")) << " controller, "
-      << r.value("sched_policy", std::string("?")) << ")\n";
+  out << "run     " << r.value("end", std::string("?")) << " (" << r.value("controller", std::string("?"))
+      << " controller, " << r.value("sched_policy", std::string("?")) << ")\n";
   out << "loop    " << r.value("cycles", 0ULL) << " cycles, " << r.value("overruns", 0ULL) << " overruns ("
       << r.value("missed_periods", 0ULL) << " periods missed), " << r.value("saturated_ticks", 0ULL)
       << " saturated joint-ticks, " << r.value("io_problem_ticks", 0ULL) << " ticks with I/O trouble\n";
@@ -144,9 +148,9 @@ void print_stats(std::ostream& out, const json& r) {
   for (const char* key : {"wake_latency_us", "compute_us"}) {
     const json d = r.value(key, json::object());
     if (!d.is_object() || d.empty()) continue;
-    out << (std::string(key) == "compute_us" ? "compute " : "wake-up ") << "p50 " << number(d.value("p50", json()), "%.1f")
-        << " us, p99 " << number(d.value("p99", json()), "%.1f") << " us, max " << number(d.value("max", json()), "%.1f")
-        << " us\n";
+    out << (std::string(key) == "compute_us" ? "compute " : "wake-up ") << "p50 "
+        << number(d.value("p50", json()), "%.1f") << " us, p99 " << number(d.value("p99", json()), "%.1f")
+        << " us, max " << number(d.value("max", json()), "%.1f") << " us\n";
   }
   char line[160];
   std::snprintf(line, sizeof line, "joints  %-16s %13s %13s %13s\n", "name", "E_max_rad", "RMSE_rad", "percent_error");
@@ -155,7 +159,8 @@ void print_stats(std::ostream& out, const json& r) {
     out << line;
     for (const json& j : joints) {
       std::snprintf(line, sizeof line, "        %-16s %13s %13s %13s\n", j.value("name", std::string("?")).c_str(),
-                    number(j.value("e_max_rad", json()), "%.3e").c_str(), number(j.value("rmse_rad", json()), "%.3e").c_str(),
+                    number(j.value("e_max_rad", json()), "%.3e").c_str(),
+                    number(j.value("rmse_rad", json()), "%.3e").c_str(),
                     number(j.value("percent_error", json()), "%.2f").c_str());
       out << line;
     }
@@ -172,14 +177,17 @@ void print_reply(std::ostream& out, const std::string& command, const json& repl
     const bool queued = reply.value("queued", false);
     out << command << (queued ? " queued" : " started");
     if (reply.contains("move_id")) out << " as #" << reply["move_id"].dump();
-    if (reply.value("duration_s", json()).is_number()) out << ", " << number(reply["duration_s"], "%.3f") << " s";
-    else if (queued) out << ", starts when the moves before it end";
+    if (reply.value("duration_s", json()).is_number())
+      out << ", " << number(reply["duration_s"], "%.3f") << " s";
+    else if (queued)
+      out << ", starts when the moves before it end";
     out << "\n";
     return;
   }
   if (command == "estop") {
     out << "emergency stop: " << reply.value("state", std::string("faulted"));
-    if (reply.contains("reaction") && reply["reaction"].is_string()) out << " (" << reply["reaction"].get<std::string>() << ")";
+    if (reply.contains("reaction") && reply["reaction"].is_string())
+      out << " (" << reply["reaction"].get<std::string>() << ")";
     out << "; jointctl fault-reset to go on\n";
     return;
   }
@@ -199,9 +207,12 @@ void print_reply(std::ostream& out, const std::string& command, const json& repl
 int report(std::ostream& out, std::ostream& err, const std::string& command, const json& reply, bool raw) {
   const bool ok = reply.value("ok", false);
   // `drives` asks for status: its --json is the status's drives alone, as the field has them.
-  if (raw && ok && command == "drives") out << reply.value("drives", json::array()).dump() << "\n";
-  else if (raw) out << reply.dump() << "\n";
-  else if (ok) print_reply(out, command, reply);
+  if (raw && ok && command == "drives")
+    out << reply.value("drives", json::array()).dump() << "\n";
+  else if (raw)
+    out << reply.dump() << "\n";
+  else if (ok)
+    print_reply(out, command, reply);
   if (!ok) {
     err << "jointctl " << command << ": " << reply.value("error", std::string("error")) << ": "
         << reply.value("message", std::string("no message")) << "\n";
@@ -251,9 +262,12 @@ int watch(service::ControlClient& client, std::ostream& out, std::ostream& err, 
       return report(out, err, "watch", reply, raw);
     }
     // Flushed every refresh: a pipe or a file (fully buffered) gets each line as it is made.
-    if (raw) out << reply.dump() << "\n";
-    else if (tty) out << "\r" << fit_to_width(watch_line(reply), terminal_columns()) << "\x1b[K";
-    else out << watch_line(reply) << "\n";
+    if (raw)
+      out << reply.dump() << "\n";
+    else if (tty)
+      out << "\r" << fit_to_width(watch_line(reply), terminal_columns()) << "\x1b[K";
+    else
+      out << watch_line(reply) << "\n";
     out << std::flush;
     // A plain sleep: SIGINT interrupts nothing here, the flag is read within one period.
     std::this_thread::sleep_for(kWatchPeriod);
@@ -296,7 +310,8 @@ namespace {
 // A --joint value: an index ("0") or a joint name ("shoulder"), resolved against the joints the
 // daemon's status lists. Returns the message of a usage error, or nothing.
 std::optional<std::string> resolve_joint(const std::string& text, const json& status_joints, std::size_t& index) {
-  const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
+  const bool digits =
+      !text.empty() && std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
   const std::size_t count = status_joints.is_array() ? status_joints.size() : 0;
   if (digits) {
     // No wrap-around: "-1" is not digits, and a huge number is too large.
@@ -329,7 +344,8 @@ std::variant<service::TrajectoryCommand, std::string> read_trajectory_file(const
     return path + ": allowed: a map {joint_names (optional), waypoints: [{t_s, positions_rad, velocities_rad_s}]}";
   request["cmd"] = "trajectory";
   request["id"] = 0;
-  const service::ParsedRequest parsed = service::parse_request(request.dump(-1, ' ', false, json::error_handler_t::replace));
+  const service::ParsedRequest parsed =
+      service::parse_request(request.dump(-1, ' ', false, json::error_handler_t::replace));
   if (const auto* e = std::get_if<service::ProtocolError>(&parsed.body)) return path + ": " + e->message;
   return std::get<service::TrajectoryCommand>(std::get<Command>(parsed.body));
 }
@@ -365,8 +381,10 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   CLI::App* trajectory_cmd =
       app.add_subcommand("trajectory", "follow timed waypoints from a JSON file (docs/operating.md)");
   std::string trajectory_file;
-  trajectory_cmd->add_option("FILE", trajectory_file, "{joint_names (optional), waypoints: [{t_s, positions_rad, "
-                                                      "velocities_rad_s (optional)}]}")
+  trajectory_cmd
+      ->add_option("FILE", trajectory_file,
+                   "{joint_names (optional), waypoints: [{t_s, positions_rad, "
+                   "velocities_rad_s (optional)}]}")
       ->required();
   app.add_subcommand("stop", "controlled stop, then hold");
   app.add_subcommand("estop", "the configured fault reaction, at once");
@@ -404,7 +422,8 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
   if (name == "move") {
     if (joints.size() != targets_rad.size() || joints.size() != durations_s.size())
       return usage("give one --to and one --in per --joint");
-    if (trajectory.empty() == joints.empty()) return usage("give either --trajectory NAME or --joint J --to RAD --in S");
+    if (trajectory.empty() == joints.empty())
+      return usage("give either --trajectory NAME or --joint J --to RAD --in S");
     // What the daemon would refuse anyway, refused here with the option's name (and "nan" never
     // reaches it).
     for (std::size_t i = 0; i < joints.size(); ++i) {
@@ -414,7 +433,8 @@ int run_jointctl(int argc, const char* const* argv, std::ostream& out, std::ostr
       if (!std::isfinite(durations_s[i]) || durations_s[i] <= 0.0 || durations_s[i] > service::kMaxMoveDurationS)
         return usage("--in " + CLI::detail::to_string(durations_s[i]) + ": allowed: a finite duration in (0, " +
                      number(service::kMaxMoveDurationS, "%g") + "] s");
-      if (std::count(joints.begin(), joints.end(), joints[i]) > 1) return usage("--joint " + joints[i] + " given twice");
+      if (std::count(joints.begin(), joints.end(), joints[i]) > 1)
+        return usage("--joint " + joints[i] + " given twice");
       // A number that is no index (-1, +2, 1e3, 99): refused here, without asking the daemon
       // (a joint name never looks like a number).
       const std::string& j = joints[i];

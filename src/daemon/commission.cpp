@@ -44,16 +44,18 @@ void print_held(std::ostream& out, const DaemonConfig& config, const can::Cia402
 void print_observed(std::ostream& out, const DaemonConfig& config, const can::Cia402Arm& arm, std::size_t j) {
   const can::DriveSetup& d = config.joints[j].drive.setup;
   const can::DriveStatus& st = arm.status(j);
-  out << "  units            " << fixed(d.increments_per_revolution, "%.0f") << " increments per motor revolution, gear "
-      << fixed(d.gear_ratio, "%g") << ", direction " << d.direction << ", offset "
+  out << "  units            " << fixed(d.increments_per_revolution, "%.0f")
+      << " increments per motor revolution, gear " << fixed(d.gear_ratio, "%g") << ", direction " << d.direction
+      << ", offset "
       << (d.zero_at_start ? std::string("the reading at start") : std::to_string(d.position_offset_inc) + " increments")
       << ", rated torque " << fixed(arm.rated_torque_nm(j), "%.3f") << " N·m (0x6076)\n";
   char word[8];
   std::snprintf(word, sizeof word, "%04X", st.statusword);
-  out << "  now              " << can::cia402::to_string(st.power_state) << " (statusword 0x" << word << "), position " << fixed(arm.last_feedback(j).state.position_rad, "%.4f") << " rad\n";
+  out << "  now              " << can::cia402::to_string(st.power_state) << " (statusword 0x" << word << "), position "
+      << fixed(arm.last_feedback(j).state.position_rad, "%.4f") << " rad\n";
   out << "  SYNC -> TPDO     largest " << ms(st.enabling_latency_max) << " over " << kCommissionObserve.count()
-      << " s; answers missed " << st.missed_syncs << ", late " << st.late_answers << ", duplicate " << st.duplicate_tpdos
-      << "; EMCYs " << st.emcy_count << ", warnings " << st.warnings << "\n";
+      << " s; answers missed " << st.missed_syncs << ", late " << st.late_answers << ", duplicate "
+      << st.duplicate_tpdos << "; EMCYs " << st.emcy_count << ", warnings " << st.warnings << "\n";
 }
 
 // The reason for exit 1 when a drive holds another mapping than written; empty when none does.

@@ -144,7 +144,7 @@ std::optional<SupervisorEvent> Daemon::perform(SupervisorAction action) {
         loop_.set_feedback_budget(*feedback_budget_);
       }
       if (handler_) loop_.resume(hold_tables(measure()));  // torque ramps in from zero
-      if (!config_.telemetry.csv_path.empty())  // before the first tick
+      if (!config_.telemetry.csv_path.empty())             // before the first tick
         writer_.open_csv(config_.telemetry.csv_path,
                          {config_.telemetry.max_bytes, config_.telemetry.every_n_ticks,
                           [](const std::string& problem) { spdlog::error("{}", problem); }});
@@ -269,8 +269,8 @@ void Daemon::supervise() {
       }
       if (std::chrono::steady_clock::now() >= next_status) {
         next_status += kStatusPeriod;
-        notifier_.status(std::string(to_string(state())) + ": tick " + std::to_string(loop_.cycles()) +
-                         ", overruns " + std::to_string(loop_.overruns()));
+        notifier_.status(std::string(to_string(state())) + ": tick " + std::to_string(loop_.cycles()) + ", overruns " +
+                         std::to_string(loop_.overruns()));
       }
       if (run_done())
         feed(outcome_.fault ? SupervisorEvent::loop_faulted : SupervisorEvent::loop_completed, outcome_.exit_code());

@@ -15,9 +15,10 @@ nlohmann::json drives_json(const DaemonConfig& config, std::span<const hal::Driv
     if (d.node == 0) continue;
     nlohmann::json emcy = nullptr;
     if (d.last_emcy_at_ns != 0)
-      emcy = {{"code", d.last_emcy_code},
-              {"text", d.last_emcy_code == 0 ? std::string("error reset") : std::string(can::emcy_text(d.last_emcy_code))},
-              {"age_s", 1e-9 * static_cast<double>(now.time_since_epoch().count() - d.last_emcy_at_ns)}};
+      emcy = {
+          {"code", d.last_emcy_code},
+          {"text", d.last_emcy_code == 0 ? std::string("error reset") : std::string(can::emcy_text(d.last_emcy_code))},
+          {"age_s", 1e-9 * static_cast<double>(now.time_since_epoch().count() - d.last_emcy_at_ns)}};
     std::string bus = std::to_string(d.bus);
     if (d.bus < config.can.buses.size())
       bus = config.can.buses[d.bus].name.empty() ? config.can.buses[d.bus].interface : config.can.buses[d.bus].name;

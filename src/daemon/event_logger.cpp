@@ -27,13 +27,16 @@ void EventLogger::operator()(const LoopEvent& e) {
     }
     case LoopEventKind::stop_escalated: {
       const std::string joint = e.joint < names_.size() ? names_[e.joint] : std::to_string(e.joint);
-      spdlog::error("tick {}: joint {} cannot come to rest inside its soft limits at the allowed deceleration: "
-                    "{}'s controlled stop is a quick stop instead", e.tick, joint, to_string(static_cast<FaultKind>(e.value)));
+      spdlog::error(
+          "tick {}: joint {} cannot come to rest inside its soft limits at the allowed deceleration: "
+          "{}'s controlled stop is a quick stop instead",
+          e.tick, joint, to_string(static_cast<FaultKind>(e.value)));
       break;
     }
     case LoopEventKind::halted:
-      spdlog::info("tick {}: drives halted ({})", e.tick,
-                   static_cast<hal::DriveStop>(e.value) == hal::DriveStop::quick_stop ? "quick stop" : "disable voltage");
+      spdlog::info(
+          "tick {}: drives halted ({})", e.tick,
+          static_cast<hal::DriveStop>(e.value) == hal::DriveStop::quick_stop ? "quick stop" : "disable voltage");
       break;
   }
 }

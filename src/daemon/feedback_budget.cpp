@@ -32,8 +32,9 @@ FeedbackBudget fix_feedback_budget(const BudgetRule& rule, std::span<const Measu
                                 " (measured while enabling), more than a tick can wait for it: 3/4 of the period " +
                                 ms(rule.period) + " = " + ms(cap);
     if (!rule.virtual_buses)
-      throw std::runtime_error(problem + "; allowed: a longer control_period_s, a shorter mapping "
-                                         "(drive.mapping: compact) or a drive that answers sooner");
+      throw std::runtime_error(problem +
+                               "; allowed: a longer control_period_s, a shorter mapping "
+                               "(drive.mapping: compact) or a drive that answers sooner");
     b.warning = problem + " (virtual buses: not enforced; a real bus refuses this)";
   }
   if (worst == measured.end() || worst->max.count() <= 0) {
@@ -41,14 +42,15 @@ FeedbackBudget fix_feedback_budget(const BudgetRule& rule, std::span<const Measu
     b.how = "no drive latency measured while enabling: 3/4 of the period";
     return b;
   }
-  const auto derived = std::chrono::nanoseconds(std::llround(kLatencyMargin * static_cast<double>(worst->max.count()))) +
-                       kLatencyFixedPart;
+  const auto derived =
+      std::chrono::nanoseconds(std::llround(kLatencyMargin * static_cast<double>(worst->max.count()))) +
+      kLatencyFixedPart;
   b.budget = std::max(std::min(derived, cap), rule.floor);
   b.how = "derived from the drive latency measured while enabling: " + worst->drive + " up to " + ms(worst->max) +
           ", x 1.5 + 0.1 ms" +
           (b.budget == rule.floor && derived < rule.floor ? ", raised to the mapping's bus time + 0.2 ms"
-           : derived > cap                                 ? ", bounded by 3/4 of the period"
-                                                           : "");
+           : derived > cap                                ? ", bounded by 3/4 of the period"
+                                                          : "");
   return b;
 }
 

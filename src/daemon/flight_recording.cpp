@@ -28,7 +28,8 @@ std::optional<std::string> unwritable(const std::filesystem::path& directory) {
 
 }  // namespace
 
-std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config, const std::vector<std::string>& joint_names) {
+std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config,
+                                                   const std::vector<std::string>& joint_names) {
   const FlightRecorderSettings& s = config.flight_recorder;
   if (s.directory.empty()) {
     spdlog::info("flight recorder: off (flight_recorder.directory is empty)");

@@ -15,7 +15,8 @@ namespace jointd {
 /// the config file and logs what the recorder keeps. A directory records cannot be written to is
 /// a warning (each fault will try and log its failure), never a start-up error; it is created
 /// by the first record, not here.
-std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config, const std::vector<std::string>& joint_names);
+std::optional<FlightRecorder> make_flight_recorder(const DaemonConfig& config,
+                                                   const std::vector<std::string>& joint_names);
 
 /// TelemetryWriter's RecordHandler: a written record is a warning (it follows a fault), a
 /// failed one an error.

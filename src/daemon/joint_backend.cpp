@@ -20,8 +20,9 @@ hal::EnableGuard enable_guard(const FaultSettings& f) {
 
 class SimBackend final : public JointBackend {
  public:
-  explicit SimBackend(const DaemonConfig& c) : bus_(joints(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps,
-                                                    enable_guard(c.faults), c.arm_plant) {}
+  explicit SimBackend(const DaemonConfig& c)
+      : bus_(joints(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps, enable_guard(c.faults),
+             c.arm_plant) {}
   hal::JointBus& bus() noexcept override { return bus_; }
 
  private:
@@ -67,9 +68,10 @@ class CanBackend final : public JointBackend {
   void log_run_end() const override {
     if (arm_.bus_count() < 2) return;
     const can::SyncSkew& s = arm_.sync_skew();
-    spdlog::info("SYNC skew between the {} CAN buses: max {:.1f} us, mean {:.1f} us over {} ticks (first to last SYNC sent)",
-                 arm_.bus_count(), 1e-3 * static_cast<double>(s.max().count()),
-                 1e-3 * static_cast<double>(s.mean().count()), s.samples());
+    spdlog::info(
+        "SYNC skew between the {} CAN buses: max {:.1f} us, mean {:.1f} us over {} ticks (first to last SYNC sent)",
+        arm_.bus_count(), 1e-3 * static_cast<double>(s.max().count()), 1e-3 * static_cast<double>(s.mean().count()),
+        s.samples());
   }
 
   std::vector<std::string> drive_locations() const override {
@@ -83,8 +85,8 @@ class CanBackend final : public JointBackend {
 
   std::optional<BusSummary> bus_summary() const override {
     const can::MatchingCounts m = arm_.matching_counts();
-    return BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded, m.short_tpdos,
-                      m.rx_dropped, m.rx_drop_ticks};
+    return BusSummary{m.missed_syncs, m.late_answers, m.duplicate_tpdos, m.pdo_length_exceeded,
+                      m.short_tpdos,  m.rx_dropped,   m.rx_drop_ticks};
   }
 
  private:

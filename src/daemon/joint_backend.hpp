@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "config/daemon_config.hpp"
-#include "hal/can/cia402_arm.hpp"
-#include "hal/joint_bus.hpp"
 #include "daemon/feedback_budget.hpp"
 #include "daemon/loop_summary.hpp"
+#include "hal/can/cia402_arm.hpp"
+#include "hal/joint_bus.hpp"
 
 namespace jointd {
 

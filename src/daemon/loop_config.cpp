@@ -15,9 +15,8 @@ std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config) {
   std::vector<LoopJoint> joints;
   for (std::size_t i = 0; i < config.joints.size(); ++i) {
     const DaemonJoint& j = config.joints[i];
-    joints.push_back({std::move(tables[i]),
-                      Controller(config.controller, j.gains, config.compensation.enabled),
-                      j.limits, j.model});
+    joints.push_back(
+        {std::move(tables[i]), Controller(config.controller, j.gains, config.compensation.enabled), j.limits, j.model});
   }
   return joints;
 }
@@ -67,8 +66,8 @@ std::string describe_run(const DaemonConfig& config) {
                                                                            : ", then a quick stop";
     what = fmt::format("{} ticks ({:.3f} s){}", ticks, static_cast<double>(ticks) * config.control_period_s, then);
   }
-  const std::string telemetry =
-      config.telemetry.csv_path.empty() ? "telemetry off (no telemetry.csv_path)" : "telemetry to " + config.telemetry.csv_path;
+  const std::string telemetry = config.telemetry.csv_path.empty() ? "telemetry off (no telemetry.csv_path)"
+                                                                  : "telemetry to " + config.telemetry.csv_path;
   const std::string flight = config.flight_recorder.directory.empty()
                                  ? "flight recorder off"
                                  : "flight records to " + config.flight_recorder.directory;

@@ -22,8 +22,8 @@ namespace jointd {
 std::vector<LoopJoint> make_loop_joints(const DaemonConfig& config);
 LoopSetup make_loop_setup(const DaemonConfig& config);
 /// One table per joint of the config, joint j's from spec_of(j), with the feedforward of its
-/// model (the arm's, with `arm:`: trajectory/arm_tables.hpp), the control period and the hold compensation: a hold where the joints are, a resume after a fault, a
-/// service move. Not real-time (allocates).
+/// model (the arm's, with `arm:`: trajectory/arm_tables.hpp), the control period and the hold compensation: a hold
+/// where the joints are, a resume after a fault, a service move. Not real-time (allocates).
 std::vector<TrajectoryTable> make_joint_tables(const DaemonConfig& config,
                                                const std::function<TrajectorySpec(std::size_t joint)>& spec_of);
 

@@ -11,12 +11,12 @@ namespace {
 
 nlohmann::json distribution_us(const LatencyStats& s) {
   auto us = [](std::chrono::nanoseconds d) { return 1e-3 * static_cast<double>(d.count()); };
-  return {{"p50", us(s.percentile(0.50))}, {"p99", us(s.percentile(0.99))}, {"max", us(s.max())},
-          {"count", s.count()}};
+  return {{"p50", us(s.percentile(0.50))}, {"p99", us(s.percentile(0.99))}, {"max", us(s.max())}, {"count", s.count()}};
 }
 
 constexpr const char* kNoExcursion =
-    "no trajectory excursion theta_max to divide by: the run's own trajectory holds (service mode: each move has its own)";
+    "no trajectory excursion theta_max to divide by: the run's own trajectory holds (service mode: each move has its "
+    "own)";
 
 }  // namespace
 
@@ -53,12 +53,9 @@ nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<B
              {"reaction", std::string(to_string(f->reaction))}};
   nlohmann::json bus = nullptr;
   if (const auto& b = bus_counts)
-    bus = {{"missed_syncs", b->missed_syncs},
-           {"late_answers", b->late_answers},
-           {"duplicate_tpdos", b->duplicate_tpdos},
-           {"pdo_length_exceeded", b->pdo_length_exceeded},
-           {"short_tpdos", b->short_tpdos},
-           {"rx_dropped", b->rx_dropped},
+    bus = {{"missed_syncs", b->missed_syncs},       {"late_answers", b->late_answers},
+           {"duplicate_tpdos", b->duplicate_tpdos}, {"pdo_length_exceeded", b->pdo_length_exceeded},
+           {"short_tpdos", b->short_tpdos},         {"rx_dropped", b->rx_dropped},
            {"rx_drop_ticks", b->rx_drop_ticks}};
   return {{"end", describe(summary.outcome, summary.joint_names)},
           {"fault", fault},
@@ -86,7 +83,8 @@ void print_summary(std::ostream& out, const LoopSummary& summary, const std::opt
                    const nlohmann::json& drives) {
   const nlohmann::json j = summary_to_json(summary, bus);
   char line[200];
-  out << "\nTracking (" << to_string(summary.controller) << " controller), run " << describe(summary.outcome, summary.joint_names) << "\n";
+  out << "\nTracking (" << to_string(summary.controller) << " controller), run "
+      << describe(summary.outcome, summary.joint_names) << "\n";
   std::snprintf(line, sizeof line, "  %-16s %-13s %-13s %-13s %s\n", "Joint", "E_max (rad)", "RMSE (rad)",
                 "Percent error", "Samples");
   out << line;
@@ -94,9 +92,9 @@ void print_summary(std::ostream& out, const LoopSummary& summary, const std::opt
     char percent[32] = "n/a";  // no θ_max (summary_to_json says why)
     if (joint["percent_error"].is_number())
       std::snprintf(percent, sizeof percent, "%.2f", joint["percent_error"].get<double>());
-    std::snprintf(line, sizeof line, "  %-16s %-13.3e %-13.3e %-13s %llu\n",
-                  joint["name"].get<std::string>().c_str(), joint["e_max_rad"].get<double>(),
-                  joint["rmse_rad"].get<double>(), percent, joint["samples"].get<unsigned long long>());
+    std::snprintf(line, sizeof line, "  %-16s %-13.3e %-13.3e %-13s %llu\n", joint["name"].get<std::string>().c_str(),
+                  joint["e_max_rad"].get<double>(), joint["rmse_rad"].get<double>(), percent,
+                  joint["samples"].get<unsigned long long>());
     out << line;
   }
   const auto& w = j["wake_latency_us"];
@@ -129,8 +127,8 @@ void print_summary(std::ostream& out, const LoopSummary& summary, const std::opt
     char word[8], reg[8];
     std::snprintf(word, sizeof word, "%04X", d.value("statusword", 0U));
     std::snprintf(reg, sizeof reg, "%02X", d.value("error_register", 0U));
-    std::snprintf(line, sizeof line, "Drive %-16s %s node %d: ", d.value("joint", "?").c_str(), d.value("bus", "?").c_str(),
-                  d.value("node", 0));
+    std::snprintf(line, sizeof line, "Drive %-16s %s node %d: ", d.value("joint", "?").c_str(),
+                  d.value("bus", "?").c_str(), d.value("node", 0));
     out << line << d.value("power_state", "?") << " (statusword 0x" << word << ", mode " << d.value("mode_display", 0)
         << ", error register 0x" << reg << "), last EMCY " << service::drive_emcy_text(d) << "; "
         << service::drive_counters_text(d) << "\n";

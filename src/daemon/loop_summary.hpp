@@ -2,8 +2,8 @@
 // The end-of-run summary of the loop: printed as text, and written as JSON (--summary-json).
 // Not real-time.
 
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -32,11 +32,11 @@ struct LoopSummary {
   const LoopStats* stats = nullptr;
 };
 
-/// end (describe(outcome)), fault {kind, joint, tick, reaction} or null, cycles, overruns, missed_periods, telemetry_dropped, e_max_rad, rmse_rad, percent_error (worst
-/// joint), wake_latency_us and compute_us {p50, p99, max}, minor_faults_in_loop, sched_policy,
-/// end, bus {missed_syncs, late_answers, duplicate_tpdos, pdo_length_exceeded, short_tpdos,
-/// rx_dropped, rx_drop_ticks} (null without CAN), and per joint its tracking metrics.
-/// `bus`: backend can only.
+/// end (describe(outcome)), fault {kind, joint, tick, reaction} or null, cycles, overruns, missed_periods,
+/// telemetry_dropped, e_max_rad, rmse_rad, percent_error (worst joint), wake_latency_us and compute_us {p50, p99, max},
+/// minor_faults_in_loop, sched_policy, end, bus {missed_syncs, late_answers, duplicate_tpdos, pdo_length_exceeded,
+/// short_tpdos, rx_dropped, rx_drop_ticks} (null without CAN), and per joint its tracking metrics. `bus`: backend can
+/// only.
 nlohmann::json summary_to_json(const LoopSummary& summary, const std::optional<BusSummary>& bus = std::nullopt);
 
 /// The tracking table (one row per joint), the loop's statistics and, with `drives` (the JSON

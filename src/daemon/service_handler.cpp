@@ -9,9 +9,9 @@
 #include "control/arm_path_check.hpp"
 #include "control/torque_feasibility.hpp"
 #include "daemon/drive_report.hpp"
-#include "trajectory/arm_trajectory.hpp"
 #include "daemon/loop_config.hpp"
 #include "daemon/loop_summary.hpp"
+#include "trajectory/arm_trajectory.hpp"
 
 namespace jointd {
 
@@ -136,8 +136,9 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
     for (std::size_t i = 0; i < move.command.joints.size(); ++i) {
       const service::JointMove& jm = move.command.joints[i];
       if (jm.joint >= config_.joints.size())
-        return ProtocolError{ErrorCode::rejected, "joints[" + std::to_string(i) + "].joint is " + std::to_string(jm.joint) +
-                                                      "; allowed: 0 to " + std::to_string(config_.joints.size() - 1)};
+        return ProtocolError{ErrorCode::rejected, "joints[" + std::to_string(i) + "].joint is " +
+                                                      std::to_string(jm.joint) + "; allowed: 0 to " +
+                                                      std::to_string(config_.joints.size() - 1)};
       specs[jm.joint].moves.clear();
       add(jm.joint, MoveSpec{jm.target_rad, jm.duration_s, 0.0, kSettleS});
     }
@@ -151,7 +152,8 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
       if (m.target_rad < l.min_position_rad || m.target_rad > l.max_position_rad)
         return ProtocolError{ErrorCode::rejected, "joint " + joint.name + ": target_rad " + number(m.target_rad) +
                                                       " is outside its soft limits; allowed: [" +
-                                                      number(l.min_position_rad) + ", " + number(l.max_position_rad) + "]"};
+                                                      number(l.min_position_rad) + ", " + number(l.max_position_rad) +
+                                                      "]"};
     if (config_.arm_model) continue;  // the whole arm's torque: from the tables, below
     const TorqueFeasibility f = check_torque_feasibility(specs[j], joint.model, l, period_s, config_.compensation);
     if (f.verdict != TorqueVerdict::fits)
@@ -163,11 +165,10 @@ std::variant<std::unique_ptr<LoopPlan>, ProtocolError> ServiceHandler::plan(cons
   for (std::size_t j = 0; j < specs.size() && config_.arm_model; ++j) {
     const double needed_nm = result->tables[j].peak_feedforward_nm();
     if (needed_nm > config_.joints[j].limits.max_torque_nm)
-      return ProtocolError{ErrorCode::rejected, "joint " + config_.joints[j].name + ": the move needs " +
-                                                    number(needed_nm) + " N·m (the arm's inverse dynamics) but " +
-                                                    "limits.max_torque_nm allows " +
-                                                    number(config_.joints[j].limits.max_torque_nm) +
-                                                    "; allowed: a longer duration_s"};
+      return ProtocolError{ErrorCode::rejected,
+                           "joint " + config_.joints[j].name + ": the move needs " + number(needed_nm) +
+                               " N·m (the arm's inverse dynamics) but " + "limits.max_torque_nm allows " +
+                               number(config_.joints[j].limits.max_torque_nm) + "; allowed: a longer duration_s"};
   }
   return result;
 }
@@ -194,9 +195,10 @@ std::variant<std::vector<TrajectorySpec>, ProtocolError> ServiceHandler::plan_pa
   for (std::size_t i = 0; i < path.waypoints.size(); ++i) {
     const Waypoint& w = path.waypoints[i];
     const std::string where = "waypoint " + std::to_string(i) + " (t_s " + number(w.t_s) + "): ";
-    if (w.positions_rad.size() != named.size() || (!w.velocities_rad_s.empty() && w.velocities_rad_s.size() != named.size()))
-      return ProtocolError{ErrorCode::bad_field, where + std::to_string(w.positions_rad.size()) + " positions_rad and " +
-                                                     std::to_string(w.velocities_rad_s.size()) +
+    if (w.positions_rad.size() != named.size() ||
+        (!w.velocities_rad_s.empty() && w.velocities_rad_s.size() != named.size()))
+      return ProtocolError{ErrorCode::bad_field, where + std::to_string(w.positions_rad.size()) +
+                                                     " positions_rad and " + std::to_string(w.velocities_rad_s.size()) +
                                                      " velocities_rad_s; allowed: " + std::to_string(named.size()) +
                                                      " of each (one per joint of joint_names), velocities optional"};
     Waypoint full{w.t_s, from_rad, {}};
@@ -242,8 +244,10 @@ void ServiceHandler::offer_waiting(const LoopSnapshot& now) {
     const std::vector<double> from = current_offered(now) ? offered_.back().end_rad : desired_rad(now);
     auto planned = plan(next, from);
     std::optional<ProtocolError> refusal;
-    if (auto* e = std::get_if<ProtocolError>(&planned)) refusal = *e;
-    else refusal = offer(next, std::move(std::get<std::unique_ptr<LoopPlan>>(planned)));
+    if (auto* e = std::get_if<ProtocolError>(&planned))
+      refusal = *e;
+    else
+      refusal = offer(next, std::move(std::get<std::unique_ptr<LoopPlan>>(planned)));
     if (refusal && refusal->code == ErrorCode::busy) return;  // the loop's queue: the next pump
     waiting_.pop_front();
     if (!refusal) continue;
@@ -306,16 +310,19 @@ service::CommandResult ServiceHandler::status() {
   }
   nlohmann::json refused = nullptr;
   if (refused_) refused = {{"move_id", refused_->first}, {"message", refused_->second}};
-  return nlohmann::json{{"state", std::string(jointd::to_string(s))},
-                        {"fault", fault_json},
-                        {"joints", joints},
-                        {"move", move},
-                        {"refused", refused},
-                        {"learning", learning_.status()},
-                        {"drives", drives_json(config_, {now.drives.data(), config_.joints.size()}, MonotonicClock::now())},
-                        {"loop", {{"cycles", now.cycles}, {"overruns", now.overruns},
-                                  {"missed_periods", now.missed_periods},
-                                  {"running", now.mode != ArmMode::halted}}}};
+  return nlohmann::json{
+      {"state", std::string(jointd::to_string(s))},
+      {"fault", fault_json},
+      {"joints", joints},
+      {"move", move},
+      {"refused", refused},
+      {"learning", learning_.status()},
+      {"drives", drives_json(config_, {now.drives.data(), config_.joints.size()}, MonotonicClock::now())},
+      {"loop",
+       {{"cycles", now.cycles},
+        {"overruns", now.overruns},
+        {"missed_periods", now.missed_periods},
+        {"running", now.mode != ArmMode::halted}}}};
 }
 
 service::CommandResult ServiceHandler::move(const service::MoveCommand& command) {
@@ -331,29 +338,33 @@ service::CommandResult ServiceHandler::submit(Move m) {
   const LoopSnapshot now = loop_.snapshot();
   prune(now);
   const DaemonState s = state(now);
-  if (s == DaemonState::starting) return ProtocolError{ErrorCode::busy, "jointd is starting; retry once the state is holding"};
+  if (s == DaemonState::starting)
+    return ProtocolError{ErrorCode::busy, "jointd is starting; retry once the state is holding"};
   if (s == DaemonState::faulted)
-    return ProtocolError{ErrorCode::not_permitted, "faulted: " + describe(*fault(now), names_) + "; send fault-reset first"};
+    return ProtocolError{ErrorCode::not_permitted,
+                         "faulted: " + describe(*fault(now), names_) + "; send fault-reset first"};
   if (s == DaemonState::resetting)
     return ProtocolError{ErrorCode::busy, "a fault reset is under way; retry once the state is holding"};
-  if (s == DaemonState::stopping) return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
+  if (s == DaemonState::stopping)
+    return ProtocolError{ErrorCode::busy, "a stop is under way; retry once the state is holding"};
   const bool busy = s == DaemonState::moving || !waiting_.empty();
   const Move* c = current(now);
   if (busy && config_.service.move_while_moving == MoveWhileMoving::refuse)
     return ProtocolError{ErrorCode::busy, "a move is under way (move_id " + std::to_string(c ? c->id : 0) +
                                               "); service.move_while_moving is refuse"};
   if (busy && queued(now) >= config_.service.max_queued_moves)
-    return ProtocolError{ErrorCode::busy, "the queue is full (" + std::to_string(queued(now)) +
-                                              " moves; service.max_queued_moves)"};
+    return ProtocolError{ErrorCode::busy,
+                         "the queue is full (" + std::to_string(queued(now)) + " moves; service.max_queued_moves)"};
   m.id = next_id_;
   // Planned from where it will start: θ_d now, or where the move before it in line ends.
-  const std::vector<double> from = !busy                ? desired_rad(now)
+  const std::vector<double> from = !busy               ? desired_rad(now)
                                    : !waiting_.empty() ? waiting_.back().end_rad
                                                        : offered_.back().end_rad;
   auto planned = plan(m, from);
   if (auto* e = std::get_if<ProtocolError>(&planned)) {
-    if (busy) e->message += " (from " + number(from.at(0)) + (from.size() > 1 ? " rad, ..." : " rad") +
-                            ", where the move before it ends)";
+    if (busy)
+      e->message += " (from " + number(from.at(0)) + (from.size() > 1 ? " rad, ..." : " rad") +
+                    ", where the move before it ends)";
     return *e;
   }
   std::unique_ptr<LoopPlan>& p = std::get<std::unique_ptr<LoopPlan>>(planned);
@@ -371,7 +382,8 @@ service::CommandResult ServiceHandler::submit(Move m) {
 service::CommandResult ServiceHandler::stop() {
   const std::lock_guard lock(mutex_);
   const DaemonState s = state(loop_.snapshot());
-  if (s == DaemonState::faulted) return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
+  if (s == DaemonState::faulted)
+    return ProtocolError{ErrorCode::not_permitted, "faulted: the drives are already stopped"};
   if (s == DaemonState::resetting)
     return ProtocolError{ErrorCode::not_permitted, "a fault reset is under way: the drives are not moving"};
   // The loop drops the moves queued before it and decelerates from where its desired trajectory
@@ -401,8 +413,9 @@ service::CommandResult ServiceHandler::estop() {
     faulted_ = LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, loop_.cycles(),
                                          config_.faults.reaction(FaultKind::emergency_stop)}};
   }
-  return nlohmann::json{{"state", std::string(jointd::to_string(DaemonState::faulted))},
-                        {"reaction", std::string(jointd::to_string(config_.faults.reaction(FaultKind::emergency_stop)))}};
+  return nlohmann::json{
+      {"state", std::string(jointd::to_string(DaemonState::faulted))},
+      {"reaction", std::string(jointd::to_string(config_.faults.reaction(FaultKind::emergency_stop)))}};
 }
 
 service::CommandResult ServiceHandler::fault_reset() {

@@ -74,15 +74,15 @@ class ServiceHandler final : public service::CommandHandler {
     std::string trajectory;  ///< named, or empty
     service::MoveCommand command;
     service::TrajectoryCommand path;  ///< a trajectory command's waypoints (none: a move)
-    std::vector<double> end_rad;  ///< where each joint is when it ends, as planned
+    std::vector<double> end_rad;      ///< where each joint is when it ends, as planned
     double duration_s = 0.0;
   };
   /// The plan of a move from θ_d = from_rad (one per joint), or why it is refused.
   std::variant<std::unique_ptr<LoopPlan>, service::ProtocolError> plan(const Move& move,
-                                                                          const std::vector<double>& from_rad) const;
+                                                                       const std::vector<double>& from_rad) const;
   /// Joint j's trajectories through the path's waypoints from θ_d = from_rad, checked, or why not.
-  std::variant<std::vector<TrajectorySpec>, service::ProtocolError> plan_path(const service::TrajectoryCommand& path,
-                                                                               const std::vector<double>& from_rad) const;
+  std::variant<std::vector<TrajectorySpec>, service::ProtocolError> plan_path(
+      const service::TrajectoryCommand& path, const std::vector<double>& from_rad) const;
   /// A move or trajectory: refused in the states that refuse one, else planned and offered or queued.
   service::CommandResult submit(Move move);
   /// The fault the run is stopped on: handed over by the main thread, or seen in the snapshot
@@ -112,17 +112,17 @@ class ServiceHandler final : public service::CommandHandler {
   std::mutex mutex_;
   SupervisorState supervisor_ = SupervisorState::setting_up;
   std::uint64_t next_id_ = 1;
-  std::uint64_t stop_id_ = 0;            // the last stop requested of the loop
-  std::deque<Move> offered_;             // offered to the loop, oldest first, not yet left behind
-  std::deque<Move> waiting_;             // queued, not yet offered (behind a repetition)
-  std::uint64_t run_start_tick_ = 0;     // the loop's ticks at the last reset: older faults are reset
+  std::uint64_t stop_id_ = 0;         // the last stop requested of the loop
+  std::deque<Move> offered_;          // offered to the loop, oldest first, not yet left behind
+  std::deque<Move> waiting_;          // queued, not yet offered (behind a repetition)
+  std::uint64_t run_start_tick_ = 0;  // the loop's ticks at the last reset: older faults are reset
   std::optional<std::pair<std::uint64_t, std::string>> refused_;  // the last queued move refused when its turn came
   std::optional<LoopOutcome> faulted_;
-  bool reset_requested_ = false;         // asked for, not yet taken by the main thread
-  bool resetting_ = false;               // a reset asked for, not yet done or failed
+  bool reset_requested_ = false;  // asked for, not yet taken by the main thread
+  bool resetting_ = false;        // a reset asked for, not yet done or failed
   bool estop_during_reset_ = false;
   std::optional<std::string> reset_failure_;  // why the last reset failed (until the next one)
-  ServiceLearning learning_;  // learning across repetitions of named trajectories
+  ServiceLearning learning_;                  // learning across repetitions of named trajectories
 };
 
 }  // namespace jointd

@@ -37,9 +37,10 @@ void ServiceLearning::prepare(const std::string& name, LoopPlan& plan) {
     const TrajectoryTable& table = plan.tables.at(l.joints[i]);
     const double start_rad = table.at(0).position_rad;
     if (std::abs(start_rad - l.start_rad[i]) > kStartToleranceRad || table.size() != l.learners[i].ticks()) {
-      spdlog::info("learning: trajectory '{}' starts joint {} at {:.6g} rad, not at {:.6g} rad as its first "
-                   "repetition did: this run is not a repetition (no correction, nothing learned)",
-                   name, config_.joints[l.joints[i]].name, start_rad, l.start_rad[i]);
+      spdlog::info(
+          "learning: trajectory '{}' starts joint {} at {:.6g} rad, not at {:.6g} rad as its first "
+          "repetition did: this run is not a repetition (no correction, nothing learned)",
+          name, config_.joints[l.joints[i]].name, start_rad, l.start_rad[i]);
       return;
     }
   }
@@ -74,10 +75,9 @@ std::optional<ServiceLearning::Lesson> ServiceLearning::take_lesson(const LoopSn
   // The oldest run first: the loop follows the runs in the order they were offered.
   while (!runs_.empty()) {
     const Run& run = runs_.front();
-    if (run.plan_id == 0) return std::nullopt;             // prepared, not offered yet
-    if (now.plan_id < run.plan_id) return std::nullopt;   // offered, not taken yet
-    if (now.plan_id == run.plan_id && follows_table(now.mode) && now.fault == 0 &&
-        now.plan_sample < now.plan_samples)
+    if (run.plan_id == 0) return std::nullopt;           // prepared, not offered yet
+    if (now.plan_id < run.plan_id) return std::nullopt;  // offered, not taken yet
+    if (now.plan_id == run.plan_id && follows_table(now.mode) && now.fault == 0 && now.plan_sample < now.plan_samples)
       return std::nullopt;  // under way
     // Left, or at its end: followed to its end when every named joint's last sample has its error
     // (the snapshot that shows this was published after it was recorded, and the loop records no
@@ -131,8 +131,9 @@ void ServiceLearning::commit(Lesson lesson) {
     e_max += fmt::format("{}{} {:.3e} rad", i ? ", " : "", config_.joints[l.joints[i]].name, lesson.e_max_rad[i]);
   }
   spdlog::info("learning: trajectory '{}' repetition {}: E_max {}{}", lesson.trajectory, l.repetitions, e_max,
-               lesson.learns ? "; its correction learned from it"
-               : l.repetitions == k ? "; learning.repetitions reached: the correction stays as learned" : "");
+               lesson.learns        ? "; its correction learned from it"
+               : l.repetitions == k ? "; learning.repetitions reached: the correction stays as learned"
+                                    : "");
 }
 
 nlohmann::json ServiceLearning::status() const {

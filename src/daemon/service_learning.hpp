@@ -13,8 +13,8 @@
 // A repetition repeats the first one: every named joint starts where it started then (θ_d within
 // kStartToleranceRad). Runs of different trajectories may be in flight together (a move queued
 // behind another starts in the tick the other ends); a run waits only for the run of its own
-// trajectory before it, whose error its correction is learned from. A run from elsewhere is not a repetition: it runs without the correction
-// and teaches nothing. A run that does not end as planned (a stop, a fault, a reset) teaches
+// trajectory before it, whose error its correction is learned from. A run from elsewhere is not a repetition: it runs
+// without the correction and teaches nothing. A run that does not end as planned (a stop, a fault, a reset) teaches
 // nothing either. Each repetition's E_max per joint is logged and listed by status().
 //
 // Not real-time; allocates. Not thread-safe: the service handler calls it under its mutex, except
@@ -97,13 +97,13 @@ class ServiceLearning {
   nlohmann::json status() const;
 
  private:
-  struct Learned {  // one named trajectory
-    std::vector<std::size_t> joints;     // the joints it names
-    std::vector<double> start_rad;       // their θ_d at the first repetition's start
-    std::vector<IterativeLearning> learners;  // per named joint
-    std::size_t repetitions = 0;         // completed
+  struct Learned {                               // one named trajectory
+    std::vector<std::size_t> joints;             // the joints it names
+    std::vector<double> start_rad;               // their θ_d at the first repetition's start
+    std::vector<IterativeLearning> learners;     // per named joint
+    std::size_t repetitions = 0;                 // completed
     std::vector<std::vector<double>> e_max_rad;  // per named joint, repetitions 1 … K
-    std::vector<double> last_e_max_rad;  // per named joint, the last repetition's
+    std::vector<double> last_e_max_rad;          // per named joint, the last repetition's
   };
   struct Run {  // a repetition prepared or offered, not yet learned from or forgotten
     std::string trajectory;

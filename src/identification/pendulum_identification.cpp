@@ -113,7 +113,8 @@ JointIdentification identify_joint(std::span<const TrackingCsvRow> samples, cons
   if (samples.size() < needed)
     throw IdentificationError(who + "too few rows: " + std::to_string(samples.size()) + ", at least " +
                               std::to_string(needed) + " are needed for " + std::to_string(options.min_windows) +
-                              " windows of " + std::to_string(w) + " periods (use a longer record or a smaller --window-ticks)");
+                              " windows of " + std::to_string(w) +
+                              " periods (use a longer record or a smaller --window-ticks)");
   const double period_s = sample_period_s(samples);
   if (!(period_s > 0.0)) throw IdentificationError(who + "time_s does not increase");
 
@@ -180,7 +181,8 @@ std::vector<JointIdentification> identify_joints(const std::vector<TrackingCsvRo
   for (const TrackingCsvRow& r : rows) per_joint[r.joint].push_back(r);
   std::vector<JointIdentification> out;
   for (std::size_t j = 0; j < joints; ++j) {
-    if (per_joint[j].empty()) throw IdentificationError("joint " + std::to_string(j) + ": no rows (joints must be 0 … n−1)");
+    if (per_joint[j].empty())
+      throw IdentificationError("joint " + std::to_string(j) + ": no rows (joints must be 0 … n−1)");
     out.push_back(identify_joint(per_joint[j], options));
   }
   return out;
@@ -194,7 +196,8 @@ std::string model_yaml(const std::vector<JointIdentification>& joints, const std
     for (int c = 0; c < 3; ++c)
       s += std::string(kPendulumParameterNames[c]) + " " + fmt("%.6g", j.estimates[c].value) + " ± " +
            fmt("%.2g", j.estimates[c].half_width_95) + ", ";
-    s += "residual RMS " + fmt("%.3g", j.residual_rms_nm) + " N·m, delay " + std::to_string(j.delay_ticks) + " tick(s)\n";
+    s += "residual RMS " + fmt("%.3g", j.residual_rms_nm) + " N·m, delay " + std::to_string(j.delay_ticks) +
+         " tick(s)\n";
   }
   s += "joints:\n";
   for (const JointIdentification& j : joints) {
@@ -212,7 +215,8 @@ std::string identification_report(const std::vector<JointIdentification>& joints
     s += "joint " + std::to_string(j.joint) + ": " + std::to_string(j.windows) + " windows at " +
          fmt("%g", j.period_s * 1e3) + " ms, command delay " + std::to_string(j.delay_ticks) + " tick(s)";
     if (j.delay_found)
-      s += " (found: smallest residual; the next best delay leaves " + fmt("%.3g", j.next_best_residual_rms_nm) + " N·m)";
+      s += " (found: smallest residual; the next best delay leaves " + fmt("%.3g", j.next_best_residual_rms_nm) +
+           " N·m)";
     s += "\n";
     for (int c = 0; c < 3; ++c) {
       char line[200];

@@ -30,10 +30,10 @@ class IdentificationError : public std::runtime_error {
 };
 
 struct IdentificationOptions {
-  int window_ticks = 40;            ///< W: periods per window (noise on θ̇ is divided by W·Δt)
-  std::optional<int> delay_ticks;   ///< the command delay; empty: found from the data
-  std::size_t min_windows = 30;     ///< fewer rows than this is "too few rows"
-  double max_condition_number = 1e3;  ///< of the column-scaled regressor; above: "not exciting"
+  int window_ticks = 40;                       ///< W: periods per window (noise on θ̇ is divided by W·Δt)
+  std::optional<int> delay_ticks;              ///< the command delay; empty: found from the data
+  std::size_t min_windows = 30;                ///< fewer rows than this is "too few rows"
+  double max_condition_number = 1e3;           ///< of the column-scaled regressor; above: "not exciting"
   double max_relative_inertia_interval = 0.5;  ///< 95 % half-width / I above this: "not exciting"
 };
 
@@ -45,19 +45,18 @@ struct ParameterEstimate {
 
 struct JointIdentification {
   std::size_t joint = 0;
-  PendulumParams params;                    ///< the estimate
+  PendulumParams params;                       ///< the estimate
   std::array<ParameterEstimate, 3> estimates;  ///< inertia_kgm2, damping_nms, gravity_torque_nm
-  double residual_rms_nm = 0.0;             ///< RMS of the window-mean torque residual
-  std::size_t windows = 0;                  ///< rows of the regression
+  double residual_rms_nm = 0.0;                ///< RMS of the window-mean torque residual
+  std::size_t windows = 0;                     ///< rows of the regression
   int delay_ticks = 0;
-  bool delay_found = false;                 ///< true: delay_ticks was chosen from the data
-  double next_best_residual_rms_nm = 0.0;   ///< delay found: the residual of the runner-up delay
-  double condition_number = 0.0;            ///< of the column-scaled regressor
-  double period_s = 0.0;                    ///< the sample period found in time_s
+  bool delay_found = false;                ///< true: delay_ticks was chosen from the data
+  double next_best_residual_rms_nm = 0.0;  ///< delay found: the residual of the runner-up delay
+  double condition_number = 0.0;           ///< of the column-scaled regressor
+  double period_s = 0.0;                   ///< the sample period found in time_s
 };
 
-inline constexpr std::array<const char*, 3> kPendulumParameterNames{"inertia_kgm2", "damping_nms",
-                                                                   "gravity_torque_nm"};
+inline constexpr std::array<const char*, 3> kPendulumParameterNames{"inertia_kgm2", "damping_nms", "gravity_torque_nm"};
 
 /// One joint; `samples` are its rows in time order.
 JointIdentification identify_joint(std::span<const TrackingCsvRow> samples, const IdentificationOptions& options);

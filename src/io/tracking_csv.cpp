@@ -9,9 +9,8 @@
 
 namespace jointd {
 
-void write_tracking_csv_columns(std::FILE* f, double time_s, std::size_t joint, double desired_rad,
-                                double position_rad, double velocity_rad_s, double feedforward_nm,
-                                double feedback_nm, double torque_nm) {
+void write_tracking_csv_columns(std::FILE* f, double time_s, std::size_t joint, double desired_rad, double position_rad,
+                                double velocity_rad_s, double feedforward_nm, double feedback_nm, double torque_nm) {
   std::fprintf(f, "%.6f,%zu,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", time_s, joint, desired_rad, position_rad,
                velocity_rad_s, position_rad - desired_rad, feedforward_nm, feedback_nm, torque_nm);
 }
@@ -49,15 +48,16 @@ std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path) {
   // A flight record (loop/flight_recorder.hpp) starts with '#' comment lines before the header.
   std::size_t header_line = 1;
   bool have_header = false;
-  while ((have_header = static_cast<bool>(std::getline(in, text))) && !text.empty() && text.front() == '#') ++header_line;
-  if (!have_header)
-    fail(header_line, "empty file: expected the header " + std::string(kTrackingCsvColumns));
+  while ((have_header = static_cast<bool>(std::getline(in, text))) && !text.empty() && text.front() == '#')
+    ++header_line;
+  if (!have_header) fail(header_line, "empty file: expected the header " + std::string(kTrackingCsvColumns));
   if (!text.empty() && text.back() == '\r') text.pop_back();
   std::size_t found = 0;
   const auto header = split_columns(text, found);
   for (std::size_t c = 0; c < kColumns; ++c) {
-    if (c >= found) fail(header_line, "missing column '" + std::string(expected[c]) + "' (the header must start with " +
-                                          std::string(kTrackingCsvColumns) + ")");
+    if (c >= found)
+      fail(header_line, "missing column '" + std::string(expected[c]) + "' (the header must start with " +
+                            std::string(kTrackingCsvColumns) + ")");
     if (header[c] != expected[c])
       fail(header_line, "column " + std::to_string(c + 1) + " is '" + std::string(header[c]) + "', expected '" +
                             std::string(expected[c]) + "' (the header must start with " +
@@ -69,7 +69,8 @@ std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.empty()) continue;
     const auto fields = split_columns(text, found);
-    if (found < kColumns) fail(line, "expected at least " + std::to_string(kColumns) + " fields, got " + std::to_string(found));
+    if (found < kColumns)
+      fail(line, "expected at least " + std::to_string(kColumns) + " fields, got " + std::to_string(found));
     std::array<double, kColumns> v{};
     for (std::size_t c = 0; c < kColumns; ++c) {
       const std::string_view f = fields[c];
@@ -77,7 +78,8 @@ std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path) {
       if (ec != std::errc() || end != f.data() + f.size() || !std::isfinite(v[c]))
         fail(line, std::string(expected[c]) + ": '" + std::string(f) + "' is not a finite number");
     }
-    if (v[1] < 0 || v[1] != std::floor(v[1])) fail(line, "joint: '" + std::string(fields[1]) + "' is not a joint index");
+    if (v[1] < 0 || v[1] != std::floor(v[1]))
+      fail(line, "joint: '" + std::string(fields[1]) + "' is not a joint index");
     rows.push_back({v[0], static_cast<std::size_t>(v[1]), v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
   }
   return rows;

@@ -15,9 +15,8 @@ inline constexpr const char* kTrackingCsvColumns =
     "time_s,joint,theta_d_rad,theta_rad,theta_dot_rad_s,error_rad,u_ff_nm,u_fb_nm,u_nm";
 
 /// One row's tracking columns, without a line end; error_rad = position − desired.
-void write_tracking_csv_columns(std::FILE* f, double time_s, std::size_t joint, double desired_rad,
-                                double position_rad, double velocity_rad_s, double feedforward_nm,
-                                double feedback_nm, double torque_nm);
+void write_tracking_csv_columns(std::FILE* f, double time_s, std::size_t joint, double desired_rad, double position_rad,
+                                double velocity_rad_s, double feedforward_nm, double feedback_nm, double torque_nm);
 
 /// One row's tracking columns as read back.
 struct TrackingCsvRow {
@@ -33,8 +32,8 @@ struct TrackingCsvRow {
 };
 
 /// Reads a CSV that starts with the tracking columns, in order (more columns may follow and are
-/// ignored); '#' lines before the header (a flight record's) are skipped. Throws std::runtime_error naming the file and line: unreadable file, a missing or
-/// misplaced column, a field that is not a finite number.
+/// ignored); '#' lines before the header (a flight record's) are skipped. Throws std::runtime_error naming the file and
+/// line: unreadable file, a missing or misplaced column, a field that is not a finite number.
 std::vector<TrackingCsvRow> read_tracking_csv(const std::string& path);
 
 }  // namespace jointd

@@ -21,31 +21,31 @@ using M = ArmMode;
 // them (ArmTick::takes_requests()).
 constexpr std::array kTable = {
     //     mode                event            guard                          next                action
-    ArmRow{M::halted,          E::run_started,  G::always,                     M::tracking,        A::none},
-    ArmRow{M::halted,          E::resumed,      G::always,                     M::ramp_in,         A::none},
-    ArmRow{M::ramp_in,         E::ramp_done,    G::always,                     M::tracking,        A::none},
-    ArmRow{M::ramp_in,         E::table_ended,  G::complete_with_stop,         M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::ramp_in,         E::table_ended,  G::complete_with_quick_stop,   M::halted,          A::halt_quick_stop},
-    ArmRow{M::ramp_in,         E::fault,        G::reaction_controlled_stop,   M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::ramp_in,         E::fault,        G::reaction_halts,             M::halted,          A::halt_reaction},
-    ArmRow{M::tracking,        E::plan_taken,   G::always,                     M::tracking,        A::start_plan},
-    ArmRow{M::tracking,        E::stop_asked,   G::always,                     M::decelerating,    A::plan_stop},
-    ArmRow{M::tracking,        E::table_ended,  G::complete_with_stop,         M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::tracking,        E::table_ended,  G::complete_with_quick_stop,   M::halted,          A::halt_quick_stop},
-    ArmRow{M::tracking,        E::fault,        G::reaction_controlled_stop,   M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::tracking,        E::fault,        G::reaction_halts,             M::halted,          A::halt_reaction},
-    ArmRow{M::decelerating,    E::stop_asked,   G::always,                     M::decelerating,    A::plan_stop},
-    ArmRow{M::decelerating,    E::decelerated,  G::always,                     M::holding,         A::none},
-    ArmRow{M::decelerating,    E::fault,        G::reaction_controlled_stop,   M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::decelerating,    E::fault,        G::reaction_halts,             M::halted,          A::halt_reaction},
-    ArmRow{M::holding,         E::plan_taken,   G::always,                     M::tracking,        A::start_plan},
-    ArmRow{M::holding,         E::stop_asked,   G::always,                     M::decelerating,    A::plan_stop},
-    ArmRow{M::holding,         E::fault,        G::reaction_controlled_stop,   M::controlled_stop, A::begin_controlled_stop},
-    ArmRow{M::holding,         E::fault,        G::reaction_halts,             M::halted,          A::halt_reaction},
-    ArmRow{M::controlled_stop, E::fault,        G::reaction_controlled_stop,   M::controlled_stop, A::none},
-    ArmRow{M::controlled_stop, E::fault,        G::reaction_halts,             M::halted,          A::halt_reaction},
-    ArmRow{M::controlled_stop, E::stop_outside, G::always,                     M::halted,          A::halt_quick_stop},
-    ArmRow{M::controlled_stop, E::at_rest,      G::always,                     M::halted,          A::halt_disable},
+    ArmRow{M::halted, E::run_started, G::always, M::tracking, A::none},
+    ArmRow{M::halted, E::resumed, G::always, M::ramp_in, A::none},
+    ArmRow{M::ramp_in, E::ramp_done, G::always, M::tracking, A::none},
+    ArmRow{M::ramp_in, E::table_ended, G::complete_with_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::ramp_in, E::table_ended, G::complete_with_quick_stop, M::halted, A::halt_quick_stop},
+    ArmRow{M::ramp_in, E::fault, G::reaction_controlled_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::ramp_in, E::fault, G::reaction_halts, M::halted, A::halt_reaction},
+    ArmRow{M::tracking, E::plan_taken, G::always, M::tracking, A::start_plan},
+    ArmRow{M::tracking, E::stop_asked, G::always, M::decelerating, A::plan_stop},
+    ArmRow{M::tracking, E::table_ended, G::complete_with_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::tracking, E::table_ended, G::complete_with_quick_stop, M::halted, A::halt_quick_stop},
+    ArmRow{M::tracking, E::fault, G::reaction_controlled_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::tracking, E::fault, G::reaction_halts, M::halted, A::halt_reaction},
+    ArmRow{M::decelerating, E::stop_asked, G::always, M::decelerating, A::plan_stop},
+    ArmRow{M::decelerating, E::decelerated, G::always, M::holding, A::none},
+    ArmRow{M::decelerating, E::fault, G::reaction_controlled_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::decelerating, E::fault, G::reaction_halts, M::halted, A::halt_reaction},
+    ArmRow{M::holding, E::plan_taken, G::always, M::tracking, A::start_plan},
+    ArmRow{M::holding, E::stop_asked, G::always, M::decelerating, A::plan_stop},
+    ArmRow{M::holding, E::fault, G::reaction_controlled_stop, M::controlled_stop, A::begin_controlled_stop},
+    ArmRow{M::holding, E::fault, G::reaction_halts, M::halted, A::halt_reaction},
+    ArmRow{M::controlled_stop, E::fault, G::reaction_controlled_stop, M::controlled_stop, A::none},
+    ArmRow{M::controlled_stop, E::fault, G::reaction_halts, M::halted, A::halt_reaction},
+    ArmRow{M::controlled_stop, E::stop_outside, G::always, M::halted, A::halt_quick_stop},
+    ArmRow{M::controlled_stop, E::at_rest, G::always, M::halted, A::halt_disable},
 };
 
 constexpr std::size_t kForever = std::numeric_limits<std::size_t>::max();
@@ -210,8 +210,10 @@ bool ArmTick::takes_requests() const noexcept {
 }
 
 void ArmTick::report(LoopEventKind kind, std::int64_t value, std::uint32_t joint) noexcept {
-  if (out_.event_count < out_.events.size()) out_.events[out_.event_count++] = {tick_, kind, value, joint};
-  else ++out_.events_dropped;
+  if (out_.event_count < out_.events.size())
+    out_.events[out_.event_count++] = {tick_, kind, value, joint};
+  else
+    ++out_.events_dropped;
 }
 
 void ArmTick::halt(hal::DriveStop stop) noexcept {
@@ -230,7 +232,9 @@ ArmTransition ArmTick::on(ArmEvent event, FaultKind kind, FaultReaction reaction
       on_stop_profile_ = false;
       sample_ = 0;
       break;
-    case A::plan_stop: plan_stops(false); break;  // the desired trajectory stays inside the limits: so does a stop from it
+    case A::plan_stop:
+      plan_stops(false);
+      break;  // the desired trajectory stays inside the limits: so does a stop from it
     case A::begin_controlled_stop: {
       const std::optional<std::uint32_t> outside = plan_stops(stops_from_measured(kind));
       stop_id_ = 0;
@@ -379,11 +383,10 @@ void ArmTick::react(FaultKind kind, std::uint32_t joint) noexcept {
   out_.sample.fault = encode_optional(std::optional{kind});
   on(E::fault, kind, configured);
   // What was done: a controlled stop that cannot come to rest inside the soft limits is a quick stop.
-  const FaultReaction taken = mode_ == M::controlled_stop ? FaultReaction::controlled_stop
-                              : out_.halt                  ? (*out_.halt == hal::DriveStop::quick_stop
-                                                                  ? FaultReaction::quick_stop
-                                                                  : FaultReaction::disable)
-                                                           : configured;
+  const FaultReaction taken =
+      mode_ == M::controlled_stop ? FaultReaction::controlled_stop
+      : out_.halt ? (*out_.halt == hal::DriveStop::quick_stop ? FaultReaction::quick_stop : FaultReaction::disable)
+                  : configured;
   if (the_runs) fault_ = DetectedFault{kind, joint, tick_, taken};
 }
 

@@ -77,7 +77,8 @@ struct LoopJoint {
   TrajectoryTable table;
   Controller controller;
   JointLimits limits;
-  PendulumParams model;  ///< the controller's model without an arm: the stops' feedforward and allowed deceleration, the predictor's
+  PendulumParams model;  ///< the controller's model without an arm: the stops' feedforward and allowed deceleration,
+                         ///< the predictor's
   /// Learning's correction table for `table` (null: none); dropped by resume(), whose tables differ.
   std::shared_ptr<const IterativeLearning> learning{};
 };
@@ -96,13 +97,13 @@ struct LoopPlan {
 
 struct LoopSetup {
   std::chrono::nanoseconds period{1'000'000};
-  std::chrono::nanoseconds spin{0};  ///< the timer's spin tail before each deadline (PeriodicTimer); 0: off
+  std::chrono::nanoseconds spin{0};             ///< the timer's spin tail before each deadline (PeriodicTimer); 0: off
   std::chrono::nanoseconds feedback_budget{0};  ///< how long read() may wait after the wake-up
   std::size_t hold_ticks = 0;                   ///< after the longest table, hold its end this long
   OverrunLimits overrun;
   std::uint32_t max_bad_io_ticks = 3;  ///< consecutive not-ok ticks that are a fault; 0: never
   FaultSettings faults;
-  bool service = false;  ///< hold the end of a trajectory and wait for plans, instead of completing
+  bool service = false;          ///< hold the end of a trajectory and wait for plans, instead of completing
   std::size_t queued_plans = 1;  ///< service: plans offer() may queue ahead of the one followed (≥ 1)
   /// As the tables were built: the stops' samples follow it, and the feedback acts on the whole
   /// arm's state predicted over its delay (control/arm_predictor.hpp).
@@ -159,16 +160,16 @@ struct SnapshotJoint {
 
 /// The loop's state after one tick, published whole (ControlLoop::snapshot()).
 struct LoopSnapshot {
-  std::uint64_t cycles = 0;          ///< ticks run so far (all runs)
+  std::uint64_t cycles = 0;  ///< ticks run so far (all runs)
   std::uint64_t overruns = 0;
   std::uint64_t missed_periods = 0;
-  std::uint64_t plan_id = 0;         ///< the plan or stop being followed (0: the configured trajectory)
-  std::uint64_t plan_sample = 0;     ///< its sample (a stop: ticks since it began)
-  std::uint64_t plan_samples = 0;    ///< its length (a stop: its deceleration's ticks)
-  ArmMode mode = ArmMode::halted;    ///< halted also while the loop does not tick
-  std::uint8_t fault = 0;            ///< the run's FaultKind, encode_optional()'s byte (loop/telemetry.hpp)
+  std::uint64_t plan_id = 0;       ///< the plan or stop being followed (0: the configured trajectory)
+  std::uint64_t plan_sample = 0;   ///< its sample (a stop: ticks since it began)
+  std::uint64_t plan_samples = 0;  ///< its length (a stop: its deceleration's ticks)
+  ArmMode mode = ArmMode::halted;  ///< halted also while the loop does not tick
+  std::uint8_t fault = 0;          ///< the run's FaultKind, encode_optional()'s byte (loop/telemetry.hpp)
   std::uint32_t fault_joint = 0;
-  std::uint64_t fault_tick = 0;      ///< the tick the run's fault was detected at (DetectedFault::tick)
+  std::uint64_t fault_tick = 0;  ///< the tick the run's fault was detected at (DetectedFault::tick)
   std::uint32_t joint_count = 0;
   std::array<SnapshotJoint, kMaxJoints> joints{};
   /// Each joint's drive as of the tick's read (hal::JointBus::drive_states, filled in by the loop;
@@ -259,8 +260,8 @@ std::string_view to_string(ArmMode mode) noexcept;
 struct ArmTickInput {
   hal::IoStatus read_status = hal::IoStatus::ok;        ///< this tick's read
   hal::IoStatus last_write_status = hal::IoStatus::ok;  ///< the last tick's write (a failed send shows after it)
-  hal::IoFault io_fault{};  ///< the bus's io_fault() when either status is not ok
-  bool overran = false;     ///< the timer woke this tick more than a period late
+  hal::IoFault io_fault{};                              ///< the bus's io_fault() when either status is not ok
+  bool overran = false;                                 ///< the timer woke this tick more than a period late
   std::int64_t missed_periods = 0;
   std::uint64_t stop_id = 0;    ///< the last stop request's id (a new one: stop_asked)
   bool emergency_stop = false;  ///< an estop arrived (kept until taken)
@@ -369,12 +370,12 @@ class ArmTick {
   std::uint64_t overruns_ = 0;
   std::uint64_t missed_periods_ = 0;
   // The stops: a stop request's, or a controlled stop's.
-  std::uint64_t stop_seen_ = 0;  // the last request taken
-  std::uint64_t stop_id_ = 0;    // the request being followed (0: a controlled stop's)
-  bool on_stop_profile_ = false; // the desired trajectory is stop_, not a table
+  std::uint64_t stop_seen_ = 0;   // the last request taken
+  std::uint64_t stop_id_ = 0;     // the request being followed (0: a controlled stop's)
+  bool on_stop_profile_ = false;  // the desired trajectory is stop_, not a table
   std::size_t stop_tick_ = 0;
-  std::size_t stop_ticks_ = 0;   // the longest joint's deceleration
-  std::uint32_t rest_ticks_ = 0; // a controlled stop's consecutive ticks at rest
+  std::size_t stop_ticks_ = 0;    // the longest joint's deceleration
+  std::uint32_t rest_ticks_ = 0;  // a controlled stop's consecutive ticks at rest
   JointArray<StopProfile> stop_;
   std::unique_ptr<ArmDynamics> arm_;       // setup.arm's clone, this tick's own; null: none
   ArmPredictor predictor_;                 // the state at t_{k+d} the feedback acts on (compensation)

@@ -52,8 +52,10 @@ std::optional<RecordedFault> fault_of(const LoopEvent& e) {
 std::string describe(const FlightRecord& r) {
   std::string faults;
   for (std::size_t i = 0; i < r.faults.size(); ++i)
-    faults += (i == 0 ? "fault " : i == 1 ? ", then " : ", ") + r.faults[i].name + " at tick " +
-              std::to_string(r.faults[i].tick);
+    faults += (i == 0   ? "fault "
+               : i == 1 ? ", then "
+                        : ", ") +
+              r.faults[i].name + " at tick " + std::to_string(r.faults[i].tick);
   const std::string what = std::to_string(r.samples) + " samples, " + faults;
   if (r.error.empty()) return "flight recorder: wrote " + r.path + " (" + what + ")";
   return "flight recorder: cannot write " + r.path + ": " + r.error + " (" + what + ")";
@@ -124,7 +126,8 @@ FlightRecord FlightRecorder::write(const Window& w) const {
   try {
     const std::filesystem::path directory(setup_.directory);
     const std::string stem =
-        (directory / ("jointd-flight-" + utc(w.seen, "%Y%m%dT%H%M%SZ") + "-tick" + std::to_string(w.fault_tick))).string();
+        (directory / ("jointd-flight-" + utc(w.seen, "%Y%m%dT%H%M%SZ") + "-tick" + std::to_string(w.fault_tick)))
+            .string();
     r.path = stem + ".csv";
     std::error_code ec;
     std::filesystem::create_directories(directory, ec);
@@ -160,8 +163,8 @@ void FlightRecorder::write_header(std::FILE* f, const Window& w, std::size_t sam
   if (!setup_.version.empty()) std::fprintf(f, "# version: jointd %s\n", setup_.version.c_str());
   std::fprintf(f, "# config: %s\n# config_sha256: %s\n", setup_.config_path.c_str(), setup_.config_sha256.c_str());
   for (const RecordedFault& fault : w.faults) {
-    std::fprintf(f, "# fault: %s, tick %llu, time_s %.6f", fault.name.c_str(), static_cast<unsigned long long>(fault.tick),
-                 static_cast<double>(fault.tick) * setup_.period_s);
+    std::fprintf(f, "# fault: %s, tick %llu, time_s %.6f", fault.name.c_str(),
+                 static_cast<unsigned long long>(fault.tick), static_cast<double>(fault.tick) * setup_.period_s);
     std::fprintf(f, ", joint %u", fault.joint);
     if (fault.joint < setup_.joint_names.size()) std::fprintf(f, " (%s)", setup_.joint_names[fault.joint].c_str());
     std::fprintf(f, "\n");

@@ -33,13 +33,13 @@
 namespace jointd {
 
 struct FlightRecorderSetup {
-  std::string directory;     ///< where the files go; created when missing
-  double period_s = 0.001;   ///< the loop's period: turns the windows' seconds into ticks
-  double pre_fault_s = 5.0;  ///< kept before the fault's tick
-  double post_fault_s = 0.5; ///< recorded after it
-  std::string config_path;    ///< for the header
-  std::string config_sha256;  ///< hex digest of the config file's bytes, for the header
-  std::string version;        ///< jointd's version, for the header; empty: not listed
+  std::string directory;                 ///< where the files go; created when missing
+  double period_s = 0.001;               ///< the loop's period: turns the windows' seconds into ticks
+  double pre_fault_s = 5.0;              ///< kept before the fault's tick
+  double post_fault_s = 0.5;             ///< recorded after it
+  std::string config_path;               ///< for the header
+  std::string config_sha256;             ///< hex digest of the config file's bytes, for the header
+  std::string version;                   ///< jointd's version, for the header; empty: not listed
   std::vector<std::string> joint_names;  ///< for the header's fault lines; missing: the index only
   /// Names the file; a parameter so that tests can fix it.
   std::function<std::chrono::system_clock::time_point()> wall_clock = [] { return std::chrono::system_clock::now(); };

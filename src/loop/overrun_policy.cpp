@@ -17,8 +17,8 @@ std::string_view to_string(OverrunFault fault) noexcept {
 
 OverrunPolicy::OverrunPolicy(const OverrunLimits& limits) : limits_(limits) {
   if (limits.window_ticks < 1 || limits.window_ticks > kMaxWindowTicks)
-    throw std::invalid_argument("overrun window_ticks must be in 1.." + std::to_string(kMaxWindowTicks) +
-                                ", got " + std::to_string(limits.window_ticks));
+    throw std::invalid_argument("overrun window_ticks must be in 1.." + std::to_string(kMaxWindowTicks) + ", got " +
+                                std::to_string(limits.window_ticks));
   if (limits.max_in_window > limits.window_ticks)
     throw std::invalid_argument("overrun max_in_window (" + std::to_string(limits.max_in_window) +
                                 ") cannot exceed window_ticks (" + std::to_string(limits.window_ticks) +

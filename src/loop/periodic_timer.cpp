@@ -41,12 +41,10 @@ MonotonicClock::time_point spin_until(MonotonicClock::time_point t) noexcept {
 PeriodicTimer::PeriodicTimer(std::chrono::nanoseconds period, std::chrono::nanoseconds spin)
     : period_(period), spin_(spin) {
   if (period <= std::chrono::nanoseconds::zero())
-    throw std::invalid_argument("PeriodicTimer period must be positive, got " +
-                                std::to_string(period.count()) + " ns");
+    throw std::invalid_argument("PeriodicTimer period must be positive, got " + std::to_string(period.count()) + " ns");
   if (spin < std::chrono::nanoseconds::zero() || spin >= period)
     throw std::invalid_argument("PeriodicTimer spin must be at least 0 and shorter than the period (" +
-                                std::to_string(period.count()) + " ns), got " + std::to_string(spin.count()) +
-                                " ns");
+                                std::to_string(period.count()) + " ns), got " + std::to_string(spin.count()) + " ns");
 }
 
 void PeriodicTimer::start() noexcept { deadline_ = MonotonicClock::now() + period_; }

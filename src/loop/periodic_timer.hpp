@@ -35,8 +35,7 @@ struct DeadlineStep {
 /// The deadline after `deadline` given that the tick woke at `wake`: deadline + k·period with k
 /// the smallest integer ≥ 1 for which it is not earlier than `wake`; missed_periods = k − 1.
 /// Precondition: period > 0.
-[[nodiscard]] constexpr DeadlineStep next_deadline(MonotonicClock::time_point deadline,
-                                                   MonotonicClock::time_point wake,
+[[nodiscard]] constexpr DeadlineStep next_deadline(MonotonicClock::time_point deadline, MonotonicClock::time_point wake,
                                                    std::chrono::nanoseconds period) noexcept {
   const std::chrono::nanoseconds lateness = wake - deadline;
   // k = ceil(lateness / period), written so that it cannot overflow.

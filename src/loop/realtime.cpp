@@ -78,7 +78,8 @@ std::optional<std::string> build_cpu_set(const std::vector<int>& cpus, cpu_set_t
                                   std::to_string(CPU_SETSIZE - 1) + ")");
     const auto index = static_cast<std::size_t>(cpu);
     if (!CPU_ISSET(index, &allowed))
-      return "CPU " + std::to_string(cpu) + " is not available to this process (offline, or outside its "
+      return "CPU " + std::to_string(cpu) +
+             " is not available to this process (offline, or outside its "
              "cpuset or affinity: see taskset -p and the unit's CPUAffinity=/AllowedCPUs=)";
     CPU_SET(index, &set);
   }
@@ -86,15 +87,17 @@ std::optional<std::string> build_cpu_set(const std::vector<int>& cpus, cpu_set_t
 }
 
 std::string fifo_shortfall(const RealtimeThreadConfig& config, int error) {
-  const std::string what = "thread '" + config.name + "' cannot run with SCHED_FIFO priority " +
-                           std::to_string(config.priority) + ": ";
+  const std::string what =
+      "thread '" + config.name + "' cannot run with SCHED_FIFO priority " + std::to_string(config.priority) + ": ";
   if (error == EINVAL)
     return what + "out of range " + std::to_string(sched_get_priority_min(SCHED_FIFO)) + ".." +
            std::to_string(sched_get_priority_max(SCHED_FIFO));
   return what + error_text(error) + " (RLIMIT_RTPRIO is " + limit_text(RLIMIT_RTPRIO) +
-         "). Allow it with LimitRTPRIO=" + std::to_string(config.priority) + " or higher in the systemd unit (rtprio in "
+         "). Allow it with LimitRTPRIO=" + std::to_string(config.priority) +
+         " or higher in the systemd unit (rtprio in "
          "/etc/security/limits.conf for a login shell) or grant CAP_SYS_NICE; in a container also "
-         "--ulimit rtprio=" + std::to_string(config.priority) + " or --cap-add=SYS_NICE";
+         "--ulimit rtprio=" +
+         std::to_string(config.priority) + " or --cap-add=SYS_NICE";
 }
 
 }  // namespace

@@ -28,7 +28,7 @@
 namespace jointd {
 
 template <typename T>
-  requires std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>
+requires std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>
 class Seqlock {
  public:
   Seqlock() noexcept { publish(T{}); }

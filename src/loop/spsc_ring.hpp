@@ -32,7 +32,7 @@ namespace jointd {
 inline constexpr std::size_t kFalseSharingRangeBytes = 128;
 
 template <typename Record>
-  requires std::is_trivially_copyable_v<Record> && std::is_default_constructible_v<Record>
+requires std::is_trivially_copyable_v<Record> && std::is_default_constructible_v<Record>
 class SpscRing {
  public:
   /// Room for `capacity` records. Throws std::invalid_argument if capacity is 0; std::bad_alloc.

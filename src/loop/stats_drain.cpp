@@ -37,8 +37,10 @@ void StatsDrain::apply(const LoopTickRecord& r) const noexcept {
 
 std::size_t StatsDrain::account(LoopTickRecord& record) noexcept {
   record.unrecorded = unrecorded_;
-  if (ring_.try_push(record)) unrecorded_ = 0;
-  else if (record.tick) ++unrecorded_;
+  if (ring_.try_push(record))
+    unrecorded_ = 0;
+  else if (record.tick)
+    ++unrecorded_;
   record = LoopTickRecord{};
   if (busy_.exchange(true, std::memory_order_acquire)) return 0;  // a reader has them: it drains
   std::size_t applied = 0;

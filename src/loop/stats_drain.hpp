@@ -30,13 +30,14 @@ namespace jointd {
 /// Counters and distributions of a run; complete once run() has returned.
 struct LoopStats {
   std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;         ///< ticks that overran
-  std::uint64_t missed_periods = 0;   ///< periods skipped by those overruns
+  std::uint64_t overruns = 0;        ///< ticks that overran
+  std::uint64_t missed_periods = 0;  ///< periods skipped by those overruns
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t io_problem_ticks = 0;  ///< ticks whose read or write was not ok
-  std::uint64_t saturated_ticks = 0;   ///< joint-ticks whose torque was saturated or rate limited (StepOutput::saturated)
-  long minor_faults_in_loop = 0;       ///< getrusage(RUSAGE_THREAD) delta over the loop
+  std::uint64_t saturated_ticks =
+      0;                          ///< joint-ticks whose torque was saturated or rate limited (StepOutput::saturated)
+  long minor_faults_in_loop = 0;  ///< getrusage(RUSAGE_THREAD) delta over the loop
   // Ranges: 20 ms of wake-up latency in 1 µs bins; 20 ms of tick time in 100 ns bins (on CAN the
   // tick includes the wait for the drives' feedback). Beyond, only the exact maximum is kept.
   LatencyStats wake_latency{std::chrono::microseconds{1}, 20'000};

@@ -3,8 +3,8 @@
 // stop — from a start state θ0, v0, a0 to rest, with no step in any of them. `jointctl stop` and a
 // stop request start from the desired state the loop is following; a controlled stop after a
 // following error or a limit starts from the measured state with a0 = 0 (θ_d is not where the arm
-// is then, and its measured acceleration is not known), so that |θ̇_d| ≤ |v0| all the way. The velocity is the cubic Hermite curve from (v0, a0) at t = 0 to (0, 0)
-// at t = T (s = t/T):
+// is then, and its measured acceleration is not known), so that |θ̇_d| ≤ |v0| all the way. The velocity is the cubic
+// Hermite curve from (v0, a0) at t = 0 to (0, 0) at t = T (s = t/T):
 //   θ̇_d(t) = v0·(2s³ − 3s² + 1) + T·a0·(s³ − 2s² + s)
 //   θ_d(t)  = θ0 + T·[v0·(s⁴/2 − s³ + s) + T·a0·(s⁴/4 − 2s³/3 + s²/2)]
 //   θ̈_d(t) = v0·(6s² − 6s)/T + a0·(3s² − 4s + 1)
@@ -46,7 +46,8 @@ class StopProfile {
   /// acceleration it starts with: at least min_duration_s.
   static double duration_for(const TrajectorySample& from, double min_duration_s,
                              double max_deceleration_rad_s2) noexcept {
-    const double needed_s = max_deceleration_rad_s2 > 0.0 ? 1.5 * std::abs(from.velocity_rad_s) / max_deceleration_rad_s2 : 0.0;
+    const double needed_s =
+        max_deceleration_rad_s2 > 0.0 ? 1.5 * std::abs(from.velocity_rad_s) / max_deceleration_rad_s2 : 0.0;
     return std::max(min_duration_s, needed_s);
   }
 
@@ -56,7 +57,8 @@ class StopProfile {
   double position_rad(double t_s) const noexcept {
     const double s = phase(t_s), T = duration_s_;
     const double s2 = s * s, s3 = s2 * s, s4 = s3 * s;
-    return theta0_rad_ + T * (v0_rad_s_ * (s4 / 2.0 - s3 + s) + T * a0_rad_s2_ * (s4 / 4.0 - 2.0 * s3 / 3.0 + s2 / 2.0));
+    return theta0_rad_ +
+           T * (v0_rad_s_ * (s4 / 2.0 - s3 + s) + T * a0_rad_s2_ * (s4 / 4.0 - 2.0 * s3 / 3.0 + s2 / 2.0));
   }
   double velocity_rad_s(double t_s) const noexcept {
     const double s = phase(t_s);
@@ -86,8 +88,8 @@ class StopProfile {
     const double a = t + compensation.delay_ticks * period_s, b = a + period_s;
     out.reference_position_rad = position_rad(a);
     out.reference_velocity_rad_s = velocity_rad_s(a);
-    const double mean_sin = (std::sin(position_rad(a)) + 4.0 * std::sin(position_rad((a + b) / 2.0)) +
-                             std::sin(position_rad(b))) / 6.0;
+    const double mean_sin =
+        (std::sin(position_rad(a)) + 4.0 * std::sin(position_rad((a + b) / 2.0)) + std::sin(position_rad(b))) / 6.0;
     out.feedforward_nm = mean_inverse_dynamics_nm(model, position_rad(b) - position_rad(a),
                                                   velocity_rad_s(b) - velocity_rad_s(a), mean_sin, period_s);
     return out;
@@ -107,8 +109,8 @@ class StopProfile {
 /// [t_{k+d}, t_{k+d+1}] by Simpson's rule, as trajectory/arm_tables.hpp builds a table's; past the
 /// stops' end that is g(q) at the rest positions. What replaces sample()'s per-joint feedforward
 /// when the loop has an arm model. Real-time safe: `arm` is the loop's own clone.
-inline void arm_stop_feedforward(ArmDynamics& arm, const JointArray<StopProfile>& stops, std::size_t k,
-                                 double period_s, HoldCompensation compensation, JointArray<double>& out_nm) noexcept {
+inline void arm_stop_feedforward(ArmDynamics& arm, const JointArray<StopProfile>& stops, std::size_t k, double period_s,
+                                 HoldCompensation compensation, JointArray<double>& out_nm) noexcept {
   const std::size_t n = stops.size();
   JointArray<double> q(n), qd(n), qdd(n), tau(n);
   auto at = [&](double t_s) {
@@ -224,7 +226,8 @@ inline PlannedStop plan_stop(const TrajectorySample& from, double min_duration_s
     const double rest_rad = StopProfile(from, duration_s).rest_position_rad();
     return rest_rad >= limits.min_position_rad && rest_rad <= limits.max_position_rad;
   };
-  const double longest_s = StopProfile::duration_for(from, std::max(min_duration_s, shortest_s), max_deceleration_rad_s2);
+  const double longest_s =
+      StopProfile::duration_for(from, std::max(min_duration_s, shortest_s), max_deceleration_rad_s2);
   if (inside(longest_s)) return {StopProfile(from, longest_s), true};
   double lo_s = StopProfile::duration_for(from, shortest_s, max_deceleration_rad_s2);  // inside, if any is
   if (!inside(lo_s)) return {StopProfile(from, longest_s), false};

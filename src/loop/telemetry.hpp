@@ -45,11 +45,11 @@ constexpr std::optional<Enum> decode_optional(std::uint8_t code) noexcept {
 
 /// Status bits of a tick (TelemetrySample::status).
 enum TickStatus : std::uint32_t {
-  kTickOverrun = 1u << 0,        ///< the tick woke more than one period late
-  kTickFeedbackLate = 1u << 1,   ///< some joint's feedback missed the tick's budget: its last sample is held
-  kTickSendFailed = 1u << 2,     ///< a command could not be queued
-  kTickBusError = 1u << 3,       ///< the bus reported an error
-  kTickDriveFault = 1u << 4,     ///< a drive reports a fault
+  kTickOverrun = 1u << 0,       ///< the tick woke more than one period late
+  kTickFeedbackLate = 1u << 1,  ///< some joint's feedback missed the tick's budget: its last sample is held
+  kTickSendFailed = 1u << 2,    ///< a command could not be queued
+  kTickBusError = 1u << 3,      ///< the bus reported an error
+  kTickDriveFault = 1u << 4,    ///< a drive reports a fault
 };
 
 /// One joint's tick in telemetry: the control step's output, and what the tick adds about its
@@ -59,8 +59,8 @@ struct TelemetryJoint {
   /// The AdaptationState of the joint's adaptive feedforward (control/adaptive_feedforward.hpp),
   /// encode_optional()'s byte: 0 when it does not adapt.
   std::uint8_t adaptation = 0;
-  bool learning = false;      ///< a learned correction table is added to the joint's u_ff
-  double learning_nm = 0.0;   ///< learning: the correction added to u_ff this tick (in step.feedforward_nm)
+  bool learning = false;     ///< a learned correction table is added to the joint's u_ff
+  double learning_nm = 0.0;  ///< learning: the correction added to u_ff this tick (in step.feedforward_nm)
 };
 
 struct TelemetrySample {
@@ -70,12 +70,12 @@ struct TelemetrySample {
   std::int64_t compute_ns;       ///< read + control + write
   std::uint32_t status;          ///< TickStatus bits
   std::uint32_t joint_count;
-  std::uint8_t fault;            ///< the active FaultKind (safety/fault.hpp), encode_optional()'s byte
-  bool stopping;                 ///< a controlled stop is under way
-  std::uint64_t plan_id;         ///< the trajectory being followed: 0 the configured one, else a LoopPlan's
+  std::uint8_t fault;     ///< the active FaultKind (safety/fault.hpp), encode_optional()'s byte
+  bool stopping;          ///< a controlled stop is under way
+  std::uint64_t plan_id;  ///< the trajectory being followed: 0 the configured one, else a LoopPlan's
   // 64 bits: a hold goes on ticking the sample index (2³² ticks are 49.7 days at 1 kHz).
-  std::uint64_t plan_sample;     ///< its sample this tick
-  std::uint64_t plan_samples;    ///< its length (the hold at its end is beyond)
+  std::uint64_t plan_sample;   ///< its sample this tick
+  std::uint64_t plan_samples;  ///< its length (the hold at its end is beyond)
   std::array<TelemetryJoint, kMaxJoints> joints;
 };
 

@@ -31,8 +31,10 @@ void write_telemetry_csv_rows(std::FILE* f, const TelemetrySample& s) {
     } else {
       std::fputs(",,,,", f);
     }
-    if (t.learning) std::fprintf(f, ",%.12g\n", t.learning_nm);
-    else std::fputs(",\n", f);
+    if (t.learning)
+      std::fprintf(f, ",%.12g\n", t.learning_nm);
+    else
+      std::fputs(",\n", f);
   }
 }
 

@@ -79,8 +79,8 @@ class TelemetryWriter {
   SpscRing<TelemetrySample>& telemetry_;
   SpscRing<LoopEvent>& events_;
   std::atomic<std::FILE*> csv_{nullptr};  // set by open_csv while the thread runs, then the thread's
-  std::string csv_path_;                   // set by open_csv before csv_
-  TelemetryCsvOptions csv_options_;                 // set by open_csv before csv_
+  std::string csv_path_;                  // set by open_csv before csv_
+  TelemetryCsvOptions csv_options_;       // set by open_csv before csv_
   std::uint64_t rotations_ = 0;
   EventHandler on_event_;
   FlightRecorder* recorder_;

@@ -44,8 +44,8 @@ class WatchdogSupervisor {
 
   /// Starts the supervisor's thread. notifier and heartbeat must outlive the supervisor.
   /// Throws std::invalid_argument unless check_period > 0; std::system_error.
-  WatchdogSupervisor(const SystemdNotifier& notifier, const Heartbeat& heartbeat,
-                     std::chrono::nanoseconds check_period, StallHandler on_stall = {});
+  WatchdogSupervisor(const SystemdNotifier& notifier, const Heartbeat& heartbeat, std::chrono::nanoseconds check_period,
+                     StallHandler on_stall = {});
   /// Stops and joins the thread (promptly, without waiting for the next check).
   ~WatchdogSupervisor() = default;
   WatchdogSupervisor(const WatchdogSupervisor&) = delete;

@@ -24,13 +24,13 @@ class ArmDynamics {
 
   virtual std::size_t dof() const noexcept = 0;
   /// τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q) + friction(q̇): the torque that produces q̈ at (q, q̇).
-  virtual void inverse_dynamics(std::span<const double> q, std::span<const double> qd,
-                                std::span<const double> qdd, std::span<double> tau) noexcept = 0;
+  virtual void inverse_dynamics(std::span<const double> q, std::span<const double> qd, std::span<const double> qdd,
+                                std::span<double> tau) noexcept = 0;
   /// g(q): the torque that holds the arm at rest at q.
   virtual void gravity(std::span<const double> q, std::span<double> g) noexcept = 0;
   /// q̈ = M(q)⁻¹·(τ − C(q, q̇)·q̇ − g(q) − friction(q̇)).
-  virtual void forward_dynamics(std::span<const double> q, std::span<const double> qd,
-                                std::span<const double> tau, std::span<double> qdd) noexcept = 0;
+  virtual void forward_dynamics(std::span<const double> q, std::span<const double> qd, std::span<const double> tau,
+                                std::span<double> qdd) noexcept = 0;
   /// An independent copy with its own workspace.
   virtual std::unique_ptr<ArmDynamics> clone() const = 0;
 };

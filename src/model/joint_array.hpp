@@ -17,8 +17,14 @@ class JointArray {
   explicit JointArray(std::size_t count) noexcept : count_(count) { assert(count <= kMaxJoints); }
 
   std::size_t size() const noexcept { return count_; }
-  T& operator[](std::size_t j) noexcept { assert(j < count_); return items_[j]; }
-  const T& operator[](std::size_t j) const noexcept { assert(j < count_); return items_[j]; }
+  T& operator[](std::size_t j) noexcept {
+    assert(j < count_);
+    return items_[j];
+  }
+  const T& operator[](std::size_t j) const noexcept {
+    assert(j < count_);
+    return items_[j];
+  }
   T* begin() noexcept { return items_.data(); }
   T* end() noexcept { return items_.data() + count_; }
   const T* begin() const noexcept { return items_.data(); }

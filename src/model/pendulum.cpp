@@ -21,8 +21,7 @@ double mean_inverse_dynamics_nm(const PendulumParams& p, double position_change_
          p.gravity_torque_nm * mean_sin_position;
 }
 
-JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s,
-                         int substeps) noexcept {
+JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s, int substeps) noexcept {
   const double h = dt_s / substeps;
   for (int i = 0; i < substeps; ++i) {
     const double v1 = x.velocity_rad_s;

@@ -34,7 +34,6 @@ double mean_inverse_dynamics_nm(const PendulumParams& p, double position_change_
                                 double mean_sin_position, double interval_s) noexcept;
 
 /// Advances the state by dt_s under a constant torque with `substeps` classical RK4 steps.
-JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s,
-                         int substeps) noexcept;
+JointState integrate_rk4(const PendulumParams& p, JointState x, double torque_nm, double dt_s, int substeps) noexcept;
 
 }  // namespace jointd

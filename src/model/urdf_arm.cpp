@@ -6,14 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <console_bridge/console.h>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include "model/urdf_to_kdl.hpp"
 
@@ -159,7 +159,8 @@ void UrdfArm::mass_matrix(std::span<const double> q, std::span<double> m_row_maj
   k.params.JntToMass(k.q, k.mass);
   const std::size_t n = dof();
   for (std::size_t r = 0; r < n; ++r)
-    for (std::size_t c = 0; c < n; ++c) m_row_major[r * n + c] = k.mass(static_cast<unsigned>(r), static_cast<unsigned>(c));
+    for (std::size_t c = 0; c < n; ++c)
+      m_row_major[r * n + c] = k.mass(static_cast<unsigned>(r), static_cast<unsigned>(c));
 }
 
 void UrdfArm::coriolis(std::span<const double> q, std::span<const double> qd, std::span<double> c) noexcept {

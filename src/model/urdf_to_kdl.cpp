@@ -119,8 +119,8 @@ void check_joint(const UrdfJoint& joint, const std::string& source) {
 
 }  // namespace
 
-UrdfChain chain_from_urdf(const urdf::ModelInterface& model, const std::string& base_link,
-                          const std::string& tip_link, const std::string& source) {
+UrdfChain chain_from_urdf(const urdf::ModelInterface& model, const std::string& base_link, const std::string& tip_link,
+                          const std::string& source) {
   const urdf::LinkConstSharedPtr base = find_link(model, base_link, "base_link", source);
   urdf::LinkConstSharedPtr link = find_link(model, tip_link, "tip_link", source);
 
@@ -131,8 +131,8 @@ UrdfChain chain_from_urdf(const urdf::ModelInterface& model, const std::string& 
     link = link->getParent();
   }
   if (!link)
-    throw UrdfError(source + ": tip_link '" + tip_link + "' is not below base_link '" + base_link +
-                    "' in robot '" + model.getName() + "' (root link: '" + model.getRoot()->name + "')");
+    throw UrdfError(source + ": tip_link '" + tip_link + "' is not below base_link '" + base_link + "' in robot '" +
+                    model.getName() + "' (root link: '" + model.getRoot()->name + "')");
   std::reverse(path.begin(), path.end());
 
   UrdfChain out;

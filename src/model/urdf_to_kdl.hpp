@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include <kdl/chain.hpp>
 #include <urdf_model/model.h>
+#include <kdl/chain.hpp>
 
 #include "model/urdf_arm.hpp"
 
@@ -29,7 +29,7 @@ struct UrdfChain {
 /// The chain from base_link down to tip_link. Throws UrdfError naming `source` and the element:
 /// a link not found, tip_link not below base_link, no driven joint between them, a joint type
 /// jointd does not drive, a zero axis, a negative or non-finite mass.
-UrdfChain chain_from_urdf(const urdf::ModelInterface& model, const std::string& base_link,
-                          const std::string& tip_link, const std::string& source);
+UrdfChain chain_from_urdf(const urdf::ModelInterface& model, const std::string& base_link, const std::string& tip_link,
+                          const std::string& source);
 
 }  // namespace jointd

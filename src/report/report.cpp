@@ -65,9 +65,8 @@ std::string section_table(const std::vector<SimRun>& runs, const std::vector<Sim
     return std::any_of(r.joints.begin(), r.joints.end(),
                        [](const SimJoint& j) { return std::isfinite(j.limits.max_torque_nm); });
   });
-  const bool augmented = std::any_of(runs.begin(), runs.end(), [](const SimRun& r) {
-    return r.adaptation.enabled || r.learning.enabled();
-  });
+  const bool augmented = std::any_of(runs.begin(), runs.end(),
+                                     [](const SimRun& r) { return r.adaptation.enabled || r.learning.enabled(); });
   std::string t = "| scenario | controller | T (s) | delay (ticks) | compensated |";
   std::string rule = "|---|---|---|---|---|";
   if (limited) {
@@ -83,23 +82,24 @@ std::string section_table(const std::vector<SimRun>& runs, const std::vector<Sim
   t += rule;
   for (std::size_t i = 0; i < runs.size(); ++i)
     for (std::size_t jj = 0; jj < runs[i].joints.size(); ++jj) {
-    const SimRun& run = runs[i];
-    const SimJoint& j = run.joints[jj];
-    const JointResult& r = results[i].joints[jj];
-    std::string durations;  // every move's T, not only the first's
-    for (const MoveSpec& m : j.trajectory.moves) durations += (durations.empty() ? "" : ", ") + num("%.4g", m.duration_s);
-    const std::string title = run.joints.size() > 1 ? run.title + ", joint " + std::to_string(jj) : run.title;
-    t += "| " + cell(title) + " | " + std::string(to_string(run.controller)) + " | " + durations + " | " +
-         std::to_string(run.delay_ticks) + " | " +
-         (run.compensation.enabled ? "yes (" + std::to_string(run.compensation.delay_ticks) + ")" : "no") + " |";
-    if (limited)
-      t += " " + (std::isfinite(j.limits.max_torque_nm) ? num("%.4g", j.limits.max_torque_nm) : std::string("none")) +
-           " | " + num("%.4g", r.peak_feedforward_nm) + " | " + verdict_text(j) + " | " +
-           num("%.1f %%", 100.0 * r.saturated_fraction()) + " |";
-    if (augmented) t += " " + feedforward_cells(run, results[i], r) + " |";
-    t += " " + num("%.3e", r.metrics.e_max_rad()) + " | " + num("%.3e", r.metrics.rmse_rad()) + " | " +
-         num("%.3g", r.metrics.percent_error(r.theta_max_rad)) + " |\n";
-  }
+      const SimRun& run = runs[i];
+      const SimJoint& j = run.joints[jj];
+      const JointResult& r = results[i].joints[jj];
+      std::string durations;  // every move's T, not only the first's
+      for (const MoveSpec& m : j.trajectory.moves)
+        durations += (durations.empty() ? "" : ", ") + num("%.4g", m.duration_s);
+      const std::string title = run.joints.size() > 1 ? run.title + ", joint " + std::to_string(jj) : run.title;
+      t += "| " + cell(title) + " | " + std::string(to_string(run.controller)) + " | " + durations + " | " +
+           std::to_string(run.delay_ticks) + " | " +
+           (run.compensation.enabled ? "yes (" + std::to_string(run.compensation.delay_ticks) + ")" : "no") + " |";
+      if (limited)
+        t += " " + (std::isfinite(j.limits.max_torque_nm) ? num("%.4g", j.limits.max_torque_nm) : std::string("none")) +
+             " | " + num("%.4g", r.peak_feedforward_nm) + " | " + verdict_text(j) + " | " +
+             num("%.1f %%", 100.0 * r.saturated_fraction()) + " |";
+      if (augmented) t += " " + feedforward_cells(run, results[i], r) + " |";
+      t += " " + num("%.3e", r.metrics.e_max_rad()) + " | " + num("%.3e", r.metrics.rmse_rad()) + " | " +
+           num("%.3g", r.metrics.percent_error(r.theta_max_rad)) + " |\n";
+    }
   return t;
 }
 
@@ -120,8 +120,9 @@ std::vector<std::filesystem::path> write_report(const std::string& sections_path
     std::set<std::string> stems;
     for (const SimRun& run : runs) stems.insert(run_file_stem(run));
     for (const std::string& w : wanted)
-      if (!stems.count(w)) throw std::runtime_error(sections_path + ": section '" + section.title + "': no run '" + w +
-                                                    "' in " + section.config);
+      if (!stems.count(w))
+        throw std::runtime_error(sections_path + ": section '" + section.title + "': no run '" + w + "' in " +
+                                 section.config);
 
     std::string md = "\n## " + section.title + "\n\n";
     if (!section.text.empty()) md += section.text + "\n\n";

@@ -48,7 +48,9 @@ const FaultRow& row(FaultKind kind) noexcept { return kFaults[static_cast<std::s
 
 std::string_view to_string(FaultKind kind) noexcept { return row(kind).name; }
 
-std::string_view to_string(FaultReaction reaction) noexcept { return kFaultReactionNames[static_cast<std::size_t>(reaction)]; }
+std::string_view to_string(FaultReaction reaction) noexcept {
+  return kFaultReactionNames[static_cast<std::size_t>(reaction)];
+}
 
 std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept {
   for (const FaultRow& r : kFaults)

@@ -62,13 +62,13 @@ enum class AfterControlledStop : std::uint8_t {
 /// The fault table of one run: a reaction per fault, and how the reactions behave.
 struct FaultSettings {
   std::array<FaultReaction, kFaultKindCount> reactions{};  ///< indexed by FaultKind
-  double controlled_stop_s = 0.5;            ///< a controlled stop's shortest deceleration, s
+  double controlled_stop_s = 0.5;                          ///< a controlled stop's shortest deceleration, s
   AfterControlledStop after_controlled_stop = AfterControlledStop::disable;
-  double max_enable_velocity_rad_s = 0.05;   ///< hal::EnableGuard: no joint is enabled faster; ≤ 0: off
-  double max_enable_wait_s = 2.0;            ///< hal::EnableGuard: how long enabling waits for that
-  std::uint32_t stale_feedback_ticks = 0;    ///< identical feedback this many ticks is stale; 0: off
-  double stale_feedback_min_torque_nm = 0.5; ///< ... while |u| is at least this
-  std::uint32_t auto_retries = 0;            ///< fault reset and resume this many times, then exit
+  double max_enable_velocity_rad_s = 0.05;    ///< hal::EnableGuard: no joint is enabled faster; ≤ 0: off
+  double max_enable_wait_s = 2.0;             ///< hal::EnableGuard: how long enabling waits for that
+  std::uint32_t stale_feedback_ticks = 0;     ///< identical feedback this many ticks is stale; 0: off
+  double stale_feedback_min_torque_nm = 0.5;  ///< ... while |u| is at least this
+  std::uint32_t auto_retries = 0;             ///< fault reset and resume this many times, then exit
 
   FaultSettings() noexcept {
     for (std::size_t i = 0; i < kFaultKindCount; ++i) reactions[i] = default_reaction(static_cast<FaultKind>(i));

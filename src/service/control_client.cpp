@@ -11,15 +11,11 @@ namespace jointd::service {
 
 std::string connect_error_message(int err, const std::string& path) {
   switch (err) {
-    case ENOENT:
-      return "jointd is not running: no socket at " + path;
-    case ECONNREFUSED:
-      return "jointd is not running: nothing answers on " + path;
+    case ENOENT: return "jointd is not running: no socket at " + path;
+    case ECONNREFUSED: return "jointd is not running: nothing answers on " + path;
     case EACCES:
-    case EPERM:
-      return "permission denied on " + path + ": add your user to group jointd";
-    default:
-      return "cannot connect to " + path + ": " + std::strerror(err);
+    case EPERM: return "permission denied on " + path + ": add your user to group jointd";
+    default: return "cannot connect to " + path + ": " + std::strerror(err);
   }
 }
 
@@ -27,7 +23,8 @@ ControlClient::ControlClient(const std::string& socket_path) : path_(socket_path
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   if (path_.empty() || path_.size() >= sizeof addr.sun_path)
-    throw ClientError("socket path '" + path_ + "' must have 1 to " + std::to_string(sizeof addr.sun_path - 1) + " bytes");
+    throw ClientError("socket path '" + path_ + "' must have 1 to " + std::to_string(sizeof addr.sun_path - 1) +
+                      " bytes");
   std::memcpy(addr.sun_path, path_.c_str(), path_.size() + 1);
   fd_.reset(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd_) throw ClientError(std::string("cannot create a socket: ") + std::strerror(errno));
@@ -51,7 +48,8 @@ nlohmann::json ControlClient::read_reply(std::chrono::milliseconds timeout) {
     if (const auto nl = in_.find('\n'); nl != std::string::npos) {
       nlohmann::json reply = nlohmann::json::parse(in_.substr(0, nl), nullptr, false);
       in_.erase(0, nl + 1);
-      if (reply.is_discarded() || !reply.is_object()) throw ClientError("jointd sent a reply that is not a JSON object");
+      if (reply.is_discarded() || !reply.is_object())
+        throw ClientError("jointd sent a reply that is not a JSON object");
       return reply;
     }
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -76,7 +74,8 @@ nlohmann::json ControlClient::request(const Command& command, std::chrono::milli
   for (;;) {
     nlohmann::json reply = read_reply(timeout);
     const auto it = reply.find("id");
-    if (it == reply.end() || it->is_null() || (it->is_number_unsigned() && it->get<std::uint64_t>() == id)) return reply;
+    if (it == reply.end() || it->is_null() || (it->is_number_unsigned() && it->get<std::uint64_t>() == id))
+      return reply;
   }
 }
 

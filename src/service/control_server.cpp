@@ -130,7 +130,7 @@ void ControlServer::wake() noexcept {
 
 ServerCounters ControlServer::counters() const noexcept {
   auto get = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
-  return {get(counters_.requests_served), get(counters_.requests_refused), get(counters_.bad_requests),
+  return {get(counters_.requests_served),  get(counters_.requests_refused), get(counters_.bad_requests),
           get(counters_.clients_accepted), get(counters_.clients_refused),  get(counters_.clients_timed_out),
           get(counters_.clients_dropped)};
 }
@@ -148,7 +148,8 @@ void ControlServer::run(std::stop_token stop) {
 
 std::chrono::milliseconds ControlServer::next_deadline_in(std::chrono::milliseconds cap) const {
   const auto now = clock_();
-  const auto idle = std::chrono::duration_cast<steady_clock::duration>(std::chrono::duration<double>(settings_.idle_timeout_s));
+  const auto idle =
+      std::chrono::duration_cast<steady_clock::duration>(std::chrono::duration<double>(settings_.idle_timeout_s));
   auto wait = std::chrono::duration_cast<steady_clock::duration>(cap);
   for (const Client& c : clients_) wait = std::min(wait, (c.closing ? c.closing_since : c.last_request) + idle - now);
   if (accept_paused_until_ > now) wait = std::min(wait, accept_paused_until_ - now);
@@ -199,11 +200,12 @@ void ControlServer::accept_clients() {
     }
     if (clients_.size() >= settings_.max_clients) {
       counters_.clients_refused.fetch_add(1, std::memory_order_relaxed);
-      const std::string line = error_reply(std::nullopt, {ErrorCode::too_many_clients,
-                                                          std::to_string(settings_.max_clients) +
-                                                              " clients are connected; allowed: at most that many"});
+      const std::string line = error_reply(
+          std::nullopt, {ErrorCode::too_many_clients,
+                         std::to_string(settings_.max_clients) + " clients are connected; allowed: at most that many"});
       [[maybe_unused]] const ssize_t n = ::send(fd.get(), line.data(), line.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-      spdlog::warn("control socket: refused a client ({}): {} are connected", peer_text(fd.get()), settings_.max_clients);
+      spdlog::warn("control socket: refused a client ({}): {} are connected", peer_text(fd.get()),
+                   settings_.max_clients);
       continue;
     }
     counters_.clients_accepted.fetch_add(1, std::memory_order_relaxed);
@@ -238,9 +240,10 @@ void ControlServer::read_from(Client& c) {
   c.in.erase(0, start);
   if (!c.closing && !c.dropped && c.in.size() > kMaxRequestBytes) {
     counters_.bad_requests.fetch_add(1, std::memory_order_relaxed);
-    close_after(c, error_reply(std::nullopt, {ErrorCode::line_too_long,
-                                              "a line of more than " + std::to_string(kMaxRequestBytes) + " bytes; allowed: at most " +
-                                                  std::to_string(kMaxRequestBytes) + " bytes per line"}));
+    close_after(c, error_reply(std::nullopt,
+                               {ErrorCode::line_too_long, "a line of more than " + std::to_string(kMaxRequestBytes) +
+                                                              " bytes; allowed: at most " +
+                                                              std::to_string(kMaxRequestBytes) + " bytes per line"}));
   }
 }
 
@@ -258,10 +261,10 @@ void ControlServer::handle_line(Client& c, std::string_view line) {
   }
   if (!within_rate) {
     counters_.requests_refused.fetch_add(1, std::memory_order_relaxed);
-    queue_reply(c, error_reply(request.id, {ErrorCode::busy, "more than " + std::to_string(settings_.request_burst) +
-                                                                 " requests at once or " +
-                                                                 fmt::format("{}", settings_.max_requests_per_s) +
-                                                                 " per second; allowed: slower"}));
+    queue_reply(c, error_reply(request.id,
+                               {ErrorCode::busy,
+                                "more than " + std::to_string(settings_.request_burst) + " requests at once or " +
+                                    fmt::format("{}", settings_.max_requests_per_s) + " per second; allowed: slower"}));
     return;
   }
   counters_.requests_served.fetch_add(1, std::memory_order_relaxed);

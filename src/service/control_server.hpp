@@ -54,9 +54,9 @@ struct ServerCounters {
   std::uint64_t requests_refused = 0;  ///< answered `busy` by the rate limit
   std::uint64_t bad_requests = 0;      ///< answered with a parse error (bad_json, bad_field, ...)
   std::uint64_t clients_accepted = 0;
-  std::uint64_t clients_refused = 0;   ///< too_many_clients
-  std::uint64_t clients_timed_out = 0; ///< idle_timeout
-  std::uint64_t clients_dropped = 0;   ///< did not read their replies, or the socket failed
+  std::uint64_t clients_refused = 0;    ///< too_many_clients
+  std::uint64_t clients_timed_out = 0;  ///< idle_timeout
+  std::uint64_t clients_dropped = 0;    ///< did not read their replies, or the socket failed
 };
 
 class ControlServer {
@@ -65,8 +65,9 @@ class ControlServer {
 
   /// Binds and listens on settings.socket_path. `clock` drives the idle timeout and the rate
   /// limit (tests pass a manual one). Throws ServiceError.
-  ControlServer(const ServiceSettings& settings, CommandHandler& handler,
-                Clock clock = [] { return std::chrono::steady_clock::now(); });
+  ControlServer(
+      const ServiceSettings& settings, CommandHandler& handler,
+      Clock clock = [] { return std::chrono::steady_clock::now(); });
   /// Closes every client and removes the socket file if it is still the one this server bound.
   ~ControlServer();
   ControlServer(const ControlServer&) = delete;
@@ -112,7 +113,7 @@ class ControlServer {
   CommandHandler& handler_;
   Clock clock_;
   UniqueFd listener_;
-  UniqueFd wake_fd_;  // eventfd
+  UniqueFd wake_fd_;                                             // eventfd
   std::chrono::steady_clock::time_point accept_paused_until_{};  // after accept failed (EMFILE, ...)
   dev_t socket_dev_ = 0;
   ino_t socket_ino_ = 0;

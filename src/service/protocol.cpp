@@ -30,9 +30,9 @@ const std::array<CommandInfo, std::variant_size_v<Command>>& commands() {
   return table;
 }
 
-constexpr std::array<std::string_view, 10> kErrorNames{"bad_json", "bad_field", "unknown_command", "line_too_long",
-                                                       "busy", "rejected", "not_permitted", "too_many_clients",
-                                                       "idle_timeout", "internal"};
+constexpr std::array<std::string_view, 10> kErrorNames{
+    "bad_json", "bad_field",     "unknown_command",  "line_too_long", "busy",
+    "rejected", "not_permitted", "too_many_clients", "idle_timeout",  "internal"};
 
 // Thrown inside the parser only, to leave a nested check with its message.
 struct Invalid {
@@ -85,8 +85,9 @@ void only_fields(const json& object, const std::string& path, const std::vector<
 
 JointMove read_joint_move(const json& v, std::size_t index) {
   const std::string path = "joints[" + std::to_string(index) + "].";
-  if (!v.is_object()) bad_field("'joints[" + std::to_string(index) + "]' is a " + type_of(v) +
-                                "; allowed: an object {joint, target_rad, duration_s}");
+  if (!v.is_object())
+    bad_field("'joints[" + std::to_string(index) + "]' is a " + type_of(v) +
+              "; allowed: an object {joint, target_rad, duration_s}");
   only_fields(v, path, {"joint", "target_rad", "duration_s"}, "a joint of a move");
   JointMove m;
   const auto joint = v.find("joint");
@@ -106,8 +107,9 @@ MoveCommand read_move(const json& request) {
   const auto trajectory = request.find("trajectory");
   const auto joints = request.find("joints");
   if ((trajectory == request.end()) == (joints == request.end()))
-    bad_field("a move needs exactly one of 'trajectory' (a configured trajectory's name) or 'joints' "
-              "(a list of {joint, target_rad, duration_s})");
+    bad_field(
+        "a move needs exactly one of 'trajectory' (a configured trajectory's name) or 'joints' "
+        "(a list of {joint, target_rad, duration_s})");
   if (trajectory != request.end()) {
     if (!trajectory->is_string() || !is_valid_trajectory_name(trajectory->get_ref<const std::string&>()))
       bad_field("'trajectory' is " + shown(*trajectory) + "; allowed: a name of 1 to " +
@@ -160,15 +162,16 @@ TrajectoryCommand read_trajectory(const json& request) {
     }
   }
   const auto points = request.find("waypoints");
-  const std::string allowed = "a list of 2 to " + std::to_string(kMaxWaypoints) +
-                              " objects {t_s, positions_rad, velocities_rad_s (optional)}";
+  const std::string allowed =
+      "a list of 2 to " + std::to_string(kMaxWaypoints) + " objects {t_s, positions_rad, velocities_rad_s (optional)}";
   if (points == request.end()) bad_field("missing field 'waypoints': " + allowed);
   if (!points->is_array() || points->size() < 2 || points->size() > kMaxWaypoints)
     bad_field("'waypoints' is " + shown(*points) + "; allowed: " + allowed);
   for (std::size_t i = 0; i < points->size(); ++i) {
     const json& w = (*points)[i];
     const std::string path = "waypoints[" + std::to_string(i) + "].";
-    if (!w.is_object()) bad_field("'waypoints[" + std::to_string(i) + "]' is a " + type_of(w) + "; allowed: " + allowed);
+    if (!w.is_object())
+      bad_field("'waypoints[" + std::to_string(i) + "]' is a " + type_of(w) + "; allowed: " + allowed);
     only_fields(w, path, {"t_s", "positions_rad", "velocities_rad_s"}, "a waypoint");
     Waypoint p;
     p.t_s = finite_number(w, path, "t_s", 0.0, false, kMaxDurationS, "s");
@@ -185,9 +188,12 @@ bool too_deep(std::string_view line) noexcept {
   bool in_string = false, escaped = false;
   for (const char c : line) {
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -265,9 +271,7 @@ json command_fields(const Command& command) {
   return fields;
 }
 
-std::string line_of(const json& object) {
-  return object.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-}
+std::string line_of(const json& object) { return object.dump(-1, ' ', false, json::error_handler_t::replace) + "\n"; }
 
 json id_json(RequestId id) { return id ? json(*id) : json(nullptr); }
 
@@ -304,9 +308,10 @@ ParsedRequest parse_request(std::string_view line) noexcept {
     }
     const json request = json::parse(line, nullptr, false);
     if (request.is_discarded() || !request.is_object()) {
-      out.body = ProtocolError{ErrorCode::bad_json,
-                               request.is_discarded() ? "not valid JSON; allowed: one JSON object per line"
-                                                      : "a JSON " + type_of(request) + "; allowed: one JSON object per line"};
+      out.body =
+          ProtocolError{ErrorCode::bad_json,
+                        request.is_discarded() ? "not valid JSON; allowed: one JSON object per line"
+                                               : "a JSON " + type_of(request) + "; allowed: one JSON object per line"};
       return out;
     }
     out.id = read_id(request);

@@ -17,10 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/joint_array.hpp"               // kMaxJoints
+#include "model/joint_array.hpp"             // kMaxJoints
 #include "trajectory/trajectory_bounds.hpp"  // kMaxAngleRad, kMaxDurationS
 #include "trajectory/waypoint_path.hpp"
-#include "util/identifier.hpp"               // is_valid_trajectory_name
+#include "util/identifier.hpp"  // is_valid_trajectory_name
 
 namespace jointd::service {
 
@@ -76,7 +76,7 @@ struct JointMove {
 /// The parser checks form and absolute bounds; the handler checks the joint count, limits and
 /// torque feasibility.
 struct MoveCommand {
-  std::string trajectory;        ///< empty: inline
+  std::string trajectory;         ///< empty: inline
   std::vector<JointMove> joints;  ///< empty: named
 };
 

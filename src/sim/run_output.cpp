@@ -144,13 +144,13 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
       // Each joint's plant, model and moves (a multi-joint run's joints differ).
       for (std::size_t jj = 0; jj < run.joints.size(); ++jj) {
         const SimJoint& j = run.joints[jj];
-        out << "  " << (several ? "joint " + std::to_string(jj) + ": " : "") << "plant I = "
-            << format("%.3g", j.plant.inertia_kgm2) << " kg·m², model I = " << format("%.3g", j.model.inertia_kgm2)
+        out << "  " << (several ? "joint " + std::to_string(jj) + ": " : "")
+            << "plant I = " << format("%.3g", j.plant.inertia_kgm2)
+            << " kg·m², model I = " << format("%.3g", j.model.inertia_kgm2)
             << " kg·m², T = " << move_durations_text(j.trajectory) << " s" << (several ? "\n" : "");
       }
-      out << (several ? "  " : ", ") << "control period " << format("%.3g", run.control_period_s * 1e3)
-          << " ms, delay " << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s)
-          << " s simulated\n";
+      out << (several ? "  " : ", ") << "control period " << format("%.3g", run.control_period_s * 1e3) << " ms, delay "
+          << run.delay_ticks << " tick(s), " << format("%.3f", results[i].duration_s) << " s simulated\n";
       if (results[i].fault) out << "  ended by " << describe(LoopOutcome{results[i].fault}, {}) << "\n";
       if (run.compensation.enabled)
         out << "  compensating the hold and a delay of " << run.compensation.delay_ticks << " tick(s)\n";
@@ -158,7 +158,8 @@ void print_tables(std::ostream& out, const std::vector<SimRun>& runs, const std:
         const SimJoint& lj = run.joints[jj];
         if (!std::isfinite(lj.limits.max_torque_nm)) continue;
         out << "  joint " << jj << ": max torque " << format("%.4g", lj.limits.max_torque_nm) << " N·m, the move needs "
-            << format("%.4g", lj.feasibility.needed_nm) << " N·m (peak |u_ff|): " << verdict_name(lj.feasibility.verdict);
+            << format("%.4g", lj.feasibility.needed_nm)
+            << " N·m (peak |u_ff|): " << verdict_name(lj.feasibility.verdict);
         if (lj.feasibility.verdict == TorqueVerdict::scaled)
           out << " to T = " << move_durations_text(lj.trajectory) << " s (needs "
               << format("%.4g", lj.feasibility.scaled_needed_nm) << " N·m)";
@@ -207,9 +208,10 @@ nlohmann::json runs_to_json(const std::vector<SimRun>& runs, const std::vector<S
                         {"trajectory_period_s", trajectory_period_s(run.joints[j].trajectory)},
                         {"move_durations_s", move_durations_json(run.joints[j].trajectory)}});
       if (res.adaptive)
-        joints.back()["adaptation"] = {{"final_estimate", params_json(jr.final_estimate)},
-                                       {"fell_back", jr.fell_back},
-                                       {"fallback_time_s", jr.fell_back ? nlohmann::json(jr.fallback_time_s) : nlohmann::json()}};
+        joints.back()["adaptation"] = {
+            {"final_estimate", params_json(jr.final_estimate)},
+            {"fell_back", jr.fell_back},
+            {"fallback_time_s", jr.fell_back ? nlohmann::json(jr.fallback_time_s) : nlohmann::json()}};
       if (run.learning.enabled()) joints.back()["e_max_rad_per_repetition"] = jr.repetition_e_max_rad;
     }
     const SimJoint& first = run.joints.front();
@@ -254,7 +256,8 @@ void write_run_csv(const std::filesystem::path& path, const SimResult& result) {
                                  s.feedback_nm, s.torque_nm);
       std::fprintf(f, ",%.12g", s.command_nm);
       if (result.adaptive)
-        std::fprintf(f, ",%.9g,%.9g,%.9g", s.estimate.inertia_kgm2, s.estimate.damping_nms, s.estimate.gravity_torque_nm);
+        std::fprintf(f, ",%.9g,%.9g,%.9g", s.estimate.inertia_kgm2, s.estimate.damping_nms,
+                     s.estimate.gravity_torque_nm);
       std::fputc('\n', f);
     }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path.string());
@@ -290,8 +293,10 @@ std::size_t csv_joint_count(const std::filesystem::path& csv) {
   std::size_t joints = 0;
   while (std::getline(in, line)) {
     const std::string time = line.substr(0, line.find(','));
-    if (joints == 0) first_time = time;
-    else if (time != first_time) break;
+    if (joints == 0)
+      first_time = time;
+    else if (time != first_time)
+      break;
     ++joints;
   }
   return std::max<std::size_t>(joints, 1);

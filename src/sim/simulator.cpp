@@ -66,9 +66,8 @@ SimResult simulate(const SimRun& run, bool record_ticks, const std::vector<Itera
     // The caller's correction tables, not owned (an aliasing pointer with no owner).
     std::shared_ptr<const IterativeLearning> learned;
     if (learning) learned = std::shared_ptr<const IterativeLearning>(std::shared_ptr<void>(), &(*learning)[j]);
-    joints.push_back({tables[j],
-                      Controller(run.controller, sj.gains, run.compensation.enabled),
-                      sj.limits, sj.model, std::move(learned)});
+    joints.push_back({tables[j], Controller(run.controller, sj.gains, run.compensation.enabled), sj.limits, sj.model,
+                      std::move(learned)});
     initial.push_back({sj.trajectory.initial_position_rad, 0.0});
   }
 

@@ -10,8 +10,8 @@
 // quick stop or a controlled stop); a controlled stop under way at run_ticks() goes on to its end
 // as if a stop signal came then (a hold, on_complete hold or a stop request's, ends at run_ticks()).
 
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,8 +23,8 @@
 #include "control/joint_limits.hpp"
 #include "control/torque_feasibility.hpp"
 #include "control/tracking_metrics.hpp"
-#include "model/arm_dynamics.hpp"
 #include "loop/arm_tick.hpp"
+#include "model/arm_dynamics.hpp"
 #include "model/joint_array.hpp"
 #include "model/pendulum.hpp"
 #include "trajectory/trajectory_table.hpp"
@@ -77,7 +77,7 @@ struct SimRun {
   LearningSettings learning;      ///< enabled: run by simulate_learning (sim/learning_run.hpp)
   FaultSettings faults;           ///< the reactions to faults, as jointd's faults: block
   OnComplete on_complete = OnComplete::quick_stop;  ///< what the end of the trajectory does
-  std::vector<SimRequest> requests;  ///< what arrives from outside during the run, by tick
+  std::vector<SimRequest> requests;                 ///< what arrives from outside during the run, by tick
 };
 
 /// Ticks a run lasts: the longest trajectory's table plus the hold.
@@ -98,12 +98,12 @@ struct TickRecord {
 
 struct JointResult {
   TrackingMetrics metrics;
-  double theta_max_rad = 0.0;  ///< θ_max of the percent error
-  std::size_t saturated_ticks = 0;  ///< ticks whose command was saturated or rate limited
-  double peak_feedforward_nm = 0.0;  ///< max |u_ff| of the joint's table (what the move asks for)
-  PendulumParams final_estimate{};  ///< adaptive runs: the estimate at the end
-  bool fell_back = false;           ///< adaptive runs: divergence switched it to the nominal model
-  double fallback_time_s = 0.0;     ///< … at this time
+  double theta_max_rad = 0.0;                ///< θ_max of the percent error
+  std::size_t saturated_ticks = 0;           ///< ticks whose command was saturated or rate limited
+  double peak_feedforward_nm = 0.0;          ///< max |u_ff| of the joint's table (what the move asks for)
+  PendulumParams final_estimate{};           ///< adaptive runs: the estimate at the end
+  bool fell_back = false;                    ///< adaptive runs: divergence switched it to the nominal model
+  double fallback_time_s = 0.0;              ///< … at this time
   std::vector<double> repetition_e_max_rad;  ///< learning runs: E_max of repetition 1 … K
   double saturated_fraction() const noexcept {
     return metrics.count() ? static_cast<double>(saturated_ticks) / static_cast<double>(metrics.count()) : 0.0;
@@ -113,8 +113,8 @@ struct JointResult {
 struct SimResult {
   double duration_s = 0.0;  ///< last tick's time
   std::vector<JointResult> joints;
-  std::vector<TickRecord> ticks;  ///< filled only when asked for
-  bool adaptive = false;          ///< the run's feedforward adapted (StepOutput::estimate is the estimate)
+  std::vector<TickRecord> ticks;       ///< filled only when asked for
+  bool adaptive = false;               ///< the run's feedforward adapted (StepOutput::estimate is the estimate)
   std::optional<DetectedFault> fault;  ///< the fault (a stop signal included) that ended the run, as jointd's
 };
 

@@ -9,9 +9,7 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }
 
-double SinePulse::amplitude_rad_s2() const noexcept {
-  return kTwoPi * displacement_rad / (period_s * period_s);
-}
+double SinePulse::amplitude_rad_s2() const noexcept { return kTwoPi * displacement_rad / (period_s * period_s); }
 
 double SinePulse::acceleration_rad_s2(double t_s) const noexcept {
   const double tau = t_s - start_time_s;

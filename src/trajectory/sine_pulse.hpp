@@ -6,8 +6,8 @@
 namespace jointd {
 
 struct SinePulse {
-  double start_time_s = 0.0;      ///< t1: the pulse begins
-  double period_s = 1.0;          ///< T: the pulse lasts one sine period
+  double start_time_s = 0.0;  ///< t1: the pulse begins
+  double period_s = 1.0;      ///< T: the pulse lasts one sine period
   double start_position_rad = 0.0;
   double displacement_rad = 1.0;  ///< Δθ = θ_target − θ_start
 

@@ -48,10 +48,10 @@ const SmoothingFilter::Matrix6& SmoothingFilter::transition(double h_s) {
   m(1, 0) = -omega_rad_s_;  // ċ = −Ω·s
   m(2, 0) = w;              // ż1 = ω_f·(s − z1)
   m(2, 2) = -w;
-  m(3, 2) = w;              // ż2 = ω_f·(z1 − z2)
+  m(3, 2) = w;  // ż2 = ω_f·(z1 − z2)
   m(3, 3) = -w;
-  m(4, 3) = 1.0;            // v̇ = z2
-  m(5, 4) = 1.0;            // ṗ = v
+  m(4, 3) = 1.0;  // v̇ = z2
+  m(5, 4) = 1.0;  // ṗ = v
   const Matrix6 step = (m * h_s).exp();
   return cache_.emplace(key, step).first->second;
 }

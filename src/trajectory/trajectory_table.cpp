@@ -191,13 +191,13 @@ std::vector<TrajectorySample> spline_states(const TrajectorySpec& spec, const Pe
     const double t = static_cast<double>(k) * period_s;
     const JointMotion mid = spline_at(spec.knots, t + period_s / 2.0, segment);
     const JointMotion next = spline_at(spec.knots, static_cast<double>(k + 1) * period_s, segment);
-    states.push_back({now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2,
-                      inverse_dynamics_nm(model, now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2),
-                      now.position_rad, now.velocity_rad_s,
-                      IntervalMean{(next.velocity_rad_s - now.velocity_rad_s) / period_s,
-                                   (next.position_rad - now.position_rad) / period_s,
-                                   (std::sin(now.position_rad) + 4.0 * std::sin(mid.position_rad) +
-                                    std::sin(next.position_rad)) / 6.0}});
+    states.push_back(
+        {now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2,
+         inverse_dynamics_nm(model, now.position_rad, now.velocity_rad_s, now.acceleration_rad_s2), now.position_rad,
+         now.velocity_rad_s,
+         IntervalMean{
+             (next.velocity_rad_s - now.velocity_rad_s) / period_s, (next.position_rad - now.position_rad) / period_s,
+             (std::sin(now.position_rad) + 4.0 * std::sin(mid.position_rad) + std::sin(next.position_rad)) / 6.0}});
     now = next;
   }
   return states;
@@ -230,7 +230,12 @@ TrajectoryTable::TrajectoryTable(const TrajectorySpec& spec, const PendulumParam
   // The sample held after the end (at()): the target at rest, within kSettledRad of the filter's
   // last one, and the model's static torque there — a hold has no inertia or damping term.
   const double target = final_position_rad(spec);
-  samples_.back() = {target, 0.0, 0.0, inverse_dynamics_nm(model, target, 0.0, 0.0), target, 0.0,
+  samples_.back() = {target,
+                     0.0,
+                     0.0,
+                     inverse_dynamics_nm(model, target, 0.0, 0.0),
+                     target,
+                     0.0,
                      IntervalMean{0.0, 0.0, std::sin(target)}};
 }
 

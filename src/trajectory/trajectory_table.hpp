@@ -104,7 +104,8 @@ struct IntervalMean {
 
 /// Eq. 24 averaged over the period: the torque a model's feedforward holds over it.
 inline double mean_feedforward_nm(const PendulumParams& p, const IntervalMean& m) noexcept {
-  return p.inertia_kgm2 * m.acceleration_rad_s2 + p.damping_nms * m.velocity_rad_s + p.gravity_torque_nm * m.sin_position;
+  return p.inertia_kgm2 * m.acceleration_rad_s2 + p.damping_nms * m.velocity_rad_s +
+         p.gravity_torque_nm * m.sin_position;
 }
 
 /// Desired state and feedforward at one control tick.

@@ -55,8 +55,10 @@ std::vector<Entry> corpus() {
     if (file.path().extension() != ".yaml") continue;
     std::ifstream in(file.path());
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    Entry e{std::filesystem::relative(file.path(), JOINTD_SOURCE_DIR).string(), header_value(text, "expect"),
-            header_value(text, "at"), {}};
+    Entry e{std::filesystem::relative(file.path(), JOINTD_SOURCE_DIR).string(),
+            header_value(text, "expect"),
+            header_value(text, "at"),
+            {}};
     std::istringstream tools(header_value(text, "tools"));
     for (std::string t; tools >> t;) e.tools.push_back(t);
     entries.push_back(e);
@@ -91,7 +93,8 @@ void expect_rejected(const std::string& exe, const std::vector<std::string>& arg
   EXPECT_THAT(err, Not(HasSubstr("runtime error")));
 }
 
-void expect_rejected_by_all(const std::vector<std::string>& tools, const std::string& path, const std::string& message) {
+void expect_rejected_by_all(const std::vector<std::string>& tools, const std::string& path,
+                            const std::string& message) {
   for (const std::string& tool : tools) {
     if (tool == "jointd") {
       expect_rejected(JOINTD_EXE, {"--check-config", path}, "config error: ", message);
@@ -99,7 +102,8 @@ void expect_rejected_by_all(const std::vector<std::string>& tools, const std::st
     } else if (tool == "jointsim") {
       expect_rejected(JOINTSIM_EXE, {"--config", path}, "jointsim: config error: ", message);
     } else if (tool == "jointd-simdrive") {
-      expect_rejected(JOINTD_SIMDRIVE_EXE, {"--config", path, "--interface", "nonexistent0"}, "config error: ", message);
+      expect_rejected(JOINTD_SIMDRIVE_EXE, {"--config", path, "--interface", "nonexistent0"},
+                      "config error: ", message);
     } else {
       ADD_FAILURE() << "unknown tool '" << tool << "' in " << path;
     }
@@ -134,7 +138,8 @@ TEST(BadConfigFile, AnEmptyFileIsRejectedAtItsStart) {
 }
 
 TEST(BadConfigFile, ADirectoryIsNoConfig) {
-  const std::string dir = std::filesystem::temp_directory_path() / ("jointd-dir-" + std::to_string(::getpid()) + ".yaml");
+  const std::string dir =
+      std::filesystem::temp_directory_path() / ("jointd-dir-" + std::to_string(::getpid()) + ".yaml");
   std::filesystem::create_directory(dir);
   expect_rejected_by_all({"jointd", "jointsim"}, dir, dir + ": is a directory, not a config file");
   std::filesystem::remove(dir);

@@ -8,8 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_process.hpp"
 #include "support/temp_dir.hpp"
@@ -57,7 +57,8 @@ TEST(JointdProcess, RunsTheTrajectoryAndMatchesJointsimOnTheSameFile) {
   EXPECT_NEAR(s["e_max_rad"].get<double>(), offline["e_max_rad"].get<double>(), 1e-12);
   EXPECT_NEAR(s["rmse_rad"].get<double>(), offline["rmse_rad"].get<double>(), 1e-12);
   EXPECT_NEAR(s["percent_error"].get<double>(), offline["percent_error"].get<double>(), 1e-9);
-  for (const char* key : {"overruns", "telemetry_dropped", "minor_faults_in_loop"}) EXPECT_TRUE(s[key].is_number()) << key;
+  for (const char* key : {"overruns", "telemetry_dropped", "minor_faults_in_loop"})
+    EXPECT_TRUE(s[key].is_number()) << key;
   for (const char* key : {"wake_latency_us", "compute_us"})
     for (const char* q : {"p50", "p99", "max"}) EXPECT_TRUE(s[key][q].is_number()) << key << "." << q;
   EXPECT_EQ(s["telemetry_dropped"], 0);
@@ -239,29 +240,34 @@ TEST(JointdProcess, CheckConfigFindsAnOutputDirectoryThatCannotBeCreated) {
   test::ChildProcess check(JOINTD_EXE, {"--check-config", config.string()});
   EXPECT_EQ(check.wait(), 2);
   EXPECT_EQ(check.out(), "");
-  EXPECT_THAT(check.err(), HasSubstr("telemetry.csv_path: the directory " + (dir.path() / "file").string() +
-                                     " cannot be created or written (" + (dir.path() / "file").string() +
-                                     " is not a directory)"));
+  EXPECT_THAT(check.err(),
+              HasSubstr("telemetry.csv_path: the directory " + (dir.path() / "file").string() +
+                        " cannot be created or written (" + (dir.path() / "file").string() + " is not a directory)"));
   test::ChildProcess run(JOINTD_EXE, {"--config", config.string()});
   EXPECT_EQ(run.wait(), 1);  // a start-up failure, named with the reason
-  EXPECT_THAT(run.err(), HasSubstr("cannot create the directory " + (dir.path() / "file").string() +
-                                   " (telemetry.csv_path): "));
+  EXPECT_THAT(run.err(),
+              HasSubstr("cannot create the directory " + (dir.path() / "file").string() + " (telemetry.csv_path): "));
 }
 
 TEST(Programs, VersionNamesTheReleaseAndTheCommit) {
-  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
-           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
-           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+  for (const auto& [exe, name] :
+       std::vector<std::pair<std::string, std::string>>{{JOINTD_EXE, "jointd"},
+                                                        {JOINTSIM_EXE, "jointsim"},
+                                                        {JOINTCTL_EXE, "jointctl"},
+                                                        {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
     test::ChildProcess p(exe, {"--version"});
     EXPECT_EQ(p.wait(), 0) << name;
-    EXPECT_THAT(p.out(), ::testing::MatchesRegex(name + " [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-zA-Z.-]+\\)\n")) << name;
+    EXPECT_THAT(p.out(), ::testing::MatchesRegex(name + " [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-zA-Z.-]+\\)\n"))
+        << name;
   }
 }
 
 TEST(Programs, HelpNamesTheProgramNotItsPath) {
-  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
-           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
-           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+  for (const auto& [exe, name] :
+       std::vector<std::pair<std::string, std::string>>{{JOINTD_EXE, "jointd"},
+                                                        {JOINTSIM_EXE, "jointsim"},
+                                                        {JOINTCTL_EXE, "jointctl"},
+                                                        {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
     test::ChildProcess p(exe, {"--help"});
     EXPECT_EQ(p.wait(), 0) << name;
     EXPECT_THAT(p.out(), HasSubstr("Usage: " + name + " ")) << name;
@@ -270,9 +276,11 @@ TEST(Programs, HelpNamesTheProgramNotItsPath) {
 }
 
 TEST(Programs, AUsageErrorExitsTwoWithOneLineNotCli11sCodes) {
-  for (const auto& [exe, name] : std::vector<std::pair<std::string, std::string>>{
-           {JOINTD_EXE, "jointd"}, {JOINTSIM_EXE, "jointsim"}, {JOINTCTL_EXE, "jointctl"},
-           {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
+  for (const auto& [exe, name] :
+       std::vector<std::pair<std::string, std::string>>{{JOINTD_EXE, "jointd"},
+                                                        {JOINTSIM_EXE, "jointsim"},
+                                                        {JOINTCTL_EXE, "jointctl"},
+                                                        {JOINTD_SIMDRIVE_EXE, "jointd-simdrive"}}) {
     test::ChildProcess p(exe, {"--no-such-option"});
     EXPECT_EQ(p.wait(), 2) << name;  // CLI11 would exit 109
     EXPECT_EQ(p.out(), "") << name;
@@ -325,12 +333,14 @@ std::string short_run(const std::string& extra, const std::string& limits = "",
 control_period_s: 0.001
 overrun: {max_consecutive: 0, max_in_window: 0}
 backend: sim
-realtime: )" + realtime + "\n" + extra + R"(
+realtime: )" +
+         realtime + "\n" + extra + R"(
 joints:
   - plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}
-)" + limits + R"(
+)" + limits +
+         R"(
     trajectory: {moves: [{target_rad: 0.5, duration_s: 0.2, start_delay_s: 0.0}]}
 )";
 }
@@ -371,8 +381,8 @@ TEST(JointdProcess, OnCompleteQuickStopAndControlledStopEndTheRunByThemselves) {
     test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", summary});
     ASSERT_EQ(jointd.wait(), 0) << jointd.err();
     EXPECT_THAT(jointd.out(), HasSubstr("run completed")) << choice;
-    EXPECT_THAT(jointd.err(), HasSubstr(choice == "quick_stop" ? "drives halted (quick stop)"
-                                                               : "drives halted (disable voltage)"));
+    EXPECT_THAT(jointd.err(),
+                HasSubstr(choice == "quick_stop" ? "drives halted (quick stop)" : "drives halted (disable voltage)"));
     EXPECT_EQ(read_json(summary)["end"], "completed");
     std::remove(summary.c_str());
   }
@@ -384,7 +394,7 @@ TEST(JointdProcess, AFailedStartLeavesThePreviousTelemetryAsItWas) {
   std::ofstream(csv) << "the previous run\n";
   // A CPU the machine lacks, enforced: the loop thread cannot be started.
   test::TempFile config("affinity.yaml", short_run("on_complete: quick_stop\ntelemetry: {csv_path: " + csv + "}", "",
-                                                  "{policy: enforce, cpu_affinity: [1000]}"));
+                                                   "{policy: enforce, cpu_affinity: [1000]}"));
   test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path()});
   EXPECT_NE(jointd.wait(), 0) << jointd.err();
   EXPECT_EQ(slurp(csv), "the previous run\n");
@@ -411,7 +421,8 @@ TEST(JointdProcess, ARunKeepsThePreviousRunsTelemetryAsDot1) {
 
 TEST(JointdProcess, ASummaryThatCannotBeWrittenKeepsTheFaultsExitCode) {
   // The summary's write threw after the run, and a fault's exit 6 became 1.
-  test::TempFile config("fault.yaml", short_run("on_complete: quick_stop", "    limits: {max_following_error_rad: 1e-6}"));
+  test::TempFile config("fault.yaml",
+                        short_run("on_complete: quick_stop", "    limits: {max_following_error_rad: 1e-6}"));
   test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path(), "--summary-json", "/nonexistent-dir/summary.json"});
   EXPECT_EQ(jointd.wait(), 6) << jointd.err();
   EXPECT_THAT(jointd.err(), HasSubstr("cannot write the summary to /nonexistent-dir/summary.json"));

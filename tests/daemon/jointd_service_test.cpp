@@ -8,8 +8,8 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <vector>
 #include <thread>
+#include <vector>
 
 #include "daemon/run_process.hpp"
 #include "service/control_client.hpp"
@@ -19,8 +19,8 @@ namespace jointd {
 namespace {
 
 using namespace std::chrono_literals;
-using ::testing::HasSubstr;
 using service::ControlClient;
+using ::testing::HasSubstr;
 
 // One socket per jointd started: a killed one may leave its file behind.
 int instance = 0;
@@ -42,7 +42,8 @@ compensation: {delay_ticks: 1}
 flight_recorder: {directory: ""}
 faults: {controlled_stop_s: 0.2, max_enable_wait_s: 10}  # a released arm swings for seconds before a fault-reset may enable it
 service:
-  socket_path: )" + socket + R"(
+  socket_path: )" +
+         socket + R"(
   move_while_moving: queue
   trajectories:
     - name: up
@@ -53,10 +54,12 @@ service:
       joints: [{joint: shoulder, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0, dwell_s: 1.0}]}]
 joints:
   - name: shoulder
-    plant: )" + plant + R"(
+    plant: )" +
+         plant + R"(
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-    limits: )" + limits + "\n";
+    limits: )" +
+         limits + "\n";
 }
 
 struct Service {
@@ -139,8 +142,9 @@ TEST(JointdService, FollowsATrajectoryOfWaypointsAndRefusesOneBeyondALimit) {
   // From 0.6 rad: a waypoint above max_position_rad 1.2.
   const nlohmann::json refused = c.request(service::TrajectoryCommand{{}, {{0.0, {0.6}, {}}, {1.0, {1.3}, {}}}});
   EXPECT_EQ(refused["error"], "rejected") << refused.dump();
-  EXPECT_EQ(refused["message"], "waypoint 1 (t_s 1): joint shoulder: positions_rad[0] 1.3 is above "
-                                "limits.max_position_rad 1.2; allowed: positions within [-1, 1.2]");
+  EXPECT_EQ(refused["message"],
+            "waypoint 1 (t_s 1): joint shoulder: positions_rad[0] 1.3 is above "
+            "limits.max_position_rad 1.2; allowed: positions within [-1, 1.2]");
   svc.jointd.signal(SIGTERM);
   EXPECT_EQ(svc.jointd.wait(), 0) << svc.jointd.err();
 }
@@ -259,7 +263,7 @@ TEST(JointdService, StopDuringAMoveHoldsAndEstopFaultsUntilReset) {
   EXPECT_EQ(c.request(inline_move(0.0, 1.0))["error"], "not_permitted");
   EXPECT_TRUE(c.request(service::FaultResetCommand{})["ok"]);
   EXPECT_EQ(svc.wait_for(c, "holding", 15s)["state"], "holding");  // once the released arm is at rest
-  EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);  // moves again
+  EXPECT_TRUE(c.request(inline_move(0.0, 1.0))["ok"]);             // moves again
 }
 
 // After `stop`, status says stopping until the desired trajectory is at rest
@@ -415,9 +419,9 @@ TEST(JointdService, AFaultResetWhileTheArmStillMovesIsRefusedNamingItsVelocity) 
 // A control socket that cannot be served is a start-up failure after the loop
 // thread exists; jointd must release that thread, say why, and exit 1, never wait for ever.
 void expect_startup_failure_within_bounds(const std::string& socket, const std::string& why) {
-  const test::TempFile config("unservable.yaml",
-                              service_config("{max_torque_nm: 20.0}",
-                                             "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}", socket));
+  const test::TempFile config(
+      "unservable.yaml",
+      service_config("{max_torque_nm: 20.0}", "{inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}", socket));
   test::ChildProcess jointd(JOINTD_EXE, {"--config", config.path()});
   const std::optional<int> code = jointd.wait_for(10s);
   if (!code) {

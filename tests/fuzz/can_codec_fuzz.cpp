@@ -49,14 +49,15 @@ void decode_sdo(NodeId node, const Frame& f) {
   if (const auto r = decode_sdo_download_initiate_segmented(node, f)) {
     require(r->size_bytes.has_value() == ((f.data[0] & 0x01) != 0), "download initiate: s says the size");
     if (r->size_bytes) {
-      const auto back =
-          decode_sdo_download_initiate_segmented(node, encode_sdo_download_initiate_segmented(node, r->object, *r->size_bytes));
+      const auto back = decode_sdo_download_initiate_segmented(
+          node, encode_sdo_download_initiate_segmented(node, r->object, *r->size_bytes));
       require(back && *back == *r, "SDO download initiate encode/decode");
     }
     require(!decode_sdo_request(node, f), "a download initiate is not an expedited write");
   }
   if (const auto s = decode_sdo_download_segment(node, f)) {
-    const auto back = decode_sdo_download_segment(node, encode_sdo_download_segment(node, s->toggle, s->data(), s->last));
+    const auto back =
+        decode_sdo_download_segment(node, encode_sdo_download_segment(node, s->toggle, s->data(), s->last));
     require(back && *back == *s, "SDO download segment encode/decode");
   }
   if (const auto t = decode_sdo_upload_segment_request(node, f)) {
@@ -64,7 +65,8 @@ void decode_sdo(NodeId node, const Frame& f) {
     require(back && *back == *t, "SDO upload segment request encode/decode");
   }
   if (const auto a = decode_sdo_client_abort(node, f)) {
-    if (f.data[0] == 0x80) require(encode_sdo_client_abort(node, a->object, a->code) == f, "SDO client abort round trip");
+    if (f.data[0] == 0x80)
+      require(encode_sdo_client_abort(node, a->object, a->code) == f, "SDO client abort round trip");
     const auto back = decode_sdo_client_abort(node, encode_sdo_client_abort(node, a->object, a->code));
     require(back && *back == *a, "SDO client abort encode/decode");
   }
@@ -107,8 +109,7 @@ void decode_sdo(NodeId node, const Frame& f) {
     require(!decode_sdo_response(node, f), "a segment is not an initiate answer");
   }
   if (const auto t = decode_sdo_download_segment_response(node, f)) {
-    const auto back =
-        decode_sdo_download_segment_response(node, encode_sdo_download_segment_response(node, t->toggle));
+    const auto back = decode_sdo_download_segment_response(node, encode_sdo_download_segment_response(node, t->toggle));
     require(back && *back == *t, "SDO download segment response encode/decode");
   }
 }
@@ -120,8 +121,8 @@ void decode_everything(const Frame& f) {
   const NodeId node = *NodeId::from((f.cob_id & 0x7F) == 0 ? 1 : f.cob_id & 0x7F);
 
   if (const auto nmt = decode_nmt(f)) {
-    const Frame again = nmt->node_id == 0 ? encode_nmt_all(nmt->command)
-                                          : encode_nmt(nmt->command, *NodeId::from(nmt->node_id));
+    const Frame again =
+        nmt->node_id == 0 ? encode_nmt_all(nmt->command) : encode_nmt(nmt->command, *NodeId::from(nmt->node_id));
     require(again == f, "NMT round trip");
   }
   (void)to_string(decode_sync(f));

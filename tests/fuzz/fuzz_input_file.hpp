@@ -16,8 +16,7 @@ namespace jointd::fuzz {
 class InputFile {
  public:
   InputFile()
-      : path_((std::filesystem::temp_directory_path() /
-               ("jointd-fuzz-" + std::to_string(::getpid()) + ".yaml"))
+      : path_((std::filesystem::temp_directory_path() / ("jointd-fuzz-" + std::to_string(::getpid()) + ".yaml"))
                   .string()) {}
   ~InputFile() { std::remove(path_.c_str()); }
   InputFile(const InputFile&) = delete;
@@ -40,8 +39,7 @@ class InputFile {
 /// A ConfigError's message must start with the file it names ("FILE:LINE:COL: ..." or
 /// "FILE: cannot open the file"); anything else is a finding.
 inline void require_names_file(const std::string& message, const std::string& path) {
-  if (message.compare(0, path.size(), path) != 0 || message.size() <= path.size() ||
-      message[path.size()] != ':') {
+  if (message.compare(0, path.size(), path) != 0 || message.size() <= path.size() || message[path.size()] != ':') {
     std::fprintf(stderr, "ConfigError without the file name: %s\n", message.c_str());
     std::abort();
   }

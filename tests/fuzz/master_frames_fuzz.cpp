@@ -51,8 +51,7 @@ void check_sent(int fd, const JointArray<double>& torque_nm) {
       std::memcpy(f.data.data(), cf.data, cf.len);
       ProcessData rpdo;
       require(unpack_pdo(default_rpdo1(*NodeId::from(static_cast<int>(j) + 1)), f, rpdo) &&
-                  rpdo.controlword == cia402::controlword::kEnableOperation &&
-                  rpdo.target_torque_permille == expected,
+                  rpdo.controlword == cia402::controlword::kEnableOperation && rpdo.target_torque_permille == expected,
               "the RPDO1 carries the commanded torque");
     }
   }
@@ -77,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     setup.drives.push_back(d);
   }
   setup.master_heartbeat = std::chrono::milliseconds(0);  // no thread per input
-  setup.feedback_budget = std::chrono::nanoseconds(0);  // never wait: the input is all there is
+  setup.feedback_budget = std::chrono::nanoseconds(0);    // never wait: the input is all there is
   setup.boot_timeout = setup.sdo_timeout = std::chrono::milliseconds(1);
   {
     Cia402Bus bus(setup, CanSocket::adopt(fds[0], "fuzz"));
@@ -100,7 +99,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       while (more) {
         while (true) {
           const auto step = script.next();
-          if (!step) { more = false; break; }
+          if (!step) {
+            more = false;
+            break;
+          }
           send_raw(drives_end, step->frame);
           if (step->aux & 1) break;
         }

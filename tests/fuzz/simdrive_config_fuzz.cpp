@@ -4,8 +4,8 @@
 #include <string_view>
 
 #include "config/config_error.hpp"
-#include "fuzz_input_file.hpp"
 #include "config/simdrive_config.hpp"
+#include "fuzz_input_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const jointd::fuzz::InputFile file;

@@ -30,8 +30,7 @@ void check(const simdrive::SimDrive& d, std::span<const can::Frame> out, bool as
   require(d.applied_torque_permille() == 0 || d.power_state() == simdrive::PowerState::operation_enabled ||
               (as_shipped && d.power_state() == simdrive::PowerState::quick_stop_active),
           "torque only in operation enabled (or braking in a quick stop)");
-  require(std::isfinite(d.plant_state().position_rad) && std::isfinite(d.plant_state().velocity_rad_s),
-          "finite plant");
+  require(std::isfinite(d.plant_state().position_rad) && std::isfinite(d.plant_state().velocity_rad_s), "finite plant");
 }
 
 }  // namespace
@@ -45,7 +44,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   timing.heartbeat_ms = (mode & 2) ? 10 : 0;
   simdrive::FaultPlan faults;
   if (mode & 4) faults.drive_faults.push_back({.at_s = 0.002, .error_code = 0x2310});
-  if (mode & 8) faults.malformed.push_back({.at_s = 0.0, .frame = static_cast<simdrive::MalformedFrame>((mode >> 4) % 3), .count = 3});
+  if (mode & 8)
+    faults.malformed.push_back(
+        {.at_s = 0.0, .frame = static_cast<simdrive::MalformedFrame>((mode >> 4) % 3), .count = 3});
   if (mode & 64) faults.sdo_aborts.push_back({{0x6060, 0}, can::SdoAbortCode::invalid_value});
   if (mode & 128) faults.refuse_fault_reset = true;
   // Without malformed frames, bit 4 chooses the drive as shipped (drive_profile.hpp).

@@ -43,8 +43,8 @@ void run(const std::string& interface, const std::string& down_interface) {
 
   const Frame sync = encode_sync();
   const Frame unlisted = encode_heartbeat(node, NmtState::operational);  // 0x701
-  const Frame sdo = encode_sdo_write_request(node, cia402::kModesOfOperation,
-                                             SdoData::of(cia402::kModeCyclicSynchronousTorque));
+  const Frame sdo =
+      encode_sdo_write_request(node, cia402::kModesOfOperation, SdoData::of(cia402::kModeCyclicSynchronousTorque));
   check(sender.send(sync) == TxStatus::sent, "send SYNC");
   check(sender.send(unlisted) == TxStatus::sent, "send heartbeat 0x701 (not in the filter)");
   check(sender.send(sdo) == TxStatus::sent, "send SDO write 0x6060 = 10 on 0x601");
@@ -63,8 +63,7 @@ void run(const std::string& interface, const std::string& down_interface) {
   // The guest's timers jitter by milliseconds: only the lower bound is exact.
   check(waited >= 100ms && waited < 2s,
         "budgeted receive waits 100 ms: " +
-            std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(waited).count()) +
-            " us");
+            std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(waited).count()) + " us");
 
   check(sender.receive(CanSocket::Clock::now()).status == RxStatus::timeout,
         "a socket with an empty filter receives nothing (nor its own frames)");

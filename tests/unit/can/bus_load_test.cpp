@@ -31,8 +31,7 @@ TEST(BusLoad, OneJointAt2500HzIsAboutTheWholeBus) {
 
 TEST(BusLoad, TwoJointsAt1kHzShareOneSync) {
   // 55 + 2 · 335 = 725 bits per cycle: 72.5 % worst case at 1 Mbit/s.
-  const std::array<std::uint8_t, 7> cycle{0,         kRpdo1Dlc, kTpdo1Dlc, kTpdo2Dlc,
-                                          kRpdo1Dlc, kTpdo1Dlc, kTpdo2Dlc};
+  const std::array<std::uint8_t, 7> cycle{0, kRpdo1Dlc, kTpdo1Dlc, kTpdo2Dlc, kRpdo1Dlc, kTpdo1Dlc, kTpdo2Dlc};
   EXPECT_DOUBLE_EQ(bus_load_fraction(cycle, 1000.0, 1e6), 0.725);
 }
 

@@ -186,7 +186,8 @@ TEST(BusTimingTable, IsDocsDrivesTable) {
       {"compact", compact_mapping, 6, 1315, 1565us, BusTimingVerdict::refused},
   };
   constexpr const char* kVerdict[] = {"ok", "warning", "refused"};
-  std::printf("| mapping | joints | bits per cycle | bus time | latency chain | verdict |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mapping | joints | bits per cycle | bus time | latency chain | verdict |\n|---|---|---|---|---|---|\n");
   for (const Row& row : rows) {
     const auto drives = drives_with(row.joints, row.make);
     const BusTiming t = check(drives).timing;

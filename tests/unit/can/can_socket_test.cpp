@@ -39,8 +39,7 @@ class CanSocketOnSocketpair : public ::testing::Test {
  protected:
   void SetUp() override {
     std::array<int, 2> fds{};
-    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0)
-        << std::strerror(errno);
+    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0) << std::strerror(errno);
     socket_.emplace(CanSocket::adopt(fds[0], "pair0"));
     bus_ = fds[1];
   }
@@ -63,9 +62,7 @@ class CanSocketOnSocketpair : public ::testing::Test {
     std::copy(bytes.begin(), bytes.end(), cf.data);
     return cf;
   }
-  static CanSocket::Clock::time_point in(CanSocket::Clock::duration d) {
-    return CanSocket::Clock::now() + d;
-  }
+  static CanSocket::Clock::time_point in(CanSocket::Clock::duration d) { return CanSocket::Clock::now() + d; }
 
   std::optional<CanSocket> socket_;
   int bus_ = -1;
@@ -103,14 +100,15 @@ TEST_F(CanSocketOnSocketpair, EachRecordCarriesItsKernelReceiveTimeAndIsNoEcho) 
   EXPECT_GE(r.at, before);
   EXPECT_LE(r.at, queued_by);  // when it arrived, not when it was read 20 ms later
   EXPECT_FALSE(r.own);
-  EXPECT_FALSE(socket_->echoes_own());  // an adopted socket gives no echo
+  EXPECT_FALSE(socket_->echoes_own());         // an adopted socket gives no echo
   EXPECT_EQ(socket_->stats().rx_dropped, 0u);  // SO_RXQ_OVFL: CAN_RAW only
 }
 
 // SO_RXQ_OVFL comes only from CAN_RAW (AF_UNIX gives none): its parsing on a crafted message.
 TEST(ReceiveDetails, TakesTheTimestampAndTheDropCountAndSkipsOtherControlMessages) {
-  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(int)) + CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
-      control{};
+  alignas(cmsghdr)
+      std::array<char, CMSG_SPACE(sizeof(int)) + CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+          control{};
   msghdr message{};
   message.msg_control = control.data();
   message.msg_controllen = control.size();
@@ -185,8 +183,7 @@ TEST_F(CanSocketOnSocketpair, FrameArrivingDuringTheWaitEndsIt) {
 TEST_F(CanSocketOnSocketpair, ErrorFramesAreDecodedAndCounted) {
   can_frame bus_off = raw(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0});
   put_on_bus(bus_off);
-  can_frame passive =
-      raw(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 0, 0});
+  can_frame passive = raw(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 0, 0});
   put_on_bus(passive);
 
   const Received first = socket_->receive(in(1s));
@@ -258,9 +255,7 @@ TEST_F(CanSocketOnSocketpair, ClosedPeerFailsBothWays) {
   EXPECT_EQ(socket_->stats().tx_failed, 1u);
 }
 
-TEST(CanSocketAdopt, RejectsAnInvalidDescriptor) {
-  EXPECT_THROW(CanSocket::adopt(-1, "none"), CanError);
-}
+TEST(CanSocketAdopt, RejectsAnInvalidDescriptor) { EXPECT_THROW(CanSocket::adopt(-1, "none"), CanError); }
 
 // --- start-up errors ------------------------------------------------------------------------
 
@@ -281,8 +276,7 @@ TEST(CanSocketOpen, MissingInterfaceSaysHowToMakeOne) {
 
 TEST(CanSocketOpen, RejectsInvalidNames) {
   EXPECT_THAT(open_error(""), HasSubstr("is not a valid interface name"));
-  EXPECT_THAT(open_error("a-name-longer-than-ifnamsiz"),
-              HasSubstr("is not a valid interface name"));
+  EXPECT_THAT(open_error("a-name-longer-than-ifnamsiz"), HasSubstr("is not a valid interface name"));
 }
 
 TEST(CanSocketOpen, RejectsIdentifiersAbove11Bits) {
@@ -302,8 +296,7 @@ bool can_unshare_network() {
   const pid_t child = ::fork();
   if (child == 0) _exit(::unshare(CLONE_NEWNET) == 0 ? 0 : 1);
   int status = 0;
-  return child > 0 && ::waitpid(child, &status, 0) == child && WIFEXITED(status) &&
-         WEXITSTATUS(status) == 0;
+  return child > 0 && ::waitpid(child, &status, 0) == child && WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 TEST(CanSocketOpenDeathTest, DownInterfaceSaysHowToBringItUp) {

@@ -165,8 +165,8 @@ TEST(Cia402ArmMap, RefusesJointsThatDoNotFitTheBuses) {
   } catch (const CanError& e) {
     EXPECT_THAT(e.what(), HasSubstr("bus can0 has 2 drive(s) but 1 joint(s) name it"));
   }
-  EXPECT_THROW(Cia402Arm(buses_of(1, 1), {0, 2}), CanError);  // no bus 2
-  EXPECT_THROW(Cia402Arm(buses_of(1, 1), {0}), CanError);     // a bus without joints
+  EXPECT_THROW(Cia402Arm(buses_of(1, 1), {0, 2}), CanError);                  // no bus 2
+  EXPECT_THROW(Cia402Arm(buses_of(1, 1), {0}), CanError);                     // a bus without joints
   EXPECT_EQ(Cia402Arm(buses_of(2, 1), {1, 0, 0}).where(0).bus_name, "can1");  // unnamed: its interface
 }
 
@@ -239,8 +239,7 @@ TEST_F(ArmAgainstScriptedDrives, AFastBusKeepsItsSyncWhileASlowBusIsStillEnablin
   // is done long before it.
   drives_[0]->delay_next_answer(400ms);
   arm.activate();
-  for (std::size_t j = 1; j < 3; ++j)
-    EXPECT_EQ(arm.status(j).power_state, cia402::PowerState::operation_enabled) << j;
+  for (std::size_t j = 1; j < 3; ++j) EXPECT_EQ(arm.status(j).power_state, cia402::PowerState::operation_enabled) << j;
   JointArray<hal::JointFeedback> fb(3);
   EXPECT_EQ(arm.read(hal::Clock::now() + 50ms, fb), hal::IoStatus::ok) << arm.where(arm.io_fault().joint).bus_name;
   arm.write(JointArray<double>(3));

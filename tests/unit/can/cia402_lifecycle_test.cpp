@@ -120,7 +120,7 @@ TEST_F(Lifecycle, SyncHasNoHoleFromNmtStartThroughTheTicksToTheStop) {
   std::this_thread::sleep_for(100ms);  // the daemon logs and opens its telemetry
   JointArray<hal::JointFeedback> fb(1);
   EXPECT_EQ(bus.read(hal::Clock::now() + 200ms, fb), hal::IoStatus::ok);  // where the joints are
-  std::this_thread::sleep_for(100ms);  // the loop thread wakes up
+  std::this_thread::sleep_for(100ms);                                     // the loop thread wakes up
   auto next = hal::Clock::now();
   for (int k = 0; k < 50; ++k) {
     EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
@@ -155,7 +155,7 @@ TEST_F(Lifecycle, AnswersToTheKeepersSyncsSentDuringTheHandOverAreTheirsNotExtra
   setup_.feedback_budget = 100ms;  // the drive's 30 ms are within it, whatever the machine's load
   Cia402Bus bus = make_bus();
   bus.activate();
-  drive_->delay_next_answer(30ms);  // later answers queue behind it
+  drive_->delay_next_answer(30ms);    // later answers queue behind it
   std::this_thread::sleep_for(20ms);  // the daemon's start-up
   JointArray<hal::JointFeedback> fb(1);
   for (int k = 0; k < 10; ++k) {
@@ -207,7 +207,7 @@ TEST_F(Lifecycle, AWaitTheKeeperFillsEndsWithItsOwnAnswer) {
   JointArray<hal::JointFeedback> fb(1);
   const auto before = hal::Clock::now();
   EXPECT_EQ(bus.read(before + 500ms, fb), hal::IoStatus::ok);  // where the joints are
-  EXPECT_LT(hal::Clock::now() - before, 250ms);  // about four periods, on a loaded machine more
+  EXPECT_LT(hal::Clock::now() - before, 250ms);                // about four periods, on a loaded machine more
   EXPECT_TRUE(fb[0].fresh);
   EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
   EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);

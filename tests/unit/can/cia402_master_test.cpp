@@ -48,7 +48,8 @@ class MasterAgainstSimDrive : public ::testing::Test {
       std::unique_lock lock(m);
       std::condition_variable_any().wait_for(lock, done, jointd::test::kWaitLimit, [] { return false; });
       if (done.stop_requested()) return;
-      ADD_FAILURE() << "the test ran longer than " << jointd::test::kWaitLimit.count() << " s: the drives were silenced";
+      ADD_FAILURE() << "the test ran longer than " << jointd::test::kWaitLimit.count()
+                    << " s: the drives were silenced";
       sim_->stop = true;
     });
   }
@@ -98,7 +99,7 @@ TEST_F(MasterAgainstSimDrive, EnablesRunsAndStopsTwoDrives) {
   EXPECT_GT(fb[0].state.velocity_rad_s, 0.0);
 
   bus.halt(hal::DriveStop::quick_stop);  // the loop's reaction, sent at once
-  bus.deactivate();                       // confirms it
+  bus.deactivate();                      // confirms it
   EXPECT_THAT(bus.stop_report(), HasSubstr("quick stop confirmed"));
   EXPECT_NE(stopped_drive(0).power_state(), simdrive::PowerState::operation_enabled);
 }
@@ -163,7 +164,7 @@ TEST_F(MasterAgainstSimDrive, PublishesEachDrivesStateModeAndLatency) {
   bus.drive_states(published);
   EXPECT_EQ(published[0].node, 1);
   EXPECT_EQ(cia402::decode_power_state(published[0].statusword), cia402::PowerState::operation_enabled);
-  EXPECT_EQ(published[0].mode_display, 10);  // CST, from TPDO2 of the default mapping
+  EXPECT_EQ(published[0].mode_display, 10);    // CST, from TPDO2 of the default mapping
   EXPECT_EQ(published[0].last_emcy_at_ns, 0);  // none
   EXPECT_GT(published[0].latency_max_ns, 0);
   EXPECT_GT(published[0].enabling_latency_max_ns, 0);
@@ -197,7 +198,7 @@ TEST_F(MasterAgainstSimDrive, ASilentDriveIsLostFeedbackNotABlockedTick) {
   for (int k = 0; k < 30; ++k) tick(bus, fb, 0.0);
   const auto before = hal::Clock::now();
   EXPECT_EQ(bus.read(hal::Clock::now() + 5ms, fb), hal::IoStatus::drive_fault);  // missed 3 in a row by now
-  EXPECT_LT(hal::Clock::now() - before, 100ms);  // the budget bounds the wait
+  EXPECT_LT(hal::Clock::now() - before, 100ms);                                  // the budget bounds the wait
   EXPECT_FALSE(fb[0].fresh);
   EXPECT_GE(bus.status(0).consecutive_missed, 3u);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
@@ -429,7 +430,9 @@ TEST_F(MasterAgainstSimDrive, AFloodOfBadFramesNeverChangesTheCommand) {
   ASSERT_TRUE(jointd::test::eventually([&] { return sent >= 100; }));
   for (int k = 0; k < 50; ++k) {
     const hal::IoStatus s = tick(bus, fb, 1.0);
-    EXPECT_TRUE(s == hal::IoStatus::ok || bus.io_fault().kind == FaultKind::feedback_lost) << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", " << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
+    EXPECT_TRUE(s == hal::IoStatus::ok || bus.io_fault().kind == FaultKind::feedback_lost)
+        << hal::to_string(s) << ": " << to_string(bus.io_fault().kind) << ", "
+        << cia402::to_string(bus.status(0).power_state) << " sw " << bus.status(0).statusword;
     if (fb[0].fresh) {
       EXPECT_NEAR(fb[0].torque_nm, 1.0, 1e-12) << "tick " << k;
     }
@@ -535,9 +538,9 @@ TEST_F(MasterAgainstScriptedDrive, RunsTheTickOnANonDefaultMappingWithoutAllocat
   JointArray<hal::JointFeedback> fb(1);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(tick(bus, fb, 0.5), hal::IoStatus::ok);
   EXPECT_EQ(drive_->controlword(), cia402::controlword::kEnableOperation);  // from RPDO1 0x221
-  EXPECT_EQ(drive_->target_torque_permille(), 500);                        // from RPDO2 0x321
+  EXPECT_EQ(drive_->target_torque_permille(), 500);                         // from RPDO2 0x321
   EXPECT_TRUE(fb[0].fresh);
-  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());  // TPDO 0x1A1 answered this SYNC
+  EXPECT_EQ(sample_of(fb[0]), drive_->syncs());                             // TPDO 0x1A1 answered this SYNC
   EXPECT_NEAR(fb[0].state.velocity_rad_s, 1000 * kRadPerIncrement, 1e-12);  // TPDO 0x2A1
   EXPECT_NEAR(fb[0].torque_nm, 0.5, 1e-12);  // the event-driven TPDO 0x3A1, sent when it changed
 
@@ -556,7 +559,7 @@ TEST_F(MasterAgainstScriptedDrive, RunsTheTickOnANonDefaultMappingWithoutAllocat
   const jointd::test::AllocationCounts counts = jointd::test::stop_counting_allocations();
   EXPECT_EQ(counts.allocations, 0u);
   EXPECT_EQ(fresh, 100);
-  bus.read(hal::Clock::now() + 200ms, fb);  // the drive has taken the last RPDOs by its answer
+  bus.read(hal::Clock::now() + 200ms, fb);            // the drive has taken the last RPDOs by its answer
   EXPECT_EQ(drive_->rpdos_received() - rpdos, 200u);  // two RPDOs a tick
   EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
   EXPECT_EQ(bus.status(0).late_answers, 0u);
@@ -571,7 +574,9 @@ TEST_F(MasterAgainstScriptedDrive, EstimatesTheVelocityFromThePositionWhenItIsNo
   Cia402Bus bus = make_bus();
   bus.activate();
   JointArray<hal::JointFeedback> fb(1);
-  const auto expected = [&](std::uint64_t n) { return 10.0 * (2.0 * static_cast<double>(n) - 1.0) * kRadPerIncrement / 2e-3; };
+  const auto expected = [&](std::uint64_t n) {
+    return 10.0 * (2.0 * static_cast<double>(n) - 1.0) * kRadPerIncrement / 2e-3;
+  };
   for (int k = 0; k < 3; ++k) {
     ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
     EXPECT_NEAR(fb[0].state.velocity_rad_s, expected(drive_->syncs()), 1e-9);
@@ -639,7 +644,7 @@ TEST_F(MasterAgainstScriptedDrive, OneSkippedSyncIsForgivenHeldAndCounted) {
   EXPECT_EQ(bus.status(0).missed_syncs, 1u);
   for (int k = 0; k < 5; ++k) {
     ASSERT_EQ(tick(bus, fb, 0.0), hal::IoStatus::ok);
-    EXPECT_TRUE(fb[0].fresh) << k;  // the next cycle is fresh again, and every later one
+    EXPECT_TRUE(fb[0].fresh) << k;                      // the next cycle is fresh again, and every later one
     EXPECT_EQ(sample_of(fb[0]), drive_->syncs()) << k;  // with its own SYNC's sample
   }
   EXPECT_EQ(bus.status(0).missed_syncs, 1u);
@@ -710,7 +715,7 @@ TEST_F(MasterAgainstScriptedDrive, StragglersInTheStoppingCyclesAreNoDuplicates)
 TEST_F(MasterAgainstScriptedDrive, MeasuresTheDriveLatencyWhileEnablingAndWarnsWhenItDoesNotFit) {
   start(default_mapping(*NodeId::from(1)));
   drive_->delay_next_answer(3ms);  // the first enabling cycle's answer: the largest
-  setup_.period = 20ms;             // longer than that: the budget is what does not fit
+  setup_.period = 20ms;            // longer than that: the budget is what does not fit
   Cia402Bus bus = make_bus();
   bus.activate();
   const std::chrono::nanoseconds l = bus.status(0).enabling_latency_max;
@@ -769,7 +774,7 @@ TEST_F(MasterAgainstScriptedDrive, TpdosPaddedToDlc8AreUsedAndCounted) {
     EXPECT_EQ(sample_of(fb[0]), drive_->syncs());
   }
   EXPECT_NEAR(fb[0].state.velocity_rad_s, 1000 * kRadPerIncrement, 1e-12);  // TPDO2, its mapped bytes
-  EXPECT_GT(bus.status(0).pdo_length_exceeded, 6u);  // two a cycle
+  EXPECT_GT(bus.status(0).pdo_length_exceeded, 6u);                         // two a cycle
   EXPECT_EQ(bus.status(0).malformed_frames + bus.status(0).short_tpdos, 0u);
 }
 
@@ -860,8 +865,9 @@ TEST_F(MasterAgainstScriptedDrive, WarningsAndEmcysAreCountedAndNeverStopTheRun)
   EXPECT_EQ(published[0].warnings, 2u);
   EXPECT_EQ(published[0].statusword, bus.status(0).statusword);
   bus.deactivate();
-  EXPECT_THAT(bus.stop_report(),
-              HasSubstr("1 EMCY(s), last 0x8110 (monitoring, communication: CAN overrun (objects lost), error register 0x11)"));
+  EXPECT_THAT(
+      bus.stop_report(),
+      HasSubstr("1 EMCY(s), last 0x8110 (monitoring, communication: CAN overrun (objects lost), error register 0x11)"));
   EXPECT_THAT(bus.stop_report(), HasSubstr("2 warning(s)"));
   EXPECT_THAT(bus.stop_report(), Not(HasSubstr("error history")));  // no fault: nothing read
 }
@@ -1000,8 +1006,8 @@ TEST_F(MasterAgainstScriptedDrive, TheCompactMappingEnablesTracksAndHaltsSending
   const std::uint64_t controlwords_at_start = drive_->rpdos_received(1);
   ASSERT_EQ(tick(bus, fb, 0.5), hal::IoStatus::ok);
   ASSERT_EQ(bus.read(hal::Clock::now() + 200ms, fb), hal::IoStatus::ok);  // answered: the write was taken
-  EXPECT_EQ(drive_->rpdos_received(1), controlwords_at_start + 1);  // the first write after activate()
-  EXPECT_EQ(drive_->target_torque_permille(), 500);                  // 0.5 N·m of the rated 1 N·m
+  EXPECT_EQ(drive_->rpdos_received(1), controlwords_at_start + 1);        // the first write after activate()
+  EXPECT_EQ(drive_->target_torque_permille(), 500);                       // 0.5 N·m of the rated 1 N·m
   const std::uint64_t torques = drive_->rpdos_received(0);
   JointArray<double> u(1);
   u[0] = 0.25;
@@ -1057,7 +1063,7 @@ TEST_F(MasterAgainstScriptedDrive, AnEventDrivenStatuswordOlderThanItsEventTimer
   EXPECT_EQ(s, hal::IoStatus::drive_fault);
   EXPECT_EQ(bus.io_fault().kind, FaultKind::feedback_lost);
   ASSERT_TRUE(first_late.has_value());
-  EXPECT_GE(*first_late, 11ms);  // its last repetition at most 10 ms before the silence
+  EXPECT_GE(*first_late, 11ms);                   // its last repetition at most 10 ms before the silence
   EXPECT_EQ(bus.status(0).late_statuswords, 3u);  // can.max_missed_syncs in a row
   EXPECT_EQ(bus.status(0).missed_syncs, 3u);
 }
@@ -1090,7 +1096,7 @@ TEST(MasterAgainstSimDriveCompact, EnablesTracksAndHaltsWithTheCompactMapping) {
   }
   moved_rad = fb[0].state.position_rad - start_rad;
   EXPECT_EQ(worst, hal::IoStatus::ok);
-  EXPECT_GT(moved_rad, 0.01);            // the torque acts: RPDO1 alone carries it
+  EXPECT_GT(moved_rad, 0.01);  // the torque acts: RPDO1 alone carries it
   EXPECT_GT(fb[0].state.velocity_rad_s, 0.0);
   EXPECT_LT(fb[1].state.velocity_rad_s, 0.0);
   bus.halt(hal::DriveStop::quick_stop);  // the event-driven controlword, sent at once

@@ -19,14 +19,10 @@ struct Row {
 
 // docs/design.md's table, written out again here so that the test checks the code against it.
 constexpr Row kTable[] = {
-    {0x4F, 0x00, PowerState::not_ready_to_switch_on},
-    {0x4F, 0x40, PowerState::switch_on_disabled},
-    {0x6F, 0x21, PowerState::ready_to_switch_on},
-    {0x6F, 0x23, PowerState::switched_on},
-    {0x6F, 0x27, PowerState::operation_enabled},
-    {0x6F, 0x07, PowerState::quick_stop_active},
-    {0x4F, 0x0F, PowerState::fault_reaction_active},
-    {0x4F, 0x08, PowerState::fault},
+    {0x4F, 0x00, PowerState::not_ready_to_switch_on}, {0x4F, 0x40, PowerState::switch_on_disabled},
+    {0x6F, 0x21, PowerState::ready_to_switch_on},     {0x6F, 0x23, PowerState::switched_on},
+    {0x6F, 0x27, PowerState::operation_enabled},      {0x6F, 0x07, PowerState::quick_stop_active},
+    {0x4F, 0x0F, PowerState::fault_reaction_active},  {0x4F, 0x08, PowerState::fault},
 };
 
 TEST(PowerState, TypicalStatuswords) {

@@ -35,9 +35,7 @@ std::uint16_t u16(int v) { return static_cast<std::uint16_t>(v); }
 class Commissioning : public ::testing::Test {
  protected:
   void start(ScriptedDictionary drive) { bus_.emplace(std::vector{std::move(drive)}); }
-  Cia402Bus make_master() {
-    return Cia402Bus(setup_, CanSocket::adopt(bus_->master_fd(), "master-end"));
-  }
+  Cia402Bus make_master() { return Cia402Bus(setup_, CanSocket::adopt(bus_->master_fd(), "master-end")); }
   // The commissioning alone, on the drive as it is (no reset, no heartbeat).
   CommissionedDrive commission() {
     socket_.emplace(CanSocket::adopt(bus_->master_fd(), "master-end"));
@@ -76,38 +74,79 @@ TEST_F(Commissioning, TheStartUpSequenceOnADriveAsShippedFrameByFrame) {
   const auto lock = bus_->lock();
   const std::vector<Frame> expected = {
       // safe start: a drive still enabled by a crashed run drops its torque first
-      w(0x6040, 0, std::uint16_t{0}), w(0x6071, 0, std::int16_t{0}),
+      w(0x6040, 0, std::uint16_t{0}),
+      w(0x6071, 0, std::int16_t{0}),
       // identity
-      r(0x1000, 0), r(0x1008, 0),
+      r(0x1000, 0),
+      r(0x1008, 0),
       // RPDO1: invalid keeping its COB-ID, mapping cleared, entries, count, type, its deadline
       // (100 ms, read before write), valid
-      r(0x1400, 1), w(0x1400, 1, u32(0x80000201)), w(0x1600, 0, u8(0)), w(0x1600, 1, u32(0x60400010)),
-      w(0x1600, 2, u32(0x60710010)), w(0x1600, 0, u8(2)), w(0x1400, 2, u8(1)), r(0x1400, 5),
-      w(0x1400, 5, u16(100)), w(0x1400, 1, u32(0x201)),
+      r(0x1400, 1),
+      w(0x1400, 1, u32(0x80000201)),
+      w(0x1600, 0, u8(0)),
+      w(0x1600, 1, u32(0x60400010)),
+      w(0x1600, 2, u32(0x60710010)),
+      w(0x1600, 0, u8(2)),
+      w(0x1400, 2, u8(1)),
+      r(0x1400, 5),
+      w(0x1400, 5, u16(100)),
+      w(0x1400, 1, u32(0x201)),
       // TPDO1: synchronous, so no timers
-      r(0x1800, 1), w(0x1800, 1, u32(0x80000181)), w(0x1A00, 0, u8(0)), w(0x1A00, 1, u32(0x60410010)),
-      w(0x1A00, 2, u32(0x60640020)), w(0x1A00, 3, u32(0x60770010)), w(0x1A00, 0, u8(3)), w(0x1800, 2, u8(1)),
+      r(0x1800, 1),
+      w(0x1800, 1, u32(0x80000181)),
+      w(0x1A00, 0, u8(0)),
+      w(0x1A00, 1, u32(0x60410010)),
+      w(0x1A00, 2, u32(0x60640020)),
+      w(0x1A00, 3, u32(0x60770010)),
+      w(0x1A00, 0, u8(3)),
+      w(0x1800, 2, u8(1)),
       w(0x1800, 1, u32(0x181)),
       // RPDO2 not used: made invalid
-      r(0x1401, 1), w(0x1401, 1, u32(0x80000301)),
+      r(0x1401, 1),
+      w(0x1401, 1, u32(0x80000301)),
       // TPDO2
-      r(0x1801, 1), w(0x1801, 1, u32(0x80000281)), w(0x1A01, 0, u8(0)), w(0x1A01, 1, u32(0x606C0020)),
-      w(0x1A01, 2, u32(0x60610008)), w(0x1A01, 0, u8(2)), w(0x1801, 2, u8(1)), w(0x1801, 1, u32(0x281)),
+      r(0x1801, 1),
+      w(0x1801, 1, u32(0x80000281)),
+      w(0x1A01, 0, u8(0)),
+      w(0x1A01, 1, u32(0x606C0020)),
+      w(0x1A01, 2, u32(0x60610008)),
+      w(0x1A01, 0, u8(2)),
+      w(0x1801, 2, u8(1)),
+      w(0x1801, 1, u32(0x281)),
       // RPDO3, TPDO3 (its "no RTR" bit kept), RPDO4 not used; the drive has no TPDO4
-      r(0x1402, 1), w(0x1402, 1, u32(0x80000401)), r(0x1802, 1), w(0x1802, 1, u32(0xC0000381)),
-      r(0x1403, 1), w(0x1403, 1, u32(0x80000501)), r(0x1803, 1),
+      r(0x1402, 1),
+      w(0x1402, 1, u32(0x80000401)),
+      r(0x1802, 1),
+      w(0x1802, 1, u32(0xC0000381)),
+      r(0x1403, 1),
+      w(0x1403, 1, u32(0x80000501)),
+      r(0x1803, 1),
       // timing: 1 ms; 0x60C2's exponent first, −3
-      r(0x1006, 0), w(0x1006, 0, u32(1000)), r(0x60C2, 2), w(0x60C2, 2, std::int8_t{-3}), r(0x60C2, 1),
+      r(0x1006, 0),
+      w(0x1006, 0, u32(1000)),
+      r(0x60C2, 2),
+      w(0x60C2, 2, std::int8_t{-3}),
+      r(0x60C2, 1),
       w(0x60C2, 1, u8(1)),
       // CST
-      r(0x6502, 0), w(0x6060, 0, std::int8_t{10}), r(0x6061, 0),
+      r(0x6502, 0),
+      w(0x6060, 0, std::int8_t{10}),
+      r(0x6061, 0),
       // units
-      r(0x60A9, 0), r(0x6076, 0),
+      r(0x60A9, 0),
+      r(0x6076, 0),
       // limits: 10 N·m at the joint is 5000 ‰ of 2 N·m; EMCY inhibit 10 ms
-      r(0x6072, 0), w(0x6072, 0, u16(5000)), r(0x1015, 0), w(0x1015, 0, u16(100)),
+      r(0x6072, 0),
+      w(0x6072, 0, u16(5000)),
+      r(0x1015, 0),
+      w(0x1015, 0, u16(100)),
       // heartbeat 0 as the drive has it: not written; master heartbeat watched: node 127,
       // 300 ms; then quick stop
-      r(0x1017, 0), r(0x1016, 1), w(0x1016, 1, u32(0x007F012C)), r(0x6007, 0), w(0x6007, 0, std::int16_t{3}),
+      r(0x1017, 0),
+      r(0x1016, 1),
+      w(0x1016, 1, u32(0x007F012C)),
+      r(0x6007, 0),
+      w(0x6007, 0, std::int16_t{3}),
       // the first known statusword
       r(0x6041, 0),
   };
@@ -202,7 +241,8 @@ TEST_F(Commissioning, AnUnknownVelocityUnitIsRefusedWithItsCode) {
   ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x60A9, 0}, SdoData::of(std::uint32_t{0x00B44800}));
   start(d);
-  EXPECT_THAT(refusal(), HasSubstr("node 1: velocity unit 0x00B44800 (0x60A9, SI unit velocity) is not one jointd converts"));
+  EXPECT_THAT(refusal(),
+              HasSubstr("node 1: velocity unit 0x00B44800 (0x60A9, SI unit velocity) is not one jointd converts"));
 }
 
 TEST_F(Commissioning, TheVelocityUnitComesFrom60A9OrTheConfig) {
@@ -229,7 +269,8 @@ TEST_F(Commissioning, SupportedModesWithoutCstAreRefused) {
   ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
   d.set({0x6502, 0}, SdoData::of(std::uint32_t{0x00000085}), false);
   start(d);
-  EXPECT_THAT(refusal(), HasSubstr("supported drive modes (0x6502) is 0x00000085: bit 9 (cyclic synchronous torque) is clear"));
+  EXPECT_THAT(refusal(),
+              HasSubstr("supported drive modes (0x6502) is 0x00000085: bit 9 (cyclic synchronous torque) is clear"));
 }
 
 TEST_F(Commissioning, ASlowModeSwitchIsWaitedFor) {
@@ -249,7 +290,8 @@ TEST_F(Commissioning, AModeNeverReachedNamesTheLastValue) {
   settings_.mode_switch_timeout = 100ms;
   settings_.mode_poll_interval = 10ms;
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_THAT(refusal(), HasSubstr("modes of operation display (0x6061) still reads -1 0.1 s after setting 0x6060 = 10"));
+  EXPECT_THAT(refusal(),
+              HasSubstr("modes of operation display (0x6061) still reads -1 0.1 s after setting 0x6060 = 10"));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
 }
 
@@ -380,9 +422,9 @@ TEST_F(Commissioning, AValueTheDriveHasAlreadyIsNotWritten) {
 
 TEST_F(Commissioning, MissingOrReadOnlyOptionalObjectsAreNotedAndStartUpGoesOn) {
   ScriptedDictionary d = ScriptedDictionary::as_shipped(kNode);
-  for (const ObjectAddress a : {ObjectAddress{0x1015, 0}, ObjectAddress{0x1801, 5}, ObjectAddress{0x1801, 3},
-                                ObjectAddress{0x1400, 5}, ObjectAddress{0x6007, 0}, ObjectAddress{0x6502, 0},
-                                ObjectAddress{0x1016, 1}})
+  for (const ObjectAddress a :
+       {ObjectAddress{0x1015, 0}, ObjectAddress{0x1801, 5}, ObjectAddress{0x1801, 3}, ObjectAddress{0x1400, 5},
+        ObjectAddress{0x6007, 0}, ObjectAddress{0x6502, 0}, ObjectAddress{0x1016, 1}})
     d.objects.erase(ScriptedDictionary::key(a));
   d.set({0x6072, 0}, SdoData::of(std::uint16_t{3000}), false);
   d.set({0x1017, 0}, SdoData::of(std::uint16_t{0}), false);
@@ -490,11 +532,12 @@ TEST_F(Commissioning, APeriodTheDrivesOnlyExponentCannotExpressIsRefusedNamingIt
   d.set({0x60C2, 2}, SdoData::of(std::int8_t{-3}));
   start(d);
   settings_.period = 250us;
-  EXPECT_THAT(refusal(),
-              HasSubstr("node 1: 0x60C2 (interpolation time period) cannot hold the control period of 250 µs: the drive "
-                        "keeps exponent -3 (0x60C2:02) and refused 25 × 10^-5 (invalid value for parameter (download "
-                        "only), 0x06090030), 250 × 10^-6 (invalid value for parameter (download only), 0x06090030): "
-                        "choose a period its exponent expresses (a whole number × 10^-3 s, at most 255)"));
+  EXPECT_THAT(
+      refusal(),
+      HasSubstr("node 1: 0x60C2 (interpolation time period) cannot hold the control period of 250 µs: the drive "
+                "keeps exponent -3 (0x60C2:02) and refused 25 × 10^-5 (invalid value for parameter (download "
+                "only), 0x06090030), 250 × 10^-6 (invalid value for parameter (download only), 0x06090030): "
+                "choose a period its exponent expresses (a whole number × 10^-3 s, at most 255)"));
 }
 
 TEST_F(Commissioning, AReadOnlyExponentIsKeptWhereItExpressesThePeriod) {
@@ -573,7 +616,7 @@ TEST(InterpolationPeriod, ValueAndPowerOfTen) {
   EXPECT_EQ(interpolation_period(100us), (InterpolationPeriod{1, -4}));
   EXPECT_EQ(interpolation_period(2500us), (InterpolationPeriod{25, -4}));
   EXPECT_EQ(interpolation_period(100ms), (InterpolationPeriod{100, -3}));  // −3 first
-  EXPECT_EQ(interpolation_period(1s), (InterpolationPeriod{100, -2}));  // then coarser
+  EXPECT_EQ(interpolation_period(1s), (InterpolationPeriod{100, -2}));     // then coarser
   EXPECT_EQ(interpolation_period(1ms, -4), (InterpolationPeriod{10, -4}));
   EXPECT_FALSE(interpolation_period(250us, -3));
   EXPECT_FALSE(interpolation_period(std::chrono::nanoseconds(1'234'567)));

@@ -35,7 +35,8 @@ TEST(DriveUnits, PositionThroughGearDirectionAndOffset) {
   EXPECT_DOUBLE_EQ(u.position_rad(1000), 0.0);
   EXPECT_EQ(u.position_increments(-2 * kPi / 50.0), 1000 + 4096);
   EXPECT_EQ(u.position_increments(0.0), 1000);
-  for (double theta : {-1.3, -0.01, 0.0, 0.5, 2.0}) EXPECT_NEAR(u.position_rad(u.position_increments(theta)), theta, 2 * kPi / (4096 * 50.0));
+  for (double theta : {-1.3, -0.01, 0.0, 0.5, 2.0})
+    EXPECT_NEAR(u.position_rad(u.position_increments(theta)), theta, 2 * kPi / (4096 * 50.0));
 }
 
 TEST(DriveUnits, PositionAcrossTheI32WrapOfTheCounter) {
@@ -66,9 +67,9 @@ TEST(DriveUnits, VelocityInRpmAndItsPowersOfTen) {
   u.velocity_unit_rad_s = *velocity_unit_rad_s(0xFDB44700u, u.increments_per_revolution);  // 0.001 rpm
   EXPECT_NEAR(u.velocity_rad_s(600'000), 2 * kPi, 1e-12);
   EXPECT_EQ(u.velocity_raw(2 * kPi), 600'000);
-  EXPECT_NEAR(*velocity_unit_rad_s(0x00B40300u, 1.0), 2 * kPi, 1e-15);        // rev/s
-  EXPECT_NEAR(*velocity_unit_rad_s(0x09B40300u, 1.0), 2 * kPi * 1e9, 1e-3);   // 10^9 rev/s
-  EXPECT_NEAR(*velocity_unit_rad_s(0xF7B40300u, 1.0), 2 * kPi * 1e-9, 1e-21); // 10^-9 rev/s
+  EXPECT_NEAR(*velocity_unit_rad_s(0x00B40300u, 1.0), 2 * kPi, 1e-15);         // rev/s
+  EXPECT_NEAR(*velocity_unit_rad_s(0x09B40300u, 1.0), 2 * kPi * 1e9, 1e-3);    // 10^9 rev/s
+  EXPECT_NEAR(*velocity_unit_rad_s(0xF7B40300u, 1.0), 2 * kPi * 1e-9, 1e-21);  // 10^-9 rev/s
   EXPECT_NEAR(*velocity_unit_rad_s(kVelocityIncrementsPerSecond, 4096.0), 2 * kPi / 4096.0, 1e-18);
 }
 
@@ -82,14 +83,15 @@ TEST(DriveUnits, UnknownVelocityCodesAreRefused) {
 }
 
 TEST(DriveUnits, TorqueThroughGearAndDirection) {
-  const DriveUnits u = geared();  // 2 N·m rated at the motor, ×50, reversed
-  EXPECT_DOUBLE_EQ(u.torque_nm(100), -10.0);          // 10 % of 2 N·m × 50, reversed
+  const DriveUnits u = geared();              // 2 N·m rated at the motor, ×50, reversed
+  EXPECT_DOUBLE_EQ(u.torque_nm(100), -10.0);  // 10 % of 2 N·m × 50, reversed
   EXPECT_EQ(u.torque_permille(-10.0, 100.0), 100);
   EXPECT_EQ(u.torque_permille(10.0, 100.0), -100);
-  EXPECT_EQ(u.torque_permille(200.0, 50.0), -500);    // the limit is at the joint
+  EXPECT_EQ(u.torque_permille(200.0, 50.0), -500);  // the limit is at the joint
   EXPECT_EQ(u.torque_permille(1e9, 1e12), std::numeric_limits<std::int16_t>::min());
   EXPECT_EQ(u.torque_permille(std::nan(""), 50.0), 0);
-  for (int p : {-32768, -1, 0, 1, 999, 32767}) EXPECT_EQ(u.torque_permille(u.torque_nm(static_cast<std::int16_t>(p)), 1e9), p);
+  for (int p : {-32768, -1, 0, 1, 999, 32767})
+    EXPECT_EQ(u.torque_permille(u.torque_nm(static_cast<std::int16_t>(p)), 1e9), p);
 }
 
 }  // namespace

@@ -20,8 +20,9 @@ using ::testing::Not;
 
 std::string var(const std::string& section, const char* type, const char* access, bool pdo,
                 const std::string& value = "") {
-  return "[" + section + "]\nParameterName=" + section + "\nObjectType=0x7\nDataType=" + type + "\nAccessType=" + access +
-         (value.empty() ? "" : "\nDefaultValue=" + value) + "\nPDOMapping=" + (pdo ? "1" : "0") + "\n";
+  return "[" + section + "]\nParameterName=" + section + "\nObjectType=0x7\nDataType=" + type +
+         "\nAccessType=" + access + (value.empty() ? "" : "\nDefaultValue=" + value) +
+         "\nPDOMapping=" + (pdo ? "1" : "0") + "\n";
 }
 
 std::string pdo(const std::string& comm, const std::string& map, const std::string& cob,
@@ -38,8 +39,8 @@ std::string pdo(const std::string& comm, const std::string& map, const std::stri
 // A drive with every object jointd needs and writes, its factory mapping docs/design.md's default.
 std::string good_eds() {
   return "; a small EDS\n[DeviceInfo]\nNrOfRXPDO=4\nNrOfTXPDO=4\n" + var("1000", "0x0007", "ro", false, "0x00020192") +
-         var("1006", "0x0007", "rw", false) + var("1015", "0x0006", "rw", false) +
-         "[1016]\nSubNumber=2\n" + var("1016sub0", "0x0005", "ro", false, "1") + var("1016sub1", "0x0007", "rw", false) +
+         var("1006", "0x0007", "rw", false) + var("1015", "0x0006", "rw", false) + "[1016]\nSubNumber=2\n" +
+         var("1016sub0", "0x0005", "ro", false, "1") + var("1016sub1", "0x0007", "rw", false) +
          var("1017", "0x0006", "rw", false) + var("1019", "0x0005", "rw", false) +
          pdo("1400", "1600", "$NODEID+0x200", {"0x60400010", "0x60710010"}) +
          pdo("1800", "1A00", "$NODEID+0x180", {"0x60410010", "0x60640020", "0x60770010"}) +
@@ -48,8 +49,9 @@ std::string good_eds() {
          var("6060", "0x0002", "rw", true) + var("6061", "0x0002", "ro", true) + var("6064", "0x0004", "ro", true) +
          var("606C", "0x0004", "ro", true) + var("6071", "0x0003", "rw", true) + var("6072", "0x0006", "rw", true) +
          var("6076", "0x0007", "ro", false) + var("6077", "0x0003", "ro", true) + var("60A9", "0x0007", "rw", false) +
-         "[60C2]\nSubNumber=3\n" + var("60C2sub0", "0x0005", "ro", false, "2") + var("60C2sub1", "0x0005", "rw", false) +
-         var("60C2sub2", "0x0002", "rw", false) + var("6502", "0x0007", "ro", false);
+         "[60C2]\nSubNumber=3\n" + var("60C2sub0", "0x0005", "ro", false, "2") +
+         var("60C2sub1", "0x0005", "rw", false) + var("60C2sub2", "0x0002", "rw", false) +
+         var("6502", "0x0007", "ro", false);
 }
 
 DriveSetup setup() {
@@ -116,7 +118,8 @@ TEST(Eds, BadInputIsNamedWithTheFileAndSection) {
         try {
           parse_eds("[6041]\nDataType=0x0006\nAccessType=readonly\n", "v.eds");
         } catch (const EdsError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("v.eds: [6041]: AccessType 'readonly'; allowed: ro, wo, rw, rwr, rww, const"));
+          EXPECT_THAT(e.what(),
+                      HasSubstr("v.eds: [6041]: AccessType 'readonly'; allowed: ro, wo, rw, rwr, rww, const"));
           throw;
         }
       },
@@ -210,10 +213,11 @@ TEST(EdsCheck, ARatedTorqueOfZeroByDefaultIsNotedUnlessTheConfigGivesOne) {
   std::string text = good_eds();
   const auto at = text.find("\nAccessType=", text.find("[6076]\n"));
   text.insert(at, "\nDefaultValue=0x00000000");
-  EXPECT_THAT(review(text).notes,
-              ElementsAre("vendor.eds: [6076] '6076' has DefaultValue=0x00000000: a drive that still holds it is refused "
-                          "at start (motor rated torque 0); give drive.rated_torque_mnm, the motor's rated torque in "
-                          "mN·m"));
+  EXPECT_THAT(
+      review(text).notes,
+      ElementsAre("vendor.eds: [6076] '6076' has DefaultValue=0x00000000: a drive that still holds it is refused "
+                  "at start (motor rated torque 0); give drive.rated_torque_mnm, the motor's rated torque in "
+                  "mN·m"));
   EXPECT_THAT(review(good_eds()).notes, IsEmpty());  // no default: the drive's own value
   DriveSetup given = setup();
   given.rated_torque_mnm = 2000;

@@ -17,8 +17,7 @@ TEST(Emcy, EncodesCodeLittleEndianThenRegisterThenVendorBytes) {
 }
 
 TEST(Emcy, DecodesAnErrorAndAReset) {
-  const Decoded<Emcy> error =
-      decode_emcy(kNode2, frame(0x082, {0x10, 0x23, 0x05, 0xAA, 0x00, 0x00, 0x00, 0xBB}));
+  const Decoded<Emcy> error = decode_emcy(kNode2, frame(0x082, {0x10, 0x23, 0x05, 0xAA, 0x00, 0x00, 0x00, 0xBB}));
   ASSERT_TRUE(error);
   EXPECT_EQ(error->error_code, 0x2310);
   EXPECT_EQ(error->error_register, 0x05);
@@ -31,11 +30,9 @@ TEST(Emcy, DecodesAnErrorAndAReset) {
 }
 
 TEST(Emcy, RejectsMalformedFrames) {
-  EXPECT_EQ(decode_emcy(kNode2, frame(0x083, {0, 0, 0, 0, 0, 0, 0, 0})).status(),
-            DecodeStatus::wrong_cob_id);
+  EXPECT_EQ(decode_emcy(kNode2, frame(0x083, {0, 0, 0, 0, 0, 0, 0, 0})).status(), DecodeStatus::wrong_cob_id);
   EXPECT_EQ(decode_emcy(kNode2, frame(0x080, {})).status(), DecodeStatus::wrong_cob_id);  // SYNC
-  EXPECT_EQ(decode_emcy(kNode2, frame(0x082, {0, 0, 0, 0, 0, 0, 0})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_emcy(kNode2, frame(0x082, {0, 0, 0, 0, 0, 0, 0})).status(), DecodeStatus::wrong_dlc);
 }
 
 }  // namespace

@@ -24,8 +24,8 @@ TEST(ErrorFrame, TxTimeout) {
 }
 
 TEST(ErrorFrame, ControllerDetails) {
-  const ErrorFrame passive = decode_error_frame(
-      error_frame(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_WARNING));
+  const ErrorFrame passive =
+      decode_error_frame(error_frame(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_WARNING));
   EXPECT_EQ(passive, (ErrorFrame{.controller = true, .tx_warning = true, .rx_passive = true}));
   EXPECT_TRUE(passive.error_passive());
 

@@ -10,8 +10,7 @@ namespace {
 using test::frame;
 
 TEST(Frame, PrintsInCandumpCompactForm) {
-  EXPECT_EQ(to_candump(frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00})),
-            "601#2F6060000A000000");
+  EXPECT_EQ(to_candump(frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00})), "601#2F6060000A000000");
   EXPECT_EQ(to_candump(frame(0x080, {})), "080#");
   EXPECT_EQ(to_candump(frame(0x7FF, {0xAB})), "7FF#AB");
 }

@@ -15,8 +15,7 @@ const NodeId kNode3 = *NodeId::from(3);
 TEST(Nmt, EncodesCommandAndNode) {
   EXPECT_EQ(encode_nmt(NmtCommand::start, kNode1), frame(0x000, {0x01, 0x01}));
   EXPECT_EQ(encode_nmt(NmtCommand::stop, kNode3), frame(0x000, {0x02, 0x03}));
-  EXPECT_EQ(encode_nmt(NmtCommand::enter_pre_operational, *NodeId::from(127)),
-            frame(0x000, {0x80, 0x7F}));
+  EXPECT_EQ(encode_nmt(NmtCommand::enter_pre_operational, *NodeId::from(127)), frame(0x000, {0x80, 0x7F}));
   EXPECT_EQ(encode_nmt(NmtCommand::reset_node, kNode1), frame(0x000, {0x81, 0x01}));
   EXPECT_EQ(encode_nmt(NmtCommand::reset_communication, kNode3), frame(0x000, {0x82, 0x03}));
 }
@@ -58,8 +57,7 @@ TEST(Heartbeat, EncodesEveryState) {
 }
 
 TEST(Heartbeat, DecodesEveryState) {
-  for (const NmtState s :
-       {NmtState::boot_up, NmtState::stopped, NmtState::operational, NmtState::pre_operational}) {
+  for (const NmtState s : {NmtState::boot_up, NmtState::stopped, NmtState::operational, NmtState::pre_operational}) {
     const Decoded<NmtState> d = decode_heartbeat(kNode3, encode_heartbeat(kNode3, s));
     ASSERT_TRUE(d);
     EXPECT_EQ(*d, s);

@@ -51,8 +51,8 @@ TEST(PdoMap, DefaultTpdo2IsVelocityThenModeDisplay) {
 
 TEST(PdoMap, UnpackReadsOnlyTheMappedFieldsAndSaysWhich) {
   ProcessData d{.velocity_actual = 42, .torque_actual_permille = 7};
-  const Decoded<ProcessFields> r = unpack_pdo(
-      layout_of(0x1A1, {po::kPositionActual, po::kStatusword}), frame(0x1A1, {0x10, 0x00, 0x00, 0x80, 0x27, 0x16}), d);
+  const Decoded<ProcessFields> r = unpack_pdo(layout_of(0x1A1, {po::kPositionActual, po::kStatusword}),
+                                              frame(0x1A1, {0x10, 0x00, 0x00, 0x80, 0x27, 0x16}), d);
   ASSERT_TRUE(r);
   EXPECT_EQ(*r, ProcessField::position_actual | ProcessField::statusword);
   EXPECT_EQ(d.position_actual_inc, std::numeric_limits<std::int32_t>::min() + 0x10);
@@ -64,7 +64,8 @@ TEST(PdoMap, UnpackReadsOnlyTheMappedFieldsAndSaysWhich) {
 // Drives map objects jointd does not know (digital inputs, following error...): their bytes are
 // skipped, not taken for the next object.
 TEST(PdoMap, UnknownObjectsAreSkippedOnReadAndZeroOnWrite) {
-  const PdoLayout l = layout_of(0x381, {{0x60FD, 0, 32}, po::kStatusword, {0x2000, 1, 8}, po::kModesOfOperationDisplay});
+  const PdoLayout l =
+      layout_of(0x381, {{0x60FD, 0, 32}, po::kStatusword, {0x2000, 1, 8}, po::kModesOfOperationDisplay});
   EXPECT_EQ(l.dlc(), 8);
   ProcessData d;
   const Decoded<ProcessFields> r = unpack_pdo(l, frame(0x381, {0xAA, 0xBB, 0xCC, 0xDD, 0x37, 0x12, 0xEE, 0x0A}), d);
@@ -128,9 +129,13 @@ TEST(PdoMap, RoundTripsEveryField) {
   m.tpdos[1] = layout_of(0x2A1, {po::kStatusword, po::kTorqueActual, po::kModesOfOperationDisplay}, 255);
   m.tpdo_count = 2;
   ASSERT_EQ(check_mapping(m), std::nullopt);
-  const ProcessData sent{.controlword = 0x001F, .target_torque_permille = -32768, .statusword = 0x1637,
-                         .position_actual_inc = 123456789, .velocity_actual = -98765,
-                         .torque_actual_permille = 32767, .modes_of_operation_display = 10};
+  const ProcessData sent{.controlword = 0x001F,
+                         .target_torque_permille = -32768,
+                         .statusword = 0x1637,
+                         .position_actual_inc = 123456789,
+                         .velocity_actual = -98765,
+                         .torque_actual_permille = 32767,
+                         .modes_of_operation_display = 10};
   ProcessData got;
   for (const PdoLayout& l : m.rx()) ASSERT_TRUE(unpack_pdo(l, pack_pdo(l, sent), got));
   for (const PdoLayout& l : m.tx()) ASSERT_TRUE(unpack_pdo(l, pack_pdo(l, sent), got));
@@ -153,15 +158,13 @@ TEST(PdoMap, DefaultMappingIsValidAndCarriesEverything) {
 TEST(PdoMap, CompactRpdo1IsTargetTorqueAloneEverySync) {
   const PdoMapping m = compact_mapping(kNode5);
   EXPECT_EQ(m.rpdos[0].transmission_type, kTransmissionEverySync);
-  EXPECT_EQ(pack_pdo(m.rpdos[0], {.controlword = 0x000F, .target_torque_permille = -100}),
-            frame(0x205, {0x9C, 0xFF}));
+  EXPECT_EQ(pack_pdo(m.rpdos[0], {.controlword = 0x000F, .target_torque_permille = -100}), frame(0x205, {0x9C, 0xFF}));
 }
 
 TEST(PdoMap, CompactRpdo2IsTheControlwordOnChange) {
   const PdoMapping m = compact_mapping(kNode5);
   EXPECT_EQ(m.rpdos[1].transmission_type, kTransmissionEventProfile);
-  EXPECT_EQ(pack_pdo(m.rpdos[1], {.controlword = 0x000F, .target_torque_permille = -100}),
-            frame(0x305, {0x0F, 0x00}));
+  EXPECT_EQ(pack_pdo(m.rpdos[1], {.controlword = 0x000F, .target_torque_permille = -100}), frame(0x305, {0x0F, 0x00}));
 }
 
 TEST(PdoMap, CompactTpdo1IsPositionThenVelocityEverySync) {
@@ -188,10 +191,10 @@ TEST(PdoMap, CompactMappingIsValidAndLeavesOutTorqueActualAndTheModeDisplay) {
 }
 
 TEST(PdoMapChecks, RefuseWhatADriveCannotCarry) {
-  EXPECT_NE(check_layout(layout_of(0x181, {{0x6041, 0, 24}})), std::nullopt);         // not whole bytes
-  EXPECT_NE(check_layout(layout_of(0x181, {{0x6064, 0, 16}})), std::nullopt);         // wrong width
+  EXPECT_NE(check_layout(layout_of(0x181, {{0x6041, 0, 24}})), std::nullopt);  // not whole bytes
+  EXPECT_NE(check_layout(layout_of(0x181, {{0x6064, 0, 16}})), std::nullopt);  // wrong width
   EXPECT_NE(check_layout(layout_of(0x181, {po::kPositionActual, po::kVelocityActual, po::kStatusword})),
-            std::nullopt);                                                            // 80 bits
+            std::nullopt);                                                                      // 80 bits
   EXPECT_NE(check_layout(layout_of(0x181, {po::kStatusword, po::kStatusword})), std::nullopt);  // twice
   EXPECT_NE(check_layout(layout_of(0x081, {po::kStatusword})), std::nullopt);                   // COB-ID
   EXPECT_NE(check_layout(layout_of(0x181, {po::kStatusword}, 0)), std::nullopt);                // acyclic

@@ -40,13 +40,13 @@ struct ScriptedDictionary {
   NodeId node = *NodeId::from(1);
   std::map<std::uint32_t, Object> objects;
   std::map<std::uint32_t, SdoAbortCode> write_aborts;  ///< objects whose writes the drive aborts
-  int reset_communications_ignored = 0;  ///< this many NMT reset communication get no boot-up
-  int mode_lag_reads = 0;                ///< reads of 0x6061 that show −1 after 0x6060 is written
-  bool mode_never_follows = false;       ///< 0x6061 shows −1 forever
-  bool answers_sdo = true;               ///< false: a node in NMT stopped, or not there
+  int reset_communications_ignored = 0;                ///< this many NMT reset communication get no boot-up
+  int mode_lag_reads = 0;                              ///< reads of 0x6061 that show −1 after 0x6060 is written
+  bool mode_never_follows = false;                     ///< 0x6061 shows −1 forever
+  bool answers_sdo = true;                             ///< false: a node in NMT stopped, or not there
   /// Writes of 0x60C2:02 other than this are aborted with 0x06090030 (a drive that takes only −3).
   std::optional<std::int8_t> only_exponent;
-  bool aborts_without_index = false;     ///< every abort names object 0x0000:00
+  bool aborts_without_index = false;       ///< every abort names object 0x0000:00
   std::set<std::uint32_t> silent_objects;  ///< requests for these get no answer (a slow drive)
   /// Given: reads of 0x1008 are this string by segmented upload (a long device name).
   std::string segmented_device_name;
@@ -83,21 +83,24 @@ struct ScriptedDictionary {
       d.set({static_cast<std::uint16_t>(0x1400 + k), 2}, SdoData::of(std::uint8_t{255}));
       d.set({static_cast<std::uint16_t>(0x1400 + k), 5}, SdoData::of(std::uint16_t{0}));
       d.set({static_cast<std::uint16_t>(0x1600 + k), 0}, SdoData::of(std::uint8_t{1}));
-      for (std::uint8_t s = 1; s <= 8; ++s) d.set({static_cast<std::uint16_t>(0x1600 + k), s}, SdoData::of(std::uint32_t{0}));
+      for (std::uint8_t s = 1; s <= 8; ++s)
+        d.set({static_cast<std::uint16_t>(0x1600 + k), s}, SdoData::of(std::uint32_t{0}));
     }
     for (std::uint16_t k = 0; k < 3; ++k) {
       const std::uint32_t no_rtr = k == 2 ? 1u << 30 : 0;
-      d.set({static_cast<std::uint16_t>(0x1800 + k), 1}, SdoData::of(std::uint32_t{(0x180u + 0x100u * k + id) | no_rtr}));
+      d.set({static_cast<std::uint16_t>(0x1800 + k), 1},
+            SdoData::of(std::uint32_t{(0x180u + 0x100u * k + id) | no_rtr}));
       d.set({static_cast<std::uint16_t>(0x1800 + k), 2}, SdoData::of(std::uint8_t{255}));
       d.set({static_cast<std::uint16_t>(0x1800 + k), 3}, SdoData::of(std::uint16_t{0}));
       d.set({static_cast<std::uint16_t>(0x1800 + k), 5}, SdoData::of(std::uint16_t{0}));
       d.set({static_cast<std::uint16_t>(0x1A00 + k), 0}, SdoData::of(std::uint8_t{1}));
-      for (std::uint8_t s = 1; s <= 8; ++s) d.set({static_cast<std::uint16_t>(0x1A00 + k), s}, SdoData::of(std::uint32_t{0}));
+      for (std::uint8_t s = 1; s <= 8; ++s)
+        d.set({static_cast<std::uint16_t>(0x1A00 + k), s}, SdoData::of(std::uint32_t{0}));
     }
     d.set({0x1015, 0}, SdoData::of(std::uint16_t{0}));
     d.set({0x6007, 0}, SdoData::of(std::int16_t{1}));
     d.set({0x6041, 0}, SdoData::of(std::uint16_t{0x0250}), false);  // switch on disabled, remote
-    d.set({0x6040, 0}, SdoData::of(std::uint16_t{0x0F}));  // still enabled by a crashed run
+    d.set({0x6040, 0}, SdoData::of(std::uint16_t{0x0F}));           // still enabled by a crashed run
     d.set({0x605A, 0}, SdoData::of(std::int16_t{2}));
     d.set({0x6060, 0}, SdoData::of(std::int8_t{0}));
     d.set({0x6061, 0}, SdoData::of(std::int8_t{0}), false);
@@ -164,7 +167,8 @@ struct ScriptedDictionary {
     const std::size_t size = std::min<std::size_t>(7, segmented_device_name.size() - upload_offset_);
     const auto* bytes = reinterpret_cast<const std::uint8_t*>(segmented_device_name.data()) + upload_offset_;
     upload_offset_ += size;
-    return encode_sdo_upload_segment(node, toggle, std::span(bytes, size), upload_offset_ == segmented_device_name.size());
+    return encode_sdo_upload_segment(node, toggle, std::span(bytes, size),
+                                     upload_offset_ == segmented_device_name.size());
   }
   std::size_t upload_offset_ = 0;
 
@@ -237,7 +241,8 @@ class DictionaryBus {
           if (pass_on_ && !d.get(a)) break;
           reply = d.answer_sdo(f);
           taken = true;
-        } else if (f.cob_id == kNmtCobId && f.dlc == 2 && (f.data[1] == 0 || f.data[1] == d.node.value()) && !pass_on_) {
+        } else if (f.cob_id == kNmtCobId && f.dlc == 2 && (f.data[1] == 0 || f.data[1] == d.node.value()) &&
+                   !pass_on_) {
           if (auto boot = d.answer_nmt(static_cast<NmtCommand>(f.data[0]))) to_master(*boot);
           taken = true;
         }

@@ -162,10 +162,12 @@ class ScriptedDrive {
       if (reset_edge) state_ = PowerState::switch_on_disabled;
       return;
     }
-    if ((cw & 0x02) == 0) state_ = PowerState::switch_on_disabled;  // disable voltage
+    if ((cw & 0x02) == 0)
+      state_ = PowerState::switch_on_disabled;  // disable voltage
     else if ((cw & 0x04) == 0)
       state_ = state_ == PowerState::operation_enabled ? PowerState::quick_stop_active : PowerState::switch_on_disabled;
-    else if (cw == 0x06 && state_ != PowerState::quick_stop_active) state_ = PowerState::ready_to_switch_on;
+    else if (cw == 0x06 && state_ != PowerState::quick_stop_active)
+      state_ = PowerState::ready_to_switch_on;
     else if (cw == 0x07 && (state_ == PowerState::ready_to_switch_on || state_ == PowerState::operation_enabled))
       state_ = PowerState::switched_on;
     else if (cw == 0x0F && state_ == PowerState::switched_on)
@@ -198,12 +200,16 @@ class ScriptedDrive {
       }
       if (!sync && !events_silent_) {  // event-driven: when what it carries changed, or its timer is due
         const Frame ev = pack_pdo(t, data);
-        const auto last = std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.cob_id == t.cob_id; });
+        const auto last =
+            std::find_if(last_event_.begin(), last_event_.end(), [&](const auto& e) { return e.cob_id == t.cob_id; });
         const std::chrono::milliseconds timer{event_timer_ms_.load()};
         const Clock::time_point now = Clock::now();
-        if (last == last_event_.end()) last_event_.push_back({t.cob_id, ev, now});
-        else if (last->frame == ev && (timer.count() == 0 || now - last->at < timer)) continue;
-        else *last = {t.cob_id, ev, now};
+        if (last == last_event_.end())
+          last_event_.push_back({t.cob_id, ev, now});
+        else if (last->frame == ev && (timer.count() == 0 || now - last->at < timer))
+          continue;
+        else
+          *last = {t.cob_id, ev, now};
         p.frames.push_back(ev);
       }
     }
@@ -245,7 +251,8 @@ class ScriptedDrive {
     if (const auto req = decode_sdo_request(node_, f)) {
       lifecycle_frames_.push_back(f);
       const ObjectAddress o = req->object;
-      if (req->kind == SdoRequestKind::write) socket_->send(encode_sdo_write_response(node_, o));
+      if (req->kind == SdoRequestKind::write)
+        socket_->send(encode_sdo_write_response(node_, o));
       else if (o.index == 0x1001 && o.sub_index == 0)
         socket_->send(encode_sdo_read_response(node_, o, SdoData::of<std::uint8_t>(error_register_)));
       else if (o.index == 0x1003 && !has_error_history_)
@@ -304,7 +311,9 @@ class ScriptedDrive {
   std::vector<EventSent> last_event_;
   std::vector<std::uint32_t> history_;
   bool has_error_history_ = true;
-  std::function<std::int32_t(std::uint64_t)> position_of_ = [](std::uint64_t n) { return static_cast<std::int32_t>(1000 * n); };
+  std::function<std::int32_t(std::uint64_t)> position_of_ = [](std::uint64_t n) {
+    return static_cast<std::int32_t>(1000 * n);
+  };
   std::uint8_t error_register_ = 0;
   cia402::PowerState state_ = cia402::PowerState::switch_on_disabled;
   bool operational_ = false;

@@ -9,10 +9,8 @@ namespace jointd::can {
 namespace {
 
 TEST(SdoAbort, NamesTheCodesOfDesignMd) {
-  EXPECT_EQ(sdo_abort_message(SdoAbortCode::object_does_not_exist),
-            "object does not exist in the object dictionary");
-  EXPECT_EQ(sdo_abort_message(SdoAbortCode::invalid_value),
-            "invalid value for parameter (download only)");
+  EXPECT_EQ(sdo_abort_message(SdoAbortCode::object_does_not_exist), "object does not exist in the object dictionary");
+  EXPECT_EQ(sdo_abort_message(SdoAbortCode::invalid_value), "invalid value for parameter (download only)");
   EXPECT_EQ(sdo_abort_message(SdoAbortCode::protocol_timed_out), "SDO protocol timed out");
   EXPECT_EQ(sdo_abort_message(SdoAbortCode::cannot_store_device_state),
             "data cannot be transferred or stored to the application because of the present "
@@ -27,10 +25,9 @@ TEST(SdoAbort, EnumeratorsHaveCiA301Values) {
 }
 
 TEST(SdoAbort, EveryCommonCodeHasItsOwnMessage) {
-  const std::uint32_t common[] = {0x05030000, 0x05040000, 0x05040001, 0x06010000, 0x06010001,
-                                  0x06010002, 0x06020000, 0x06040041, 0x06040042, 0x06070010,
-                                  0x06070012, 0x06070013, 0x06090011, 0x06090030, 0x06090031,
-                                  0x06090032, 0x08000000, 0x08000020, 0x08000021, 0x08000022};
+  const std::uint32_t common[] = {0x05030000, 0x05040000, 0x05040001, 0x06010000, 0x06010001, 0x06010002, 0x06020000,
+                                  0x06040041, 0x06040042, 0x06070010, 0x06070012, 0x06070013, 0x06090011, 0x06090030,
+                                  0x06090031, 0x06090032, 0x08000000, 0x08000020, 0x08000021, 0x08000022};
   std::set<std::string> seen;
   for (const std::uint32_t code : common) {
     const std::string_view text = sdo_abort_message(static_cast<SdoAbortCode>(code));

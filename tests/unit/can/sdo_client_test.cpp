@@ -91,8 +91,8 @@ ScriptedServer::Script segmented_upload_of(ObjectAddress object, std::string_vie
     std::array<std::uint8_t, kSdoSegmentMaxBytes> bytes{};
     std::copy_n(data.begin() + static_cast<std::ptrdiff_t>(state->offset), size, bytes.begin());
     state->offset += size;
-    const Frame f = encode_sdo_upload_segment(kNode, state->toggle, std::span(bytes.data(), size),
-                                              state->offset == data.size());
+    const Frame f =
+        encode_sdo_upload_segment(kNode, state->toggle, std::span(bytes.data(), size), state->offset == data.size());
     state->toggle = !state->toggle;
     return {f};
   };
@@ -107,7 +107,8 @@ class SdoClientOnAPair : public ::testing::Test {
     server_.emplace(CanSocket::adopt(fds[1], "server-end"));
   }
   SdoClient client(unsigned retries = 0) {
-    return SdoClient(*socket_, 50ms, [this](const Frame& f) { others_.push_back(f); }, retries);
+    return SdoClient(
+        *socket_, 50ms, [this](const Frame& f) { others_.push_back(f); }, retries);
   }
   /// Queues frames for the client before it asks (the answers of the simplest tests).
   void queue(std::initializer_list<Frame> frames) {
@@ -159,8 +160,9 @@ TEST_F(SdoClientOnAPair, AnAbortNamingAnotherObjectAbortsThisTransferWithItsCode
     ADD_FAILURE() << "no abort";
   } catch (const SdoAbortError& e) {
     EXPECT_EQ(e.code(), SdoAbortCode::write_of_read_only);
-    EXPECT_THAT(e.what(), HasSubstr("node 1: object 0x60C2:02: SDO write of 252 aborted by the drive: attempt to write a "
-                                    "read only object (0x06010002) (the abort names object 0x0000:00)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("node 1: object 0x60C2:02: SDO write of 252 aborted by the drive: attempt to write a "
+                          "read only object (0x06010002) (the abort names object 0x0000:00)"));
   }
   // One request, no retry, no abort back.
   EXPECT_EQ(server_->receive(CanSocket::Clock::now() + 100ms).frame,
@@ -219,8 +221,7 @@ TEST_F(SdoClientOnAPair, ShortFramesThatHoldTheirDataAreAnswers) {
 
 TEST_F(SdoClientOnAPair, AbortsForTheObjectAreTakenWhateverTheirPadding) {
   // An abort with reserved bits set (0x85), then one without its code (4 bytes).
-  queue({frame(0x581, {0x85, 0x76, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06}),
-         frame(0x581, {0x80, 0x76, 0x60, 0x00})});
+  queue({frame(0x581, {0x85, 0x76, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06}), frame(0x581, {0x80, 0x76, 0x60, 0x00})});
   SdoClient sdo = client();
   EXPECT_THAT(error_of([&] { sdo.read(kNode, kRatedTorque); }),
               HasSubstr("node 1: object 0x6076:00: SDO read aborted by the drive: object does not exist in "
@@ -232,7 +233,9 @@ TEST_F(SdoClientOnAPair, AbortsForTheObjectAreTakenWhateverTheirPadding) {
 
 TEST_F(SdoClientOnAPair, AWriteAbortNamesTheValue) {
   queue({encode_sdo_abort(kNode, {0x6060, 0}, SdoAbortCode::invalid_value)});
-  EXPECT_THAT(error_of([&] { client().write(kNode, {0x6060, 0}, SdoData::of<std::int8_t>(10)); }),
+  EXPECT_THAT(error_of([&] {
+                client().write(kNode, {0x6060, 0}, SdoData::of<std::int8_t>(10));
+              }),
               HasSubstr("node 1: object 0x6060:00: SDO write of 10 aborted by the drive: invalid value for "
                         "parameter (download only) (0x06090030)"));
 }
@@ -245,8 +248,8 @@ TEST_F(SdoClientOnAPair, AnAnswerOfTheWrongKindIsAnErrorShowingTheFrame) {
   EXPECT_THAT(error_of([&] { client().read(kNode, kRatedTorque); }),
               HasSubstr("node 1: object 0x6076:00: SDO read: the drive answered a read with a write "
                         "confirmation: 581#6076600000000000; sent the drive an SDO abort"));
-  EXPECT_THAT(drive.received(), ElementsAre(encode_sdo_read_request(kNode, kRatedTorque),
-                                            client_abort(kRatedTorque, 0x05040001)));
+  EXPECT_THAT(drive.received(),
+              ElementsAre(encode_sdo_read_request(kNode, kRatedTorque), client_abort(kRatedTorque, 0x05040001)));
 }
 
 // --- silence: abort, retries ----------------------------------------------------------------
@@ -256,9 +259,8 @@ TEST_F(SdoClientOnAPair, ATimeoutSendsTheDriveAnAbortThenThrows) {
   EXPECT_THAT(error_of([&] { client().read(kNode, kRatedTorque); }),
               HasSubstr("node 1: object 0x6076:00: no answer to the SDO read within 50 ms; sent the drive an "
                         "SDO abort (0x05040000)"));
-  EXPECT_THAT(silent.received(),
-              ElementsAre(encode_sdo_read_request(kNode, kRatedTorque),
-                          frame(0x601, {0x80, 0x76, 0x60, 0x00, 0x00, 0x00, 0x04, 0x05})));
+  EXPECT_THAT(silent.received(), ElementsAre(encode_sdo_read_request(kNode, kRatedTorque),
+                                             frame(0x601, {0x80, 0x76, 0x60, 0x00, 0x00, 0x00, 0x04, 0x05})));
 }
 
 TEST_F(SdoClientOnAPair, RetriesResendTheRequestAfterATimeout) {
@@ -276,7 +278,9 @@ TEST_F(SdoClientOnAPair, RetriesResendTheRequestAfterATimeout) {
 
 TEST_F(SdoClientOnAPair, RetriesRunOutWithAnErrorCountingTheAttempts) {
   ScriptedServer silent = serve(4, [](const Frame&, std::size_t) { return std::vector<Frame>{}; });
-  EXPECT_THAT(error_of([&] { client(1).write(kNode, {0x6060, 0}, SdoData::of<std::int8_t>(10)); }),
+  EXPECT_THAT(error_of([&] {
+                client(1).write(kNode, {0x6060, 0}, SdoData::of<std::int8_t>(10));
+              }),
               HasSubstr("node 1: object 0x6060:00: no answer to the SDO write of 10 within 50 ms, 2 attempts; "
                         "sent the drive an SDO abort (0x05040000)"));
   const Frame request = encode_sdo_write_request(kNode, {0x6060, 0}, SdoData::of<std::int8_t>(10));
@@ -421,7 +425,9 @@ TEST_F(SdoClientOnAPair, ADownloadToggleErrorAbortsWith05030000) {
     if (decode_sdo_download_segment(kNode, request)) return {encode_sdo_download_segment_response(kNode, true)};
     return {};
   });
-  EXPECT_THAT(error_of([&] { client().write_bytes(kNode, {0x2100, 1}, std::vector<std::uint8_t>(10, 0x55)); }),
+  EXPECT_THAT(error_of([&] {
+                client().write_bytes(kNode, {0x2100, 1}, std::vector<std::uint8_t>(10, 0x55));
+              }),
               HasSubstr("node 1: object 0x2100:01: SDO write of 10 bytes: download segment 1: toggle bit not "
                         "alternated: expected t = 0, the drive sent 581#3000000000000000"));
   EXPECT_EQ(drive.received().back(), client_abort({0x2100, 1}, 0x05030000));

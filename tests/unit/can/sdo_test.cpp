@@ -19,13 +19,12 @@ const NodeId kNode1 = *NodeId::from(1);
 
 TEST(SdoClient, WriteRequestCommandByteFollowsTheDataSize) {
   // 0x6060 sub 0 = 10 (CST) as i8: 1 byte → 0x2F.
-  EXPECT_EQ(encode_sdo_write_request(kNode1, cia402::kModesOfOperation,
-                                     SdoData::of(cia402::kModeCyclicSynchronousTorque)),
-            frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00}));
-  // 2 bytes → 0x2B: the controlword 0x000F.
   EXPECT_EQ(
-      encode_sdo_write_request(kNode1, cia402::kControlword, SdoData::of<std::uint16_t>(0x000F)),
-      frame(0x601, {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00}));
+      encode_sdo_write_request(kNode1, cia402::kModesOfOperation, SdoData::of(cia402::kModeCyclicSynchronousTorque)),
+      frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00}));
+  // 2 bytes → 0x2B: the controlword 0x000F.
+  EXPECT_EQ(encode_sdo_write_request(kNode1, cia402::kControlword, SdoData::of<std::uint16_t>(0x000F)),
+            frame(0x601, {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00}));
   // 3 bytes → 0x27.
   EXPECT_EQ(encode_sdo_write_request(kNode1, {0x2000, 0x01}, SdoData::of_raw(0x123456, 3)),
             frame(0x601, {0x27, 0x00, 0x20, 0x01, 0x56, 0x34, 0x12, 0x00}));
@@ -47,16 +46,13 @@ TEST(SdoClient, ReadRequestIs0x40WithZeroData) {
 }
 
 TEST(SdoServer, ReadResponseCommandByteFollowsTheDataSize) {
-  EXPECT_EQ(
-      encode_sdo_read_response(kNode1, cia402::kMotorRatedTorque, SdoData::of<std::uint32_t>(5000)),
-      frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x88, 0x13, 0x00, 0x00}));
+  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kMotorRatedTorque, SdoData::of<std::uint32_t>(5000)),
+            frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x88, 0x13, 0x00, 0x00}));
   EXPECT_EQ(encode_sdo_read_response(kNode1, {0x2000, 0x01}, SdoData::of_raw(0xABCDEF, 3)),
             frame(0x581, {0x47, 0x00, 0x20, 0x01, 0xEF, 0xCD, 0xAB, 0x00}));
-  EXPECT_EQ(
-      encode_sdo_read_response(kNode1, cia402::kStatusword, SdoData::of<std::uint16_t>(0x0237)),
-      frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02, 0x00, 0x00}));
-  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kModesOfOperationDisplay,
-                                     SdoData::of<std::int8_t>(10)),
+  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kStatusword, SdoData::of<std::uint16_t>(0x0237)),
+            frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02, 0x00, 0x00}));
+  EXPECT_EQ(encode_sdo_read_response(kNode1, cia402::kModesOfOperationDisplay, SdoData::of<std::int8_t>(10)),
             frame(0x581, {0x4F, 0x61, 0x60, 0x00, 0x0A, 0x00, 0x00, 0x00}));
 }
 
@@ -129,18 +125,14 @@ TEST(SdoClient, RejectsMalformedResponses) {
   EXPECT_EQ(decode_sdo_response(kNode1, frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0})).status(),
             DecodeStatus::wrong_cob_id);
   // Too short to name the object.
-  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x60, 0x60, 0x60})).status(),
-            DecodeStatus::wrong_dlc);
-  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x80, 0x60, 0x60})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x60, 0x60, 0x60})).status(), DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x80, 0x60, 0x60})).status(), DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {})).status(), DecodeStatus::wrong_dlc);
   // Too short for the data the command announces: 0x43 says 4 bytes, 0x4B 2, 0x42 at least 1.
   EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x43, 0x41, 0x60, 0x00, 1, 2, 3})).status(),
             DecodeStatus::wrong_dlc);
-  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x4B, 0x41, 0x60, 0x00, 1})).status(),
-            DecodeStatus::wrong_dlc);
-  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x42, 0x41, 0x60, 0x00})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x4B, 0x41, 0x60, 0x00, 1})).status(), DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_response(kNode1, frame(0x581, {0x42, 0x41, 0x60, 0x00})).status(), DecodeStatus::wrong_dlc);
   // Segments (scs 0 and 1, their own decoders), block transfers (scs 5, 6), scs 7.
   for (const std::uint8_t cs :
        std::initializer_list<std::uint8_t>{0x00, 0x1F, 0x23, 0x20, 0xA0, 0xC0, 0xC6, 0xE0, 0xFF}) {
@@ -193,21 +185,17 @@ TEST(SdoClient, IgnoresTheUnusedBitsOfTheCommandByte) {
 
 TEST(SdoClient, TakesShortFramesThatHoldWhatTheyAnnounce) {
   // A u16 answer of 6 bytes, an u8 one of 5, a write response of 4.
-  const Decoded<SdoResponse> u16 =
-      decode_sdo_response(kNode1, frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02}));
+  const Decoded<SdoResponse> u16 = decode_sdo_response(kNode1, frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x37, 0x02}));
   ASSERT_TRUE(u16);
   EXPECT_EQ(u16->data.as<std::uint16_t>(), 0x0237);
-  const Decoded<SdoResponse> u8 =
-      decode_sdo_response(kNode1, frame(0x581, {0x4F, 0x61, 0x60, 0x00, 0x0A}));
+  const Decoded<SdoResponse> u8 = decode_sdo_response(kNode1, frame(0x581, {0x4F, 0x61, 0x60, 0x00, 0x0A}));
   ASSERT_TRUE(u8);
   EXPECT_EQ(u8->data.as<std::int8_t>(), 10);
-  const Decoded<SdoResponse> done =
-      decode_sdo_response(kNode1, frame(0x581, {0x60, 0x60, 0x60, 0x00}));
+  const Decoded<SdoResponse> done = decode_sdo_response(kNode1, frame(0x581, {0x60, 0x60, 0x60, 0x00}));
   ASSERT_TRUE(done);
   EXPECT_EQ(done->kind, SdoResponseKind::write_done);
   // 0x42 in 6 bytes: 2 data bytes of unknown size; a u16 reads, a u32 does not.
-  const Decoded<SdoResponse> unsized =
-      decode_sdo_response(kNode1, frame(0x581, {0x42, 0x41, 0x60, 0x00, 0x37, 0x02}));
+  const Decoded<SdoResponse> unsized = decode_sdo_response(kNode1, frame(0x581, {0x42, 0x41, 0x60, 0x00, 0x37, 0x02}));
   ASSERT_TRUE(unsized);
   EXPECT_EQ(unsized->data, SdoData::unsized(0x0237, 2));
   EXPECT_EQ(unsized->data.as<std::uint16_t>(), 0x0237);
@@ -267,10 +255,8 @@ TEST(SdoServer, SegmentedUploadFramesGolden) {
 }
 
 TEST(SdoClient, UploadSegmentRequestGolden) {
-  EXPECT_EQ(encode_sdo_upload_segment_request(kNode1, false),
-            frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}));
-  EXPECT_EQ(encode_sdo_upload_segment_request(*NodeId::from(0x7F), true),
-            frame(0x67F, {0x70, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(encode_sdo_upload_segment_request(kNode1, false), frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(encode_sdo_upload_segment_request(*NodeId::from(0x7F), true), frame(0x67F, {0x70, 0, 0, 0, 0, 0, 0, 0}));
 }
 
 TEST(SdoClient, DecodesTheSegmentedUploadInitiate) {
@@ -304,8 +290,7 @@ TEST(SdoClient, DecodesUploadSegments) {
   EXPECT_EQ(std::string(last->data().begin(), last->data().end()), "ab");
   EXPECT_EQ(last->bytes[2], 0);  // padding is not kept
   // A short last segment that holds its bytes.
-  const Decoded<SdoSegment> short_last =
-      decode_sdo_upload_segment(kNode1, frame(0x581, {0x0B, 'a', 'b'}));
+  const Decoded<SdoSegment> short_last = decode_sdo_upload_segment(kNode1, frame(0x581, {0x0B, 'a', 'b'}));
   ASSERT_TRUE(short_last);
   EXPECT_EQ(short_last->size_bytes, 2);
   // Not a segment: scs 2 (an initiate answer), 4 (an abort), another node, an empty frame.
@@ -319,25 +304,21 @@ TEST(SdoClient, DecodesUploadSegments) {
 }
 
 TEST(SdoServer, DecodesUploadSegmentRequests) {
-  const Decoded<SdoToggle> t0 =
-      decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}));
+  const Decoded<SdoToggle> t0 = decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x60, 0, 0, 0, 0, 0, 0, 0}));
   ASSERT_TRUE(t0);
   EXPECT_FALSE(t0->toggle);
-  const Decoded<SdoToggle> t1 =
-      decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x70, 0, 0, 0, 0, 0, 0, 0}));
+  const Decoded<SdoToggle> t1 = decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x70, 0, 0, 0, 0, 0, 0, 0}));
   ASSERT_TRUE(t1);
   EXPECT_TRUE(t1->toggle);
   EXPECT_EQ(decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x40, 0, 0, 0, 0, 0, 0, 0})).status(),
             DecodeStatus::unknown_command);
-  EXPECT_EQ(decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x60, 0, 0, 0})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_upload_segment_request(kNode1, frame(0x601, {0x60, 0, 0, 0})).status(), DecodeStatus::wrong_dlc);
   EXPECT_EQ(decode_sdo_upload_segment_request(kNode1, frame(0x581, {0x60, 0, 0, 0, 0, 0, 0, 0})).status(),
             DecodeStatus::wrong_cob_id);
 }
 
 TEST(SdoServer, AnswersAnExpeditedReadWithoutSize) {
-  EXPECT_EQ(encode_sdo_read_response_unsized(kNode1, cia402::kStatusword,
-                                             SdoData::of<std::uint16_t>(0x0237)),
+  EXPECT_EQ(encode_sdo_read_response_unsized(kNode1, cia402::kStatusword, SdoData::of<std::uint16_t>(0x0237)),
             frame(0x581, {0x42, 0x41, 0x60, 0x00, 0x37, 0x02, 0x00, 0x00}));
   const Decoded<SdoResponse> back = decode_sdo_response(
       kNode1, encode_sdo_read_response_unsized(kNode1, {0x1018, 1}, SdoData::of<std::uint32_t>(0x12345678)));
@@ -351,35 +332,31 @@ TEST(SdoClient, SegmentedDownloadFramesGolden) {
   EXPECT_EQ(encode_sdo_download_initiate_segmented(kNode1, {0x2100, 0x03}, 0x0102),
             frame(0x601, {0x21, 0x00, 0x21, 0x03, 0x02, 0x01, 0x00, 0x00}));
   const std::array<std::uint8_t, 7> seven{1, 2, 3, 4, 5, 6, 7};
-  EXPECT_EQ(encode_sdo_download_segment(kNode1, false, seven, false),
-            frame(0x601, {0x00, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(encode_sdo_download_segment(kNode1, false, seven, false), frame(0x601, {0x00, 1, 2, 3, 4, 5, 6, 7}));
   EXPECT_EQ(encode_sdo_download_segment(kNode1, true, std::array<std::uint8_t, 3>{8, 9, 10}, true),
             frame(0x601, {0x19, 8, 9, 10, 0, 0, 0, 0}));  // t | n = 4 | c
 }
 
 TEST(SdoServer, SegmentedDownloadAnswersGolden) {
-  EXPECT_EQ(encode_sdo_download_segment_response(kNode1, false),
-            frame(0x581, {0x20, 0, 0, 0, 0, 0, 0, 0}));
-  EXPECT_EQ(encode_sdo_download_segment_response(kNode1, true),
-            frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(encode_sdo_download_segment_response(kNode1, false), frame(0x581, {0x20, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(encode_sdo_download_segment_response(kNode1, true), frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0}));
 }
 
 TEST(SdoServer, DecodesTheSegmentedDownload) {
-  const Decoded<SdoDownloadInitiate> sized = decode_sdo_download_initiate_segmented(
-      kNode1, frame(0x601, {0x21, 0x00, 0x21, 0x03, 0x02, 0x01, 0x00, 0x00}));
+  const Decoded<SdoDownloadInitiate> sized =
+      decode_sdo_download_initiate_segmented(kNode1, frame(0x601, {0x21, 0x00, 0x21, 0x03, 0x02, 0x01, 0x00, 0x00}));
   ASSERT_TRUE(sized);
   EXPECT_EQ(sized->object, (ObjectAddress{0x2100, 3}));
   EXPECT_EQ(sized->size_bytes, 0x0102u);
-  const Decoded<SdoDownloadInitiate> unsized = decode_sdo_download_initiate_segmented(
-      kNode1, frame(0x601, {0x20, 0x00, 0x21, 0x03, 0x02, 0x01, 0x00, 0x00}));
+  const Decoded<SdoDownloadInitiate> unsized =
+      decode_sdo_download_initiate_segmented(kNode1, frame(0x601, {0x20, 0x00, 0x21, 0x03, 0x02, 0x01, 0x00, 0x00}));
   ASSERT_TRUE(unsized);
   EXPECT_EQ(unsized->size_bytes, std::nullopt);
   // An expedited write is decode_sdo_request's.
   EXPECT_EQ(decode_sdo_download_initiate_segmented(kNode1, frame(0x601, {0x2B, 0, 0, 0, 0, 0, 0, 0})).status(),
             DecodeStatus::unknown_command);
 
-  const Decoded<SdoSegment> segment =
-      decode_sdo_download_segment(kNode1, frame(0x601, {0x19, 8, 9, 10, 0, 0, 0, 0}));
+  const Decoded<SdoSegment> segment = decode_sdo_download_segment(kNode1, frame(0x601, {0x19, 8, 9, 10, 0, 0, 0, 0}));
   ASSERT_TRUE(segment);
   EXPECT_EQ(*segment, SdoSegment::of(std::array<std::uint8_t, 3>{8, 9, 10}, true, true));
   EXPECT_EQ(decode_sdo_download_segment(kNode1, frame(0x601, {0x00, 1, 2, 3, 4, 5, 6})).status(),
@@ -389,8 +366,7 @@ TEST(SdoServer, DecodesTheSegmentedDownload) {
 }
 
 TEST(SdoClient, DecodesDownloadSegmentResponses) {
-  const Decoded<SdoToggle> t1 =
-      decode_sdo_download_segment_response(kNode1, frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0}));
+  const Decoded<SdoToggle> t1 = decode_sdo_download_segment_response(kNode1, frame(0x581, {0x30, 0, 0, 0, 0, 0, 0, 0}));
   ASSERT_TRUE(t1);
   EXPECT_TRUE(t1->toggle);
   const Decoded<SdoToggle> t0 = decode_sdo_download_segment_response(kNode1, frame(0x581, {0x2F}));
@@ -440,8 +416,7 @@ TEST(SdoServer, RoundTripsWritesOfEverySize) {
   const ObjectAddress object{0x2001, 0x02};
   for (std::uint8_t size = 1; size <= 4; ++size) {
     const SdoData data = SdoData::of_raw(0xA1B2C3D4, size);
-    const Decoded<SdoRequest> r =
-        decode_sdo_request(kNode1, encode_sdo_write_request(kNode1, object, data));
+    const Decoded<SdoRequest> r = decode_sdo_request(kNode1, encode_sdo_write_request(kNode1, object, data));
     ASSERT_TRUE(r) << "size " << int{size};
     EXPECT_EQ(r->object, object);
     EXPECT_EQ(r->data, data) << "size " << int{size};
@@ -449,12 +424,9 @@ TEST(SdoServer, RoundTripsWritesOfEverySize) {
 }
 
 TEST(SdoServer, RejectsMalformedRequests) {
-  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x602, {0x40, 0, 0, 0, 0, 0, 0, 0})).status(),
-            DecodeStatus::wrong_cob_id);
-  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x581, {0x40, 0, 0, 0, 0, 0, 0, 0})).status(),
-            DecodeStatus::wrong_cob_id);
-  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x601, {0x40, 0x00, 0x10, 0x00})).status(),
-            DecodeStatus::wrong_dlc);
+  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x602, {0x40, 0, 0, 0, 0, 0, 0, 0})).status(), DecodeStatus::wrong_cob_id);
+  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x581, {0x40, 0, 0, 0, 0, 0, 0, 0})).status(), DecodeStatus::wrong_cob_id);
+  EXPECT_EQ(decode_sdo_request(kNode1, frame(0x601, {0x40, 0x00, 0x10, 0x00})).status(), DecodeStatus::wrong_dlc);
   // Expedited without size (0x22), segmented download (0x21), a client abort (0x80), a
   // response byte (0x60), block transfer (0xC0).
   for (const std::uint8_t cs : std::initializer_list<std::uint8_t>{0x22, 0x21, 0x80, 0x60, 0xC0}) {

@@ -33,8 +33,7 @@ class SimulatedBus {
   /// drives' SYNC watchdog, by default long for a shared machine that can hold the master's
   /// thread for a tenth of a second (the watchdog is not what these tests are about).
   SimulatedBus(int count, const simdrive::FaultPlan& faults = {}, std::optional<int> faulty_node = std::nullopt,
-               PdoMapping (*mapping)(NodeId) = nullptr,
-               double sync_timeout_s = 2.0) {
+               PdoMapping (*mapping)(NodeId) = nullptr, double sync_timeout_s = 2.0) {
     using namespace std::chrono_literals;
     simdrive::DriveTiming timing;
     timing.heartbeat_ms = 0;

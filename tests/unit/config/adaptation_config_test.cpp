@@ -28,24 +28,27 @@ TEST(AdaptationConfig, OffByDefaultAndReadWhenGiven) {
   EXPECT_FALSE(off.adaptation.enabled);
   EXPECT_FALSE(off.learning.enabled());
 
-  const test::TempFile on("on.yaml", scenario("[combined]",
-                                                "    adaptation: {enabled: true, forgetting_factor: 0.99, window_ticks: 5,"
-                                                " upper_bounds: {inertia_kgm2: 2, damping_nms: 2, gravity_torque_nm: 2}}\n"));
+  const test::TempFile on("on.yaml",
+                          scenario("[combined]",
+                                   "    adaptation: {enabled: true, forgetting_factor: 0.99, window_ticks: 5,"
+                                   " upper_bounds: {inertia_kgm2: 2, damping_nms: 2, gravity_torque_nm: 2}}\n"));
   const SimRun a = load_simulation_config(on.path()).at(0);
   EXPECT_TRUE(a.adaptation.enabled);
   EXPECT_DOUBLE_EQ(a.adaptation.forgetting_factor, 0.99);
   EXPECT_EQ(a.adaptation.window_ticks, 5);
   EXPECT_DOUBLE_EQ(a.adaptation.max_params.inertia_kgm2, 2.0);
 
-  const test::TempFile learn("learn.yaml", scenario("[combined]", "    learning: {repetitions: 3, learning_gain: 0.5}\n"));
+  const test::TempFile learn("learn.yaml",
+                             scenario("[combined]", "    learning: {repetitions: 3, learning_gain: 0.5}\n"));
   const SimRun l = load_simulation_config(learn.path()).at(0);
   EXPECT_EQ(l.learning.repetitions, 3);
   EXPECT_DOUBLE_EQ(l.learning.learning_gain, 0.5);
 }
 
 TEST(AdaptationConfig, InconsistentSettingsAreRejectedWithTheirKey) {
-  EXPECT_THAT(load_error(scenario("[combined]", "    adaptation: {enabled: true, upper_bounds: "
-                                                "{inertia_kgm2: 0.9, damping_nms: 2, gravity_torque_nm: 2}}\n")),
+  EXPECT_THAT(load_error(scenario("[combined]",
+                                  "    adaptation: {enabled: true, upper_bounds: "
+                                  "{inertia_kgm2: 0.9, damping_nms: 2, gravity_torque_nm: 2}}\n")),
               ::testing::HasSubstr("joints[0].model must lie within the adaptation's bounds"));
   EXPECT_THAT(load_error(scenario("[combined]", "    adaptation: {enabled: true}\n    learning: {repetitions: 3}\n")),
               ::testing::HasSubstr("adaptation and learning are exclusive"));

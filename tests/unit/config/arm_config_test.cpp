@@ -24,8 +24,9 @@ std::string two_link(const std::string& arm_extra = "", const std::string& elbow
   return "scenarios:\n"
          "  - name: s\n"
          "    controllers: [combined]\n" +
-         scenario_extra +
-         "    arm: {urdf: " + urdf("two-link.urdf") + ", base_link: base_link, tip_link: tool" + arm_extra + "}\n"
+         scenario_extra + "    arm: {urdf: " + urdf("two-link.urdf") + ", base_link: base_link, tip_link: tool" +
+         arm_extra +
+         "}\n"
          "    joints:\n"
          "      - name: shoulder\n"
          "        gains: {kp_nm_per_rad: 100, kd_nms_per_rad: 20}\n"
@@ -114,7 +115,8 @@ TEST(ArmConfig, AdaptationIsRefusedAndSaysWhy) {
 
 TEST(ArmConfig, TimeScalingAndAnOverLimitMoveAreRefused) {
   std::string scaled = two_link();
-  scaled.replace(scaled.find("trajectory: {moves: [{target_rad: 0.5"), 13, "trajectory: {torque_limit_policy: time_scale, ");
+  scaled.replace(scaled.find("trajectory: {moves: [{target_rad: 0.5"), 13,
+                 "trajectory: {torque_limit_policy: time_scale, ");
   EXPECT_THAT(error_of(scaled), HasSubstr("torque_limit_policy: time_scale slows a joint's moves down on its own"));
   EXPECT_THAT(error_of(two_link("", "        limits: {max_torque_nm: 1.0}\n")),
               HasSubstr("joints[1].limits.max_torque_nm: the trajectory needs"));
@@ -124,8 +126,7 @@ TEST(ArmConfig, AUrdfThatCannotBeReadIsAnErrorAtArmUrdf) {
   std::string missing = two_link();
   missing.replace(missing.find("two-link.urdf"), 13, "nope.urdf");
   EXPECT_THAT(error_of(missing), HasSubstr("arm.urdf: "));
-  EXPECT_THAT(error_of(two_link(", plant_urdf: " + urdf("pendulum.urdf"))),
-              HasSubstr("arm.plant_urdf: "));
+  EXPECT_THAT(error_of(two_link(", plant_urdf: " + urdf("pendulum.urdf"))), HasSubstr("arm.plant_urdf: "));
 }
 
 TEST(ArmConfig, ThePendulumUrdfsStandInIsThePendulum) {

@@ -25,7 +25,8 @@ std::string arm_config(const std::string& trajectory, const std::string& elbow_l
          "    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
          "    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
          "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
-         "    limits: " + elbow_limits + "\n" + trajectory;
+         "    limits: " +
+         elbow_limits + "\n" + trajectory;
 }
 
 const std::string kWaypoints =
@@ -57,9 +58,9 @@ TEST(ArmMovesConfig, AWrongNumberOfTargetsIsNamed) {
 }
 
 TEST(ArmMovesConfig, ATooFastMoveNamesTheMoveTheJointAndTheLimit) {
-  const std::string e = error_of(arm_config(
-      "arm_moves:\n  - {to_rad: [0.1, 0.1], duration_s: 1.0}\n  - {to_rad: [1.0, 1.5], duration_s: 0.2}\n",
-      "{max_torque_nm: 20}"));
+  const std::string e = error_of(
+      arm_config("arm_moves:\n  - {to_rad: [0.1, 0.1], duration_s: 1.0}\n  - {to_rad: [1.0, 1.5], duration_s: 0.2}\n",
+                 "{max_torque_nm: 20}"));
   EXPECT_THAT(e, HasSubstr("arm.yaml:16:5: arm_moves[1]: joint elbow: the arm's inverse dynamics needs"));
   EXPECT_THAT(e, HasSubstr("above limits.max_torque_nm 20; allowed:"));
 }
@@ -106,8 +107,7 @@ TEST(WaypointsConfig, AJointsOwnTrajectoryBesideThemIsRefused) {
 }
 
 TEST(WaypointsConfig, AreOnlyForOneshotRuns) {
-  EXPECT_THAT(error_of("mode: service\n" + arm_config(kWaypoints)),
-              HasSubstr("waypoints: only for mode: oneshot"));
+  EXPECT_THAT(error_of("mode: service\n" + arm_config(kWaypoints)), HasSubstr("waypoints: only for mode: oneshot"));
 }
 
 TEST(WaypointsConfig, AJointsimScenarioReadsThem) {

@@ -43,8 +43,9 @@ TEST(ConfigPaths, TelemetryAndFlightRecorderPathsFollowTheConfigFileNotTheWorkin
   const std::filesystem::path file = dir.path() / "run.yaml";
   // The fixture already has a telemetry block: replace it rather than duplicate the key.
   std::string text = short_config();
-  text.replace(text.find("telemetry: {ring_capacity_samples: 4096}"), 40,
-               "telemetry: {csv_path: out/t.csv, ring_capacity_samples: 4096}\nflight_recorder: {directory: ../flight}");
+  text.replace(
+      text.find("telemetry: {ring_capacity_samples: 4096}"), 40,
+      "telemetry: {csv_path: out/t.csv, ring_capacity_samples: 4096}\nflight_recorder: {directory: ../flight}");
   std::ofstream(file) << text;
   const DaemonConfig c = load_daemon_config(file.string());
   EXPECT_EQ(c.telemetry.csv_path, (dir.path() / "out/t.csv").string());
@@ -55,7 +56,7 @@ TEST(ConfigPaths, AnOutputDirectoryThatCannotBeCreatedIsFoundLeavingNothingBehin
   const test::TempDir dir("config-paths-out");
   EXPECT_EQ(output_directory_problem(dir.path()), std::nullopt);
   EXPECT_EQ(output_directory_problem(dir.path() / "a/b/c"), std::nullopt);  // can be created
-  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // neither a/b/c nor the file tried in it
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));                       // neither a/b/c nor the file tried in it
   // Permissions say yes (root may write to /proc), creating says no: it is tried.
   const auto proc = output_directory_problem("/proc/nope");
   ASSERT_TRUE(proc.has_value());
@@ -66,7 +67,8 @@ TEST(ConfigPaths, AnOutputDirectoryThatCannotBeCreatedIsFoundLeavingNothingBehin
   EXPECT_THAT(*problem, HasSubstr((dir.path() / "file").string() + " is not a directory"));
   if (::geteuid() != 0) {  // root may write anywhere
     std::filesystem::create_directories(dir.path() / "ro");
-    std::filesystem::permissions(dir.path() / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    std::filesystem::permissions(dir.path() / "ro",
+                                 std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
     const auto denied = output_directory_problem(dir.path() / "ro/x");
     ASSERT_TRUE(denied.has_value());
     EXPECT_THAT(*denied, HasSubstr("Permission denied"));
@@ -99,9 +101,8 @@ TEST(DaemonConfigChecks, ACpuTheMachineDoesNotHaveIsAConfigErrorWithItsPosition)
   text.replace(text.find("realtime: {policy: ignore, priority: 80}"), 40,
                "realtime: {policy: ignore, priority: 80, cpu_affinity: [0, " + std::to_string(cpus) + "]}");
   std::ofstream(file) << text;
-  EXPECT_THAT(error_of(file.string()),
-              HasSubstr("realtime.cpu_affinity[1]: CPU " + std::to_string(cpus) +
-                        " is not on this machine; allowed: 0 to " + std::to_string(cpus - 1)));
+  EXPECT_THAT(error_of(file.string()), HasSubstr("realtime.cpu_affinity[1]: CPU " + std::to_string(cpus) +
+                                                 " is not on this machine; allowed: 0 to " + std::to_string(cpus - 1)));
 }
 
 TEST(DaemonConfigChecks, AJointsimScenariosFileGivenToJointdSaysSo) {

@@ -32,8 +32,9 @@ TEST(DaemonAdaptationConfig, OffByDefault) {
 }
 
 TEST(DaemonAdaptationConfig, ReadAndPassedToTheOfflineRun) {
-  const DaemonConfig c = load(daemon("combined", "adaptation: {enabled: true, forgetting_factor: 0.99, window_ticks: 5,"
-                                                 " upper_bounds: {inertia_kgm2: 2, damping_nms: 2, gravity_torque_nm: 2}}\n"));
+  const DaemonConfig c = load(daemon("combined",
+                                     "adaptation: {enabled: true, forgetting_factor: 0.99, window_ticks: 5,"
+                                     " upper_bounds: {inertia_kgm2: 2, damping_nms: 2, gravity_torque_nm: 2}}\n"));
   EXPECT_TRUE(c.adaptation.enabled);
   EXPECT_DOUBLE_EQ(c.adaptation.forgetting_factor, 0.99);
   EXPECT_EQ(c.adaptation.window_ticks, 5);
@@ -61,8 +62,9 @@ TEST(DaemonAdaptationConfig, LearningInAOneshotRunIsAConfigErrorAtItsKey) {
 }
 
 TEST(DaemonAdaptationConfig, TheChecksAreJointsimsWithTheirKeys) {
-  EXPECT_THAT(error_of(daemon("combined", "adaptation: {enabled: true, upper_bounds: "
-                                          "{inertia_kgm2: 0.9, damping_nms: 2, gravity_torque_nm: 2}}\n")),
+  EXPECT_THAT(error_of(daemon("combined",
+                              "adaptation: {enabled: true, upper_bounds: "
+                              "{inertia_kgm2: 0.9, damping_nms: 2, gravity_torque_nm: 2}}\n")),
               HasSubstr("adaptive.yaml:5:1: adaptation: joints[0].model must lie within the adaptation's bounds"));
   EXPECT_THAT(error_of(daemon("combined", "adaptation: {enabled: true}\nlearning: {repetitions: 3}\n")),
               HasSubstr("adaptive.yaml:6:1: learning: adaptation and learning are exclusive: enable one of them"));

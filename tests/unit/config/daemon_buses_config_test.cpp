@@ -21,7 +21,8 @@ std::string joint(int node_id, const std::string& bus) {
          "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
          "    trajectory: {moves: [{target_rad: 1.0, duration_s: 1.0}]}\n"
          "    limits: {max_torque_nm: 10.0}\n"
-         "    drive:\n      node_id: " + std::to_string(node_id) + "\n      increments_per_revolution: 4096\n" +
+         "    drive:\n      node_id: " +
+         std::to_string(node_id) + "\n      increments_per_revolution: 4096\n" +
          (bus.empty() ? "" : "      bus: " + bus + "\n");
 }
 
@@ -33,8 +34,8 @@ DaemonConfig load(const std::string& text) { return test::load_daemon_text(text,
 std::string error_of(const std::string& text) { return test::daemon_config_error_of(text, "buses.yaml"); }
 
 TEST(BusesConfig, WithoutTheListTheCanBlockIsTheOnlyBusNamedAfterItsInterface) {
-  const DaemonConfig c = load(config("  interface: vcan0\n  bitrate_bit_s: 800000\n  sync_counter_overflow: 5\n",
-                                     joint(1, "")));
+  const DaemonConfig c =
+      load(config("  interface: vcan0\n  bitrate_bit_s: 800000\n  sync_counter_overflow: 5\n", joint(1, "")));
   ASSERT_EQ(c.can.buses.size(), 1u);
   EXPECT_EQ(c.can.buses[0].name, "vcan0");
   EXPECT_EQ(c.can.buses[0].interface, "vcan0");
@@ -87,7 +88,8 @@ TEST(BusesConfig, AnUnknownBusIsRefusedWithTheNamesAndAGuess) {
 }
 
 TEST(BusesConfig, TheBusKeysAtTheCanLevelAreRefusedWithTheList) {
-  for (const std::string key : {"interface: vcan2", "bitrate_bit_s: 500000", "sync_counter_overflow: 0", "virtual: true"}) {
+  for (const std::string key :
+       {"interface: vcan2", "bitrate_bit_s: 500000", "sync_counter_overflow: 0", "virtual: true"}) {
     const std::string name = key.substr(0, key.find(':'));
     EXPECT_THAT(error_of(config("  " + key + "\n" + kTwoBuses, joint(1, "left") + joint(2, "right"))),
                 HasSubstr("buses.yaml:5:3: can." + name + ": with can.buses each bus has its own " + name +
@@ -111,16 +113,18 @@ TEST(BusesConfig, NamesAndInterfacesAreUnique) {
   EXPECT_THAT(error_of(config("  buses:\n    - {name: a, interface: vcan0}\n    - {name: a, interface: vcan1}\n",
                               joint(1, "a"))),
               HasSubstr("buses.yaml:7:8: can.buses[1].name: duplicate bus name 'a'; allowed: a name no other bus has"));
-  EXPECT_THAT(error_of(config("  buses:\n    - {name: a, interface: vcan0}\n    - {name: b, interface: vcan0}\n",
-                              joint(1, "a") + joint(1, "b"))),
-              HasSubstr("can.buses[1].interface: interface 'vcan0' is already bus 'a's; allowed: one bus per interface"));
+  EXPECT_THAT(
+      error_of(config("  buses:\n    - {name: a, interface: vcan0}\n    - {name: b, interface: vcan0}\n",
+                      joint(1, "a") + joint(1, "b"))),
+      HasSubstr("can.buses[1].interface: interface 'vcan0' is already bus 'a's; allowed: one bus per interface"));
 }
 
 TEST(BusesConfig, EntryRefusals) {
   const std::string joints = joint(1, "left");
   EXPECT_THAT(error_of(config("  buses: []\n", joints)), HasSubstr("can.buses: expected 1 to 8 buses, got 0"));
-  EXPECT_THAT(error_of(config("  buses:\n    - {name: 'le ft', interface: vcan0}\n", joints)),
-              HasSubstr("can.buses[0].name: value 'le ft' is not a bus name; allowed: 1 to 15 letters, digits, '_' or '-'"));
+  EXPECT_THAT(
+      error_of(config("  buses:\n    - {name: 'le ft', interface: vcan0}\n", joints)),
+      HasSubstr("can.buses[0].name: value 'le ft' is not a bus name; allowed: 1 to 15 letters, digits, '_' or '-'"));
   EXPECT_THAT(error_of(config("  buses:\n    - {interface: vcan0}\n", joints)),
               HasSubstr("can.buses[0]: missing required key 'name'"));
   EXPECT_THAT(error_of(config("  buses:\n    - {name: left, interface: 'a/b'}\n", joints)),
@@ -141,8 +145,7 @@ TEST(BusesConfig, ABusWithoutJointsIsRefused) {
 
 std::string joints_on(const std::string& bus, int count, const std::string& mapping = "") {
   std::string out;
-  for (int n = 1; n <= count; ++n)
-    out += joint(n, bus) + (mapping.empty() ? "" : "      mapping: " + mapping + "\n");
+  for (int n = 1; n <= count; ++n) out += joint(n, bus) + (mapping.empty() ? "" : "      mapping: " + mapping + "\n");
   return out;
 }
 
@@ -181,7 +184,8 @@ TEST(BusTimingAtLoad, EachBusIsCheckedOnItsOwnAndARefusalNamesItsEntry) {
   const DaemonConfig c = load(config(kTwoBuses, joints_on("left", 1) + joints_on("right", 3)));
   ASSERT_EQ(c.notes.size(), 2u);  // right is virtual
   EXPECT_THAT(c.notes[0], HasSubstr("bus left: 1 drive"));
-  EXPECT_THAT(c.notes[1], HasSubstr("virtual bus, not enforced: a real bus at this bitrate would refuse it: bus right"));
+  EXPECT_THAT(c.notes[1],
+              HasSubstr("virtual bus, not enforced: a real bus at this bitrate would refuse it: bus right"));
   EXPECT_THAT(error_of(config(kTwoBuses, joints_on("left", 3) + joints_on("right", 1))),
               HasSubstr("buses.yaml:6:7: can.buses[0]: bus left: 3 drives at 1000 Hz"));
 }

@@ -16,13 +16,15 @@ using ::testing::HasSubstr;
 
 std::string config_with(const std::string& drive, const std::string& can = "") {
   return "controller: combined\ncontrol_period_s: 0.001\nbackend: can\n"
-         "can:\n  interface: vcan0\n" + can +
+         "can:\n  interface: vcan0\n" +
+         can +
          "joints:\n"
          "  - model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
          "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n"
          "    trajectory: {moves: [{target_rad: 1.0, duration_s: 1.0}]}\n"
          "    limits: {max_torque_nm: 10.0}\n"
-         "    drive:\n      node_id: 3\n      increments_per_revolution: 4096\n" + drive;
+         "    drive:\n      node_id: 3\n      increments_per_revolution: 4096\n" +
+         drive;
 }
 
 DaemonConfig load(const std::string& text) { return test::load_daemon_text(text, "can.yaml"); }
@@ -31,7 +33,7 @@ std::string error_of(const std::string& text) { return test::daemon_config_error
 TEST(CanConfig, DefaultsAreDocumented) {
   const DaemonConfig c = load(config_with(""));
   EXPECT_FALSE(c.can.feedback_budget_s);  // not given: derived
-  EXPECT_FALSE(c.can.drive_latency_s);  // measured while enabling
+  EXPECT_FALSE(c.can.drive_latency_s);    // measured while enabling
   EXPECT_EQ(c.command_delay_ticks(), 1);  // a CiA 402 drive applies an RPDO at the next SYNC
   EXPECT_DOUBLE_EQ(c.can.drive_latency_or_assumed_s(), 0.0002);
   EXPECT_EQ(c.can.master_node_id, 127);
@@ -60,10 +62,11 @@ TEST(CanConfig, DefaultsAreDocumented) {
 }
 
 TEST(CanConfig, ReadsEveryCanKey) {
-  const DaemonConfig c = load(config_with("", "  feedback_budget_s: 0.0004\n  drive_latency_s: 0.0001\n"
-                                              "  master_node_id: 100\n  master_heartbeat_ms: 50\n"
-                                              "  mode_switch_timeout_s: 8\n  sdo_retries: 0\n"
-                                              "  sync_counter_overflow: 0\n  nmt_on_stop: stop\n"));
+  const DaemonConfig c = load(config_with("",
+                                          "  feedback_budget_s: 0.0004\n  drive_latency_s: 0.0001\n"
+                                          "  master_node_id: 100\n  master_heartbeat_ms: 50\n"
+                                          "  mode_switch_timeout_s: 8\n  sdo_retries: 0\n"
+                                          "  sync_counter_overflow: 0\n  nmt_on_stop: stop\n"));
   EXPECT_EQ(c.can.feedback_budget_s, 0.0004);
   EXPECT_EQ(c.can.drive_latency_s, 0.0001);
   EXPECT_EQ(c.can.master_node_id, 100);
@@ -116,12 +119,12 @@ TEST(CanConfig, RealtimeSpinIsOffByDefaultAndShorterThanHalfThePeriod) {
 }
 
 TEST(CanConfig, ReadsEveryDriveKeyWithHexLiterals) {
-  const DaemonConfig c = load(config_with(
-      "      gear_ratio: 50\n      direction: -1\n      position_offset_inc: -1000\n"
-      "      velocity_unit: 0xFDB44700\n      rated_torque_mnm: 1500\n"
-      "      expected_vendor_id: 0x0000029C\n      expected_product_code: 0x1234\n"
-      "      follows_command_bit: false\n      quick_stop_option_code: 6\n"
-      "      abort_connection_option: disable_voltage\n      write_max_torque: false\n"));
+  const DaemonConfig c =
+      load(config_with("      gear_ratio: 50\n      direction: -1\n      position_offset_inc: -1000\n"
+                       "      velocity_unit: 0xFDB44700\n      rated_torque_mnm: 1500\n"
+                       "      expected_vendor_id: 0x0000029C\n      expected_product_code: 0x1234\n"
+                       "      follows_command_bit: false\n      quick_stop_option_code: 6\n"
+                       "      abort_connection_option: disable_voltage\n      write_max_torque: false\n"));
   const can::DriveSetup& d = c.joints[0].drive.setup;
   EXPECT_EQ(d.gear_ratio, 50.0);
   EXPECT_EQ(d.direction, -1);
@@ -148,13 +151,13 @@ TEST(CanConfig, VelocityUnitNames) {
 }
 
 TEST(CanConfig, AMappingWithEntriesAsNumbersOrMaps) {
-  const DaemonConfig c = load(config_with(
-      "      mapping:\n"
-      "        rpdos:\n"
-      "          - {objects: [0x60400010, 0x60710010]}\n"
-      "        tpdos:\n"
-      "          - cob_id: 0x190\n"
-      "            objects: [0x60410010, {index: 0x6064, sub_index: 0, bits: 32}]\n"));
+  const DaemonConfig c =
+      load(config_with("      mapping:\n"
+                       "        rpdos:\n"
+                       "          - {objects: [0x60400010, 0x60710010]}\n"
+                       "        tpdos:\n"
+                       "          - cob_id: 0x190\n"
+                       "            objects: [0x60410010, {index: 0x6064, sub_index: 0, bits: 32}]\n"));
   const can::PdoMapping& m = c.joints[0].drive.setup.mapping;
   ASSERT_EQ(m.rpdo_count, 1);
   ASSERT_EQ(m.tpdo_count, 1);
@@ -166,14 +169,16 @@ TEST(CanConfig, AMappingWithEntriesAsNumbersOrMaps) {
 }
 
 TEST(CanConfig, AMappingWithoutStatuswordIsRefusedAtTheMappingKey) {
-  const std::string e = error_of(config_with(
-      "      mapping:\n        rpdos: [{objects: [0x60400010, 0x60710010]}]\n"
-      "        tpdos: [{objects: [0x60640020]}]\n"));
-  EXPECT_THAT(e, HasSubstr(":14:7: joints[0].drive.mapping: the TPDOs must carry statusword 0x6041 and position actual"));
+  const std::string e =
+      error_of(config_with("      mapping:\n        rpdos: [{objects: [0x60400010, 0x60710010]}]\n"
+                           "        tpdos: [{objects: [0x60640020]}]\n"));
+  EXPECT_THAT(e,
+              HasSubstr(":14:7: joints[0].drive.mapping: the TPDOs must carry statusword 0x6041 and position actual"));
 }
 
 TEST(CanConfig, Refusals) {
-  EXPECT_THAT(error_of(config_with("      direction: 0\n")), HasSubstr("drive.direction: value '0' is not allowed; allowed: 1 or -1"));
+  EXPECT_THAT(error_of(config_with("      direction: 0\n")),
+              HasSubstr("drive.direction: value '0' is not allowed; allowed: 1 or -1"));
   EXPECT_THAT(error_of(config_with("      velocity_unit: 0x00B44800\n")),
               HasSubstr("drive.velocity_unit: 0x60A9 code 0x00B44800 is not one jointd converts"));
   EXPECT_THAT(error_of(config_with("      velocity_unit: furlongs\n")), HasSubstr("value 'furlongs' is not allowed"));
@@ -205,9 +210,10 @@ TEST(CanConfig, TheCommissioningTimersHaveDocumentedDefaults) {
 }
 
 TEST(CanConfig, TheCommissioningTimersReachEveryDrive) {
-  const DaemonConfig c = load(config_with("", "  heartbeat_producer_ms: 0\n  tpdo_event_timer_ms: 25\n"
-                                              "  tpdo_inhibit_time_100us: 7\n  rpdo_deadline_periods: 0\n"
-                                              "  emcy_inhibit_time_100us: 0\n"));
+  const DaemonConfig c = load(config_with("",
+                                          "  heartbeat_producer_ms: 0\n  tpdo_event_timer_ms: 25\n"
+                                          "  tpdo_inhibit_time_100us: 7\n  rpdo_deadline_periods: 0\n"
+                                          "  emcy_inhibit_time_100us: 0\n"));
   EXPECT_EQ(c.can.heartbeat_producer_ms, 0);
   const can::DriveSetup& d = c.joints[0].drive.setup;
   EXPECT_EQ(d.tpdo_event_timer_ms, 25);
@@ -227,10 +233,12 @@ TEST(CanConfig, TheCommissioningTimersRefuseValuesOutOfRange) {
   EXPECT_THAT(error_of(config_with("", "  tpdo_event_timer_ms: 70000\n")), HasSubstr("can.tpdo_event_timer_ms: value"));
   EXPECT_THAT(error_of(config_with("", "  tpdo_inhibit_time_100us: -1\n")),
               HasSubstr("can.tpdo_inhibit_time_100us: value"));
-  EXPECT_THAT(error_of(config_with("", "  rpdo_deadline_periods: 1001\n")), HasSubstr("can.rpdo_deadline_periods: value"));
+  EXPECT_THAT(error_of(config_with("", "  rpdo_deadline_periods: 1001\n")),
+              HasSubstr("can.rpdo_deadline_periods: value"));
   EXPECT_THAT(error_of(config_with("", "  emcy_inhibit_time_100us: 65536\n")),
               HasSubstr("can.emcy_inhibit_time_100us: value"));
-  EXPECT_THAT(error_of(config_with("", "  heartbeat_producer_ms: 65536\n")), HasSubstr("can.heartbeat_producer_ms: value"));
+  EXPECT_THAT(error_of(config_with("", "  heartbeat_producer_ms: 65536\n")),
+              HasSubstr("can.heartbeat_producer_ms: value"));
 }
 
 TEST(CanConfig, NoHeartbeatMeansNoConsumerEntryByDefault) {

@@ -17,8 +17,10 @@ std::string config_with(const std::string& joint_extra, const std::string& top_e
   if (backend == "can") s += "can: {interface: vcan0}\n";
   s += top_extra;
   s += "joints:\n  - model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n";
-  if (backend == "sim") s += "    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n";
-  else s += "    drive: {node_id: 1, increments_per_revolution: 4096}\n";
+  if (backend == "sim")
+    s += "    plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n";
+  else
+    s += "    drive: {node_id: 1, increments_per_revolution: 4096}\n";
   s += "    gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}\n";
   s += "    trajectory: {moves: [{target_rad: 1.0, duration_s: 1.0}]}\n";
   s += joint_extra;
@@ -61,9 +63,9 @@ TEST(LimitsConfig, ARealDriveNeedsATorqueLimit) {
 }
 
 TEST(FaultsConfig, OverridesReactionsAndKeepsTheOtherDefaults) {
-  const DaemonConfig c = load(config_with(
-      "", "faults: {controlled_stop_s: 0.2, auto_retries: 2, stale_feedback_ticks: 50,"
-          " reactions: {following_error: quick_stop, stop_requested: disable}}\n"));
+  const DaemonConfig c = load(config_with("",
+                                          "faults: {controlled_stop_s: 0.2, auto_retries: 2, stale_feedback_ticks: 50,"
+                                          " reactions: {following_error: quick_stop, stop_requested: disable}}\n"));
   EXPECT_EQ(c.faults.reaction(FaultKind::following_error), FaultReaction::quick_stop);
   EXPECT_EQ(c.faults.reaction(FaultKind::stop_requested), FaultReaction::disable);
   EXPECT_EQ(c.faults.reaction(FaultKind::drive_fault), FaultReaction::disable);
@@ -92,8 +94,8 @@ TEST(FaultsConfig, TheControlledStopsEndAndTheEnableGuard) {
   EXPECT_EQ(defaults.faults.after_controlled_stop, AfterControlledStop::disable);
   EXPECT_EQ(defaults.faults.max_enable_velocity_rad_s, 0.05);
   EXPECT_EQ(defaults.faults.max_enable_wait_s, 2.0);
-  const DaemonConfig c = load(config_with(
-      "", "faults: {after_controlled_stop: hold, max_enable_velocity_rad_s: 0.1, max_enable_wait_s: 5}\n"));
+  const DaemonConfig c = load(
+      config_with("", "faults: {after_controlled_stop: hold, max_enable_velocity_rad_s: 0.1, max_enable_wait_s: 5}\n"));
   EXPECT_EQ(c.faults.after_controlled_stop, AfterControlledStop::hold);
   EXPECT_EQ(c.faults.max_enable_velocity_rad_s, 0.1);
   EXPECT_EQ(c.faults.max_enable_wait_s, 5.0);

@@ -53,10 +53,10 @@ TEST(OnCompleteConfig, IsOnlyForOneshotRuns) {
 
 TEST(TrajectoryLimitsConfig, ATargetBeyondTheSoftLimitIsRefusedAtItsMove) {
   // The case: valid for --check-config, then position_limit at tick 1292, exit 6.
-  const std::string e = error_of(config_with(
-      "", "{max_position_rad: 1.5}",
-      "      moves:\n        - {target_rad: 0.5, duration_s: 0.5, dwell_s: 0.2}\n"
-      "        - {target_rad: 1.6, duration_s: 1.0}\n"));
+  const std::string e =
+      error_of(config_with("", "{max_position_rad: 1.5}",
+                           "      moves:\n        - {target_rad: 0.5, duration_s: 0.5, dwell_s: 0.2}\n"
+                           "        - {target_rad: 1.6, duration_s: 1.0}\n"));
   EXPECT_THAT(e, HasSubstr("end.yaml:12:12: joints[0].trajectory.moves[1].target_rad:"));
   EXPECT_THAT(e, HasSubstr("above limits.max_position_rad 1.5"));
   EXPECT_THAT(e, HasSubstr("position_limit"));
@@ -85,8 +85,8 @@ TEST(TrajectoryLimitsConfig, AMoveFasterThanTheVelocityLimitIsRefusedAtItsDurati
 }
 
 TEST(TrajectoryLimitsConfig, ATrajectoryWithinItsLimitsIsAccepted) {
-  const DaemonConfig c = load(config_with(
-      "", "{min_position_rad: -0.5, max_position_rad: 1.5, max_velocity_rad_s: 2.5}", kOneMove));
+  const DaemonConfig c =
+      load(config_with("", "{min_position_rad: -0.5, max_position_rad: 1.5, max_velocity_rad_s: 2.5}", kOneMove));
   EXPECT_EQ(c.joints[0].limits.max_position_rad, 1.5);
   // Exactly at the limit is within it (the filter never overshoots the target).
   EXPECT_NO_THROW(load(config_with("", "{max_position_rad: 1.0}", kOneMove)));
@@ -104,8 +104,8 @@ TEST(TrajectoryLimitsConfig, PositionsAreCheckedBeforeTorque) {
 }
 
 TEST(TrajectoryLimitsConfig, ATargetBeyondTwoPiHintsAtDegreesInTheTorqueMessageToo) {
-  const std::string e = error_of(config_with("", "{max_torque_nm: 20.0}",
-                                             "      moves:\n        - {target_rad: 45, duration_s: 1.0}\n"));
+  const std::string e =
+      error_of(config_with("", "{max_torque_nm: 20.0}", "      moves:\n        - {target_rad: 45, duration_s: 1.0}\n"));
   EXPECT_THAT(e, HasSubstr("limits.max_torque_nm: the trajectory needs"));
   EXPECT_THAT(e, HasSubstr("(moves[0].target_rad 45 is more than 2π: degrees by mistake? 45° is 0.785398 rad)"));
   // Within ±2π: no hint.

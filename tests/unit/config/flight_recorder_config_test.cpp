@@ -36,7 +36,8 @@ TEST(FlightRecorderConfig, DefaultsAreOnUnderTheServicesStateDirectory) {
 }
 
 TEST(FlightRecorderConfig, ReadsEveryKeyAndAnEmptyDirectoryTurnsItOff) {
-  const FlightRecorderSettings s = read("flight_recorder: {directory: out/flight, pre_fault_s: 2.5, post_fault_s: 0}\n");
+  const FlightRecorderSettings s =
+      read("flight_recorder: {directory: out/flight, pre_fault_s: 2.5, post_fault_s: 0}\n");
   // Relative to the config file's folder (the temporary directory here), not the working one.
   EXPECT_EQ(s.directory, (std::filesystem::temp_directory_path() / "out/flight").string());
   EXPECT_DOUBLE_EQ(s.pre_fault_s, 2.5);
@@ -45,11 +46,14 @@ TEST(FlightRecorderConfig, ReadsEveryKeyAndAnEmptyDirectoryTurnsItOff) {
 }
 
 TEST(FlightRecorderConfig, RejectsBadValuesAndUnknownKeys) {
-  EXPECT_THAT(error_of("flight_recorder: {pre_fault_s: -1}\n"),
-              HasSubstr("flight_recorder.pre_fault_s: value '-1' is out of range; allowed: a finite number in [0, 60]"));
+  EXPECT_THAT(
+      error_of("flight_recorder: {pre_fault_s: -1}\n"),
+      HasSubstr("flight_recorder.pre_fault_s: value '-1' is out of range; allowed: a finite number in [0, 60]"));
   EXPECT_THAT(error_of("flight_recorder: {post_fault_s: 11}\n"), HasSubstr("flight_recorder.post_fault_s: value '11'"));
-  EXPECT_THAT(error_of("flight_recorder: {pre_fault: 1}\n"), HasSubstr("flight_recorder.pre_fault: unknown key 'pre_fault'"));
-  EXPECT_THAT(error_of("flight_recorder: {directory: [a]}\n"), HasSubstr("flight_recorder.directory: expected a string"));
+  EXPECT_THAT(error_of("flight_recorder: {pre_fault: 1}\n"),
+              HasSubstr("flight_recorder.pre_fault: unknown key 'pre_fault'"));
+  EXPECT_THAT(error_of("flight_recorder: {directory: [a]}\n"),
+              HasSubstr("flight_recorder.directory: expected a string"));
 }
 
 TEST(FlightRecorderConfig, IsPartOfTheDaemonConfig) {

@@ -76,7 +76,8 @@ TEST(ServiceConfig, EveryKeyIsRead) {
 TEST(ServiceConfig, MistakesNameTheLineTheKeyAndWhatIsAllowed) {
   EXPECT_THAT(error_of("service:\n  socket_mode: \"0990\"\n"),
               HasSubstr(":2:3: service.socket_mode: value '0990' is not allowed; allowed: octal permission bits"));
-  EXPECT_THAT(error_of("service:\n  socket_path: run/j.sock\n"), HasSubstr("service.socket_path: value 'run/j.sock' is not allowed; allowed: an absolute path"));
+  EXPECT_THAT(error_of("service:\n  socket_path: run/j.sock\n"),
+              HasSubstr("service.socket_path: value 'run/j.sock' is not allowed; allowed: an absolute path"));
   EXPECT_THAT(error_of("service:\n  socket_path: /" + std::string(120, 'a') + "\n"), HasSubstr("at most 107 bytes"));
   EXPECT_THAT(error_of("service:\n  max_clients: 0\n"), HasSubstr("service.max_clients"));
   EXPECT_THAT(error_of("service:\n  move_while_moving: wait\n"), HasSubstr("allowed: one of refuse, queue"));

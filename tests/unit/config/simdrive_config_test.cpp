@@ -24,8 +24,7 @@ class TempYaml {
  public:
   explicit TempYaml(const std::string& text)
       : path_(std::filesystem::temp_directory_path() /
-              ("simdrive_config_test_" + std::to_string(::getpid()) + "_" +
-               std::to_string(counter_++) + ".yaml")) {
+              ("simdrive_config_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) + ".yaml")) {
     std::ofstream(path_) << text;
   }
   ~TempYaml() { std::filesystem::remove(path_); }
@@ -116,52 +115,40 @@ faults:
 }
 
 TEST(SimDriveConfig, RejectsWithFileLineKeyAndWhatIsAllowed) {
-  EXPECT_THAT(
-      error_of("mode: fast\n"),
-      HasSubstr(":1:7: mode: value 'fast' is not allowed; allowed: one of lockstep, realtime"));
-  EXPECT_THAT(error_of("periode_s: 0.001\n"),
-              HasSubstr(":1:1: periode_s: unknown key 'periode_s'"));
+  EXPECT_THAT(error_of("mode: fast\n"),
+              HasSubstr(":1:7: mode: value 'fast' is not allowed; allowed: one of lockstep, realtime"));
+  EXPECT_THAT(error_of("periode_s: 0.001\n"), HasSubstr(":1:1: periode_s: unknown key 'periode_s'"));
   EXPECT_THAT(error_of("period_s: 0\n"), HasSubstr("period_s: value '0' is out of range"));
-  EXPECT_THAT(
-      error_of("period_s: 0.01\nsync_timeout_s: 0.01\n"),
-      HasSubstr(
-          "sync_timeout_s: value '0.01' is out of range; allowed: a finite number in (0.01, 60]"));
-  EXPECT_THAT(error_of("heartbeat_ms: 70000\n"),
-              HasSubstr("heartbeat_ms: value '70000' is out of range"));
+  EXPECT_THAT(error_of("period_s: 0.01\nsync_timeout_s: 0.01\n"),
+              HasSubstr("sync_timeout_s: value '0.01' is out of range; allowed: a finite number in (0.01, 60]"));
+  EXPECT_THAT(error_of("heartbeat_ms: 70000\n"), HasSubstr("heartbeat_ms: value '70000' is out of range"));
   EXPECT_THAT(error_of("nodes: []\n"), HasSubstr("nodes: at least one node is needed"));
-  EXPECT_THAT(
-      error_of("nodes: [{node_id: 0}]\n"),
-      HasSubstr("nodes[0].node_id: value '0' is out of range; allowed: an integer in [1, 127]"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 0}]\n"),
+              HasSubstr("nodes[0].node_id: value '0' is out of range; allowed: an integer in [1, 127]"));
   EXPECT_THAT(error_of("nodes: [{node_id: 2}, {node_id: 2}]\n"),
               HasSubstr(":1:24: nodes[1].node_id: node 2 is configured twice"));
   EXPECT_THAT(error_of("nodes: [{rated_torque_mnm: 0}]\n"),
               HasSubstr("nodes[0].rated_torque_mnm: value '0' is out of range"));
   EXPECT_THAT(error_of("nodes: [{plant: {inertia_kgm2: 1}}]\n"),
               HasSubstr("nodes[0].plant: missing required key 'damping_nms'"));
-  EXPECT_THAT(
-      error_of("nodes: [{plant: {inertia_kgm2: 0, damping_nms: 1, gravity_torque_nm: 1}}]\n"),
-      HasSubstr("nodes[0].plant.inertia_kgm2: value '0' is out of range"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 1, colour: red}]\n"),
-              HasSubstr("nodes[0].colour: unknown key 'colour'"));
-  EXPECT_THAT(error_of("faults: [{kind: explode}]\n"),
-              HasSubstr("faults[0].kind: value 'explode' is not allowed"));
-  EXPECT_THAT(error_of("faults: [{kind: drive_fault}]\n"),
-              HasSubstr("faults[0]: missing required key 'at_s'"));
+  EXPECT_THAT(error_of("nodes: [{plant: {inertia_kgm2: 0, damping_nms: 1, gravity_torque_nm: 1}}]\n"),
+              HasSubstr("nodes[0].plant.inertia_kgm2: value '0' is out of range"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1, colour: red}]\n"), HasSubstr("nodes[0].colour: unknown key 'colour'"));
+  EXPECT_THAT(error_of("faults: [{kind: explode}]\n"), HasSubstr("faults[0].kind: value 'explode' is not allowed"));
+  EXPECT_THAT(error_of("faults: [{kind: drive_fault}]\n"), HasSubstr("faults[0]: missing required key 'at_s'"));
   EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: -1}]\n"),
               HasSubstr("faults[0].at_s: value '-1' is out of range"));
   EXPECT_THAT(error_of("faults: [{kind: go_silent, at_s: 1, count: 2}]\n"),
               HasSubstr("faults[0].count: unknown key 'count'"));
-  EXPECT_THAT(
-      error_of("faults: [{kind: malformed_frame, at_s: 1, frame: garbage}]\n"),
-      HasSubstr("faults[0].frame: value 'garbage' is not allowed; allowed: one of tpdo1_wrong_dlc, "
-                "unsolicited_sdo_response, foreign_node_tpdo1"));
+  EXPECT_THAT(error_of("faults: [{kind: malformed_frame, at_s: 1, frame: garbage}]\n"),
+              HasSubstr("faults[0].frame: value 'garbage' is not allowed; allowed: one of tpdo1_wrong_dlc, "
+                        "unsolicited_sdo_response, foreign_node_tpdo1"));
   EXPECT_THAT(error_of("faults: [{kind: sdo_abort, index: 0x10000}]\n"),
               HasSubstr("faults[0].index: value '0x10000' is out of range"));
   EXPECT_THAT(error_of("faults: [{kind: refuse_fault_reset, node_id: 2}]\n"),
               HasSubstr("faults[0].node_id: node 2 is not one of the configured nodes"));
-  EXPECT_THAT(
-      error_of("nodes: [{node_id: 1}, {node_id: 2}]\nfaults: [{kind: refuse_fault_reset}]\n"),
-      HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1}, {node_id: 2}]\nfaults: [{kind: refuse_fault_reset}]\n"),
+              HasSubstr("faults[0].node_id: missing required key 'node_id' (there is more than one node)"));
 }
 
 // The two-link arm by absolute path: the temporary files are not beside config/.
@@ -215,8 +202,7 @@ TEST(SimDriveConfig, AnArmsErrorsNameTheKeyAndWhatIsAllowed) {
   EXPECT_THAT(error_of(arm + "nodes: [{node_id: 1, joint: shoulder, plant: {inertia_kgm2: 1, damping_nms: 1, "
                              "gravity_torque_nm: 1}}, {node_id: 2, joint: elbow}]\n"),
               HasSubstr("nodes[0].plant: with arm: the load is the arm; allowed: no plant"));
-  EXPECT_THAT(error_of("mode: realtime\n" + arm),
-              HasSubstr("arm: a coupled arm runs in mode lockstep only"));
+  EXPECT_THAT(error_of("mode: realtime\n" + arm), HasSubstr("arm: a coupled arm runs in mode lockstep only"));
   EXPECT_THAT(error_of("arm: {urdf: no-such.urdf, base_link: base_link, tip_link: tool}\n"),
               HasSubstr("arm.urdf: cannot read URDF file"));
   EXPECT_THAT(error_of("arm: {urdf: " + std::filesystem::absolute("config/two-link.urdf").string() +
@@ -237,8 +223,9 @@ TEST(SimDriveConfig, NodeIdsAreUniquePerInterface) {
   EXPECT_THAT(error_of("nodes: [{interface: vcan0, node_id: 2}, {interface: vcan0, node_id: 2}]\n"),
               HasSubstr("nodes[1].node_id: node 2 is configured twice on interface vcan0; allowed: each node-ID "
                         "once per interface"));
-  const TempYaml file("nodes: [{interface: vcan0, node_id: 2}, {interface: vcan1, node_id: 2}]\n"
-                      "faults: [{kind: refuse_fault_reset, node_id: 2, interface: vcan1}]\n");
+  const TempYaml file(
+      "nodes: [{interface: vcan0, node_id: 2}, {interface: vcan1, node_id: 2}]\n"
+      "faults: [{kind: refuse_fault_reset, node_id: 2, interface: vcan1}]\n");
   const SimDriveConfig c = load_simdrive_config(file.path());
   EXPECT_EQ(c.faults[0].refuse_fault_reset, false);
   EXPECT_EQ(c.faults[1].refuse_fault_reset, true);
@@ -305,8 +292,7 @@ TEST(SimDriveConfig, ReadsAWarningAndALateAnswer) {
   EXPECT_EQ(plan.late_answers[0].delay_s, 0.015);
   EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: late_answer, at_s: 1.0, delay_s: 2.0}]\n"),
               HasSubstr("faults[0].delay_s"));
-  EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: late_answer, at_s: 1.0}]\n"),
-              HasSubstr("delay_s"));
+  EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: late_answer, at_s: 1.0}]\n"), HasSubstr("delay_s"));
   EXPECT_THAT(error_of("nodes: [{node_id: 1}]\nfaults: [{kind: warning, at_s: 1.0, error_code: 0}]\n"),
               HasSubstr("faults[0].error_code"));
 }
@@ -317,14 +303,12 @@ TEST(SimDriveConfig, RejectsBehaviourItCannotBe) {
               HasSubstr("behaviour.velocity_unit: velocity_unit 0x00B54700 is not one this drive"));
   EXPECT_THAT(error_of("behaviour: {quick_stop_option: 3}\n"),
               HasSubstr("behaviour.quick_stop_option: quick_stop_option 3 and 4"));
-  EXPECT_THAT(error_of("behaviour: {supported_drive_modes: 0x80}\n"),
-              HasSubstr("must have bit 9 (CST)"));
+  EXPECT_THAT(error_of("behaviour: {supported_drive_modes: 0x80}\n"), HasSubstr("must have bit 9 (CST)"));
   EXPECT_THAT(error_of("behaviour: {follow_bit: sometimes}\n"),
               HasSubstr("behaviour.follow_bit: value 'sometimes' is not allowed"));
   EXPECT_THAT(error_of("behaviour: {tpdos: [{objects: [0x60400010]}]}\n"),
               HasSubstr("entry 0x60400010 (index << 16 | sub << 8 | bits) cannot be mapped"));
-  EXPECT_THAT(error_of("behaviour: {rpdos: [{objects: [0x60410010]}]}\n"),
-              HasSubstr("cannot be mapped"));
+  EXPECT_THAT(error_of("behaviour: {rpdos: [{objects: [0x60410010]}]}\n"), HasSubstr("cannot be mapped"));
   EXPECT_THAT(error_of("behaviour: {tpdos: [{objects: [0x60640020, 0x60640020, 0x60410010]}]}\n"),
               HasSubstr("the mapped objects are 80 bits; allowed: 64"));
   EXPECT_THAT(error_of("behaviour: {tpdos: [{transmission_type: 250, objects: [0x60410010]}]}\n"),
@@ -378,8 +362,7 @@ TEST(SimDriveConfig, ReadsTheBusImperfectionsAndTheReboot) {
 
   EXPECT_THAT(error_of("behaviour: {skip_sync_every_n: 1}\n"),
               HasSubstr("behaviour.skip_sync_every_n: skip_sync_every_n 1 would skip every SYNC"));
-  EXPECT_THAT(error_of("behaviour: {skip_sync_probability: 1}\n"),
-              HasSubstr("behaviour.skip_sync_probability"));
+  EXPECT_THAT(error_of("behaviour: {skip_sync_probability: 1}\n"), HasSubstr("behaviour.skip_sync_probability"));
   EXPECT_THAT(error_of("behaviour: {sync_error_behaviour: stopped}\n"),
               HasSubstr("value 'stopped' is not allowed; allowed: one of pre_operational, fault"));
   EXPECT_THAT(error_of("behaviour: {sync_answer_delay_min_s: 0.002, sync_answer_delay_max_s: 0.001}\n"),

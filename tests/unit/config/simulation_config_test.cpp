@@ -1,8 +1,8 @@
 #include "config/simulation_config.hpp"
 
 #include <gmock/gmock.h>
-#include <cmath>
 #include <gtest/gtest.h>
+#include <cmath>
 
 #include "config/config_error.hpp"
 #include "support/config_error_of.hpp"
@@ -83,7 +83,8 @@ TEST(SimulationConfig, RejectsDuplicateScenarioNames) {
 }
 
 TEST(SimulationConfig, ReadsLimitsAndCompensation) {
-  std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 40}\n        trajectory:\n");
+  std::string yaml =
+      replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 40}\n        trajectory:\n");
   yaml = replaced(yaml, "    delay_ticks: 1\n", "    delay_ticks: 1\n    compensation: {}\n");
   test::TempFile f("sim.yaml", yaml);
   const auto runs = load_simulation_config(f.path());
@@ -97,7 +98,8 @@ TEST(SimulationConfig, ReadsLimitsAndCompensation) {
 }
 
 TEST(SimulationConfig, RefusesATrajectoryThatNeedsMoreTorqueThanTheLimit) {
-  const std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
+  const std::string yaml =
+      replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
   const std::string e = error_of(yaml);
   EXPECT_THAT(e, HasSubstr("sim.yaml:9:18: scenarios[0].joints[0].limits.max_torque_nm: the trajectory needs 27.2"));
   EXPECT_THAT(e, HasSubstr("but 10 N·m are allowed"));
@@ -105,15 +107,17 @@ TEST(SimulationConfig, RefusesATrajectoryThatNeedsMoreTorqueThanTheLimit) {
 }
 
 TEST(SimulationConfig, TimeScalesWhenAsked) {
-  std::string yaml = replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
+  std::string yaml =
+      replaced(kGood, "        trajectory:\n", "        limits: {max_torque_nm: 10}\n        trajectory:\n");
   yaml = replaced(yaml, "          moves:", "          torque_limit_policy: time_scale\n          moves:");
   test::TempFile f("sim.yaml", yaml);
   const auto runs = load_simulation_config(f.path());
   EXPECT_EQ(runs[0].joints[0].feasibility.verdict, TorqueVerdict::scaled);
   EXPECT_GT(runs[0].joints[0].trajectory.moves[0].duration_s, 0.8);
   EXPECT_LT(runs[0].joints[0].trajectory.moves[0].duration_s, 0.9);
-  EXPECT_THAT(error_of(replaced(yaml, "time_scale", "slow_down")),
-              HasSubstr("torque_limit_policy: value 'slow_down' is not allowed; allowed: one of refuse, time_scale, saturate"));
+  EXPECT_THAT(
+      error_of(replaced(yaml, "time_scale", "slow_down")),
+      HasSubstr("torque_limit_policy: value 'slow_down' is not allowed; allowed: one of refuse, time_scale, saturate"));
 }
 
 }  // namespace

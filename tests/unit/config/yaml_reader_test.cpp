@@ -60,10 +60,11 @@ TEST(YamlMap, AMisspelledRequiredKeyIsNamedAtItsOwnLineWithDidYouMean) {
               HasSubstr(":1:1: target: unknown key 'target'; did you mean 'target_rad'?"));
   // Nothing close: still the missing key; a key the map reads itself is no typo of another.
   EXPECT_THAT(error_of("colour: red\n", read), HasSubstr(":1:1: (top level): missing required key 'control_period_s'"));
-  EXPECT_THAT(error_of("joint: a\n", [](YamlMap& m) {
-                m.string_or("joint", "");
-                m.list("joints");
-              }),
+  EXPECT_THAT(error_of("joint: a\n",
+                       [](YamlMap& m) {
+                         m.string_or("joint", "");
+                         m.list("joints");
+                       }),
               HasSubstr("missing required key 'joints'"));
 }
 
@@ -123,7 +124,10 @@ TEST(YamlMap, RejectsEachClassOfBadValue) {
   EXPECT_THAT(error_of("v: 1\nv: 2\n", number), HasSubstr(":2:1: v: duplicate key"));
   EXPECT_THAT(error_of("v: 2.5\n", [](YamlMap& m) { m.integer("v", 0, 5); }),
               HasSubstr("v: expected an integer, got '2.5'; allowed: an integer in [0, 5]"));
-  EXPECT_THAT(error_of("v: pid\n", [](YamlMap& m) { m.choice("v", {"feedback", "combined"}); }),
+  EXPECT_THAT(error_of("v: pid\n",
+                       [](YamlMap& m) {
+                         m.choice("v", {"feedback", "combined"});
+                       }),
               HasSubstr("v: value 'pid' is not allowed; allowed: one of feedback, combined"));
 }
 
@@ -141,10 +145,11 @@ TEST(EnumChoice, ReadsTheTablesValueOrTheFallback) {
   Colour got = Colour::red;
   EXPECT_EQ(error_of("v: green\n", [&](YamlMap& m) { got = enum_choice(m, "v", kColours); }), "(no error)");
   EXPECT_EQ(got, Colour::green);
-  EXPECT_EQ(error_of("w: 1\n", [&](YamlMap& m) {
-              got = enum_choice_or(m, "v", Colour::red, kColours);
-              m.integer("w", 0, 1);
-            }),
+  EXPECT_EQ(error_of("w: 1\n",
+                     [&](YamlMap& m) {
+                       got = enum_choice_or(m, "v", Colour::red, kColours);
+                       m.integer("w", 0, 1);
+                     }),
             "(no error)");
   EXPECT_EQ(got, Colour::red);
   EXPECT_THAT(error_of("v: blue\n", [&](YamlMap& m) { enum_choice(m, "v", kColours); }),

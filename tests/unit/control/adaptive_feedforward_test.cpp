@@ -95,7 +95,8 @@ TEST(AdaptiveFeedforward, WithTheNominalModelTheLeadIsTheHoldCompensatedTablesFe
     // and not the two samples' average (which is off by ~θ⃛·Δt²/12 in I·θ̈)
     if (k == 260u) {
       EXPECT_GT(std::abs(adaptive.feedforward_nm(table, k) -
-                         0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm)), 1e-9);
+                         0.5 * (table.at(k + 2).feedforward_nm + table.at(k + 3).feedforward_nm)),
+                1e-9);
     }
   }
 }
@@ -186,7 +187,7 @@ TEST(AdaptiveFeedforward, ATickOffATableEndsTheWindow) {
     a.command_sent(0.0);
   }
   const std::uint64_t rows = a.rows_formed();
-  EXPECT_EQ(rows, 10u);  // ticks 10 … 19, W = 10
+  EXPECT_EQ(rows, 10u);                  // ticks 10 … 19, W = 10
   a.observe_off_table(near(table, 20));  // e.g. a stop profile's sample
   a.command_sent(0.0);
   for (std::size_t k = 21; k < 31; ++k) {  // the same table again, its k consecutive: still a new window
@@ -205,8 +206,8 @@ namespace jointd {
 namespace {
 
 struct NoisyRun {
-  double e_max_rad = 0.0;             ///< true θ − θ_d, over the whole run
-  double last_move_e_max_rad = 0.0;   ///< over the last move
+  double e_max_rad = 0.0;            ///< true θ − θ_d, over the whole run
+  double last_move_e_max_rad = 0.0;  ///< over the last move
   PendulumParams final_estimate;
   bool fell_back = false;
 };
@@ -215,8 +216,8 @@ struct NoisyRun {
 // estimator see (not to the error measured), σ = 1e-4 rad and 2e-3 rad/s as an encoder's.
 NoisyRun run_with_noise(const AdaptationSettings& a, double noise_scale) {
   const PendulumParams plant{1.2, 1.0, 1.0};
-  const TrajectorySpec out_and_back{0.0, 30.0, {MoveSpec{1.0, 0.5, 0.25, 1.5}, MoveSpec{0.0, 0.5, 0.25, 1.5},
-                                                MoveSpec{1.0, 0.5, 0.25, 1.5}}};
+  const TrajectorySpec out_and_back{
+      0.0, 30.0, {MoveSpec{1.0, 0.5, 0.25, 1.5}, MoveSpec{0.0, 0.5, 0.25, 1.5}, MoveSpec{1.0, 0.5, 0.25, 1.5}}};
   const double dt = 0.001;
   const TrajectoryTable table(out_and_back, kNominal, dt);
   LockstepPlant arm(plant, {0.0, 0.0}, dt, 1, 10);
@@ -228,7 +229,8 @@ NoisyRun run_with_noise(const AdaptationSettings& a, double noise_scale) {
   const std::size_t last_move = static_cast<std::size_t>(std::llround(2 * (0.25 + 0.5 + 1.5) / dt));
   for (std::size_t k = 0; k < table.size(); ++k) {
     const JointState truth = arm.state();
-    const JointState seen{truth.position_rad + 1e-4 * noise_scale * n(rng), truth.velocity_rad_s + 2e-3 * noise_scale * n(rng)};
+    const JointState seen{truth.position_rad + 1e-4 * noise_scale * n(rng),
+                          truth.velocity_rad_s + 2e-3 * noise_scale * n(rng)};
     ControlOutput u = pd.compute(table.at(k), seen);
     adaptive.observe(seen, table, k);
     const double ff = adaptive.feedforward_nm(table, k);

@@ -73,8 +73,7 @@ TEST(ArmPathCheck, TheTorqueIsTheArmModelsInverseDynamics) {
   JointLimits shoulder;
   shoulder.max_torque_nm = 0.8;
   const std::vector<Waypoint> slow{{0.0, {0.0, 0.0}, {}}, {20.0, {1.0, 0.0}, {}}};
-  EXPECT_THAT(message(slow, joints(shoulder), arm),
-              HasSubstr("joint shoulder: the arm's inverse dynamics needs 0.8"));
+  EXPECT_THAT(message(slow, joints(shoulder), arm), HasSubstr("joint shoulder: the arm's inverse dynamics needs 0.8"));
   // A coupled arm: the elbow's torque depends on the shoulder's motion.
   struct Coupled final : ArmDynamics {
     std::size_t dof() const noexcept override { return 2; }

@@ -97,7 +97,8 @@ namespace {
 
 // The error that learn() sees carries encoder-like noise (σ = 1e-4 rad); the E_max reported is
 // the true one. The simulator itself has no noise, so the repetitions are driven here.
-std::vector<double> learning_with_noisy_error(double q_filter_cutoff_hz, double gain, double noise_rad, int repetitions) {
+std::vector<double> learning_with_noisy_error(double q_filter_cutoff_hz, double gain, double noise_rad,
+                                              int repetitions) {
   SimRun run;
   for (const SimRun& r : load_simulation_config("config/adaptive.yaml"))
     if (r.scenario == "learning") run = r;

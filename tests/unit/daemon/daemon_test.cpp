@@ -76,9 +76,9 @@ class FakeBackend final : public JointBackend {
   std::chrono::nanoseconds budget_;
 };
 
-const std::string kOneshot =
-    test::sim_config_text("oneshot", 1, "on_complete: quick_stop\nfaults: {auto_retries: 1}\n",
-                          std::string(test::kShoulder) + "    trajectory: {moves: [{target_rad: 0.1, duration_s: 0.05}]}\n");
+const std::string kOneshot = test::sim_config_text(
+    "oneshot", 1, "on_complete: quick_stop\nfaults: {auto_retries: 1}\n",
+    std::string(test::kShoulder) + "    trajectory: {moves: [{target_rad: 0.1, duration_s: 0.05}]}\n");
 
 const std::string kService =
     test::sim_config_text("service", 1, "service: {socket_path: /tmp/jointd-daemon-test.sock}\n", test::kShoulder);
@@ -179,7 +179,8 @@ TEST(Daemon, ARefusedResetLeavesTheFaultAndSaysWhy) {
   r.daemon->perform(SupervisorAction::enable);
   // As feed() leaves it after loop_faulted: the supervisor faulted, the handler told the fault.
   r.daemon->handler()->set_supervisor(SupervisorState::faulted);
-  r.daemon->handler()->set_faulted(LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, 0, FaultReaction::quick_stop}});
+  r.daemon->handler()->set_faulted(
+      LoopOutcome{DetectedFault{FaultKind::emergency_stop, 0, 0, FaultReaction::quick_stop}});
   r.bus.calls.clear();
   r.bus.refuse = true;
   EXPECT_EQ(r.daemon->perform(SupervisorAction::reset), SupervisorEvent::reset_failed);

@@ -1,8 +1,8 @@
 // The loop's feedback budget on CAN from the drive latency measured while enabling.
 #include "daemon/feedback_budget.hpp"
 
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <vector>

@@ -55,12 +55,13 @@ std::string daemon_config_with(const std::string& flight_recorder_block) {
 TEST(FlightRecording, TheRecordNamesTheConfigWithItsSha256AndTheVersion) {
   test::TempDir dir("flight-recording");
   const std::string flight = (dir.path() / "flight" / "records").string();  // created by the first record
-  test::TempFile config("flight-recording.yaml",
-                        daemon_config_with("flight_recorder: {directory: " + flight + ", pre_fault_s: 0.01, post_fault_s: 0}\n"));
-  std::optional<FlightRecorder> recorder = make_flight_recorder(load_daemon_config(config.path()), {"shoulder", "elbow"});
+  test::TempFile config("flight-recording.yaml", daemon_config_with("flight_recorder: {directory: " + flight +
+                                                                    ", pre_fault_s: 0.01, post_fault_s: 0}\n"));
+  std::optional<FlightRecorder> recorder =
+      make_flight_recorder(load_daemon_config(config.path()), {"shoulder", "elbow"});
   ASSERT_TRUE(recorder);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "flight"));  // starting leaves nothing behind
-  EXPECT_EQ(recorder->capacity_samples(), 11u);  // 10 ticks at 1 kHz, and the fault's
+  EXPECT_EQ(recorder->capacity_samples(), 11u);                  // 10 ticks at 1 kHz, and the fault's
 
   for (std::uint64_t k = 0; k <= 20; ++k) {
     TelemetrySample s{};
@@ -95,17 +96,20 @@ TEST(FlightRecording, AnEmptyDirectoryTurnsItOff) {
 TEST(FlightRecording, ADirectoryThatCannotBeCreatedIsAWarningNotAStartUpError) {
   test::TempDir dir("flight-recording-bad");
   std::ofstream(dir.path() / "a-file") << "x";
-  test::TempFile config("flight-bad.yaml", daemon_config_with("flight_recorder: {directory: " +
-                                                               (dir.path() / "a-file" / "flight").string() + "}\n"));
+  test::TempFile config(
+      "flight-bad.yaml",
+      daemon_config_with("flight_recorder: {directory: " + (dir.path() / "a-file" / "flight").string() + "}\n"));
   CapturedLog log;
   EXPECT_TRUE(make_flight_recorder(load_daemon_config(config.path()), {}));
-  EXPECT_THAT(log.text(), HasSubstr("warning flight recorder: cannot write to " + (dir.path() / "a-file" / "flight").string() +
-                                    " (" + (dir.path() / "a-file").string() + " is not a directory)"));
+  EXPECT_THAT(log.text(),
+              HasSubstr("warning flight recorder: cannot write to " + (dir.path() / "a-file" / "flight").string() +
+                        " (" + (dir.path() / "a-file").string() + " is not a directory)"));
 }
 
 TEST(FlightRecording, StartUpLogsWhatIsKeptAndRecordsAreLoggedWithTheirPath) {
   test::TempDir dir("flight-recording-log");
-  test::TempFile config("flight-log.yaml", daemon_config_with("flight_recorder: {directory: " + dir.path().string() + "}\n"));
+  test::TempFile config("flight-log.yaml",
+                        daemon_config_with("flight_recorder: {directory: " + dir.path().string() + "}\n"));
   CapturedLog log;
   std::optional<FlightRecorder> recorder = make_flight_recorder(load_daemon_config(config.path()), {});
   EXPECT_THAT(log.text(), HasSubstr("info flight recorder: " + dir.path().string() +

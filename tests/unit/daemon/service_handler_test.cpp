@@ -17,7 +17,8 @@ namespace {
 DaemonConfig config(const std::string& service) {
   return test::load_daemon_text(test::sim_config_text("service", 1,
                                                       "faults: {controlled_stop_s: 0.05}\n"
-                                                      "service: " + service + "\n",
+                                                      "service: " +
+                                                          service + "\n",
                                                       test::kShoulder),
                                 "handler.yaml");
 }
@@ -112,34 +113,48 @@ std::vector<std::string> states_while(Rig& d, const std::function<void()>& act, 
 
 TEST(ServiceHandler, AMoveIsMovingUntilItsEndThenHolding) {
   Rig d;
-  const auto seen = states_while(d, [&] { d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}}); }, "holding");
+  const auto seen = states_while(
+      d,
+      [&] {
+        d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}});
+      },
+      "holding");
   EXPECT_EQ(seen, (std::vector<std::string>{"moving", "holding"}));
 }
 
 TEST(ServiceHandler, AQueuedMoveFollowsWithoutHoldingInBetween) {
   Rig d("{socket_path: /tmp/unused.sock, move_while_moving: queue}");
   bool queued = false;
-  const auto seen = states_while(d, [&] {
-    d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}});
-    queued = std::get<nlohmann::json>(d.handler->move(service::MoveCommand{"", {{0, 0.0, 0.1}}}))["queued"];
-  }, "holding");
+  const auto seen = states_while(
+      d,
+      [&] {
+        d.handler->move(service::MoveCommand{"", {{0, 0.2, 0.1}}});
+        queued = std::get<nlohmann::json>(d.handler->move(service::MoveCommand{"", {{0, 0.0, 0.1}}}))["queued"];
+      },
+      "holding");
   EXPECT_TRUE(queued);
   EXPECT_EQ(seen, (std::vector<std::string>{"moving", "holding"}));
 }
 
 TEST(ServiceHandler, AStopIsStoppingUntilAtRestThenHoldingAndAnEstopFaulted) {
   Rig d;
-  std::vector<std::string> seen = states_while(d, [&] {
-    d.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    d.handler->stop();
-  }, "holding");
+  std::vector<std::string> seen = states_while(
+      d,
+      [&] {
+        d.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        d.handler->stop();
+      },
+      "holding");
   EXPECT_EQ(seen, (std::vector<std::string>{"stopping", "holding"}));
   Rig e;
-  seen = states_while(e, [&] {
-    e.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
-    e.handler->estop();
-  }, "faulted");
+  seen = states_while(
+      e,
+      [&] {
+        e.handler->move(service::MoveCommand{"", {{0, 0.5, 1.0}}});
+        e.handler->estop();
+      },
+      "faulted");
   EXPECT_EQ(seen, (std::vector<std::string>{"faulted"}));
 }
 

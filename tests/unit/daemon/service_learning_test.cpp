@@ -12,8 +12,8 @@ namespace jointd {
 namespace {
 
 DaemonConfig config(int repetitions) {
-  return test::load_daemon_text(test::sim_config_text("service", 1, "learning: {repetitions: " +
-                                                                      std::to_string(repetitions) + R"(}
+  return test::load_daemon_text(
+      test::sim_config_text("service", 1, "learning: {repetitions: " + std::to_string(repetitions) + R"(}
 service:
   socket_path: /tmp/unused.sock
   trajectories:
@@ -22,12 +22,12 @@ service:
     - name: back
       joints: [{joint: elbow, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0}]}]
 )",
-                                                      std::string(test::kShoulder) + R"(  - name: elbow
+                            std::string(test::kShoulder) + R"(  - name: elbow
     plant: {inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
 )"),
-                                "service-learning.yaml");
+      "service-learning.yaml");
 }
 
 // A run of `out` from θ_d = elbow_from_rad, the shoulder holding: the plan the handler builds.
@@ -201,7 +201,7 @@ TEST(ServiceLearning, ALessonIsTakenLearnedOffTheLearnerAndCommitted) {
   EXPECT_FALSE(learning.take_lesson(at(p, n / 2)));  // under way
   std::optional<ServiceLearning::Lesson> lesson = learning.take_lesson(at(p, at(p, 0).plan_samples));
   ASSERT_TRUE(lesson);
-  EXPECT_TRUE(learning.awaiting("out"));  // the next repetition waits for the commit
+  EXPECT_TRUE(learning.awaiting("out"));                  // the next repetition waits for the commit
   EXPECT_EQ(learning.status(), nlohmann::json::array());  // nothing learned yet
   lesson->learn();
   EXPECT_EQ(learning.status(), nlohmann::json::array());  // learn() touches only the lesson
@@ -235,7 +235,7 @@ TEST(ServiceLearning, RunsOfTwoTrajectoriesInFlightAreLearnedFromInTheOrderTheyR
   EXPECT_TRUE(learning.awaiting("back"));
   const std::size_t n = out.tables[1].size();
   for (std::size_t k = 0; k < n; ++k) out.errors->record(1, k, 2e-2);
-  EXPECT_FALSE(learning.take_lesson(at(out, n / 2)));  // under way
+  EXPECT_FALSE(learning.take_lesson(at(out, n / 2)));                                 // under way
   std::optional<ServiceLearning::Lesson> lesson = learning.take_lesson(at(back, 0));  // out left at its end
   ASSERT_TRUE(lesson);
   lesson->learn();

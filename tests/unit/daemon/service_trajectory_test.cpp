@@ -10,16 +10,16 @@
 namespace jointd {
 namespace {
 
-using ::testing::HasSubstr;
 using service::ErrorCode;
 using service::TrajectoryCommand;
+using ::testing::HasSubstr;
 
 DaemonConfig config() {
   return test::load_daemon_text(test::sim_config_text("service", 0,
-                                                          "faults: {controlled_stop_s: 0.05}\n"
-                                                          "service: {socket_path: /tmp/unused.sock}\n",
-                                                          std::string(test::kShoulder) +
-                                                              R"(    limits: {max_velocity_rad_s: 1.5, max_torque_nm: 20}
+                                                      "faults: {controlled_stop_s: 0.05}\n"
+                                                      "service: {socket_path: /tmp/unused.sock}\n",
+                                                      std::string(test::kShoulder) +
+                                                          R"(    limits: {max_velocity_rad_s: 1.5, max_torque_nm: 20}
   - name: elbow
     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
@@ -63,8 +63,8 @@ TEST(ServiceTrajectory, TheJointsNotNamedHold) {
   Service s;
   s.start();
   s.wait_ticks(100);
-  ASSERT_TRUE(std::holds_alternative<nlohmann::json>(
-      s.handler->trajectory({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}})));
+  ASSERT_TRUE(
+      std::holds_alternative<nlohmann::json>(s.handler->trajectory({{"elbow"}, {{0.0, {0.0}, {}}, {1.0, {0.4}, {}}}})));
   s.wait_ticks(600);
   const nlohmann::json st = s.status();
   EXPECT_EQ(st["joints"][0]["desired_rad"], 0.0);

@@ -16,9 +16,9 @@ using G = SupervisorGuard;
 using S = SupervisorState;
 
 constexpr S kStates[] = {S::setting_up, S::enabling, S::running, S::faulted, S::retrying, S::shutting_down};
-constexpr E kEvents[] = {E::configured,   E::start_failed, E::enabled,     E::loop_completed,
+constexpr E kEvents[] = {E::configured,   E::start_failed,      E::enabled,    E::loop_completed,
                          E::loop_faulted, E::fault_reset_asked, E::reset_done, E::reset_failed,
-                         E::retry_done,   E::retry_failed, E::stop_signal};
+                         E::retry_done,   E::retry_failed,      E::stop_signal};
 
 // The table as the design says it (written out here, not read from the table).
 const std::vector<SupervisorRow> kExpected = {
@@ -76,7 +76,8 @@ TEST(SupervisorTable, HasExactlyTheDesignedRows) {
   for (const SupervisorRow& want : kExpected) {
     int found = 0;
     for (const SupervisorRow& row : table) found += same(row, want) ? 1 : 0;
-    EXPECT_EQ(found, 1) << "state " << int(want.state) << ", event " << int(want.event) << ", guard " << int(want.guard);
+    EXPECT_EQ(found, 1) << "state " << int(want.state) << ", event " << int(want.event) << ", guard "
+                        << int(want.guard);
   }
 }
 
@@ -164,7 +165,8 @@ TEST(SupervisorRun, OneshotFaultsTwiceRetriesTwiceThenCompletes) {
 
 TEST(SupervisorRun, OneshotWithoutRetriesLeftEndsOnTheFault) {
   Supervisor s(DaemonMode::oneshot, 1);
-  feed(s, {{E::configured, kExitOk}, {E::enabled, kExitOk}, {E::loop_faulted, kExitDriveFault}, {E::retry_done, kExitOk}});
+  feed(s,
+       {{E::configured, kExitOk}, {E::enabled, kExitOk}, {E::loop_faulted, kExitDriveFault}, {E::retry_done, kExitOk}});
   EXPECT_EQ(s.on(E::loop_faulted, kExitDriveFault), A::none);
   EXPECT_EQ(s.state(), S::shutting_down);
   EXPECT_EQ(s.retries_left(), 0u);
@@ -202,7 +204,10 @@ TEST(SupervisorRun, ServiceFaultIsResetAndRunsAgain) {
 
 TEST(SupervisorRun, ServiceResetThatFailsStaysFaultedAndMayBeAskedAgain) {
   Supervisor s(DaemonMode::service, 2);
-  feed(s, {{E::configured, kExitOk}, {E::enabled, kExitOk}, {E::loop_faulted, kExitDriveFault}, {E::fault_reset_asked, kExitOk}});
+  feed(s, {{E::configured, kExitOk},
+           {E::enabled, kExitOk},
+           {E::loop_faulted, kExitDriveFault},
+           {E::fault_reset_asked, kExitOk}});
   EXPECT_EQ(s.on(E::reset_failed), A::none);
   EXPECT_EQ(s.state(), S::faulted);
   EXPECT_EQ(s.on(E::fault_reset_asked), A::reset);

@@ -147,8 +147,9 @@ TEST(TrackingCsv, AFlightRecordsCommentLinesAreSkippedAndLinesStillCount) {
       "# config_sha256: 00\n# fault: following_error, tick 4211, time_s 4.211000, joint 0 (shoulder)\n"
       "# samples: 2, 1 before the fault's tick\n" +
       std::string(kTrackingCsvColumns) + ",tick,wake_latency_us\n";
-  const test::TempFile record("flight.csv", head + "4.210000,0,0.5,0.4,2,-0.1,1,2,3,4210,12\n"
-                                                   "4.211000,0,0.5,0.41,2,-0.09,1,2,3,4211,12\n");
+  const test::TempFile record("flight.csv", head +
+                                                "4.210000,0,0.5,0.4,2,-0.1,1,2,3,4210,12\n"
+                                                "4.211000,0,0.5,0.41,2,-0.09,1,2,3,4211,12\n");
   const std::vector<TrackingCsvRow> rows = read_tracking_csv(record.path());
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_DOUBLE_EQ(rows[1].time_s, 4.211);
@@ -169,8 +170,8 @@ TEST(Identification, ModelFileHoldsEachJointsModelMap) {
   const JointIdentification id = identify_joint(record(exciting_run(kBackAndForth), 0.0, 0.0), {});
   const YAML::Node root = YAML::Load(model_yaml({id}, "run.csv"));
   // Read back as every config reads a model map.
-  const PendulumParams p =
-      read_pendulum(YamlMap(root["joints"][0]["model"], YamlLocation(std::make_shared<std::string>("model.yaml"), "model")));
+  const PendulumParams p = read_pendulum(
+      YamlMap(root["joints"][0]["model"], YamlLocation(std::make_shared<std::string>("model.yaml"), "model")));
   EXPECT_NEAR(p.inertia_kgm2, kTruth.inertia_kgm2, 1e-6);
   EXPECT_NEAR(p.damping_nms, kTruth.damping_nms, 1e-6);
   EXPECT_NEAR(p.gravity_torque_nm, kTruth.gravity_torque_nm, 1e-6);
@@ -181,15 +182,18 @@ TEST(Identification, AConfigLoadsTheModelFileByModelFile) {
   const JointIdentification id = identify_joint(record(exciting_run(kBackAndForth), 0.0, 0.0), {});
   const test::TempFile model("identified.yaml", model_yaml({id}, "run.csv"));
   const std::string relative = std::filesystem::path(model.path()).filename().string();
-  const std::string joint = "{plant: {inertia_kgm2: 1.2, damping_nms: 0.8, gravity_torque_nm: 1.5}, model_file: " +
-                            relative + ", gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}, trajectory: {moves: [{target_rad: 1, duration_s: 0.5}]}}";
-  const test::TempFile config("uses-model.yaml", "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" + joint + "]\n");
+  const std::string joint =
+      "{plant: {inertia_kgm2: 1.2, damping_nms: 0.8, gravity_torque_nm: 1.5}, model_file: " + relative +
+      ", gains: {kp_nm_per_rad: 10, kd_nms_per_rad: 10}, trajectory: {moves: [{target_rad: 1, duration_s: 0.5}]}}";
+  const test::TempFile config("uses-model.yaml",
+                              "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" + joint + "]\n");
   const std::vector<SimRun> runs = load_simulation_config(config.path());
   EXPECT_NEAR(runs.at(0).joints.at(0).model.inertia_kgm2, 1.2, 1e-6);
   EXPECT_NEAR(runs.at(0).joints.at(0).model.gravity_torque_nm, 1.5, 1e-6);
 
-  const test::TempFile two("uses-model-twice.yaml", "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" +
-                                                        joint + ", " + joint + "]\n");
+  const test::TempFile two(
+      "uses-model-twice.yaml",
+      "scenarios:\n  - name: s\n    controllers: [combined]\n    joints: [" + joint + ", " + joint + "]\n");
   try {
     load_simulation_config(two.path());
     FAIL() << "expected ConfigError";

@@ -288,7 +288,7 @@ TEST(ArmTickRun, AStopRequestDeceleratesThenHoldsWithoutEnd) {
   EXPECT_EQ(a.arm.mode(), M::holding);
   a.tick();  // the first tick that tracks the rest position
   const double rest = a.arm.snapshot(true).joints[0].desired_rad;
-  EXPECT_GT(rest, at_request_rad);  // it was moving up: it comes to rest beyond
+  EXPECT_GT(rest, at_request_rad);                            // it was moving up: it comes to rest beyond
   for (int k = 0; k < 3000; ++k) ASSERT_FALSE(a.tick().end);  // past the table's end: still holding
   EXPECT_EQ(a.arm.mode(), M::holding);
   EXPECT_DOUBLE_EQ(a.arm.snapshot(true).joints[0].desired_rad, rest);

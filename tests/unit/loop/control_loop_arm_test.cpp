@@ -16,7 +16,7 @@ using namespace std::chrono_literals;
 
 TEST(ControlLoopOnAnArm, ADriveFaultOnOneBusStopsTheJointsOfEveryBus) {
   simdrive::FaultPlan fault;
-  fault.drive_faults.push_back({0.2, 0x2310});  // at the 200th SYNC (lock-step)
+  fault.drive_faults.push_back({0.2, 0x2310});                          // at the 200th SYNC (lock-step)
   can::test::SimulatedBus left(2), right(2, fault, /*faulty_node=*/2);  // right node 2: joint 3
   left.setup.name = "left";
   right.setup.name = "right";
@@ -36,7 +36,8 @@ TEST(ControlLoopOnAnArm, ADriveFaultOnOneBusStopsTheJointsOfEveryBus) {
   const TrajectorySpec move{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}};
   std::vector<LoopJoint> joints;
   for (int j = 0; j < 4; ++j)
-    joints.push_back({TrajectoryTable(move, model, 0.001), Controller(ControllerMode::combined, {}), JointLimits{}, model});
+    joints.push_back(
+        {TrajectoryTable(move, model, 0.001), Controller(ControllerMode::combined, {}), JointLimits{}, model});
   LoopSetup setup;
   setup.period = 1ms;
   setup.feedback_budget = arm.feedback_budget() + 2ms;  // a shared machine: the drives' thread may be slow
@@ -51,7 +52,8 @@ TEST(ControlLoopOnAnArm, ADriveFaultOnOneBusStopsTheJointsOfEveryBus) {
   const LoopOutcome outcome = loop.run(std::stop_token{});
 
   ASSERT_TRUE(outcome.fault);
-  EXPECT_EQ(outcome.fault->kind, FaultKind::drive_fault) << to_string(outcome.fault->kind) << " on joint " << outcome.fault->joint;
+  EXPECT_EQ(outcome.fault->kind, FaultKind::drive_fault)
+      << to_string(outcome.fault->kind) << " on joint " << outcome.fault->joint;
   EXPECT_EQ(outcome.fault->joint, 3u);
   EXPECT_EQ(arm.where(outcome.fault->joint).bus_name, "right");
   EXPECT_EQ(arm.where(outcome.fault->joint).node.value(), 2);

@@ -227,7 +227,8 @@ TEST(ControlLoopFaults, AStalledLoopSilencesTheSystemdWatchdog) {
     timeval tv{0, 100'000};
     ::setsockopt(sock, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     char buf[256];
-    while (::recv(sock, buf, sizeof buf, MSG_DONTWAIT) > 0) {}  // what came before the stall
+    while (::recv(sock, buf, sizeof buf, MSG_DONTWAIT) > 0) {
+    }  // what came before the stall
     const auto until = std::chrono::steady_clock::now() + 1000ms;
     while (std::chrono::steady_clock::now() < until) {
       const ssize_t n = ::recv(sock, buf, sizeof buf, 0);

@@ -17,7 +17,9 @@ using namespace std::chrono_literals;
 struct EndRig {
   explicit EndRig(OnComplete on_complete) {
     std::vector<LoopJoint> joints;
-    joints.push_back({TrajectoryTable(kMove, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}), {},
+    joints.push_back({TrajectoryTable(kMove, PendulumParams{}, 0.001),
+                      Controller(ControllerMode::combined, {}),
+                      {},
                       PendulumParams{}});
     table_size = joints[0].table.size();
     LoopSetup setup;
@@ -72,7 +74,8 @@ TEST(OnComplete, HoldKeepsTheJointAtTheTargetUntilAStopRequest) {
   std::jthread loop_thread([&] { outcome = rig.loop->run(stop.get_token()); });
   const std::uint64_t hold_until = rig.table_size + 1000;  // a second past the end of the table
   const auto give_up = std::chrono::steady_clock::now() + 30s;
-  while (rig.loop->cycles() < hold_until && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(1ms);
+  while (rig.loop->cycles() < hold_until && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(1ms);
   stop.request_stop();
   loop_thread.join();
   ASSERT_GE(rig.loop->stats().cycles, hold_until) << "the loop ended by itself or was too slow";

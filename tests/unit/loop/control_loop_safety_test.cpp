@@ -48,26 +48,28 @@ TEST_P(BusAndDriveFaults, AreDetectedWithinTheirBoundAndHaltTheDrivesInThatTick)
   EXPECT_EQ(rig.loop->stats().cycles, detected + 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    FaultTable, BusAndDriveFaults,
-    ::testing::Values(
-        DriveFaultRow{FaultKind::drive_fault, hal::IoStatus::drive_fault, 1, hal::DriveStop::disable, kExitDriveFault},
-        DriveFaultRow{FaultKind::drive_left_operation, hal::IoStatus::drive_fault, 1, hal::DriveStop::disable,
-                      kExitDriveFault},
-        DriveFaultRow{FaultKind::drive_not_following, hal::IoStatus::drive_fault, 1, hal::DriveStop::quick_stop,
-                      kExitDriveFault},
-        DriveFaultRow{FaultKind::heartbeat_lost, hal::IoStatus::drive_fault, 1, hal::DriveStop::quick_stop,
-                      kExitBusFault},
-        DriveFaultRow{FaultKind::feedback_lost, hal::IoStatus::feedback_late, 3, hal::DriveStop::quick_stop,
-                      kExitBusFault},
-        DriveFaultRow{FaultKind::bus_off, hal::IoStatus::bus_error, 3, hal::DriveStop::quick_stop, kExitBusFault},
-        DriveFaultRow{FaultKind::bus_error_passive, hal::IoStatus::bus_error, 3, hal::DriveStop::quick_stop,
-                      kExitBusFault},
-        DriveFaultRow{FaultKind::controller_overflow, hal::IoStatus::bus_error, 3, hal::DriveStop::quick_stop,
-                      kExitBusFault},
-        DriveFaultRow{FaultKind::tx_queue_full, hal::IoStatus::send_failed, 3, hal::DriveStop::quick_stop,
-                      kExitBusFault}),
-    [](const ::testing::TestParamInfo<DriveFaultRow>& row) { return std::string(to_string(row.param.detail)); });
+INSTANTIATE_TEST_SUITE_P(FaultTable, BusAndDriveFaults,
+                         ::testing::Values(DriveFaultRow{FaultKind::drive_fault, hal::IoStatus::drive_fault, 1,
+                                                         hal::DriveStop::disable, kExitDriveFault},
+                                           DriveFaultRow{FaultKind::drive_left_operation, hal::IoStatus::drive_fault, 1,
+                                                         hal::DriveStop::disable, kExitDriveFault},
+                                           DriveFaultRow{FaultKind::drive_not_following, hal::IoStatus::drive_fault, 1,
+                                                         hal::DriveStop::quick_stop, kExitDriveFault},
+                                           DriveFaultRow{FaultKind::heartbeat_lost, hal::IoStatus::drive_fault, 1,
+                                                         hal::DriveStop::quick_stop, kExitBusFault},
+                                           DriveFaultRow{FaultKind::feedback_lost, hal::IoStatus::feedback_late, 3,
+                                                         hal::DriveStop::quick_stop, kExitBusFault},
+                                           DriveFaultRow{FaultKind::bus_off, hal::IoStatus::bus_error, 3,
+                                                         hal::DriveStop::quick_stop, kExitBusFault},
+                                           DriveFaultRow{FaultKind::bus_error_passive, hal::IoStatus::bus_error, 3,
+                                                         hal::DriveStop::quick_stop, kExitBusFault},
+                                           DriveFaultRow{FaultKind::controller_overflow, hal::IoStatus::bus_error, 3,
+                                                         hal::DriveStop::quick_stop, kExitBusFault},
+                                           DriveFaultRow{FaultKind::tx_queue_full, hal::IoStatus::send_failed, 3,
+                                                         hal::DriveStop::quick_stop, kExitBusFault}),
+                         [](const ::testing::TestParamInfo<DriveFaultRow>& row) {
+                           return std::string(to_string(row.param.detail));
+                         });
 
 TEST(FaultTable, FailedSendsCountLikeBadReads) {
   Rig rig;
@@ -235,8 +237,9 @@ TEST(Recovery, AResumedRunStartsAtTheMeasuredPositionWithoutAStepInTorque) {
   rig.bus.read({}, now);
   const TrajectorySpec move{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}};
   std::vector<TrajectoryTable> tables;
-  tables.emplace_back(resume_from(move, 0.001 * static_cast<double>(rig.loop->last_sample()), now[0].state.position_rad),
-                      PendulumParams{}, 0.001);
+  tables.emplace_back(
+      resume_from(move, 0.001 * static_cast<double>(rig.loop->last_sample()), now[0].state.position_rad),
+      PendulumParams{}, 0.001);
   const std::size_t before = rig.bus.torques.size();
   rig.loop->resume(std::move(tables));
   rig.telemetry.drain([](const TelemetrySample&) {});

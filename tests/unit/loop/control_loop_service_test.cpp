@@ -70,7 +70,7 @@ TEST(ServiceMode, TakesOfferedPlansAtATickBoundaryAndFollowsThem) {
   run.wait_ticks(1600);  // holding at 1.0 rad
   std::unique_ptr<LoopPlan> plan = move_plan(7, 1.0, 0.2);
   ASSERT_TRUE(rig.loop->offer(plan));
-  EXPECT_FALSE(plan);  // taken over by the loop
+  EXPECT_FALSE(plan);   // taken over by the loop
   run.wait_ticks(800);  // that move is done: holding at 0.2 rad
   std::unique_ptr<LoopPlan> second = move_plan(8, 0.2, 0.0);
   ASSERT_TRUE(rig.loop->offer(second));
@@ -144,8 +144,8 @@ struct QueueRig {
     setup.service = true;
     setup.queued_plans = queued;
     std::vector<LoopJoint> joints;
-    joints.push_back({TrajectoryTable(hold_at(0.0), PendulumParams{}, 0.001),
-                      Controller(ControllerMode::combined, {}), JointLimits{}, PendulumParams{}});
+    joints.push_back({TrajectoryTable(hold_at(0.0), PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
+                      JointLimits{}, PendulumParams{}});
     loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
   }
   std::vector<TelemetrySample> samples() {
@@ -395,7 +395,8 @@ TEST(ServiceModeAdaptation, TheEstimateCarriesOverFromPlanToPlanAndConverges) {
   std::size_t second_ticks = 0;
   for (const TelemetrySample& t : ticks) {
     const TelemetryJoint& j = t.joints[0];
-    ASSERT_EQ(decode_optional<AdaptationState>(j.adaptation), AdaptationState::adapting) << "fell back at tick " << t.tick;
+    ASSERT_EQ(decode_optional<AdaptationState>(j.adaptation), AdaptationState::adapting)
+        << "fell back at tick " << t.tick;
     ASSERT_TRUE(std::isfinite(j.step.estimate.inertia_kgm2));
     if (t.plan_id == 1) end_of_first = j.step.estimate.inertia_kgm2;
     if (t.plan_id == 2) {

@@ -98,7 +98,8 @@ struct StopRig {
     const double v0 = std::abs(bus.states.at(fault_tick).velocity_rad_s);
     // Until the rate limit has taken the torque at the fault away, it may go on accelerating the
     // joint: at most max_torque/I over max_torque/rate, plus the tick it was sent in.
-    const double slack = limits.max_torque_nm / plant.inertia_kgm2 * (limits.max_torque_nm / limits.max_torque_rate_nm_s + 0.002);
+    const double slack =
+        limits.max_torque_nm / plant.inertia_kgm2 * (limits.max_torque_nm / limits.max_torque_rate_nm_s + 0.002);
     double v_max = 0.0;
     for (std::size_t k = fault_tick; k <= bus.halt_tick; ++k) {
       const JointState& s = bus.states[k];
@@ -114,8 +115,8 @@ struct StopRig {
     ::testing::Test::RecordProperty("v_fault_rad_s", std::to_string(v0));
     ::testing::Test::RecordProperty("v_max_rad_s", std::to_string(v_max));
     ::testing::Test::RecordProperty("end_position_rad", std::to_string(end.position_rad));
-    std::printf("stop: fault tick %zu, v %.3f rad/s (max %.3f), theta %.4f -> %.4f rad, %.3f s to disable\n", fault_tick,
-                v0, v_max, bus.states[fault_tick].position_rad, end.position_rad, duration_s);
+    std::printf("stop: fault tick %zu, v %.3f rad/s (max %.3f), theta %.4f -> %.4f rad, %.3f s to disable\n",
+                fault_tick, v0, v_max, bus.states[fault_tick].position_rad, end.position_rad, duration_s);
     return duration_s;
   }
 
@@ -131,7 +132,8 @@ struct StopRig {
 // The bound docs/faults.md states: the deceleration (at least faults.controlled_stop_s, 1.5·|θ̇|
 // over the allowed deceleration when that is longer), then at most 2 s to be at rest for 0.1 s.
 double stop_bound_s(const StopCase& c, double v0_rad_s) {
-  return std::max(c.faults.controlled_stop_s, 1.5 * v0_rad_s / stop_deceleration_rad_s2(c.limits, PendulumParams{})) + 2.1;
+  return std::max(c.faults.controlled_stop_s, 1.5 * v0_rad_s / stop_deceleration_rad_s2(c.limits, PendulumParams{})) +
+         2.1;
 }
 
 TEST(ControlledStop, AFollowingErrorWithAWrongModelDeceleratesFromTheMeasuredStateToRest) {
@@ -163,7 +165,8 @@ TEST(ControlledStop, AStopRequestMidMoveStopsLikeJointctlStop) {
   // From the desired state at 0.5 rad/s·... to rest where the plan says: not past it.
   const TrajectoryTable table(TrajectorySpec{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.5, 2.5}}}, PendulumParams{}, 0.001);
   const TrajectorySample from = table.at(fault_tick);
-  const PlannedStop plan = plan_stop(from, c.faults.controlled_stop_s, 0.001, stop_deceleration_rad_s2(c.limits, {}), c.limits);
+  const PlannedStop plan =
+      plan_stop(from, c.faults.controlled_stop_s, 0.001, stop_deceleration_rad_s2(c.limits, {}), c.limits);
   EXPECT_NEAR(rig.bus.states[rig.bus.halt_tick].position_rad, plan.profile.rest_position_rad(), 0.005);
   EXPECT_LT(plan.profile.rest_position_rad(), 1.0);  // short of the move's target
 }

@@ -18,7 +18,8 @@ namespace {
 
 // The loop as jointd builds it, on the in-process plant, from a config file.
 struct LoopOnSimPlant {
-  explicit LoopOnSimPlant(const DaemonConfig& c) : config(c), bus(setups(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps) {
+  explicit LoopOnSimPlant(const DaemonConfig& c)
+      : config(c), bus(setups(c), c.control_period_s, c.sim.delay_ticks, c.sim.plant_substeps) {
     bus.configure();
     loop.emplace(bus, make_loop_joints(c), make_loop_setup(c), telemetry, events, heartbeat);
   }

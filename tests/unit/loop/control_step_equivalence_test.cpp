@@ -26,16 +26,23 @@ constexpr double kTolerance = 1e-12;
 // One joint, the paper's arm and gains; `joint_extra` adds keys to the joint, `extra` at the top.
 std::string config_text(const std::string& plant_inertia, int delay_ticks, const std::string& joint_extra,
                         double duration_s, const std::string& extra = "") {
-  return extra + "controller: combined\ncontrol_period_s: 0.001\nhold_s: 0.2\non_complete: quick_stop\n"
+  return extra +
+         "controller: combined\ncontrol_period_s: 0.001\nhold_s: 0.2\non_complete: quick_stop\n"
          "realtime: {policy: ignore, priority: 80}\noverrun: {max_consecutive: 0, max_in_window: 0}\n"
          "telemetry: {ring_capacity_samples: 8192}\nbackend: sim\n"
-         "sim: {delay_ticks: " + std::to_string(delay_ticks) + ", plant_substeps: 10}\n"
+         "sim: {delay_ticks: " +
+         std::to_string(delay_ticks) +
+         ", plant_substeps: 10}\n"
          "joints:\n  - name: shoulder\n"
-         "    plant: {inertia_kgm2: " + plant_inertia + ", damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
+         "    plant: {inertia_kgm2: " +
+         plant_inertia +
+         ", damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
          "    model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}\n"
-         "    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}\n" + joint_extra +
+         "    gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}\n" +
+         joint_extra +
          "    trajectory:\n      torque_limit_policy: saturate\n"
-         "      moves: [{target_rad: 1.0, duration_s: " + std::to_string(duration_s) + ", dwell_s: 0.3}]\n";
+         "      moves: [{target_rad: 1.0, duration_s: " +
+         std::to_string(duration_s) + ", dwell_s: 0.3}]\n";
 }
 
 // The in-process plant, and the requests of a SimRun delivered to the loop where it takes them
@@ -163,7 +170,8 @@ TEST(ControlStepEquivalence, AnAdaptiveRun) {
 
 TEST(ControlStepEquivalence, AFollowingErrorFaultAndItsControlledStop) {
   // The plant is 50 % heavier than the model: the error passes 10 mrad during the move.
-  const SimResult offline = expect_same_ticks(config_text("1.5", 0, "    limits: {max_following_error_rad: 0.01}\n", 0.5));
+  const SimResult offline =
+      expect_same_ticks(config_text("1.5", 0, "    limits: {max_following_error_rad: 0.01}\n", 0.5));
   ASSERT_TRUE(offline.fault);
   EXPECT_EQ(offline.fault->kind, FaultKind::following_error);
   EXPECT_EQ(offline.fault->reaction, FaultReaction::controlled_stop);
@@ -191,7 +199,8 @@ TEST(ControlStepEquivalence, ACompletionWithAControlledStop) {
 }
 
 TEST(ControlStepEquivalence, AnEmergencyStop) {
-  const SimResult offline = expect_same_ticks(config_text("1.0", 0, "", 1.0), {{900, SimRequest::Kind::emergency_stop}});
+  const SimResult offline =
+      expect_same_ticks(config_text("1.0", 0, "", 1.0), {{900, SimRequest::Kind::emergency_stop}});
   ASSERT_TRUE(offline.fault);
   EXPECT_EQ(offline.fault->kind, FaultKind::emergency_stop);
   EXPECT_EQ(offline.ticks.size(), 901u);

@@ -250,8 +250,9 @@ TEST(FlightRecorder, AnUnwritableDirectoryIsReportedNotThrown) {
   ASSERT_NO_THROW(rec = r.finish());
   ASSERT_TRUE(rec);
   EXPECT_THAT(rec->error, HasSubstr("Not a directory"));
-  EXPECT_THAT(describe(*rec), StartsWith("flight recorder: cannot write " + (dir.path() / "a-file" / "flight").string() +
-                                         "/jointd-flight-20261213T083005Z-tick10.csv: cannot create "));
+  EXPECT_THAT(describe(*rec),
+              StartsWith("flight recorder: cannot write " + (dir.path() / "a-file" / "flight").string() +
+                         "/jointd-flight-20261213T083005Z-tick10.csv: cannot create "));
   EXPECT_THAT(describe(*rec), HasSubstr("(11 samples, fault drive_fault at tick 10)"));
 }
 

@@ -51,7 +51,7 @@ TEST(LatencyStats, OverflowKeepsCountAndExactMaximum) {
   EXPECT_EQ(stats.count(), 8u);
   EXPECT_EQ(stats.overflow_count(), 3u);
   EXPECT_EQ(stats.max(), 50'123ns);
-  EXPECT_EQ(stats.percentile(0.5), 5us);  // rank 4: 4 µs, bin [4, 5) µs
+  EXPECT_EQ(stats.percentile(0.5), 5us);        // rank 4: 4 µs, bin [4, 5) µs
   EXPECT_EQ(stats.percentile(0.99), 50'123ns);  // rank 8: in the overflow bin
 }
 

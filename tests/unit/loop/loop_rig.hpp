@@ -34,8 +34,10 @@ class FaultyBus final : public hal::JointBus {
     on_ = reads_ >= from && reads_ < until;
     const bool on = on_;
     ++reads_;
-    if (on && freeze) fb[0] = frozen_;
-    else frozen_ = fb[0];
+    if (on && freeze)
+      fb[0] = frozen_;
+    else
+      frozen_ = fb[0];
     if (on) fb[0].state.position_rad += position_offset_rad;
     return on ? status : hal::IoStatus::ok;
   }

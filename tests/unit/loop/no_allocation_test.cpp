@@ -135,8 +135,8 @@ TEST(NoAllocation, TheLoopsControlledStop) {
   limits.max_torque_rate_nm_s = 10'000.0;
   limits.max_following_error_rad = 0.02;
   std::vector<LoopJoint> joints;
-  joints.push_back({TrajectoryTable(HookedLoop::kMove, PendulumParams{}, 0.001), Controller(ControllerMode::combined, {}),
-                    limits, PendulumParams{}});
+  joints.push_back({TrajectoryTable(HookedLoop::kMove, PendulumParams{}, 0.001),
+                    Controller(ControllerMode::combined, {}), limits, PendulumParams{}});
   LoopSetup setup;
   setup.overrun = {0, 0, 1};
   SpscRing<TelemetrySample> telemetry{8192};
@@ -163,12 +163,14 @@ TEST(NoAllocation, TheLoopsControlledStopOnACoupledArm) {
   JointLimits limits;
   limits.max_torque_nm = 60.0;
   limits.max_following_error_rad = 2e-4;
-  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}}, {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.5}}}};
+  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}},
+                                          {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.5}}}};
   std::unique_ptr<ArmDynamics> model = arm->clone();
   std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, {});
   std::vector<LoopJoint> joints;
   for (std::size_t j = 0; j < 2; ++j)
-    joints.push_back({std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}), limits, PendulumParams{}});
+    joints.push_back(
+        {std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}), limits, PendulumParams{}});
   LoopSetup setup;
   setup.overrun = {0, 0, 1};
   setup.arm = arm;

@@ -107,8 +107,8 @@ TEST(OverrunPolicy, MatchesTheReferenceOnEveryShortPattern) {
           for (int bit = 0; bit < 10; ++bit) {
             const bool overran = ((pattern >> bit) & 1u) != 0;
             ASSERT_EQ(policy.record(overran), reference.record(overran))
-                << "window " << window << " in_window " << in_window << " consecutive " << consecutive
-                << " pattern " << pattern << " tick " << bit;
+                << "window " << window << " in_window " << in_window << " consecutive " << consecutive << " pattern "
+                << pattern << " tick " << bit;
             ASSERT_EQ(policy.overruns_in_window(), reference.in_window());
           }
         }

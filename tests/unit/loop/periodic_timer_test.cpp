@@ -116,10 +116,10 @@ void count_signal(int) { signals_seen.fetch_add(1, std::memory_order_relaxed); }
 
 // Signals interrupt clock_nanosleep with EINTR; the wait must go back to sleep until its deadline.
 TEST_P(PeriodicTimerWithSpin, SignalsDoNotEndTheWaitEarly) {
-  struct sigaction action{};
+  struct sigaction action {};
   action.sa_handler = count_signal;  // no SA_RESTART: the sleep is interrupted
   sigemptyset(&action.sa_mask);
-  struct sigaction previous{};
+  struct sigaction previous {};
   ASSERT_EQ(sigaction(SIGUSR1, &action, &previous), 0);
 
   const pthread_t sleeper = pthread_self();

@@ -47,12 +47,12 @@ TEST_F(PlanHandoffTest, AnOfferWhileAnotherIsPendingWithATakeBetweenItsStepsLeak
   PlanHandoff<Counted> h;
   std::unique_ptr<Counted> x = plan(0), a = plan(1), b = plan(2);
   ASSERT_TRUE(h.offer(x));
-  ASSERT_TRUE(h.take());      // x active
-  ASSERT_TRUE(h.offer(a));    // a pending
+  ASSERT_TRUE(h.take());       // x active
+  ASSERT_TRUE(h.offer(a));     // a pending
   EXPECT_EQ(h.reclaim(), 0u);  // offer(b), step 1: nothing retired yet
-  ASSERT_TRUE(h.take());      // a active, x retired
-  ASSERT_TRUE(h.publish(b));  // offer(b), step 2: the slot is empty now
-  ASSERT_TRUE(h.take());      // b active, a retired: x must still be there
+  ASSERT_TRUE(h.take());       // a active, x retired
+  ASSERT_TRUE(h.publish(b));   // offer(b), step 2: the slot is empty now
+  ASSERT_TRUE(h.take());       // b active, a retired: x must still be there
   EXPECT_EQ(Counted::live, 3);
   EXPECT_EQ(h.reclaim(), 2u);  // the next offer frees both
   EXPECT_EQ(Counted::live, 1);
@@ -65,9 +65,9 @@ TEST_F(PlanHandoffTest, AFullRetiredRingMakesTheTakeWaitInsteadOfOverwriting) {
   ASSERT_TRUE(h.offer(p0));
   ASSERT_TRUE(h.take());
   ASSERT_TRUE(h.publish(p1));
-  ASSERT_TRUE(h.take());        // p0 retired: the ring is full
-  ASSERT_TRUE(h.publish(p2));   // offered without a reclaim
-  EXPECT_FALSE(h.take());       // nowhere to retire p1: p2 waits, nothing is lost
+  ASSERT_TRUE(h.take());       // p0 retired: the ring is full
+  ASSERT_TRUE(h.publish(p2));  // offered without a reclaim
+  EXPECT_FALSE(h.take());      // nowhere to retire p1: p2 waits, nothing is lost
   EXPECT_EQ(h.active()->id, 1);
   EXPECT_EQ(Counted::live, 3);
   EXPECT_EQ(h.reclaim(), 1u);
@@ -100,8 +100,8 @@ TEST_F(PlanHandoffTest, DroppingRetiresTheQueuedPlansWhileThePredicateHolds) {
   ASSERT_TRUE(h.offer(p3));
   ASSERT_TRUE(h.offer(p5));
   h.drop_offered_while([](const Counted& c) { return c.id < 4; });  // a stop with id 4
-  EXPECT_EQ(h.active()->id, 1);  // the active plan is the taker's to replace
-  EXPECT_EQ(Counted::live, 4);   // retired, not freed: that is the offerer's
+  EXPECT_EQ(h.active()->id, 1);                                     // the active plan is the taker's to replace
+  EXPECT_EQ(Counted::live, 4);                                      // retired, not freed: that is the offerer's
   EXPECT_EQ(h.reclaim(), 2u);
   ASSERT_TRUE(h.take());
   EXPECT_EQ(h.active()->id, 5);

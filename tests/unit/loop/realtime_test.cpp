@@ -41,7 +41,8 @@ bool fifo_permitted() {
   const sched_param param{.sched_priority = 10};
   pthread_attr_setschedparam(&attr, &param);
   pthread_t thread;
-  const int error = pthread_create(&thread, &attr, [](void*) -> void* { return nullptr; }, nullptr);
+  const int error = pthread_create(
+      &thread, &attr, [](void*) -> void* { return nullptr; }, nullptr);
   pthread_attr_destroy(&attr);
   if (error == 0) pthread_join(thread, nullptr);
   return error == 0;
@@ -96,9 +97,8 @@ TEST(RealtimeThread, RunsOnTheRequestedCpu) {
   config.cpus = {0};
   cpu_set_t cpus_in_body;
   CPU_ZERO(&cpus_in_body);
-  RealtimeThread thread(config, [&](std::stop_token) {
-    pthread_getaffinity_np(pthread_self(), sizeof cpus_in_body, &cpus_in_body);
-  });
+  RealtimeThread thread(
+      config, [&](std::stop_token) { pthread_getaffinity_np(pthread_self(), sizeof cpus_in_body, &cpus_in_body); });
   thread.join();
   EXPECT_EQ(CPU_COUNT(&cpus_in_body), 1);
   EXPECT_TRUE(CPU_ISSET(0, &cpus_in_body));

@@ -54,7 +54,8 @@ struct Rings {
     for (std::uint64_t k = 0; k < 200; ++k) {
       EXPECT_TRUE(telemetry.try_push(sample(k)));
       if (k == 150) {
-        EXPECT_TRUE(events.try_push({150, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::following_error), 1}));
+        EXPECT_TRUE(
+            events.try_push({150, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::following_error), 1}));
       }
     }
   }
@@ -68,8 +69,9 @@ TEST(TelemetryWriter, FlightRecordRowsAreTheTelemetryCsvRowsOfTheSameTicks) {
   std::vector<FlightRecord> records;
   std::vector<LoopEventKind> events;
   {
-    TelemetryWriter writer(rings.telemetry, rings.events, csv, [&](const LoopEvent& e) { events.push_back(e.kind); },
-                           &recorder, [&](const FlightRecord& r) { records.push_back(r); });
+    TelemetryWriter writer(
+        rings.telemetry, rings.events, csv, [&](const LoopEvent& e) { events.push_back(e.kind); }, &recorder,
+        [&](const FlightRecord& r) { records.push_back(r); });
     writer.finish();
     EXPECT_EQ(writer.samples_written(), 200u);
   }
@@ -95,8 +97,9 @@ TEST(TelemetryWriter, TheFlightRecorderKeepsThePreFaultHistoryWithoutATelemetryF
   FlightRecorder recorder(setup_in(dir.path()));
   std::vector<FlightRecord> records;
   {
-    TelemetryWriter writer(rings.telemetry, rings.events, "", [](const LoopEvent&) {}, &recorder,
-                           [&](const FlightRecord& r) { records.push_back(r); });
+    TelemetryWriter writer(
+        rings.telemetry, rings.events, "", [](const LoopEvent&) {}, &recorder,
+        [&](const FlightRecord& r) { records.push_back(r); });
   }  // the destructor finishes
   ASSERT_EQ(records.size(), 1u);
   EXPECT_EQ(records[0].samples, 61u);
@@ -117,12 +120,14 @@ TEST(TelemetryWriter, AnEventPushedAmidABatchReachesTheRecorderBeforeTheLaterSam
   ASSERT_TRUE(events.try_push({10, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::velocity_limit), 0}));
   FlightRecorder recorder(setup_in(dir.path()));
   std::vector<FlightRecord> records;
-  TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {}, &recorder, [&](const FlightRecord& r) {
-    if (records.empty()) {  // the first window closed at sample 21: the loop reports a fault at tick 21
-      (void)events.try_push({21, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::following_error), 1});
-    }
-    records.push_back(r);
-  });
+  TelemetryWriter writer(
+      telemetry, events, "", [](const LoopEvent&) {}, &recorder,
+      [&](const FlightRecord& r) {
+        if (records.empty()) {  // the first window closed at sample 21: the loop reports a fault at tick 21
+          (void)events.try_push({21, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::following_error), 1});
+        }
+        records.push_back(r);
+      });
   writer.finish();
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].samples, 21u);  // 0..20
@@ -138,12 +143,12 @@ TEST(TelemetryWriter, WritesTheOpenWindowWhenItFinishesBeforeThePostWindowEnds) 
   ASSERT_TRUE(events.try_push({195, LoopEventKind::fault, static_cast<std::int64_t>(FaultKind::drive_fault), 0}));
   FlightRecorder recorder(setup_in(dir.path()));
   std::vector<FlightRecord> records;
-  TelemetryWriter writer(telemetry, events, "", [](const LoopEvent&) {}, &recorder,
-                         [&](const FlightRecord& r) { records.push_back(r); });
+  TelemetryWriter writer(
+      telemetry, events, "", [](const LoopEvent&) {}, &recorder, [&](const FlightRecord& r) { records.push_back(r); });
   writer.finish();
   ASSERT_EQ(records.size(), 1u);
   EXPECT_EQ(records[0].samples, 51u);  // 145..195: the loop ended at its fault
-  writer.finish();  // idempotent: no second record
+  writer.finish();                     // idempotent: no second record
   EXPECT_EQ(records.size(), 1u);
 }
 
@@ -230,8 +235,8 @@ TEST(TelemetryWriter, RotationAtMaxBytesKeepsEverySampleAcrossTheFiles) {
     return std::filesystem::file_size(probe);
   };
   const std::uint64_t sample_bytes = (file_bytes(100) - file_bytes(0)) / 100;  // on average
-  const std::uint64_t max_bytes = 500 * sample_bytes;  // ~500 samples a file
-  constexpr std::uint64_t kSamples = 1750;             // three and a half files: three rotations
+  const std::uint64_t max_bytes = 500 * sample_bytes;                          // ~500 samples a file
+  constexpr std::uint64_t kSamples = 1750;  // three and a half files: three rotations
   std::uint64_t rotations = 0;
   std::vector<std::string> problems;
   {
@@ -281,7 +286,8 @@ TEST(TelemetryWriter, AFileThatCannotBeCreatedNamesTheReason) {
     writer.open_csv("/nonexistent-dir/t.csv");
     FAIL() << "opened";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot create the telemetry file /nonexistent-dir/t.csv: No such file or directory"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("cannot create the telemetry file /nonexistent-dir/t.csv: No such file or directory"));
   }
 }
 

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -172,15 +172,17 @@ TEST(UrdfArm, GravityVectorIsTheOneGiven) {
 
 std::string pendulum_with_joint(const std::string& joint_type, const std::string& extra = "") {
   return R"(<robot name="r"><link name="base_link"/>
-    <joint name="j1" type=")" + joint_type + R"("><parent link="base_link"/><child link="l1"/><axis xyz="0 1 0"/>
-      <limit lower="-1" upper="1" velocity="1" effort="1"/>)" + extra + R"(</joint>
+    <joint name="j1" type=")" +
+         joint_type + R"("><parent link="base_link"/><child link="l1"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/>)" +
+         extra + R"(</joint>
     <link name="l1"><inertial><origin xyz="0 0 -1"/><mass value="1"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>)";
 }
 
 TEST(UrdfArm, CoulombFrictionIsSmoothedByTanh) {
-  UrdfArm arm = UrdfArm::from_urdf_string(pendulum_with_joint("continuous", R"(<dynamics damping="0.3" friction="2.0"/>)"),
-                                          "base_link", "l1");
+  UrdfArm arm = UrdfArm::from_urdf_string(
+      pendulum_with_joint("continuous", R"(<dynamics damping="0.3" friction="2.0"/>)"), "base_link", "l1");
   EXPECT_EQ(arm.joints()[0].type, UrdfJointType::continuous);
   EXPECT_EQ(arm.joints()[0].lower_rad, -std::numeric_limits<double>::infinity());
   EXPECT_EQ(arm.joints()[0].upper_rad, std::numeric_limits<double>::infinity());
@@ -261,7 +263,8 @@ TEST(ArmRk4, TheTwoLinkArmWithoutDampingKeepsItsEnergy) {
   const std::string urdf = [] {
     std::ifstream in("config/two-link.urdf");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (std::size_t at; (at = text.find(R"(damping="0.5")")) != std::string::npos;) text.replace(at, 13, R"(damping="0")");
+    for (std::size_t at; (at = text.find(R"(damping="0.5")")) != std::string::npos;)
+      text.replace(at, 13, R"(damping="0")");
     return text;
   }();
   UrdfArm arm = UrdfArm::from_urdf_string(urdf, "base_link", "tool");
@@ -269,7 +272,8 @@ TEST(ArmRk4, TheTwoLinkArmWithoutDampingKeepsItsEnergy) {
   const auto energy = [&](const std::array<double, 2>& q, const std::array<double, 2>& qd) {
     const auto m = dp.mass(q[1]);
     const double kinetic = 0.5 * (m[0] * qd[0] * qd[0] + 2 * m[1] * qd[0] * qd[1] + m[3] * qd[1] * qd[1]);
-    const double potential = -(dp.m1 * dp.c1 + dp.m2 * dp.l1) * kG * std::cos(q[0]) - dp.m2 * dp.c2 * kG * std::cos(q[0] + q[1]);
+    const double potential =
+        -(dp.m1 * dp.c1 + dp.m2 * dp.l1) * kG * std::cos(q[0]) - dp.m2 * dp.c2 * kG * std::cos(q[0] + q[1]);
     return kinetic + potential;
   };
   std::array<double, 2> q{1.0, -0.5}, qd{0.0, 0.0};
@@ -299,15 +303,18 @@ TEST(UrdfArmErrors, MissingFile) {
 TEST(UrdfArmErrors, NotXmlOrNotARobot) {
   expect_error([] { UrdfArm::from_urdf_file("config/sim.yaml", "base_link", "tool"); },
                {"config/sim.yaml is not a valid URDF: "});
-  expect_error([] { UrdfArm::from_urdf_string("<robot name='r'><link name='a'/><link name='b'/></robot>", "a", "b",
-                                              {}, "two-roots.urdf"); },
-               {"two-roots.urdf is not a valid URDF: "});
+  expect_error(
+      [] {
+        UrdfArm::from_urdf_string("<robot name='r'><link name='a'/><link name='b'/></robot>", "a", "b", {},
+                                  "two-roots.urdf");
+      },
+      {"two-roots.urdf is not a valid URDF: "});
 }
 
 TEST(UrdfArmErrors, LinkNotFoundNamesTheLinks) {
-  expect_error([] { UrdfArm::from_urdf_file("config/two-link.urdf", "base", "tool"); },
-               {"config/two-link.urdf: base_link 'base' is no link of robot 'two_link'",
-                "base_link, link1, link2, tool"});
+  expect_error(
+      [] { UrdfArm::from_urdf_file("config/two-link.urdf", "base", "tool"); },
+      {"config/two-link.urdf: base_link 'base' is no link of robot 'two_link'", "base_link, link1, link2, tool"});
   expect_error([] { UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "gripper"); },
                {"tip_link 'gripper' is no link"});
 }
@@ -331,9 +338,12 @@ TEST(UrdfArmErrors, JointTypesNotDriven) {
 }
 
 TEST(UrdfArmErrors, BadDynamicsAndLimits) {
-  expect_error([] { UrdfArm::from_urdf_string(pendulum_with_joint("revolute", R"(<dynamics damping="-1"/>)"),
-                                              "base_link", "l1", {}, "x.urdf"); },
-               {"x.urdf: joint 'j1': <dynamics damping> and <dynamics friction> must be finite and >= 0"});
+  expect_error(
+      [] {
+        UrdfArm::from_urdf_string(pendulum_with_joint("revolute", R"(<dynamics damping="-1"/>)"), "base_link", "l1", {},
+                                  "x.urdf");
+      },
+      {"x.urdf: joint 'j1': <dynamics damping> and <dynamics friction> must be finite and >= 0"});
   std::string zero_effort = pendulum_with_joint("revolute");
   zero_effort.replace(zero_effort.find(R"(effort="1")"), 10, R"(effort="0")");
   expect_error([&] { UrdfArm::from_urdf_string(zero_effort, "base_link", "l1", {}, "x.urdf"); },

@@ -83,7 +83,8 @@ TEST_F(Report, EachSectionIsOneEntryThatBecomesATableAndItsFiguresInItsDocument)
 
 TEST_F(Report, AFigureOfARunTheConfigDoesNotHaveIsAnError) {
   const test::TempFile sections("sections.yaml", R"(sections:
-  - {document: d, title: t, config: )" + repo_config("compensated") + R"(,
+  - {document: d, title: t, config: )" + repo_config("compensated") +
+                                                     R"(,
      overlays: [{name: f, curves: [{run: compensated-T2-combined}]}]}
 )");
   std::ostringstream progress;
@@ -177,9 +178,10 @@ class MultiJointFigure : public ::testing::Test {
 
 // What gnuplot draws for `script`, as a table: one "# Curve title" block per curve and a type
 // per point, 'i' (in range) or 'u' (undefined: a 1/0 that breaks the line).
-std::string gnuplot_table(const std::string& vars, const std::filesystem::path& script, const std::filesystem::path& table) {
-  const std::string command = "gnuplot -e \"" + vars + "; set table '" + table.string() + "'\" '" + script.string() +
-                              "' 2>/dev/null";
+std::string gnuplot_table(const std::string& vars, const std::filesystem::path& script,
+                          const std::filesystem::path& table) {
+  const std::string command =
+      "gnuplot -e \"" + vars + "; set table '" + table.string() + "'\" '" + script.string() + "' 2>/dev/null";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   return read(table);
 }
@@ -190,9 +192,9 @@ TEST_F(MultiJointFigure, TheRunFigureHasACurvePerJointWithEveryPointDefined) {
   const std::filesystem::path csv = dir_.path() / "run.csv";
   write_run_csv(csv, result);
   EXPECT_EQ(csv_joint_count(csv), 2u);
-  const std::string table =
-      gnuplot_table("csv='" + csv.string() + "'; png='" + (dir_.path() / "run.png").string() + "'; plot_title='t'; joints=2",
-                    find_plot_script(""), dir_.path() / "table.txt");
+  const std::string table = gnuplot_table(
+      "csv='" + csv.string() + "'; png='" + (dir_.path() / "run.png").string() + "'; plot_title='t'; joints=2",
+      find_plot_script(""), dir_.path() / "table.txt");
   // 3 panels: θ_d and θ_a, error, u_ff u_fb u: 6 signals × 2 joints.
   EXPECT_THAT(table, HasSubstr("Curve title: \"desired θ_d, joint 1\""));
   std::size_t curves = 0, undefined = 0;

@@ -33,8 +33,9 @@ TEST(Fault, ExitCodesGroupTheFaults) {
   for (FaultKind k : {FaultKind::drive_fault, FaultKind::drive_left_operation, FaultKind::drive_not_following,
                       FaultKind::drive_rebooted})
     EXPECT_EQ(exit_code(k), kExitDriveFault);
-  for (FaultKind k : {FaultKind::feedback_lost, FaultKind::feedback_stale, FaultKind::heartbeat_lost, FaultKind::bus_off,
-                      FaultKind::bus_error_passive, FaultKind::tx_queue_full, FaultKind::controller_overflow})
+  for (FaultKind k :
+       {FaultKind::feedback_lost, FaultKind::feedback_stale, FaultKind::heartbeat_lost, FaultKind::bus_off,
+        FaultKind::bus_error_passive, FaultKind::tx_queue_full, FaultKind::controller_overflow})
     EXPECT_EQ(exit_code(k), kExitBusFault);
   for (FaultKind k : {FaultKind::position_limit, FaultKind::velocity_limit, FaultKind::following_error,
                       FaultKind::command_not_finite})
@@ -133,7 +134,8 @@ std::map<std::string, DocRow> documented_fault_table() {
     exit_text >> row.exit;
     EXPECT_TRUE(rows.emplace(name, row).second) << path << ":" << number << ": " << name << " listed twice";
   }
-  EXPECT_TRUE(header_seen) << path << ": no table with columns 'fault', 'default reaction', 'exit' under '## The table'";
+  EXPECT_TRUE(header_seen) << path
+                           << ": no table with columns 'fault', 'default reaction', 'exit' under '## The table'";
   return rows;
 }
 
@@ -159,8 +161,8 @@ TEST(FaultSettings, StartsFromTheDefaultTable) {
         << name << ": exit code in code vs docs/faults.md:" << it->second.line;
   }
   for (const auto& [name, row] : doc)
-    EXPECT_TRUE(fault_kind_from_string(name)) << "docs/faults.md:" << row.line << " lists " << name
-                                              << ", which the code does not have";
+    EXPECT_TRUE(fault_kind_from_string(name))
+        << "docs/faults.md:" << row.line << " lists " << name << ", which the code does not have";
   EXPECT_EQ(doc.size(), kFaultKindCount);
   EXPECT_EQ(f.auto_retries, 0u);
   EXPECT_EQ(f.stale_feedback_ticks, 0u);

@@ -19,10 +19,10 @@
 namespace jointd::service {
 namespace {
 
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 using nlohmann::json;
 using test::ServerFixture;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
 
 constexpr std::chrono::milliseconds kNoWait{0};
 
@@ -43,8 +43,8 @@ TEST(ControlServer, EveryCommandReachesTheHandlerAndTheReplyEchoesTheId) {
   ControlClient client(f.path());
   f.pump();
   const std::vector<std::string> lines = {
-      R"({"id": 10, "cmd": "status"})", R"({"id": 11, "cmd": "move", "trajectory": "wave"})",
-      R"({"id": 12, "cmd": "stop"})",   R"({"id": 13, "cmd": "estop"})",
+      R"({"id": 10, "cmd": "status"})",      R"({"id": 11, "cmd": "move", "trajectory": "wave"})",
+      R"({"id": 12, "cmd": "stop"})",        R"({"id": 13, "cmd": "estop"})",
       R"({"id": 14, "cmd": "fault-reset"})", R"({"id": 15, "cmd": "stats"})"};
   for (const std::string& line : lines) {
     client.send_raw(line + "\n");
@@ -63,13 +63,15 @@ TEST(ControlServer, HandlerErrorsAndExceptionsBecomeErrorReplies) {
   ServerFixture f;
   ControlClient client(f.path());
   f.pump();
-  client.send_raw(R"({"id": 1, "cmd": "fault-reset"})" "\n");
+  client.send_raw(R"({"id": 1, "cmd": "fault-reset"})"
+                  "\n");
   f.pump();
   const json refused = reply_of(client);
   EXPECT_EQ(refused, (json{{"id", 1}, {"ok", false}, {"error", "not_permitted"}, {"message", "no active fault"}}));
 
   f.handler.throw_on_status = true;
-  client.send_raw(R"({"id": 2, "cmd": "status"})" "\n");
+  client.send_raw(R"({"id": 2, "cmd": "status"})"
+                  "\n");
   f.pump();
   const json failed = reply_of(client);
   EXPECT_EQ(failed["id"], 2);
@@ -96,7 +98,8 @@ TEST(ControlServer, TheBadRequestCorpusGetsErrorRepliesAndNeverReachesTheHandler
   }
   EXPECT_TRUE(f.handler.calls.empty());
   // The connection survived all of it.
-  client.send_raw(R"({"id": 99, "cmd": "status"})" "\r\n");
+  client.send_raw(R"({"id": 99, "cmd": "status"})"
+                  "\r\n");
   f.pump();
   EXPECT_EQ(reply_of(client)["ok"], true);
 }
@@ -135,7 +138,8 @@ TEST(ControlServer, AClientThatNeverSendsIsToldAndClosedAfterTheIdleTimeout) {
   ControlClient busy(f.path());
   f.pump();
   f.clock.advance(std::chrono::seconds(20));
-  busy.send_raw(R"({"id": 1, "cmd": "status"})" "\n");  // a request restarts its idle time
+  busy.send_raw(R"({"id": 1, "cmd": "status"})"
+                "\n");  // a request restarts its idle time
   f.pump();
   EXPECT_EQ(reply_of(busy)["ok"], true);
   f.clock.advance(std::chrono::milliseconds(9999));
@@ -164,7 +168,8 @@ TEST(ControlServer, ClientsBeyondMaxClientsAreToldAndClosedWhileTheOthersAreServ
   EXPECT_THAT(r["message"].get<std::string>(), HasSubstr("2 clients are connected"));
   EXPECT_TRUE(closed_by_server(third));
   for (ControlClient* c : {&first, &second}) {
-    c->send_raw(R"({"id": 5, "cmd": "status"})" "\n");
+    c->send_raw(R"({"id": 5, "cmd": "status"})"
+                "\n");
     f.pump();
     EXPECT_EQ(reply_of(*c)["ok"], true);
   }
@@ -181,7 +186,10 @@ TEST(ControlServer, AFloodGetsBusyRepliesBeyondTheRateAndTheHandlerSeesOnlyTheRa
   ControlClient calm(f.path());
   f.pump();
   std::string lines;
-  for (int id = 1; id <= 20; ++id) lines += R"({"id": )" + std::to_string(id) + R"(, "cmd": "status"})" "\n";
+  for (int id = 1; id <= 20; ++id)
+    lines += R"({"id": )" + std::to_string(id) +
+             R"(, "cmd": "status"})"
+             "\n";
   flood.send_raw(lines);  // 20 requests in one write, the clock standing still
   f.pump();
   std::vector<std::string> outcomes;
@@ -194,7 +202,8 @@ TEST(ControlServer, AFloodGetsBusyRepliesBeyondTheRateAndTheHandlerSeesOnlyTheRa
   EXPECT_EQ(std::count(outcomes.begin() + 5, outcomes.end(), "busy"), 15);
   EXPECT_EQ(f.handler.calls.size(), 5u);
   // Another client has its own bucket.
-  calm.send_raw(R"({"id": 1, "cmd": "status"})" "\n");
+  calm.send_raw(R"({"id": 1, "cmd": "status"})"
+                "\n");
   f.pump();
   EXPECT_EQ(reply_of(calm)["ok"], true);
   // One second refills two requests.
@@ -217,7 +226,9 @@ TEST(ControlServer, AClientThatDoesNotReadItsRepliesIsDroppedWithoutBlockingTheS
   ControlClient other(f.path());
   f.pump();
   std::string burst;
-  for (int i = 0; i < 100; ++i) burst += R"({"id": 1, "cmd": "status"})" "\n";
+  for (int i = 0; i < 100; ++i)
+    burst += R"({"id": 1, "cmd": "status"})"
+             "\n";
   // The kernel's socket buffer takes replies first; then the server's bounded buffer; then the drop.
   for (int round = 0; round < 1000 && f.server().counters().clients_dropped == 0; ++round) {
     try {
@@ -230,7 +241,8 @@ TEST(ControlServer, AClientThatDoesNotReadItsRepliesIsDroppedWithoutBlockingTheS
   f.pump();
   EXPECT_EQ(f.server().counters().clients_dropped, 1u);
   EXPECT_EQ(f.server().client_count(), 1u);
-  other.send_raw(R"({"id": 2, "cmd": "status"})" "\n");
+  other.send_raw(R"({"id": 2, "cmd": "status"})"
+                 "\n");
   f.pump();
   EXPECT_EQ(reply_of(other)["id"], 2);
 }
@@ -239,12 +251,16 @@ TEST(ControlServer, TwoClientsAtOnceEachGetTheirOwnReplies) {
   ServerFixture f;
   ControlClient a(f.path()), b(f.path());
   f.pump();
-  a.send_raw(R"({"id": 1, "cmd": "move", "joints": [{"joint": 0, "target_rad": 0.5, "duration_s": 1}]})" "\n");
-  b.send_raw(R"({"id": 1, "cmd": "move", "trajectory": "wave"})" "\n");
+  a.send_raw(R"({"id": 1, "cmd": "move", "joints": [{"joint": 0, "target_rad": 0.5, "duration_s": 1}]})"
+             "\n");
+  b.send_raw(R"({"id": 1, "cmd": "move", "trajectory": "wave"})"
+             "\n");
   a.send_raw(R"({"id": 2, "cmd": "sta)");  // half a line: the rest comes later
   f.pump();
-  a.send_raw(R"(tus"})" "\n");
-  b.send_raw(R"({"id": 2, "cmd": "stop"})" "\n");
+  a.send_raw(R"(tus"})"
+             "\n");
+  b.send_raw(R"({"id": 2, "cmd": "stop"})"
+             "\n");
   f.pump();
   const json a1 = reply_of(a), b1 = reply_of(b), a2 = reply_of(a), b2 = reply_of(b);
   EXPECT_EQ(a1["id"], 1);
@@ -265,7 +281,8 @@ TEST(ControlServer, ARequestSentJustBeforeTheClientHangsUpIsStillAnswered) {
   std::strcpy(addr.sun_path, f.path().c_str());
   ASSERT_EQ(::connect(fd.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
   f.pump();
-  const std::string line = R"({"id": 4, "cmd": "stats"})" "\n";
+  const std::string line = R"({"id": 4, "cmd": "stats"})"
+                           "\n";
   ASSERT_EQ(::send(fd.get(), line.data(), line.size(), 0), static_cast<ssize_t>(line.size()));
   ASSERT_EQ(::shutdown(fd.get(), SHUT_WR), 0);  // the server reads the request, then EOF
   f.pump();
@@ -290,7 +307,7 @@ TEST(ControlServer, TheSocketHasTheConfiguredModeAndGroup) {
     EXPECT_EQ(st.st_gid, 0u);
   }
   EXPECT_FALSE(std::filesystem::exists(s.socket_path));  // removed on destruction
-  s.socket_group = "no-such-group-jointd";  // a warning, not a failure
+  s.socket_group = "no-such-group-jointd";               // a warning, not a failure
   s.socket_mode = 0600;
   ServerFixture f(s);
   struct stat st {};
@@ -319,7 +336,8 @@ TEST(ControlServer, AStaleSocketIsReplacedAndALiveOneRefused) {
   EXPECT_TRUE(std::filesystem::exists(s.socket_path));  // the live one's socket is left alone
   ControlClient client(s.socket_path);
   live.serve_once(kNoWait);
-  client.send_raw(R"({"id": 1, "cmd": "status"})" "\n");
+  client.send_raw(R"({"id": 1, "cmd": "status"})"
+                  "\n");
   live.serve_once(kNoWait);
   EXPECT_EQ(reply_of(client)["ok"], true);
 }
@@ -328,7 +346,8 @@ TEST(ControlServer, StartUpFailuresSayWhatIsWrong) {
   test::FakeCommandHandler handler;
   ServiceSettings s = test::test_settings();
   std::ofstream(s.socket_path) << "not a socket";
-  EXPECT_THAT([&] { ControlServer server(s, handler); }, ::testing::ThrowsMessage<ServiceError>(HasSubstr("is not a socket")));
+  EXPECT_THAT([&] { ControlServer server(s, handler); },
+              ::testing::ThrowsMessage<ServiceError>(HasSubstr("is not a socket")));
   std::filesystem::remove(s.socket_path);
   s.socket_path = "/nonexistent-jointd-dir/control.sock";
   EXPECT_THAT([&] { ControlServer server(s, handler); },
@@ -338,7 +357,7 @@ TEST(ControlServer, StartUpFailuresSayWhatIsWrong) {
 TEST(ControlServer, OutOfFileDescriptorsPausesAcceptingInsteadOfSpinning) {
   ServerFixture f;
   UniqueFd fd(::socket(AF_UNIX, SOCK_STREAM, 0));  // made before the limit: connect needs no new fd
-  std::vector<UniqueFd> fillers;  // fill every free fd below the client's: accept finds none
+  std::vector<UniqueFd> fillers;                   // fill every free fd below the client's: accept finds none
   for (;;) {
     UniqueFd d(::open("/dev/null", O_RDONLY));
     if (!d || d.get() >= fd.get()) break;

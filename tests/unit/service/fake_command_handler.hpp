@@ -15,8 +15,8 @@ class FakeCommandHandler : public service::CommandHandler {
  public:
   explicit FakeCommandHandler(MoveWhileMoving policy = MoveWhileMoving::refuse) : policy_(policy) {}
 
-  std::vector<std::string> calls;          ///< command names, in call order
-  std::vector<service::MoveCommand> moves;  ///< every move passed in, accepted or not
+  std::vector<std::string> calls;                        ///< command names, in call order
+  std::vector<service::MoveCommand> moves;               ///< every move passed in, accepted or not
   std::vector<service::TrajectoryCommand> trajectories;  ///< every trajectory passed in
   bool moving = false;
   bool faulted = false;
@@ -29,19 +29,30 @@ class FakeCommandHandler : public service::CommandHandler {
     calls.push_back("status");
     if (throw_on_status) throw std::runtime_error("snapshot unavailable");
     nlohmann::json move = nullptr;
-    if (moving) move = {{"move_id", next_move_id - 1}, {"progress", 42.0}, {"elapsed_s", 0.42}, {"duration_s", 1.0},
-                        {"queued", queued}};
+    if (moving)
+      move = {{"move_id", next_move_id - 1},
+              {"progress", 42.0},
+              {"elapsed_s", 0.42},
+              {"duration_s", 1.0},
+              {"queued", queued}};
     nlohmann::json fault = nullptr;
-    if (faulted) fault = {{"kind", "following_error"}, {"joint", "shoulder"}, {"message", "following_error on joint shoulder at tick 4211: quick_stop"}};
+    if (faulted)
+      fault = {{"kind", "following_error"},
+               {"joint", "shoulder"},
+               {"message", "following_error on joint shoulder at tick 4211: quick_stop"}};
     const bool resetting = resetting_statuses > 0 && resetting_statuses-- > 0;
-    return nlohmann::json{{"state", resetting ? "resetting" : faulted ? "faulted" : moving ? "moving" : "holding"},
-                          {"fault", fault},
-                          {"move", move},
-                          {"joints",
-                           {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}},
-                            {{"name", "elbow"}, {"position_rad", -0.25}, {"velocity_rad_s", 0.0}, {"torque_nm", -0.25}}}},
-                          {"loop", {{"cycles", 1234}, {"overruns", 0}, {"missed_periods", 0}}},
-                          {"drives", nlohmann::json::parse(kDrives)}};
+    return nlohmann::json{
+        {"state", resetting ? "resetting"
+                  : faulted ? "faulted"
+                  : moving  ? "moving"
+                            : "holding"},
+        {"fault", fault},
+        {"move", move},
+        {"joints",
+         {{{"name", "shoulder"}, {"position_rad", 0.5}, {"velocity_rad_s", 0.0}, {"torque_nm", 0.48}},
+          {{"name", "elbow"}, {"position_rad", -0.25}, {"velocity_rad_s", 0.0}, {"torque_nm", -0.25}}}},
+        {"loop", {{"cycles", 1234}, {"overruns", 0}, {"missed_periods", 0}}},
+        {"drives", nlohmann::json::parse(kDrives)}};
   }
 
   /// Two drives as jointd reports them (daemon/drive_report.hpp): one with a warning EMCY and a
@@ -65,14 +76,16 @@ class FakeCommandHandler : public service::CommandHandler {
     for (const auto& j : m.joints)
       if (j.joint >= 2) return service::ProtocolError{service::ErrorCode::rejected, "joints[0].joint: allowed: 0 to 1"};
     if (!m.trajectory.empty() && m.trajectory != "wave")
-      return service::ProtocolError{service::ErrorCode::rejected, "no trajectory '" + m.trajectory + "'; allowed: wave"};
+      return service::ProtocolError{service::ErrorCode::rejected,
+                                    "no trajectory '" + m.trajectory + "'; allowed: wave"};
     if (moving && policy_ == MoveWhileMoving::refuse)
       return service::ProtocolError{service::ErrorCode::busy, "a move is running (move_while_moving: refuse)"};
     const bool queue = moving;
     if (queue) ++queued;
     moving = true;
     // As the daemon: a queued move's duration is known when it starts.
-    return nlohmann::json{{"move_id", next_move_id++}, {"queued", queue},
+    return nlohmann::json{{"move_id", next_move_id++},
+                          {"queued", queue},
                           {"duration_s", queue ? nlohmann::json(nullptr) : nlohmann::json(1.0)}};
   }
 

@@ -18,9 +18,9 @@
 namespace jointd {
 namespace {
 
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using nlohmann::json;
 
 struct Outcome {
   int code;
@@ -30,8 +30,10 @@ struct Outcome {
 // jointctl against a server serving on its own thread (real clock; no test here waits on it).
 class Jointctl : public ::testing::Test {
  protected:
-  Jointctl() : settings_(test::test_settings()), server_(settings_, handler_),
-               thread_([this](std::stop_token stop) { server_.run(stop); }) {}
+  Jointctl()
+      : settings_(test::test_settings()),
+        server_(settings_, handler_),
+        thread_([this](std::stop_token stop) { server_.run(stop); }) {}
 
   Outcome run(std::vector<std::string> args) {
     args.insert(args.begin(), {"jointctl", "--socket", settings_.socket_path});
@@ -101,7 +103,8 @@ TEST_F(Jointctl, JsonPrintsTheRawReply) {
 }
 
 TEST_F(Jointctl, MoveSendsOneTargetPerJoint) {
-  const Outcome r = run({"move", "--joint", "0", "--to", "0.5", "--in", "1.0", "--joint", "1", "--to", "-0.25", "--in", "2"});
+  const Outcome r =
+      run({"move", "--joint", "0", "--to", "0.5", "--in", "1.0", "--joint", "1", "--to", "-0.25", "--in", "2"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("move started as #1"));
   const auto& h = stopped_handler();
@@ -116,8 +119,8 @@ TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAJsonFile) {
   const test::TempFile yaml("named.json",
                             R"({"joint_names": ["elbow"], "waypoints": [{"t_s": 0, "positions_rad": [0.0]},
                                 {"t_s": 1.5, "positions_rad": [0.4], "velocities_rad_s": [0]}]})");
-  const test::TempFile json_file("path.json",
-                                 R"({"waypoints": [{"t_s": 0, "positions_rad": [0, 0]}, {"t_s": 2, "positions_rad": [1, 2]}]})");
+  const test::TempFile json_file(
+      "path.json", R"({"waypoints": [{"t_s": 0, "positions_rad": [0, 0]}, {"t_s": 2, "positions_rad": [1, 2]}]})");
   const Outcome a = run({"trajectory", yaml.path()});
   EXPECT_EQ(a.code, 0) << a.err;
   EXPECT_THAT(a.out, HasSubstr("trajectory started as #1, 1.500 s"));
@@ -133,7 +136,8 @@ TEST_F(Jointctl, TrajectorySendsTheWaypointsOfAJsonFile) {
 }
 
 TEST_F(Jointctl, ABadTrajectoryFileIsAUsageErrorNamingTheField) {
-  const test::TempFile bad("bad.json", R"({"waypoints": [{"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions": [1]}]})");
+  const test::TempFile bad("bad.json",
+                           R"({"waypoints": [{"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions": [1]}]})");
   const Outcome r = run({"trajectory", bad.path()});
   EXPECT_EQ(r.code, ctl::kExitUsage);
   EXPECT_THAT(r.err, HasSubstr("jointctl trajectory: " + bad.path() +
@@ -222,7 +226,8 @@ TEST_F(Jointctl, FaultResetWaitsForTheResetAndPrintsTheStateItEndsIn) {
 TEST_F(Jointctl, TheSocketMayFollowTheCommandOrComeFromTheEnvironment) {
   std::vector<const char*> argv = {"jointctl", "status", "--socket", settings_.socket_path.c_str()};
   std::ostringstream out, err;
-  EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0) << err.str();
+  EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0)
+      << err.str();
   EXPECT_THAT(out.str(), HasSubstr("state   holding"));
 
   ::setenv("JOINTD_SOCKET", settings_.socket_path.c_str(), 1);
@@ -254,8 +259,8 @@ TEST_F(Jointctl, BadJointsAnglesAndDurationsAreRefusedBeforeAnythingIsSent) {
 }
 
 TEST_F(Jointctl, AJointMayBeNamed) {
-  const Outcome r = run({"move", "--joint", "elbow", "--to", "0.1", "--in", "1", "--joint", "shoulder", "--to", "0.2",
-                         "--in", "2"});
+  const Outcome r =
+      run({"move", "--joint", "elbow", "--to", "0.1", "--in", "1", "--joint", "shoulder", "--to", "0.2", "--in", "2"});
   EXPECT_EQ(r.code, 0) << r.err;
   const Outcome unknown = run({"move", "--joint", "wrist", "--to", "0.1", "--in", "1"});
   EXPECT_EQ(unknown.code, ctl::kExitUsage);
@@ -285,9 +290,11 @@ TEST_F(Jointctl, AQueuedMoveSaysWhenItStartsNotADashForItsDuration) {
   service::ControlServer server(settings, queueing);
   std::jthread thread([&](std::stop_token stop) { server.run(stop); });
   auto move = [&] {
-    std::vector<const char*> argv = {"jointctl", "--socket", settings.socket_path.c_str(), "move", "--trajectory", "wave"};
+    std::vector<const char*> argv = {"jointctl", "--socket",     settings.socket_path.c_str(),
+                                     "move",     "--trajectory", "wave"};
     std::ostringstream out, err;
-    EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0) << err.str();
+    EXPECT_EQ(ctl::run_jointctl(static_cast<int>(argv.size()), argv.data(), out, err, false, interrupted_), 0)
+        << err.str();
     return out.str();
   };
   EXPECT_EQ(move(), "move started as #1, 1.000 s\n");
@@ -307,9 +314,10 @@ TEST_F(Jointctl, AFaultIsNamedOnceInStatusAndShortlyInWatch) {
 
 TEST(JointctlText, AFaultWhoseMessageSpellsItsKindIsPrintedOnce) {
   // What jointd says after `estop` (loop/control_loop.cpp describe()): the kind in words.
-  EXPECT_EQ(ctl::fault_text({{"kind", "emergency_stop"}, {"joint", "shoulder"},
-                             {"message", "emergency stop at tick 3884: quick_stop"}}),
-            "emergency stop at tick 3884: quick_stop");
+  EXPECT_EQ(
+      ctl::fault_text(
+          {{"kind", "emergency_stop"}, {"joint", "shoulder"}, {"message", "emergency stop at tick 3884: quick_stop"}}),
+      "emergency stop at tick 3884: quick_stop");
   EXPECT_EQ(ctl::fault_text({{"kind", "drive_fault"}, {"joint", "elbow"}, {"message", "0x2310 over-current"}}),
             "drive_fault on elbow: 0x2310 over-current");
 }

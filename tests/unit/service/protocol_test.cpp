@@ -8,8 +8,8 @@
 namespace jointd::service {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 Command parsed_command(const std::string& line) {
   const ParsedRequest r = parse_request(line);
@@ -54,8 +54,9 @@ TEST(Protocol, ATrajectoryHasJointNamesAndWaypoints) {
   EXPECT_EQ(t.waypoints[1].velocities_rad_s, (std::vector<double>{0.0, 0.0}));
   EXPECT_TRUE(t.waypoints[0].velocities_rad_s.empty());
   // Without joint_names: every joint, in the config's order (the handler knows them).
-  EXPECT_TRUE(std::get<TrajectoryCommand>(parsed_command(R"({"id": 4, "cmd": "trajectory", "waypoints": [)"
-                                                         R"({"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions_rad": [1]}]})"))
+  EXPECT_TRUE(std::get<TrajectoryCommand>(
+                  parsed_command(R"({"id": 4, "cmd": "trajectory", "waypoints": [)"
+                                 R"({"t_s": 0, "positions_rad": [0]}, {"t_s": 1, "positions_rad": [1]}]})"))
                   .joint_names.empty());
 }
 

@@ -26,7 +26,9 @@ inline std::string unique_socket_path() {
 
 struct ManualClock {
   std::chrono::steady_clock::time_point now{std::chrono::seconds(1000)};
-  void advance(std::chrono::duration<double> d) { now += std::chrono::duration_cast<std::chrono::steady_clock::duration>(d); }
+  void advance(std::chrono::duration<double> d) {
+    now += std::chrono::duration_cast<std::chrono::steady_clock::duration>(d);
+  }
 };
 
 inline ServiceSettings test_settings() {

@@ -44,10 +44,14 @@ TEST(Simulator, InverseDynamicsRoundTripTracksExactlyBeforeDiscretisation) {
     mid.advance(h / 2);
     end.advance(h);
     const double u1 = u_at(desired), u2 = u_at(mid), u4 = u_at(end);
-    auto f = [](const JointState& s, double u) { return JointState{s.velocity_rad_s, acceleration_rad_s2(kNominal, s, u)}; };
+    auto f = [](const JointState& s, double u) {
+      return JointState{s.velocity_rad_s, acceleration_rad_s2(kNominal, s, u)};
+    };
     const JointState k1 = f(x, u1);
-    const JointState k2 = f({x.position_rad + h / 2 * k1.position_rad, x.velocity_rad_s + h / 2 * k1.velocity_rad_s}, u2);
-    const JointState k3 = f({x.position_rad + h / 2 * k2.position_rad, x.velocity_rad_s + h / 2 * k2.velocity_rad_s}, u2);
+    const JointState k2 =
+        f({x.position_rad + h / 2 * k1.position_rad, x.velocity_rad_s + h / 2 * k1.velocity_rad_s}, u2);
+    const JointState k3 =
+        f({x.position_rad + h / 2 * k2.position_rad, x.velocity_rad_s + h / 2 * k2.velocity_rad_s}, u2);
     const JointState k4 = f({x.position_rad + h * k3.position_rad, x.velocity_rad_s + h * k3.velocity_rad_s}, u4);
     x.position_rad += h / 6 * (k1.position_rad + 2 * k2.position_rad + 2 * k3.position_rad + k4.position_rad);
     x.velocity_rad_s += h / 6 * (k1.velocity_rad_s + 2 * k2.velocity_rad_s + 2 * k3.velocity_rad_s + k4.velocity_rad_s);
@@ -70,16 +74,20 @@ TEST(Simulator, HalvingThePlantStepChangesThetaByLessThan1e9) {
 }
 
 TEST(Simulator, MatchedFeedforwardErrorIsTheZeroOrderHoldAndHalvesWithThePeriod) {
-  const double e1 = simulate(one_joint_run(ControllerMode::feedforward, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
-  const double e2 = simulate(one_joint_run(ControllerMode::feedforward, 0.0005, 0, 5), false).joints[0].metrics.e_max_rad();
+  const double e1 =
+      simulate(one_joint_run(ControllerMode::feedforward, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
+  const double e2 =
+      simulate(one_joint_run(ControllerMode::feedforward, 0.0005, 0, 5), false).joints[0].metrics.e_max_rad();
   // A hold acts like half a period of delay: E_max ≈ max|θ̇_d|·dt/2 = 4 rad/s · 0.5 ms.
   EXPECT_NEAR(e1, 4.0 * 0.0005, 0.1 * e1);
   EXPECT_NEAR(e1 / e2, 2.0, 0.05);
 }
 
 TEST(Simulator, CommandDelayDegradesTracking) {
-  const double d0 = simulate(one_joint_run(ControllerMode::combined, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
-  const double d1 = simulate(one_joint_run(ControllerMode::combined, 0.001, 1, 10), false).joints[0].metrics.e_max_rad();
+  const double d0 =
+      simulate(one_joint_run(ControllerMode::combined, 0.001, 0, 10), false).joints[0].metrics.e_max_rad();
+  const double d1 =
+      simulate(one_joint_run(ControllerMode::combined, 0.001, 1, 10), false).joints[0].metrics.e_max_rad();
   EXPECT_GT(d1, 1.5 * d0);
 }
 

@@ -37,8 +37,7 @@ class DriveBus : public ::testing::Test {
       drives_.emplace_back(DriveSettings{.node_id = *can::NodeId::from(id)}, timing, FaultPlan{});
     }
     std::array<int, 2> fds{};
-    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0)
-        << std::strerror(errno);
+    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds.data()), 0) << std::strerror(errno);
     bus_ = fds[1];
     loop_ = std::thread([this, fd = fds[0]] {
       try {
@@ -98,8 +97,7 @@ TEST_F(DriveBus, BootsAnswersSdoAndSendsPdosAfterStartAndSync) {
   EXPECT_EQ(next(), frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x10, 0x27, 0x00, 0x00}));
   send(can::encode_nmt(can::NmtCommand::start, kNode));
   send(can::encode_sync());
-  EXPECT_THAT(next(2), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
-                                   frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(next(2), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0})));
   stop_ = true;
   loop_.join();
   EXPECT_FALSE(failure_);
@@ -112,8 +110,7 @@ TEST_F(DriveBus, SeveralNodesShareTheBus) {
   send(can::encode_sync());
   const Frames answers = next(4);
   EXPECT_EQ(answers.size(), 4u);
-  send(
-      can::encode_sdo_read_request(*can::NodeId::from(5), {0x1018, 4}));  // serial number = node-ID
+  send(can::encode_sdo_read_request(*can::NodeId::from(5), {0x1018, 4}));  // serial number = node-ID
   EXPECT_EQ(next(), frame(0x585, {0x43, 0x18, 0x10, 0x04, 5, 0, 0, 0}));
 }
 
@@ -149,9 +146,9 @@ TEST(DriveCobIds, NmtSyncEachNodesSdoRequestAndRpdosAndTheOtherNodesHeartbeats) 
   }
   const std::vector<std::uint16_t> ids = drive_cob_ids(drives);
   ASSERT_EQ(ids.size(), 2u + 5u + 6u + 125u);
-  EXPECT_THAT(std::vector<std::uint16_t>(ids.begin(), ids.begin() + 14),
-              ElementsAre(0x000, 0x080, 0x601, 0x201, 0x301, 0x401, 0x501, 0x607, 0x207, 0x307,
-                          0x1F0, 0x407, 0x507, 0x702));
+  EXPECT_THAT(
+      std::vector<std::uint16_t>(ids.begin(), ids.begin() + 14),
+      ElementsAre(0x000, 0x080, 0x601, 0x201, 0x301, 0x401, 0x501, 0x607, 0x207, 0x307, 0x1F0, 0x407, 0x507, 0x702));
   EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x701), 0);
   EXPECT_EQ(std::count(ids.begin(), ids.end(), 0x707), 0);
   EXPECT_EQ(ids.back(), 0x77F);

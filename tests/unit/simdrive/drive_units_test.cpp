@@ -56,12 +56,10 @@ TEST_F(DriveUnitsOnTheBus, TpdosCarryThePlantStateInObjectUnits) {
   power_on();
   nmt(can::NmtCommand::start);
   // 166886 = 0x00028BE6 increments.
-  EXPECT_THAT(sync(),
-              ::testing::ElementsAre(frame(0x181, {0x70, 0x02, 0xE6, 0x8B, 0x02, 0x00, 0, 0}),
-                                     frame(0x281, {0, 0, 0, 0, 0})));
-  EXPECT_THAT(
-      sdo_read(can::cia402::kPositionActual),
-      ::testing::ElementsAre(frame(0x581, {0x43, 0x64, 0x60, 0x00, 0xE6, 0x8B, 0x02, 0x00})));
+  EXPECT_THAT(sync(), ::testing::ElementsAre(frame(0x181, {0x70, 0x02, 0xE6, 0x8B, 0x02, 0x00, 0, 0}),
+                                             frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(sdo_read(can::cia402::kPositionActual),
+              ::testing::ElementsAre(frame(0x581, {0x43, 0x64, 0x60, 0x00, 0xE6, 0x8B, 0x02, 0x00})));
 }
 
 TEST_F(DriveUnitsOnTheBus, TargetTorquePerMilleBecomesNewtonMetresOnThePlant) {

@@ -48,10 +48,12 @@ TEST(SimDriveEds, TheRatedTorqueIsWritableOnlyWhereTheMasterMustWriteIt) {
 
 TEST(SimDriveEds, JointdsDefaultMappingFitsBothProfiles) {
   can::DriveSetup setup;
-  const can::EdsReview friendly = can::check_against_eds(can::parse_eds(write_eds(DriveProfile{}), "friendly.eds"), setup, {});
+  const can::EdsReview friendly =
+      can::check_against_eds(can::parse_eds(write_eds(DriveProfile{}), "friendly.eds"), setup, {});
   EXPECT_THAT(friendly.errors, IsEmpty());
-  EXPECT_THAT(friendly.notes, ElementsAre("friendly.eds: no [1015] (0x1015:00): the drive keeps its EMCY inhibit time",
-                                          "friendly.eds: no [60A9] (0x60A9:00): 0x606C is taken in drive.velocity_unit"));
+  EXPECT_THAT(friendly.notes,
+              ElementsAre("friendly.eds: no [1015] (0x1015:00): the drive keeps its EMCY inhibit time",
+                          "friendly.eds: no [60A9] (0x60A9:00): 0x606C is taken in drive.velocity_unit"));
   const can::EdsReview shipped =
       can::check_against_eds(can::parse_eds(write_eds(DriveProfile::as_shipped()), "shipped.eds"), setup, {});
   EXPECT_THAT(shipped.errors, IsEmpty());

@@ -30,8 +30,7 @@ TEST_F(FaultInjection, DriveFaultFiresAtSyncCeilOfAtOverPeriod) {
   faults.drive_faults.push_back({.at_s = 0.0045, .error_code = 0x4310});  // ⌈4.5⌉ = SYNC 5
   const auto answers = run_syncs(7);
   for (int k = 0; k < 5; ++k) EXPECT_THAT(answers[k], SizeIs(2)) << k;
-  EXPECT_THAT(answers[5],
-              Contains(frame(0x081, {0x10, 0x43, 0x09, 0, 0, 0, 0, 0})));  // temperature
+  EXPECT_THAT(answers[5], Contains(frame(0x081, {0x10, 0x43, 0x09, 0, 0, 0, 0, 0})));  // temperature
   EXPECT_TRUE(is(*tpdo1_statusword(answers[5]), kFaultReactionActive));
   EXPECT_TRUE(is(*tpdo1_statusword(answers[6]), kFault));
 }
@@ -103,11 +102,9 @@ TEST_F(FaultInjection, SilentInOperationEnabledStillQuickStopsOnItsWatchdog) {
 TEST_F(FaultInjection, MalformedTpdo1WithWrongDlcInPlaceOfTpdo1ForCountSyncs) {
   faults.malformed.push_back({.at_s = 0.002, .frame = MalformedFrame::tpdo1_wrong_dlc, .count = 2});
   const auto answers = run_syncs(5);
-  EXPECT_THAT(answers[1], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
-                                      frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(answers[1], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0})));
   for (const int k : {2, 3}) {
-    EXPECT_THAT(answers[k], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0}),
-                                        frame(0x281, {0, 0, 0, 0, 0})));
+    EXPECT_THAT(answers[k], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0})));
   }
   EXPECT_EQ(answers[4][0].dlc, 8);
 }
@@ -147,8 +144,7 @@ TEST_F(FaultInjection, ALateAnswerSendsThatSyncsTpdosDelaySAfterIt) {
 TEST_F(FaultInjection, MalformedUnsolicitedSdoResponseBesidesTheTpdos) {
   faults.malformed.push_back({.at_s = 0.0, .frame = MalformedFrame::unsolicited_sdo_response});
   const auto answers = run_syncs(2);
-  EXPECT_THAT(answers[0], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
-                                      frame(0x281, {0, 0, 0, 0, 0}),
+  EXPECT_THAT(answers[0], ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0}),
                                       frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x70, 0x02, 0, 0})));
   EXPECT_THAT(answers[1], SizeIs(2));
 }
@@ -156,8 +152,7 @@ TEST_F(FaultInjection, MalformedUnsolicitedSdoResponseBesidesTheTpdos) {
 TEST_F(FaultInjection, MalformedTpdo1AnsweringForAnotherNode) {
   faults.malformed.push_back({.at_s = 0.0, .frame = MalformedFrame::foreign_node_tpdo1});
   const auto answers = run_syncs(2);
-  EXPECT_THAT(answers[0], ElementsAre(frame(0x182, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
-                                      frame(0x281, {0, 0, 0, 0, 0})));
+  EXPECT_THAT(answers[0], ElementsAre(frame(0x182, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 0})));
   EXPECT_EQ(answers[1][0].cob_id, 0x181);
 }
 
@@ -184,12 +179,10 @@ TEST_F(FaultInjection, DropEveryBootUp) {
 }
 
 TEST_F(FaultInjection, SdoAbortAnswersTheChosenObjectOnlyAndDoesNotWrite) {
-  faults.sdo_aborts.push_back(
-      {.object = {0x6060, 0}, .code = can::SdoAbortCode::cannot_store_device_state});
+  faults.sdo_aborts.push_back({.object = {0x6060, 0}, .code = can::SdoAbortCode::cannot_store_device_state});
   power_on();
   const Frame abort = frame(0x581, {0x80, 0x60, 0x60, 0x00, 0x22, 0x00, 0x00, 0x08});
-  EXPECT_THAT(sdo_write(can::cia402::kModesOfOperation, can::SdoData::of(std::int8_t{10})),
-              ElementsAre(abort));
+  EXPECT_THAT(sdo_write(can::cia402::kModesOfOperation, can::SdoData::of(std::int8_t{10})), ElementsAre(abort));
   EXPECT_THAT(sdo_read(can::cia402::kModesOfOperation), ElementsAre(abort));
   EXPECT_THAT(sdo_read(can::cia402::kModesOfOperationDisplay),
               ElementsAre(frame(0x581, {0x4F, 0x61, 0x60, 0x00, 0, 0, 0, 0})));
@@ -227,8 +220,7 @@ TEST_F(FaultInjection, TheBusiestSyncFitsTheOutputBuffer) {
   EXPECT_THAT(sync(),
               ElementsAre(frame(0x081, {0x10, 0x23, 0x13, 0, 0, 0, 0, 0}),  // fault, comm. error
                           frame(0x181, {0x3F, 0x02, 0, 0, 0, 0, 0, 0}),     // fault reaction
-                          frame(0x281, {0, 0, 0, 0, 10}),
-                          frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x3F, 0x02, 0, 0}),
+                          frame(0x281, {0, 0, 0, 0, 10}), frame(0x581, {0x4B, 0x41, 0x60, 0x00, 0x3F, 0x02, 0, 0}),
                           frame(0x081, {0, 0, 0x03, 0, 0, 0, 0, 0}),  // SYNC back; fault remains
                           frame(0x081, {0, 0, 0, 0, 0, 0, 0, 0})));   // fault reset
   EXPECT_EQ(drive().power_state(), PowerState::switch_on_disabled);

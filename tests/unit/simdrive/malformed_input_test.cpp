@@ -35,8 +35,8 @@ TEST_F(MalformedInput, RpdoWithWrongDlcIsIgnoredAndCounted) {
 
 TEST_F(MalformedInput, UnknownCobIdsAreIgnored) {
   enable();
-  for (const std::uint16_t id : std::initializer_list<std::uint16_t>{
-           0x001, 0x07F, 0x081, 0x181, 0x202, 0x281, 0x301, 0x581, 0x602, 0x701, 0x7FF}) {
+  for (const std::uint16_t id : std::initializer_list<std::uint16_t>{0x001, 0x07F, 0x081, 0x181, 0x202, 0x281, 0x301,
+                                                                     0x581, 0x602, 0x701, 0x7FF}) {
     EXPECT_THAT(receive(frame(id, {0x0F, 0x00, 0xE8, 0x03, 0, 0, 0, 0})), IsEmpty()) << id;
   }
   EXPECT_EQ(drive().counters().foreign, 11u);
@@ -72,7 +72,9 @@ TEST_F(MalformedInput, ARandomStreamNeverAppliesTorqueThatWasNotCommanded) {
               .dlc = static_cast<std::uint8_t>(length(random))};
       for (std::uint8_t b = 0; b < f.dlc; ++b) f.data[b] = static_cast<std::uint8_t>(byte(random));
       const bool valid_rpdo = f.cob_id == 0x201 && f.dlc == 4;
-      if (valid_rpdo) f = can::pack_pdo(can::default_rpdo1(kNode), {.controlword = 0x0F, .target_torque_permille = 250});  // the master's, unchanged
+      if (valid_rpdo)
+        f = can::pack_pdo(can::default_rpdo1(kNode),
+                          {.controlword = 0x0F, .target_torque_permille = 250});  // the master's, unchanged
       receive(f);
       if (byte(random) < 64) wait(1ms);
       const std::int16_t applied = drive().applied_torque_permille();

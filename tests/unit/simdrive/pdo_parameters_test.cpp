@@ -17,8 +17,7 @@ class PdoParametersTest : public ::testing::Test {
  protected:
   PdoParameters pdos{kNode, DriveProfile::friendly_rpdos(), DriveProfile::friendly_tpdos()};
 
-  std::optional<SdoAbortCode> write(std::uint16_t index, std::uint8_t sub, std::uint32_t value,
-                                    std::uint8_t size) {
+  std::optional<SdoAbortCode> write(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size) {
     return pdos.write({index, sub}, SdoData::of_raw(value, size), false);
   }
   std::uint32_t read(std::uint16_t index, std::uint8_t sub) { return pdos.read({index, sub}); }
@@ -50,9 +49,9 @@ TEST_F(PdoParametersTest, CiA301sProcedureRemapsAPdo) {
   EXPECT_EQ(write(0x1A01, 0, 0, 1), std::nullopt);           // (2) no entries
   EXPECT_EQ(write(0x1A01, 1, 0x60410010, 4), std::nullopt);  // (3) the entries
   EXPECT_EQ(write(0x1A01, 2, 0x60770010, 4), std::nullopt);
-  EXPECT_EQ(write(0x1A01, 0, 2, 1), std::nullopt);           // (4) the count
+  EXPECT_EQ(write(0x1A01, 0, 2, 1), std::nullopt);  // (4) the count
   EXPECT_EQ(write(0x1801, 2, 255, 1), std::nullopt);
-  EXPECT_EQ(write(0x1801, 3, 10, 2), std::nullopt);          // inhibit only while not valid
+  EXPECT_EQ(write(0x1801, 3, 10, 2), std::nullopt);  // inhibit only while not valid
   EXPECT_EQ(write(0x1801, 5, 50, 2), std::nullopt);
   EXPECT_EQ(write(0x1801, 1, 0x00000285, 4), std::nullopt);  // (5) valid
   const PdoParameter& p = pdos.tpdos()[1];

@@ -58,9 +58,8 @@ TEST_F(PowerStateMachineTest, EveryStatewordMatchesTheDesignTableAndHasTheDocume
 }
 
 TEST_F(PowerStateMachineTest, EachStatewordMatchesOnlyItsOwnState) {
-  const StatePattern all[] = {
-      kNotReadyToSwitchOn, kSwitchOnDisabled, kReadyToSwitchOn,     kSwitchedOn,
-      kOperationEnabled,   kQuickStopActive,  kFaultReactionActive, kFault};
+  const StatePattern all[] = {kNotReadyToSwitchOn, kSwitchOnDisabled, kReadyToSwitchOn,     kSwitchedOn,
+                              kOperationEnabled,   kQuickStopActive,  kFaultReactionActive, kFault};
   const std::uint16_t values[] = {0x0000, 0x0270, 0x0231, 0x0233, 0x0237, 0x0217, 0x023F, 0x0238};
   for (std::size_t v = 0; v < std::size(values); ++v) {
     for (std::size_t p = 0; p < std::size(all); ++p) {
@@ -111,7 +110,7 @@ TEST_F(PowerStateMachineTest, DisableOperationShutdownAndDisableVoltageStepBack)
   EXPECT_EQ(psm.state(), PowerState::switch_on_disabled);  // 9
   command(0x06);
   command(0x07);
-  command(0x0D);  // bit 1 = 0: disable voltage whatever the other bits
+  command(0x0D);                                           // bit 1 = 0: disable voltage whatever the other bits
   EXPECT_EQ(psm.state(), PowerState::switch_on_disabled);  // 10
 }
 
@@ -139,7 +138,7 @@ TEST_F(PowerStateMachineTest, QuickStopBelowOperationEnabledDisablesAtOnce) {
   EXPECT_EQ(psm.state(), PowerState::switch_on_disabled);  // 7
   command(0x06);
   command(0x07);
-  command(0x0B);  // bit 2 = 0 with bits 0, 1, 3 set is still quick stop
+  command(0x0B);                                           // bit 2 = 0 with bits 0, 1, 3 set is still quick stop
   EXPECT_EQ(psm.state(), PowerState::switch_on_disabled);  // 10
 }
 

@@ -27,8 +27,7 @@ TEST_F(SimDriveCia402, EnableSequenceWithTheStatuswordsOfDesignMd) {
   start_with_cst();
   // SYNC 0: switch on disabled. TPDO1 = statusword 0x0270, position 0, torque 0; TPDO2 = velocity
   // 0, mode display 10.
-  EXPECT_THAT(sync(), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}),
-                                  frame(0x281, {0, 0, 0, 0, 10})));
+  EXPECT_THAT(sync(), ElementsAre(frame(0x181, {0x70, 0x02, 0, 0, 0, 0, 0, 0}), frame(0x281, {0, 0, 0, 0, 10})));
   struct Step {
     std::uint16_t controlword;
     StatePattern expected;
@@ -178,8 +177,7 @@ TEST_F(SimDriveCia402, FaultResetHeldHighBeforeTheFaultDoesNotReset) {
 TEST_F(SimDriveCia402, ResetNodeClearsAFault) {
   faults.drive_faults.push_back({.at_s = 0.0});
   enable();
-  ASSERT_TRUE(drive().power_state() == PowerState::fault ||
-              drive().power_state() == PowerState::fault_reaction_active);
+  ASSERT_TRUE(drive().power_state() == PowerState::fault || drive().power_state() == PowerState::fault_reaction_active);
   EXPECT_THAT(nmt(can::NmtCommand::reset_node), ElementsAre(frame(0x701, {0x00})));
   EXPECT_EQ(drive().power_state(), PowerState::switch_on_disabled);
   EXPECT_EQ(drive().error_register(), 0);

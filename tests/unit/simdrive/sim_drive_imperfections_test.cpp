@@ -13,17 +13,17 @@
 namespace jointd::simdrive::test {
 namespace {
 
+using can::SdoData;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::IsEmpty;
 using ::testing::Not;
-using can::SdoData;
 
 class SimDriveImperfections : public ::testing::Test, protected DriveHarness {
  protected:
   static std::size_t count_on(const Frames& frames, std::uint16_t cob_id) {
-    return static_cast<std::size_t>(std::count_if(
-        frames.begin(), frames.end(), [&](const Frame& f) { return f.cob_id == cob_id; }));
+    return static_cast<std::size_t>(
+        std::count_if(frames.begin(), frames.end(), [&](const Frame& f) { return f.cob_id == cob_id; }));
   }
   /// Which of `syncs` SYNCs from now on got no TPDO1.
   std::vector<int> unanswered(int syncs) {
@@ -40,7 +40,7 @@ TEST_F(SimDriveImperfections, SkipsTheSynchronousTpdosOfEveryNthSync) {
   enable();  // SYNCs 1..4 after NMT start
   const Frames fifth = sync();
   EXPECT_EQ(count_on(fifth, 0x181), 0u);
-  EXPECT_EQ(count_on(fifth, 0x281), 0u);  // every synchronous TPDO of that SYNC
+  EXPECT_EQ(count_on(fifth, 0x281), 0u);                   // every synchronous TPDO of that SYNC
   EXPECT_THAT(unanswered(20), ElementsAre(4, 9, 14, 19));  // SYNCs 10, 15, 20, 25
   EXPECT_EQ(drive().counters().syncs_skipped, 5u);
   // A skipped SYNC is a SYNC all the same: the plant moves and the RPDO applies.
@@ -88,8 +88,7 @@ TEST_F(SimDriveImperfections, PadsEveryTpdoToDlc8) {
   ASSERT_EQ(plain.size(), padded.size());
   for (std::size_t i = 0; i < plain.size(); ++i) {
     EXPECT_EQ(padded[i].dlc, 8) << i;
-    EXPECT_TRUE(std::equal(plain[i].data.begin(), plain[i].data.begin() + plain[i].dlc,
-                           padded[i].data.begin()));
+    EXPECT_TRUE(std::equal(plain[i].data.begin(), plain[i].data.begin() + plain[i].dlc, padded[i].data.begin()));
     EXPECT_TRUE(std::all_of(padded[i].data.begin() + plain[i].dlc, padded[i].data.end(),
                             [](std::uint8_t b) { return b == 0; }));
   }
@@ -98,8 +97,8 @@ TEST_F(SimDriveImperfections, PadsEveryTpdoToDlc8) {
 
 TEST_F(SimDriveImperfections, AnEventOnlyStatuswordGoesOutOnAChangeNeverOnEnteringOperational) {
   settings.profile.tpdos = {};
-  settings.profile.tpdos[0] = {.valid = true, .transmission_type = 255, .count = 1,
-                               .objects = {can::MappedObject{0x6041, 0, 16}}};
+  settings.profile.tpdos[0] = {
+      .valid = true, .transmission_type = 255, .count = 1, .objects = {can::MappedObject{0x6041, 0, 16}}};
   for (const bool on_start : {true, false}) {
     settings.profile.event_tpdos_on_start = on_start;
     power_on();
@@ -110,8 +109,7 @@ TEST_F(SimDriveImperfections, AnEventOnlyStatuswordGoesOutOnAChangeNeverOnEnteri
     const Frames changed = sync();  // shutdown applied at the SYNC: ready to switch on
     ASSERT_EQ(changed.size(), 1u) << on_start;
     ASSERT_EQ(changed[0].cob_id, 0x181);
-    EXPECT_TRUE(is(static_cast<std::uint16_t>(changed[0].data[0] | changed[0].data[1] << 8),
-                   kReadyToSwitchOn));
+    EXPECT_TRUE(is(static_cast<std::uint16_t>(changed[0].data[0] | changed[0].data[1] << 8), kReadyToSwitchOn));
   }
 }
 
@@ -221,14 +219,12 @@ TEST_F(SimDriveImperfections, InterpolationExponentReadOnlyOrOnlyMinus3) {
   const can::ObjectAddress exponent{0x60C2, 2};
   settings.profile.interpolation_exponent = InterpolationExponent::read_only;
   power_on();
-  EXPECT_THAT(sdo_write(exponent, SdoData::of(std::int8_t{-3})),
-              ElementsAre(abort_frame(0x60C2, 2, 0x06010002)));
+  EXPECT_THAT(sdo_write(exponent, SdoData::of(std::int8_t{-3})), ElementsAre(abort_frame(0x60C2, 2, 0x06010002)));
   EXPECT_THAT(sdo_write({0x60C2, 1}, SdoData::of(std::uint8_t{1})), ElementsAre(write_ok(0x60C2, 1)));
 
   settings.profile.interpolation_exponent = InterpolationExponent::only_minus_3;
   power_on();
-  EXPECT_THAT(sdo_write(exponent, SdoData::of(std::int8_t{-4})),
-              ElementsAre(abort_frame(0x60C2, 2, 0x06090030)));
+  EXPECT_THAT(sdo_write(exponent, SdoData::of(std::int8_t{-4})), ElementsAre(abort_frame(0x60C2, 2, 0x06090030)));
   EXPECT_THAT(sdo_write(exponent, SdoData::of(std::int8_t{-3})), ElementsAre(write_ok(0x60C2, 2)));
 }
 

@@ -48,8 +48,7 @@ TEST_F(SimDriveNmt, StartStopPreOperationalFollowTheCommands) {
 TEST_F(SimDriveNmt, ResetCommunicationAndResetNodeBootAgainFromEveryState) {
   power_on();
   for (const NmtCommand reset : {NmtCommand::reset_communication, NmtCommand::reset_node}) {
-    for (const NmtCommand before :
-         {NmtCommand::start, NmtCommand::stop, NmtCommand::enter_pre_operational}) {
+    for (const NmtCommand before : {NmtCommand::start, NmtCommand::stop, NmtCommand::enter_pre_operational}) {
       nmt(before);
       EXPECT_THAT(nmt(reset), ElementsAre(frame(0x701, {0x00})));
       EXPECT_EQ(drive().nmt_state(), NmtState::pre_operational);
@@ -79,8 +78,7 @@ TEST_F(SimDriveNmt, ResetNodeAlsoResetsTheApplicationButResetCommunicationDoesNo
   EXPECT_TRUE(is(drive().statusword(), kSwitchOnDisabled));
   EXPECT_THAT(sdo_read(can::cia402::kModesOfOperation),
               ElementsAre(frame(0x581, {0x4F, 0x60, 0x60, 0x00, 0, 0, 0, 0})));
-  EXPECT_THAT(sdo_read(can::cia402::kControlword),
-              ElementsAre(frame(0x581, {0x4B, 0x40, 0x60, 0x00, 0, 0, 0, 0})));
+  EXPECT_THAT(sdo_read(can::cia402::kControlword), ElementsAre(frame(0x581, {0x4B, 0x40, 0x60, 0x00, 0, 0, 0, 0})));
 }
 
 TEST_F(SimDriveNmt, PdosOnlyInOperational) {
@@ -104,8 +102,7 @@ TEST_F(SimDriveNmt, PdosOnlyInOperational) {
 
 TEST_F(SimDriveNmt, SdoInPreOperationalAndOperationalButNotInStopped) {
   power_on();
-  const Frame answer =
-      frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x10, 0x27, 0x00, 0x00});  // 10000 mN·m
+  const Frame answer = frame(0x581, {0x43, 0x76, 0x60, 0x00, 0x10, 0x27, 0x00, 0x00});  // 10000 mN·m
   EXPECT_THAT(sdo_read(can::cia402::kMotorRatedTorque), ElementsAre(answer));
   nmt(NmtCommand::start);
   EXPECT_THAT(sdo_read(can::cia402::kMotorRatedTorque), ElementsAre(answer));
@@ -154,8 +151,7 @@ TEST_F(SimDriveHeartbeat, SentAtOnceOnEveryNmtStateChange) {
 
 TEST_F(SimDriveHeartbeat, ObjectOneThousandSeventeenSetsThePeriodAndZeroTurnsItOff) {
   power_on();
-  EXPECT_THAT(sdo_read({0x1017, 0}),
-              ElementsAre(frame(0x581, {0x4B, 0x17, 0x10, 0x00, 100, 0, 0, 0})));
+  EXPECT_THAT(sdo_read({0x1017, 0}), ElementsAre(frame(0x581, {0x4B, 0x17, 0x10, 0x00, 100, 0, 0, 0})));
   EXPECT_THAT(sdo_write({0x1017, 0}, can::SdoData::of(std::uint16_t{250})),
               ElementsAre(frame(0x581, {0x60, 0x17, 0x10, 0x00, 0, 0, 0, 0})));
   EXPECT_THAT(wait(249ms), IsEmpty());
@@ -170,8 +166,7 @@ TEST_F(SimDriveHeartbeat, ResetCommunicationRestoresTheConfiguredPeriod) {
   power_on();
   sdo_write({0x1017, 0}, can::SdoData::of(std::uint16_t{0}));
   nmt(NmtCommand::reset_communication);
-  EXPECT_THAT(sdo_read({0x1017, 0}),
-              ElementsAre(frame(0x581, {0x4B, 0x17, 0x10, 0x00, 100, 0, 0, 0})));
+  EXPECT_THAT(sdo_read({0x1017, 0}), ElementsAre(frame(0x581, {0x4B, 0x17, 0x10, 0x00, 100, 0, 0, 0})));
   EXPECT_THAT(wait(100ms), ElementsAre(frame(0x701, {0x7F})));
 }
 

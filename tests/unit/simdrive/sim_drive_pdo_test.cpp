@@ -11,9 +11,9 @@
 namespace jointd::simdrive::test {
 namespace {
 
+using can::SdoData;
 using ::testing::ElementsAre;
 using ::testing::IsEmpty;
-using can::SdoData;
 
 constexpr std::uint32_t kStatusword = 0x60410010;
 constexpr std::uint32_t kTorqueActual = 0x60770010;
@@ -22,12 +22,10 @@ constexpr std::uint32_t kTargetTorque = 0x60710010;
 
 class SimDrivePdo : public ::testing::Test, protected DriveHarness {
  protected:
-  Frames write(std::uint16_t index, std::uint8_t sub, SdoData data) {
-    return sdo_write({index, sub}, data);
-  }
+  Frames write(std::uint16_t index, std::uint8_t sub, SdoData data) { return sdo_write({index, sub}, data); }
   /// CiA 301's procedure on PDO `communication` (0x1400+k or 0x1800+k), every step confirmed.
-  void remap(std::uint16_t communication, std::uint16_t cob_id, std::vector<std::uint32_t> entries,
-             std::uint8_t type, std::uint16_t inhibit_100us = 0, std::uint16_t timer_ms = 0) {
+  void remap(std::uint16_t communication, std::uint16_t cob_id, std::vector<std::uint32_t> entries, std::uint8_t type,
+             std::uint16_t inhibit_100us = 0, std::uint16_t timer_ms = 0) {
     const auto mapping = static_cast<std::uint16_t>(communication + 0x200);
     ASSERT_THAT(write(communication, 1, SdoData::of(std::uint32_t{0x80000000u | cob_id})),
                 ElementsAre(write_ok(communication, 1)));
@@ -39,12 +37,9 @@ class SimDrivePdo : public ::testing::Test, protected DriveHarness {
     ASSERT_THAT(write(mapping, 0, SdoData::of(static_cast<std::uint8_t>(entries.size()))),
                 ElementsAre(write_ok(mapping, 0)));
     ASSERT_THAT(write(communication, 2, SdoData::of(type)), ElementsAre(write_ok(communication, 2)));
-    ASSERT_THAT(write(communication, 3, SdoData::of(inhibit_100us)),
-                ElementsAre(write_ok(communication, 3)));
-    ASSERT_THAT(write(communication, 5, SdoData::of(timer_ms)),
-                ElementsAre(write_ok(communication, 5)));
-    ASSERT_THAT(write(communication, 1, SdoData::of(std::uint32_t{cob_id})),
-                ElementsAre(write_ok(communication, 1)));
+    ASSERT_THAT(write(communication, 3, SdoData::of(inhibit_100us)), ElementsAre(write_ok(communication, 3)));
+    ASSERT_THAT(write(communication, 5, SdoData::of(timer_ms)), ElementsAre(write_ok(communication, 5)));
+    ASSERT_THAT(write(communication, 1, SdoData::of(std::uint32_t{cob_id})), ElementsAre(write_ok(communication, 1)));
   }
   void disable(std::uint16_t communication, std::uint16_t cob_id) {
     ASSERT_THAT(write(communication, 1, SdoData::of(std::uint32_t{0x80000000u | cob_id})),
@@ -68,8 +63,7 @@ TEST_F(SimDrivePdo, MappingChangesOutsidePreOperationalAreWrongDeviceState) {
   nmt(can::NmtCommand::start);
   EXPECT_THAT(write(0x1800, 1, SdoData::of(std::uint32_t{0x80000181})),
               ElementsAre(abort_frame(0x1800, 1, 0x08000022)));
-  EXPECT_THAT(write(0x1A00, 0, SdoData::of(std::uint8_t{0})),
-              ElementsAre(abort_frame(0x1A00, 0, 0x08000022)));
+  EXPECT_THAT(write(0x1A00, 0, SdoData::of(std::uint8_t{0})), ElementsAre(abort_frame(0x1A00, 0, 0x08000022)));
   // Reading is fine in any state.
   EXPECT_THAT(sdo_read({0x1A00, 0}), ElementsAre(frame(0x581, {0x4F, 0x00, 0x1A, 0x00, 3, 0, 0, 0})));
 }
@@ -86,8 +80,7 @@ TEST_F(SimDrivePdo, TheProcedureIsEnforcedOverSdo) {
   write(0x1A00, 0, SdoData::of(std::uint8_t{0}));
   EXPECT_THAT(write(0x1A00, 1, SdoData::of(kControlword)),
               ElementsAre(abort_frame(0x1A00, 1, 0x06040041)));  // not TPDO-mappable
-  EXPECT_THAT(write(0x1A00, 0, SdoData::of(std::uint8_t{9})),
-              ElementsAre(abort_frame(0x1A00, 0, 0x06040042)));
+  EXPECT_THAT(write(0x1A00, 0, SdoData::of(std::uint8_t{9})), ElementsAre(abort_frame(0x1A00, 0, 0x06040042)));
 }
 
 TEST_F(SimDrivePdo, AnInjectedRefusalAbortsThatEntry) {
@@ -95,8 +88,7 @@ TEST_F(SimDrivePdo, AnInjectedRefusalAbortsThatEntry) {
   power_on();
   disable(0x1800, 0x181);
   write(0x1A00, 0, SdoData::of(std::uint8_t{0}));
-  EXPECT_THAT(write(0x1A00, 1, SdoData::of(kTorqueActual)),
-              ElementsAre(abort_frame(0x1A00, 1, 0x06040041)));
+  EXPECT_THAT(write(0x1A00, 1, SdoData::of(kTorqueActual)), ElementsAre(abort_frame(0x1A00, 1, 0x06040041)));
   EXPECT_THAT(write(0x1A00, 1, SdoData::of(kStatusword)), ElementsAre(write_ok(0x1A00, 1)));
 }
 
@@ -121,8 +113,7 @@ TEST_F(SimDrivePdo, TheInhibitTimeHoldsAChangeBack) {
   disable(0x1801, 0x281);
   nmt(can::NmtCommand::start);
   wait(2ms);
-  EXPECT_THAT(sdo_write(can::cia402::kControlword, SdoData::of(std::uint16_t{6})),
-              ElementsAre(write_ok(0x6040, 0)));
+  EXPECT_THAT(sdo_write(can::cia402::kControlword, SdoData::of(std::uint16_t{6})), ElementsAre(write_ok(0x6040, 0)));
   EXPECT_EQ(drive().next_deadline(), now + 8ms);
   EXPECT_THAT(wait(8ms), ElementsAre(frame(0x181, {0x31, 0x02})));
 }
@@ -162,8 +153,7 @@ TEST_F(SimDrivePdo, TheAsShippedMappingIsEventDriven) {
   settings.profile = DriveProfile::as_shipped();
   power_on();
   EXPECT_THAT(sdo_read({0x1A00, 0}), ElementsAre(frame(0x581, {0x42, 0x00, 0x1A, 0x00, 2, 0, 0, 0})));
-  EXPECT_THAT(sdo_read({0x1A01, 2}),
-              ElementsAre(frame(0x581, {0x42, 0x01, 0x1A, 0x02, 0x10, 0x00, 0x77, 0x60})));
+  EXPECT_THAT(sdo_read({0x1A01, 2}), ElementsAre(frame(0x581, {0x42, 0x01, 0x1A, 0x02, 0x10, 0x00, 0x77, 0x60})));
   EXPECT_THAT(sdo_read({0x1600, 0}), ElementsAre(frame(0x581, {0x42, 0x00, 0x16, 0x00, 1, 0, 0, 0})));
   // Operational: both TPDOs at once (no SYNC needed), statusword + position, velocity + torque.
   EXPECT_THAT(nmt(can::NmtCommand::start),

@@ -17,11 +17,11 @@
 namespace jointd::simdrive::test {
 namespace {
 
+using can::SdoData;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::IsEmpty;
 using ::testing::Not;
-using can::SdoData;
 
 class SimDriveRealDrive : public ::testing::Test, protected DriveHarness {
  protected:
@@ -31,9 +31,7 @@ class SimDriveRealDrive : public ::testing::Test, protected DriveHarness {
     if (answer.empty()) return 0;
     return can::load_le<std::uint32_t>(answer[0].data, 4);
   }
-  std::int8_t mode_display() {
-    return static_cast<std::int8_t>(read_u32(can::cia402::kModesOfOperationDisplay));
-  }
+  std::int8_t mode_display() { return static_cast<std::int8_t>(read_u32(can::cia402::kModesOfOperationDisplay)); }
   /// The EMCY codes among `frames`.
   static std::vector<std::uint16_t> emcys(const Frames& frames) {
     std::vector<std::uint16_t> codes;
@@ -58,8 +56,7 @@ TEST_F(SimDriveRealDrive, VelocityActualIsInTheUnitOf60A9) {
             static_cast<std::int32_t>(std::round(v / (2 * std::numbers::pi) * 60.0 * 1000.0)));
   EXPECT_EQ(read_u32({0x60A9, 0}), 0xFDB44700u);
   // Writable with a unit the drive knows: 1 rev/s.
-  EXPECT_THAT(sdo_write({0x60A9, 0}, SdoData::of(std::uint32_t{0x00B40300})),
-              ElementsAre(write_ok(0x60A9, 0)));
+  EXPECT_THAT(sdo_write({0x60A9, 0}, SdoData::of(std::uint32_t{0x00B40300})), ElementsAre(write_ok(0x60A9, 0)));
   EXPECT_EQ(static_cast<std::int32_t>(read_u32(can::cia402::kVelocityActual)),
             static_cast<std::int32_t>(std::round(v / (2 * std::numbers::pi))));
   EXPECT_THAT(sdo_write({0x60A9, 0}, SdoData::of(std::uint32_t{0x00B50300})),
@@ -113,8 +110,7 @@ TEST_F(SimDriveRealDrive, ExpeditedAnswersWithoutSizeAndTheSegmentedDeviceName) 
               ElementsAre(frame(0x581, {0x15, 'o', ' ', '4', '0', '2', 0, 0})));
   // A toggle out of step aborts the transfer.
   sdo_read({0x1008, 0});
-  EXPECT_THAT(receive(frame(0x601, {0x70, 0, 0, 0, 0, 0, 0, 0})),
-              ElementsAre(abort_frame(0x1008, 0, 0x05030000)));
+  EXPECT_THAT(receive(frame(0x601, {0x70, 0, 0, 0, 0, 0, 0, 0})), ElementsAre(abort_frame(0x1008, 0, 0x05030000)));
 }
 
 TEST_F(SimDriveRealDrive, BootWarningsAreSentOnceAndStay) {
@@ -138,8 +134,7 @@ TEST_F(SimDriveRealDrive, BootWarningsAreSentOnceAndStay) {
   EXPECT_EQ(drive().statusword(), 0x12B7);  // warning bit 7, and bit 12: follows the command
   EXPECT_THAT(emcys(all), IsEmpty());
   // 0x1003 is cleared by writing 0, and only 0.
-  EXPECT_THAT(sdo_write({0x1003, 0}, SdoData::of(std::uint8_t{1})),
-              ElementsAre(abort_frame(0x1003, 0, 0x06090030)));
+  EXPECT_THAT(sdo_write({0x1003, 0}, SdoData::of(std::uint8_t{1})), ElementsAre(abort_frame(0x1003, 0, 0x06090030)));
   sdo_write({0x1003, 0}, SdoData::of(std::uint8_t{0}));
   EXPECT_EQ(read_u32({0x1003, 0}), 0u);
 }
@@ -172,8 +167,7 @@ TEST_F(SimDriveRealDrive, WithoutTheSyncWatchdogTheDriveStaysEnabled) {
   EXPECT_EQ(drive().power_state(), PowerState::operation_enabled);
 }
 
-class HeartbeatConsumer : public SimDriveRealDrive,
-                          public ::testing::WithParamInterface<std::int16_t> {};
+class HeartbeatConsumer : public SimDriveRealDrive, public ::testing::WithParamInterface<std::int16_t> {};
 
 TEST_P(HeartbeatConsumer, ATimeoutSendsEmcy8130AndReactsPer6007) {
   const std::int16_t option = GetParam();
@@ -181,8 +175,7 @@ TEST_P(HeartbeatConsumer, ATimeoutSendsEmcy8130AndReactsPer6007) {
   enable();
   sdo_write({0x6007, 0}, SdoData::of(option));
   // Master node 0x7F, 50 ms.
-  EXPECT_THAT(sdo_write({0x1016, 1}, SdoData::of(std::uint32_t{0x007F0032})),
-              ElementsAre(write_ok(0x1016, 1)));
+  EXPECT_THAT(sdo_write({0x1016, 1}, SdoData::of(std::uint32_t{0x007F0032})), ElementsAre(write_ok(0x1016, 1)));
   // A second entry for the same producer is refused.
   EXPECT_THAT(sdo_write({0x1016, 2}, SdoData::of(std::uint32_t{0x007F0064})),
               ElementsAre(abort_frame(0x1016, 2, 0x06040043)));
@@ -204,8 +197,7 @@ TEST_P(HeartbeatConsumer, ATimeoutSendsEmcy8130AndReactsPer6007) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AbortConnectionOptions, HeartbeatConsumer,
-                         ::testing::Values(std::int16_t{0}, std::int16_t{1}, std::int16_t{2},
-                                           std::int16_t{3}));
+                         ::testing::Values(std::int16_t{0}, std::int16_t{1}, std::int16_t{2}, std::int16_t{3}));
 
 TEST_F(SimDriveRealDrive, TheQuickStopRampBrakesTheMotorThenDisables) {
   settings.profile.quick_stop_deceleration_rad_s2 = 20.0;
@@ -296,8 +288,7 @@ TEST_F(SimDriveRealDrive, IdentityDeviceTypeAndSupportedModesAreConfigured) {
   EXPECT_EQ(read_u32({0x1018, 2}), 0x9ABCu);
   EXPECT_EQ(read_u32({0x6502, 0}), 0x280u);
   // CSP (8) is accepted now, but the drive enables only in CST.
-  EXPECT_THAT(sdo_write(can::cia402::kModesOfOperation, SdoData::of(std::int8_t{8})),
-              ElementsAre(write_ok(0x6060, 0)));
+  EXPECT_THAT(sdo_write(can::cia402::kModesOfOperation, SdoData::of(std::int8_t{8})), ElementsAre(write_ok(0x6060, 0)));
   sdo_write(can::cia402::kControlword, SdoData::of(std::uint16_t{0x06}));
   sdo_write(can::cia402::kControlword, SdoData::of(std::uint16_t{0x0F}));
   EXPECT_EQ(drive().power_state(), PowerState::switched_on);
@@ -305,8 +296,7 @@ TEST_F(SimDriveRealDrive, IdentityDeviceTypeAndSupportedModesAreConfigured) {
 
 TEST_F(SimDriveRealDrive, SyncWithACounterOnce1019IsSet) {
   power_on();
-  EXPECT_THAT(sdo_write({0x1019, 0}, SdoData::of(std::uint8_t{1})),
-              ElementsAre(abort_frame(0x1019, 0, 0x06090030)));
+  EXPECT_THAT(sdo_write({0x1019, 0}, SdoData::of(std::uint8_t{1})), ElementsAre(abort_frame(0x1019, 0, 0x06090030)));
   EXPECT_THAT(sdo_write({0x1019, 0}, SdoData::of(std::uint8_t{16})), ElementsAre(write_ok(0x1019, 0)));
   nmt(can::NmtCommand::start);
   now += period();
@@ -316,8 +306,7 @@ TEST_F(SimDriveRealDrive, SyncWithACounterOnce1019IsSet) {
   // Only while 0x1006 is 0.
   nmt(can::NmtCommand::enter_pre_operational);
   sdo_write({0x1006, 0}, SdoData::of(std::uint32_t{1000}));
-  EXPECT_THAT(sdo_write({0x1019, 0}, SdoData::of(std::uint8_t{0})),
-              ElementsAre(abort_frame(0x1019, 0, 0x08000022)));
+  EXPECT_THAT(sdo_write({0x1019, 0}, SdoData::of(std::uint8_t{0})), ElementsAre(abort_frame(0x1019, 0, 0x08000022)));
   // Reset communication restores both.
   nmt(can::NmtCommand::reset_communication);
   EXPECT_EQ(read_u32({0x1019, 0}) & 0xFF, 0u);

@@ -51,18 +51,15 @@ inline constexpr StatePattern kFault{0x4F, 0x08};
 
 /// Node 1's SDO answers, byte by byte: a write confirmed (0x60), an abort (0x80) with its code.
 inline Frame write_ok(std::uint16_t index, std::uint8_t sub) {
-  return frame(0x581, {0x60, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                       sub, 0, 0, 0, 0});
+  return frame(0x581, {0x60, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8), sub, 0, 0, 0, 0});
 }
 inline Frame abort_frame(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
-  return frame(0x581, {0x80, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                       sub, static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(code >> 8),
+  return frame(0x581, {0x80, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8), sub,
+                       static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(code >> 8),
                        static_cast<std::uint8_t>(code >> 16), static_cast<std::uint8_t>(code >> 24)});
 }
 
-inline bool is(std::uint16_t statusword, StatePattern p) {
-  return (statusword & p.mask) == p.value;
-}
+inline bool is(std::uint16_t statusword, StatePattern p) { return (statusword & p.mask) == p.value; }
 
 /// A drive and the bus around it. Settings, timing and faults may be changed before power_on().
 class DriveHarness {
@@ -101,9 +98,7 @@ class DriveHarness {
     return receive(can::pack_pdo(can::default_rpdo1(kNode),
                                  {.controlword = controlword, .target_torque_permille = torque_permille}));
   }
-  Frames sdo_read(can::ObjectAddress object) {
-    return receive(can::encode_sdo_read_request(kNode, object));
-  }
+  Frames sdo_read(can::ObjectAddress object) { return receive(can::encode_sdo_read_request(kNode, object)); }
   Frames sdo_write(can::ObjectAddress object, can::SdoData data) {
     return receive(can::encode_sdo_write_request(kNode, object, data));
   }
@@ -131,12 +126,9 @@ class DriveHarness {
   }
 
   std::chrono::steady_clock::duration period() const { return seconds(timing.period_s); }
-  std::chrono::steady_clock::duration sync_timeout() const {
-    return seconds(timing.sync_timeout_s);
-  }
+  std::chrono::steady_clock::duration sync_timeout() const { return seconds(timing.sync_timeout_s); }
   static std::chrono::steady_clock::duration seconds(double s) {
-    return std::chrono::round<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(s));
+    return std::chrono::round<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
   }
 
   static Frames copy(std::span<const Frame> frames) { return {frames.begin(), frames.end()}; }

@@ -61,18 +61,16 @@ TEST_F(SimDriveTiming, LockstepEqualsLockstepPlantWithOneTickOfDelayBitForBit) {
   timing.plant_substeps = 7;
   enable();
   Frames sampled = sync();
-  LockstepPlant reference(settings.plant, drive().plant_state(), timing.period_s, 1,
-                          timing.plant_substeps);
+  LockstepPlant reference(settings.plant, drive().plant_state(), timing.period_s, 1, timing.plant_substeps);
 
   const double rad_per_increment = 2.0 * std::numbers::pi / settings.increments_per_revolution;
   for (int k = 0; k < 2000; ++k) {
     ASSERT_EQ(drive().plant_state().position_rad, reference.state().position_rad) << k;
     ASSERT_EQ(drive().plant_state().velocity_rad_s, reference.state().velocity_rad_s) << k;
     // A P law on the TPDO's quantised position towards 1 rad, plus a ripple: a realistic command.
-    const double theta_rad =
-        process_data(sampled.at(0)).position_actual_inc * rad_per_increment;
-    const auto permille = static_cast<std::int16_t>(
-        std::lround(1000.0 * (1.0 - theta_rad) + 50.0 * std::sin(0.01 * k)));
+    const double theta_rad = process_data(sampled.at(0)).position_actual_inc * rad_per_increment;
+    const auto permille =
+        static_cast<std::int16_t>(std::lround(1000.0 * (1.0 - theta_rad) + 50.0 * std::sin(0.01 * k)));
     rpdo(0x0F, permille);
     reference.step(torque_nm(permille, settings.rated_torque_mnm));
     sampled = sync();

@@ -30,7 +30,8 @@ inline std::string sim_config_text(std::string_view mode, int delay_ticks, std::
                                    std::string_view joints) {
   return R"(controller: combined
 control_period_s: 0.001
-mode: )" + std::string(mode) +
+mode: )" +
+         std::string(mode) +
          R"(
 realtime: {policy: none}
 overrun: {max_consecutive: 0, max_in_window: 0}

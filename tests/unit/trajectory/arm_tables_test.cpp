@@ -12,7 +12,9 @@ namespace {
 const PendulumParams kNominal{1.0, 1.0, 1.0};
 const PendulumParams kOther{0.5, 0.2, 2.0};
 
-TrajectorySpec move(double target_rad, double T, double dwell_s) { return {0.0, 30.0, {MoveSpec{target_rad, T, T / 2, dwell_s}}}; }
+TrajectorySpec move(double target_rad, double T, double dwell_s) {
+  return {0.0, 30.0, {MoveSpec{target_rad, T, T / 2, dwell_s}}};
+}
 
 // PendulumArm's dynamics, but not a PendulumArm: the builder takes the arm's general path.
 class OpaquePendulums final : public ArmDynamics {
@@ -109,7 +111,8 @@ TEST(ArmTables, CompensatedSimpsonMeanMatchesThePendulumsExactMean) {
       // The quadrature's error: up to ~1.3e-6 N·m where a pulse begins or ends (the desired
       // motion's third derivative has a kink there) and while the filter's fast transient after
       // it lasts, 1e-9 N·m elsewhere.
-      EXPECT_NEAR(t[0].at(k).feedforward_nm, own0.at(k).feedforward_nm, near_edge(k + d) ? 2e-6 : 1e-9) << d << " " << k;
+      EXPECT_NEAR(t[0].at(k).feedforward_nm, own0.at(k).feedforward_nm, near_edge(k + d) ? 2e-6 : 1e-9)
+          << d << " " << k;
       EXPECT_NEAR(t[0].at(k).reference_position_rad, own0.at(k).reference_position_rad, 1e-12) << d << " " << k;
       EXPECT_NEAR(t[1].at(k).feedforward_nm, own1.at(k).feedforward_nm, 2e-6) << d << " " << k;
       EXPECT_NEAR(t[1].at(k).reference_velocity_rad_s, own1.at(k).reference_velocity_rad_s, 1e-12) << d << " " << k;

@@ -12,9 +12,7 @@ namespace {
 
 const PendulumParams kNominal{1.0, 1.0, 1.0};
 
-TrajectorySpec paper_move(double T) {
-  return {0.0, 30.0, {MoveSpec{1.0, T, T / 2, 3.0}}};
-}
+TrajectorySpec paper_move(double T) { return {0.0, 30.0, {MoveSpec{1.0, T, T / 2, 3.0}}}; }
 
 TEST(TrajectoryTable, CoversTheWholeTrajectoryAtTheControlPeriod) {
   const TrajectoryTable t(paper_move(1.0), kNominal, 0.001);
@@ -37,8 +35,7 @@ TEST(TrajectoryTable, DerivativesAreConsistentWithEachOther) {
   for (std::size_t k = 1; k + 1 < t.size(); ++k) {
     // Central differences are O(dt²): |θ'''|·dt²/6 with |θ'''| ≲ 2e3 rad/s³ here.
     EXPECT_NEAR((t.at(k + 1).position_rad - t.at(k - 1).position_rad) / (2 * dt), t.at(k).velocity_rad_s, 5e-4);
-    EXPECT_NEAR((t.at(k + 1).velocity_rad_s - t.at(k - 1).velocity_rad_s) / (2 * dt), t.at(k).acceleration_rad_s2,
-                0.1);
+    EXPECT_NEAR((t.at(k + 1).velocity_rad_s - t.at(k - 1).velocity_rad_s) / (2 * dt), t.at(k).acceleration_rad_s2, 0.1);
   }
 }
 
@@ -47,7 +44,8 @@ TEST(TrajectoryTable, FeedforwardIsTheModelsInverseDynamics) {
   const TrajectoryTable t(paper_move(1.0), model, 0.001);
   for (std::size_t k = 0; k < t.size(); k += 97) {
     const TrajectorySample& s = t.at(k);
-    EXPECT_DOUBLE_EQ(s.feedforward_nm, inverse_dynamics_nm(model, s.position_rad, s.velocity_rad_s, s.acceleration_rad_s2));
+    EXPECT_DOUBLE_EQ(s.feedforward_nm,
+                     inverse_dynamics_nm(model, s.position_rad, s.velocity_rad_s, s.acceleration_rad_s2));
   }
 }
 
@@ -99,7 +97,8 @@ TEST(TrajectoryTable, CompensatedFeedforwardIsTheInverseDynamicsAveragedOverTheH
     for (std::size_t k = 0; k + d + 1 < t.size(); ++k) {
       const std::size_t j = k + static_cast<std::size_t>(d);
       EXPECT_NEAR(t.at(k).feedforward_nm, 2.0 * (paper.at(j + 1).velocity_rad_s - paper.at(j).velocity_rad_s) / dt,
-                  1e-9) << "d = " << d << ", k = " << k;
+                  1e-9)
+          << "d = " << d << ", k = " << k;
       EXPECT_NEAR(t.at(k).position_rad, paper.at(k).position_rad, 1e-12);  // the metrics still see θ_d(t_k)
       EXPECT_NEAR(t.at(k).reference_position_rad, paper.at(j).position_rad, 1e-12);
       EXPECT_NEAR(t.at(k).reference_velocity_rad_s, paper.at(j).velocity_rad_s, 1e-12);

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cerrno>
 #include <pthread.h>
+#include <cerrno>
 
 #include <chrono>
 #include <csignal>
@@ -31,8 +31,8 @@ TEST(ToTimespec, SplitsIntoSecondsAndNanosecondsBelowOneSecond) {
     std::chrono::nanoseconds duration;
     long sec, nsec;
   };
-  const Case cases[] = {{0ns, 0, 0},      {100ms, 0, 100'000'000},       {999'999'999ns, 0, 999'999'999},
-                        {1s, 1, 0},       {1500ms, 1, 500'000'000},      {3600s + 7ns, 3600, 7}};
+  const Case cases[] = {{0ns, 0, 0}, {100ms, 0, 100'000'000},  {999'999'999ns, 0, 999'999'999},
+                        {1s, 1, 0},  {1500ms, 1, 500'000'000}, {3600s + 7ns, 3600, 7}};
   for (const Case& c : cases) {
     const timespec ts = to_timespec(c.duration);
     EXPECT_EQ(ts.tv_sec, c.sec) << c.duration.count();
