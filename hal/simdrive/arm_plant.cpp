@@ -27,16 +27,24 @@ void ArmPlant::start(std::size_t joint, Time now) noexcept {
 void ArmPlant::track(std::size_t joint) noexcept {
   const std::lock_guard lock(mutex_);
   tracking_[joint] = true;
-  cycles_[joint] = steps_;
+  synced_[joint] = true;
 }
 
 void ArmPlant::on_sync(std::size_t joint, Time now) noexcept {
   const std::lock_guard lock(mutex_);
-  if (++cycles_[joint] > steps_) {
+  if (cycle_complete_ || synced_[joint]) {
     advance();
-    steps_ = cycles_[joint];
+    synced_ = {};
+    cycle_complete_ = false;
   }
+  synced_[joint] = true;
   last_update_ = std::max(last_update_, now);
+}
+
+void ArmPlant::command(std::size_t joint) noexcept {
+  const std::lock_guard lock(mutex_);
+  // A set-point that came before this joint's SYNC of the current cycle belongs to the cycle before.
+  if (tracking_[joint] && synced_[joint]) cycle_complete_ = true;
 }
 
 ArmPlant::Time ArmPlant::next_step_locked() const noexcept {

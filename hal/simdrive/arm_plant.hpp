@@ -6,10 +6,23 @@
 //
 // One time for the whole arm (lockstep mode; drive_plant.hpp has a single drive's version):
 //   SYNC-driven  while any joint's drive is tracking (operation enabled), the SYNCs advance the
-//                arm by one period per cycle: the first SYNC of a cycle on any bus steps it, with
-//                every joint's torque held so far; the same cycle's SYNCs on the other buses (the
-//                master sends them back to back, docs/design.md) find it stepped. A cycle is
-//                counted per joint: a drive that starts tracking joins at the arm's current cycle.
+//                arm by one period per cycle, with every joint's torque held so far. A cycle is
+//                the SYNCs of one master cycle, one on each bus (docs/design.md: the master sends
+//                them back to back, then takes in the TPDOs, then sends the next set-points). Its
+//                first SYNC, on whichever bus, steps the arm; the others find it stepped. Which
+//                SYNC is a cycle's first cannot depend on the order in which the buses' threads
+//                handle them, so a SYNC starts a new cycle when
+//                  - a tracking drive has received its set-point (an RPDO, command()) after its
+//                    SYNC of the current cycle: the master sends set-points only once every
+//                    drive answered the cycle's SYNC, so every SYNC of the cycle is in; or
+//                  - its joint has already had a SYNC in the current cycle (a master that sends
+//                    no RPDOs, a bus whose drives stopped answering, the unpaired SYNCs of
+//                    buses that are enabled one after the other).
+//                Counting SYNCs per joint instead goes wrong once the buses' counts differ (the
+//                master's enabling keeps SYNC running on a bus that is enabled before the
+//                others): a bus whose count is behind then samples the arm before the cycle's
+//                step, and latches its torque before it, whenever its thread comes first.
+//                A drive that starts tracking joins the current cycle as having had its SYNC.
 //   own clock    while no drive tracks: steps of period_s from the last update on the drives' own
 //                clock, whichever drive asks first.
 // The drives of several buses run on one thread each (jointd-simdrive, one per interface), so
@@ -44,6 +57,8 @@ class ArmPlant {
   void start(std::size_t joint, Time now) noexcept;  ///< power-on, or tracking ends
   void track(std::size_t joint) noexcept;            ///< tracking begins (operation enabled)
   void on_sync(std::size_t joint, Time now) noexcept;
+  /// The joint's drive received the master's set-point for the next cycle (tracking: an RPDO).
+  void command(std::size_t joint) noexcept;
   Time next_step() const noexcept;
   void step() noexcept;
   /// Zero velocity and |q̈| ≤ kRestAcceleration_rad_s2 in every joint with the torques applied:
@@ -66,8 +81,8 @@ class ArmPlant {
   int substeps_;
   std::array<double, kMaxJoints> q_{}, qd_{}, tau_{};
   std::array<bool, kMaxJoints> tracking_{};
-  std::array<std::uint64_t, kMaxJoints> cycles_{};  // SYNC cycles each tracking joint has seen
-  std::uint64_t steps_ = 0;                         // SYNC cycles the arm has advanced
+  std::array<bool, kMaxJoints> synced_{};  // the joint has had its SYNC of the current cycle
+  bool cycle_complete_ = false;            // a set-point came after the current cycle's SYNCs
   bool started_ = false;
   Time last_update_{};
 };

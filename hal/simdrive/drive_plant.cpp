@@ -29,6 +29,10 @@ void DrivePlant::track() noexcept {
   if (arm_ != nullptr) arm_->track(joint_);
 }
 
+void DrivePlant::command() noexcept {
+  if (arm_ != nullptr) arm_->command(joint_);
+}
+
 JointState DrivePlant::state() const noexcept { return arm_ != nullptr ? arm_->state(joint_) : state_; }
 
 DrivePlant::Time DrivePlant::next_step() const noexcept {

@@ -53,6 +53,8 @@ class DrivePlant {
   void on_sync(Time now) noexcept;
   /// Tracking begins (lockstep, operation enabled): from now on SYNCs move the plant.
   void track() noexcept;
+  /// Tracking: the master's set-point for the next cycle came (an arm's cycles, arm_plant.hpp).
+  void command() noexcept;
   /// Own clock: the next moment the plant advances, one period after its last update.
   Time next_step() const noexcept;
   /// Own clock: one period on from the last update (call while next_step() <= now).

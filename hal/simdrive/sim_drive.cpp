@@ -611,6 +611,7 @@ void SimDrive::handle_rpdo(std::size_t k, const Frame& frame, Time now) noexcept
     ++counters_.rpdo_wrong_dlc;  // the COB-ID matched, so the length is what is wrong
     return;
   }
+  if (tracking()) plant_.command();
   if (p.synchronous()) {
     pending_rpdos_[k] = frame;  // the latest since the last SYNC, applied at the next
     return;

@@ -76,7 +76,8 @@
 //       the samples of exactly one SYNC (*): they complete at the next SYNC after its TPDOs, or
 //       sync_timeout_s after they began (or the last SYNC of a ramp) when no SYNC comes.
 // Plant  a pendulum of its own, or one joint of a coupled arm shared with other drives
-//       (arm_plant.hpp: one time for the arm, the first SYNC of a cycle on any bus steps it).
+//       (arm_plant.hpp: one time for the arm, the first SYNC of a cycle on any bus steps it; an
+//       RPDO received while tracking tells the arm that the master's cycle is complete).
 //       Moves from power-on (drive_plant.hpp): while tracking (lockstep, operation enabled) by
 //       one period per SYNC; in every other state (and in realtime mode) on the drive's own
 //       clock, one period at a time, with the torque it applies then (zero, or the quick stop's

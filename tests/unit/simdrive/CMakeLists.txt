@@ -16,5 +16,6 @@ jointd_unit_test(simdrive_tests
     sim_drive_imperfections_test.cpp
     sim_drive_own_clock_test.cpp
     arm_plant_test.cpp
+    arm_buses_test.cpp
     eds_writer_test.cpp
   LIBS jointd_simdrive_config jointd_config jointd_can_eds)
