@@ -7,8 +7,8 @@
 // One time for the whole arm (lockstep mode; drive_plant.hpp has a single drive's version):
 //   SYNC-driven  while any joint's drive is tracking (operation enabled), the SYNCs advance the
 //                arm by one period per cycle, with every joint's torque held so far. A cycle is
-//                the SYNCs of one master cycle, one on each bus (docs/design.md: the master sends
-//                them back to back, then takes in the TPDOs, then sends the next set-points). Its
+//                the SYNCs of one master cycle, one on each bus (jointd's, hal/can/cia402_arm.hpp:
+//                SYNC on every bus, every drive's TPDOs taken in, then every drive's RPDO). Its
 //                first SYNC, on whichever bus, steps the arm; the others find it stepped. Which
 //                SYNC is a cycle's first cannot depend on the order in which the buses' threads
 //                handle them, so a SYNC starts a new cycle when
