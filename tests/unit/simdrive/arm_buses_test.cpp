@@ -70,9 +70,10 @@ class TwoBuses {
     timing.heartbeat_ms = 0;
     timing.plant_substeps = kSubsteps;
     for (std::size_t j = 0; j < kJoints; ++j) {
-      const DriveSettings settings{
-          .node_id = kNode, .rated_torque_mnm = kRatedTorqueMnm[j], .increments_per_revolution = kIncrements,
-          .arm_joint = j};
+      const DriveSettings settings{.node_id = kNode,
+                                   .rated_torque_mnm = kRatedTorqueMnm[j],
+                                   .increments_per_revolution = kIncrements,
+                                   .arm_joint = j};
       drives_[j].emplace(settings, timing, FaultPlan{}, &arm_);
       drives_[j]->power_on(now_);
     }
@@ -140,9 +141,10 @@ void expect_cycles_match_the_one_tick_late_integration(Order order, int extra_sy
   double moved_rad = 0.0;
   for (int k = 1; k <= 1500; ++k) {
     integrate_arm_rk4(*model, q, qd, acting_nm, kPeriodS, kSubsteps);  // the step of SYNC k
-    acting_nm = sent_nm;                                                // latched at SYNC k
-    const std::array<std::size_t, kJoints> first_second =
-        b_first(order, k, random_state) ? std::array<std::size_t, kJoints>{1, 0} : std::array<std::size_t, kJoints>{0, 1};
+    acting_nm = sent_nm;                                               // latched at SYNC k
+    const std::array<std::size_t, kJoints> first_second = b_first(order, k, random_state)
+                                                              ? std::array<std::size_t, kJoints>{1, 0}
+                                                              : std::array<std::size_t, kJoints>{0, 1};
     for (const std::size_t j : first_second) {
       const std::optional<std::int32_t> reported = buses.sync(j);
       ASSERT_TRUE(reported) << "cycle " << k << " joint " << j;
