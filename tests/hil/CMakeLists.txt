@@ -109,10 +109,9 @@ add_test(NAME hil.arm_over_vcan
           ${CMAKE_CURRENT_SOURCE_DIR}/paper_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${hil_results}/arm_over_vcan/out ${PROJECT_SOURCE_DIR}/config/hil-arm.yaml
           ${CMAKE_CURRENT_SOURCE_DIR}/data/simdrive-arm.yaml
-          1.3e-3 vcan0 vcan1)
-# 1.3e-3 rad: the largest of the per-joint quantisation bounds of docs/hil.md ("The arm's bound"),
-# for every joint: the measured differences exceed the per-joint bounds on three joints by a cause
-# not yet traced (docs/hil.md).
+          2.924e-4,7.643e-5,1.475e-4,1.302e-3,2.447e-4,3.400e-4 vcan0 vcan1)
+# The bounds: each joint's quantisation bound b_j of docs/hil.md ("The arm's bound"), in the
+# config's joint order (shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3).
 # 600 s: at load average 11 the guest ran 2101 ticks at 5-7 a second (2026-12-24), and the released
 # arm adds a drive's boot and its SDO readings (up to 80 s, one cansend a second in that guest).
 set_tests_properties(hil.arm_over_vcan PROPERTIES LABELS hil TIMEOUT 660 RESOURCE_LOCK vcan)
