@@ -7,9 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -123,9 +125,12 @@ class TwoBuses {
   SimDrive::Time now_{};
 };
 
-void expect_cycles_match_the_one_tick_late_integration(Order order, int extra_syncs_on_a) {
+/// From cycle `b_quiet_from` on, bus B sends nothing (its master side failed): its joint keeps
+/// the torque latched at its last SYNC, and bus A's cycles go on stepping the arm.
+void expect_cycles_match_the_one_tick_late_integration(Order order, int extra_syncs_on_a,
+                                                       int b_quiet_from = std::numeric_limits<int>::max()) {
   SCOPED_TRACE("order " + std::to_string(static_cast<int>(order)) + ", bus A ahead by " +
-               std::to_string(extra_syncs_on_a));
+               std::to_string(extra_syncs_on_a) + ", bus B quiet from cycle " + std::to_string(b_quiet_from));
   TwoBuses buses;
   buses.enable(0);
   buses.enable(1);
@@ -139,13 +144,18 @@ void expect_cycles_match_the_one_tick_late_integration(Order order, int extra_sy
   std::array<double, kJoints> sent_nm{};    // sent after the last cycle's TPDOs
   std::uint64_t random_state = 12345;
   double moved_rad = 0.0;
-  for (int k = 1; k <= 1500; ++k) {
+  // Within B's drive's SYNC watchdog (0.1 s) once B is quiet.
+  const int cycles = b_quiet_from > 1450 ? 1500 : b_quiet_from + 50;
+  for (int k = 1; k <= cycles; ++k) {
+    const bool b_quiet = k >= b_quiet_from;
     integrate_arm_rk4(*model, q, qd, acting_nm, kPeriodS, kSubsteps);  // the step of SYNC k
-    acting_nm = sent_nm;                                               // latched at SYNC k
+    acting_nm[0] = sent_nm[0];                                         // latched at SYNC k
+    if (!b_quiet) acting_nm[1] = sent_nm[1];
     const std::array<std::size_t, kJoints> first_second = b_first(order, k, random_state)
                                                               ? std::array<std::size_t, kJoints>{1, 0}
                                                               : std::array<std::size_t, kJoints>{0, 1};
     for (const std::size_t j : first_second) {
+      if (j == 1 && b_quiet) continue;
       const std::optional<std::int32_t> reported = buses.sync(j);
       ASSERT_TRUE(reported) << "cycle " << k << " joint " << j;
       ASSERT_EQ(*reported, position_increments(q[j], kIncrements)) << "cycle " << k << " joint " << j;
@@ -155,13 +165,16 @@ void expect_cycles_match_the_one_tick_late_integration(Order order, int extra_sy
       ASSERT_NEAR(buses.state(j).velocity_rad_s, qd[j], 1e-12) << "cycle " << k << " joint " << j;
     }
     for (const std::size_t j : first_second) {
+      if (j == 1 && b_quiet) continue;
       const std::int16_t permille = command_permille(j, k);
       buses.set_point(j, 0x0F, permille);
       sent_nm[j] = torque_nm(permille, kRatedTorqueMnm[j]);
     }
     moved_rad = std::max(moved_rad, std::abs(q[0]));
   }
-  EXPECT_GT(moved_rad, 0.1);  // the arm moved: a cycle's torque in the wrong step would show
+  if (b_quiet_from > cycles) {
+    EXPECT_GT(moved_rad, 0.1);  // the arm moved: a torque in the wrong step shows
+  }
 }
 
 TEST(ArmOnTwoBuses, EveryCycleIsTheOneTickLateIntegrationWhicheverBusHandlesItsSyncFirst) {
@@ -175,6 +188,12 @@ TEST(ArmOnTwoBuses, TheSameWhenOneBusSentMoreSyncsWhileTheOtherEnabled) {
     for (const Order order : {Order::a_first, Order::b_first, Order::alternating, Order::random}) {
       expect_cycles_match_the_one_tick_late_integration(order, extra);
     }
+  }
+}
+
+TEST(ArmOnTwoBuses, ABusWhoseSyncsStopHoldsNoOtherBusUp) {
+  for (const Order order : {Order::a_first, Order::b_first, Order::random}) {
+    expect_cycles_match_the_one_tick_late_integration(order, 1, 400);
   }
 }
 
