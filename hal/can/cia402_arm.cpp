@@ -189,6 +189,11 @@ hal::IoFault Cia402Arm::arm_fault(std::size_t b) const noexcept {
 
 hal::IoStatus Cia402Arm::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
   const std::size_t n = buses_.size();
+  // Every bus's hand-over first (Cia402Bus::take_over_sync), then the SYNCs back to back; the
+  // budget is the time after them, whatever the hand-overs waited.
+  const hal::Clock::time_point entered = hal::Clock::now();
+  for (std::size_t b = 0; b < n; ++b) buses_[b]->take_over_sync();
+  deadline += hal::Clock::now() - entered;
   hal::Clock::time_point first_sync{}, last_sync{};
   for (std::size_t b = 0; b < n; ++b) {
     buses_[b]->begin_cycle();

@@ -685,6 +685,10 @@ void Cia402Bus::settle_kept() {
 }
 
 hal::IoStatus Cia402Bus::read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& feedback) noexcept {
+  // The budget is the time after the cycle's SYNC: a hand-over's wait before it does not use it up.
+  const hal::Clock::time_point entered = hal::Clock::now();
+  take_over_sync();
+  deadline += hal::Clock::now() - entered;
   // SYNC first, whatever the last one is still owed: its period on the bus is the loop's.
   begin_cycle();
   Cia402Bus* const self = this;

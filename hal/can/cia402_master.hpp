@@ -216,8 +216,14 @@ class Cia402Bus final : public hal::JointBus {
   // --- read() in pieces, for Cia402Arm; real-time (noexcept, allocation-free), after activate(),
   // once per tick in this order: begin_cycle(), await_feedback() (or take_pending() whenever fd()
   // is readable, until complete() or the deadline), finish_cycle().
+  /// The hand-over from the SyncKeeper, the first cycle's after activate() or a halt: the keeper's
+  /// SYNCs counted and their answers waited for (take_kept()); then none is owed. A no-op once the
+  /// loop sends SYNC alone. Its wait is before the cycle's SYNC, so it is not the cycle's feedback
+  /// budget: read() and Cia402Arm::read() move their deadline on by the time it took.
+  void take_over_sync() noexcept;
   /// Sends SYNC (with the counter when configured), whatever the last one is still owed; what each
   /// synchronous TPDO is owed starts when it is on the wire (see "Matching answers to SYNCs").
+  /// Hands over first (take_over_sync()) where read() did not.
   void begin_cycle() noexcept;
   /// The socket's file descriptor, to wait on for take_pending(); valid from configure() on
   /// (or from construction, on an adopted socket).
@@ -369,8 +375,6 @@ class Cia402Bus final : public hal::JointBus {
   /// was owed before it; the wait does not wait for them (a drive that answers late would make it
   /// chase them). Real-time.
   void count_filled_syncs() noexcept;
-  /// begin_cycle()'s hand-over from the SyncKeeper (take_kept()); then none is owed.
-  void take_over_sync() noexcept;
   /// The end of activate(), SYNC kept running: the enabling cycles' late answers taken in
   /// (bounded), so that none is taken for a later SYNC's.
   void settle_kept();

@@ -8,11 +8,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <thread>
 
 #include "hal/can/can_error.hpp"
+#include "hal/can/cia402_arm.hpp"
 #include "hal/can/cia402_master.hpp"
 #include "hal/can/cia402_objects.hpp"
 #include "hal/can/emcy.hpp"
@@ -214,6 +216,47 @@ TEST_F(Lifecycle, AWaitTheKeeperFillsEndsWithItsOwnAnswer) {
   EXPECT_EQ(bus.status(0).missed_syncs, 0u);
   bus.halt(hal::DriveStop::quick_stop);
   bus.deactivate();
+}
+
+// The first read() after activate() hands over from the keeper: it waits for the answers to the
+// keeper's last SYNC before its own SYNC goes out. That wait is not the read's budget, which is
+// the time after its own SYNC: a drive that answers every SYNC in 30 ms, within the 50 ms budget,
+// is fresh at a read that begins just after a keeper's SYNC (its hand-over waits about 30 ms).
+// The same through Cia402Arm::read(), which hands over on every bus before their SYNCs.
+template <typename Bus>
+void expect_first_read_fresh_after_a_keepers_sync(Bus& bus, test::ScriptedDrive& drive) {
+  bus.activate();
+  for (int i = 0; i < 100; ++i) drive.delay_next_answer(30ms);
+  const auto syncs = [&drive] {
+    const std::vector<test::ScriptedDrive::Event> e = drive.events();
+    return std::count_if(e.begin(), e.end(), [](const auto& x) { return x.kind == x.sync_received; });
+  };
+  const auto before = syncs();
+  ASSERT_TRUE(jointd::test::eventually([&] { return syncs() > before; }, 2s));  // the keeper's SYNC
+  JointArray<hal::JointFeedback> fb(1);
+  EXPECT_EQ(bus.read(hal::Clock::now() + 50ms, fb), hal::IoStatus::ok);
+  EXPECT_TRUE(fb[0].fresh);
+  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  bus.halt(hal::DriveStop::quick_stop);
+  bus.deactivate();
+}
+
+TEST_F(Lifecycle, TheHandOversWaitIsNotTheFirstReadsBudget) {
+  start();
+  setup_.period = 100ms;
+  setup_.feedback_budget = 50ms;
+  Cia402Bus bus = make_bus();
+  expect_first_read_fresh_after_a_keepers_sync(bus, *drive_);
+}
+
+TEST_F(Lifecycle, TheHandOversWaitIsNotTheFirstArmReadsBudget) {
+  start();
+  setup_.period = 100ms;
+  setup_.feedback_budget = 50ms;
+  std::vector<std::unique_ptr<Cia402Bus>> buses;
+  buses.push_back(std::make_unique<Cia402Bus>(setup_, CanSocket::adopt(master_fd_, "master-end")));
+  Cia402Arm arm(std::move(buses), std::vector<std::size_t>{0});
+  expect_first_read_fresh_after_a_keepers_sync(arm, *drive_);
 }
 
 // Pre-operational heartbeats queued since configure() (or a stop) are read after the NMT start:
