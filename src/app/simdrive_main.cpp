@@ -85,26 +85,33 @@ constexpr int kExitUnexpected = 1;
 constexpr int kExitConfigError = 2;
 constexpr int kExitCanError = 3;
 
-// --write-eds: one EDS for the config's drives, which must share a profile (an EDS is per device
-// type, its node-ID is $NODEID).
+// --write-eds: one EDS for the config's drives, which must share a profile and, where the drive
+// has it from the start, a rated torque (an EDS is per device type, its node-ID is $NODEID).
 int write_eds_file(const jointd::simdrive::SimDriveConfig& config, const std::string& config_path,
                    const std::string& path) {
-  for (const jointd::simdrive::DriveSettings& n : config.nodes)
-    if (!(n.profile == config.nodes.front().profile)) {
+  const jointd::simdrive::DriveSettings& first = config.nodes.front();
+  for (const jointd::simdrive::DriveSettings& n : config.nodes) {
+    const char* differs =
+        !(n.profile == first.profile) ? "profile"
+        : !first.profile.rated_torque_written_by_master && n.rated_torque_mnm != first.rated_torque_mnm
+            ? "rated_torque_mnm (0x6076's DefaultValue)"
+            : nullptr;
+    if (differs) {
       spdlog::error(
-          "config error: {}: node {} has another profile than node {}; --write-eds writes one EDS for drives "
-          "of one profile (write one config per profile)",
-          config_path, n.node_id.value(), config.nodes.front().node_id.value());
+          "config error: {}: node {} has another {} than node {}; --write-eds writes one EDS for drives "
+          "that share it (write one config per kind of drive)",
+          config_path, n.node_id.value(), differs, first.node_id.value());
       return kExitConfigError;
     }
+  }
   std::ofstream out(path);
-  out << jointd::simdrive::write_eds(config.nodes.front().profile);
+  out << jointd::simdrive::write_eds(first.profile, {first.rated_torque_mnm, config.timing.heartbeat_ms});
   out.close();
   if (!out) {
     spdlog::error("cannot write the EDS to {}", path);
     return kExitUnexpected;
   }
-  spdlog::info("EDS of {} written to {}", config.nodes.front().profile.device_name, path);
+  spdlog::info("EDS of {} written to {}", first.profile.device_name, path);
   return kExitOk;
 }
 

@@ -1,7 +1,8 @@
 // `drive.eds` with jointd --check-config, against the EDS the simulated drive writes of itself
 // (jointd-simdrive --write-eds): its own EDS is accepted, with the EDS's default mapping printed
 // beside jointd's; a mutated one (an object missing, not mappable, read-only) is refused with a
-// message naming the EDS file, the section and the object.
+// message naming the EDS file, the section and the object; --write-eds refuses drives whose EDS
+// would differ.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -88,15 +89,17 @@ TEST_F(DriveEds, AMappedObjectMissingIsRefused) {
 TEST_F(DriveEds, AnObjectNotMappableIsRefused) {
   test::ChildProcess c(JOINTD_EXE, check(edit("6041", "PDOMapping=1", "PDOMapping=0")));
   EXPECT_EQ(c.wait(), 2);
-  EXPECT_THAT(c.err(), HasSubstr(eds().string() + ": TPDO1 entry 1 [1A00sub1] maps 0x6041:00 (16 bits): [6041] '6041' "
-                                                  "is not PDO-mappable (PDOMapping=0)"));
+  EXPECT_THAT(c.err(),
+              HasSubstr(eds().string() + ": TPDO1 entry 1 [1A00sub1] maps 0x6041:00 (16 bits): [6041] 'Statusword' "
+                                         "is not PDO-mappable (PDOMapping=0)"));
 }
 
 TEST_F(DriveEds, AnRpdoObjectReadOnlyIsRefused) {
   test::ChildProcess c(JOINTD_EXE, check(edit("6071", "AccessType=rw", "AccessType=ro")));
   EXPECT_EQ(c.wait(), 2);
-  EXPECT_THAT(c.err(), HasSubstr(eds().string() + ": RPDO1 entry 2 [1600sub2] maps 0x6071:00 (16 bits): [6071] '6071' "
-                                                  "is AccessType=ro; an RPDO's object must be writable"));
+  EXPECT_THAT(c.err(),
+              HasSubstr(eds().string() + ": RPDO1 entry 2 [1600sub2] maps 0x6071:00 (16 bits): [6071] 'Target torque' "
+                                         "is AccessType=ro; an RPDO's object must be writable"));
 }
 
 TEST_F(DriveEds, AnEdsThatCannotBeReadIsNamed) {
@@ -104,6 +107,18 @@ TEST_F(DriveEds, AnEdsThatCannotBeReadIsNamed) {
   test::ChildProcess c(JOINTD_EXE, {"--check-config", (dir.path() / "run.yaml").string()});
   EXPECT_EQ(c.wait(), 2);
   EXPECT_THAT(c.err(), HasSubstr("joints[0].drive.eds: " + eds().string() + ": cannot be read"));
+}
+
+TEST_F(DriveEds, WriteEdsRefusesDrivesThatDoNotShareTheRatedTorqueItWrites) {
+  const std::filesystem::path config = dir.path() / "two-motors.yaml";
+  std::ofstream(config) << "nodes:\n"
+                           "  - {node_id: 1, rated_torque_mnm: 10000,\n"
+                           "     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}}\n"
+                           "  - {node_id: 2, rated_torque_mnm: 5000,\n"
+                           "     plant: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}}\n";
+  test::ChildProcess c(JOINTD_SIMDRIVE_EXE, {"--config", config.string(), "--write-eds", eds().string()});
+  EXPECT_EQ(c.wait(), 2);
+  EXPECT_THAT(c.err() + c.out(), HasSubstr("node 2 has another rated_torque_mnm (0x6076's DefaultValue) than node 1"));
 }
 
 }  // namespace
