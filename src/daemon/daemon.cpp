@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -124,10 +125,17 @@ Daemon::Daemon(const DaemonConfig& config, std::unique_ptr<JointBackend> backend
 Daemon::~Daemon() = default;
 
 JointArray<hal::JointFeedback> Daemon::measure() {
+  // Fresh feedback, or the hold would start from an older sample and the loop's first tick with
+  // this miss counted against it: a drive that missed one SYNC is asked again.
   JointArray<hal::JointFeedback> now(backend_->bus().joint_count());
-  if (backend_->bus().read(hal::Clock::now() + *feedback_budget_, now) != hal::IoStatus::ok)
-    throw std::runtime_error("no fresh feedback from the enabled drives");
-  return now;
+  for (int sync = 1; sync <= kMeasureSyncs; ++sync) {
+    if (backend_->bus().read(hal::Clock::now() + *feedback_budget_, now) != hal::IoStatus::ok)
+      throw std::runtime_error(
+          "no feedback from the enabled drives: " + std::string(to_string(backend_->bus().io_fault().kind)) +
+          " on joint " + names_.at(backend_->bus().io_fault().joint));
+    if (std::all_of(now.begin(), now.end(), [](const hal::JointFeedback& f) { return f.fresh; })) return now;
+  }
+  throw std::runtime_error("no fresh feedback from the enabled drives in " + std::to_string(kMeasureSyncs) + " SYNCs");
 }
 
 std::vector<TrajectoryTable> Daemon::hold_tables(const JointArray<hal::JointFeedback>& now) const {

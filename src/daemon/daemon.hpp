@@ -38,6 +38,9 @@ void block_stop_signals();
 
 class Daemon {
  public:
+  /// The reads after enabling that may miss before the start fails (measure()).
+  static constexpr int kMeasureSyncs = 3;
+
   /// Prepares what allocates or can fail: memory locked, the backend configured (its report
   /// logged), the loop thread waiting at its start, in service mode the control socket bound.
   /// Nothing moves yet. Throws std::exception on a start-up failure.
@@ -84,7 +87,8 @@ class Daemon {
     ~EndLoopThread() { handshake.end(); }
   };
 
-  /// Where the joints are now, after enabling: fresh feedback of every joint, or throws.
+  /// Where the joints are now, after enabling: fresh feedback of every joint within
+  /// kMeasureSyncs reads, or throws.
   JointArray<hal::JointFeedback> measure();
   /// Service mode: every joint held where it is.
   std::vector<TrajectoryTable> hold_tables(const JointArray<hal::JointFeedback>& now) const;

@@ -22,8 +22,8 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::ElementsAre;
 
-// The in-process plant, with each call to the bus recorded in `calls` and activate() refused
-// while `refuse` is set.
+// The in-process plant, with each call to the bus recorded in `calls`, activate() refused while
+// `refuse` is set and the next `stale_reads` reads outside the loop late.
 class RecordingBus final : public hal::JointBus {
  public:
   explicit RecordingBus(const DaemonConfig& c)
@@ -45,7 +45,12 @@ class RecordingBus final : public hal::JointBus {
   }
   hal::IoStatus read(hal::Clock::time_point deadline, JointArray<hal::JointFeedback>& fb) noexcept override {
     if (!ticking) calls.push_back("read");  // the loop's reads are not recorded
-    return sim_.read(deadline, fb);
+    const hal::IoStatus s = sim_.read(deadline, fb);
+    if (stale_reads > 0 && !ticking) {
+      --stale_reads;
+      fb[0].fresh = false;
+    }
+    return s;
   }
   hal::IoStatus write(const JointArray<double>& torque_nm) noexcept override { return sim_.write(torque_nm); }
   void halt(hal::DriveStop stop) noexcept override { sim_.halt(stop); }
@@ -53,6 +58,7 @@ class RecordingBus final : public hal::JointBus {
 
   std::vector<std::string> calls;
   bool refuse = false;
+  int stale_reads = 0;  ///< reads outside the loop whose feedback is late (a drive that missed a SYNC)
   std::atomic<bool> ticking{false};
 
  private:
@@ -132,6 +138,27 @@ TEST(Daemon, ServiceModeEnableHoldsTheMeasuredPosition) {
   Rig r(kService);
   EXPECT_EQ(r.daemon->perform(SupervisorAction::enable), SupervisorEvent::enabled);
   EXPECT_THAT(r.bus.calls, ElementsAre("configure", "activate", "read"));
+}
+
+// A drive that missed the measuring read's SYNC is asked again: the hold starts from fresh
+// feedback, and no miss is left counted against the loop's first ticks.
+TEST(Daemon, ServiceModeEnableMeasuresAgainUntilTheFeedbackIsFresh) {
+  Rig r(kService);
+  r.bus.stale_reads = 2;
+  EXPECT_EQ(r.daemon->perform(SupervisorAction::enable), SupervisorEvent::enabled);
+  EXPECT_THAT(r.bus.calls, ElementsAre("configure", "activate", "read", "read", "read"));
+}
+
+TEST(Daemon, ServiceModeEnableWithoutFreshFeedbackFails) {
+  Rig r(kService);
+  r.bus.stale_reads = Daemon::kMeasureSyncs;
+  try {
+    r.daemon->perform(SupervisorAction::enable);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "no fresh feedback from the enabled drives in 3 SYNCs");
+  }
+  r.daemon->perform(SupervisorAction::abandon_start);
 }
 
 TEST(Daemon, ABudgetThatCannotFitFailsTheStartAndTheLoopThreadEndsWithoutRunning) {
