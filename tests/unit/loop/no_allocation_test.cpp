@@ -125,6 +125,47 @@ struct HookedLoop {
   std::optional<ControlLoop> loop;
 };
 
+// Runs `loop` to its end on this thread, counting allocations: none made, none freed.
+LoopOutcome run_without_allocating(ControlLoop& loop) {
+  start_counting_allocations();
+  const LoopOutcome outcome = loop.run(std::stop_token{});
+  const AllocationCounts counts = stop_counting_allocations();
+  EXPECT_EQ(counts.allocations, 0u);
+  EXPECT_EQ(counts.deallocations, 0u);
+  return outcome;
+}
+
+// The two-link arm of config/two-link.urdf as plant (in-process, coupled, one tick of delay) and
+// model (tables and, in a stop, the feedforward, the arm's inverse dynamics every tick on the
+// loop's clone): the shoulder 1.0 rad and the elbow 0.5 rad in 1 s, then `dwell_s` at rest; PD
+// 100 / 20 on both.
+struct CoupledArmLoop {
+  CoupledArmLoop(double dwell_s, const JointLimits& limits, const HoldCompensation& compensation)
+      : arm(std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "tool"))),
+        bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm) {
+    bus.configure();
+    const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, dwell_s}}},
+                                            {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, dwell_s}}}};
+    std::unique_ptr<ArmDynamics> model = arm->clone();
+    std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, compensation);
+    std::vector<LoopJoint> joints;
+    for (std::size_t j = 0; j < 2; ++j)
+      joints.push_back({std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}, compensation.enabled),
+                        limits, PendulumParams{}});
+    LoopSetup setup;
+    setup.overrun = {0, 0, 1};
+    setup.arm = arm;
+    setup.compensation = compensation;
+    loop.emplace(bus, std::move(joints), setup, telemetry, events, heartbeat);
+  }
+  std::shared_ptr<const UrdfArm> arm;
+  hal::SimBus bus;
+  SpscRing<TelemetrySample> telemetry{8192};
+  SpscRing<LoopEvent> events{1024};
+  Heartbeat heartbeat;
+  std::optional<ControlLoop> loop;
+};
+
 TEST(NoAllocation, TheLoopsControlledStop) {
   // The plant's inertia twice the model's: the following error trips mid-move, and the controlled
   // stop (planned in the tick, tracked to rest, held, disabled) runs on the RT thread.
@@ -143,81 +184,29 @@ TEST(NoAllocation, TheLoopsControlledStop) {
   SpscRing<LoopEvent> events{1024};
   Heartbeat heartbeat;
   ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
-  start_counting_allocations();
-  const LoopOutcome outcome = loop.run(std::stop_token{});
-  const AllocationCounts counts = stop_counting_allocations();
-  EXPECT_EQ(counts.allocations, 0u);
-  EXPECT_EQ(counts.deallocations, 0u);
+  const LoopOutcome outcome = run_without_allocating(loop);
   ASSERT_TRUE(outcome.fault);
   EXPECT_EQ(outcome.fault->kind, FaultKind::following_error);
   EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
 }
 
 TEST(NoAllocation, TheLoopsControlledStopOnACoupledArm) {
-  // The two-link arm of config/two-link.urdf as plant (in-process, coupled) and model (tables and
-  // the stop's feedforward): a tight following-error bound trips mid-move, and the stop's
-  // feedforward is the arm's inverse dynamics every tick on the loop's clone.
-  auto arm = std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "tool"));
-  hal::SimBus bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm);
-  bus.configure();
+  // A tight following-error bound trips mid-move, and the controlled stop runs on the RT thread.
   JointLimits limits;
   limits.max_torque_nm = 60.0;
   limits.max_following_error_rad = 2e-4;
-  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.5}}},
-                                          {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.5}}}};
-  std::unique_ptr<ArmDynamics> model = arm->clone();
-  std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, {});
-  std::vector<LoopJoint> joints;
-  for (std::size_t j = 0; j < 2; ++j)
-    joints.push_back(
-        {std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}), limits, PendulumParams{}});
-  LoopSetup setup;
-  setup.overrun = {0, 0, 1};
-  setup.arm = arm;
-  SpscRing<TelemetrySample> telemetry{8192};
-  SpscRing<LoopEvent> events{1024};
-  Heartbeat heartbeat;
-  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
-  start_counting_allocations();
-  const LoopOutcome outcome = loop.run(std::stop_token{});
-  const AllocationCounts counts = stop_counting_allocations();
-  EXPECT_EQ(counts.allocations, 0u);
-  EXPECT_EQ(counts.deallocations, 0u);
+  CoupledArmLoop rig(0.5, limits, {});
+  const LoopOutcome outcome = run_without_allocating(*rig.loop);
   ASSERT_TRUE(outcome.fault);
   EXPECT_EQ(outcome.fault->kind, FaultKind::following_error);
   EXPECT_EQ(outcome.fault->reaction, FaultReaction::controlled_stop);
 }
 
 TEST(NoAllocation, TheLoopsCompensatedTickOnACoupledArm) {
-  // The two-link arm with one tick of delay and its compensation: every tick predicts the whole
-  // arm over the torque in flight (control/arm_predictor.hpp) on the RT thread, then the run ends
-  // with a quick stop.
-  auto arm = std::make_shared<const UrdfArm>(UrdfArm::from_urdf_file("config/two-link.urdf", "base_link", "tool"));
-  hal::SimBus bus({{PendulumParams{}, 0.0, "shoulder"}, {PendulumParams{}, 0.0, "elbow"}}, 0.001, 1, 2, {}, arm);
-  bus.configure();
-  const HoldCompensation compensation{true, 1};
-  const std::vector<TrajectorySpec> specs{{0.0, 30.0, {MoveSpec{1.0, 1.0, 0.0, 0.2}}},
-                                          {0.0, 30.0, {MoveSpec{0.5, 1.0, 0.0, 0.2}}}};
-  std::unique_ptr<ArmDynamics> model = arm->clone();
-  std::vector<TrajectoryTable> tables = build_arm_tables(specs, *model, 0.001, compensation);
-  std::vector<LoopJoint> joints;
-  for (std::size_t j = 0; j < 2; ++j)
-    joints.push_back({std::move(tables[j]), Controller(ControllerMode::combined, {100.0, 20.0}, true), JointLimits{},
-                      PendulumParams{}});
-  LoopSetup setup;
-  setup.overrun = {0, 0, 1};
-  setup.arm = arm;
-  setup.compensation = compensation;
-  SpscRing<TelemetrySample> telemetry{8192};
-  SpscRing<LoopEvent> events{1024};
-  Heartbeat heartbeat;
-  ControlLoop loop(bus, std::move(joints), setup, telemetry, events, heartbeat);
-  start_counting_allocations();
-  const LoopOutcome outcome = loop.run(std::stop_token{});
-  const AllocationCounts counts = stop_counting_allocations();
-  EXPECT_EQ(counts.allocations, 0u);
-  EXPECT_EQ(counts.deallocations, 0u);
-  EXPECT_TRUE(outcome.completed());
+  // The delay's compensation: every tick predicts the whole arm over the torque in flight
+  // (control/arm_predictor.hpp) on the RT thread, then the run ends with a quick stop.
+  CoupledArmLoop rig(0.2, JointLimits{}, {true, 1});
+  EXPECT_TRUE(run_without_allocating(*rig.loop).completed());
 }
 
 TEST(NoAllocation, TheLoopsTickWithAdaptiveFeedforward) {
@@ -227,11 +216,7 @@ TEST(NoAllocation, TheLoopsTickWithAdaptiveFeedforward) {
   setup.adaptation.settings.max_params = {2.0, 3.0, 3.0};
   setup.adaptation.delay_ticks = 1;
   HookedLoop rig(setup);
-  start_counting_allocations();
-  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
-  const AllocationCounts counts = stop_counting_allocations();
-  EXPECT_EQ(counts.allocations, 0u);
-  EXPECT_EQ(counts.deallocations, 0u);
+  const LoopOutcome outcome = run_without_allocating(*rig.loop);
   EXPECT_TRUE(outcome.completed());
   ASSERT_NE(rig.loop->adaptive(0), nullptr);
   EXPECT_GT(rig.loop->adaptive(0)->estimate().inertia_kgm2, 1.05);  // it did adapt, towards 1.2
@@ -246,11 +231,7 @@ TEST(NoAllocation, TheLoopsTickWithALearningCorrection) {
   learning->learn(error_rad);
   ASSERT_NE(learning->correction_nm(300), 0.0);
   HookedLoop rig(LoopSetup{}, learning);
-  start_counting_allocations();
-  const LoopOutcome outcome = rig.loop->run(std::stop_token{});
-  const AllocationCounts counts = stop_counting_allocations();
-  EXPECT_EQ(counts.allocations, 0u);
-  EXPECT_EQ(counts.deallocations, 0u);
+  const LoopOutcome outcome = run_without_allocating(*rig.loop);
   EXPECT_TRUE(outcome.completed());
   // The correction reached the command: tick 300's feedforward is the table's plus c[300].
   bool seen = false;
