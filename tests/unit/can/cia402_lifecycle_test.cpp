@@ -59,6 +59,21 @@ class Lifecycle : public ::testing::Test {
     bus.write(u);
     return s;
   }
+  // `count` ticks at zero torque, a period apart (setup_.period), each read ok.
+  void ticks_a_period_apart(Cia402Bus& bus, int count) {
+    JointArray<hal::JointFeedback> fb(1);
+    for (int k = 0; k < count; ++k) {
+      EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
+      std::this_thread::sleep_for(setup_.period);
+    }
+  }
+  // Each answer of the drive was counted as the SYNC it answers: no extra TPDO, no duplicate, no
+  // miss.
+  static void expect_each_answer_counted_once(const Cia402Bus& bus) {
+    EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
+    EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
+    EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  }
   void inject(std::uint16_t cob_id, std::initializer_list<std::uint8_t> data) {
     Frame f{.cob_id = cob_id, .dlc = static_cast<std::uint8_t>(data.size())};
     std::copy(data.begin(), data.end(), f.data.begin());
@@ -157,14 +172,8 @@ TEST_F(Lifecycle, AnswersToTheKeepersSyncsSentDuringTheHandOverAreTheirsNotExtra
   bus.activate();
   drive_->delay_next_answer(30ms);    // later answers queue behind it
   std::this_thread::sleep_for(20ms);  // the daemon's start-up
-  JointArray<hal::JointFeedback> fb(1);
-  for (int k = 0; k < 10; ++k) {
-    EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
-    std::this_thread::sleep_for(setup_.period);
-  }
-  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  ticks_a_period_apart(bus, 10);
+  expect_each_answer_counted_once(bus);
   bus.halt(hal::DriveStop::quick_stop);
   bus.deactivate();
 }
@@ -181,14 +190,8 @@ TEST_F(Lifecycle, AnswersToTheKeepersSyncsDuringTheFirstTicksWaitAreTheirsNotDup
   bus.activate();
   drive_->delay_next_answer(100ms);  // within the first tick's deadline (200 ms)
   std::this_thread::sleep_for(50ms);
-  JointArray<hal::JointFeedback> fb(1);
-  for (int k = 0; k < 6; ++k) {
-    EXPECT_EQ(tick(bus, fb), hal::IoStatus::ok) << k;
-    std::this_thread::sleep_for(setup_.period);
-  }
-  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  ticks_a_period_apart(bus, 6);
+  expect_each_answer_counted_once(bus);
   bus.halt(hal::DriveStop::quick_stop);
   bus.deactivate();
 }
@@ -209,9 +212,7 @@ TEST_F(Lifecycle, AWaitTheKeeperFillsEndsWithItsOwnAnswer) {
   EXPECT_EQ(bus.read(before + 500ms, fb), hal::IoStatus::ok);  // where the joints are
   EXPECT_LT(hal::Clock::now() - before, 250ms);                // about four periods, on a loaded machine more
   EXPECT_TRUE(fb[0].fresh);
-  EXPECT_EQ(bus.status(0).extra_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).duplicate_tpdos, 0u);
-  EXPECT_EQ(bus.status(0).missed_syncs, 0u);
+  expect_each_answer_counted_once(bus);
   bus.halt(hal::DriveStop::quick_stop);
   bus.deactivate();
 }
