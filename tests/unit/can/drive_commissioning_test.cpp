@@ -38,9 +38,8 @@ class Commissioning : public ::testing::Test {
   Cia402Bus make_master() { return Cia402Bus(setup_, CanSocket::adopt(bus_->master_fd(), "master-end")); }
   // The commissioning alone, on the drive as it is (no reset, no heartbeat).
   CommissionedDrive commission() {
-    socket_.emplace(CanSocket::adopt(bus_->master_fd(), "master-end"));
-    SdoClient sdo(*socket_, 200ms, [](const Frame&) {});
-    return commission_drive(sdo, drive_, settings_);
+    master_sdo_.emplace(*bus_);
+    return commission_drive(master_sdo_->sdo, drive_, settings_);
   }
   std::string refusal() {
     try {
@@ -63,7 +62,7 @@ class Commissioning : public ::testing::Test {
   DriveSetup drive_;
   CommissioningSettings settings_;
   std::optional<DictionaryBus> bus_;
-  std::optional<CanSocket> socket_;
+  std::optional<test::MasterSdo> master_sdo_;
 };
 
 // The whole start-up on a drive as it ships, frame by frame: what docs/drives.md describes.
@@ -301,7 +300,7 @@ TEST_F(Commissioning, RatedTorqueZeroIsWrittenFromTheConfigOrRefused) {
   start(d);
   EXPECT_THAT(refusal(), HasSubstr("motor rated torque (0x6076) is 0 mN·m"));
   drive_.rated_torque_mnm = 1500;
-  socket_.reset();
+  master_sdo_.reset();
   bus_.reset();
   start(d);
   EXPECT_DOUBLE_EQ(commission().units.rated_torque_nm, 1.5);

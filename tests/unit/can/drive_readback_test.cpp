@@ -12,10 +12,9 @@
 namespace jointd::can {
 namespace {
 
-using ::testing::ElementsAre;
-using namespace std::chrono_literals;
 using test::DictionaryBus;
 using test::ScriptedDictionary;
+using ::testing::ElementsAre;
 
 const NodeId kNode = *NodeId::from(1);
 
@@ -26,8 +25,8 @@ class ReadBack : public ::testing::Test {
   // Commissions the drive as it ships with the default mapping, then reads it back.
   DriveReadBack commission_and_read_back(ScriptedDictionary drive) {
     bus_.emplace(std::vector{std::move(drive)});
-    socket_.emplace(CanSocket::adopt(bus_->master_fd(), "master-end"));
-    SdoClient sdo(*socket_, 200ms, [](const Frame&) {});
+    master_sdo_.emplace(*bus_);
+    SdoClient& sdo = master_sdo_->sdo;
     (void)commission_drive(sdo, setup_, CommissioningSettings{});
     {
       const auto lock = bus_->lock();
@@ -43,7 +42,7 @@ class ReadBack : public ::testing::Test {
 
   DriveSetup setup_;
   std::optional<DictionaryBus> bus_;
-  std::optional<CanSocket> socket_;
+  std::optional<test::MasterSdo> master_sdo_;
   std::size_t requests_before_ = 0;
 };
 

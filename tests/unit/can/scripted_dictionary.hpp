@@ -27,6 +27,7 @@
 #include "hal/can/can_socket.hpp"
 #include "hal/can/nmt.hpp"
 #include "hal/can/sdo.hpp"
+#include "hal/can/sdo_client.hpp"
 
 namespace jointd::can::test {
 
@@ -259,6 +260,16 @@ class DictionaryBus {
   std::mutex mutex_, send_mutex_;
   std::vector<Clock::time_point> heartbeats_;
   std::jthread thread_;
+};
+
+/// The master's SDO client on a DictionaryBus's master end, without a Cia402Bus (which adopts that
+/// end itself: one or the other): 200 ms a request, frames other than answers ignored.
+struct MasterSdo {
+  explicit MasterSdo(const DictionaryBus& bus)
+      : socket(CanSocket::adopt(bus.master_fd(), "master-end")),
+        sdo(socket, std::chrono::milliseconds(200), [](const Frame&) {}) {}
+  CanSocket socket;
+  SdoClient sdo;
 };
 
 }  // namespace jointd::can::test
