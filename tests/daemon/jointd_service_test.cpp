@@ -13,6 +13,7 @@
 
 #include "daemon/run_process.hpp"
 #include "service/control_client.hpp"
+#include "support/sim_config_text.hpp"
 #include "support/temp_file.hpp"
 
 namespace jointd {
@@ -31,19 +32,10 @@ std::string socket_path() {
 // `extra`: more top-level keys, each line ending in a newline.
 std::string service_config(const std::string& limits, const std::string& plant,
                            const std::string& socket = socket_path(), const std::string& extra = "") {
-  return extra + R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: ignore}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 2}
-compensation: {delay_ticks: 1}
-flight_recorder: {directory: ""}
+  return test::sim_config_text("service", {.realtime_policy = "ignore"}, extra + R"(compensation: {delay_ticks: 1}
 faults: {controlled_stop_s: 0.2, max_enable_wait_s: 10}  # a released arm swings for seconds before a fault-reset may enable it
 service:
-  socket_path: )" +
-         socket + R"(
+  socket_path: )" + socket + R"(
   move_while_moving: queue
   trajectories:
     - name: up
@@ -52,14 +44,12 @@ service:
       joints: [{joint: shoulder, moves: [{target_rad: 1.0, duration_s: 0.5, start_delay_s: 0.0, dwell_s: 1.0}]}]
     - name: back
       joints: [{joint: shoulder, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0, dwell_s: 1.0}]}]
-joints:
-  - name: shoulder
-    plant: )" +
-         plant + R"(
+)",
+                               R"(  - name: shoulder
+    plant: )" + plant + R"(
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
-    limits: )" +
-         limits + "\n";
+    limits: )" + limits + "\n");
 }
 
 struct Service {

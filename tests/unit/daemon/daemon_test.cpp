@@ -77,11 +77,11 @@ class FakeBackend final : public JointBackend {
 };
 
 const std::string kOneshot = test::sim_config_text(
-    "oneshot", 1, "on_complete: quick_stop\nfaults: {auto_retries: 1}\n",
+    "oneshot", {.delay_ticks = 1}, "on_complete: quick_stop\nfaults: {auto_retries: 1}\n",
     std::string(test::kShoulder) + "    trajectory: {moves: [{target_rad: 0.1, duration_s: 0.05}]}\n");
 
-const std::string kService =
-    test::sim_config_text("service", 1, "service: {socket_path: /tmp/jointd-daemon-test.sock}\n", test::kShoulder);
+const std::string kService = test::sim_config_text(
+    "service", {.delay_ticks = 1}, "service: {socket_path: /tmp/jointd-daemon-test.sock}\n", test::kShoulder);
 
 // Each test process its own control socket: ctest runs this file's tests in parallel.
 DaemonConfig with_own_socket(DaemonConfig config) {

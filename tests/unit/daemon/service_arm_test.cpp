@@ -20,24 +20,17 @@ using service::TrajectoryCommand;
 std::string urdf_path() { return (std::filesystem::current_path() / "config/two-link.urdf").string(); }
 
 DaemonConfig config() {
-  return test::load_daemon_text(R"(controller: combined
-control_period_s: 0.001
-mode: service
-realtime: {policy: none}
-overrun: {max_consecutive: 0, max_in_window: 0}
-backend: sim
-sim: {delay_ticks: 1, plant_substeps: 10}
-compensation: {delay_ticks: 1}
-flight_recorder: {directory: ""}
-faults: {controlled_stop_s: 0.2}
-service: {socket_path: /tmp/unused-arm.sock}
-arm: {urdf: )" + urdf_path() + R"(, base_link: base_link, tip_link: tool}
-joints:
-  - name: shoulder
+  return test::load_daemon_text(test::sim_config_text("service", {.plant_substeps = 10},
+                                                      "compensation: {delay_ticks: 1}\n"
+                                                      "faults: {controlled_stop_s: 0.2}\n"
+                                                      "service: {socket_path: /tmp/unused-arm.sock}\n"
+                                                      "arm: {urdf: " +
+                                                          urdf_path() + ", base_link: base_link, tip_link: tool}\n",
+                                                      R"(  - name: shoulder
     gains: {kp_nm_per_rad: 100.0, kd_nms_per_rad: 20.0}
   - name: elbow
     gains: {kp_nm_per_rad: 50.0, kd_nms_per_rad: 10.0}
-)",
+)"),
                                 "service-arm.yaml");
 }
 

@@ -15,7 +15,7 @@ namespace jointd {
 namespace {
 
 DaemonConfig config(const std::string& service) {
-  return test::load_daemon_text(test::sim_config_text("service", 1,
+  return test::load_daemon_text(test::sim_config_text("service", {.delay_ticks = 1},
                                                       "faults: {controlled_stop_s: 0.05}\n"
                                                       "service: " +
                                                           service + "\n",

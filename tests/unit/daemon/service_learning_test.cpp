@@ -12,8 +12,8 @@ namespace jointd {
 namespace {
 
 DaemonConfig config(int repetitions) {
-  return test::load_daemon_text(
-      test::sim_config_text("service", 1, "learning: {repetitions: " + std::to_string(repetitions) + R"(}
+  return test::load_daemon_text(test::sim_config_text("service", {.delay_ticks = 1},
+                                                      "learning: {repetitions: " + std::to_string(repetitions) + R"(}
 service:
   socket_path: /tmp/unused.sock
   trajectories:
@@ -22,12 +22,12 @@ service:
     - name: back
       joints: [{joint: elbow, moves: [{target_rad: 0.0, duration_s: 0.5, start_delay_s: 0.0}]}]
 )",
-                            std::string(test::kShoulder) + R"(  - name: elbow
+                                                      std::string(test::kShoulder) + R"(  - name: elbow
     plant: {inertia_kgm2: 1.2, damping_nms: 1.0, gravity_torque_nm: 1.0}
     model: {inertia_kgm2: 1.0, damping_nms: 1.0, gravity_torque_nm: 1.0}
     gains: {kp_nm_per_rad: 10.0, kd_nms_per_rad: 10.0}
 )"),
-      "service-learning.yaml");
+                                "service-learning.yaml");
 }
 
 // A run of `out` from θ_d = elbow_from_rad, the shoulder holding: the plan the handler builds.

@@ -15,7 +15,7 @@ using service::TrajectoryCommand;
 using ::testing::HasSubstr;
 
 DaemonConfig config() {
-  return test::load_daemon_text(test::sim_config_text("service", 0,
+  return test::load_daemon_text(test::sim_config_text("service", {.delay_ticks = 0},
                                                       "faults: {controlled_stop_s: 0.05}\n"
                                                       "service: {socket_path: /tmp/unused.sock}\n",
                                                       std::string(test::kShoulder) +
