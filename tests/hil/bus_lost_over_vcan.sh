@@ -20,9 +20,6 @@ build=$1 source=$2 results=$3
 mkdir -p "$results"
 config=$source/config/hil-two-buses.yaml
 drive_config=$source/tests/hil/data/simdrive-two-buses.yaml
-failures=0
-
-fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
 # start_buses DIR [vcan1's --inject ARG]: candump of both buses and a drive process on each.
 start_buses() {

@@ -18,9 +18,6 @@ build=$1 source=$2 results=$3
 mkdir -p "$results"
 config=$source/config/hil-paper.yaml
 drive_config=$source/tests/hil/data/simdrive-paper.yaml
-failures=0
-
-fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
 # start_bus DIR [--inject ARG ...]: candump and the drive, ready for jointd.
 start_bus() {

@@ -23,8 +23,6 @@ build=$1 source=$2 results=$3
 shift 3
 mkdir -p "$results"
 data=$source/tests/hil/data
-failures=0
-fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
 # jointd_config NAME SED_SCRIPT: config/hil-paper.yaml with a 1 s dwell and SED_SCRIPT applied.
 jointd_config() {

@@ -1,6 +1,11 @@
-# lib.sh: sourced by the HIL scripts (tests/hil/*.sh), which run through with-vcan: the bus log
-# (start, stop) and the wait for the move to be under way, in one place.
+# lib.sh: sourced by the HIL scripts (tests/hil/*.sh), which run through with-vcan: the count of
+# failed checks, the bus log (start, stop) and the wait for the move to be under way, in one place.
 # shellcheck shell=bash
+
+# fail WHAT...: prints "FAILED WHAT" and counts it in $failures; a script ends with
+# `exit $((failures > 0))`.
+failures=0
+fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
 # start_candump LOG "IFACE..." [CANDUMP_OPTION...]: candump -L of the listed interfaces (one log,
 # each line names its interface) in the background, its pid in $candump_pid, LOG in $candump_log.

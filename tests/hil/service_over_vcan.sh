@@ -6,12 +6,12 @@
 # quantisation (2.6e-4 rad, docs/hil.md; 1e-3 allowed), hold, then stop on SIGTERM with exit 0
 # and the drive torque-free.
 set -uo pipefail
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
 build=$1 source=$2 results=$3
 mkdir -p "$results"
 socket=/tmp/jointd-hil-service.sock
 ctl() { "$build/src/jointctl" --socket "$socket" "$@"; }
-failures=0
-fail() { echo "FAILED $*"; failures=$((failures + 1)); }
 
 "$build/src/jointd-simdrive" --config "$source/tests/hil/data/simdrive-paper.yaml" --interface vcan0 \
   2>"$results/simdrive.log" &

@@ -15,7 +15,6 @@ build=$1 source=$2 results=$3
 mkdir -p "$results"
 config=$source/config/hil-paper.yaml
 drive_config=$source/tests/hil/data/simdrive-paper.yaml
-failures=0
 
 # scenario NAME EXPECTED_MESSAGE [simdrive --inject arguments ...]; "none" as the first injection
 # means no drive runs at all.
@@ -24,7 +23,7 @@ scenario() {
   local dir=$results/$name
   mkdir -p "$dir"
   local drive_pid=
-  start_candump "$dir/candump.log" vcan0 || { failures=$((failures + 1)); return; }
+  start_candump "$dir/candump.log" vcan0 || { fail "$name: no bus log"; return; }
   if [ "${1:-}" != none ]; then
     local injections=()
     for i in "$@"; do injections+=(--inject "$i"); done
@@ -40,18 +39,15 @@ scenario() {
   if [ "$status" -eq "$want" ] && grep -qF -- "$expected" "$dir/jointd.log"; then
     echo "ok     $name: exit $want, '$expected'"
   else
-    echo "FAILED $name: exit $status, expected $want and '$expected' in:"; cat "$dir/jointd.log"
-    failures=$((failures + 1))
+    fail "$name: exit $status, expected $want and '$expected' in:"; cat "$dir/jointd.log"
   fi
   # The mapping in use is config/hil-paper.yaml's, docs/design.md's default: RPDO1 of node 1 is
   # 201#CCCCTTTT, torque TTTT little-endian. And by SDO (the safe start writes 0x6071 = 0): no
   # download to 0x6071 (601#2B717000... expedited 2 bytes, or any other size) with a non-zero value.
   if awk '{print $3}' "$dir/candump.log" | grep -E '^201#' | grep -vqE '^201#....0000$'; then
-    echo "FAILED $name: a non-zero torque was sent:"; grep -E ' 201#' "$dir/candump.log" | grep -vE '#....0000$' | head
-    failures=$((failures + 1))
+    fail "$name: a non-zero torque was sent:"; grep -E ' 201#' "$dir/candump.log" | grep -vE '#....0000$' | head
   elif awk '{print $3}' "$dir/candump.log" | grep -iE '^601#2[3-9A-F]716000' | grep -vqiE '^601#..716000(00)*$'; then
-    echo "FAILED $name: a non-zero target torque was written by SDO:"; grep -iE ' 601#2.716000' "$dir/candump.log" | head
-    failures=$((failures + 1))
+    fail "$name: a non-zero target torque was written by SDO:"; grep -iE ' 601#2.716000' "$dir/candump.log" | head
   else
     echo "ok     $name: no torque sent ($(grep -c ' 201#' "$dir/candump.log") RPDO1 frames, all zero torque;" \
          "$(grep -ciE ' 601#2.716000' "$dir/candump.log") SDO writes of 0x6071, all 0)"
