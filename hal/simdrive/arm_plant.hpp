@@ -23,6 +23,10 @@
 //                others): a bus whose count is behind then samples the arm before the cycle's
 //                step, and latches its torque before it, whenever its thread comes first.
 //                A drive that starts tracking joins the current cycle as having had its SYNC.
+//                No SYNC waits for another bus: a drive's TPDOs reach the bus only once its SYNC
+//                call has returned, its torque latched (drive_bus.cpp sends what the call
+//                returns), and the master sends the next cycle's SYNCs only after every TPDO, so
+//                every torque of a cycle is in before the next cycle's step.
 //   own clock    while no drive tracks: steps of period_s from the last update on the drives' own
 //                clock, whichever drive asks first.
 // The drives of several buses run on one thread each (jointd-simdrive, one per interface), so
