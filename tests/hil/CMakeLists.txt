@@ -79,6 +79,23 @@ add_test(NAME hil.drives_status_over_vcan
           ${hil_results}/drives_status_over_vcan/out)
 set_tests_properties(hil.drives_status_over_vcan PROPERTIES LABELS hil TIMEOUT 200 RESOURCE_LOCK vcan)
 
+# A new user's walk through docs/drives.md's step by step: the drive's EDS, the config,
+# --check-config, --commission (nothing enabled, torque 0 on the bus), service mode with
+# `jointctl drives`, a move to 0.2 rad (jointctl and the drive's TPDO1 agree): the friendly drive at
+# 50 ms and the drive as shipped at 50 ms (its EDS asks for drive.rated_torque_mnm). About 60-80 s each
+# (at 10 ms the loaded guest missed half the answers, docs/drives.md).
+foreach(walk IN ITEMS friendly:0.05 as-shipped:0.05)
+  string(REPLACE ":" ";" walk ${walk})
+  list(GET walk 0 profile)
+  list(GET walk 1 period)
+  set(name drives_walk_${profile}_over_vcan)
+  add_test(NAME hil.${name}
+    COMMAND ${with_vcan} --timeout 150 ${hil_results}/${name} --
+            ${CMAKE_CURRENT_SOURCE_DIR}/drives_walk_over_vcan.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${hil_results}/${name}/out ${profile} ${period})
+  set_tests_properties(hil.${name} PROPERTIES LABELS hil TIMEOUT 200 RESOURCE_LOCK vcan)
+endforeach()
+
 # Six joints on two buses (config/hil-two-buses.yaml: nodes 1-3 on vcan0 and on vcan1), one
 # jointd-simdrive process per interface: every joint within the paper run's bound of jointsim.
 add_test(NAME hil.two_buses_over_vcan
